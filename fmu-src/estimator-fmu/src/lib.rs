@@ -1,0 +1,1 @@
+//! The JointStateEstimator FMU.

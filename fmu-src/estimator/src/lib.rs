@@ -1,0 +1,2 @@
+//! estimator (pure Rust, no FMI).
+#![forbid(unsafe_code)]

@@ -1,0 +1,1 @@
+//! The FlexibleJointArm FMU.

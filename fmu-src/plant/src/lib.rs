@@ -1,0 +1,2 @@
+//! plant (pure Rust, no FMI).
+#![forbid(unsafe_code)]

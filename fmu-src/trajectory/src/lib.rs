@@ -1,0 +1,2 @@
+//! trajectory (pure Rust, no FMI).
+#![forbid(unsafe_code)]

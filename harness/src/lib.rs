@@ -1,0 +1,1 @@
+//! qddot harness library.
