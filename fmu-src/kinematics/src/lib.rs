@@ -15,3 +15,66 @@
 //! Algorithms are free functions over an immutable [`Chain`] and a reusable [`Workspace`]
 //! (Pinocchio's shape); nothing allocates per call.
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+mod algorithms;
+mod model;
+pub mod presets;
+mod serde_array;
+mod spatial;
+mod workspace;
+
+pub use algorithms::{
+    aba, coriolis_and_gravity, forward_kinematics, gravity_torque, kinetic_energy, mass_matrix,
+    potential_energy, rnea, specific_force,
+};
+pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose};
+pub use presets::JointLimits;
+pub use workspace::{LinkMotion, Workspace};
+
+/// Errors of the chain model.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum KinematicsError {
+    /// A parameter is NaN or infinite.
+    #[error("{what} {index} is not finite")]
+    NonFinite {
+        /// Which kind of parameter.
+        what: &'static str,
+        /// 0-based joint / link index.
+        index: usize,
+    },
+    /// A link mass is zero or negative.
+    #[error("link {link}: mass {mass} kg is not positive")]
+    NonPositiveMass {
+        /// 0-based link index.
+        link: usize,
+        /// The offending mass.
+        mass: f64,
+    },
+    /// A link inertia tensor is not symmetric.
+    #[error("link {link}: inertia tensor is not symmetric")]
+    InertiaNotSymmetric {
+        /// 0-based link index.
+        link: usize,
+    },
+    /// A link inertia tensor is not positive definite.
+    #[error("link {link}: inertia tensor is not positive definite")]
+    InertiaNotPositiveDefinite {
+        /// 0-based link index.
+        link: usize,
+    },
+    /// The principal moments violate the triangle inequality (no real body has them).
+    #[error("link {link}: principal moments of inertia violate the triangle inequality")]
+    TriangleInequality {
+        /// 0-based link index.
+        link: usize,
+    },
+    /// A rotor inertia is negative.
+    #[error("joint {joint}: rotor inertia {value} kg m^2 is negative")]
+    NegativeRotorInertia {
+        /// 0-based joint index.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+}

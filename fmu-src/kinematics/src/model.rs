@@ -1,0 +1,216 @@
+//! The chain model: modified-DH joints, link inertias, sensor mountings.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::KinematicsError;
+
+/// Gravity in the base frame 0, `g_w = [0, 0, −9.81]ᵀ` m/s².
+pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+/// Modified-DH parameters of one revolute joint: `a_{i−1}`, `α_{i−1}`, `d_i` and the offset
+/// of `θ_i = q_i + theta_offset`.
+///
+/// Frame i relative to frame i−1 is `Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DhJoint {
+    /// `a_{i−1}` \[m\]: distance from z_{i−1} to z_i along x_{i−1}.
+    pub a: f64,
+    /// `α_{i−1}` \[rad\]: twist from z_{i−1} to z_i about x_{i−1}.
+    pub alpha: f64,
+    /// `d_i` \[m\]: distance from x_{i−1} to x_i along z_i.
+    pub d: f64,
+    /// Constant added to the joint coordinate: `θ_i = q_i + theta_offset` \[rad\].
+    pub theta_offset: f64,
+}
+
+impl DhJoint {
+    /// A joint with zero offset.
+    pub const fn new(a: f64, alpha: f64, d: f64) -> Self {
+        Self {
+            a,
+            alpha,
+            d,
+            theta_offset: 0.0,
+        }
+    }
+
+    /// `^{i−1}R_i = Rx(α_{i−1}) Rz(q + theta_offset)`.
+    pub fn rotation(&self, q: f64) -> Rotation3<f64> {
+        let (sa, ca) = self.alpha.sin_cos();
+        let (st, ct) = (q + self.theta_offset).sin_cos();
+        #[rustfmt::skip]
+        let m = Matrix3::new(
+            ct,      -st,      0.0,
+            st * ca,  ct * ca, -sa,
+            st * sa,  ct * sa,  ca,
+        );
+        Rotation3::from_matrix_unchecked(m)
+    }
+
+    /// `^{i−1}p_i = [a_{i−1}, −d_i sin α_{i−1}, d_i cos α_{i−1}]ᵀ`: origin of frame i in frame i−1
+    /// (independent of q).
+    pub fn origin(&self) -> Vector3<f64> {
+        let (sa, ca) = self.alpha.sin_cos();
+        Vector3::new(self.a, -self.d * sa, self.d * ca)
+    }
+
+    /// The pose `^{i−1}T_i` of frame i in frame i−1.
+    pub fn isometry(&self, q: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::from(self.origin()),
+            UnitQuaternion::from_rotation_matrix(&self.rotation(q)),
+        )
+    }
+}
+
+/// Sensor mounting on link i in the paper's four DH-style parameters (paper eq. 7).
+///
+/// `^iX_S = [r, −d sin α, d cos α]ᵀ`, `^iR_S = Rx(α) Rz(θ)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorPose {
+    /// `d_S` \[m\].
+    pub d: f64,
+    /// `θ_S` \[rad\].
+    pub theta: f64,
+    /// `r_S` \[m\].
+    pub r: f64,
+    /// `α_S` \[rad\].
+    pub alpha: f64,
+}
+
+impl SensorPose {
+    /// `^iX_S = [r_S, −d_S sin α_S, d_S cos α_S]ᵀ` (eq. 7): sensor point in link frame i.
+    pub fn position(&self) -> Vector3<f64> {
+        let (sa, ca) = self.alpha.sin_cos();
+        Vector3::new(self.r, -self.d * sa, self.d * ca)
+    }
+
+    /// `^iR_S = Rx(α_S) Rz(θ_S)`: sensor axes in link frame i.
+    pub fn rotation(&self) -> Rotation3<f64> {
+        DhJoint {
+            a: 0.0,
+            alpha: self.alpha,
+            d: 0.0,
+            theta_offset: self.theta,
+        }
+        .rotation(0.0)
+    }
+
+    /// Whether all four parameters are finite.
+    pub fn is_finite(&self) -> bool {
+        self.d.is_finite() && self.theta.is_finite() && self.r.is_finite() && self.alpha.is_finite()
+    }
+}
+
+/// Inertial parameters of one link, written in the link's own frame i.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinkInertia {
+    /// Mass \[kg\].
+    pub mass: f64,
+    /// Centre of mass `^ic_i` in frame i \[m\].
+    pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass, in the axes of frame i \[kg m²\].
+    pub inertia_com: Matrix3<f64>,
+}
+
+impl LinkInertia {
+    /// Checks one link: finite, `mass > 0`, symmetric positive-definite inertia whose principal
+    /// moments satisfy the triangle inequality (a physically realisable body).
+    pub fn validate(&self, link: usize) -> Result<(), KinematicsError> {
+        if !self.mass.is_finite() || self.com.iter().any(|v| !v.is_finite()) {
+            return Err(KinematicsError::NonFinite {
+                what: "link inertia",
+                index: link,
+            });
+        }
+        if self.inertia_com.iter().any(|v| !v.is_finite()) {
+            return Err(KinematicsError::NonFinite {
+                what: "link inertia",
+                index: link,
+            });
+        }
+        if self.mass <= 0.0 {
+            return Err(KinematicsError::NonPositiveMass {
+                link,
+                mass: self.mass,
+            });
+        }
+        let i = &self.inertia_com;
+        let scale = i.abs().max().max(f64::MIN_POSITIVE);
+        if (i - i.transpose()).abs().max() > 1e-12 * scale {
+            return Err(KinematicsError::InertiaNotSymmetric { link });
+        }
+        let eig = i.symmetric_eigenvalues();
+        if eig.iter().any(|&l| l <= 0.0) {
+            return Err(KinematicsError::InertiaNotPositiveDefinite { link });
+        }
+        let tol = 1e-12 * scale;
+        let (l0, l1, l2) = (eig[0], eig[1], eig[2]);
+        if l0 + l1 < l2 - tol || l1 + l2 < l0 - tol || l2 + l0 < l1 - tol {
+            return Err(KinematicsError::TriangleInequality { link });
+        }
+        Ok(())
+    }
+}
+
+/// An immutable serial chain of N revolute joints (joint i turns link i about z_i).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Chain<const N: usize> {
+    /// Modified-DH parameters, joint 1..N.
+    #[serde(with = "crate::serde_array")]
+    pub joints: [DhJoint; N],
+    /// Inertial parameters of links 1..N.
+    #[serde(with = "crate::serde_array")]
+    pub links: [LinkInertia; N],
+    /// Reflected rotor inertia `B_i` \[kg m²\] (Pinocchio's "armature"); used by [`crate::aba`]
+    /// with `with_rotor = true` and by the flexible-joint plant's motor side.
+    #[serde(with = "crate::serde_array")]
+    pub rotor_inertia: [f64; N],
+    /// Gravity in the base frame \[m/s²\], normally [`GRAVITY`].
+    pub gravity: Vector3<f64>,
+}
+
+/// A seven-joint arm.
+pub type Arm = Chain<7>;
+
+impl<const N: usize> Chain<N> {
+    /// Checks every number is finite, masses are positive, inertias are SPD and satisfy the
+    /// triangle inequality, and rotor inertias are non-negative.
+    pub fn validate(&self) -> Result<(), KinematicsError> {
+        for (i, j) in self.joints.iter().enumerate() {
+            if !(j.a.is_finite()
+                && j.alpha.is_finite()
+                && j.d.is_finite()
+                && j.theta_offset.is_finite())
+            {
+                return Err(KinematicsError::NonFinite {
+                    what: "DH parameter",
+                    index: i,
+                });
+            }
+        }
+        for (i, l) in self.links.iter().enumerate() {
+            l.validate(i)?;
+        }
+        for (i, &b) in self.rotor_inertia.iter().enumerate() {
+            if !b.is_finite() {
+                return Err(KinematicsError::NonFinite {
+                    what: "rotor inertia",
+                    index: i,
+                });
+            }
+            if b < 0.0 {
+                return Err(KinematicsError::NegativeRotorInertia { joint: i, value: b });
+            }
+        }
+        if self.gravity.iter().any(|v| !v.is_finite()) {
+            return Err(KinematicsError::NonFinite {
+                what: "gravity",
+                index: 0,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,166 @@
+//! Robot presets: the paper's Table I arm and the Franka Emika Panda, with joint limits.
+//!
+//! Tags as in `shared/docs/plant-and-sensors.md`: **\[src\]** read in a named public source,
+//! **\[approx\]** a documented stand-in where no public figure exists.
+
+use std::f64::consts::FRAC_PI_2;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::{Arm, DhJoint, GRAVITY, LinkInertia};
+
+/// Per-joint limits of a seven-joint arm (joint 1..7).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointLimits {
+    /// Lower position limit \[rad\].
+    pub q_min: [f64; 7],
+    /// Upper position limit \[rad\].
+    pub q_max: [f64; 7],
+    /// Velocity limit, symmetric \[rad/s\].
+    pub qd_max: [f64; 7],
+    /// Acceleration limit, symmetric \[rad/s²\].
+    pub qdd_max: [f64; 7],
+    /// Jerk limit, symmetric \[rad/s³\].
+    pub qddd_max: [f64; 7],
+    /// Joint torque limit, symmetric \[Nm\].
+    pub tau_max: [f64; 7],
+}
+
+/// Solid cylinder of mass `m`, radius `r`, length `l` with its axis along `axis` (0 = x, 1 = y,
+/// 2 = z), inertia about its centre: `m r²/2` about the axis, `m (3r² + l²)/12` across it.
+fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> Matrix3<f64> {
+    let along = m * r * r / 2.0;
+    let across = m * (3.0 * r * r + l * l) / 12.0;
+    let mut d = Vector3::repeat(across);
+    d[axis.min(2)] = along;
+    Matrix3::from_diagonal(&d)
+}
+
+/// The paper's arm (Table I): KUKA LWR4+-like kinematics, approximate inertias.
+///
+/// Modified DH: `d = [0.31, 0, 0.40, 0, 0.39, 0, 0]` m, `a = 0`, `θ_i = q_i`, and the twists
+/// `α = [0, +π/2, −π/2, −π/2, +π/2, +π/2, −π/2]`. The paper's extracted text lost the twist
+/// signs; these are the KUKA LWR4+ convention (our choice, see `plant-and-sensors.md` §2a).
+///
+/// Masses 4, 4, 3, 2.7, 1.7, 1.8, 0.3 kg \[src: Robotics Toolbox `mdl_LWR`, approximate\].
+/// **The inertias are approximate \[approx\]**: each link is a solid cylinder placed along the
+/// link (links 1, 3, 5 hang along −z_i below their frame origin, which sits at the next joint;
+/// links 2, 4 reach along ±y_i toward the next joint; link 6 is the wrist housing along +y_6;
+/// link 7 the flange disc on +z_7), with centre-of-mass offsets of a few cm off the axis.
+///
+/// Rotor inertias (reflected through the gear) `B = [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15]` kg m²
+/// \[approx: no public LWR4+ figure; chosen in the range of the Panda/FR3 values\].
+pub fn table_one() -> Arm {
+    let alpha = [
+        0.0, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2,
+    ];
+    let d = [0.31, 0.0, 0.40, 0.0, 0.39, 0.0, 0.0];
+    let joints = std::array::from_fn(|i| DhJoint::new(0.0, alpha[i], d[i]));
+    // (mass, com, cylinder radius, length, axis)
+    let geometry: [(f64, [f64; 3], f64, f64, usize); 7] = [
+        (4.0, [0.0, 0.02, -0.10], 0.06, 0.20, 2),
+        (4.0, [0.0, 0.12, 0.02], 0.06, 0.20, 1),
+        (3.0, [0.0, -0.02, -0.10], 0.06, 0.20, 2),
+        (2.7, [0.0, -0.10, 0.02], 0.06, 0.20, 1),
+        (1.7, [0.0, 0.02, -0.10], 0.05, 0.19, 2),
+        (1.8, [0.0, 0.03, 0.0], 0.05, 0.10, 1),
+        (0.3, [0.0, 0.0, 0.06], 0.04, 0.03, 2),
+    ];
+    let links = geometry.map(|(m, c, r, l, axis)| LinkInertia {
+        mass: m,
+        com: Vector3::from(c),
+        inertia_com: cylinder(m, r, l, axis),
+    });
+    Arm {
+        joints,
+        links,
+        rotor_inertia: [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15],
+        gravity: GRAVITY,
+    }
+}
+
+/// Distance of the Panda's flange frame along z_7 from frame 7 \[m\] (a fixed frame, not a joint).
+pub const PANDA_FLANGE_D: f64 = 0.107;
+
+/// Franka Emika Panda: Gaz, Cognetti, Oliva, Robuffo Giordano, De Luca, RA-L 4(4) 2019.
+///
+/// Modified DH: `d = [0.333, 0, 0.316, 0, 0.384, 0, 0]` m, `a = [0, 0, 0, 0.0825, −0.0825, 0,
+/// 0.088]` m, `α = [0, −π/2, π/2, π/2, −π/2, π/2, π/2]`; the flange (`d = 0.107`) is
+/// [`PANDA_FLANGE_D`]. Masses, centres of mass and inertia tensors about the centre of mass in
+/// the link frame \[src: Gaz et al. 2019\]. The link-1 COM z (not identifiable from joint torques)
+/// is −0.04762 m \[src: `panda.urdf` of PyPI example-robot-data 6.0.0, whose other inertial
+/// figures equal Gaz et al.'s\]. Reflected motor inertias 0.6057 (A1, A2), 0.4625 (A3, A4),
+/// 0.2055 (A5–A7) kg m² \[src: FR3 figures in Drake's README\].
+pub fn panda() -> Arm {
+    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+    let alpha = [
+        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
+    ];
+    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+    let joints = std::array::from_fn(|i| DhJoint::new(a[i], alpha[i], d[i]));
+    // (mass, com, [Ixx, Iyy, Izz], [Ixy, Ixz, Iyz])
+    #[rustfmt::skip]
+    let table: [(f64, [f64; 3], [f64; 3], [f64; 3]); 7] = [
+        (4.970684, [3.875e-3, 2.081e-3, -0.04762],        [0.70337, 0.70661, 0.009117],       [-1.39e-4, 6.772e-3, 1.9169e-2]),
+        (0.646926, [-3.141e-3, -2.872e-2, 3.495e-3],      [7.962e-3, 2.811e-2, 2.5995e-2],    [-3.925e-3, 1.0254e-2, 7.04e-4]),
+        (3.228604, [2.7518e-2, 3.9252e-2, -6.6502e-2],    [3.7242e-2, 3.6155e-2, 1.083e-2],   [-4.761e-3, -1.1396e-2, -1.2805e-2]),
+        (3.587895, [-5.317e-2, 1.04419e-1, 2.7454e-2],    [2.5853e-2, 1.9552e-2, 2.8323e-2],  [7.796e-3, -1.332e-3, 8.641e-3]),
+        (1.225946, [-1.1953e-2, 4.1065e-2, -3.8437e-2],   [3.5549e-2, 2.9474e-2, 8.627e-3],   [-2.117e-3, -4.037e-3, 2.29e-4]),
+        (1.666555, [6.0149e-2, -1.4117e-2, -1.0517e-2],   [1.964e-3, 4.354e-3, 5.433e-3],     [1.09e-4, -1.158e-3, 3.41e-4]),
+        (0.735522, [1.0517e-2, -4.252e-3, 6.1597e-2],     [1.2516e-2, 1.0027e-2, 4.815e-3],   [-4.28e-4, -1.196e-3, -7.41e-4]),
+    ];
+    let links = table.map(|(m, c, [ixx, iyy, izz], [ixy, ixz, iyz])| {
+        #[rustfmt::skip]
+        let inertia_com = Matrix3::new(
+            ixx, ixy, ixz,
+            ixy, iyy, iyz,
+            ixz, iyz, izz,
+        );
+        LinkInertia {
+            mass: m,
+            com: Vector3::from(c),
+            inertia_com,
+        }
+    });
+    Arm {
+        joints,
+        links,
+        rotor_inertia: [0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055],
+        gravity: GRAVITY,
+    }
+}
+
+/// Joint limits of the Table I arm, LWR4+-like **\[approx\]**.
+///
+/// Position ±170° (J1, J3, J5, J7) / ±120° (J2, J4, J6) and velocity 110, 110, 128, 128, 204,
+/// 184, 184 °/s, torque 176, 176, 100, 100, 100, 38, 38 Nm: the LWR4+ data-sheet figures as
+/// commonly quoted \[unverified\]. Acceleration and jerk: no public figure; set to the Panda's
+/// order of magnitude \[approx\].
+pub fn joint_limits_table_one() -> JointLimits {
+    let deg = std::f64::consts::PI / 180.0;
+    let q_max = [170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 170.0].map(|v| v * deg);
+    JointLimits {
+        q_min: q_max.map(|v| -v),
+        q_max,
+        qd_max: [110.0, 110.0, 128.0, 128.0, 204.0, 184.0, 184.0].map(|v| v * deg),
+        qdd_max: [10.0, 10.0, 10.0, 10.0, 15.0, 20.0, 20.0],
+        qddd_max: [5000.0, 5000.0, 5000.0, 5000.0, 7500.0, 10000.0, 10000.0],
+        tau_max: [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0],
+    }
+}
+
+/// Joint limits of the Panda \[src: libfranka figures in `plant-and-sensors.md` §2b; position
+/// limits as in example-robot-data's `panda.urdf`, which equal libfranka's\].
+pub fn joint_limits_panda() -> JointLimits {
+    JointLimits {
+        q_min: [
+            -2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973,
+        ],
+        q_max: [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973],
+        qd_max: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61],
+        qdd_max: [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0],
+        qddd_max: [7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0],
+        tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
+    }
+}
