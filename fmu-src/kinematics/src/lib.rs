@@ -26,7 +26,7 @@ mod workspace;
 
 pub use algorithms::{
     aba, coriolis_and_gravity, forward_kinematics, gravity_torque, kinetic_energy, mass_matrix,
-    potential_energy, rnea, specific_force,
+    potential_energy, rnea, sensor_position, specific_force,
 };
 pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose};
 pub use presets::JointLimits;

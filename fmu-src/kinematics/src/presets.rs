@@ -58,7 +58,9 @@ pub fn table_one() -> Arm {
     let d = [0.31, 0.0, 0.40, 0.0, 0.39, 0.0, 0.0];
     let joints = std::array::from_fn(|i| DhJoint::new(0.0, alpha[i], d[i]));
     // (mass, com, cylinder radius, length, axis)
-    let geometry: [(f64, [f64; 3], f64, f64, usize); 7] = [
+    type Row = (f64, [f64; 3], f64, f64, usize);
+    #[rustfmt::skip]
+    let geometry: [Row; 7] = [
         (4.0, [0.0, 0.02, -0.10], 0.06, 0.20, 2),
         (4.0, [0.0, 0.12, 0.02], 0.06, 0.20, 1),
         (3.0, [0.0, -0.02, -0.10], 0.06, 0.20, 2),
@@ -100,8 +102,9 @@ pub fn panda() -> Arm {
     let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
     let joints = std::array::from_fn(|i| DhJoint::new(a[i], alpha[i], d[i]));
     // (mass, com, [Ixx, Iyy, Izz], [Ixy, Ixz, Iyz])
+    type Row = (f64, [f64; 3], [f64; 3], [f64; 3]);
     #[rustfmt::skip]
-    let table: [(f64, [f64; 3], [f64; 3], [f64; 3]); 7] = [
+    let table: [Row; 7] = [
         (4.970684, [3.875e-3, 2.081e-3, -0.04762],        [0.70337, 0.70661, 0.009117],       [-1.39e-4, 6.772e-3, 1.9169e-2]),
         (0.646926, [-3.141e-3, -2.872e-2, 3.495e-3],      [7.962e-3, 2.811e-2, 2.5995e-2],    [-3.925e-3, 1.0254e-2, 7.04e-4]),
         (3.228604, [2.7518e-2, 3.9252e-2, -6.6502e-2],    [3.7242e-2, 3.6155e-2, 1.083e-2],   [-4.761e-3, -1.1396e-2, -1.2805e-2]),

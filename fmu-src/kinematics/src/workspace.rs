@@ -56,10 +56,6 @@ pub struct Workspace<const N: usize> {
     pub(crate) u: [f64; N],
     /// Spatial velocities `v_i`.
     pub(crate) v: [Vector6<f64>; N],
-    /// Spatial accelerations `a_i`.
-    pub(crate) a: [Vector6<f64>; N],
-    /// Link forces (RNEA) `f_i`.
-    pub(crate) f: [Vector6<f64>; N],
 }
 
 impl<const N: usize> Workspace<N> {
@@ -75,8 +71,6 @@ impl<const N: usize> Workspace<N> {
             d: [0.0; N],
             u: [0.0; N],
             v: [Vector6::zeros(); N],
-            a: [Vector6::zeros(); N],
-            f: [Vector6::zeros(); N],
         }
     }
 

@@ -1,0 +1,239 @@
+//! Forward kinematics and the sensor specific force against finite differences of positions,
+//! and the DH transforms against products of elementary nalgebra transforms.
+
+use kinematics::presets::{panda, table_one};
+use kinematics::{
+    Arm, DhJoint, SensorPose, Workspace, aba, forward_kinematics, rnea, sensor_position,
+    specific_force,
+};
+use nalgebra::{Isometry3, Rotation3, SVector, Translation3, UnitQuaternion, Vector3};
+
+type V7 = SVector<f64, 7>;
+
+/// A smooth joint trajectory with non-trivial velocity and acceleration on every joint.
+fn trajectory(t: f64) -> (V7, V7, V7) {
+    let amp = V7::from([0.8, 0.6, 0.9, 0.7, 1.0, 0.8, 1.2]);
+    let w = V7::from([1.1, 1.7, 2.3, 1.3, 2.9, 3.1, 3.7]);
+    let phase = V7::from([0.1, -0.4, 0.7, -1.9, 0.3, 1.2, -0.6]);
+    let off = V7::from([0.2, 0.3, -0.1, -1.5, 0.4, 1.6, 0.0]);
+    let q = V7::from_fn(|i, _| off[i] + amp[i] * (w[i] * t + phase[i]).sin());
+    let qd = V7::from_fn(|i, _| amp[i] * w[i] * (w[i] * t + phase[i]).cos());
+    let qdd = V7::from_fn(|i, _| -amp[i] * w[i] * w[i] * (w[i] * t + phase[i]).sin());
+    (q, qd, qdd)
+}
+
+fn arms() -> [(&'static str, Arm); 2] {
+    [("table_one", table_one()), ("panda", panda())]
+}
+
+const SENSOR: SensorPose = SensorPose {
+    d: 0.07,
+    theta: 0.4,
+    r: 0.05,
+    alpha: -0.9,
+};
+
+#[test]
+fn dh_transform_is_rx_tx_rz_tz() {
+    let joint = DhJoint {
+        a: 0.12,
+        alpha: -0.7,
+        d: 0.31,
+        theta_offset: 0.25,
+    };
+    let q = 1.3;
+    let expected = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), joint.alpha),
+    ) * Isometry3::translation(joint.a, 0.0, 0.0)
+        * Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), q + joint.theta_offset),
+        )
+        * Isometry3::translation(0.0, 0.0, joint.d);
+    let got = joint.isometry(q);
+    assert!((got.to_homogeneous() - expected.to_homogeneous()).norm() < 1e-14);
+    assert!(
+        (joint.rotation(q).matrix() - expected.rotation.to_rotation_matrix().matrix()).norm()
+            < 1e-14
+    );
+    assert!((joint.origin() - expected.translation.vector).norm() < 1e-14);
+}
+
+#[test]
+fn sensor_pose_is_a_dh_frame_eq7() {
+    // Eq. 7's (d, θ, r, α) is the frame Rx(α) Tx(r) Rz(θ) Tz(d) on the link.
+    let frame = DhJoint {
+        a: SENSOR.r,
+        alpha: SENSOR.alpha,
+        d: SENSOR.d,
+        theta_offset: SENSOR.theta,
+    }
+    .isometry(0.0);
+    assert!((SENSOR.position() - frame.translation.vector).norm() < 1e-15);
+    let r_expected = Rotation3::from_axis_angle(&Vector3::x_axis(), SENSOR.alpha)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), SENSOR.theta);
+    assert!((SENSOR.rotation().matrix() - r_expected.matrix()).norm() < 1e-15);
+}
+
+#[test]
+fn link_poses_are_products_of_joint_isometries() {
+    let mut ws = Workspace::new();
+    for (name, arm) in arms() {
+        let (q, qd, qdd) = trajectory(0.37);
+        forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
+        let mut pose = Isometry3::identity();
+        for i in 0..7 {
+            pose *= arm.joints[i].isometry(q[i]);
+            let link = ws.link(i);
+            assert!(
+                (link.position - pose.translation.vector).norm() < 1e-13,
+                "{name} link {i}"
+            );
+            let r = pose.rotation.to_rotation_matrix();
+            assert!(
+                (link.rotation_to_base.matrix() - r.matrix()).norm() < 1e-13,
+                "{name} link {i}"
+            );
+        }
+    }
+}
+
+/// Central differences along the trajectory: d/dt ^0p_i = ^0R_i v_i, d/dt(^0R_i v_i) = ^0R_i a_i,
+/// d/dt(^0R_i ω_i) = ^0R_i ω̇_i, and the angular velocity from dR/dt · Rᵀ.
+#[test]
+fn fk_velocities_and_accelerations_match_finite_differences() {
+    let mut ws = Workspace::new();
+    let h = 1e-5;
+    for (name, arm) in arms() {
+        for k in 0..20 {
+            let t = 0.13 * k as f64;
+            let snap = |ws: &mut Workspace<7>, t: f64| {
+                let (q, qd, qdd) = trajectory(t);
+                forward_kinematics(&arm, ws, &q, &qd, &qdd);
+                *ws.links()
+            };
+            let now = snap(&mut ws, t);
+            let plus = snap(&mut ws, t + h);
+            let minus = snap(&mut ws, t - h);
+            for i in 0..7 {
+                let r = now[i].rotation_to_base;
+                let dp = (plus[i].position - minus[i].position) / (2.0 * h);
+                assert!(
+                    (dp - r * now[i].velocity).norm() < 1e-7,
+                    "{name} link {i} velocity"
+                );
+                let dv = (plus[i].rotation_to_base * plus[i].velocity
+                    - minus[i].rotation_to_base * minus[i].velocity)
+                    / (2.0 * h);
+                assert!(
+                    (dv - r * now[i].accel).norm() < 1e-5,
+                    "{name} link {i} accel: {dv} vs {}",
+                    r * now[i].accel
+                );
+                let dw = (plus[i].rotation_to_base * plus[i].omega
+                    - minus[i].rotation_to_base * minus[i].omega)
+                    / (2.0 * h);
+                assert!(
+                    (dw - r * now[i].omega_dot).norm() < 1e-5,
+                    "{name} link {i} omega_dot"
+                );
+                // ω× = Ṙ Rᵀ (skew part), independent of the recursion for ω.
+                let rdot = (plus[i].rotation_to_base.matrix() - minus[i].rotation_to_base.matrix())
+                    / (2.0 * h);
+                let wx = rdot * r.matrix().transpose();
+                let w_fd = Vector3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+                assert!(
+                    (w_fd - r * now[i].omega).norm() < 1e-7,
+                    "{name} link {i} omega"
+                );
+            }
+        }
+    }
+}
+
+/// Specific force = R_Sᵀ (p̈_S − g) with p̈_S the second central difference of the sensor point.
+#[test]
+fn specific_force_matches_second_difference_of_sensor_position() {
+    let mut ws = Workspace::new();
+    let h = 1e-4;
+    for (name, arm) in arms() {
+        for k in 0..10 {
+            let t = 0.29 * k as f64;
+            for i in 0..7 {
+                let p = |ws: &mut Workspace<7>, t: f64| {
+                    let (q, qd, qdd) = trajectory(t);
+                    forward_kinematics(&arm, ws, &q, &qd, &qdd);
+                    sensor_position(ws, i, &SENSOR)
+                };
+                let acc = (p(&mut ws, t + h) - 2.0 * p(&mut ws, t) + p(&mut ws, t - h)) / (h * h);
+                let (q, qd, qdd) = trajectory(t);
+                forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
+                let r_sensor = ws.link(i).rotation_to_base * SENSOR.rotation();
+                let expected = r_sensor.inverse() * (acc - arm.gravity);
+                let got = specific_force(&arm, &ws, i, &SENSOR);
+                // Truncation ~h² p''''/12, round-off ~4 eps |p| / h² ≈ 1e-8.
+                assert!(
+                    (got - expected).norm() < 1e-4,
+                    "{name} link {i}: {got} vs {expected}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn sensor_at_rest_reads_plus_g_upward() {
+    // Arm at q = 0 at rest: link 1 is aligned with the base, so a sensor with identity axes
+    // reads +9.81 along z.
+    let mut ws = Workspace::new();
+    let arm = table_one();
+    forward_kinematics(&arm, &mut ws, &V7::zeros(), &V7::zeros(), &V7::zeros());
+    let flat = SensorPose {
+        d: 0.0,
+        theta: 0.0,
+        r: 0.1,
+        alpha: 0.0,
+    };
+    let f = specific_force(&arm, &ws, 0, &flat);
+    assert!((f - Vector3::new(0.0, 0.0, 9.81)).norm() < 1e-12);
+    // Any link, any pose: the magnitude at rest is g.
+    let (q, _, _) = trajectory(0.8);
+    forward_kinematics(&arm, &mut ws, &q, &V7::zeros(), &V7::zeros());
+    for i in 0..7 {
+        assert!((specific_force(&arm, &ws, i, &SENSOR).norm() - 9.81).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn aba_and_rnea_leave_the_forward_kinematics_of_their_result() {
+    let mut ws = Workspace::new();
+    let mut ws_fk = Workspace::new();
+    for (name, arm) in arms() {
+        let (q, qd, qdd) = trajectory(1.9);
+        let tau = rnea(&arm, &mut ws, &q, &qd, &qdd);
+        forward_kinematics(&arm, &mut ws_fk, &q, &qd, &qdd);
+        for i in 0..7 {
+            assert_eq!(ws.link(i), ws_fk.link(i), "{name} rnea link {i}");
+        }
+        let qdd_back = aba(&arm, &mut ws, &q, &qd, &tau, false);
+        forward_kinematics(&arm, &mut ws_fk, &q, &qd, &qdd_back);
+        for i in 0..7 {
+            let (a, b) = (ws.link(i), ws_fk.link(i));
+            assert!((a.rotation_to_base.matrix() - b.rotation_to_base.matrix()).norm() < 1e-14);
+            assert!((a.position - b.position).norm() < 1e-14);
+            assert!((a.omega - b.omega).norm() < 1e-12);
+            assert!((a.velocity - b.velocity).norm() < 1e-12);
+            assert!(
+                (a.omega_dot - b.omega_dot).norm() < 1e-9,
+                "{name} aba link {i}"
+            );
+            assert!((a.accel - b.accel).norm() < 1e-9, "{name} aba link {i}");
+            let (fa, fb) = (
+                specific_force(&arm, &ws, i, &SENSOR),
+                specific_force(&arm, &ws_fk, i, &SENSOR),
+            );
+            assert!((fa - fb).norm() < 1e-9);
+        }
+    }
+}
