@@ -1,0 +1,387 @@
+//! Band-limited multi-sine excitation around a home posture, scaled into the joint limits.
+//!
+//! Per joint j: `q_d(t) = q_home + w(τ) x(τ)`, `x(τ) = Σ_k A_k sin(ω_k τ + φ_k)`, `τ = t − t_0`,
+//! with the ramp-in window `w(τ) = s(τ / T_r)` (quintic, see `profile.rs`), so
+//! `q̇_d(0) = q̈_d(0) = 0` and `q_d(0) = q_home`. Derivatives by Leibniz' rule:
+//! `q̇ = w'x + w x'`, `q̈ = w''x + 2w'x' + w x''`, `q⃛ = w'''x + 3w''x' + 3w'x'' + w x'''`.
+//!
+//! Scaling (analytic, no search): with `S_k = Σ |A_k| ω_k^k` and `W_k = max|w^(k)|`,
+//! `|q − q_home| ≤ S_0`, `|q̇| ≤ W_1 S_0 + S_1`, `|q̈| ≤ W_2 S_0 + 2 W_1 S_1 + S_2`,
+//! `|q⃛| ≤ W_3 S_0 + 3 W_2 S_1 + 3 W_1 S_2 + S_3`. All four are linear in a common amplitude
+//! scale, which is set so the tightest bound equals `margin ×` its limit.
+
+use std::f64::consts::TAU;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::profile::{S1_MAX, S2_MAX, S3_MAX, quintic};
+use crate::{
+    HOME, HOME_EXCURSION, JointLimits, N, Reference, TrajectoryError, check_limits, check_positive,
+    check_posture, default_limits,
+};
+
+/// Largest number of sines per joint accepted.
+pub const MAX_SINES: usize = 16;
+
+/// Configuration of the multi-sine excitation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MultiSineConfig {
+    /// Posture the excitation oscillates about \[rad\].
+    pub home: [f64; N],
+    /// Seed of the frequencies, phases and relative amplitudes (ChaCha8).
+    pub seed: u64,
+    /// Sines per joint (1..=16). Frequencies are drawn one per equal log-width bin of the band.
+    pub sines_per_joint: usize,
+    /// Lower edge of the frequency band \[Hz\].
+    pub f_min_hz: f64,
+    /// Upper edge of the frequency band \[Hz\].
+    pub f_max_hz: f64,
+    /// Relative amplitude of a component ∝ `ω^(−p)` (times a seeded factor in \[0.5, 1\]);
+    /// `p = 1` gives every component a similar velocity.
+    pub amplitude_exponent: f64,
+    /// Ramp-in duration `T_r` \[s\].
+    pub ramp_duration: f64,
+    /// Fraction of each limit the analytic bound may reach, in (0, 1].
+    pub margin: f64,
+    /// Largest excursion from `home` per joint \[rad\] (singularity keep-out), on top of the
+    /// position limits.
+    pub max_excursion: [f64; N],
+    /// Joint limits to respect (position, velocity, acceleration, jerk).
+    pub limits: JointLimits,
+    /// Start time `t_0` \[s\]; before it the reference rests at `home`.
+    pub start_time: f64,
+}
+
+impl Default for MultiSineConfig {
+    fn default() -> Self {
+        Self {
+            home: HOME,
+            seed: 1,
+            sines_per_joint: 4,
+            f_min_hz: 0.1,
+            f_max_hz: 2.0,
+            amplitude_exponent: 1.0,
+            ramp_duration: 2.0,
+            margin: 0.8,
+            max_excursion: HOME_EXCURSION,
+            limits: default_limits(),
+            start_time: 0.0,
+        }
+    }
+}
+
+/// One sine component `A sin(ω τ + φ)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sine {
+    /// Amplitude `A` \[rad\] (after scaling).
+    pub amplitude: f64,
+    /// Angular frequency `ω` \[rad/s\].
+    pub omega: f64,
+    /// Phase `φ` \[rad\].
+    pub phase: f64,
+}
+
+/// A validated multi-sine excitation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MultiSine {
+    home: [f64; N],
+    ramp_duration: f64,
+    start_time: f64,
+    components: [Vec<Sine>; N],
+}
+
+impl MultiSine {
+    /// Draws the components from the seed and scales them into the limits.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidParameter`] for a non-finite posture, an empty or non-positive
+    /// band, a margin outside (0, 1], a home posture outside the position limits, etc.
+    pub fn new(c: MultiSineConfig) -> Result<Self, TrajectoryError> {
+        check_posture("multi_sine.home", &c.home)?;
+        check_limits(&c.limits)?;
+        check_positive("multi_sine.f_min_hz", c.f_min_hz)?;
+        check_positive("multi_sine.ramp_duration", c.ramp_duration)?;
+        if !(c.f_max_hz.is_finite() && c.f_max_hz > c.f_min_hz) {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.f_max_hz".into(),
+                value: c.f_max_hz,
+                reason: "must be finite and > f_min_hz",
+            });
+        }
+        if !(1..=MAX_SINES).contains(&c.sines_per_joint) {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.sines_per_joint".into(),
+                value: c.sines_per_joint as f64,
+                reason: "must be in 1..=16",
+            });
+        }
+        if !(c.margin.is_finite() && c.margin > 0.0 && c.margin <= 1.0) {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.margin".into(),
+                value: c.margin,
+                reason: "must be in (0, 1]",
+            });
+        }
+        if !c.amplitude_exponent.is_finite() {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.amplitude_exponent".into(),
+                value: c.amplitude_exponent,
+                reason: "must be finite",
+            });
+        }
+        if !c.start_time.is_finite() {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.start_time".into(),
+                value: c.start_time,
+                reason: "must be finite",
+            });
+        }
+
+        let mut rng = ChaCha8Rng::seed_from_u64(c.seed);
+        let k = c.sines_per_joint;
+        let log_ratio = (c.f_max_hz / c.f_min_hz).ln();
+        let tr = c.ramp_duration;
+        let (w1, w2, w3) = (S1_MAX / tr, S2_MAX / (tr * tr), S3_MAX / (tr * tr * tr));
+        let mut components: [Vec<Sine>; N] = Default::default();
+        for (j, comps) in components.iter_mut().enumerate() {
+            let room = (c.limits.q_max[j] - c.home[j])
+                .min(c.home[j] - c.limits.q_min[j])
+                .min(c.max_excursion[j]);
+            if !(room.is_finite() && room > 0.0) {
+                return Err(TrajectoryError::InvalidParameter {
+                    parameter: format!("multi_sine.home[{j}]"),
+                    value: c.home[j],
+                    reason: "leaves no room inside the position limits / max_excursion",
+                });
+            }
+            // Stratified log-uniform frequencies: one per bin of width log_ratio / k.
+            for b in 0..k {
+                let u: f64 = rng.random();
+                let f = c.f_min_hz * (log_ratio * (b as f64 + u) / k as f64).exp();
+                let omega = TAU * f;
+                let weight = omega.powf(-c.amplitude_exponent) * (0.5 + 0.5 * rng.random::<f64>());
+                let phase = TAU * rng.random::<f64>();
+                comps.push(Sine {
+                    amplitude: weight,
+                    omega,
+                    phase,
+                });
+            }
+            // S_k = Σ A ω^k for the unscaled amplitudes.
+            let s = |p: i32| {
+                comps
+                    .iter()
+                    .map(|c| c.amplitude * c.omega.powi(p))
+                    .sum::<f64>()
+            };
+            let (s0, s1, s2, s3) = (s(0), s(1), s(2), s(3));
+            let bound_v = w1 * s0 + s1;
+            let bound_a = w2 * s0 + 2.0 * w1 * s1 + s2;
+            let bound_j = w3 * s0 + 3.0 * w2 * s1 + 3.0 * w1 * s2 + s3;
+            let scale = c.margin
+                * (room / s0)
+                    .min(c.limits.qd_max[j] / bound_v)
+                    .min(c.limits.qdd_max[j] / bound_a)
+                    .min(c.limits.qddd_max[j] / bound_j);
+            for comp in comps.iter_mut() {
+                comp.amplitude *= scale;
+            }
+        }
+        Ok(Self {
+            home: c.home,
+            ramp_duration: tr,
+            start_time: c.start_time,
+            components,
+        })
+    }
+
+    /// The scaled components of joint `j` (0-based).
+    ///
+    /// # Panics
+    /// If `j >= 7`.
+    pub fn components(&self, j: usize) -> &[Sine] {
+        &self.components[j]
+    }
+
+    /// The posture the excitation oscillates about.
+    pub fn home(&self) -> &[f64; N] {
+        &self.home
+    }
+
+    pub(crate) fn sample(&self, t: f64) -> Reference {
+        let tau = t - self.start_time;
+        if tau <= 0.0 {
+            return Reference::at_rest(self.home);
+        }
+        let tr = self.ramp_duration;
+        let s = quintic(tau / tr);
+        let (w, w1, w2) = (s[0], s[1] / tr, s[2] / (tr * tr));
+        let mut r = Reference::at_rest(self.home);
+        for (j, comps) in self.components.iter().enumerate() {
+            let (mut x, mut x1, mut x2) = (0.0, 0.0, 0.0);
+            for c in comps {
+                let (sn, cs) = (c.omega * tau + c.phase).sin_cos();
+                x += c.amplitude * sn;
+                x1 += c.amplitude * c.omega * cs;
+                x2 -= c.amplitude * c.omega * c.omega * sn;
+            }
+            r.q[j] += w * x;
+            r.qd[j] = w1 * x + w * x1;
+            r.qdd[j] = w2 * x + 2.0 * w1 * x1 + w * x2;
+        }
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::check_derivatives;
+    use crate::{Trajectory, TrajectoryConfig};
+
+    fn build(c: MultiSineConfig) -> Trajectory {
+        Trajectory::new(TrajectoryConfig::MultiSine(c)).unwrap()
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let t = build(MultiSineConfig::default());
+        // Through the ramp (0..2 s) and well after it.
+        check_derivatives(&t, (0..400).map(|k| 0.013 + f64::from(k) * 0.0371), 1e-5);
+    }
+
+    #[test]
+    fn smooth_start_at_home() {
+        let t = build(MultiSineConfig::default());
+        let r0 = t.sample(0.0).unwrap();
+        assert_eq!(r0, Reference::at_rest(HOME));
+        // Right after the start, velocity grows like t³ and acceleration like t² (window s(τ)).
+        let r = t.sample(1e-3).unwrap();
+        for j in 0..N {
+            assert!((r.q[j] - HOME[j]).abs() < 1e-8);
+            assert!(r.qd[j].abs() < 1e-5);
+            assert!(r.qdd[j].abs() < 1e-2);
+        }
+        assert_eq!(t.sample(-5.0).unwrap(), r0);
+    }
+
+    /// Peak |value| / limit over a dense grid of 120 s.
+    fn peak_ratios(t: &Trajectory, c: &MultiSineConfig) -> [[f64; 4]; N] {
+        let mut peaks = [[0.0_f64; 4]; N];
+        let dt = 1e-3;
+        let mut prev: Option<Reference> = None;
+        for k in 0..120_000 {
+            let r = t.sample(f64::from(k) * dt).unwrap();
+            for j in 0..N {
+                let room = (c.limits.q_max[j] - c.home[j])
+                    .min(c.home[j] - c.limits.q_min[j])
+                    .min(c.max_excursion[j]);
+                let p = &mut peaks[j];
+                p[0] = p[0].max((r.q[j] - c.home[j]).abs() / room);
+                p[1] = p[1].max(r.qd[j].abs() / c.limits.qd_max[j]);
+                p[2] = p[2].max(r.qdd[j].abs() / c.limits.qdd_max[j]);
+                if let Some(pr) = &prev {
+                    // Jerk by a backward difference of the analytic acceleration.
+                    p[3] = p[3].max((r.qdd[j] - pr.qdd[j]).abs() / dt / c.limits.qddd_max[j]);
+                }
+                // Absolute position limits too.
+                assert!(r.q[j] > c.limits.q_min[j] && r.q[j] < c.limits.q_max[j]);
+            }
+            prev = Some(r);
+        }
+        peaks
+    }
+
+    #[test]
+    fn limits_respected_on_dense_grid_and_scale_not_trivial() {
+        for seed in [1, 2, 77] {
+            let c = MultiSineConfig {
+                seed,
+                ..MultiSineConfig::default()
+            };
+            let t = build(c.clone());
+            let peaks = peak_ratios(&t, &c);
+            for (j, p) in peaks.iter().enumerate() {
+                for (kind, &v) in p.iter().enumerate() {
+                    assert!(
+                        v <= c.margin + 1e-9,
+                        "seed {seed} joint {} kind {kind}: {v}",
+                        j + 1
+                    );
+                }
+                // The binding bound is conservative, but not absurdly so: the motion uses a
+                // real share of the tightest limit.
+                let used = p.iter().copied().fold(0.0, f64::max);
+                assert!(
+                    used > 0.25 * c.margin,
+                    "seed {seed} joint {}: only {used}",
+                    j + 1
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn frequencies_in_band_and_seeded() {
+        let c = MultiSineConfig::default();
+        let a = MultiSine::new(c.clone()).unwrap();
+        let b = MultiSine::new(c.clone()).unwrap();
+        let d = MultiSine::new(MultiSineConfig {
+            seed: 2,
+            ..c.clone()
+        })
+        .unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, d);
+        for j in 0..N {
+            assert_eq!(a.components(j).len(), 4);
+            for s in a.components(j) {
+                let f = s.omega / TAU;
+                assert!((c.f_min_hz..=c.f_max_hz).contains(&f), "{f}");
+                assert!(s.amplitude > 0.0);
+            }
+        }
+        // Joints get different frequencies (independent draws).
+        assert_ne!(a.components(0)[0].omega, a.components(1)[0].omega);
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let bad = [
+            MultiSineConfig {
+                f_max_hz: 0.05,
+                ..Default::default()
+            },
+            MultiSineConfig {
+                margin: 1.5,
+                ..Default::default()
+            },
+            MultiSineConfig {
+                ramp_duration: 0.0,
+                ..Default::default()
+            },
+            MultiSineConfig {
+                sines_per_joint: 0,
+                ..Default::default()
+            },
+            MultiSineConfig {
+                home: [0.0, 3.0, 0.0, -1.3, 0.0, 0.9, 0.0],
+                ..Default::default()
+            },
+        ];
+        let names = [
+            "f_max_hz",
+            "margin",
+            "ramp_duration",
+            "sines_per_joint",
+            "home[1]",
+        ];
+        for (c, name) in bad.into_iter().zip(names) {
+            let e = MultiSine::new(c).unwrap_err();
+            assert!(e.to_string().contains(name), "{e} should name {name}");
+        }
+    }
+}
