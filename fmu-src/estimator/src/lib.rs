@@ -1,2 +1,40 @@
-//! estimator (pure Rust, no FMI).
+//! Joint velocity and acceleration estimation for serial-chain arms (pure Rust, no FMI):
+//! the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019), its linear
+//! constant-jerk KF, and encoder-only baselines, behind one front, [`JointStateEstimator`].
+//!
+//! # Notation (paper; `shared/docs/method.md`)
+//! - Joint state `x_i = [q_i, q̇_i, q̈_i, q⃛_i]ᵀ` (`q`, `qd`, `qdd`, `qddd`), constant-jerk model
+//!   driven by white snap of density `S` (eq. 1); exact discretisation `F = exp(A h)`, `Q(h, S)`
+//!   ([`discrete`]).
+//! - Kalman notation: `F`, `Q`, `H`, `R`, `P`, `K`, innovation `ν`, `S = H P Hᵀ + R`, `NIS = νᵀS⁻¹ν`.
+//!   Every update is in Joseph form ([`kalman::joseph_update`]).
+//! - Link kinematics in modified DH (see the `kinematics` crate): `ω_i`, `ω̇_i` (`omega`,
+//!   `omega_dot`) in frame i; `^iX_S` the accelerometer point (eq. 7), `^iX_v = ^ip_{i+1}` the
+//!   virtual sensor at the next joint (eq. 4); an accelerometer measures specific force `a − g`
+//!   in its axes, plus a bias `b` (eq. 8).
+//! - EKF chain ([`ekf`]): joints processed 1 → 7, each a 4-state EKF (+ 3 random-walk bias
+//!   states by default) with measurement `[q_i; ^Sa_i(q_i, q̇_i, q̈_i) + b_i]` (eqs. 2, 3, 3b, 3c,
+//!   8); neighbours exchange only a [`ekf::LinkMessage`] `(ω, ω̇, a_v)` (eq. 4).
+//!
+//! # Invariants
+//! - No `unsafe`; no FMI, no I/O, no logging: events are returned in [`Estimate::flags`] and
+//!   [`Estimate::counters`].
+//! - [`JointStateEstimator::step`] allocates nothing (checked by `tests/no_alloc.rs`); all hot
+//!   maths is fixed-size nalgebra; `F`, `Q` are recomputed only when `h` changes.
+//! - Outputs are always finite: non-finite readings skip their update, non-finite internal
+//!   values re-initialise the joint.
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod baselines;
+pub mod config;
+pub mod discrete;
+pub mod ekf;
+mod front;
+pub mod kalman;
+
+pub use config::{
+    ChainPreset, ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
+};
+pub use ekf::{LinkKinematics, LinkMessage};
+pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};

@@ -1,0 +1,534 @@
+//! Estimator selection and configuration (serde), with validation that names the bad field.
+
+use std::fmt;
+use std::str::FromStr;
+
+use kinematics::{DhJoint, GRAVITY, SensorPose};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Which estimator [`crate::JointStateEstimator`] runs (all on the same measurements).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorKind {
+    /// The paper's EKF chain: encoder + link accelerometers (eqs. 2–4, 8).
+    Ekf,
+    /// The paper's constant-jerk KF on the encoder alone (eq. 1).
+    Kf,
+    /// Backward differences.
+    Fd,
+    /// Backward differences + 2nd-order Butterworth.
+    FdButterworth,
+    /// Constant-acceleration KF on the encoder alone.
+    CaKf,
+    /// Causal Savitzky–Golay.
+    SavitzkyGolay,
+    /// Levant's robust exact differentiator, order 2.
+    Levant,
+}
+
+impl EstimatorKind {
+    /// Every kind, in the order of the documentation.
+    pub const ALL: [Self; 7] = [
+        Self::Ekf,
+        Self::Kf,
+        Self::Fd,
+        Self::FdButterworth,
+        Self::CaKf,
+        Self::SavitzkyGolay,
+        Self::Levant,
+    ];
+
+    /// The parameter string: `"ekf"`, `"kf"`, `"fd"`, `"fd_butterworth"`, `"ca_kf"`,
+    /// `"savitzky_golay"`, `"levant"`.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Ekf => "ekf",
+            Self::Kf => "kf",
+            Self::Fd => "fd",
+            Self::FdButterworth => "fd_butterworth",
+            Self::CaKf => "ca_kf",
+            Self::SavitzkyGolay => "savitzky_golay",
+            Self::Levant => "levant",
+        }
+    }
+}
+
+impl fmt::Display for EstimatorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An unknown estimator or preset name.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown {what} {name:?} (expected one of: {expected})")]
+pub struct ParseNameError {
+    /// What was parsed ("estimator kind", "chain preset").
+    pub what: &'static str,
+    /// The rejected string.
+    pub name: String,
+    /// The accepted names, comma-separated.
+    pub expected: &'static str,
+}
+
+impl FromStr for EstimatorKind {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.as_str() == s)
+            .ok_or_else(|| ParseNameError {
+                what: "estimator kind",
+                name: s.to_owned(),
+                expected: "ekf, kf, fd, fd_butterworth, ca_kf, savitzky_golay, levant",
+            })
+    }
+}
+
+/// A named arm of `kinematics::presets`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChainPreset {
+    /// The paper's Table I arm (KUKA LWR4+-like), `kinematics::presets::table_one`.
+    TableOne,
+    /// Franka Emika Panda, `kinematics::presets::panda`.
+    Panda,
+}
+
+impl ChainPreset {
+    /// `"table_one"` or `"panda"`.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::TableOne => "table_one",
+            Self::Panda => "panda",
+        }
+    }
+
+    /// The preset's DH joints.
+    #[must_use]
+    pub fn joints(self) -> [DhJoint; 7] {
+        match self {
+            Self::TableOne => kinematics::presets::table_one().joints,
+            Self::Panda => kinematics::presets::panda().joints,
+        }
+    }
+}
+
+impl FromStr for ChainPreset {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [Self::TableOne, Self::Panda]
+            .into_iter()
+            .find(|k| k.as_str() == s)
+            .ok_or_else(|| ParseNameError {
+                what: "chain preset",
+                name: s.to_owned(),
+                expected: "table_one, panda",
+            })
+    }
+}
+
+/// The chain geometry the EKF uses: a preset or explicit modified-DH joints.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChainSpec {
+    /// A named preset.
+    Preset(ChainPreset),
+    /// Explicit joints 1..7.
+    Dh([DhJoint; 7]),
+}
+
+impl ChainSpec {
+    /// The DH joints 1..7.
+    #[must_use]
+    pub fn joints(&self) -> [DhJoint; 7] {
+        match self {
+            Self::Preset(p) => p.joints(),
+            Self::Dh(j) => *j,
+        }
+    }
+}
+
+/// Initial standard deviations of the filter states (the covariance is diagonal at start and
+/// after a re-initialisation).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialStd {
+    /// `q` \[rad\].
+    pub q: f64,
+    /// `q̇` \[rad/s\].
+    pub qd: f64,
+    /// `q̈` \[rad/s²\].
+    pub qdd: f64,
+    /// `q⃛` \[rad/s³\].
+    pub qddd: f64,
+    /// Accelerometer bias, per axis \[m/s²\].
+    pub bias: f64,
+}
+
+impl Default for InitialStd {
+    fn default() -> Self {
+        Self {
+            q: 1e-3,
+            qd: 1.0,
+            qdd: 10.0,
+            qddd: 300.0,
+            bias: 0.3,
+        }
+    }
+}
+
+/// One LSB of the paper's 16-bit encoder over 2π \[rad\].
+pub const ENCODER_LSB: f64 = 2.0 * std::f64::consts::PI / 65536.0;
+
+/// Full swing of the ADXL326 0 g offset over the paper's temperature cycle: 1 mg/°C × 25 °C
+/// \[m/s²\] (`plant-and-sensors.md` §4).
+pub const BIAS_SWING: f64 = 25e-3 * 9.81;
+
+/// Everything [`crate::JointStateEstimator::new`] needs. Defaults are the paper's sensor figures
+/// (`plant-and-sensors.md` §3, §4) and the tuning the accuracy study uses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EstimatorConfig {
+    /// Which estimator runs.
+    pub kind: EstimatorKind,
+    /// Kinematic chain (EKF only).
+    pub chain: ChainSpec,
+    /// Nominal accelerometer pose on each link (EKF only), paper eq. 7.
+    pub sensor_poses: [SensorPose; 7],
+    /// Nominal accelerometer bias of each sensor, sensor axes \[m/s²\]: the constant bias without
+    /// bias states, the initial bias estimate with them.
+    pub sensor_biases: [Vector3<f64>; 7],
+    /// Gravity in the base frame \[m/s²\].
+    pub gravity: Vector3<f64>,
+    /// Encoder noise standard deviation \[rad\]; default 3 LSB of 16 bit.
+    pub sigma_q: f64,
+    /// Accelerometer noise standard deviation per axis \[m/s²\]; default 0.054 (ADXL326 after
+    /// its 300 Hz filter).
+    pub sigma_a: f64,
+    /// Time constant of the encoder's first-order low-pass \[s\], modelled in the KF/EKF
+    /// measurement row `[1, −τ, τ², −τ³]`; default `1/(2π·300 Hz)`, 0 turns it off.
+    pub encoder_lag: f64,
+    /// White-snap density `S` of the EKF \[(rad/s⁴)²·s\].
+    pub snap_density: f64,
+    /// White-snap density `S` of the constant-jerk KF baseline.
+    pub kf_snap_density: f64,
+    /// White-jerk density of the constant-acceleration KF baseline.
+    pub ca_jerk_density: f64,
+    /// Random-walk density of the bias states \[(m/s²)²/s\]; default `BIAS_SWING²/π`: the walk's
+    /// standard deviation reaches the full ±25 mg swing over a quarter (π s) of the 4π s
+    /// temperature cycle.
+    pub bias_random_walk_density: f64,
+    /// Estimate accelerometer biases online as random walks (on by default). Off: the nominal
+    /// biases are trusted as constants.
+    pub bias_states: bool,
+    /// Initial standard deviations.
+    pub initial_std: InitialStd,
+    /// Butterworth cut-off for the velocity \[Hz\] (`fd_butterworth`).
+    pub butterworth_velocity_cutoff: f64,
+    /// Butterworth cut-off for the acceleration \[Hz\] (`fd_butterworth`).
+    pub butterworth_acceleration_cutoff: f64,
+    /// Savitzky–Golay window length N (samples).
+    pub savgol_window: usize,
+    /// Savitzky–Golay polynomial order p.
+    pub savgol_order: usize,
+    /// Levant Lipschitz constant L \[rad/s³\].
+    pub levant_lipschitz: f64,
+    /// Levant Euler sub-steps per sample.
+    pub levant_substeps: u32,
+    /// NIS divergence test window (steps); 0 disables the test.
+    pub divergence_window: u32,
+    /// Divergence when the windowed mean NIS per degree of freedom exceeds this (a consistent
+    /// filter has 1).
+    pub divergence_nis_ratio: f64,
+}
+
+/// Nominal sensor poses used by default: each accelerometer 0.1 m off its joint axis
+/// (`r_S = 0.1`) and 0.05 m along it (`d_S = 0.05`), axes aligned with the link frame.
+#[must_use]
+pub fn default_sensor_poses() -> [SensorPose; 7] {
+    [SensorPose {
+        d: 0.05,
+        theta: 0.0,
+        r: 0.1,
+        alpha: 0.0,
+    }; 7]
+}
+
+impl Default for EstimatorConfig {
+    fn default() -> Self {
+        Self {
+            kind: EstimatorKind::Ekf,
+            chain: ChainSpec::Preset(ChainPreset::TableOne),
+            sensor_poses: default_sensor_poses(),
+            sensor_biases: [Vector3::zeros(); 7],
+            gravity: GRAVITY,
+            sigma_q: 3.0 * ENCODER_LSB,
+            sigma_a: 0.054,
+            encoder_lag: 1.0 / (2.0 * std::f64::consts::PI * 300.0),
+            snap_density: 1e6,
+            kf_snap_density: 3e5,
+            ca_jerk_density: 3e2,
+            bias_random_walk_density: BIAS_SWING * BIAS_SWING / std::f64::consts::PI,
+            bias_states: true,
+            initial_std: InitialStd::default(),
+            butterworth_velocity_cutoff: 40.0,
+            butterworth_acceleration_cutoff: 25.0,
+            savgol_window: 61,
+            savgol_order: 3,
+            levant_lipschitz: 500.0,
+            levant_substeps: 10,
+            divergence_window: 200,
+            divergence_nis_ratio: 100.0,
+        }
+    }
+}
+
+/// Renders `[i]` for an array field, nothing for a scalar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Index(pub Option<usize>);
+
+impl fmt::Display for Index {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(i) => write!(f, "[{i}]"),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A configuration field that failed validation.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ConfigError {
+    /// A number is NaN or infinite.
+    #[error("{field}{index} is not finite ({value})")]
+    NonFinite {
+        /// Field name as in the serde form (dotted for nested fields).
+        field: &'static str,
+        /// Array index, if the field is an array.
+        index: Index,
+        /// The offending value.
+        value: f64,
+    },
+    /// A number must be strictly positive.
+    #[error("{field}{index} = {value} must be > 0")]
+    NotPositive {
+        /// Field name.
+        field: &'static str,
+        /// Array index, if any.
+        index: Index,
+        /// The offending value.
+        value: f64,
+    },
+    /// A number must be non-negative.
+    #[error("{field}{index} = {value} must be >= 0")]
+    Negative {
+        /// Field name.
+        field: &'static str,
+        /// Array index, if any.
+        index: Index,
+        /// The offending value.
+        value: f64,
+    },
+    /// An integer is out of its range.
+    #[error("{field} = {value} is out of range ({expected})")]
+    OutOfRange {
+        /// Field name.
+        field: &'static str,
+        /// The offending value.
+        value: u64,
+        /// The accepted range, in words.
+        expected: &'static str,
+    },
+}
+
+fn finite(field: &'static str, index: Option<usize>, value: f64) -> Result<(), ConfigError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::NonFinite {
+            field,
+            index: Index(index),
+            value,
+        })
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<(), ConfigError> {
+    finite(field, None, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::NotPositive {
+            field,
+            index: Index(None),
+            value,
+        })
+    }
+}
+
+fn non_negative(field: &'static str, value: f64) -> Result<(), ConfigError> {
+    finite(field, None, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::Negative {
+            field,
+            index: Index(None),
+            value,
+        })
+    }
+}
+
+impl EstimatorConfig {
+    /// The default configuration with another estimator kind.
+    #[must_use]
+    pub fn with_kind(kind: EstimatorKind) -> Self {
+        Self {
+            kind,
+            ..Self::default()
+        }
+    }
+
+    /// Check every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if let ChainSpec::Dh(joints) = &self.chain {
+            for (i, j) in joints.iter().enumerate() {
+                finite("chain.dh.a", Some(i), j.a)?;
+                finite("chain.dh.alpha", Some(i), j.alpha)?;
+                finite("chain.dh.d", Some(i), j.d)?;
+                finite("chain.dh.theta_offset", Some(i), j.theta_offset)?;
+            }
+        }
+        for (i, p) in self.sensor_poses.iter().enumerate() {
+            finite("sensor_poses.d", Some(i), p.d)?;
+            finite("sensor_poses.theta", Some(i), p.theta)?;
+            finite("sensor_poses.r", Some(i), p.r)?;
+            finite("sensor_poses.alpha", Some(i), p.alpha)?;
+        }
+        for (i, b) in self.sensor_biases.iter().enumerate() {
+            for v in b.iter() {
+                finite("sensor_biases", Some(i), *v)?;
+            }
+        }
+        for v in self.gravity.iter() {
+            finite("gravity", None, *v)?;
+        }
+        positive("sigma_q", self.sigma_q)?;
+        positive("sigma_a", self.sigma_a)?;
+        non_negative("encoder_lag", self.encoder_lag)?;
+        positive("snap_density", self.snap_density)?;
+        positive("kf_snap_density", self.kf_snap_density)?;
+        positive("ca_jerk_density", self.ca_jerk_density)?;
+        positive("bias_random_walk_density", self.bias_random_walk_density)?;
+        positive("initial_std.q", self.initial_std.q)?;
+        positive("initial_std.qd", self.initial_std.qd)?;
+        positive("initial_std.qdd", self.initial_std.qdd)?;
+        positive("initial_std.qddd", self.initial_std.qddd)?;
+        positive("initial_std.bias", self.initial_std.bias)?;
+        positive(
+            "butterworth_velocity_cutoff",
+            self.butterworth_velocity_cutoff,
+        )?;
+        positive(
+            "butterworth_acceleration_cutoff",
+            self.butterworth_acceleration_cutoff,
+        )?;
+        if self.savgol_window < 2 || self.savgol_window > 10_000 {
+            return Err(ConfigError::OutOfRange {
+                field: "savgol_window",
+                value: self.savgol_window as u64,
+                expected: "2 ..= 10000",
+            });
+        }
+        if self.savgol_order > 5 || self.savgol_order >= self.savgol_window {
+            return Err(ConfigError::OutOfRange {
+                field: "savgol_order",
+                value: self.savgol_order as u64,
+                expected: "<= 5 and < savgol_window",
+            });
+        }
+        positive("levant_lipschitz", self.levant_lipschitz)?;
+        if self.levant_substeps == 0 || self.levant_substeps > 1000 {
+            return Err(ConfigError::OutOfRange {
+                field: "levant_substeps",
+                value: u64::from(self.levant_substeps),
+                expected: "1 ..= 1000",
+            });
+        }
+        positive("divergence_nis_ratio", self.divergence_nis_ratio)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kind_names_round_trip_and_match_serde() {
+        for k in EstimatorKind::ALL {
+            assert_eq!(k.as_str().parse::<EstimatorKind>(), Ok(k));
+            let json = serde_json::to_string(&k).expect("serialise");
+            assert_eq!(json, format!("\"{}\"", k.as_str()));
+        }
+        let err = "ekff".parse::<EstimatorKind>().expect_err("must fail");
+        assert!(err.to_string().contains("ekff"));
+    }
+
+    #[test]
+    fn default_config_is_valid_and_round_trips_through_json() {
+        let c = EstimatorConfig::default();
+        c.validate().expect("valid");
+        let json = serde_json::to_string(&c).expect("serialise");
+        let back: EstimatorConfig = serde_json::from_str(&json).expect("deserialise");
+        assert_eq!(back, c);
+        // Partial JSON fills the rest from the defaults; presets by name.
+        let partial: EstimatorConfig =
+            serde_json::from_str(r#"{"kind": "fd_butterworth", "chain": {"preset": "panda"}}"#)
+                .expect("partial");
+        assert_eq!(partial.kind, EstimatorKind::FdButterworth);
+        assert_eq!(partial.chain.joints(), kinematics::presets::panda().joints);
+        assert!(serde_json::from_str::<EstimatorConfig>(r#"{"sigma_qq": 1}"#).is_err());
+    }
+
+    #[test]
+    fn validation_names_the_bad_field() {
+        let mut c = EstimatorConfig::default();
+        c.sigma_a = -1.0;
+        let e = c.validate().expect_err("negative sigma_a");
+        assert!(matches!(
+            e,
+            ConfigError::NotPositive {
+                field: "sigma_a",
+                ..
+            }
+        ));
+        let mut c = EstimatorConfig::default();
+        c.sensor_poses[3].alpha = f64::NAN;
+        let e = c.validate().expect_err("NaN pose");
+        assert_eq!(e.to_string(), "sensor_poses.alpha[3] is not finite (NaN)");
+        let mut c = EstimatorConfig::default();
+        c.savgol_order = 61;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::OutOfRange {
+                field: "savgol_order",
+                ..
+            })
+        ));
+        let mut c = EstimatorConfig::default();
+        c.initial_std.qdd = 0.0;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::NotPositive {
+                field: "initial_std.qdd",
+                ..
+            })
+        ));
+    }
+}

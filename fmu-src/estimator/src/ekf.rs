@@ -1,0 +1,656 @@
+//! The decentralised EKF chain of the paper (eqs. 2–4, 8): one 4-state constant-jerk filter per
+//! joint (plus optional random-walk accelerometer-bias states), corrected by the joint encoder
+//! and the link's triaxial accelerometer.
+//!
+//! # Model of joint i (1-based in the paper, 0-based in the arrays)
+//! State `x_i = [q_i, q̇_i, q̈_i, q⃛_i, b_iᵀ]ᵀ` (`b_i ∈ R³`, sensor axes, only if bias states are
+//! on: `NX = 7`; with `NX = 4` the configured nominal bias is used as a constant).
+//! Dynamics: the exact discretisation of the constant-jerk chain (eq. 1) on the first four states,
+//! `b_{k+1} = b_k + w_b` (random walk of density `S_b`).
+//! Measurement (eq. 8): `y_i = [q_i ; ^S a_i(q_i, q̇_i, q̈_i) + b_i] + v`.
+//!
+//! The accelerometer model needs what link i−1 hands on, a [`LinkMessage`]
+//! `(ω_{i−1}, ω̇_{i−1}, ^{i−1}a_v)` in frame i−1, with `^{i−1}a_v` the specific force at the
+//! origin of joint i (the *virtual sensor*). With `R = ^{i−1}R_i(q_i) = Rx(α_{i−1}) Rz(q_i + θ₀)`:
+//!
+//! ```text
+//! ω_i   = Rᵀ ω_{i−1} + q̇_i z                                   (3b)
+//! ω̇_i   = Rᵀ ω̇_{i−1} + (Rᵀ ω_{i−1}) × (q̇_i z) + q̈_i z             (3c)
+//! ^i a_l = Rᵀ ^{i−1}a_v                                         (joint origin)
+//! ^i a_S = ^i a_l + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S)               (3)
+//! ^S a   = ^S R_i ^i a_S                                         (8, without the bias)
+//! ```
+//!
+//! and link i hands on, from its *measured* accelerometer with the bias removed (eq. 4),
+//!
+//! ```text
+//! ^i a_v = ^iR_S (y_acc − b̂) + ω̇_i × (^iX_v − ^iX_S) + ω_i × (ω_i × (^iX_v − ^iX_S)),
+//! ```
+//!
+//! `^iX_v = ^i p_{i+1}` (origin of joint i+1). The base is fixed: `ω_0 = ω̇_0 = 0`,
+//! `^0a_v = −g_w`. Joints are processed 1 → n each step and only neighbours exchange messages.
+//!
+//! # Noise bookkeeping for the virtual sensor
+//! The virtual sensor carries the upstream accelerometer's noise (and the error of the upstream
+//! estimates, through the lever arm) into the downstream joint's measurement. A [`LinkMessage`]
+//! therefore also carries per-axis variances (an isotropic first-order approximation) of `a_v`,
+//! `ω` and `ω̇`; joint i's accelerometer noise is
+//! `r_i = σ_a² + var(a_v) + |X_S|² var(ω̇_{i−1}) + 4 |ω_i|² |X_S|² var(ω_{i−1})`.
+//! For joint 1 the base message is exact and `r_1 = σ_a²`.
+
+use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+use crate::discrete::DiscreteModel;
+use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
+use kinematics::{DhJoint, SensorPose};
+
+const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
+/// What link i−1 hands on to joint i's filter (everything in frame i−1), and nothing else:
+/// the decentralised scheme of the paper (Sec. III-B).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LinkMessage {
+    /// `ω_{i−1}` \[rad/s\].
+    pub omega: Vector3<f64>,
+    /// `ω̇_{i−1}` \[rad/s²\].
+    pub omega_dot: Vector3<f64>,
+    /// `^{i−1}a_v`: specific force at the origin of joint i \[m/s²\] (eq. 4).
+    pub a_v: Vector3<f64>,
+    /// Per-axis variance of `a_v` \[(m/s²)²\].
+    pub a_v_variance: f64,
+    /// Per-axis variance of `ω_{i−1}` \[(rad/s)²\].
+    pub omega_variance: f64,
+    /// Per-axis variance of `ω̇_{i−1}` \[(rad/s²)²\].
+    pub omega_dot_variance: f64,
+}
+
+impl LinkMessage {
+    /// The fixed base: `ω_0 = ω̇_0 = 0`, `^0a_v = −g_w`, all exact.
+    #[must_use]
+    pub fn base(gravity: &Vector3<f64>) -> Self {
+        Self {
+            omega: Vector3::zeros(),
+            omega_dot: Vector3::zeros(),
+            a_v: -gravity,
+            a_v_variance: 0.0,
+            omega_variance: 0.0,
+            omega_dot_variance: 0.0,
+        }
+    }
+}
+
+/// Constant geometry of one link as the filter uses it (precomputed from the DH joint, the
+/// next joint's origin and the sensor pose).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LinkGeometry {
+    /// `Rx(α_{i−1})ᵀ`.
+    rx_alpha_t: Matrix3<f64>,
+    /// `θ₀` of `θ_i = q_i + θ₀`.
+    theta_offset: f64,
+    /// `^iX_S`: sensor point in frame i (eq. 7).
+    x_s: Vector3<f64>,
+    /// `^S R_i = (^iR_S)ᵀ`.
+    r_s_i: Matrix3<f64>,
+    /// `^iR_S`.
+    r_i_s: Matrix3<f64>,
+    /// `^iX_v = ^i p_{i+1}`: origin of the next joint in frame i (zero for the last link).
+    x_v: Vector3<f64>,
+}
+
+impl LinkGeometry {
+    /// Geometry of link i from its joint, the next joint (`None` for the last link) and the
+    /// accelerometer pose on the link.
+    #[must_use]
+    pub fn new(joint: &DhJoint, next: Option<&DhJoint>, pose: &SensorPose) -> Self {
+        let rx = DhJoint {
+            theta_offset: 0.0,
+            ..*joint
+        }
+        .rotation(0.0);
+        let r_i_s = *pose.rotation().matrix();
+        Self {
+            rx_alpha_t: rx.matrix().transpose(),
+            theta_offset: joint.theta_offset,
+            x_s: pose.position(),
+            r_s_i: r_i_s.transpose(),
+            r_i_s,
+            x_v: next.map_or_else(Vector3::zeros, DhJoint::origin),
+        }
+    }
+
+    /// `^iX_S`.
+    #[must_use]
+    pub fn sensor_position(&self) -> Vector3<f64> {
+        self.x_s
+    }
+
+    /// `^iX_v`.
+    #[must_use]
+    pub fn next_joint_origin(&self) -> Vector3<f64> {
+        self.x_v
+    }
+}
+
+/// Kinematic quantities of link i (all in frame i).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct LinkKinematics {
+    /// `ω_i` \[rad/s\] (3b).
+    pub omega: Vector3<f64>,
+    /// `ω̇_i` \[rad/s²\] (3c).
+    pub omega_dot: Vector3<f64>,
+    /// `^i a_l`: specific force at the origin of frame i \[m/s²\].
+    pub a_joint: Vector3<f64>,
+    /// `^S a`: model accelerometer reading without bias, sensor axes \[m/s²\] (3), (8).
+    pub accel: Vector3<f64>,
+}
+
+/// `^iR_{i−1}` applied to `v`: `Rz(θ)ᵀ Rx(α)ᵀ v`, given `(sin θ, cos θ)`.
+#[inline]
+fn rotate_in(rx_alpha_t: &Matrix3<f64>, (s, c): (f64, f64), v: &Vector3<f64>) -> Vector3<f64> {
+    let u = rx_alpha_t * v;
+    Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
+}
+
+/// `∂(Rz(θ)ᵀ u)/∂θ = −z × (Rz(θ)ᵀ u)` for a rotated vector `w = Rz(θ)ᵀ u`.
+#[inline]
+fn d_rotate(w: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(w.y, -w.x, 0.0)
+}
+
+/// Evaluate link i's kinematics and accelerometer model (eqs. 3, 3b, 3c, 8 without the bias).
+#[must_use]
+pub fn link_kinematics(
+    geom: &LinkGeometry,
+    msg: &LinkMessage,
+    q: f64,
+    qd: f64,
+    qdd: f64,
+) -> LinkKinematics {
+    let sc = (q + geom.theta_offset).sin_cos();
+    let w = rotate_in(&geom.rx_alpha_t, sc, &msg.omega);
+    let wd = rotate_in(&geom.rx_alpha_t, sc, &msg.omega_dot);
+    let a_l = rotate_in(&geom.rx_alpha_t, sc, &msg.a_v);
+    let omega = w + Z * qd; // (3b)
+    let omega_dot = wd + w.cross(&Z) * qd + Z * qdd; // (3c)
+    let x = &geom.x_s;
+    let a_s = a_l + omega_dot.cross(x) + omega.cross(&omega.cross(x)); // (3)
+    LinkKinematics {
+        omega,
+        omega_dot,
+        a_joint: a_l,
+        accel: geom.r_s_i * a_s,
+    }
+}
+
+/// Link kinematics plus the analytic Jacobian of the accelerometer model with respect to
+/// `(q, q̇, q̈)` (columns, sensor axes). The Jacobian w.r.t. `q⃛` is zero and w.r.t. `b` is `I₃`.
+#[must_use]
+pub fn link_kinematics_jacobian(
+    geom: &LinkGeometry,
+    msg: &LinkMessage,
+    q: f64,
+    qd: f64,
+    qdd: f64,
+) -> (LinkKinematics, Matrix3<f64>) {
+    let sc = (q + geom.theta_offset).sin_cos();
+    let w = rotate_in(&geom.rx_alpha_t, sc, &msg.omega);
+    let wd = rotate_in(&geom.rx_alpha_t, sc, &msg.omega_dot);
+    let a_l = rotate_in(&geom.rx_alpha_t, sc, &msg.a_v);
+    let w_x_z = w.cross(&Z);
+    let omega = w + Z * qd; // (3b)
+    let omega_dot = wd + w_x_z * qd + Z * qdd; // (3c)
+    let x = &geom.x_s;
+    let omega_x_x = omega.cross(x);
+    let a_s = a_l + omega_dot.cross(x) + omega.cross(&omega_x_x); // (3)
+
+    // ∂/∂q: every upstream vector is rotated by Rz(θ)ᵀ.
+    let dw = d_rotate(&w);
+    let dwd = d_rotate(&wd);
+    let dal = d_rotate(&a_l);
+    let domega_dot_q = dwd + dw.cross(&Z) * qd;
+    let da_q = dal + domega_dot_q.cross(x) + dw.cross(&omega_x_x) + omega.cross(&dw.cross(x));
+    // ∂/∂q̇: ∂ω = z, ∂ω̇ = w × z.
+    let da_qd = w_x_z.cross(x) + Z.cross(&omega_x_x) + omega.cross(&Z.cross(x));
+    // ∂/∂q̈: ∂ω̇ = z.
+    let da_qdd = Z.cross(x);
+    let jac = geom.r_s_i * Matrix3::from_columns(&[da_q, da_qd, da_qdd]);
+    (
+        LinkKinematics {
+            omega,
+            omega_dot,
+            a_joint: a_l,
+            accel: geom.r_s_i * a_s,
+        },
+        jac,
+    )
+}
+
+/// The message link i hands on to joint i+1 (eq. 4).
+///
+/// With `accel_meas_minus_bias = Some(y_acc − b̂)` the virtual sensor is built from the measured
+/// accelerometer; with `None` (sensor invalid this step) from the model reading
+/// `kin.accel`, i.e. pure kinematic propagation from `^i a_l`.
+/// `var_*` are the per-axis variances for the noise bookkeeping (see module doc).
+#[must_use]
+pub fn virtual_sensor(
+    geom: &LinkGeometry,
+    kin: &LinkKinematics,
+    accel_meas_minus_bias: Option<&Vector3<f64>>,
+    var: VirtualSensorVariance,
+) -> LinkMessage {
+    let lever = geom.x_v - geom.x_s;
+    let a_s_meas = accel_meas_minus_bias.map_or(kin.accel, |m| *m);
+    let a_v = geom.r_i_s * a_s_meas
+        + kin.omega_dot.cross(&lever)
+        + kin.omega.cross(&kin.omega.cross(&lever)); // (4)
+    let omega_sq = kin.omega.norm_squared();
+    let a_v_variance = if accel_meas_minus_bias.is_some() {
+        var.sigma_a2
+            + var.bias
+            + lever.norm_squared() * (var.omega_dot + 4.0 * omega_sq * var.omega)
+    } else {
+        // Model-based: the upstream a_v error plus this link's kinematic errors over the
+        // full lever to the next joint (the model reading was not measured).
+        let l2 = geom.x_v.norm_squared();
+        var.upstream_a_v + l2 * (var.omega_dot + 4.0 * omega_sq * var.omega)
+    };
+    LinkMessage {
+        omega: kin.omega,
+        omega_dot: kin.omega_dot,
+        a_v,
+        a_v_variance,
+        omega_variance: var.omega,
+        omega_dot_variance: var.omega_dot,
+    }
+}
+
+/// Per-axis variances used to build an outgoing [`LinkMessage`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VirtualSensorVariance {
+    /// Accelerometer white-noise variance `σ_a²`.
+    pub sigma_a2: f64,
+    /// Mean variance of the bias estimate (0 without bias states).
+    pub bias: f64,
+    /// Variance of `ω_i`.
+    pub omega: f64,
+    /// Variance of `ω̇_i`.
+    pub omega_dot: f64,
+    /// Variance of the incoming `a_v` (used when the sensor is invalid).
+    pub upstream_a_v: f64,
+}
+
+/// Noise-free propagation of the chain (no filtering): given joint positions, velocities and
+/// accelerations and, optionally, accelerometer readings (with their biases), compute each
+/// link's [`LinkKinematics`] and the outgoing [`LinkMessage`]s exactly as the EKF does.
+///
+/// With `accel = None` the virtual sensors are model-based. Used by the tests to compare with
+/// `kinematics::forward_kinematics` + `specific_force`.
+#[must_use]
+pub fn propagate_chain(
+    geometry: &[LinkGeometry; 7],
+    gravity: &Vector3<f64>,
+    q: &[f64; 7],
+    qd: &[f64; 7],
+    qdd: &[f64; 7],
+    accel: Option<(&[Vector3<f64>; 7], &[Vector3<f64>; 7])>,
+) -> ([LinkKinematics; 7], [LinkMessage; 7]) {
+    let mut kin = [LinkKinematics::default(); 7];
+    let mut out = [LinkMessage::base(gravity); 7];
+    let mut msg = LinkMessage::base(gravity);
+    for i in 0..7 {
+        kin[i] = link_kinematics(&geometry[i], &msg, q[i], qd[i], qdd[i]);
+        let meas = accel.map(|(y, b)| y[i] - b[i]);
+        out[i] = virtual_sensor(
+            &geometry[i],
+            &kin[i],
+            meas.as_ref(),
+            VirtualSensorVariance::default(),
+        );
+        msg = out[i];
+    }
+    (kin, out)
+}
+
+/// One joint's EKF: `NX = 4` (no bias states) or `NX = 7` (random-walk bias states).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct JointEkf<const NX: usize> {
+    /// State `[q, q̇, q̈, q⃛, (b)]`.
+    pub x: SVector<f64, NX>,
+    /// Covariance `P`.
+    pub p: SMatrix<f64, NX, NX>,
+    /// `F(h)`, `Q(h, S)` of the constant-jerk part, cached by `h`.
+    model: DiscreteModel<4>,
+    /// Bias random-walk density `S_b` \[(m/s²)²/s\].
+    bias_density: f64,
+}
+
+impl<const NX: usize> JointEkf<NX> {
+    /// A filter with snap density `snap_density`, bias random-walk density `bias_density` and
+    /// the initial state and covariance.
+    #[must_use]
+    pub fn new(
+        snap_density: f64,
+        bias_density: f64,
+        x0: SVector<f64, NX>,
+        p0: SMatrix<f64, NX, NX>,
+    ) -> Self {
+        Self {
+            x: x0,
+            p: p0,
+            model: DiscreteModel::new(snap_density),
+            bias_density,
+        }
+    }
+
+    /// Time update over `h`: constant jerk on the first four states (exact `F`, `Q`), random
+    /// walk on the bias. Exploits `F = blockdiag(F₄, I)`.
+    pub fn predict(&mut self, h: f64) {
+        let (f, q) = self.model.matrices(h);
+        let f = *f;
+        // x ← F x on the kinematic block.
+        let xk = f * Vector4::new(self.x[0], self.x[1], self.x[2], self.x[3]);
+        for r in 0..4 {
+            self.x[r] = xk[r];
+        }
+        // P ← F P Fᵀ: rows 0..4 by F (all columns), then columns 0..4 by F (all rows).
+        for c in 0..NX {
+            let col = f * Vector4::new(
+                self.p[(0, c)],
+                self.p[(1, c)],
+                self.p[(2, c)],
+                self.p[(3, c)],
+            );
+            for r in 0..4 {
+                self.p[(r, c)] = col[r];
+            }
+        }
+        for r in 0..NX {
+            let row = RowVector4::new(
+                self.p[(r, 0)],
+                self.p[(r, 1)],
+                self.p[(r, 2)],
+                self.p[(r, 3)],
+            ) * f.transpose();
+            for c in 0..4 {
+                self.p[(r, c)] = row[c];
+            }
+        }
+        for r in 0..4 {
+            for c in 0..4 {
+                self.p[(r, c)] += q[(r, c)];
+            }
+        }
+        let qb = self.bias_density * h;
+        for k in 4..NX {
+            self.p[(k, k)] += qb;
+        }
+    }
+
+    /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), Joseph form.
+    pub fn update<const M: usize>(
+        &mut self,
+        h: &SMatrix<f64, M, NX>,
+        innovation: &SVector<f64, M>,
+        r_diag: &SVector<f64, M>,
+    ) -> Result<UpdateOutcome, UpdateError> {
+        joseph_update(&mut self.x, &mut self.p, h, innovation, r_diag)
+    }
+}
+
+/// Build the accelerometer rows of `H` for a state of dimension `NX`:
+/// `[∂a/∂q, ∂a/∂q̇, ∂a/∂q̈, 0, I₃ (if NX = 7)]`.
+#[must_use]
+pub fn accel_rows<const NX: usize>(jac: &Matrix3<f64>) -> SMatrix<f64, 3, NX> {
+    let mut h = SMatrix::<f64, 3, NX>::zeros();
+    for r in 0..3 {
+        for c in 0..3 {
+            h[(r, c)] = jac[(r, c)];
+        }
+        if NX >= 7 {
+            h[(r, 4 + r)] = 1.0;
+        }
+    }
+    h
+}
+
+/// Build the encoder row of `H` (`[1, −τ, τ², −τ³, 0…]`).
+#[must_use]
+pub fn encoder_row_nx<const NX: usize>(row: &RowVector4<f64>) -> SMatrix<f64, 1, NX> {
+    let mut h = SMatrix::<f64, 1, NX>::zeros();
+    for c in 0..4 {
+        h[(0, c)] = row[c];
+    }
+    h
+}
+
+/// What happened to one joint's filter in one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct JointReport {
+    /// NIS of this step's update (0 without an update).
+    pub nis: f64,
+    /// Degrees of freedom of this step's update (0, 1, 3 or 4).
+    pub dof: u8,
+    /// The update was rejected (singular `S` or non-finite result); the prediction was kept.
+    pub rejected: bool,
+    /// The virtual sensor handed on was model-based (this link's accelerometer was invalid).
+    pub virtual_from_model: bool,
+}
+
+/// Validity of each sensor in one step (non-finite readings are skipped).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SensorValidity {
+    /// Encoder `i` finite.
+    pub encoder: [bool; 7],
+    /// All three axes of accelerometer `i` finite.
+    pub accel: [bool; 7],
+}
+
+/// The seven-joint EKF chain (see the module doc). `NX = 7` with bias states, `NX = 4` without.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct EkfChain<const NX: usize> {
+    /// One filter per joint, 1..7.
+    pub joints: [JointEkf<NX>; 7],
+    /// Link geometry, 1..7.
+    geometry: [LinkGeometry; 7],
+    /// Gravity in the base frame.
+    gravity: Vector3<f64>,
+    /// Encoder measurement row `[1, −τ, τ², −τ³]`.
+    encoder_row: RowVector4<f64>,
+    /// `σ_q²`.
+    sigma_q2: f64,
+    /// `σ_a²`.
+    sigma_a2: f64,
+    /// Nominal biases (the constant bias for `NX = 4`).
+    nominal_bias: [Vector3<f64>; 7],
+    /// Posterior link kinematics of the last step.
+    kinematics: [LinkKinematics; 7],
+    /// Messages handed on in the last step (`messages[i]` leaves link i).
+    messages: [LinkMessage; 7],
+}
+
+/// Parameters of [`EkfChain::new`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EkfChainParams {
+    /// Link geometry 1..7.
+    pub geometry: [LinkGeometry; 7],
+    /// Gravity in the base frame.
+    pub gravity: Vector3<f64>,
+    /// Encoder noise standard deviation \[rad\].
+    pub sigma_q: f64,
+    /// Accelerometer noise standard deviation per axis \[m/s²\].
+    pub sigma_a: f64,
+    /// Encoder low-pass time constant \[s\].
+    pub encoder_lag: f64,
+    /// Snap density `S`.
+    pub snap_density: f64,
+    /// Bias random-walk density `S_b`.
+    pub bias_density: f64,
+    /// Nominal biases.
+    pub nominal_bias: [Vector3<f64>; 7],
+}
+
+impl<const NX: usize> EkfChain<NX> {
+    /// A chain with all joints at `x = 0` (nominal bias) and covariance `p0`.
+    #[must_use]
+    pub fn new(params: &EkfChainParams, p0: &SMatrix<f64, NX, NX>) -> Self {
+        let enc = crate::kalman::encoder_row::<4>(params.encoder_lag);
+        let mut chain = Self {
+            joints: std::array::from_fn(|_| {
+                JointEkf::new(
+                    params.snap_density,
+                    params.bias_density,
+                    SVector::zeros(),
+                    *p0,
+                )
+            }),
+            geometry: params.geometry,
+            gravity: params.gravity,
+            encoder_row: RowVector4::new(enc[0], enc[1], enc[2], enc[3]),
+            sigma_q2: params.sigma_q * params.sigma_q,
+            sigma_a2: params.sigma_a * params.sigma_a,
+            nominal_bias: params.nominal_bias,
+            kinematics: [LinkKinematics::default(); 7],
+            messages: [LinkMessage::base(&params.gravity); 7],
+        };
+        for i in 0..7 {
+            chain.reset_joint(i, 0.0, p0);
+        }
+        chain
+    }
+
+    /// Re-initialise joint `i`: `x = [q, 0, 0, 0, b_nominal]`, `P = p0`.
+    pub fn reset_joint(&mut self, i: usize, q: f64, p0: &SMatrix<f64, NX, NX>) {
+        let mut x = SVector::<f64, NX>::zeros();
+        x[0] = q;
+        if NX >= 7 {
+            for k in 0..3 {
+                x[4 + k] = self.nominal_bias[i][k];
+            }
+        }
+        self.joints[i].x = x;
+        self.joints[i].p = *p0;
+    }
+
+    /// Current bias of sensor `i` (estimated, or the nominal constant without bias states).
+    #[must_use]
+    pub fn bias(&self, i: usize) -> Vector3<f64> {
+        if NX >= 7 {
+            let x = &self.joints[i].x;
+            Vector3::new(x[4], x[5], x[6])
+        } else {
+            self.nominal_bias[i]
+        }
+    }
+
+    /// Posterior link kinematics of the last step.
+    #[must_use]
+    pub fn kinematics(&self) -> &[LinkKinematics; 7] {
+        &self.kinematics
+    }
+
+    /// Messages handed on in the last step.
+    #[must_use]
+    pub fn messages(&self) -> &[LinkMessage; 7] {
+        &self.messages
+    }
+
+    /// Link geometry.
+    #[must_use]
+    pub fn geometry(&self) -> &[LinkGeometry; 7] {
+        &self.geometry
+    }
+
+    /// One step: for joints 1 → 7, predict over `h`, update with the valid sensors, hand on the
+    /// message. `q_meas`/`acc` are the raw readings, `valid` says which to use.
+    pub fn step(
+        &mut self,
+        h: f64,
+        q_meas: &[f64; 7],
+        acc: &[Vector3<f64>; 7],
+        valid: &SensorValidity,
+        reports: &mut [JointReport; 7],
+    ) {
+        let mut msg = LinkMessage::base(&self.gravity);
+        let enc_row = encoder_row_nx::<NX>(&self.encoder_row);
+        for i in 0..7 {
+            self.joints[i].predict(h);
+            let geom = self.geometry[i];
+            let x = self.joints[i].x;
+            let (kin, jac) = link_kinematics_jacobian(&geom, &msg, x[0], x[1], x[2]);
+            let bias = self.bias(i);
+            // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
+            let xs2 = geom.x_s.norm_squared();
+            let r_acc = self.sigma_a2
+                + msg.a_v_variance
+                + xs2
+                    * (msg.omega_dot_variance
+                        + 4.0 * kin.omega.norm_squared() * msg.omega_variance);
+            let nu_q = q_meas[i] - (enc_row * x)[0];
+            let nu_a = acc[i] - (kin.accel + bias);
+            let outcome = match (valid.encoder[i], valid.accel[i]) {
+                (true, true) => {
+                    let ha = accel_rows::<NX>(&jac);
+                    let mut hm = SMatrix::<f64, 4, NX>::zeros();
+                    for c in 0..NX {
+                        hm[(0, c)] = enc_row[(0, c)];
+                        for r in 0..3 {
+                            hm[(1 + r, c)] = ha[(r, c)];
+                        }
+                    }
+                    let nu = Vector4::new(nu_q, nu_a.x, nu_a.y, nu_a.z);
+                    let r = Vector4::new(self.sigma_q2, r_acc, r_acc, r_acc);
+                    Some(self.joints[i].update(&hm, &nu, &r))
+                }
+                (false, true) => {
+                    let ha = accel_rows::<NX>(&jac);
+                    Some(self.joints[i].update(&ha, &nu_a, &Vector3::repeat(r_acc)))
+                }
+                (true, false) => Some(self.joints[i].update(
+                    &enc_row,
+                    &SVector::<f64, 1>::new(nu_q),
+                    &SVector::<f64, 1>::new(self.sigma_q2),
+                )),
+                (false, false) => None,
+            };
+            reports[i] = match outcome {
+                Some(Ok(o)) => JointReport {
+                    nis: o.nis,
+                    dof: o.dof as u8,
+                    ..JointReport::default()
+                },
+                Some(Err(_)) => JointReport {
+                    rejected: true,
+                    ..JointReport::default()
+                },
+                None => JointReport::default(),
+            };
+            // Hand on (eq. 4), from the posterior.
+            let xp = self.joints[i].x;
+            let pp = &self.joints[i].p;
+            let kin_post = link_kinematics(&geom, &msg, xp[0], xp[1], xp[2]);
+            let bias_post = self.bias(i);
+            let bias_var = if NX >= 7 {
+                (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0
+            } else {
+                0.0
+            };
+            let w_sq = (kin_post.omega - Z * xp[1]).norm_squared();
+            let var = VirtualSensorVariance {
+                sigma_a2: self.sigma_a2,
+                bias: bias_var,
+                omega: msg.omega_variance + pp[(1, 1)],
+                omega_dot: msg.omega_dot_variance + pp[(2, 2)] + w_sq * pp[(1, 1)],
+                upstream_a_v: msg.a_v_variance,
+            };
+            let meas = valid.accel[i].then(|| acc[i] - bias_post);
+            reports[i].virtual_from_model = meas.is_none();
+            let out = virtual_sensor(&geom, &kin_post, meas.as_ref(), var);
+            self.kinematics[i] = kin_post;
+            self.messages[i] = out;
+            msg = out;
+        }
+    }
+}

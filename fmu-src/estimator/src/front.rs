@@ -1,0 +1,692 @@
+//! The common front: one [`JointStateEstimator`] runs the configured [`EstimatorKind`] on all
+//! seven joints, checks inputs, tracks invalid-sample streaks and divergence, and fills an
+//! [`Estimate`] without allocating.
+
+use nalgebra::{SMatrix, SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::baselines::{
+    BackwardDifference, FdButterworth, JointDerivatives, Levant, SavitzkyGolay, impulse_noise_gains,
+};
+use crate::config::{ConfigError, EstimatorConfig, EstimatorKind};
+use crate::ekf::{
+    EkfChain, EkfChainParams, JointReport, LinkGeometry, LinkKinematics, SensorValidity,
+};
+use crate::kalman::{ConstantAccelerationKf, ConstantJerkKf, IntegratorKf};
+
+/// One step's sensor readings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// Joint encoder readings `q_1..q_7` \[rad\]; NaN/∞ = invalid this step.
+    pub q_meas: [f64; 7],
+    /// Link accelerometer readings, sensor axes \[m/s²\]; any non-finite axis = invalid.
+    pub acc: [Vector3<f64>; 7],
+}
+
+impl Default for Measurement {
+    fn default() -> Self {
+        Self {
+            q_meas: [0.0; 7],
+            acc: [Vector3::zeros(); 7],
+        }
+    }
+}
+
+/// Per-joint status bits of one step. Streak bits let a caller log "once per streak".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct JointFlags(pub u16);
+
+impl JointFlags {
+    /// The encoder reading was non-finite: its update was skipped.
+    pub const ENCODER_INVALID: Self = Self(1 << 0);
+    /// The accelerometer reading was non-finite: its update was skipped (EKF only).
+    pub const ACCEL_INVALID: Self = Self(1 << 1);
+    /// First invalid encoder sample after valid ones.
+    pub const ENCODER_STREAK_START: Self = Self(1 << 2);
+    /// First valid encoder sample after an invalid streak.
+    pub const ENCODER_STREAK_END: Self = Self(1 << 3);
+    /// First invalid accelerometer sample after valid ones (EKF only).
+    pub const ACCEL_STREAK_START: Self = Self(1 << 4);
+    /// First valid accelerometer sample after an invalid streak (EKF only).
+    pub const ACCEL_STREAK_END: Self = Self(1 << 5);
+    /// The NIS test declared divergence: the joint was re-initialised from the measurement.
+    pub const DIVERGENCE_RESET: Self = Self(1 << 6);
+    /// A non-finite internal value appeared: the joint was re-initialised.
+    pub const NUMERIC_RESET: Self = Self(1 << 7);
+    /// The update was rejected (singular innovation covariance); the prediction was kept.
+    pub const UPDATE_REJECTED: Self = Self(1 << 8);
+    /// The virtual sensor handed downstream was model-based (EKF only).
+    pub const VIRTUAL_SENSOR_FROM_MODEL: Self = Self(1 << 9);
+    /// No valid encoder sample has been seen yet for this joint: outputs are placeholders.
+    pub const NOT_INITIALISED: Self = Self(1 << 10);
+
+    /// Whether every bit of `other` is set.
+    #[must_use]
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Set the bits of `other`.
+    pub fn insert(&mut self, other: Self) {
+        self.0 |= other.0;
+    }
+}
+
+/// Status bits of the whole step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct StepFlags(pub u8);
+
+impl StepFlags {
+    /// This step initialised the estimator from the measurement (the first step).
+    pub const INITIALISED: Self = Self(1 << 0);
+    /// `h` was not finite and positive: the step was ignored, the previous estimate returned.
+    pub const INVALID_STEP: Self = Self(1 << 1);
+
+    /// Whether every bit of `other` is set.
+    #[must_use]
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
+
+/// Cumulative event counters since construction (per joint).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct EventCounters {
+    /// Invalid encoder samples.
+    pub encoder_invalid: [u64; 7],
+    /// Invalid accelerometer samples (EKF only).
+    pub accel_invalid: [u64; 7],
+    /// Invalid-encoder streaks started.
+    pub encoder_streaks: [u32; 7],
+    /// Invalid-accelerometer streaks started (EKF only).
+    pub accel_streaks: [u32; 7],
+    /// Re-initialisations after a failed NIS test.
+    pub divergence_resets: [u32; 7],
+    /// Re-initialisations after a non-finite internal value.
+    pub numeric_resets: [u32; 7],
+    /// Rejected updates.
+    pub rejected_updates: [u32; 7],
+    /// Steps ignored for an invalid `h`.
+    pub invalid_steps: u64,
+}
+
+/// The estimator output of one step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// `q` \[rad\].
+    pub q: [f64; 7],
+    /// `q̇` \[rad/s\].
+    pub qd: [f64; 7],
+    /// `q̈` \[rad/s²\].
+    pub qdd: [f64; 7],
+    /// Standard deviation of `q`: from `P` for the Kalman filters, the white-noise gain of the
+    /// linear filter times `σ_q` for `fd`, `fd_butterworth`, `savitzky_golay` (noise only, no lag
+    /// error); 0 (unknown) for `levant`.
+    pub q_std: [f64; 7],
+    /// Standard deviation of `q̇` (as `q_std`).
+    pub qd_std: [f64; 7],
+    /// Standard deviation of `q̈` (as `q_std`).
+    pub qdd_std: [f64; 7],
+    /// Accelerometer bias, sensor axes \[m/s²\] (estimated with bias states, else nominal;
+    /// zero for the encoder-only estimators).
+    pub bias: [Vector3<f64>; 7],
+    /// NIS of the joint's update in this step (0 without one; Kalman filters only).
+    pub nis: [f64; 7],
+    /// Per-joint status bits of this step.
+    pub flags: [JointFlags; 7],
+    /// Status bits of the step.
+    pub step_flags: StepFlags,
+    /// Cumulative counters.
+    pub counters: EventCounters,
+}
+
+impl Default for Estimate {
+    fn default() -> Self {
+        Self {
+            q: [0.0; 7],
+            qd: [0.0; 7],
+            qdd: [0.0; 7],
+            q_std: [0.0; 7],
+            qd_std: [0.0; 7],
+            qdd_std: [0.0; 7],
+            bias: [Vector3::zeros(); 7],
+            nis: [0.0; 7],
+            flags: [JointFlags::default(); 7],
+            step_flags: StepFlags::default(),
+            counters: EventCounters::default(),
+        }
+    }
+}
+
+/// Windowed NIS test of one joint: divergence when `Σ NIS / Σ dof > ratio` over a window.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct NisMonitor {
+    sum: f64,
+    dof: u32,
+    steps: u32,
+}
+
+impl NisMonitor {
+    fn push(&mut self, nis: f64, dof: u8, window: u32, ratio: f64) -> bool {
+        if window == 0 {
+            return false;
+        }
+        self.sum += nis;
+        self.dof += u32::from(dof);
+        self.steps += 1;
+        if self.steps < window {
+            return false;
+        }
+        let diverged = self.dof > 0 && self.sum > ratio * f64::from(self.dof);
+        *self = Self::default();
+        diverged
+    }
+}
+
+/// Cached white-noise gains `(g_v, g_a)` of a linear filter at one step length.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct GainCache {
+    h: f64,
+    gv: f64,
+    ga: f64,
+}
+
+impl Default for GainCache {
+    fn default() -> Self {
+        Self {
+            h: f64::NAN,
+            gv: 0.0,
+            ga: 0.0,
+        }
+    }
+}
+
+/// The filters of the configured kind.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+enum Filters {
+    Ekf(Box<EkfChain<7>>),
+    EkfNoBias(Box<EkfChain<4>>),
+    Kf(Box<[ConstantJerkKf; 7]>),
+    CaKf(Box<[ConstantAccelerationKf; 7]>),
+    Fd([BackwardDifference; 7]),
+    FdButterworth(Box<[FdButterworth; 7]>),
+    SavitzkyGolay(Box<[SavitzkyGolay; 7]>),
+    Levant([Levant; 7]),
+}
+
+/// Joint state estimator for a seven-joint arm: the common front over every [`EstimatorKind`].
+///
+/// `Clone + Serialize + Deserialize`: the FMU saves and restores its state by value.
+/// [`step`](Self::step) allocates nothing.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct JointStateEstimator {
+    config: EstimatorConfig,
+    filters: Filters,
+    /// Whether the first step (initialisation) has happened.
+    started: bool,
+    /// Per joint: a valid encoder sample has initialised it.
+    joint_initialised: [bool; 7],
+    /// Previous step's validity (streak tracking).
+    prev_encoder_ok: [bool; 7],
+    prev_accel_ok: [bool; 7],
+    /// Last valid encoder reading (re-initialisation source when the current one is invalid).
+    last_q: [f64; 7],
+    monitors: [NisMonitor; 7],
+    gains: GainCache,
+    estimate: Estimate,
+    #[serde(skip)]
+    reports: [JointReport; 7],
+}
+
+fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
+    SMatrix::<f64, N, N>::from_fn(|i, j| if i == j { std[i] * std[i] } else { 0.0 })
+}
+
+impl JointStateEstimator {
+    /// Build the estimator; fails with the first invalid configuration field.
+    pub fn new(config: EstimatorConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let c = &config;
+        let filters = match c.kind {
+            EstimatorKind::Ekf => {
+                let joints = c.chain.joints();
+                let geometry = std::array::from_fn(|i| {
+                    LinkGeometry::new(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
+                });
+                let params = EkfChainParams {
+                    geometry,
+                    gravity: c.gravity,
+                    sigma_q: c.sigma_q,
+                    sigma_a: c.sigma_a,
+                    encoder_lag: c.encoder_lag,
+                    snap_density: c.snap_density,
+                    bias_density: c.bias_random_walk_density,
+                    nominal_bias: c.sensor_biases,
+                };
+                if c.bias_states {
+                    Filters::Ekf(Box::new(EkfChain::new(&params, &Self::p0_ekf::<7>(c))))
+                } else {
+                    Filters::EkfNoBias(Box::new(EkfChain::new(&params, &Self::p0_ekf::<4>(c))))
+                }
+            }
+            EstimatorKind::Kf => Filters::Kf(Box::new(std::array::from_fn(|_| {
+                IntegratorKf::new(
+                    c.kf_snap_density,
+                    c.sigma_q,
+                    c.encoder_lag,
+                    SVector::zeros(),
+                    Self::p0_kf::<4>(c),
+                )
+            }))),
+            EstimatorKind::CaKf => Filters::CaKf(Box::new(std::array::from_fn(|_| {
+                IntegratorKf::new(
+                    c.ca_jerk_density,
+                    c.sigma_q,
+                    c.encoder_lag,
+                    SVector::zeros(),
+                    Self::p0_kf::<3>(c),
+                )
+            }))),
+            EstimatorKind::Fd => Filters::Fd(Default::default()),
+            EstimatorKind::FdButterworth => {
+                Filters::FdButterworth(Box::new(std::array::from_fn(|_| {
+                    FdButterworth::new(
+                        c.butterworth_velocity_cutoff,
+                        c.butterworth_acceleration_cutoff,
+                    )
+                })))
+            }
+            EstimatorKind::SavitzkyGolay => {
+                let sg = SavitzkyGolay::new(c.savgol_window, c.savgol_order).map_err(|_| {
+                    ConfigError::OutOfRange {
+                        field: "savgol_order",
+                        value: c.savgol_order as u64,
+                        expected: "<= 5 and < savgol_window",
+                    }
+                })?;
+                Filters::SavitzkyGolay(Box::new(std::array::from_fn(|_| sg.clone())))
+            }
+            EstimatorKind::Levant => Filters::Levant(std::array::from_fn(|_| {
+                Levant::new(c.levant_lipschitz, c.levant_substeps)
+            })),
+        };
+        Ok(Self {
+            config,
+            filters,
+            started: false,
+            joint_initialised: [false; 7],
+            prev_encoder_ok: [true; 7],
+            prev_accel_ok: [true; 7],
+            last_q: [0.0; 7],
+            monitors: [NisMonitor::default(); 7],
+            gains: GainCache::default(),
+            estimate: Estimate::default(),
+            reports: [JointReport::default(); 7],
+        })
+    }
+
+    fn p0_ekf<const NX: usize>(c: &EstimatorConfig) -> SMatrix<f64, NX, NX> {
+        let s = &c.initial_std;
+        let std = [s.q, s.qd, s.qdd, s.qddd, s.bias, s.bias, s.bias];
+        kf_p0::<NX>(&std)
+    }
+
+    fn p0_kf<const N: usize>(c: &EstimatorConfig) -> SMatrix<f64, N, N> {
+        let s = &c.initial_std;
+        kf_p0::<N>(&[s.q, s.qd, s.qdd, s.qddd])
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &EstimatorConfig {
+        &self.config
+    }
+
+    /// The configured kind.
+    #[must_use]
+    pub fn kind(&self) -> EstimatorKind {
+        self.config.kind
+    }
+
+    /// The last estimate.
+    #[must_use]
+    pub fn estimate(&self) -> &Estimate {
+        &self.estimate
+    }
+
+    /// The EKF's posterior link kinematics (`ω_i`, `ω̇_i`, model readings) of the last step;
+    /// `None` for the other kinds.
+    #[must_use]
+    pub fn link_kinematics(&self) -> Option<&[LinkKinematics; 7]> {
+        match &self.filters {
+            Filters::Ekf(c) => Some(c.kinematics()),
+            Filters::EkfNoBias(c) => Some(c.kinematics()),
+            _ => None,
+        }
+    }
+
+    /// Re-initialise joint `i` from position `q` (derivatives 0, initial covariance).
+    fn reset_joint(&mut self, i: usize, q: f64) {
+        let c = &self.config;
+        match &mut self.filters {
+            Filters::Ekf(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<7>(c)),
+            Filters::EkfNoBias(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<4>(c)),
+            Filters::Kf(f) => f[i].reset(SVector::from([q, 0.0, 0.0, 0.0]), Self::p0_kf::<4>(c)),
+            Filters::CaKf(f) => f[i].reset(SVector::from([q, 0.0, 0.0]), Self::p0_kf::<3>(c)),
+            Filters::Fd(f) => f[i].reset(q),
+            Filters::FdButterworth(f) => f[i].reset(q),
+            Filters::SavitzkyGolay(f) => f[i].reset(q),
+            Filters::Levant(f) => f[i].reset(q),
+        }
+        self.monitors[i] = NisMonitor::default();
+    }
+
+    /// One estimation step after a time step `h` \[s\] with measurement `m`.
+    ///
+    /// The first call initialises every joint from its (valid) encoder reading and returns
+    /// that state. Non-finite readings skip the respective update (flags and counters report
+    /// them); `h` not finite and positive ignores the step. Outputs are always finite.
+    pub fn step(&mut self, h: f64, m: &Measurement) -> &Estimate {
+        let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
+        let est = &mut self.estimate;
+        est.flags = [JointFlags::default(); 7];
+        est.step_flags = StepFlags::default();
+        est.nis = [0.0; 7];
+        if self.started && !(h.is_finite() && h > 0.0) {
+            est.step_flags = StepFlags::INVALID_STEP;
+            est.counters.invalid_steps += 1;
+            return &self.estimate;
+        }
+        // Input checks and streaks.
+        let mut valid = SensorValidity::default();
+        for i in 0..7 {
+            let enc = m.q_meas[i].is_finite();
+            let acc = m.acc[i].iter().all(|v| v.is_finite());
+            valid.encoder[i] = enc;
+            valid.accel[i] = acc;
+            let f = &mut est.flags[i];
+            if enc {
+                self.last_q[i] = m.q_meas[i];
+                if !self.prev_encoder_ok[i] {
+                    f.insert(JointFlags::ENCODER_STREAK_END);
+                }
+            } else {
+                f.insert(JointFlags::ENCODER_INVALID);
+                est.counters.encoder_invalid[i] += 1;
+                if self.prev_encoder_ok[i] {
+                    f.insert(JointFlags::ENCODER_STREAK_START);
+                    est.counters.encoder_streaks[i] += 1;
+                }
+            }
+            if ekf {
+                if acc {
+                    if !self.prev_accel_ok[i] {
+                        f.insert(JointFlags::ACCEL_STREAK_END);
+                    }
+                } else {
+                    f.insert(JointFlags::ACCEL_INVALID);
+                    est.counters.accel_invalid[i] += 1;
+                    if self.prev_accel_ok[i] {
+                        f.insert(JointFlags::ACCEL_STREAK_START);
+                        est.counters.accel_streaks[i] += 1;
+                    }
+                }
+            }
+            self.prev_encoder_ok[i] = enc;
+            self.prev_accel_ok[i] = acc;
+        }
+        // Initialisation: the first step, and any joint whose first valid sample arrives later.
+        let first = !self.started;
+        self.started = true;
+        let mut fresh = [false; 7];
+        for i in 0..7 {
+            if !self.joint_initialised[i] && valid.encoder[i] {
+                self.reset_joint(i, m.q_meas[i]);
+                self.joint_initialised[i] = true;
+                fresh[i] = true;
+            }
+        }
+        if first {
+            self.estimate.step_flags = StepFlags::INITIALISED;
+        } else {
+            self.run_filters(h, m, &valid, &fresh);
+        }
+        self.write_estimate(h);
+        &self.estimate
+    }
+
+    /// Advance the filters (not on the first step).
+    fn run_filters(&mut self, h: f64, m: &Measurement, valid: &SensorValidity, fresh: &[bool; 7]) {
+        let reports = &mut self.reports;
+        *reports = [JointReport::default(); 7];
+        let enc = |i: usize| valid.encoder[i].then_some(m.q_meas[i]);
+        match &mut self.filters {
+            Filters::Ekf(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
+            Filters::EkfNoBias(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
+            Filters::Kf(f) => kf_step(f, h, &enc, fresh, reports),
+            Filters::CaKf(f) => kf_step(f, h, &enc, fresh, reports),
+            Filters::Fd(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
+                if !fresh[i] {
+                    f.step(h, enc(i));
+                }
+            }),
+            Filters::FdButterworth(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
+                if !fresh[i] {
+                    f.step(h, enc(i));
+                }
+            }),
+            Filters::SavitzkyGolay(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
+                if !fresh[i] {
+                    f.step(h, enc(i));
+                }
+            }),
+            Filters::Levant(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
+                if !fresh[i] {
+                    f.step(h, enc(i));
+                }
+            }),
+        }
+        // Divergence test and rejected updates.
+        let (window, ratio) = (
+            self.config.divergence_window,
+            self.config.divergence_nis_ratio,
+        );
+        for i in 0..7 {
+            let r = self.reports[i];
+            let f = &mut self.estimate.flags[i];
+            if r.rejected {
+                f.insert(JointFlags::UPDATE_REJECTED);
+                self.estimate.counters.rejected_updates[i] += 1;
+            }
+            if r.virtual_from_model {
+                f.insert(JointFlags::VIRTUAL_SENSOR_FROM_MODEL);
+            }
+            self.estimate.nis[i] = r.nis;
+            if self.monitors[i].push(r.nis, r.dof, window, ratio) {
+                f.insert(JointFlags::DIVERGENCE_RESET);
+                self.estimate.counters.divergence_resets[i] += 1;
+                let q = self.last_q[i];
+                self.reset_joint(i, q);
+            }
+        }
+    }
+
+    /// Fill `self.estimate` from the filters; re-initialise any joint with a non-finite value.
+    fn write_estimate(&mut self, h: f64) {
+        let sigma_q = self.config.sigma_q;
+        for pass in 0..2 {
+            let mut bad = [false; 7];
+            let gains = self.noise_gains(h);
+            let est = &mut self.estimate;
+            for i in 0..7 {
+                let (d, std, bias) = joint_output(&self.filters, i, sigma_q, gains);
+                let ok = [d.q, d.qd, d.qdd, std.q, std.qd, std.qdd]
+                    .iter()
+                    .chain(bias.iter())
+                    .all(|v| v.is_finite());
+                if !ok {
+                    bad[i] = true;
+                    continue;
+                }
+                est.q[i] = d.q;
+                est.qd[i] = d.qd;
+                est.qdd[i] = d.qdd;
+                est.q_std[i] = std.q;
+                est.qd_std[i] = std.qd;
+                est.qdd_std[i] = std.qdd;
+                est.bias[i] = bias;
+                if !self.joint_initialised[i] {
+                    est.flags[i].insert(JointFlags::NOT_INITIALISED);
+                }
+            }
+            if !bad.iter().any(|&b| b) {
+                return;
+            }
+            for (i, &b) in bad.iter().enumerate() {
+                if b {
+                    self.estimate.flags[i].insert(JointFlags::NUMERIC_RESET);
+                    self.estimate.counters.numeric_resets[i] += 1;
+                    let q = if pass == 0 && self.last_q[i].is_finite() {
+                        self.last_q[i]
+                    } else {
+                        0.0
+                    };
+                    self.reset_joint(i, q);
+                }
+            }
+        }
+        // After a reset to a finite state every output is finite; keep the guard total anyway.
+        let est = &mut self.estimate;
+        for i in 0..7 {
+            for v in [
+                &mut est.q[i],
+                &mut est.qd[i],
+                &mut est.qdd[i],
+                &mut est.q_std[i],
+                &mut est.qd_std[i],
+                &mut est.qdd_std[i],
+            ] {
+                if !v.is_finite() {
+                    *v = 0.0;
+                }
+            }
+        }
+    }
+
+    /// White-noise gains of the linear encoder-only filters at step `h` (cached by `h`).
+    fn noise_gains(&mut self, h: f64) -> (f64, f64) {
+        if !(h.is_finite() && h > 0.0) {
+            return (0.0, 0.0);
+        }
+        if h.to_bits() == self.gains.h.to_bits() {
+            return (self.gains.gv, self.gains.ga);
+        }
+        let (gv, ga) = match &self.filters {
+            Filters::Fd(_) => (std::f64::consts::SQRT_2 / h, 6f64.sqrt() / (h * h)),
+            Filters::FdButterworth(_) => {
+                let mut f = FdButterworth::new(
+                    self.config.butterworth_velocity_cutoff,
+                    self.config.butterworth_acceleration_cutoff,
+                );
+                f.reset(0.0);
+                impulse_noise_gains(8192, |y| {
+                    let o = f.step(h, Some(y));
+                    (o.qd, o.qdd)
+                })
+            }
+            Filters::SavitzkyGolay(f) => {
+                let (_, gv, ga) = f[0].noise_gains(h);
+                (gv, ga)
+            }
+            _ => (0.0, 0.0),
+        };
+        self.gains = GainCache { h, gv, ga };
+        (gv, ga)
+    }
+}
+
+fn kf_step<const N: usize>(
+    f: &mut [IntegratorKf<N>; 7],
+    h: f64,
+    enc: &impl Fn(usize) -> Option<f64>,
+    fresh: &[bool; 7],
+    reports: &mut [JointReport; 7],
+) {
+    for (i, kf) in f.iter_mut().enumerate() {
+        if fresh[i] {
+            continue;
+        }
+        kf.predict(h);
+        if let Some(y) = enc(i) {
+            reports[i] = match kf.update(y) {
+                Ok(o) => JointReport {
+                    nis: o.nis,
+                    dof: o.dof as u8,
+                    ..JointReport::default()
+                },
+                Err(_) => JointReport {
+                    rejected: true,
+                    ..JointReport::default()
+                },
+            };
+        }
+    }
+}
+
+/// `(estimate, std, bias)` of joint `i`.
+fn joint_output(
+    filters: &Filters,
+    i: usize,
+    sigma_q: f64,
+    (gv, ga): (f64, f64),
+) -> (JointDerivatives, JointDerivatives, Vector3<f64>) {
+    fn from_x(x: &[f64]) -> JointDerivatives {
+        JointDerivatives {
+            q: x[0],
+            qd: x[1],
+            qdd: x[2],
+        }
+    }
+    fn std_from_p<const N: usize>(p: &SMatrix<f64, N, N>) -> JointDerivatives {
+        JointDerivatives {
+            q: p[(0, 0)].max(0.0).sqrt(),
+            qd: p[(1, 1)].max(0.0).sqrt(),
+            qdd: p[(2, 2)].max(0.0).sqrt(),
+        }
+    }
+    let lin_std = JointDerivatives {
+        q: sigma_q,
+        qd: sigma_q * gv,
+        qdd: sigma_q * ga,
+    };
+    match filters {
+        Filters::Ekf(c) => (
+            from_x(c.joints[i].x.as_slice()),
+            std_from_p(&c.joints[i].p),
+            c.bias(i),
+        ),
+        Filters::EkfNoBias(c) => (
+            from_x(c.joints[i].x.as_slice()),
+            std_from_p(&c.joints[i].p),
+            c.bias(i),
+        ),
+        Filters::Kf(f) => (
+            from_x(f[i].x.as_slice()),
+            std_from_p(&f[i].p),
+            Vector3::zeros(),
+        ),
+        Filters::CaKf(f) => (
+            from_x(f[i].x.as_slice()),
+            std_from_p(&f[i].p),
+            Vector3::zeros(),
+        ),
+        Filters::Fd(f) => (f[i].current(), lin_std, Vector3::zeros()),
+        Filters::FdButterworth(f) => (f[i].current(), lin_std, Vector3::zeros()),
+        Filters::SavitzkyGolay(f) => (f[i].current(), lin_std, Vector3::zeros()),
+        Filters::Levant(f) => (
+            f[i].current(),
+            JointDerivatives::default(),
+            Vector3::zeros(),
+        ),
+    }
+}
