@@ -1,0 +1,959 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{21737659-6e47-3959-67d0-c3b9740899c0}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="FlexibleJointArm" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
+    <Unit name="degC">
+      <BaseUnit K="1" offset="273.15"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: re-initialisations, mode changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
+    <Category name="logCalls" description="Every fmi2 function call (verbose)"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="robot" valueReference="0" description="Arm: table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)" causality="parameter" variability="fixed">
+      <String start="table_one"/>
+    </ScalarVariable>
+    <ScalarVariable name="seed" valueReference="1" description="Seed of every random source (sensor noise, seeded biases and drifts)" causality="parameter" variability="fixed">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="config_json" valueReference="2" description="Complete plant configuration as JSON (schema: plant::PlantConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="internal_step" valueReference="3" description="Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="integrator" valueReference="4" description="Internal integrator: symplectic_euler | rk4" causality="parameter" variability="fixed">
+      <String start="symplectic_euler"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[1]" valueReference="5" description="Initial link position (the arm starts at rest in equilibrium there), joint 1" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[2]" valueReference="6" description="Initial link position (the arm starts at rest in equilibrium there), joint 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[3]" valueReference="7" description="Initial link position (the arm starts at rest in equilibrium there), joint 3" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[4]" valueReference="8" description="Initial link position (the arm starts at rest in equilibrium there), joint 4" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[5]" valueReference="9" description="Initial link position (the arm starts at rest in equilibrium there), joint 5" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[6]" valueReference="10" description="Initial link position (the arm starts at rest in equilibrium there), joint 6" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_q[7]" valueReference="11" description="Initial link position (the arm starts at rest in equilibrium there), joint 7" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[1]" valueReference="12" description="Joint stiffness K, joint 1" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[2]" valueReference="13" description="Joint stiffness K, joint 2" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[3]" valueReference="14" description="Joint stiffness K, joint 3" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[4]" valueReference="15" description="Joint stiffness K, joint 4" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[5]" valueReference="16" description="Joint stiffness K, joint 5" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[6]" valueReference="17" description="Joint stiffness K, joint 6" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="K[7]" valueReference="18" description="Joint stiffness K, joint 7" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="damping_ratio" valueReference="19" description="Modal damping ratio ζ of the joints: D = 2ζ√(K μ), μ the reduced motor/link inertia" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.enabled" valueReference="20" description="Motor friction on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[1]" valueReference="21" description="Viscous motor friction, joint 1" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="14.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[2]" valueReference="22" description="Viscous motor friction, joint 2" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="14.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[3]" valueReference="23" description="Viscous motor friction, joint 3" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="8.181818181818183"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[4]" valueReference="24" description="Viscous motor friction, joint 4" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="8.181818181818183"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[5]" valueReference="25" description="Viscous motor friction, joint 5" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="8.181818181818183"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[6]" valueReference="26" description="Viscous motor friction, joint 6" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="3.1090909090909093"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.viscous[7]" valueReference="27" description="Viscous motor friction, joint 7" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="3.1090909090909093"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[1]" valueReference="28" description="Coulomb motor friction, joint 1" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="11.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[2]" valueReference="29" description="Coulomb motor friction, joint 2" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="11.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[3]" valueReference="30" description="Coulomb motor friction, joint 3" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="6.590909090909092"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[4]" valueReference="31" description="Coulomb motor friction, joint 4" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="6.590909090909092"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[5]" valueReference="32" description="Coulomb motor friction, joint 5" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="6.590909090909092"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[6]" valueReference="33" description="Coulomb motor friction, joint 6" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="2.5045454545454544"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.coulomb[7]" valueReference="34" description="Coulomb motor friction, joint 7" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="2.5045454545454544"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.enabled" valueReference="35" description="Motor-side joint controller on (off: τ_m = 0)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[1]" valueReference="36" description="Proportional gain on the motor position, joint 1" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="3000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[2]" valueReference="37" description="Proportional gain on the motor position, joint 2" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="3000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[3]" valueReference="38" description="Proportional gain on the motor position, joint 3" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="2000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[4]" valueReference="39" description="Proportional gain on the motor position, joint 4" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="2000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[5]" valueReference="40" description="Proportional gain on the motor position, joint 5" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[6]" valueReference="41" description="Proportional gain on the motor position, joint 6" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="500.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kp[7]" valueReference="42" description="Proportional gain on the motor position, joint 7" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="500.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[1]" valueReference="43" description="Derivative gain on the motor velocity, joint 1" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="120.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[2]" valueReference="44" description="Derivative gain on the motor velocity, joint 2" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="120.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[3]" valueReference="45" description="Derivative gain on the motor velocity, joint 3" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="80.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[4]" valueReference="46" description="Derivative gain on the motor velocity, joint 4" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="80.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[5]" valueReference="47" description="Derivative gain on the motor velocity, joint 5" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="40.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[6]" valueReference="48" description="Derivative gain on the motor velocity, joint 6" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.kd[7]" valueReference="49" description="Derivative gain on the motor velocity, joint 7" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="controller.feedforward" valueReference="50" description="Controller feed-forward: none | gravity | inverse_dynamics" causality="parameter" variability="fixed">
+      <String start="inverse_dynamics"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.bits" valueReference="51" description="Motor encoder resolution in bits over 2π" causality="parameter" variability="fixed">
+      <Integer start="16"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.noise_lsb" valueReference="52" description="Encoder noise standard deviation in LSB" causality="parameter" variability="fixed">
+      <Real unit="1" start="3.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.cutoff" valueReference="53" description="Encoder first-order low-pass cut-off" causality="parameter" variability="fixed">
+      <Real unit="Hz" start="300.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.noise" valueReference="54" description="Encoder noise on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.filter" valueReference="55" description="Encoder low-pass on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.quantization" valueReference="56" description="Encoder quantisation on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder.saturation" valueReference="57" description="Encoder saturation to ±π on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_sensor.sigma" valueReference="58" description="Joint torque sensor noise standard deviation" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_sensor.noise" valueReference="59" description="Joint torque sensor noise on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[1].d" valueReference="60" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.06"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[2].d" valueReference="61" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.12"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[3].d" valueReference="62" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[4].d" valueReference="63" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[5].d" valueReference="64" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.08"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[6].d" valueReference="65" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[7].d" valueReference="66" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.04"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[1].theta" valueReference="67" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[2].theta" valueReference="68" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[3].theta" valueReference="69" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[4].theta" valueReference="70" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[5].theta" valueReference="71" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="rad" start="3.141592653589793"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[6].theta" valueReference="72" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[7].theta" valueReference="73" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[1].r" valueReference="74" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.08"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[2].r" valueReference="75" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[3].r" valueReference="76" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.06"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[4].r" valueReference="77" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.04"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[5].r" valueReference="78" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[6].r" valueReference="79" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.06"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[7].r" valueReference="80" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[1].alpha" valueReference="81" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[2].alpha" valueReference="82" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[3].alpha" valueReference="83" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[4].alpha" valueReference="84" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[5].alpha" valueReference="85" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[6].alpha" valueReference="86" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_nominal[7].alpha" valueReference="87" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].d" valueReference="88" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.063"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].d" valueReference="89" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.118"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].d" valueReference="90" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.096"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].d" valueReference="91" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.147"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].d" valueReference="92" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.078"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].d" valueReference="93" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.046"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].d" valueReference="94" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.041"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].theta" valueReference="95" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.026179938779914945"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].theta" valueReference="96" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.53588974175501"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].theta" valueReference="97" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.017453292519943295"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].theta" valueReference="98" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.5271630954950384"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].theta" valueReference="99" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="rad" start="3.115412714809878"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].theta" valueReference="100" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.008726646259971648"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].theta" valueReference="101" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5533430342749532"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].r" valueReference="102" description="True mounting r_S (offset along the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.078"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].r" valueReference="103" description="True mounting r_S (offset along the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.054000000000000006"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].r" valueReference="104" description="True mounting r_S (offset along the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.062"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].r" valueReference="105" description="True mounting r_S (offset along the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.037"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].r" valueReference="106" description="True mounting r_S (offset along the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.053000000000000005"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].r" valueReference="107" description="True mounting r_S (offset along the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.059"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].r" valueReference="108" description="True mounting r_S (offset along the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.032"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].alpha" valueReference="109" description="True mounting α_S (twist about the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5533430342749532"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].alpha" valueReference="110" description="True mounting α_S (twist about the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.5446163880149817"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].alpha" valueReference="111" description="True mounting α_S (twist about the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.03490658503988659"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].alpha" valueReference="112" description="True mounting α_S (twist about the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.562069680534925"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].alpha" valueReference="113" description="True mounting α_S (twist about the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.017453292519943295"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].alpha" valueReference="114" description="True mounting α_S (twist about the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-1.6057029118347832"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].alpha" valueReference="115" description="True mounting α_S (twist about the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.026179938779914945"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.zero_g_voltage" valueReference="116" description="ADXL326 0 g output level" causality="parameter" variability="fixed">
+      <Real unit="V" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.sensitivity" valueReference="117" description="ADXL326 sensitivity in V/g" causality="parameter" variability="fixed">
+      <Real start="0.057"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.sensitivity_tempco" valueReference="118" description="Sensitivity temperature coefficient per °C (1e-4 = 0.01 %/°C)" causality="parameter" variability="fixed">
+      <Real unit="1" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.offset_drift" valueReference="119" description="0 g offset drift magnitude in g per °C (1e-3 = 1 mg/°C), signs per axis drawn from the seed" causality="parameter" variability="fixed">
+      <Real start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.bias_max" valueReference="120" description="Bound of the constant 25 °C bias in g, values per axis drawn uniformly from the seed" causality="parameter" variability="fixed">
+      <Real start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.noise_density.x" valueReference="121" description="Noise density of the x axis in g/√Hz" causality="parameter" variability="fixed">
+      <Real start="0.0003"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.noise_density.y" valueReference="122" description="Noise density of the y axis in g/√Hz" causality="parameter" variability="fixed">
+      <Real start="0.0003"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.noise_density.z" valueReference="123" description="Noise density of the z axis in g/√Hz" causality="parameter" variability="fixed">
+      <Real start="0.00035"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.cutoff" valueReference="124" description="Second-order low-pass cut-off of the accelerometer" causality="parameter" variability="fixed">
+      <Real unit="Hz" start="300.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.range" valueReference="125" description="Measurement range ± in g" causality="parameter" variability="fixed">
+      <Real start="16.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.noise" valueReference="126" description="Accelerometer white noise on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.filter" valueReference="127" description="Accelerometer low-pass on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.temperature_effects" valueReference="128" description="Accelerometer temperature effects (sensitivity change, offset drift) on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.bias" valueReference="129" description="Accelerometer constant bias on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc.saturation" valueReference="130" description="Accelerometer saturation to the range on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="temperature.varying" valueReference="131" description="Sensor temperature varies as mean + amplitude·sin(ω t) (paper eq. 11); held at the mean when false" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="temperature.mean" valueReference="132" description="Mean sensor temperature" causality="parameter" variability="fixed">
+      <Real unit="degC" start="25.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="temperature.amplitude" valueReference="133" description="Amplitude of the temperature cycle" causality="parameter" variability="fixed">
+      <Real unit="K" start="25.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="temperature.angular_frequency" valueReference="134" description="Angular frequency ω of the temperature cycle" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].bias_x" valueReference="135" description="True 25 °C bias of the x axis of the accelerometer on link 1 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].bias_x" valueReference="136" description="True 25 °C bias of the x axis of the accelerometer on link 2 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].bias_x" valueReference="137" description="True 25 °C bias of the x axis of the accelerometer on link 3 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].bias_x" valueReference="138" description="True 25 °C bias of the x axis of the accelerometer on link 4 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].bias_x" valueReference="139" description="True 25 °C bias of the x axis of the accelerometer on link 5 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].bias_x" valueReference="140" description="True 25 °C bias of the x axis of the accelerometer on link 6 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].bias_x" valueReference="141" description="True 25 °C bias of the x axis of the accelerometer on link 7 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].bias_y" valueReference="142" description="True 25 °C bias of the y axis of the accelerometer on link 1 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].bias_y" valueReference="143" description="True 25 °C bias of the y axis of the accelerometer on link 2 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].bias_y" valueReference="144" description="True 25 °C bias of the y axis of the accelerometer on link 3 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].bias_y" valueReference="145" description="True 25 °C bias of the y axis of the accelerometer on link 4 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].bias_y" valueReference="146" description="True 25 °C bias of the y axis of the accelerometer on link 5 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].bias_y" valueReference="147" description="True 25 °C bias of the y axis of the accelerometer on link 6 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].bias_y" valueReference="148" description="True 25 °C bias of the y axis of the accelerometer on link 7 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[1].bias_z" valueReference="149" description="True 25 °C bias of the z axis of the accelerometer on link 1 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[2].bias_z" valueReference="150" description="True 25 °C bias of the z axis of the accelerometer on link 2 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[3].bias_z" valueReference="151" description="True 25 °C bias of the z axis of the accelerometer on link 3 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[4].bias_z" valueReference="152" description="True 25 °C bias of the z axis of the accelerometer on link 4 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[5].bias_z" valueReference="153" description="True 25 °C bias of the z axis of the accelerometer on link 5 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[6].bias_z" valueReference="154" description="True 25 °C bias of the z axis of the accelerometer on link 6 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc_true[7].bias_z" valueReference="155" description="True 25 °C bias of the z axis of the accelerometer on link 7 (what calibration should find)" causality="calculatedParameter" variability="fixed">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[1]" valueReference="156" description="Desired link position, joint 1" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[2]" valueReference="157" description="Desired link position, joint 2" causality="input" variability="continuous">
+      <Real unit="rad" start="0.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[3]" valueReference="158" description="Desired link position, joint 3" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[4]" valueReference="159" description="Desired link position, joint 4" causality="input" variability="continuous">
+      <Real unit="rad" start="-1.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[5]" valueReference="160" description="Desired link position, joint 5" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[6]" valueReference="161" description="Desired link position, joint 6" causality="input" variability="continuous">
+      <Real unit="rad" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_d[7]" valueReference="162" description="Desired link position, joint 7" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[1]" valueReference="163" description="Desired link velocity (controller feed-forward), joint 1" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[2]" valueReference="164" description="Desired link velocity (controller feed-forward), joint 2" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[3]" valueReference="165" description="Desired link velocity (controller feed-forward), joint 3" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[4]" valueReference="166" description="Desired link velocity (controller feed-forward), joint 4" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[5]" valueReference="167" description="Desired link velocity (controller feed-forward), joint 5" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[6]" valueReference="168" description="Desired link velocity (controller feed-forward), joint 6" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd_d[7]" valueReference="169" description="Desired link velocity (controller feed-forward), joint 7" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[1]" valueReference="170" description="Desired link acceleration (controller feed-forward), joint 1" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[2]" valueReference="171" description="Desired link acceleration (controller feed-forward), joint 2" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[3]" valueReference="172" description="Desired link acceleration (controller feed-forward), joint 3" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[4]" valueReference="173" description="Desired link acceleration (controller feed-forward), joint 4" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[5]" valueReference="174" description="Desired link acceleration (controller feed-forward), joint 5" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[6]" valueReference="175" description="Desired link acceleration (controller feed-forward), joint 6" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd_d[7]" valueReference="176" description="Desired link acceleration (controller feed-forward), joint 7" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[1]" valueReference="177" description="External joint torque on the link side, joint 1" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[2]" valueReference="178" description="External joint torque on the link side, joint 2" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[3]" valueReference="179" description="External joint torque on the link side, joint 3" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[4]" valueReference="180" description="External joint torque on the link side, joint 4" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[5]" valueReference="181" description="External joint torque on the link side, joint 5" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[6]" valueReference="182" description="External joint torque on the link side, joint 6" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[7]" valueReference="183" description="External joint torque on the link side, joint 7" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[1]" valueReference="184" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 1" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[2]" valueReference="185" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 2" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[3]" valueReference="186" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 3" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[4]" valueReference="187" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 4" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[5]" valueReference="188" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 5" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[6]" valueReference="189" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 6" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_meas[7]" valueReference="190" description="Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9), joint 7" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[1]" valueReference="191" description="Measured motor position (encoder), joint 1" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[2]" valueReference="192" description="Measured motor position (encoder), joint 2" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[3]" valueReference="193" description="Measured motor position (encoder), joint 3" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[4]" valueReference="194" description="Measured motor position (encoder), joint 4" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[5]" valueReference="195" description="Measured motor position (encoder), joint 5" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[6]" valueReference="196" description="Measured motor position (encoder), joint 6" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_meas[7]" valueReference="197" description="Measured motor position (encoder), joint 7" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[1]" valueReference="198" description="Measured joint torque, joint 1" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[2]" valueReference="199" description="Measured joint torque, joint 2" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[3]" valueReference="200" description="Measured joint torque, joint 3" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[4]" valueReference="201" description="Measured joint torque, joint 4" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[5]" valueReference="202" description="Measured joint torque, joint 5" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[6]" valueReference="203" description="Measured joint torque, joint 6" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_J_meas[7]" valueReference="204" description="Measured joint torque, joint 7" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[1].x" valueReference="205" description="Accelerometer on link 1, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[2].x" valueReference="206" description="Accelerometer on link 2, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[3].x" valueReference="207" description="Accelerometer on link 3, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[4].x" valueReference="208" description="Accelerometer on link 4, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[5].x" valueReference="209" description="Accelerometer on link 5, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[6].x" valueReference="210" description="Accelerometer on link 6, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[7].x" valueReference="211" description="Accelerometer on link 7, x axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[1].y" valueReference="212" description="Accelerometer on link 1, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[2].y" valueReference="213" description="Accelerometer on link 2, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[3].y" valueReference="214" description="Accelerometer on link 3, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[4].y" valueReference="215" description="Accelerometer on link 4, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[5].y" valueReference="216" description="Accelerometer on link 5, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[6].y" valueReference="217" description="Accelerometer on link 6, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[7].y" valueReference="218" description="Accelerometer on link 7, y axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[1].z" valueReference="219" description="Accelerometer on link 1, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[2].z" valueReference="220" description="Accelerometer on link 2, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[3].z" valueReference="221" description="Accelerometer on link 3, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[4].z" valueReference="222" description="Accelerometer on link 4, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[5].z" valueReference="223" description="Accelerometer on link 5, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[6].z" valueReference="224" description="Accelerometer on link 6, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acc[7].z" valueReference="225" description="Accelerometer on link 7, z axis of the sensor frame: specific force read back with the nominal figures" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[1]" valueReference="226" description="True link position (for scoring), joint 1" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[2]" valueReference="227" description="True link position (for scoring), joint 2" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[3]" valueReference="228" description="True link position (for scoring), joint 3" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[4]" valueReference="229" description="True link position (for scoring), joint 4" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[5]" valueReference="230" description="True link position (for scoring), joint 5" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[6]" valueReference="231" description="True link position (for scoring), joint 6" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="q[7]" valueReference="232" description="True link position (for scoring), joint 7" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[1]" valueReference="233" description="True link velocity (for scoring), joint 1" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[2]" valueReference="234" description="True link velocity (for scoring), joint 2" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[3]" valueReference="235" description="True link velocity (for scoring), joint 3" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[4]" valueReference="236" description="True link velocity (for scoring), joint 4" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[5]" valueReference="237" description="True link velocity (for scoring), joint 5" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[6]" valueReference="238" description="True link velocity (for scoring), joint 6" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qd[7]" valueReference="239" description="True link velocity (for scoring), joint 7" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[1]" valueReference="240" description="True link acceleration (for scoring), joint 1" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[2]" valueReference="241" description="True link acceleration (for scoring), joint 2" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[3]" valueReference="242" description="True link acceleration (for scoring), joint 3" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[4]" valueReference="243" description="True link acceleration (for scoring), joint 4" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[5]" valueReference="244" description="True link acceleration (for scoring), joint 5" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[6]" valueReference="245" description="True link acceleration (for scoring), joint 6" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="qdd[7]" valueReference="246" description="True link acceleration (for scoring), joint 7" causality="output" variability="continuous">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="temperature" valueReference="247" description="Sensor temperature (not measured by the estimator; for scoring)" causality="output" variability="continuous">
+      <Real unit="degC"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="185" dependencies="" dependenciesKind=""/>
+      <Unknown index="186" dependencies="" dependenciesKind=""/>
+      <Unknown index="187" dependencies="" dependenciesKind=""/>
+      <Unknown index="188" dependencies="" dependenciesKind=""/>
+      <Unknown index="189" dependencies="" dependenciesKind=""/>
+      <Unknown index="190" dependencies="" dependenciesKind=""/>
+      <Unknown index="191" dependencies="" dependenciesKind=""/>
+      <Unknown index="192" dependencies="" dependenciesKind=""/>
+      <Unknown index="193" dependencies="" dependenciesKind=""/>
+      <Unknown index="194" dependencies="" dependenciesKind=""/>
+      <Unknown index="195" dependencies="" dependenciesKind=""/>
+      <Unknown index="196" dependencies="" dependenciesKind=""/>
+      <Unknown index="197" dependencies="" dependenciesKind=""/>
+      <Unknown index="198" dependencies="" dependenciesKind=""/>
+      <Unknown index="199" dependencies="" dependenciesKind=""/>
+      <Unknown index="200" dependencies="" dependenciesKind=""/>
+      <Unknown index="201" dependencies="" dependenciesKind=""/>
+      <Unknown index="202" dependencies="" dependenciesKind=""/>
+      <Unknown index="203" dependencies="" dependenciesKind=""/>
+      <Unknown index="204" dependencies="" dependenciesKind=""/>
+      <Unknown index="205" dependencies="" dependenciesKind=""/>
+      <Unknown index="206" dependencies="" dependenciesKind=""/>
+      <Unknown index="207" dependencies="" dependenciesKind=""/>
+      <Unknown index="208" dependencies="" dependenciesKind=""/>
+      <Unknown index="209" dependencies="" dependenciesKind=""/>
+      <Unknown index="210" dependencies="" dependenciesKind=""/>
+      <Unknown index="211" dependencies="" dependenciesKind=""/>
+      <Unknown index="212" dependencies="" dependenciesKind=""/>
+      <Unknown index="213" dependencies="" dependenciesKind=""/>
+      <Unknown index="214" dependencies="" dependenciesKind=""/>
+      <Unknown index="215" dependencies="" dependenciesKind=""/>
+      <Unknown index="216" dependencies="" dependenciesKind=""/>
+      <Unknown index="217" dependencies="" dependenciesKind=""/>
+      <Unknown index="218" dependencies="" dependenciesKind=""/>
+      <Unknown index="219" dependencies="" dependenciesKind=""/>
+      <Unknown index="220" dependencies="" dependenciesKind=""/>
+      <Unknown index="221" dependencies="" dependenciesKind=""/>
+      <Unknown index="222" dependencies="" dependenciesKind=""/>
+      <Unknown index="223" dependencies="" dependenciesKind=""/>
+      <Unknown index="224" dependencies="" dependenciesKind=""/>
+      <Unknown index="225" dependencies="" dependenciesKind=""/>
+      <Unknown index="226" dependencies="" dependenciesKind=""/>
+      <Unknown index="227" dependencies="" dependenciesKind=""/>
+      <Unknown index="228" dependencies="" dependenciesKind=""/>
+      <Unknown index="229" dependencies="" dependenciesKind=""/>
+      <Unknown index="230" dependencies="" dependenciesKind=""/>
+      <Unknown index="231" dependencies="" dependenciesKind=""/>
+      <Unknown index="232" dependencies="" dependenciesKind=""/>
+      <Unknown index="233" dependencies="" dependenciesKind=""/>
+      <Unknown index="234" dependencies="" dependenciesKind=""/>
+      <Unknown index="235" dependencies="" dependenciesKind=""/>
+      <Unknown index="236" dependencies="" dependenciesKind=""/>
+      <Unknown index="237" dependencies="" dependenciesKind=""/>
+      <Unknown index="238" dependencies="" dependenciesKind=""/>
+      <Unknown index="239" dependencies="" dependenciesKind=""/>
+      <Unknown index="240" dependencies="" dependenciesKind=""/>
+      <Unknown index="241" dependencies="" dependenciesKind=""/>
+      <Unknown index="242" dependencies="" dependenciesKind=""/>
+      <Unknown index="243" dependencies="" dependenciesKind=""/>
+      <Unknown index="244" dependencies="" dependenciesKind=""/>
+      <Unknown index="245" dependencies="" dependenciesKind=""/>
+      <Unknown index="246" dependencies="" dependenciesKind=""/>
+      <Unknown index="247" dependencies="" dependenciesKind=""/>
+      <Unknown index="248" dependencies="" dependenciesKind=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="185"/>
+      <Unknown index="186"/>
+      <Unknown index="187"/>
+      <Unknown index="188"/>
+      <Unknown index="189"/>
+      <Unknown index="190"/>
+      <Unknown index="191"/>
+      <Unknown index="192"/>
+      <Unknown index="193"/>
+      <Unknown index="194"/>
+      <Unknown index="195"/>
+      <Unknown index="196"/>
+      <Unknown index="197"/>
+      <Unknown index="198"/>
+      <Unknown index="199"/>
+      <Unknown index="200"/>
+      <Unknown index="201"/>
+      <Unknown index="202"/>
+      <Unknown index="203"/>
+      <Unknown index="204"/>
+      <Unknown index="205"/>
+      <Unknown index="206"/>
+      <Unknown index="207"/>
+      <Unknown index="208"/>
+      <Unknown index="209"/>
+      <Unknown index="210"/>
+      <Unknown index="211"/>
+      <Unknown index="212"/>
+      <Unknown index="213"/>
+      <Unknown index="214"/>
+      <Unknown index="215"/>
+      <Unknown index="216"/>
+      <Unknown index="217"/>
+      <Unknown index="218"/>
+      <Unknown index="219"/>
+      <Unknown index="220"/>
+      <Unknown index="221"/>
+      <Unknown index="222"/>
+      <Unknown index="223"/>
+      <Unknown index="224"/>
+      <Unknown index="225"/>
+      <Unknown index="226"/>
+      <Unknown index="227"/>
+      <Unknown index="228"/>
+      <Unknown index="229"/>
+      <Unknown index="230"/>
+      <Unknown index="231"/>
+      <Unknown index="232"/>
+      <Unknown index="233"/>
+      <Unknown index="234"/>
+      <Unknown index="235"/>
+      <Unknown index="236"/>
+      <Unknown index="237"/>
+      <Unknown index="238"/>
+      <Unknown index="239"/>
+      <Unknown index="240"/>
+      <Unknown index="241"/>
+      <Unknown index="242"/>
+      <Unknown index="243"/>
+      <Unknown index="244"/>
+      <Unknown index="245"/>
+      <Unknown index="246"/>
+      <Unknown index="247"/>
+      <Unknown index="248"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
