@@ -12,7 +12,7 @@ use std::hint::black_box;
 use std::process::Command;
 use std::time::Instant;
 
-use criterion::{Criterion, criterion_group};
+use criterion::Criterion;
 use kinematics::presets::panda;
 use kinematics::{Arm, Workspace, aba, forward_kinematics, mass_matrix, rnea};
 use nalgebra::SVector;
@@ -168,10 +168,9 @@ fn compare_with_pinocchio() {
     }
 }
 
-criterion_group!(benches, bench_dynamics);
-
 fn main() {
-    benches();
-    Criterion::default().configure_from_args().final_summary();
+    let mut criterion = Criterion::default().configure_from_args();
+    bench_dynamics(&mut criterion);
+    criterion.final_summary();
     compare_with_pinocchio();
 }

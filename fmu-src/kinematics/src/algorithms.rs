@@ -3,10 +3,10 @@
 //! All functions take the chain by reference and a [`Workspace`] for their intermediates; none
 //! allocates. Joint vectors `q, qd, qdd, tau` are `&SVector<f64, N>` (joint 1..N).
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
 use crate::spatial::{
-    cross_force, cross_motion, force_to_parent, inertia_to_parent, join, motion_to_child,
+    cross_force, cross_motion, force_to_parent, inertia_to_parent, join, motion_to_child, skew,
     spatial_inertia,
 };
 use crate::{Chain, SensorPose, Workspace};
@@ -21,6 +21,19 @@ enum Level {
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
+/// `Rx(α) Rz(θ)` from a cached `(sin α, cos α)`; same as [`crate::DhJoint::rotation`].
+#[inline]
+fn rotation_cached((sa, ca): (f64, f64), theta: f64) -> Rotation3<f64> {
+    let (st, ct) = theta.sin_cos();
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        ct,      -st,      0.0,
+        st * ca,  ct * ca, -sa,
+        st * sa,  ct * sa,  ca,
+    );
+    Rotation3::from_matrix_unchecked(m)
+}
+
 /// The forward recursion shared by every algorithm. Fills `ws.links` and `ws.parent_rotation`
 /// up to `level`; fields above `level` are set to zero.
 fn forward_pass<const N: usize>(
@@ -31,7 +44,7 @@ fn forward_pass<const N: usize>(
     qd: &SVector<f64, N>,
     qdd: &SVector<f64, N>,
 ) {
-    let mut rot_base = nalgebra::Rotation3::identity();
+    let mut rot_base = Rotation3::identity();
     let mut pos_base = Vector3::zeros();
     let mut omega = Vector3::zeros();
     let mut omega_dot = Vector3::zeros();
@@ -39,8 +52,13 @@ fn forward_pass<const N: usize>(
     let mut acc = Vector3::zeros();
     for i in 0..N {
         let joint = &chain.joints[i];
-        let r = joint.rotation(q[i]); // ^{i−1}R_i
-        let p = joint.origin(); // ^{i−1}p_i
+        if ws.dh_cache[i] != *joint {
+            ws.dh_cache[i] = *joint;
+            ws.sin_cos_alpha[i] = joint.alpha.sin_cos();
+            ws.origin[i] = joint.origin();
+        }
+        let r = rotation_cached(ws.sin_cos_alpha[i], q[i] + joint.theta_offset); // ^{i−1}R_i
+        let p = ws.origin[i]; // ^{i−1}p_i
         let e = r.matrix().transpose(); // ^iR_{i−1}
         ws.parent_rotation[i] = r;
         pos_base += rot_base * p;
@@ -154,7 +172,7 @@ pub fn rnea<const N: usize>(
         let moment = body.inertia_com * wd + w.cross(&(body.inertia_com * w));
         let (f_from_child, n_from_child) = if i + 1 < N {
             let r = &ws.parent_rotation[i + 1]; // ^iR_{i+1}
-            let p = chain.joints[i + 1].origin(); // ^ip_{i+1}
+            let p = ws.origin[i + 1]; // ^ip_{i+1}
             let f = r * f_child;
             (f, r * n_child + p.cross(&f))
         } else {
@@ -211,7 +229,7 @@ pub fn aba<const N: usize>(
             let ia = ws.inertia_a[i] - u_vec * (u_vec.transpose() / d);
             let pa = ws.bias_a[i] + ia * ws.c[i] + u_vec * (u / d);
             let e: Matrix3<f64> = ws.parent_rotation[i].matrix().transpose();
-            let r = chain.joints[i].origin();
+            let r = ws.origin[i];
             ws.inertia_a[i - 1] += inertia_to_parent(&e, &r, &ia);
             ws.bias_a[i - 1] += force_to_parent(&e, &r, &pa);
         }
@@ -221,7 +239,7 @@ pub fn aba<const N: usize>(
     let mut a_parent = join(&Vector3::zeros(), &(-chain.gravity));
     for i in 0..N {
         let e: Matrix3<f64> = ws.parent_rotation[i].matrix().transpose();
-        let r = chain.joints[i].origin();
+        let r = ws.origin[i];
         let a_prime = motion_to_child(&e, &r, &a_parent) + ws.c[i];
         qdd[i] = (ws.u[i] - ws.u_vec[i].dot(&a_prime)) / ws.d[i];
         let mut a = a_prime;
@@ -249,24 +267,38 @@ pub fn mass_matrix<const N: usize>(
     q: &SVector<f64, N>,
 ) -> SMatrix<f64, N, N> {
     forward_pass(chain, ws, Level::Position, q, q, q);
-    for i in 0..N {
-        ws.inertia_a[i] = spatial_inertia(&chain.links[i]);
+    // Composite rigid bodies kept as (m, h = m c, I_O about the frame origin): a set of rigid
+    // bodies is a rigid body, and this form moves to the parent frame far more cheaply than a
+    // general 6×6 inertia.
+    for (i, body) in chain.links.iter().enumerate() {
+        let h = body.mass * body.com;
+        let cx = skew(&body.com);
+        ws.composite[i] = (body.mass, h, body.inertia_com - body.mass * cx * cx);
     }
     let mut m = SMatrix::<f64, N, N>::zeros();
     for i in (0..N).rev() {
         // Composite inertia of links i..N is complete here (children were added before).
-        let mut f: Vector6<f64> = ws.inertia_a[i].column(2).into_owned();
+        // F = I^c_i S_i with S = [0, 0, 1, 0, 0, 0]ᵀ: [I_O e_z; e_z × h].
+        let (mass, h, inertia_o) = ws.composite[i];
+        let mut f = join(&inertia_o.column(2).into_owned(), &Z.cross(&h));
         m[(i, i)] = f[2];
         for j in (1..=i).rev() {
             let e: Matrix3<f64> = ws.parent_rotation[j].matrix().transpose();
-            f = force_to_parent(&e, &chain.joints[j].origin(), &f);
+            f = force_to_parent(&e, &ws.origin[j], &f);
             m[(i, j - 1)] = f[2];
             m[(j - 1, i)] = f[2];
         }
         if i > 0 {
-            let e: Matrix3<f64> = ws.parent_rotation[i].matrix().transpose();
-            let composite = inertia_to_parent(&e, &chain.joints[i].origin(), &ws.inertia_a[i]);
-            ws.inertia_a[i - 1] += composite;
+            // Into frame i−1: h' = R h + m p, I' = R I_O Rᵀ − ([Rh]×[p]× + [p]×[Rh]×) − m [p]×².
+            let r = ws.parent_rotation[i].matrix();
+            let p = ws.origin[i];
+            let h_r = r * h;
+            let (px, hx) = (skew(&p), skew(&h_r));
+            let inertia = r * inertia_o * r.transpose() - (hx * px + px * hx) - mass * px * px;
+            let parent = &mut ws.composite[i - 1];
+            parent.0 += mass;
+            parent.1 += h_r + mass * p;
+            parent.2 += inertia;
         }
     }
     m

@@ -1,6 +1,8 @@
 //! Preallocated per-link storage shared by all algorithms.
 
-use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
+
+use crate::DhJoint;
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
 ///
@@ -40,11 +42,20 @@ impl Default for LinkMotion {
 pub struct Workspace<const N: usize> {
     /// Per-link motion, index 0..N−1 = link 1..N.
     pub(crate) links: [LinkMotion; N],
+    /// The DH parameters the cached values below were computed from (NaN at first, so the
+    /// first pass always fills the cache; a changed chain refills it).
+    pub(crate) dh_cache: [DhJoint; N],
+    /// `(sin α_{i−1}, cos α_{i−1})` of `dh_cache`.
+    pub(crate) sin_cos_alpha: [(f64, f64); N],
+    /// `^{i−1}p_i` of `dh_cache`.
+    pub(crate) origin: [Vector3<f64>; N],
     /// `^{i−1}R_i` of the last evaluated configuration.
     pub(crate) parent_rotation: [Rotation3<f64>; N],
     /// Spatial quantities (angular part first): velocity-product acceleration `c_i`.
     pub(crate) c: [Vector6<f64>; N],
-    /// Articulated-body inertias `I^A_i`, later composite inertias in CRBA.
+    /// Composite rigid-body inertias (CRBA): mass, first moment `m c`, inertia about the origin.
+    pub(crate) composite: [(f64, Vector3<f64>, Matrix3<f64>); N],
+    /// Articulated-body inertias `I^A_i`.
     pub(crate) inertia_a: [Matrix6<f64>; N],
     /// Articulated bias forces `p^A_i`.
     pub(crate) bias_a: [Vector6<f64>; N],
@@ -63,8 +74,17 @@ impl<const N: usize> Workspace<N> {
     pub fn new() -> Self {
         Self {
             links: [LinkMotion::default(); N],
+            dh_cache: [DhJoint {
+                a: f64::NAN,
+                alpha: f64::NAN,
+                d: f64::NAN,
+                theta_offset: f64::NAN,
+            }; N],
+            sin_cos_alpha: [(0.0, 1.0); N],
+            origin: [Vector3::zeros(); N],
             parent_rotation: [Rotation3::identity(); N],
             c: [Vector6::zeros(); N],
+            composite: [(0.0, Vector3::zeros(), Matrix3::zeros()); N],
             inertia_a: [Matrix6::zeros(); N],
             bias_a: [Vector6::zeros(); N],
             u_vec: [Vector6::zeros(); N],

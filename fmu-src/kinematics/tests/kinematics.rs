@@ -237,3 +237,22 @@ fn aba_and_rnea_leave_the_forward_kinematics_of_their_result() {
         }
     }
 }
+
+#[test]
+fn workspace_follows_a_changed_chain() {
+    // The workspace caches per-joint constants; a chain edited between calls must be honoured.
+    let mut arm = panda();
+    let mut ws = Workspace::new();
+    let (q, qd, qdd) = trajectory(0.5);
+    forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
+    let before = ws.link(6).position;
+    arm.joints[2].d += 0.1;
+    arm.joints[3].alpha = -arm.joints[3].alpha;
+    forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
+    let mut pose = Isometry3::identity();
+    for i in 0..7 {
+        pose *= arm.joints[i].isometry(q[i]);
+    }
+    assert!((ws.link(6).position - pose.translation.vector).norm() < 1e-13);
+    assert!((ws.link(6).position - before).norm() > 1e-3);
+}
