@@ -1,1 +1,211 @@
-fn main() {}
+//! `harness`: pack the qddot FMUs, run SSP systems, run the default study.
+//!
+//! ```text
+//! harness pack [--no-build]
+//! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
+//! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack]
+//! harness calibrate        (not yet)
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::{Parser, Subcommand};
+
+use harness::demo::{DemoOptions, demo};
+use harness::master::{Order, StepSchedule};
+use harness::pack::{Workspace, pack};
+use harness::system::{RunOptions, run_ssp};
+
+#[derive(Parser)]
+#[command(
+    name = "harness",
+    version,
+    about = "qddot co-simulation harness (FMI 2.0 CS master)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Build the FMU crates (release) and write target/fmu/*.fmu and target/fmu/default.ssp.
+    Pack {
+        /// Do not run cargo build; package the libraries already in target/release.
+        #[arg(long)]
+        no_build: bool,
+        /// Less output.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Run an SSP system (a .ssp zip or a folder with SystemStructure.ssd) and write a CSV.
+    Run {
+        /// The system.
+        system: PathBuf,
+        /// Start time [s] (default: the SSD's DefaultExperiment, else 0).
+        #[arg(long)]
+        start_time: Option<f64>,
+        /// Stop time [s] (default: the SSD's DefaultExperiment, else 1).
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Fixed communication step [s].
+        #[arg(long, default_value_t = 1e-3)]
+        step: f64,
+        /// Variable steps instead: comma-separated step sizes, the last one repeating.
+        #[arg(long, value_delimiter = ',', conflicts_with = "step")]
+        step_sizes: Option<Vec<f64>>,
+        /// Record variables matching this glob (`*`, `?`), tried on `inst.var` and on `var`.
+        /// Repeatable. Default: every output.
+        #[arg(long = "record", value_name = "PATTERN")]
+        record: Vec<String>,
+        /// Output folder (results.csv).
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+        /// Jacobi instead of Gauss–Seidel.
+        #[arg(long)]
+        jacobi: bool,
+        /// No progress bar, warnings and errors only.
+        #[arg(long)]
+        quiet: bool,
+        /// Pass loggingOn=true to fmi2Instantiate.
+        #[arg(long)]
+        fmu_logging: bool,
+    },
+    /// The default study: pack if needed, run default.ssp, print RMSE tables, write CSV,
+    /// metrics.json and plots.
+    Demo {
+        /// Stop time [s].
+        #[arg(long, default_value_t = 20.0)]
+        stop_time: f64,
+        /// Communication step [s].
+        #[arg(long, default_value_t = 1e-3)]
+        step: f64,
+        /// Output folder.
+        #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+        /// Jacobi instead of Gauss–Seidel.
+        #[arg(long)]
+        jacobi: bool,
+        /// No progress bar, warnings and errors only.
+        #[arg(long)]
+        quiet: bool,
+        /// Pack even if target/fmu looks up to date.
+        #[arg(long)]
+        repack: bool,
+    },
+    /// Calibrate accelerometer poses and biases (not implemented yet).
+    Calibrate,
+}
+
+fn order(jacobi: bool) -> Order {
+    if jacobi {
+        Order::Jacobi
+    } else {
+        Order::GaussSeidel
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let quiet = match &cli.command {
+        Cmd::Pack { quiet, .. } | Cmd::Run { quiet, .. } | Cmd::Demo { quiet, .. } => *quiet,
+        Cmd::Calibrate => false,
+    };
+    harness::logging::init(quiet);
+    match real_main(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
+    let ws = Workspace::locate();
+    match cli.command {
+        Cmd::Pack { no_build, .. } => {
+            let report = pack(&ws, !no_build)?;
+            for f in report.fmus.iter().chain([&report.ssp]) {
+                println!("{}", f.display());
+            }
+        }
+        Cmd::Run {
+            system,
+            start_time,
+            stop_time,
+            step,
+            step_sizes,
+            record,
+            out,
+            jacobi,
+            quiet,
+            fmu_logging,
+        } => {
+            let schedule = match step_sizes {
+                Some(v) => StepSchedule::Sizes(v),
+                None => StepSchedule::Fixed(step),
+            };
+            let csv = out.join("results.csv");
+            let outcome = run_ssp(
+                &system,
+                RunOptions {
+                    start_time,
+                    stop_time,
+                    schedule,
+                    order: order(jacobi),
+                    record,
+                    progress: !quiet,
+                    fmu_logging,
+                },
+                &csv,
+            )
+            .with_context(|| format!("running {}", system.display()))?;
+            println!(
+                "{} steps to t = {} s in {:.3} s wall; {} columns -> {}",
+                outcome.stats.steps,
+                outcome.stats.end_time,
+                outcome.stats.wall_seconds,
+                outcome.results.names().len(),
+                csv.display()
+            );
+        }
+        Cmd::Demo {
+            stop_time,
+            step,
+            out,
+            jacobi,
+            quiet,
+            repack,
+        } => {
+            let report = demo(
+                &ws,
+                &DemoOptions {
+                    stop_time,
+                    step,
+                    out_dir: out,
+                    order: order(jacobi),
+                    quiet,
+                    force_pack: repack,
+                    ..DemoOptions::default()
+                },
+            )?;
+            println!(
+                "default study: {stop_time} s at h = {step} s ({:?}), co-simulation {:.2} s wall",
+                order(jacobi),
+                report.wall_seconds
+            );
+            print!("{}", report.table);
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
+        }
+        Cmd::Calibrate => {
+            eprintln!("harness calibrate: not yet (calibration is tracked in another issue)");
+            return Ok(ExitCode::from(2));
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,284 @@
+//! The default study (`harness demo`): pack if needed, run `target/fmu/default.ssp` for 20 s
+//! at 1 ms, and report q̇/q̈ errors of every estimator against the plant's truth.
+//!
+//! Writes to the output folder (default `out/demo`): `results.csv`, `metrics.json`,
+//! `qd_joint<i>.png` / `qdd_joint<i>.png` (truth and every estimate, whole run plus a zoomed
+//! 0.5 s window in the middle) and `error_qd.png` / `error_qdd.png` (estimate − truth per
+//! estimator, one panel each, all joints).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::master::{Order, StepSchedule};
+use crate::metrics::{MetricsConfig, MetricsError, StudyMetrics, study_metrics};
+use crate::pack::{ESTIMATORS, JOINTS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
+use crate::plot::{Panel, PlotError, Series, plot_panels};
+use crate::results::Results;
+use crate::system::{RunOptions, SystemError, run_ssp};
+
+/// Settings of the default study.
+#[derive(Debug, Clone)]
+pub struct DemoOptions {
+    /// Stop time [s].
+    pub stop_time: f64,
+    /// Communication step [s].
+    pub step: f64,
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// Step order.
+    pub order: Order,
+    /// No progress bar.
+    pub quiet: bool,
+    /// Pack even if target/fmu looks fresh.
+    pub force_pack: bool,
+    /// Metric settings.
+    pub metrics: MetricsConfig,
+}
+
+impl Default for DemoOptions {
+    fn default() -> Self {
+        Self {
+            stop_time: 20.0,
+            step: 1e-3,
+            out_dir: PathBuf::from("out/demo"),
+            order: Order::GaussSeidel,
+            quiet: false,
+            force_pack: false,
+            metrics: MetricsConfig::default(),
+        }
+    }
+}
+
+/// Why the study failed.
+#[derive(Debug, thiserror::Error)]
+pub enum DemoError {
+    /// Packing failed.
+    #[error("pack: {0}")]
+    Pack(#[from] PackError),
+    /// The run failed.
+    #[error("run: {0}")]
+    System(#[from] SystemError),
+    /// A needed column is missing.
+    #[error("metrics: {0}")]
+    Metrics(#[from] MetricsError),
+    /// A figure failed.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// Writing an output failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// What the study produced.
+#[derive(Debug)]
+pub struct DemoReport {
+    /// The error figures.
+    pub metrics: StudyMetrics,
+    /// The printed table.
+    pub table: String,
+    /// Every file written.
+    pub files: Vec<PathBuf>,
+    /// Wall time of the co-simulation [s].
+    pub wall_seconds: f64,
+}
+
+/// Variables the study records.
+pub fn recorded_patterns() -> Vec<String> {
+    [
+        "plant.q[*]",
+        "plant.qd[*]",
+        "plant.qdd[*]",
+        "*.q_hat[*]",
+        "*.qd_hat[*]",
+        "*.qdd_hat[*]",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect()
+}
+
+/// Runs the default study.
+pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError> {
+    if opts.force_pack || needs_pack(ws) {
+        log::info!("target/fmu is missing or stale: packing first");
+        pack(ws, true)?;
+    }
+    let csv = opts.out_dir.join("results.csv");
+    let outcome = run_ssp(
+        &ws.default_ssp(),
+        RunOptions {
+            start_time: Some(0.0),
+            stop_time: Some(opts.stop_time),
+            schedule: StepSchedule::Fixed(opts.step),
+            order: opts.order,
+            record: recorded_patterns(),
+            progress: !opts.quiet,
+            fmu_logging: false,
+        },
+        &csv,
+    )?;
+    let mut files = vec![csv];
+    let metrics = study_metrics(
+        &outcome.results,
+        PLANT_INSTANCE,
+        &ESTIMATORS,
+        JOINTS,
+        &opts.metrics,
+    )?;
+    let json_path = opts.out_dir.join("metrics.json");
+    let json = serde_json::to_string_pretty(&metrics).unwrap_or_default();
+    std::fs::write(&json_path, json).map_err(|source| DemoError::Io {
+        path: json_path.clone(),
+        source,
+    })?;
+    files.push(json_path);
+    files.extend(write_plots(
+        &outcome.results,
+        &opts.out_dir,
+        opts.stop_time,
+    )?);
+    Ok(DemoReport {
+        table: format_table(&metrics),
+        metrics,
+        files,
+        wall_seconds: outcome.stats.wall_seconds,
+    })
+}
+
+/// Per-joint RMSE table of q̇ and q̈ for every estimator, with the ratios EKF/KF and
+/// EKF/best baseline (the best of kf, fd_butterworth and fd for that joint).
+pub fn format_table(m: &StudyMetrics) -> String {
+    let mut s = String::new();
+    let names: Vec<&String> = m.estimators.keys().collect();
+    let order: Vec<&str> = ESTIMATORS
+        .iter()
+        .copied()
+        .filter(|e| names.iter().any(|n| n == e))
+        .collect();
+    for (title, unit, pick) in [("q̇ RMSE", "rad/s", 0usize), ("q̈ RMSE", "rad/s²", 1usize)] {
+        let _ = writeln!(s, "{title} [{unit}]");
+        let _ = write!(s, "{:>5}", "joint");
+        for e in &order {
+            let _ = write!(s, " {e:>14}");
+        }
+        let _ = writeln!(s, " {:>8} {:>14}", "EKF/KF", "EKF/best base");
+        for j in 0..m.joints {
+            let val = |e: &str| {
+                m.estimators.get(e).map_or(f64::NAN, |x| {
+                    if pick == 0 {
+                        x.qd[j].rmse
+                    } else {
+                        x.qdd[j].rmse
+                    }
+                })
+            };
+            let _ = write!(s, "{:>5}", j + 1);
+            for e in &order {
+                let _ = write!(s, " {:>14.6e}", val(e));
+            }
+            let ekf = val("ekf");
+            let best = ["kf", "fd_butterworth", "fd"]
+                .iter()
+                .map(|e| val(e))
+                .filter(|v| v.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            let _ = writeln!(s, " {:>8.3} {:>14.3}", ekf / val("kf"), ekf / best);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The figures described in the module docs; returns the files written.
+pub fn write_plots(
+    results: &Results,
+    dir: &Path,
+    stop_time: f64,
+) -> Result<Vec<PathBuf>, DemoError> {
+    let time = results.time();
+    let t_end = time.last().copied().unwrap_or(stop_time);
+    let mid = 0.5 * t_end;
+    let zoom = (mid, (mid + 0.5).min(t_end));
+    let mut files = Vec::new();
+    let estimators: Vec<&str> = ESTIMATORS
+        .iter()
+        .copied()
+        .filter(|e| results.column_index(&format!("{e}.qd_hat[1]")).is_some())
+        .collect();
+    for (q, est_suffix, sym, unit) in [
+        ("qd", "qd_hat", "q̇", "rad/s"),
+        ("qdd", "qdd_hat", "q̈", "rad/s²"),
+    ] {
+        for i in 1..=JOINTS {
+            let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
+                continue;
+            };
+            let mut series = vec![Series {
+                label: "truth".into(),
+                values: truth,
+            }];
+            for e in &estimators {
+                if let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) {
+                    series.push(Series {
+                        label: (*e).into(),
+                        values: v,
+                    });
+                }
+            }
+            let y_label = format!("{sym}{i} [{unit}]");
+            let panels = [
+                Panel {
+                    title: format!("joint {i}: {sym} estimates vs truth"),
+                    y_label: y_label.clone(),
+                    window: None,
+                    series: series.clone(),
+                    first_is_reference: true,
+                },
+                Panel {
+                    title: format!("joint {i}: zoom {:.2}–{:.2} s", zoom.0, zoom.1),
+                    y_label,
+                    window: Some(zoom),
+                    series,
+                    first_is_reference: true,
+                },
+            ];
+            let path = dir.join(format!("{q}_joint{i}.png"));
+            plot_panels(&path, &time, &panels, 1200, 420)?;
+            files.push(path);
+        }
+        let mut panels = Vec::new();
+        for e in &estimators {
+            let mut series = Vec::new();
+            for i in 1..=JOINTS {
+                let (Some(t), Some(v)) = (
+                    results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")),
+                    results.column(&format!("{e}.{est_suffix}[{i}]")),
+                ) else {
+                    continue;
+                };
+                series.push(Series {
+                    label: format!("joint {i}"),
+                    values: v.iter().zip(&t).map(|(a, b)| a - b).collect(),
+                });
+            }
+            panels.push(Panel {
+                title: format!("{e}: {sym} estimate − truth"),
+                y_label: format!("{sym} error [{unit}]"),
+                window: None,
+                series,
+                first_is_reference: false,
+            });
+        }
+        if !panels.is_empty() {
+            let path = dir.join(format!("error_{q}.png"));
+            plot_panels(&path, &time, &panels, 1200, 320)?;
+            files.push(path);
+        }
+    }
+    Ok(files)
+}

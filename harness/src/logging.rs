@@ -1,0 +1,52 @@
+//! A small `log` implementation for the CLI: `[LEVEL target] message` on stderr.
+//!
+//! FMU messages arrive with target `fmu` and the instance name in the text (see
+//! [`crate::fmi`]). The level comes from `QDDOT_LOG` or `RUST_LOG` (`error`, `warn`, `info`,
+//! `debug`, `trace`, `off`), default `info` (`warn` with `--quiet`).
+
+use log::{Level, LevelFilter, Log, Metadata, Record};
+
+struct StderrLogger;
+
+impl Log for StderrLogger {
+    fn enabled(&self, metadata: &Metadata<'_>) -> bool {
+        metadata.level() <= log::max_level()
+    }
+
+    fn log(&self, record: &Record<'_>) {
+        if self.enabled(record.metadata()) {
+            let level = match record.level() {
+                Level::Error => "ERROR",
+                Level::Warn => "WARN ",
+                Level::Info => "INFO ",
+                Level::Debug => "DEBUG",
+                Level::Trace => "TRACE",
+            };
+            eprintln!("[{level} {}] {}", record.target(), record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+static LOGGER: StderrLogger = StderrLogger;
+
+/// Parses a level word (`warn`, `INFO`, ...).
+pub fn parse_level(s: &str) -> Option<LevelFilter> {
+    s.trim().parse().ok()
+}
+
+/// Installs the logger (once; later calls only change the level).
+pub fn init(quiet: bool) {
+    let from_env = std::env::var("QDDOT_LOG")
+        .ok()
+        .or_else(|| std::env::var("RUST_LOG").ok())
+        .and_then(|s| parse_level(&s));
+    let level = from_env.unwrap_or(if quiet {
+        LevelFilter::Warn
+    } else {
+        LevelFilter::Info
+    });
+    let _ = log::set_logger(&LOGGER);
+    log::set_max_level(level);
+}

@@ -1,0 +1,225 @@
+//! Estimation-error figures: RMSE, maximum absolute error and lag of best cross-correlation.
+//!
+//! For an estimate x̂_k of a true signal x_k sampled at the communication points (after an
+//! initial transient of `skip_initial` seconds is dropped):
+//! - RMSE = sqrt(mean((x̂_k − x_k)²)),
+//! - max error = max |x̂_k − x_k|,
+//! - lag = the shift L (in seconds, positive when the estimate lags behind the truth) that
+//!   maximises the normalised cross-correlation ρ(L) = corr(x̂_{k}, x_{k−L}) over
+//!   |L| ≤ `max_lag`, refined below one sample by a parabola through ρ(L−1), ρ(L), ρ(L+1).
+//!
+//! For the qddot studies the estimate of q̇ is `<estimator>.qd_hat[i]` against the plant's
+//! truth `<plant>.qd[i]`, and q̈ is `<estimator>.qdd_hat[i]` against `<plant>.qdd[i]`.
+
+use std::collections::BTreeMap;
+
+use crate::results::Results;
+
+/// Error figures of one estimated signal.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SignalMetrics {
+    /// Root-mean-square error.
+    pub rmse: f64,
+    /// Largest absolute error.
+    pub max_error: f64,
+    /// Lag of the best cross-correlation with the truth [s]; positive = estimate late.
+    pub lag: f64,
+}
+
+/// Settings of [`signal_metrics`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MetricsConfig {
+    /// Samples with `t < t0 + skip_initial` are ignored (filter start-up) [s].
+    pub skip_initial: f64,
+    /// Largest lag searched, each way [s].
+    pub max_lag: f64,
+}
+
+impl Default for MetricsConfig {
+    fn default() -> Self {
+        Self {
+            skip_initial: 0.5,
+            max_lag: 0.1,
+        }
+    }
+}
+
+/// RMSE of `estimate − truth`.
+pub fn rmse(estimate: &[f64], truth: &[f64]) -> f64 {
+    assert_eq!(estimate.len(), truth.len());
+    if estimate.is_empty() {
+        return f64::NAN;
+    }
+    let ss: f64 = estimate
+        .iter()
+        .zip(truth)
+        .map(|(e, t)| (e - t) * (e - t))
+        .sum();
+    (ss / estimate.len() as f64).sqrt()
+}
+
+/// max |estimate − truth|.
+pub fn max_error(estimate: &[f64], truth: &[f64]) -> f64 {
+    assert_eq!(estimate.len(), truth.len());
+    estimate
+        .iter()
+        .zip(truth)
+        .map(|(e, t)| (e - t).abs())
+        .fold(f64::NAN, f64::max)
+}
+
+/// Normalised cross-correlation of `estimate[k]` with `truth[k − lag]` over the overlap.
+fn correlation(estimate: &[f64], truth: &[f64], lag: isize) -> f64 {
+    let n = estimate.len() as isize;
+    let (e, t) = if lag >= 0 {
+        (&estimate[lag as usize..], &truth[..(n - lag) as usize])
+    } else {
+        (&estimate[..(n + lag) as usize], &truth[(-lag) as usize..])
+    };
+    let m = e.len() as f64;
+    if e.len() < 2 {
+        return f64::NAN;
+    }
+    let (me, mt) = (e.iter().sum::<f64>() / m, t.iter().sum::<f64>() / m);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in e.iter().zip(t) {
+        let (x, y) = (a - me, b - mt);
+        sxy += x * y;
+        sxx += x * x;
+        syy += y * y;
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+/// The lag (in samples, sub-sample refined) maximising the cross-correlation, |lag| ≤ `max`.
+pub fn best_lag_samples(estimate: &[f64], truth: &[f64], max: usize) -> f64 {
+    assert_eq!(estimate.len(), truth.len());
+    let max = max.min(estimate.len().saturating_sub(2)) as isize;
+    let rho: Vec<f64> = (-max..=max)
+        .map(|l| correlation(estimate, truth, l))
+        .collect();
+    let Some((best, _)) = rho
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1))
+    else {
+        return f64::NAN;
+    };
+    let mut lag = best as f64 - max as f64;
+    if best > 0 && best + 1 < rho.len() {
+        let (a, b, c) = (rho[best - 1], rho[best], rho[best + 1]);
+        let denom = a - 2.0 * b + c;
+        if denom < 0.0 {
+            lag += 0.5 * (a - c) / denom;
+        }
+    }
+    lag
+}
+
+/// RMSE, max error and lag of `estimate` against `truth`, both sampled at `time` (uniform
+/// spacing is assumed for the lag: the mean step is used).
+pub fn signal_metrics(
+    time: &[f64],
+    estimate: &[f64],
+    truth: &[f64],
+    cfg: &MetricsConfig,
+) -> SignalMetrics {
+    assert!(time.len() == estimate.len() && time.len() == truth.len());
+    if time.is_empty() {
+        return SignalMetrics {
+            rmse: f64::NAN,
+            max_error: f64::NAN,
+            lag: f64::NAN,
+        };
+    }
+    let t_min = time[0] + cfg.skip_initial;
+    let first = time
+        .iter()
+        .position(|&t| t >= t_min - 1e-12)
+        .unwrap_or(time.len());
+    let (t, e, x) = (&time[first..], &estimate[first..], &truth[first..]);
+    if t.len() < 3 {
+        return SignalMetrics {
+            rmse: f64::NAN,
+            max_error: f64::NAN,
+            lag: f64::NAN,
+        };
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let max_samples = (cfg.max_lag / dt).round() as usize;
+    SignalMetrics {
+        rmse: rmse(e, x),
+        max_error: max_error(e, x),
+        lag: best_lag_samples(e, x, max_samples) * dt,
+    }
+}
+
+/// Metrics of one estimator: per joint (index 0 = joint 1), for q̇ and q̈.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EstimatorMetrics {
+    /// q̇ errors [rad/s], lag [s].
+    pub qd: Vec<SignalMetrics>,
+    /// q̈ errors [rad/s²], lag [s].
+    pub qdd: Vec<SignalMetrics>,
+}
+
+/// The content of metrics.json.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StudyMetrics {
+    /// Settings used.
+    pub config: MetricsConfig,
+    /// Instance holding the truth.
+    pub truth_instance: String,
+    /// Number of joints.
+    pub joints: usize,
+    /// Per estimator instance.
+    pub estimators: BTreeMap<String, EstimatorMetrics>,
+}
+
+/// Why metrics could not be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum MetricsError {
+    /// A column the metrics need was not recorded.
+    #[error("column {0:?} was not recorded")]
+    MissingColumn(String),
+}
+
+/// Metrics of every estimator in `estimators` for joints 1..=`joints`, against the truth of
+/// `truth_instance` (column names as written by the master for multi-instance systems).
+pub fn study_metrics(
+    results: &Results,
+    truth_instance: &str,
+    estimators: &[&str],
+    joints: usize,
+    cfg: &MetricsConfig,
+) -> Result<StudyMetrics, MetricsError> {
+    let time = results.time();
+    let col = |name: String| {
+        results
+            .column(&name)
+            .ok_or(MetricsError::MissingColumn(name))
+    };
+    let mut out = BTreeMap::new();
+    for &est in estimators {
+        let mut m = EstimatorMetrics {
+            qd: Vec::new(),
+            qdd: Vec::new(),
+        };
+        for i in 1..=joints {
+            let qd = col(format!("{truth_instance}.qd[{i}]"))?;
+            let qd_hat = col(format!("{est}.qd_hat[{i}]"))?;
+            m.qd.push(signal_metrics(&time, &qd_hat, &qd, cfg));
+            let qdd = col(format!("{truth_instance}.qdd[{i}]"))?;
+            let qdd_hat = col(format!("{est}.qdd_hat[{i}]"))?;
+            m.qdd.push(signal_metrics(&time, &qdd_hat, &qdd, cfg));
+        }
+        out.insert(est.to_owned(), m);
+    }
+    Ok(StudyMetrics {
+        config: *cfg,
+        truth_instance: truth_instance.to_owned(),
+        joints,
+        estimators: out,
+    })
+}

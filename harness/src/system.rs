@@ -1,0 +1,180 @@
+//! Loading an SSP system into a [`Master`] and running it to a CSV.
+//!
+//! Each component's `source` FMU is unpacked once (several components may share one FMU
+//! file) and instantiated with the component's name as instance name. The CSV is written
+//! also when the run fails: the rows recorded up to the failing communication point are
+//! flushed before the error is returned, so nothing is lost.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use crate::fmi::{FmiError, Fmu, LoadError};
+use crate::master::{Component, Master, MasterConfig, MasterError, Order, RunStats, StepSchedule};
+use crate::results::Results;
+use crate::ssp::{SspError, SspPackage};
+
+/// Options of [`run_ssp`].
+#[derive(Debug)]
+pub struct RunOptions {
+    /// Start time (default: the SSD's DefaultExperiment, else 0).
+    pub start_time: Option<f64>,
+    /// Stop time (default: the SSD's DefaultExperiment, else 1 s).
+    pub stop_time: Option<f64>,
+    /// Step sizes (default fixed 1 ms).
+    pub schedule: StepSchedule,
+    /// Gauss–Seidel or Jacobi.
+    pub order: Order,
+    /// Recorded name patterns (empty: every output).
+    pub record: Vec<String>,
+    /// Progress bar after one second of wall time.
+    pub progress: bool,
+    /// `loggingOn` passed to `fmi2Instantiate`.
+    pub fmu_logging: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            start_time: None,
+            stop_time: None,
+            schedule: StepSchedule::Fixed(1e-3),
+            order: Order::GaussSeidel,
+            record: Vec::new(),
+            progress: false,
+            fmu_logging: false,
+        }
+    }
+}
+
+/// Why a system could not be run.
+#[derive(Debug, thiserror::Error)]
+pub enum SystemError {
+    /// The SSP could not be read.
+    #[error(transparent)]
+    Ssp(#[from] SspError),
+    /// A component's FMU could not be loaded.
+    #[error("component {component:?}: {source}")]
+    Load {
+        /// The component.
+        component: String,
+        /// The cause.
+        source: LoadError,
+    },
+    /// `fmi2Instantiate` failed.
+    #[error(transparent)]
+    Instantiate(#[from] FmiError),
+    /// The master rejected the system or a call failed before the loop.
+    #[error(transparent)]
+    Master(#[from] MasterError),
+    /// A call failed during the run; the rows recorded so far are in `csv`.
+    #[error("{error} ({rows} rows recorded before the error were written to {})", csv.display())]
+    Run {
+        /// The failure.
+        error: MasterError,
+        /// The CSV holding the partial results.
+        csv: PathBuf,
+        /// Number of rows in it.
+        rows: usize,
+    },
+    /// Writing the CSV failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The CSV.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// A finished run.
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// Everything recorded.
+    pub results: Results,
+    /// Steps and wall time.
+    pub stats: RunStats,
+    /// Instance names in step order.
+    pub order: Vec<String>,
+}
+
+/// Instantiates every component of `pkg`, with its SSP parameter bindings.
+pub fn components_from_ssp(
+    pkg: &SspPackage,
+    fmu_logging: bool,
+) -> Result<Vec<Component>, SystemError> {
+    let mut fmus: HashMap<PathBuf, Fmu> = HashMap::new();
+    let mut out = Vec::new();
+    for c in &pkg.ssd.components {
+        if let Some(t) = &c.component_type
+            && t != "application/x-fmu-sharedlibrary"
+        {
+            return Err(SspError::Invalid(format!(
+                "component {:?}: type {t:?} is not supported (only FMUs)",
+                c.name
+            ))
+            .into());
+        }
+        let path = pkg.component_source(c);
+        let fmu = match fmus.get(&path) {
+            Some(f) => f.clone(),
+            None => {
+                let f = Fmu::from_file(&path).map_err(|source| SystemError::Load {
+                    component: c.name.clone(),
+                    source,
+                })?;
+                fmus.insert(path, f.clone());
+                f
+            }
+        };
+        let inst = fmu.instantiate(&c.name, false, fmu_logging)?;
+        out.push(Component {
+            slave: Box::new(inst),
+            parameters: c.parameters.clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// Runs the SSP at `path` and writes every recorded communication point to `csv`.
+pub fn run_ssp(path: &Path, opts: RunOptions, csv: &Path) -> Result<RunOutcome, SystemError> {
+    let pkg = SspPackage::open(path)?;
+    let components = components_from_ssp(&pkg, opts.fmu_logging)?;
+    let config = MasterConfig {
+        start_time: opts.start_time.or(pkg.ssd.start_time).unwrap_or(0.0),
+        stop_time: opts.stop_time.or(pkg.ssd.stop_time).unwrap_or(1.0),
+        schedule: opts.schedule,
+        order: opts.order,
+        record: opts.record,
+        progress: opts.progress,
+    };
+    let mut master = Master::new(components, &pkg.ssd.connections, config)?;
+    run_master_to_csv(&mut master, csv)
+}
+
+/// Runs `master`, writing the CSV whether or not the run succeeds.
+pub fn run_master_to_csv(master: &mut Master, csv: &Path) -> Result<RunOutcome, SystemError> {
+    let order = master
+        .order_names()
+        .into_iter()
+        .map(str::to_owned)
+        .collect();
+    log::info!("step order ({:?}): {:?}", master.config().order, order);
+    let mut results = master.new_results();
+    let run = master.run(&mut results);
+    results.write_csv(csv).map_err(|source| SystemError::Io {
+        path: csv.to_owned(),
+        source,
+    })?;
+    match run {
+        Ok(stats) => Ok(RunOutcome {
+            results,
+            stats,
+            order,
+        }),
+        Err(error) => Err(SystemError::Run {
+            error,
+            csv: csv.to_owned(),
+            rows: results.len(),
+        }),
+    }
+}
