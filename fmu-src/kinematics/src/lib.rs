@@ -14,6 +14,47 @@
 //!
 //! Algorithms are free functions over an immutable [`Chain`] and a reusable [`Workspace`]
 //! (Pinocchio's shape); nothing allocates per call.
+//!
+//! # What is here
+//! | function | computes | reference |
+//! |---|---|---|
+//! | [`forward_kinematics`] | `^0R_i`, `^0p_i`, ω_i, ω̇_i, origin velocity and acceleration (no gravity) | paper eqs. 3b, 3c |
+//! | [`specific_force`] | `^S a = ^SR_i (^ia_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g)` | paper eqs. 3, 5, 7 |
+//! | [`rnea`] | `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`, link side | Newton–Euler (Craig ch. 6) |
+//! | [`aba`] | `q̈ = (M + [diag B])⁻¹ (τ − C q̇ − g)` | Featherstone, *RBDA* 2008, table 7.1 |
+//! | [`mass_matrix`] | `M(q)` (CRBA) | Featherstone table 6.2 |
+//! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
+//! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
+//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits | `plant-and-sensors.md` §2 |
+//!
+//! Internally ABA and CRBA use spatial (Plücker) vectors with the angular part first,
+//! `[ω; v]`, `[n; f]`, at each link frame's origin, in that frame's axes.
+//!
+//! Rotor inertia `B` (Pinocchio's "armature") is *not* in [`rnea`] or [`mass_matrix`]: they are the
+//! link side of the flexible-joint model. [`aba`] adds it to each joint's `D_i` when asked, which is
+//! the rigid-joint limit `(M + B) q̈ + C q̇ + g = τ`.
+//!
+//! # Example
+//! ```
+//! use kinematics::{Workspace, aba, forward_kinematics, presets, rnea, specific_force, SensorPose};
+//! use nalgebra::SVector;
+//!
+//! let arm = presets::panda();
+//! arm.validate()?;
+//! let mut ws = Workspace::new();
+//! let q = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.6, 0.8]);
+//! let qd = SVector::<f64, 7>::repeat(0.2);
+//! let qdd = SVector::<f64, 7>::repeat(-0.5);
+//! let tau = rnea(&arm, &mut ws, &q, &qd, &qdd);
+//! let back = aba(&arm, &mut ws, &q, &qd, &tau, false);
+//! assert!((back - qdd).norm() < 1e-9);
+//! // At rest an accelerometer reads g = 9.81 m/s² in magnitude, whatever its pose.
+//! let zero = SVector::<f64, 7>::zeros();
+//! forward_kinematics(&arm, &mut ws, &q, &zero, &zero);
+//! let pose = SensorPose { d: 0.05, theta: 0.3, r: 0.08, alpha: 1.0 };
+//! assert!((specific_force(&arm, &ws, 3, &pose).norm() - 9.81).abs() < 1e-12);
+//! # Ok::<(), kinematics::KinematicsError>(())
+//! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
