@@ -1,6 +1,8 @@
 //! The `JointStateEstimator` FMU: the [`estimator`] crate behind the FMI 2.0 Co-Simulation
 //! interface of [`fmi2`]. See `documentation.html` for the behaviour and the bad-input policy.
 #![deny(missing_docs)]
+// Per-joint arrays of the estimate and value blocks are indexed in parallel.
+#![allow(clippy::needless_range_loop)]
 
 pub mod variables;
 
@@ -45,10 +47,16 @@ pub struct Estimator {
 
 fn read_calibration(path: &Path) -> Result<CalibrationFile, ModelError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
-        ModelError::error(format!("parameter `calibration_file`: cannot read {}: {e}", path.display()))
+        ModelError::error(format!(
+            "parameter `calibration_file`: cannot read {}: {e}",
+            path.display()
+        ))
     })?;
     let f: CalibrationFile = serde_json::from_str(&text).map_err(|e| {
-        ModelError::error(format!("parameter `calibration_file`: {} is not a calibration file: {e}", path.display()))
+        ModelError::error(format!(
+            "parameter `calibration_file`: {} is not a calibration file: {e}",
+            path.display()
+        ))
     })?;
     if f.format != "qddot-calibration/1" {
         return Err(ModelError::error(format!(
@@ -74,7 +82,9 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
         return serde_json::from_str(json).map_err(|e| {
-            ModelError::error(format!("parameter `config_json` is not a valid estimator configuration: {e}"))
+            ModelError::error(format!(
+                "parameter `config_json` is not a valid estimator configuration: {e}"
+            ))
         });
     }
     let name = values.get_string(h.estimator);
@@ -95,7 +105,12 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
     let theta: [f64; N] = values.get_block(h.pose.theta);
     let r: [f64; N] = values.get_block(h.pose.r);
     let alpha: [f64; N] = values.get_block(h.pose.alpha);
-    c.sensor_poses = std::array::from_fn(|i| SensorPose { d: d[i], theta: theta[i], r: r[i], alpha: alpha[i] });
+    c.sensor_poses = std::array::from_fn(|i| SensorPose {
+        d: d[i],
+        theta: theta[i],
+        r: r[i],
+        alpha: alpha[i],
+    });
     let [bx, by, bz] = h.bias.map(|b| values.get_block::<N>(b));
     c.sensor_biases = std::array::from_fn(|i| Vector3::new(bx[i], by[i], bz[i]));
     c.sigma_q = values.get(h.sigma_q);
@@ -155,20 +170,31 @@ fn log_flags(e: &estimator::Estimate, t: f64, log: &mut dyn Log) -> bool {
             log.log(Level::Warning, &msg);
         };
         if f.contains(JointFlags::ENCODER_STREAK_START) {
-            warn(format!("t = {t}: q_meas[{j}] is not finite; its update is skipped until a finite value arrives"));
+            warn(format!(
+                "t = {t}: q_meas[{j}] is not finite; its update is skipped until a finite value arrives"
+            ));
         }
         if f.contains(JointFlags::ACCEL_STREAK_START) {
-            warn(format!("t = {t}: acc[{j}] is not finite; its update is skipped until a finite value arrives"));
+            warn(format!(
+                "t = {t}: acc[{j}] is not finite; its update is skipped until a finite value arrives"
+            ));
         }
         if f.contains(JointFlags::DIVERGENCE_RESET) {
-            warn(format!("t = {t}: joint {j} filter diverged (innovation test); re-initialised from the measurement"));
+            warn(format!(
+                "t = {t}: joint {j} filter diverged (innovation test); re-initialised from the measurement"
+            ));
         }
         if f.contains(JointFlags::NUMERIC_RESET) {
-            warn(format!("t = {t}: joint {j} filter produced a non-finite value; re-initialised"));
+            warn(format!(
+                "t = {t}: joint {j} filter produced a non-finite value; re-initialised"
+            ));
         }
         if log.info_enabled() {
             if f.contains(JointFlags::ENCODER_STREAK_END) {
-                log.log(Level::Info, &format!("t = {t}: q_meas[{j}] is finite again"));
+                log.log(
+                    Level::Info,
+                    &format!("t = {t}: q_meas[{j}] is finite again"),
+                );
             }
             if f.contains(JointFlags::ACCEL_STREAK_END) {
                 log.log(Level::Info, &format!("t = {t}: acc[{j}] is finite again"));
@@ -184,10 +210,18 @@ impl Model for Estimator {
     }
 
     fn instantiate(ctx: &Context) -> Result<Self, ModelError> {
-        Ok(Self { est: None, resource_dir: ctx.resource_dir.clone() })
+        Ok(Self {
+            est: None,
+            resource_dir: ctx.resource_dir.clone(),
+        })
     }
 
-    fn initialize(&mut self, values: &mut Values, _start_time: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+    fn initialize(
+        &mut self,
+        values: &mut Values,
+        _start_time: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
         let h = &table().1;
         let mut config = config_from(values, h)?;
         let file = values.get_string(h.calibration_file);
@@ -211,7 +245,13 @@ impl Model for Estimator {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, dt: f64, log: &mut dyn Log) -> Result<StepOutcome, ModelError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        dt: f64,
+        log: &mut dyn Log,
+    ) -> Result<StepOutcome, ModelError> {
         let h = &table().1;
         let m = Self::measurement(values, h);
         let Some(est) = self.est.as_mut() else {
@@ -220,7 +260,11 @@ impl Model for Estimator {
         let e = est.step(dt, &m);
         let warned = log_flags(e, t + dt, log);
         Self::write(e, values, h);
-        Ok(if warned { StepOutcome::CompletedWithWarning } else { StepOutcome::Completed })
+        Ok(if warned {
+            StepOutcome::CompletedWithWarning
+        } else {
+            StepOutcome::Completed
+        })
     }
 }
 
@@ -232,7 +276,8 @@ mod tests {
 
     #[test]
     fn model_description_is_fresh() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription/JointStateEstimator.xml");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../modelDescription/JointStateEstimator.xml");
         if let Err(e) = fmi2::check_model_description(&table().0, &path) {
             panic!("{e}");
         }
@@ -251,7 +296,9 @@ mod tests {
         let (i, h) = table();
         let mut v = i.start_values().clone();
         v.set_string(h.estimator, "magic");
-        let e = Estimator::default().initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
+        let e = Estimator::default()
+            .initialize(&mut v, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
         assert!(e.message.contains("estimator"), "{}", e.message);
     }
 
@@ -274,7 +321,10 @@ mod tests {
         m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap();
         let mut log = Count(0);
         for k in 0..10 {
-            v.set(h.q_meas.at(2), if (3..7).contains(&k) { f64::NAN } else { 0.0 });
+            v.set(
+                h.q_meas.at(2),
+                if (3..7).contains(&k) { f64::NAN } else { 0.0 },
+            );
             m.do_step(&mut v, k as f64 * 1e-3, 1e-3, &mut log).unwrap();
             for b in [h.q_hat, h.qd_hat, h.qdd_hat] {
                 let x: [f64; N] = v.get_block(b);

@@ -2,7 +2,9 @@
 //! value-reference check come from here.
 
 use estimator::EstimatorConfig;
-use fmi2::{BooleanVar, Interface, InterfaceBuilder, IntegerVar, RealBlock, RealVar, StringVar, Var};
+use fmi2::{
+    BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
+};
 use std::sync::OnceLock;
 
 /// Joints.
@@ -66,7 +68,13 @@ pub fn table() -> &'static (Interface, Vars) {
     T.get_or_init(build)
 }
 
-fn real_p(b: &mut InterfaceBuilder, name: &str, start: f64, unit: Option<&str>, what: &str) -> RealVar {
+fn real_p(
+    b: &mut InterfaceBuilder,
+    name: &str,
+    start: f64,
+    unit: Option<&str>,
+    what: &str,
+) -> RealVar {
     let v = Var::real_parameter(name, start).description(what);
     b.real(match unit {
         Some(u) => v.unit(u),
@@ -86,28 +94,57 @@ fn build() -> (Interface, Vars) {
     let estimator = b.string(Var::string_parameter("estimator", c.kind.as_str()).description(
         "Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant",
     ));
-    let robot = b.string(
-        Var::string_parameter("robot", "table_one")
-            .description("Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json"),
-    );
+    let robot = b.string(Var::string_parameter("robot", "table_one").description(
+        "Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json",
+    ));
     let config_json = b.string(Var::string_parameter("config_json", "").description(
         "Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty",
     ));
     let calibration_file = b.string(Var::string_parameter("calibration_file", "").description(
         "Path of a calibration file (JSON written by calibration) whose sensor poses and biases replace acc_pose[i].* and acc_bias[i].*; empty: use the parameters",
     ));
-    let sensor = |b: &mut InterfaceBuilder, field: &str, unit: &str, what: &str, f: &dyn Fn(usize) -> f64| {
+    let sensor = |b: &mut InterfaceBuilder,
+                  field: &str,
+                  unit: &str,
+                  what: &str,
+                  f: &dyn Fn(usize) -> f64| {
         b.reals(N, |i| {
             Var::real_parameter(format!("acc_pose[{i}].{field}"), f(i - 1))
                 .unit(unit)
-                .description(format!("{what} of the accelerometer on link {i} (paper eq. 7)"))
+                .description(format!(
+                    "{what} of the accelerometer on link {i} (paper eq. 7)"
+                ))
         })
     };
     let pose = PoseBlock {
-        d: sensor(&mut b, "d", "m", "Mounting d_S (offset along the sensor z axis)", &|i| nominal[i].d),
-        theta: sensor(&mut b, "theta", "rad", "Mounting θ_S (rotation about the sensor z axis)", &|i| nominal[i].theta),
-        r: sensor(&mut b, "r", "m", "Mounting r_S (offset along the link x axis)", &|i| nominal[i].r),
-        alpha: sensor(&mut b, "alpha", "rad", "Mounting α_S (twist about the link x axis)", &|i| nominal[i].alpha),
+        d: sensor(
+            &mut b,
+            "d",
+            "m",
+            "Mounting d_S (offset along the sensor z axis)",
+            &|i| nominal[i].d,
+        ),
+        theta: sensor(
+            &mut b,
+            "theta",
+            "rad",
+            "Mounting θ_S (rotation about the sensor z axis)",
+            &|i| nominal[i].theta,
+        ),
+        r: sensor(
+            &mut b,
+            "r",
+            "m",
+            "Mounting r_S (offset along the link x axis)",
+            &|i| nominal[i].r,
+        ),
+        alpha: sensor(
+            &mut b,
+            "alpha",
+            "rad",
+            "Mounting α_S (twist about the link x axis)",
+            &|i| nominal[i].alpha,
+        ),
     };
     let bias = std::array::from_fn(|axis| {
         b.reals(N, |i| {
@@ -119,26 +156,110 @@ fn build() -> (Interface, Vars) {
                 ))
         })
     });
-    let sigma_q = real_p(&mut b, "sigma_q", c.sigma_q, Some("rad"), "Encoder noise standard deviation (R of the q row)");
-    let sigma_a = real_p(&mut b, "sigma_a", c.sigma_a, Some("m/s2"), "Accelerometer noise standard deviation per axis (R of the accelerometer rows)");
-    let encoder_lag = real_p(&mut b, "encoder_lag", c.encoder_lag, Some("s"), "Time constant of the encoder low-pass modelled in the measurement row (0: off)");
-    let snap_density = real_p(&mut b, "snap_density", c.snap_density, Some("rad2/s7"), "White-snap density S of the EKF's constant-jerk model (Q)");
-    let kf_snap_density = real_p(&mut b, "kf_snap_density", c.kf_snap_density, Some("rad2/s7"), "White-snap density S of the constant-jerk KF");
-    let bias_random_walk_density = real_p(&mut b, "bias_random_walk_density", c.bias_random_walk_density, Some("m2/s5"), "Random-walk density of the accelerometer bias states");
-    let bias_states = b.boolean(Var::boolean_parameter("bias_states", c.bias_states).description("Estimate accelerometer biases online as random walks (tracks the temperature drift)"));
+    let sigma_q = real_p(
+        &mut b,
+        "sigma_q",
+        c.sigma_q,
+        Some("rad"),
+        "Encoder noise standard deviation (R of the q row)",
+    );
+    let sigma_a = real_p(
+        &mut b,
+        "sigma_a",
+        c.sigma_a,
+        Some("m/s2"),
+        "Accelerometer noise standard deviation per axis (R of the accelerometer rows)",
+    );
+    let encoder_lag = real_p(
+        &mut b,
+        "encoder_lag",
+        c.encoder_lag,
+        Some("s"),
+        "Time constant of the encoder low-pass modelled in the measurement row (0: off)",
+    );
+    let snap_density = real_p(
+        &mut b,
+        "snap_density",
+        c.snap_density,
+        Some("rad2/s7"),
+        "White-snap density S of the EKF's constant-jerk model (Q)",
+    );
+    let kf_snap_density = real_p(
+        &mut b,
+        "kf_snap_density",
+        c.kf_snap_density,
+        Some("rad2/s7"),
+        "White-snap density S of the constant-jerk KF",
+    );
+    let bias_random_walk_density = real_p(
+        &mut b,
+        "bias_random_walk_density",
+        c.bias_random_walk_density,
+        Some("m2/s5"),
+        "Random-walk density of the accelerometer bias states",
+    );
+    let bias_states = b.boolean(
+        Var::boolean_parameter("bias_states", c.bias_states).description(
+            "Estimate accelerometer biases online as random walks (tracks the temperature drift)",
+        ),
+    );
     let s = &c.initial_std;
-    let initial_std_q = real_p(&mut b, "initial_std.q", s.q, Some("rad"), "Initial standard deviation of q");
-    let initial_std_qd = real_p(&mut b, "initial_std.qd", s.qd, Some("rad/s"), "Initial standard deviation of q̇");
-    let initial_std_qdd = real_p(&mut b, "initial_std.qdd", s.qdd, Some("rad/s2"), "Initial standard deviation of q̈");
-    let initial_std_qddd = real_p(&mut b, "initial_std.qddd", s.qddd, Some("rad/s3"), "Initial standard deviation of the jerk");
-    let initial_std_bias = real_p(&mut b, "initial_std.bias", s.bias, Some("m/s2"), "Initial standard deviation of the bias states");
-    let butterworth_velocity_cutoff = real_p(&mut b, "butterworth.velocity_cutoff", c.butterworth_velocity_cutoff, Some("Hz"), "fd_butterworth: cut-off of the velocity filter");
-    let butterworth_acceleration_cutoff = real_p(&mut b, "butterworth.acceleration_cutoff", c.butterworth_acceleration_cutoff, Some("Hz"), "fd_butterworth: cut-off of the acceleration filter");
+    let initial_std_q = real_p(
+        &mut b,
+        "initial_std.q",
+        s.q,
+        Some("rad"),
+        "Initial standard deviation of q",
+    );
+    let initial_std_qd = real_p(
+        &mut b,
+        "initial_std.qd",
+        s.qd,
+        Some("rad/s"),
+        "Initial standard deviation of q̇",
+    );
+    let initial_std_qdd = real_p(
+        &mut b,
+        "initial_std.qdd",
+        s.qdd,
+        Some("rad/s2"),
+        "Initial standard deviation of q̈",
+    );
+    let initial_std_qddd = real_p(
+        &mut b,
+        "initial_std.qddd",
+        s.qddd,
+        Some("rad/s3"),
+        "Initial standard deviation of the jerk",
+    );
+    let initial_std_bias = real_p(
+        &mut b,
+        "initial_std.bias",
+        s.bias,
+        Some("m/s2"),
+        "Initial standard deviation of the bias states",
+    );
+    let butterworth_velocity_cutoff = real_p(
+        &mut b,
+        "butterworth.velocity_cutoff",
+        c.butterworth_velocity_cutoff,
+        Some("Hz"),
+        "fd_butterworth: cut-off of the velocity filter",
+    );
+    let butterworth_acceleration_cutoff = real_p(
+        &mut b,
+        "butterworth.acceleration_cutoff",
+        c.butterworth_acceleration_cutoff,
+        Some("Hz"),
+        "fd_butterworth: cut-off of the acceleration filter",
+    );
 
     let q_meas = b.reals(N, |i| {
         Var::real_input(format!("q_meas[{i}]"), plant::DEFAULT_INITIAL_Q[i - 1])
             .unit("rad")
-            .description(format!("Measured link position of joint {i} (NaN/Inf: update skipped)"))
+            .description(format!(
+                "Measured link position of joint {i} (NaN/Inf: update skipped)"
+            ))
     });
     let acc = std::array::from_fn(|axis| {
         b.reals(N, |i| {
@@ -163,21 +284,41 @@ fn build() -> (Interface, Vars) {
     let q_hat = out(&mut b, "q_hat", "rad", "Estimated link position");
     let qd_hat = out(&mut b, "qd_hat", "rad/s", "Estimated link velocity");
     let qdd_hat = out(&mut b, "qdd_hat", "rad/s2", "Estimated link acceleration");
-    let q_std = out(&mut b, "q_std", "rad", "Standard deviation of the position estimate");
-    let qd_std = out(&mut b, "qd_std", "rad/s", "Standard deviation of the velocity estimate");
-    let qdd_std = out(&mut b, "qdd_std", "rad/s2", "Standard deviation of the acceleration estimate");
+    let q_std = out(
+        &mut b,
+        "q_std",
+        "rad",
+        "Standard deviation of the position estimate",
+    );
+    let qd_std = out(
+        &mut b,
+        "qd_std",
+        "rad/s",
+        "Standard deviation of the velocity estimate",
+    );
+    let qdd_std = out(
+        &mut b,
+        "qdd_std",
+        "rad/s2",
+        "Standard deviation of the acceleration estimate",
+    );
     let bias_hat = std::array::from_fn(|axis| {
         b.reals(N, |i| {
             Var::real_output(format!("bias_hat[{i}].{}", AXES[axis]))
                 .unit("m/s2")
                 .depends_on(inputs.clone())
-                .description(format!("Estimated bias of the {} axis of the accelerometer on link {i}", AXES[axis]))
+                .description(format!(
+                    "Estimated bias of the {} axis of the accelerometer on link {i}",
+                    AXES[axis]
+                ))
         })
     });
     let skipped_updates = b.integer(
         Var::integer_output("skipped_updates")
             .depends_on(inputs.clone())
-            .description("Sensor updates skipped so far because of non-finite readings (all joints)"),
+            .description(
+                "Sensor updates skipped so far because of non-finite readings (all joints)",
+            ),
     );
     let resets = b.integer(
         Var::integer_output("resets")

@@ -159,10 +159,10 @@ impl<M: Model> Instance<M> {
         if !start.is_finite() {
             return Err(err(format!("startTime must be finite, got {start}")));
         }
-        if let Some(stop) = stop {
-            if !(stop.is_finite() || stop == f64::INFINITY) || stop < start {
-                return Err(err(format!("stopTime {stop} must be ≥ startTime {start}")));
-            }
+        if let Some(stop) = stop
+            && (stop.is_nan() || stop < start)
+        {
+            return Err(err(format!("stopTime {stop} must be ≥ startTime {start}")));
         }
         self.snap.setup_done = true;
         self.snap.start_time = start;
@@ -389,12 +389,13 @@ impl<M: Model> Instance<M> {
                 self.snap.time
             )));
         }
-        if let Some(stop) = self.snap.stop_time {
-            if t + h > stop && !close(t + h, stop) {
-                return Err(err(format!(
-                    "a step from {t} by {h} ends past stopTime = {stop}"
-                )));
-            }
+        if let Some(stop) = self.snap.stop_time
+            && t + h > stop
+            && !close(t + h, stop)
+        {
+            return Err(err(format!(
+                "a step from {t} by {h} ends past stopTime = {stop}"
+            )));
         }
         if self.force_panic {
             panic!(

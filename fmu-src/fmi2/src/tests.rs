@@ -101,7 +101,9 @@ impl Model for Lag {
 // --- a logger that records messages: the variadic callback is defined in C in real masters;
 // here a Rust fn with the non-variadic prefix is enough because the layer always passes
 // exactly one variadic argument (the message) with the format "%s".
-static LOG: Mutex<Vec<(usize, String, i32, String, String)>> = Mutex::new(Vec::new());
+/// (componentEnvironment, instance name, status, category, message)
+type Record = (usize, String, i32, String, String);
+static LOG: Mutex<Vec<Record>> = Mutex::new(Vec::new());
 
 unsafe extern "C" fn record(
     env: *mut c_void,

@@ -204,8 +204,11 @@ pub fn fmt_real(x: f64) -> String {
     }
 }
 
-/// The ModelStructure lists as (1-based index, dependencies as 1-based indices or `None`).
-pub fn model_structure(i: &Interface) -> (Vec<(usize, Option<Vec<usize>>)>, Vec<usize>) {
+/// One `<Unknown>`: 1-based index and dependencies as 1-based indices (`None`: all knowns).
+pub type UnknownEntry = (usize, Option<Vec<usize>>);
+
+/// The ModelStructure lists: `<Outputs>` entries and the `<InitialUnknowns>` indices.
+pub fn model_structure(i: &Interface) -> (Vec<UnknownEntry>, Vec<usize>) {
     let index_of = |vr: u32| vr as usize + 1; // vr == position in the table
     let outputs = i
         .variables

@@ -1,13 +1,16 @@
 //! The `FlexibleJointArm` FMU: the [`plant`] crate behind the FMI 2.0 Co-Simulation interface
 //! of [`fmi2`]. Parameters map onto [`plant::PlantConfig`]; see `documentation.html`.
 #![deny(missing_docs)]
+// Per-joint arrays of the plant and value blocks are indexed in parallel.
+#![allow(clippy::needless_range_loop)]
 
 pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, StepOutcome, Values};
 use kinematics::SensorPose;
 use plant::{
-    AxisValues, Damping, Feedforward, Integrator, N, Plant, PlantConfig, PlantInputs, Robot, Vector7,
+    AxisValues, Damping, Feedforward, Integrator, N, Plant, PlantConfig, PlantInputs, Robot,
+    Vector7,
 };
 use serde::{Deserialize, Serialize};
 use variables::{PoseBlock, Vars, table};
@@ -23,15 +26,24 @@ fn pose_array(values: &Values, p: &PoseBlock) -> [SensorPose; N] {
     let theta: [f64; N] = values.get_block(p.theta);
     let r: [f64; N] = values.get_block(p.r);
     let alpha: [f64; N] = values.get_block(p.alpha);
-    std::array::from_fn(|i| SensorPose { d: d[i], theta: theta[i], r: r[i], alpha: alpha[i] })
+    std::array::from_fn(|i| SensorPose {
+        d: d[i],
+        theta: theta[i],
+        r: r[i],
+        alpha: alpha[i],
+    })
 }
 
 /// The plant configuration the parameters describe (`config_json` replaces all when given).
+// Field by field from the defaults reads like the variables table it mirrors.
+#[allow(clippy::field_reassign_with_default)]
 pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError> {
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
         return serde_json::from_str(json).map_err(|e| {
-            ModelError::error(format!("parameter `config_json` is not a valid plant configuration: {e}"))
+            ModelError::error(format!(
+                "parameter `config_json` is not a valid plant configuration: {e}"
+            ))
         });
     }
     let mut c = PlantConfig::default();
@@ -57,7 +69,9 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
     };
     c.initial_q = values.get_block(h.initial_q);
     c.joint.stiffness = values.get_block(h.stiffness);
-    c.joint.damping = Damping::ModalRatio { zeta: values.get(h.damping_ratio) };
+    c.joint.damping = Damping::ModalRatio {
+        zeta: values.get(h.damping_ratio),
+    };
     c.friction.enabled = values.get_boolean(h.friction_enabled);
     c.friction.viscous = values.get_block(h.friction_viscous);
     c.friction.coulomb = values.get_block(h.friction_coulomb);
@@ -78,7 +92,11 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
     c.encoder.bits = u32::try_from(bits)
         .ok()
         .filter(|b| (1..=32).contains(b))
-        .ok_or_else(|| ModelError::error(format!("parameter `encoder.bits` = {bits} must be in 1..=32")))?;
+        .ok_or_else(|| {
+            ModelError::error(format!(
+                "parameter `encoder.bits` = {bits} must be in 1..=32"
+            ))
+        })?;
     c.encoder.noise_lsb = values.get(h.encoder_noise_lsb);
     c.encoder.cutoff_hz = values.get(h.encoder_cutoff);
     c.encoder.noise = values.get_boolean(h.encoder_noise);
@@ -93,8 +111,12 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
     a.zero_g_voltage = values.get(h.acc_zero_g);
     a.sensitivity = values.get(h.acc_sensitivity);
     a.sensitivity_tempco = values.get(h.acc_tempco);
-    a.offset_drift = AxisValues::SeededSigns { magnitude: values.get(h.acc_offset_drift) };
-    a.bias = AxisValues::SeededUniform { max_abs: values.get(h.acc_bias_max) };
+    a.offset_drift = AxisValues::SeededSigns {
+        magnitude: values.get(h.acc_offset_drift),
+    };
+    a.bias = AxisValues::SeededUniform {
+        max_abs: values.get(h.acc_bias_max),
+    };
     a.noise_density = values.get_block(h.acc_noise_density);
     a.cutoff_hz = values.get(h.acc_cutoff);
     a.range_g = values.get(h.acc_range);
@@ -133,7 +155,12 @@ impl FlexibleJointArm {
 
     fn read_inputs(values: &Values, h: &Vars) -> PlantInputs {
         let v = |b| Vector7::from(values.get_block::<N>(b));
-        PlantInputs { q_d: v(h.q_d), qd_d: v(h.qd_d), qdd_d: v(h.qdd_d), tau_ext: v(h.tau_ext) }
+        PlantInputs {
+            q_d: v(h.q_d),
+            qd_d: v(h.qd_d),
+            qdd_d: v(h.qdd_d),
+            tau_ext: v(h.tau_ext),
+        }
     }
 }
 
@@ -146,12 +173,19 @@ impl Model for FlexibleJointArm {
         Ok(Self::default())
     }
 
-    fn initialize(&mut self, values: &mut Values, start_time: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn initialize(
+        &mut self,
+        values: &mut Values,
+        start_time: f64,
+        _log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
         let h = &table().1;
         let mut config = config_from(values, h)?;
         config.start_time = start_time;
         let mut plant = Plant::new(config).map_err(plant_error)?;
-        plant.set_inputs(&Self::read_inputs(values, h)).map_err(plant_error)?;
+        plant
+            .set_inputs(&Self::read_inputs(values, h))
+            .map_err(plant_error)?;
         let bias = plant.truth().bias;
         for (axis, block) in h.true_bias.iter().enumerate() {
             for i in 0..N {
@@ -163,12 +197,20 @@ impl Model for FlexibleJointArm {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, _t: f64, dt: f64, _log: &mut dyn Log) -> Result<StepOutcome, ModelError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        _t: f64,
+        dt: f64,
+        _log: &mut dyn Log,
+    ) -> Result<StepOutcome, ModelError> {
         let h = &table().1;
         let Some(plant) = self.plant.as_mut() else {
             return Err(ModelError::error("the plant is not initialized"));
         };
-        plant.set_inputs(&Self::read_inputs(values, h)).map_err(plant_error)?;
+        plant
+            .set_inputs(&Self::read_inputs(values, h))
+            .map_err(plant_error)?;
         plant.step(dt).map_err(plant_error)?;
         Self::write_outputs(plant, values, h);
         Ok(StepOutcome::Completed)
@@ -184,7 +226,8 @@ mod tests {
 
     #[test]
     fn model_description_is_fresh() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription/FlexibleJointArm.xml");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../modelDescription/FlexibleJointArm.xml");
         if let Err(e) = fmi2::check_model_description(&table().0, &path) {
             panic!("{e}");
         }
@@ -202,7 +245,9 @@ mod tests {
         let (i, h) = table();
         let mut values = i.start_values().clone();
         values.set(h.stiffness.at(2), -5.0);
-        let e = FlexibleJointArm::default().initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap_err();
+        let e = FlexibleJointArm::default()
+            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
         assert!(e.message.contains("stiffness"), "{}", e.message);
     }
 
@@ -214,7 +259,8 @@ mod tests {
         m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         let mut direct = Plant::new(PlantConfig::default()).unwrap();
         for k in 0..20 {
-            m.do_step(&mut values, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog).unwrap();
+            m.do_step(&mut values, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                .unwrap();
             direct.step(1e-3).unwrap();
         }
         let q: [f64; N] = values.get_block(h.q_meas);

@@ -1,7 +1,9 @@
 //! The variables table of `FlexibleJointArm`: declared once; the XML, the GUID and every
 //! value-reference check come from here.
 
-use fmi2::{BooleanVar, Interface, InterfaceBuilder, IntegerVar, RealBlock, RealVar, StringVar, Var};
+use fmi2::{
+    BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
+};
 use plant::{
     AccelerometerConfig, ControllerConfig, EncoderConfig, FrictionConfig, JointConfig, N,
     PlantConfig, TemperatureConfig, TorqueSensorConfig,
@@ -115,20 +117,60 @@ fn joint_reals(
     })
 }
 
-fn poses(b: &mut InterfaceBuilder, prefix: &str, p: &[kinematics::SensorPose; N], what: &str) -> PoseBlock {
+fn poses(
+    b: &mut InterfaceBuilder,
+    prefix: &str,
+    p: &[kinematics::SensorPose; N],
+    what: &str,
+) -> PoseBlock {
     let d: [f64; N] = std::array::from_fn(|i| p[i].d);
     let theta: [f64; N] = std::array::from_fn(|i| p[i].theta);
     let r: [f64; N] = std::array::from_fn(|i| p[i].r);
     let alpha: [f64; N] = std::array::from_fn(|i| p[i].alpha);
     PoseBlock {
-        d: sensor_reals(b, prefix, "d", &d, "m", &format!("{what} d_S (offset along the sensor z axis, paper eq. 7)")),
-        theta: sensor_reals(b, prefix, "theta", &theta, "rad", &format!("{what} θ_S (rotation about the sensor z axis)")),
-        r: sensor_reals(b, prefix, "r", &r, "m", &format!("{what} r_S (offset along the link x axis)")),
-        alpha: sensor_reals(b, prefix, "alpha", &alpha, "rad", &format!("{what} α_S (twist about the link x axis)")),
+        d: sensor_reals(
+            b,
+            prefix,
+            "d",
+            &d,
+            "m",
+            &format!("{what} d_S (offset along the sensor z axis, paper eq. 7)"),
+        ),
+        theta: sensor_reals(
+            b,
+            prefix,
+            "theta",
+            &theta,
+            "rad",
+            &format!("{what} θ_S (rotation about the sensor z axis)"),
+        ),
+        r: sensor_reals(
+            b,
+            prefix,
+            "r",
+            &r,
+            "m",
+            &format!("{what} r_S (offset along the link x axis)"),
+        ),
+        alpha: sensor_reals(
+            b,
+            prefix,
+            "alpha",
+            &alpha,
+            "rad",
+            &format!("{what} α_S (twist about the link x axis)"),
+        ),
     }
 }
 
-fn sensor_reals(b: &mut InterfaceBuilder, prefix: &str, field: &str, start: &[f64; N], unit: &str, what: &str) -> RealBlock {
+fn sensor_reals(
+    b: &mut InterfaceBuilder,
+    prefix: &str,
+    field: &str,
+    start: &[f64; N],
+    unit: &str,
+    what: &str,
+) -> RealBlock {
     b.reals(N, |i| {
         Var::real_parameter(format!("{prefix}[{i}].{field}"), start[i - 1])
             .unit(unit)
@@ -137,7 +179,11 @@ fn sensor_reals(b: &mut InterfaceBuilder, prefix: &str, field: &str, start: &[f6
 }
 
 fn real_p(b: &mut InterfaceBuilder, name: &str, start: f64, unit: &str, what: &str) -> RealVar {
-    b.real(Var::real_parameter(name, start).unit(unit).description(what))
+    b.real(
+        Var::real_parameter(name, start)
+            .unit(unit)
+            .description(what),
+    )
 }
 
 /// A Real parameter in a unit FMI cannot express (g-based figures): no unit attribute.
@@ -197,55 +243,239 @@ fn build() -> (Interface, Vars) {
     b.default_experiment(0.0, 20.0, 1e-3);
 
     let robot = b.string(Var::string_parameter("robot", "table_one").description("Arm: table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)"));
-    let seed = b.integer(Var::integer_parameter("seed", c.seed as i32).description("Seed of every random source (sensor noise, seeded biases and drifts)"));
+    let seed = b.integer(
+        Var::integer_parameter("seed", c.seed as i32)
+            .description("Seed of every random source (sensor noise, seeded biases and drifts)"),
+    );
     let config_json = b.string(Var::string_parameter("config_json", "").description("Complete plant configuration as JSON (schema: plant::PlantConfig); replaces every other parameter when not empty"));
-    let internal_step = real_p(&mut b, "internal_step", c.internal_step, "s", "Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps");
-    let integrator = b.string(Var::string_parameter("integrator", "symplectic_euler").description("Internal integrator: symplectic_euler | rk4"));
-    let initial_q = joint_reals(&mut b, "initial_q", &c.initial_q, "rad", "Initial link position (the arm starts at rest in equilibrium there)");
+    let internal_step = real_p(
+        &mut b,
+        "internal_step",
+        c.internal_step,
+        "s",
+        "Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps",
+    );
+    let integrator = b.string(
+        Var::string_parameter("integrator", "symplectic_euler")
+            .description("Internal integrator: symplectic_euler | rk4"),
+    );
+    let initial_q = joint_reals(
+        &mut b,
+        "initial_q",
+        &c.initial_q,
+        "rad",
+        "Initial link position (the arm starts at rest in equilibrium there)",
+    );
 
     let stiffness = joint_reals(&mut b, "K", &j.stiffness, "N.m/rad", "Joint stiffness K");
-    let damping_ratio = real_p(&mut b, "damping_ratio", zeta, "1", "Modal damping ratio ζ of the joints: D = 2ζ√(K μ), μ the reduced motor/link inertia");
+    let damping_ratio = real_p(
+        &mut b,
+        "damping_ratio",
+        zeta,
+        "1",
+        "Modal damping ratio ζ of the joints: D = 2ζ√(K μ), μ the reduced motor/link inertia",
+    );
     let friction_enabled = bool_p(&mut b, "friction.enabled", f.enabled, "Motor friction on");
-    let friction_viscous = joint_reals(&mut b, "friction.viscous", &f.viscous, "N.m.s/rad", "Viscous motor friction");
-    let friction_coulomb = joint_reals(&mut b, "friction.coulomb", &f.coulomb, "N.m", "Coulomb motor friction");
+    let friction_viscous = joint_reals(
+        &mut b,
+        "friction.viscous",
+        &f.viscous,
+        "N.m.s/rad",
+        "Viscous motor friction",
+    );
+    let friction_coulomb = joint_reals(
+        &mut b,
+        "friction.coulomb",
+        &f.coulomb,
+        "N.m",
+        "Coulomb motor friction",
+    );
 
-    let controller_enabled = bool_p(&mut b, "controller.enabled", ctl.enabled, "Motor-side joint controller on (off: τ_m = 0)");
-    let kp = joint_reals(&mut b, "controller.kp", &ctl.kp, "N.m/rad", "Proportional gain on the motor position");
-    let kd = joint_reals(&mut b, "controller.kd", &ctl.kd, "N.m.s/rad", "Derivative gain on the motor velocity");
-    let feedforward = b.string(Var::string_parameter("controller.feedforward", "inverse_dynamics").description("Controller feed-forward: none | gravity | inverse_dynamics"));
+    let controller_enabled = bool_p(
+        &mut b,
+        "controller.enabled",
+        ctl.enabled,
+        "Motor-side joint controller on (off: τ_m = 0)",
+    );
+    let kp = joint_reals(
+        &mut b,
+        "controller.kp",
+        &ctl.kp,
+        "N.m/rad",
+        "Proportional gain on the motor position",
+    );
+    let kd = joint_reals(
+        &mut b,
+        "controller.kd",
+        &ctl.kd,
+        "N.m.s/rad",
+        "Derivative gain on the motor velocity",
+    );
+    let feedforward = b.string(
+        Var::string_parameter("controller.feedforward", "inverse_dynamics")
+            .description("Controller feed-forward: none | gravity | inverse_dynamics"),
+    );
 
-    let encoder_bits = b.integer(Var::integer_parameter("encoder.bits", enc.bits as i32).description("Motor encoder resolution in bits over 2π"));
-    let encoder_noise_lsb = real_p(&mut b, "encoder.noise_lsb", enc.noise_lsb, "1", "Encoder noise standard deviation in LSB");
-    let encoder_cutoff = real_p(&mut b, "encoder.cutoff", enc.cutoff_hz, "Hz", "Encoder first-order low-pass cut-off");
+    let encoder_bits = b.integer(
+        Var::integer_parameter("encoder.bits", enc.bits as i32)
+            .description("Motor encoder resolution in bits over 2π"),
+    );
+    let encoder_noise_lsb = real_p(
+        &mut b,
+        "encoder.noise_lsb",
+        enc.noise_lsb,
+        "1",
+        "Encoder noise standard deviation in LSB",
+    );
+    let encoder_cutoff = real_p(
+        &mut b,
+        "encoder.cutoff",
+        enc.cutoff_hz,
+        "Hz",
+        "Encoder first-order low-pass cut-off",
+    );
     let encoder_noise = bool_p(&mut b, "encoder.noise", enc.noise, "Encoder noise on");
     let encoder_filter = bool_p(&mut b, "encoder.filter", enc.filter, "Encoder low-pass on");
-    let encoder_quantization = bool_p(&mut b, "encoder.quantization", enc.quantization, "Encoder quantisation on");
-    let encoder_saturation = bool_p(&mut b, "encoder.saturation", enc.saturation, "Encoder saturation to ±π on");
-    let torque_sigma = real_p(&mut b, "torque_sensor.sigma", tq.sigma, "N.m", "Joint torque sensor noise standard deviation");
-    let torque_noise = bool_p(&mut b, "torque_sensor.noise", tq.noise, "Joint torque sensor noise on");
+    let encoder_quantization = bool_p(
+        &mut b,
+        "encoder.quantization",
+        enc.quantization,
+        "Encoder quantisation on",
+    );
+    let encoder_saturation = bool_p(
+        &mut b,
+        "encoder.saturation",
+        enc.saturation,
+        "Encoder saturation to ±π on",
+    );
+    let torque_sigma = real_p(
+        &mut b,
+        "torque_sensor.sigma",
+        tq.sigma,
+        "N.m",
+        "Joint torque sensor noise standard deviation",
+    );
+    let torque_noise = bool_p(
+        &mut b,
+        "torque_sensor.noise",
+        tq.noise,
+        "Joint torque sensor noise on",
+    );
 
-    let nominal = poses(&mut b, "acc_nominal", &acc.nominal_poses, "Nominal mounting");
+    let nominal = poses(
+        &mut b,
+        "acc_nominal",
+        &acc.nominal_poses,
+        "Nominal mounting",
+    );
     let true_pose = poses(&mut b, "acc_true", &acc.true_poses, "True mounting");
-    let acc_zero_g = real_p(&mut b, "acc.zero_g_voltage", acc.zero_g_voltage, "V", "ADXL326 0 g output level");
-    let acc_sensitivity = real_q(&mut b, "acc.sensitivity", acc.sensitivity, "ADXL326 sensitivity in V/g");
-    let acc_tempco = real_p(&mut b, "acc.sensitivity_tempco", acc.sensitivity_tempco, "1", "Sensitivity temperature coefficient per °C (1e-4 = 0.01 %/°C)");
-    let acc_offset_drift = real_q(&mut b, "acc.offset_drift", offset_drift, "0 g offset drift magnitude in g per °C (1e-3 = 1 mg/°C), signs per axis drawn from the seed");
-    let acc_bias_max = real_q(&mut b, "acc.bias_max", bias_max, "Bound of the constant 25 °C bias in g, values per axis drawn uniformly from the seed");
+    let acc_zero_g = real_p(
+        &mut b,
+        "acc.zero_g_voltage",
+        acc.zero_g_voltage,
+        "V",
+        "ADXL326 0 g output level",
+    );
+    let acc_sensitivity = real_q(
+        &mut b,
+        "acc.sensitivity",
+        acc.sensitivity,
+        "ADXL326 sensitivity in V/g",
+    );
+    let acc_tempco = real_p(
+        &mut b,
+        "acc.sensitivity_tempco",
+        acc.sensitivity_tempco,
+        "1",
+        "Sensitivity temperature coefficient per °C (1e-4 = 0.01 %/°C)",
+    );
+    let acc_offset_drift = real_q(
+        &mut b,
+        "acc.offset_drift",
+        offset_drift,
+        "0 g offset drift magnitude in g per °C (1e-3 = 1 mg/°C), signs per axis drawn from the seed",
+    );
+    let acc_bias_max = real_q(
+        &mut b,
+        "acc.bias_max",
+        bias_max,
+        "Bound of the constant 25 °C bias in g, values per axis drawn uniformly from the seed",
+    );
     let acc_noise_density = b.reals(3, |i| {
-        Var::real_parameter(format!("acc.noise_density.{}", AXES[i - 1]), acc.noise_density[i - 1])
-            .description(format!("Noise density of the {} axis in g/√Hz", AXES[i - 1]))
+        Var::real_parameter(
+            format!("acc.noise_density.{}", AXES[i - 1]),
+            acc.noise_density[i - 1],
+        )
+        .description(format!(
+            "Noise density of the {} axis in g/√Hz",
+            AXES[i - 1]
+        ))
     });
-    let acc_cutoff = real_p(&mut b, "acc.cutoff", acc.cutoff_hz, "Hz", "Second-order low-pass cut-off of the accelerometer");
+    let acc_cutoff = real_p(
+        &mut b,
+        "acc.cutoff",
+        acc.cutoff_hz,
+        "Hz",
+        "Second-order low-pass cut-off of the accelerometer",
+    );
     let acc_range = real_q(&mut b, "acc.range", acc.range_g, "Measurement range ± in g");
-    let acc_noise = bool_p(&mut b, "acc.noise", acc.noise, "Accelerometer white noise on");
-    let acc_filter = bool_p(&mut b, "acc.filter", acc.filter, "Accelerometer low-pass on");
-    let acc_temperature_effects = bool_p(&mut b, "acc.temperature_effects", acc.temperature_effects, "Accelerometer temperature effects (sensitivity change, offset drift) on");
-    let acc_bias = bool_p(&mut b, "acc.bias", acc.bias_enabled, "Accelerometer constant bias on");
-    let acc_saturation = bool_p(&mut b, "acc.saturation", acc.saturation, "Accelerometer saturation to the range on");
-    let temperature_varying = bool_p(&mut b, "temperature.varying", temp.varying, "Sensor temperature varies as mean + amplitude·sin(ω t) (paper eq. 11); held at the mean when false");
-    let temperature_mean = real_p(&mut b, "temperature.mean", temp.mean, "degC", "Mean sensor temperature");
-    let temperature_amplitude = real_p(&mut b, "temperature.amplitude", temp.amplitude, "K", "Amplitude of the temperature cycle");
-    let temperature_frequency = real_p(&mut b, "temperature.angular_frequency", temp.angular_frequency, "rad/s", "Angular frequency ω of the temperature cycle");
+    let acc_noise = bool_p(
+        &mut b,
+        "acc.noise",
+        acc.noise,
+        "Accelerometer white noise on",
+    );
+    let acc_filter = bool_p(
+        &mut b,
+        "acc.filter",
+        acc.filter,
+        "Accelerometer low-pass on",
+    );
+    let acc_temperature_effects = bool_p(
+        &mut b,
+        "acc.temperature_effects",
+        acc.temperature_effects,
+        "Accelerometer temperature effects (sensitivity change, offset drift) on",
+    );
+    let acc_bias = bool_p(
+        &mut b,
+        "acc.bias",
+        acc.bias_enabled,
+        "Accelerometer constant bias on",
+    );
+    let acc_saturation = bool_p(
+        &mut b,
+        "acc.saturation",
+        acc.saturation,
+        "Accelerometer saturation to the range on",
+    );
+    let temperature_varying = bool_p(
+        &mut b,
+        "temperature.varying",
+        temp.varying,
+        "Sensor temperature varies as mean + amplitude·sin(ω t) (paper eq. 11); held at the mean when false",
+    );
+    let temperature_mean = real_p(
+        &mut b,
+        "temperature.mean",
+        temp.mean,
+        "degC",
+        "Mean sensor temperature",
+    );
+    let temperature_amplitude = real_p(
+        &mut b,
+        "temperature.amplitude",
+        temp.amplitude,
+        "K",
+        "Amplitude of the temperature cycle",
+    );
+    let temperature_frequency = real_p(
+        &mut b,
+        "temperature.angular_frequency",
+        temp.angular_frequency,
+        "rad/s",
+        "Angular frequency ω of the temperature cycle",
+    );
 
     let true_bias = AXES.map(|ax| {
         b.reals(N, |i| {
@@ -264,12 +494,40 @@ fn build() -> (Interface, Vars) {
         })
     };
     let q_d = input(&mut b, "q_d", &c.initial_q, "rad", "Desired link position");
-    let qd_d = input(&mut b, "qd_d", &[0.0; N], "rad/s", "Desired link velocity (controller feed-forward)");
-    let qdd_d = input(&mut b, "qdd_d", &[0.0; N], "rad/s2", "Desired link acceleration (controller feed-forward)");
-    let tau_ext = input(&mut b, "tau_ext", &[0.0; N], "N.m", "External joint torque on the link side");
+    let qd_d = input(
+        &mut b,
+        "qd_d",
+        &[0.0; N],
+        "rad/s",
+        "Desired link velocity (controller feed-forward)",
+    );
+    let qdd_d = input(
+        &mut b,
+        "qdd_d",
+        &[0.0; N],
+        "rad/s2",
+        "Desired link acceleration (controller feed-forward)",
+    );
+    let tau_ext = input(
+        &mut b,
+        "tau_ext",
+        &[0.0; N],
+        "N.m",
+        "External joint torque on the link side",
+    );
 
-    let q_meas = outputs(&mut b, "q_meas", "rad", "Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9)");
-    let theta_meas = outputs(&mut b, "theta_meas", "rad", "Measured motor position (encoder)");
+    let q_meas = outputs(
+        &mut b,
+        "q_meas",
+        "rad",
+        "Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9)",
+    );
+    let theta_meas = outputs(
+        &mut b,
+        "theta_meas",
+        "rad",
+        "Measured motor position (encoder)",
+    );
     let tau_j_meas = outputs(&mut b, "tau_J_meas", "N.m", "Measured joint torque");
     let acc_out = AXES.map(|ax| {
         b.reals(N, |i| {
@@ -281,7 +539,12 @@ fn build() -> (Interface, Vars) {
     });
     let q = outputs(&mut b, "q", "rad", "True link position (for scoring)");
     let qd = outputs(&mut b, "qd", "rad/s", "True link velocity (for scoring)");
-    let qdd = outputs(&mut b, "qdd", "rad/s2", "True link acceleration (for scoring)");
+    let qdd = outputs(
+        &mut b,
+        "qdd",
+        "rad/s2",
+        "True link acceleration (for scoring)",
+    );
     let temperature = b.real(
         Var::real_output("temperature")
             .unit("degC")

@@ -38,7 +38,9 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<TrajectoryConfig, ModelE
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
         return serde_json::from_str(json).map_err(|e| {
-            ModelError::error(format!("parameter `config_json` is not a valid trajectory configuration: {e}"))
+            ModelError::error(format!(
+                "parameter `config_json` is not a valid trajectory configuration: {e}"
+            ))
         });
     }
     let home: [f64; trajectory::N] = values.get_block(h.home);
@@ -47,7 +49,10 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<TrajectoryConfig, ModelE
         "multisine" => TrajectoryConfig::MultiSine(MultiSineConfig {
             home,
             seed: values.get_integer(h.seed) as u32 as u64,
-            sines_per_joint: count("multisine.sines_per_joint", values.get_integer(h.sines_per_joint))?,
+            sines_per_joint: count(
+                "multisine.sines_per_joint",
+                values.get_integer(h.sines_per_joint),
+            )?,
             f_min_hz: values.get(h.f_min),
             f_max_hz: values.get(h.f_max),
             margin: values.get(h.margin),
@@ -105,7 +110,12 @@ impl Model for JointTrajectory {
         Ok(Self::default())
     }
 
-    fn initialize(&mut self, values: &mut Values, start_time: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+    fn initialize(
+        &mut self,
+        values: &mut Values,
+        start_time: f64,
+        _log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
         let h = &table().1;
         let config = config_from(values, h)?;
         let tr = Trajectory::new(config).map_err(|e| ModelError::error(e.to_string()))?;
@@ -114,7 +124,13 @@ impl Model for JointTrajectory {
         self.write(values, start_time)
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, _log: &mut dyn Log) -> Result<StepOutcome, ModelError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _log: &mut dyn Log,
+    ) -> Result<StepOutcome, ModelError> {
         self.write(values, t + h)?;
         Ok(StepOutcome::Completed)
     }
@@ -129,7 +145,8 @@ mod tests {
 
     #[test]
     fn model_description_is_fresh() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription/JointTrajectory.xml");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../modelDescription/JointTrajectory.xml");
         if let Err(e) = fmi2::check_model_description(&table().0, &path) {
             panic!("{e}");
         }
@@ -142,7 +159,10 @@ mod tests {
         let mut m = JointTrajectory::instantiate(&Context::default()).unwrap();
         m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         m.do_step(&mut values, 0.0, 1.5, &mut fmi2::NoLog).unwrap();
-        let direct = Trajectory::new(TrajectoryConfig::default()).unwrap().sample(1.5).unwrap();
+        let direct = Trajectory::new(TrajectoryConfig::default())
+            .unwrap()
+            .sample(1.5)
+            .unwrap();
         let q: [f64; 7] = values.get_block(h.q_d);
         assert_eq!(q, direct.q);
     }
@@ -153,11 +173,15 @@ mod tests {
         let mut values = i.start_values().clone();
         values.set_string(h.mode, "zigzag");
         let mut m = JointTrajectory::default();
-        let e = m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap_err();
+        let e = m
+            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
         assert!(e.message.contains("`mode`"), "{}", e.message);
         let mut values = i.start_values().clone();
         values.set(h.f_max, -1.0);
-        let e = m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap_err();
+        let e = m
+            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
         assert!(e.message.contains("f_max"), "{}", e.message);
     }
 
@@ -170,7 +194,8 @@ mod tests {
         m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         let d = values.get(h.duration);
         assert!(d > 0.0);
-        m.do_step(&mut values, 0.0, d / 14.0, &mut fmi2::NoLog).unwrap();
+        m.do_step(&mut values, 0.0, d / 14.0, &mut fmi2::NoLog)
+            .unwrap();
         assert_eq!(values.get_integer(h.excited_joint), 1);
     }
 }

@@ -1,7 +1,7 @@
 //! The variables table of `JointTrajectory`: declared once; the XML, the GUID and every
 //! value-reference check come from here.
 
-use fmi2::{Interface, InterfaceBuilder, IntegerVar, RealBlock, RealVar, StringVar, Var};
+use fmi2::{IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var};
 use std::sync::OnceLock;
 use trajectory::{CalibrationConfig, HOME, MultiSineConfig, N};
 
@@ -97,14 +97,15 @@ fn build() -> (Interface, Vars) {
         Var::integer_parameter("seed", ms.seed as i32)
             .description("Seed of the multi-sine frequencies, phases and amplitudes"),
     );
-    let config_json = b.string(
-        Var::string_parameter("config_json", "")
-            .description("Complete trajectory configuration as JSON; replaces every other parameter when not empty"),
-    );
+    let config_json = b.string(Var::string_parameter("config_json", "").description(
+        "Complete trajectory configuration as JSON; replaces every other parameter when not empty",
+    ));
     let home = b.reals(N, |i| {
         Var::real_parameter(format!("home[{i}]"), HOME[i - 1])
             .unit("rad")
-            .description(format!("Rest posture of joint {i} (centre of the excitation)"))
+            .description(format!(
+                "Rest posture of joint {i} (centre of the excitation)"
+            ))
     });
     let f_min = b.real(
         Var::real_parameter("multisine.f_min", ms.f_min_hz)
