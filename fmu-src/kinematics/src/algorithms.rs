@@ -6,7 +6,7 @@
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
 use crate::spatial::{
-    cross_force, cross_motion, force_to_parent, inertia_to_parent, join, motion_to_child, skew,
+    cross_force, cross_motion, force_to_parent, inertia_to_parent, join, motion_to_child,
     spatial_inertia,
 };
 use crate::{Chain, SensorPose, Workspace};
@@ -267,38 +267,33 @@ pub fn mass_matrix<const N: usize>(
     q: &SVector<f64, N>,
 ) -> SMatrix<f64, N, N> {
     forward_pass(chain, ws, Level::Position, q, q, q);
-    // Composite rigid bodies kept as (m, h = m c, I_O about the frame origin): a set of rigid
-    // bodies is a rigid body, and this form moves to the parent frame far more cheaply than a
-    // general 6×6 inertia.
-    for (i, body) in chain.links.iter().enumerate() {
-        let h = body.mass * body.com;
-        let cx = skew(&body.com);
-        ws.composite[i] = (body.mass, h, body.inertia_com - body.mass * cx * cx);
+    // Everything in the base frame, spatial vectors at the base origin. A set of rigid bodies
+    // is a rigid body, so the composite inertia of links i..N is the suffix sum of
+    // (m, h = m c, I_O about the base origin). Joint i's motion subspace is S_i = [z_i; p_i × z_i]
+    // and H_ij = S_jᵀ I^c_i S_i for j ≤ i.
+    let (mut mass, mut h, mut inertia_o) = (0.0, Vector3::zeros(), Matrix3::zeros());
+    for i in (0..N).rev() {
+        let link = &ws.links[i];
+        let body = &chain.links[i];
+        let r = link.rotation_to_base.matrix();
+        let c = link.position + r * body.com;
+        // I_O = R I_c Rᵀ − m [c]×², with [c]×² = c cᵀ − |c|² 1.
+        let cc = c * c.transpose() - Matrix3::from_diagonal_element(c.norm_squared());
+        inertia_o += r * body.inertia_com * r.transpose() - body.mass * cc;
+        mass += body.mass;
+        h += body.mass * c;
+        let z: Vector3<f64> = r.column(2).into_owned();
+        let v = link.position.cross(&z);
+        // F_i = I^c_i S_i = [I_O z + h × v; z × h + m v].
+        ws.v[i] = join(&z, &v);
+        ws.c[i] = join(&(inertia_o * z + h.cross(&v)), &(z.cross(&h) + mass * v));
     }
     let mut m = SMatrix::<f64, N, N>::zeros();
-    for i in (0..N).rev() {
-        // Composite inertia of links i..N is complete here (children were added before).
-        // F = I^c_i S_i with S = [0, 0, 1, 0, 0, 0]ᵀ: [I_O e_z; e_z × h].
-        let (mass, h, inertia_o) = ws.composite[i];
-        let mut f = join(&inertia_o.column(2).into_owned(), &Z.cross(&h));
-        m[(i, i)] = f[2];
-        for j in (1..=i).rev() {
-            let e: Matrix3<f64> = ws.parent_rotation[j].matrix().transpose();
-            f = force_to_parent(&e, &ws.origin[j], &f);
-            m[(i, j - 1)] = f[2];
-            m[(j - 1, i)] = f[2];
-        }
-        if i > 0 {
-            // Into frame i−1: h' = R h + m p, I' = R I_O Rᵀ − ([Rh]×[p]× + [p]×[Rh]×) − m [p]×².
-            let r = ws.parent_rotation[i].matrix();
-            let p = ws.origin[i];
-            let h_r = r * h;
-            let (px, hx) = (skew(&p), skew(&h_r));
-            let inertia = r * inertia_o * r.transpose() - (hx * px + px * hx) - mass * px * px;
-            let parent = &mut ws.composite[i - 1];
-            parent.0 += mass;
-            parent.1 += h_r + mass * p;
-            parent.2 += inertia;
+    for i in 0..N {
+        for j in 0..=i {
+            let h_ij = ws.v[j].dot(&ws.c[i]);
+            m[(i, j)] = h_ij;
+            m[(j, i)] = h_ij;
         }
     }
     m

@@ -1,6 +1,6 @@
 //! Preallocated per-link storage shared by all algorithms.
 
-use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
 
 use crate::DhJoint;
 
@@ -51,10 +51,9 @@ pub struct Workspace<const N: usize> {
     pub(crate) origin: [Vector3<f64>; N],
     /// `^{i−1}R_i` of the last evaluated configuration.
     pub(crate) parent_rotation: [Rotation3<f64>; N],
-    /// Spatial quantities (angular part first): velocity-product acceleration `c_i`.
+    /// Spatial quantities (angular part first): velocity-product acceleration `c_i` (ABA),
+    /// `F_i = I^c_i S_i` (CRBA).
     pub(crate) c: [Vector6<f64>; N],
-    /// Composite rigid-body inertias (CRBA): mass, first moment `m c`, inertia about the origin.
-    pub(crate) composite: [(f64, Vector3<f64>, Matrix3<f64>); N],
     /// Articulated-body inertias `I^A_i`.
     pub(crate) inertia_a: [Matrix6<f64>; N],
     /// Articulated bias forces `p^A_i`.
@@ -65,7 +64,7 @@ pub struct Workspace<const N: usize> {
     pub(crate) d: [f64; N],
     /// `u_i = τ_i − S_iᵀ p^A_i`.
     pub(crate) u: [f64; N],
-    /// Spatial velocities `v_i`.
+    /// Spatial velocities `v_i` (ABA), motion subspaces `S_i` in the base frame (CRBA).
     pub(crate) v: [Vector6<f64>; N],
 }
 
@@ -84,7 +83,6 @@ impl<const N: usize> Workspace<N> {
             origin: [Vector3::zeros(); N],
             parent_rotation: [Rotation3::identity(); N],
             c: [Vector6::zeros(); N],
-            composite: [(0.0, Vector3::zeros(), Matrix3::zeros()); N],
             inertia_a: [Matrix6::zeros(); N],
             bias_a: [Vector6::zeros(); N],
             u_vec: [Vector6::zeros(); N],
