@@ -88,7 +88,7 @@ impl BackwardDifference {
 pub struct Butterworth2 {
     /// Cut-off \[Hz\].
     fc: f64,
-    /// Step the coefficients belong to (NaN before the first use).
+    /// Step the coefficients belong to (0 before the first use).
     h: f64,
     /// `[b0, b1, b2, a1, a2]` with `a0 = 1`.
     c: [f64; 5],
@@ -120,7 +120,7 @@ impl Butterworth2 {
     pub fn new(fc: f64) -> Self {
         Self {
             fc,
-            h: f64::NAN,
+            h: 0.0,
             c: [0.0; 5],
             z: [0.0; 2],
         }
@@ -136,7 +136,7 @@ impl Butterworth2 {
 
     /// Set the state to the steady state of a constant input `x0` (unit DC gain).
     pub fn reset_to(&mut self, x0: f64) {
-        let [b0, _, b2, _, a2] = if self.h.is_nan() {
+        let [b0, _, b2, _, a2] = if self.h <= 0.0 {
             // Any valid design has unit DC gain; use a nominal one until the step is known.
             butterworth2_coefficients(self.fc, 1e-3)
         } else {

@@ -49,7 +49,7 @@ pub fn process_noise<const N: usize>(h: f64, s: f64) -> SMatrix<f64, N, N> {
 /// communication step changes, never per step for a constant step.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DiscreteModel<const N: usize> {
-    /// Step length the matrices belong to \[s\] (NaN before the first use).
+    /// Step length the matrices belong to \[s\] (0 before the first use: no valid step is 0).
     h: f64,
     /// Noise density `S` the matrices were computed for.
     s: f64,
@@ -64,7 +64,7 @@ impl<const N: usize> DiscreteModel<N> {
     #[must_use]
     pub fn new(s: f64) -> Self {
         Self {
-            h: f64::NAN,
+            h: 0.0,
             s,
             f: SMatrix::identity(),
             q: SMatrix::zeros(),

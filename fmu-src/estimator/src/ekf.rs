@@ -42,7 +42,7 @@ use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
-use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
+use crate::kalman::{UpdateError, UpdateOutcome, joseph_update, symmetrise};
 use kinematics::{DhJoint, SensorPose};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -386,6 +386,7 @@ impl<const NX: usize> JointEkf<NX> {
         for k in 4..NX {
             self.p[(k, k)] += qb;
         }
+        symmetrise(&mut self.p);
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), Joseph form.

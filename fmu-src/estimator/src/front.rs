@@ -194,7 +194,7 @@ struct GainCache {
 impl Default for GainCache {
     fn default() -> Self {
         Self {
-            h: f64::NAN,
+            h: 0.0,
             gv: 0.0,
             ga: 0.0,
         }
