@@ -1,1 +1,180 @@
-fn main() {}
+//! Harness overhead per communication step per FMU instance (target ≤ 2 µs).
+//!
+//! - `in_process/N`: a chain of N trivial in-process slaves (`u → y = u`, one Real in and one
+//!   out each): what the master itself costs (gather inputs, set, doStep, get, dispatch).
+//! - `c_fmu/N`: a chain of N instances of the C test FMU (tests/fixtures/c-fmu) through the
+//!   FFI layer: master + wrapper + the FMU's own (tiny) work.
+//! - `record`: one step plus recording a row of 2N columns.
+//!
+//! Criterion reports the time per `Master::step`; divide by N for the per-instance figure.
+#![allow(missing_docs)]
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use harness::model_description::{Causality, ScalarVariable, VarType, Variability};
+use harness::{
+    Component, Connection, Master, MasterConfig, Order, Slave, SlaveError, StepSchedule,
+};
+
+/// y = u, passed through at doStep.
+struct Pass {
+    name: String,
+    vars: Vec<ScalarVariable>,
+    u: f64,
+    y: f64,
+}
+
+impl Pass {
+    fn new(name: String) -> Self {
+        let v = |n: &str, vr, c| ScalarVariable {
+            name: n.into(),
+            value_reference: vr,
+            description: None,
+            causality: c,
+            variability: Variability::Continuous,
+            initial: None,
+            var_type: VarType::Real,
+            start: None,
+            unit: None,
+            declared_type: None,
+        };
+        Self {
+            name,
+            vars: vec![v("u", 0, Causality::Input), v("y", 1, Causality::Output)],
+            u: 0.0,
+            y: 0.0,
+        }
+    }
+}
+
+impl Slave for Pass {
+    fn instance_name(&self) -> &str {
+        &self.name
+    }
+    fn variables(&self) -> &[ScalarVariable] {
+        &self.vars
+    }
+    fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn set_real(&mut self, _: &[u32], v: &[f64]) -> Result<(), SlaveError> {
+        self.u = v[0];
+        Ok(())
+    }
+    fn get_real(&mut self, _: &[u32], v: &mut [f64]) -> Result<(), SlaveError> {
+        v[0] = self.y;
+        Ok(())
+    }
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), SlaveError> {
+        self.y = self.u + 1.0;
+        Ok(())
+    }
+    fn terminate(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+}
+
+fn chain(components: Vec<Component>, record: &[&str]) -> Master {
+    let names: Vec<String> = components
+        .iter()
+        .map(|c| c.slave.instance_name().to_owned())
+        .collect();
+    let connections: Vec<Connection> = names
+        .windows(2)
+        .map(|w| Connection {
+            from_instance: w[0].clone(),
+            from_variable: "y".into(),
+            to_instance: w[1].clone(),
+            to_variable: "u".into(),
+        })
+        .collect();
+    let config = MasterConfig {
+        start_time: 0.0,
+        stop_time: 1e9,
+        schedule: StepSchedule::Fixed(1e-3),
+        order: Order::GaussSeidel,
+        record: record.iter().map(|s| s.to_string()).collect(),
+        progress: false,
+    };
+    let mut m = Master::new(components, &connections, config).expect("valid chain");
+    let mut r = m.new_results();
+    m.initialize(&mut r).expect("initialize");
+    m
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("step");
+    for n in [1usize, 6] {
+        g.throughput(Throughput::Elements(n as u64));
+        let comps = (0..n)
+            .map(|i| Component {
+                slave: Box::new(Pass::new(format!("p{i}"))),
+                parameters: vec![],
+            })
+            .collect();
+        let mut m = chain(comps, &["-"]);
+        let mut t = 0.0;
+        g.bench_with_input(BenchmarkId::new("in_process", n), &n, |b, _| {
+            b.iter(|| {
+                m.step(t, 1e-3).expect("step");
+                t += 1e-3;
+            })
+        });
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let fmu_path = common::build_c_fmu(dir.path(), &[], |x| x);
+    let fmu = harness::fmi::Fmu::from_file(&fmu_path).expect("load C FMU");
+    for n in [1usize, 6] {
+        g.throughput(Throughput::Elements(n as u64));
+        let comps = (0..n)
+            .map(|i| Component {
+                slave: Box::new(
+                    fmu.instantiate(&format!("c{i}"), false, false)
+                        .expect("instantiate"),
+                ),
+                parameters: vec![],
+            })
+            .collect();
+        let mut m = chain(comps, &["-"]);
+        let mut k = 0u64;
+        g.bench_with_input(BenchmarkId::new("c_fmu", n), &n, |b, _| {
+            b.iter(|| {
+                // The C FMU checks t against its own clock: keep t = k·h.
+                m.step(k as f64 * 1e-3, 1e-3).expect("step");
+                k += 1;
+            })
+        });
+    }
+    {
+        let n = 6;
+        let comps = (0..n)
+            .map(|i| Component {
+                slave: Box::new(Pass::new(format!("p{i}"))),
+                parameters: vec![],
+            })
+            .collect();
+        let mut m = chain(comps, &["*"]);
+        let mut r = m.new_results();
+        let mut t = 0.0;
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_function("in_process_record/6", |b| {
+            b.iter(|| {
+                m.step(t, 1e-3).expect("step");
+                t += 1e-3;
+                m.record(t, &mut r);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -60,6 +60,9 @@ pub const TRAJECTORY_INSTANCE: &str = "trajectory";
 /// Instance name of the plant in the default system.
 pub const PLANT_INSTANCE: &str = "plant";
 
+/// The SSP component type of an FMU.
+const FMU_TYPE: &str = "application/x-fmu-sharedlibrary";
+
 /// Why packing failed.
 #[derive(Debug, thiserror::Error)]
 pub enum PackError {
@@ -376,7 +379,7 @@ pub fn default_ssd(
         SspComponent {
             name: TRAJECTORY_INSTANCE.into(),
             source: format!("resources/{}.fmu", TRAJECTORY.model_identifier),
-            component_type: None,
+            component_type: Some(FMU_TYPE.into()),
             connectors: Vec::new(),
             parameters: [
                 param(
@@ -399,7 +402,7 @@ pub fn default_ssd(
         SspComponent {
             name: PLANT_INSTANCE.into(),
             source: format!("resources/{}.fmu", PLANT.model_identifier),
-            component_type: None,
+            component_type: Some(FMU_TYPE.into()),
             connectors: Vec::new(),
             parameters: [
                 param(plant, PLANT_INSTANCE, "seed", ParameterValue::Integer(1)),
@@ -419,7 +422,7 @@ pub fn default_ssd(
         components.push(SspComponent {
             name: est.into(),
             source: format!("resources/{}.fmu", ESTIMATOR.model_identifier),
-            component_type: None,
+            component_type: Some(FMU_TYPE.into()),
             connectors: Vec::new(),
             parameters: param(
                 estimator,

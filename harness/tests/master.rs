@@ -1,5 +1,7 @@
 //! The master loop against in-process slaves (no FFI).
 
+#![allow(clippy::unwrap_used)] // tests may unwrap (house rule); helpers outside #[test] fns too
+
 mod common;
 
 use common::{CallLog, FirstOrder, Ramp};
@@ -11,7 +13,10 @@ use harness::{
 };
 
 fn comp(s: impl harness::Slave + Send + 'static) -> Component {
-    Component { slave: Box::new(s), parameters: Vec::new() }
+    Component {
+        slave: Box::new(s),
+        parameters: Vec::new(),
+    }
 }
 
 fn conn(a: &str, av: &str, b: &str, bv: &str) -> Connection {
@@ -54,7 +59,10 @@ fn gauss_seidel_hands_the_new_output_jacobi_the_previous_one() {
         let t = r.time();
         let u = r.column("dst.u").unwrap();
         let y_src = r.column("src.y").unwrap();
-        assert_eq!(u[0], 0.0, "initialization propagates the producer's start output");
+        assert_eq!(
+            u[0], 0.0,
+            "initialization propagates the producer's start output"
+        );
         for k in 1..t.len() {
             // The ramp's output is its own end-of-step time: y(t_k) = t_k.
             assert_eq!(y_src[k], t[k]);
@@ -76,7 +84,10 @@ fn constant_input_gives_the_closed_form_step_response() {
     for (order, schedule) in [
         (Order::GaussSeidel, StepSchedule::Fixed(1e-3)),
         (Order::Jacobi, StepSchedule::Fixed(1e-3)),
-        (Order::GaussSeidel, StepSchedule::Sizes(vec![0.013, 0.002, 0.05])),
+        (
+            Order::GaussSeidel,
+            StepSchedule::Sizes(vec![0.013, 0.002, 0.05]),
+        ),
     ] {
         let mut src = Ramp::new("src", 0.0);
         src.offset = 1.0;
@@ -104,7 +115,10 @@ fn communication_points_are_t0_plus_k_h_without_drift() {
     let mut m = Master::new(
         vec![comp(a)],
         &[],
-        MasterConfig { start_time: 0.5, ..cfg(10.5, StepSchedule::Fixed(0.1), Order::GaussSeidel, &[]) },
+        MasterConfig {
+            start_time: 0.5,
+            ..cfg(10.5, StepSchedule::Fixed(0.1), Order::GaussSeidel, &[])
+        },
     )
     .unwrap();
     let (r, s) = run(&mut m);
@@ -154,7 +168,12 @@ fn variable_schedules_from_a_list_and_a_function() {
     let mut m = Master::new(
         vec![comp(FirstOrder::new("a"))],
         &[],
-        cfg(1.0, StepSchedule::Sizes(vec![0.1, 0.2]), Order::GaussSeidel, &[]),
+        cfg(
+            1.0,
+            StepSchedule::Sizes(vec![0.1, 0.2]),
+            Order::GaussSeidel,
+            &[],
+        ),
     )
     .unwrap();
     let (r, _) = run(&mut m);
@@ -198,7 +217,14 @@ fn producers_step_before_consumers_whatever_the_declaration_order() {
     let calls = log.lock().unwrap().clone();
     assert_eq!(
         calls,
-        ["a.doStep(0)", "b.doStep(0)", "c.doStep(0)", "a.doStep(0.1)", "b.doStep(0.1)", "c.doStep(0.1)"]
+        [
+            "a.doStep(0)",
+            "b.doStep(0)",
+            "c.doStep(0)",
+            "a.doStep(0.1)",
+            "b.doStep(0.1)",
+            "c.doStep(0.1)"
+        ]
     );
 }
 
@@ -236,7 +262,13 @@ fn a_failing_step_names_instance_call_status_and_time_and_keeps_the_rows() {
         harness::system::SystemError::Run { error, rows, .. } => {
             assert_eq!(rows, 6, "t = 0, 0.1, ..., 0.5 were recorded");
             match error {
-                MasterError::Slave { instance, call, status, time, message } => {
+                MasterError::Slave {
+                    instance,
+                    call,
+                    status,
+                    time,
+                    message,
+                } => {
                     assert_eq!(instance, "b");
                     assert_eq!(call, "fmi2DoStep");
                     assert_eq!(status, Status::Error);
@@ -266,9 +298,20 @@ fn record_patterns_select_columns_and_name_them() {
         )
         .unwrap()
     };
-    assert_eq!(build(&[]).column_names(), ["src.y", "b.y"], "default: every output");
-    assert_eq!(build(&["b.*"]).column_names(), ["b.u", "b.y", "b.y0", "b.fail_time"]);
-    assert_eq!(build(&["y"]).column_names(), ["src.y", "b.y"], "a bare name matches every instance");
+    assert_eq!(
+        build(&[]).column_names(),
+        ["src.y", "b.y"],
+        "default: every output"
+    );
+    assert_eq!(
+        build(&["b.*"]).column_names(),
+        ["b.u", "b.y", "b.y0", "b.fail_time"]
+    );
+    assert_eq!(
+        build(&["y"]).column_names(),
+        ["src.y", "b.y"],
+        "a bare name matches every instance"
+    );
     assert_eq!(build(&["*.y?"]).column_names(), ["b.y0"]);
     assert!(build(&["nothing*"]).column_names().is_empty());
     // One instance only: bare variable names.
@@ -303,27 +346,63 @@ fn parameters_are_applied_before_initialization() {
 
 #[test]
 fn inconsistent_systems_are_rejected_with_a_reason() {
-    let try_new = |conns: &[Connection], schedule: StepSchedule, params: Vec<(String, ParameterValue)>| {
-        let mut m = Master::new(
-            vec![
-                comp(Ramp::new("src", 1.0)),
-                Component { slave: Box::new(FirstOrder::new("b")), parameters: params },
-            ],
-            conns,
-            cfg(1.0, schedule, Order::GaussSeidel, &[]),
-        )?;
-        let mut r = m.new_results();
-        m.run(&mut r).map(drop)
-    };
+    let try_new =
+        |conns: &[Connection], schedule: StepSchedule, params: Vec<(String, ParameterValue)>| {
+            let mut m = Master::new(
+                vec![
+                    comp(Ramp::new("src", 1.0)),
+                    Component {
+                        slave: Box::new(FirstOrder::new("b")),
+                        parameters: params,
+                    },
+                ],
+                conns,
+                cfg(1.0, schedule, Order::GaussSeidel, &[]),
+            )?;
+            let mut r = m.new_results();
+            m.run(&mut r).map(drop)
+        };
     let msg = |r: Result<(), MasterError>| r.unwrap_err().to_string();
     let ok = StepSchedule::Fixed(0.1);
-    assert!(msg(try_new(&[conn("src", "nope", "b", "u")], StepSchedule::Fixed(0.1), vec![])).contains("\"nope\""));
-    assert!(msg(try_new(&[conn("zzz", "y", "b", "u")], StepSchedule::Fixed(0.1), vec![])).contains("\"zzz\""));
-    assert!(msg(try_new(&[conn("src", "y", "b", "y")], StepSchedule::Fixed(0.1), vec![])).contains("not an input"));
     assert!(
-        msg(try_new(&[conn("src", "y", "b", "u"), conn("src", "y", "b", "u")], StepSchedule::Fixed(0.1), vec![]))
-            .contains("already driven")
+        msg(try_new(
+            &[conn("src", "nope", "b", "u")],
+            StepSchedule::Fixed(0.1),
+            vec![]
+        ))
+        .contains("\"nope\"")
+    );
+    assert!(
+        msg(try_new(
+            &[conn("zzz", "y", "b", "u")],
+            StepSchedule::Fixed(0.1),
+            vec![]
+        ))
+        .contains("\"zzz\"")
+    );
+    assert!(
+        msg(try_new(
+            &[conn("src", "y", "b", "y")],
+            StepSchedule::Fixed(0.1),
+            vec![]
+        ))
+        .contains("not an input")
+    );
+    assert!(
+        msg(try_new(
+            &[conn("src", "y", "b", "u"), conn("src", "y", "b", "u")],
+            StepSchedule::Fixed(0.1),
+            vec![]
+        ))
+        .contains("already driven")
     );
     assert!(msg(try_new(&[], StepSchedule::Fixed(-0.1), vec![])).contains("> 0"));
-    assert!(msg(try_new(&[], ok, vec![("y0".into(), ParameterValue::String("x".into()))])).contains("y0"));
+    assert!(
+        msg(try_new(
+            &[],
+            ok,
+            vec![("y0".into(), ParameterValue::String("x".into()))]
+        ))
+        .contains("y0")
+    );
 }

@@ -1,5 +1,6 @@
 //! Shared test support: in-process slaves and the C test FMU (tests/fixtures/c-fmu).
 #![allow(dead_code)]
+#![allow(clippy::unwrap_used)] // test support may unwrap
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -14,7 +15,11 @@ pub fn fixture_dir() -> PathBuf {
 
 /// Compiles `first_order.c` with the system C compiler (`$CC` or `cc`) and zips it into
 /// `<dir>/FirstOrder.fmu`. `edit_xml` may alter the modelDescription.
-pub fn build_c_fmu(dir: &Path, cflags: &[&str], edit_xml: impl FnOnce(String) -> String) -> PathBuf {
+pub fn build_c_fmu(
+    dir: &Path,
+    cflags: &[&str],
+    edit_xml: impl FnOnce(String) -> String,
+) -> PathBuf {
     let so = dir.join("FirstOrder.so");
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let out = Command::new(&cc)
@@ -25,7 +30,11 @@ pub fn build_c_fmu(dir: &Path, cflags: &[&str], edit_xml: impl FnOnce(String) ->
         .arg("-lm")
         .output()
         .expect("a C compiler ($CC or cc) is needed for the C FMU tests");
-    assert!(out.status.success(), "cc failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "cc failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let xml = std::fs::read_to_string(fixture_dir().join("modelDescription.xml")).unwrap();
     let md = dir.join("modelDescription.xml");
     std::fs::write(&md, edit_xml(xml)).unwrap();
@@ -104,7 +113,12 @@ impl Slave for Ramp {
         for (r, x) in vr.iter().zip(v) {
             match r {
                 1 => self.offset = *x,
-                _ => return Err(SlaveError::local("fmi2SetReal", format!("vr {r} not settable"))),
+                _ => {
+                    return Err(SlaveError::local(
+                        "fmi2SetReal",
+                        format!("vr {r} not settable"),
+                    ));
+                }
             }
         }
         Ok(())
@@ -197,7 +211,12 @@ impl Slave for FirstOrder {
                 0 => self.u = *x,
                 2 => self.y0 = *x,
                 3 => self.fail_time = *x,
-                _ => return Err(SlaveError::local("fmi2SetReal", format!("vr {r} not settable"))),
+                _ => {
+                    return Err(SlaveError::local(
+                        "fmi2SetReal",
+                        format!("vr {r} not settable"),
+                    ));
+                }
             }
         }
         Ok(())
