@@ -85,14 +85,28 @@ fn bench_dynamics(c: &mut Criterion) {
     group.finish();
 }
 
-/// Best of 7 batches, µs per call.
-fn best_us(arm: &Arm, calls: u32) -> f64 {
-    let mut ws = Workspace::new();
-    let (q, qd, _, tau) = state();
+/// Best of 7 batches of `calls` calls, µs per call (robust against a busy machine).
+fn best_us(calls: u32, mut f: impl FnMut()) -> f64 {
     (0..7)
         .map(|_| {
             let start = Instant::now();
             for _ in 0..calls {
+                f();
+            }
+            start.elapsed().as_secs_f64() / f64::from(calls) * 1e6
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Our best-of-batches times for (aba, rnea, crba, fk_acc), µs.
+fn ours(arm: &Arm) -> [(&'static str, f64); 4] {
+    let mut ws = Workspace::new();
+    let (q, qd, qdd, tau) = state();
+    let n = 200_000;
+    [
+        (
+            "aba",
+            best_us(n, || {
                 black_box(aba(
                     arm,
                     &mut ws,
@@ -101,10 +115,34 @@ fn best_us(arm: &Arm, calls: u32) -> f64 {
                     black_box(&tau),
                     false,
                 ));
-            }
-            start.elapsed().as_secs_f64() / f64::from(calls) * 1e6
-        })
-        .fold(f64::INFINITY, f64::min)
+            }),
+        ),
+        (
+            "rnea",
+            best_us(n, || {
+                black_box(rnea(
+                    arm,
+                    &mut ws,
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&qdd),
+                ));
+            }),
+        ),
+        (
+            "crba",
+            best_us(n, || {
+                black_box(mass_matrix(arm, &mut ws, black_box(&q)));
+            }),
+        ),
+        (
+            "fk_acc",
+            best_us(n, || {
+                forward_kinematics(arm, &mut ws, black_box(&q), black_box(&qd), black_box(&qdd));
+                black_box(ws.link(6).accel);
+            }),
+        ),
+    ]
 }
 
 fn compare_with_pinocchio() {
@@ -148,19 +186,25 @@ fn compare_with_pinocchio() {
             .find(|(k, _)| *k == name)
             .and_then(|(_, v)| v.trim().parse::<f64>().ok())
     };
-    let ours = best_us(&arm, 200_000);
+    let ours = ours(&arm);
+    for (name, us) in ours {
+        if let Some(theirs) = field(name) {
+            println!("  {name:7} ours {us:.3} µs, Pinocchio (from Python) {theirs:.3} µs");
+        }
+    }
+    let ours_aba = ours[0].1;
     match (field("aba"), field("call_overhead")) {
         (Some(theirs), overhead) => {
             println!(
-                "ABA ours {ours:.3} µs, Pinocchio {theirs:.3} µs, ratio {:.2}",
-                theirs / ours
+                "ABA ours {ours_aba:.3} µs, Pinocchio {theirs:.3} µs, ratio {:.2}",
+                theirs / ours_aba
             );
             if let Some(o) = overhead {
                 println!(
                     "  (Pinocchio timed from Python; a trivial bound call costs {o:.3} µs, \
                      so Pinocchio minus that is {:.3} µs, ratio {:.2})",
                     theirs - o,
-                    (theirs - o) / ours
+                    (theirs - o) / ours_aba
                 );
             }
         }

@@ -191,6 +191,9 @@ pub fn rnea<const N: usize>(
 ///
 /// Afterwards the workspace holds the forward kinematics of `(q, q̇, q̈)` with the returned q̈,
 /// so [`specific_force`] can be read without another pass.
+///
+/// The chain should pass [`Chain::validate`]: with a massless link the result is not finite
+/// (no panic).
 pub fn aba<const N: usize>(
     chain: &Chain<N>,
     ws: &mut Workspace<N>,
