@@ -211,8 +211,8 @@ pub fn write_plots(
         .filter(|e| results.column_index(&format!("{e}.qd_hat[1]")).is_some())
         .collect();
     for (q, est_suffix, sym, unit) in [
-        ("qd", "qd_hat", "q̇", "rad/s"),
-        ("qdd", "qdd_hat", "q̈", "rad/s²"),
+        ("qd", "qd_hat", "dq/dt", "rad/s"),
+        ("qdd", "qdd_hat", "d²q/dt²", "rad/s²"),
     ] {
         for i in 1..=JOINTS {
             let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
@@ -230,7 +230,7 @@ pub fn write_plots(
                     });
                 }
             }
-            let y_label = format!("{sym}{i} [{unit}]");
+            let y_label = format!("{sym} joint {i} [{unit}]");
             let panels = [
                 Panel {
                     title: format!("joint {i}: {sym} estimates vs truth"),

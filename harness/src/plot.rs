@@ -108,7 +108,14 @@ fn draw_panel(
         ));
     }
     let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in &panel.series {
+    // With a reference curve the axis follows it (estimates far off, such as a raw finite
+    // difference, are clipped rather than flattening everything else).
+    let scaled = if panel.first_is_reference {
+        &panel.series[..1.min(panel.series.len())]
+    } else {
+        &panel.series[..]
+    };
+    for s in scaled {
         for &v in s.values.get(lo..hi).unwrap_or(&[]) {
             if v.is_finite() {
                 ymin = ymin.min(v);
@@ -142,7 +149,11 @@ fn draw_panel(
         .axis_desc_style((FONT, 16))
         .draw()
         .map_err(|e| e.to_string())?;
-    for (i, s) in panel.series.iter().enumerate() {
+    // Draw back to front: in reverse order, so the first series (the reference, when there is
+    // one) ends up on top and the first-listed estimates over the later ones.
+    let draw_order = (0..panel.series.len()).rev();
+    for i in draw_order {
+        let s = &panel.series[i];
         let (color, stroke) = if panel.first_is_reference && i == 0 {
             (BLACK, 2)
         } else {
