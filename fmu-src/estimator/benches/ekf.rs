@@ -1,2 +1,120 @@
-//! Placeholder, replaced below.
-fn main() {}
+//! Time per step of the 7-joint EKF (target ≤ 1 µs) and of the other estimators, and — if
+//! `QDDOT_PYTHON` names a Python with filterpy — filterpy's EKF on the same 4-state problem,
+//! printed in the same run.
+//!
+//! `cargo bench -p estimator --bench ekf` (add `QDDOT_PYTHON=/tmp/venv-bench/bin/python`).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{BenchmarkId, Criterion};
+use estimator::{EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
+use kinematics::{Workspace, forward_kinematics, specific_force};
+use nalgebra::SVector;
+
+/// 2000 noise-free measurements of a multi-joint sine motion on the Table I arm.
+fn measurements() -> Vec<Measurement> {
+    let arm = kinematics::presets::table_one();
+    let poses = EstimatorConfig::default().sensor_poses;
+    let mut ws = Workspace::<7>::new();
+    (0..2000)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            let w: [f64; 7] = std::array::from_fn(|i| 2.0 + 0.7 * i as f64);
+            let q = SVector::<f64, 7>::from_fn(|i, _| 0.4 * (w[i] * t).sin());
+            let qd = SVector::<f64, 7>::from_fn(|i, _| 0.4 * w[i] * (w[i] * t).cos());
+            let qdd = SVector::<f64, 7>::from_fn(|i, _| -0.4 * w[i] * w[i] * (w[i] * t).sin());
+            forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
+            Measurement {
+                q_meas: q.into(),
+                acc: std::array::from_fn(|i| specific_force(&arm, &ws, i, &poses[i])),
+            }
+        })
+        .collect()
+}
+
+fn warmed(kind: EstimatorKind, bias_states: bool, data: &[Measurement]) -> JointStateEstimator {
+    let mut est = JointStateEstimator::new(EstimatorConfig {
+        bias_states,
+        ..EstimatorConfig::with_kind(kind)
+    })
+    .expect("valid config");
+    for m in data.iter().take(100) {
+        est.step(1e-3, m);
+    }
+    est
+}
+
+fn bench(c: &mut Criterion, data: &[Measurement]) {
+    let mut g = c.benchmark_group("step_7_joints");
+    for (name, kind, bias) in [
+        ("ekf", EstimatorKind::Ekf, true),
+        ("ekf_no_bias_states", EstimatorKind::Ekf, false),
+        ("kf", EstimatorKind::Kf, true),
+        ("ca_kf", EstimatorKind::CaKf, true),
+        ("fd", EstimatorKind::Fd, true),
+        ("fd_butterworth", EstimatorKind::FdButterworth, true),
+        ("savitzky_golay", EstimatorKind::SavitzkyGolay, true),
+        ("levant", EstimatorKind::Levant, true),
+    ] {
+        let mut est = warmed(kind, bias, data);
+        let mut k = 0usize;
+        g.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                k = (k + 1) % data.len();
+                black_box(est.step(1e-3, black_box(&data[k])).qdd[6])
+            });
+        });
+    }
+    g.finish();
+}
+
+/// Plain wall-clock mean over many steps, for the side-by-side line.
+fn mean_step_us(data: &[Measurement]) -> f64 {
+    let mut est = warmed(EstimatorKind::Ekf, true, data);
+    let n = 100_000;
+    let t0 = Instant::now();
+    for k in 0..n {
+        black_box(est.step(1e-3, black_box(&data[k % data.len()])));
+    }
+    t0.elapsed().as_secs_f64() * 1e6 / n as f64
+}
+
+fn main() {
+    let data = measurements();
+    if let Ok(n) = std::env::var("QDDOT_BENCH_ONLY_WALLCLOCK") {
+        // For `perf stat`: only the plain loop, n × 100k steps.
+        let reps: usize = n.parse().unwrap_or(1);
+        let us: f64 = (0..reps).map(|_| mean_step_us(&data)).sum::<f64>() / reps as f64;
+        println!("qddot EKF (7 joints): {us:.3} µs per step");
+        return;
+    }
+    let mut c = Criterion::default().configure_from_args();
+    bench(&mut c, &data);
+    c.final_summary();
+
+    let ours = mean_step_us(&data);
+    println!("qddot EKF (7 joints, 7 states each incl. bias): {ours:.3} µs per step");
+    match std::env::var("QDDOT_PYTHON") {
+        Ok(py) => {
+            let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/filterpy_ekf.py");
+            match std::process::Command::new(&py).arg(script).output() {
+                Ok(out) if out.status.success() => {
+                    print!("{}", String::from_utf8_lossy(&out.stdout));
+                }
+                Ok(out) => {
+                    println!(
+                        "filterpy comparison failed ({}): {}",
+                        out.status,
+                        String::from_utf8_lossy(&out.stderr)
+                    );
+                }
+                Err(e) => println!("filterpy comparison: cannot run {py}: {e}"),
+            }
+        }
+        Err(_) => println!(
+            "filterpy comparison skipped: set QDDOT_PYTHON to a python with filterpy \
+             (e.g. /tmp/venv-bench/bin/python)"
+        ),
+    }
+}

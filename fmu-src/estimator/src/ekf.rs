@@ -38,11 +38,11 @@
 //! `r_i = σ_a² + var(a_v) + |X_S|² var(ω̇_{i−1}) + 4 |ω_i|² |X_S|² var(ω_{i−1})`.
 //! For joint 1 the base message is exact and `r_1 = σ_a²`.
 
-use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3, Vector4};
+use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
-use crate::kalman::{UpdateError, UpdateOutcome, joseph_update, symmetrise};
+use crate::kalman::{UpdateError, UpdateOutcome, joseph_scalar_core, joseph_update};
 use kinematics::{DhJoint, SensorPose};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -145,10 +145,33 @@ pub struct LinkKinematics {
     pub accel: Vector3<f64>,
 }
 
-/// `^iR_{i−1}` applied to `v`: `Rz(θ)ᵀ Rx(α)ᵀ v`, given `(sin θ, cos θ)`.
+/// The incoming message with `Rx(α_{i−1})ᵀ` applied: the part of `^iR_{i−1} v` that does not
+/// depend on `q_i` (what is left is `Rz(θ_i)ᵀ`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Upstream {
+    /// `Rx(α)ᵀ ω_{i−1}`.
+    omega: Vector3<f64>,
+    /// `Rx(α)ᵀ ω̇_{i−1}`.
+    omega_dot: Vector3<f64>,
+    /// `Rx(α)ᵀ ^{i−1}a_v`.
+    a_v: Vector3<f64>,
+}
+
+impl Upstream {
+    /// Apply `Rx(α_{i−1})ᵀ` of link `geom` to the message.
+    #[must_use]
+    pub fn new(geom: &LinkGeometry, msg: &LinkMessage) -> Self {
+        Self {
+            omega: geom.rx_alpha_t * msg.omega,
+            omega_dot: geom.rx_alpha_t * msg.omega_dot,
+            a_v: geom.rx_alpha_t * msg.a_v,
+        }
+    }
+}
+
+/// `Rz(θ)ᵀ u` given `(sin θ, cos θ)`.
 #[inline]
-fn rotate_in(rx_alpha_t: &Matrix3<f64>, (s, c): (f64, f64), v: &Vector3<f64>) -> Vector3<f64> {
-    let u = rx_alpha_t * v;
+fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
 }
 
@@ -158,19 +181,65 @@ fn d_rotate(w: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(w.y, -w.x, 0.0)
 }
 
-/// Evaluate link i's kinematics and accelerometer model (eqs. 3, 3b, 3c, 8 without the bias).
+/// `(sin θ, cos θ)` from a cached anchor angle: within 0.01 rad of the anchor by the angle
+/// addition formula with 7th/8th-order Taylor series of `sin δ`, `cos δ` (truncation below
+/// 1e-20, i.e. exact to rounding), otherwise by `sin_cos` (which moves the anchor). The
+/// joint angles move by `h q̇` per step, so most evaluations skip `sin_cos`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AngleCache {
+    theta: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Default for AngleCache {
+    fn default() -> Self {
+        Self {
+            theta: 0.0,
+            sin: 0.0,
+            cos: 1.0,
+        }
+    }
+}
+
+impl AngleCache {
+    /// `(sin θ, cos θ)`.
+    #[inline]
+    pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
+        let d = theta - self.theta;
+        if d.abs() < 0.01 {
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+            let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+            (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
+        } else {
+            let (s, c) = theta.sin_cos();
+            if s.is_finite() {
+                *self = Self {
+                    theta,
+                    sin: s,
+                    cos: c,
+                };
+            }
+            (s, c)
+        }
+    }
+}
+
+/// Link i's kinematics and model reading (eqs. 3, 3b, 3c, 8 without the bias) from the
+/// upstream part and `(sin θ_i, cos θ_i)`.
 #[must_use]
-pub fn link_kinematics(
+#[inline]
+pub fn link_kinematics_at(
     geom: &LinkGeometry,
-    msg: &LinkMessage,
-    q: f64,
+    up: &Upstream,
+    sc: (f64, f64),
     qd: f64,
     qdd: f64,
 ) -> LinkKinematics {
-    let sc = (q + geom.theta_offset).sin_cos();
-    let w = rotate_in(&geom.rx_alpha_t, sc, &msg.omega);
-    let wd = rotate_in(&geom.rx_alpha_t, sc, &msg.omega_dot);
-    let a_l = rotate_in(&geom.rx_alpha_t, sc, &msg.a_v);
+    let w = rz_t(sc, &up.omega);
+    let wd = rz_t(sc, &up.omega_dot);
+    let a_l = rz_t(sc, &up.a_v);
     let omega = w + Z * qd; // (3b)
     let omega_dot = wd + w.cross(&Z) * qd + Z * qdd; // (3c)
     let x = &geom.x_s;
@@ -183,20 +252,20 @@ pub fn link_kinematics(
     }
 }
 
-/// Link kinematics plus the analytic Jacobian of the accelerometer model with respect to
-/// `(q, q̇, q̈)` (columns, sensor axes). The Jacobian w.r.t. `q⃛` is zero and w.r.t. `b` is `I₃`.
+/// As [`link_kinematics_at`], plus the analytic Jacobian of the model reading with respect to
+/// `(q, q̇, q̈)` (columns, sensor axes). W.r.t. `q⃛` it is zero, w.r.t. `b` it is `I₃`.
 #[must_use]
-pub fn link_kinematics_jacobian(
+#[inline]
+pub fn link_kinematics_jacobian_at(
     geom: &LinkGeometry,
-    msg: &LinkMessage,
-    q: f64,
+    up: &Upstream,
+    sc: (f64, f64),
     qd: f64,
     qdd: f64,
 ) -> (LinkKinematics, Matrix3<f64>) {
-    let sc = (q + geom.theta_offset).sin_cos();
-    let w = rotate_in(&geom.rx_alpha_t, sc, &msg.omega);
-    let wd = rotate_in(&geom.rx_alpha_t, sc, &msg.omega_dot);
-    let a_l = rotate_in(&geom.rx_alpha_t, sc, &msg.a_v);
+    let w = rz_t(sc, &up.omega);
+    let wd = rz_t(sc, &up.omega_dot);
+    let a_l = rz_t(sc, &up.a_v);
     let w_x_z = w.cross(&Z);
     let omega = w + Z * qd; // (3b)
     let omega_dot = wd + w_x_z * qd + Z * qdd; // (3c)
@@ -224,6 +293,33 @@ pub fn link_kinematics_jacobian(
         },
         jac,
     )
+}
+
+/// Evaluate link i's kinematics and accelerometer model (eqs. 3, 3b, 3c, 8 without the bias).
+#[must_use]
+pub fn link_kinematics(
+    geom: &LinkGeometry,
+    msg: &LinkMessage,
+    q: f64,
+    qd: f64,
+    qdd: f64,
+) -> LinkKinematics {
+    let sc = (q + geom.theta_offset).sin_cos();
+    link_kinematics_at(geom, &Upstream::new(geom, msg), sc, qd, qdd)
+}
+
+/// Link kinematics plus the analytic Jacobian of the accelerometer model with respect to
+/// `(q, q̇, q̈)` (columns, sensor axes). The Jacobian w.r.t. `q⃛` is zero and w.r.t. `b` is `I₃`.
+#[must_use]
+pub fn link_kinematics_jacobian(
+    geom: &LinkGeometry,
+    msg: &LinkMessage,
+    q: f64,
+    qd: f64,
+    qdd: f64,
+) -> (LinkKinematics, Matrix3<f64>) {
+    let sc = (q + geom.theta_offset).sin_cos();
+    link_kinematics_jacobian_at(geom, &Upstream::new(geom, msg), sc, qd, qdd)
 }
 
 /// The message link i hands on to joint i+1 (eq. 4).
@@ -345,48 +441,106 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Time update over `h`: constant jerk on the first four states (exact `F`, `Q`), random
-    /// walk on the bias. Exploits `F = blockdiag(F₄, I)`.
+    /// walk on the bias. Exploits `F = blockdiag(F₄, I)` with `F₄` upper triangular.
     pub fn predict(&mut self, h: f64) {
         let (f, q) = self.model.matrices(h);
-        let f = *f;
-        // x ← F x on the kinematic block.
-        let xk = f * Vector4::new(self.x[0], self.x[1], self.x[2], self.x[3]);
+        let f = f.data.0; // f[c][r] = F(r, c)
+        let q = q.data.0;
+        let x = &mut self.x.data.0[0];
+        // x ← F x on the kinematic block (F upper triangular: row r uses x[r..4]).
         for r in 0..4 {
-            self.x[r] = xk[r];
+            let mut acc = 0.0;
+            for c in r..4 {
+                acc += f[c][r] * x[c];
+            }
+            x[r] = acc;
         }
-        // P ← F P Fᵀ: rows 0..4 by F (all columns), then columns 0..4 by F (all rows).
-        for c in 0..NX {
-            let col = f * Vector4::new(
-                self.p[(0, c)],
-                self.p[(1, c)],
-                self.p[(2, c)],
-                self.p[(3, c)],
-            );
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        // Kinematic block: G = F P_kk (F upper triangular), then P_kk ← G Fᵀ + Q on the upper
+        // triangle. Cross block: P_kb ← F P_kb. Bias block: P_bb ← P_bb + S_b h I.
+        let mut g = [[0.0; 4]; 4]; // g[c][r] = G(r, c)
+        for c in 0..4 {
             for r in 0..4 {
-                self.p[(r, c)] = col[r];
+                let mut acc = 0.0;
+                for j in r..4 {
+                    acc += f[j][r] * p[c][j];
+                }
+                g[c][r] = acc;
             }
         }
-        for r in 0..NX {
-            let row = RowVector4::new(
-                self.p[(r, 0)],
-                self.p[(r, 1)],
-                self.p[(r, 2)],
-                self.p[(r, 3)],
-            ) * f.transpose();
-            for c in 0..4 {
-                self.p[(r, c)] = row[c];
+        for c in 0..4 {
+            for r in 0..=c {
+                // (G Fᵀ)(r, c) = Σ_{j ≥ c} G(r, j) F(c, j)
+                let mut acc = q[c][r];
+                for j in c..4 {
+                    acc += g[j][r] * f[j][c];
+                }
+                p[c][r] = acc;
             }
         }
-        for r in 0..4 {
-            for c in 0..4 {
-                self.p[(r, c)] += q[(r, c)];
+        for c in 4..NX {
+            let col = p[c];
+            for r in 0..4 {
+                let mut acc = 0.0;
+                for j in r..4 {
+                    acc += f[j][r] * col[j];
+                }
+                p[c][r] = acc;
             }
         }
         let qb = self.bias_density * h;
         for k in 4..NX {
-            self.p[(k, k)] += qb;
+            p[k][k] += qb;
         }
-        symmetrise(&mut self.p);
+        crate::kalman::mirror_upper(p);
+    }
+
+    /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
+    /// exactly the batch EKF update, in Joseph form ([`crate::kalman::joseph_scalar_core`]).
+    /// The state is untouched on failure.
+    pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
+        let x0 = self.x.data.0[0];
+        let (mut x, mut p) = (x0, self.p.data.0);
+        let mut nis = 0.0;
+        for row in rows {
+            let k = &row.kin;
+            let b = row.bias_axis.map(|a| 4 + a).filter(|&i| i < NX);
+            let u: [f64; NX] = std::array::from_fn(|i| {
+                let mut v = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
+                if let Some(bi) = b {
+                    v += p[bi][i];
+                }
+                v
+            });
+            let mut hu = k[0] * u[0] + k[1] * u[1] + k[2] * u[2] + k[3] * u[3];
+            let mut hdx = k[0] * (x[0] - x0[0])
+                + k[1] * (x[1] - x0[1])
+                + k[2] * (x[2] - x0[2])
+                + k[3] * (x[3] - x0[3]);
+            if let Some(bi) = b {
+                hu += u[bi];
+                hdx += x[bi] - x0[bi];
+            }
+            let s = hu + row.r;
+            if !(s > 0.0 && s.is_finite()) {
+                return Err(UpdateError::SingularInnovation);
+            }
+            let nu = row.nu - hdx;
+            nis += nu * nu / s;
+            joseph_scalar_core(&mut x, &mut p, &u, s, nu);
+        }
+        if !(nis.is_finite()
+            && x.iter().all(|v| v.is_finite())
+            && p.iter().flatten().all(|v| v.is_finite()))
+        {
+            return Err(UpdateError::NonFinite);
+        }
+        self.x.data.0[0] = x;
+        self.p.data.0 = p;
+        Ok(UpdateOutcome {
+            nis,
+            dof: rows.len(),
+        })
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), Joseph form.
@@ -398,6 +552,20 @@ impl<const NX: usize> JointEkf<NX> {
     ) -> Result<UpdateOutcome, UpdateError> {
         joseph_update(&mut self.x, &mut self.p, h, innovation, r_diag)
     }
+}
+
+/// One scalar measurement row of a joint's EKF: `h = [kin, 0…] + e_{4 + bias_axis}`, with its
+/// innovation `ν = y − h(x⁻)` and variance `r`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeasRow {
+    /// Coefficients of `(q, q̇, q̈, q⃛)`.
+    pub kin: [f64; 4],
+    /// Bias axis (0..3) whose state enters with coefficient 1, if any.
+    pub bias_axis: Option<usize>,
+    /// Innovation at the linearisation point.
+    pub nu: f64,
+    /// Measurement variance.
+    pub r: f64,
 }
 
 /// Build the accelerometer rows of `H` for a state of dimension `NX`:
@@ -470,6 +638,8 @@ pub struct EkfChain<const NX: usize> {
     kinematics: [LinkKinematics; 7],
     /// Messages handed on in the last step (`messages[i]` leaves link i).
     messages: [LinkMessage; 7],
+    /// `sin`/`cos` anchors of the joint angles.
+    angles: [AngleCache; 7],
 }
 
 /// Parameters of [`EkfChain::new`].
@@ -515,6 +685,7 @@ impl<const NX: usize> EkfChain<NX> {
             nominal_bias: params.nominal_bias,
             kinematics: [LinkKinematics::default(); 7],
             messages: [LinkMessage::base(&params.gravity); 7],
+            angles: [AngleCache::default(); 7],
         };
         for i in 0..7 {
             chain.reset_joint(i, 0.0, p0);
@@ -580,7 +751,9 @@ impl<const NX: usize> EkfChain<NX> {
             self.joints[i].predict(h);
             let geom = self.geometry[i];
             let x = self.joints[i].x;
-            let (kin, jac) = link_kinematics_jacobian(&geom, &msg, x[0], x[1], x[2]);
+            let up = Upstream::new(&geom, &msg);
+            let sc = self.angles[i].sin_cos(x[0] + geom.theta_offset);
+            let (kin, jac) = link_kinematics_jacobian_at(&geom, &up, sc, x[1], x[2]);
             let bias = self.bias(i);
             // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
             let xs2 = geom.x_s.norm_squared();
@@ -591,31 +764,34 @@ impl<const NX: usize> EkfChain<NX> {
                         + 4.0 * kin.omega.norm_squared() * msg.omega_variance);
             let nu_q = q_meas[i] - (enc_row * x)[0];
             let nu_a = acc[i] - (kin.accel + bias);
-            let outcome = match (valid.encoder[i], valid.accel[i]) {
-                (true, true) => {
-                    let ha = accel_rows::<NX>(&jac);
-                    let mut hm = SMatrix::<f64, 4, NX>::zeros();
-                    for c in 0..NX {
-                        hm[(0, c)] = enc_row[(0, c)];
-                        for r in 0..3 {
-                            hm[(1 + r, c)] = ha[(r, c)];
-                        }
-                    }
-                    let nu = Vector4::new(nu_q, nu_a.x, nu_a.y, nu_a.z);
-                    let r = Vector4::new(self.sigma_q2, r_acc, r_acc, r_acc);
-                    Some(self.joints[i].update(&hm, &nu, &r))
+            let mut rows = [MeasRow::default(); 4];
+            let mut m = 0;
+            if valid.encoder[i] {
+                rows[m] = MeasRow {
+                    kin: [
+                        self.encoder_row[0],
+                        self.encoder_row[1],
+                        self.encoder_row[2],
+                        self.encoder_row[3],
+                    ],
+                    bias_axis: None,
+                    nu: nu_q,
+                    r: self.sigma_q2,
+                };
+                m += 1;
+            }
+            if valid.accel[i] {
+                for a in 0..3 {
+                    rows[m] = MeasRow {
+                        kin: [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0],
+                        bias_axis: (NX >= 7).then_some(a),
+                        nu: nu_a[a],
+                        r: r_acc,
+                    };
+                    m += 1;
                 }
-                (false, true) => {
-                    let ha = accel_rows::<NX>(&jac);
-                    Some(self.joints[i].update(&ha, &nu_a, &Vector3::repeat(r_acc)))
-                }
-                (true, false) => Some(self.joints[i].update(
-                    &enc_row,
-                    &SVector::<f64, 1>::new(nu_q),
-                    &SVector::<f64, 1>::new(self.sigma_q2),
-                )),
-                (false, false) => None,
-            };
+            }
+            let outcome = (m > 0).then(|| self.joints[i].update_rows(&rows[..m]));
             reports[i] = match outcome {
                 Some(Ok(o)) => JointReport {
                     nis: o.nis,
@@ -631,7 +807,8 @@ impl<const NX: usize> EkfChain<NX> {
             // Hand on (eq. 4), from the posterior.
             let xp = self.joints[i].x;
             let pp = &self.joints[i].p;
-            let kin_post = link_kinematics(&geom, &msg, xp[0], xp[1], xp[2]);
+            let sc_post = self.angles[i].sin_cos(xp[0] + geom.theta_offset);
+            let kin_post = link_kinematics_at(&geom, &up, sc_post, xp[1], xp[2]);
             let bias_post = self.bias(i);
             let bias_var = if NX >= 7 {
                 (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0

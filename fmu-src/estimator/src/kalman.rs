@@ -68,13 +68,60 @@ pub fn joseph_update<const NX: usize, const M: usize>(
     Ok(UpdateOutcome { nis, dof: M })
 }
 
+/// Scalar measurement update in Joseph form, the core of the sequential (row-by-row) update.
+///
+/// For one measurement row `h` with variance `r`, given `u = P h` and `s = hᵀ P h + r`, the gain
+/// is `k = u / s` and the Joseph form `(I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ` is evaluated in its
+/// expanded form `P − k uᵀ − u kᵀ + s k kᵀ = P − k wᵀ − w kᵀ`, `w = u − (s/2) k` — the same
+/// polynomial in `k` for any gain, hence first-order insensitive to gain errors like the
+/// product form. Only the upper triangle is computed and then mirrored, so the result is
+/// exactly symmetric. `x ← x + k ν`.
+///
+/// With a diagonal `R`, rows processed one after the other (each with the innovation
+/// re-linearised as `ν_j − h_j (x − x⁻)`) give exactly the batch update, and
+/// `Σ ν_j² / s_j` is the batch NIS (the sequential form factors `S = L D Lᵀ`).
+#[inline]
+pub fn joseph_scalar_core<const N: usize>(
+    x: &mut [f64; N],
+    p: &mut [[f64; N]; N],
+    u: &[f64; N],
+    s: f64,
+    nu: f64,
+) {
+    let inv_s = 1.0 / s;
+    let k: [f64; N] = std::array::from_fn(|i| u[i] * inv_s);
+    let half_s = 0.5 * s;
+    let w: [f64; N] = std::array::from_fn(|i| u[i] - half_s * k[i]);
+    for i in 0..N {
+        x[i] += k[i] * nu;
+    }
+    // p[c][r] is P(r, c) (column-major, as nalgebra stores it); upper triangle r ≤ c.
+    for c in 0..N {
+        for r in 0..=c {
+            p[c][r] -= k[r] * w[c] + w[r] * k[c];
+        }
+    }
+    mirror_upper(p);
+}
+
+/// Copy the upper triangle of a column-major square array onto its lower triangle.
+#[inline]
+pub fn mirror_upper<const N: usize>(p: &mut [[f64; N]; N]) {
+    for c in 0..N {
+        for r in (c + 1)..N {
+            p[c][r] = p[r][c];
+        }
+    }
+}
+
 /// Replace `P` by `(P + Pᵀ) / 2`.
 pub fn symmetrise<const N: usize>(p: &mut SMatrix<f64, N, N>) {
-    for i in 0..N {
-        for j in (i + 1)..N {
-            let m = 0.5 * (p[(i, j)] + p[(j, i)]);
-            p[(i, j)] = m;
-            p[(j, i)] = m;
+    let a = &mut p.data.0;
+    for c in 0..N {
+        for r in (c + 1)..N {
+            let m = 0.5 * (a[c][r] + a[r][c]);
+            a[c][r] = m;
+            a[r][c] = m;
         }
     }
 }
@@ -174,6 +221,49 @@ mod tests {
         let s = (h * p * h.transpose())[0] + r;
         let k = p * h.transpose() / s;
         (x + k * (y - x[0]), (Matrix4::identity() - k * h) * p)
+    }
+
+    /// The sequential scalar Joseph update equals the batch product-form Joseph update
+    /// (diagonal R), state, covariance and NIS, on random SPD covariances and rows.
+    #[test]
+    fn sequential_scalar_joseph_equals_batch_joseph() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..500 {
+            let a = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let p0 = a * a.transpose() + SMatrix::<f64, 7, 7>::identity() * 0.1;
+            let h = SMatrix::<f64, 4, 7>::from_fn(|_, _| rng.random_range(-2.0..2.0));
+            let nu = SVector::<f64, 4>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let r = SVector::<f64, 4>::from_fn(|_, _| rng.random_range(0.01..1.0));
+            let x0 = SVector::<f64, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let (mut xb, mut pb) = (x0, p0);
+            let batch = joseph_update(&mut xb, &mut pb, &h, &nu, &r).expect("batch");
+            let (mut xs, mut ps) = (x0.data.0[0], p0.data.0);
+            let mut nis = 0.0;
+            for j in 0..4 {
+                let pm = SMatrix::<f64, 7, 7>::from(ps);
+                let hj = h.row(j).transpose();
+                let u = pm * hj;
+                let s = hj.dot(&u) + r[j];
+                let dx = SVector::<f64, 7>::from(xs) - x0;
+                let nu_j = nu[j] - hj.dot(&dx);
+                nis += nu_j * nu_j / s;
+                joseph_scalar_core(&mut xs, &mut ps, &u.data.0[0], s, nu_j);
+            }
+            let ps = SMatrix::<f64, 7, 7>::from(ps);
+            assert!(
+                (ps - ps.transpose()).abs().max() == 0.0,
+                "exactly symmetric"
+            );
+            let scale = p0.abs().max();
+            assert!(
+                (ps - pb).abs().max() < 1e-10 * scale,
+                "{}",
+                (ps - pb).abs().max()
+            );
+            assert!((SVector::<f64, 7>::from(xs) - xb).abs().max() < 1e-10);
+            assert!((nis - batch.nis).abs() < 1e-9 * batch.nis.max(1.0));
+        }
     }
 
     #[test]

@@ -27,12 +27,17 @@
 #![deny(missing_docs)]
 
 pub mod baselines;
+pub mod calibration;
 pub mod config;
 pub mod discrete;
 pub mod ekf;
 mod front;
 pub mod kalman;
 
+pub use calibration::{
+    CalibratedSensor, CalibrationError, CalibrationFile, CalibrationOptions, CalibrationSample,
+    ExcitationGeometry, FeatureFilter, SensorCalibration, SensorCalibrator, SensorParameters,
+};
 pub use config::{
     ChainPreset, ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };

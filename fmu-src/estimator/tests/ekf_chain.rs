@@ -328,3 +328,93 @@ mod spd {
         }
     }
 }
+
+/// The structured fast path (`predict` on blocks, sequential scalar Joseph rows) equals the
+/// dense reference (`F P Fᵀ + Q` with full matrices, batch Joseph update with the full H).
+#[test]
+fn structured_update_equals_dense_reference() {
+    use estimator::ekf::{JointEkf, MeasRow, accel_rows, encoder_row_nx};
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0004);
+    for _ in 0..300 {
+        let a = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let d = SMatrix::<f64, 7, 7>::from_diagonal(&SVector::from([
+            1e-3, 0.1, 3.0, 100.0, 0.3, 0.3, 0.3,
+        ]));
+        let p0 = d * (a * a.transpose() + SMatrix::identity() * 0.05) * d;
+        let x0 = SVector::<f64, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let (s, sb, h) = (1e6, 0.02, 1e-3);
+        let mut fast = JointEkf::<7>::new(s, sb, x0, p0);
+        let mut dense = fast.clone();
+        fast.predict(h);
+        // Dense prediction.
+        let f4 = estimator::discrete::transition::<4>(h);
+        let q4 = estimator::discrete::process_noise::<4>(h, s);
+        let mut f = SMatrix::<f64, 7, 7>::identity();
+        f.fixed_view_mut::<4, 4>(0, 0).copy_from(&f4);
+        let mut q = SMatrix::<f64, 7, 7>::zeros();
+        q.fixed_view_mut::<4, 4>(0, 0).copy_from(&q4);
+        for k in 4..7 {
+            q[(k, k)] = sb * h;
+        }
+        dense.x = f * dense.x;
+        dense.p = f * dense.p * f.transpose() + q;
+        let scale = dense.p.abs().max();
+        assert!((fast.p - dense.p).abs().max() < 1e-12 * scale);
+        assert!((fast.x - dense.x).abs().max() < 1e-12);
+        // Update with the encoder row and three accelerometer rows.
+        let jac = Matrix3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let enc = nalgebra::RowVector4::new(1.0, -5e-4, 2.5e-7, -1.25e-10);
+        let nu = SVector::<f64, 4>::from_fn(|_, _| rng.random_range(-0.1..0.1));
+        let r = SVector::<f64, 4>::new(1e-7, 3e-3, 3e-3, 3e-3);
+        let mut rows = [MeasRow::default(); 4];
+        rows[0] = MeasRow {
+            kin: [enc[0], enc[1], enc[2], enc[3]],
+            bias_axis: None,
+            nu: nu[0],
+            r: r[0],
+        };
+        for a in 0..3 {
+            rows[1 + a] = MeasRow {
+                kin: [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0],
+                bias_axis: Some(a),
+                nu: nu[1 + a],
+                r: r[1 + a],
+            };
+        }
+        let out_fast = fast.update_rows(&rows).expect("fast");
+        let mut hm = SMatrix::<f64, 4, 7>::zeros();
+        hm.fixed_view_mut::<1, 7>(0, 0)
+            .copy_from(&encoder_row_nx::<7>(&enc));
+        hm.fixed_view_mut::<3, 7>(1, 0)
+            .copy_from(&accel_rows::<7>(&jac));
+        let out_dense = dense.update(&hm, &nu, &r).expect("dense");
+        let scale = dense.p.abs().max();
+        assert!(
+            (fast.p - dense.p).abs().max() < 1e-9 * scale,
+            "{}",
+            (fast.p - dense.p).abs().max() / scale
+        );
+        assert!((fast.x - dense.x).abs().max() < 1e-9 * dense.x.abs().max());
+        assert!((out_fast.nis - out_dense.nis).abs() < 1e-8 * out_dense.nis.max(1.0));
+    }
+}
+
+/// The anchored sin/cos equals `sin_cos` to rounding along random walks of the angle.
+#[test]
+fn angle_cache_equals_sin_cos() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0005);
+    let mut cache = estimator::ekf::AngleCache::default();
+    let mut theta: f64 = 0.3;
+    let mut worst: f64 = 0.0;
+    for k in 0..200_000 {
+        theta += if k % 1000 == 0 {
+            rng.random_range(-3.0..3.0)
+        } else {
+            rng.random_range(-0.004..0.004)
+        };
+        let (s, c) = cache.sin_cos(theta);
+        let (s0, c0) = theta.sin_cos();
+        worst = worst.max((s - s0).abs()).max((c - c0).abs());
+    }
+    assert!(worst < 1e-15, "worst {worst:e}");
+}
