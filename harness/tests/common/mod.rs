@@ -146,8 +146,7 @@ impl Slave for Ramp {
 }
 
 /// In-process twin of the C FMU's core: `y' = u − y`, `y(t+h) = u + (y − u)·e^(−h)`;
-/// Real vrs u=0, y=1, y0=2, fail_time=3. Optionally refuses variable steps, and records the
-/// `(t, h)` of every `doStep` and the input it stepped with.
+/// Real vrs u=0, y=1, y0=2, fail_time=3. Optionally refuses variable steps and logs calls.
 pub struct FirstOrder {
     pub name: String,
     pub vars: Vec<ScalarVariable>,
@@ -157,7 +156,6 @@ pub struct FirstOrder {
     pub fail_time: f64,
     pub time: f64,
     pub variable_step: bool,
-    pub steps: Vec<(f64, f64, f64)>,
     pub log: Option<CallLog>,
 }
 
@@ -177,7 +175,6 @@ impl FirstOrder {
             fail_time: f64::INFINITY,
             time: 0.0,
             variable_step: true,
-            steps: Vec::new(),
             log: None,
         }
     }
@@ -244,7 +241,6 @@ impl Slave for FirstOrder {
                 message: format!("fail_time {} reached", self.fail_time),
             });
         }
-        self.steps.push((t, h, self.u));
         self.y = self.u + (self.y - self.u) * (-h).exp();
         self.time = t + h;
         Ok(())
