@@ -7,24 +7,53 @@ message saying how to make it, instead of skipping.
 
 from __future__ import annotations
 
+import shutil
+import time
+import zipfile
+
 import pytest
 
 import qddot_fmpy as q
 
 
+def _consistent(paths) -> bool:
+    """True when default.ssp embeds exactly the three .fmu files beside it."""
+    with zipfile.ZipFile(paths["default.ssp"]) as z:
+        for m in q.MODELS:
+            if z.read(f"resources/{m}.fmu") != paths[m].read_bytes():
+                return False
+    return True
+
+
 @pytest.fixture(scope="session")
-def packed():
-    """Paths of the three FMUs and default.ssp; fails clearly when `harness pack` did not run."""
-    paths = {m: q.fmu_path(m) for m in q.MODELS}
-    paths["default.ssp"] = q.fmu_dir() / "default.ssp"
-    missing = [str(p) for p in paths.values() if not p.is_file()]
+def packed(tmp_path_factory):
+    """A snapshot of the three FMUs and default.ssp of target/fmu, taken once per session.
+
+    Fails clearly when `harness pack` did not run. The snapshot keeps a session consistent
+    while someone else repacks target/fmu; default.ssp must embed the same FMUs as the files
+    beside it (a pack in progress is waited for).
+    """
+    src = {m: q.fmu_path(m) for m in q.MODELS}
+    src["default.ssp"] = q.fmu_dir() / "default.ssp"
+    missing = [str(p) for p in src.values() if not p.is_file()]
     if missing:
         pytest.fail(
             "packed FMUs missing: " + ", ".join(missing)
             + f"\nmake them with `{q.PACK_COMMAND}` (run from the repository root)",
             pytrace=False,
         )
-    return paths
+    dst_dir = tmp_path_factory.mktemp("fmu")
+    for attempt in range(30):
+        dst = {k: dst_dir / p.name for k, p in src.items()}
+        for k, p in src.items():
+            shutil.copyfile(p, dst[k])
+        if _consistent(dst):
+            return dst
+        time.sleep(2)
+    pytest.fail(
+        f"{src['default.ssp']} does not embed the .fmu files beside it; repack with `{q.PACK_COMMAND}`",
+        pytrace=False,
+    )
 
 
 @pytest.fixture(scope="session")

@@ -183,6 +183,41 @@ def ssd_connections(ssp: Path) -> set[tuple[str, str, str, str]]:
     }
 
 
+NS_SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+NS_SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+NS_SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+
+
+def ssp_with_output_connectors(src: Path, dst_dir: Path, outputs: dict[str, list[str]]):
+    """Copies the SSP ``src`` to ``dst_dir/system/`` (unpacked) and ``dst_dir/system.ssp``,
+    declaring extra Real output connectors (unconnected) so that masters which record only
+    connectors (fmpy.ssp) record them too. Behaviour is unchanged: no connection is added.
+    Returns (folder, zip)."""
+    folder = dst_dir / "system"
+    with zipfile.ZipFile(src) as z:
+        z.extractall(folder)
+    for prefix, uri in (("ssd", NS_SSD), ("ssc", NS_SSC), ("ssv", NS_SSV)):
+        ElementTree.register_namespace(prefix, uri)
+    ssd_path = folder / "SystemStructure.ssd"
+    tree = ElementTree.parse(ssd_path)
+    for comp in tree.getroot().iter(f"{{{NS_SSD}}}Component"):
+        names = outputs.get(comp.get("name"), [])
+        connectors = comp.find(f"{{{NS_SSD}}}Connectors")
+        have = {c.get("name") for c in connectors}
+        for n in names:
+            if n in have:
+                continue
+            c = ElementTree.SubElement(connectors, f"{{{NS_SSD}}}Connector", name=n, kind="output")
+            ElementTree.SubElement(c, f"{{{NS_SSC}}}Real")
+    tree.write(ssd_path, xml_declaration=True, encoding="UTF-8")
+    archive = dst_dir / "system.ssp"
+    with zipfile.ZipFile(archive, "w", zipfile.ZIP_STORED) as z:
+        for f in sorted(folder.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(folder).as_posix())
+    return folder, archive
+
+
 # --------------------------------------------------------------------------------------------
 # a Python master over FMU2Slave
 
@@ -291,6 +326,45 @@ class Master:
         cols = {f"{n}.{v}": data[:, j] for j, (n, v) in enumerate(self.record_spec)}
         return np.array(times), cols
 
+    def run_like_fmpy_ssp(self, stop: float, h: float, t0: float = 0.0):
+        """The step order of ``fmpy.ssp.simulation.simulate_ssp`` (fmpy 0.3.32, read from its
+        source), for comparison with it:
+
+        * ``setupExperiment(t0)`` without a stop time, parameters, then
+          ``enterInitializationMode`` and ``exitInitializationMode`` back to back: no input is
+          set and no output read during initialization;
+        * every connector value starts at 0.0, so the first step's inputs are 0, not the
+          producers' initial outputs;
+        * Jacobi steps while ``time < stop`` with ``time += h`` (accumulated, so a 1 ms grid
+          to 2 s takes 2001 steps);
+        * row k holds the values after the step from ``time_k`` but is labelled ``time_k``.
+
+        Returns (labels, {"inst.var": array}) in that convention.
+        """
+        for n in self.names:
+            inst = self.instances[n]
+            inst.fmu.setupExperiment(startTime=t0)
+            for p, v in self.parameters[n].items():
+                inst.set(p, v)
+            inst.fmu.enterInitializationMode()
+            inst.fmu.exitInitializationMode()
+        labels, rows = [], []
+        t = t0
+        while t < stop:
+            # fmpy.ssp sets, steps and reads one component after the other, but its inputs
+            # come from connector values updated only after every component stepped: Jacobi.
+            for n in self.names:
+                self._set_inputs(n)
+            for n in self.names:
+                self.instances[n].fmu.doStep(t, h)
+                self._get_outputs(n)
+            labels.append(t)
+            rows.append(self._row())
+            t += h
+        data = np.array(rows)
+        cols = {f"{n}.{v}": data[:, j] for j, (n, v) in enumerate(self.record_spec)}
+        return np.array(labels), cols
+
     def free(self) -> None:
         for inst in self.instances.values():
             inst.fmu.terminate()
@@ -321,12 +395,18 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
             w.writerow([float(columns[c][i]) for c in names])
 
 
+def harness_command() -> list[str]:
+    """``cargo run --release -q -p harness --``, or the binary named by ``QDDOT_HARNESS`` (a
+    development convenience when the shared work tree does not build at the moment)."""
+    exe = os.environ.get("QDDOT_HARNESS")
+    if exe:
+        return [exe]
+    return ["cargo", "run", "--release", "-q", "-p", "harness", "--"]
+
+
 def run_harness(system: Path, out: Path, *args: str, timeout: float = 900) -> dict[str, np.ndarray]:
     """``cargo run --release -q -p harness -- run SYSTEM --out OUT --quiet ARGS`` → results.csv."""
-    cmd = [
-        "cargo", "run", "--release", "-q", "-p", "harness", "--",
-        "run", str(system), "--out", str(out), "--quiet", *args,
-    ]
+    cmd = [*harness_command(), "run", str(system), "--out", str(out), "--quiet", *args]
     p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout)
     if p.returncode != 0:
         raise AssertionError(
