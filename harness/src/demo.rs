@@ -19,9 +19,9 @@ use crate::system::{RunOptions, SystemError, run_ssp};
 /// Settings of the default study.
 #[derive(Debug, Clone)]
 pub struct DemoOptions {
-    /// Stop time [s].
+    /// Stop time (s).
     pub stop_time: f64,
-    /// Communication step [s].
+    /// Communication step (s).
     pub step: f64,
     /// Output folder.
     pub out_dir: PathBuf,
@@ -83,7 +83,7 @@ pub struct DemoReport {
     pub table: String,
     /// Every file written.
     pub files: Vec<PathBuf>,
-    /// Wall time of the co-simulation [s].
+    /// Wall time of the co-simulation (s).
     pub wall_seconds: f64,
 }
 

@@ -44,13 +44,13 @@ enum Cmd {
     Run {
         /// The system.
         system: PathBuf,
-        /// Start time [s] (default: the SSD's DefaultExperiment, else 0).
+        /// Start time (s) (default: the SSD's DefaultExperiment, else 0).
         #[arg(long)]
         start_time: Option<f64>,
-        /// Stop time [s] (default: the SSD's DefaultExperiment, else 1).
+        /// Stop time (s) (default: the SSD's DefaultExperiment, else 1).
         #[arg(long)]
         stop_time: Option<f64>,
-        /// Fixed communication step [s].
+        /// Fixed communication step (s).
         #[arg(long, default_value_t = 1e-3)]
         step: f64,
         /// Variable steps instead: comma-separated step sizes, the last one repeating.
@@ -76,10 +76,10 @@ enum Cmd {
     /// The default study: pack if needed, run default.ssp, print RMSE tables, write CSV,
     /// metrics.json and plots.
     Demo {
-        /// Stop time [s].
+        /// Stop time (s).
         #[arg(long, default_value_t = 20.0)]
         stop_time: f64,
-        /// Communication step [s].
+        /// Communication step (s).
         #[arg(long, default_value_t = 1e-3)]
         step: f64,
         /// Output folder.

@@ -22,16 +22,16 @@ pub struct SignalMetrics {
     pub rmse: f64,
     /// Largest absolute error.
     pub max_error: f64,
-    /// Lag of the best cross-correlation with the truth [s]; positive = estimate late.
+    /// Lag of the best cross-correlation with the truth (s); positive = estimate late.
     pub lag: f64,
 }
 
 /// Settings of [`signal_metrics`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MetricsConfig {
-    /// Samples with `t < t0 + skip_initial` are ignored (filter start-up) [s].
+    /// Samples with `t < t0 + skip_initial` are ignored (filter start-up) (s).
     pub skip_initial: f64,
-    /// Largest lag searched, each way [s].
+    /// Largest lag searched, each way (s).
     pub max_lag: f64,
 }
 
@@ -158,9 +158,9 @@ pub fn signal_metrics(
 /// Metrics of one estimator: per joint (index 0 = joint 1), for q̇ and q̈.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EstimatorMetrics {
-    /// q̇ errors [rad/s], lag [s].
+    /// q̇ errors (rad/s), lag (s).
     pub qd: Vec<SignalMetrics>,
-    /// q̈ errors [rad/s²], lag [s].
+    /// q̈ errors (rad/s²), lag (s).
     pub qdd: Vec<SignalMetrics>,
 }
 

@@ -23,7 +23,7 @@ pub struct Series {
 pub struct Panel {
     /// Caption.
     pub title: String,
-    /// Y-axis description with units, e.g. `q̇ [rad/s]`.
+    /// Y-axis description with units, e.g. `q̇ (rad/s)`.
     pub y_label: String,
     /// Time window `[t0, t1]` to show (whole run when `None`).
     pub window: Option<(f64, f64)>,

@@ -185,7 +185,7 @@ struct Api {
         unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status,
 }
 
-/// The exact FMI 2.0 names of the 34 common + Co-Simulation functions, in [`Api`] order.
+/// The exact FMI 2.0 names of the 34 common + Co-Simulation functions, in resolution order.
 pub const FMI2_CS_SYMBOLS: [&str; 34] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
