@@ -404,10 +404,14 @@ def harness_command() -> list[str]:
     return ["cargo", "run", "--release", "-q", "-p", "harness", "--"]
 
 
-def run_harness(system: Path, out: Path, *args: str, timeout: float = 900) -> dict[str, np.ndarray]:
-    """``cargo run --release -q -p harness -- run SYSTEM --out OUT --quiet ARGS`` → results.csv."""
+def run_harness(
+    system: Path, out: Path, *args: str, timeout: float = 900, env: dict | None = None
+) -> dict[str, np.ndarray]:
+    """``cargo run --release -q -p harness -- run SYSTEM --out OUT --quiet ARGS`` → results.csv.
+    ``env``: extra environment variables for the harness process."""
     cmd = [*harness_command(), "run", str(system), "--out", str(out), "--quiet", *args]
-    p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout)
+    full_env = None if env is None else {**os.environ, **env}
+    p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout, env=full_env)
     if p.returncode != 0:
         raise AssertionError(
             f"{' '.join(cmd)} failed with exit code {p.returncode}:\n{p.stdout}\n{p.stderr}"
