@@ -163,6 +163,7 @@ fn bench(c: &mut Criterion) {
             .collect();
         let mut m = chain(comps, &["*"]);
         let mut r = m.new_results();
+        r.reserve_rows(100_000);
         let mut t = 0.0;
         g.throughput(Throughput::Elements(n as u64));
         g.bench_function("in_process_record/6", |b| {
@@ -170,6 +171,11 @@ fn bench(c: &mut Criterion) {
                 m.step(t, 1e-3).expect("step");
                 t += 1e-3;
                 m.record(t, &mut r);
+                if r.len() >= 100_000 {
+                    // Start a fresh, preallocated table now and then (as a run does once).
+                    r = m.new_results();
+                    r.reserve_rows(100_000);
+                }
             })
         });
     }
