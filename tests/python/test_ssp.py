@@ -15,11 +15,15 @@ Documented step orders (see harness/src/master.rs and the fmpy.ssp / libcosim so
   ``fd_butterworth.estimator``); here the bindings are passed as its ``parameter_set``
   argument and those two defects are patched around, nothing else.
 
-Comparisons: libcosim ↔ harness --jacobi tightly (1e-8 of each signal's range, positions
-1e-12); fmpy.ssp ↔ a Python master
-with fmpy.ssp's documented order tightly; fmpy.ssp ↔ harness --jacobi: the zero-start
-transient is measured and must decay; Gauss–Seidel ↔ Jacobi: the delay is measured and must be
-one communication step per connection (plant 1, estimators 2), not hidden.
+Comparisons:
+
+* the Python master (qddot_fmpy.Master, Jacobi) ↔ harness --jacobi: bit for bit;
+* libcosim ↔ harness --jacobi: 1e-8 of each signal's range (positions 1e-12);
+* fmpy.ssp ↔ the Python master replaying fmpy.ssp's documented order: 1e-9 relative, which
+  shows the whole fmpy.ssp ↔ harness --jacobi difference comes from that order;
+* fmpy.ssp ↔ harness --jacobi: the zero-start transient is measured and must decay;
+* Gauss–Seidel ↔ Jacobi: the delay is measured and must be one communication step per
+  connection (plant 1, estimators 2), not hidden.
 
 The fmpy.ssp and libcosim runs record only SSP connectors, so the system is a copy of
 default.ssp with extra (unconnected) output connectors for the plant's truth and the
@@ -89,6 +93,20 @@ def harness_gs(system, tmp_path_factory):
 def test_extra_connectors_change_nothing(harness_gs, harness_default_gs):
     for name in COMPARED:
         np.testing.assert_array_equal(harness_gs[name], harness_default_gs[name], err_msg=name)
+
+
+def test_python_jacobi_master_equals_harness_jacobi(models, harness_jacobi):
+    """The harness's --jacobi follows its documented order: the Python master in Jacobi order
+    (qddot_fmpy.Master) gives the same numbers, bit for bit."""
+    record = {i: CONNECTED_OUTPUTS.get(i, []) + EXTRA_OUTPUTS.get(i, []) for i in q.DEFAULT_COMPONENTS}
+    master = q.Master(models, q.DEFAULT_COMPONENTS, q.default_connections(), record, order="jacobi")
+    try:
+        t, cols = master.run(STOP, H)
+    finally:
+        master.free()
+    np.testing.assert_array_equal(t, harness_jacobi["time"])
+    for name in COMPARED:
+        np.testing.assert_array_equal(cols[name], harness_jacobi[name], err_msg=name)
 
 
 # --------------------------------------------------------------------------------------------
