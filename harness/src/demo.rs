@@ -119,6 +119,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
             record: recorded_patterns(),
             progress: !opts.quiet,
             fmu_logging: false,
+            parameters: Vec::new(),
         },
         &csv,
     )?;

@@ -72,6 +72,9 @@ enum Cmd {
         /// Pass loggingOn=true to fmi2Instantiate.
         #[arg(long)]
         fmu_logging: bool,
+        /// Override a parameter: `instance.variable=value` (repeatable; wins over the SSP).
+        #[arg(long = "param", value_name = "INST.VAR=VALUE")]
+        param: Vec<String>,
     },
     /// The default study: pack if needed, run default.ssp, print RMSE tables, write CSV,
     /// metrics.json and plots.
@@ -143,6 +146,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             jacobi,
             quiet,
             fmu_logging,
+            param,
         } => {
             let schedule = match step_sizes {
                 Some(v) => StepSchedule::Sizes(v),
@@ -159,6 +163,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     record,
                     progress: !quiet,
                     fmu_logging,
+                    parameters: param,
                 },
                 &csv,
             )

@@ -9,7 +9,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::fmi::{FmiError, Fmu, LoadError};
-use crate::master::{Component, Master, MasterConfig, MasterError, Order, RunStats, StepSchedule};
+use crate::master::{
+    Component, Master, MasterConfig, MasterError, Order, ParameterValue, RunStats, StepSchedule,
+};
+use crate::model_description::VarType;
 use crate::results::Results;
 use crate::ssp::{SspError, SspPackage};
 
@@ -30,6 +33,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// `loggingOn` passed to `fmi2Instantiate`.
     pub fmu_logging: bool,
+    /// Parameter overrides `instance.variable=value`, applied after (and winning over) the
+    /// SSP's bindings; the value is parsed by the variable's type (Boolean: true/false/1/0).
+    pub parameters: Vec<String>,
 }
 
 impl Default for RunOptions {
@@ -42,6 +48,7 @@ impl Default for RunOptions {
             record: Vec::new(),
             progress: false,
             fmu_logging: false,
+            parameters: Vec::new(),
         }
     }
 }
@@ -138,7 +145,10 @@ pub fn components_from_ssp(
 /// Runs the SSP at `path` and writes every recorded communication point to `csv`.
 pub fn run_ssp(path: &Path, opts: RunOptions, csv: &Path) -> Result<RunOutcome, SystemError> {
     let pkg = SspPackage::open(path)?;
-    let components = components_from_ssp(&pkg, opts.fmu_logging)?;
+    let mut components = components_from_ssp(&pkg, opts.fmu_logging)?;
+    for p in &opts.parameters {
+        apply_override(&mut components, p)?;
+    }
     let config = MasterConfig {
         start_time: opts.start_time.or(pkg.ssd.start_time).unwrap_or(0.0),
         stop_time: opts.stop_time.or(pkg.ssd.stop_time).unwrap_or(1.0),
@@ -149,6 +159,50 @@ pub fn run_ssp(path: &Path, opts: RunOptions, csv: &Path) -> Result<RunOutcome, 
     };
     let mut master = Master::new(components, &pkg.ssd.connections, config)?;
     run_master_to_csv(&mut master, csv)
+}
+
+/// Applies one `instance.variable=value` override (the instance name is the text before the
+/// first dot; the value is parsed according to the variable's FMI type).
+pub fn apply_override(components: &mut [Component], spec: &str) -> Result<(), SystemError> {
+    let bad =
+        |m: String| SystemError::Master(MasterError::Config(format!("--param {spec:?}: {m}")));
+    let (target, value) = spec
+        .split_once('=')
+        .ok_or_else(|| bad("expected instance.variable=value".into()))?;
+    let (inst, var) = target
+        .split_once('.')
+        .ok_or_else(|| bad("expected instance.variable=value".into()))?;
+    let comp = components
+        .iter_mut()
+        .find(|c| c.slave.instance_name() == inst)
+        .ok_or_else(|| bad(format!("no instance {inst:?}")))?;
+    let v = comp
+        .slave
+        .variables()
+        .iter()
+        .find(|v| v.name == var)
+        .ok_or_else(|| bad(format!("{inst} has no variable {var:?}")))?;
+    let parsed = match v.var_type {
+        VarType::Real => value
+            .trim()
+            .parse()
+            .map(ParameterValue::Real)
+            .map_err(|e| bad(e.to_string()))?,
+        VarType::Integer | VarType::Enumeration => value
+            .trim()
+            .parse()
+            .map(ParameterValue::Integer)
+            .map_err(|e| bad(e.to_string()))?,
+        VarType::Boolean => match value.trim() {
+            "true" | "1" => ParameterValue::Boolean(true),
+            "false" | "0" => ParameterValue::Boolean(false),
+            other => return Err(bad(format!("{other:?} is not a Boolean"))),
+        },
+        VarType::String => ParameterValue::String(value.to_owned()),
+    };
+    comp.parameters.retain(|(n, _)| n != var);
+    comp.parameters.push((var.to_owned(), parsed));
+    Ok(())
 }
 
 /// Runs `master`, writing the CSV whether or not the run succeeds.

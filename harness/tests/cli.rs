@@ -120,3 +120,52 @@ fn calibrate_says_not_yet() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not yet"));
 }
+
+#[test]
+fn param_overrides_win_over_the_ssp_and_are_typed() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = ssp(dir.path(), None);
+    let out = dir.path().join("out");
+    let o = harness()
+        .arg("run")
+        .arg(&system)
+        .args([
+            "--stop-time",
+            "0.1",
+            "--step",
+            "0.1",
+            "--quiet",
+            "--record",
+            "*y*",
+        ])
+        .args([
+            "--param",
+            "one.y0=2",
+            "--param",
+            "two.gain=3",
+            "--param",
+            "two.label=four",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = Results::read_csv(&out.join("results.csv")).unwrap();
+    let f = (-0.1f64).exp();
+    let one = 2.0 * f; // y0 = 2 (the SSP binds 1), u = 0
+    let two = one * (1.0 - f); // Gauss–Seidel: two steps with one's new output
+    assert!((r.column("one.y").unwrap()[1] - one).abs() < 1e-15);
+    assert!((r.column("two.y").unwrap()[1] - two).abs() < 1e-15);
+    assert!((r.column("two.y_out").unwrap()[1] - 3.0 * two).abs() < 1e-15);
+
+    let o = harness()
+        .arg("run")
+        .arg(&system)
+        .args(["--quiet", "--param", "two.gain=abc", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("two.gain=abc"));
+}
