@@ -133,6 +133,25 @@ pub fn components_from_ssp(
                 f
             }
         };
+        let once = fmu
+            .model_description()
+            .co_simulation
+            .as_ref()
+            .is_some_and(|cs| cs.can_be_instantiated_only_once_per_process);
+        if once
+            && out.iter().any(|k: &Component| {
+                pkg.ssd
+                    .components
+                    .iter()
+                    .any(|o| o.name == k.slave.instance_name() && o.source == c.source)
+            })
+        {
+            return Err(SspError::Invalid(format!(
+                "component {:?}: {} declares canBeInstantiatedOnlyOncePerProcess and is already instantiated",
+                c.name, c.source
+            ))
+            .into());
+        }
         let inst = fmu.instantiate(&c.name, false, fmu_logging)?;
         out.push(Component {
             slave: Box::new(inst),

@@ -414,3 +414,23 @@ fn ssp_folders_work_like_zips() {
     assert_eq!(out.results.time(), vec![0.0, 0.5, 1.0]);
     assert_eq!(out.order, ["first", "second"]);
 }
+
+#[test]
+fn an_fmu_instantiable_once_per_process_is_not_instantiated_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = build_c_fmu(dir.path(), &[], |x| {
+        x.replace(
+            "modelIdentifier=\"FirstOrder\"",
+            "modelIdentifier=\"FirstOrder\" canBeInstantiatedOnlyOncePerProcess=\"true\"",
+        )
+    });
+    let ssp = dir.path().join("once.ssp");
+    write_ssp_zip(&two_lag_ssd(), &[("FirstOrder.fmu".into(), fmu)], &ssp).unwrap();
+    let err = run_ssp(&ssp, RunOptions::default(), &dir.path().join("r.csv"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("canBeInstantiatedOnlyOncePerProcess") && err.contains("\"second\""),
+        "{err}"
+    );
+}
