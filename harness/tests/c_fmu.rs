@@ -47,6 +47,18 @@ fn a_missing_export_is_a_load_error_naming_it() {
 }
 
 #[test]
+fn an_undefined_dependency_symbol_fails_at_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = build_c_fmu(dir.path(), &["-DUNDEFINED_DEPENDENCY"], |x| x);
+    match Fmu::from_file(&path) {
+        Err(LoadError::Library { message, .. }) => {
+            assert!(message.contains("qddot_missing_dependency"), "{message}")
+        }
+        other => panic!("expected a Library error, got {other:?}"),
+    }
+}
+
+#[test]
 fn a_guid_mismatch_fails_instantiate_with_the_fmus_message() {
     let dir = tempfile::tempdir().unwrap();
     let path = build_c_fmu(dir.path(), &[], |x| {

@@ -442,6 +442,21 @@ fn platform() -> (&'static str, &'static str) {
     }
 }
 
+/// `dlopen(path, RTLD_NOW | RTLD_LOCAL)` on Unix: an undefined symbol in the FMU or its
+/// dependencies fails here, at load, instead of at the first call that needs it.
+#[cfg(unix)]
+fn open_library(path: &Path) -> Result<Library, libloading::Error> {
+    use libloading::os::unix::{Library as UnixLibrary, RTLD_LOCAL, RTLD_NOW};
+    // SAFETY: loading a library runs its initialisers; an FMU is trusted code by design.
+    unsafe { UnixLibrary::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Library::from)
+}
+
+#[cfg(not(unix))]
+fn open_library(path: &Path) -> Result<Library, libloading::Error> {
+    // SAFETY: as above.
+    unsafe { Library::new(path) }
+}
+
 impl Fmu {
     /// Unpacks `path` (an `.fmu` zip) into a temporary directory and loads it.
     pub fn from_file(path: &Path) -> Result<Self, LoadError> {
@@ -501,8 +516,7 @@ impl Fmu {
                 ),
             });
         }
-        // SAFETY: loading a library runs its initialisers; an FMU is trusted code by design.
-        let lib = unsafe { Library::new(&lib_path) }.map_err(|e| LoadError::Library {
+        let lib = open_library(&lib_path).map_err(|e| LoadError::Library {
             path: lib_path.clone(),
             message: e.to_string(),
         })?;
