@@ -1,2 +1,148 @@
-//! plant (pure Rust, no FMI).
+//! Simulated flexible-joint arm with its sensors (pure Rust, no FMI).
+//!
+//! # Model (Spong's reduced flexible-joint model; `shared/docs/plant-and-sensors.md` §1)
+//! ```text
+//! link side:   M(q) q̈ + C(q, q̇) q̇ + g(q) = τ_J + τ_ext
+//! motor side:  B θ̈ + τ_J + τ_f(θ̇) = τ_m
+//! joint:       τ_J = K (θ − q) + D (θ̇ − q̇)
+//! friction:    τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)
+//! controller:  τ_m = Kp (θ_d − θ) + Kd (θ̇_d − θ̇) + τ_J,d [+ B q̈_d] [+ τ_f(q̇_d)],
+//!              θ_d = q_d + K⁻¹ τ_J,d,  θ̇_d = q̇_d,
+//!              τ_J,d = g(q_d) (gravity compensation) or RNEA(q_d, q̇_d, q̈_d)
+//! ```
+//! `q` link position, `θ` motor position (reflected through the gear), `B` the reflected rotor
+//! inertia (the chain's `rotor_inertia`), `K`, `D` joint stiffness and damping. The link side is
+//! solved by the articulated-body algorithm ([`kinematics::aba`], no rotor); the rigid limit
+//! `K → ∞` is `(M + B) q̈ + C q̇ + g = τ_m − τ_f` (`aba(.., with_rotor = true)`).
+//!
+//! # Integration
+//! The internal step `h` (≤ 0.1 ms, default 0.1 ms) divides the communication step into a whole
+//! number of steps; inputs are held over the communication step; time is `t_0 + n h`. Sensors'
+//! filters run at the internal rate; sensors are sampled at the end of each communication step.
+//! Three schemes ([`Integrator`]); the default is velocity Verlet with a velocity predictor
+//! (one ABA per step, second order). Measured (`cargo run --release -p plant --example
+//! explore`; 2 s of the default multi-sine, ideal sensors, against RK4 at h = 10 µs; h = 0.1 ms):
+//!
+//! | K = 1e4 Nm/rad     | max abs q error | q̈ error    | τ_J error | relative cost |
+//! |--------------------|-----------|------------|-----------|---------------|
+//! | symplectic Euler   | 2.7e-5 rad | 0.40 rad/s² | 2.5e-3 Nm | 1 |
+//! | velocity Verlet    | 2.6e-7 rad | 0.19 rad/s² | 4.3e-5 Nm | 1 |
+//! | RK4                | 3.3e-10 rad | 0.015 rad/s² | 3.5e-6 Nm | ≈ 3.1 |
+//!
+//! (the q̈ error is the phase error of the ≈ 1 kHz wrist elastic mode; at K = 3e4 the figures
+//! are alike). Energy with controller, friction and damping off (the arm falls and swings for
+//! 10 s, peak kinetic energy 82 J): max |E − E₀| = 0.22 J (symplectic Euler, which is not
+//! symplectic here: M depends on q), 2.1e-3 J (velocity Verlet), 3.3e-5 J (RK4). Velocity
+//! Verlet costs what symplectic Euler costs and is 100× more accurate; RK4 would cut the
+//! real-time factor by three.
+//!
+//! # Sensors (paper Section IV)
+//! - Motor encoder, 16 bit over 2π (1 LSB = 2π/2¹⁶ = 9.59e-5 rad): first-order 300 Hz low-pass
+//!   (exact discretisation), Gaussian noise σ = 3 LSB (the paper's "three bits"), quantisation,
+//!   saturation, in that order.
+//! - Joint torque sensor `τ_J + n`, `σ_τ` = 0.05 Nm \[unverified\]; measured link position
+//!   `q_meas = θ_meas − τ_J,meas / K` (paper eq. 9).
+//! - One ADXL326 per link at a pose in the paper's DH form ([`kinematics::SensorPose`], eq. 7):
+//!   specific force `a − g` in sensor axes (paper eq. 10) → volts
+//!   `1.5 V + 0.057 V/g (1 + 1e-4/°C (T − 25)) a + 1 mg/°C (T − 25) + b` + white noise
+//!   (300/300/350 µg/√Hz, one-sided, σ = N √(f_s/2) per internal sample) → second-order 300 Hz
+//!   Butterworth (bilinear, pre-warped) → ±16 g saturation → read back as m/s² with the nominal
+//!   57 mV/g and 1.5 V. Temperature `T(t) = 25 + 25 sin(t/2)` °C (paper eq. 11), not measured.
+//!   The true mounting differs from the nominal one by a few mm and degrees; both are exposed in
+//!   [`SensorTruth`].
+//!
+//! Every effect is switchable in [`PlantConfig`]; every random source is a ChaCha8 stream of
+//! the one seed. [`Plant::step`] allocates nothing.
+//!
+//! ```
+//! use plant::{Plant, PlantConfig, PlantInputs};
+//! let mut p = Plant::new(PlantConfig::default()).unwrap();
+//! let q0 = p.outputs().q;
+//! p.set_inputs(&PlantInputs::at_rest(q0)).unwrap();
+//! p.step(1e-3).unwrap();
+//! assert!((p.outputs().time - 1e-3).abs() < 1e-15);
+//! assert!((p.outputs().q - q0).amax() < 1e-9); // at rest in equilibrium
+//! ```
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
+mod config;
+mod filters;
+mod plant;
+
+pub use config::{
+    AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,
+    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, N, PlantConfig,
+    REFERENCE_TEMPERATURE, Robot, STANDARD_GRAVITY, TemperatureConfig, TorqueSensorConfig,
+    default_nominal_poses, default_true_poses,
+};
+pub use filters::{Butterworth2, FirstOrderLowPass};
+pub use plant::{Energy, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth, Vector7};
+
+/// Errors of the plant. Every variant names what was wrong.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum PlantError {
+    /// A configuration value is out of its domain.
+    #[error("invalid plant parameter `{parameter}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Path of the parameter, e.g. `joint.stiffness[2]`.
+        parameter: String,
+        /// The offending value (NaN where the item is not a number).
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The robot model is invalid (zero mass, non-SPD inertia …).
+    #[error("invalid robot model: {0}")]
+    Robot(#[from] kinematics::KinematicsError),
+    /// An input is NaN or infinite; the previous inputs are kept.
+    #[error("input `{input}[{joint}]` = {value} is not finite; inputs unchanged")]
+    NonFiniteInput {
+        /// Input name: `q_d`, `qd_d`, `qdd_d` or `tau_ext`.
+        input: &'static str,
+        /// 0-based joint index.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The internal step is too large for an elastic mode or damping rate of the configuration
+    /// (explicit integration would blow up).
+    #[error(
+        "internal step {h} s too large for joint {joint}: h·ω = {h_omega:.3} (limit {omega_limit}), \
+         h·c = {h_damping:.3} (limit {damping_limit}); reduce internal_step, stiffness or damping"
+    )]
+    UnstableStep {
+        /// The internal step.
+        h: f64,
+        /// 1-based joint number.
+        joint: usize,
+        /// `h ω` of the joint's elastic mode.
+        h_omega: f64,
+        /// Largest `h ω` accepted by the integrator.
+        omega_limit: f64,
+        /// `h c` of the joint's fastest damping rate.
+        h_damping: f64,
+        /// Largest `h c` accepted by the integrator.
+        damping_limit: f64,
+    },
+    /// A communication step the plant cannot take.
+    #[error("communication step {h} s (internal step {internal_step} s) {reason}")]
+    InvalidStep {
+        /// The requested step.
+        h: f64,
+        /// The internal step.
+        internal_step: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The state became non-finite; the state at the start of the step was restored.
+    #[error("simulation diverged before t = {time} s; state restored to t = {restored} s")]
+    Diverged {
+        /// Time at which divergence was detected.
+        time: f64,
+        /// Time of the restored state.
+        restored: f64,
+    },
+}

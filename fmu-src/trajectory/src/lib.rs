@@ -125,7 +125,7 @@ impl Default for Hold {
 
 /// Serialisable description of a trajectory (the FMU's parameters map onto it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum TrajectoryConfig {
     /// A constant posture.
     Hold(Hold),
@@ -146,7 +146,7 @@ impl Default for TrajectoryConfig {
 /// A validated trajectory, ready to sample. `Clone + Serialize + Deserialize` so an FMU can
 /// save and restore it by value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum Trajectory {
     /// A constant posture.
     Hold(Hold),
@@ -341,6 +341,10 @@ mod tests {
             let back: TrajectoryConfig = serde_json::from_str(&s).unwrap();
             assert_eq!(back, c);
             let t = Trajectory::new(c).unwrap();
+            // The FMU saves state with postcard (not self-describing): must round-trip exactly.
+            let bytes = postcard::to_allocvec(&t).unwrap();
+            let exact: Trajectory = postcard::from_bytes(&bytes).unwrap();
+            assert_eq!(exact, t);
             let s = serde_json::to_string(&t).unwrap();
             let back: Trajectory = serde_json::from_str(&s).unwrap();
             let (a, b) = (back.sample(1.234).unwrap(), t.sample(1.234).unwrap());

@@ -1,0 +1,700 @@
+//! Serialisable plant configuration, its defaults (Table I arm, every effect on, seed 1) and
+//! its validation.
+//!
+//! Parameters without a public source are tagged **\[unverified\]** (see
+//! `shared/docs/plant-and-sensors.md`); they are documented defaults meant to be swept.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use kinematics::{Arm, SensorPose, Workspace, mass_matrix};
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use crate::PlantError;
+
+/// Number of joints / links.
+pub const N: usize = 7;
+
+/// Standard gravity, the unit "g" of the accelerometer's data sheet \[m/s²\]. (The chain's own
+/// gravity vector may use 9.81; the sensor converts with this constant both ways, so the choice
+/// cancels.)
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+
+/// Temperature at which the accelerometer's coefficients are specified \[°C\].
+pub const REFERENCE_TEMPERATURE: f64 = 25.0;
+
+/// Largest internal integration step accepted \[s\] (0.1 ms).
+pub const MAX_INTERNAL_STEP: f64 = 1e-4;
+
+/// Which arm the plant simulates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Robot {
+    /// The paper's Table I arm ([`kinematics::presets::table_one`]).
+    TableOne,
+    /// The Franka Emika Panda ([`kinematics::presets::panda`]).
+    Panda,
+    /// Any seven-joint chain.
+    Custom {
+        /// The chain (its `rotor_inertia` is the motor-side `B`).
+        chain: Box<Arm>,
+    },
+}
+
+impl Robot {
+    /// The chain model.
+    pub fn chain(&self) -> Arm {
+        match self {
+            Self::TableOne => kinematics::presets::table_one(),
+            Self::Panda => kinematics::presets::panda(),
+            Self::Custom { chain } => (**chain).clone(),
+        }
+    }
+}
+
+/// Time integration scheme of the internal step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Semi-implicit (symplectic) Euler: velocities from the forces at the current state, then
+    /// positions from the new velocities. One ABA per step; stable for `h ω < 2` on the spring
+    /// (`h < 0.83 ms` at K = 3e4 for a Panda-like arm). First order.
+    SymplecticEuler,
+    /// Velocity Verlet with a velocity predictor for the velocity-dependent forces
+    /// (`x⁺ = x + h v + h²/2 a`, `ṽ = v + h a`, `a⁺ = f(x⁺, ṽ)`, `v⁺ = v + h/2 (a + a⁺)`):
+    /// second order, one ABA per step, stable for `h ω < 2` on the undamped spring. The
+    /// default: see the crate docs for the measurement behind the choice.
+    VelocityVerlet,
+    /// Classical fourth-order Runge–Kutta: four ABAs per step.
+    Rk4,
+}
+
+/// Joint elasticity `τ_J = K (θ − q) + D (θ̇ − q̇)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct JointConfig {
+    /// Stiffness `K` per joint \[Nm/rad\] (> 0). Default 1e4 \[unverified: 1e3–1e4 typical\].
+    pub stiffness: [f64; N],
+    /// Damping `D`.
+    pub damping: Damping,
+}
+
+impl Default for JointConfig {
+    fn default() -> Self {
+        Self {
+            stiffness: [1e4; N],
+            damping: Damping::ModalRatio { zeta: 0.05 },
+        }
+    }
+}
+
+/// How the joint damping `D` is given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Damping {
+    /// `D_i = 2 ζ √(K_i μ_i)` with the two-mass reduced inertia `μ_i = B_i M_ii / (B_i + M_ii)`,
+    /// `M_ii` the link-side mass-matrix diagonal at the initial posture \[unverified: ζ ≈ 0.01–0.1\].
+    ModalRatio {
+        /// Modal damping ratio ζ (≥ 0).
+        zeta: f64,
+    },
+    /// Explicit values \[Nm·s/rad\] (≥ 0).
+    Explicit {
+        /// `D` per joint.
+        d: [f64; N],
+    },
+}
+
+/// Motor-side friction `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (viscous + smooth Coulomb).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FrictionConfig {
+    /// Friction on or off.
+    pub enabled: bool,
+    /// Viscous coefficient `F_v` \[Nm·s/rad\].
+    pub viscous: [f64; N],
+    /// Coulomb level `F_c` \[Nm\].
+    pub coulomb: [f64; N],
+    /// Smoothing velocity `v_s` of the Coulomb term \[rad/s\] (> 0).
+    pub coulomb_velocity: f64,
+}
+
+impl Default for FrictionConfig {
+    /// LWR joint 1: `F_c = 11.6 Nm`, `F_v = 14.4 Nm·s/rad` \[src: see plant-and-sensors.md §2a\];
+    /// the other joints scaled by their torque rating (176, 176, 100, 100, 100, 38, 38 Nm)
+    /// \[unverified scaling\]. `v_s = 0.01 rad/s` \[unverified\].
+    fn default() -> Self {
+        let scale = [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0].map(|t| t / 176.0);
+        Self {
+            enabled: true,
+            viscous: scale.map(|s| 14.4 * s),
+            coulomb: scale.map(|s| 11.6 * s),
+            coulomb_velocity: 0.01,
+        }
+    }
+}
+
+/// Feed-forward of the motor-side joint controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Feedforward {
+    /// None: `τ_J,d = 0`, `θ_d = q_d`.
+    None,
+    /// Gravity compensation: `τ_J,d = g(q_d)`.
+    Gravity,
+    /// Rigid inverse dynamics: `τ_J,d = M(q_d) q̈_d + C(q_d, q̇_d) q̇_d + g(q_d)` (RNEA), and
+    /// `B q̈_d` added to the motor torque.
+    InverseDynamics,
+}
+
+/// Motor-side PD joint controller:
+/// `τ_m = Kp (θ_d − θ) + Kd (θ̇_d − θ̇) + τ_J,d [+ B q̈_d] [+ τ_f(q̇_d)]`,
+/// `θ_d = q_d + K⁻¹ τ_J,d`, `θ̇_d = q̇_d`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ControllerConfig {
+    /// Controller on; off means `τ_m = 0`.
+    pub enabled: bool,
+    /// Proportional gain on the motor position \[Nm/rad\].
+    pub kp: [f64; N],
+    /// Derivative gain on the motor velocity \[Nm·s/rad\].
+    pub kd: [f64; N],
+    /// Feed-forward kind.
+    pub feedforward: Feedforward,
+    /// Add the friction model at `q̇_d` to the motor torque (only if friction is enabled).
+    pub friction_feedforward: bool,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            kp: [3000.0, 3000.0, 2000.0, 2000.0, 1000.0, 500.0, 500.0],
+            kd: [120.0, 120.0, 80.0, 80.0, 40.0, 20.0, 20.0],
+            feedforward: Feedforward::InverseDynamics,
+            friction_feedforward: true,
+        }
+    }
+}
+
+/// Motor encoder (paper Section IV.A). Order of effects: filter, noise, quantise, saturate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct EncoderConfig {
+    /// Resolution in bits over 2π (16: 1 LSB = 9.59e-5 rad).
+    pub bits: u32,
+    /// Noise standard deviation in LSB (paper: "three bits", taken as σ = 3 LSB).
+    pub noise_lsb: f64,
+    /// First-order low-pass cut-off \[Hz\].
+    pub cutoff_hz: f64,
+    /// Lower end of the measurable range \[rad\].
+    pub range_min: f64,
+    /// Upper end of the measurable range \[rad\].
+    pub range_max: f64,
+    /// Gaussian noise on.
+    pub noise: bool,
+    /// Low-pass filter on.
+    pub filter: bool,
+    /// Quantisation on.
+    pub quantization: bool,
+    /// Saturation to the range on.
+    pub saturation: bool,
+}
+
+impl Default for EncoderConfig {
+    fn default() -> Self {
+        Self {
+            bits: 16,
+            noise_lsb: 3.0,
+            cutoff_hz: 300.0,
+            range_min: -PI,
+            range_max: PI,
+            noise: true,
+            filter: true,
+            quantization: true,
+            saturation: true,
+        }
+    }
+}
+
+/// Joint torque sensor: `τ_J,meas = τ_J + n`, `n ~ N(0, σ_τ²)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TorqueSensorConfig {
+    /// Noise standard deviation `σ_τ` \[Nm\] \[unverified: 0.01–0.1\].
+    pub sigma: f64,
+    /// Noise on.
+    pub noise: bool,
+    /// Stiffness used in `q_meas = θ_meas − τ_J,meas / K` (paper eq. 9: the *estimated* `K_J`);
+    /// `None` uses the true `K`.
+    pub eq9_stiffness: Option<[f64; N]>,
+}
+
+impl Default for TorqueSensorConfig {
+    fn default() -> Self {
+        Self {
+            sigma: 0.05,
+            noise: true,
+            eq9_stiffness: None,
+        }
+    }
+}
+
+/// Per-sensor, per-axis values (accelerometer bias, offset drift), given or drawn from the seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AxisValues {
+    /// Given values, link 1..7 × axis x, y, z.
+    Explicit {
+        /// The values.
+        values: [[f64; 3]; N],
+    },
+    /// `±magnitude`, the sign of each axis drawn from the seed.
+    SeededSigns {
+        /// Magnitude (≥ 0).
+        magnitude: f64,
+    },
+    /// Uniform in `[−max_abs, max_abs]`, drawn from the seed.
+    SeededUniform {
+        /// Bound (≥ 0).
+        max_abs: f64,
+    },
+}
+
+/// One ADXL326 per link (paper Section IV.B, Fig. 3).
+///
+/// `V = V_0 + S (1 + TC_S (T − 25)) a + S (b + δ (T − 25)) + S n` (a, b, δ, n in g), then the
+/// second-order 300 Hz Butterworth low-pass (bilinear at the internal rate), ±16 g saturation,
+/// and read back as `a_meas = (V − V_0) / S · g0` with the nominal `S`, `V_0`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AccelerometerConfig {
+    /// Nominal mounting (what a designer would write down; the estimator's prior).
+    pub nominal_poses: [SensorPose; N],
+    /// True mounting (the plant simulates these; calibration is scored against them).
+    pub true_poses: [SensorPose; N],
+    /// 0 g level `V_0` \[V\] (1.5 V at 3 V supply).
+    pub zero_g_voltage: f64,
+    /// Sensitivity `S` \[V/g\] (0.057).
+    pub sensitivity: f64,
+    /// Sensitivity temperature coefficient `TC_S` \[1/°C\] (0.01 %/°C = 1e-4).
+    pub sensitivity_tempco: f64,
+    /// 0 g offset drift `δ` \[g/°C\] per sensor and axis (±1 mg/°C).
+    pub offset_drift: AxisValues,
+    /// Constant bias `b` at 25 °C \[g\] per sensor and axis (a few mg).
+    pub bias: AxisValues,
+    /// Noise density, axes x, y, z \[g/√Hz\] (300, 300, 350 µg/√Hz \[unverified\]).
+    pub noise_density: [f64; 3],
+    /// Low-pass cut-off \[Hz\] (300).
+    pub cutoff_hz: f64,
+    /// Measurement range ± \[g\] (16).
+    pub range_g: f64,
+    /// White noise on.
+    pub noise: bool,
+    /// Low-pass filter on.
+    pub filter: bool,
+    /// Temperature effects (sensitivity change and offset drift) on.
+    pub temperature_effects: bool,
+    /// Constant bias on.
+    pub bias_enabled: bool,
+    /// Saturation on.
+    pub saturation: bool,
+}
+
+/// Nominal sensor mountings of the Table I arm, link 1..7, in the paper's DH form
+/// `(d_S, θ_S, r_S, α_S)`; `^iX_S = [r, −d sin α, d cos α]`, 3–15 cm from the joint axis.
+pub fn default_nominal_poses() -> [SensorPose; N] {
+    let p = |d, theta, r, alpha| SensorPose { d, theta, r, alpha };
+    [
+        p(0.06, 0.0, 0.08, FRAC_PI_2),        // X = [0.08, −0.06, 0]
+        p(0.12, FRAC_PI_2, 0.05, -FRAC_PI_2), // X = [0.05, 0.12, 0]   (toward the elbow)
+        p(-0.10, 0.0, 0.06, 0.0),             // X = [0.06, 0, −0.10]
+        p(0.15, -FRAC_PI_2, 0.04, FRAC_PI_2), // X = [0.04, −0.15, 0]  (toward the wrist)
+        p(-0.08, PI, 0.05, 0.0),              // X = [0.05, 0, −0.08]
+        p(0.05, 0.0, 0.06, -FRAC_PI_2),       // X = [0.06, 0.05, 0]
+        p(0.04, FRAC_PI_2, 0.03, 0.0),        // X = [0.03, 0, 0.04]
+    ]
+}
+
+/// True mountings: the nominal ones misplaced by 1–4 mm and 0.5–2.5° (a fixed, documented
+/// table, independent of the seed, so calibration scores are comparable across seeds).
+pub fn default_true_poses() -> [SensorPose; N] {
+    let deg = PI / 180.0;
+    // (Δd [m], Δθ [rad], Δr [m], Δα [rad])
+    let delta = [
+        (0.003, 1.5 * deg, -0.002, -deg),
+        (-0.002, -2.0 * deg, 0.004, 1.5 * deg),
+        (0.004, 1.0 * deg, 0.002, 2.0 * deg),
+        (-0.003, 2.5 * deg, -0.003, -0.5 * deg),
+        (0.002, -1.5 * deg, 0.003, 1.0 * deg),
+        (-0.004, 0.5 * deg, -0.001, -2.0 * deg),
+        (0.001, -deg, 0.002, 1.5 * deg),
+    ];
+    let nominal = default_nominal_poses();
+    std::array::from_fn(|i| {
+        let (dd, dt, dr, da) = delta[i];
+        SensorPose {
+            d: nominal[i].d + dd,
+            theta: nominal[i].theta + dt,
+            r: nominal[i].r + dr,
+            alpha: nominal[i].alpha + da,
+        }
+    })
+}
+
+impl Default for AccelerometerConfig {
+    fn default() -> Self {
+        Self {
+            nominal_poses: default_nominal_poses(),
+            true_poses: default_true_poses(),
+            zero_g_voltage: 1.5,
+            sensitivity: 0.057,
+            sensitivity_tempco: 1e-4,
+            offset_drift: AxisValues::SeededSigns { magnitude: 1e-3 },
+            bias: AxisValues::SeededUniform { max_abs: 3e-3 },
+            noise_density: [300e-6, 300e-6, 350e-6],
+            cutoff_hz: 300.0,
+            range_g: 16.0,
+            noise: true,
+            filter: true,
+            temperature_effects: true,
+            bias_enabled: true,
+            saturation: true,
+        }
+    }
+}
+
+/// Sensor temperature `T(t) = mean + amplitude · sin(ω t)` (paper eq. 11: 25 + 25 sin(t/2) °C);
+/// held at `mean` when not varying. Not measured: the estimator never sees it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TemperatureConfig {
+    /// Time-varying (true) or held at `mean` (false).
+    pub varying: bool,
+    /// Mean \[°C\].
+    pub mean: f64,
+    /// Amplitude \[°C\].
+    pub amplitude: f64,
+    /// Angular frequency ω \[rad/s\].
+    pub angular_frequency: f64,
+}
+
+impl Default for TemperatureConfig {
+    fn default() -> Self {
+        Self {
+            varying: true,
+            mean: 25.0,
+            amplitude: 25.0,
+            angular_frequency: 0.5,
+        }
+    }
+}
+
+/// Everything the plant needs. `Default`: the Table I arm, every effect on, seed 1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlantConfig {
+    /// The arm.
+    pub robot: Robot,
+    /// Seed of every random source (encoder, torque sensor and accelerometer noise; seeded
+    /// bias and drift values), each its own ChaCha8 stream.
+    pub seed: u64,
+    /// Initial posture \[rad\]; the plant starts at rest in equilibrium there.
+    pub initial_q: [f64; N],
+    /// Initial time `t_0` \[s\]; time is `t_0 + n · internal_step`.
+    pub start_time: f64,
+    /// Internal integration step \[s\], at most 1e-4 (default 1e-4).
+    pub internal_step: f64,
+    /// Integration scheme.
+    pub integrator: Integrator,
+    /// Joint elasticity.
+    pub joint: JointConfig,
+    /// Motor friction.
+    pub friction: FrictionConfig,
+    /// Motor-side joint controller.
+    pub controller: ControllerConfig,
+    /// Motor encoders.
+    pub encoder: EncoderConfig,
+    /// Joint torque sensors.
+    pub torque_sensor: TorqueSensorConfig,
+    /// Link accelerometers.
+    pub accelerometer: AccelerometerConfig,
+    /// Accelerometer temperature.
+    pub temperature: TemperatureConfig,
+}
+
+/// Home posture of the Table I arm (equal to `trajectory::HOME`; a test checks it).
+pub const DEFAULT_INITIAL_Q: [f64; N] = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            robot: Robot::TableOne,
+            seed: 1,
+            initial_q: DEFAULT_INITIAL_Q,
+            start_time: 0.0,
+            internal_step: 1e-4,
+            integrator: Integrator::VelocityVerlet,
+            joint: JointConfig::default(),
+            friction: FrictionConfig::default(),
+            controller: ControllerConfig::default(),
+            encoder: EncoderConfig::default(),
+            torque_sensor: TorqueSensorConfig::default(),
+            accelerometer: AccelerometerConfig::default(),
+            temperature: TemperatureConfig::default(),
+        }
+    }
+}
+
+impl PlantConfig {
+    /// Every switchable sensor effect off (noise, filters, quantisation, saturation, bias,
+    /// temperature): the sensors return the true signals. Dynamics unchanged.
+    pub fn ideal_sensors(mut self) -> Self {
+        let e = &mut self.encoder;
+        (e.noise, e.filter, e.quantization, e.saturation) = (false, false, false, false);
+        self.torque_sensor.noise = false;
+        let a = &mut self.accelerometer;
+        (
+            a.noise,
+            a.filter,
+            a.temperature_effects,
+            a.bias_enabled,
+            a.saturation,
+        ) = (false, false, false, false, false);
+        self.temperature.varying = false;
+        self
+    }
+
+    /// Checks every parameter; the error names the first bad one and why.
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidParameter`] (negative stiffness, non-finite value, step too large,
+    /// cut-off above Nyquist …) or [`PlantError::Robot`] for an invalid chain (zero mass …).
+    pub fn validate(&self) -> Result<(), PlantError> {
+        let chain = self.robot.chain();
+        chain.validate()?;
+        for (i, &b) in chain.rotor_inertia.iter().enumerate() {
+            positive(&format!("robot.rotor_inertia[{i}]"), b)?;
+        }
+        finite_all("initial_q", &self.initial_q)?;
+        finite("start_time", self.start_time)?;
+        let h = self.internal_step;
+        positive("internal_step", h)?;
+        if h > MAX_INTERNAL_STEP * (1.0 + 1e-12) {
+            return Err(invalid("internal_step", h, "must be <= 1e-4 s (0.1 ms)"));
+        }
+        let nyquist = 0.5 / h;
+
+        for (i, &k) in self.joint.stiffness.iter().enumerate() {
+            positive(&format!("joint.stiffness[{i}]"), k)?;
+        }
+        match &self.joint.damping {
+            Damping::ModalRatio { zeta } => non_negative("joint.damping.zeta", *zeta)?,
+            Damping::Explicit { d } => non_negative_all("joint.damping.d", d)?,
+        }
+
+        let f = &self.friction;
+        non_negative_all("friction.viscous", &f.viscous)?;
+        non_negative_all("friction.coulomb", &f.coulomb)?;
+        positive("friction.coulomb_velocity", f.coulomb_velocity)?;
+
+        let c = &self.controller;
+        non_negative_all("controller.kp", &c.kp)?;
+        non_negative_all("controller.kd", &c.kd)?;
+
+        let e = &self.encoder;
+        if !(1..=31).contains(&e.bits) {
+            return Err(invalid(
+                "encoder.bits",
+                f64::from(e.bits),
+                "must be in 1..=31",
+            ));
+        }
+        non_negative("encoder.noise_lsb", e.noise_lsb)?;
+        cutoff("encoder.cutoff_hz", e.cutoff_hz, nyquist)?;
+        finite("encoder.range_min", e.range_min)?;
+        finite("encoder.range_max", e.range_max)?;
+        if e.range_max <= e.range_min {
+            return Err(invalid(
+                "encoder.range_max",
+                e.range_max,
+                "must be > range_min",
+            ));
+        }
+
+        let t = &self.torque_sensor;
+        non_negative("torque_sensor.sigma", t.sigma)?;
+        if let Some(k) = &t.eq9_stiffness {
+            for (i, &v) in k.iter().enumerate() {
+                positive(&format!("torque_sensor.eq9_stiffness[{i}]"), v)?;
+            }
+        }
+
+        let a = &self.accelerometer;
+        for (name, poses) in [
+            ("accelerometer.nominal_poses", &a.nominal_poses),
+            ("accelerometer.true_poses", &a.true_poses),
+        ] {
+            for (i, p) in poses.iter().enumerate() {
+                if !p.is_finite() {
+                    return Err(invalid(&format!("{name}[{i}]"), f64::NAN, "must be finite"));
+                }
+            }
+        }
+        finite("accelerometer.zero_g_voltage", a.zero_g_voltage)?;
+        positive("accelerometer.sensitivity", a.sensitivity)?;
+        finite("accelerometer.sensitivity_tempco", a.sensitivity_tempco)?;
+        axis_values("accelerometer.offset_drift", &a.offset_drift)?;
+        axis_values("accelerometer.bias", &a.bias)?;
+        non_negative_all("accelerometer.noise_density", &a.noise_density)?;
+        cutoff("accelerometer.cutoff_hz", a.cutoff_hz, nyquist)?;
+        positive("accelerometer.range_g", a.range_g)?;
+
+        let tc = &self.temperature;
+        finite("temperature.mean", tc.mean)?;
+        finite("temperature.amplitude", tc.amplitude)?;
+        finite("temperature.angular_frequency", tc.angular_frequency)?;
+        self.check_step_stability(&chain)
+    }
+
+    /// Joint damping `D` per joint: explicit, or from the modal ratio at the initial posture.
+    pub(crate) fn resolve_damping(&self, chain: &Arm) -> [f64; N] {
+        match &self.joint.damping {
+            Damping::Explicit { d } => *d,
+            Damping::ModalRatio { zeta } => {
+                let mut ws = Workspace::<N>::new();
+                let m = mass_matrix(chain, &mut ws, &SVector::from(self.initial_q));
+                std::array::from_fn(|i| {
+                    let b = chain.rotor_inertia[i];
+                    let mu = b * m[(i, i)] / (b + m[(i, i)]);
+                    2.0 * zeta * (self.joint.stiffness[i] * mu).sqrt()
+                })
+            }
+        }
+    }
+
+    /// Explicit-integration stability on each joint's two-mass elastic mode at the initial
+    /// posture: `ω_i² = K_i ((M⁻¹)_ii + 1/B_i)`, damping rates `D_i ((M⁻¹)_ii + 1/B_i)` and
+    /// `(Kd_i + F_v,i + F_c,i / v_s) / B_i` (the smooth Coulomb term's slope at rest). Limits on
+    /// `h ω` and `h c` are inside the scalar stability regions of each scheme (symplectic Euler
+    /// and velocity Verlet: `h ω < 2` undamped, shrinking to `h ω < 1/ζ` when damped; RK4
+    /// `h ω < 2.8`), with margin for the posture dependence of M.
+    fn check_step_stability(&self, chain: &Arm) -> Result<(), PlantError> {
+        let (omega_limit, damping_limit) = match self.integrator {
+            Integrator::SymplecticEuler => (1.8, 0.8),
+            Integrator::VelocityVerlet => (1.8, 1.0),
+            Integrator::Rk4 => (2.5, 2.0),
+        };
+        let mut ws = Workspace::<N>::new();
+        let m = mass_matrix(chain, &mut ws, &SVector::from(self.initial_q));
+        let Some(chol) = m.cholesky() else {
+            return Err(invalid(
+                "initial_q",
+                f64::NAN,
+                "the mass matrix there is not positive definite",
+            ));
+        };
+        let m_inv = chol.inverse();
+        let d = self.resolve_damping(chain);
+        let h = self.internal_step;
+        let f = &self.friction;
+        for i in 0..N {
+            let b = chain.rotor_inertia[i];
+            let inv_mu = m_inv[(i, i)] + 1.0 / b;
+            let omega = (self.joint.stiffness[i] * inv_mu).sqrt();
+            let mut motor = if self.controller.enabled {
+                self.controller.kd[i]
+            } else {
+                0.0
+            };
+            if f.enabled {
+                motor += f.viscous[i] + f.coulomb[i] / f.coulomb_velocity;
+            }
+            let c = (d[i] * inv_mu).max(motor / b);
+            if h * omega > omega_limit || h * c > damping_limit {
+                return Err(PlantError::UnstableStep {
+                    h,
+                    joint: i + 1,
+                    h_omega: h * omega,
+                    omega_limit,
+                    h_damping: h * c,
+                    damping_limit,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn invalid(parameter: &str, value: f64, reason: &'static str) -> PlantError {
+    PlantError::InvalidParameter {
+        parameter: parameter.to_owned(),
+        value,
+        reason,
+    }
+}
+
+fn finite(name: &str, v: f64) -> Result<(), PlantError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(name, v, "must be finite"))
+    }
+}
+
+fn finite_all(name: &str, v: &[f64]) -> Result<(), PlantError> {
+    for (i, &x) in v.iter().enumerate() {
+        finite(&format!("{name}[{i}]"), x)?;
+    }
+    Ok(())
+}
+
+fn positive(name: &str, v: f64) -> Result<(), PlantError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(name, v, "must be finite and > 0"))
+    }
+}
+
+fn non_negative(name: &str, v: f64) -> Result<(), PlantError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(name, v, "must be finite and >= 0"))
+    }
+}
+
+fn non_negative_all(name: &str, v: &[f64]) -> Result<(), PlantError> {
+    for (i, &x) in v.iter().enumerate() {
+        non_negative(&format!("{name}[{i}]"), x)?;
+    }
+    Ok(())
+}
+
+fn cutoff(name: &str, f: f64, nyquist: f64) -> Result<(), PlantError> {
+    positive(name, f)?;
+    if f >= nyquist {
+        return Err(invalid(
+            name,
+            f,
+            "must be below the Nyquist frequency of the internal step",
+        ));
+    }
+    Ok(())
+}
+
+fn axis_values(name: &str, v: &AxisValues) -> Result<(), PlantError> {
+    match v {
+        AxisValues::Explicit { values } => {
+            for (i, row) in values.iter().enumerate() {
+                finite_all(&format!("{name}.values[{i}]"), row)?;
+            }
+            Ok(())
+        }
+        AxisValues::SeededSigns { magnitude } => {
+            non_negative(&format!("{name}.magnitude"), *magnitude)
+        }
+        AxisValues::SeededUniform { max_abs } => non_negative(&format!("{name}.max_abs"), *max_abs),
+    }
+}

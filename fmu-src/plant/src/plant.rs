@@ -1,0 +1,788 @@
+//! The simulated plant: flexible-joint dynamics, controller, integrator and sensors.
+
+use kinematics::{Arm, SensorPose, Workspace, aba, kinetic_energy, potential_energy};
+use nalgebra::{SVector, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+
+use crate::PlantError;
+use crate::config::{
+    AxisValues, Feedforward, Integrator, N, PlantConfig, REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
+};
+use crate::filters::{Butterworth2, FirstOrderLowPass};
+
+/// A joint-space vector (joint 1..7).
+pub type Vector7 = SVector<f64, N>;
+
+/// Inputs held over one communication step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantInputs {
+    /// Desired link position `q_d` \[rad\].
+    pub q_d: Vector7,
+    /// Desired link velocity `q̇_d` \[rad/s\].
+    pub qd_d: Vector7,
+    /// Desired link acceleration `q̈_d` \[rad/s²\].
+    pub qdd_d: Vector7,
+    /// External torque on the link side `τ_ext` \[Nm\].
+    pub tau_ext: Vector7,
+}
+
+impl PlantInputs {
+    /// At rest at posture `q`, no external torque.
+    pub fn at_rest(q: Vector7) -> Self {
+        Self {
+            q_d: q,
+            qd_d: Vector7::zeros(),
+            qdd_d: Vector7::zeros(),
+            tau_ext: Vector7::zeros(),
+        }
+    }
+}
+
+/// What the plant shows after each communication step (sensors sampled at its end) and the
+/// truth behind it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantOutputs {
+    /// Measured link position `q_meas = θ_meas − τ_J,meas / K` (paper eq. 9) \[rad\].
+    pub q_meas: Vector7,
+    /// Measured motor position (encoder) \[rad\].
+    pub theta_meas: Vector7,
+    /// Measured joint torque \[Nm\].
+    pub tau_j_meas: Vector7,
+    /// Accelerometer readings, link 1..7, in sensor axes \[m/s²\].
+    pub acc: [Vector3<f64>; N],
+    /// True specific force at the true sensor poses, in sensor axes \[m/s²\].
+    pub acc_true: [Vector3<f64>; N],
+    /// True link position `q` \[rad\].
+    pub q: Vector7,
+    /// True link velocity `q̇` \[rad/s\].
+    pub qd: Vector7,
+    /// True link acceleration `q̈` \[rad/s²\].
+    pub qdd: Vector7,
+    /// True motor position `θ` \[rad\].
+    pub theta: Vector7,
+    /// True motor velocity `θ̇` \[rad/s\].
+    pub theta_dot: Vector7,
+    /// True joint torque `τ_J` \[Nm\].
+    pub tau_j: Vector7,
+    /// Motor torque `τ_m` \[Nm\].
+    pub tau_m: Vector7,
+    /// Accelerometer temperature \[°C\].
+    pub temperature: f64,
+    /// Time \[s\].
+    pub time: f64,
+}
+
+/// Mechanical state (link and motor side).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    /// Link position `q` \[rad\].
+    pub q: Vector7,
+    /// Link velocity `q̇` \[rad/s\].
+    pub qd: Vector7,
+    /// Motor position `θ` \[rad\].
+    pub theta: Vector7,
+    /// Motor velocity `θ̇` \[rad/s\].
+    pub theta_dot: Vector7,
+}
+
+/// The parts of the total energy \[J\].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Energy {
+    /// `½ q̇ᵀ M(q) q̇`.
+    pub link_kinetic: f64,
+    /// Link potential energy in gravity.
+    pub link_potential: f64,
+    /// `½ θ̇ᵀ B θ̇`.
+    pub motor_kinetic: f64,
+    /// `½ Σ K_i (θ_i − q_i)²`.
+    pub spring: f64,
+}
+
+impl Energy {
+    /// Sum of the parts.
+    pub fn total(&self) -> f64 {
+        self.link_kinetic + self.link_potential + self.motor_kinetic + self.spring
+    }
+}
+
+/// The sensor parameters the plant simulates, for scoring calibration and estimation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorTruth {
+    /// Nominal accelerometer mountings.
+    pub nominal_poses: [SensorPose; N],
+    /// True accelerometer mountings.
+    pub true_poses: [SensorPose; N],
+    /// Bias at 25 °C per sensor, sensor axes, as read back \[m/s²\] (zero if disabled).
+    pub bias: [Vector3<f64>; N],
+    /// Offset drift per sensor, sensor axes, as read back \[m/s² per °C\] (zero if disabled).
+    pub offset_drift: [Vector3<f64>; N],
+    /// Joint stiffness `K` \[Nm/rad\].
+    pub stiffness: Vector7,
+    /// Joint damping `D` actually used \[Nm·s/rad\].
+    pub damping: Vector7,
+    /// Rotor inertia `B` \[kg m²\].
+    pub rotor_inertia: Vector7,
+}
+
+/// Rates of the state and the torques behind them, at one state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Derivative {
+    qdd: Vector7,
+    theta_ddot: Vector7,
+    tau_j: Vector7,
+    tau_m: Vector7,
+}
+
+impl Derivative {
+    fn zeros() -> Self {
+        Self {
+            qdd: Vector7::zeros(),
+            theta_ddot: Vector7::zeros(),
+            tau_j: Vector7::zeros(),
+            tau_m: Vector7::zeros(),
+        }
+    }
+}
+
+/// Controller set-points computed from the inputs once per `set_inputs`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Targets {
+    theta_d: Vector7,
+    theta_dot_d: Vector7,
+    tau_ff: Vector7,
+}
+
+/// Resolved, immutable parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Params {
+    h: f64,
+    k: Vector7,
+    d: Vector7,
+    b_inv: Vector7,
+    b: Vector7,
+    fv: Vector7,
+    fc: Vector7,
+    vs: f64,
+    kp: Vector7,
+    kd: Vector7,
+    controller: bool,
+    eq9_k_inv: Vector7,
+    lsb: f64,
+    encoder_sigma: f64,
+    torque_sigma: f64,
+    /// Per-sample σ of the accelerometer white noise at the internal rate \[g\], per axis.
+    accel_sigma: [f64; 3],
+    encoder_lpf: FirstOrderLowPass,
+    accel_lpf: Butterworth2,
+    /// Bias per sensor and axis \[g\].
+    bias_g: [[f64; 3]; N],
+    /// Offset drift per sensor and axis \[g/°C\].
+    drift_g: [[f64; 3]; N],
+}
+
+/// Sensor filter states and random streams.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Sensors {
+    /// Encoder low-pass output (filtered θ) \[rad\].
+    encoder: Vector7,
+    /// Accelerometer low-pass states, per sensor and axis.
+    accel_state: [[[f64; 2]; 3]; N],
+    /// Accelerometer voltages after the low-pass \[V\].
+    accel_voltage: [[f64; 3]; N],
+    /// True specific force at the last internal step \[m/s²\].
+    accel_true: [Vector3<f64>; N],
+    rng_encoder: ChaCha8Rng,
+    rng_torque: ChaCha8Rng,
+    rng_accel: ChaCha8Rng,
+}
+
+/// The flexible-joint arm with its sensors (see the crate docs for the model).
+///
+/// `Clone + Serialize + Deserialize`: the whole simulation state, random streams included, is
+/// saved by value; the kinematics workspace is scratch space and is rebuilt on deserialise.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plant {
+    config: PlantConfig,
+    chain: Arm,
+    params: Params,
+    truth: SensorTruth,
+    inputs: PlantInputs,
+    targets: Targets,
+    state: PlantState,
+    /// Rates at `state` with the current inputs (valid unless `dirty`).
+    deriv: Derivative,
+    dirty: bool,
+    /// Internal steps taken since `start_time`.
+    steps: u64,
+    sensors: Sensors,
+    outputs: PlantOutputs,
+    #[serde(skip)]
+    ws: Workspace<N>,
+}
+
+impl Plant {
+    /// Validates `config` and builds the plant at rest in equilibrium at `config.initial_q`:
+    /// `q = q_0`, `θ = q_0 + K⁻¹ g(q_0)`, all rates zero, sensor filters at their steady state,
+    /// inputs `q_d = q_0` at rest. The outputs at `t_0` are available at once.
+    ///
+    /// # Errors
+    /// As [`PlantConfig::validate`].
+    pub fn new(config: PlantConfig) -> Result<Self, PlantError> {
+        config.validate()?;
+        let chain = config.robot.chain();
+        let mut ws = Workspace::<N>::new();
+        let h = config.internal_step;
+        let q0 = Vector7::from(config.initial_q);
+        let k = Vector7::from(config.joint.stiffness);
+        let b = Vector7::from(chain.rotor_inertia);
+
+        let d = Vector7::from(config.resolve_damping(&chain));
+        let f = &config.friction;
+        let (fv, fc) = if f.enabled {
+            (Vector7::from(f.viscous), Vector7::from(f.coulomb))
+        } else {
+            (Vector7::zeros(), Vector7::zeros())
+        };
+        let e = &config.encoder;
+        let lsb = std::f64::consts::TAU / f64::from(1_u32 << e.bits);
+        let a = &config.accelerometer;
+
+        // Independent ChaCha8 streams of one seed: each effect's randomness is reproducible
+        // and unaffected by switching the others.
+        let stream = |s: u64| {
+            let mut r = ChaCha8Rng::seed_from_u64(config.seed);
+            r.set_stream(s);
+            r
+        };
+        let mut rng_params = stream(4);
+        let mut resolve = |v: &AxisValues| -> [[f64; 3]; N] {
+            match v {
+                AxisValues::Explicit { values } => *values,
+                AxisValues::SeededSigns { magnitude } => std::array::from_fn(|_| {
+                    std::array::from_fn(|_| {
+                        if rng_params.random::<bool>() {
+                            *magnitude
+                        } else {
+                            -*magnitude
+                        }
+                    })
+                }),
+                AxisValues::SeededUniform { max_abs } => std::array::from_fn(|_| {
+                    std::array::from_fn(|_| max_abs * (2.0 * rng_params.random::<f64>() - 1.0))
+                }),
+            }
+        };
+        let drift_g = if a.temperature_effects {
+            resolve(&a.offset_drift)
+        } else {
+            [[0.0; 3]; N]
+        };
+        let bias_g = if a.bias_enabled {
+            resolve(&a.bias)
+        } else {
+            [[0.0; 3]; N]
+        };
+        let to_ms2 = |v: &[[f64; 3]; N]| v.map(|r| Vector3::from(r) * STANDARD_GRAVITY);
+
+        let params = Params {
+            h,
+            k,
+            d,
+            b_inv: b.map(|x| 1.0 / x),
+            b,
+            fv,
+            fc,
+            vs: f.coulomb_velocity,
+            kp: Vector7::from(config.controller.kp),
+            kd: Vector7::from(config.controller.kd),
+            controller: config.controller.enabled,
+            eq9_k_inv: config
+                .torque_sensor
+                .eq9_stiffness
+                .map_or(k, Vector7::from)
+                .map(|x| 1.0 / x),
+            lsb,
+            encoder_sigma: if e.noise { e.noise_lsb * lsb } else { 0.0 },
+            torque_sigma: if config.torque_sensor.noise {
+                config.torque_sensor.sigma
+            } else {
+                0.0
+            },
+            // White noise of one-sided density N [g/√Hz] sampled at f_s: σ = N √(f_s / 2).
+            accel_sigma: if a.noise {
+                a.noise_density.map(|n| n * (0.5 / h).sqrt())
+            } else {
+                [0.0; 3]
+            },
+            encoder_lpf: FirstOrderLowPass::new(e.cutoff_hz, h),
+            accel_lpf: Butterworth2::new(a.cutoff_hz, h),
+            bias_g,
+            drift_g,
+        };
+        let truth = SensorTruth {
+            nominal_poses: a.nominal_poses,
+            true_poses: a.true_poses,
+            bias: to_ms2(&bias_g),
+            offset_drift: to_ms2(&drift_g),
+            stiffness: k,
+            damping: d,
+            rotor_inertia: b,
+        };
+
+        // Equilibrium: g(q0) = τ_J = K (θ − q0).
+        let g0 = kinematics::gravity_torque(&chain, &mut ws, &q0);
+        let state = PlantState {
+            q: q0,
+            qd: Vector7::zeros(),
+            theta: q0 + g0.component_div(&k),
+            theta_dot: Vector7::zeros(),
+        };
+        let sensors = Sensors {
+            encoder: state.theta,
+            accel_state: [[[0.0; 2]; 3]; N],
+            accel_voltage: [[0.0; 3]; N],
+            accel_true: [Vector3::zeros(); N],
+            rng_encoder: stream(1),
+            rng_torque: stream(2),
+            rng_accel: stream(3),
+        };
+        let mut plant = Self {
+            outputs: PlantOutputs {
+                q_meas: q0,
+                theta_meas: state.theta,
+                tau_j_meas: g0,
+                acc: [Vector3::zeros(); N],
+                acc_true: [Vector3::zeros(); N],
+                q: q0,
+                qd: Vector7::zeros(),
+                qdd: Vector7::zeros(),
+                theta: state.theta,
+                theta_dot: Vector7::zeros(),
+                tau_j: g0,
+                tau_m: Vector7::zeros(),
+                temperature: 0.0,
+                time: config.start_time,
+            },
+            chain,
+            params,
+            truth,
+            inputs: PlantInputs::at_rest(q0),
+            targets: Targets {
+                theta_d: state.theta,
+                theta_dot_d: Vector7::zeros(),
+                tau_ff: Vector7::zeros(),
+            },
+            state,
+            deriv: Derivative::zeros(),
+            dirty: true,
+            steps: 0,
+            sensors,
+            ws,
+            config,
+        };
+        plant.update_targets();
+        plant.refresh_derivative();
+        // Accelerometer filters start at rest at the noise-free voltage of t0 (nothing jumps).
+        let t0 = plant.time();
+        let temp = plant.temperature_at(t0);
+        for i in 0..N {
+            let f =
+                kinematics::specific_force(&plant.chain, &plant.ws, i, &plant.truth.true_poses[i]);
+            plant.sensors.accel_true[i] = f;
+            for ax in 0..3 {
+                let v = plant.voltage(i, ax, f[ax], temp, 0.0);
+                plant.sensors.accel_state[i][ax] = plant.params.accel_lpf.steady_state(v);
+                plant.sensors.accel_voltage[i][ax] = v;
+            }
+        }
+        plant.sample_outputs();
+        Ok(plant)
+    }
+
+    /// The validated configuration.
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// The chain model.
+    pub fn chain(&self) -> &Arm {
+        &self.chain
+    }
+
+    /// Sensor mountings, biases, drifts and joint parameters actually simulated.
+    pub fn truth(&self) -> &SensorTruth {
+        &self.truth
+    }
+
+    /// The mechanical state.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// Current inputs.
+    pub fn inputs(&self) -> &PlantInputs {
+        &self.inputs
+    }
+
+    /// Current time `t_0 + n · h_internal` \[s\].
+    pub fn time(&self) -> f64 {
+        self.config.start_time + self.steps as f64 * self.params.h
+    }
+
+    /// Outputs sampled at the end of the last communication step (or at `t_0`).
+    pub fn outputs(&self) -> &PlantOutputs {
+        &self.outputs
+    }
+
+    /// Sets the inputs held over the following steps.
+    ///
+    /// # Errors
+    /// [`PlantError::NonFiniteInput`] naming the first NaN / infinite entry; the previous
+    /// inputs and the state are kept.
+    pub fn set_inputs(&mut self, inputs: &PlantInputs) -> Result<(), PlantError> {
+        for (name, v) in [
+            ("q_d", &inputs.q_d),
+            ("qd_d", &inputs.qd_d),
+            ("qdd_d", &inputs.qdd_d),
+            ("tau_ext", &inputs.tau_ext),
+        ] {
+            if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+                return Err(PlantError::NonFiniteInput {
+                    input: name,
+                    joint: j,
+                    value: v[j],
+                });
+            }
+        }
+        self.inputs = *inputs;
+        self.update_targets();
+        self.dirty = true;
+        Ok(())
+    }
+
+    /// Advances by the communication step `h`, a whole number of internal steps, then samples
+    /// the sensors. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidStep`] if `h` is not a positive multiple of the internal step (the
+    /// state is untouched); [`PlantError::Diverged`] if the state became non-finite (the state
+    /// at the start of the step is restored).
+    pub fn step(&mut self, h: f64) -> Result<(), PlantError> {
+        let hi = self.params.h;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PlantError::InvalidStep {
+                h,
+                internal_step: hi,
+                reason: "must be finite and > 0",
+            });
+        }
+        let n = (h / hi).round();
+        if n < 1.0 || (n * hi - h).abs() > 1e-6 * hi {
+            return Err(PlantError::InvalidStep {
+                h,
+                internal_step: hi,
+                reason: "must be a whole multiple of the internal step",
+            });
+        }
+        let saved = (self.state, self.deriv, self.steps, self.sensors.clone());
+        if self.dirty {
+            self.refresh_derivative();
+        }
+        for _ in 0..n as u64 {
+            match self.config.integrator {
+                Integrator::SymplecticEuler => {
+                    self.step_symplectic();
+                    self.refresh_derivative();
+                }
+                Integrator::VelocityVerlet => self.step_verlet(),
+                Integrator::Rk4 => {
+                    self.step_rk4();
+                    self.refresh_derivative();
+                }
+            }
+            self.steps += 1;
+            self.update_sensor_filters();
+        }
+        let s = &self.state;
+        let finite = |v: &Vector7| v.iter().all(|x| x.is_finite());
+        if !(finite(&s.q) && finite(&s.qd) && finite(&s.theta) && finite(&s.theta_dot)) {
+            let time = self.time();
+            (self.state, self.deriv, self.steps, self.sensors) = saved;
+            return Err(PlantError::Diverged {
+                time,
+                restored: self.time(),
+            });
+        }
+        self.sample_outputs();
+        Ok(())
+    }
+
+    /// Total energy and its parts at the current state (for tests and diagnostics).
+    pub fn energy(&self) -> Energy {
+        let mut ws = Workspace::<N>::new();
+        let s = &self.state;
+        let stretch = s.theta - s.q;
+        Energy {
+            link_kinetic: kinetic_energy(&self.chain, &mut ws, &s.q, &s.qd),
+            link_potential: potential_energy(&self.chain, &mut ws, &s.q),
+            motor_kinetic: 0.5 * s.theta_dot.dot(&self.params.b.component_mul(&s.theta_dot)),
+            spring: 0.5 * stretch.dot(&self.params.k.component_mul(&stretch)),
+        }
+    }
+
+    /// Sensor temperature at time `t` \[°C\].
+    pub fn temperature_at(&self, t: f64) -> f64 {
+        let c = &self.config.temperature;
+        if c.varying {
+            c.mean + c.amplitude * (c.angular_frequency * t).sin()
+        } else {
+            c.mean
+        }
+    }
+
+    // ---------------------------------------------------------------- dynamics
+
+    /// Recomputes the controller set-points from the inputs.
+    fn update_targets(&mut self) {
+        let p = &self.params;
+        let u = &self.inputs;
+        let ff = self.config.controller.feedforward;
+        let tau_jd = match ff {
+            Feedforward::None => Vector7::zeros(),
+            Feedforward::Gravity => kinematics::gravity_torque(&self.chain, &mut self.ws, &u.q_d),
+            Feedforward::InverseDynamics => {
+                kinematics::rnea(&self.chain, &mut self.ws, &u.q_d, &u.qd_d, &u.qdd_d)
+            }
+        };
+        let mut tau_ff = tau_jd;
+        if ff == Feedforward::InverseDynamics {
+            tau_ff += p.b.component_mul(&u.qdd_d);
+        }
+        if self.config.controller.friction_feedforward {
+            tau_ff += friction(p, &u.qd_d);
+        }
+        self.targets = Targets {
+            theta_d: u.q_d + tau_jd.component_mul(&p.k.map(|x| 1.0 / x)),
+            theta_dot_d: u.qd_d,
+            tau_ff,
+        };
+    }
+
+    /// Rates at `s`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
+    fn derivative(&mut self, s: &PlantState) -> Derivative {
+        let p = &self.params;
+        // τ_J = K (θ − q) + D (θ̇ − q̇)
+        let tau_j = p.k.component_mul(&(s.theta - s.q)) + p.d.component_mul(&(s.theta_dot - s.qd));
+        let tau_m = if p.controller {
+            let t = &self.targets;
+            p.kp.component_mul(&(t.theta_d - s.theta))
+                + p.kd.component_mul(&(t.theta_dot_d - s.theta_dot))
+                + t.tau_ff
+        } else {
+            Vector7::zeros()
+        };
+        // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA).
+        let qdd = aba(
+            &self.chain,
+            &mut self.ws,
+            &s.q,
+            &s.qd,
+            &(tau_j + self.inputs.tau_ext),
+            false,
+        );
+        // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
+        let theta_ddot = (tau_m - tau_j - friction(p, &s.theta_dot)).component_mul(&p.b_inv);
+        Derivative {
+            qdd,
+            theta_ddot,
+            tau_j,
+            tau_m,
+        }
+    }
+
+    fn refresh_derivative(&mut self) {
+        let s = self.state;
+        self.deriv = self.derivative(&s);
+        self.dirty = false;
+    }
+
+    /// Symplectic Euler with the rates at the current state (`self.deriv`).
+    fn step_symplectic(&mut self) {
+        let h = self.params.h;
+        let (s, d) = (&mut self.state, &self.deriv);
+        s.qd += d.qdd * h;
+        s.theta_dot += d.theta_ddot * h;
+        s.q += s.qd * h;
+        s.theta += s.theta_dot * h;
+    }
+
+    /// Velocity Verlet with a velocity predictor; leaves `self.deriv` at the new positions and
+    /// the predicted velocities (its error against the final velocities is O(h²)).
+    fn step_verlet(&mut self) {
+        let h = self.params.h;
+        let s0 = self.state;
+        let a0 = self.deriv;
+        let predicted = PlantState {
+            q: s0.q + s0.qd * h + a0.qdd * (0.5 * h * h),
+            qd: s0.qd + a0.qdd * h,
+            theta: s0.theta + s0.theta_dot * h + a0.theta_ddot * (0.5 * h * h),
+            theta_dot: s0.theta_dot + a0.theta_ddot * h,
+        };
+        let a1 = self.derivative(&predicted);
+        self.state = PlantState {
+            qd: s0.qd + (a0.qdd + a1.qdd) * (0.5 * h),
+            theta_dot: s0.theta_dot + (a0.theta_ddot + a1.theta_ddot) * (0.5 * h),
+            ..predicted
+        };
+        self.deriv = a1;
+        self.dirty = false;
+    }
+
+    /// Classical RK4; stage 1 is `self.deriv`.
+    fn step_rk4(&mut self) {
+        let h = self.params.h;
+        let s0 = self.state;
+        let k1 = self.deriv;
+        let at = |d: &Derivative, v: &PlantState, c: f64| PlantState {
+            q: s0.q + v.qd * c,
+            qd: s0.qd + d.qdd * c,
+            theta: s0.theta + v.theta_dot * c,
+            theta_dot: s0.theta_dot + d.theta_ddot * c,
+        };
+        let s2 = at(&k1, &s0, 0.5 * h);
+        let k2 = self.derivative(&s2);
+        let s3 = at(&k2, &s2, 0.5 * h);
+        let k3 = self.derivative(&s3);
+        let s4 = at(&k3, &s3, h);
+        let k4 = self.derivative(&s4);
+        let w = h / 6.0;
+        self.state = PlantState {
+            q: s0.q + (s0.qd + 2.0 * s2.qd + 2.0 * s3.qd + s4.qd) * w,
+            qd: s0.qd + (k1.qdd + 2.0 * k2.qdd + 2.0 * k3.qdd + k4.qdd) * w,
+            theta: s0.theta
+                + (s0.theta_dot + 2.0 * s2.theta_dot + 2.0 * s3.theta_dot + s4.theta_dot) * w,
+            theta_dot: s0.theta_dot
+                + (k1.theta_ddot + 2.0 * k2.theta_ddot + 2.0 * k3.theta_ddot + k4.theta_ddot) * w,
+        };
+    }
+
+    // ---------------------------------------------------------------- sensors
+
+    /// Accelerometer voltage of sensor `i`, axis `ax` before the low-pass, for specific force
+    /// `f` \[m/s²\] at temperature `temp` with white-noise sample `noise` \[g\]:
+    /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n`, `ΔT = T − 25 °C`.
+    fn voltage(&self, i: usize, ax: usize, f: f64, temp: f64, noise: f64) -> f64 {
+        let a = &self.config.accelerometer;
+        let p = &self.params;
+        let dt = temp - REFERENCE_TEMPERATURE;
+        let (tc, drift) = if a.temperature_effects {
+            (a.sensitivity_tempco, p.drift_g[i][ax])
+        } else {
+            (0.0, 0.0)
+        };
+        a.zero_g_voltage
+            + a.sensitivity * (1.0 + tc * dt) * (f / STANDARD_GRAVITY)
+            + a.sensitivity * (p.bias_g[i][ax] + drift * dt + noise)
+    }
+
+    /// One internal step of every sensor filter, from the workspace of the new state.
+    fn update_sensor_filters(&mut self) {
+        let temp = self.temperature_at(self.time());
+        let filter_enc = self.config.encoder.filter;
+        let filter_acc = self.config.accelerometer.filter;
+        let p = &self.params;
+        if filter_enc {
+            for j in 0..N {
+                p.encoder_lpf
+                    .step(&mut self.sensors.encoder[j], self.state.theta[j]);
+            }
+        } else {
+            self.sensors.encoder = self.state.theta;
+        }
+        for i in 0..N {
+            let f = kinematics::specific_force(&self.chain, &self.ws, i, &self.truth.true_poses[i]);
+            self.sensors.accel_true[i] = f;
+            for ax in 0..3 {
+                let sigma = self.params.accel_sigma[ax];
+                let n = if sigma > 0.0 {
+                    sigma * self.sensors.rng_accel.sample::<f64, _>(StandardNormal)
+                } else {
+                    0.0
+                };
+                let v = self.voltage(i, ax, f[ax], temp, n);
+                self.sensors.accel_voltage[i][ax] = if filter_acc {
+                    self.params
+                        .accel_lpf
+                        .step(&mut self.sensors.accel_state[i][ax], v)
+                } else {
+                    v
+                };
+            }
+        }
+    }
+
+    /// Samples every sensor at the current time into `self.outputs`.
+    fn sample_outputs(&mut self) {
+        let time = self.time();
+        let temperature = self.temperature_at(time);
+        let p = &self.params;
+        let e = &self.config.encoder;
+        let a = &self.config.accelerometer;
+        let sensors = &mut self.sensors;
+        let o = &mut self.outputs;
+        for j in 0..N {
+            // Encoder: filter (already run), noise, quantise, saturate.
+            let mut th = sensors.encoder[j];
+            if p.encoder_sigma > 0.0 {
+                th += p.encoder_sigma * sensors.rng_encoder.sample::<f64, _>(StandardNormal);
+            }
+            if e.quantization {
+                th = (th / p.lsb).round() * p.lsb;
+            }
+            if e.saturation {
+                th = th.clamp(e.range_min, e.range_max);
+            }
+            o.theta_meas[j] = th;
+            let mut tau = self.deriv.tau_j[j];
+            if p.torque_sigma > 0.0 {
+                tau += p.torque_sigma * sensors.rng_torque.sample::<f64, _>(StandardNormal);
+            }
+            o.tau_j_meas[j] = tau;
+            // Paper eq. 9: q = θ − K⁻¹ τ_J.
+            o.q_meas[j] = th - tau * p.eq9_k_inv[j];
+        }
+        let (v_lo, v_hi) = (
+            a.zero_g_voltage - a.range_g * a.sensitivity,
+            a.zero_g_voltage + a.range_g * a.sensitivity,
+        );
+        for i in 0..N {
+            for ax in 0..3 {
+                let mut v = sensors.accel_voltage[i][ax];
+                if a.saturation {
+                    v = v.clamp(v_lo, v_hi);
+                }
+                // Read back with the nominal sensitivity and 0 g level.
+                o.acc[i][ax] = (v - a.zero_g_voltage) / a.sensitivity * STANDARD_GRAVITY;
+            }
+        }
+        o.acc_true = sensors.accel_true;
+        let s = &self.state;
+        o.q = s.q;
+        o.qd = s.qd;
+        o.qdd = self.deriv.qdd;
+        o.theta = s.theta;
+        o.theta_dot = s.theta_dot;
+        o.tau_j = self.deriv.tau_j;
+        o.tau_m = self.deriv.tau_m;
+        o.temperature = temperature;
+        o.time = time;
+    }
+}
+
+/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (zero when friction is disabled: F_v = F_c = 0).
+fn friction(p: &Params, v: &Vector7) -> Vector7 {
+    Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * (v[i] / p.vs).tanh())
+}

@@ -1,0 +1,47 @@
+//! Shared helpers of the plant's integration tests.
+#![allow(dead_code, clippy::unwrap_used)]
+
+use plant::{Plant, PlantInputs, Vector7};
+use trajectory::{MultiSineConfig, Reference, Trajectory, TrajectoryConfig};
+
+/// The default multi-sine excitation around the home posture.
+pub fn multisine() -> Trajectory {
+    Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig::default())).unwrap()
+}
+
+/// Plant inputs from a trajectory sample.
+pub fn inputs(r: &Reference) -> PlantInputs {
+    PlantInputs {
+        q_d: Vector7::from(r.q),
+        qd_d: Vector7::from(r.qd),
+        qdd_d: Vector7::from(r.qdd),
+        tau_ext: Vector7::zeros(),
+    }
+}
+
+/// Drives `plant` along `traj` at communication step `h` for `steps` steps, calling `each`
+/// after every step with the reference at the end of the step.
+pub fn drive(
+    plant: &mut Plant,
+    traj: &Trajectory,
+    h: f64,
+    steps: usize,
+    mut each: impl FnMut(&Plant, &Reference),
+) {
+    for k in 0..steps {
+        let t = plant.time();
+        let r = traj.sample(t).unwrap();
+        plant.set_inputs(&inputs(&r)).unwrap();
+        plant.step(h).unwrap();
+        let _ = k;
+        let r1 = traj.sample(plant.time()).unwrap();
+        each(plant, &r1);
+    }
+}
+
+/// Sample standard deviation.
+pub fn std_dev(x: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
