@@ -127,7 +127,7 @@ impl Butterworth2 {
     }
 
     fn coefficients(&mut self, h: f64) -> [f64; 5] {
-        if h.to_bits() != self.h.to_bits() {
+        if !crate::discrete::same_step(h, self.h) {
             self.h = h;
             self.c = butterworth2_coefficients(self.fc, h);
         }

@@ -43,10 +43,22 @@ pub fn process_noise<const N: usize>(h: f64, s: f64) -> SMatrix<f64, N, N> {
     })
 }
 
+/// Relative change of `h` below which [`DiscreteModel::matrices`] reuses its cached `F`, `Q`
+/// (the effect on them is below 1e-12 relative, far under any filter's resolution).
+pub const STEP_REUSE_TOLERANCE: f64 = 1e-12;
+
+/// Whether a cache computed for step `cached` serves step `h` (equal within
+/// [`STEP_REUSE_TOLERANCE`], relative; a cache for 0 serves nothing).
+#[must_use]
+pub fn same_step(h: f64, cached: f64) -> bool {
+    cached != 0.0 && (h - cached).abs() <= STEP_REUSE_TOLERANCE * cached.abs()
+}
+
 /// `F` and `Q` of one step length, recomputed only when `h` changes.
 ///
-/// The cache compares the bit pattern of `h`: the recomputation happens exactly when the
-/// communication step changes, never per step for a constant step.
+/// The cache compares `h` with a relative tolerance of [`STEP_REUSE_TOLERANCE`]: the
+/// recomputation happens when the communication step changes, never per step for a constant
+/// step, even when the master's steps jitter by an ulp.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DiscreteModel<const N: usize> {
     /// Step length the matrices belong to \[s\] (0 before the first use: no valid step is 0).
@@ -77,9 +89,11 @@ impl<const N: usize> DiscreteModel<N> {
         self.s
     }
 
-    /// `(F, Q)` for step `h`, recomputed only if `h` differs from the cached step.
+    /// `(F, Q)` for step `h`, recomputed only if `h` differs from the cached step by more than
+    /// [`STEP_REUSE_TOLERANCE`] (relative): masters compute steps as `t_{k+1} − t_k`, which
+    /// jitter by an ulp around a constant step; such a step reuses the cached matrices.
     pub fn matrices(&mut self, h: f64) -> (&SMatrix<f64, N, N>, &SMatrix<f64, N, N>) {
-        if h.to_bits() != self.h.to_bits() {
+        if !same_step(h, self.h) {
             self.h = h;
             self.f = transition::<N>(h);
             self.q = process_noise::<N>(h, self.s);

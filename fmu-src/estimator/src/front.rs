@@ -262,6 +262,8 @@ impl JointStateEstimator {
                     snap_density: c.snap_density,
                     bias_density: c.bias_random_walk_density,
                     nominal_bias: c.sensor_biases,
+                    accel_delay: c.accelerometer_delay,
+                    virtual_variance_scale: c.virtual_sensor_variance_scale,
                 };
                 if c.bias_states {
                     Filters::Ekf(Box::new(EkfChain::new(&params, &Self::p0_ekf::<7>(c))))
@@ -578,7 +580,7 @@ impl JointStateEstimator {
         if !(h.is_finite() && h > 0.0) {
             return (0.0, 0.0);
         }
-        if h.to_bits() == self.gains.h.to_bits() {
+        if crate::discrete::same_step(h, self.gains.h) {
             return (self.gains.gv, self.gains.ga);
         }
         let (gv, ga) = match &self.filters {
