@@ -213,15 +213,28 @@ pub struct EstimatorConfig {
     /// Time constant of the encoder's first-order low-pass \[s\], modelled in the KF/EKF
     /// measurement row `[1, −τ, τ², −τ³]`; default `1/(2π·300 Hz)`, 0 turns it off.
     pub encoder_lag: f64,
-    /// White-snap density `S` of the EKF \[(rad/s⁴)²·s\].
+    /// Delay of the accelerometer readings \[s\]: the EKF evaluates the accelerometer model at
+    /// `t − δ` (`F(−δ) x`); default the low-frequency group delay `√2 / (2π · 300 Hz)` of the
+    /// ADXL326's second-order 300 Hz filter, 0 turns it off.
+    pub accelerometer_delay: f64,
+    /// Scale of the upstream (virtual-sensor) variance terms in the EKF's accelerometer noise
+    /// (1 = the first-order propagation of the module doc of [`crate::ekf`]). Default 3: the
+    /// upstream errors are correlated in time, so the white first-order figure understates
+    /// them (tuned in the accuracy study; 1 and 10 are within 15 %).
+    pub virtual_sensor_variance_scale: f64,
+    /// White-snap density `S` of the EKF \[(rad/s⁴)²·s\]. Default 3e3, tuned on the accuracy
+    /// study's 0.1–2 Hz multi-sine; faster motions want more (a 0.5–5 Hz multi-sine: 1e5).
     pub snap_density: f64,
-    /// White-snap density `S` of the constant-jerk KF baseline.
+    /// White-snap density `S` of the constant-jerk KF baseline. Default 3e3, its best on the
+    /// accuracy study's multi-sine (baselines.md's "typical" 1e5–1e6 fits faster motions).
     pub kf_snap_density: f64,
     /// White-jerk density of the constant-acceleration KF baseline.
     pub ca_jerk_density: f64,
-    /// Random-walk density of the bias states \[(m/s²)²/s\]; default `BIAS_SWING²/π`: the walk's
-    /// standard deviation reaches the full ±25 mg swing over a quarter (π s) of the 4π s
-    /// temperature cycle.
+    /// Random-walk density of the bias states \[(m/s²)²/s\]. Sizing from the drift: a walk
+    /// whose standard deviation reaches the full ±25 mg swing over a quarter (π s) of the 4π s
+    /// temperature cycle has `BIAS_SWING²/π ≈ 0.019`; the accuracy study (Table I arm,
+    /// multi-sine) is best at 3e-3 (the drift is smooth: its rate is at most 0.12 m/s³, a
+    /// walk of 3e-3 spreads 0.055 m/s² per second), the default.
     pub bias_random_walk_density: f64,
     /// Estimate accelerometer biases online as random walks (on by default). Off: the nominal
     /// biases are trusted as constants.
@@ -247,16 +260,22 @@ pub struct EstimatorConfig {
     pub divergence_nis_ratio: f64,
 }
 
-/// Nominal sensor poses used by default: each accelerometer 0.1 m off its joint axis
-/// (`r_S = 0.1`) and 0.05 m along it (`d_S = 0.05`), axes aligned with the link frame.
+/// Nominal sensor poses used by default, link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
+/// the plant's nominal mounting (`plant::default_nominal_poses`, checked by a test),
+/// 3–15 cm from the joint axes.
 #[must_use]
 pub fn default_sensor_poses() -> [SensorPose; 7] {
-    [SensorPose {
-        d: 0.05,
-        theta: 0.0,
-        r: 0.1,
-        alpha: 0.0,
-    }; 7]
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let p = |d, theta, r, alpha| SensorPose { d, theta, r, alpha };
+    [
+        p(0.06, 0.0, 0.08, FRAC_PI_2),
+        p(0.12, FRAC_PI_2, 0.05, -FRAC_PI_2),
+        p(-0.10, 0.0, 0.06, 0.0),
+        p(0.15, -FRAC_PI_2, 0.04, FRAC_PI_2),
+        p(-0.08, PI, 0.05, 0.0),
+        p(0.05, 0.0, 0.06, -FRAC_PI_2),
+        p(0.04, FRAC_PI_2, 0.03, 0.0),
+    ]
 }
 
 impl Default for EstimatorConfig {
@@ -270,10 +289,12 @@ impl Default for EstimatorConfig {
             sigma_q: 3.0 * ENCODER_LSB,
             sigma_a: 0.054,
             encoder_lag: 1.0 / (2.0 * std::f64::consts::PI * 300.0),
-            snap_density: 1e6,
-            kf_snap_density: 3e5,
+            accelerometer_delay: std::f64::consts::SQRT_2 / (2.0 * std::f64::consts::PI * 300.0),
+            virtual_sensor_variance_scale: 3.0,
+            snap_density: 3e3,
+            kf_snap_density: 3e3,
             ca_jerk_density: 3e2,
-            bias_random_walk_density: BIAS_SWING * BIAS_SWING / std::f64::consts::PI,
+            bias_random_walk_density: 3e-3,
             bias_states: true,
             initial_std: InitialStd::default(),
             butterworth_velocity_cutoff: 40.0,
@@ -421,6 +442,11 @@ impl EstimatorConfig {
         positive("sigma_q", self.sigma_q)?;
         positive("sigma_a", self.sigma_a)?;
         non_negative("encoder_lag", self.encoder_lag)?;
+        non_negative("accelerometer_delay", self.accelerometer_delay)?;
+        non_negative(
+            "virtual_sensor_variance_scale",
+            self.virtual_sensor_variance_scale,
+        )?;
         positive("snap_density", self.snap_density)?;
         positive("kf_snap_density", self.kf_snap_density)?;
         positive("ca_jerk_density", self.ca_jerk_density)?;

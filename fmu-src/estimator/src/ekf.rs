@@ -640,6 +640,10 @@ pub struct EkfChain<const NX: usize> {
     messages: [LinkMessage; 7],
     /// `sin`/`cos` anchors of the joint angles.
     angles: [AngleCache; 7],
+    /// `F(−δ)`: takes the kinematic state back by the accelerometer delay `δ`.
+    delay_back: [[f64; 4]; 4],
+    /// Scale of the upstream (virtual-sensor) variance terms in `r_i`.
+    virtual_scale: f64,
 }
 
 /// Parameters of [`EkfChain::new`].
@@ -661,6 +665,11 @@ pub struct EkfChainParams {
     pub bias_density: f64,
     /// Nominal biases.
     pub nominal_bias: [Vector3<f64>; 7],
+    /// Delay `δ` of the accelerometer readings \[s\] (group delay of their low-pass): the
+    /// accelerometer model is evaluated at the state taken back by `δ`, `F(−δ) x`.
+    pub accel_delay: f64,
+    /// Scale of the upstream variance terms in the accelerometer noise `r_i` (1 = as derived).
+    pub virtual_variance_scale: f64,
 }
 
 impl<const NX: usize> EkfChain<NX> {
@@ -686,6 +695,8 @@ impl<const NX: usize> EkfChain<NX> {
             kinematics: [LinkKinematics::default(); 7],
             messages: [LinkMessage::base(&params.gravity); 7],
             angles: [AngleCache::default(); 7],
+            delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
+            virtual_scale: params.virtual_variance_scale,
         };
         for i in 0..7 {
             chain.reset_joint(i, 0.0, p0);
@@ -735,6 +746,13 @@ impl<const NX: usize> EkfChain<NX> {
         &self.geometry
     }
 
+    /// `(q, q̇, q̈)` at `t − δ`: `F(−δ)` applied to the kinematic block of `x`.
+    #[inline]
+    fn delayed(&self, x: &SVector<f64, NX>) -> [f64; 3] {
+        let fb = &self.delay_back;
+        std::array::from_fn(|r| (r..4).map(|c| fb[c][r] * x[c]).sum())
+    }
+
     /// One step: for joints 1 → 7, predict over `h`, update with the valid sensors, hand on the
     /// message. `q_meas`/`acc` are the raw readings, `valid` says which to use.
     pub fn step(
@@ -752,16 +770,19 @@ impl<const NX: usize> EkfChain<NX> {
             let geom = self.geometry[i];
             let x = self.joints[i].x;
             let up = Upstream::new(&geom, &msg);
-            let sc = self.angles[i].sin_cos(x[0] + geom.theta_offset);
-            let (kin, jac) = link_kinematics_jacobian_at(&geom, &up, sc, x[1], x[2]);
+            // The accelerometer chain lives at t − δ: x_δ = F(−δ) x (kinematic block).
+            let xd = self.delayed(&x);
+            let sc = self.angles[i].sin_cos(xd[0] + geom.theta_offset);
+            let (kin, jac) = link_kinematics_jacobian_at(&geom, &up, sc, xd[1], xd[2]);
             let bias = self.bias(i);
             // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
             let xs2 = geom.x_s.norm_squared();
             let r_acc = self.sigma_a2
-                + msg.a_v_variance
-                + xs2
-                    * (msg.omega_dot_variance
-                        + 4.0 * kin.omega.norm_squared() * msg.omega_variance);
+                + self.virtual_scale
+                    * (msg.a_v_variance
+                        + xs2
+                            * (msg.omega_dot_variance
+                                + 4.0 * kin.omega.norm_squared() * msg.omega_variance));
             let nu_q = q_meas[i] - (enc_row * x)[0];
             let nu_a = acc[i] - (kin.accel + bias);
             let mut rows = [MeasRow::default(); 4];
@@ -781,9 +802,14 @@ impl<const NX: usize> EkfChain<NX> {
                 m += 1;
             }
             if valid.accel[i] {
+                let fb = &self.delay_back; // fb[c][r] = F(−δ)(r, c)
                 for a in 0..3 {
+                    // Chain rule through x_δ = F(−δ) x: row · F(−δ).
+                    let j = [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0];
+                    let kin_row: [f64; 4] =
+                        std::array::from_fn(|c| (0..=c).map(|r| j[r] * fb[c][r]).sum());
                     rows[m] = MeasRow {
-                        kin: [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0],
+                        kin: kin_row,
                         bias_axis: (NX >= 7).then_some(a),
                         nu: nu_a[a],
                         r: r_acc,
@@ -806,9 +832,10 @@ impl<const NX: usize> EkfChain<NX> {
             };
             // Hand on (eq. 4), from the posterior.
             let xp = self.joints[i].x;
+            let xpd = self.delayed(&xp);
             let pp = &self.joints[i].p;
-            let sc_post = self.angles[i].sin_cos(xp[0] + geom.theta_offset);
-            let kin_post = link_kinematics_at(&geom, &up, sc_post, xp[1], xp[2]);
+            let sc_post = self.angles[i].sin_cos(xpd[0] + geom.theta_offset);
+            let kin_post = link_kinematics_at(&geom, &up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);
             let bias_var = if NX >= 7 {
                 (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0

@@ -160,6 +160,8 @@ fn params(arm: &Arm, poses: &[SensorPose; 7], lag: f64) -> EkfChainParams {
         snap_density: 1e6,
         bias_density: 0.02,
         nominal_bias: [Vector3::zeros(); 7],
+        accel_delay: 0.0,
+        virtual_variance_scale: 1.0,
     }
 }
 
