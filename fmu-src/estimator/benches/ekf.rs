@@ -4,6 +4,9 @@
 //!
 //! `cargo bench -p estimator --bench ekf` (add `QDDOT_PYTHON=/tmp/venv-bench/bin/python`).
 
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use std::hint::black_box;
 use std::time::Instant;
 

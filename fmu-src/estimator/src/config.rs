@@ -133,6 +133,8 @@ impl FromStr for ChainPreset {
 }
 
 /// The chain geometry the EKF uses: a preset or explicit modified-DH joints.
+// A configuration value, built once: the size difference of the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChainSpec {
@@ -524,8 +526,10 @@ mod tests {
 
     #[test]
     fn validation_names_the_bad_field() {
-        let mut c = EstimatorConfig::default();
-        c.sigma_a = -1.0;
+        let c = EstimatorConfig {
+            sigma_a: -1.0,
+            ..EstimatorConfig::default()
+        };
         let e = c.validate().expect_err("negative sigma_a");
         assert!(matches!(
             e,
@@ -538,8 +542,10 @@ mod tests {
         c.sensor_poses[3].alpha = f64::NAN;
         let e = c.validate().expect_err("NaN pose");
         assert_eq!(e.to_string(), "sensor_poses.alpha[3] is not finite (NaN)");
-        let mut c = EstimatorConfig::default();
-        c.savgol_order = 61;
+        let c = EstimatorConfig {
+            savgol_order: 61,
+            ..EstimatorConfig::default()
+        };
         assert!(matches!(
             c.validate(),
             Err(ConfigError::OutOfRange {

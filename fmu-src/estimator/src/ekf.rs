@@ -38,6 +38,9 @@
 //! `r_i = σ_a² + var(a_v) + |X_S|² var(ω̇_{i−1}) + 4 |ω_i|² |X_S|² var(ω_{i−1})`.
 //! For joint 1 the base message is exact and `r_1 = σ_a²`.
 
+// Numerical code indexes several parallel per-joint / per-state arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -376,6 +379,9 @@ pub struct VirtualSensorVariance {
     pub upstream_a_v: f64,
 }
 
+/// Accelerometer readings and the biases to remove from them, link 1..7 (sensor axes).
+pub type AccelReadings<'a> = (&'a [Vector3<f64>; 7], &'a [Vector3<f64>; 7]);
+
 /// Noise-free propagation of the chain (no filtering): given joint positions, velocities and
 /// accelerations and, optionally, accelerometer readings (with their biases), compute each
 /// link's [`LinkKinematics`] and the outgoing [`LinkMessage`]s exactly as the EKF does.
@@ -389,7 +395,7 @@ pub fn propagate_chain(
     q: &[f64; 7],
     qd: &[f64; 7],
     qdd: &[f64; 7],
-    accel: Option<(&[Vector3<f64>; 7], &[Vector3<f64>; 7])>,
+    accel: Option<AccelReadings<'_>>,
 ) -> ([LinkKinematics; 7], [LinkMessage; 7]) {
     let mut kin = [LinkKinematics::default(); 7];
     let mut out = [LinkMessage::base(gravity); 7];

@@ -2,6 +2,9 @@
 //! seven joints, checks inputs, tracks invalid-sample streaks and divergence, and fills an
 //! [`Estimate`] without allocating.
 
+// Numerical code indexes several parallel per-joint / per-state arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 

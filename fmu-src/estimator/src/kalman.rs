@@ -5,6 +5,9 @@
 //! (diagonal here), innovation `ν = y − h(x)`, innovation covariance `S = H P Hᵀ + R`,
 //! gain `K = P Hᵀ S⁻¹`, normalised innovation squared `NIS = νᵀ S⁻¹ ν`.
 
+// Numerical code indexes several parallel per-joint / per-state arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -5,6 +5,9 @@
 //!
 //! `cargo test --release -p estimator --test accuracy -- --nocapture` prints the per-joint table.
 
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use estimator::{EstimatorConfig, EstimatorKind, JointFlags, JointStateEstimator, Measurement};
 use plant::{Plant, PlantConfig, PlantInputs, Vector7};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
@@ -346,11 +349,7 @@ fn tune_grid() {
             });
         }
     }
-    let pairs: Vec<(&str, EstimatorConfig)> = names
-        .iter()
-        .map(String::as_str)
-        .zip(ests.into_iter())
-        .collect();
+    let pairs: Vec<(&str, EstimatorConfig)> = names.iter().map(String::as_str).zip(ests).collect();
     let scores = run_study(&study, &pairs);
     println!("{}", table(&scores));
 }
@@ -441,8 +440,10 @@ fn diagnose_truth_spectrum() {
 #[ignore = "diagnostic"]
 fn diagnose_model_consistency() {
     use estimator::ekf::{LinkGeometry, propagate_chain};
-    let mut study = Study::default();
-    study.plant = PlantConfig::default().ideal_sensors();
+    let study = Study {
+        plant: PlantConfig::default().ideal_sensors(),
+        ..Study::default()
+    };
     let mut plant = Plant::new(study.plant.clone()).expect("plant");
     let traj =
         Trajectory::new(TrajectoryConfig::MultiSine(study.trajectory.clone())).expect("traj");

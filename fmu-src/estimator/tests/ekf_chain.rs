@@ -1,6 +1,9 @@
 //! EKF chain against independent references: central finite differences for the measurement
 //! Jacobian, `kinematics::forward_kinematics` + `specific_force` for the chain recursion.
 
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use estimator::ekf::{
     EkfChain, EkfChainParams, JointReport, LinkGeometry, LinkMessage, SensorValidity,
     link_kinematics, link_kinematics_jacobian, propagate_chain,
@@ -221,7 +224,7 @@ fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
     if (p - p.transpose()).abs().max() > 0.0 {
         return false;
     }
-    if (0..N).any(|i| !(p[(i, i)] > 0.0)) {
+    if (0..N).any(|i| !(p[(i, i)] > 0.0 && p[(i, i)].is_finite())) {
         return false;
     }
     let d = SVector::<f64, N>::from_fn(|i, _| 1.0 / p[(i, i)].sqrt());

@@ -1,6 +1,9 @@
 //! The common front: initialisation, input checks and streak reporting, divergence handling,
 //! state by value, and the reported uncertainties against Monte-Carlo errors.
 
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use estimator::{
     Estimate, EstimatorConfig, EstimatorKind, JointFlags, JointStateEstimator, Measurement,
     StepFlags,

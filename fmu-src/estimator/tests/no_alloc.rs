@@ -4,6 +4,9 @@
 //! This test binary is the only place of the crate with `unsafe`: implementing `GlobalAlloc`
 //! requires it. The library itself is `#![forbid(unsafe_code)]`.
 
+// Numerical code indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
