@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{680baab4-b964-356e-1653-70a54046f653}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{151ad8cb-fb05-eb73-c62a-daf415aa6f61}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -213,13 +213,13 @@
       <Real unit="s" start="0.0005305164769729845"/>
     </ScalarVariable>
     <ScalarVariable name="snap_density" valueReference="56" description="White-snap density S of the EKF's constant-jerk model (Q)" causality="parameter" variability="fixed">
-      <Real unit="rad2/s7" start="1000000.0"/>
+      <Real unit="rad2/s7" start="3000.0"/>
     </ScalarVariable>
     <ScalarVariable name="kf_snap_density" valueReference="57" description="White-snap density S of the constant-jerk KF" causality="parameter" variability="fixed">
-      <Real unit="rad2/s7" start="300000.0"/>
+      <Real unit="rad2/s7" start="3000.0"/>
     </ScalarVariable>
     <ScalarVariable name="bias_random_walk_density" valueReference="58" description="Random-walk density of the accelerometer bias states" causality="parameter" variability="fixed">
-      <Real unit="m2/s5" start="0.01914556377360744"/>
+      <Real unit="m2/s5" start="0.003"/>
     </ScalarVariable>
     <ScalarVariable name="bias_states" valueReference="59" description="Estimate accelerometer biases online as random walks (tracks the temperature drift)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
