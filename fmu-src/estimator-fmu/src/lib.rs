@@ -4,8 +4,10 @@
 // Per-joint arrays of the estimate and value blocks are indexed in parallel.
 #![allow(clippy::needless_range_loop)]
 
+pub mod calibration_mode;
 pub mod variables;
 
+use estimator::calibration::CalibrationFile;
 use estimator::{
     ChainPreset, ChainSpec, EstimatorConfig, EstimatorKind, InitialStd, JointFlags,
     JointStateEstimator, Measurement,
@@ -17,32 +19,12 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use variables::{N, Vars, table};
 
-/// One sensor's entry of a calibration file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CalibratedSensor {
-    /// Link 1..7.
-    pub link: usize,
-    /// Mounting (d_S, θ_S, r_S, α_S).
-    pub pose: SensorPose,
-    /// Bias, sensor axes [m/s²].
-    pub bias: [f64; 3],
-}
-
-/// A calibration file: `{"format": "qddot-calibration/1", "sensors": [...7 entries...]}`
-/// (other fields, e.g. standard deviations, are ignored here).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CalibrationFile {
-    /// Must be `qddot-calibration/1`.
-    pub format: String,
-    /// One entry per link.
-    pub sensors: Vec<CalibratedSensor>,
-}
-
 /// The model: the estimator, built at initialization.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Estimator {
     est: Option<JointStateEstimator>,
     resource_dir: Option<PathBuf>,
+    calibration: Option<calibration_mode::CalibrationRun>,
 }
 
 fn read_calibration(path: &Path) -> Result<CalibrationFile, ModelError> {
@@ -52,29 +34,12 @@ fn read_calibration(path: &Path) -> Result<CalibrationFile, ModelError> {
             path.display()
         ))
     })?;
-    let f: CalibrationFile = serde_json::from_str(&text).map_err(|e| {
+    CalibrationFile::from_json(&text).map_err(|e| {
         ModelError::error(format!(
-            "parameter `calibration_file`: {} is not a calibration file: {e}",
+            "parameter `calibration_file`: {}: {e}",
             path.display()
         ))
-    })?;
-    if f.format != "qddot-calibration/1" {
-        return Err(ModelError::error(format!(
-            "parameter `calibration_file`: format \"{}\" is not qddot-calibration/1",
-            f.format
-        )));
-    }
-    let mut seen = [false; N];
-    for s in &f.sensors {
-        if !(1..=N).contains(&s.link) || seen[s.link - 1] {
-            return Err(ModelError::error(format!(
-                "parameter `calibration_file`: sensor link {} is out of 1..7 or repeated",
-                s.link
-            )));
-        }
-        seen[s.link - 1] = true;
-    }
-    Ok(f)
+    })
 }
 
 /// The estimator configuration the parameters describe.
@@ -213,6 +178,7 @@ impl Model for Estimator {
         Ok(Self {
             est: None,
             resource_dir: ctx.resource_dir.clone(),
+            calibration: None,
         })
     }
 
@@ -234,6 +200,45 @@ impl Model for Estimator {
             if log.info_enabled() {
                 log.log(Level::Info, &format!("calibration applied from {file}"));
             }
+        }
+        self.calibration = match values.get_string(h.mode) {
+            "estimate" => None,
+            "calibrate" => {
+                let mut chain = kinematics::presets::table_one();
+                chain.joints = config.chain.joints();
+                chain.gravity = config.gravity;
+                let nominal = std::array::from_fn(|i| estimator::calibration::SensorParameters {
+                    pose: config.sensor_poses[i],
+                    bias: config.sensor_biases[i],
+                });
+                let run = calibration_mode::CalibrationRun::new(
+                    chain,
+                    nominal,
+                    values.get(h.calibration_sensor_cutoff),
+                    values.get_string(h.calibration_output_file),
+                )?;
+                run.write_outputs(values, h);
+                Some(run)
+            }
+            other => {
+                return Err(ModelError::error(format!(
+                    "parameter `mode` = \"{other}\" is not one of estimate | calibrate"
+                )));
+            }
+        };
+        if self.calibration.is_none() {
+            // Outputs of the calibration mode are defined in every mode: nominal, not solved.
+            let nominal = std::array::from_fn(|i| estimator::calibration::SensorParameters {
+                pose: config.sensor_poses[i],
+                bias: config.sensor_biases[i],
+            });
+            calibration_mode::CalibrationRun::new(
+                kinematics::presets::table_one(),
+                nominal,
+                0.0,
+                "",
+            )?
+            .write_outputs(values, h);
         }
         let est = JointStateEstimator::new(config)
             .map_err(|e| ModelError::error(format!("invalid parameter: {e}")))?;
@@ -260,11 +265,21 @@ impl Model for Estimator {
         let e = est.step(dt, &m);
         let warned = log_flags(e, t + dt, log);
         Self::write(e, values, h);
+        if let Some(run) = self.calibration.as_mut() {
+            run.step(values, h, t + dt, dt, &m.acc, log)?;
+        }
         Ok(if warned {
             StepOutcome::CompletedWithWarning
         } else {
             StepOutcome::Completed
         })
+    }
+
+    fn terminate(&mut self, values: &mut Values, log: &mut dyn Log) -> Result<(), ModelError> {
+        if let Some(run) = self.calibration.as_mut() {
+            run.finish(values, &table().1, f64::NAN, log);
+        }
+        Ok(())
     }
 }
 

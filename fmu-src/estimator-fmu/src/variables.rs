@@ -21,11 +21,29 @@ pub struct PoseBlock {
     pub alpha: RealBlock,
 }
 
+/// The calibration-mode outputs, per sensor.
+#[derive(Debug)]
+#[allow(missing_docs)]
+pub struct CalBlock {
+    pub d: RealBlock,
+    pub theta: RealBlock,
+    pub r: RealBlock,
+    pub alpha: RealBlock,
+    pub bias: [RealBlock; 3],
+    /// Standard deviations of [d, θ, r, α, b_x, b_y, b_z].
+    pub std: [RealBlock; 7],
+    pub observable: [IntegerVar; N],
+    pub converged: [BooleanVar; N],
+}
+
 /// Handles of every variable.
 #[derive(Debug)]
 #[allow(missing_docs)]
 pub struct Vars {
     pub estimator: StringVar,
+    pub mode: StringVar,
+    pub calibration_output_file: StringVar,
+    pub calibration_sensor_cutoff: RealVar,
     pub robot: StringVar,
     pub config_json: StringVar,
     pub calibration_file: StringVar,
@@ -48,6 +66,10 @@ pub struct Vars {
     // inputs
     pub q_meas: RealBlock,
     pub acc: [RealBlock; 3],
+    pub q_ref: RealBlock,
+    pub qd_ref: RealBlock,
+    pub qdd_ref: RealBlock,
+    pub calibration_joint: IntegerVar,
     // outputs
     pub q_hat: RealBlock,
     pub qd_hat: RealBlock,
@@ -58,6 +80,7 @@ pub struct Vars {
     pub bias_hat: [RealBlock; 3],
     pub skipped_updates: IntegerVar,
     pub resets: IntegerVar,
+    pub cal: CalBlock,
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -94,6 +117,17 @@ fn build() -> (Interface, Vars) {
     let estimator = b.string(Var::string_parameter("estimator", c.kind.as_str()).description(
         "Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant",
     ));
+    let mode = b.string(Var::string_parameter("mode", "estimate").description(
+        "estimate: run the estimator | calibrate: also calibrate each accelerometer's mounting and bias while its joint is excited (inputs q_ref[i], qd_ref[i], qdd_ref[i], calibration_joint; outputs cal[i].*)",
+    ));
+    let calibration_output_file = b.string(Var::string_parameter("calibration.output_file", "").description(
+        "Calibrate mode: path of the calibration file (JSON, format qddot-calibration/1) written each time a sensor is solved and at fmi2Terminate; empty: none",
+    ));
+    let calibration_sensor_cutoff = b.real(
+        Var::real_parameter("calibration.sensor_cutoff", 300.0)
+            .unit("Hz")
+            .description("Calibrate mode: cut-off of the accelerometer's own 2nd-order low-pass, applied to the modelled readings (0: off)"),
+    );
     let robot = b.string(Var::string_parameter("robot", "table_one").description(
         "Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json",
     ));
@@ -271,6 +305,19 @@ fn build() -> (Interface, Vars) {
                 ))
         })
     });
+    let reference = |b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str| {
+        b.reals(N, |i| {
+            Var::real_input(format!("{name}[{i}]"), 0.0)
+                .unit(unit)
+                .description(format!("Calibrate mode: {what} of joint {i} (accurately known: external tracking, or the plant's truth)"))
+        })
+    };
+    let q_ref = reference(&mut b, "q_ref", "rad", "link position");
+    let qd_ref = reference(&mut b, "qd_ref", "rad/s", "link velocity");
+    let qdd_ref = reference(&mut b, "qdd_ref", "rad/s2", "link acceleration");
+    let calibration_joint = b.integer(Var::integer_input("calibration_joint", 0).description(
+        "Calibrate mode: the joint being excited alone (1..7; 0: none). Connect JointTrajectory's excited_joint",
+    ));
     let first_input = q_meas.first_vr;
     let inputs: Vec<u32> = (first_input..first_input + 4 * N as u32).collect();
     let out = |b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str| {
@@ -325,8 +372,57 @@ fn build() -> (Interface, Vars) {
             .depends_on(inputs.clone())
             .description("Joint filters re-initialised so far (divergence or numeric failure)"),
     );
+    let cal_real = |b: &mut InterfaceBuilder, field: &str, unit: &str, what: &str| {
+        b.reals(N, |i| {
+            Var::real_output(format!("cal[{i}].{field}"))
+                .unit(unit)
+                .depends_on(vec![])
+                .description(format!(
+                    "Calibrate mode: {what} of the accelerometer on link {i} (nominal until solved)"
+                ))
+        })
+    };
+    let cal = CalBlock {
+        d: cal_real(&mut b, "d", "m", "estimated mounting d_S"),
+        theta: cal_real(&mut b, "theta", "rad", "estimated mounting θ_S"),
+        r: cal_real(&mut b, "r", "m", "estimated mounting r_S"),
+        alpha: cal_real(&mut b, "alpha", "rad", "estimated mounting α_S"),
+        bias: AXES.map(|ax| {
+            cal_real(
+                &mut b,
+                &format!("bias_{ax}"),
+                "m/s2",
+                &format!("estimated bias ({ax} axis)"),
+            )
+        }),
+        std: [
+            ("std_d", "m"),
+            ("std_theta", "rad"),
+            ("std_r", "m"),
+            ("std_alpha", "rad"),
+            ("std_bias_x", "m/s2"),
+            ("std_bias_y", "m/s2"),
+            ("std_bias_z", "m/s2"),
+        ]
+        .map(|(f, u)| cal_real(&mut b, f, u, &format!("standard deviation {}", &f[4..]))),
+        observable: std::array::from_fn(|i| {
+            b.integer(Var::integer_output(format!("cal[{}].observable", i + 1)).depends_on(vec![]).description(format!(
+                "Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor {} is determined by the excitation (the others stay at the nominal value)",
+                i + 1
+            )))
+        }),
+        converged: std::array::from_fn(|i| {
+            b.boolean(Var::boolean_output(format!("cal[{}].converged", i + 1)).depends_on(vec![]).description(format!(
+                "Calibrate mode: sensor {} has been solved (its window closed and the solution converged)",
+                i + 1
+            )))
+        }),
+    };
     let vars = Vars {
         estimator,
+        mode,
+        calibration_output_file,
+        calibration_sensor_cutoff,
         robot,
         config_json,
         calibration_file,
@@ -348,6 +444,10 @@ fn build() -> (Interface, Vars) {
         butterworth_acceleration_cutoff,
         q_meas,
         acc,
+        q_ref,
+        qd_ref,
+        qdd_ref,
+        calibration_joint,
         q_hat,
         qd_hat,
         qdd_hat,
@@ -357,6 +457,7 @@ fn build() -> (Interface, Vars) {
         bias_hat,
         skipped_updates,
         resets,
+        cal,
     };
     (b.build(), vars)
 }

@@ -10,79 +10,83 @@
 //! ^iR_S = Rx(α_S) Rz(θ_S)                                          sensor axes in frame i
 //! ```
 //!
-//! (the same convention as [`kinematics::SensorPose`]: `α_S` turns about the link's x axis,
-//! `θ_S` then about the sensor's own z axis; a rotation about the link's y axis is not in the
-//! family, so the four parameters cannot describe an arbitrary misalignment).
+//! (the convention of [`kinematics::SensorPose`]: `α_S` turns about the link's x axis, `θ_S`
+//! then about the sensor's own z axis; a rotation about the link's y axis is not in the family,
+//! so the four parameters cannot describe an arbitrary misalignment).
 //!
-//! # Measurement model during the excitation of one joint (eq. 5)
-//! While joint j moves and every other joint is still, the frame of joint j *before* its
-//! rotation is inertial (frame j−1 turned by `Rx(α_{j−1})`); the paper's world frame w sits
-//! there. In frame j (which turns by `θ_j = q_j + θ₀,j` about its z axis):
-//! `ω = q̇_j z`, `ω̇ = q̈_j z`, the origin is at rest, and the sensor point is
-//! `P = ^jp_i + ^jR_i ^iX_S` (for the paper's case j = i: `P = ^iX_S`). Then
+//! # Measurement model (eq. 5)
+//! For any motion of link i, with `ω_i`, `ω̇_i` its angular velocity and acceleration and
+//! `f_i = ^ia_i − ^iR_0 g` the specific force at the origin of frame i (all in frame i),
 //!
 //! ```text
-//! ^j a_S = q̈_j z × P + q̇_j² z × (z × P) − Rz(θ_j)ᵀ g_j                 (5) (J_S q̈ + J̇_S q̇ − g)
-//! ^S a   = ^S R_i · ^iR_j · ^j a_S + b                                 (5)
+//! ^S a = ^SR_i (f_i + A_i ^iX_S) + b,      A_i = [ω̇_i×] + [ω_i×]²           (3, 5, 7)
 //! ```
 //!
-//! `g_j` is gravity in the joint frame at `θ_j = 0`, **computed once** from the still upstream
-//! joints through the chain ([`ExcitationGeometry::from_chain`]); it is not estimated, because
-//! two more unknowns (its direction) would be nearly confounded with `θ_S` and the bias.
-//! The model is linear in a five-element feature vector of the motion,
+//! which is linear in the 13 motion features `φ = [vec(A_i) (row-major), f_i, 1]`:
+//! `^S a = W(x) φ`, `W ∈ R^{3×13}`. The least-squares cost `Σ_k |y_k − W(x) φ_k|²` therefore
+//! depends on the samples only through `Σ φφᵀ`, `Σ yφᵀ` and `Σ y∘y`: [`SensorCalibrator`]
+//! keeps these sufficient statistics (constant memory, no allocation, any number of samples)
+//! and forms the Gauss–Newton normal equations `JᵀJ`, `Jᵀr` from them exactly.
+//!
+//! ## The paper's procedure: one joint excited, the others still
+//! While joint j ≤ i moves alone, the frame of joint j before its rotation is inertial; the
+//! paper's world frame w sits there, so only `q_j, q̇_j, q̈_j` are needed
+//! ([`CalibrationSample`]). In frame j (turning by `θ_j = q_j + θ₀,j` about its z axis),
+//! `A_j = q̈_j [z×] + q̇_j² [z×]²`, `f_j = −Rz(θ_j)ᵀ g_j`, and with `^jT_i = (L, p)` the still
+//! joints between j and i ([`ExcitationGeometry`]):
 //!
 //! ```text
-//! φ = [q̈_j, q̇_j², cos θ_j, sin θ_j, 1]ᵀ,      ^S a = W(x) φ,       W ∈ R^{3×5}
+//! ^j a_S = q̈_j z × P + q̇_j² z × (z × P) − Rz(θ_j)ᵀ g_j,   P = p + L ^iX_S     (5) J_S q̈ + J̇_S q̇ − g
+//! A_i = Lᵀ A_j L,   f_i = Lᵀ (A_j p + f_j)
 //! ```
 //!
-//! so the least-squares cost `Σ_k |y_k − W(x) φ_k|²` depends on the samples only through
-//! `Σ φ φᵀ` (5×5), `Σ y φᵀ` (3×5) and `Σ y∘y` per window: [`SensorCalibrator`] keeps those
-//! sufficient statistics (constant memory, no allocation, any number of samples) and the
-//! Gauss–Newton normal equations `JᵀJ`, `Jᵀr` are formed from them exactly.
+//! `g_j` (gravity in frame j at `θ_j = 0`) is **computed once** per window from the still
+//! upstream joints through the chain ([`ExcitationGeometry::from_chain`]), not estimated: two
+//! more unknowns (its direction) would be nearly confounded with `θ_S` and the bias.
+//! When the arm's every joint is tracked, [`LinkSample`] takes `ω_i`, `ω̇_i`, `f_i` from
+//! forward kinematics instead, which also covers the small motion of the "still" joints of a
+//! flexible-joint arm.
 //!
 //! # Estimator: batch MAP Levenberg–Marquardt (not an EKF)
-//! The parameters are constants and all samples are available at the end of the excitation,
+//! The parameters are constants and every sample is available at the end of the excitation,
 //! so the batch solution is the better choice: it iterates the linearisation to convergence
-//! (an EKF with zero dynamics linearises once per sample around a still-wrong estimate and is
-//! path dependent), and it yields the covariance and the observability of the whole window in
-//! one 7×7 matrix. The objective is `S(x)/σ² + Σ_p ((x_p − x₀,p)/s_p)²` with the prior mean
-//! `x₀` (the nominal mounting) and a weak prior `s_p` ([`CalibrationOptions::prior_std`]);
-//! `σ²` is re-estimated from the residual, `σ̂² = S(x̂) / (3n − 7)`. The covariance is
-//! `(JᵀJ/σ̂² + diag(s)⁻²)⁻¹`.
+//! (an EKF with zero dynamics linearises once per sample around a still-wrong estimate and
+//! depends on the order of the data), costs nothing per sample beyond the statistics, and
+//! yields the covariance and the observability of the whole record from one 7×7 matrix.
+//! The objective is `S(x)/σ² + Σ_p ((x_p − x₀,p)/s_p)²` with the prior mean `x₀` (the nominal
+//! mounting) and a weak prior `s_p` ([`CalibrationOptions::prior_std`]); `σ²` is re-estimated
+//! from the residual, `σ̂² = S(x̂) / (3n − 7)`, and the covariance is
+//! `(JᵀJ/σ̂² + diag(s)⁻²)⁻¹`. The analytic Jacobian is checked against central differences in
+//! the unit tests.
 //!
 //! # Observability
-//! A parameter is *observable* when the data, not the prior, fixes it: posterior standard
+//! A parameter is *observable* when the data, not the prior, fix it: posterior standard
 //! deviation at most [`CalibrationOptions::observable_ratio`] (10 %) of the prior's.
 //! Unobservable parameters are left exactly at the prior and the others are re-solved with
-//! them pinned; their reported `std` is the posterior one (≈ the prior). Structural facts for a
-//! single excited joint (the paper's procedure):
+//! them pinned; their reported `std` is the posterior one (≈ the prior). Structural facts for
+//! a single excited joint:
 //! - The component of `P` along the joint axis never enters (`z × P`, `z × (z × P)`): with
-//!   j = i that is `d_S cos α_S`. When `α_S ≈ 0` (a sensor offset along the joint axis),
-//!   `d_S` is only seen through `−d_S sin α_S` and is unobservable; adding the samples of the
-//!   *upstream* joint's window (whose axis is perpendicular in a twisted chain) makes it
-//!   observable ([`ExcitationGeometry::from_chain`] with `joint < link`).
+//!   j = i that is `d_S cos α_S`. When `α_S ≈ 0` (sensor offset along the joint axis) `d_S` is
+//!   only seen through `−d_S sin α_S` and is unobservable from its own joint's window; adding
+//!   the *upstream* joint's window (axis perpendicular in a twisted chain,
+//!   [`ExcitationGeometry::from_chain`] with `joint < link`) makes it observable.
 //! - For a joint with a vertical axis (joint 1) gravity is constant in the link frame: the
-//!   sensor's tilt and the bias are separated only by the motion terms `q̈ r`, `q̇² r`, which
-//!   needs a brisk excitation.
-//!
+//!   sensor's tilt (`θ_S`, `α_S` when `α_S ≈ π/2`) and the bias are told apart only by the
+//!   small motion terms `q̈ r_S`, `q̇² r_S`.
 //!
 //! # The sensor's low-pass, matched on the features
-//! The accelerometer's built-in low-pass (second order, 300 Hz) sees the true motion, while
-//! the tracked `q̈` carries everything: on the flexible-joint plant the wrist joint rings near
-//! 1 kHz (≈ 0.9 rad/s² RMS during its excitation), which the sensor attenuates about tenfold
-//! and which a 1 kHz sampling of `q̈` aliases to low frequencies. Regressing the filtered
-//! reading on the unfiltered feature shrinks the lever arm (−8 mm of a 32 mm `r_S` in the
-//! test). Because `^S a = W φ` with constant `W`, the filtered reading is *exactly* `W` times
-//! the filtered features: [`CalibrationOptions::feature_filter`] runs the same filter (a
-//! second-order Butterworth, bilinear with pre-warped cut-off, at the rate samples are pushed)
-//! on `φ`, and [`CalibrationOptions::decimation`] keeps one filtered sample in k for the
-//! statistics, so that the accumulated residuals are nearly uncorrelated (the covariance
-//! assumes white residuals).
+//! The accelerometer's built-in low-pass (second order, 300 Hz) filters the true motion, while
+//! tracked kinematics carry everything (e.g. a joint ringing near 1 kHz). Because
+//! `^S a = W φ` with constant `W`, the filtered reading is *exactly* `W` times the filtered
+//! features: [`CalibrationOptions::feature_filter`] runs the same filter on `φ` at the rate
+//! samples are pushed, and [`CalibrationOptions::decimation`] keeps one filtered sample in k
+//! for the statistics, so that the residuals stay nearly uncorrelated (the covariance assumes
+//! white residuals).
 #![allow(clippy::needless_range_loop)]
 
 use std::f64::consts::PI;
 
-use kinematics::{Chain, DhJoint, SensorPose};
+use kinematics::{Chain, DhJoint, LinkMotion, SensorPose};
 use nalgebra::{Cholesky, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -92,11 +96,8 @@ pub const PARAMETERS: usize = 7;
 /// Names of the parameters, in the order of [`SensorParameters::to_vector`].
 pub const PARAMETER_NAMES: [&str; PARAMETERS] = ["d", "theta", "r", "alpha", "b_x", "b_y", "b_z"];
 
-/// Most excitation windows one [`SensorCalibrator`] accumulates.
-pub const MAX_WINDOWS: usize = 8;
-
-/// Number of motion features `φ = [q̈, q̇², cos θ, sin θ, 1]`.
-const FEATURES: usize = 5;
+/// Number of motion features `φ = [vec(A) (9), f (3), 1]`.
+const FEATURES: usize = 13;
 
 /// A parameter vector `x = [d_S, θ_S, r_S, α_S, b_x, b_y, b_z]ᵀ`.
 pub type ParameterVector = SVector<f64, PARAMETERS>;
@@ -109,19 +110,14 @@ type Model = SMatrix<f64, 3, FEATURES>;
 type ColumnJacobian = SMatrix<f64, 3, PARAMETERS>;
 
 const DEG: f64 = PI / 180.0;
-
+/// 1 mg in m/s² (the plant's and the tests' convention, g = 9.81 m/s²).
+const MG: f64 = 9.81e-3;
 /// Errors of the calibration.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
 pub enum CalibrationError {
     /// [`SensorCalibrator::push`] before any [`SensorCalibrator::begin_window`].
     #[error("no excitation window: call begin_window before pushing samples")]
     NoWindow,
-    /// More windows than [`MAX_WINDOWS`].
-    #[error("at most {max} excitation windows per sensor")]
-    TooManyWindows {
-        /// [`MAX_WINDOWS`].
-        max: usize,
-    },
     /// A sample, geometry, prior or option is NaN or infinite (the sample is not used).
     #[error("{what} is not finite")]
     NonFinite {
@@ -294,6 +290,96 @@ impl ExcitationGeometry {
     }
 }
 
+/// One reading with the link's motion known in full (every joint tracked): the link's
+/// angular velocity and acceleration and the specific force at its frame origin, all in
+/// frame i, e.g. from [`kinematics::forward_kinematics`] ([`Self::from_motion`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinkSample {
+    /// `ω_i` \[rad/s\].
+    pub omega: Vector3<f64>,
+    /// `ω̇_i` \[rad/s²\].
+    pub omega_dot: Vector3<f64>,
+    /// `f_i = ^ia_i − ^iR_0 g`: specific force at the origin of frame i \[m/s²\].
+    pub origin_specific_force: Vector3<f64>,
+    /// Accelerometer reading, sensor axes \[m/s²\].
+    pub acc: Vector3<f64>,
+}
+
+impl LinkSample {
+    /// From a link's motion after a forward pass, gravity `g` in the base frame, and the
+    /// reading.
+    pub fn from_motion(motion: &LinkMotion, gravity: &Vector3<f64>, acc: Vector3<f64>) -> Self {
+        Self {
+            omega: motion.omega,
+            omega_dot: motion.omega_dot,
+            origin_specific_force: motion.accel
+                - motion.rotation_to_base.inverse_transform_vector(gravity),
+            acc,
+        }
+    }
+
+    /// `φ = [vec([ω̇×] + [ω×]²), f, 1]`.
+    fn features(&self) -> Features {
+        let w = &self.omega;
+        let a = self.omega_dot.cross_matrix() + w * w.transpose()
+            - Matrix3::identity() * w.norm_squared();
+        features(&a, &self.origin_specific_force)
+    }
+
+    fn is_finite(&self) -> bool {
+        [
+            self.omega,
+            self.omega_dot,
+            self.origin_specific_force,
+            self.acc,
+        ]
+        .iter()
+        .all(|v| v.iter().all(|x| x.is_finite()))
+    }
+}
+
+/// `φ = [A (row-major), f, 1]`.
+fn features(a: &Matrix3<f64>, f: &Vector3<f64>) -> Features {
+    let mut phi = Features::zeros();
+    for r in 0..3 {
+        for c in 0..3 {
+            phi[3 * r + c] = a[(r, c)];
+        }
+        phi[9 + r] = f[r];
+    }
+    phi[12] = 1.0;
+    phi
+}
+
+impl CalibrationSample {
+    /// Link-frame features of this single-joint sample in the window `g` (module docs):
+    /// `A_i = Lᵀ A_j L`, `f_i = Lᵀ (A_j p − Rz(θ_j)ᵀ g_j)`.
+    fn features(&self, g: &ExcitationGeometry) -> Features {
+        // [z×] and [z×]².
+        #[rustfmt::skip]
+        let k = Matrix3::new(
+            0.0, -1.0, 0.0,
+            1.0,  0.0, 0.0,
+            0.0,  0.0, 0.0,
+        );
+        let a_j = k * self.qdd + k * k * (self.qd * self.qd);
+        let (s, c) = (self.q + g.theta_offset).sin_cos();
+        let gv = &g.gravity;
+        // Rz(θ)ᵀ g.
+        let g_rot = Vector3::new(c * gv.x + s * gv.y, -s * gv.x + c * gv.y, gv.z);
+        let f_j = a_j * g.link_origin - g_rot;
+        let l = &g.link_rotation;
+        features(&(l.transpose() * a_j * l), &(l.transpose() * f_j))
+    }
+
+    fn is_finite(&self) -> bool {
+        self.q.is_finite()
+            && self.qd.is_finite()
+            && self.qdd.is_finite()
+            && self.acc.iter().all(|v| v.is_finite())
+    }
+}
+
 /// The seven calibrated quantities of one sensor: mounting and bias.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorParameters {
@@ -318,6 +404,16 @@ impl SensorParameters {
         ])
     }
 
+    /// The modelled reading (eq. 5) of a single-joint sample in window geometry `g`.
+    pub fn predict(&self, g: &ExcitationGeometry, sample: &CalibrationSample) -> Vector3<f64> {
+        model(&self.to_vector()).0 * sample.features(g)
+    }
+
+    /// The modelled reading (eq. 5) for a fully known link motion.
+    pub fn predict_link(&self, sample: &LinkSample) -> Vector3<f64> {
+        model(&self.to_vector()).0 * sample.features()
+    }
+
     /// The inverse of [`Self::to_vector`].
     pub fn from_vector(x: &ParameterVector) -> Self {
         Self {
@@ -337,8 +433,10 @@ impl SensorParameters {
 #[serde(default)]
 pub struct CalibrationOptions {
     /// Prior standard deviation of each parameter around the initial value
-    /// (`[m, rad, m, rad, m/s², m/s², m/s²]`; default 10 mm, 5°, 10 mm, 5°, 0.5 m/s² ≈ 51 mg):
-    /// a weak prior that only matters where the data say nothing.
+    /// (`[m, rad, m, rad, m/s², m/s², m/s²]`; default 10 mm, 5°, 10 mm, 5°, 10 mg): a weak
+    /// prior that only matters where the data say little. 10 mg is a few times the plant's
+    /// 0 g offsets (±3 mg) \[unverified for a real ADXL326\]; it decides which way a
+    /// tilt/bias degeneracy (joint 1) is resolved.
     pub prior_std: [f64; PARAMETERS],
     /// A parameter is observable when its posterior std is at most this fraction of its prior
     /// std (default 0.1).
@@ -357,7 +455,15 @@ pub struct CalibrationOptions {
 impl Default for CalibrationOptions {
     fn default() -> Self {
         Self {
-            prior_std: [0.01, 5.0 * DEG, 0.01, 5.0 * DEG, 0.5, 0.5, 0.5],
+            prior_std: [
+                0.01,
+                5.0 * DEG,
+                0.01,
+                5.0 * DEG,
+                10.0 * MG,
+                10.0 * MG,
+                10.0 * MG,
+            ],
             observable_ratio: 0.1,
             noise_std: 0.054,
             feature_filter: None,
@@ -489,40 +595,13 @@ impl SensorCalibration {
     }
 }
 
-/// Accumulated statistics of one excitation window.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Window {
-    geometry: ExcitationGeometry,
-    /// `Σ φ φᵀ`.
-    phi_phi: FeatureMatrix,
-    /// `Σ y φᵀ`.
-    y_phi: Model,
-    /// `Σ y∘y` per axis.
-    yy: Vector3<f64>,
-    samples: usize,
-    /// Feature filter state (direct form II transposed), `[s1, s2]` per feature.
-    filter_state: [[f64; 2]; FEATURES],
-    /// Samples pushed in this window (filtered, before decimation).
-    pushed: usize,
-}
-
-impl Default for Window {
-    fn default() -> Self {
-        Self {
-            geometry: ExcitationGeometry::default(),
-            phi_phi: FeatureMatrix::zeros(),
-            y_phi: Model::zeros(),
-            yy: Vector3::zeros(),
-            samples: 0,
-            filter_state: [[0.0; 2]; FEATURES],
-            pushed: 0,
-        }
-    }
-}
-
-/// Accumulates the calibration samples of one sensor, window by window, as sufficient
-/// statistics (constant memory, no allocation per sample), and solves for the mounting and
-/// bias by batch Levenberg–Marquardt.
+/// Accumulates the calibration samples of one sensor as sufficient statistics (constant
+/// memory, no allocation per sample) and solves for mounting and bias by batch MAP
+/// Levenberg–Marquardt.
+///
+/// Single-joint samples ([`Self::push`]) need the window's geometry first
+/// ([`Self::begin_window`]); fully tracked samples ([`Self::push_link`]) need none. Both kinds
+/// may be mixed.
 ///
 /// ```
 /// use estimator::calibration::{CalibrationOptions, CalibrationSample, ExcitationGeometry,
@@ -530,20 +609,18 @@ impl Default for Window {
 /// use kinematics::SensorPose;
 /// use nalgebra::Vector3;
 /// let mut cal = SensorCalibrator::new(CalibrationOptions::default()).unwrap();
-/// // Joint 2 of a chain: axis horizontal, gravity along −y of frame 2 at θ = 0.
-/// cal.begin_window(ExcitationGeometry::own_joint(Vector3::new(0.0, -9.81, 0.0), 0.0)).unwrap();
-/// let truth = SensorPose { d: 0.05, theta: 0.02, r: 0.08, alpha: 1.5 };
+/// // A joint with a horizontal axis: gravity along −y of its frame at θ = 0.
+/// let geometry = ExcitationGeometry::own_joint(Vector3::new(0.0, -9.81, 0.0), 0.0);
+/// cal.begin_window(geometry).unwrap();
+/// let truth = SensorParameters {
+///     pose: SensorPose { d: 0.05, theta: 0.02, r: 0.08, alpha: 1.5 },
+///     bias: Vector3::new(0.02, -0.01, 0.03),
+/// };
 /// for k in 0..4000 {
 ///     let t = k as f64 * 1e-3;
-///     let (q, qd, qdd) = (t.sin(), t.cos(), -t.sin());
-///     // The reading from the model itself (noise-free).
-///     let x = truth.position();
-///     let z = Vector3::z();
-///     let g = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), q).inverse()
-///         * Vector3::new(0.0, -9.81, 0.0);
-///     let a = qdd * z.cross(&x) + qd * qd * z.cross(&z.cross(&x)) - g;
-///     let acc = truth.rotation().inverse() * a + Vector3::new(0.02, -0.01, 0.03);
-///     cal.push(&CalibrationSample { q, qd, qdd, acc }).unwrap();
+///     let mut s = CalibrationSample { q: t.sin(), qd: t.cos(), qdd: -t.sin(), acc: Vector3::zeros() };
+///     s.acc = truth.predict(&geometry, &s); // noise-free reading
+///     cal.push(&s).unwrap();
 /// }
 /// let nominal = SensorParameters {
 ///     pose: SensorPose { d: 0.05, theta: 0.0, r: 0.08, alpha: 1.5708 },
@@ -552,15 +629,28 @@ impl Default for Window {
 /// let c = cal.solve(&nominal).unwrap();
 /// assert!((c.pose.theta - 0.02).abs() < 1e-6 && (c.bias.x - 0.02).abs() < 1e-6);
 /// ```
-#[derive(Clone, Debug, PartialEq)]
+// Serialisable so that an FMU in calibration mode can save its state by value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorCalibrator {
     options: CalibrationOptions,
-    windows: [Window; MAX_WINDOWS],
-    /// Windows begun.
-    count: usize,
+    /// Geometry of the current single-joint window, if one was begun.
+    geometry: Option<ExcitationGeometry>,
+    windows: usize,
+    /// `Σ φ φᵀ`.
+    phi_phi: FeatureMatrix,
+    /// `Σ y φᵀ`.
+    y_phi: Model,
+    /// `Σ y∘y` per axis.
+    yy: Vector3<f64>,
+    /// Samples in the statistics.
+    samples: usize,
+    /// Feature filter state (direct form II transposed), `[s1, s2]` per feature.
+    filter_state: [[f64; 2]; FEATURES],
+    /// Samples pushed since the filter was (re)started.
+    pushed: usize,
 }
 
-/// Linear-algebra pieces of the objective at one parameter vector.
+/// The objective's pieces at one parameter vector.
 struct Normal {
     /// Data cost `S(x) = Σ |y − W φ|²`.
     cost: f64,
@@ -568,6 +658,14 @@ struct Normal {
     jtj: ParameterMatrix,
     /// `Jᵀr`.
     jtr: ParameterVector,
+}
+
+/// The unconstrained linear fit `W* = Σyφᵀ (Σφφᵀ)⁺` and its residual `S*`, so that exactly
+/// `S(x) = S* + tr((W* − W) Σφφᵀ (W* − W)ᵀ)`, free of the cancellation of `Σ y∘y − …`.
+#[derive(Clone, Copy, Debug)]
+struct LinearFit {
+    w_star: Model,
+    s_star: f64,
 }
 
 impl SensorCalibrator {
@@ -579,8 +677,14 @@ impl SensorCalibrator {
         options.validate()?;
         Ok(Self {
             options,
-            windows: [Window::default(); MAX_WINDOWS],
-            count: 0,
+            geometry: None,
+            windows: 0,
+            phi_phi: FeatureMatrix::zeros(),
+            y_phi: Model::zeros(),
+            yy: Vector3::zeros(),
+            samples: 0,
+            filter_state: [[0.0; 2]; FEATURES],
+            pushed: 0,
         })
     }
 
@@ -589,57 +693,67 @@ impl SensorCalibrator {
         &self.options
     }
 
-    /// Starts a new excitation window; the following samples belong to it. Returns its index.
+    /// Starts a single-joint excitation window: the following [`Self::push`] samples are of
+    /// the joint and geometry `geometry`. Restarts the feature filter and the decimation.
     ///
     /// # Errors
-    /// [`CalibrationError::TooManyWindows`] beyond [`MAX_WINDOWS`];
     /// [`CalibrationError::NonFinite`] for a non-finite geometry.
-    pub fn begin_window(
-        &mut self,
-        geometry: ExcitationGeometry,
-    ) -> Result<usize, CalibrationError> {
+    pub fn begin_window(&mut self, geometry: ExcitationGeometry) -> Result<(), CalibrationError> {
         if !geometry.is_finite() {
             return Err(CalibrationError::NonFinite {
                 what: "excitation geometry",
             });
         }
-        if self.count == MAX_WINDOWS {
-            return Err(CalibrationError::TooManyWindows { max: MAX_WINDOWS });
-        }
-        self.windows[self.count] = Window {
-            geometry,
-            ..Window::default()
-        };
-        self.count += 1;
-        Ok(self.count - 1)
+        self.geometry = Some(geometry);
+        self.windows += 1;
+        self.pushed = 0;
+        Ok(())
     }
 
-    /// Adds one sample to the current window. Allocates nothing.
+    /// Adds one single-joint sample to the current window. Allocates nothing.
     ///
     /// # Errors
     /// [`CalibrationError::NoWindow`] before [`Self::begin_window`];
     /// [`CalibrationError::NonFinite`] for a non-finite sample (which is skipped).
     pub fn push(&mut self, sample: &CalibrationSample) -> Result<(), CalibrationError> {
-        if self.count == 0 {
+        let Some(g) = self.geometry else {
             return Err(CalibrationError::NoWindow);
-        }
-        let finite = sample.q.is_finite()
-            && sample.qd.is_finite()
-            && sample.qdd.is_finite()
-            && sample.acc.iter().all(|v| v.is_finite());
-        if !finite {
+        };
+        if !sample.is_finite() {
             return Err(CalibrationError::NonFinite {
                 what: "calibration sample",
             });
         }
-        let (filter, decimation) = (self.options.feature_filter, self.options.decimation);
-        let w = &mut self.windows[self.count - 1];
-        let (s, c) = (sample.q + w.geometry.theta_offset).sin_cos();
-        let mut phi = Features::from([sample.qdd, sample.qd * sample.qd, c, s, 1.0]);
-        if let Some(f) = filter {
+        self.accumulate(sample.features(&g), &sample.acc);
+        Ok(())
+    }
+
+    /// Adds one sample of a fully known link motion. Allocates nothing. Call
+    /// [`Self::restart_filter`] across a gap in the record.
+    ///
+    /// # Errors
+    /// [`CalibrationError::NonFinite`] for a non-finite sample (which is skipped).
+    pub fn push_link(&mut self, sample: &LinkSample) -> Result<(), CalibrationError> {
+        if !sample.is_finite() {
+            return Err(CalibrationError::NonFinite {
+                what: "link sample",
+            });
+        }
+        self.accumulate(sample.features(), &sample.acc);
+        Ok(())
+    }
+
+    /// Restarts the feature filter (at rest with the next sample) and the decimation count.
+    pub fn restart_filter(&mut self) {
+        self.pushed = 0;
+    }
+
+    /// Filter, decimate, accumulate.
+    fn accumulate(&mut self, mut phi: Features, acc: &Vector3<f64>) {
+        if let Some(f) = self.options.feature_filter {
             let (b0, a1, a2) = f.coefficients();
-            for (x, st) in phi.iter_mut().zip(w.filter_state.iter_mut()) {
-                if w.pushed == 0 {
+            for (x, st) in phi.iter_mut().zip(self.filter_state.iter_mut()) {
+                if self.pushed == 0 {
                     // At rest with the first input: y = x, s2 = (b0 − a2) x, s1 = (2 b0 − a1) x + s2.
                     st[1] = (b0 - a2) * *x;
                     st[0] = (2.0 * b0 - a1) * *x + st[1];
@@ -650,64 +764,55 @@ impl SensorCalibrator {
                 *x = y;
             }
         }
-        w.pushed += 1;
-        if (w.pushed - 1) % decimation != 0 {
-            return Ok(());
+        self.pushed += 1;
+        if (self.pushed - 1) % self.options.decimation != 0 {
+            return;
         }
-        w.phi_phi += phi * phi.transpose();
-        w.y_phi += sample.acc * phi.transpose();
-        w.yy += sample.acc.component_mul(&sample.acc);
-        w.samples += 1;
-        Ok(())
+        self.phi_phi += phi * phi.transpose();
+        self.y_phi += acc * phi.transpose();
+        self.yy += acc.component_mul(acc);
+        self.samples += 1;
     }
 
-    /// Samples accumulated, all windows.
+    /// Samples in the statistics (after decimation).
     pub fn samples(&self) -> usize {
-        self.windows[..self.count].iter().map(|w| w.samples).sum()
+        self.samples
     }
 
-    /// Windows begun.
+    /// Single-joint windows begun.
     pub fn windows(&self) -> usize {
-        self.count
+        self.windows
     }
 
-    /// Forgets every window and sample.
+    /// Forgets every window and sample (keeps the options).
     pub fn reset(&mut self) {
-        self.count = 0;
-        self.windows = [Window::default(); MAX_WINDOWS];
+        *self = Self {
+            options: self.options,
+            geometry: None,
+            windows: 0,
+            phi_phi: FeatureMatrix::zeros(),
+            y_phi: Model::zeros(),
+            yy: Vector3::zeros(),
+            samples: 0,
+            filter_state: [[0.0; 2]; FEATURES],
+            pushed: 0,
+        };
     }
 
-    /// Data cost `S(x) = Σ_k |y_k − W(x) φ_k|²` at parameters `x` (from the statistics).
+    /// Data cost `S(x) = Σ_k |y_k − W(x) φ_k|²` of the accumulated samples at `x`.
     pub fn cost(&self, x: &SensorParameters) -> f64 {
-        self.normal(&self.fits(), &x.to_vector()).cost
+        self.normal(&self.linear_fit(), &x.to_vector()).cost
     }
 
-    /// The model `^S a = W(x) φ` of one sample in window `window` (for diagnostics and tests).
-    ///
-    /// # Panics
-    /// If `window` has not been begun.
-    pub fn predict(
-        &self,
-        x: &SensorParameters,
-        window: usize,
-        sample: &CalibrationSample,
-    ) -> Vector3<f64> {
-        assert!(window < self.count, "window {window} not begun");
-        let g = &self.windows[window].geometry;
-        let (s, c) = (sample.q + g.theta_offset).sin_cos();
-        let phi = Features::from([sample.qdd, sample.qd * sample.qd, c, s, 1.0]);
-        model(&x.to_vector(), g).0 * phi
-    }
-
-    /// Solves for mounting and bias from the accumulated windows, starting from (and with the
-    /// prior centred on) `initial`, normally the nominal mounting with zero bias.
+    /// Solves for mounting and bias, starting from (and with the prior centred on) `initial`,
+    /// normally the nominal mounting with zero bias.
     ///
     /// # Errors
     /// [`CalibrationError::TooFewSamples`] below 3 samples; [`CalibrationError::NonFinite`] for
     /// a non-finite initial value; [`CalibrationError::NotPositiveDefinite`] /
     /// [`CalibrationError::NotConverged`] if the solver fails.
     pub fn solve(&self, initial: &SensorParameters) -> Result<SensorCalibration, CalibrationError> {
-        let n = self.samples();
+        let n = self.samples;
         if n < 3 {
             return Err(CalibrationError::TooFewSamples {
                 samples: n,
@@ -723,20 +828,20 @@ impl SensorCalibrator {
         let prior_std = ParameterVector::from(self.options.prior_std);
         let prior_info = prior_std.map(|s| 1.0 / (s * s));
         let dof = (3 * n).saturating_sub(PARAMETERS).max(1) as f64;
+        let fit = self.linear_fit();
         let all = [true; PARAMETERS];
-        let fits = self.fits();
         let mut iterations = 0;
         // Pass 1 with the guessed σ², then re-estimate σ² from the residual and solve again.
         let mut sigma2 = self.options.noise_std.powi(2);
         let mut x = x0;
         for _ in 0..2 {
-            let (xs, it) = self.levenberg_marquardt(&fits, &x0, &x, &all, sigma2, &prior_info)?;
+            let (xs, it) = self.levenberg_marquardt(&fit, &x0, &x, &all, sigma2, &prior_info)?;
             iterations += it;
             x = xs;
-            sigma2 = (self.normal(&fits, &x).cost / dof).max(f64::MIN_POSITIVE);
+            sigma2 = (self.normal(&fit, &x).cost / dof).max(f64::MIN_POSITIVE);
         }
         // Posterior covariance (JᵀJ/σ̂² + diag(s)⁻²)⁻¹ at the full solution.
-        let ne = self.normal(&fits, &x);
+        let ne = self.normal(&fit, &x);
         let info = ne.jtj / sigma2 + ParameterMatrix::from_diagonal(&prior_info);
         let cov = Cholesky::new(info)
             .ok_or(CalibrationError::NotPositiveDefinite)?
@@ -748,7 +853,7 @@ impl SensorCalibrator {
         if observable.iter().any(|o| !o) {
             let start = ParameterVector::from_fn(|p, _| if observable[p] { x[p] } else { x0[p] });
             let (xs, it) =
-                self.levenberg_marquardt(&fits, &x0, &start, &observable, sigma2, &prior_info)?;
+                self.levenberg_marquardt(&fit, &x0, &start, &observable, sigma2, &prior_info)?;
             iterations += it;
             x = xs;
         }
@@ -764,7 +869,7 @@ impl SensorCalibrator {
             bias: result.bias,
             std,
             observable,
-            residual_rms: (self.normal(&fits, &x).cost.max(0.0) / (3 * n) as f64).sqrt(),
+            residual_rms: (self.normal(&fit, &x).cost.max(0.0) / (3 * n) as f64).sqrt(),
             samples: n,
             condition,
             iterations,
@@ -775,7 +880,7 @@ impl SensorCalibrator {
     /// minimises `S(x)/σ² + Σ_p λ₀,p (x_p − x₀,p)²`.
     fn levenberg_marquardt(
         &self,
-        fits: &[WindowFit; MAX_WINDOWS],
+        fit: &LinearFit,
         x0: &ParameterVector,
         start: &ParameterVector,
         free: &[bool; PARAMETERS],
@@ -789,9 +894,9 @@ impl SensorCalibrator {
                     .component_mul(prior_info)
                     .sum()
         };
-        let scale = ParameterVector::from_fn(|p, _| prior_info[p].sqrt());
+        let scale = prior_info.map(f64::sqrt);
         let mut x = *start;
-        let mut ne = self.normal(fits, &x);
+        let mut ne = self.normal(fit, &x);
         if !ne.cost.is_finite() {
             return Err(CalibrationError::NonFinite {
                 what: "calibration statistics",
@@ -800,7 +905,7 @@ impl SensorCalibrator {
         let mut obj = objective(&ne, &x);
         let mut lambda = 1e-3;
         for it in 1..=self.options.max_iterations {
-            // Half gradient and Gauss–Newton half Hessian of the objective.
+            // Gauss–Newton half Hessian and negative half gradient of the objective.
             let mut a = ne.jtj / sigma2 + ParameterMatrix::from_diagonal(prior_info);
             let mut b = ne.jtr / sigma2 - prior_info.component_mul(&(x - x0));
             for p in 0..PARAMETERS {
@@ -820,14 +925,14 @@ impl SensorCalibrator {
                 let delta = Cholesky::new(m)
                     .ok_or(CalibrationError::NotPositiveDefinite)?
                     .solve(&b);
-                // Step in units of the prior std, and the decrease the quadratic model predicts.
+                // Step in prior std units; decrease predicted by the quadratic model.
                 let step = delta.component_mul(&scale).amax();
                 let predicted = 2.0 * delta.dot(&b) - (delta.transpose() * a * delta)[0];
                 if step < 1e-12 || predicted <= 1e-14 * (1.0 + obj) {
                     return Ok((x, it));
                 }
                 let x_new = x + delta;
-                let ne_new = self.normal(fits, &x_new);
+                let ne_new = self.normal(fit, &x_new);
                 let obj_new = objective(&ne_new, &x_new);
                 if obj_new.is_finite() && obj_new <= obj {
                     (x, ne, obj) = (x_new, ne_new, obj_new);
@@ -850,52 +955,40 @@ impl SensorCalibrator {
         })
     }
 
-    /// Per window, the unconstrained linear least-squares fit `W* = Σyφᵀ (Σφφᵀ)⁺` and its
-    /// residual `S* = Σ y∘y − tr(W* Σφyᵀ)`, so that exactly
-    /// `S(x) = Σ_w S*_w + tr((W − W*) Σφφᵀ (W − W*)ᵀ)` without cancellation.
-    fn fits(&self) -> [WindowFit; MAX_WINDOWS] {
-        let mut fits = [WindowFit::default(); MAX_WINDOWS];
-        for (fit, w) in fits.iter_mut().zip(&self.windows[..self.count]) {
-            if w.samples == 0 {
-                continue;
-            }
-            let eig = SymmetricEigen::new(w.phi_phi);
-            let top = eig.eigenvalues.amax();
-            let inv = eig
-                .eigenvalues
-                .map(|l| if l > 1e-12 * top { 1.0 / l } else { 0.0 });
-            let pinv = eig.eigenvectors
-                * FeatureMatrix::from_diagonal(&inv)
-                * eig.eigenvectors.transpose();
-            let w_star = w.y_phi * pinv;
-            let s_star = w.yy.sum() - w_star.component_mul(&w.y_phi).sum();
-            *fit = WindowFit {
-                w_star,
-                s_star: s_star.max(0.0),
-            };
+    /// `W* = Σyφᵀ (Σφφᵀ)⁺` (eigenvalues below 1e-12 of the largest dropped: the features of a
+    /// single-joint record span fewer than 13 dimensions) and `S* = Σ y∘y − tr(W* Σφyᵀ)`.
+    fn linear_fit(&self) -> LinearFit {
+        let eig = SymmetricEigen::new(self.phi_phi);
+        let top = eig.eigenvalues.amax();
+        let inv = eig
+            .eigenvalues
+            .map(|l| if l > 1e-12 * top { 1.0 / l } else { 0.0 });
+        let pinv =
+            eig.eigenvectors * FeatureMatrix::from_diagonal(&inv) * eig.eigenvectors.transpose();
+        let w_star = self.y_phi * pinv;
+        let s_star = self.yy.sum() - w_star.component_mul(&self.y_phi).sum();
+        LinearFit {
+            w_star,
+            s_star: s_star.max(0.0),
         }
-        fits
     }
 
-    /// `S(x)`, `JᵀJ`, `Jᵀr` from the sufficient statistics, with `E = W* − W(x)`:
+    /// `S(x)`, `JᵀJ`, `Jᵀr` from the statistics, with `E = W* − W(x)`:
     /// `S = S* + tr(E Σφφᵀ Eᵀ)`, `J_k = Σ_f D_f φ_k,f`, `JᵀJ = Σ_{f,g} Σφφᵀ_{fg} D_fᵀ D_g`,
     /// `Jᵀr = Σ_f D_fᵀ (E Σφφᵀ)_f`.
-    fn normal(&self, fits: &[WindowFit; MAX_WINDOWS], x: &ParameterVector) -> Normal {
-        let mut cost = 0.0;
+    fn normal(&self, fit: &LinearFit, x: &ParameterVector) -> Normal {
+        let (m, d) = model(x);
+        let e = fit.w_star - m;
+        let ephi = e * self.phi_phi;
+        let cost = fit.s_star + e.component_mul(&ephi).sum();
         let mut jtj = ParameterMatrix::zeros();
         let mut jtr = ParameterVector::zeros();
-        for (w, fit) in self.windows[..self.count].iter().zip(fits) {
-            if w.samples == 0 {
-                continue;
-            }
-            let (m, d) = model(x, &w.geometry);
-            let e = fit.w_star - m;
-            let ephi = e * w.phi_phi;
-            cost += fit.s_star + e.component_mul(&ephi).sum();
-            for f in 0..FEATURES {
-                jtr += d[f].transpose() * ephi.column(f);
-                for g in 0..FEATURES {
-                    jtj += d[f].transpose() * d[g] * w.phi_phi[(f, g)];
+        for f in 0..FEATURES {
+            jtr += d[f].transpose() * ephi.column(f);
+            for g in 0..FEATURES {
+                let w = self.phi_phi[(f, g)];
+                if w != 0.0 {
+                    jtj += d[f].transpose() * d[g] * w;
                 }
             }
         }
@@ -903,27 +996,12 @@ impl SensorCalibrator {
     }
 }
 
-/// Unconstrained per-window fit (see [`SensorCalibrator::fits`]).
-#[derive(Clone, Copy, Debug, Default)]
-struct WindowFit {
-    w_star: Model,
-    s_star: f64,
-}
-
-/// `[z×] v = [−v_y, v_x, 0]`.
-fn z_cross(v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(-v.y, v.x, 0.0)
-}
-
-/// `[z×]² v = [−v_x, −v_y, 0]`.
-fn z_cross2(v: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(-v.x, -v.y, 0.0)
-}
-
-/// `W(x)` (eq. 5 in feature form) and its columns' Jacobians `D_f = ∂W_f/∂x` (3×7 each).
-fn model(x: &ParameterVector, g: &ExcitationGeometry) -> (Model, [ColumnJacobian; FEATURES]) {
+/// `W(x)` of `^S a = W φ` (eq. 5 with eq. 7) and the Jacobians `D_f = ∂W_f/∂x` of its 13
+/// columns (3×7 each). With `C = ^SR_i = Rz(θ_S)ᵀ Rx(α_S)ᵀ` and `X = ^iX_S`:
+/// column `3r + c` (entry `A_rc`) is `X_c C e_r`, column `9 + r` (entry `f_r`) is `C e_r`,
+/// column 12 is the bias `b`.
+fn model(x: &ParameterVector) -> (Model, [ColumnJacobian; FEATURES]) {
     let (d, theta, r, alpha) = (x[0], x[1], x[2], x[3]);
-    let bias = Vector3::new(x[4], x[5], x[6]);
     let (st, ct) = theta.sin_cos();
     let (sa, ca) = alpha.sin_cos();
     #[rustfmt::skip]
@@ -950,45 +1028,32 @@ fn model(x: &ParameterVector, g: &ExcitationGeometry) -> (Model, [ColumnJacobian
         0.0, -sa,  ca,
         0.0, -ca, -sa,
     );
-    let l = &g.link_rotation;
-    let lt = l.transpose();
-    // C = ^SR_i ^iR_j = Rz(θ_S)ᵀ Rx(α_S)ᵀ ^jR_iᵀ and its derivatives.
-    let c = rz_t * rx_t * lt;
-    let c_theta = drz_t * rx_t * lt;
-    let c_alpha = rz_t * drx_t * lt;
-    // P = ^jp_i + ^jR_i ^iX_S (eq. 7) and its derivatives.
-    let p = g.link_origin + l * Vector3::new(r, -d * sa, d * ca);
-    let p_d = l * Vector3::new(0.0, -sa, ca);
-    let p_r = l * Vector3::new(1.0, 0.0, 0.0);
-    let p_alpha = l * Vector3::new(0.0, -d * ca, -d * sa);
-    let gv = &g.gravity;
-    let g_cos = Vector3::new(gv.x, gv.y, 0.0);
-    let g_sin = Vector3::new(gv.y, -gv.x, 0.0);
-    let g_z = Vector3::new(0.0, 0.0, gv.z);
+    let c = rz_t * rx_t;
+    let c_theta = drz_t * rx_t;
+    let c_alpha = rz_t * drx_t;
+    // X = [r, −d sin α, d cos α] (eq. 7) and its derivatives.
+    let xs = Vector3::new(r, -d * sa, d * ca);
+    let x_d = Vector3::new(0.0, -sa, ca);
+    let x_r = Vector3::new(1.0, 0.0, 0.0);
+    let x_alpha = Vector3::new(0.0, -d * ca, -d * sa);
     let mut m = Model::zeros();
     let mut dm = [ColumnJacobian::zeros(); FEATURES];
-    // Tangential (q̈) and centripetal (q̇²) columns: C [z×] P, C [z×]² P.
-    for (f, op) in [
-        (0, z_cross as fn(&Vector3<f64>) -> Vector3<f64>),
-        (1, z_cross2),
-    ] {
-        let kp = op(&p);
-        m.set_column(f, &(c * kp));
-        dm[f].set_column(0, &(c * op(&p_d)));
-        dm[f].set_column(1, &(c_theta * kp));
-        dm[f].set_column(2, &(c * op(&p_r)));
-        dm[f].set_column(3, &(c_alpha * kp + c * op(&p_alpha)));
+    for row in 0..3 {
+        let (ce, ce_theta, ce_alpha) = (c.column(row), c_theta.column(row), c_alpha.column(row));
+        for col in 0..3 {
+            let f = 3 * row + col;
+            m.set_column(f, &(ce * xs[col]));
+            dm[f].set_column(0, &(ce * x_d[col]));
+            dm[f].set_column(1, &(ce_theta * xs[col]));
+            dm[f].set_column(2, &(ce * x_r[col]));
+            dm[f].set_column(3, &(ce_alpha * xs[col] + ce * x_alpha[col]));
+        }
+        m.set_column(9 + row, &ce);
+        dm[9 + row].set_column(1, &ce_theta);
+        dm[9 + row].set_column(3, &ce_alpha);
     }
-    // Gravity columns: −C Rz(θ_j)ᵀ g_j = −cos θ_j C g_cos − sin θ_j C g_sin − C g_z.
-    for (f, gc) in [(2, g_cos), (3, g_sin), (4, g_z)] {
-        m.set_column(f, &(-(c * gc)));
-        dm[f].set_column(1, &(-(c_theta * gc)));
-        dm[f].set_column(3, &(-(c_alpha * gc)));
-    }
-    // Bias on the constant column.
-    let col = m.column(4) + bias;
-    m.set_column(4, &col);
-    dm[4]
+    m.set_column(12, &Vector3::new(x[4], x[5], x[6]));
+    dm[12]
         .fixed_view_mut::<3, 3>(0, 4)
         .copy_from(&Matrix3::identity());
     (m, dm)
@@ -1077,5 +1142,115 @@ impl CalibrationFile {
         let f: Self = serde_json::from_str(text)?;
         f.validate()?;
         Ok(f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng as _, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_x(rng: &mut ChaCha8Rng) -> ParameterVector {
+        ParameterVector::from_fn(|p, _| match p {
+            0 | 2 => rng.random_range(-0.2..0.2),
+            1 | 3 => rng.random_range(-3.1..3.1),
+            _ => rng.random_range(-0.1..0.1),
+        })
+    }
+
+    /// `D_f = ∂W_f/∂x` against central differences of `W`, on 500 random parameter vectors.
+    #[test]
+    fn model_jacobian_matches_central_differences() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0xca11_0001);
+        let h = 1e-6;
+        for _ in 0..500 {
+            let x = random_x(&mut rng);
+            let (_, d) = model(&x);
+            for p in 0..PARAMETERS {
+                let mut xp = x;
+                let mut xm = x;
+                xp[p] += h;
+                xm[p] -= h;
+                let fd = (model(&xp).0 - model(&xm).0) / (2.0 * h);
+                for f in 0..FEATURES {
+                    let err = (fd.column(f) - d[f].column(p)).amax();
+                    assert!(err < 1e-8, "feature {f}, parameter {p}: error {err:e}");
+                }
+            }
+        }
+    }
+
+    /// The cost, `JᵀJ` and `Jᵀr` from the sufficient statistics against explicit sums over
+    /// the samples, with each sample's Jacobian by central differences of its prediction.
+    #[test]
+    fn normal_equations_match_explicit_sums() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0xca11_0002);
+        let truth = SensorParameters::from_vector(&random_x(&mut rng));
+        let x = SensorParameters::from_vector(&random_x(&mut rng));
+        let mut cal = SensorCalibrator::new(CalibrationOptions::default()).unwrap();
+        let mut samples = Vec::new();
+        for w in 0..3 {
+            let g = ExcitationGeometry {
+                gravity: Vector3::new(
+                    rng.random_range(-5.0..5.0),
+                    rng.random_range(-5.0..5.0),
+                    rng.random_range(-5.0..5.0),
+                ),
+                theta_offset: rng.random_range(-1.0..1.0),
+                link_rotation: *nalgebra::Rotation3::from_scaled_axis(Vector3::new(
+                    rng.random_range(-2.0..2.0),
+                    rng.random_range(-2.0..2.0),
+                    rng.random_range(-2.0..2.0),
+                ))
+                .matrix(),
+                link_origin: Vector3::new(0.1 * w as f64, -0.2, 0.3),
+            };
+            cal.begin_window(g).unwrap();
+            for _ in 0..40 {
+                let mut s = CalibrationSample {
+                    q: rng.random_range(-3.0..3.0),
+                    qd: rng.random_range(-2.0..2.0),
+                    qdd: rng.random_range(-5.0..5.0),
+                    acc: Vector3::zeros(),
+                };
+                s.acc = truth.predict(&g, &s)
+                    + Vector3::new(
+                        rng.random_range(-0.1..0.1),
+                        rng.random_range(-0.1..0.1),
+                        rng.random_range(-0.1..0.1),
+                    );
+                cal.push(&s).unwrap();
+                samples.push((g, s));
+            }
+        }
+        let xv = x.to_vector();
+        let mut cost = 0.0;
+        let mut jtj = ParameterMatrix::zeros();
+        let mut jtr = ParameterVector::zeros();
+        let h = 1e-6;
+        for (g, s) in &samples {
+            let r = s.acc - x.predict(g, s);
+            cost += r.norm_squared();
+            let j = SMatrix::<f64, 3, PARAMETERS>::from_fn(|a, p| {
+                let mut xp = xv;
+                let mut xm = xv;
+                xp[p] += h;
+                xm[p] -= h;
+                let yp = SensorParameters::from_vector(&xp).predict(g, s);
+                let ym = SensorParameters::from_vector(&xm).predict(g, s);
+                (yp[a] - ym[a]) / (2.0 * h)
+            });
+            jtj += j.transpose() * j;
+            jtr += j.transpose() * r;
+        }
+        let ne = cal.normal(&cal.linear_fit(), &xv);
+        assert!(
+            (ne.cost - cost).abs() < 1e-9 * cost,
+            "{} vs {cost}",
+            ne.cost
+        );
+        assert!((ne.jtj - jtj).amax() < 1e-6 * jtj.amax(), "JᵀJ");
+        assert!((ne.jtr - jtr).amax() < 1e-6 * jtr.amax(), "Jᵀr");
     }
 }

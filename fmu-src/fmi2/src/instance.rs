@@ -208,7 +208,16 @@ impl<M: Model> Instance<M> {
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> CallResult {
         self.check(Func::Terminate, "fmi2Terminate")?;
+        let was = self.snap.state;
         self.snap.state = State::Terminated;
+        if was == State::StepComplete || was == State::StepFailed {
+            let mut log = ModelLog::new(&self.logger);
+            let s = &mut self.snap;
+            s.model.terminate(&mut s.values, &mut log)?;
+            if log.warned {
+                return Ok(fmi2Warning);
+            }
+        }
         Ok(fmi2OK)
     }
 

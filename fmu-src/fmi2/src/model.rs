@@ -126,6 +126,12 @@ pub trait Model: Sized + Serialize + DeserializeOwned + 'static {
         log: &mut dyn Log,
     ) -> Result<StepOutcome, ModelError>;
 
+    /// `fmi2Terminate`: the last chance to finish work (e.g. write a result file); the
+    /// outputs stay readable afterwards (default: nothing to do).
+    fn terminate(&mut self, _values: &mut Values, _log: &mut dyn Log) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     /// A tunable parameter was set between steps (default: nothing to do).
     fn parameters_changed(
         &mut self,

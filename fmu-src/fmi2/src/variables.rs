@@ -352,6 +352,10 @@ impl Var {
             Start::Integer(Some(start)),
         )
     }
+    /// A discrete Integer input with its start value.
+    pub fn integer_input(name: impl Into<String>, start: i32) -> Self {
+        Self::new(name, Causality::Input, Variability::Discrete, Start::Integer(Some(start)))
+    }
     /// A discrete Integer output.
     pub fn integer_output(name: impl Into<String>) -> Self {
         Self::new(
