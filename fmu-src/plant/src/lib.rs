@@ -34,7 +34,16 @@
 //! 10 s, peak kinetic energy 82 J): max |E − E₀| = 0.22 J (symplectic Euler, which is not
 //! symplectic here: M depends on q), 2.1e-3 J (velocity Verlet), 3.3e-5 J (RK4). Velocity
 //! Verlet costs what symplectic Euler costs and is 100× more accurate; RK4 would cut the
-//! real-time factor by three.
+//! real-time factor by three. [`PlantConfig::validate`] rejects an internal step too large for
+//! a joint's elastic mode or damping rate ([`PlantError::UnstableStep`]); the defaults pass
+//! from K = 3e3 to 3e4 at 0.1 ms (the Table I wrist, I₇ ≈ 2.4e-4 kg m², has h ω ≈ 1.1 at 3e4).
+//!
+//! # Speed
+//! `cargo bench -p plant --bench plant` (criterion's `Kelem/s` figure is the real-time factor
+//! at 1 kHz communication): one internal step with every sensor on costs ≈ 1.7 µs on an idle
+//! core of the 2-core VM (real-time factor 50–60) and 2.5–4 µs while other builds load the
+//! machine (25–40). The ABA is ≈ 80 % of a step; the sensors (7 specific forces, 21 Gaussian
+//! draws, 21 biquads) the rest. RK4 runs at a third of that.
 //!
 //! # Sensors (paper Section IV)
 //! - Motor encoder, 16 bit over 2π (1 LSB = 2π/2¹⁶ = 9.59e-5 rad): first-order 300 Hz low-pass

@@ -1,7 +1,7 @@
 //! The simulated plant: flexible-joint dynamics, controller, integrator and sensors.
 
 use kinematics::{Arm, SensorPose, Workspace, aba, kinetic_energy, potential_energy};
-use nalgebra::{SVector, Vector3};
+use nalgebra::{Rotation3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -181,6 +181,10 @@ struct Params {
     bias_g: [[f64; 3]; N],
     /// Offset drift per sensor and axis \[g/°C\].
     drift_g: [[f64; 3]; N],
+    /// True sensor points `^iX_S` (paper eq. 7), precomputed from the poses.
+    sensor_x: [Vector3<f64>; N],
+    /// True sensor axes `^iR_S`, precomputed from the poses.
+    sensor_r: [Rotation3<f64>; N],
 }
 
 /// Sensor filter states and random streams.
@@ -321,6 +325,8 @@ impl Plant {
             accel_lpf: Butterworth2::new(a.cutoff_hz, h),
             bias_g,
             drift_g,
+            sensor_x: a.true_poses.map(|p| p.position()),
+            sensor_r: a.true_poses.map(|p| p.rotation()),
         };
         let truth = SensorTruth {
             nominal_poses: a.nominal_poses,
@@ -688,6 +694,20 @@ impl Plant {
             + a.sensitivity * (p.bias_g[i][ax] + drift * dt + noise)
     }
 
+    /// Specific force at true sensor `i` from the workspace: what [`kinematics::specific_force`]
+    /// computes (paper eq. 3: `^i a_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then
+    /// `^S R_i`), with the pose's sines and cosines precomputed (saves ~15 % of a step).
+    #[inline]
+    fn specific_force(&self, i: usize) -> Vector3<f64> {
+        let link = self.ws.link(i);
+        let x = &self.params.sensor_x[i];
+        let a = link.accel + link.omega_dot.cross(x) + link.omega.cross(&link.omega.cross(x))
+            - link
+                .rotation_to_base
+                .inverse_transform_vector(&self.chain.gravity);
+        self.params.sensor_r[i].inverse_transform_vector(&a)
+    }
+
     /// One internal step of every sensor filter, from the workspace of the new state.
     fn update_sensor_filters(&mut self) {
         let temp = self.temperature_at(self.time());
@@ -703,7 +723,7 @@ impl Plant {
             self.sensors.encoder = self.state.theta;
         }
         for i in 0..N {
-            let f = kinematics::specific_force(&self.chain, &self.ws, i, &self.truth.true_poses[i]);
+            let f = self.specific_force(i);
             self.sensors.accel_true[i] = f;
             for ax in 0..3 {
                 let sigma = self.params.accel_sigma[ax];
@@ -785,4 +805,24 @@ impl Plant {
 /// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (zero when friction is disabled: F_v = F_c = 0).
 fn friction(p: &Params, v: &Vector7) -> Vector7 {
     Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * (v[i] / p.vs).tanh())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precomputed_specific_force_equals_the_kinematics_one() {
+        let mut p = Plant::new(PlantConfig::default()).unwrap();
+        let mut u = PlantInputs::at_rest(p.outputs().q);
+        u.tau_ext[1] = 15.0; // get the arm moving
+        p.set_inputs(&u).unwrap();
+        p.step(5e-3).unwrap();
+        assert!(p.outputs().qd.amax() > 1e-3);
+        for i in 0..N {
+            let ours = p.specific_force(i);
+            let theirs = kinematics::specific_force(&p.chain, &p.ws, i, &p.truth.true_poses[i]);
+            assert!((ours - theirs).amax() < 1e-12, "link {}", i + 1);
+        }
+    }
 }

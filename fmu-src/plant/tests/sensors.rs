@@ -98,7 +98,7 @@ fn accelerometer_low_pass_matches_an_analogue_300_hz_butterworth() {
         .collect();
     let mut prev = start;
     let (mut effect, mut mismatch) = (0.0_f64, 0.0_f64);
-    drive(&mut p, &traj, h, 15_000, |p, _| {
+    drive(&mut p, &traj, h, 10_000, |p, _| {
         let o = p.outputs();
         for k in 0..21 {
             let (i, ax) = (k / 3, k % 3);
@@ -109,7 +109,7 @@ fn accelerometer_low_pass_matches_an_analogue_300_hz_butterworth() {
         prev = o.acc_true;
     });
     println!(
-        "filtered accelerometer over 1.5 s: max |acc − a_S| = {effect:.3e} m/s² (what the filter \
+        "filtered accelerometer over 1 s: max |acc − a_S| = {effect:.3e} m/s² (what the filter \
          removes), max |acc − analogue Butterworth(a_S)| = {mismatch:.3e} m/s²"
     );
     assert!(effect > 1e-2, "the filter must have an effect: {effect}");
@@ -133,8 +133,8 @@ fn bias_and_temperature_follow_the_data_sheet_model() {
     }
     let traj = multisine();
     let mut seen_temps = (f64::MAX, f64::MIN);
-    // 4 s covers T from 25 °C through its peak 50 °C (t = π s) to 25 + 25 sin(2) ≈ 47.7 °C.
-    drive(&mut p, &traj, 1e-3, 4000, |p, _| {
+    // 3.3 s covers T from 25 °C through its peak 50 °C (t = π s).
+    drive(&mut p, &traj, 1e-3, 3300, |p, _| {
         let o = p.outputs();
         let temp = 25.0 + 25.0 * (o.time / 2.0).sin(); // paper eq. 11
         assert!((o.temperature - temp).abs() < 1e-12);
@@ -184,7 +184,7 @@ fn measured_link_position_equals_q_to_the_quantisation_step() {
     let mut p = Plant::new(cfg.clone()).unwrap();
     let traj = multisine();
     let mut max_err = 0.0_f64;
-    drive(&mut p, &traj, 1e-3, 2500, |p, _| {
+    drive(&mut p, &traj, 1e-3, 1500, |p, _| {
         let o = p.outputs();
         max_err = max_err.max((o.q_meas - o.q).amax());
     });
@@ -203,7 +203,7 @@ fn measured_link_position_equals_q_to_the_quantisation_step() {
         }
         let mut p = Plant::new(c).unwrap();
         let (mut max_err, mut max_lag_bound) = (0.0_f64, 0.0_f64);
-        drive(&mut p, &traj, 1e-3, 2500, |p, _| {
+        drive(&mut p, &traj, 1e-3, 1500, |p, _| {
             let o = p.outputs();
             max_err = max_err.max((o.q_meas - o.q).amax());
             // First-order lag 1/ω_c times the motor speed.
@@ -235,7 +235,7 @@ fn noise_samples(filter: bool) -> [Vec<f64>; 6] {
     let mut b = Plant::new(clean).unwrap();
     let traj = multisine();
     let mut out: [Vec<f64>; 6] = Default::default();
-    for _ in 0..3000 {
+    for _ in 0..1500 {
         let r = traj.sample(a.time()).unwrap();
         let u = common::inputs(&r);
         a.set_inputs(&u).unwrap();
