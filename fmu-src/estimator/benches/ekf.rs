@@ -72,15 +72,24 @@ fn bench(c: &mut Criterion, data: &[Measurement]) {
     g.finish();
 }
 
-/// Plain wall-clock mean over many steps, for the side-by-side line.
-fn mean_step_us(data: &[Measurement]) -> f64 {
+/// Wall-clock time per step over many short batches: `(minimum, median)` of the batch means.
+/// On a shared machine the minimum is the undisturbed figure (a 200-step batch usually runs
+/// within one scheduler slice); the median shows the load.
+fn step_us(data: &[Measurement]) -> (f64, f64) {
     let mut est = warmed(EstimatorKind::Ekf, true, data);
-    let n = 100_000;
-    let t0 = Instant::now();
-    for k in 0..n {
-        black_box(est.step(1e-3, black_box(&data[k % data.len()])));
+    let (batches, per) = (2000, 200);
+    let mut t: Vec<f64> = Vec::with_capacity(batches);
+    let mut k = 0;
+    for _ in 0..batches {
+        let t0 = Instant::now();
+        for _ in 0..per {
+            k = (k + 1) % data.len();
+            black_box(est.step(1e-3, black_box(&data[k])));
+        }
+        t.push(t0.elapsed().as_secs_f64() * 1e6 / per as f64);
     }
-    t0.elapsed().as_secs_f64() * 1e6 / n as f64
+    t.sort_by(f64::total_cmp);
+    (t[0], t[batches / 2])
 }
 
 fn main() {
@@ -88,16 +97,23 @@ fn main() {
     if let Ok(n) = std::env::var("QDDOT_BENCH_ONLY_WALLCLOCK") {
         // For `perf stat`: only the plain loop, n × 100k steps.
         let reps: usize = n.parse().unwrap_or(1);
-        let us: f64 = (0..reps).map(|_| mean_step_us(&data)).sum::<f64>() / reps as f64;
-        println!("qddot EKF (7 joints): {us:.3} µs per step");
+        for _ in 0..reps {
+            let (min, med) = step_us(&data);
+            println!(
+                "qddot EKF (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
+            );
+        }
         return;
     }
     let mut c = Criterion::default().configure_from_args();
     bench(&mut c, &data);
     c.final_summary();
 
-    let ours = mean_step_us(&data);
-    println!("qddot EKF (7 joints, 7 states each incl. bias): {ours:.3} µs per step");
+    let (min, med) = step_us(&data);
+    println!(
+        "qddot EKF (7 joints, 7 states each incl. bias): {min:.3} µs per step \
+         (minimum over 2000 batches of 200 steps; median batch {med:.3} µs)"
+    );
     match std::env::var("QDDOT_PYTHON") {
         Ok(py) => {
             let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/filterpy_ekf.py");

@@ -212,8 +212,15 @@ impl AngleCache {
         let d = theta - self.theta;
         if d.abs() < 0.01 {
             let d2 = d * d;
-            let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-            let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+            // Horner form of the Taylor series, with reciprocals (no divisions on this path).
+            const I6: f64 = 1.0 / 6.0;
+            const I20: f64 = 1.0 / 20.0;
+            const I42: f64 = 1.0 / 42.0;
+            const I12: f64 = 1.0 / 12.0;
+            const I30: f64 = 1.0 / 30.0;
+            const I56: f64 = 1.0 / 56.0;
+            let sd = d * (1.0 - d2 * I6 * (1.0 - d2 * I20 * (1.0 - d2 * I42)));
+            let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * I12 * (1.0 - d2 * I30 * (1.0 - d2 * I56)));
             (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
         } else {
             let (s, c) = theta.sin_cos();
@@ -414,6 +421,13 @@ pub fn propagate_chain(
     (kin, out)
 }
 
+/// `(q, q̇, q̈)` at `t − δ`: `F(−δ)` (`fb[c][r] = F(−δ)(r, c)`) applied to the kinematic block
+/// of `x`.
+#[inline]
+fn delayed<const NX: usize>(fb: &[[f64; 4]; 4], x: &SVector<f64, NX>) -> [f64; 3] {
+    std::array::from_fn(|r| (r..4).map(|c| fb[c][r] * x[c]).sum())
+}
+
 /// One joint's EKF: `NX = 4` (no bias states) or `NX = 7` (random-walk bias states).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
@@ -502,11 +516,13 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
-    /// exactly the batch EKF update, in Joseph form ([`crate::kalman::joseph_scalar_core`]).
-    /// The state is untouched on failure.
+    /// exactly the batch EKF update, in Joseph form ([`crate::kalman::joseph_scalar_core`]),
+    /// in place. A row whose innovation variance is not positive and finite stops the update
+    /// there (the rows before it are valid updates on their own) and is reported as an error.
     pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
         let x0 = self.x.data.0[0];
-        let (mut x, mut p) = (x0, self.p.data.0);
+        let x = &mut self.x.data.0[0];
+        let p = &mut self.p.data.0;
         let mut nis = 0.0;
         for row in rows {
             let k = &row.kin;
@@ -532,17 +548,11 @@ impl<const NX: usize> JointEkf<NX> {
                 return Err(UpdateError::SingularInnovation);
             }
             let nu = row.nu - hdx;
-            nis += nu * nu / s;
-            joseph_scalar_core(&mut x, &mut p, &u, s, nu);
+            nis += joseph_scalar_core(x, p, &u, s, nu);
         }
-        if !(nis.is_finite()
-            && x.iter().all(|v| v.is_finite())
-            && p.iter().flatten().all(|v| v.is_finite()))
-        {
+        if !nis.is_finite() {
             return Err(UpdateError::NonFinite);
         }
-        self.x.data.0[0] = x;
-        self.p.data.0 = p;
         Ok(UpdateOutcome {
             nis,
             dof: rows.len(),
@@ -752,13 +762,6 @@ impl<const NX: usize> EkfChain<NX> {
         &self.geometry
     }
 
-    /// `(q, q̇, q̈)` at `t − δ`: `F(−δ)` applied to the kinematic block of `x`.
-    #[inline]
-    fn delayed(&self, x: &SVector<f64, NX>) -> [f64; 3] {
-        let fb = &self.delay_back;
-        std::array::from_fn(|r| (r..4).map(|c| fb[c][r] * x[c]).sum())
-    }
-
     /// One step: for joints 1 → 7, predict over `h`, update with the valid sensors, hand on the
     /// message. `q_meas`/`acc` are the raw readings, `valid` says which to use.
     pub fn step(
@@ -773,13 +776,13 @@ impl<const NX: usize> EkfChain<NX> {
         let enc_row = encoder_row_nx::<NX>(&self.encoder_row);
         for i in 0..7 {
             self.joints[i].predict(h);
-            let geom = self.geometry[i];
-            let x = self.joints[i].x;
-            let up = Upstream::new(&geom, &msg);
+            let geom = &self.geometry[i];
+            let x = &self.joints[i].x;
+            let up = Upstream::new(geom, &msg);
             // The accelerometer chain lives at t − δ: x_δ = F(−δ) x (kinematic block).
-            let xd = self.delayed(&x);
+            let xd = delayed(&self.delay_back, x);
             let sc = self.angles[i].sin_cos(xd[0] + geom.theta_offset);
-            let (kin, jac) = link_kinematics_jacobian_at(&geom, &up, sc, xd[1], xd[2]);
+            let (kin, jac) = link_kinematics_jacobian_at(geom, &up, sc, xd[1], xd[2]);
             let bias = self.bias(i);
             // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
             let xs2 = geom.x_s.norm_squared();
@@ -837,11 +840,11 @@ impl<const NX: usize> EkfChain<NX> {
                 None => JointReport::default(),
             };
             // Hand on (eq. 4), from the posterior.
-            let xp = self.joints[i].x;
-            let xpd = self.delayed(&xp);
+            let xp = &self.joints[i].x;
+            let xpd = delayed(&self.delay_back, xp);
             let pp = &self.joints[i].p;
             let sc_post = self.angles[i].sin_cos(xpd[0] + geom.theta_offset);
-            let kin_post = link_kinematics_at(&geom, &up, sc_post, xpd[1], xpd[2]);
+            let kin_post = link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);
             let bias_var = if NX >= 7 {
                 (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0
@@ -858,7 +861,7 @@ impl<const NX: usize> EkfChain<NX> {
             };
             let meas = valid.accel[i].then(|| acc[i] - bias_post);
             reports[i].virtual_from_model = meas.is_none();
-            let out = virtual_sensor(&geom, &kin_post, meas.as_ref(), var);
+            let out = virtual_sensor(geom, &kin_post, meas.as_ref(), var);
             self.kinematics[i] = kin_post;
             self.messages[i] = out;
             msg = out;

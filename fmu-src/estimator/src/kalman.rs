@@ -83,6 +83,8 @@ pub fn joseph_update<const NX: usize, const M: usize>(
 /// With a diagonal `R`, rows processed one after the other (each with the innovation
 /// re-linearised as `ν_j − h_j (x − x⁻)`) give exactly the batch update, and
 /// `Σ ν_j² / s_j` is the batch NIS (the sequential form factors `S = L D Lᵀ`).
+///
+/// Returns this row's `ν² / s`.
 #[inline]
 pub fn joseph_scalar_core<const N: usize>(
     x: &mut [f64; N],
@@ -90,7 +92,7 @@ pub fn joseph_scalar_core<const N: usize>(
     u: &[f64; N],
     s: f64,
     nu: f64,
-) {
+) -> f64 {
     let inv_s = 1.0 / s;
     let k: [f64; N] = std::array::from_fn(|i| u[i] * inv_s);
     let half_s = 0.5 * s;
@@ -105,6 +107,7 @@ pub fn joseph_scalar_core<const N: usize>(
         }
     }
     mirror_upper(p);
+    nu * nu * inv_s
 }
 
 /// Copy the upper triangle of a column-major square array onto its lower triangle.
@@ -250,8 +253,7 @@ mod tests {
                 let s = hj.dot(&u) + r[j];
                 let dx = SVector::<f64, 7>::from(xs) - x0;
                 let nu_j = nu[j] - hj.dot(&dx);
-                nis += nu_j * nu_j / s;
-                joseph_scalar_core(&mut xs, &mut ps, &u.data.0[0], s, nu_j);
+                nis += joseph_scalar_core(&mut xs, &mut ps, &u.data.0[0], s, nu_j);
             }
             let ps = SMatrix::<f64, 7, 7>::from(ps);
             assert!(
