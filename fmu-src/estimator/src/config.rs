@@ -258,7 +258,8 @@ pub struct EstimatorConfig {
     /// NIS divergence test window (steps); 0 disables the test.
     pub divergence_window: u32,
     /// Divergence when the windowed mean NIS per degree of freedom exceeds this (a consistent
-    /// filter has 1).
+    /// filter has 1). Default 100; in the accuracy study the largest 200-step window reaches
+    /// 1.3 (KF), 1.2 (EKF) and 18 (EKF without bias states, under the temperature drift).
     pub divergence_nis_ratio: f64,
 }
 

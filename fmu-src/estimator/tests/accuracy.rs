@@ -23,6 +23,10 @@ pub struct Scores {
     pub qdd: [f64; 7],
     /// Divergence resets seen, per joint.
     pub resets: [u32; 7],
+    /// Mean NIS per degree of freedom over the scored part (Kalman filters; 1 if consistent).
+    pub nis_per_dof: [f64; 7],
+    /// Largest mean NIS per degree of freedom over a 200-step window.
+    pub nis_window_max: [f64; 7],
 }
 
 /// Study parameters.
@@ -72,6 +76,15 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
     let mut se_qd = vec![[0.0; 7]; n];
     let mut se_qdd = vec![[0.0; 7]; n];
     let mut resets = vec![[0u32; 7]; n];
+    let mut nis = vec![[0.0f64; 7]; n];
+    let mut dof = vec![[0.0f64; 7]; n];
+    let mut win = vec![[(0.0f64, 0.0f64); 7]; n];
+    let mut win_max = vec![[0.0f64; 7]; n];
+    let dof_of = |kind: EstimatorKind, f: JointFlags| -> f64 {
+        let enc = !f.contains(JointFlags::ENCODER_INVALID);
+        let acc = kind == EstimatorKind::Ekf && !f.contains(JointFlags::ACCEL_INVALID);
+        f64::from(u8::from(enc)) + 3.0 * f64::from(u8::from(acc))
+    };
     let mut count = 0usize;
     let steps = (study.duration / study.h).round() as usize;
     for k in 0..steps {
@@ -93,6 +106,7 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         };
         let score = out.time >= study.score_from;
         for (j, est) in ests.iter_mut().enumerate() {
+            let kind = est.kind();
             let e = est.step(study.h, &m);
             for i in 0..7 {
                 if e.flags[i].contains(JointFlags::DIVERGENCE_RESET) {
@@ -101,6 +115,17 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
                 if score {
                     se_qd[j][i] += (e.qd[i] - out.qd[i]).powi(2);
                     se_qdd[j][i] += (e.qdd[i] - out.qdd[i]).powi(2);
+                    let d = dof_of(kind, e.flags[i]);
+                    nis[j][i] += e.nis[i];
+                    dof[j][i] += d;
+                    let w = &mut win[j][i];
+                    (w.0, w.1) = (w.0 + e.nis[i], w.1 + d);
+                    if count % 200 == 199 {
+                        if w.1 > 0.0 {
+                            win_max[j][i] = win_max[j][i].max(w.0 / w.1);
+                        }
+                        *w = (0.0, 0.0);
+                    }
                 }
             }
         }
@@ -116,6 +141,8 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
             qd: se_qd[j].map(|s| (s / count as f64).sqrt()),
             qdd: se_qdd[j].map(|s| (s / count as f64).sqrt()),
             resets: resets[j],
+            nis_per_dof: std::array::from_fn(|i| nis[j][i] / dof[j][i].max(1.0)),
+            nis_window_max: win_max[j],
         })
         .collect()
 }
@@ -135,6 +162,18 @@ pub fn table(scores: &[Scores]) -> String {
                 s.push_str(&format!("{x:>10.4}"));
             }
             s.push_str(&format!("{:>10.4}\n", median(v)));
+        }
+        if sc.nis_per_dof.iter().any(|&v| v > 0.0) {
+            for (what, v) in [
+                ("NIS/dof mean", &sc.nis_per_dof),
+                ("NIS/dof max 200", &sc.nis_window_max),
+            ] {
+                s.push_str(&format!("{:<26}", format!("{} {}", sc.name, what)));
+                for x in v {
+                    s.push_str(&format!("{x:>10.2}"));
+                }
+                s.push('\n');
+            }
         }
     }
     s
