@@ -8,6 +8,7 @@
 //!
 //! Every test prints the number of C-API calls it made (`--nocapture` shows them).
 
+use qddot_tests::child::{only_as_child, run_child};
 use qddot_tests::ffi::*;
 use qddot_tests::md::Variable;
 use qddot_tests::{BaseType, Instance, Kind, Phase, cstr, fmu, thread_calls, total_calls};
@@ -2188,66 +2189,6 @@ fn huge_values_give_documented_statuses_and_never_non_finite_outputs() {
         problems.join("\n")
     );
     report("huge_values_give_documented_statuses_and_never_non_finite_outputs");
-}
-
-/// Run one ignored test of this binary in a child process with extra environment variables,
-/// killing it after `limit` (a watchdog against a hang, not a performance check). Returns the
-/// child's stdout, or why it failed.
-fn run_child(
-    test: &str,
-    env: &[(&str, &str)],
-    limit: std::time::Duration,
-) -> Result<String, String> {
-    use std::io::Read;
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let mut cmd = std::process::Command::new(exe);
-    cmd.args([
-        "--exact",
-        test,
-        "--ignored",
-        "--nocapture",
-        "--test-threads=1",
-    ])
-    .env("QDDOT_CHILD_TEST", test)
-    .stdout(std::process::Stdio::piped())
-    .stderr(std::process::Stdio::piped());
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    let mut child = cmd.spawn().map_err(|e| format!("spawn: {e}"))?;
-    let start = std::time::Instant::now();
-    let status = loop {
-        if let Some(st) = child.try_wait().map_err(|e| e.to_string())? {
-            break st;
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(format!("{test} did not finish within {limit:?} (killed)"));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    let mut out = String::new();
-    let mut err = String::new();
-    if let Some(mut o) = child.stdout.take() {
-        let _ = o.read_to_string(&mut out);
-    }
-    if let Some(mut e) = child.stderr.take() {
-        let _ = e.read_to_string(&mut err);
-    }
-    if status.success() && out.contains("1 passed") {
-        Ok(out)
-    } else {
-        Err(format!("{test} failed ({status:?}):\n{out}\n{err}"))
-    }
-}
-
-fn only_as_child(test: &str) {
-    assert_eq!(
-        std::env::var("QDDOT_CHILD_TEST").as_deref(),
-        Ok(test),
-        "{test} runs as a child process of another test"
-    );
 }
 
 /// The child of `a_huge_communication_step_returns`: one fmi2DoStep(h = 1e300) per FMU.

@@ -7,17 +7,21 @@
 //! - [`md`]: the committed modelDescriptions, where every expectation about variables comes from;
 //! - [`fmu`]: loading a library and calling its 34 functions, counted per thread and in total;
 //! - [`instance`]: an owned instance with safe wrappers and drivers into each reachable state;
-//! - [`coupled`]: the trajectory → plant → estimator loop.
+//! - [`coupled`]: the trajectory → plant → estimator loop;
+//! - [`signals`]: deterministic inputs and bit traces of the outputs;
+//! - [`child`]: running one test in a child process (environment, watchdog, second process).
 //!
 //! If a library is missing, the first use panics with the command that builds it:
 //! `cargo build --release -p plant-fmu -p estimator-fmu -p trajectory-fmu`.
 
+pub mod child;
 pub mod coupled;
 pub mod ffi;
 pub mod fmu;
 pub mod instance;
 pub mod logger;
 pub mod md;
+pub mod signals;
 
 pub use fmu::{Fmu, Kind, fmu, thread_calls, total_calls};
 pub use instance::{Instance, Phase, cstr};
