@@ -8,11 +8,12 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use crate::master::{Order, StepSchedule};
 use crate::metrics::{MetricsConfig, MetricsError, StudyMetrics, study_metrics};
 use crate::pack::{ESTIMATORS, JOINTS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
-use crate::plot::{Panel, PlotError, Series, plot_panels};
+use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
 use crate::results::Results;
 use crate::system::{RunOptions, SystemError, run_ssp};
 
@@ -53,13 +54,13 @@ impl Default for DemoOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum DemoError {
     /// Packing failed.
-    #[error("pack: {0}")]
+    #[error("pack")]
     Pack(#[from] PackError),
     /// The run failed.
-    #[error("run: {0}")]
+    #[error("run")]
     System(#[from] SystemError),
     /// A needed column is missing.
-    #[error("metrics: {0}")]
+    #[error("metrics")]
     Metrics(#[from] MetricsError),
     /// A figure failed.
     #[error(transparent)]
@@ -85,6 +86,29 @@ pub struct DemoReport {
     pub files: Vec<PathBuf>,
     /// Wall time of the co-simulation (s).
     pub wall_seconds: f64,
+    /// Wall time of every stage.
+    pub timings: DemoTimings,
+    /// Simulated time (s).
+    pub simulated_seconds: f64,
+}
+
+/// Wall time of each stage of [`demo`] (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct DemoTimings {
+    /// Packing (0 when target/fmu was fresh).
+    pub pack: f64,
+    /// Opening the SSP, unpacking and loading the FMUs, instantiating.
+    pub load: f64,
+    /// The co-simulation: initialization, loop, terminate.
+    pub cosim: f64,
+    /// Writing results.csv.
+    pub csv: f64,
+    /// metrics.json.
+    pub metrics: f64,
+    /// The PNG figures.
+    pub plots: f64,
+    /// Everything after packing.
+    pub total: f64,
 }
 
 /// Variables the study records.
@@ -104,10 +128,14 @@ pub fn recorded_patterns() -> Vec<String> {
 
 /// Runs the default study.
 pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError> {
+    let mut timings = DemoTimings::default();
+    let started = Instant::now();
     if opts.force_pack || needs_pack(ws) {
         log::info!("target/fmu is missing or stale: packing first");
         pack(ws, true)?;
     }
+    timings.pack = started.elapsed().as_secs_f64();
+    let started = Instant::now();
     let csv = opts.out_dir.join("results.csv");
     let outcome = run_ssp(
         &ws.default_ssp(),
@@ -123,6 +151,10 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         },
         &csv,
     )?;
+    timings.load = outcome.load_seconds;
+    timings.cosim = outcome.stats.wall_seconds;
+    timings.csv = outcome.csv_seconds;
+    let stage = Instant::now();
     let mut files = vec![csv];
     let metrics = study_metrics(
         &outcome.results,
@@ -138,16 +170,24 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         source,
     })?;
     files.push(json_path);
+    timings.metrics = stage.elapsed().as_secs_f64();
+    let stage = Instant::now();
     files.extend(write_plots(
         &outcome.results,
         &opts.out_dir,
         opts.stop_time,
+        opts.metrics.skip_initial,
     )?);
+    timings.plots = stage.elapsed().as_secs_f64();
+    timings.total = started.elapsed().as_secs_f64();
     Ok(DemoReport {
         table: format_table(&metrics),
         metrics,
         files,
         wall_seconds: outcome.stats.wall_seconds,
+        timings,
+        simulated_seconds: outcome.stats.end_time
+            - outcome.results.time().first().copied().unwrap_or(0.0),
     })
 }
 
@@ -195,16 +235,34 @@ pub fn format_table(m: &StudyMetrics) -> String {
     s
 }
 
+/// An estimate whose RMS error exceeds this fraction of the truth's range (over the scored
+/// part of the run) is left out of the estimate-vs-truth panels (it would only paint them; a
+/// raw finite-difference q̈ is ±2000 rad/s² against a truth of a few rad/s²) and named in
+/// their legend instead; it stays in the error figure.
+pub const OMIT_ABOVE_RANGE_FRACTION: f64 = 0.5;
+
+/// Window of the moving RMS error in the error figures (s).
+pub const ERROR_WINDOW: f64 = 0.1;
+
 /// The figures described in the module docs; returns the files written.
 pub fn write_plots(
     results: &Results,
     dir: &Path,
     stop_time: f64,
+    skip_initial: f64,
 ) -> Result<Vec<PathBuf>, DemoError> {
     let time = results.time();
     let t_end = time.last().copied().unwrap_or(stop_time);
-    let mid = 0.5 * t_end;
+    let t_start = time.first().copied().unwrap_or(0.0);
+    let mid = 0.5 * (t_start + t_end);
     let zoom = (mid, (mid + 0.5).min(t_end));
+    let scored = time.partition_point(|&t| t < t_start + skip_initial - 1e-12);
+    let dt = if time.len() > 1 {
+        (t_end - t_start) / (time.len() - 1) as f64
+    } else {
+        1.0
+    };
+    let window = ((ERROR_WINDOW / dt).round() as usize).max(1);
     let mut files = Vec::new();
     let estimators: Vec<&str> = ESTIMATORS
         .iter()
@@ -215,21 +273,48 @@ pub fn write_plots(
         ("qd", "qd_hat", "dq/dt", "rad/s"),
         ("qdd", "qdd_hat", "d²q/dt²", "rad/s²"),
     ] {
+        let mut error_panels = Vec::new();
         for i in 1..=JOINTS {
             let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
                 continue;
             };
+            let scored_truth = truth.get(scored..).unwrap_or(&[]);
+            let (lo, hi) = scored_truth
+                .iter()
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            let range = hi - lo;
             let mut series = vec![Series {
                 label: "truth".into(),
-                values: truth,
+                values: truth.clone(),
             }];
+            let mut notes = Vec::new();
+            let mut errors = Vec::new();
             for e in &estimators {
-                if let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) {
+                let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) else {
+                    continue;
+                };
+                let err: Vec<f64> = v.iter().zip(&truth).map(|(a, b)| a - b).collect();
+                let rms = crate::metrics::rmse(
+                    v.get(scored..).unwrap_or(&[]),
+                    truth.get(scored..).unwrap_or(&[]),
+                );
+                if rms > OMIT_ABOVE_RANGE_FRACTION * range {
+                    notes.push(format!(
+                        "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
+                    ));
+                } else {
                     series.push(Series {
                         label: (*e).into(),
                         values: v,
                     });
                 }
+                errors.push(Series {
+                    label: (*e).into(),
+                    values: crate::metrics::moving_rms(&err, window),
+                });
             }
             let y_label = format!("{sym} joint {i} [{unit}]");
             let panels = [
@@ -239,45 +324,38 @@ pub fn write_plots(
                     window: None,
                     series: series.clone(),
                     first_is_reference: true,
+                    y_axis: YAxis::Reference { pad: 0.25 },
+                    notes: notes.clone(),
                 },
                 Panel {
-                    title: format!("joint {i}: zoom {:.2}–{:.2} s", zoom.0, zoom.1),
+                    title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
                     y_label,
                     window: Some(zoom),
                     series,
                     first_is_reference: true,
+                    y_axis: YAxis::Reference { pad: 0.25 },
+                    notes,
                 },
             ];
             let path = dir.join(format!("{q}_joint{i}.png"));
             plot_panels(&path, &time, &panels, 1200, 420)?;
             files.push(path);
-        }
-        let mut panels = Vec::new();
-        for e in &estimators {
-            let mut series = Vec::new();
-            for i in 1..=JOINTS {
-                let (Some(t), Some(v)) = (
-                    results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")),
-                    results.column(&format!("{e}.{est_suffix}[{i}]")),
-                ) else {
-                    continue;
-                };
-                series.push(Series {
-                    label: format!("joint {i}"),
-                    values: v.iter().zip(&t).map(|(a, b)| a - b).collect(),
-                });
-            }
-            panels.push(Panel {
-                title: format!("{e}: {sym} estimate − truth"),
-                y_label: format!("{sym} error [{unit}]"),
+            error_panels.push(Panel {
+                title: format!(
+                    "joint {i}: moving RMS of {sym} estimate − truth ({:.0} ms window)",
+                    1e3 * window as f64 * dt
+                ),
+                y_label: format!("RMS error [{unit}]"),
                 window: None,
-                series,
+                series: errors,
                 first_is_reference: false,
+                y_axis: YAxis::Log,
+                notes: Vec::new(),
             });
         }
-        if !panels.is_empty() {
+        if !error_panels.is_empty() {
             let path = dir.join(format!("error_{q}.png"));
-            plot_panels(&path, &time, &panels, 1200, 320)?;
+            plot_panels(&path, &time, &error_panels, 1200, 300)?;
             files.push(path);
         }
     }

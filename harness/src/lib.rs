@@ -10,13 +10,15 @@
 //! - [`results`] is the CSV format, [`metrics`] the estimation-error figures (RMSE, max error,
 //!   lag), [`plot`] the PNG figures.
 //! - [`system`] loads an SSP into a master and runs it; [`pack`] builds and zips our FMUs and
-//!   writes `target/fmu/default.ssp`; [`demo`] is the default study.
+//!   writes `target/fmu/default.ssp`; [`demo`] is the default study and [`bench`] measures
+//!   its speed (`harness bench-demo`).
 //!
 //! The harness never links the FMU crates (they all export `fmi2DoStep`); it loads their
 //! built shared libraries.
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod bench;
 pub mod demo;
 pub mod fmi;
 pub mod logging;

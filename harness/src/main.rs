@@ -4,6 +4,7 @@
 //! harness pack [--no-build]
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack]
+//! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack]
 //! harness calibrate        (not yet)
 //! ```
 
@@ -13,6 +14,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
+use harness::bench::{BenchOptions, bench_demo};
 use harness::demo::{DemoOptions, demo};
 use harness::master::{Order, StepSchedule};
 use harness::pack::{Workspace, pack};
@@ -98,6 +100,25 @@ enum Cmd {
         #[arg(long)]
         repack: bool,
     },
+    /// Measure the default study's speed in one run: real-time factor of the co-simulation and
+    /// of the whole demo, doStep time per instance, master overhead per step per instance.
+    BenchDemo {
+        /// Stop time (s).
+        #[arg(long, default_value_t = 20.0)]
+        stop_time: f64,
+        /// Communication step (s).
+        #[arg(long, default_value_t = 1e-3)]
+        step: f64,
+        /// Output folder of the demo's files.
+        #[arg(long, default_value = "out/bench-demo")]
+        out: PathBuf,
+        /// Also write the numbers as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Pack even if target/fmu looks up to date.
+        #[arg(long)]
+        repack: bool,
+    },
     /// Calibrate accelerometer poses and biases (not implemented yet).
     Calibrate,
 }
@@ -114,6 +135,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let quiet = match &cli.command {
         Cmd::Pack { quiet, .. } | Cmd::Run { quiet, .. } | Cmd::Demo { quiet, .. } => *quiet,
+        Cmd::BenchDemo { .. } => true,
         Cmd::Calibrate => false,
     };
     harness::logging::init(quiet);
@@ -197,14 +219,50 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     ..DemoOptions::default()
                 },
             )?;
+            let t = &report.timings;
             println!(
-                "default study: {stop_time} s at h = {step} s ({:?}), co-simulation {:.2} s wall",
+                "default study: {stop_time} s at h = {step} s ({:?}), co-simulation {:.2} s wall \
+                 ({:.1}x real time); load {:.2} s, csv {:.2} s, metrics {:.2} s, plots {:.2} s; \
+                 whole demo {:.1}x real time",
                 order(jacobi),
-                report.wall_seconds
+                report.wall_seconds,
+                report.simulated_seconds / t.cosim,
+                t.load,
+                t.csv,
+                t.metrics,
+                t.plots,
+                report.simulated_seconds / t.total,
             );
             print!("{}", report.table);
             for f in &report.files {
                 println!("wrote {}", f.display());
+            }
+        }
+        Cmd::BenchDemo {
+            stop_time,
+            step,
+            out,
+            json,
+            repack,
+        } => {
+            let report = bench_demo(
+                &ws,
+                &BenchOptions {
+                    demo: DemoOptions {
+                        stop_time,
+                        step,
+                        out_dir: out,
+                        quiet: true,
+                        force_pack: repack,
+                        ..DemoOptions::default()
+                    },
+                    ..BenchOptions::default()
+                },
+            )?;
+            print!("{}", report.format());
+            if let Some(path) = json {
+                std::fs::write(&path, serde_json::to_string_pretty(&report)?)
+                    .with_context(|| format!("writing {}", path.display()))?;
             }
         }
         Cmd::Calibrate => {

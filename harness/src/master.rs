@@ -524,39 +524,7 @@ impl Master {
         let node = &mut self.nodes[n];
         let t0 = self.config.start_time;
         for (name, value) in &node.parameters {
-            let var = node
-                .slave
-                .variables()
-                .iter()
-                .find(|v| &v.name == name)
-                .ok_or_else(|| {
-                    MasterError::Config(format!(
-                        "instance {:?} has no parameter {name:?}",
-                        node.name
-                    ))
-                })?;
-            let vr = [var.value_reference];
-            let mismatch = || {
-                MasterError::Config(format!(
-                    "{}.{name}: a {} variable cannot take {value:?}",
-                    node.name, var.var_type
-                ))
-            };
-            let r = match (var.var_type, value) {
-                (VarType::Real, ParameterValue::Real(x)) => node.slave.set_real(&vr, &[*x]),
-                (VarType::Real, ParameterValue::Integer(x)) => {
-                    node.slave.set_real(&vr, &[f64::from(*x)])
-                }
-                (VarType::Integer | VarType::Enumeration, ParameterValue::Integer(x)) => {
-                    node.slave.set_integer(&vr, &[*x])
-                }
-                (VarType::Boolean, ParameterValue::Boolean(x)) => {
-                    node.slave.set_boolean(&vr, &[*x])
-                }
-                (VarType::String, ParameterValue::String(x)) => node.slave.set_string(&vr, &[x]),
-                _ => return Err(mismatch()),
-            };
-            r.map_err(|e| MasterError::slave(&node.name, t0, e))?;
+            set_parameter(&mut *node.slave, name, value, t0)?;
         }
         Ok(())
     }
@@ -717,6 +685,40 @@ impl Master {
             wall_seconds: wall.elapsed().as_secs_f64(),
         })
     }
+}
+
+/// Sets the parameter `name` of `slave` (found by name in its variables) to `value`, typed by
+/// the variable: an Integer value is accepted for a Real variable. An unknown name or a type
+/// mismatch is [`MasterError::Config`]; a failing call is [`MasterError::Slave`] at `t0`.
+pub fn set_parameter(
+    slave: &mut dyn Slave,
+    name: &str,
+    value: &ParameterValue,
+    t0: f64,
+) -> Result<(), MasterError> {
+    let Some(var) = slave.variables().iter().find(|v| v.name == name) else {
+        return Err(MasterError::Config(format!(
+            "instance {:?} has no parameter {name:?}",
+            slave.instance_name()
+        )));
+    };
+    let (vr, var_type) = ([var.value_reference], var.var_type);
+    let r = match (var_type, value) {
+        (VarType::Real, ParameterValue::Real(x)) => slave.set_real(&vr, &[*x]),
+        (VarType::Real, ParameterValue::Integer(x)) => slave.set_real(&vr, &[f64::from(*x)]),
+        (VarType::Integer | VarType::Enumeration, ParameterValue::Integer(x)) => {
+            slave.set_integer(&vr, &[*x])
+        }
+        (VarType::Boolean, ParameterValue::Boolean(x)) => slave.set_boolean(&vr, &[*x]),
+        (VarType::String, ParameterValue::String(x)) => slave.set_string(&vr, &[x]),
+        _ => {
+            return Err(MasterError::Config(format!(
+                "{}.{name}: a {var_type} variable cannot take {value:?}",
+                slave.instance_name()
+            )));
+        }
+    };
+    r.map_err(|e| MasterError::slave(slave.instance_name(), t0, e))
 }
 
 /// Kahn's algorithm; among ready nodes the lowest declaration index goes first. Nodes left

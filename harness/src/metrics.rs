@@ -117,6 +117,23 @@ pub fn best_lag_samples(estimate: &[f64], truth: &[f64], max: usize) -> f64 {
     lag
 }
 
+/// Trailing moving RMS: element k is sqrt(mean(x_j²)) over j = k+1−`window` ..= k (over the
+/// k+1 samples available at the start). `window` 0 is taken as 1.
+pub fn moving_rms(x: &[f64], window: usize) -> Vec<f64> {
+    let w = window.max(1);
+    let mut out = Vec::with_capacity(x.len());
+    let mut sum = 0.0;
+    for k in 0..x.len() {
+        sum += x[k] * x[k];
+        if k >= w {
+            sum -= x[k - w] * x[k - w];
+        }
+        let n = (k + 1).min(w) as f64;
+        out.push((sum.max(0.0) / n).sqrt());
+    }
+    out
+}
+
 /// RMSE, max error and lag of `estimate` against `truth`, both sampled at `time` (uniform
 /// spacing is assumed for the lag: the mean step is used).
 pub fn signal_metrics(

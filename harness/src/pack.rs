@@ -4,18 +4,29 @@
 //! then for each FMU crate writes `target/fmu/<modelIdentifier>.fmu` with, at the zip root
 //! (deflate, forward slashes):
 //! - `modelDescription.xml`, copied from `modelDescription/<modelIdentifier>.xml`;
-//! - `binaries/linux64/<modelIdentifier>.so`, copied from `target/release/lib<libname>.so`;
+//! - `binaries/linux64/<modelIdentifier>.so`, `target/release/lib<libname>.so` without its
+//!   debug info (`strip --strip-debug`, else `objcopy --strip-debug`, else as built), after
+//!   checking with `nm -D --defined-only` (when `nm` is installed) that it exports exactly the
+//!   34 FMI 2.0 Co-Simulation functions;
 //! - `documentation/index.html`, generated from the model description.
 //!
-//! and finally `target/fmu/default.ssp` (see [`default_ssd`]).
+//! Then every packed FMU is loaded and instantiated once with the GUID of its
+//! modelDescription ([`load_fresh`]): a binary that refuses it means
+//! `modelDescription/<modelIdentifier>.xml` is stale ([`PackError::Stale`]).
+//!
+//! Finally `target/fmu/default.ssp` (see [`default_ssd`]), where every estimator is given the
+//! plant's TRUE sensor mountings and 25 °C biases ([`true_sensor_bindings`]): the study
+//! condition until calibration replaces them.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::SystemTime;
 
-use crate::master::{Connection, ParameterValue};
+use crate::fmi::{FMI2_CS_SYMBOLS, Fmu, LoadError};
+use crate::master::{Connection, ParameterValue, set_parameter};
 use crate::model_description::{Causality, ModelDescription, VarType};
+use crate::slave::Slave as _;
 use crate::ssp::{Connector, ConnectorKind, ConnectorType, Ssd, SspComponent, write_ssp_zip};
 
 /// One FMU crate of the workspace.
@@ -106,6 +117,46 @@ pub enum PackError {
     /// SSP writing failed.
     #[error(transparent)]
     Ssp(#[from] crate::ssp::SspError),
+    /// The binary refuses the GUID of the modelDescription packed with it.
+    #[error(
+        "{xml} is stale: run `QDDOT_BLESS=1 cargo test --workspace model_description` and commit it \
+         (the binary in {} refused GUID {guid}: {message})",
+        fmu.display()
+    )]
+    Stale {
+        /// `modelDescription/<modelIdentifier>.xml`.
+        xml: String,
+        /// The packed FMU.
+        fmu: PathBuf,
+        /// The GUID of the modelDescription.
+        guid: String,
+        /// What the FMU logged.
+        message: String,
+    },
+    /// A packed FMU could not be loaded.
+    #[error("{}: {source}", fmu.display())]
+    Load {
+        /// The packed FMU.
+        fmu: PathBuf,
+        /// The cause.
+        source: LoadError,
+    },
+    /// A call on a packed FMU failed (reading the plant's true sensor parameters).
+    #[error("{}: {message}", fmu.display())]
+    Fmi {
+        /// The packed FMU.
+        fmu: PathBuf,
+        /// The failing call and its message.
+        message: String,
+    },
+    /// The library does not export exactly the 34 FMI 2.0 CS functions.
+    #[error("{}: {message}", library.display())]
+    Exports {
+        /// The shared library.
+        library: PathBuf,
+        /// Missing and extra symbols.
+        message: String,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackError + '_ {
@@ -515,14 +566,213 @@ pub fn read_model_description(fmu: &Path) -> Result<ModelDescription, PackError>
     })
 }
 
-/// Writes `<fmu_dir>/default.ssp` from the three FMUs in `fmu_dir`.
+/// Loads the packed FMU at `fmu` (unpacking it once) and instantiates it once with the GUID
+/// of its modelDescription, then frees the instance. A refusal that names the GUID means the
+/// modelDescription is stale: [`PackError::Stale`] names `modelDescription/<id>.xml`.
+pub fn load_fresh(fmu: &Path) -> Result<Fmu, PackError> {
+    let loaded = Fmu::from_file(fmu).map_err(|source| PackError::Load {
+        fmu: fmu.to_owned(),
+        source,
+    })?;
+    let md = loaded.model_description();
+    let id = md
+        .cs_model_identifier()
+        .unwrap_or(&md.model_name)
+        .to_owned();
+    match loaded.instantiate("pack_freshness_check", false, false) {
+        Ok(instance) => drop(instance),
+        Err(e) if e.error.message.to_ascii_lowercase().contains("guid") => {
+            return Err(PackError::Stale {
+                xml: format!("modelDescription/{id}.xml"),
+                fmu: fmu.to_owned(),
+                guid: md.guid.clone(),
+                message: e.error.message,
+            });
+        }
+        Err(e) => {
+            return Err(PackError::Fmi {
+                fmu: fmu.to_owned(),
+                message: e.to_string(),
+            });
+        }
+    }
+    Ok(loaded)
+}
+
+/// The DH fields of a sensor mounting, in the names both FMUs use (paper eq. 7).
+pub const POSE_FIELDS: [&str; 4] = ["d", "theta", "r", "alpha"];
+/// Sensor axes.
+pub const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// The estimator parameters that give every estimator the plant's TRUE sensors, as
+/// `(estimator parameter, value)`, for i = 1..7:
+/// - `acc_pose[i].{d,theta,r,alpha}` = the start values of the plant's parameters
+///   `acc_true[i].{d,theta,r,alpha}` in its modelDescription;
+/// - `acc_bias[i].{x,y,z}` = the plant's calculated parameters `acc_true[i].bias_{x,y,z}` (the
+///   seeded 25 °C biases), read from `plant` after initialization with `plant_parameters`
+///   (instantiate → setupExperiment(start_time) → parameters → enter/exit initialization →
+///   getReal → free).
+///
+/// A missing plant variable or an unparsable start value is an error naming it.
+pub fn true_sensor_bindings(
+    plant: &Fmu,
+    fmu_path: &Path,
+    plant_parameters: &[(String, ParameterValue)],
+    start_time: f64,
+) -> Result<Vec<(String, f64)>, PackError> {
+    let md = plant.model_description();
+    let invalid = |message: String| PackError::Invalid {
+        path: fmu_path.to_owned(),
+        message,
+    };
+    let mut out = Vec::with_capacity(JOINTS * (POSE_FIELDS.len() + AXES.len()));
+    for field in POSE_FIELDS {
+        for i in 1..=JOINTS {
+            let name = format!("acc_true[{i}].{field}");
+            let v = md
+                .variable(&name)
+                .filter(|v| v.causality == Causality::Parameter && v.var_type == VarType::Real)
+                .ok_or_else(|| {
+                    invalid(format!(
+                        "{} has no Real parameter {name:?} (the true sensor mounting the \
+                         estimators are given)",
+                        md.model_name
+                    ))
+                })?;
+            let start = v
+                .start
+                .as_deref()
+                .and_then(|s| s.trim().parse::<f64>().ok())
+                .ok_or_else(|| {
+                    invalid(format!(
+                        "{}.{name} has no numeric start value ({:?})",
+                        md.model_name, v.start
+                    ))
+                })?;
+            out.push((format!("acc_pose[{i}].{field}"), start));
+        }
+    }
+    let mut vrs = Vec::with_capacity(JOINTS * AXES.len());
+    let mut names = Vec::with_capacity(JOINTS * AXES.len());
+    for axis in AXES {
+        for i in 1..=JOINTS {
+            let name = format!("acc_true[{i}].bias_{axis}");
+            let v = md
+                .variable(&name)
+                .filter(|v| v.var_type == VarType::Real)
+                .ok_or_else(|| {
+                    invalid(format!(
+                        "{} has no Real variable {name:?} (the true 25 °C bias the estimators \
+                         are given)",
+                        md.model_name
+                    ))
+                })?;
+            vrs.push(v.value_reference);
+            names.push(format!("acc_bias[{i}].{axis}"));
+        }
+    }
+    let fail = |e: String| PackError::Fmi {
+        fmu: fmu_path.to_owned(),
+        message: e,
+    };
+    let mut inst = plant
+        .instantiate("pack_true_sensors", false, false)
+        .map_err(|e| fail(e.to_string()))?;
+    let call = |e: crate::slave::SlaveError| fail(format!("instance pack_true_sensors: {e}"));
+    inst.setup_experiment(start_time, None).map_err(call)?;
+    for (name, value) in plant_parameters {
+        set_parameter(&mut inst, name, value, start_time).map_err(|e| fail(e.to_string()))?;
+    }
+    inst.enter_initialization_mode().map_err(call)?;
+    inst.exit_initialization_mode().map_err(call)?;
+    let mut biases = vec![f64::NAN; vrs.len()];
+    inst.get_real(&vrs, &mut biases).map_err(call)?;
+    drop(inst);
+    if let Some(k) = biases.iter().position(|b| !b.is_finite()) {
+        return Err(fail(format!(
+            "the plant's {} is {} (not finite)",
+            names[k]
+                .replace("acc_bias", "acc_true")
+                .replace("].", "].bias_"),
+            biases[k]
+        )));
+    }
+    out.extend(names.into_iter().zip(biases));
+    Ok(out)
+}
+
+/// Adds `bindings` (estimator parameter, value) to every estimator component of `ssd`
+/// (instances named in [`ESTIMATORS`]) as Real parameter bindings with their connectors,
+/// replacing earlier bindings of the same names. A name the estimator's modelDescription does
+/// not declare as a Real parameter is an error naming it.
+pub fn bind_estimator_parameters(
+    ssd: &mut Ssd,
+    estimator: &ModelDescription,
+    bindings: &[(String, f64)],
+) -> Result<(), PackError> {
+    for (name, _) in bindings {
+        match estimator.variable(name) {
+            Some(v) if v.causality == Causality::Parameter && v.var_type == VarType::Real => {}
+            _ => {
+                return Err(PackError::Invalid {
+                    path: PathBuf::from(&estimator.model_name),
+                    message: format!(
+                        "{} has no Real parameter {name:?} to take the plant's true sensor value",
+                        estimator.model_name
+                    ),
+                });
+            }
+        }
+    }
+    for comp in ssd
+        .components
+        .iter_mut()
+        .filter(|c| ESTIMATORS.contains(&c.name.as_str()))
+    {
+        for (name, value) in bindings {
+            comp.parameters.retain(|(n, _)| n != name);
+            comp.parameters
+                .push((name.clone(), ParameterValue::Real(*value)));
+            if !comp.connectors.iter().any(|k| &k.name == name) {
+                comp.connectors.push(Connector {
+                    name: name.clone(),
+                    kind: ConnectorKind::Parameter,
+                    connector_type: Some(ConnectorType::Real),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes `<fmu_dir>/default.ssp` from the three FMUs in `fmu_dir`: each is loaded and checked
+/// for freshness ([`load_fresh`]), the plant's true sensors are read
+/// ([`true_sensor_bindings`]) and bound to every estimator.
 pub fn write_default_ssp(fmu_dir: &Path) -> Result<PathBuf, PackError> {
     let path_of = |c: FmuCrate| fmu_dir.join(format!("{}.fmu", c.model_identifier));
-    let mds = OUR_FMUS
+    let loaded = OUR_FMUS
         .iter()
-        .map(|&c| read_model_description(&path_of(c)))
+        .map(|&c| load_fresh(&path_of(c)))
         .collect::<Result<Vec<_>, _>>()?;
-    let ssd = default_ssd(&mds[0], &mds[1], &mds[2])?;
+    let [trajectory, plant, estimator] = [&loaded[0], &loaded[1], &loaded[2]];
+    let mut ssd = default_ssd(
+        trajectory.model_description(),
+        plant.model_description(),
+        estimator.model_description(),
+    )?;
+    let plant_parameters = ssd
+        .components
+        .iter()
+        .find(|c| c.name == PLANT_INSTANCE)
+        .map(|c| c.parameters.clone())
+        .unwrap_or_default();
+    let truth = true_sensor_bindings(
+        plant,
+        &path_of(PLANT),
+        &plant_parameters,
+        ssd.start_time.unwrap_or(0.0),
+    )?;
+    bind_estimator_parameters(&mut ssd, estimator.model_description(), &truth)?;
     let resources: Vec<(String, PathBuf)> = OUR_FMUS
         .iter()
         .map(|&c| (format!("{}.fmu", c.model_identifier), path_of(c)))
@@ -530,6 +780,114 @@ pub fn write_default_ssp(fmu_dir: &Path) -> Result<PathBuf, PackError> {
     let out = fmu_dir.join("default.ssp");
     write_ssp_zip(&ssd, &resources, &out)?;
     Ok(out)
+}
+
+/// Copies `library` to `dir` without its debug info: `strip --strip-debug -o`, else
+/// `objcopy --strip-debug`. Returns `None` (and the caller packs the library as built) when
+/// neither tool is installed or both fail.
+pub fn strip_debug(library: &Path, dir: &Path) -> Option<PathBuf> {
+    let name = library.file_name()?;
+    let out = dir.join(name);
+    let attempts: [(&str, Vec<&std::ffi::OsStr>); 2] = [
+        (
+            "strip",
+            vec![
+                "--strip-debug".as_ref(),
+                "-o".as_ref(),
+                out.as_os_str(),
+                library.as_os_str(),
+            ],
+        ),
+        (
+            "objcopy",
+            vec![
+                "--strip-debug".as_ref(),
+                library.as_os_str(),
+                out.as_os_str(),
+            ],
+        ),
+    ];
+    for (tool, args) in attempts {
+        match Command::new(tool).args(&args).output() {
+            Ok(o) if o.status.success() && out.is_file() => return Some(out.clone()),
+            Ok(o) => log::warn!(
+                "{tool} --strip-debug {} failed ({}): {}",
+                library.display(),
+                o.status,
+                String::from_utf8_lossy(&o.stderr).trim()
+            ),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                log::debug!("{tool} is not installed");
+            }
+            Err(e) => log::warn!("cannot run {tool}: {e}"),
+        }
+    }
+    log::info!(
+        "packing {} with its debug info (neither strip nor objcopy worked)",
+        library.display()
+    );
+    None
+}
+
+/// The defined dynamic symbols of `library` (`nm -D --defined-only`), or `None` when `nm` is
+/// not installed.
+pub fn defined_dynamic_symbols(library: &Path) -> Result<Option<Vec<String>>, PackError> {
+    let out = match Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(library)
+        .output()
+    {
+        Ok(o) => o,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(io(library)(e)),
+    };
+    if !out.status.success() {
+        return Err(PackError::Exports {
+            library: library.to_owned(),
+            message: format!(
+                "nm -D --defined-only failed ({}): {}",
+                out.status,
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+        });
+    }
+    // Lines are `ADDRESS TYPE NAME` (the address is absent for some types).
+    Ok(Some(
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_whitespace().last())
+            .map(|n| n.split('@').next().unwrap_or(n).to_owned())
+            .collect(),
+    ))
+}
+
+/// Checks that `library` exports exactly the 34 FMI 2.0 CS functions ([`FMI2_CS_SYMBOLS`]);
+/// skipped (Ok) when `nm` is not installed.
+pub fn check_exports(library: &Path) -> Result<(), PackError> {
+    let Some(symbols) = defined_dynamic_symbols(library)? else {
+        log::info!("nm is not installed: export check skipped");
+        return Ok(());
+    };
+    let missing: Vec<&str> = FMI2_CS_SYMBOLS
+        .iter()
+        .copied()
+        .filter(|s| !symbols.iter().any(|x| x == s))
+        .collect();
+    let extra: Vec<&str> = symbols
+        .iter()
+        .map(String::as_str)
+        .filter(|s| !FMI2_CS_SYMBOLS.contains(s))
+        .collect();
+    if missing.is_empty() && extra.is_empty() {
+        Ok(())
+    } else {
+        Err(PackError::Exports {
+            library: library.to_owned(),
+            message: format!(
+                "must export exactly the 34 FMI 2.0 CS functions; missing {missing:?}, extra {extra:?}"
+            ),
+        })
+    }
 }
 
 /// What `pack` wrote.
@@ -541,12 +899,18 @@ pub struct PackReport {
     pub ssp: PathBuf,
 }
 
-/// Builds (when `build`) and packs every FMU crate, then writes default.ssp.
+/// Builds (when `build`) and packs every FMU crate (debug info stripped, exports checked),
+/// checks that every packed binary accepts its modelDescription's GUID, then writes
+/// default.ssp with the plant's true sensors bound to the estimators.
 pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
     if build {
         cargo_build_release(ws)?;
     }
     let dir = ws.fmu_dir();
+    let scratch = tempfile::Builder::new()
+        .prefix("qddot-pack-")
+        .tempdir()
+        .map_err(io(&dir))?;
     let mut fmus = Vec::new();
     for c in OUR_FMUS {
         let md = ws
@@ -571,8 +935,10 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
                 hint: format!("cargo build --release -p {}", c.package),
             });
         }
+        let packed_lib = strip_debug(&lib, scratch.path()).unwrap_or(lib);
+        check_exports(&packed_lib)?;
         let out = dir.join(format!("{}.fmu", c.model_identifier));
-        package_fmu(&md, &lib, &out)?;
+        package_fmu(&md, &packed_lib, &out)?;
         log::info!("wrote {}", out.display());
         fmus.push(out);
     }

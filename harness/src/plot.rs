@@ -18,6 +18,22 @@ pub struct Series {
     pub values: Vec<f64>,
 }
 
+/// How a panel's y axis is scaled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum YAxis {
+    /// Linear, spanning every finite value of every series in the window (5 % margin).
+    Auto,
+    /// Linear, spanning the FIRST series (the reference) in the window, widened by `pad` times
+    /// its range on each side; curves outside are clipped at the panel's edge.
+    Reference {
+        /// Margin on each side, as a fraction of the reference's range.
+        pad: f64,
+    },
+    /// Base-10 logarithmic, spanning the positive finite values (non-positive ones are not
+    /// drawn).
+    Log,
+}
+
 /// One panel of a figure.
 #[derive(Debug, Clone)]
 pub struct Panel {
@@ -29,8 +45,12 @@ pub struct Panel {
     pub window: Option<(f64, f64)>,
     /// The curves; the first is drawn black and thicker when `first_is_reference`.
     pub series: Vec<Series>,
-    /// Draw the first series as the reference (truth).
+    /// Draw the first series as the reference (truth): black, thick, on top, first in the legend.
     pub first_is_reference: bool,
+    /// Y-axis scaling.
+    pub y_axis: YAxis,
+    /// Legend lines without a curve, after the curves' entries (e.g. what was left out, why).
+    pub notes: Vec<String>,
 }
 
 /// Why a figure could not be drawn.
@@ -93,6 +113,54 @@ pub fn plot_panels(
     Ok(())
 }
 
+/// The y range of a panel over samples `lo..hi`.
+fn y_range(panel: &Panel, lo: usize, hi: usize) -> (f64, f64) {
+    let scaled = match panel.y_axis {
+        YAxis::Reference { .. } => &panel.series[..1.min(panel.series.len())],
+        YAxis::Auto | YAxis::Log => &panel.series[..],
+    };
+    let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in scaled {
+        for &v in s.values.get(lo..hi.min(s.values.len())).unwrap_or(&[]) {
+            if v.is_finite() && (panel.y_axis != YAxis::Log || v > 0.0) {
+                ymin = ymin.min(v);
+                ymax = ymax.max(v);
+            }
+        }
+    }
+    if panel.y_axis == YAxis::Log {
+        if !ymin.is_finite() {
+            return (1e-3, 1.0);
+        }
+        // Whole decades around the data.
+        let (a, b) = (ymin.log10().floor(), ymax.log10().ceil());
+        let b = if b > a { b } else { a + 1.0 };
+        return (10f64.powf(a), 10f64.powf(b));
+    }
+    if !ymin.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let frac = match panel.y_axis {
+        YAxis::Reference { pad } => pad,
+        _ => 0.05,
+    };
+    let pad = if ymax > ymin {
+        frac * (ymax - ymin)
+    } else {
+        0.5 * ymin.abs().max(1e-9)
+    };
+    (ymin - pad, ymax + pad)
+}
+
+fn style_of(panel: &Panel, i: usize) -> ShapeStyle {
+    if panel.first_is_reference && i == 0 {
+        ShapeStyle::from(&BLACK).stroke_width(2)
+    } else {
+        let k = if panel.first_is_reference { i - 1 } else { i };
+        ShapeStyle::from(&COLORS[k % COLORS.len()]).stroke_width(1)
+    }
+}
+
 fn draw_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     time: &[f64],
@@ -107,70 +175,106 @@ fn draw_panel(
             panel.title
         ));
     }
-    let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
-    // With a reference curve the axis follows it (estimates far off, such as a raw finite
-    // difference, are clipped rather than flattening everything else).
-    let scaled = if panel.first_is_reference {
-        &panel.series[..1.min(panel.series.len())]
-    } else {
-        &panel.series[..]
-    };
-    for s in scaled {
-        for &v in s.values.get(lo..hi).unwrap_or(&[]) {
-            if v.is_finite() {
-                ymin = ymin.min(v);
-                ymax = ymax.max(v);
-            }
-        }
-    }
-    if !ymin.is_finite() {
-        (ymin, ymax) = (-1.0, 1.0);
-    }
-    let pad = if ymax > ymin {
-        0.05 * (ymax - ymin)
-    } else {
-        0.5 * ymin.abs().max(1e-9)
-    };
-    let (ymin, ymax) = (ymin - pad, ymax + pad);
+    let (ymin, ymax) = y_range(panel, lo, hi);
     let x1 = if t1 > t0 { t1 } else { t0 + 1e-9 };
-
-    let mut chart = ChartBuilder::on(area)
+    let mut builder = ChartBuilder::on(area);
+    builder
         .caption(&panel.title, (FONT, 20))
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(80)
-        .build_cartesian_2d(t0..x1, ymin..ymax)
-        .map_err(|e| e.to_string())?;
-    chart
-        .configure_mesh()
-        .x_desc("time [s]")
-        .y_desc(panel.y_label.as_str())
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(|e| e.to_string())?;
-    // Draw back to front: in reverse order, so the first series (the reference, when there is
-    // one) ends up on top and the first-listed estimates over the later ones.
-    let draw_order = (0..panel.series.len()).rev();
-    for i in draw_order {
+        .y_label_area_size(80);
+    if panel.y_axis == YAxis::Log {
+        let mut chart = builder
+            .build_cartesian_2d(t0..x1, (ymin..ymax).log_scale())
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(panel.y_label.as_str())
+            .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        draw_curves(&mut chart, time, lo, hi, panel, |v| v > 0.0)?;
+        finish_legend(&mut chart, panel)
+    } else {
+        let mut chart = builder
+            .build_cartesian_2d(t0..x1, ymin..ymax)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(panel.y_label.as_str())
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        // Curves beyond the axis range are clipped at the plotting area's edge.
+        draw_curves(&mut chart, time, lo, hi, panel, |_| true)?;
+        finish_legend(&mut chart, panel)
+    }
+}
+
+/// Legend entries first (reference, then the other series in order, then notes), then the
+/// curves back to front so that the reference ends up on top and the first-listed series
+/// over the later ones.
+fn draw_curves<'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    time: &[f64],
+    lo: usize,
+    hi: usize,
+    panel: &Panel,
+    keep: impl Fn(f64) -> bool,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for i in 0..panel.series.len() {
+        let style = style_of(panel, i);
+        chart
+            .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), style))
+            .map_err(|e| e.to_string())?
+            .label(panel.series[i].label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    }
+    for note in &panel.notes {
+        chart
+            .draw_series(LineSeries::new(
+                std::iter::empty::<(f64, f64)>(),
+                ShapeStyle::from(&WHITE),
+            ))
+            .map_err(|e| e.to_string())?
+            .label(note.as_str())
+            .legend(|(x, y)| EmptyElement::at((x, y)));
+    }
+    for i in (0..panel.series.len()).rev() {
         let s = &panel.series[i];
-        let (color, stroke) = if panel.first_is_reference && i == 0 {
-            (BLACK, 2)
-        } else {
-            let k = if panel.first_is_reference { i - 1 } else { i };
-            (COLORS[k % COLORS.len()], 1)
-        };
-        let style = ShapeStyle::from(&color).stroke_width(stroke);
-        let pts = time[lo..hi]
+        let end = hi.min(s.values.len());
+        let start = lo.min(end);
+        let pts = time[start..end]
             .iter()
-            .zip(&s.values[lo.min(s.values.len())..hi.min(s.values.len())])
-            .filter(|(_, v)| v.is_finite())
+            .zip(&s.values[start..end])
+            .filter(|(_, v)| v.is_finite() && keep(**v))
             .map(|(&t, &v)| (t, v));
         chart
-            .draw_series(LineSeries::new(pts, style))
-            .map_err(|e| e.to_string())?
-            .label(s.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            .draw_series(LineSeries::new(pts, style_of(panel, i)))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+fn finish_legend<'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    panel: &Panel,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if panel.series.is_empty() && panel.notes.is_empty() {
+        return Ok(());
     }
     chart
         .configure_series_labels()
@@ -179,6 +283,5 @@ fn draw_panel(
         .border_style(BLACK)
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(|e| e.to_string())?;
-    Ok(())
+        .map_err(|e| e.to_string())
 }

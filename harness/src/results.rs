@@ -5,10 +5,10 @@
 //! variable named exactly as the FMI variable. When the system has more than one instance,
 //! names are prefixed by the instance name and a dot: `"plant.q[1]"`, `"ekf.qd_hat[1]"`
 //! (FMI structured names may contain dots themselves, e.g. `acc[1].x`, so the instance prefix
-//! is everything before the FIRST dot). Reals are written in Rust's shortest round-trip
-//! form (`{:?}`, e.g. `0.001`, `1e-7`), Integers as integers and Booleans as 0/1.
+//! is everything before the FIRST dot). Reals are written as the shortest decimal that reads
+//! back to the same f64 (the `ryu` crate: `0.001`, `1e-7`, `1.0`, `NaN`, `inf`), Integers as
+//! integers and Booleans as 0/1.
 
-use std::fmt::Write as _;
 use std::io::{self, BufRead, Write};
 use std::path::Path;
 
@@ -129,29 +129,35 @@ impl Results {
         w.flush()
     }
 
-    /// Writes the CSV to any writer.
+    /// Writes the CSV to any writer. Reals go through `ryu` (shortest round-trip digits,
+    /// no `core::fmt` on the hot path); one line buffer is reused for every row.
     pub fn write_csv_to(&self, w: &mut impl Write) -> io::Result<()> {
-        let mut line = String::with_capacity(16 * (self.names.len() + 1));
-        line.push_str("\"time\"");
+        let mut line: Vec<u8> = Vec::with_capacity(24 * (self.names.len() + 1));
+        line.extend_from_slice(b"\"time\"");
         for n in &self.names {
-            line.push_str(",\"");
-            line.push_str(&n.replace('"', "\"\""));
-            line.push('"');
+            line.extend_from_slice(b",\"");
+            line.extend_from_slice(n.replace('"', "\"\"").as_bytes());
+            line.push(b'"');
         }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
+        line.push(b'\n');
+        w.write_all(&line)?;
+        let mut real = ryu::Buffer::new();
         for i in 0..self.len() {
             line.clear();
             let row = self.row(i);
-            let _ = write!(line, "{:?}", row[0]);
-            for (v, kind) in row[1..].iter().zip(&self.kinds) {
-                let _ = match kind {
-                    ColumnKind::Real => write!(line, ",{v:?}"),
-                    ColumnKind::Integer | ColumnKind::Boolean => write!(line, ",{}", *v as i64),
-                };
+            push_real(&mut line, &mut real, row[0]);
+            for (&v, kind) in row[1..].iter().zip(&self.kinds) {
+                line.push(b',');
+                match kind {
+                    ColumnKind::Real => push_real(&mut line, &mut real, v),
+                    ColumnKind::Integer | ColumnKind::Boolean => {
+                        // Integer and Boolean values are exact in f64 (|i32| < 2^53).
+                        let _ = write!(line, "{}", v as i64);
+                    }
+                }
             }
-            line.push('\n');
-            w.write_all(line.as_bytes())?;
+            line.push(b'\n');
+            w.write_all(&line)?;
         }
         Ok(())
     }
@@ -203,6 +209,12 @@ impl Results {
         }
         Ok(results)
     }
+}
+
+/// Appends the shortest decimal that reads back as `v` (`ryu`; `NaN`, `inf`, `-inf` for the
+/// non-finite values, as Rust's `{:?}` writes and `str::parse::<f64>` reads them).
+fn push_real(line: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
+    line.extend_from_slice(buf.format(v).as_bytes());
 }
 
 /// Splits a header line of double-quoted fields (`""` inside a field is a quote).

@@ -649,7 +649,9 @@ impl SspPackage {
 }
 
 /// Writes an `.ssp` zip: `SystemStructure.ssd` at the root plus each `(name, file)` of
-/// `resources` as `resources/<name>` (deflate, forward slashes).
+/// `resources` as `resources/<name>` (forward slashes). The SSD is deflated; `.fmu` resources
+/// are stored as they are (they are zips already: deflating them again gains nothing and
+/// costs a second inflate at every load).
 pub fn write_ssp_zip(
     ssd: &Ssd,
     resources: &[(String, PathBuf)],
@@ -674,7 +676,12 @@ pub fn write_ssp_zip(
     zip.write_all(ssd.to_xml().as_bytes()).map_err(io(out))?;
     for (name, path) in resources {
         let bytes = std::fs::read(path).map_err(io(path))?;
-        zip.start_file(format!("resources/{name}"), opts)
+        let method = if name.to_ascii_lowercase().ends_with(".fmu") {
+            zip::CompressionMethod::Stored
+        } else {
+            zip::CompressionMethod::Deflated
+        };
+        zip.start_file(format!("resources/{name}"), opts.compression_method(method))
             .map_err(zerr)?;
         zip.write_all(&bytes).map_err(io(out))?;
     }

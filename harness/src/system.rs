@@ -98,10 +98,14 @@ pub enum SystemError {
 pub struct RunOutcome {
     /// Everything recorded.
     pub results: Results,
-    /// Steps and wall time.
+    /// Steps and wall time of the co-simulation (initialization, loop, terminate).
     pub stats: RunStats,
     /// Instance names in step order.
     pub order: Vec<String>,
+    /// Wall time of opening the SSP, unpacking and loading its FMUs and instantiating (s).
+    pub load_seconds: f64,
+    /// Wall time of writing the CSV (s).
+    pub csv_seconds: f64,
 }
 
 /// Instantiates every component of `pkg`, with its SSP parameter bindings.
@@ -163,6 +167,29 @@ pub fn components_from_ssp(
 
 /// Runs the SSP at `path` and writes every recorded communication point to `csv`.
 pub fn run_ssp(path: &Path, opts: RunOptions, csv: &Path) -> Result<RunOutcome, SystemError> {
+    let started = std::time::Instant::now();
+    let (pkg, mut master) = load_ssp(path, opts)?;
+    let load_seconds = started.elapsed().as_secs_f64();
+    let mut outcome = run_master_to_csv(&mut master, csv)?;
+    drop(pkg);
+    outcome.load_seconds = load_seconds;
+    Ok(outcome)
+}
+
+/// Opens the SSP at `path` and builds its master (FMUs unpacked once each, loaded and
+/// instantiated, parameter overrides applied). The FMUs live in their own unpacked
+/// directories: the master does not need the package's files.
+pub fn load_ssp(path: &Path, opts: RunOptions) -> Result<(SspPackage, Master), SystemError> {
+    load_ssp_with(path, opts, |c| c)
+}
+
+/// [`load_ssp`], passing every component through `wrap` before the master is built (e.g. to
+/// time its calls).
+pub fn load_ssp_with(
+    path: &Path,
+    opts: RunOptions,
+    wrap: impl FnMut(Component) -> Component,
+) -> Result<(SspPackage, Master), SystemError> {
     let pkg = SspPackage::open(path)?;
     let mut components = components_from_ssp(&pkg, opts.fmu_logging)?;
     for p in &opts.parameters {
@@ -176,8 +203,9 @@ pub fn run_ssp(path: &Path, opts: RunOptions, csv: &Path) -> Result<RunOutcome, 
         record: opts.record,
         progress: opts.progress,
     };
-    let mut master = Master::new(components, &pkg.ssd.connections, config)?;
-    run_master_to_csv(&mut master, csv)
+    let components = components.into_iter().map(wrap).collect();
+    let master = Master::new(components, &pkg.ssd.connections, config)?;
+    Ok((pkg, master))
 }
 
 /// Applies one `instance.variable=value` override (the instance name is the text before the
@@ -234,15 +262,19 @@ pub fn run_master_to_csv(master: &mut Master, csv: &Path) -> Result<RunOutcome, 
     log::info!("step order ({:?}): {:?}", master.config().order, order);
     let mut results = master.new_results();
     let run = master.run(&mut results);
+    let started = std::time::Instant::now();
     results.write_csv(csv).map_err(|source| SystemError::Io {
         path: csv.to_owned(),
         source,
     })?;
+    let csv_seconds = started.elapsed().as_secs_f64();
     match run {
         Ok(stats) => Ok(RunOutcome {
             results,
             stats,
             order,
+            load_seconds: 0.0,
+            csv_seconds,
         }),
         Err(error) => Err(SystemError::Run {
             error,

@@ -1,0 +1,455 @@
+//! `harness bench-demo`: how fast the default study runs, measured in one process run.
+//!
+//! 1. The whole [`demo`] (packing first if needed, reported apart), with the wall time of
+//!    every stage: load, co-simulation, CSV, metrics, plots. Real-time factor (RTF) =
+//!    simulated seconds / wall seconds, for the co-simulation loop and for the whole demo
+//!    (everything after packing).
+//! 2. The same system again, every instance wrapped in [`Timed`], recording nothing: wall
+//!    time per communication step spent in each instance's `fmi2DoStep` and in its
+//!    `fmi2Set*`/`fmi2Get*` calls, and the rest (the master itself) per step per instance.
+//!    The thread's CPU time is given beside the wall time (other engineers' builds share the
+//!    machine: CPU time is the figure that does not depend on them).
+//! 3. The master's own overhead per step per instance: a chain of [`PassThrough`] in-process
+//!    slaves (no FFI, no work), as in `benches/overhead.rs`.
+//!
+//! Timing a call costs two `Instant::now()` (some 20–50 ns): the per-call figures of 2.
+//! include that.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use crate::demo::{DemoError, DemoOptions, DemoTimings, demo};
+use crate::master::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
+use crate::model_description::{Causality, ScalarVariable, VarType, Variability};
+use crate::pack::{Workspace, needs_pack, pack};
+use crate::slave::{Slave, SlaveError};
+use crate::system::{RunOptions, load_ssp_with};
+
+/// CPU time of the calling thread (s), from `/proc/thread-self/schedstat` (Linux); `None`
+/// elsewhere.
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// Cumulative wall time of one instance's calls (ns).
+#[derive(Debug, Default)]
+pub struct CallTimes {
+    /// In `do_step`.
+    pub do_step_ns: AtomicU64,
+    /// In `set_*` and `get_*`.
+    pub io_ns: AtomicU64,
+    /// Number of `do_step` calls.
+    pub steps: AtomicU64,
+}
+
+/// A [`Slave`] that forwards every call and adds the wall time of `do_step` and of the value
+/// calls to shared [`CallTimes`].
+pub struct Timed {
+    inner: Box<dyn Slave + Send>,
+    times: Arc<CallTimes>,
+}
+
+impl Timed {
+    /// Wraps `inner`; the times go to the returned handle as well.
+    pub fn new(inner: Box<dyn Slave + Send>) -> (Self, Arc<CallTimes>) {
+        let times = Arc::new(CallTimes::default());
+        (
+            Self {
+                inner,
+                times: times.clone(),
+            },
+            times,
+        )
+    }
+
+    fn io<T>(&mut self, f: impl FnOnce(&mut (dyn Slave + Send)) -> T) -> T {
+        let t = Instant::now();
+        let r = f(&mut *self.inner);
+        self.times
+            .io_ns
+            .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        r
+    }
+}
+
+impl Slave for Timed {
+    fn instance_name(&self) -> &str {
+        self.inner.instance_name()
+    }
+    fn variables(&self) -> &[ScalarVariable] {
+        self.inner.variables()
+    }
+    fn can_handle_variable_step(&self) -> bool {
+        self.inner.can_handle_variable_step()
+    }
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), SlaveError> {
+        self.inner.setup_experiment(start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        self.inner.enter_initialization_mode()
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        self.inner.exit_initialization_mode()
+    }
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), SlaveError> {
+        self.io(|s| s.set_real(vr, v))
+    }
+    fn get_real(&mut self, vr: &[u32], v: &mut [f64]) -> Result<(), SlaveError> {
+        self.io(|s| s.get_real(vr, v))
+    }
+    fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), SlaveError> {
+        self.io(|s| s.set_integer(vr, v))
+    }
+    fn get_integer(&mut self, vr: &[u32], v: &mut [i32]) -> Result<(), SlaveError> {
+        self.io(|s| s.get_integer(vr, v))
+    }
+    fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<(), SlaveError> {
+        self.io(|s| s.set_boolean(vr, v))
+    }
+    fn get_boolean(&mut self, vr: &[u32], v: &mut [bool]) -> Result<(), SlaveError> {
+        self.io(|s| s.get_boolean(vr, v))
+    }
+    fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<(), SlaveError> {
+        self.inner.set_string(vr, v)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
+        let start = Instant::now();
+        let r = self.inner.do_step(t, h);
+        self.times
+            .do_step_ns
+            .fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        self.times.steps.fetch_add(1, Ordering::Relaxed);
+        r
+    }
+    fn terminate(&mut self) -> Result<(), SlaveError> {
+        self.inner.terminate()
+    }
+}
+
+/// An in-process slave with one Real input `u` and one output `y = u + 1` (set at `do_step`):
+/// the cheapest possible component, for measuring the master itself.
+pub struct PassThrough {
+    name: String,
+    vars: Vec<ScalarVariable>,
+    u: f64,
+    y: f64,
+}
+
+impl PassThrough {
+    /// An instance called `name`.
+    pub fn new(name: impl Into<String>) -> Self {
+        let v = |n: &str, vr, causality| ScalarVariable {
+            name: n.into(),
+            value_reference: vr,
+            description: None,
+            causality,
+            variability: Variability::Continuous,
+            initial: None,
+            var_type: VarType::Real,
+            start: None,
+            unit: None,
+            declared_type: None,
+        };
+        Self {
+            name: name.into(),
+            vars: vec![v("u", 0, Causality::Input), v("y", 1, Causality::Output)],
+            u: 0.0,
+            y: 0.0,
+        }
+    }
+}
+
+impl Slave for PassThrough {
+    fn instance_name(&self) -> &str {
+        &self.name
+    }
+    fn variables(&self) -> &[ScalarVariable] {
+        &self.vars
+    }
+    fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+    fn set_real(&mut self, _: &[u32], v: &[f64]) -> Result<(), SlaveError> {
+        if let Some(&u) = v.first() {
+            self.u = u;
+        }
+        Ok(())
+    }
+    fn get_real(&mut self, _: &[u32], v: &mut [f64]) -> Result<(), SlaveError> {
+        if let Some(y) = v.first_mut() {
+            *y = self.y;
+        }
+        Ok(())
+    }
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), SlaveError> {
+        self.y = self.u + 1.0;
+        Ok(())
+    }
+    fn terminate(&mut self) -> Result<(), SlaveError> {
+        Ok(())
+    }
+}
+
+/// A Gauss–Seidel chain `p0.y → p1.u → …` of `n` [`PassThrough`]s, recording `record`
+/// patterns, initialized and ready to step from t = 0 with h = 1 ms.
+pub fn pass_through_chain(n: usize, record: &[&str]) -> Result<Master, crate::MasterError> {
+    let components: Vec<Component> = (0..n)
+        .map(|i| Component {
+            slave: Box::new(PassThrough::new(format!("p{i}"))),
+            parameters: vec![],
+        })
+        .collect();
+    let connections: Vec<Connection> = (1..n)
+        .map(|i| Connection {
+            from_instance: format!("p{}", i - 1),
+            from_variable: "y".into(),
+            to_instance: format!("p{i}"),
+            to_variable: "u".into(),
+        })
+        .collect();
+    let config = MasterConfig {
+        start_time: 0.0,
+        stop_time: 1e9,
+        schedule: StepSchedule::Fixed(1e-3),
+        order: Order::GaussSeidel,
+        record: record.iter().map(|s| s.to_string()).collect(),
+        progress: false,
+    };
+    let mut m = Master::new(components, &connections, config)?;
+    let mut r = m.new_results();
+    m.initialize(&mut r)?;
+    Ok(m)
+}
+
+/// Settings of [`bench_demo`].
+#[derive(Debug, Clone)]
+pub struct BenchOptions {
+    /// The demo's settings (its output folder receives the demo's files).
+    pub demo: DemoOptions,
+    /// Steps of the in-process overhead measurement.
+    pub overhead_steps: usize,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self {
+            demo: DemoOptions {
+                quiet: true,
+                out_dir: "out/bench-demo".into(),
+                ..DemoOptions::default()
+            },
+            overhead_steps: 200_000,
+        }
+    }
+}
+
+/// One instance's share of the instrumented run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct InstanceTiming {
+    /// Instance name.
+    pub instance: String,
+    /// Wall time in `fmi2DoStep` per communication step (µs).
+    pub do_step_us: f64,
+    /// Wall time in the `fmi2Set*`/`fmi2Get*` calls per communication step (µs).
+    pub io_us: f64,
+}
+
+/// What [`bench_demo`] measured.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BenchReport {
+    /// Simulated time of the demo (s).
+    pub simulated_seconds: f64,
+    /// Communication steps of the demo.
+    pub steps: usize,
+    /// Stage wall times of the demo (s).
+    pub demo: DemoTimings,
+    /// Simulated s per wall s of the co-simulation (initialization, loop, terminate).
+    pub cosim_rtf: f64,
+    /// Simulated s per wall s of the whole demo after packing (load, run, CSV, metrics,
+    /// plots).
+    pub demo_rtf: f64,
+    /// Wall time of the instrumented run's co-simulation (s).
+    pub instrumented_wall: f64,
+    /// Thread CPU time of the instrumented run's co-simulation (s), when known.
+    pub instrumented_cpu: Option<f64>,
+    /// Per instance, in step order.
+    pub instances: Vec<InstanceTiming>,
+    /// Instrumented wall time not spent inside any instance's calls, per step per instance
+    /// (µs): the master's own work (and the timers).
+    pub master_rest_us: f64,
+    /// Master overhead per step per instance with in-process pass-through slaves (ns).
+    pub in_process_overhead_ns: f64,
+}
+
+impl BenchReport {
+    /// The human-readable summary printed by `harness bench-demo`.
+    pub fn format(&self) -> String {
+        let mut s = String::new();
+        let d = &self.demo;
+        let _ = writeln!(
+            s,
+            "demo: {} s simulated, {} steps, h = {} s",
+            self.simulated_seconds,
+            self.steps,
+            if self.steps > 0 {
+                self.simulated_seconds / self.steps as f64
+            } else {
+                f64::NAN
+            }
+        );
+        let _ = writeln!(
+            s,
+            "  wall (s): pack {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} | metrics {:.3} | plots {:.3} | total after pack {:.3}",
+            d.pack, d.load, d.cosim, d.csv, d.metrics, d.plots, d.total
+        );
+        let _ = writeln!(
+            s,
+            "  real-time factor: co-simulation {:.1}x, whole demo {:.1}x (target >= 50x)",
+            self.cosim_rtf, self.demo_rtf
+        );
+        let _ = writeln!(
+            s,
+            "instrumented run (no recording): wall {:.3} s ({:.1}x real time){}",
+            self.instrumented_wall,
+            self.simulated_seconds / self.instrumented_wall,
+            match self.instrumented_cpu {
+                Some(c) => format!(
+                    ", thread CPU {c:.3} s ({:.1}x real time on CPU time)",
+                    self.simulated_seconds / c
+                ),
+                None => String::new(),
+            }
+        );
+        let per_step_total = 1e6 * self.instrumented_wall / self.steps.max(1) as f64;
+        let _ = writeln!(
+            s,
+            "  per communication step: {per_step_total:.2} µs wall, of which"
+        );
+        for i in &self.instances {
+            let _ = writeln!(
+                s,
+                "    {:<16} doStep {:>8.2} µs ({:>5.1} %)   set/get {:>6.2} µs",
+                i.instance,
+                i.do_step_us,
+                100.0 * i.do_step_us / per_step_total,
+                i.io_us
+            );
+        }
+        let _ = writeln!(
+            s,
+            "    master (rest)    {:.3} µs per step per instance",
+            self.master_rest_us
+        );
+        let _ = writeln!(
+            s,
+            "master overhead, in-process pass-through chain: {:.1} ns per step per instance",
+            self.in_process_overhead_ns
+        );
+        s
+    }
+}
+
+/// Runs the measurements described in the module docs.
+pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, DemoError> {
+    let started = Instant::now();
+    if opts.demo.force_pack || needs_pack(ws) {
+        pack(ws, true)?;
+    }
+    let pack_seconds = started.elapsed().as_secs_f64();
+    let demo_opts = DemoOptions {
+        force_pack: false,
+        ..opts.demo.clone()
+    };
+    let report = demo(ws, &demo_opts)?;
+    let mut timings = report.timings;
+    timings.pack = pack_seconds;
+    let simulated = report.simulated_seconds;
+
+    // 2. instrumented run.
+    let mut handles = Vec::new();
+    let (_pkg, mut master) = load_ssp_with(
+        &ws.default_ssp(),
+        RunOptions {
+            start_time: Some(0.0),
+            stop_time: Some(opts.demo.stop_time),
+            schedule: StepSchedule::Fixed(opts.demo.step),
+            order: opts.demo.order,
+            record: vec!["-".into()],
+            progress: false,
+            fmu_logging: false,
+            parameters: Vec::new(),
+        },
+        |c| {
+            let name = c.slave.instance_name().to_owned();
+            let (timed, times) = Timed::new(c.slave);
+            handles.push((name, times));
+            Component {
+                slave: Box::new(timed),
+                parameters: c.parameters,
+            }
+        },
+    )?;
+    let mut results = master.new_results();
+    let cpu0 = thread_cpu_seconds();
+    let stats = master
+        .run(&mut results)
+        .map_err(|e| DemoError::System(e.into()))?;
+    let cpu = thread_cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
+    let steps = stats.steps.max(1) as f64;
+    let order: Vec<String> = master
+        .order_names()
+        .into_iter()
+        .map(str::to_owned)
+        .collect();
+    let mut instances = Vec::new();
+    let mut inside = 0.0;
+    for name in &order {
+        if let Some((_, t)) = handles.iter().find(|(n, _)| n == name) {
+            let step = t.do_step_ns.load(Ordering::Relaxed) as f64 * 1e-3 / steps;
+            let io = t.io_ns.load(Ordering::Relaxed) as f64 * 1e-3 / steps;
+            inside += step + io;
+            instances.push(InstanceTiming {
+                instance: name.clone(),
+                do_step_us: step,
+                io_us: io,
+            });
+        }
+    }
+    let per_step_us = 1e6 * stats.wall_seconds / steps;
+    let master_rest_us = (per_step_us - inside) / order.len().max(1) as f64;
+
+    // 3. in-process master overhead.
+    let n = 6;
+    let mut chain = pass_through_chain(n, &["-"]).map_err(|e| DemoError::System(e.into()))?;
+    let t = Instant::now();
+    for k in 0..opts.overhead_steps {
+        chain
+            .step(k as f64 * 1e-3, 1e-3)
+            .map_err(|e| DemoError::System(e.into()))?;
+    }
+    let in_process_overhead_ns =
+        t.elapsed().as_secs_f64() * 1e9 / (opts.overhead_steps.max(1) * n) as f64;
+
+    Ok(BenchReport {
+        simulated_seconds: simulated,
+        steps: stats.steps,
+        cosim_rtf: simulated / timings.cosim,
+        demo_rtf: simulated / timings.total,
+        demo: timings,
+        instrumented_wall: stats.wall_seconds,
+        instrumented_cpu: cpu,
+        instances,
+        master_rest_us,
+        in_process_overhead_ns,
+    })
+}
