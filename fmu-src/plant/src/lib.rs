@@ -40,10 +40,11 @@
 //!
 //! # Speed
 //! `cargo bench -p plant --bench plant` (criterion's `Kelem/s` figure is the real-time factor
-//! at 1 kHz communication): one internal step with every sensor on costs ≈ 1.7 µs on an idle
-//! core of the 2-core VM (real-time factor 50–60) and 2.5–4 µs while other builds load the
-//! machine (25–40). The ABA is ≈ 80 % of a step; the sensors (7 specific forces, 21 Gaussian
-//! draws, 21 biquads) the rest. RK4 runs at a third of that.
+//! at 1 kHz communication, internal step 0.1 ms), 2-core VM at load ≈ 2: every sensor on 56
+//! (49–66), ideal sensors 71, symplectic Euler 65, RK4 21, K = 3e4 50. While other builds load
+//! the machine (load ≈ 6) the same run gives ≈ 25. The ABA is ≈ 80 % of an internal step
+//! (`cargo run --release -p plant --example costs`); the sensors (7 specific forces, 21
+//! Gaussian draws, 21 biquads) are the rest.
 //!
 //! # Sensors (paper Section IV)
 //! - Motor encoder, 16 bit over 2π (1 LSB = 2π/2¹⁶ = 9.59e-5 rad): first-order 300 Hz low-pass
