@@ -74,7 +74,10 @@ int!(i8, u8, i16, u16, i32, u32, i64, u64, usize, isize);
 impl CType for bool {
     fn desc() -> Desc {
         // A Rust bool is one byte, not C's int.
-        Desc::Int { size: 1, signed: false }
+        Desc::Int {
+            size: 1,
+            signed: false,
+        }
     }
 }
 impl CType for f64 {
