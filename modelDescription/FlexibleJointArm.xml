@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{21737659-6e47-3959-67d0-c3b9740899c0}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{21dec280-5e11-71fc-d308-98bab71663f0}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="FlexibleJointArm" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -68,8 +68,8 @@
     <ScalarVariable name="internal_step" valueReference="3" description="Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
-    <ScalarVariable name="integrator" valueReference="4" description="Internal integrator: symplectic_euler | rk4" causality="parameter" variability="fixed">
-      <String start="symplectic_euler"/>
+    <ScalarVariable name="integrator" valueReference="4" description="Internal integrator: velocity_verlet (default) | symplectic_euler | rk4" causality="parameter" variability="fixed">
+      <String start="velocity_verlet"/>
     </ScalarVariable>
     <ScalarVariable name="initial_q[1]" valueReference="5" description="Initial link position (the arm starts at rest in equilibrium there), joint 1" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>

@@ -59,11 +59,12 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
     c.seed = values.get_integer(h.seed) as u32 as u64;
     c.internal_step = values.get(h.internal_step);
     c.integrator = match values.get_string(h.integrator) {
+        "velocity_verlet" => Integrator::VelocityVerlet,
         "symplectic_euler" => Integrator::SymplecticEuler,
         "rk4" => Integrator::Rk4,
         other => {
             return Err(ModelError::error(format!(
-                "parameter `integrator` = \"{other}\" is not one of symplectic_euler | rk4"
+                "parameter `integrator` = \"{other}\" is not one of velocity_verlet | symplectic_euler | rk4"
             )));
         }
     };

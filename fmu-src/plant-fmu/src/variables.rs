@@ -256,8 +256,8 @@ fn build() -> (Interface, Vars) {
         "Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps",
     );
     let integrator = b.string(
-        Var::string_parameter("integrator", "symplectic_euler")
-            .description("Internal integrator: symplectic_euler | rk4"),
+        Var::string_parameter("integrator", "velocity_verlet")
+            .description("Internal integrator: velocity_verlet (default) | symplectic_euler | rk4"),
     );
     let initial_q = joint_reals(
         &mut b,
