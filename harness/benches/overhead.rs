@@ -13,74 +13,8 @@
 mod common;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use harness::model_description::{Causality, ScalarVariable, VarType, Variability};
-use harness::{
-    Component, Connection, Master, MasterConfig, Order, Slave, SlaveError, StepSchedule,
-};
-
-/// y = u, passed through at doStep.
-struct Pass {
-    name: String,
-    vars: Vec<ScalarVariable>,
-    u: f64,
-    y: f64,
-}
-
-impl Pass {
-    fn new(name: String) -> Self {
-        let v = |n: &str, vr, c| ScalarVariable {
-            name: n.into(),
-            value_reference: vr,
-            description: None,
-            causality: c,
-            variability: Variability::Continuous,
-            initial: None,
-            var_type: VarType::Real,
-            start: None,
-            unit: None,
-            declared_type: None,
-        };
-        Self {
-            name,
-            vars: vec![v("u", 0, Causality::Input), v("y", 1, Causality::Output)],
-            u: 0.0,
-            y: 0.0,
-        }
-    }
-}
-
-impl Slave for Pass {
-    fn instance_name(&self) -> &str {
-        &self.name
-    }
-    fn variables(&self) -> &[ScalarVariable] {
-        &self.vars
-    }
-    fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), SlaveError> {
-        Ok(())
-    }
-    fn enter_initialization_mode(&mut self) -> Result<(), SlaveError> {
-        Ok(())
-    }
-    fn exit_initialization_mode(&mut self) -> Result<(), SlaveError> {
-        Ok(())
-    }
-    fn set_real(&mut self, _: &[u32], v: &[f64]) -> Result<(), SlaveError> {
-        self.u = v[0];
-        Ok(())
-    }
-    fn get_real(&mut self, _: &[u32], v: &mut [f64]) -> Result<(), SlaveError> {
-        v[0] = self.y;
-        Ok(())
-    }
-    fn do_step(&mut self, _: f64, _: f64) -> Result<(), SlaveError> {
-        self.y = self.u + 1.0;
-        Ok(())
-    }
-    fn terminate(&mut self) -> Result<(), SlaveError> {
-        Ok(())
-    }
-}
+use harness::bench::PassThrough;
+use harness::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 
 fn chain(components: Vec<Component>, record: &[&str]) -> Master {
     let names: Vec<String> = components
@@ -116,7 +50,7 @@ fn bench(c: &mut Criterion) {
         g.throughput(Throughput::Elements(n as u64));
         let comps = (0..n)
             .map(|i| Component {
-                slave: Box::new(Pass::new(format!("p{i}"))),
+                slave: Box::new(PassThrough::new(format!("p{i}"))),
                 parameters: vec![],
             })
             .collect();
@@ -157,7 +91,7 @@ fn bench(c: &mut Criterion) {
         let n = 6;
         let comps = (0..n)
             .map(|i| Component {
-                slave: Box::new(Pass::new(format!("p{i}"))),
+                slave: Box::new(PassThrough::new(format!("p{i}"))),
                 parameters: vec![],
             })
             .collect();

@@ -362,12 +362,12 @@ impl BenchReport {
 /// Runs the measurements described in the module docs.
 pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, DemoError> {
     let started = Instant::now();
-    if opts.demo.force_pack || needs_pack(ws) {
+    if !opts.demo.no_pack && (opts.demo.force_pack || needs_pack(ws)) {
         pack(ws, true)?;
     }
     let pack_seconds = started.elapsed().as_secs_f64();
     let demo_opts = DemoOptions {
-        force_pack: false,
+        no_pack: true,
         ..opts.demo.clone()
     };
     let report = demo(ws, &demo_opts)?;

@@ -32,6 +32,8 @@ pub struct DemoOptions {
     pub quiet: bool,
     /// Pack even if target/fmu looks fresh.
     pub force_pack: bool,
+    /// Never pack: run target/fmu/default.ssp as it is (wins over `force_pack`).
+    pub no_pack: bool,
     /// Metric settings.
     pub metrics: MetricsConfig,
 }
@@ -45,6 +47,7 @@ impl Default for DemoOptions {
             order: Order::GaussSeidel,
             quiet: false,
             force_pack: false,
+            no_pack: false,
             metrics: MetricsConfig::default(),
         }
     }
@@ -130,7 +133,7 @@ pub fn recorded_patterns() -> Vec<String> {
 pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError> {
     let mut timings = DemoTimings::default();
     let started = Instant::now();
-    if opts.force_pack || needs_pack(ws) {
+    if !opts.no_pack && (opts.force_pack || needs_pack(ws)) {
         log::info!("target/fmu is missing or stale: packing first");
         pack(ws, true)?;
     }
@@ -235,11 +238,15 @@ pub fn format_table(m: &StudyMetrics) -> String {
     s
 }
 
-/// An estimate whose RMS error exceeds this fraction of the truth's range (over the scored
-/// part of the run) is left out of the estimate-vs-truth panels (it would only paint them; a
-/// raw finite-difference q̈ is ±2000 rad/s² against a truth of a few rad/s²) and named in
-/// their legend instead; it stays in the error figure.
+/// An estimate whose RMS error (over the scored part of the run) exceeds this fraction of
+/// the truth's range, or [`OMIT_ABOVE_BEST_FACTOR`] times the best estimate's, is left out of
+/// the estimate-vs-truth panels (it would only paint them: a raw finite-difference q̈ is
+/// ±2000 rad/s² against a truth of a few rad/s²) and named in their legend instead; it stays
+/// in the error figure.
 pub const OMIT_ABOVE_RANGE_FRACTION: f64 = 0.5;
+
+/// See [`OMIT_ABOVE_RANGE_FRACTION`].
+pub const OMIT_ABOVE_BEST_FACTOR: f64 = 10.0;
 
 /// Window of the moving RMS error in the error figures (s).
 pub const ERROR_WINDOW: f64 = 0.1;
@@ -292,6 +299,7 @@ pub fn write_plots(
             }];
             let mut notes = Vec::new();
             let mut errors = Vec::new();
+            let mut candidates = Vec::new();
             for e in &estimators {
                 let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) else {
                     continue;
@@ -301,20 +309,28 @@ pub fn write_plots(
                     v.get(scored..).unwrap_or(&[]),
                     truth.get(scored..).unwrap_or(&[]),
                 );
-                if rms > OMIT_ABOVE_RANGE_FRACTION * range {
+                errors.push(Series {
+                    label: (*e).into(),
+                    values: crate::metrics::moving_rms(&err, window),
+                });
+                candidates.push((*e, v, rms));
+            }
+            let best = candidates
+                .iter()
+                .map(|c| c.2)
+                .filter(|r| r.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            for (e, v, rms) in candidates {
+                if rms > OMIT_ABOVE_RANGE_FRACTION * range || rms > OMIT_ABOVE_BEST_FACTOR * best {
                     notes.push(format!(
                         "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
                     ));
                 } else {
                     series.push(Series {
-                        label: (*e).into(),
+                        label: e.into(),
                         values: v,
                     });
                 }
-                errors.push(Series {
-                    label: (*e).into(),
-                    values: crate::metrics::moving_rms(&err, window),
-                });
             }
             let y_label = format!("{sym} joint {i} [{unit}]");
             let panels = [
@@ -324,8 +340,12 @@ pub fn write_plots(
                     window: None,
                     series: series.clone(),
                     first_is_reference: true,
-                    y_axis: YAxis::Reference { pad: 0.25 },
+                    y_axis: YAxis::Reference {
+                        below: 0.15,
+                        above: 0.65,
+                    },
                     notes: notes.clone(),
+                    scale_from: Some(t_start + skip_initial),
                 },
                 Panel {
                     title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
@@ -333,8 +353,12 @@ pub fn write_plots(
                     window: Some(zoom),
                     series,
                     first_is_reference: true,
-                    y_axis: YAxis::Reference { pad: 0.25 },
+                    y_axis: YAxis::Reference {
+                        below: 0.15,
+                        above: 0.65,
+                    },
                     notes,
+                    scale_from: None,
                 },
             ];
             let path = dir.join(format!("{q}_joint{i}.png"));
@@ -351,6 +375,7 @@ pub fn write_plots(
                 first_is_reference: false,
                 y_axis: YAxis::Log,
                 notes: Vec::new(),
+                scale_from: Some(t_start + skip_initial),
             });
         }
         if !error_panels.is_empty() {

@@ -3,8 +3,8 @@
 //! ```text
 //! harness pack [--no-build]
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
-//! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack]
-//! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack]
+//! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
+//! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack]
 //! harness calibrate        (not yet)
 //! ```
 
@@ -97,8 +97,11 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
         /// Pack even if target/fmu looks up to date.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "no_pack")]
         repack: bool,
+        /// Never pack: run target/fmu/default.ssp as it is.
+        #[arg(long)]
+        no_pack: bool,
     },
     /// Measure the default study's speed in one run: real-time factor of the co-simulation and
     /// of the whole demo, doStep time per instance, master overhead per step per instance.
@@ -116,8 +119,11 @@ enum Cmd {
         #[arg(long)]
         json: Option<PathBuf>,
         /// Pack even if target/fmu looks up to date.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "no_pack")]
         repack: bool,
+        /// Never pack: run target/fmu/default.ssp as it is.
+        #[arg(long)]
+        no_pack: bool,
     },
     /// Calibrate accelerometer poses and biases (not implemented yet).
     Calibrate,
@@ -206,6 +212,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             jacobi,
             quiet,
             repack,
+            no_pack,
         } => {
             let report = demo(
                 &ws,
@@ -216,6 +223,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     order: order(jacobi),
                     quiet,
                     force_pack: repack,
+                    no_pack,
                     ..DemoOptions::default()
                 },
             )?;
@@ -244,6 +252,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             out,
             json,
             repack,
+            no_pack,
         } => {
             let report = bench_demo(
                 &ws,
@@ -254,6 +263,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                         out_dir: out,
                         quiet: true,
                         force_pack: repack,
+                        no_pack,
                         ..DemoOptions::default()
                     },
                     ..BenchOptions::default()

@@ -23,11 +23,13 @@ pub struct Series {
 pub enum YAxis {
     /// Linear, spanning every finite value of every series in the window (5 % margin).
     Auto,
-    /// Linear, spanning the FIRST series (the reference) in the window, widened by `pad` times
-    /// its range on each side; curves outside are clipped at the panel's edge.
+    /// Linear, spanning the FIRST series (the reference) in the window, widened by `below`
+    /// and `above` times its range; curves outside are clipped at the panel's edge.
     Reference {
-        /// Margin on each side, as a fraction of the reference's range.
-        pad: f64,
+        /// Margin under the reference, as a fraction of its range.
+        below: f64,
+        /// Margin over the reference (room for the legend), as a fraction of its range.
+        above: f64,
     },
     /// Base-10 logarithmic, spanning the positive finite values (non-positive ones are not
     /// drawn).
@@ -51,6 +53,9 @@ pub struct Panel {
     pub y_axis: YAxis,
     /// Legend lines without a curve, after the curves' entries (e.g. what was left out, why).
     pub notes: Vec<String>,
+    /// The y range is computed from the samples at `t ≥` this time only (e.g. after a filter
+    /// start-up transient); curves are still drawn over the whole window.
+    pub scale_from: Option<f64>,
 }
 
 /// Why a figure could not be drawn.
@@ -114,7 +119,14 @@ pub fn plot_panels(
 }
 
 /// The y range of a panel over samples `lo..hi`.
-fn y_range(panel: &Panel, lo: usize, hi: usize) -> (f64, f64) {
+fn y_range(panel: &Panel, time: &[f64], lo: usize, hi: usize) -> (f64, f64) {
+    let lo = match panel.scale_from {
+        Some(t) => {
+            let from = time.partition_point(|&x| x < t).max(lo);
+            if from + 1 < hi { from } else { lo }
+        }
+        None => lo,
+    };
     let scaled = match panel.y_axis {
         YAxis::Reference { .. } => &panel.series[..1.min(panel.series.len())],
         YAxis::Auto | YAxis::Log => &panel.series[..],
@@ -132,24 +144,24 @@ fn y_range(panel: &Panel, lo: usize, hi: usize) -> (f64, f64) {
         if !ymin.is_finite() {
             return (1e-3, 1.0);
         }
-        // Whole decades around the data.
-        let (a, b) = (ymin.log10().floor(), ymax.log10().ceil());
-        let b = if b > a { b } else { a + 1.0 };
+        // Whole decades around the data, one more on top for the legend.
+        let (a, b) = (ymin.log10().floor(), ymax.log10().ceil() + 1.0);
         return (10f64.powf(a), 10f64.powf(b));
     }
     if !ymin.is_finite() {
         return (-1.0, 1.0);
     }
-    let frac = match panel.y_axis {
-        YAxis::Reference { pad } => pad,
-        _ => 0.05,
+    let (below, above) = match panel.y_axis {
+        YAxis::Reference { below, above } => (below, above),
+        _ => (0.05, 0.05),
     };
-    let pad = if ymax > ymin {
-        frac * (ymax - ymin)
+    if ymax > ymin {
+        let r = ymax - ymin;
+        (ymin - below * r, ymax + above * r)
     } else {
-        0.5 * ymin.abs().max(1e-9)
-    };
-    (ymin - pad, ymax + pad)
+        let pad = 0.5 * ymin.abs().max(1e-9);
+        (ymin - pad, ymax + pad)
+    }
 }
 
 fn style_of(panel: &Panel, i: usize) -> ShapeStyle {
@@ -175,7 +187,7 @@ fn draw_panel(
             panel.title
         ));
     }
-    let (ymin, ymax) = y_range(panel, lo, hi);
+    let (ymin, ymax) = y_range(panel, time, lo, hi);
     let x1 = if t1 > t0 { t1 } else { t0 + 1e-9 };
     let mut builder = ChartBuilder::on(area);
     builder

@@ -69,3 +69,72 @@ fn malformed_csv_is_rejected_with_the_line() {
     std::fs::write(&p, "\"t\",\"a\"\n").unwrap();
     assert!(Results::read_csv(&p).is_err(), "first column must be time");
 }
+
+/// Significant decimal digits of a float literal (`-1.25e-7` → `125`).
+fn digits(s: &str) -> String {
+    let mantissa = s.split(['e', 'E']).next().unwrap();
+    let d: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    d.trim_start_matches('0').trim_end_matches('0').to_owned()
+}
+
+#[test]
+fn reals_are_the_shortest_round_trip_and_special_values_read_back() {
+    // Seeded xorshift64 over raw bit patterns: every exponent range, subnormals included.
+    let mut x = 0x9E37_79B9_7F4A_7C15u64;
+    let mut values = vec![
+        0.0,
+        -0.0,
+        1.0,
+        0.1,
+        1e-7,
+        123456.0,
+        5e-324,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+    ];
+    for _ in 0..20_000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = f64::from_bits(x);
+        if v.is_finite() {
+            values.push(v);
+        }
+    }
+    let n = values.len();
+    let mut r = Results::new(vec!["v".into()], vec![ColumnKind::Real]);
+    for (k, v) in values.iter().enumerate() {
+        r.push_row(k as f64, [*v]);
+    }
+    let mut buf = Vec::new();
+    r.write_csv_to(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let lines: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(lines.len(), n);
+    for (line, v) in lines.iter().zip(&values) {
+        let field = line.split(',').nth(1).unwrap();
+        let back: f64 = field.parse().unwrap();
+        assert_eq!(back.to_bits(), v.to_bits(), "{field} for {v:?}");
+        // As short as core::fmt's shortest representation (an independent algorithm).
+        assert_eq!(
+            digits(field).len(),
+            digits(&format!("{v:?}")).len(),
+            "{field} vs {v:?}"
+        );
+    }
+    let mut s = Results::new(vec!["v".into()], vec![ColumnKind::Real]);
+    for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        s.push_row(0.5, [v]);
+    }
+    let mut buf = Vec::new();
+    s.write_csv_to(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let fields: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(fields, ["NaN", "inf", "-inf"]);
+    assert!(fields[0].parse::<f64>().unwrap().is_nan());
+    assert_eq!(fields[2].parse::<f64>().unwrap(), f64::NEG_INFINITY);
+}

@@ -102,3 +102,31 @@ fn study_metrics_reads_the_master_column_names() {
     let json = serde_json::to_string(&m).unwrap();
     assert!(json.contains("\"ekf\"") && json.contains("\"rmse\""));
 }
+
+#[test]
+fn moving_rms_of_a_constant_and_of_a_sine_over_whole_periods() {
+    use harness::metrics::moving_rms;
+    let c = vec![-3.0; 50];
+    assert!(moving_rms(&c, 10).iter().all(|&v| (v - 3.0).abs() < 1e-12));
+    // A sine of amplitude A sampled 100 times per period: RMS over a whole period is A/√2.
+    let a = 2.5;
+    let x: Vec<f64> = (0..1000)
+        .map(|k| a * (2.0 * std::f64::consts::PI * k as f64 / 100.0 + 0.3).sin())
+        .collect();
+    let m = moving_rms(&x, 100);
+    for &v in &m[99..] {
+        assert!((v - a / 2f64.sqrt()).abs() < 1e-9, "{v}");
+    }
+    // The start uses the samples available: element 0 is |x0|.
+    assert!((m[0] - x[0].abs()).abs() < 1e-15);
+    // A step in the error shows after the window has passed over it.
+    let mut s = vec![0.0; 30];
+    s.extend(vec![1.0; 30]);
+    let m = moving_rms(&s, 10);
+    assert_eq!(m[29], 0.0);
+    assert!(
+        (m[34] - 0.5f64.sqrt()).abs() < 1e-12,
+        "5 of 10 samples are 1"
+    );
+    assert!((m[39] - 1.0).abs() < 1e-12);
+}
