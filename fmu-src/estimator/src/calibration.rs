@@ -765,7 +765,7 @@ impl SensorCalibrator {
             }
         }
         self.pushed += 1;
-        if (self.pushed - 1) % self.options.decimation != 0 {
+        if !(self.pushed - 1).is_multiple_of(self.options.decimation) {
             return;
         }
         self.phi_phi += phi * phi.transpose();

@@ -36,7 +36,8 @@ pub mod kalman;
 
 pub use calibration::{
     CalibratedSensor, CalibrationError, CalibrationFile, CalibrationOptions, CalibrationSample,
-    ExcitationGeometry, FeatureFilter, SensorCalibration, SensorCalibrator, SensorParameters,
+    ExcitationGeometry, FeatureFilter, LinkSample, SensorCalibration, SensorCalibrator,
+    SensorParameters,
 };
 pub use config::{
     ChainPreset, ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
