@@ -60,12 +60,23 @@ fn pass_through_chain_steps_and_cpu_time_advances() {
     let mut m = pass_through_chain(4, &["p3.y"]).unwrap();
     let cpu0 = thread_cpu_seconds();
     let mut r = m.new_results();
-    for k in 0..20_000 {
-        m.step(k as f64 * 1e-3, 1e-3).unwrap();
+    // Busy for at least 100 ms of wall time (the kernel updates the run time at ticks and
+    // context switches, so a shorter burst may not show yet).
+    let wall = std::time::Instant::now();
+    let mut k = 0usize;
+    while wall.elapsed() < std::time::Duration::from_millis(100) {
+        for _ in 0..1000 {
+            m.step(k as f64 * 1e-3, 1e-3).unwrap();
+            k += 1;
+        }
     }
-    m.record(20.0, &mut r);
+    m.record(k as f64 * 1e-3, &mut r);
     assert_eq!(r.column("p3.y").unwrap(), vec![4.0]);
     if let (Some(a), Some(b)) = (cpu0, thread_cpu_seconds()) {
         assert!(b > a, "the thread's CPU time grows: {a} -> {b}");
+        assert!(
+            b - a <= wall.elapsed().as_secs_f64() + 0.01,
+            "CPU ≤ wall for one thread"
+        );
     }
 }

@@ -6,8 +6,8 @@
 //! - `trajectory`: `Trajectory::new(MultiSine { seed: 1, limits: table_one, .. })`; its
 //!   outputs after `doStep(t, h)` are the reference sampled at `t + h`, after initialization
 //!   at t0.
-//! - `plant`: `Plant::new(PlantConfig { seed: 1, start_time: t0, .. })` (with the integrator
-//!   the FMU declares, see [`integrator_declared_by_the_plant_fmu`]); at initialization
+//! - `plant`: `Plant::new(PlantConfig { seed: 1, start_time: t0, ..PlantConfig::default() })`
+//!   (the FMU's default integrator is checked to be the crate's); at initialization
 //!   its inputs are the trajectory's initial outputs; at each step `set_inputs` (the
 //!   trajectory's NEW outputs: Gauss–Seidel) then `step(h)`. Unconnected `tau_ext` is 0.
 //! - four `JointStateEstimator`s (ekf, kf, fd_butterworth, fd): `EstimatorConfig` of their kind
@@ -81,12 +81,11 @@ fn inputs(r: &trajectory::Reference) -> PlantInputs {
     }
 }
 
-/// The integrator the plant FMU uses by default: the start value of its `integrator`
-/// parameter (default.ssp does not bind it). When it is not `PlantConfig::default()`'s, the
-/// FMU and the crate disagree on the default plant (plant-fmu's own
-/// `start_values_give_the_default_configuration` test says so too); this test follows the FMU
-/// (it checks the FMI path, not the defaults) and says so loudly.
-fn integrator_declared_by_the_plant_fmu() -> plant::Integrator {
+/// The plant FMU's default integrator (the start value of its `integrator` parameter, which
+/// default.ssp does not bind) must be `PlantConfig::default()`'s, or the study's plant is not
+/// the crate's default plant. Checked here by name so that the failure says so (rather than
+/// a mismatch of q at t = h).
+fn assert_the_plant_fmu_integrates_like_the_crate_default() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../modelDescription/FlexibleJointArm.xml");
     let md = harness::model_description::ModelDescription::parse(
@@ -103,14 +102,11 @@ fn integrator_declared_by_the_plant_fmu() -> plant::Integrator {
         "rk4" => plant::Integrator::Rk4,
         other => panic!("plant FMU integrator {other:?} unknown to this test"),
     };
-    let default = PlantConfig::default().integrator;
-    if declared != default {
-        eprintln!(
-            "NOTE: the plant FMU's default integrator is {declared:?} but PlantConfig::default() \
-             has {default:?}; the in-process study follows the FMU"
-        );
-    }
-    declared
+    assert_eq!(
+        declared,
+        PlantConfig::default().integrator,
+        "the plant FMU's default integrator is not PlantConfig::default()'s"
+    );
 }
 
 /// The study in-process: one row per communication point, t0 included.
@@ -125,7 +121,6 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
     let config = PlantConfig {
         seed: 1,
         start_time: t0,
-        integrator: integrator_declared_by_the_plant_fmu(),
         ..PlantConfig::default()
     };
     let true_poses = config.accelerometer.true_poses;
@@ -190,6 +185,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
 
 #[test]
 fn the_fmi_path_equals_the_pure_crates_stepped_in_process() {
+    assert_the_plant_fmu_integrates_like_the_crate_default();
     let ws = Workspace::locate();
     if needs_pack(&ws) {
         pack(&ws, true).unwrap();
