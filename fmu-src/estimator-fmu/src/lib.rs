@@ -42,6 +42,24 @@ fn read_calibration(path: &Path) -> Result<CalibrationFile, ModelError> {
     })
 }
 
+/// The estimator crate's configuration paths → this FMU's variable names (for messages).
+const NAMES: &[(&str, &str)] = &[
+    ("sensor_poses.d", "acc_pose[{i}].d"),
+    ("sensor_poses.theta", "acc_pose[{i}].theta"),
+    ("sensor_poses.r", "acc_pose[{i}].r"),
+    ("sensor_poses.alpha", "acc_pose[{i}].alpha"),
+    ("sensor_biases", "acc_bias[{i}]"),
+    ("butterworth_velocity_cutoff", "butterworth.velocity_cutoff"),
+    (
+        "butterworth_acceleration_cutoff",
+        "butterworth.acceleration_cutoff",
+    ),
+    ("chain.dh.a", "robot (DH a of joint {i})"),
+    ("chain.dh.alpha", "robot (DH α of joint {i})"),
+    ("chain.dh.d", "robot (DH d of joint {i})"),
+    ("chain.dh.theta_offset", "robot (DH θ offset of joint {i})"),
+];
+
 /// The estimator configuration the parameters describe.
 pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelError> {
     let json = values.get_string(h.config_json);
@@ -240,8 +258,15 @@ impl Model for Estimator {
             )?
             .write_outputs(values, h);
         }
-        let est = JointStateEstimator::new(config)
-            .map_err(|e| ModelError::error(format!("invalid parameter: {e}")))?;
+        let est = JointStateEstimator::new(config).map_err(|e| {
+            let text = e.to_string();
+            let text = if values.get_string(h.config_json).trim().is_empty() {
+                fmi2::naming::rename(&text, NAMES)
+            } else {
+                text
+            };
+            ModelError::error(format!("invalid parameter: {text}"))
+        })?;
         // Initial outputs: the measured positions, at rest, until the first step.
         let mut e = est.estimate().clone();
         e.q = values.get_block(h.q_meas);

@@ -185,6 +185,18 @@ impl<M: Model> Instance<M> {
     }
 
     fn run_initialize(&mut self) -> Result<bool, ModelError> {
+        // Parameters that must be finite, checked here by their modelDescription names.
+        for v in &self.interface.variables {
+            if v.finite_only
+                && v.causality == Causality::Parameter
+                && v.start.base_type() == BaseType::Real
+            {
+                let x = self.snap.values.real[v.slot];
+                if !x.is_finite() {
+                    return Err(err(format!("parameter `{}` = {x} must be finite", v.name)));
+                }
+            }
+        }
         let mut log = ModelLog::new(&self.logger);
         let s = &mut self.snap;
         s.model.initialize(&mut s.values, s.start_time, &mut log)?;
@@ -340,7 +352,7 @@ impl<M: Model> Instance<M> {
         let tunable = self.check_set("fmi2SetReal", BaseType::Real, vrs)?;
         for (vr, x) in vrs.iter().zip(values) {
             let v = &self.interface.variables[*vr as usize];
-            if v.finite_only && !x.is_finite() {
+            if v.finite_only && v.causality == Causality::Input && !x.is_finite() {
                 return Err(err(format!(
                     "fmi2SetReal: `{}` must be finite, got {x}; the value is not changed",
                     v.name

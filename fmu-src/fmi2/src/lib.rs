@@ -25,6 +25,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod naming;
 pub mod saved;
 pub mod state;
 pub mod uri;

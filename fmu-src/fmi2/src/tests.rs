@@ -470,6 +470,18 @@ fn get_during_initialization_computes_initial_unknowns() {
                 .any(|m| m.3.contains("parameter k = -1"))
         );
         x::free_instance::<Lag>(c);
+        // a non-finite Real parameter is refused by the layer at initialization, by name
+        let c = instantiate("init-nan");
+        x::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0);
+        assert_eq!(x::set_real::<Lag>(c, &vr(h.k), 1, &f64::INFINITY), fmi2OK);
+        x::enter_initialization_mode::<Lag>(c);
+        assert_eq!(x::exit_initialization_mode::<Lag>(c), fmi2Error);
+        assert!(
+            messages_for("init-nan")
+                .iter()
+                .any(|m| m.3.contains("parameter `k` = inf must be finite"))
+        );
+        x::free_instance::<Lag>(c);
     }
 }
 

@@ -165,7 +165,8 @@ pub struct Variable {
     /// For outputs: value references of the inputs this output depends on within a step
     /// (`Some(vec![])` = depends on none). `None` = depends on all knowns (the FMI default).
     pub dependencies: Option<Vec<u32>>,
-    /// Reject non-finite values on set (`fmi2Error`, value kept).
+    /// Inputs: a non-finite value is refused by `fmi2SetReal` (`fmi2Error`, value kept).
+    /// Parameters: a non-finite value is refused at initialization, naming the parameter.
     pub finite_only: bool,
     /// Slot in the [`Values`] array of its base type.
     pub slot: usize,
@@ -325,14 +326,22 @@ impl Var {
             Start::Real(None),
         )
     }
-    /// A fixed Real parameter (initial = exact).
+    /// A fixed Real parameter (initial = exact). It must be finite: a NaN or infinite value
+    /// is refused at initialization, naming the parameter (see [`Var::allow_non_finite`]).
     pub fn real_parameter(name: impl Into<String>, start: f64) -> Self {
-        Self::new(
+        let mut v = Self::new(
             name,
             Causality::Parameter,
             Variability::Fixed,
             Start::Real(Some(start)),
-        )
+        );
+        v.0.finite_only = true;
+        v
+    }
+    /// Accept NaN and infinite values (for a parameter where `inf` means "no limit").
+    pub fn allow_non_finite(mut self) -> Self {
+        self.0.finite_only = false;
+        self
     }
     /// A fixed Real calculated parameter (computed at initialization, readable, not settable).
     pub fn real_calculated_parameter(name: impl Into<String>) -> Self {
@@ -354,7 +363,12 @@ impl Var {
     }
     /// A discrete Integer input with its start value.
     pub fn integer_input(name: impl Into<String>, start: i32) -> Self {
-        Self::new(name, Causality::Input, Variability::Discrete, Start::Integer(Some(start)))
+        Self::new(
+            name,
+            Causality::Input,
+            Variability::Discrete,
+            Start::Integer(Some(start)),
+        )
     }
     /// A discrete Integer output.
     pub fn integer_output(name: impl Into<String>) -> Self {
@@ -423,7 +437,7 @@ impl Var {
         self.0.dependencies = Some(inputs);
         self
     }
-    /// Refuse non-finite values on set.
+    /// Refuse non-finite values (inputs: on set; parameters: at initialization).
     pub fn finite(mut self) -> Self {
         self.0.finite_only = true;
         self

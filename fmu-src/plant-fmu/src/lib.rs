@@ -137,6 +137,40 @@ fn plant_error(e: plant::PlantError) -> ModelError {
     ModelError::error(e.to_string())
 }
 
+/// The plant crate's configuration paths → this FMU's variable names (for messages).
+const NAMES: &[(&str, &str)] = &[
+    ("joint.stiffness", "K[{i}]"),
+    ("joint.damping.zeta", "damping_ratio"),
+    ("friction.viscous", "friction.viscous[{i}]"),
+    ("friction.coulomb", "friction.coulomb[{i}]"),
+    ("controller.kp", "controller.kp[{i}]"),
+    ("controller.kd", "controller.kd[{i}]"),
+    ("encoder.cutoff_hz", "encoder.cutoff"),
+    ("accelerometer.nominal_poses", "acc_nominal[{i}]"),
+    ("accelerometer.true_poses", "acc_true[{i}]"),
+    ("accelerometer.zero_g_voltage", "acc.zero_g_voltage"),
+    ("accelerometer.sensitivity_tempco", "acc.sensitivity_tempco"),
+    ("accelerometer.sensitivity", "acc.sensitivity"),
+    ("accelerometer.offset_drift.magnitude", "acc.offset_drift"),
+    ("accelerometer.bias.max_abs", "acc.bias_max"),
+    ("accelerometer.noise_density", "acc.noise_density.{axis}"),
+    ("accelerometer.cutoff_hz", "acc.cutoff"),
+    ("accelerometer.range_g", "acc.range"),
+    ("initial_q", "initial_q[{i}]"),
+    ("robot.rotor_inertia", "robot (rotor inertia of joint {i})"),
+];
+
+/// A configuration error in the parameters' names (unless the configuration came as JSON,
+/// whose paths the user wrote).
+fn config_error(e: plant::PlantError, from_json: bool) -> ModelError {
+    let text = e.to_string();
+    ModelError::error(if from_json {
+        text
+    } else {
+        fmi2::naming::rename(&text, NAMES)
+    })
+}
+
 impl FlexibleJointArm {
     fn write_outputs(plant: &Plant, values: &mut Values, h: &Vars) {
         let o = plant.outputs();
@@ -183,7 +217,8 @@ impl Model for FlexibleJointArm {
         let h = &table().1;
         let mut config = config_from(values, h)?;
         config.start_time = start_time;
-        let mut plant = Plant::new(config).map_err(plant_error)?;
+        let from_json = !values.get_string(h.config_json).trim().is_empty();
+        let mut plant = Plant::new(config).map_err(|e| config_error(e, from_json))?;
         plant
             .set_inputs(&Self::read_inputs(values, h))
             .map_err(plant_error)?;
@@ -249,7 +284,7 @@ mod tests {
         let e = FlexibleJointArm::default()
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
             .unwrap_err();
-        assert!(e.message.contains("stiffness"), "{}", e.message);
+        assert!(e.message.contains("`K[3]`"), "{}", e.message);
     }
 
     #[test]

@@ -13,6 +13,10 @@ use crate::config::{
 };
 use crate::filters::{Butterworth2, FirstOrderLowPass};
 
+/// The most internal steps one [`Plant::step`] takes (1e8: 10⁴ s at 0.1 ms, minutes of
+/// computing); a longer step is refused instead of running for hours.
+pub const MAX_STEPS_PER_CALL: f64 = 1e8;
+
 /// A joint-space vector (joint 1..7).
 pub type Vector7 = SVector<f64, N>;
 
@@ -486,6 +490,13 @@ impl Plant {
             });
         }
         let n = (h / hi).round();
+        if n > MAX_STEPS_PER_CALL {
+            return Err(PlantError::InvalidStep {
+                h,
+                internal_step: hi,
+                reason: "is longer than 1e8 internal steps: split it into shorter steps",
+            });
+        }
         if n < 1.0 || (n * hi - h).abs() > 1e-6 * hi {
             return Err(PlantError::InvalidStep {
                 h,

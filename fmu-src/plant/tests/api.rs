@@ -154,7 +154,8 @@ fn non_finite_inputs_are_rejected_and_nothing_changes() {
 fn steps_must_be_whole_multiples_of_the_internal_step() {
     let mut p = Plant::new(PlantConfig::default()).unwrap();
     let before = p.outputs().clone();
-    for h in [1.5e-4, 0.0, -1e-3, f64::NAN, 5e-5] {
+    // 1e300 (and anything over 1e8 internal steps) is refused at once instead of looping for ages.
+    for h in [1.5e-4, 0.0, -1e-3, f64::NAN, 5e-5, 1e300, 1e5] {
         let e = p.step(h).unwrap_err();
         assert!(matches!(e, PlantError::InvalidStep { .. }), "{h}: {e}");
     }

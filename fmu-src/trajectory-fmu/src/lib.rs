@@ -33,6 +33,23 @@ fn count(name: &str, v: i32) -> Result<usize, ModelError> {
         .map_err(|_| ModelError::error(format!("parameter `{name}` = {v} must be ≥ 0")))
 }
 
+/// The trajectory crate's configuration paths → this FMU's variable names (for messages).
+const NAMES: &[(&str, &str)] = &[
+    ("multi_sine.home", "home[{i}]"),
+    ("multi_sine.f_min_hz", "multisine.f_min"),
+    ("multi_sine.f_max_hz", "multisine.f_max"),
+    ("multi_sine.sines_per_joint", "multisine.sines_per_joint"),
+    ("multi_sine.margin", "multisine.margin"),
+    ("multi_sine.ramp_duration", "multisine.ramp_duration"),
+    ("calibration.home", "home[{i}]"),
+    ("calibration.amplitude", "calibration.amplitude[{i}]"),
+    (
+        "calibration.quarter_move_duration",
+        "calibration.move_duration",
+    ),
+    ("hold.q", "home[{i}]"),
+];
+
 /// The trajectory configuration the parameters describe.
 pub fn config_from(values: &Values, h: &Vars) -> Result<TrajectoryConfig, ModelError> {
     let json = values.get_string(h.config_json);
@@ -118,7 +135,15 @@ impl Model for JointTrajectory {
     ) -> Result<(), ModelError> {
         let h = &table().1;
         let config = config_from(values, h)?;
-        let tr = Trajectory::new(config).map_err(|e| ModelError::error(e.to_string()))?;
+        let from_json = !values.get_string(h.config_json).trim().is_empty();
+        let tr = Trajectory::new(config).map_err(|e| {
+            let text = e.to_string();
+            ModelError::error(if from_json {
+                text
+            } else {
+                fmi2::naming::rename(&text, NAMES)
+            })
+        })?;
         values.set(h.duration, tr.duration().unwrap_or(0.0));
         self.trajectory = Some(tr);
         self.write(values, start_time)
@@ -182,7 +207,7 @@ mod tests {
         let e = m
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
             .unwrap_err();
-        assert!(e.message.contains("f_max"), "{}", e.message);
+        assert!(e.message.contains("multisine.f_max"), "{}", e.message);
     }
 
     #[test]
