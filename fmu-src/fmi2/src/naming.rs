@@ -21,13 +21,12 @@ pub fn rename(message: &str, table: &[(&str, &str)]) -> String {
                 }
                 let mut end = pos + from.len();
                 let mut index = None;
-                if message[end..].starts_with('[') {
-                    if let Some(close) = message[end..].find(']') {
-                        if let Ok(k) = message[end + 1..end + close].parse::<usize>() {
-                            index = Some(k);
-                            end += close + 1;
-                        }
-                    }
+                if message[end..].starts_with('[')
+                    && let Some(close) = message[end..].find(']')
+                    && let Ok(k) = message[end + 1..end + close].parse::<usize>()
+                {
+                    index = Some(k);
+                    end += close + 1;
                 }
                 if end < message.len() && is_ident(bytes[end]) && index.is_none() {
                     continue; // a longer identifier that merely starts with `from`
