@@ -309,8 +309,8 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  wall (s): pack {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} | metrics {:.3} | plots {:.3} | total after pack {:.3}",
-            d.pack, d.load, d.cosim, d.csv, d.metrics, d.plots, d.total
+            "  wall (s): pack {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} ∥ metrics {:.3} ∥ plots {:.3} = {:.3} in parallel | total after pack {:.3}",
+            d.pack, d.load, d.cosim, d.csv, d.metrics, d.plots, d.post, d.total
         );
         let _ = writeln!(
             s,

@@ -15,7 +15,7 @@ use crate::metrics::{MetricsConfig, MetricsError, StudyMetrics, study_metrics};
 use crate::pack::{ESTIMATORS, JOINTS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
 use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
 use crate::results::Results;
-use crate::system::{RunOptions, SystemError, run_ssp};
+use crate::system::{RunOptions, SystemError, load_ssp};
 
 /// Settings of the default study.
 #[derive(Debug, Clone)]
@@ -95,7 +95,8 @@ pub struct DemoReport {
     pub simulated_seconds: f64,
 }
 
-/// Wall time of each stage of [`demo`] (s).
+/// Wall time of each stage of [`demo`] (s). The CSV, the metrics and the figures (q̇ and q̈
+/// apart) are produced on parallel threads, so `total` is less than the sum of the stages.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct DemoTimings {
     /// Packing (0 when target/fmu was fresh).
@@ -110,6 +111,8 @@ pub struct DemoTimings {
     pub metrics: f64,
     /// The PNG figures.
     pub plots: f64,
+    /// CSV, metrics and figures together (they run in parallel).
+    pub post: f64,
     /// Everything after packing.
     pub total: f64,
 }
@@ -140,7 +143,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     timings.pack = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let csv = opts.out_dir.join("results.csv");
-    let outcome = run_ssp(
+    let (_pkg, mut master) = load_ssp(
         &ws.default_ssp(),
         RunOptions {
             start_time: Some(0.0),
@@ -152,20 +155,65 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
             fmu_logging: false,
             parameters: Vec::new(),
         },
-        &csv,
     )?;
-    timings.load = outcome.load_seconds;
-    timings.cosim = outcome.stats.wall_seconds;
-    timings.csv = outcome.csv_seconds;
-    let stage = Instant::now();
+    timings.load = started.elapsed().as_secs_f64();
+    let mut results = master.new_results();
+    let stats = match master.run(&mut results) {
+        Ok(stats) => stats,
+        Err(error) => {
+            // Keep what was recorded before the failure.
+            write_csv(&results, &csv)?;
+            return Err(SystemError::Run {
+                error,
+                csv,
+                rows: results.len(),
+            }
+            .into());
+        }
+    };
+    timings.cosim = stats.wall_seconds;
+    std::fs::create_dir_all(&opts.out_dir).map_err(|source| DemoError::Io {
+        path: opts.out_dir.clone(),
+        source,
+    })?;
+    // The CSV, the metrics and the figures are produced on their own threads (they only read
+    // the results).
+    let post = Instant::now();
+    let (csv_done, metrics, plots) = std::thread::scope(|scope| {
+        let writer = scope.spawn(|| {
+            let t = Instant::now();
+            write_csv(&results, &csv).map(|()| t.elapsed().as_secs_f64())
+        });
+        let metrics = scope.spawn(|| {
+            let t = Instant::now();
+            study_metrics(&results, PLANT_INSTANCE, &ESTIMATORS, JOINTS, &opts.metrics)
+                .map(|m| (m, t.elapsed().as_secs_f64()))
+        });
+        let t = Instant::now();
+        let plots = write_plots(
+            &results,
+            &opts.out_dir,
+            opts.stop_time,
+            opts.metrics.skip_initial,
+        )
+        .map(|f| (f, t.elapsed().as_secs_f64()));
+        let csv_done = writer.join().unwrap_or_else(|_| {
+            Err(DemoError::Io {
+                path: csv.clone(),
+                source: std::io::Error::other("the CSV writer panicked"),
+            })
+        });
+        let metrics = metrics.join().unwrap_or_else(|_| {
+            Err(MetricsError::MissingColumn(
+                "(the metrics thread panicked)".into(),
+            ))
+        });
+        (csv_done, metrics, plots)
+    });
+    timings.post = post.elapsed().as_secs_f64();
+    timings.csv = csv_done?;
+    let (metrics, metrics_seconds) = metrics?;
     let mut files = vec![csv];
-    let metrics = study_metrics(
-        &outcome.results,
-        PLANT_INSTANCE,
-        &ESTIMATORS,
-        JOINTS,
-        &opts.metrics,
-    )?;
     let json_path = opts.out_dir.join("metrics.json");
     let json = serde_json::to_string_pretty(&metrics).unwrap_or_default();
     std::fs::write(&json_path, json).map_err(|source| DemoError::Io {
@@ -173,24 +221,25 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         source,
     })?;
     files.push(json_path);
-    timings.metrics = stage.elapsed().as_secs_f64();
-    let stage = Instant::now();
-    files.extend(write_plots(
-        &outcome.results,
-        &opts.out_dir,
-        opts.stop_time,
-        opts.metrics.skip_initial,
-    )?);
-    timings.plots = stage.elapsed().as_secs_f64();
+    timings.metrics = metrics_seconds;
+    let (figures, plot_seconds) = plots?;
+    files.extend(figures);
+    timings.plots = plot_seconds;
     timings.total = started.elapsed().as_secs_f64();
     Ok(DemoReport {
         table: format_table(&metrics),
         metrics,
         files,
-        wall_seconds: outcome.stats.wall_seconds,
+        wall_seconds: stats.wall_seconds,
         timings,
-        simulated_seconds: outcome.stats.end_time
-            - outcome.results.time().first().copied().unwrap_or(0.0),
+        simulated_seconds: stats.end_time - results.time().first().copied().unwrap_or(0.0),
+    })
+}
+
+fn write_csv(results: &Results, csv: &Path) -> Result<(), DemoError> {
+    results.write_csv(csv).map_err(|source| DemoError::Io {
+        path: csv.to_owned(),
+        source,
     })
 }
 
@@ -270,119 +319,133 @@ pub fn write_plots(
         1.0
     };
     let window = ((ERROR_WINDOW / dt).round() as usize).max(1);
-    let mut files = Vec::new();
     let estimators: Vec<&str> = ESTIMATORS
         .iter()
         .copied()
         .filter(|e| results.column_index(&format!("{e}.qd_hat[1]")).is_some())
         .collect();
-    for (q, est_suffix, sym, unit) in [
-        ("qd", "qd_hat", "dq/dt", "rad/s"),
-        ("qdd", "qdd_hat", "d²q/dt²", "rad/s²"),
-    ] {
-        let mut error_panels = Vec::new();
-        for i in 1..=JOINTS {
-            let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
-                continue;
-            };
-            let scored_truth = truth.get(scored..).unwrap_or(&[]);
-            let (lo, hi) = scored_truth
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            let range = hi - lo;
-            let mut series = vec![Series {
-                label: "truth".into(),
-                values: truth.clone(),
-            }];
-            let mut notes = Vec::new();
-            let mut errors = Vec::new();
-            let mut candidates = Vec::new();
-            for e in &estimators {
-                let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) else {
+    // q̇ and q̈ figures on two threads (PNG encoding dominates).
+    let quantity =
+        |(q, est_suffix, sym, unit): (&str, &str, &str, &str)| -> Result<Vec<PathBuf>, DemoError> {
+            let mut files = Vec::new();
+            let mut error_panels = Vec::new();
+            for i in 1..=JOINTS {
+                let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
                     continue;
                 };
-                let err: Vec<f64> = v.iter().zip(&truth).map(|(a, b)| a - b).collect();
-                let rms = crate::metrics::rmse(
-                    v.get(scored..).unwrap_or(&[]),
-                    truth.get(scored..).unwrap_or(&[]),
-                );
-                errors.push(Series {
-                    label: (*e).into(),
-                    values: crate::metrics::moving_rms(&err, window),
-                });
-                candidates.push((*e, v, rms));
-            }
-            let best = candidates
-                .iter()
-                .map(|c| c.2)
-                .filter(|r| r.is_finite())
-                .fold(f64::INFINITY, f64::min);
-            for (e, v, rms) in candidates {
-                if rms > OMIT_ABOVE_RANGE_FRACTION * range || rms > OMIT_ABOVE_BEST_FACTOR * best {
-                    notes.push(format!(
-                        "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
-                    ));
-                } else {
-                    series.push(Series {
-                        label: e.into(),
-                        values: v,
+                let scored_truth = truth.get(scored..).unwrap_or(&[]);
+                let (lo, hi) = scored_truth
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
                     });
+                let range = hi - lo;
+                let mut series = vec![Series {
+                    label: "truth".into(),
+                    values: truth.clone(),
+                }];
+                let mut notes = Vec::new();
+                let mut errors = Vec::new();
+                let mut candidates = Vec::new();
+                for e in &estimators {
+                    let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) else {
+                        continue;
+                    };
+                    let err: Vec<f64> = v.iter().zip(&truth).map(|(a, b)| a - b).collect();
+                    let rms = crate::metrics::rmse(
+                        v.get(scored..).unwrap_or(&[]),
+                        truth.get(scored..).unwrap_or(&[]),
+                    );
+                    errors.push(Series {
+                        label: (*e).into(),
+                        values: crate::metrics::moving_rms(&err, window),
+                    });
+                    candidates.push((*e, v, rms));
                 }
-            }
-            let y_label = format!("{sym} joint {i} [{unit}]");
-            let panels = [
-                Panel {
-                    title: format!("joint {i}: {sym} estimates vs truth"),
-                    y_label: y_label.clone(),
+                let best = candidates
+                    .iter()
+                    .map(|c| c.2)
+                    .filter(|r| r.is_finite())
+                    .fold(f64::INFINITY, f64::min);
+                for (e, v, rms) in candidates {
+                    if rms > OMIT_ABOVE_RANGE_FRACTION * range
+                        || rms > OMIT_ABOVE_BEST_FACTOR * best
+                    {
+                        notes.push(format!(
+                            "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
+                        ));
+                    } else {
+                        series.push(Series {
+                            label: e.into(),
+                            values: v,
+                        });
+                    }
+                }
+                let y_label = format!("{sym} joint {i} [{unit}]");
+                let panels = [
+                    Panel {
+                        title: format!("joint {i}: {sym} estimates vs truth"),
+                        y_label: y_label.clone(),
+                        window: None,
+                        series: series.clone(),
+                        first_is_reference: true,
+                        y_axis: YAxis::Reference {
+                            below: 0.15,
+                            above: 0.65,
+                        },
+                        notes: notes.clone(),
+                        scale_from: Some(t_start + skip_initial),
+                    },
+                    Panel {
+                        title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
+                        y_label,
+                        window: Some(zoom),
+                        series,
+                        first_is_reference: true,
+                        y_axis: YAxis::Reference {
+                            below: 0.15,
+                            above: 0.65,
+                        },
+                        notes,
+                        scale_from: None,
+                    },
+                ];
+                let path = dir.join(format!("{q}_joint{i}.png"));
+                plot_panels(&path, &time, &panels, 1200, 420)?;
+                files.push(path);
+                error_panels.push(Panel {
+                    title: format!(
+                        "joint {i}: moving RMS of {sym} estimate − truth ({:.0} ms window)",
+                        1e3 * window as f64 * dt
+                    ),
+                    y_label: format!("RMS error [{unit}]"),
                     window: None,
-                    series: series.clone(),
-                    first_is_reference: true,
-                    y_axis: YAxis::Reference {
-                        below: 0.15,
-                        above: 0.65,
-                    },
-                    notes: notes.clone(),
+                    series: errors,
+                    first_is_reference: false,
+                    y_axis: YAxis::Log,
+                    notes: Vec::new(),
                     scale_from: Some(t_start + skip_initial),
-                },
-                Panel {
-                    title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
-                    y_label,
-                    window: Some(zoom),
-                    series,
-                    first_is_reference: true,
-                    y_axis: YAxis::Reference {
-                        below: 0.15,
-                        above: 0.65,
-                    },
-                    notes,
-                    scale_from: None,
-                },
-            ];
-            let path = dir.join(format!("{q}_joint{i}.png"));
-            plot_panels(&path, &time, &panels, 1200, 420)?;
-            files.push(path);
-            error_panels.push(Panel {
-                title: format!(
-                    "joint {i}: moving RMS of {sym} estimate − truth ({:.0} ms window)",
-                    1e3 * window as f64 * dt
-                ),
-                y_label: format!("RMS error [{unit}]"),
-                window: None,
-                series: errors,
-                first_is_reference: false,
-                y_axis: YAxis::Log,
-                notes: Vec::new(),
-                scale_from: Some(t_start + skip_initial),
-            });
-        }
-        if !error_panels.is_empty() {
-            let path = dir.join(format!("error_{q}.png"));
-            plot_panels(&path, &time, &error_panels, 1200, 300)?;
-            files.push(path);
-        }
-    }
+                });
+            }
+            if !error_panels.is_empty() {
+                let path = dir.join(format!("error_{q}.png"));
+                plot_panels(&path, &time, &error_panels, 1200, 300)?;
+                files.push(path);
+            }
+            Ok(files)
+        };
+    let (qd, qdd) = std::thread::scope(|scope| {
+        let qd = scope.spawn(|| quantity(("qd", "qd_hat", "dq/dt", "rad/s")));
+        let qdd = quantity(("qdd", "qdd_hat", "d²q/dt²", "rad/s²"));
+        (qd.join(), qdd)
+    });
+    let mut files = qd.unwrap_or_else(|_| {
+        Err(DemoError::Plot(PlotError {
+            path: dir.display().to_string(),
+            message: "the q̇ figure thread panicked".into(),
+        }))
+    })?;
+    files.extend(qdd?);
     Ok(files)
 }

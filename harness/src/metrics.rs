@@ -68,7 +68,9 @@ pub fn max_error(estimate: &[f64], truth: &[f64]) -> f64 {
         .fold(f64::NAN, f64::max)
 }
 
-/// Normalised cross-correlation of `estimate[k]` with `truth[k − lag]` over the overlap.
+/// Normalised cross-correlation of `estimate[k]` with `truth[k − lag]` over the overlap,
+/// computed directly (two passes). The reference for [`Correlator`].
+#[cfg(test)]
 fn correlation(estimate: &[f64], truth: &[f64], lag: isize) -> f64 {
     let n = estimate.len() as isize;
     let (e, t) = if lag >= 0 {
@@ -91,13 +93,96 @@ fn correlation(estimate: &[f64], truth: &[f64], lag: isize) -> f64 {
     sxy / (sxx * syy).sqrt()
 }
 
+/// The normalised cross-correlation at many lags in one pass per lag: both signals are
+/// centred on their global means once (the correlation does not change), the sums Σx, Σx²
+/// over any overlap come from prefix sums, so each lag costs one multiply-add per sample
+/// (Σ x·y, four independent accumulators).
+struct Correlator {
+    e: Vec<f64>,
+    t: Vec<f64>,
+    /// Prefix sums: `pe[k] = Σ_{j<k} e_j`, `qe[k] = Σ_{j<k} e_j²`, same for t.
+    pe: Vec<f64>,
+    qe: Vec<f64>,
+    pt: Vec<f64>,
+    qt: Vec<f64>,
+}
+
+fn prefix(x: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let (mut p, mut q) = (
+        Vec::with_capacity(x.len() + 1),
+        Vec::with_capacity(x.len() + 1),
+    );
+    let (mut s, mut s2) = (0.0, 0.0);
+    p.push(0.0);
+    q.push(0.0);
+    for &v in x {
+        s += v;
+        s2 += v * v;
+        p.push(s);
+        q.push(s2);
+    }
+    (p, q)
+}
+
+fn centred(x: &[f64]) -> Vec<f64> {
+    let m = x.iter().sum::<f64>() / x.len().max(1) as f64;
+    x.iter().map(|v| v - m).collect()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+impl Correlator {
+    fn new(estimate: &[f64], truth: &[f64]) -> Self {
+        let (e, t) = (centred(estimate), centred(truth));
+        let (pe, qe) = prefix(&e);
+        let (pt, qt) = prefix(&t);
+        Self {
+            e,
+            t,
+            pe,
+            qe,
+            pt,
+            qt,
+        }
+    }
+
+    /// ρ of `estimate[k]` with `truth[k − lag]` over the overlap.
+    fn at(&self, lag: isize) -> f64 {
+        let n = self.e.len();
+        let l = lag.unsigned_abs();
+        if l + 2 > n {
+            return f64::NAN;
+        }
+        let m = n - l;
+        let (a, b) = if lag >= 0 { (l, 0) } else { (0, l) };
+        let (e, t) = (&self.e[a..a + m], &self.t[b..b + m]);
+        let mf = m as f64;
+        let (se, see) = (self.pe[a + m] - self.pe[a], self.qe[a + m] - self.qe[a]);
+        let (st, stt) = (self.pt[b + m] - self.pt[b], self.qt[b + m] - self.qt[b]);
+        let cov = dot(e, t) - se * st / mf;
+        let ve = see - se * se / mf;
+        let vt = stt - st * st / mf;
+        cov / (ve * vt).sqrt()
+    }
+}
+
 /// The lag (in samples, sub-sample refined) maximising the cross-correlation, |lag| ≤ `max`.
 pub fn best_lag_samples(estimate: &[f64], truth: &[f64], max: usize) -> f64 {
     assert_eq!(estimate.len(), truth.len());
     let max = max.min(estimate.len().saturating_sub(2)) as isize;
-    let rho: Vec<f64> = (-max..=max)
-        .map(|l| correlation(estimate, truth, l))
-        .collect();
+    let c = Correlator::new(estimate, truth);
+    let rho: Vec<f64> = (-max..=max).map(|l| c.at(l)).collect();
     let Some((best, _)) = rho
         .iter()
         .enumerate()
@@ -239,4 +324,39 @@ pub fn study_metrics(
         joints,
         estimators: out,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_prefix_sum_correlator_equals_the_direct_correlation_at_every_lag() {
+        // A delayed, noisy, offset copy (deterministic pseudo-noise) so ρ varies with the lag.
+        let n: usize = 3000;
+        let truth: Vec<f64> = (0..n)
+            .map(|k| 5.0 + (k as f64 * 0.013).sin() + 0.3 * (k as f64 * 0.071).cos())
+            .collect();
+        let mut x = 12345u64;
+        let estimate: Vec<f64> = (0..n)
+            .map(|k| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let noise = ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+                truth[k.saturating_sub(7)] + 0.2 * noise - 2.0
+            })
+            .collect();
+        let c = Correlator::new(&estimate, &truth);
+        for lag in -200..=200 {
+            let (fast, direct) = (c.at(lag), correlation(&estimate, &truth, lag));
+            assert!(
+                (fast - direct).abs() < 1e-10,
+                "lag {lag}: {fast} vs {direct}"
+            );
+        }
+        assert!(c.at(n as isize).is_nan());
+        let best = best_lag_samples(&estimate, &truth, 50);
+        assert!((best - 7.0).abs() < 0.5, "{best}");
+    }
 }
