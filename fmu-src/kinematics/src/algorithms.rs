@@ -2,88 +2,459 @@
 //!
 //! All functions take the chain by reference and a [`Workspace`] for their intermediates; none
 //! allocates. Joint vectors `q, qd, qdd, tau` are `&SVector<f64, N>` (joint 1..N).
+//!
+//! # Structure exploited on the hot paths
+//! Every joint is a revolute joint about its own z axis and, in modified DH, the transform from
+//! frame i−1 to frame i factors into elementary steps:
+//! `^{i−1}R_i = Rx(α_{i−1}) Rz(θ_i)`, `^{i−1}p_i = Rx(α_{i−1}) s_i` with `s_i = [a_{i−1}, 0, d_i]ᵀ`.
+//! So no 3×3 rotation matrix is ever multiplied in the recursions: a vector is turned by two
+//! plane rotations (4 products each) and shifted by a lever arm with two non-zero entries, and
+//! a spatial inertia `Xᵀ I X` is carried to the parent by a rotation in the x–y plane (θ_i), a
+//! shift by `s_i` and a rotation in the y–z plane (α_{i−1}), each on the 21 entries of the
+//! symmetric 6×6 matrix ([`SymSpatial`]). The motion subspace is `S = e_z` (index 2), so
+//! `U = I^A S` is a column and `D = Sᵀ U` an entry. `sin α`, `cos α`, `s_i` and the links'
+//! spatial inertias are cached in the workspace (refreshed when the chain changes).
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
-use crate::spatial::{
-    cross_force, cross_motion, force_to_parent, inertia_to_parent, join, motion_to_child,
-    spatial_inertia,
-};
+use crate::spatial::{cross_force, join, spatial_inertia};
 use crate::{Chain, SensorPose, Workspace};
 
 /// How much of the forward recursion to run.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-enum Level {
-    Position,
-    Velocity,
-    Acceleration,
+const POSITION: u8 = 0;
+const VELOCITY: u8 = 1;
+const ACCELERATION: u8 = 2;
+
+/// A rotation about a coordinate axis by an angle with `(sin, cos) = (s, c)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PlaneRotation {
+    /// `sin` of the angle.
+    pub(crate) s: f64,
+    /// `cos` of the angle.
+    pub(crate) c: f64,
 }
 
-const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+impl PlaneRotation {
+    /// The identity.
+    pub(crate) const IDENTITY: Self = Self { s: 0.0, c: 1.0 };
 
-/// `Rx(α) Rz(θ)` from a cached `(sin α, cos α)`; same as [`crate::DhJoint::rotation`].
+    #[inline(always)]
+    fn new(angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        Self { s, c }
+    }
+
+    /// `Rz v`.
+    #[inline(always)]
+    fn rz(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            self.c * v.x - self.s * v.y,
+            self.s * v.x + self.c * v.y,
+            v.z,
+        )
+    }
+
+    /// `Rzᵀ v`.
+    #[inline(always)]
+    fn rz_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            self.c * v.x + self.s * v.y,
+            -self.s * v.x + self.c * v.y,
+            v.z,
+        )
+    }
+
+    /// `Rx v`.
+    #[inline(always)]
+    fn rx(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            v.x,
+            self.c * v.y - self.s * v.z,
+            self.s * v.y + self.c * v.z,
+        )
+    }
+
+    /// `Rxᵀ v`.
+    #[inline(always)]
+    fn rx_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            v.x,
+            self.c * v.y + self.s * v.z,
+            -self.s * v.y + self.c * v.z,
+        )
+    }
+}
+
+/// Per-joint constants of the DH parameters, cached in the workspace.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointConstants {
+    /// `Rx(α_{i−1})`.
+    pub(crate) rx: PlaneRotation,
+    /// `a_{i−1}`: x entry of the lever `s_i` (frame after `Rx(α_{i−1})`).
+    pub(crate) sx: f64,
+    /// `d_i`: z entry of the lever `s_i`.
+    pub(crate) sz: f64,
+    /// `^{i−1}p_i = Rx(α_{i−1}) s_i`.
+    pub(crate) origin: Vector3<f64>,
+}
+
+impl JointConstants {
+    pub(crate) const IDENTITY: Self = Self {
+        rx: PlaneRotation::IDENTITY,
+        sx: 0.0,
+        sz: 0.0,
+        origin: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// `s × v` for the lever `s = [a, 0, d]`.
+    #[inline(always)]
+    fn lever_cross(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(-self.sz * v.y, self.sz * v.x - self.sx * v.z, self.sx * v.y)
+    }
+}
+
+/// Index of `(i, j)` in a packed symmetric 3×3 (upper triangle row by row:
+/// xx, xy, xz, yy, yz, zz).
+const fn sym(i: usize, j: usize) -> usize {
+    let (i, j) = if i <= j { (i, j) } else { (j, i) };
+    i * (5 - i) / 2 + j
+}
+
+/// A symmetric spatial (rigid-body or articulated) inertia `[A, B; Bᵀ, M]` by its 21 distinct
+/// entries: `A`, `M` packed symmetric (see [`sym`]), `B` row by row.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub(crate) struct SymSpatial {
+    a: [f64; 6],
+    b: [[f64; 3]; 3],
+    m: [f64; 6],
+}
+
+/// `R X Rᵀ` for a symmetric 3×3 `X` (packed) and the rotation `R` in the plane of axes
+/// `(P, Q)` (`R e_P = c e_P + s e_Q`, `R e_Q = −s e_P + c e_Q`); axis `O` is fixed.
+#[inline(always)]
+fn rotate_sym<const P: usize, const Q: usize, const O: usize>(
+    x: &mut [f64; 6],
+    r: &PlaneRotation,
+    (cc, ss, cs): (f64, f64, f64),
+) {
+    let (pp, pq, qq) = (x[sym(P, P)], x[sym(P, Q)], x[sym(Q, Q)]);
+    let (po, qo) = (x[sym(P, O)], x[sym(Q, O)]);
+    let cs_pq = 2.0 * cs * pq;
+    x[sym(P, P)] = cc * pp - cs_pq + ss * qq;
+    x[sym(Q, Q)] = ss * pp + cs_pq + cc * qq;
+    x[sym(P, Q)] = cs * (pp - qq) + (cc - ss) * pq;
+    x[sym(P, O)] = r.c * po - r.s * qo;
+    x[sym(Q, O)] = r.s * po + r.c * qo;
+}
+
+/// `R X Rᵀ` for a general 3×3 `X` (row by row), `R` as in [`rotate_sym`].
+#[inline(always)]
+fn rotate_gen<const P: usize, const Q: usize, const O: usize>(
+    x: &mut [[f64; 3]; 3],
+    r: &PlaneRotation,
+    (cc, ss, cs): (f64, f64, f64),
+) {
+    let (pp, pq, qp, qq) = (x[P][P], x[P][Q], x[Q][P], x[Q][Q]);
+    let (po, qo, op, oq) = (x[P][O], x[Q][O], x[O][P], x[O][Q]);
+    let cs_sum = cs * (pq + qp);
+    let cs_diff = cs * (pp - qq);
+    x[P][P] = cc * pp - cs_sum + ss * qq;
+    x[Q][Q] = ss * pp + cs_sum + cc * qq;
+    x[P][Q] = cs_diff + cc * pq - ss * qp;
+    x[Q][P] = cs_diff - ss * pq + cc * qp;
+    x[P][O] = r.c * po - r.s * qo;
+    x[Q][O] = r.s * po + r.c * qo;
+    x[O][P] = r.c * op - r.s * oq;
+    x[O][Q] = r.s * op + r.c * oq;
+}
+
+impl SymSpatial {
+    /// The rigid-body inertia `[I_c + m c× c×ᵀ, m c×; m c×ᵀ, m 1]` from its 6×6 matrix.
+    fn from_matrix(i: &SMatrix<f64, 6, 6>) -> Self {
+        Self {
+            a: [
+                i[(0, 0)],
+                i[(0, 1)],
+                i[(0, 2)],
+                i[(1, 1)],
+                i[(1, 2)],
+                i[(2, 2)],
+            ],
+            b: std::array::from_fn(|r| std::array::from_fn(|c| i[(r, 3 + c)])),
+            m: [
+                i[(3, 3)],
+                i[(3, 4)],
+                i[(3, 5)],
+                i[(4, 4)],
+                i[(4, 5)],
+                i[(5, 5)],
+            ],
+        }
+    }
+
+    /// `X e_z`, the column of the joint axis: `U = I S` for `S = e_z`.
+    #[inline(always)]
+    fn column_z(&self) -> [f64; 6] {
+        [
+            self.a[2],
+            self.a[4],
+            self.a[5],
+            self.b[2][0],
+            self.b[2][1],
+            self.b[2][2],
+        ]
+    }
+
+    /// `self −= u wᵀ` on the 21 distinct entries (`u wᵀ` symmetric by construction).
+    #[inline(always)]
+    fn sub_outer(&mut self, u: &[f64; 6], w: &[f64; 6]) {
+        for i in 0..3 {
+            for j in i..3 {
+                self.a[sym(i, j)] -= u[i] * w[j];
+                self.m[sym(i, j)] -= u[3 + i] * w[3 + j];
+            }
+            for j in 0..3 {
+                self.b[i][j] -= u[i] * w[3 + j];
+            }
+        }
+    }
+
+    /// `X c` for a motion vector with zero z entries, `c = [c0, c1, 0, c3, c4, 0]`.
+    #[inline(always)]
+    fn mul_planar(&self, c: &[f64; 4]) -> [f64; 6] {
+        let (a, b, m) = (&self.a, &self.b, &self.m);
+        [
+            a[0] * c[0] + a[1] * c[1] + b[0][0] * c[2] + b[0][1] * c[3],
+            a[1] * c[0] + a[3] * c[1] + b[1][0] * c[2] + b[1][1] * c[3],
+            a[2] * c[0] + a[4] * c[1] + b[2][0] * c[2] + b[2][1] * c[3],
+            b[0][0] * c[0] + b[1][0] * c[1] + m[0] * c[2] + m[1] * c[3],
+            b[0][1] * c[0] + b[1][1] * c[1] + m[1] * c[2] + m[3] * c[3],
+            b[0][2] * c[0] + b[1][2] * c[1] + m[2] * c[2] + m[4] * c[3],
+        ]
+    }
+
+    /// `R X Rᵀ` blockwise for the plane rotation `r` in axes `(P, Q)`.
+    #[inline(always)]
+    fn rotate<const P: usize, const Q: usize, const O: usize>(&mut self, r: &PlaneRotation) {
+        let k = (r.c * r.c, r.s * r.s, r.c * r.s);
+        rotate_sym::<P, Q, O>(&mut self.a, r, k);
+        rotate_gen::<P, Q, O>(&mut self.b, r, k);
+        rotate_sym::<P, Q, O>(&mut self.m, r, k);
+    }
+
+    /// Moves the reference point from the child origin to the parent origin, the child origin
+    /// being at `s = [sx, 0, sz]` (same axes): `B ← B + s× M`, `A ← A + s× Bᵀ − B_new s×`.
+    #[inline(always)]
+    fn translate(&mut self, j: &JointConstants) {
+        let (sx, sz) = (j.sx, j.sz);
+        let b1 = self.b;
+        let m = &self.m;
+        // B₂ = B₁ + s× M.
+        let mut b2 = b1;
+        for c in 0..3 {
+            b2[0][c] -= sz * m[sym(1, c)];
+            b2[1][c] += sz * m[sym(0, c)] - sx * m[sym(2, c)];
+            b2[2][c] += sx * m[sym(1, c)];
+        }
+        // A₂ = A₁ + s× B₁ᵀ − B₂ s×, upper triangle.
+        // (s× B₁ᵀ)(i, j): i = 0: −sz B₁(j,1); i = 1: sz B₁(j,0) − sx B₁(j,2); i = 2: sx B₁(j,1).
+        // (B₂ s×)(i, j): j = 0: sz B₂(i,1); j = 1: −sz B₂(i,0) + sx B₂(i,2); j = 2: −sx B₂(i,1).
+        let sb = |i: usize, j: usize| match i {
+            0 => -sz * b1[j][1],
+            1 => sz * b1[j][0] - sx * b1[j][2],
+            _ => sx * b1[j][1],
+        };
+        let bs = |i: usize, j: usize| match j {
+            0 => sz * b2[i][1],
+            1 => sx * b2[i][2] - sz * b2[i][0],
+            _ => -sx * b2[i][1],
+        };
+        for i in 0..3 {
+            for j in i..3 {
+                self.a[sym(i, j)] += sb(i, j) - bs(i, j);
+            }
+        }
+        self.b = b2;
+    }
+
+    /// `^iX_λᵀ X ^iX_λ`: the inertia from child frame i into its parent frame.
+    #[inline(always)]
+    fn move_to_parent(&mut self, j: &JointConstants, rz: &PlaneRotation) {
+        self.rotate::<0, 1, 2>(rz);
+        self.translate(j);
+        self.rotate::<1, 2, 0>(&j.rx);
+    }
+
+    #[inline(always)]
+    fn add_assign(&mut self, o: &Self) {
+        for k in 0..6 {
+            self.a[k] += o.a[k];
+            self.m[k] += o.m[k];
+        }
+        for r in 0..3 {
+            for c in 0..3 {
+                self.b[r][c] += o.b[r][c];
+            }
+        }
+    }
+}
+
+/// Rigid-body data of one link cached in the workspace.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct BodyConstants {
+    /// Spatial inertia at the link frame origin.
+    pub(crate) inertia: SymSpatial,
+    /// `A = I_c + m c× c×ᵀ` as a matrix.
+    pub(crate) a: Matrix3<f64>,
+    /// First moment `h = m c`.
+    pub(crate) h: Vector3<f64>,
+    /// Mass `m`.
+    pub(crate) mass: f64,
+}
+
+impl BodyConstants {
+    pub(crate) const ZERO: Self = Self {
+        inertia: SymSpatial {
+            a: [0.0; 6],
+            b: [[0.0; 3]; 3],
+            m: [0.0; 6],
+        },
+        a: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        h: Vector3::new(0.0, 0.0, 0.0),
+        mass: 0.0,
+    };
+}
+
+/// Refreshes the workspace's per-joint constants if the chain's DH parameters changed.
 #[inline]
-fn rotation_cached((sa, ca): (f64, f64), theta: f64) -> Rotation3<f64> {
-    let (st, ct) = theta.sin_cos();
-    #[rustfmt::skip]
-    let m = Matrix3::new(
-        ct,      -st,      0.0,
-        st * ca,  ct * ca, -sa,
-        st * sa,  ct * sa,  ca,
-    );
-    Rotation3::from_matrix_unchecked(m)
+fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+    if ws.dh_cache != chain.joints {
+        for (i, joint) in chain.joints.iter().enumerate() {
+            ws.dh_cache[i] = *joint;
+            ws.joint[i] = JointConstants {
+                rx: PlaneRotation::new(joint.alpha),
+                sx: joint.a,
+                sz: joint.d,
+                origin: joint.origin(),
+            };
+        }
+    }
 }
 
-/// The forward recursion shared by every algorithm. Fills `ws.links` and `ws.parent_rotation`
-/// up to `level`; fields above `level` are set to zero.
-fn forward_pass<const N: usize>(
+/// Refreshes the workspace's rigid-body inertias if the chain's links changed.
+#[inline]
+fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+    if ws.link_cache != chain.links {
+        for (i, link) in chain.links.iter().enumerate() {
+            ws.link_cache[i] = *link;
+            let inertia = spatial_inertia(link);
+            ws.body[i] = BodyConstants {
+                inertia: SymSpatial::from_matrix(&inertia),
+                a: inertia.fixed_view::<3, 3>(0, 0).into_owned(),
+                h: link.mass * link.com,
+                mass: link.mass,
+            };
+        }
+    }
+}
+
+/// One link of the forward recursion: updates the base pose and the motion of link i from
+/// link i−1 (eqs. 3b, 3c and the origin's velocity and acceleration), writes `ws.links[i]`
+/// and `ws.rz[i]`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn forward_link<const N: usize, const LEVEL: u8>(
+    ws: &mut Workspace<N>,
+    i: usize,
+    theta: f64,
+    qd: f64,
+    qdd: f64,
+    rot_base: &mut Matrix3<f64>,
+    pos_base: &mut Vector3<f64>,
+    m: &mut (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>),
+) {
+    let j = ws.joint[i];
+    let rz = PlaneRotation::new(theta);
+    ws.rz[i] = rz;
+    // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
+    let (rx, r) = (j.rx, &mut *rot_base);
+    let (c0, c1, c2) = (
+        r.column(0).into_owned(),
+        r.column(1).into_owned(),
+        r.column(2).into_owned(),
+    );
+    let c1x = c1 * rx.c + c2 * rx.s;
+    let c2x = c2 * rx.c - c1 * rx.s;
+    *pos_base += c0 * j.sx + c2x * j.sz;
+    let c0z = c0 * rz.c + c1x * rz.s;
+    let c1z = c1x * rz.c - c0 * rz.s;
+    r.set_column(0, &c0z);
+    r.set_column(1, &c1z);
+    r.set_column(2, &c2x);
+    let (omega, omega_dot, vel, acc) = m;
+    if LEVEL >= VELOCITY {
+        // In the axes after Rx(α) (origin i−1): ω̃ = Rxᵀ ω_{i−1}; the origin i sits at s.
+        let w = rx.rx_t(omega);
+        // v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i) = Rzᵀ(Rxᵀ v_{i−1} + ω̃ × s).
+        let v_s = rx.rx_t(vel) - j.lever_cross(&w);
+        let omega_in_i = rz.rz_t(&w); // ^iR_{i−1} ω_{i−1}
+        if LEVEL >= ACCELERATION {
+            // a_i = ^iR_{i−1}(a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
+            let wd = rx.rx_t(omega_dot);
+            let w_x_s = -j.lever_cross(&w);
+            *acc = rz.rz_t(&(rx.rx_t(acc) - j.lever_cross(&wd) + w.cross(&w_x_s)));
+            // ω̇_i = ^iR_{i−1} ω̇_{i−1} + (^iR_{i−1} ω_{i−1}) × q̇_i z + q̈_i z   (eq. 3c)
+            let wd_i = rz.rz_t(&wd);
+            *omega_dot = Vector3::new(
+                wd_i.x + omega_in_i.y * qd,
+                wd_i.y - omega_in_i.x * qd,
+                wd_i.z + qdd,
+            );
+        }
+        // ω_i = ^iR_{i−1} ω_{i−1} + q̇_i z   (eq. 3b)
+        *omega = Vector3::new(omega_in_i.x, omega_in_i.y, omega_in_i.z + qd);
+        *vel = rz.rz_t(&v_s);
+    }
+    let link = &mut ws.links[i];
+    link.rotation_to_base = Rotation3::from_matrix_unchecked(*rot_base);
+    link.position = *pos_base;
+    link.omega = *omega;
+    link.velocity = *vel;
+    link.omega_dot = *omega_dot;
+    link.accel = *acc;
+}
+
+/// The forward recursion shared by every algorithm. Fills `ws.links` and `ws.rz` up to
+/// `LEVEL`; fields above `LEVEL` are set to zero.
+#[inline(always)]
+fn forward_pass<const N: usize, const LEVEL: u8>(
     chain: &Chain<N>,
     ws: &mut Workspace<N>,
-    level: Level,
     q: &SVector<f64, N>,
     qd: &SVector<f64, N>,
     qdd: &SVector<f64, N>,
 ) {
-    let mut rot_base = Rotation3::identity();
+    refresh_joints(chain, ws);
+    let mut rot_base = Matrix3::identity();
     let mut pos_base = Vector3::zeros();
-    let mut omega = Vector3::zeros();
-    let mut omega_dot = Vector3::zeros();
-    let mut vel = Vector3::zeros();
-    let mut acc = Vector3::zeros();
+    let mut m = (
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
     for i in 0..N {
-        let joint = &chain.joints[i];
-        if ws.dh_cache[i] != *joint {
-            ws.dh_cache[i] = *joint;
-            ws.sin_cos_alpha[i] = joint.alpha.sin_cos();
-            ws.origin[i] = joint.origin();
-        }
-        let r = rotation_cached(ws.sin_cos_alpha[i], q[i] + joint.theta_offset); // ^{i−1}R_i
-        let p = ws.origin[i]; // ^{i−1}p_i
-        let e = r.matrix().transpose(); // ^iR_{i−1}
-        ws.parent_rotation[i] = r;
-        pos_base += rot_base * p;
-        rot_base *= r;
-        if level >= Level::Velocity {
-            let omega_in_i = e * omega; // ^iR_{i−1} ω_{i−1}
-            // Origin i is fixed on link i−1: v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i).
-            let vel_i = e * (vel + omega.cross(&p));
-            if level >= Level::Acceleration {
-                // a_i = ^iR_{i−1}(a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
-                acc = e * (acc + omega_dot.cross(&p) + omega.cross(&omega.cross(&p)));
-                // ω̇_i = ^iR_{i−1} ω̇_{i−1} + (^iR_{i−1} ω_{i−1}) × q̇_i z + q̈_i z   (eq. 3c)
-                omega_dot = e * omega_dot + omega_in_i.cross(&(qd[i] * Z)) + qdd[i] * Z;
-            }
-            // ω_i = ^iR_{i−1} ω_{i−1} + q̇_i z   (eq. 3b)
-            omega = omega_in_i + qd[i] * Z;
-            vel = vel_i;
-        }
-        let link = &mut ws.links[i];
-        link.rotation_to_base = rot_base;
-        link.position = pos_base;
-        link.omega = omega;
-        link.velocity = vel;
-        link.omega_dot = omega_dot;
-        link.accel = acc;
+        let theta = q[i] + chain.joints[i].theta_offset;
+        forward_link::<N, LEVEL>(
+            ws,
+            i,
+            theta,
+            qd[i],
+            qdd[i],
+            &mut rot_base,
+            &mut pos_base,
+            &mut m,
+        );
     }
 }
 
@@ -99,7 +470,7 @@ pub fn forward_kinematics<const N: usize>(
     qd: &SVector<f64, N>,
     qdd: &SVector<f64, N>,
 ) {
-    forward_pass(chain, ws, Level::Acceleration, q, qd, qdd);
+    forward_pass::<N, ACCELERATION>(chain, ws, q, qd, qdd);
 }
 
 /// Specific force `a − g` at a sensor fixed on link `i` (0-based: `i = 0` is link 1), written
@@ -153,7 +524,7 @@ pub fn rnea<const N: usize>(
     qd: &SVector<f64, N>,
     qdd: &SVector<f64, N>,
 ) -> SVector<f64, N> {
-    forward_pass(chain, ws, Level::Acceleration, q, qd, qdd);
+    forward_pass::<N, ACCELERATION>(chain, ws, q, qd, qdd);
     // Newton–Euler per link (frame i), gravity entering as a base acceleration −g; forces
     // f_i, moments n_i exerted on link i by link i−1, accumulated from the tip.
     let mut tau = SVector::<f64, N>::zeros();
@@ -171,10 +542,11 @@ pub fn rnea<const N: usize>(
         let force = body.mass * a_c;
         let moment = body.inertia_com * wd + w.cross(&(body.inertia_com * w));
         let (f_from_child, n_from_child) = if i + 1 < N {
-            let r = &ws.parent_rotation[i + 1]; // ^iR_{i+1}
-            let p = ws.origin[i + 1]; // ^ip_{i+1}
-            let f = r * f_child;
-            (f, r * n_child + p.cross(&f))
+            // ^iR_{i+1} = Rx(α_i) Rz(θ_{i+1}); ^ip_{i+1} = Rx(α_i) s_{i+1}.
+            let jc = &ws.joint[i + 1];
+            let rz = &ws.rz[i + 1];
+            let f = jc.rx.rx(&rz.rz(&f_child));
+            (f, jc.rx.rx(&rz.rz(&n_child)) + jc.origin.cross(&f))
         } else {
             (Vector3::zeros(), Vector3::zeros())
         };
@@ -194,6 +566,9 @@ pub fn rnea<const N: usize>(
 ///
 /// The chain should pass [`Chain::validate`]: with a massless link the result is not finite
 /// (no panic).
+///
+/// Featherstone, *RBDA* (2008) table 7.1, specialised to revolute joints about z in modified
+/// DH (see the module doc): `S = e_z`, the inertia congruences done by plane rotations.
 pub fn aba<const N: usize>(
     chain: &Chain<N>,
     ws: &mut Workspace<N>,
@@ -202,58 +577,103 @@ pub fn aba<const N: usize>(
     tau: &SVector<f64, N>,
     with_rotor: bool,
 ) -> SVector<f64, N> {
-    forward_pass(chain, ws, Level::Velocity, q, qd, qd);
-    // Pass 1: spatial velocities, velocity-product accelerations c_i = v_i ×m S q̇_i,
-    // rigid-body inertias and bias forces p_i = v_i ×f I_i v_i.
+    refresh_joints(chain, ws);
+    refresh_bodies(chain, ws);
+    // Pass 1 (with the forward recursion): spatial velocities v_i = [ω_i; v_i],
+    // velocity-product accelerations c_i = v_i ×m S q̇_i, rigid-body inertias and bias forces
+    // p_i = v_i ×f I_i v_i.
+    let mut rot_base = Matrix3::identity();
+    let mut pos_base = Vector3::zeros();
+    let mut m = (
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
     for i in 0..N {
-        let link = &ws.links[i];
-        let v = join(&link.omega, &link.velocity);
-        let s_qd = Vector6::new(0.0, 0.0, qd[i], 0.0, 0.0, 0.0);
-        let inertia = spatial_inertia(&chain.links[i]);
-        ws.v[i] = v;
-        ws.c[i] = cross_motion(&v, &s_qd);
-        ws.bias_a[i] = cross_force(&v, &(inertia * v));
-        ws.inertia_a[i] = inertia;
+        let theta = q[i] + chain.joints[i].theta_offset;
+        forward_link::<N, VELOCITY>(
+            ws,
+            i,
+            theta,
+            qd[i],
+            0.0,
+            &mut rot_base,
+            &mut pos_base,
+            &mut m,
+        );
+        let (w, v) = (&m.0, &m.2);
+        let body = &ws.body[i];
+        // c_i = q̇ [ω × z; v × z] = q̇ [ω_y, −ω_x, 0, v_y, −v_x, 0].
+        ws.c[i] = [qd[i] * w.y, -qd[i] * w.x, qd[i] * v.y, -qd[i] * v.x];
+        // I v = [A ω + h × v; m v + ω × h].
+        let n = body.a * w + body.h.cross(v);
+        let f = v * body.mass + w.cross(&body.h);
+        ws.bias_a[i] = cross_force(&join(w, v), &join(&n, &f));
+        ws.inertia_a[i] = body.inertia;
     }
-    // Pass 2: articulated inertias from the tip, S = [0, 0, 1, 0, 0, 0]ᵀ.
+    // Pass 2: articulated inertias from the tip, S = e_z.
     for i in (0..N).rev() {
-        let u_vec: Vector6<f64> = ws.inertia_a[i].column(2).into_owned();
+        let ia = &mut ws.inertia_a[i];
+        let u_vec = ia.column_z();
         let armature = if with_rotor {
             chain.rotor_inertia[i]
         } else {
             0.0
         };
-        let d = u_vec[2] + armature;
+        let d_inv = 1.0 / (u_vec[2] + armature);
         let u = tau[i] - ws.bias_a[i][2];
         ws.u_vec[i] = u_vec;
-        ws.d[i] = d;
+        ws.d_inv[i] = d_inv;
         ws.u[i] = u;
         if i > 0 {
-            let ia = ws.inertia_a[i] - u_vec * (u_vec.transpose() / d);
-            let pa = ws.bias_a[i] + ia * ws.c[i] + u_vec * (u / d);
-            let e: Matrix3<f64> = ws.parent_rotation[i].matrix().transpose();
-            let r = ws.origin[i];
-            ws.inertia_a[i - 1] += inertia_to_parent(&e, &r, &ia);
-            ws.bias_a[i - 1] += force_to_parent(&e, &r, &pa);
+            // I^a = I^A − U Uᵀ / D, p^a = p^A + I^a c + U u / D.
+            let w: [f64; 6] = std::array::from_fn(|k| u_vec[k] * d_inv);
+            ia.sub_outer(&u_vec, &w);
+            let ic = ia.mul_planar(&ws.c[i]);
+            let ud = u * d_inv;
+            let pa: [f64; 6] = std::array::from_fn(|k| ws.bias_a[i][k] + ic[k] + u_vec[k] * ud);
+            // Into the parent frame: Rz(θ_i), shift by s_i, Rx(α_{i−1}).
+            let (jc, rz) = (ws.joint[i], ws.rz[i]);
+            let mut parent = *ia;
+            parent.move_to_parent(&jc, &rz);
+            ws.inertia_a[i - 1].add_assign(&parent);
+            let n = rz.rz(&Vector3::new(pa[0], pa[1], pa[2]));
+            let f = rz.rz(&Vector3::new(pa[3], pa[4], pa[5]));
+            let n = jc.rx.rx(&(n + jc.lever_cross(&f)));
+            let f = jc.rx.rx(&f);
+            let p = &mut ws.bias_a[i - 1];
+            for k in 0..3 {
+                p[k] += n[k];
+                p[3 + k] += f[k];
+            }
         }
     }
     // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g].
     let mut qdd = SVector::<f64, N>::zeros();
-    let mut a_parent = join(&Vector3::zeros(), &(-chain.gravity));
+    let mut a_w = Vector3::zeros();
+    let mut a_v = -chain.gravity;
     for i in 0..N {
-        let e: Matrix3<f64> = ws.parent_rotation[i].matrix().transpose();
-        let r = ws.origin[i];
-        let a_prime = motion_to_child(&e, &r, &a_parent) + ws.c[i];
-        qdd[i] = (ws.u[i] - ws.u_vec[i].dot(&a_prime)) / ws.d[i];
-        let mut a = a_prime;
-        a[2] += qdd[i];
-        a_parent = a;
+        // a'_i = ^iX_{i−1} a_{i−1} + c_i: Rx(α)ᵀ, shift by −s, Rz(θ)ᵀ.
+        let (jc, rz) = (&ws.joint[i], &ws.rz[i]);
+        let w1 = jc.rx.rx_t(&a_w);
+        let v1 = jc.rx.rx_t(&a_v) - jc.lever_cross(&w1);
+        let c = &ws.c[i];
+        let w2 = rz.rz_t(&w1);
+        let v2 = rz.rz_t(&v1);
+        let mut aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z);
+        let av = Vector3::new(v2.x + c[2], v2.y + c[3], v2.z);
+        let uv = &ws.u_vec[i];
+        let ua =
+            uv[0] * aw.x + uv[1] * aw.y + uv[2] * aw.z + uv[3] * av.x + uv[4] * av.y + uv[5] * av.z;
+        qdd[i] = (ws.u[i] - ua) * ws.d_inv[i];
+        aw.z += qdd[i];
+        a_w = aw;
+        a_v = av;
         // Classical acceleration of origin i without gravity: spatial a + ω × v, plus g.
         let link = &mut ws.links[i];
-        let omega_dot = Vector3::new(a[0], a[1], a[2]);
-        let a_lin = Vector3::new(a[3], a[4], a[5]);
-        link.omega_dot = omega_dot;
-        link.accel = a_lin
+        link.omega_dot = aw;
+        link.accel = av
             + link.omega.cross(&link.velocity)
             + link
                 .rotation_to_base
@@ -269,7 +689,7 @@ pub fn mass_matrix<const N: usize>(
     ws: &mut Workspace<N>,
     q: &SVector<f64, N>,
 ) -> SMatrix<f64, N, N> {
-    forward_pass(chain, ws, Level::Position, q, q, q);
+    forward_pass::<N, POSITION>(chain, ws, q, q, q);
     // Everything in the base frame, spatial vectors at the base origin. A set of rigid bodies
     // is a rigid body, so the composite inertia of links i..N is the suffix sum of
     // (m, h = m c, I_O about the base origin). Joint i's motion subspace is S_i = [z_i; p_i × z_i]
@@ -288,13 +708,13 @@ pub fn mass_matrix<const N: usize>(
         let z: Vector3<f64> = r.column(2).into_owned();
         let v = link.position.cross(&z);
         // F_i = I^c_i S_i = [I_O z + h × v; z × h + m v].
-        ws.v[i] = join(&z, &v);
-        ws.c[i] = join(&(inertia_o * z + h.cross(&v)), &(z.cross(&h) + mass * v));
+        ws.crba_s[i] = join(&z, &v);
+        ws.crba_f[i] = join(&(inertia_o * z + h.cross(&v)), &(z.cross(&h) + mass * v));
     }
     let mut m = SMatrix::<f64, N, N>::zeros();
     for i in 0..N {
         for j in 0..=i {
-            let h_ij = ws.v[j].dot(&ws.c[i]);
+            let h_ij = ws.crba_s[j].dot(&ws.crba_f[i]);
             m[(i, j)] = h_ij;
             m[(j, i)] = h_ij;
         }
@@ -330,7 +750,7 @@ pub fn kinetic_energy<const N: usize>(
     q: &SVector<f64, N>,
     qd: &SVector<f64, N>,
 ) -> f64 {
-    forward_pass(chain, ws, Level::Velocity, q, qd, qd);
+    forward_pass::<N, VELOCITY>(chain, ws, q, qd, qd);
     let mut t = 0.0;
     for (link, body) in ws.links.iter().zip(chain.links.iter()) {
         let v_c = link.velocity + link.omega.cross(&body.com);
@@ -347,7 +767,7 @@ pub fn potential_energy<const N: usize>(
     ws: &mut Workspace<N>,
     q: &SVector<f64, N>,
 ) -> f64 {
-    forward_pass(chain, ws, Level::Position, q, q, q);
+    forward_pass::<N, POSITION>(chain, ws, q, q, q);
     ws.links
         .iter()
         .zip(chain.links.iter())
@@ -356,4 +776,217 @@ pub fn potential_energy<const N: usize>(
             -body.mass * chain.gravity.dot(&c_base)
         })
         .sum()
+}
+
+/// The textbook ABA on general 6×6 spatial algebra (Plücker transforms built from
+/// `^{i−1}R_i` and `^{i−1}p_i`), the way it stood before the structured version: the unit
+/// tests check [`aba`] against it. Own workspace-free storage; not used on any hot path.
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) fn aba_reference<const N: usize>(
+    chain: &Chain<N>,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+    with_rotor: bool,
+) -> SVector<f64, N> {
+    use crate::spatial::{cross_motion, force_to_parent, inertia_to_parent, motion_to_child};
+    let z = Vector3::new(0.0, 0.0, 1.0);
+    let mut e_all = [Matrix3::identity(); N];
+    let mut r_all = [Vector3::zeros(); N];
+    let mut v_all = [Vector6::zeros(); N];
+    let mut c_all = [Vector6::zeros(); N];
+    let mut ia_all = [SMatrix::<f64, 6, 6>::zeros(); N];
+    let mut pa_all = [Vector6::zeros(); N];
+    let (mut omega, mut vel) = (Vector3::zeros(), Vector3::zeros());
+    for i in 0..N {
+        let joint = &chain.joints[i];
+        let r = *joint.rotation(q[i]).matrix(); // ^{i−1}R_i
+        let p = joint.origin();
+        let e = r.transpose();
+        vel = e * (vel + omega.cross(&p));
+        omega = e * omega + qd[i] * z;
+        let v = join(&omega, &vel);
+        let inertia = spatial_inertia(&chain.links[i]);
+        e_all[i] = e;
+        r_all[i] = p;
+        v_all[i] = v;
+        c_all[i] = cross_motion(&v, &Vector6::new(0.0, 0.0, qd[i], 0.0, 0.0, 0.0));
+        pa_all[i] = cross_force(&v, &(inertia * v));
+        ia_all[i] = inertia;
+    }
+    let mut u_all = [Vector6::zeros(); N];
+    let mut d_all = [0.0; N];
+    let mut uu_all = [0.0; N];
+    for i in (0..N).rev() {
+        let u_vec: Vector6<f64> = ia_all[i].column(2).into_owned();
+        let armature = if with_rotor {
+            chain.rotor_inertia[i]
+        } else {
+            0.0
+        };
+        let d = u_vec[2] + armature;
+        let u = tau[i] - pa_all[i][2];
+        u_all[i] = u_vec;
+        d_all[i] = d;
+        uu_all[i] = u;
+        if i > 0 {
+            let ia = ia_all[i] - u_vec * (u_vec.transpose() / d);
+            let pa = pa_all[i] + ia * c_all[i] + u_vec * (u / d);
+            ia_all[i - 1] += inertia_to_parent(&e_all[i], &r_all[i], &ia);
+            pa_all[i - 1] += force_to_parent(&e_all[i], &r_all[i], &pa);
+        }
+    }
+    let mut qdd = SVector::<f64, N>::zeros();
+    let mut a_parent = join(&Vector3::zeros(), &(-chain.gravity));
+    for i in 0..N {
+        let mut a = motion_to_child(&e_all[i], &r_all[i], &a_parent) + c_all[i];
+        qdd[i] = (uu_all[i] - u_all[i].dot(&a)) / d_all[i];
+        a[2] += qdd[i];
+        a_parent = a;
+    }
+    qdd
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{DhJoint, LinkInertia};
+    use nalgebra::Rotation3;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A random but physical 7-joint chain with general DH parameters (all four non-zero).
+    fn random_chain(rng: &mut ChaCha8Rng) -> Chain<7> {
+        let joints = std::array::from_fn(|_| DhJoint {
+            a: rng.random_range(-0.3..0.3),
+            alpha: rng.random_range(-3.2..3.2),
+            d: rng.random_range(-0.4..0.4),
+            theta_offset: rng.random_range(-3.2..3.2),
+        });
+        let links = std::array::from_fn(|_| {
+            let rot = Rotation3::from_euler_angles(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-1.5..1.5),
+                rng.random_range(-3.0..3.0),
+            );
+            let (l0, l1): (f64, f64) = (rng.random_range(0.01..0.1), rng.random_range(0.01..0.1));
+            // Principal moments satisfying the triangle inequality.
+            let l2 = rng.random_range((l0 - l1).abs() + 1e-3..l0 + l1);
+            let d = Matrix3::from_diagonal(&Vector3::new(l0, l1, l2));
+            let inertia = rot.matrix() * d * rot.matrix().transpose();
+            LinkInertia {
+                mass: rng.random_range(0.3..5.0),
+                com: Vector3::new(
+                    rng.random_range(-0.15..0.15),
+                    rng.random_range(-0.15..0.15),
+                    rng.random_range(-0.15..0.15),
+                ),
+                inertia_com: (inertia + inertia.transpose()) * 0.5,
+            }
+        });
+        Chain {
+            joints,
+            links,
+            rotor_inertia: std::array::from_fn(|_| rng.random_range(0.0..0.5)),
+            gravity: crate::GRAVITY,
+        }
+    }
+
+    fn random_vector(rng: &mut ChaCha8Rng, scale: f64) -> SVector<f64, 7> {
+        SVector::<f64, 7>::from_fn(|_, _| rng.random_range(-scale..scale))
+    }
+
+    /// The structured ABA equals the general 6×6 one on random chains and states, with and
+    /// without rotor inertia, to rounding (1e-12 relative).
+    #[test]
+    fn structured_aba_equals_general_spatial_aba() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0xaba);
+        let mut ws = Workspace::new();
+        let mut worst: f64 = 0.0;
+        for k in 0..400 {
+            let chain = random_chain(&mut rng);
+            chain.validate().expect("random chain is physical");
+            let q = random_vector(&mut rng, 3.2);
+            let qd = random_vector(&mut rng, 3.0);
+            let tau = random_vector(&mut rng, 20.0);
+            let with_rotor = k % 2 == 1;
+            let fast = aba(&chain, &mut ws, &q, &qd, &tau, with_rotor);
+            let reference = aba_reference(&chain, &q, &qd, &tau, with_rotor);
+            let rel = (fast - reference).amax() / reference.amax().max(1.0);
+            worst = worst.max(rel);
+        }
+        assert!(worst < 1e-12, "worst relative difference {worst:e}");
+    }
+
+    /// Integrating the Table I arm and the Panda for 1 s (semi-implicit Euler, 0.1 ms, joint
+    /// PD towards a moving target) with either ABA gives the same trajectory to 1e-12.
+    #[test]
+    fn structured_aba_follows_the_general_one_over_a_simulated_second() {
+        for chain in [crate::presets::table_one(), crate::presets::panda()] {
+            let mut ws = Workspace::new();
+            let (mut q, mut qd) = (SVector::<f64, 7>::repeat(0.2), SVector::<f64, 7>::zeros());
+            let (mut q_ref, mut qd_ref) = (q, qd);
+            let h = 1e-4;
+            let mut worst: f64 = 0.0;
+            for k in 0..10_000 {
+                let t = k as f64 * h;
+                let target = SVector::<f64, 7>::from_fn(|i, _| (2.0 * t + i as f64).sin());
+                let torque =
+                    |q: &SVector<f64, 7>, qd: &SVector<f64, 7>| (target - q) * 50.0 - qd * 5.0;
+                let a = aba(&chain, &mut ws, &q, &qd, &torque(&q, &qd), true);
+                let a_ref = aba_reference(&chain, &q_ref, &qd_ref, &torque(&q_ref, &qd_ref), true);
+                qd += a * h;
+                q += qd * h;
+                qd_ref += a_ref * h;
+                q_ref += qd_ref * h;
+                worst = worst
+                    .max((q - q_ref).amax())
+                    .max((qd - qd_ref).amax() * 0.1);
+            }
+            assert!(qd.amax() > 0.1, "the arm moved");
+            assert!(worst < 1e-12, "worst difference {worst:e}");
+        }
+    }
+
+    /// The plane-rotation congruences and the shift equal the explicit 6×6 Plücker
+    /// congruence `Xᵀ I X` of `inertia_to_parent`.
+    #[test]
+    fn inertia_to_parent_by_plane_rotations_equals_the_general_congruence() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x5f5);
+        for _ in 0..200 {
+            let g = SMatrix::<f64, 6, 6>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let i6 = g + g.transpose();
+            let joint = DhJoint {
+                a: rng.random_range(-0.5..0.5),
+                alpha: rng.random_range(-3.2..3.2),
+                d: rng.random_range(-0.5..0.5),
+                theta_offset: 0.0,
+            };
+            let theta: f64 = rng.random_range(-3.2..3.2);
+            let e = joint.rotation(theta).matrix().transpose();
+            let expected = crate::spatial::inertia_to_parent(&e, &joint.origin(), &i6);
+            let mut s = SymSpatial::from_matrix(&i6);
+            let jc = JointConstants {
+                rx: PlaneRotation::new(joint.alpha),
+                sx: joint.a,
+                sz: joint.d,
+                origin: joint.origin(),
+            };
+            s.move_to_parent(&jc, &PlaneRotation::new(theta));
+            let got = SymSpatial::from_matrix(&expected);
+            let diff =
+                s.a.iter()
+                    .chain(s.m.iter())
+                    .chain(s.b.iter().flatten())
+                    .zip(
+                        got.a
+                            .iter()
+                            .chain(got.m.iter())
+                            .chain(got.b.iter().flatten()),
+                    )
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
+            assert!(diff < 1e-13, "{diff:e}");
+        }
+    }
 }

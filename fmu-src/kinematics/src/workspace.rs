@@ -1,8 +1,9 @@
 //! Preallocated per-link storage shared by all algorithms.
 
-use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
 
-use crate::DhJoint;
+use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation, SymSpatial};
+use crate::{DhJoint, LinkInertia};
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
 ///
@@ -36,36 +37,40 @@ impl Default for LinkMotion {
     }
 }
 
-/// Reusable workspace: per-link rotations, motions and the ABA/CRBA intermediates, all in
-/// fixed-size arrays (nothing is allocated by the algorithms).
+/// Reusable workspace: per-link motions, cached chain constants and the ABA/CRBA
+/// intermediates, all in fixed-size arrays (nothing is allocated by the algorithms).
 #[derive(Clone, Debug)]
 pub struct Workspace<const N: usize> {
     /// Per-link motion, index 0..N−1 = link 1..N.
     pub(crate) links: [LinkMotion; N],
-    /// The DH parameters the cached values below were computed from (NaN at first, so the
-    /// first pass always fills the cache; a changed chain refills it).
+    /// The DH parameters `joint` was computed from (NaN at first, so the first pass always
+    /// fills the cache; a changed chain refills it).
     pub(crate) dh_cache: [DhJoint; N],
-    /// `(sin α_{i−1}, cos α_{i−1})` of `dh_cache`.
-    pub(crate) sin_cos_alpha: [(f64, f64); N],
-    /// `^{i−1}p_i` of `dh_cache`.
-    pub(crate) origin: [Vector3<f64>; N],
-    /// `^{i−1}R_i` of the last evaluated configuration.
-    pub(crate) parent_rotation: [Rotation3<f64>; N],
-    /// Spatial quantities (angular part first): velocity-product acceleration `c_i` (ABA),
-    /// `F_i = I^c_i S_i` (CRBA).
-    pub(crate) c: [Vector6<f64>; N],
-    /// Articulated-body inertias `I^A_i`.
-    pub(crate) inertia_a: [Matrix6<f64>; N],
-    /// Articulated bias forces `p^A_i`.
+    /// `Rx(α_{i−1})`, the lever `s_i = [a_{i−1}, 0, d_i]` and `^{i−1}p_i` of `dh_cache`.
+    pub(crate) joint: [JointConstants; N],
+    /// The link inertias `body` was computed from (NaN at first).
+    pub(crate) link_cache: [LinkInertia; N],
+    /// Spatial inertia, `I_c + m c× c×ᵀ` and `m c` of `link_cache`.
+    pub(crate) body: [BodyConstants; N],
+    /// `Rz(θ_i)` of the last evaluated configuration.
+    pub(crate) rz: [PlaneRotation; N],
+    /// ABA: velocity-product acceleration `c_i = q̇_i [ω_y, −ω_x, 0, v_y, −v_x, 0]` by its four
+    /// non-zero entries.
+    pub(crate) c: [[f64; 4]; N],
+    /// ABA: articulated-body inertias `I^A_i`.
+    pub(crate) inertia_a: [SymSpatial; N],
+    /// ABA: articulated bias forces `p^A_i`.
     pub(crate) bias_a: [Vector6<f64>; N],
-    /// `U_i = I^A_i S_i`.
-    pub(crate) u_vec: [Vector6<f64>; N],
-    /// `D_i = S_iᵀ U_i` (+ armature).
-    pub(crate) d: [f64; N],
-    /// `u_i = τ_i − S_iᵀ p^A_i`.
+    /// ABA: `U_i = I^A_i S_i`.
+    pub(crate) u_vec: [[f64; 6]; N],
+    /// ABA: `1 / D_i`, `D_i = S_iᵀ U_i` (+ armature).
+    pub(crate) d_inv: [f64; N],
+    /// ABA: `u_i = τ_i − S_iᵀ p^A_i`.
     pub(crate) u: [f64; N],
-    /// Spatial velocities `v_i` (ABA), motion subspaces `S_i` in the base frame (CRBA).
-    pub(crate) v: [Vector6<f64>; N],
+    /// CRBA: motion subspaces `S_i` in the base frame.
+    pub(crate) crba_s: [Vector6<f64>; N],
+    /// CRBA: `F_i = I^c_i S_i`.
+    pub(crate) crba_f: [Vector6<f64>; N],
 }
 
 impl<const N: usize> Workspace<N> {
@@ -79,16 +84,22 @@ impl<const N: usize> Workspace<N> {
                 d: f64::NAN,
                 theta_offset: f64::NAN,
             }; N],
-            sin_cos_alpha: [(0.0, 1.0); N],
-            origin: [Vector3::zeros(); N],
-            parent_rotation: [Rotation3::identity(); N],
-            c: [Vector6::zeros(); N],
-            inertia_a: [Matrix6::zeros(); N],
+            joint: [JointConstants::IDENTITY; N],
+            link_cache: [LinkInertia {
+                mass: f64::NAN,
+                com: Vector3::repeat(f64::NAN),
+                inertia_com: Matrix3::repeat(f64::NAN),
+            }; N],
+            body: [BodyConstants::ZERO; N],
+            rz: [PlaneRotation::IDENTITY; N],
+            c: [[0.0; 4]; N],
+            inertia_a: [SymSpatial::default(); N],
             bias_a: [Vector6::zeros(); N],
-            u_vec: [Vector6::zeros(); N],
-            d: [0.0; N],
+            u_vec: [[0.0; 6]; N],
+            d_inv: [0.0; N],
             u: [0.0; N],
-            v: [Vector6::zeros(); N],
+            crba_s: [Vector6::zeros(); N],
+            crba_f: [Vector6::zeros(); N],
         }
     }
 
