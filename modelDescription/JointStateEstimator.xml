@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{b109ce6d-cbdb-807e-65ad-22450be72ae1}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{84aafbf2-e1fc-155a-39cb-cb4d7b77d438}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -56,954 +56,956 @@
     <ScalarVariable name="calibration.sensor_cutoff" valueReference="3" description="Calibrate mode: cut-off of the accelerometer's own 2nd-order low-pass, applied to the modelled readings (0: off)" causality="parameter" variability="fixed">
       <Real unit="Hz" start="300.0"/>
     </ScalarVariable>
-    <ScalarVariable name="robot" valueReference="4" description="Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json" causality="parameter" variability="fixed">
+    <ScalarVariable name="calibration.method" valueReference="4" description="Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)" causality="parameter" variability="fixed">
+      <String start="tracked"/>
+    </ScalarVariable>
+    <ScalarVariable name="robot" valueReference="5" description="Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json" causality="parameter" variability="fixed">
       <String start="table_one"/>
     </ScalarVariable>
-    <ScalarVariable name="config_json" valueReference="5" description="Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">
+    <ScalarVariable name="config_json" valueReference="6" description="Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="calibration_file" valueReference="6" description="Path of a calibration file (JSON written by calibration) whose sensor poses and biases replace acc_pose[i].* and acc_bias[i].*; empty: use the parameters" causality="parameter" variability="fixed">
+    <ScalarVariable name="calibration_file" valueReference="7" description="Path of a calibration file (JSON written by calibration) whose sensor poses and biases replace acc_pose[i].* and acc_bias[i].*; empty: use the parameters" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[1].d" valueReference="7" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[1].d" valueReference="8" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.06"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[2].d" valueReference="8" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[2].d" valueReference="9" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.12"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[3].d" valueReference="9" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[3].d" valueReference="10" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="-0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[4].d" valueReference="10" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[4].d" valueReference="11" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.15"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[5].d" valueReference="11" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[5].d" valueReference="12" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="-0.08"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[6].d" valueReference="12" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[6].d" valueReference="13" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[7].d" valueReference="13" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[7].d" valueReference="14" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.04"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[1].theta" valueReference="14" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[1].theta" valueReference="15" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[2].theta" valueReference="15" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[2].theta" valueReference="16" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[3].theta" valueReference="16" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[3].theta" valueReference="17" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[4].theta" valueReference="17" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[4].theta" valueReference="18" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[5].theta" valueReference="18" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[5].theta" valueReference="19" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="3.141592653589793"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[6].theta" valueReference="19" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[6].theta" valueReference="20" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[7].theta" valueReference="20" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[7].theta" valueReference="21" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[1].r" valueReference="21" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[1].r" valueReference="22" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.08"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[2].r" valueReference="22" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[2].r" valueReference="23" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[3].r" valueReference="23" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[3].r" valueReference="24" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.06"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[4].r" valueReference="24" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[4].r" valueReference="25" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.04"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[5].r" valueReference="25" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[5].r" valueReference="26" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[6].r" valueReference="26" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[6].r" valueReference="27" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.06"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[7].r" valueReference="27" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[7].r" valueReference="28" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.03"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[1].alpha" valueReference="28" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[1].alpha" valueReference="29" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[2].alpha" valueReference="29" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[2].alpha" valueReference="30" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[3].alpha" valueReference="30" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[3].alpha" valueReference="31" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[4].alpha" valueReference="31" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[4].alpha" valueReference="32" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[5].alpha" valueReference="32" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[5].alpha" valueReference="33" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[6].alpha" valueReference="33" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[6].alpha" valueReference="34" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_pose[7].alpha" valueReference="34" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_pose[7].alpha" valueReference="35" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[1].x" valueReference="35" description="Nominal bias of the x axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[1].x" valueReference="36" description="Nominal bias of the x axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[2].x" valueReference="36" description="Nominal bias of the x axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[2].x" valueReference="37" description="Nominal bias of the x axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[3].x" valueReference="37" description="Nominal bias of the x axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[3].x" valueReference="38" description="Nominal bias of the x axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[4].x" valueReference="38" description="Nominal bias of the x axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[4].x" valueReference="39" description="Nominal bias of the x axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[5].x" valueReference="39" description="Nominal bias of the x axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[5].x" valueReference="40" description="Nominal bias of the x axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[6].x" valueReference="40" description="Nominal bias of the x axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[6].x" valueReference="41" description="Nominal bias of the x axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[7].x" valueReference="41" description="Nominal bias of the x axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[7].x" valueReference="42" description="Nominal bias of the x axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[1].y" valueReference="42" description="Nominal bias of the y axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[1].y" valueReference="43" description="Nominal bias of the y axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[2].y" valueReference="43" description="Nominal bias of the y axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[2].y" valueReference="44" description="Nominal bias of the y axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[3].y" valueReference="44" description="Nominal bias of the y axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[3].y" valueReference="45" description="Nominal bias of the y axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[4].y" valueReference="45" description="Nominal bias of the y axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[4].y" valueReference="46" description="Nominal bias of the y axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[5].y" valueReference="46" description="Nominal bias of the y axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[5].y" valueReference="47" description="Nominal bias of the y axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[6].y" valueReference="47" description="Nominal bias of the y axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[6].y" valueReference="48" description="Nominal bias of the y axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[7].y" valueReference="48" description="Nominal bias of the y axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[7].y" valueReference="49" description="Nominal bias of the y axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[1].z" valueReference="49" description="Nominal bias of the z axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[1].z" valueReference="50" description="Nominal bias of the z axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[2].z" valueReference="50" description="Nominal bias of the z axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[2].z" valueReference="51" description="Nominal bias of the z axis of the accelerometer on link 2 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[3].z" valueReference="51" description="Nominal bias of the z axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[3].z" valueReference="52" description="Nominal bias of the z axis of the accelerometer on link 3 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[4].z" valueReference="52" description="Nominal bias of the z axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[4].z" valueReference="53" description="Nominal bias of the z axis of the accelerometer on link 4 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[5].z" valueReference="53" description="Nominal bias of the z axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[5].z" valueReference="54" description="Nominal bias of the z axis of the accelerometer on link 5 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[6].z" valueReference="54" description="Nominal bias of the z axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[6].z" valueReference="55" description="Nominal bias of the z axis of the accelerometer on link 6 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc_bias[7].z" valueReference="55" description="Nominal bias of the z axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
+    <ScalarVariable name="acc_bias[7].z" valueReference="56" description="Nominal bias of the z axis of the accelerometer on link 7 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_q" valueReference="56" description="Encoder noise standard deviation (R of the q row)" causality="parameter" variability="fixed">
+    <ScalarVariable name="sigma_q" valueReference="57" description="Encoder noise standard deviation (R of the q row)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0002876213977285577"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_a" valueReference="57" description="Accelerometer noise standard deviation per axis (R of the accelerometer rows)" causality="parameter" variability="fixed">
+    <ScalarVariable name="sigma_a" valueReference="58" description="Accelerometer noise standard deviation per axis (R of the accelerometer rows)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.054"/>
     </ScalarVariable>
-    <ScalarVariable name="encoder_lag" valueReference="58" description="Time constant of the encoder low-pass modelled in the measurement row (0: off)" causality="parameter" variability="fixed">
+    <ScalarVariable name="encoder_lag" valueReference="59" description="Time constant of the encoder low-pass modelled in the measurement row (0: off)" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0005305164769729845"/>
     </ScalarVariable>
-    <ScalarVariable name="snap_density" valueReference="59" description="White-snap density S of the EKF's constant-jerk model (Q)" causality="parameter" variability="fixed">
+    <ScalarVariable name="snap_density" valueReference="60" description="White-snap density S of the EKF's constant-jerk model (Q)" causality="parameter" variability="fixed">
       <Real unit="rad2/s7" start="3000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="kf_snap_density" valueReference="60" description="White-snap density S of the constant-jerk KF" causality="parameter" variability="fixed">
+    <ScalarVariable name="kf_snap_density" valueReference="61" description="White-snap density S of the constant-jerk KF" causality="parameter" variability="fixed">
       <Real unit="rad2/s7" start="3000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_random_walk_density" valueReference="61" description="Random-walk density of the accelerometer bias states" causality="parameter" variability="fixed">
+    <ScalarVariable name="bias_random_walk_density" valueReference="62" description="Random-walk density of the accelerometer bias states" causality="parameter" variability="fixed">
       <Real unit="m2/s5" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_states" valueReference="62" description="Estimate accelerometer biases online as random walks (tracks the temperature drift)" causality="parameter" variability="fixed">
+    <ScalarVariable name="bias_states" valueReference="63" description="Estimate accelerometer biases online as random walks (tracks the temperature drift)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_std.q" valueReference="63" description="Initial standard deviation of q" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_std.q" valueReference="64" description="Initial standard deviation of q" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_std.qd" valueReference="64" description="Initial standard deviation of q̇" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_std.qd" valueReference="65" description="Initial standard deviation of q̇" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_std.qdd" valueReference="65" description="Initial standard deviation of q̈" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_std.qdd" valueReference="66" description="Initial standard deviation of q̈" causality="parameter" variability="fixed">
       <Real unit="rad/s2" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_std.qddd" valueReference="66" description="Initial standard deviation of the jerk" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_std.qddd" valueReference="67" description="Initial standard deviation of the jerk" causality="parameter" variability="fixed">
       <Real unit="rad/s3" start="300.0"/>
     </ScalarVariable>
-    <ScalarVariable name="initial_std.bias" valueReference="67" description="Initial standard deviation of the bias states" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_std.bias" valueReference="68" description="Initial standard deviation of the bias states" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.3"/>
     </ScalarVariable>
-    <ScalarVariable name="butterworth.velocity_cutoff" valueReference="68" description="fd_butterworth: cut-off of the velocity filter" causality="parameter" variability="fixed">
+    <ScalarVariable name="butterworth.velocity_cutoff" valueReference="69" description="fd_butterworth: cut-off of the velocity filter" causality="parameter" variability="fixed">
       <Real unit="Hz" start="40.0"/>
     </ScalarVariable>
-    <ScalarVariable name="butterworth.acceleration_cutoff" valueReference="69" description="fd_butterworth: cut-off of the acceleration filter" causality="parameter" variability="fixed">
+    <ScalarVariable name="butterworth.acceleration_cutoff" valueReference="70" description="fd_butterworth: cut-off of the acceleration filter" causality="parameter" variability="fixed">
       <Real unit="Hz" start="25.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[1]" valueReference="70" description="Measured link position of joint 1 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[1]" valueReference="71" description="Measured link position of joint 1 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[2]" valueReference="71" description="Measured link position of joint 2 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[2]" valueReference="72" description="Measured link position of joint 2 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.6"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[3]" valueReference="72" description="Measured link position of joint 3 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[3]" valueReference="73" description="Measured link position of joint 3 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[4]" valueReference="73" description="Measured link position of joint 4 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[4]" valueReference="74" description="Measured link position of joint 4 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="-1.3"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[5]" valueReference="74" description="Measured link position of joint 5 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[5]" valueReference="75" description="Measured link position of joint 5 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[6]" valueReference="75" description="Measured link position of joint 6 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[6]" valueReference="76" description="Measured link position of joint 6 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="q_meas[7]" valueReference="76" description="Measured link position of joint 7 (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="q_meas[7]" valueReference="77" description="Measured link position of joint 7 (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[1].x" valueReference="77" description="Accelerometer on link 1, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[1].x" valueReference="78" description="Accelerometer on link 1, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[2].x" valueReference="78" description="Accelerometer on link 2, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[2].x" valueReference="79" description="Accelerometer on link 2, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[3].x" valueReference="79" description="Accelerometer on link 3, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[3].x" valueReference="80" description="Accelerometer on link 3, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[4].x" valueReference="80" description="Accelerometer on link 4, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[4].x" valueReference="81" description="Accelerometer on link 4, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[5].x" valueReference="81" description="Accelerometer on link 5, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[5].x" valueReference="82" description="Accelerometer on link 5, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[6].x" valueReference="82" description="Accelerometer on link 6, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[6].x" valueReference="83" description="Accelerometer on link 6, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[7].x" valueReference="83" description="Accelerometer on link 7, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[7].x" valueReference="84" description="Accelerometer on link 7, x axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[1].y" valueReference="84" description="Accelerometer on link 1, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[1].y" valueReference="85" description="Accelerometer on link 1, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[2].y" valueReference="85" description="Accelerometer on link 2, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[2].y" valueReference="86" description="Accelerometer on link 2, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[3].y" valueReference="86" description="Accelerometer on link 3, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[3].y" valueReference="87" description="Accelerometer on link 3, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[4].y" valueReference="87" description="Accelerometer on link 4, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[4].y" valueReference="88" description="Accelerometer on link 4, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[5].y" valueReference="88" description="Accelerometer on link 5, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[5].y" valueReference="89" description="Accelerometer on link 5, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[6].y" valueReference="89" description="Accelerometer on link 6, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[6].y" valueReference="90" description="Accelerometer on link 6, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[7].y" valueReference="90" description="Accelerometer on link 7, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[7].y" valueReference="91" description="Accelerometer on link 7, y axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[1].z" valueReference="91" description="Accelerometer on link 1, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[1].z" valueReference="92" description="Accelerometer on link 1, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[2].z" valueReference="92" description="Accelerometer on link 2, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[2].z" valueReference="93" description="Accelerometer on link 2, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[3].z" valueReference="93" description="Accelerometer on link 3, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[3].z" valueReference="94" description="Accelerometer on link 3, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[4].z" valueReference="94" description="Accelerometer on link 4, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[4].z" valueReference="95" description="Accelerometer on link 4, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[5].z" valueReference="95" description="Accelerometer on link 5, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[5].z" valueReference="96" description="Accelerometer on link 5, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[6].z" valueReference="96" description="Accelerometer on link 6, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[6].z" valueReference="97" description="Accelerometer on link 6, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="acc[7].z" valueReference="97" description="Accelerometer on link 7, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
+    <ScalarVariable name="acc[7].z" valueReference="98" description="Accelerometer on link 7, z axis of the sensor frame (NaN/Inf: update skipped)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[1]" valueReference="98" description="Calibrate mode: link position of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[1]" valueReference="99" description="Calibrate mode: link position of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[2]" valueReference="99" description="Calibrate mode: link position of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[2]" valueReference="100" description="Calibrate mode: link position of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[3]" valueReference="100" description="Calibrate mode: link position of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[3]" valueReference="101" description="Calibrate mode: link position of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[4]" valueReference="101" description="Calibrate mode: link position of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[4]" valueReference="102" description="Calibrate mode: link position of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[5]" valueReference="102" description="Calibrate mode: link position of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[5]" valueReference="103" description="Calibrate mode: link position of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[6]" valueReference="103" description="Calibrate mode: link position of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[6]" valueReference="104" description="Calibrate mode: link position of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_ref[7]" valueReference="104" description="Calibrate mode: link position of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="q_ref[7]" valueReference="105" description="Calibrate mode: link position of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[1]" valueReference="105" description="Calibrate mode: link velocity of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[1]" valueReference="106" description="Calibrate mode: link velocity of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[2]" valueReference="106" description="Calibrate mode: link velocity of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[2]" valueReference="107" description="Calibrate mode: link velocity of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[3]" valueReference="107" description="Calibrate mode: link velocity of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[3]" valueReference="108" description="Calibrate mode: link velocity of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[4]" valueReference="108" description="Calibrate mode: link velocity of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[4]" valueReference="109" description="Calibrate mode: link velocity of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[5]" valueReference="109" description="Calibrate mode: link velocity of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[5]" valueReference="110" description="Calibrate mode: link velocity of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[6]" valueReference="110" description="Calibrate mode: link velocity of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[6]" valueReference="111" description="Calibrate mode: link velocity of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_ref[7]" valueReference="111" description="Calibrate mode: link velocity of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qd_ref[7]" valueReference="112" description="Calibrate mode: link velocity of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[1]" valueReference="112" description="Calibrate mode: link acceleration of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[1]" valueReference="113" description="Calibrate mode: link acceleration of joint 1 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[2]" valueReference="113" description="Calibrate mode: link acceleration of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[2]" valueReference="114" description="Calibrate mode: link acceleration of joint 2 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[3]" valueReference="114" description="Calibrate mode: link acceleration of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[3]" valueReference="115" description="Calibrate mode: link acceleration of joint 3 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[4]" valueReference="115" description="Calibrate mode: link acceleration of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[4]" valueReference="116" description="Calibrate mode: link acceleration of joint 4 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[5]" valueReference="116" description="Calibrate mode: link acceleration of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[5]" valueReference="117" description="Calibrate mode: link acceleration of joint 5 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[6]" valueReference="117" description="Calibrate mode: link acceleration of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[6]" valueReference="118" description="Calibrate mode: link acceleration of joint 6 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_ref[7]" valueReference="118" description="Calibrate mode: link acceleration of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
+    <ScalarVariable name="qdd_ref[7]" valueReference="119" description="Calibrate mode: link acceleration of joint 7 (accurately known: external tracking, or the plant's truth)" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="calibration_joint" valueReference="119" description="Calibrate mode: the joint being excited alone (1..7; 0: none). Connect JointTrajectory's excited_joint" causality="input" variability="discrete">
+    <ScalarVariable name="calibration_joint" valueReference="120" description="Calibrate mode: the joint being excited alone (1..7; 0: none). Connect JointTrajectory's excited_joint" causality="input" variability="discrete">
       <Integer start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[1]" valueReference="120" description="Estimated link position, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[1]" valueReference="121" description="Estimated link position, joint 1" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[2]" valueReference="121" description="Estimated link position, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[2]" valueReference="122" description="Estimated link position, joint 2" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[3]" valueReference="122" description="Estimated link position, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[3]" valueReference="123" description="Estimated link position, joint 3" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[4]" valueReference="123" description="Estimated link position, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[4]" valueReference="124" description="Estimated link position, joint 4" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[5]" valueReference="124" description="Estimated link position, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[5]" valueReference="125" description="Estimated link position, joint 5" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[6]" valueReference="125" description="Estimated link position, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[6]" valueReference="126" description="Estimated link position, joint 6" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_hat[7]" valueReference="126" description="Estimated link position, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="q_hat[7]" valueReference="127" description="Estimated link position, joint 7" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[1]" valueReference="127" description="Estimated link velocity, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[1]" valueReference="128" description="Estimated link velocity, joint 1" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[2]" valueReference="128" description="Estimated link velocity, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[2]" valueReference="129" description="Estimated link velocity, joint 2" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[3]" valueReference="129" description="Estimated link velocity, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[3]" valueReference="130" description="Estimated link velocity, joint 3" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[4]" valueReference="130" description="Estimated link velocity, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[4]" valueReference="131" description="Estimated link velocity, joint 4" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[5]" valueReference="131" description="Estimated link velocity, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[5]" valueReference="132" description="Estimated link velocity, joint 5" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[6]" valueReference="132" description="Estimated link velocity, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[6]" valueReference="133" description="Estimated link velocity, joint 6" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_hat[7]" valueReference="133" description="Estimated link velocity, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="qd_hat[7]" valueReference="134" description="Estimated link velocity, joint 7" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[1]" valueReference="134" description="Estimated link acceleration, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[1]" valueReference="135" description="Estimated link acceleration, joint 1" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[2]" valueReference="135" description="Estimated link acceleration, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[2]" valueReference="136" description="Estimated link acceleration, joint 2" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[3]" valueReference="136" description="Estimated link acceleration, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[3]" valueReference="137" description="Estimated link acceleration, joint 3" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[4]" valueReference="137" description="Estimated link acceleration, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[4]" valueReference="138" description="Estimated link acceleration, joint 4" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[5]" valueReference="138" description="Estimated link acceleration, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[5]" valueReference="139" description="Estimated link acceleration, joint 5" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[6]" valueReference="139" description="Estimated link acceleration, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[6]" valueReference="140" description="Estimated link acceleration, joint 6" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_hat[7]" valueReference="140" description="Estimated link acceleration, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_hat[7]" valueReference="141" description="Estimated link acceleration, joint 7" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[1]" valueReference="141" description="Standard deviation of the position estimate, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[1]" valueReference="142" description="Standard deviation of the position estimate, joint 1" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[2]" valueReference="142" description="Standard deviation of the position estimate, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[2]" valueReference="143" description="Standard deviation of the position estimate, joint 2" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[3]" valueReference="143" description="Standard deviation of the position estimate, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[3]" valueReference="144" description="Standard deviation of the position estimate, joint 3" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[4]" valueReference="144" description="Standard deviation of the position estimate, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[4]" valueReference="145" description="Standard deviation of the position estimate, joint 4" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[5]" valueReference="145" description="Standard deviation of the position estimate, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[5]" valueReference="146" description="Standard deviation of the position estimate, joint 5" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[6]" valueReference="146" description="Standard deviation of the position estimate, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[6]" valueReference="147" description="Standard deviation of the position estimate, joint 6" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="q_std[7]" valueReference="147" description="Standard deviation of the position estimate, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="q_std[7]" valueReference="148" description="Standard deviation of the position estimate, joint 7" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[1]" valueReference="148" description="Standard deviation of the velocity estimate, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[1]" valueReference="149" description="Standard deviation of the velocity estimate, joint 1" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[2]" valueReference="149" description="Standard deviation of the velocity estimate, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[2]" valueReference="150" description="Standard deviation of the velocity estimate, joint 2" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[3]" valueReference="150" description="Standard deviation of the velocity estimate, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[3]" valueReference="151" description="Standard deviation of the velocity estimate, joint 3" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[4]" valueReference="151" description="Standard deviation of the velocity estimate, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[4]" valueReference="152" description="Standard deviation of the velocity estimate, joint 4" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[5]" valueReference="152" description="Standard deviation of the velocity estimate, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[5]" valueReference="153" description="Standard deviation of the velocity estimate, joint 5" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[6]" valueReference="153" description="Standard deviation of the velocity estimate, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[6]" valueReference="154" description="Standard deviation of the velocity estimate, joint 6" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qd_std[7]" valueReference="154" description="Standard deviation of the velocity estimate, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="qd_std[7]" valueReference="155" description="Standard deviation of the velocity estimate, joint 7" causality="output" variability="continuous">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[1]" valueReference="155" description="Standard deviation of the acceleration estimate, joint 1" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[1]" valueReference="156" description="Standard deviation of the acceleration estimate, joint 1" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[2]" valueReference="156" description="Standard deviation of the acceleration estimate, joint 2" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[2]" valueReference="157" description="Standard deviation of the acceleration estimate, joint 2" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[3]" valueReference="157" description="Standard deviation of the acceleration estimate, joint 3" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[3]" valueReference="158" description="Standard deviation of the acceleration estimate, joint 3" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[4]" valueReference="158" description="Standard deviation of the acceleration estimate, joint 4" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[4]" valueReference="159" description="Standard deviation of the acceleration estimate, joint 4" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[5]" valueReference="159" description="Standard deviation of the acceleration estimate, joint 5" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[5]" valueReference="160" description="Standard deviation of the acceleration estimate, joint 5" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[6]" valueReference="160" description="Standard deviation of the acceleration estimate, joint 6" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[6]" valueReference="161" description="Standard deviation of the acceleration estimate, joint 6" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="qdd_std[7]" valueReference="161" description="Standard deviation of the acceleration estimate, joint 7" causality="output" variability="continuous">
+    <ScalarVariable name="qdd_std[7]" valueReference="162" description="Standard deviation of the acceleration estimate, joint 7" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[1].x" valueReference="162" description="Estimated bias of the x axis of the accelerometer on link 1" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[1].x" valueReference="163" description="Estimated bias of the x axis of the accelerometer on link 1" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[2].x" valueReference="163" description="Estimated bias of the x axis of the accelerometer on link 2" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[2].x" valueReference="164" description="Estimated bias of the x axis of the accelerometer on link 2" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[3].x" valueReference="164" description="Estimated bias of the x axis of the accelerometer on link 3" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[3].x" valueReference="165" description="Estimated bias of the x axis of the accelerometer on link 3" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[4].x" valueReference="165" description="Estimated bias of the x axis of the accelerometer on link 4" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[4].x" valueReference="166" description="Estimated bias of the x axis of the accelerometer on link 4" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[5].x" valueReference="166" description="Estimated bias of the x axis of the accelerometer on link 5" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[5].x" valueReference="167" description="Estimated bias of the x axis of the accelerometer on link 5" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[6].x" valueReference="167" description="Estimated bias of the x axis of the accelerometer on link 6" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[6].x" valueReference="168" description="Estimated bias of the x axis of the accelerometer on link 6" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[7].x" valueReference="168" description="Estimated bias of the x axis of the accelerometer on link 7" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[7].x" valueReference="169" description="Estimated bias of the x axis of the accelerometer on link 7" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[1].y" valueReference="169" description="Estimated bias of the y axis of the accelerometer on link 1" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[1].y" valueReference="170" description="Estimated bias of the y axis of the accelerometer on link 1" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[2].y" valueReference="170" description="Estimated bias of the y axis of the accelerometer on link 2" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[2].y" valueReference="171" description="Estimated bias of the y axis of the accelerometer on link 2" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[3].y" valueReference="171" description="Estimated bias of the y axis of the accelerometer on link 3" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[3].y" valueReference="172" description="Estimated bias of the y axis of the accelerometer on link 3" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[4].y" valueReference="172" description="Estimated bias of the y axis of the accelerometer on link 4" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[4].y" valueReference="173" description="Estimated bias of the y axis of the accelerometer on link 4" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[5].y" valueReference="173" description="Estimated bias of the y axis of the accelerometer on link 5" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[5].y" valueReference="174" description="Estimated bias of the y axis of the accelerometer on link 5" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[6].y" valueReference="174" description="Estimated bias of the y axis of the accelerometer on link 6" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[6].y" valueReference="175" description="Estimated bias of the y axis of the accelerometer on link 6" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[7].y" valueReference="175" description="Estimated bias of the y axis of the accelerometer on link 7" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[7].y" valueReference="176" description="Estimated bias of the y axis of the accelerometer on link 7" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[1].z" valueReference="176" description="Estimated bias of the z axis of the accelerometer on link 1" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[1].z" valueReference="177" description="Estimated bias of the z axis of the accelerometer on link 1" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[2].z" valueReference="177" description="Estimated bias of the z axis of the accelerometer on link 2" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[2].z" valueReference="178" description="Estimated bias of the z axis of the accelerometer on link 2" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[3].z" valueReference="178" description="Estimated bias of the z axis of the accelerometer on link 3" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[3].z" valueReference="179" description="Estimated bias of the z axis of the accelerometer on link 3" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[4].z" valueReference="179" description="Estimated bias of the z axis of the accelerometer on link 4" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[4].z" valueReference="180" description="Estimated bias of the z axis of the accelerometer on link 4" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[5].z" valueReference="180" description="Estimated bias of the z axis of the accelerometer on link 5" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[5].z" valueReference="181" description="Estimated bias of the z axis of the accelerometer on link 5" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[6].z" valueReference="181" description="Estimated bias of the z axis of the accelerometer on link 6" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[6].z" valueReference="182" description="Estimated bias of the z axis of the accelerometer on link 6" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="bias_hat[7].z" valueReference="182" description="Estimated bias of the z axis of the accelerometer on link 7" causality="output" variability="continuous">
+    <ScalarVariable name="bias_hat[7].z" valueReference="183" description="Estimated bias of the z axis of the accelerometer on link 7" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="skipped_updates" valueReference="183" description="Sensor updates skipped so far because of non-finite readings (all joints)" causality="output" variability="discrete">
+    <ScalarVariable name="skipped_updates" valueReference="184" description="Sensor updates skipped so far because of non-finite readings (all joints)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="resets" valueReference="184" description="Joint filters re-initialised so far (divergence or numeric failure)" causality="output" variability="discrete">
+    <ScalarVariable name="resets" valueReference="185" description="Joint filters re-initialised so far (divergence or numeric failure)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].d" valueReference="185" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].d" valueReference="186" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].d" valueReference="186" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].d" valueReference="187" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].d" valueReference="187" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].d" valueReference="188" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].d" valueReference="188" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].d" valueReference="189" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].d" valueReference="189" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].d" valueReference="190" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].d" valueReference="190" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].d" valueReference="191" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].d" valueReference="191" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].d" valueReference="192" description="Calibrate mode: estimated mounting d_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].theta" valueReference="192" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].theta" valueReference="193" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].theta" valueReference="193" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].theta" valueReference="194" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].theta" valueReference="194" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].theta" valueReference="195" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].theta" valueReference="195" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].theta" valueReference="196" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].theta" valueReference="196" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].theta" valueReference="197" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].theta" valueReference="197" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].theta" valueReference="198" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].theta" valueReference="198" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].theta" valueReference="199" description="Calibrate mode: estimated mounting θ_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].r" valueReference="199" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].r" valueReference="200" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].r" valueReference="200" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].r" valueReference="201" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].r" valueReference="201" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].r" valueReference="202" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].r" valueReference="202" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].r" valueReference="203" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].r" valueReference="203" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].r" valueReference="204" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].r" valueReference="204" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].r" valueReference="205" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].r" valueReference="205" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].r" valueReference="206" description="Calibrate mode: estimated mounting r_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].alpha" valueReference="206" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].alpha" valueReference="207" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].alpha" valueReference="207" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].alpha" valueReference="208" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].alpha" valueReference="208" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].alpha" valueReference="209" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].alpha" valueReference="209" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].alpha" valueReference="210" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].alpha" valueReference="210" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].alpha" valueReference="211" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].alpha" valueReference="211" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].alpha" valueReference="212" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].alpha" valueReference="212" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].alpha" valueReference="213" description="Calibrate mode: estimated mounting α_S of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].bias_x" valueReference="213" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].bias_x" valueReference="214" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].bias_x" valueReference="214" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].bias_x" valueReference="215" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].bias_x" valueReference="215" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].bias_x" valueReference="216" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].bias_x" valueReference="216" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].bias_x" valueReference="217" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].bias_x" valueReference="217" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].bias_x" valueReference="218" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].bias_x" valueReference="218" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].bias_x" valueReference="219" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].bias_x" valueReference="219" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].bias_x" valueReference="220" description="Calibrate mode: estimated bias (x axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].bias_y" valueReference="220" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].bias_y" valueReference="221" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].bias_y" valueReference="221" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].bias_y" valueReference="222" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].bias_y" valueReference="222" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].bias_y" valueReference="223" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].bias_y" valueReference="223" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].bias_y" valueReference="224" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].bias_y" valueReference="224" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].bias_y" valueReference="225" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].bias_y" valueReference="225" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].bias_y" valueReference="226" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].bias_y" valueReference="226" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].bias_y" valueReference="227" description="Calibrate mode: estimated bias (y axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].bias_z" valueReference="227" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].bias_z" valueReference="228" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].bias_z" valueReference="228" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].bias_z" valueReference="229" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].bias_z" valueReference="229" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].bias_z" valueReference="230" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].bias_z" valueReference="230" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].bias_z" valueReference="231" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].bias_z" valueReference="231" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].bias_z" valueReference="232" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].bias_z" valueReference="232" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].bias_z" valueReference="233" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].bias_z" valueReference="233" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].bias_z" valueReference="234" description="Calibrate mode: estimated bias (z axis) of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_d" valueReference="234" description="Calibrate mode: standard deviation d of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_d" valueReference="235" description="Calibrate mode: standard deviation d of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_d" valueReference="235" description="Calibrate mode: standard deviation d of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_d" valueReference="236" description="Calibrate mode: standard deviation d of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_d" valueReference="236" description="Calibrate mode: standard deviation d of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_d" valueReference="237" description="Calibrate mode: standard deviation d of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_d" valueReference="237" description="Calibrate mode: standard deviation d of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_d" valueReference="238" description="Calibrate mode: standard deviation d of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_d" valueReference="238" description="Calibrate mode: standard deviation d of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_d" valueReference="239" description="Calibrate mode: standard deviation d of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_d" valueReference="239" description="Calibrate mode: standard deviation d of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_d" valueReference="240" description="Calibrate mode: standard deviation d of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_d" valueReference="240" description="Calibrate mode: standard deviation d of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_d" valueReference="241" description="Calibrate mode: standard deviation d of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_theta" valueReference="241" description="Calibrate mode: standard deviation theta of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_theta" valueReference="242" description="Calibrate mode: standard deviation theta of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_theta" valueReference="242" description="Calibrate mode: standard deviation theta of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_theta" valueReference="243" description="Calibrate mode: standard deviation theta of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_theta" valueReference="243" description="Calibrate mode: standard deviation theta of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_theta" valueReference="244" description="Calibrate mode: standard deviation theta of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_theta" valueReference="244" description="Calibrate mode: standard deviation theta of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_theta" valueReference="245" description="Calibrate mode: standard deviation theta of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_theta" valueReference="245" description="Calibrate mode: standard deviation theta of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_theta" valueReference="246" description="Calibrate mode: standard deviation theta of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_theta" valueReference="246" description="Calibrate mode: standard deviation theta of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_theta" valueReference="247" description="Calibrate mode: standard deviation theta of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_theta" valueReference="247" description="Calibrate mode: standard deviation theta of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_theta" valueReference="248" description="Calibrate mode: standard deviation theta of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_r" valueReference="248" description="Calibrate mode: standard deviation r of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_r" valueReference="249" description="Calibrate mode: standard deviation r of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_r" valueReference="249" description="Calibrate mode: standard deviation r of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_r" valueReference="250" description="Calibrate mode: standard deviation r of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_r" valueReference="250" description="Calibrate mode: standard deviation r of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_r" valueReference="251" description="Calibrate mode: standard deviation r of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_r" valueReference="251" description="Calibrate mode: standard deviation r of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_r" valueReference="252" description="Calibrate mode: standard deviation r of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_r" valueReference="252" description="Calibrate mode: standard deviation r of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_r" valueReference="253" description="Calibrate mode: standard deviation r of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_r" valueReference="253" description="Calibrate mode: standard deviation r of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_r" valueReference="254" description="Calibrate mode: standard deviation r of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_r" valueReference="254" description="Calibrate mode: standard deviation r of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_r" valueReference="255" description="Calibrate mode: standard deviation r of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_alpha" valueReference="255" description="Calibrate mode: standard deviation alpha of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_alpha" valueReference="256" description="Calibrate mode: standard deviation alpha of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_alpha" valueReference="256" description="Calibrate mode: standard deviation alpha of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_alpha" valueReference="257" description="Calibrate mode: standard deviation alpha of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_alpha" valueReference="257" description="Calibrate mode: standard deviation alpha of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_alpha" valueReference="258" description="Calibrate mode: standard deviation alpha of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_alpha" valueReference="258" description="Calibrate mode: standard deviation alpha of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_alpha" valueReference="259" description="Calibrate mode: standard deviation alpha of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_alpha" valueReference="259" description="Calibrate mode: standard deviation alpha of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_alpha" valueReference="260" description="Calibrate mode: standard deviation alpha of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_alpha" valueReference="260" description="Calibrate mode: standard deviation alpha of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_alpha" valueReference="261" description="Calibrate mode: standard deviation alpha of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_alpha" valueReference="261" description="Calibrate mode: standard deviation alpha of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_alpha" valueReference="262" description="Calibrate mode: standard deviation alpha of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_bias_x" valueReference="262" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_bias_x" valueReference="263" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_bias_x" valueReference="263" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_bias_x" valueReference="264" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_bias_x" valueReference="264" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_bias_x" valueReference="265" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_bias_x" valueReference="265" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_bias_x" valueReference="266" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_bias_x" valueReference="266" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_bias_x" valueReference="267" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_bias_x" valueReference="267" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_bias_x" valueReference="268" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_bias_x" valueReference="268" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_bias_x" valueReference="269" description="Calibrate mode: standard deviation bias_x of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_bias_y" valueReference="269" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_bias_y" valueReference="270" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_bias_y" valueReference="270" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_bias_y" valueReference="271" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_bias_y" valueReference="271" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_bias_y" valueReference="272" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_bias_y" valueReference="272" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_bias_y" valueReference="273" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_bias_y" valueReference="273" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_bias_y" valueReference="274" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_bias_y" valueReference="274" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_bias_y" valueReference="275" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_bias_y" valueReference="275" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_bias_y" valueReference="276" description="Calibrate mode: standard deviation bias_y of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].std_bias_z" valueReference="276" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[1].std_bias_z" valueReference="277" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 1 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].std_bias_z" valueReference="277" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[2].std_bias_z" valueReference="278" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 2 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].std_bias_z" valueReference="278" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[3].std_bias_z" valueReference="279" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 3 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].std_bias_z" valueReference="279" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[4].std_bias_z" valueReference="280" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 4 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].std_bias_z" valueReference="280" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[5].std_bias_z" valueReference="281" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 5 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].std_bias_z" valueReference="281" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[6].std_bias_z" valueReference="282" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 6 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].std_bias_z" valueReference="282" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
+    <ScalarVariable name="cal[7].std_bias_z" valueReference="283" description="Calibrate mode: standard deviation bias_z of the accelerometer on link 7 (nominal until solved)" causality="output" variability="continuous">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].observable" valueReference="283" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 1 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[1].observable" valueReference="284" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 1 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].observable" valueReference="284" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 2 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[2].observable" valueReference="285" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 2 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].observable" valueReference="285" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 3 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[3].observable" valueReference="286" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 3 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].observable" valueReference="286" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 4 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[4].observable" valueReference="287" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 4 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].observable" valueReference="287" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 5 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[5].observable" valueReference="288" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 5 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].observable" valueReference="288" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 6 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[6].observable" valueReference="289" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 6 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].observable" valueReference="289" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 7 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[7].observable" valueReference="290" description="Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor 7 is determined by the excitation (the others stay at the nominal value)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="cal[1].converged" valueReference="290" description="Calibrate mode: sensor 1 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[1].converged" valueReference="291" description="Calibrate mode: sensor 1 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[2].converged" valueReference="291" description="Calibrate mode: sensor 2 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[2].converged" valueReference="292" description="Calibrate mode: sensor 2 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[3].converged" valueReference="292" description="Calibrate mode: sensor 3 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[3].converged" valueReference="293" description="Calibrate mode: sensor 3 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[4].converged" valueReference="293" description="Calibrate mode: sensor 4 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[4].converged" valueReference="294" description="Calibrate mode: sensor 4 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[5].converged" valueReference="294" description="Calibrate mode: sensor 5 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[5].converged" valueReference="295" description="Calibrate mode: sensor 5 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[6].converged" valueReference="295" description="Calibrate mode: sensor 6 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[6].converged" valueReference="296" description="Calibrate mode: sensor 6 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="cal[7].converged" valueReference="296" description="Calibrate mode: sensor 7 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
+    <ScalarVariable name="cal[7].converged" valueReference="297" description="Calibrate mode: sensor 7 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="121" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="122" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="123" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="124" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="125" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="126" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="127" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="128" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="129" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="130" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="131" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="132" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="133" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="134" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="135" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="136" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="137" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="138" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="139" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="140" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="141" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="142" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="143" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="144" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="145" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="146" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="147" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="148" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="149" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="150" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="151" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="152" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="153" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="154" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="155" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="156" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="157" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="158" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="159" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="160" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="161" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="162" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="163" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="164" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="165" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="166" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="167" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="168" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="169" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="170" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="171" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="172" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="173" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="174" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="175" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="176" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="177" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="178" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="179" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="180" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="181" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="182" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="183" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="184" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="185" dependencies="71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="186" dependencies="" dependenciesKind=""/>
+      <Unknown index="122" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="123" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="124" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="125" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="126" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="127" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="128" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="129" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="130" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="131" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="132" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="133" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="134" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="135" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="136" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="137" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="138" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="139" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="140" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="141" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="142" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="143" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="144" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="145" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="146" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="147" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="148" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="149" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="150" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="151" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="152" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="153" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="154" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="155" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="156" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="157" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="158" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="159" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="160" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="161" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="162" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="163" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="164" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="165" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="166" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="167" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="168" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="169" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="170" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="171" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="172" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="173" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="174" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="175" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="176" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="177" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="178" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="179" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="180" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="181" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="182" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="183" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="184" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="185" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="186" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="187" dependencies="" dependenciesKind=""/>
       <Unknown index="188" dependencies="" dependenciesKind=""/>
       <Unknown index="189" dependencies="" dependenciesKind=""/>
@@ -1115,9 +1117,9 @@
       <Unknown index="295" dependencies="" dependenciesKind=""/>
       <Unknown index="296" dependencies="" dependenciesKind=""/>
       <Unknown index="297" dependencies="" dependenciesKind=""/>
+      <Unknown index="298" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="121"/>
       <Unknown index="122"/>
       <Unknown index="123"/>
       <Unknown index="124"/>
@@ -1294,6 +1296,7 @@
       <Unknown index="295"/>
       <Unknown index="296"/>
       <Unknown index="297"/>
+      <Unknown index="298"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

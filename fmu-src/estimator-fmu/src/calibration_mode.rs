@@ -1,25 +1,63 @@
-//! Calibration mode of the FMU (`mode = "calibrate"`): accumulates each accelerometer's
-//! samples while its own joint is excited (input `calibration_joint`, connected to
-//! JointTrajectory's `excited_joint`), with the excited joint's accurately known motion on
-//! `q_ref[i]`, `qd_ref[i]`, `qdd_ref[i]` (the paper's external tracking; in simulation the
-//! plant's truth), and solves for mounting and bias when the window closes (paper eqs. 5–7,
-//! [`estimator::calibration`]). Results go to the `cal[i].*` outputs and, when
-//! `calibration.output_file` is set, to a calibration file.
+//! Calibration mode of the FMU (`mode = "calibrate"`), paper eqs. 5–7
+//! ([`estimator::calibration`]). The joints are excited one at a time (input
+//! `calibration_joint`, connected to JointTrajectory's `excited_joint`) while their motion is
+//! accurately known on `q_ref[i]`, `qd_ref[i]`, `qdd_ref[i]` (the paper's external tracking;
+//! in simulation the plant's truth). Two methods (`calibration.method`):
+//!
+//! - `tracked` (default): every link's motion follows from all joints' references through
+//!   forward kinematics, so every sample of the sequence informs every sensor, and the small
+//!   motion of the "still" joints of a flexible arm is accounted for;
+//! - `single_joint`: the paper's procedure as written: sensor i sees only the samples of its
+//!   own joint's window, with only that joint's q, q̇, q̈ (the world frame on the actuated
+//!   joint; gravity's direction from the still upstream joints).
+//!
+//! Sensor i is solved when joint i's window closes, and every sensor again when the sequence
+//! ends (`calibration_joint` back to 0 after the last window) or at `fmi2Terminate`. Results
+//! go to the `cal[i].*` outputs and, when `calibration.output_file` is set, to a calibration
+//! file.
 
 use crate::variables::{N, Vars};
+use estimator::calibration::LinkSample;
 use estimator::calibration::{
     CalibrationFile, CalibrationOptions, CalibrationSample, ExcitationGeometry, FeatureFilter,
     SensorCalibration, SensorCalibrator, SensorParameters,
 };
 use fmi2::{Level, Log, ModelError, Values};
-use kinematics::Arm;
+use kinematics::{Arm, Workspace, forward_kinematics};
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
+
+/// How samples reach the calibrators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Method {
+    /// Every link's motion from all joints' references (forward kinematics).
+    Tracked,
+    /// The paper's: the excited joint's motion only, in its own window.
+    SingleJoint,
+}
+
+impl Method {
+    /// From the parameter string.
+    pub fn parse(s: &str) -> Result<Self, ModelError> {
+        match s {
+            "tracked" => Ok(Self::Tracked),
+            "single_joint" => Ok(Self::SingleJoint),
+            other => Err(ModelError::error(format!(
+                "parameter `calibration.method` = \"{other}\" is not one of tracked | single_joint"
+            ))),
+        }
+    }
+}
 
 /// One calibration run over the seven sensors.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CalibrationRun {
     chain: Arm,
+    method: Method,
+    #[serde(skip)]
+    ws: Workspace<N>,
+    /// Some window was seen (so that the return to 0 ends the sequence).
+    started: bool,
     /// Prior (nominal) mounting and bias of each sensor.
     nominal: [SensorParameters; N],
     sensor_cutoff: f64,
@@ -36,6 +74,7 @@ impl CalibrationRun {
     /// (0: off) and an output file (empty: none).
     pub fn new(
         chain: Arm,
+        method: Method,
         nominal: [SensorParameters; N],
         sensor_cutoff: f64,
         output_file: &str,
@@ -47,6 +86,9 @@ impl CalibrationRun {
         }
         Ok(Self {
             chain,
+            method,
+            ws: Workspace::new(),
+            started: false,
             nominal,
             sensor_cutoff,
             output_file: output_file.trim().to_owned(),
@@ -89,17 +131,26 @@ impl CalibrationRun {
         }
     }
 
-    fn close_window(&mut self, values: &mut Values, h: &Vars, t: f64, log: &mut dyn Log) {
-        let (Some(k), Some(cals)) = (self.current.take(), self.calibrators.as_ref()) else {
+    fn solve(&mut self, k: usize, t: f64, log: &mut dyn Log) {
+        let Some(cals) = self.calibrators.as_ref() else {
             return;
         };
+        if cals[k].samples() == 0 {
+            return;
+        }
         match cals[k].solve(&self.nominal[k]) {
             Ok(r) => {
                 if log.info_enabled() {
-                    log.log(Level::Info, &format!(
-                        "t = {t}: sensor {} calibrated from {} samples: residual {:.4} m/s², observable {:?}",
-                        k + 1, r.samples, r.residual_rms, r.observable
-                    ));
+                    log.log(
+                        Level::Info,
+                        &format!(
+                            "t = {t}: sensor {} calibrated from {} samples: residual {:.4} m/s², observable {:?}",
+                            k + 1,
+                            r.samples,
+                            r.residual_rms,
+                            r.observable
+                        ),
+                    );
                 }
                 self.results[k] = Some(r);
             }
@@ -108,10 +159,30 @@ impl CalibrationRun {
                 &format!("t = {t}: calibration of sensor {} failed: {e}", k + 1),
             ),
         }
+    }
+
+    fn publish(&self, values: &mut Values, h: &Vars, log: &mut dyn Log) {
         self.write_outputs(values, h);
         if let Err(e) = self.write_file() {
             log.log(Level::Warning, &e);
         }
+    }
+
+    /// The window of joint `current` closed: solve its sensor (single joint: only it has
+    /// new data; tracked: it is the one that just became observable).
+    fn close_window(&mut self, values: &mut Values, h: &Vars, t: f64, log: &mut dyn Log) {
+        let Some(k) = self.current.take() else { return };
+        self.solve(k, t, log);
+        self.publish(values, h, log);
+    }
+
+    /// The sequence ended: solve every sensor with all its data.
+    fn close_all(&mut self, values: &mut Values, h: &Vars, t: f64, log: &mut dyn Log) {
+        self.current = None;
+        for k in 0..N {
+            self.solve(k, t, log);
+        }
+        self.publish(values, h, log);
     }
 
     /// Write the calibration file with every sensor solved so far (unsolved ones are left
@@ -171,34 +242,64 @@ impl CalibrationRun {
         if wanted != self.current {
             self.close_window(values, h, t_end, log);
             if let Some(k) = wanted {
-                let q: [f64; N] = values.get_block(h.q_ref);
-                let geometry = ExcitationGeometry::from_chain(&self.chain, &SVector::from(q), k, k)
-                    .map_err(|e| {
-                        ModelError::error(format!("calibration of sensor {}: {e}", k + 1))
-                    })?;
-                if let Some(cals) = self.calibrators.as_mut() {
-                    cals[k]
-                        .begin_window(geometry)
-                        .map_err(|e| ModelError::error(format!("calibration: {e}")))?;
+                self.started = true;
+                if self.method == Method::SingleJoint {
+                    let q: [f64; N] = values.get_block(h.q_ref);
+                    let geometry =
+                        ExcitationGeometry::from_chain(&self.chain, &SVector::from(q), k, k)
+                            .map_err(|e| {
+                                ModelError::error(format!("calibration of sensor {}: {e}", k + 1))
+                            })?;
+                    if let Some(cals) = self.calibrators.as_mut() {
+                        cals[k]
+                            .begin_window(geometry)
+                            .map_err(|e| ModelError::error(format!("calibration: {e}")))?;
+                    }
                 }
                 self.current = Some(k);
+            } else if self.started {
+                self.started = false;
+                self.close_all(values, h, t_end, log);
             }
         }
-        if let (Some(k), Some(cals)) = (self.current, self.calibrators.as_mut()) {
-            let sample = CalibrationSample {
-                q: values.get(h.q_ref.at(k)),
-                qd: values.get(h.qd_ref.at(k)),
-                qdd: values.get(h.qdd_ref.at(k)),
-                acc: acc[k],
-            };
-            // A non-finite sample is skipped (the calibrator refuses it, nothing is accumulated).
-            let _ = cals[k].push(&sample);
+        let Some(cals) = self.calibrators.as_mut() else {
+            return Ok(());
+        };
+        // A non-finite sample is refused by the calibrator (nothing accumulated): skipped.
+        match self.method {
+            Method::SingleJoint => {
+                if let Some(k) = self.current {
+                    let sample = CalibrationSample {
+                        q: values.get(h.q_ref.at(k)),
+                        qd: values.get(h.qd_ref.at(k)),
+                        qdd: values.get(h.qdd_ref.at(k)),
+                        acc: acc[k],
+                    };
+                    let _ = cals[k].push(&sample);
+                }
+            }
+            Method::Tracked => {
+                if self.current.is_some() {
+                    let q = SVector::from(values.get_block::<N>(h.q_ref));
+                    let qd = SVector::from(values.get_block::<N>(h.qd_ref));
+                    let qdd = SVector::from(values.get_block::<N>(h.qdd_ref));
+                    forward_kinematics(&self.chain, &mut self.ws, &q, &qd, &qdd);
+                    for (i, cal) in cals.iter_mut().enumerate() {
+                        let sample =
+                            LinkSample::from_motion(self.ws.link(i), &self.chain.gravity, acc[i]);
+                        let _ = cal.push_link(&sample);
+                    }
+                }
+            }
         }
         Ok(())
     }
 
-    /// At `fmi2Terminate`: solve an open window and write the file.
+    /// At `fmi2Terminate`: a sequence still open is ended (every sensor solved, file written).
     pub fn finish(&mut self, values: &mut Values, h: &Vars, t: f64, log: &mut dyn Log) {
-        self.close_window(values, h, t, log);
+        if self.started || self.current.is_some() {
+            self.started = false;
+            self.close_all(values, h, t, log);
+        }
     }
 }

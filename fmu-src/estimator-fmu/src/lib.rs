@@ -231,6 +231,7 @@ impl Model for Estimator {
                 });
                 let run = calibration_mode::CalibrationRun::new(
                     chain,
+                    calibration_mode::Method::parse(values.get_string(h.calibration_method))?,
                     nominal,
                     values.get(h.calibration_sensor_cutoff),
                     values.get_string(h.calibration_output_file),
@@ -252,6 +253,7 @@ impl Model for Estimator {
             });
             calibration_mode::CalibrationRun::new(
                 kinematics::presets::table_one(),
+                calibration_mode::Method::Tracked,
                 nominal,
                 0.0,
                 "",
@@ -268,7 +270,7 @@ impl Model for Estimator {
             ModelError::error(format!("invalid parameter: {text}"))
         })?;
         // Initial outputs: the measured positions, at rest, until the first step.
-        let mut e = est.estimate().clone();
+        let mut e = *est.estimate();
         e.q = values.get_block(h.q_meas);
         Self::write(&e, values, h);
         self.est = Some(est);

@@ -44,6 +44,7 @@ pub struct Vars {
     pub mode: StringVar,
     pub calibration_output_file: StringVar,
     pub calibration_sensor_cutoff: RealVar,
+    pub calibration_method: StringVar,
     pub robot: StringVar,
     pub config_json: StringVar,
     pub calibration_file: StringVar,
@@ -128,6 +129,9 @@ fn build() -> (Interface, Vars) {
             .unit("Hz")
             .description("Calibrate mode: cut-off of the accelerometer's own 2nd-order low-pass, applied to the modelled readings (0: off)"),
     );
+    let calibration_method = b.string(Var::string_parameter("calibration.method", "tracked").description(
+        "Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)",
+    ));
     let robot = b.string(Var::string_parameter("robot", "table_one").description(
         "Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json",
     ));
@@ -423,6 +427,7 @@ fn build() -> (Interface, Vars) {
         mode,
         calibration_output_file,
         calibration_sensor_cutoff,
+        calibration_method,
         robot,
         config_json,
         calibration_file,
