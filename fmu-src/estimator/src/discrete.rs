@@ -43,9 +43,10 @@ pub fn process_noise<const N: usize>(h: f64, s: f64) -> SMatrix<f64, N, N> {
     })
 }
 
-/// Relative change of `h` below which [`DiscreteModel::matrices`] reuses its cached `F`, `Q`
-/// (the effect on them is below 1e-12 relative, far under any filter's resolution).
-pub const STEP_REUSE_TOLERANCE: f64 = 1e-12;
+/// Relative change of `h` below which [`DiscreteModel::matrices`] (and the other per-step
+/// caches) reuse their cached matrices: masters' steps `t_{k+1} − t_k` wobble by a few 1e-12
+/// relative at t = 20 s; the effect of 1e-9 on F, Q is far under any filter's resolution.
+pub const STEP_REUSE_TOLERANCE: f64 = 1e-9;
 
 /// Whether a cache computed for step `cached` serves step `h` (equal within
 /// [`STEP_REUSE_TOLERANCE`], relative; a cache for 0 serves nothing).

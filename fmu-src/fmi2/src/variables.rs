@@ -192,12 +192,14 @@ impl Variable {
     pub fn settable_in(&self, state: crate::State) -> Result<(), String> {
         use crate::State as S;
         use Causality::*;
-        let kind = format!("{} {}", self.variability.as_str(), self.causality.as_str());
+        // Formatted only on refusal: this runs for every value of every fmi2Set* call.
+        let kind = || format!("{} {}", self.variability.as_str(), self.causality.as_str());
         match self.causality {
             Output | CalculatedParameter | Independent => {
                 return Err(format!(
-                    "`{}` is a {kind} variable and cannot be set",
-                    self.name
+                    "`{}` is a {} variable and cannot be set",
+                    self.name,
+                    kind()
                 ));
             }
             _ => {}
@@ -221,8 +223,9 @@ impl Variable {
             Ok(())
         } else {
             Err(format!(
-                "`{}` ({kind}) cannot be set in state {state:?}",
-                self.name
+                "`{}` ({}) cannot be set in state {state:?}",
+                self.name,
+                kind()
             ))
         }
     }
