@@ -241,7 +241,7 @@ mod spd {
     /// every joint's covariance must stay symmetric positive definite at every step.
     fn run<const NX: usize>(seed: u64, steps: usize, h: f64, drop_rate: f64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let arm = if seed % 2 == 0 {
+        let arm = if seed.is_multiple_of(2) {
             kinematics::presets::table_one()
         } else {
             kinematics::presets::panda()
