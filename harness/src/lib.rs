@@ -11,7 +11,8 @@
 //!   lag), [`plot`] the PNG figures.
 //! - [`system`] loads an SSP into a master and runs it; [`pack`] builds and zips our FMUs and
 //!   writes `target/fmu/default.ssp`; [`demo`] is the default study and [`bench`] measures
-//!   its speed (`harness bench-demo`).
+//!   its speed (`harness bench-demo`); [`calibrate`] runs the accelerometer calibration
+//!   (`target/fmu/calibration.ssp`) and scores it against the plant's true sensors.
 //!
 //! The harness never links the FMU crates (they all export `fmi2DoStep`); it loads their
 //! built shared libraries.
@@ -19,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+pub mod calibrate;
 pub mod demo;
 pub mod fmi;
 pub mod logging;

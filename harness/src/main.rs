@@ -5,7 +5,7 @@
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
 //! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack]
-//! harness calibrate        (not yet)
+//! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
 //! ```
 
 use std::path::PathBuf;
@@ -15,6 +15,7 @@ use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
 use harness::bench::{BenchOptions, bench_demo};
+use harness::calibrate::{CalibrateOptions, calibrate};
 use harness::demo::{DemoOptions, demo};
 use harness::master::{Order, StepSchedule};
 use harness::pack::{Workspace, pack};
@@ -33,7 +34,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Build the FMU crates (release) and write target/fmu/*.fmu and target/fmu/default.ssp.
+    /// Build the FMU crates (release) and write target/fmu/*.fmu, target/fmu/default.ssp and
+    /// target/fmu/calibration.ssp.
     Pack {
         /// Do not run cargo build; package the libraries already in target/release.
         #[arg(long)]
@@ -125,8 +127,29 @@ enum Cmd {
         #[arg(long)]
         no_pack: bool,
     },
-    /// Calibrate accelerometer poses and biases (not implemented yet).
-    Calibrate,
+    /// Calibrate the accelerometers' poses and biases (target/fmu/calibration.ssp, 217 s
+    /// simulated), write the calibration file and score it against the plant's true sensors.
+    Calibrate {
+        /// The calibration file (default out/calibration.json; with --temperature-cycle
+        /// out/calibration_temperature_cycle.json, so that the demo's cache is not replaced).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The plant's temperature cycle on (25 ± 25 °C) instead of a constant 25 °C.
+        #[arg(long)]
+        temperature_cycle: bool,
+        /// calibration.method: tracked (default) | single_joint.
+        #[arg(long)]
+        method: Option<String>,
+        /// Also write the report as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// No progress bar, warnings and errors only.
+        #[arg(long)]
+        quiet: bool,
+        /// Never pack: run target/fmu/calibration.ssp as it is.
+        #[arg(long)]
+        no_pack: bool,
+    },
 }
 
 fn order(jacobi: bool) -> Order {
@@ -140,9 +163,11 @@ fn order(jacobi: bool) -> Order {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let quiet = match &cli.command {
-        Cmd::Pack { quiet, .. } | Cmd::Run { quiet, .. } | Cmd::Demo { quiet, .. } => *quiet,
+        Cmd::Pack { quiet, .. }
+        | Cmd::Run { quiet, .. }
+        | Cmd::Demo { quiet, .. }
+        | Cmd::Calibrate { quiet, .. } => *quiet,
         Cmd::BenchDemo { .. } => true,
-        Cmd::Calibrate => false,
     };
     harness::logging::init(quiet);
     match real_main(cli) {
@@ -159,7 +184,11 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Cmd::Pack { no_build, .. } => {
             let report = pack(&ws, !no_build)?;
-            for f in report.fmus.iter().chain([&report.ssp]) {
+            for f in report
+                .fmus
+                .iter()
+                .chain([&report.ssp, &report.calibration_ssp])
+            {
                 println!("{}", f.display());
             }
         }
@@ -275,9 +304,38 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     .with_context(|| format!("writing {}", path.display()))?;
             }
         }
-        Cmd::Calibrate => {
-            eprintln!("harness calibrate: not yet (calibration is tracked in another issue)");
-            return Ok(ExitCode::from(2));
+        Cmd::Calibrate {
+            out,
+            temperature_cycle,
+            method,
+            json,
+            quiet,
+            no_pack,
+        } => {
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from(if temperature_cycle {
+                    "out/calibration_temperature_cycle.json"
+                } else {
+                    "out/calibration.json"
+                })
+            });
+            let report = calibrate(
+                &ws,
+                &CalibrateOptions {
+                    out,
+                    temperature_cycle,
+                    method,
+                    quiet,
+                    pack_if_needed: !no_pack,
+                    ..CalibrateOptions::default()
+                },
+            )?;
+            print!("{}", report.format());
+            println!("wrote {}", report.file.display());
+            if let Some(path) = json {
+                std::fs::write(&path, serde_json::to_string_pretty(&report)?)
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -626,16 +626,29 @@ impl Master {
     /// Initializes, steps to the stop time recording every communication point, terminates.
     /// On error the rows recorded so far stay in `results`.
     pub fn run(&mut self, results: &mut Results) -> Result<RunStats, MasterError> {
+        self.run_recording_every(results, 1)
+    }
+
+    /// [`Master::run`], recording only the row at t0, every `every`-th communication point
+    /// (k = every, 2·every, …) and the last one (`every` = 0 is taken as 1). For long runs whose
+    /// history is not needed (the calibration sequence: 217 000 steps).
+    pub fn run_recording_every(
+        &mut self,
+        results: &mut Results,
+        every: usize,
+    ) -> Result<RunStats, MasterError> {
+        let every = every.max(1);
         let wall = Instant::now();
         let t0 = self.config.start_time;
         let stop = self.config.stop_time;
         if let StepSchedule::Fixed(h) = self.config.schedule {
-            results.reserve_rows(((stop - t0) / h).ceil() as usize + 2);
+            results.reserve_rows(((stop - t0) / h).ceil() as usize / every + 3);
         }
         self.initialize(results)?;
         let mut progress = Progress::new(self.config.progress, t0, stop);
         let mut t = t0;
         let mut k = 0usize;
+        let mut recorded = 0usize;
         loop {
             let nominal = match &mut self.config.schedule {
                 StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h - t,
@@ -666,10 +679,17 @@ impl Master {
                 t_next = stop;
             }
             self.step(t, t_next - t)?;
-            self.record(t_next, results);
             t = t_next;
             k += 1;
+            if t >= stop - tol || k.is_multiple_of(every) {
+                self.record(t, results);
+                recorded = k;
+            }
             progress.update(k, t);
+        }
+        if recorded != k {
+            // Stopped early (a last step the FMUs cannot take): the last point reached.
+            self.record(t, results);
         }
         progress.finish();
         for k in 0..self.order.len() {

@@ -15,8 +15,9 @@
 //! `modelDescription/<modelIdentifier>.xml` is stale ([`PackError::Stale`]).
 //!
 //! Finally `target/fmu/default.ssp` (see [`default_ssd`]), where every estimator is given the
-//! plant's TRUE sensor mountings and 25 °C biases ([`true_sensor_bindings`]): the study
-//! condition until calibration replaces them.
+//! plant's TRUE sensor mountings and 25 °C biases ([`true_sensor_bindings`]), and
+//! `target/fmu/calibration.ssp`, the accelerometer calibration system
+//! ([`crate::calibrate::calibration_ssd`]).
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -897,11 +898,14 @@ pub struct PackReport {
     pub fmus: Vec<PathBuf>,
     /// `default.ssp`.
     pub ssp: PathBuf,
+    /// `calibration.ssp` (see [`crate::calibrate`]).
+    pub calibration_ssp: PathBuf,
 }
 
 /// Builds (when `build`) and packs every FMU crate (debug info stripped, exports checked),
 /// checks that every packed binary accepts its modelDescription's GUID, then writes
-/// default.ssp with the plant's true sensors bound to the estimators.
+/// default.ssp with the plant's true sensors bound to the estimators and calibration.ssp
+/// ([`crate::calibrate::write_calibration_ssp`]).
 pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
     if build {
         cargo_build_release(ws)?;
@@ -944,7 +948,13 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
     }
     let ssp = write_default_ssp(&dir)?;
     log::info!("wrote {}", ssp.display());
-    Ok(PackReport { fmus, ssp })
+    let calibration_ssp = crate::calibrate::write_calibration_ssp(&dir)?;
+    log::info!("wrote {}", calibration_ssp.display());
+    Ok(PackReport {
+        fmus,
+        ssp,
+        calibration_ssp,
+    })
 }
 
 fn newest_mtime(path: &Path, newest: &mut SystemTime) {

@@ -1,0 +1,1191 @@
+//! Accelerometer pose and bias calibration (`harness calibrate`), paper Section III.C,
+//! eqs. 5–7.
+//!
+//! # The system (`target/fmu/calibration.ssp`, written by `pack`)
+//! `trajectory` (JointTrajectory, `mode = "calibration"`: joints 1..7 one at a time, a sine
+//! with still phases) → `plant` (FlexibleJointArm, `seed = 1`, `temperature.varying = false`:
+//! 25 °C, the issue's condition) → `calibrator` (JointStateEstimator, `mode = "calibrate"`,
+//! `calibration.method = "tracked"`). The calibrator reads the plant's measured `q_meas[i]` and
+//! `acc[i].{x,y,z}`, its truth `q[i]`, `qd[i]`, `qdd[i]` as the accurately known motion
+//! (`q_ref[i]`, `qd_ref[i]`, `qdd_ref[i]`; the paper's external tracking), and the
+//! trajectory's `excited_joint` (`calibration_joint`). Its `calibration.sensor_cutoff` is the
+//! plant's `acc.cutoff` (0 when the plant's `acc.filter` is off): the calibrator runs the
+//! sensor's own low-pass on its motion features. `calibration.output_file` is
+//! `calibration.json` (relative: the runner's working directory; `harness calibrate` replaces
+//! it with `--out`). The calibrator's estimator is `kf` (encoder only: its estimates are not
+//! used here and it does not need the sensor model being calibrated).
+//!
+//! The sequence ([`CalibrationSequence::default`], the values the calibration engineer found
+//! to reach the targets): quarter moves of 1.5 s, still phases of 1 s, 3 cycles, amplitudes
+//! `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]` rad; 31 s per joint, **217 s simulated**. The run
+//! stops at the trajectory's calculated parameter `duration` plus [`EXTRA_STEPS`]
+//! communication steps (the last window closes when `excited_joint` returns to 0; the FMU
+//! also writes the file at `fmi2Terminate`). Gauss–Seidel at 1 ms.
+//!
+//! # Scoring (per sensor i)
+//! - truth: the plant's parameters `acc_true[i].{d,theta,r,alpha}` (start values of its
+//!   modelDescription) and calculated parameters `acc_true[i].bias_{x,y,z}` (its seeded
+//!   25 °C biases, read after initialization with the system's plant parameters);
+//! - nominal: the calibrator's prior, the estimator's default `acc_pose[i].*`,
+//!   `acc_bias[i].*` (= the plant's nominal mounting `acc_nominal[i].*`, bias 0);
+//! - position error: `|^iX_S,true − ^iX_S,est|` with `^iX_S = [r, −d sin α, d cos α]` (eq. 7);
+//! - orientation error: the angle of `R_trueᵀ R_est`, `R = Rx(α) Rz(θ)`;
+//! - bias error: the norm of `b_true − b_est` over the **observable** axes (an unobservable
+//!   axis is pinned to the nominal value by the calibrator and flagged; link 1's `b_x`, `b_z`
+//!   are, its axis being vertical);
+//! - PASS when position ≤ 1 mm, orientation ≤ 0.2°, bias ≤ 2 mg ([`TARGETS`]).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nalgebra::{Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::fmi::Fmu;
+use crate::master::{Connection, Master, MasterConfig, Order, ParameterValue, StepSchedule};
+use crate::model_description::{Causality, ModelDescription, VarType};
+use crate::pack::{
+    AXES, ESTIMATOR, FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, PackError,
+    TRAJECTORY, TRAJECTORY_INSTANCE, Workspace, load_fresh, needs_pack, pack, true_sensor_bindings,
+};
+use crate::slave::Slave as _;
+use crate::ssp::{Connector, ConnectorKind, ConnectorType, Ssd, SspComponent, SspPackage};
+use crate::system::{SystemError, components_from_ssp};
+
+/// Instance name of the calibrating estimator in `calibration.ssp`.
+pub const CALIBRATOR_INSTANCE: &str = "calibrator";
+/// Communication step of the calibration run (s).
+pub const STEP: f64 = 1e-3;
+/// Steps simulated after the trajectory's `duration`, so that the last window closes.
+pub const EXTRA_STEPS: usize = 5;
+/// 1 mg in m/s² (g = 9.81 m/s², the plant's convention).
+pub const MG: f64 = 9.81e-3;
+
+/// The accuracy targets of the issue.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Targets {
+    /// Sensor position error \[mm\].
+    pub position_mm: f64,
+    /// Sensor orientation error \[°\].
+    pub orientation_deg: f64,
+    /// Bias error over the observable axes \[mg\].
+    pub bias_mg: f64,
+}
+
+/// Position ≤ 1 mm, orientation ≤ 0.2°, bias ≤ 2 mg per sensor.
+pub const TARGETS: Targets = Targets {
+    position_mm: 1.0,
+    orientation_deg: 0.2,
+    bias_mg: 2.0,
+};
+
+/// The calibration sequence of JointTrajectory (`mode = "calibration"`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CalibrationSequence {
+    /// `calibration.amplitude[i]` \[rad\].
+    pub amplitude: [f64; JOINTS],
+    /// `calibration.move_duration`: each quarter-period move \[s\].
+    pub move_duration: f64,
+    /// `calibration.still_duration`: each still phase \[s\].
+    pub still_duration: f64,
+    /// `calibration.cycles`: full sine periods per joint.
+    pub cycles: i32,
+}
+
+impl Default for CalibrationSequence {
+    /// Quarter moves of 1.5 s, still phases of 1 s, 3 cycles, amplitudes
+    /// `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]`: 31 s per joint, 217 s in all.
+    fn default() -> Self {
+        Self {
+            amplitude: [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
+            move_duration: 1.5,
+            still_duration: 1.0,
+            cycles: 3,
+        }
+    }
+}
+
+impl CalibrationSequence {
+    /// Per joint `T_s + 4·cycles·(T_m + T_s)`, times 7 (JointTrajectory's documented
+    /// duration; the run itself uses the FMU's calculated `duration`).
+    pub fn documented_duration(&self) -> f64 {
+        JOINTS as f64
+            * (self.still_duration
+                + 4.0 * f64::from(self.cycles) * (self.move_duration + self.still_duration))
+    }
+}
+
+/// Settings of [`calibrate`].
+#[derive(Debug, Clone)]
+pub struct CalibrateOptions {
+    /// Where the calibration file goes.
+    pub out: PathBuf,
+    /// The plant's temperature cycle on (`temperature.varying = true`) instead of 25 °C.
+    pub temperature_cycle: bool,
+    /// The sequence; `None`: the one bound in `calibration.ssp` ([`CalibrationSequence::default`]).
+    pub sequence: Option<CalibrationSequence>,
+    /// `calibration.method` (`None`: the SSP's, `tracked`).
+    pub method: Option<String>,
+    /// Plant parameter overrides `(name, value)`, applied after the SSP's.
+    pub plant_parameters: Vec<(String, ParameterValue)>,
+    /// No progress bar.
+    pub quiet: bool,
+    /// Pack first when target/fmu is missing or stale.
+    pub pack_if_needed: bool,
+}
+
+impl Default for CalibrateOptions {
+    fn default() -> Self {
+        Self {
+            out: PathBuf::from("out/calibration.json"),
+            temperature_cycle: false,
+            sequence: None,
+            method: None,
+            plant_parameters: Vec::new(),
+            quiet: false,
+            pack_if_needed: true,
+        }
+    }
+}
+
+/// Why the calibration failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrateError {
+    /// Packing or reading a packed FMU failed.
+    #[error(transparent)]
+    Pack(#[from] PackError),
+    /// Loading or running the system failed.
+    #[error(transparent)]
+    System(#[from] SystemError),
+    /// The SSP could not be read.
+    #[error(transparent)]
+    Ssp(#[from] crate::ssp::SspError),
+    /// The run failed.
+    #[error(transparent)]
+    Master(#[from] crate::master::MasterError),
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The calibration file is missing, malformed or incomplete.
+    #[error("{}: {message}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The system lacks something the calibration needs.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// A sensor mounting (paper eq. 7) and its bias.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Mounting {
+    /// `d_S` \[m\].
+    pub d: f64,
+    /// `θ_S` \[rad\].
+    pub theta: f64,
+    /// `r_S` \[m\].
+    pub r: f64,
+    /// `α_S` \[rad\].
+    pub alpha: f64,
+    /// Bias `[b_x, b_y, b_z]`, sensor axes \[m/s²\].
+    pub bias: [f64; 3],
+}
+
+impl Mounting {
+    /// `^iX_S = [r_S, −d_S sin α_S, d_S cos α_S]ᵀ` (eq. 7).
+    pub fn position(&self) -> Vector3<f64> {
+        let (s, c) = self.alpha.sin_cos();
+        Vector3::new(self.r, -self.d * s, self.d * c)
+    }
+
+    /// `^iR_S = Rx(α_S) Rz(θ_S)`.
+    pub fn rotation(&self) -> Rotation3<f64> {
+        Rotation3::from_axis_angle(&Vector3::x_axis(), self.alpha)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), self.theta)
+    }
+}
+
+/// Errors of an estimate against the truth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MountingError {
+    /// `|^iX_S,true − ^iX_S,est|` \[mm\].
+    pub position_mm: f64,
+    /// Angle of `R_trueᵀ R_est` \[°\].
+    pub orientation_deg: f64,
+    /// Per axis `|b_true − b_est|` \[mg\].
+    pub bias_axes_mg: [f64; 3],
+    /// Norm of the bias error over the observable axes \[mg\].
+    pub bias_mg: f64,
+}
+
+impl MountingError {
+    /// `est` against `truth`; `bias_observable[a]` selects the axes of the bias norm.
+    pub fn of(est: &Mounting, truth: &Mounting, bias_observable: [bool; 3]) -> Self {
+        let position_mm = 1e3 * (truth.position() - est.position()).norm();
+        let orientation_deg = (truth.rotation().inverse() * est.rotation())
+            .angle()
+            .to_degrees();
+        let bias_axes_mg = std::array::from_fn(|a| (truth.bias[a] - est.bias[a]).abs() / MG);
+        let bias_mg = (0..3)
+            .filter(|&a| bias_observable[a])
+            .map(|a| bias_axes_mg[a].powi(2))
+            .sum::<f64>()
+            .sqrt();
+        Self {
+            position_mm,
+            orientation_deg,
+            bias_axes_mg,
+            bias_mg,
+        }
+    }
+
+    /// Position, orientation and bias within `t`.
+    pub fn passes(&self, t: &Targets) -> [bool; 3] {
+        [
+            self.position_mm <= t.position_mm,
+            self.orientation_deg <= t.orientation_deg,
+            self.bias_mg <= t.bias_mg,
+        ]
+    }
+}
+
+/// One sensor of the calibration file (format `qddot-calibration/1`; the estimator's
+/// `CalibratedSensor`, read here independently).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FileSensor {
+    /// Link 1..7.
+    pub link: usize,
+    /// Mounting `{d, theta, r, alpha}`.
+    pub pose: FilePose,
+    /// `[b_x, b_y, b_z]` \[m/s²\].
+    pub bias: [f64; 3],
+    /// Posterior std of `[d, theta, r, alpha, b_x, b_y, b_z]`.
+    pub std: [f64; 7],
+    /// Observability of the seven parameters.
+    pub observable: [bool; 7],
+    /// RMS residual \[m/s²\].
+    pub residual_rms: f64,
+}
+
+/// The pose of a [`FileSensor`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FilePose {
+    /// `d_S` \[m\].
+    pub d: f64,
+    /// `θ_S` \[rad\].
+    pub theta: f64,
+    /// `r_S` \[m\].
+    pub r: f64,
+    /// `α_S` \[rad\].
+    pub alpha: f64,
+}
+
+/// The calibration file: `{"format": "qddot-calibration/1", "sensors": [...]}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationFile {
+    /// `qddot-calibration/1`.
+    pub format: String,
+    /// One entry per solved sensor.
+    pub sensors: Vec<FileSensor>,
+}
+
+/// The format tag of the calibration file.
+pub const CALIBRATION_FORMAT: &str = "qddot-calibration/1";
+
+impl CalibrationFile {
+    /// Reads and checks a calibration file: the format tag and one entry for each link 1..7.
+    pub fn read(path: &Path) -> Result<Self, CalibrateError> {
+        let bad = |message: String| CalibrateError::File {
+            path: path.to_owned(),
+            message,
+        };
+        let text = std::fs::read_to_string(path).map_err(|source| CalibrateError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let file: Self = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        if file.format != CALIBRATION_FORMAT {
+            return Err(bad(format!(
+                "format {:?} is not {CALIBRATION_FORMAT}",
+                file.format
+            )));
+        }
+        for link in 1..=JOINTS {
+            let n = file.sensors.iter().filter(|s| s.link == link).count();
+            if n != 1 {
+                return Err(bad(format!(
+                    "{n} entries for link {link} (one per link 1..{JOINTS} expected)"
+                )));
+            }
+        }
+        Ok(file)
+    }
+
+    /// The entry of `link` (1-based).
+    pub fn sensor(&self, link: usize) -> Option<&FileSensor> {
+        self.sensors.iter().find(|s| s.link == link)
+    }
+}
+
+/// One sensor's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensorReport {
+    /// Link 1..7.
+    pub link: usize,
+    /// The calibration's estimate.
+    pub estimated: Mounting,
+    /// The plant's truth.
+    pub truth: Mounting,
+    /// The prior (nominal mounting, nominal bias).
+    pub nominal: Mounting,
+    /// Posterior std of `[d, theta, r, alpha, b_x, b_y, b_z]`.
+    pub std: [f64; 7],
+    /// Observability of `[d, theta, r, alpha, b_x, b_y, b_z]`.
+    pub observable: [bool; 7],
+    /// RMS residual \[m/s²\].
+    pub residual_rms: f64,
+    /// The estimate's errors.
+    pub error: MountingError,
+    /// The nominal mounting's errors (what calibration improves on).
+    pub nominal_error: MountingError,
+    /// Position, orientation, bias within [`TARGETS`].
+    pub pass: [bool; 3],
+}
+
+/// What [`calibrate`] produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct CalibrationReport {
+    /// The calibration file written.
+    pub file: PathBuf,
+    /// Simulated time (s).
+    pub simulated_seconds: f64,
+    /// The trajectory's `duration` (s).
+    pub sequence_duration: f64,
+    /// Wall time of the co-simulation (s).
+    pub wall_seconds: f64,
+    /// The plant's temperature cycle was on.
+    pub temperature_cycle: bool,
+    /// Range of the plant's sensor temperature over the run (°C).
+    pub temperature_range: (f64, f64),
+    /// Whether the calibrator reported every sensor solved (`cal[i].converged`) at the end.
+    pub converged: [bool; JOINTS],
+    /// Per sensor.
+    pub sensors: Vec<SensorReport>,
+}
+
+impl CalibrationReport {
+    /// Every sensor within every target.
+    pub fn all_pass(&self) -> bool {
+        self.sensors.iter().all(|s| s.pass.iter().all(|p| *p))
+    }
+
+    /// The printed table.
+    pub fn format(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "calibration: {:.3} s simulated (sequence {:.3} s) in {:.2} s wall ({:.1}x real time), \
+             sensor temperature {:.1}..{:.1} °C{}",
+            self.simulated_seconds,
+            self.sequence_duration,
+            self.wall_seconds,
+            self.simulated_seconds / self.wall_seconds.max(1e-9),
+            self.temperature_range.0,
+            self.temperature_range.1,
+            if self.temperature_cycle {
+                " (temperature cycle ON)"
+            } else {
+                ""
+            }
+        );
+        let _ = writeln!(
+            s,
+            "targets: position <= {} mm, orientation <= {}°, bias <= {} mg (observable axes)",
+            TARGETS.position_mm, TARGETS.orientation_deg, TARGETS.bias_mg
+        );
+        for r in &self.sensors {
+            let _ = writeln!(
+                s,
+                "\nsensor {} (residual {:.4} m/s², {}):",
+                r.link,
+                r.residual_rms,
+                if self.converged[r.link - 1] {
+                    "converged"
+                } else {
+                    "NOT converged"
+                }
+            );
+            let _ = writeln!(
+                s,
+                "  {:<9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
+                "", "d [mm]", "θ [°]", "r [mm]", "α [°]", "b_x [mg]", "b_y [mg]", "b_z [mg]"
+            );
+            for (name, m) in [
+                ("estimated", &r.estimated),
+                ("true", &r.truth),
+                ("nominal", &r.nominal),
+            ] {
+                let _ = writeln!(
+                    s,
+                    "  {:<9} {:>10.3} {:>10.4} {:>10.3} {:>10.4} {:>9.3} {:>9.3} {:>9.3}",
+                    name,
+                    1e3 * m.d,
+                    m.theta.to_degrees(),
+                    1e3 * m.r,
+                    m.alpha.to_degrees(),
+                    m.bias[0] / MG,
+                    m.bias[1] / MG,
+                    m.bias[2] / MG
+                );
+            }
+            let _ = writeln!(
+                s,
+                "  {:<9} {:>10.3} {:>10.4} {:>10.3} {:>10.4} {:>9.3} {:>9.3} {:>9.3}",
+                "± std",
+                1e3 * r.std[0],
+                r.std[1].to_degrees(),
+                1e3 * r.std[2],
+                r.std[3].to_degrees(),
+                r.std[4] / MG,
+                r.std[5] / MG,
+                r.std[6] / MG
+            );
+            let flags: Vec<&str> = ["d", "θ", "r", "α", "b_x", "b_y", "b_z"]
+                .iter()
+                .zip(r.observable)
+                .filter(|(_, o)| !o)
+                .map(|(n, _)| *n)
+                .collect();
+            let _ = writeln!(
+                s,
+                "  observable: {}",
+                if flags.is_empty() {
+                    "all".to_owned()
+                } else {
+                    format!(
+                        "all but {} (pinned to nominal, left out of the bias error)",
+                        flags.join(", ")
+                    )
+                }
+            );
+            let verdict = |ok: bool| if ok { "PASS" } else { "FAIL" };
+            let e = &r.error;
+            let _ = writeln!(
+                s,
+                "  error: position {:.3} mm {}, orientation {:.3}° {}, bias {:.3} mg {} \
+                 (axes {:.3} {:.3} {:.3}); nominal was {:.3} mm, {:.3}°, {:.3} mg",
+                e.position_mm,
+                verdict(r.pass[0]),
+                e.orientation_deg,
+                verdict(r.pass[1]),
+                e.bias_mg,
+                verdict(r.pass[2]),
+                e.bias_axes_mg[0],
+                e.bias_axes_mg[1],
+                e.bias_axes_mg[2],
+                r.nominal_error.position_mm,
+                r.nominal_error.orientation_deg,
+                r.nominal_error.bias_mg,
+            );
+        }
+        let failed: Vec<String> = self
+            .sensors
+            .iter()
+            .filter(|r| !r.pass.iter().all(|p| *p))
+            .map(|r| r.link.to_string())
+            .collect();
+        let _ = writeln!(
+            s,
+            "\n{}",
+            if failed.is_empty() {
+                "every sensor PASSES".to_owned()
+            } else {
+                format!("sensors FAILING a target: {}", failed.join(", "))
+            }
+        );
+        s
+    }
+}
+
+fn connector_type(md: &ModelDescription, name: &str) -> Option<ConnectorType> {
+    md.variable(name).map(|v| match v.var_type {
+        VarType::Real => ConnectorType::Real,
+        VarType::Integer | VarType::Enumeration => ConnectorType::Integer,
+        VarType::Boolean => ConnectorType::Boolean,
+        VarType::String => ConnectorType::String,
+    })
+}
+
+fn invalid_md(md: &ModelDescription, message: String) -> PackError {
+    PackError::Invalid {
+        path: PathBuf::from(&md.model_name),
+        message,
+    }
+}
+
+/// A parameter binding checked against the model description (an unknown name, a wrong
+/// causality or a type that cannot take the value is an error naming it).
+fn bind(
+    md: &ModelDescription,
+    inst: &str,
+    name: &str,
+    value: ParameterValue,
+) -> Result<(String, ParameterValue), PackError> {
+    let v = md
+        .variable(name)
+        .filter(|v| v.causality == Causality::Parameter)
+        .ok_or_else(|| {
+            invalid_md(
+                md,
+                format!("{inst}: {} has no parameter {name:?}", md.model_name),
+            )
+        })?;
+    let value = match (v.var_type, value) {
+        (VarType::Real, ParameterValue::Integer(x)) => ParameterValue::Real(f64::from(x)),
+        (VarType::Real, v @ ParameterValue::Real(_))
+        | (VarType::Integer | VarType::Enumeration, v @ ParameterValue::Integer(_))
+        | (VarType::Boolean, v @ ParameterValue::Boolean(_))
+        | (VarType::String, v @ ParameterValue::String(_)) => v,
+        (t, v) => {
+            return Err(invalid_md(
+                md,
+                format!("{inst}.{name} is {t}, cannot take {v:?}"),
+            ));
+        }
+    };
+    Ok((name.to_owned(), value))
+}
+
+fn start_value(md: &ModelDescription, name: &str) -> Result<f64, PackError> {
+    md.variable(name)
+        .and_then(|v| v.start.as_deref())
+        .and_then(|s| s.trim().parse::<f64>().ok())
+        .ok_or_else(|| {
+            invalid_md(
+                md,
+                format!("{} has no numeric start value for {name:?}", md.model_name),
+            )
+        })
+}
+
+fn start_bool(md: &ModelDescription, name: &str) -> Result<bool, PackError> {
+    match md.variable(name).and_then(|v| v.start.as_deref()) {
+        Some("true" | "1") => Ok(true),
+        Some("false" | "0") => Ok(false),
+        other => Err(invalid_md(
+            md,
+            format!(
+                "{} has no Boolean start value for {name:?} ({other:?})",
+                md.model_name
+            ),
+        )),
+    }
+}
+
+/// The calibration system described in the module docs, without its stop time
+/// (`stop_time` = `duration` + [`EXTRA_STEPS`]·[`STEP`] is set by [`write_calibration_ssp`],
+/// which knows the trajectory's calculated `duration`). Every connected or bound variable
+/// must exist with the right causality.
+pub fn calibration_ssd(
+    trajectory: &ModelDescription,
+    plant: &ModelDescription,
+    estimator: &ModelDescription,
+    sequence: &CalibrationSequence,
+) -> Result<Ssd, PackError> {
+    use ParameterValue::{Boolean, Integer, Real, String as Text};
+    let mut traj_params = vec![
+        bind(
+            trajectory,
+            TRAJECTORY_INSTANCE,
+            "mode",
+            Text("calibration".into()),
+        )?,
+        bind(
+            trajectory,
+            TRAJECTORY_INSTANCE,
+            "calibration.move_duration",
+            Real(sequence.move_duration),
+        )?,
+        bind(
+            trajectory,
+            TRAJECTORY_INSTANCE,
+            "calibration.still_duration",
+            Real(sequence.still_duration),
+        )?,
+        bind(
+            trajectory,
+            TRAJECTORY_INSTANCE,
+            "calibration.cycles",
+            Integer(sequence.cycles),
+        )?,
+    ];
+    for (i, a) in sequence.amplitude.iter().enumerate() {
+        traj_params.push(bind(
+            trajectory,
+            TRAJECTORY_INSTANCE,
+            &format!("calibration.amplitude[{}]", i + 1),
+            Real(*a),
+        )?);
+    }
+    let plant_params = vec![
+        bind(plant, PLANT_INSTANCE, "seed", Integer(1))?,
+        bind(plant, PLANT_INSTANCE, "robot", Text("table_one".into()))?,
+        bind(plant, PLANT_INSTANCE, "temperature.varying", Boolean(false))?,
+    ];
+    let cutoff = if start_bool(plant, "acc.filter")? {
+        start_value(plant, "acc.cutoff")?
+    } else {
+        0.0
+    };
+    let cal_params = vec![
+        bind(
+            estimator,
+            CALIBRATOR_INSTANCE,
+            "estimator",
+            Text("kf".into()),
+        )?,
+        bind(
+            estimator,
+            CALIBRATOR_INSTANCE,
+            "mode",
+            Text("calibrate".into()),
+        )?,
+        bind(
+            estimator,
+            CALIBRATOR_INSTANCE,
+            "calibration.method",
+            Text("tracked".into()),
+        )?,
+        bind(
+            estimator,
+            CALIBRATOR_INSTANCE,
+            "calibration.output_file",
+            Text("calibration.json".into()),
+        )?,
+        bind(
+            estimator,
+            CALIBRATOR_INSTANCE,
+            "calibration.sensor_cutoff",
+            Real(cutoff),
+        )?,
+    ];
+    let mut connections = Vec::new();
+    let mut connect = |from: &str, fv: String, to: &str, tv: String| {
+        connections.push(Connection {
+            from_instance: from.into(),
+            from_variable: fv,
+            to_instance: to.into(),
+            to_variable: tv,
+        });
+    };
+    for i in 1..=JOINTS {
+        for base in ["q_d", "qd_d", "qdd_d"] {
+            connect(
+                TRAJECTORY_INSTANCE,
+                format!("{base}[{i}]"),
+                PLANT_INSTANCE,
+                format!("{base}[{i}]"),
+            );
+        }
+    }
+    for i in 1..=JOINTS {
+        connect(
+            PLANT_INSTANCE,
+            format!("q_meas[{i}]"),
+            CALIBRATOR_INSTANCE,
+            format!("q_meas[{i}]"),
+        );
+        for axis in AXES {
+            connect(
+                PLANT_INSTANCE,
+                format!("acc[{i}].{axis}"),
+                CALIBRATOR_INSTANCE,
+                format!("acc[{i}].{axis}"),
+            );
+        }
+        for (truth, reference) in [("q", "q_ref"), ("qd", "qd_ref"), ("qdd", "qdd_ref")] {
+            connect(
+                PLANT_INSTANCE,
+                format!("{truth}[{i}]"),
+                CALIBRATOR_INSTANCE,
+                format!("{reference}[{i}]"),
+            );
+        }
+    }
+    connect(
+        TRAJECTORY_INSTANCE,
+        "excited_joint".into(),
+        CALIBRATOR_INSTANCE,
+        "calibration_joint".into(),
+    );
+    let component = |name: &str, fmu: FmuCrate, parameters| SspComponent {
+        name: name.into(),
+        source: format!("resources/{}.fmu", fmu.model_identifier),
+        component_type: Some("application/x-fmu-sharedlibrary".into()),
+        connectors: Vec::new(),
+        parameters,
+    };
+    let mut components = vec![
+        component(TRAJECTORY_INSTANCE, TRAJECTORY, traj_params),
+        component(PLANT_INSTANCE, PLANT, plant_params),
+        component(CALIBRATOR_INSTANCE, ESTIMATOR, cal_params),
+    ];
+    let md_of = |inst: &str| match inst {
+        TRAJECTORY_INSTANCE => trajectory,
+        PLANT_INSTANCE => plant,
+        _ => estimator,
+    };
+    for c in &connections {
+        for (inst, var, causality, kind) in [
+            (
+                &c.from_instance,
+                &c.from_variable,
+                Causality::Output,
+                ConnectorKind::Output,
+            ),
+            (
+                &c.to_instance,
+                &c.to_variable,
+                Causality::Input,
+                ConnectorKind::Input,
+            ),
+        ] {
+            let md = md_of(inst);
+            match md.variable(var) {
+                Some(v) if v.causality == causality => {}
+                Some(v) => {
+                    return Err(invalid_md(
+                        md,
+                        format!(
+                            "{inst}.{var} has causality {} (expected {causality})",
+                            v.causality
+                        ),
+                    ));
+                }
+                None => {
+                    return Err(invalid_md(
+                        md,
+                        format!("{inst}: {} has no variable {var:?}", md.model_name),
+                    ));
+                }
+            }
+            if let Some(comp) = components.iter_mut().find(|k| &k.name == inst)
+                && !comp.connectors.iter().any(|k| &k.name == var)
+            {
+                comp.connectors.push(Connector {
+                    name: var.clone(),
+                    kind,
+                    connector_type: connector_type(md, var),
+                });
+            }
+        }
+    }
+    for comp in &mut components {
+        let md = md_of(&comp.name);
+        for (name, _) in &comp.parameters {
+            comp.connectors.push(Connector {
+                name: name.clone(),
+                kind: ConnectorKind::Parameter,
+                connector_type: connector_type(md, name),
+            });
+        }
+    }
+    Ok(Ssd {
+        name: "qddot-calibration".into(),
+        system_name: "accelerometer_calibration".into(),
+        components,
+        connections,
+        start_time: Some(0.0),
+        stop_time: None,
+    })
+}
+
+/// Reads Real variables of `fmu` after initialization with `parameters` (instantiate →
+/// setupExperiment(t0) → parameters → enter/exit initialization → getReal → free): the
+/// calculated parameters of a configuration.
+pub fn values_after_initialization(
+    fmu: &Fmu,
+    fmu_path: &Path,
+    parameters: &[(String, ParameterValue)],
+    names: &[String],
+) -> Result<Vec<f64>, PackError> {
+    let md = fmu.model_description();
+    let fail = |message: String| PackError::Fmi {
+        fmu: fmu_path.to_owned(),
+        message,
+    };
+    let vrs = names
+        .iter()
+        .map(|n| {
+            md.variable(n)
+                .filter(|v| v.var_type == VarType::Real)
+                .map(|v| v.value_reference)
+                .ok_or_else(|| invalid_md(md, format!("{} has no Real {n:?}", md.model_name)))
+        })
+        .collect::<Result<Vec<u32>, _>>()?;
+    let mut inst = fmu
+        .instantiate("calibration_setup", false, false)
+        .map_err(|e| fail(e.to_string()))?;
+    let call = |e: crate::slave::SlaveError| fail(format!("instance calibration_setup: {e}"));
+    inst.setup_experiment(0.0, None).map_err(call)?;
+    for (name, value) in parameters {
+        crate::master::set_parameter(&mut inst, name, value, 0.0)
+            .map_err(|e| fail(e.to_string()))?;
+    }
+    inst.enter_initialization_mode().map_err(call)?;
+    inst.exit_initialization_mode().map_err(call)?;
+    let mut out = vec![f64::NAN; vrs.len()];
+    inst.get_real(&vrs, &mut out).map_err(call)?;
+    Ok(out)
+}
+
+/// `target/fmu/calibration.ssp`.
+pub fn calibration_ssp_path(ws: &Workspace) -> PathBuf {
+    ws.fmu_dir().join("calibration.ssp")
+}
+
+/// Writes `<fmu_dir>/calibration.ssp` ([`calibration_ssd`] with the default sequence) from the
+/// three FMUs in `fmu_dir`; its DefaultExperiment ends at the trajectory's calculated
+/// `duration` + [`EXTRA_STEPS`]·[`STEP`].
+pub fn write_calibration_ssp(fmu_dir: &Path) -> Result<PathBuf, PackError> {
+    let path_of = |c: FmuCrate| fmu_dir.join(format!("{}.fmu", c.model_identifier));
+    let loaded = OUR_FMUS
+        .iter()
+        .map(|&c| load_fresh(&path_of(c)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let [trajectory, plant, estimator] = [&loaded[0], &loaded[1], &loaded[2]];
+    let mut ssd = calibration_ssd(
+        trajectory.model_description(),
+        plant.model_description(),
+        estimator.model_description(),
+        &CalibrationSequence::default(),
+    )?;
+    let duration = sequence_duration(&ssd, trajectory, &path_of(TRAJECTORY))?;
+    ssd.stop_time = Some(duration + EXTRA_STEPS as f64 * STEP);
+    let resources: Vec<(String, PathBuf)> = OUR_FMUS
+        .iter()
+        .map(|&c| (format!("{}.fmu", c.model_identifier), path_of(c)))
+        .collect();
+    let out = fmu_dir.join("calibration.ssp");
+    crate::ssp::write_ssp_zip(&ssd, &resources, &out)?;
+    Ok(out)
+}
+
+fn component_parameters(ssd: &Ssd, inst: &str) -> Vec<(String, ParameterValue)> {
+    ssd.components
+        .iter()
+        .find(|c| c.name == inst)
+        .map(|c| c.parameters.clone())
+        .unwrap_or_default()
+}
+
+/// The trajectory's calculated parameter `duration` for the parameters of `ssd`'s
+/// `trajectory` component.
+fn sequence_duration(ssd: &Ssd, trajectory: &Fmu, path: &Path) -> Result<f64, PackError> {
+    let params = component_parameters(ssd, TRAJECTORY_INSTANCE);
+    let d = values_after_initialization(trajectory, path, &params, &["duration".into()])?;
+    match d.first() {
+        Some(&d) if d.is_finite() && d > 0.0 => Ok(d),
+        other => Err(PackError::Fmi {
+            fmu: path.to_owned(),
+            message: format!("JointTrajectory's duration is {other:?}"),
+        }),
+    }
+}
+
+fn set_binding(ssd: &mut Ssd, inst: &str, name: &str, value: ParameterValue) {
+    if let Some(c) = ssd.components.iter_mut().find(|c| c.name == inst) {
+        c.parameters.retain(|(n, _)| n != name);
+        c.parameters.push((name.to_owned(), value));
+    }
+}
+
+/// The estimator's default sensors (`acc_pose[i].*`, `acc_bias[i].*` start values): the
+/// calibrator's prior.
+fn nominal_sensors(estimator: &ModelDescription) -> Result<Vec<Mounting>, PackError> {
+    (1..=JOINTS)
+        .map(|i| {
+            let p = |f: &str| start_value(estimator, &format!("acc_pose[{i}].{f}"));
+            let b = |a: &str| start_value(estimator, &format!("acc_bias[{i}].{a}"));
+            Ok(Mounting {
+                d: p("d")?,
+                theta: p("theta")?,
+                r: p("r")?,
+                alpha: p("alpha")?,
+                bias: [b("x")?, b("y")?, b("z")?],
+            })
+        })
+        .collect()
+}
+
+/// The plant's true sensors for its parameters `plant_parameters` (see the module docs).
+fn true_sensors(
+    plant: &Fmu,
+    path: &Path,
+    plant_parameters: &[(String, ParameterValue)],
+) -> Result<Vec<Mounting>, PackError> {
+    let bindings = true_sensor_bindings(plant, path, plant_parameters, 0.0)?;
+    let get = |name: String| {
+        bindings
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+            .ok_or_else(|| invalid_md(plant.model_description(), format!("no {name}")))
+    };
+    (1..=JOINTS)
+        .map(|i| {
+            let [d, theta, r, alpha] = POSE_FIELDS.map(|f| get(format!("acc_pose[{i}].{f}")));
+            let [x, y, z] = AXES.map(|a| get(format!("acc_bias[{i}].{a}")));
+            Ok(Mounting {
+                d: d?,
+                theta: theta?,
+                r: r?,
+                alpha: alpha?,
+                bias: [x?, y?, z?],
+            })
+        })
+        .collect()
+}
+
+/// Scores `file` against `truth` and `nominal` (one entry per link, in link order).
+pub fn score(
+    file: &CalibrationFile,
+    truth: &[Mounting],
+    nominal: &[Mounting],
+) -> Vec<SensorReport> {
+    (1..=JOINTS)
+        .filter_map(|link| {
+            let s = file.sensor(link)?;
+            let estimated = Mounting {
+                d: s.pose.d,
+                theta: s.pose.theta,
+                r: s.pose.r,
+                alpha: s.pose.alpha,
+                bias: s.bias,
+            };
+            let (truth, nominal) = (truth.get(link - 1)?, nominal.get(link - 1)?);
+            let bias_observable = [s.observable[4], s.observable[5], s.observable[6]];
+            let error = MountingError::of(&estimated, truth, bias_observable);
+            Some(SensorReport {
+                link,
+                estimated,
+                truth: *truth,
+                nominal: *nominal,
+                std: s.std,
+                observable: s.observable,
+                residual_rms: s.residual_rms,
+                error,
+                nominal_error: MountingError::of(nominal, truth, bias_observable),
+                pass: error.passes(&TARGETS),
+            })
+        })
+        .collect()
+}
+
+/// Runs the calibration system (`target/fmu/calibration.ssp`, packing first when
+/// `pack_if_needed` and target/fmu is missing or stale) to the trajectory's `duration` +
+/// [`EXTRA_STEPS`] steps, checks that the calibration file was written, and scores it.
+pub fn calibrate(
+    ws: &Workspace,
+    opts: &CalibrateOptions,
+) -> Result<CalibrationReport, CalibrateError> {
+    let ssp = calibration_ssp_path(ws);
+    if opts.pack_if_needed && (needs_pack(ws) || !ssp.is_file()) {
+        log::info!("target/fmu is missing or stale: packing first");
+        pack(ws, true)?;
+    }
+    let mut pkg = SspPackage::open(&ssp)?;
+    let out = std::path::absolute(&opts.out).map_err(|source| CalibrateError::Io {
+        path: opts.out.clone(),
+        source,
+    })?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|source| CalibrateError::Io {
+            path: dir.to_owned(),
+            source,
+        })?;
+    }
+    match std::fs::remove_file(&out) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(source) => {
+            return Err(CalibrateError::Io {
+                path: out.clone(),
+                source,
+            });
+        }
+    }
+    let out_text = out
+        .to_str()
+        .ok_or_else(|| CalibrateError::Invalid(format!("{} is not valid UTF-8", out.display())))?;
+    {
+        let ssd = &mut pkg.ssd;
+        set_binding(
+            ssd,
+            CALIBRATOR_INSTANCE,
+            "calibration.output_file",
+            ParameterValue::String(out_text.to_owned()),
+        );
+        if opts.temperature_cycle {
+            set_binding(
+                ssd,
+                PLANT_INSTANCE,
+                "temperature.varying",
+                ParameterValue::Boolean(true),
+            );
+        }
+        if let Some(m) = &opts.method {
+            set_binding(
+                ssd,
+                CALIBRATOR_INSTANCE,
+                "calibration.method",
+                ParameterValue::String(m.clone()),
+            );
+        }
+        for (n, v) in &opts.plant_parameters {
+            set_binding(ssd, PLANT_INSTANCE, n, v.clone());
+        }
+        if let Some(seq) = &opts.sequence {
+            set_binding(
+                ssd,
+                TRAJECTORY_INSTANCE,
+                "calibration.move_duration",
+                ParameterValue::Real(seq.move_duration),
+            );
+            set_binding(
+                ssd,
+                TRAJECTORY_INSTANCE,
+                "calibration.still_duration",
+                ParameterValue::Real(seq.still_duration),
+            );
+            set_binding(
+                ssd,
+                TRAJECTORY_INSTANCE,
+                "calibration.cycles",
+                ParameterValue::Integer(seq.cycles),
+            );
+            for (i, a) in seq.amplitude.iter().enumerate() {
+                set_binding(
+                    ssd,
+                    TRAJECTORY_INSTANCE,
+                    &format!("calibration.amplitude[{}]", i + 1),
+                    ParameterValue::Real(*a),
+                );
+            }
+        }
+    }
+    let source = |inst: &str| -> Result<PathBuf, CalibrateError> {
+        pkg.ssd
+            .components
+            .iter()
+            .find(|c| c.name == inst)
+            .map(|c| pkg.component_source(c))
+            .ok_or_else(|| {
+                CalibrateError::Invalid(format!("{} has no component {inst:?}", ssp.display()))
+            })
+    };
+    let (traj_path, plant_path, est_path) = (
+        source(TRAJECTORY_INSTANCE)?,
+        source(PLANT_INSTANCE)?,
+        source(CALIBRATOR_INSTANCE)?,
+    );
+    let trajectory = Fmu::from_file(&traj_path).map_err(|source| PackError::Load {
+        fmu: traj_path.clone(),
+        source,
+    })?;
+    let plant = Fmu::from_file(&plant_path).map_err(|source| PackError::Load {
+        fmu: plant_path.clone(),
+        source,
+    })?;
+    let estimator_md = crate::pack::read_model_description(&est_path)?;
+    let duration = sequence_duration(&pkg.ssd, &trajectory, &traj_path)?;
+    let plant_params = component_parameters(&pkg.ssd, PLANT_INSTANCE);
+    let truth = true_sensors(&plant, &plant_path, &plant_params)?;
+    let nominal = nominal_sensors(&estimator_md)?;
+    for (i, n) in nominal.iter().enumerate() {
+        let md = plant.model_description();
+        let plant_nominal =
+            POSE_FIELDS.map(|f| start_value(md, &format!("acc_nominal[{}].{f}", i + 1)).ok());
+        let mine = [n.d, n.theta, n.r, n.alpha];
+        if plant_nominal
+            .iter()
+            .zip(mine)
+            .any(|(p, m)| p.is_some_and(|p| (p - m).abs() > 1e-12))
+        {
+            log::warn!(
+                "sensor {}: the estimator's default mounting {mine:?} is not the plant's nominal \
+                 {plant_nominal:?}",
+                i + 1
+            );
+        }
+    }
+    drop(trajectory);
+    drop(plant);
+
+    let stop = duration + EXTRA_STEPS as f64 * STEP;
+    let components = components_from_ssp(&pkg, false)?;
+    let mut master = Master::new(
+        components,
+        &pkg.ssd.connections,
+        MasterConfig {
+            start_time: 0.0,
+            stop_time: stop,
+            schedule: StepSchedule::Fixed(STEP),
+            order: Order::GaussSeidel,
+            record: vec![
+                format!("{PLANT_INSTANCE}.temperature"),
+                format!("{TRAJECTORY_INSTANCE}.excited_joint"),
+                format!("{CALIBRATOR_INSTANCE}.cal[*].converged"),
+            ],
+            progress: !opts.quiet,
+        },
+    )?;
+    let mut results = master.new_results();
+    let started = Instant::now();
+    // One row per simulated second is enough: only the last one and the temperature's range
+    // are used.
+    let stats = master.run_recording_every(&mut results, (1.0 / STEP).round() as usize)?;
+    let wall_seconds = started.elapsed().as_secs_f64();
+    drop(master);
+    let temperature = results
+        .column(&format!("{PLANT_INSTANCE}.temperature"))
+        .unwrap_or_default();
+    let temperature_range = temperature
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+            (a.min(t), b.max(t))
+        });
+    let converged = std::array::from_fn(|i| {
+        results
+            .column(&format!("{CALIBRATOR_INSTANCE}.cal[{}].converged", i + 1))
+            .and_then(|c| c.last().copied())
+            .is_some_and(|v| v == 1.0)
+    });
+    if !out.is_file() {
+        return Err(CalibrateError::File {
+            path: out,
+            message: "the calibrator did not write the calibration file".into(),
+        });
+    }
+    let file = CalibrationFile::read(&out)?;
+    let sensors = score(&file, &truth, &nominal);
+    Ok(CalibrationReport {
+        file: out,
+        simulated_seconds: stats.end_time,
+        sequence_duration: duration,
+        wall_seconds,
+        temperature_cycle: opts.temperature_cycle,
+        temperature_range,
+        converged,
+        sensors,
+    })
+}
