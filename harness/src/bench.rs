@@ -4,7 +4,7 @@
 //!    every stage: load, co-simulation, CSV, metrics, plots. Real-time factor (RTF) =
 //!    simulated seconds / wall seconds, for the co-simulation loop and for the whole demo
 //!    (everything after packing).
-//! 2. The same system again, every instance wrapped in [`Timed`], recording nothing: wall
+//! 2. The same (study) system again, every instance wrapped in [`Timed`], recording nothing: wall
 //!    time per communication step spent in each instance's `fmi2DoStep` and in its
 //!    `fmi2Set*`/`fmi2Get*` calls, and the rest (the master itself) per step per instance.
 //!    The thread's CPU time is given beside the wall time (other engineers' builds share the
@@ -20,12 +20,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use crate::demo::{DemoError, DemoOptions, DemoTimings, demo};
+use crate::demo::{DemoError, DemoOptions, DemoTimings, demo, load_study_with};
 use crate::master::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 use crate::model_description::{Causality, ScalarVariable, VarType, Variability};
 use crate::pack::{Workspace, needs_pack, pack};
 use crate::slave::{Slave, SlaveError};
-use crate::system::{RunOptions, load_ssp_with};
+use crate::system::RunOptions;
 
 /// CPU time of the calling thread (s), from `/proc/thread-self/schedstat` (Linux); `None`
 /// elsewhere.
@@ -309,8 +309,8 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  wall (s): pack {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} ∥ metrics {:.3} ∥ plots {:.3} = {:.3} in parallel | total after pack {:.3}",
-            d.pack, d.load, d.cosim, d.csv, d.metrics, d.plots, d.post, d.total
+            "  wall (s): pack {:.3} | calibrate {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} ∥ metrics {:.3} ∥ plots {:.3} = {:.3} in parallel | total after pack and calibration {:.3}",
+            d.pack, d.calibrate, d.load, d.cosim, d.csv, d.metrics, d.plots, d.post, d.total
         );
         let _ = writeln!(
             s,
@@ -377,8 +377,9 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
 
     // 2. instrumented run.
     let mut handles = Vec::new();
-    let (_pkg, mut master) = load_ssp_with(
-        &ws.default_ssp(),
+    let (_pkg, mut master) = load_study_with(
+        ws,
+        &report.calibration_file,
         RunOptions {
             start_time: Some(0.0),
             stop_time: Some(opts.demo.stop_time),

@@ -1,5 +1,18 @@
-//! The default study (`harness demo`): pack if needed, run `target/fmu/default.ssp` for 20 s
-//! at 1 ms, and report q̇/q̈ errors of every estimator against the plant's truth.
+//! The default study (`harness demo`): pack if needed, calibrate if needed, run the study
+//! system for 20 s at 1 ms, and report q̇/q̈ errors of every estimator against the plant's
+//! truth.
+//!
+//! Calibration: `out/calibration.json` ([`DemoOptions::calibration_file`]) is reused when it
+//! is newer than every packed FMU in target/fmu (and reads as a complete calibration file);
+//! otherwise [`crate::calibrate::calibrate`] runs first (217 s simulated, ~3 s wall).
+//!
+//! The study system ([`study_ssd`]) is `target/fmu/default.ssp` with two more EKFs, six
+//! estimators reading the same plant outputs in one run ([`STUDY_ESTIMATORS`]):
+//! - `ekf`: the calibrated sensors (`calibration_file` = the calibration file; the estimator's
+//!   nominal defaults for anything the file lacks);
+//! - `ekf_true`: the plant's true mounting and 25 °C biases (default.ssp's `ekf` bindings);
+//! - `ekf_nominal`: the estimator's defaults, the plant's nominal mounting, bias 0;
+//! - `kf`, `fd_butterworth`, `fd` as in default.ssp.
 //!
 //! Writes to the output folder (default `out/demo`): `results.csv`, `metrics.json`,
 //! `qd_joint<i>.png` / `qdd_joint<i>.png` (truth and every estimate, whole run plus a zoomed
@@ -10,12 +23,31 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::master::{Order, StepSchedule};
+use crate::calibrate::{CalibrateError, CalibrateOptions, CalibrationFile, CalibrationReport};
+use crate::master::{Component, Master, Order, ParameterValue, StepSchedule};
 use crate::metrics::{MetricsConfig, MetricsError, StudyMetrics, study_metrics};
-use crate::pack::{ESTIMATORS, JOINTS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
+use crate::pack::{JOINTS, OUR_FMUS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
 use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
 use crate::results::Results;
-use crate::system::{RunOptions, SystemError, load_ssp};
+use crate::ssp::{Ssd, SspPackage};
+use crate::system::{RunOptions, SystemError, load_package_with};
+
+/// The estimator instances of the study system, in table order (see the module docs).
+pub const STUDY_ESTIMATORS: [&str; 6] = [
+    "ekf",
+    "ekf_true",
+    "ekf_nominal",
+    "kf",
+    "fd_butterworth",
+    "fd",
+];
+
+/// The EKF with the calibrated sensors.
+pub const EKF_CALIBRATED: &str = "ekf";
+/// The EKF with the plant's true sensors.
+pub const EKF_TRUE: &str = "ekf_true";
+/// The EKF with the nominal sensors.
+pub const EKF_NOMINAL: &str = "ekf_nominal";
 
 /// Settings of the default study.
 #[derive(Debug, Clone)]
@@ -36,6 +68,11 @@ pub struct DemoOptions {
     pub no_pack: bool,
     /// Metric settings.
     pub metrics: MetricsConfig,
+    /// The calibration file: reused when newer than the packed FMUs, else written by a
+    /// calibration run first.
+    pub calibration_file: PathBuf,
+    /// Calibrate even if the calibration file looks fresh.
+    pub recalibrate: bool,
 }
 
 impl Default for DemoOptions {
@@ -49,6 +86,8 @@ impl Default for DemoOptions {
             force_pack: false,
             no_pack: false,
             metrics: MetricsConfig::default(),
+            calibration_file: PathBuf::from("out/calibration.json"),
+            recalibrate: false,
         }
     }
 }
@@ -59,6 +98,12 @@ pub enum DemoError {
     /// Packing failed.
     #[error("pack")]
     Pack(#[from] PackError),
+    /// The calibration failed.
+    #[error("calibration")]
+    Calibrate(#[from] CalibrateError),
+    /// The study system could not be built from default.ssp.
+    #[error("{0}")]
+    Study(String),
     /// The run failed.
     #[error("run")]
     System(#[from] SystemError),
@@ -93,6 +138,10 @@ pub struct DemoReport {
     pub timings: DemoTimings,
     /// Simulated time (s).
     pub simulated_seconds: f64,
+    /// The calibration file the `ekf` instance used.
+    pub calibration_file: PathBuf,
+    /// The calibration run, when the cached file was not fresh.
+    pub calibration: Option<CalibrationReport>,
 }
 
 /// Wall time of each stage of [`demo`] (s). The CSV, the metrics and the figures (q̇ and q̈
@@ -101,6 +150,8 @@ pub struct DemoReport {
 pub struct DemoTimings {
     /// Packing (0 when target/fmu was fresh).
     pub pack: f64,
+    /// Calibrating (0 when the cached calibration file was fresh).
+    pub calibrate: f64,
     /// Opening the SSP, unpacking and loading the FMUs, instantiating.
     pub load: f64,
     /// The co-simulation: initialization, loop, terminate.
@@ -113,7 +164,7 @@ pub struct DemoTimings {
     pub plots: f64,
     /// CSV, metrics and figures together (they run in parallel).
     pub post: f64,
-    /// Everything after packing.
+    /// Everything after packing and calibrating.
     pub total: f64,
 }
 
@@ -132,6 +183,116 @@ pub fn recorded_patterns() -> Vec<String> {
     .collect()
 }
 
+/// True when `file` exists, reads as a complete calibration file and is newer than every
+/// packed FMU in target/fmu (a missing FMU makes it stale).
+pub fn calibration_is_fresh(ws: &Workspace, file: &Path) -> bool {
+    let Ok(written) = std::fs::metadata(file).and_then(|m| m.modified()) else {
+        return false;
+    };
+    let fmus_older = OUR_FMUS.iter().all(|c| {
+        std::fs::metadata(ws.fmu_dir().join(format!("{}.fmu", c.model_identifier)))
+            .and_then(|m| m.modified())
+            .is_ok_and(|packed| packed < written)
+    });
+    fmus_older && CalibrationFile::read(file).is_ok()
+}
+
+/// Makes sure the calibration file is there and fresh ([`calibration_is_fresh`]), running the
+/// calibration otherwise (or when `opts.recalibrate`). Returns the file (absolute) and the
+/// calibration report when it ran.
+pub fn ensure_calibration(
+    ws: &Workspace,
+    opts: &DemoOptions,
+) -> Result<(PathBuf, Option<CalibrationReport>), DemoError> {
+    let file = std::path::absolute(&opts.calibration_file).map_err(|source| DemoError::Io {
+        path: opts.calibration_file.clone(),
+        source,
+    })?;
+    if !opts.recalibrate && calibration_is_fresh(ws, &file) {
+        log::info!("reusing {} (newer than the packed FMUs)", file.display());
+        return Ok((file, None));
+    }
+    log::info!(
+        "{} is missing or older than the packed FMUs: calibrating first",
+        file.display()
+    );
+    let report = crate::calibrate::calibrate(
+        ws,
+        &CalibrateOptions {
+            out: file.clone(),
+            quiet: opts.quiet,
+            pack_if_needed: !opts.no_pack,
+            ..CalibrateOptions::default()
+        },
+    )?;
+    Ok((file, Some(report)))
+}
+
+/// The study system from default.ssp's SSD (see the module docs): `ekf` gets
+/// `calibration_file` instead of the true-sensor bindings, which go to a copy named
+/// `ekf_true`; `ekf_nominal` is an `ekf` without sensor bindings; both copies receive the
+/// same plant outputs as `ekf`.
+pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, DemoError> {
+    let mut ssd = default.clone();
+    let Some(k) = ssd.components.iter().position(|c| c.name == EKF_CALIBRATED) else {
+        return Err(DemoError::Study(
+            "default.ssp has no component \"ekf\"".into(),
+        ));
+    };
+    let file = calibration_file.to_str().ok_or_else(|| {
+        DemoError::Study(format!("{} is not valid UTF-8", calibration_file.display()))
+    })?;
+    let ekf = ssd.components[k].clone();
+    let is_sensor = |n: &str| n.starts_with("acc_pose[") || n.starts_with("acc_bias[");
+    let mut truth = ekf.clone();
+    truth.name = EKF_TRUE.into();
+    let mut nominal = ekf.clone();
+    nominal.name = EKF_NOMINAL.into();
+    nominal.parameters.retain(|(n, _)| !is_sensor(n));
+    nominal.connectors.retain(|c| !is_sensor(&c.name));
+    let calibrated = &mut ssd.components[k];
+    calibrated.parameters.retain(|(n, _)| !is_sensor(n));
+    calibrated.connectors.retain(|c| !is_sensor(&c.name));
+    calibrated.parameters.push((
+        "calibration_file".into(),
+        ParameterValue::String(file.to_owned()),
+    ));
+    calibrated.connectors.push(crate::ssp::Connector {
+        name: "calibration_file".into(),
+        kind: crate::ssp::ConnectorKind::Parameter,
+        connector_type: Some(crate::ssp::ConnectorType::String),
+    });
+    ssd.components.insert(k + 1, truth);
+    ssd.components.insert(k + 2, nominal);
+    let extra: Vec<_> = ssd
+        .connections
+        .iter()
+        .filter(|c| c.to_instance == EKF_CALIBRATED)
+        .flat_map(|c| {
+            [EKF_TRUE, EKF_NOMINAL].map(|to| crate::master::Connection {
+                to_instance: to.into(),
+                ..c.clone()
+            })
+        })
+        .collect();
+    ssd.connections.extend(extra);
+    ssd.name = "qddot-study".into();
+    Ok(ssd)
+}
+
+/// Opens default.ssp, turns it into the study system ([`study_ssd`]) and builds its master,
+/// passing every component through `wrap`.
+pub fn load_study_with(
+    ws: &Workspace,
+    calibration_file: &Path,
+    opts: RunOptions,
+    wrap: impl FnMut(Component) -> Component,
+) -> Result<(SspPackage, Master), DemoError> {
+    let mut pkg = SspPackage::open(&ws.default_ssp()).map_err(SystemError::from)?;
+    pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
+    Ok(load_package_with(pkg, opts, wrap)?)
+}
+
 /// Runs the default study.
 pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError> {
     let mut timings = DemoTimings::default();
@@ -142,9 +303,13 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     }
     timings.pack = started.elapsed().as_secs_f64();
     let started = Instant::now();
+    let (calibration_file, calibration) = ensure_calibration(ws, opts)?;
+    timings.calibrate = started.elapsed().as_secs_f64();
+    let started = Instant::now();
     let csv = opts.out_dir.join("results.csv");
-    let (_pkg, mut master) = load_ssp(
-        &ws.default_ssp(),
+    let (_pkg, mut master) = load_study_with(
+        ws,
+        &calibration_file,
         RunOptions {
             start_time: Some(0.0),
             stop_time: Some(opts.stop_time),
@@ -155,6 +320,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
             fmu_logging: false,
             parameters: Vec::new(),
         },
+        |c| c,
     )?;
     timings.load = started.elapsed().as_secs_f64();
     let mut results = master.new_results();
@@ -186,8 +352,14 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         });
         let metrics = scope.spawn(|| {
             let t = Instant::now();
-            study_metrics(&results, PLANT_INSTANCE, &ESTIMATORS, JOINTS, &opts.metrics)
-                .map(|m| (m, t.elapsed().as_secs_f64()))
+            study_metrics(
+                &results,
+                PLANT_INSTANCE,
+                &STUDY_ESTIMATORS,
+                JOINTS,
+                &opts.metrics,
+            )
+            .map(|m| (m, t.elapsed().as_secs_f64()))
         });
         let t = Instant::now();
         let plots = write_plots(
@@ -233,6 +405,8 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         wall_seconds: stats.wall_seconds,
         timings,
         simulated_seconds: stats.end_time - results.time().first().copied().unwrap_or(0.0),
+        calibration_file,
+        calibration,
     })
 }
 
@@ -248,7 +422,7 @@ fn write_csv(results: &Results, csv: &Path) -> Result<(), DemoError> {
 pub fn format_table(m: &StudyMetrics) -> String {
     let mut s = String::new();
     let names: Vec<&String> = m.estimators.keys().collect();
-    let order: Vec<&str> = ESTIMATORS
+    let order: Vec<&str> = STUDY_ESTIMATORS
         .iter()
         .copied()
         .filter(|e| names.iter().any(|n| n == e))
@@ -283,6 +457,89 @@ pub fn format_table(m: &StudyMetrics) -> String {
             let _ = writeln!(s, " {:>8.3} {:>14.3}", ekf / val("kf"), ekf / best);
         }
         s.push('\n');
+    }
+    s.push_str(&format_ekf_comparison(m));
+    s
+}
+
+/// Calibrated, true and nominal sensors compared: per joint the q̇ and q̈ RMSE of `ekf`,
+/// `ekf_true` and `ekf_nominal` with the ratios ekf/ekf_true and ekf_nominal/ekf_true, then
+/// the RMS over the joints (empty when the three are not all in `m`).
+pub fn format_ekf_comparison(m: &StudyMetrics) -> String {
+    let mut s = String::new();
+    let (Some(cal), Some(truth), Some(nominal)) = (
+        m.estimators.get(EKF_CALIBRATED),
+        m.estimators.get(EKF_TRUE),
+        m.estimators.get(EKF_NOMINAL),
+    ) else {
+        return s;
+    };
+    let _ = writeln!(
+        s,
+        "EKF with calibrated ({EKF_CALIBRATED}), true ({EKF_TRUE}) and nominal ({EKF_NOMINAL}) sensors"
+    );
+    for (title, unit, pick) in [("q̇ RMSE", "rad/s", 0usize), ("q̈ RMSE", "rad/s²", 1usize)] {
+        let val = |e: &crate::metrics::EstimatorMetrics, j: usize| {
+            if pick == 0 {
+                e.qd[j].rmse
+            } else {
+                e.qdd[j].rmse
+            }
+        };
+        let _ = writeln!(s, "{title} [{unit}]");
+        let _ = writeln!(
+            s,
+            "{:>5} {:>14} {:>14} {:>14} {:>10} {:>14}",
+            "joint", EKF_CALIBRATED, EKF_TRUE, EKF_NOMINAL, "cal/true", "nominal/true"
+        );
+        let mut sums = [0.0f64; 3];
+        let mut log_ratios = [0.0f64; 2];
+        let mut within = 0;
+        for j in 0..m.joints {
+            let v = [val(cal, j), val(truth, j), val(nominal, j)];
+            for (a, x) in sums.iter_mut().zip(v) {
+                *a += x * x;
+            }
+            log_ratios[0] += (v[0] / v[1]).ln();
+            log_ratios[1] += (v[2] / v[1]).ln();
+            if v[0] <= 1.1 * v[1] {
+                within += 1;
+            }
+            let _ = writeln!(
+                s,
+                "{:>5} {:>14.6e} {:>14.6e} {:>14.6e} {:>10.3} {:>14.3}",
+                j + 1,
+                v[0],
+                v[1],
+                v[2],
+                v[0] / v[1],
+                v[2] / v[1]
+            );
+        }
+        let n = m.joints.max(1) as f64;
+        let rms = sums.map(|x| (x / n).sqrt());
+        let _ = writeln!(
+            s,
+            "{:>5} {:>14.6e} {:>14.6e} {:>14.6e} {:>10.3} {:>14.3}",
+            "all",
+            rms[0],
+            rms[1],
+            rms[2],
+            rms[0] / rms[1],
+            rms[2] / rms[1]
+        );
+        let geo = log_ratios.map(|x| (x / n).exp());
+        let _ = writeln!(
+            s,
+            "{:>5} {:>14} {:>14} {:>14} {:>10.3} {:>14.3}",
+            "geo", "", "", "", geo[0], geo[1]
+        );
+        let _ = writeln!(
+            s,
+            "(all: RMS over the joints; geo: geometric mean of the per-joint ratios)\n\
+             calibrated within 10 % of true on {within} of {} joints\n",
+            m.joints
+        );
     }
     s
 }
@@ -319,7 +576,7 @@ pub fn write_plots(
         1.0
     };
     let window = ((ERROR_WINDOW / dt).round() as usize).max(1);
-    let estimators: Vec<&str> = ESTIMATORS
+    let estimators: Vec<&str> = STUDY_ESTIMATORS
         .iter()
         .copied()
         .filter(|e| results.column_index(&format!("{e}.qd_hat[1]")).is_some())

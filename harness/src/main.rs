@@ -4,6 +4,7 @@
 //! harness pack [--no-build]
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
+//!              [--calibration out/calibration.json] [--recalibrate]
 //! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack]
 //! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
 //! ```
@@ -80,8 +81,8 @@ enum Cmd {
         #[arg(long = "param", value_name = "INST.VAR=VALUE")]
         param: Vec<String>,
     },
-    /// The default study: pack if needed, run default.ssp, print RMSE tables, write CSV,
-    /// metrics.json and plots.
+    /// The default study: pack if needed, calibrate if needed, run the study system (default.ssp
+    /// plus the calibrated and nominal EKFs), print RMSE tables, write CSV, metrics.json and plots.
     Demo {
         /// Stop time (s).
         #[arg(long, default_value_t = 20.0)]
@@ -104,6 +105,13 @@ enum Cmd {
         /// Never pack: run target/fmu/default.ssp as it is.
         #[arg(long)]
         no_pack: bool,
+        /// The calibration file of the `ekf` instance (reused when newer than the packed
+        /// FMUs, else written by a calibration run first).
+        #[arg(long, default_value = "out/calibration.json")]
+        calibration: PathBuf,
+        /// Calibrate even if the calibration file is fresh.
+        #[arg(long)]
+        recalibrate: bool,
     },
     /// Measure the default study's speed in one run: real-time factor of the co-simulation and
     /// of the whole demo, doStep time per instance, master overhead per step per instance.
@@ -242,6 +250,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             repack,
             no_pack,
+            calibration,
+            recalibrate,
         } => {
             let report = demo(
                 &ws,
@@ -253,9 +263,21 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     quiet,
                     force_pack: repack,
                     no_pack,
+                    calibration_file: calibration,
+                    recalibrate,
                     ..DemoOptions::default()
                 },
             )?;
+            match &report.calibration {
+                Some(c) => {
+                    print!("{}", c.format());
+                    println!("wrote {}\n", c.file.display());
+                }
+                None => println!(
+                    "calibration: reusing {} (newer than the packed FMUs; --recalibrate to redo it)\n",
+                    report.calibration_file.display()
+                ),
+            }
             let t = &report.timings;
             println!(
                 "default study: {stop_time} s at h = {step} s ({:?}), co-simulation {:.2} s wall \

@@ -190,7 +190,16 @@ pub fn load_ssp_with(
     opts: RunOptions,
     wrap: impl FnMut(Component) -> Component,
 ) -> Result<(SspPackage, Master), SystemError> {
-    let pkg = SspPackage::open(path)?;
+    load_package_with(SspPackage::open(path)?, opts, wrap)
+}
+
+/// [`load_ssp_with`] on an opened package, whose `ssd` the caller may have edited (components
+/// added, parameters rebound) after [`SspPackage::open`].
+pub fn load_package_with(
+    pkg: SspPackage,
+    opts: RunOptions,
+    wrap: impl FnMut(Component) -> Component,
+) -> Result<(SspPackage, Master), SystemError> {
     let mut components = components_from_ssp(&pkg, opts.fmu_logging)?;
     for p in &opts.parameters {
         apply_override(&mut components, p)?;
