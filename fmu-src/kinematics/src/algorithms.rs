@@ -18,7 +18,7 @@
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
 use crate::spatial::{cross_force, join, spatial_inertia};
-use crate::{Chain, SensorPose, Workspace};
+use crate::{Chain, DhJoint, LinkInertia, SensorPose, Workspace};
 
 /// How much of the forward recursion to run.
 const POSITION: u8 = 0;
@@ -85,11 +85,177 @@ impl PlaneRotation {
     }
 }
 
+/// `Rx(α_{i−1})` as the recursions apply it: the exact identity for `α = 0`, an exact signed
+/// permutation for `α = ±π/2` (`cos α` is 6e-17 in floating point: dropping it is a change
+/// below rounding), the plane rotation otherwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Twist {
+    /// `α = 0`.
+    Zero,
+    /// `α = +π/2`: `Rx v = [v_x, −v_z, v_y]`.
+    PlusQuarter,
+    /// `α = −π/2`: `Rx v = [v_x, v_z, −v_y]`.
+    MinusQuarter,
+    /// Any other `α`.
+    General(PlaneRotation),
+}
+
+impl Twist {
+    fn new(alpha: f64) -> Self {
+        let r = PlaneRotation::new(alpha);
+        if r.s == 0.0 && r.c == 1.0 {
+            Self::Zero
+        } else if r.c.abs() < 2e-16 && r.s == 1.0 {
+            Self::PlusQuarter
+        } else if r.c.abs() < 2e-16 && r.s == -1.0 {
+            Self::MinusQuarter
+        } else {
+            Self::General(r)
+        }
+    }
+}
+
+/// The operations of `Rx(α)` the recursions need, implemented per [`Twist`] case so that each
+/// case compiles to its own straight-line code.
+trait TwistOps: Copy {
+    /// `Rx v`.
+    fn rx(self, v: &Vector3<f64>) -> Vector3<f64>;
+    /// `Rxᵀ v`.
+    fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64>;
+    /// Columns 1 and 2 of `R Rx` from columns 1 and 2 of `R` (column 0 is unchanged).
+    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>);
+    /// `X ← Rx X Rxᵀ` blockwise on a spatial inertia.
+    fn congruence(self, x: &mut SymSpatial);
+}
+
+impl TwistOps for PlaneRotation {
+    #[inline(always)]
+    fn rx(self, v: &Vector3<f64>) -> Vector3<f64> {
+        PlaneRotation::rx(&self, v)
+    }
+    #[inline(always)]
+    fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64> {
+        PlaneRotation::rx_t(&self, v)
+    }
+    #[inline(always)]
+    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        (c1 * self.c + c2 * self.s, c2 * self.c - c1 * self.s)
+    }
+    #[inline(always)]
+    fn congruence(self, x: &mut SymSpatial) {
+        x.rotate::<1, 2, 0>(&self);
+    }
+}
+
+/// `α = 0`.
+#[derive(Clone, Copy)]
+struct NoTwist;
+
+impl TwistOps for NoTwist {
+    #[inline(always)]
+    fn rx(self, v: &Vector3<f64>) -> Vector3<f64> {
+        *v
+    }
+    #[inline(always)]
+    fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64> {
+        *v
+    }
+    #[inline(always)]
+    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        (*c1, *c2)
+    }
+    #[inline(always)]
+    fn congruence(self, _: &mut SymSpatial) {}
+}
+
+/// `α = +π/2` (`PLUS`) or `−π/2`: `Rx e_y = ±e_z`, `Rx e_z = ∓e_y`.
+#[derive(Clone, Copy)]
+struct QuarterTwist<const PLUS: bool>;
+
+impl<const PLUS: bool> TwistOps for QuarterTwist<PLUS> {
+    #[inline(always)]
+    fn rx(self, v: &Vector3<f64>) -> Vector3<f64> {
+        if PLUS {
+            Vector3::new(v.x, -v.z, v.y)
+        } else {
+            Vector3::new(v.x, v.z, -v.y)
+        }
+    }
+    #[inline(always)]
+    fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64> {
+        if PLUS {
+            Vector3::new(v.x, v.z, -v.y)
+        } else {
+            Vector3::new(v.x, -v.z, v.y)
+        }
+    }
+    #[inline(always)]
+    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        if PLUS { (*c2, -c1) } else { (-c2, *c1) }
+    }
+    #[inline(always)]
+    fn congruence(self, x: &mut SymSpatial) {
+        // The plane-rotation formulas with c = 0, s = ±1 (P = y, Q = z, O = x).
+        let sign = |v: f64| if PLUS { v } else { -v };
+        let quarter_sym = |a: &mut [f64; 6]| {
+            let (pp, pq, qq, po, qo) = (
+                a[sym(1, 1)],
+                a[sym(1, 2)],
+                a[sym(2, 2)],
+                a[sym(1, 0)],
+                a[sym(2, 0)],
+            );
+            a[sym(1, 1)] = qq;
+            a[sym(2, 2)] = pp;
+            a[sym(1, 2)] = -pq;
+            a[sym(1, 0)] = sign(-qo);
+            a[sym(2, 0)] = sign(po);
+        };
+        quarter_sym(&mut x.a);
+        quarter_sym(&mut x.m);
+        let b = &mut x.b;
+        let (pp, pq, qp, qq) = (b[1][1], b[1][2], b[2][1], b[2][2]);
+        let (po, qo, op, oq) = (b[1][0], b[2][0], b[0][1], b[0][2]);
+        b[1][1] = qq;
+        b[2][2] = pp;
+        b[1][2] = -qp;
+        b[2][1] = -pq;
+        b[1][0] = sign(-qo);
+        b[2][0] = sign(po);
+        b[0][1] = sign(-oq);
+        b[0][2] = sign(op);
+    }
+}
+
+/// Runs `$body` with `$t` bound to the [`TwistOps`] implementation of `$twist`.
+macro_rules! with_twist {
+    ($twist:expr, $t:ident => $body:expr) => {
+        match $twist {
+            Twist::Zero => {
+                let $t = NoTwist;
+                $body
+            }
+            Twist::PlusQuarter => {
+                let $t = QuarterTwist::<true>;
+                $body
+            }
+            Twist::MinusQuarter => {
+                let $t = QuarterTwist::<false>;
+                $body
+            }
+            Twist::General(r) => {
+                let $t = r;
+                $body
+            }
+        }
+    };
+}
+
 /// Per-joint constants of the DH parameters, cached in the workspace.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct JointConstants {
     /// `Rx(α_{i−1})`.
-    pub(crate) rx: PlaneRotation,
+    pub(crate) twist: Twist,
     /// `a_{i−1}`: x entry of the lever `s_i` (frame after `Rx(α_{i−1})`).
     pub(crate) sx: f64,
     /// `d_i`: z entry of the lever `s_i`.
@@ -100,11 +266,22 @@ pub(crate) struct JointConstants {
 
 impl JointConstants {
     pub(crate) const IDENTITY: Self = Self {
-        rx: PlaneRotation::IDENTITY,
+        twist: Twist::Zero,
         sx: 0.0,
         sz: 0.0,
         origin: Vector3::new(0.0, 0.0, 0.0),
     };
+
+    /// `^iX_{i−1}ᵀ f`: a spatial force `[n; f]` from frame i into frame i−1 (`Rz(θ)`, shift by
+    /// the lever, `Rx(α)`).
+    #[inline(always)]
+    fn force_to_parent<T: TwistOps>(&self, t: T, rz: &PlaneRotation, x: &[f64; 6]) -> [f64; 6] {
+        let n = rz.rz(&Vector3::new(x[0], x[1], x[2]));
+        let f = rz.rz(&Vector3::new(x[3], x[4], x[5]));
+        let n = t.rx(&(n + self.lever_cross(&f)));
+        let f = t.rx(&f);
+        [n.x, n.y, n.z, f.x, f.y, f.z]
+    }
 
     /// `s × v` for the lever `s = [a, 0, d]`.
     #[inline(always)]
@@ -244,45 +421,61 @@ impl SymSpatial {
 
     /// Moves the reference point from the child origin to the parent origin, the child origin
     /// being at `s = [sx, 0, sz]` (same axes): `B ← B + s× M`, `A ← A + s× Bᵀ − B_new s×`.
+    /// Dispatches on which lever entries are non-zero (the products with an exact zero are
+    /// skipped).
     #[inline(always)]
     fn translate(&mut self, j: &JointConstants) {
-        let (sx, sz) = (j.sx, j.sz);
+        match (j.sx != 0.0, j.sz != 0.0) {
+            (true, true) => self.translate_with::<true, true>(j.sx, j.sz),
+            (false, true) => self.translate_with::<false, true>(j.sx, j.sz),
+            (true, false) => self.translate_with::<true, false>(j.sx, j.sz),
+            (false, false) => {}
+        }
+    }
+
+    #[inline(always)]
+    fn translate_with<const X: bool, const Z: bool>(&mut self, sx: f64, sz: f64) {
         let b1 = self.b;
         let m = &self.m;
-        // B₂ = B₁ + s× M.
+        // B₂ = B₁ + s× M; rows of s× M: [−sz M₁ⱼ, sz M₀ⱼ − sx M₂ⱼ, sx M₁ⱼ].
         let mut b2 = b1;
         for c in 0..3 {
-            b2[0][c] -= sz * m[sym(1, c)];
-            b2[1][c] += sz * m[sym(0, c)] - sx * m[sym(2, c)];
-            b2[2][c] += sx * m[sym(1, c)];
-        }
-        // A₂ = A₁ + s× B₁ᵀ − B₂ s×, upper triangle.
-        // (s× B₁ᵀ)(i, j): i = 0: −sz B₁(j,1); i = 1: sz B₁(j,0) − sx B₁(j,2); i = 2: sx B₁(j,1).
-        // (B₂ s×)(i, j): j = 0: sz B₂(i,1); j = 1: −sz B₂(i,0) + sx B₂(i,2); j = 2: −sx B₂(i,1).
-        let sb = |i: usize, j: usize| match i {
-            0 => -sz * b1[j][1],
-            1 => sz * b1[j][0] - sx * b1[j][2],
-            _ => sx * b1[j][1],
-        };
-        let bs = |i: usize, j: usize| match j {
-            0 => sz * b2[i][1],
-            1 => sx * b2[i][2] - sz * b2[i][0],
-            _ => -sx * b2[i][1],
-        };
-        for i in 0..3 {
-            for j in i..3 {
-                self.a[sym(i, j)] += sb(i, j) - bs(i, j);
+            if Z {
+                b2[0][c] -= sz * m[sym(1, c)];
+                b2[1][c] += sz * m[sym(0, c)];
             }
+            if X {
+                b2[1][c] -= sx * m[sym(2, c)];
+                b2[2][c] += sx * m[sym(1, c)];
+            }
+        }
+        // A₂ = A₁ + s× B₁ᵀ − B₂ s× (upper triangle), collected by lever entry:
+        // (s× B₁ᵀ)(i, j) = [−sz B₁(j,1), sz B₁(j,0) − sx B₁(j,2), sx B₁(j,1)]ᵢ,
+        // (B₂ s×)(i, j) = [sz B₂(i,1), sx B₂(i,2) − sz B₂(i,0), −sx B₂(i,1)]ⱼ.
+        let a = &mut self.a;
+        if Z {
+            a[sym(0, 0)] -= sz * (b1[0][1] + b2[0][1]);
+            a[sym(0, 1)] += sz * (b2[0][0] - b1[1][1]);
+            a[sym(0, 2)] -= sz * b1[2][1];
+            a[sym(1, 1)] += sz * (b1[1][0] + b2[1][0]);
+            a[sym(1, 2)] += sz * b1[2][0];
+        }
+        if X {
+            a[sym(0, 1)] -= sx * b2[0][2];
+            a[sym(0, 2)] += sx * b2[0][1];
+            a[sym(1, 1)] -= sx * (b1[1][2] + b2[1][2]);
+            a[sym(1, 2)] += sx * (b2[1][1] - b1[2][2]);
+            a[sym(2, 2)] += sx * (b1[2][1] + b2[2][1]);
         }
         self.b = b2;
     }
 
     /// `^iX_λᵀ X ^iX_λ`: the inertia from child frame i into its parent frame.
     #[inline(always)]
-    fn move_to_parent(&mut self, j: &JointConstants, rz: &PlaneRotation) {
+    fn move_to_parent<T: TwistOps>(&mut self, j: &JointConstants, t: T, rz: &PlaneRotation) {
         self.rotate::<0, 1, 2>(rz);
         self.translate(j);
-        self.rotate::<1, 2, 0>(&j.rx);
+        t.congruence(self);
     }
 
     #[inline(always)]
@@ -325,14 +518,52 @@ impl BodyConstants {
     };
 }
 
+/// Whether two parameter sets differ in any bit (no early exit, no NaN special case: a chain
+/// with a NaN is cached like any other).
+#[inline(always)]
+fn bits_differ<const K: usize>(a: &[f64; K], b: &[f64; K]) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .fold(0_u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+        != 0
+}
+
+#[inline(always)]
+fn dh_words(j: &DhJoint) -> [f64; 4] {
+    [j.a, j.alpha, j.d, j.theta_offset]
+}
+
+#[inline(always)]
+fn link_words(l: &LinkInertia) -> [f64; 13] {
+    let (c, i) = (&l.com, &l.inertia_com);
+    [
+        l.mass,
+        c.x,
+        c.y,
+        c.z,
+        i[(0, 0)],
+        i[(1, 0)],
+        i[(2, 0)],
+        i[(0, 1)],
+        i[(1, 1)],
+        i[(2, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+        i[(2, 2)],
+    ]
+}
+
 /// Refreshes the workspace's per-joint constants if the chain's DH parameters changed.
 #[inline]
 fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
-    if ws.dh_cache != chain.joints {
+    let changed = (0..N).fold(false, |acc, i| {
+        acc | bits_differ(&dh_words(&ws.dh_cache[i]), &dh_words(&chain.joints[i]))
+    });
+    if changed {
         for (i, joint) in chain.joints.iter().enumerate() {
             ws.dh_cache[i] = *joint;
             ws.joint[i] = JointConstants {
-                rx: PlaneRotation::new(joint.alpha),
+                twist: Twist::new(joint.alpha),
                 sx: joint.a,
                 sz: joint.d,
                 origin: joint.origin(),
@@ -344,7 +575,10 @@ fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
 /// Refreshes the workspace's rigid-body inertias if the chain's links changed.
 #[inline]
 fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
-    if ws.link_cache != chain.links {
+    let changed = (0..N).fold(false, |acc, i| {
+        acc | bits_differ(&link_words(&ws.link_cache[i]), &link_words(&chain.links[i]))
+    });
+    if changed {
         for (i, link) in chain.links.iter().enumerate() {
             ws.link_cache[i] = *link;
             let inertia = spatial_inertia(link);
@@ -363,7 +597,8 @@ fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
 /// and `ws.rz[i]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn forward_link<const N: usize, const LEVEL: u8>(
+fn forward_link<const N: usize, const LEVEL: u8, T: TwistOps>(
+    t: T,
     ws: &mut Workspace<N>,
     i: usize,
     theta: f64,
@@ -377,14 +612,13 @@ fn forward_link<const N: usize, const LEVEL: u8>(
     let rz = PlaneRotation::new(theta);
     ws.rz[i] = rz;
     // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
-    let (rx, r) = (j.rx, &mut *rot_base);
+    let r = &mut *rot_base;
     let (c0, c1, c2) = (
         r.column(0).into_owned(),
         r.column(1).into_owned(),
         r.column(2).into_owned(),
     );
-    let c1x = c1 * rx.c + c2 * rx.s;
-    let c2x = c2 * rx.c - c1 * rx.s;
+    let (c1x, c2x) = t.right_mul(&c1, &c2);
     *pos_base += c0 * j.sx + c2x * j.sz;
     let c0z = c0 * rz.c + c1x * rz.s;
     let c1z = c1x * rz.c - c0 * rz.s;
@@ -394,15 +628,15 @@ fn forward_link<const N: usize, const LEVEL: u8>(
     let (omega, omega_dot, vel, acc) = m;
     if LEVEL >= VELOCITY {
         // In the axes after Rx(α) (origin i−1): ω̃ = Rxᵀ ω_{i−1}; the origin i sits at s.
-        let w = rx.rx_t(omega);
+        let w = t.rx_t(omega);
         // v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i) = Rzᵀ(Rxᵀ v_{i−1} + ω̃ × s).
-        let v_s = rx.rx_t(vel) - j.lever_cross(&w);
+        let v_s = t.rx_t(vel) - j.lever_cross(&w);
         let omega_in_i = rz.rz_t(&w); // ^iR_{i−1} ω_{i−1}
         if LEVEL >= ACCELERATION {
             // a_i = ^iR_{i−1}(a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
-            let wd = rx.rx_t(omega_dot);
+            let wd = t.rx_t(omega_dot);
             let w_x_s = -j.lever_cross(&w);
-            *acc = rz.rz_t(&(rx.rx_t(acc) - j.lever_cross(&wd) + w.cross(&w_x_s)));
+            *acc = rz.rz_t(&(t.rx_t(acc) - j.lever_cross(&wd) + w.cross(&w_x_s)));
             // ω̇_i = ^iR_{i−1} ω̇_{i−1} + (^iR_{i−1} ω_{i−1}) × q̇_i z + q̈_i z   (eq. 3c)
             let wd_i = rz.rz_t(&wd);
             *omega_dot = Vector3::new(
@@ -445,7 +679,8 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
     );
     for i in 0..N {
         let theta = q[i] + chain.joints[i].theta_offset;
-        forward_link::<N, LEVEL>(
+        with_twist!(ws.joint[i].twist, t => forward_link::<N, LEVEL, _>(
+            t,
             ws,
             i,
             theta,
@@ -454,7 +689,7 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
             &mut rot_base,
             &mut pos_base,
             &mut m,
-        );
+        ));
     }
 }
 
@@ -545,8 +780,10 @@ pub fn rnea<const N: usize>(
             // ^iR_{i+1} = Rx(α_i) Rz(θ_{i+1}); ^ip_{i+1} = Rx(α_i) s_{i+1}.
             let jc = &ws.joint[i + 1];
             let rz = &ws.rz[i + 1];
-            let f = jc.rx.rx(&rz.rz(&f_child));
-            (f, jc.rx.rx(&rz.rz(&n_child)) + jc.origin.cross(&f))
+            with_twist!(jc.twist, t => {
+                let f = t.rx(&rz.rz(&f_child));
+                (f, t.rx(&rz.rz(&n_child)) + jc.origin.cross(&f))
+            })
         } else {
             (Vector3::zeros(), Vector3::zeros())
         };
@@ -592,7 +829,8 @@ pub fn aba<const N: usize>(
     );
     for i in 0..N {
         let theta = q[i] + chain.joints[i].theta_offset;
-        forward_link::<N, VELOCITY>(
+        with_twist!(ws.joint[i].twist, t => forward_link::<N, VELOCITY, _>(
+            t,
             ws,
             i,
             theta,
@@ -601,7 +839,7 @@ pub fn aba<const N: usize>(
             &mut rot_base,
             &mut pos_base,
             &mut m,
-        );
+        ));
         let (w, v) = (&m.0, &m.2);
         let body = &ws.body[i];
         // c_i = q̇ [ω × z; v × z] = q̇ [ω_y, −ω_x, 0, v_y, −v_x, 0].
@@ -610,11 +848,23 @@ pub fn aba<const N: usize>(
         let n = body.a * w + body.h.cross(v);
         let f = v * body.mass + w.cross(&body.h);
         ws.bias_a[i] = cross_force(&join(w, v), &join(&n, &f));
-        ws.inertia_a[i] = body.inertia;
     }
-    // Pass 2: articulated inertias from the tip, S = e_z.
+    // Pass 2: articulated inertias from the tip, S = e_z. Carried to the parent unprojected,
+    // `Xᵀ I^a X = Xᵀ I^A X − (Xᵀ U)(Xᵀ U)ᵀ / D` and `Xᵀ p^a = Xᵀ(p^A + I^A c) + (Xᵀ U) u′ / D`
+    // with `u′ = u − Uᵀ c`: the congruence does not wait for the division. What link i hands
+    // to its parent is carried in locals (`carry`, `carry_p`): a round trip through memory
+    // would stall on store forwarding. I^A_i = I_i + carry, p^A_i = p_i + carry_p.
+    let mut carry = SymSpatial::default();
+    let mut carry_p = [0.0; 6];
     for i in (0..N).rev() {
-        let ia = &mut ws.inertia_a[i];
+        let mut ia = ws.body[i].inertia;
+        let bias = &ws.bias_a[i];
+        let pa: [f64; 6] = if i + 1 < N {
+            ia.add_assign(&carry);
+            std::array::from_fn(|k| bias[k] + carry_p[k])
+        } else {
+            std::array::from_fn(|k| bias[k])
+        };
         let u_vec = ia.column_z();
         let armature = if with_rotor {
             chain.rotor_inertia[i]
@@ -622,52 +872,51 @@ pub fn aba<const N: usize>(
             0.0
         };
         let d_inv = 1.0 / (u_vec[2] + armature);
-        let u = tau[i] - ws.bias_a[i][2];
-        ws.u_vec[i] = u_vec;
+        let c = &ws.c[i];
+        // u′ = τ − Sᵀ p^A − Uᵀ c.
+        let u_c = (u_vec[0] * c[0] + u_vec[1] * c[1]) + (u_vec[3] * c[2] + u_vec[4] * c[3]);
+        let u_prime = (tau[i] - pa[2]) - u_c;
+        let (jc, rz) = (ws.joint[i], ws.rz[i]);
+        // Xᵀ U, kept for pass 3: U · a′_i = (Xᵀ U) · a_{i−1} + Uᵀ c.
+        let tu = with_twist!(jc.twist, t => jc.force_to_parent(t, &rz, &u_vec));
+        ws.u_vec[i] = tu;
         ws.d_inv[i] = d_inv;
-        ws.u[i] = u;
+        ws.u[i] = u_prime;
         if i > 0 {
-            // I^a = I^A − U Uᵀ / D, p^a = p^A + I^a c + U u / D.
-            let w: [f64; 6] = std::array::from_fn(|k| u_vec[k] * d_inv);
-            ia.sub_outer(&u_vec, &w);
-            let ic = ia.mul_planar(&ws.c[i]);
-            let ud = u * d_inv;
-            let pa: [f64; 6] = std::array::from_fn(|k| ws.bias_a[i][k] + ic[k] + u_vec[k] * ud);
-            // Into the parent frame: Rz(θ_i), shift by s_i, Rx(α_{i−1}).
-            let (jc, rz) = (ws.joint[i], ws.rz[i]);
-            let mut parent = *ia;
-            parent.move_to_parent(&jc, &rz);
-            ws.inertia_a[i - 1].add_assign(&parent);
-            let n = rz.rz(&Vector3::new(pa[0], pa[1], pa[2]));
-            let f = rz.rz(&Vector3::new(pa[3], pa[4], pa[5]));
-            let n = jc.rx.rx(&(n + jc.lever_cross(&f)));
-            let f = jc.rx.rx(&f);
-            let p = &mut ws.bias_a[i - 1];
-            for k in 0..3 {
-                p[k] += n[k];
-                p[3 + k] += f[k];
-            }
+            let ic = ia.mul_planar(c);
+            let p_ic: [f64; 6] = std::array::from_fn(|k| pa[k] + ic[k]);
+            let tp = with_twist!(jc.twist, t => {
+                ia.move_to_parent(&jc, t, &rz);
+                jc.force_to_parent(t, &rz, &p_ic)
+            });
+            let w: [f64; 6] = std::array::from_fn(|k| tu[k] * d_inv);
+            ia.sub_outer(&tu, &w);
+            let ud = u_prime * d_inv;
+            carry = ia;
+            carry_p = std::array::from_fn(|k| tp[k] + tu[k] * ud);
         }
     }
-    // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g].
+    // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g];
+    // q̈_i = (u′_i − (Xᵀ U_i) · a_{i−1}) / D_i, a_i = X a_{i−1} + c_i + S q̈_i.
     let mut qdd = SVector::<f64, N>::zeros();
     let mut a_w = Vector3::zeros();
     let mut a_v = -chain.gravity;
     for i in 0..N {
-        // a'_i = ^iX_{i−1} a_{i−1} + c_i: Rx(α)ᵀ, shift by −s, Rz(θ)ᵀ.
+        let tu = &ws.u_vec[i];
+        // Pairwise sum: three short chains instead of one long one (pass 3 is latency-bound).
+        let ua = (tu[0] * a_w.x + tu[1] * a_w.y)
+            + (tu[2] * a_w.z + tu[3] * a_v.x)
+            + (tu[4] * a_v.y + tu[5] * a_v.z);
+        qdd[i] = (ws.u[i] - ua) * ws.d_inv[i];
+        // a′_i = ^iX_{i−1} a_{i−1} + c_i: Rx(α)ᵀ, shift by −s, Rz(θ)ᵀ.
         let (jc, rz) = (&ws.joint[i], &ws.rz[i]);
-        let w1 = jc.rx.rx_t(&a_w);
-        let v1 = jc.rx.rx_t(&a_v) - jc.lever_cross(&w1);
+        let (w1, v1) = with_twist!(jc.twist, t => (t.rx_t(&a_w), t.rx_t(&a_v)));
+        let v1 = v1 - jc.lever_cross(&w1);
         let c = &ws.c[i];
         let w2 = rz.rz_t(&w1);
         let v2 = rz.rz_t(&v1);
-        let mut aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z);
+        let aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z + qdd[i]);
         let av = Vector3::new(v2.x + c[2], v2.y + c[3], v2.z);
-        let uv = &ws.u_vec[i];
-        let ua =
-            uv[0] * aw.x + uv[1] * aw.y + uv[2] * aw.z + uv[3] * av.x + uv[4] * av.y + uv[5] * av.z;
-        qdd[i] = (ws.u[i] - ua) * ws.d_inv[i];
-        aw.z += qdd[i];
         a_w = aw;
         a_v = av;
         // Classical acceleration of origin i without gravity: spatial a + ω × v, plus g.
@@ -850,17 +1099,35 @@ pub(crate) fn aba_reference<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{DhJoint, LinkInertia};
     use nalgebra::Rotation3;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// A random but physical 7-joint chain with general DH parameters (all four non-zero).
+    /// A twist that is 0, ±π/2 (the special cases of [`Twist`]) or general, at random.
+    fn random_twist(rng: &mut ChaCha8Rng) -> f64 {
+        match rng.random_range(0..4) {
+            0 => 0.0,
+            1 => std::f64::consts::FRAC_PI_2,
+            2 => -std::f64::consts::FRAC_PI_2,
+            _ => rng.random_range(-3.2..3.2),
+        }
+    }
+
+    /// A lever entry (`a` or `d`) that is exactly zero a third of the time.
+    fn random_lever(rng: &mut ChaCha8Rng, max: f64) -> f64 {
+        if rng.random_range(0..3) == 0 {
+            0.0
+        } else {
+            rng.random_range(-max..max)
+        }
+    }
+
+    /// A random but physical 7-joint chain with general DH parameters.
     fn random_chain(rng: &mut ChaCha8Rng) -> Chain<7> {
         let joints = std::array::from_fn(|_| DhJoint {
-            a: rng.random_range(-0.3..0.3),
-            alpha: rng.random_range(-3.2..3.2),
-            d: rng.random_range(-0.4..0.4),
+            a: random_lever(rng, 0.3),
+            alpha: random_twist(rng),
+            d: random_lever(rng, 0.4),
             theta_offset: rng.random_range(-3.2..3.2),
         });
         let links = std::array::from_fn(|_| {
@@ -957,9 +1224,9 @@ mod tests {
             let g = SMatrix::<f64, 6, 6>::from_fn(|_, _| rng.random_range(-1.0..1.0));
             let i6 = g + g.transpose();
             let joint = DhJoint {
-                a: rng.random_range(-0.5..0.5),
-                alpha: rng.random_range(-3.2..3.2),
-                d: rng.random_range(-0.5..0.5),
+                a: random_lever(&mut rng, 0.5),
+                alpha: random_twist(&mut rng),
+                d: random_lever(&mut rng, 0.5),
                 theta_offset: 0.0,
             };
             let theta: f64 = rng.random_range(-3.2..3.2);
@@ -967,12 +1234,12 @@ mod tests {
             let expected = crate::spatial::inertia_to_parent(&e, &joint.origin(), &i6);
             let mut s = SymSpatial::from_matrix(&i6);
             let jc = JointConstants {
-                rx: PlaneRotation::new(joint.alpha),
+                twist: Twist::new(joint.alpha),
                 sx: joint.a,
                 sz: joint.d,
                 origin: joint.origin(),
             };
-            s.move_to_parent(&jc, &PlaneRotation::new(theta));
+            with_twist!(jc.twist, t => s.move_to_parent(&jc, t, &PlaneRotation::new(theta)));
             let got = SymSpatial::from_matrix(&expected);
             let diff =
                 s.a.iter()

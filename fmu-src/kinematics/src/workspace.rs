@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
 
-use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation, SymSpatial};
+use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation};
 use crate::{DhJoint, LinkInertia};
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
@@ -57,15 +57,13 @@ pub struct Workspace<const N: usize> {
     /// ABA: velocity-product acceleration `c_i = q̇_i [ω_y, −ω_x, 0, v_y, −v_x, 0]` by its four
     /// non-zero entries.
     pub(crate) c: [[f64; 4]; N],
-    /// ABA: articulated-body inertias `I^A_i`.
-    pub(crate) inertia_a: [SymSpatial; N],
     /// ABA: articulated bias forces `p^A_i`.
     pub(crate) bias_a: [Vector6<f64>; N],
-    /// ABA: `U_i = I^A_i S_i`.
+    /// ABA: `^iX_{i−1}ᵀ U_i`, `U_i = I^A_i S_i` carried into frame i−1.
     pub(crate) u_vec: [[f64; 6]; N],
     /// ABA: `1 / D_i`, `D_i = S_iᵀ U_i` (+ armature).
     pub(crate) d_inv: [f64; N],
-    /// ABA: `u_i = τ_i − S_iᵀ p^A_i`.
+    /// ABA: `u′_i = τ_i − S_iᵀ p^A_i − U_iᵀ c_i`.
     pub(crate) u: [f64; N],
     /// CRBA: motion subspaces `S_i` in the base frame.
     pub(crate) crba_s: [Vector6<f64>; N],
@@ -93,7 +91,6 @@ impl<const N: usize> Workspace<N> {
             body: [BodyConstants::ZERO; N],
             rz: [PlaneRotation::IDENTITY; N],
             c: [[0.0; 4]; N],
-            inertia_a: [SymSpatial::default(); N],
             bias_a: [Vector6::zeros(); N],
             u_vec: [[0.0; 6]; N],
             d_inv: [0.0; N],
