@@ -1,4 +1,4 @@
-//! The `harness` binary: `run` on an SSP of C FMUs, error exit, `calibrate` stub.
+//! The `harness` binary: `run` on an SSP of C FMUs, error exit, `calibrate` without a packed system.
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule)
 
@@ -115,10 +115,25 @@ fn a_failing_run_exits_non_zero_with_the_reason_and_keeps_the_csv() {
 }
 
 #[test]
-fn calibrate_says_not_yet() {
-    let o = harness().arg("calibrate").output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("not yet"));
+fn calibrate_without_a_packed_calibration_system_names_it() {
+    // An empty target directory and --no-pack: nothing to run, and the error says what.
+    let dir = tempfile::tempdir().unwrap();
+    let o = harness()
+        .env("CARGO_TARGET_DIR", dir.path())
+        .args(["calibrate", "--no-pack", "--quiet", "--out"])
+        .arg(dir.path().join("cal.json"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains(&format!(
+            "{}",
+            dir.path().join("fmu").join("calibration.ssp").display()
+        )),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("cal.json").exists());
 }
 
 #[test]

@@ -406,3 +406,38 @@ fn inconsistent_systems_are_rejected_with_a_reason() {
         .contains("y0")
     );
 }
+
+#[test]
+fn recording_every_kth_point_keeps_t0_the_multiples_and_the_last_point() {
+    // 1 s at 0.1 s with every = 3: rows at k = 0, 3, 6, 9 and the last one, k = 10.
+    let mut m = Master::new(
+        vec![comp(Ramp::new("src", 1.0))],
+        &[],
+        cfg(1.0, StepSchedule::Fixed(0.1), Order::GaussSeidel, &["y"]),
+    )
+    .unwrap();
+    let mut r = m.new_results();
+    let stats = m.run_recording_every(&mut r, 3).unwrap();
+    assert_eq!(stats.steps, 10);
+    let t = r.time();
+    let expected = [0.0, 0.3, 0.6, 0.9, 1.0];
+    assert_eq!(t.len(), expected.len(), "{t:?}");
+    for (a, b) in t.iter().zip(expected) {
+        assert!((a - b).abs() < 1e-12, "{t:?}");
+    }
+    // The ramp's output is its end-of-step time: the values belong to their rows.
+    assert_eq!(r.column("y").unwrap(), t);
+
+    // every = 5 divides the 10 steps: the last point is not recorded twice; every = 0 is 1.
+    for (every, rows) in [(5, 3), (0, 11), (1, 11)] {
+        let mut m = Master::new(
+            vec![comp(Ramp::new("src", 1.0))],
+            &[],
+            cfg(1.0, StepSchedule::Fixed(0.1), Order::GaussSeidel, &["y"]),
+        )
+        .unwrap();
+        let mut r = m.new_results();
+        m.run_recording_every(&mut r, every).unwrap();
+        assert_eq!(r.len(), rows, "every = {every}: {:?}", r.time());
+    }
+}

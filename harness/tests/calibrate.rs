@@ -1,0 +1,651 @@
+//! `harness calibrate` and the calibrated study.
+//!
+//! The calibration runs through the packed FMUs (target/fmu/calibration.ssp; packs first when
+//! target/fmu is stale): the full 217 s sequence, ~3 s wall (the FMUs are release builds
+//! whatever the test profile). Expectations are derived independently of the harness:
+//! - truth from the `plant` crate (`PlantConfig { seed: 1, .. }`: `true_poses`, and
+//!   `Plant::truth().bias`), the calibration file parsed by the `estimator` crate's reader,
+//!   poses turned into points and rotations by `kinematics::SensorPose` (eq. 7), and the
+//!   rotation angle from the trace;
+//! - the accuracy bounds are what the method was MEASURED to reach with this sequence
+//!   (numbers in the tests), not the code's own output;
+//! - the residual floor is the sensor noise through its filter: density × √(ENBW) with the
+//!   2nd-order Butterworth's ENBW = (π/(2√2))·f_c ≈ 1.11·f_c; the temperature cycle adds a
+//!   ±25 mg sine (1 mg/°C × 25 °C) per axis, RMS 25/√2 mg.
+
+#![allow(clippy::unwrap_used)] // tests may unwrap (house rule); helpers outside #[test] fns too
+
+use std::path::Path;
+use std::sync::Mutex;
+
+use harness::calibrate::{
+    CALIBRATOR_INSTANCE, CalibrateOptions, CalibrationReport, CalibrationSequence, MG, Mounting,
+    MountingError, TARGETS, calibrate, calibration_ssd, calibration_ssp_path,
+};
+use harness::demo::{
+    DemoOptions, EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, STUDY_ESTIMATORS, calibration_is_fresh,
+    demo, study_ssd,
+};
+use harness::master::ParameterValue;
+use harness::model_description::ModelDescription;
+use harness::pack::{Workspace, bind_estimator_parameters, default_ssd, needs_pack, pack};
+use harness::ssp::ConnectorType;
+use kinematics::SensorPose;
+
+/// Tests of this file that need packed FMUs pack one at a time.
+static PACK: Mutex<()> = Mutex::new(());
+
+fn packed_workspace() -> Workspace {
+    let ws = Workspace::locate();
+    let _guard = PACK.lock().unwrap_or_else(|e| e.into_inner());
+    if needs_pack(&ws) || !calibration_ssp_path(&ws).is_file() {
+        pack(&ws, true).unwrap();
+    }
+    ws
+}
+
+fn workspace_md(id: &str) -> ModelDescription {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../modelDescription/{id}.xml"));
+    ModelDescription::parse(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+/// The plant's true sensors (seed 1) from the `plant` crate: poses and 25 °C biases.
+fn plant_truth() -> (Vec<SensorPose>, Vec<[f64; 3]>) {
+    let config = plant::PlantConfig {
+        seed: 1,
+        ..plant::PlantConfig::default()
+    };
+    let poses = config.accelerometer.true_poses.to_vec();
+    let plant = plant::Plant::new(config).unwrap();
+    let biases = plant
+        .truth()
+        .bias
+        .iter()
+        .map(|b| [b[0], b[1], b[2]])
+        .collect();
+    (poses, biases)
+}
+
+/// Angle of a rotation matrix from its trace.
+fn angle_deg(r: &nalgebra::Matrix3<f64>) -> f64 {
+    ((r.trace() - 1.0) / 2.0)
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
+/// Errors of the calibration file at `path` against the plant crate, per link:
+/// (position mm, orientation °, bias over the observable axes mg, std-normalised errors of
+/// the observable parameters).
+fn independent_errors(path: &Path) -> Vec<(f64, f64, f64, Vec<f64>)> {
+    let (poses, biases) = plant_truth();
+    let text = std::fs::read_to_string(path).unwrap();
+    let file = estimator::calibration::CalibrationFile::from_json(&text).unwrap();
+    assert_eq!(file.sensors.len(), 7);
+    let mut out = vec![(f64::NAN, f64::NAN, f64::NAN, Vec::new()); 7];
+    for s in &file.sensors {
+        let i = s.link - 1;
+        let (t, e) = (&poses[i], &s.pose);
+        let position = 1e3 * (t.position() - e.position()).norm();
+        let rel = t.rotation().matrix().transpose() * e.rotation().matrix();
+        let orientation = angle_deg(&rel);
+        let bias = (0..3)
+            .filter(|&a| s.observable[4 + a])
+            .map(|a| ((biases[i][a] - s.bias[a]) / MG).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let est = [e.d, e.theta, e.r, e.alpha, s.bias[0], s.bias[1], s.bias[2]];
+        let tru = [
+            t.d,
+            t.theta,
+            t.r,
+            t.alpha,
+            biases[i][0],
+            biases[i][1],
+            biases[i][2],
+        ];
+        let z = (0..7)
+            .filter(|&p| s.observable[p])
+            .map(|p| (est[p] - tru[p]) / s.std[p])
+            .collect();
+        out[i] = (position, orientation, bias, z);
+    }
+    out
+}
+
+/// The noise floor of the residual: per-axis σ = density·√(1.11·f_c), RMS over the axes.
+fn noise_floor() -> f64 {
+    let a = plant::PlantConfig::default().accelerometer;
+    let enbw = std::f64::consts::PI / (2.0 * std::f64::consts::SQRT_2) * a.cutoff_hz;
+    let var: f64 = a
+        .noise_density
+        .iter()
+        .map(|d| (d * 9.81).powi(2) * enbw)
+        .sum::<f64>()
+        / 3.0;
+    var.sqrt()
+}
+
+fn run(ws: &Workspace, out: &Path, temperature_cycle: bool) -> CalibrationReport {
+    let report = calibrate(
+        ws,
+        &CalibrateOptions {
+            out: out.to_owned(),
+            temperature_cycle,
+            quiet: true,
+            pack_if_needed: false,
+            ..CalibrateOptions::default()
+        },
+    )
+    .unwrap();
+    println!("{}", report.format());
+    report
+}
+
+/// At 25 °C (the issue's condition). Measured with this sequence (217 s, tracked method,
+/// plant read at 1 kHz), position / orientation / bias error per link:
+/// 1: 0.37 mm / 0.025° / 0.003 mg (b_y; b_x, b_z unobservable), 2: 0.23 / 0.014 / 0.22,
+/// 3: 0.56 / 0.010 / 0.16, 4: 0.45 / 0.003 / 0.03, 5: 0.44 / 0.002 / 0.01,
+/// 6: 0.09 / 0.005 / 0.06, 7: **11.2 mm** / 0.003 / 0.24 (r_S 20.9 mm for 32 mm: the ~1 kHz
+/// wrist elastic mode aliases at 1 kHz).
+/// Asserted: links 1–6 within the issue's targets (1 mm, 0.2°, 2 mg) and their observable
+/// parameters within 5 reported σ (measured ≤ 3.3σ); link 7 within 0.2° and 2 mg, its
+/// position only within 15 mm (the known failure); link 1's b_x, b_z and nothing else flagged
+/// unobservable, pinned to the nominal 0; calibrated closer to the truth than nominal
+/// (position and orientation) on links 1–6; the residual at the noise floor.
+#[test]
+fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
+    let ws = packed_workspace();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("calibration.json");
+    let report = run(&ws, &file, false);
+    assert_eq!(report.file, file);
+    assert!(
+        (report.sequence_duration - CalibrationSequence::default().documented_duration()).abs()
+            < 1e-9,
+        "{} s",
+        report.sequence_duration
+    );
+    assert!((report.sequence_duration - 217.0).abs() < 1e-9);
+    assert!((report.simulated_seconds - 217.005).abs() < 1e-9);
+    assert_eq!(report.temperature_range, (25.0, 25.0));
+    assert_eq!(report.converged, [true; 7]);
+
+    // The report's truth and nominal are the plant crate's, bit for bit.
+    let (poses, biases) = plant_truth();
+    let nominal = plant::PlantConfig::default().accelerometer.nominal_poses;
+    for s in &report.sensors {
+        let i = s.link - 1;
+        let t = poses[i];
+        assert_eq!(
+            [s.truth.d, s.truth.theta, s.truth.r, s.truth.alpha].map(f64::to_bits),
+            [t.d, t.theta, t.r, t.alpha].map(f64::to_bits),
+            "link {}",
+            s.link
+        );
+        assert_eq!(s.truth.bias.map(f64::to_bits), biases[i].map(f64::to_bits));
+        let n = nominal[i];
+        assert_eq!(
+            [s.nominal.d, s.nominal.theta, s.nominal.r, s.nominal.alpha],
+            [n.d, n.theta, n.r, n.alpha]
+        );
+        assert_eq!(s.nominal.bias, [0.0; 3]);
+    }
+
+    let mine = independent_errors(&file);
+    for s in &report.sensors {
+        let (position, orientation, bias, z) = &mine[s.link - 1];
+        // The harness's scoring agrees with the independent one.
+        assert!(
+            (s.error.position_mm - position).abs() < 1e-9,
+            "link {}",
+            s.link
+        );
+        assert!(
+            (s.error.orientation_deg - orientation).abs() < 1e-6,
+            "link {}",
+            s.link
+        );
+        assert!((s.error.bias_mg - bias).abs() < 1e-9, "link {}", s.link);
+        let expect_observable = if s.link == 1 {
+            [true, true, true, true, false, true, false]
+        } else {
+            [true; 7]
+        };
+        assert_eq!(s.observable, expect_observable, "link {}", s.link);
+        for (p, o) in s.observable.iter().enumerate() {
+            if !o {
+                assert_eq!(s.estimated.bias[p - 4], 0.0, "pinned to nominal");
+            }
+        }
+        let floor = noise_floor();
+        let tol = if s.link == 7 { 0.10 } else { 0.05 };
+        assert!(
+            (s.residual_rms / floor - 1.0).abs() < tol,
+            "link {}: residual {} vs noise floor {floor}",
+            s.link,
+            s.residual_rms
+        );
+        if s.link <= 6 {
+            assert!(
+                *position <= TARGETS.position_mm
+                    && *orientation <= TARGETS.orientation_deg
+                    && *bias <= TARGETS.bias_mg,
+                "link {}: {position} mm, {orientation}°, {bias} mg",
+                s.link
+            );
+            assert_eq!(s.pass, [true; 3]);
+            assert!(z.iter().all(|z| z.abs() <= 5.0), "link {}: {z:?}", s.link);
+            assert!(s.error.position_mm < s.nominal_error.position_mm);
+            assert!(s.error.orientation_deg < s.nominal_error.orientation_deg);
+        } else {
+            assert!(*orientation <= TARGETS.orientation_deg, "{orientation}°");
+            assert!(*bias <= TARGETS.bias_mg, "{bias} mg");
+            assert!(*position <= 15.0, "link 7: {position} mm");
+            if *position > TARGETS.position_mm {
+                println!(
+                    "link 7 position error {position:.2} mm > {} mm (known: the wrist mode \
+                     aliases at 1 kHz)",
+                    TARGETS.position_mm
+                );
+            }
+        }
+    }
+
+    // The demo reuses this file (fresh: newer than the packed FMUs) and its calibrated EKF is
+    // within 10 % of the true-sensor EKF on every joint, while the nominal one is visibly
+    // worse. Measured (20 s): calibrated/true q̇ 0.997–1.057, q̈ 0.997–1.002; nominal/true q̈
+    // geometric mean 1.067, joints 4 and 6 1.18 and 1.22.
+    assert!(calibration_is_fresh(&ws, &file));
+    let out = dir.path().join("demo");
+    let d = demo(
+        &ws,
+        &DemoOptions {
+            out_dir: out,
+            quiet: true,
+            no_pack: true,
+            calibration_file: file.clone(),
+            ..DemoOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(d.calibration.is_none(), "the fresh file was reused");
+    assert_eq!(d.calibration_file, file);
+    assert!(d.timings.calibrate < 1.0, "{} s", d.timings.calibrate);
+    let m = &d.metrics;
+    for e in STUDY_ESTIMATORS {
+        assert!(m.estimators.contains_key(e), "{e}");
+    }
+    let (cal, truth, nominal) = (
+        &m.estimators[EKF_CALIBRATED],
+        &m.estimators[EKF_TRUE],
+        &m.estimators[EKF_NOMINAL],
+    );
+    let mut geo_nominal = 0.0;
+    let mut worst_nominal_over_cal: f64 = 0.0;
+    for j in 0..7 {
+        for (what, c, t) in [
+            ("q̇", cal.qd[j].rmse, truth.qd[j].rmse),
+            ("q̈", cal.qdd[j].rmse, truth.qdd[j].rmse),
+        ] {
+            assert!(
+                c <= 1.1 * t,
+                "joint {}: {what} calibrated {c} vs true {t}",
+                j + 1
+            );
+        }
+        geo_nominal += (nominal.qdd[j].rmse / truth.qdd[j].rmse).ln() / 7.0;
+        worst_nominal_over_cal = worst_nominal_over_cal.max(nominal.qdd[j].rmse / cal.qdd[j].rmse);
+    }
+    let geo_nominal = geo_nominal.exp();
+    println!(
+        "q̈ nominal/true geometric mean {geo_nominal:.3}, worst nominal/calibrated {worst_nominal_over_cal:.3}"
+    );
+    assert!(geo_nominal > 1.03, "{geo_nominal}");
+    assert!(worst_nominal_over_cal > 1.1, "{worst_nominal_over_cal}");
+    assert!(
+        d.table
+            .contains("calibrated within 10 % of true on 7 of 7 joints")
+    );
+}
+
+/// With the plant's temperature cycle (25 ± 25 °C, period 4π s ≈ 12.6 s) the bias drifts
+/// ±25 mg during every 31 s window while the model holds it constant: the residual rises from
+/// the noise floor to about √(floor² + (25 mg)²/2) (less what the fit absorbs into the pose
+/// and bias), and the errors leave the targets. Measured: residual 0.175–0.189 m/s² (floor
+/// 0.057), every sensor fails; worst bias 15.9 mg, orientation 0.97°, position 8.5 mm.
+#[test]
+fn the_temperature_cycle_leaves_the_drift_in_the_residual_and_the_errors_grow() {
+    let ws = packed_workspace();
+    let dir = tempfile::tempdir().unwrap();
+    let report = run(&ws, &dir.path().join("calibration.json"), true);
+    assert!(report.temperature_cycle);
+    let (lo, hi) = report.temperature_range;
+    assert!(lo < 0.5 && hi > 49.5, "{lo}..{hi} °C");
+    let drift_rms = 25.0 * MG / std::f64::consts::SQRT_2;
+    let expected = (noise_floor().powi(2) + drift_rms.powi(2)).sqrt();
+    for s in &report.sensors {
+        let ratio = s.residual_rms / expected;
+        assert!(
+            (0.8..1.1).contains(&ratio),
+            "link {}: residual {} vs {expected}",
+            s.link,
+            s.residual_rms
+        );
+    }
+    let worst = |f: fn(&MountingError) -> f64| {
+        report
+            .sensors
+            .iter()
+            .map(|s| f(&s.error))
+            .fold(0.0, f64::max)
+    };
+    assert!(worst(|e| e.bias_mg) > 2.0 * TARGETS.bias_mg);
+    assert!(worst(|e| e.orientation_deg) > 2.0 * TARGETS.orientation_deg);
+    assert!(!report.all_pass());
+}
+
+/// The scoring's geometry against closed forms (no FMU).
+#[test]
+fn mounting_errors_follow_eq_7_and_the_rotation_angle() {
+    let base = Mounting {
+        d: 0.1,
+        theta: 0.3,
+        r: 0.05,
+        alpha: 1.2,
+        bias: [0.01, -0.02, 0.03],
+    };
+    let err = |m: Mounting, obs| MountingError::of(&m, &base, obs);
+    // r moves the point along x only: 1 mm.
+    let e = err(Mounting { r: 0.051, ..base }, [true; 3]);
+    assert!((e.position_mm - 1.0).abs() < 1e-9 && e.orientation_deg < 1e-9);
+    // d moves it along [0, −sin α, cos α]: 2 mm.
+    let e = err(Mounting { d: 0.102, ..base }, [true; 3]);
+    assert!((e.position_mm - 2.0).abs() < 1e-9);
+    // θ turns about the sensor z axis only: 0.1°, the point does not move.
+    let e = err(
+        Mounting {
+            theta: 0.3 + 0.1f64.to_radians(),
+            ..base
+        },
+        [true; 3],
+    );
+    assert!((e.orientation_deg - 0.1).abs() < 1e-9 && e.position_mm < 1e-12);
+    // α turns about the link x axis: the angle is Δα and the point moves by the chord
+    // 2 d sin(Δα/2).
+    let da = 0.5f64.to_radians();
+    let e = err(
+        Mounting {
+            alpha: 1.2 + da,
+            ..base
+        },
+        [true; 3],
+    );
+    assert!((e.orientation_deg - 0.5).abs() < 1e-9);
+    assert!((e.position_mm - 1e3 * 2.0 * 0.1 * (da / 2.0).sin()).abs() < 1e-9);
+    // Bias: the norm over the observable axes only, in mg.
+    let b = Mounting {
+        bias: [0.01 + 3.0 * MG, -0.02 + 4.0 * MG, 0.03 + 12.0 * MG],
+        ..base
+    };
+    assert!((err(b, [true, true, false]).bias_mg - 5.0).abs() < 1e-9);
+    assert!((err(b, [true; 3]).bias_mg - 13.0).abs() < 1e-9);
+    assert_eq!(err(b, [false; 3]).bias_mg, 0.0);
+    let e = err(b, [true; 3]);
+    for (a, want) in [3.0, 4.0, 12.0].iter().enumerate() {
+        assert!((e.bias_axes_mg[a] - want).abs() < 1e-9);
+    }
+    assert_eq!(e.passes(&TARGETS), [true, true, false]);
+}
+
+/// calibration.ssp's structure from the committed model descriptions (no FMU).
+#[test]
+fn the_calibration_system_connects_truth_references_and_the_excited_joint() {
+    let (traj, plant, est) = (
+        workspace_md("JointTrajectory"),
+        workspace_md("FlexibleJointArm"),
+        workspace_md("JointStateEstimator"),
+    );
+    let ssd = calibration_ssd(&traj, &plant, &est, &CalibrationSequence::default()).unwrap();
+    let names: Vec<&str> = ssd.components.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["trajectory", "plant", CALIBRATOR_INSTANCE]);
+    // 21 reference lines, 7 × (1 encoder + 3 accelerometer axes + 3 references), the joint.
+    assert_eq!(ssd.connections.len(), 21 + 7 * 7 + 1);
+    let has = |a: &str, av: &str, b: &str, bv: &str| {
+        ssd.connections.iter().any(|c| {
+            c.from_instance == a
+                && c.from_variable == av
+                && c.to_instance == b
+                && c.to_variable == bv
+        })
+    };
+    for i in 1..=7 {
+        assert!(has(
+            "plant",
+            &format!("q[{i}]"),
+            CALIBRATOR_INSTANCE,
+            &format!("q_ref[{i}]")
+        ));
+        assert!(has(
+            "plant",
+            &format!("qd[{i}]"),
+            CALIBRATOR_INSTANCE,
+            &format!("qd_ref[{i}]")
+        ));
+        assert!(has(
+            "plant",
+            &format!("qdd[{i}]"),
+            CALIBRATOR_INSTANCE,
+            &format!("qdd_ref[{i}]")
+        ));
+        assert!(has(
+            "plant",
+            &format!("acc[{i}].z"),
+            CALIBRATOR_INSTANCE,
+            &format!("acc[{i}].z")
+        ));
+    }
+    assert!(has(
+        "trajectory",
+        "excited_joint",
+        CALIBRATOR_INSTANCE,
+        "calibration_joint"
+    ));
+    let cal = &ssd.components[2];
+    let joint = cal
+        .connectors
+        .iter()
+        .find(|c| c.name == "calibration_joint")
+        .unwrap();
+    assert_eq!(joint.connector_type, Some(ConnectorType::Integer));
+    let param = |c: usize, n: &str| {
+        ssd.components[c]
+            .parameters
+            .iter()
+            .find(|(m, _)| m == n)
+            .map(|(_, v)| v.clone())
+    };
+    assert_eq!(
+        param(0, "mode"),
+        Some(ParameterValue::String("calibration".into()))
+    );
+    assert_eq!(
+        param(0, "calibration.cycles"),
+        Some(ParameterValue::Integer(3))
+    );
+    assert_eq!(
+        param(0, "calibration.move_duration"),
+        Some(ParameterValue::Real(1.5))
+    );
+    assert_eq!(
+        param(0, "calibration.amplitude[2]"),
+        Some(ParameterValue::Real(0.45))
+    );
+    assert_eq!(
+        param(1, "temperature.varying"),
+        Some(ParameterValue::Boolean(false))
+    );
+    assert_eq!(param(1, "seed"), Some(ParameterValue::Integer(1)));
+    assert_eq!(
+        param(2, "mode"),
+        Some(ParameterValue::String("calibrate".into()))
+    );
+    assert_eq!(
+        param(2, "calibration.method"),
+        Some(ParameterValue::String("tracked".into()))
+    );
+    // The calibrator's matched filter is the plant's sensor low-pass.
+    let cutoff = plant::PlantConfig::default().accelerometer.cutoff_hz;
+    assert_eq!(
+        param(2, "calibration.sensor_cutoff"),
+        Some(ParameterValue::Real(cutoff))
+    );
+    // 7 × 31 s.
+    assert_eq!(CalibrationSequence::default().documented_duration(), 217.0);
+
+    // A model description without a needed variable is named.
+    let xml = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/JointStateEstimator.xml"),
+    )
+    .unwrap()
+    .replace("name=\"qdd_ref[4]\"", "name=\"qdd_ref_4\"");
+    let broken = ModelDescription::parse(&xml).unwrap();
+    let err = calibration_ssd(&traj, &plant, &broken, &CalibrationSequence::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("qdd_ref[4]"), "{err}");
+}
+
+/// The study system from default.ssp (no FMU): the calibrated ekf, a true-sensor and a nominal
+/// copy, all fed like the ekf.
+#[test]
+fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
+    let est = workspace_md("JointStateEstimator");
+    let mut default = default_ssd(
+        &workspace_md("JointTrajectory"),
+        &workspace_md("FlexibleJointArm"),
+        &est,
+    )
+    .unwrap();
+    let truth: Vec<(String, f64)> = (1..=7)
+        .flat_map(|i| {
+            [
+                (format!("acc_pose[{i}].d"), 0.01 * i as f64),
+                (format!("acc_bias[{i}].y"), 1e-3 * i as f64),
+            ]
+        })
+        .collect();
+    bind_estimator_parameters(&mut default, &est, &truth).unwrap();
+    let file = Path::new("/some/where/calibration.json");
+    let study = study_ssd(&default, file).unwrap();
+    let names: Vec<&str> = study.components.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "trajectory",
+            "plant",
+            "ekf",
+            "ekf_true",
+            "ekf_nominal",
+            "kf",
+            "fd_butterworth",
+            "fd"
+        ]
+    );
+    let params = |n: &str| {
+        study
+            .components
+            .iter()
+            .find(|c| c.name == n)
+            .unwrap()
+            .parameters
+            .clone()
+    };
+    let ekf_default = default
+        .components
+        .iter()
+        .find(|c| c.name == "ekf")
+        .unwrap()
+        .parameters
+        .clone();
+    assert_eq!(params("ekf_true"), ekf_default);
+    assert_eq!(
+        params("ekf"),
+        [
+            (
+                "estimator".to_string(),
+                ParameterValue::String("ekf".into())
+            ),
+            (
+                "calibration_file".to_string(),
+                ParameterValue::String("/some/where/calibration.json".into())
+            ),
+        ]
+    );
+    assert_eq!(
+        params("ekf_nominal"),
+        [(
+            "estimator".to_string(),
+            ParameterValue::String("ekf".into())
+        )]
+    );
+    assert_eq!(params("kf"), default.components[3].parameters);
+    let inputs = |n: &str| {
+        let mut v: Vec<(String, String, String)> = study
+            .connections
+            .iter()
+            .filter(|c| c.to_instance == n)
+            .map(|c| {
+                (
+                    c.from_instance.clone(),
+                    c.from_variable.clone(),
+                    c.to_variable.clone(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(inputs("ekf").len(), 28);
+    assert_eq!(inputs("ekf_true"), inputs("ekf"));
+    assert_eq!(inputs("ekf_nominal"), inputs("ekf"));
+    assert_eq!(study.connections.len(), default.connections.len() + 2 * 28);
+}
+
+/// The cache rule of the demo: a missing, unreadable or older-than-the-FMUs file is stale.
+#[test]
+fn a_calibration_file_older_than_the_packed_fmus_is_stale() {
+    let ws = packed_workspace();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("calibration.json");
+    assert!(!calibration_is_fresh(&ws, &path), "missing");
+    std::fs::write(
+        &path,
+        "{\"format\": \"qddot-calibration/1\", \"sensors\": []}",
+    )
+    .unwrap();
+    assert!(!calibration_is_fresh(&ws, &path), "incomplete");
+    let sensors: Vec<String> = (1..=7)
+        .map(|l| {
+            format!(
+                "{{\"link\": {l}, \"pose\": {{\"d\": 0.1, \"theta\": 0.0, \"r\": 0.0, \"alpha\": 0.0}}, \
+                 \"bias\": [0, 0, 0], \"std\": [0, 0, 0, 0, 0, 0, 0], \
+                 \"observable\": [true, true, true, true, true, true, true], \"residual_rms\": 0.05}}"
+            )
+        })
+        .collect();
+    std::fs::write(
+        &path,
+        format!(
+            "{{\"format\": \"qddot-calibration/1\", \"sensors\": [{}]}}",
+            sensors.join(", ")
+        ),
+    )
+    .unwrap();
+    assert!(calibration_is_fresh(&ws, &path), "complete and newer");
+    let f = std::fs::File::options().write(true).open(&path).unwrap();
+    f.set_modified(std::time::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000))
+        .unwrap();
+    drop(f);
+    assert!(!calibration_is_fresh(&ws, &path), "older than the FMUs");
+}
