@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{21dec280-5e11-71fc-d308-98bab71663f0}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{57d5d4a9-2fc7-b7fc-1d5f-dbc55c6f7a06}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="FlexibleJointArm" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -237,166 +237,166 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[1].d" valueReference="60" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[2].d" valueReference="61" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.12"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[3].d" valueReference="62" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.1"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[4].d" valueReference="63" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.15"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[5].d" valueReference="64" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.08"/>
+      <Real unit="m" start="0.26575364531836626"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[6].d" valueReference="65" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[7].d" valueReference="66" description="Nominal mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.04"/>
+      <Real unit="m" start="0.08"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[1].theta" valueReference="67" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 1" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[2].theta" valueReference="68" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[3].theta" valueReference="69" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 3" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[4].theta" valueReference="70" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[5].theta" valueReference="71" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="rad" start="3.141592653589793"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[6].theta" valueReference="72" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[7].theta" valueReference="73" description="Nominal mounting θ_S (rotation about the sensor z axis), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[1].r" valueReference="74" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.08"/>
+      <Real unit="m" start="-0.105"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[2].r" valueReference="75" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[3].r" valueReference="76" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[4].r" valueReference="77" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.04"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[5].r" valueReference="78" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[6].r" valueReference="79" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[7].r" valueReference="80" description="Nominal mounting r_S (offset along the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.03"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[1].alpha" valueReference="81" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
-    </ScalarVariable>
-    <ScalarVariable name="acc_nominal[2].alpha" valueReference="82" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
+    <ScalarVariable name="acc_nominal[2].alpha" valueReference="82" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-2.3951358332893844"/>
+    </ScalarVariable>
     <ScalarVariable name="acc_nominal[3].alpha" valueReference="83" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-2.3172531470953057"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[4].alpha" valueReference="84" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.746456820300409"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[5].alpha" valueReference="85" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-2.289626326416521"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[6].alpha" valueReference="86" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="acc_nominal[7].alpha" valueReference="87" description="Nominal mounting α_S (twist about the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[1].d" valueReference="88" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.063"/>
+      <Real unit="m" start="0.203"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[2].d" valueReference="89" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.118"/>
+      <Real unit="m" start="0.27044265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[3].d" valueReference="90" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.096"/>
+      <Real unit="m" start="0.27644265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[4].d" valueReference="91" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.147"/>
+      <Real unit="m" start="0.26944265451650556"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[5].d" valueReference="92" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.078"/>
+      <Real unit="m" start="0.26775364531836626"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[6].d" valueReference="93" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="m" start="0.046"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[7].d" valueReference="94" description="True mounting d_S (offset along the sensor z axis, paper eq. 7), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.041"/>
+      <Real unit="m" start="0.081"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[1].theta" valueReference="95" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 1" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.026179938779914945"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[2].theta" valueReference="96" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.53588974175501"/>
+      <Real unit="rad" start="-0.03490658503988659"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[3].theta" valueReference="97" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 3" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.017453292519943295"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[4].theta" valueReference="98" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-1.5271630954950384"/>
+      <Real unit="rad" start="0.04363323129985824"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[5].theta" valueReference="99" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="rad" start="3.115412714809878"/>
+      <Real unit="rad" start="-0.026179938779914945"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[6].theta" valueReference="100" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.008726646259971648"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[7].theta" valueReference="101" description="True mounting θ_S (rotation about the sensor z axis), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5533430342749532"/>
+      <Real unit="rad" start="-0.017453292519943295"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[1].r" valueReference="102" description="True mounting r_S (offset along the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.078"/>
+      <Real unit="m" start="-0.107"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[2].r" valueReference="103" description="True mounting r_S (offset along the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.054000000000000006"/>
+      <Real unit="m" start="0.004"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[3].r" valueReference="104" description="True mounting r_S (offset along the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.062"/>
+      <Real unit="m" start="0.002"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[4].r" valueReference="105" description="True mounting r_S (offset along the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.037"/>
+      <Real unit="m" start="-0.003"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[5].r" valueReference="106" description="True mounting r_S (offset along the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.053000000000000005"/>
+      <Real unit="m" start="0.003"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[6].r" valueReference="107" description="True mounting r_S (offset along the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.059"/>
+      <Real unit="m" start="0.199"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[7].r" valueReference="108" description="True mounting r_S (offset along the link x axis), accelerometer on link 7" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.032"/>
+      <Real unit="m" start="0.202"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[1].alpha" valueReference="109" description="True mounting α_S (twist about the link x axis), accelerometer on link 1" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5533430342749532"/>
+      <Real unit="rad" start="-1.583886296184854"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[2].alpha" valueReference="110" description="True mounting α_S (twist about the link x axis), accelerometer on link 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-1.5446163880149817"/>
+      <Real unit="rad" start="-2.382045863899427"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[3].alpha" valueReference="111" description="True mounting α_S (twist about the link x axis), accelerometer on link 3" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.03490658503988659"/>
+      <Real unit="rad" start="-2.2997998545753626"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[4].alpha" valueReference="112" description="True mounting α_S (twist about the link x axis), accelerometer on link 4" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.562069680534925"/>
+      <Real unit="rad" start="0.7377301740404374"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[5].alpha" valueReference="113" description="True mounting α_S (twist about the link x axis), accelerometer on link 5" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.017453292519943295"/>
+      <Real unit="rad" start="-2.2808996801565495"/>
     </ScalarVariable>
     <ScalarVariable name="acc_true[6].alpha" valueReference="114" description="True mounting α_S (twist about the link x axis), accelerometer on link 6" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.6057029118347832"/>

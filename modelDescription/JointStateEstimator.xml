@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{84aafbf2-e1fc-155a-39cb-cb4d7b77d438}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{2932f1bc-2eea-4829-221e-adf3c0bb8b99}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -69,88 +69,88 @@
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[1].d" valueReference="8" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[2].d" valueReference="9" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.12"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[3].d" valueReference="10" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.1"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[4].d" valueReference="11" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.15"/>
+      <Real unit="m" start="0.27244265451650557"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[5].d" valueReference="12" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.08"/>
+      <Real unit="m" start="0.26575364531836626"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[6].d" valueReference="13" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[7].d" valueReference="14" description="Mounting d_S (offset along the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.04"/>
+      <Real unit="m" start="0.08"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[1].theta" valueReference="15" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[2].theta" valueReference="16" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[3].theta" valueReference="17" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[4].theta" valueReference="18" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="-1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[5].theta" valueReference="19" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="3.141592653589793"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[6].theta" valueReference="20" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[7].theta" valueReference="21" description="Mounting θ_S (rotation about the sensor z axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[1].r" valueReference="22" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.08"/>
+      <Real unit="m" start="-0.105"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[2].r" valueReference="23" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[3].r" valueReference="24" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[4].r" valueReference="25" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.04"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[5].r" valueReference="26" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[6].r" valueReference="27" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.06"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[7].r" valueReference="28" description="Mounting r_S (offset along the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.03"/>
+      <Real unit="m" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[1].alpha" valueReference="29" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 1 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
-    </ScalarVariable>
-    <ScalarVariable name="acc_pose[2].alpha" valueReference="30" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
+    <ScalarVariable name="acc_pose[2].alpha" valueReference="30" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 2 (paper eq. 7)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="-2.3951358332893844"/>
+    </ScalarVariable>
     <ScalarVariable name="acc_pose[3].alpha" valueReference="31" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 3 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-2.3172531470953057"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[4].alpha" valueReference="32" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 4 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.5707963267948966"/>
+      <Real unit="rad" start="0.746456820300409"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[5].alpha" valueReference="33" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 5 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-2.289626326416521"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[6].alpha" valueReference="34" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 6 (paper eq. 7)" causality="parameter" variability="fixed">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
     <ScalarVariable name="acc_pose[7].alpha" valueReference="35" description="Mounting α_S (twist about the link x axis) of the accelerometer on link 7 (paper eq. 7)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="-0.0"/>
     </ScalarVariable>
     <ScalarVariable name="acc_bias[1].x" valueReference="36" description="Nominal bias of the x axis of the accelerometer on link 1 (initial estimate with bias states)" causality="parameter" variability="fixed">
       <Real unit="m/s2" start="0.0"/>
@@ -219,16 +219,16 @@
       <Real unit="rad" start="0.0002876213977285577"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_a" valueReference="58" description="Accelerometer noise standard deviation per axis (R of the accelerometer rows)" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="0.054"/>
+      <Real unit="m/s2" start="0.066"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_lag" valueReference="59" description="Time constant of the encoder low-pass modelled in the measurement row (0: off)" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0005305164769729845"/>
     </ScalarVariable>
     <ScalarVariable name="snap_density" valueReference="60" description="White-snap density S of the EKF's constant-jerk model (Q)" causality="parameter" variability="fixed">
-      <Real unit="rad2/s7" start="3000.0"/>
+      <Real unit="rad2/s7" start="1000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="kf_snap_density" valueReference="61" description="White-snap density S of the constant-jerk KF" causality="parameter" variability="fixed">
-      <Real unit="rad2/s7" start="3000.0"/>
+      <Real unit="rad2/s7" start="600000.0"/>
     </ScalarVariable>
     <ScalarVariable name="bias_random_walk_density" valueReference="62" description="Random-walk density of the accelerometer bias states" causality="parameter" variability="fixed">
       <Real unit="m2/s5" start="0.003"/>

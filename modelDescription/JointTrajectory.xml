@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointTrajectory" guid="{e64dc996-0ea3-2b8c-7f44-e614b64b0a5c}" description="Reference motions for a 7-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointTrajectory" guid="{a1966a67-7edb-58fd-76cf-53731d80c4e1}" description="Reference motions for a 7-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointTrajectory" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -66,10 +66,10 @@
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="multisine.f_min" valueReference="11" description="Lower edge of the multi-sine frequency band" causality="parameter" variability="fixed">
-      <Real unit="Hz" start="0.1"/>
+      <Real unit="Hz" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="multisine.f_max" valueReference="12" description="Upper edge of the multi-sine frequency band" causality="parameter" variability="fixed">
-      <Real unit="Hz" start="2.0"/>
+      <Real unit="Hz" start="6.0"/>
     </ScalarVariable>
     <ScalarVariable name="multisine.sines_per_joint" valueReference="13" description="Sine components per joint (1..16)" causality="parameter" variability="fixed">
       <Integer start="4"/>

@@ -209,8 +209,13 @@ pub struct EstimatorConfig {
     pub gravity: Vector3<f64>,
     /// Encoder noise standard deviation \[rad\]; default 3 LSB of 16 bit.
     pub sigma_q: f64,
-    /// Accelerometer noise standard deviation per axis \[m/s²\]; default 0.054 (ADXL326 after
-    /// its 300 Hz filter).
+    /// Accelerometer noise standard deviation per axis and 1 kHz sample \[m/s²\], white-noise
+    /// equivalent. Default 0.066 from the ADXL326 density `N` = 300 µg/√Hz (X, Y; Z is 350,
+    /// `plant-and-sensors.md` §4): `N √(f_s/2)` = 300e-6 · 9.80665 · √500. The per-sample RMS
+    /// after the sensor's 300 Hz filter is smaller (0.054), but those samples are positively
+    /// correlated; a filter that averages many samples sees the low-frequency density, which is
+    /// what this figure matches (measured on the accuracy study: median q̈ RMSE 0.331 with
+    /// 0.066, 0.334 with 0.054).
     pub sigma_a: f64,
     /// Time constant of the encoder's first-order low-pass \[s\], modelled in the KF/EKF
     /// measurement row `[1, −τ, τ², −τ³]`; default `1/(2π·300 Hz)`, 0 turns it off.
@@ -220,23 +225,34 @@ pub struct EstimatorConfig {
     /// ADXL326's second-order 300 Hz filter, 0 turns it off.
     pub accelerometer_delay: f64,
     /// Scale of the upstream (virtual-sensor) variance terms in the EKF's accelerometer noise
-    /// (1 = the first-order propagation of the module doc of [`crate::ekf`]). Default 3: the
-    /// upstream errors are correlated in time, so the white first-order figure understates
-    /// them (tuned in the accuracy study; 1 and 10 are within 15 %).
+    /// (1 = the first-order propagation of the module doc of [`crate::ekf`]). Default 0.3,
+    /// grid-searched on the accuracy study (0.3, 0.5, 1, 3: median q̈ RMSE 0.331, 0.335, 0.421,
+    /// 0.736).
+    /// The first-order terms are a rough, isotropic figure: they add the upstream `ω̇` error over
+    /// the virtual-sensor lever and over `^iX_S` as if independent, while in the model they
+    /// enter together, through the vector from sensor i−1 to sensor i (`δω̇ × (lever + R X_S)`),
+    /// which the default mounting keeps short (`plant::default_nominal_poses`); on this study
+    /// they overstate the upstream error. (On the earlier 0.1–2 Hz excitation with a 3–15 cm
+    /// mounting, 3 was best: the optimum depends on the motion and the mounting.)
     pub virtual_sensor_variance_scale: f64,
-    /// White-snap density `S` of the EKF \[(rad/s⁴)²·s\]. Default 3e3, tuned on the accuracy
-    /// study's 0.1–2 Hz multi-sine; faster motions want more (a 0.5–5 Hz multi-sine: 1e5).
+    /// White-snap density `S` of the EKF \[(rad/s⁴)²·s\]. Default 1e6, grid-searched on the
+    /// accuracy study's 1–6 Hz multi-sine (5e5, 1e6, 2e6: median q̈ RMSE 0.335, 0.331, 0.332);
+    /// gentler motions want less (3e3 was best on a 0.1–2 Hz multi-sine).
     pub snap_density: f64,
-    /// White-snap density `S` of the constant-jerk KF baseline. Default 3e3, its best on the
-    /// accuracy study's multi-sine (baselines.md's "typical" 1e5–1e6 fits faster motions).
+    /// White-snap density `S` of the constant-jerk KF baseline. Default 6e5: its best median
+    /// q̈ RMSE on the accuracy study, grid-searched like the EKF's (1e5, 2e5, 3e5, 4e5, 5e5,
+    /// 6e5, 7e5, 8e5, 1e6, 2e6: 2.27, 2.03, 1.94, 1.90, 1.881, 1.879, 1.885, 1.90, 1.93, 2.14
+    /// rad/s²), inside baselines.md's typical 1e5–1e6.
     pub kf_snap_density: f64,
     /// White-jerk density of the constant-acceleration KF baseline.
     pub ca_jerk_density: f64,
     /// Random-walk density of the bias states \[(m/s²)²/s\]. Sizing from the drift: a walk
     /// whose standard deviation reaches the full ±25 mg swing over a quarter (π s) of the 4π s
     /// temperature cycle has `BIAS_SWING²/π ≈ 0.019`; the accuracy study (Table I arm,
-    /// multi-sine) is best at 3e-3 (the drift is smooth: its rate is at most 0.12 m/s³, a
-    /// walk of 3e-3 spreads 0.055 m/s² per second), the default.
+    /// multi-sine) is best at 1e-3–3e-3 (grid 1e-3, 3e-3, 1e-2: median q̈ RMSE 0.327, 0.331,
+    /// 0.353; the 1 % between the first two is inside the seed-to-seed spread, and 3e-3 follows
+    /// faster drifts; the drift is smooth: its rate is at most 0.12 m/s³, a walk of 3e-3 spreads
+    /// 0.055 m/s² per second), the default.
     pub bias_random_walk_density: f64,
     /// Estimate accelerometer biases online as random walks (on by default). Off: the nominal
     /// biases are trusted as constants.
@@ -259,25 +275,37 @@ pub struct EstimatorConfig {
     pub divergence_window: u32,
     /// Divergence when the windowed mean NIS per degree of freedom exceeds this (a consistent
     /// filter has 1). Default 100; in the accuracy study the largest 200-step window reaches
-    /// 1.3 (KF), 1.2 (EKF) and 18 (EKF without bias states, under the temperature drift).
+    /// 1.3 (KF), 1.0 (EKF) and 27 (EKF without bias states, under the temperature drift).
     pub divergence_nis_ratio: f64,
 }
 
+/// A sensor pose in the paper's DH form (eq. 7) from its point `^iX_S = [x, y, z]` in link
+/// frame i and its spin `θ_S`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)`, so that
+/// `[r, −d sin α, d cos α] = [x, y, z]` (the same construction as the plant's table).
+fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
+    SensorPose {
+        d: y.hypot(z),
+        theta,
+        r: x,
+        alpha: (-y).atan2(z),
+    }
+}
+
 /// Nominal sensor poses used by default, link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
-/// the plant's nominal mounting (`plant::default_nominal_poses`, checked by a test),
-/// 3–15 cm from the joint axes.
+/// the plant's nominal mounting (`plant::default_nominal_poses`, which documents the design;
+/// equality checked by a test). Points `^iX_S` \[m\]: (−0.105, 0.2, 0), (0, 0.185, −0.2),
+/// (0, 0.2, −0.185), (0, −0.185, 0.2), (0, 0.2, −0.175), (0.2, 0.05, 0), (0.2, 0, 0.08), each
+/// about 0.2 m from its joint axis, sensors 2|3, 4|5 and 6|7 in pairs across joints 3, 5, 7.
 #[must_use]
 pub fn default_sensor_poses() -> [SensorPose; 7] {
-    use std::f64::consts::{FRAC_PI_2, PI};
-    let p = |d, theta, r, alpha| SensorPose { d, theta, r, alpha };
     [
-        p(0.06, 0.0, 0.08, FRAC_PI_2),
-        p(0.12, FRAC_PI_2, 0.05, -FRAC_PI_2),
-        p(-0.10, 0.0, 0.06, 0.0),
-        p(0.15, -FRAC_PI_2, 0.04, FRAC_PI_2),
-        p(-0.08, PI, 0.05, 0.0),
-        p(0.05, 0.0, 0.06, -FRAC_PI_2),
-        p(0.04, FRAC_PI_2, 0.03, 0.0),
+        pose_at(0.0, [-0.105, 0.2, 0.0]),
+        pose_at(0.0, [0.0, 0.185, -0.2]),
+        pose_at(0.0, [0.0, 0.2, -0.185]),
+        pose_at(0.0, [0.0, -0.185, 0.2]),
+        pose_at(0.0, [0.0, 0.2, -0.175]),
+        pose_at(0.0, [0.2, 0.05, 0.0]),
+        pose_at(0.0, [0.2, 0.0, 0.08]),
     ]
 }
 
@@ -290,12 +318,12 @@ impl Default for EstimatorConfig {
             sensor_biases: [Vector3::zeros(); 7],
             gravity: GRAVITY,
             sigma_q: 3.0 * ENCODER_LSB,
-            sigma_a: 0.054,
+            sigma_a: 0.066,
             encoder_lag: 1.0 / (2.0 * std::f64::consts::PI * 300.0),
             accelerometer_delay: std::f64::consts::SQRT_2 / (2.0 * std::f64::consts::PI * 300.0),
-            virtual_sensor_variance_scale: 3.0,
-            snap_density: 3e3,
-            kf_snap_density: 3e3,
+            virtual_sensor_variance_scale: 0.3,
+            snap_density: 1e6,
+            kf_snap_density: 6e5,
             ca_jerk_density: 3e2,
             bias_random_walk_density: 3e-3,
             bias_states: true,

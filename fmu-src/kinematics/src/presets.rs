@@ -37,6 +37,35 @@ fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> Matrix3<f64> {
     Matrix3::from_diagonal(&d)
 }
 
+/// Solid box of mass `m` and edge lengths `(lx, ly, lz)` along the frame axes, inertia about
+/// its centre: `m (ly² + lz²)/12` about x, and so on.
+fn cuboid(m: f64, [lx, ly, lz]: [f64; 3]) -> Matrix3<f64> {
+    Matrix3::from_diagonal(&Vector3::new(
+        m * (ly * ly + lz * lz) / 12.0,
+        m * (lx * lx + lz * lz) / 12.0,
+        m * (lx * lx + ly * ly) / 12.0,
+    ))
+}
+
+/// Two rigidly joined bodies as one: total mass, common centre of mass, and the inertia about
+/// it by the parallel-axis theorem, `I = Σ (I_k + m_k (|r_k|² 1 − r_k r_kᵀ))`, `r_k = c_k − c`.
+fn join(a: &LinkInertia, b: &LinkInertia) -> LinkInertia {
+    let mass = a.mass + b.mass;
+    let com = (a.com * a.mass + b.com * b.mass) / mass;
+    let shifted = |l: &LinkInertia| {
+        let r = l.com - com;
+        l.inertia_com + (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * l.mass
+    };
+    LinkInertia {
+        mass,
+        com,
+        inertia_com: shifted(a) + shifted(b),
+    }
+}
+
+/// Mass of the small tool the Table I preset carries on its flange \[kg\] \[approx\].
+pub const TABLE_ONE_TOOL_MASS: f64 = 0.5;
+
 /// The paper's arm (Table I): KUKA LWR4+-like kinematics, approximate inertias.
 ///
 /// Modified DH: `d = [0.31, 0, 0.40, 0, 0.39, 0, 0]` m, `a = 0`, `θ_i = q_i`, and the twists
@@ -48,6 +77,14 @@ fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> Matrix3<f64> {
 /// link (links 1, 3, 5 hang along −z_i below their frame origin, which sits at the next joint;
 /// links 2, 4 reach along ±y_i toward the next joint; link 6 is the wrist housing along +y_6;
 /// link 7 the flange disc on +z_7), with centre-of-mass offsets of a few cm off the axis.
+///
+/// **Link 7 carries a small tool \[approx\]**: a 0.5 kg ([`TABLE_ONE_TOOL_MASS`]) box of
+/// 0.24 × 0.08 × 0.04 m (long side along x_7, the bracket of the link-7 accelerometer, see
+/// `plant::default_nominal_poses`) centred at `[0.03, 0, 0.09]` m, joined to the 0.3 kg flange
+/// disc: 0.8 kg, inertia about the joint-7 axis ≈ 3.4e-3 kg m². An arm is never run without a
+/// tool, and the bare flange (2.4e-4 kg m²) would put the wrist's elastic mode at ≈ 1 kHz at
+/// K = 1e4 Nm/rad, above the 500 Hz Nyquist frequency of a 1 kHz estimator (the mode aliases
+/// into every estimate). With the tool the joint-7 mode sits near 280 Hz (K = 1e4).
 ///
 /// Rotor inertias (reflected through the gear) `B = [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15]` kg m²
 /// \[approx: no public LWR4+ figure; chosen in the range of the Panda/FR3 values\].
@@ -69,11 +106,17 @@ pub fn table_one() -> Arm {
         (1.8, [0.0, 0.03, 0.0], 0.05, 0.10, 1),
         (0.3, [0.0, 0.0, 0.06], 0.04, 0.03, 2),
     ];
-    let links = geometry.map(|(m, c, r, l, axis)| LinkInertia {
+    let mut links = geometry.map(|(m, c, r, l, axis)| LinkInertia {
         mass: m,
         com: Vector3::from(c),
         inertia_com: cylinder(m, r, l, axis),
     });
+    let tool = LinkInertia {
+        mass: TABLE_ONE_TOOL_MASS,
+        com: Vector3::new(0.03, 0.0, 0.09),
+        inertia_com: cuboid(TABLE_ONE_TOOL_MASS, [0.24, 0.08, 0.04]),
+    };
+    links[6] = join(&links[6], &tool);
     Arm {
         joints,
         links,
@@ -165,5 +208,73 @@ pub fn joint_limits_panda() -> JointLimits {
         qdd_max: [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0],
         qddd_max: [7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0],
         tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Workspace, mass_matrix};
+    use nalgebra::SVector;
+
+    /// Inertia of a body about the frame origin, `I_c + m (|c|² 1 − c cᵀ)`.
+    fn about_origin(l: &LinkInertia) -> Matrix3<f64> {
+        l.inertia_com
+            + (Matrix3::identity() * l.com.norm_squared() - l.com * l.com.transpose()) * l.mass
+    }
+
+    #[test]
+    fn joined_bodies_keep_mass_first_and_second_moments() {
+        let a = LinkInertia {
+            mass: 0.3,
+            com: Vector3::new(0.0, 0.0, 0.06),
+            inertia_com: cylinder(0.3, 0.04, 0.03, 2),
+        };
+        let b = LinkInertia {
+            mass: 0.5,
+            com: Vector3::new(0.03, -0.01, 0.09),
+            inertia_com: cuboid(0.5, [0.24, 0.08, 0.04]),
+        };
+        let j = join(&a, &b);
+        assert!((j.mass - 0.8).abs() < 1e-15);
+        assert!((j.com * j.mass - (a.com * a.mass + b.com * b.mass)).norm() < 1e-15);
+        // Second moments about another point (the origin) add up.
+        let diff = about_origin(&j) - (about_origin(&a) + about_origin(&b));
+        assert!(diff.amax() < 1e-15, "{diff}");
+        j.validate(6).unwrap();
+    }
+
+    #[test]
+    fn cuboid_matches_the_thin_rod_limit() {
+        // A long thin box about its short axes: m l² / 12.
+        let i = cuboid(2.0, [1.0, 1e-6, 1e-6]);
+        assert!((i[(1, 1)] - 2.0 / 12.0).abs() < 1e-9 && (i[(2, 2)] - 2.0 / 12.0).abs() < 1e-9);
+        assert!(i[(0, 0)] < 1e-12);
+    }
+
+    /// The tool moves the wrist's two-mass elastic mode `ω² = K ((M⁻¹)₇₇ + 1/B₇)` well below
+    /// the 500 Hz Nyquist frequency of a 1 kHz estimator at K = 1e4 Nm/rad (the bare flange:
+    /// above 1 kHz).
+    #[test]
+    fn table_one_wrist_mode_is_below_nyquist() {
+        let arm = table_one();
+        let mut ws = Workspace::<7>::new();
+        let q = SVector::from([0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0]);
+        let m_inv = mass_matrix(&arm, &mut ws, &q).cholesky().unwrap().inverse();
+        let f = (1e4 * (m_inv[(6, 6)] + 1.0 / arm.rotor_inertia[6])).sqrt() / std::f64::consts::TAU;
+        assert!(f > 200.0 && f < 350.0, "{f} Hz");
+        let mut bare = arm.clone();
+        bare.links[6] = LinkInertia {
+            mass: 0.3,
+            com: Vector3::new(0.0, 0.0, 0.06),
+            inertia_com: cylinder(0.3, 0.04, 0.03, 2),
+        };
+        let m_inv = mass_matrix(&bare, &mut ws, &q)
+            .cholesky()
+            .unwrap()
+            .inverse();
+        let f =
+            (1e4 * (m_inv[(6, 6)] + 1.0 / bare.rotor_inertia[6])).sqrt() / std::f64::consts::TAU;
+        assert!(f > 1000.0, "{f} Hz");
     }
 }

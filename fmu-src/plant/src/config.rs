@@ -4,7 +4,7 @@
 //! Parameters without a public source are tagged **\[unverified\]** (see
 //! `shared/docs/plant-and-sensors.md`); they are documented defaults meant to be swept.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 
 use kinematics::{Arm, SensorPose, Workspace, mass_matrix};
 use nalgebra::SVector;
@@ -73,7 +73,10 @@ pub enum Integrator {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct JointConfig {
-    /// Stiffness `K` per joint \[Nm/rad\] (> 0). Default 1e4 \[unverified: 1e3–1e4 typical\].
+    /// Stiffness `K` per joint \[Nm/rad\] (> 0). Default 1e4 \[unverified: 1e3–1e4 typical\]:
+    /// elastic modes 25–67 Hz (joints 1–4) and 180–280 Hz (wrist; joint 7 with the preset's
+    /// tool, `kinematics::presets::table_one`) on the Table I arm at its home posture, all
+    /// below the 500 Hz Nyquist frequency of a 1 kHz estimator.
     pub stiffness: [f64; N],
     /// Damping `D`.
     pub damping: Damping,
@@ -301,32 +304,69 @@ pub struct AccelerometerConfig {
     pub saturation: bool,
 }
 
+/// A sensor pose in the paper's DH form (eq. 7) from its point `^iX_S = [x, y, z]` in link
+/// frame i and its spin `θ_S`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)` (so
+/// `[r, −d sin α, d cos α] = [x, y, z]`; the sensor's z axis points away from the link's x
+/// axis through the point).
+fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
+    SensorPose {
+        d: y.hypot(z),
+        theta,
+        r: x,
+        alpha: (-y).atan2(z),
+    }
+}
+
 /// Nominal sensor mountings of the Table I arm, link 1..7, in the paper's DH form
-/// `(d_S, θ_S, r_S, α_S)`; `^iX_S = [r, −d sin α, d cos α]`, 3–15 cm from the joint axis.
+/// `(d_S, θ_S, r_S, α_S)` (built by `pose_at` from the point `^iX_S` in link frame i, θ_S = 0).
+///
+/// Where an integrator would put them \[approx: a design, no public source\]: every sensor on a
+/// bracket about 0.2 m from its own joint axis (the upper end of "a few cm to 0.2 m" of
+/// `plant-and-sensors.md` §5; `baselines.md`' one-joint sketch uses 0.2 m), since the
+/// accelerometer-derived q̈ noise is ∝ σ_a / lever. The sensors straddle joints 3, 5 and 7 in
+/// pairs 3 cm apart (links 2|3 at the joint-3 drive in mid upper arm, 4|5 at the joint-5
+/// drive in mid forearm, 6|7 across the flange), and sensor 1 sits straight below sensor 2
+/// at home. Why: in the EKF chain (paper eqs. 3, 4) the upstream angular-acceleration error
+/// `δω̇_{i−1}` enters joint i's accelerometer model only through the vector from sensor i−1 to
+/// sensor i (`δω̇_{i−1} × (^{i−1}X_v − ^{i−1}X_S + R ^iX_S)`), so a short (or, for link 1,
+/// vertical: `δω̇_1 ∥ z_1`) sensor-to-sensor vector keeps the upstream errors out. Measured on
+/// the accuracy study (`estimator/tests/accuracy.rs`): with the sensors at the links' distal
+/// ends instead (same 0.2 m levers) the median EKF q̈ RMSE is ≈ 1.4× larger.
+///
+/// | link | `^iX_S` \[m\] | place (home posture) | axis distance |
+/// |---|---|---|---|
+/// | 1 | (−0.105, 0.2, 0) | shoulder housing, side, below sensor 2 | 0.23 |
+/// | 2 | (0, 0.185, −0.2) | end of link 2 at the joint-3 drive, 0.2 m to the side | 0.19 |
+/// | 3 | (0, 0.2, −0.185) | start of link 3 across the joint-3 drive | 0.20 |
+/// | 4 | (0, −0.185, 0.2) | end of link 4 at the joint-5 drive, 0.2 m to the side | 0.19 |
+/// | 5 | (0, 0.2, −0.175) | start of link 5 across the joint-5 drive | 0.20 |
+/// | 6 | (0.2, 0.05, 0) | wrist housing, flange side | 0.21 |
+/// | 7 | (0.2, 0, 0.08) | tool bracket across the flange | 0.20 |
 pub fn default_nominal_poses() -> [SensorPose; N] {
-    let p = |d, theta, r, alpha| SensorPose { d, theta, r, alpha };
     [
-        p(0.06, 0.0, 0.08, FRAC_PI_2),        // X = [0.08, −0.06, 0]
-        p(0.12, FRAC_PI_2, 0.05, -FRAC_PI_2), // X = [0.05, 0.12, 0]   (toward the elbow)
-        p(-0.10, 0.0, 0.06, 0.0),             // X = [0.06, 0, −0.10]
-        p(0.15, -FRAC_PI_2, 0.04, FRAC_PI_2), // X = [0.04, −0.15, 0]  (toward the wrist)
-        p(-0.08, PI, 0.05, 0.0),              // X = [0.05, 0, −0.08]
-        p(0.05, 0.0, 0.06, -FRAC_PI_2),       // X = [0.06, 0.05, 0]
-        p(0.04, FRAC_PI_2, 0.03, 0.0),        // X = [0.03, 0, 0.04]
+        pose_at(0.0, [-0.105, 0.2, 0.0]),
+        pose_at(0.0, [0.0, 0.185, -0.2]),
+        pose_at(0.0, [0.0, 0.2, -0.185]),
+        pose_at(0.0, [0.0, -0.185, 0.2]),
+        pose_at(0.0, [0.0, 0.2, -0.175]),
+        pose_at(0.0, [0.2, 0.05, 0.0]),
+        pose_at(0.0, [0.2, 0.0, 0.08]),
     ]
 }
 
-/// True mountings: the nominal ones misplaced by 1–4 mm and 0.5–2.5° (a fixed, documented
-/// table, independent of the seed, so calibration scores are comparable across seeds).
+/// True mountings: the nominal ones misplaced by 1–4 mm in `d_S`, `r_S` and 0.5–2.5° in `θ_S`,
+/// `α_S` (the `α_S` errors kept ≤ 1° on the long brackets of links 1–5, where `d_S α_S` moves
+/// the point: at most ≈ 6 mm in all), a fixed, documented table independent of the seed, so
+/// calibration scores are comparable across seeds.
 pub fn default_true_poses() -> [SensorPose; N] {
     let deg = PI / 180.0;
     // (Δd [m], Δθ [rad], Δr [m], Δα [rad])
     let delta = [
-        (0.003, 1.5 * deg, -0.002, -deg),
-        (-0.002, -2.0 * deg, 0.004, 1.5 * deg),
-        (0.004, 1.0 * deg, 0.002, 2.0 * deg),
+        (0.003, 1.5 * deg, -0.002, -0.75 * deg),
+        (-0.002, -2.0 * deg, 0.004, 0.75 * deg),
+        (0.004, 1.0 * deg, 0.002, 1.0 * deg),
         (-0.003, 2.5 * deg, -0.003, -0.5 * deg),
-        (0.002, -1.5 * deg, 0.003, 1.0 * deg),
+        (0.002, -1.5 * deg, 0.003, 0.5 * deg),
         (-0.004, 0.5 * deg, -0.001, -2.0 * deg),
         (0.001, -deg, 0.002, 1.5 * deg),
     ];

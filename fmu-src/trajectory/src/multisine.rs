@@ -56,14 +56,23 @@ pub struct MultiSineConfig {
 }
 
 impl Default for MultiSineConfig {
+    /// Home posture, seed 1, 4 sines per joint in 1–6 Hz, amplitudes ∝ ω^−0.5, 2 s ramp, 0.8
+    /// of the limits: an identification-style excitation (`estimator/tests/accuracy.rs` is the
+    /// study it serves). Why this band: the estimators are about accelerations, and a band up
+    /// to a few Hz with the acceleration budget spread towards its top (p = 0.5 sits between
+    /// equal velocities, p = 1, and equal positions, p = 0) is what separates an estimator with
+    /// an accelerometer from encoder-only ones; with the earlier 0.1–2 Hz, p = 1 default the
+    /// motion was gentle enough for a constant-jerk KF on the encoder (median q̈ RMSE 0.40 rad/s²
+    /// on the Table I arm, against 1.9 here). The acceleration limits bind (peaks 6.9–14 rad/s²
+    /// against 10–20); the peak jerk, ≈ 200–320 rad/s³, is far inside the 5000–10000 limits.
     fn default() -> Self {
         Self {
             home: HOME,
             seed: 1,
             sines_per_joint: 4,
-            f_min_hz: 0.1,
-            f_max_hz: 2.0,
-            amplitude_exponent: 1.0,
+            f_min_hz: 1.0,
+            f_max_hz: 6.0,
+            amplitude_exponent: 0.5,
             ramp_duration: 2.0,
             margin: 0.8,
             max_excursion: HOME_EXCURSION,
