@@ -127,16 +127,23 @@ class Instance:
 
 
 # --------------------------------------------------------------------------------------------
-# the default system (the same components, parameters and connections as `harness pack`'s
-# default.ssp, written down independently)
+# the default system (the same components and connections as `harness pack`'s default.ssp,
+# written down independently; the parameter values are read from the SSD: `default_components`)
 
-#: Instance → (model, parameters). The same seeds as target/fmu/default.ssp (checked by
-#: `default_ssd_parameters` in the tests).
-DEFAULT_COMPONENTS: dict[str, tuple[str, dict]] = {
+#: Instance → (model, the parameters that define the study: modes, seeds, robot, estimator).
+#: default.ssp binds these and, to every estimator, the plant's true sensor mountings and
+#: 25 °C biases (49 Reals, values read from the plant at pack time; checked independently
+#: in test_coupled.py). Use `default_components(ssp)` to run the system.
+DEFAULT_DESIGN: dict[str, tuple[str, dict]] = {
     "trajectory": (TRAJECTORY, {"mode": "multisine", "seed": 1}),
     "plant": (PLANT, {"seed": 1, "robot": "table_one"}),
     **{e: (ESTIMATOR, {"estimator": e}) for e in ESTIMATORS},
 }
+
+#: The estimator parameters default.ssp binds to the plant's truth, per estimator instance.
+TRUE_SENSOR_PARAMETERS = [
+    f"acc_pose[{i}].{f}" for f in ("d", "theta", "r", "alpha") for i in JOINTS
+] + [f"acc_bias[{i}].{a}" for a in "xyz" for i in JOINTS]
 
 
 def default_connections() -> list[tuple[str, str, str, str]]:
@@ -153,32 +160,83 @@ def default_connections() -> list[tuple[str, str, str, str]]:
     return c
 
 
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+}
+
+
+def _ssd_root(ssp: Path):
+    with zipfile.ZipFile(ssp) as z:
+        return ElementTree.fromstring(z.read("SystemStructure.ssd"))
+
+
 def ssd_parameters(ssp: Path) -> dict[str, dict[str, str]]:
     """Inline SSP parameter bindings: instance → {parameter: value as written}."""
-    ns = {
-        "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-        "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-    }
-    with zipfile.ZipFile(ssp) as z:
-        root = ElementTree.fromstring(z.read("SystemStructure.ssd"))
     out = {}
-    for comp in root.iter(f"{{{ns['ssd']}}}Component"):
+    for comp in _ssd_root(ssp).iter(f"{{{NS['ssd']}}}Component"):
         params = {}
-        for p in comp.iterfind(".//ssv:Parameter", ns):
+        for p in comp.iterfind(".//ssv:Parameter", NS):
             value = next(iter(p)).get("value")
             params[p.get("name")] = value
         out[comp.get("name")] = params
     return out
 
 
+def _typed(kind: str, text: str):
+    if kind == "Real":
+        return float(text)
+    if kind in ("Integer", "Enumeration"):
+        return int(text)
+    if kind == "Boolean":
+        if text not in ("true", "false", "1", "0"):
+            raise ValueError(f"not an SSP Boolean: {text!r}")
+        return text in ("true", "1")
+    if kind == "String":
+        return text
+    raise ValueError(f"unsupported ssv type {kind}")
+
+
+def ssd_parameter_bindings(ssp: Path) -> dict[str, dict]:
+    """Inline SSP parameter bindings typed by their ``ssv:`` element: instance →
+    {parameter: float | int | bool | str}, in binding order."""
+    out = {}
+    for comp in _ssd_root(ssp).iter(f"{{{NS['ssd']}}}Component"):
+        params = {}
+        for p in comp.iterfind(".//ssv:Parameter", NS):
+            value = next(iter(p))
+            kind = value.tag.rsplit("}", 1)[-1]
+            params[p.get("name")] = _typed(kind, value.get("value"))
+        out[comp.get("name")] = params
+    return out
+
+
+def ssd_components(ssp: Path) -> dict[str, tuple[str, dict]]:
+    """The components of an SSP as the Python master takes them: instance → (model name, typed
+    parameter bindings), in declaration order. The model is the stem of the component's
+    ``source`` (``resources/<model>.fmu``)."""
+    bindings = ssd_parameter_bindings(ssp)
+    out = {}
+    for comp in _ssd_root(ssp).iter(f"{{{NS['ssd']}}}Component"):
+        name = comp.get("name")
+        out[name] = (Path(comp.get("source")).stem, bindings.get(name, {}))
+    return out
+
+
+def default_components(ssp: Path) -> dict[str, tuple[str, dict]]:
+    """The default system's components with default.ssp's parameter bindings (whatever
+    `harness pack` bound: the design parameters of `DEFAULT_DESIGN` and the true sensors)."""
+    comps = ssd_components(ssp)
+    if list(comps) != list(DEFAULT_DESIGN):
+        raise AssertionError(f"{ssp}: components {list(comps)}, expected {list(DEFAULT_DESIGN)}")
+    return comps
+
+
 def ssd_connections(ssp: Path) -> set[tuple[str, str, str, str]]:
     """Connections of an SSP as a set of (from instance, from var, to instance, to var)."""
-    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
-    with zipfile.ZipFile(ssp) as z:
-        root = ElementTree.fromstring(z.read("SystemStructure.ssd"))
     return {
         (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
-        for c in root.iter(f"{{{ns['ssd']}}}Connection")
+        for c in _ssd_root(ssp).iter(f"{{{NS['ssd']}}}Connection")
     }
 
 

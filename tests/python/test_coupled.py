@@ -29,20 +29,66 @@ RECORD = {
 
 
 @pytest.fixture(scope="module")
-def python_gs(models):
-    master = q.Master(models, q.DEFAULT_COMPONENTS, q.default_connections(), RECORD)
+def python_gs(models, packed):
+    components = q.default_components(packed["default.ssp"])
+    master = q.Master(models, components, q.default_connections(), RECORD)
     try:
         return master.run(STOP, H)
     finally:
         master.free()
 
 
-def test_python_system_is_the_default_ssp(packed):
-    """Same components, parameters (seeds) and connections as the harness's default.ssp."""
-    params = q.ssd_parameters(packed["default.ssp"])
-    mine = {n: {k: str(v) for k, v in p.items()} for n, (_, p) in q.DEFAULT_COMPONENTS.items()}
-    assert params == mine
-    assert q.ssd_connections(packed["default.ssp"]) == set(q.default_connections())
+def plant_truth(models, plant_parameters):
+    """The plant's true sensors, read here through fmpy: poses = start values of its
+    parameters ``acc_true[i].*`` in its model description, biases = its calculated parameters
+    ``acc_true[i].bias_*`` after initialization with ``plant_parameters``. Returned as the
+    estimator bindings they should become: {``acc_pose[i].f`` | ``acc_bias[i].a``: value}."""
+    model = models[q.PLANT]
+    out = {}
+    for f in ("d", "theta", "r", "alpha"):
+        for i in q.JOINTS:
+            out[f"acc_pose[{i}].{f}"] = float(model.variables[f"acc_true[{i}].{f}"].start)
+    inst = model.instantiate("truth")
+    try:
+        inst.fmu.setupExperiment(startTime=0.0)
+        for p, v in plant_parameters.items():
+            inst.set(p, v)
+        inst.fmu.enterInitializationMode()
+        inst.fmu.exitInitializationMode()
+        for a in "xyz":
+            for i in q.JOINTS:
+                (out[f"acc_bias[{i}].{a}"],) = inst.get_real([f"acc_true[{i}].bias_{a}"])
+    finally:
+        inst.fmu.terminate()
+        inst.fmu.freeInstance()
+    return out
+
+
+def test_python_system_is_the_default_ssp(packed, models):
+    """Same components and connections as the harness's default.ssp; its bindings are the
+    design parameters (modes, seeds, robot, estimator names) plus, for every estimator, the 49
+    true-sensor Reals, whose values equal the plant's truth read here through fmpy."""
+    ssp = packed["default.ssp"]
+    comps = q.default_components(ssp)
+    assert {n: m for n, (m, _) in comps.items()} == {n: m for n, (m, _) in q.DEFAULT_DESIGN.items()}
+    truth = plant_truth(models, comps["plant"][1])
+    assert len(truth) == 49
+    for name, (_, design) in q.DEFAULT_DESIGN.items():
+        bound = comps[name][1]
+        for k, v in design.items():
+            assert k in bound and bound[k] == v and type(bound[k]) is type(v), (name, k, bound.get(k))
+        extra = {k: v for k, v in bound.items() if k not in design}
+        if name in q.ESTIMATORS:
+            assert list(extra) == q.TRUE_SENSOR_PARAMETERS, name
+            for k, v in extra.items():
+                assert isinstance(v, float), (name, k)
+                assert v == truth[k], f"{name}.{k} = {v!r}, the plant's truth is {truth[k]!r}"
+        else:
+            assert extra == {}, (name, extra)
+    # the biases are the seeded ones: not zero, within the plant's bound (3 mg)
+    biases = [v for k, v in truth.items() if k.startswith("acc_bias")]
+    assert 0 < max(abs(b) for b in biases) <= 3e-3 * 9.81 * 1.01
+    assert q.ssd_connections(ssp) == set(q.default_connections())
 
 
 def test_python_gauss_seidel_equals_the_harness(python_gs, harness_default_gs):

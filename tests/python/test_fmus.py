@@ -197,10 +197,19 @@ def truth():
 
 
 def test_estimator_input_csv_names_the_inputs(models):
+    """The CSV holds every input the estimate mode reads (q_meas, acc); the estimator's other
+    inputs are those of its calibrate mode (described "Calibrate mode: ..."): the references
+    q_ref, qd_ref, qdd_ref and calibration_joint, unused when estimating."""
     header = open(REFERENCE / "JointStateEstimator_in.csv").readline().strip().split(",")
     names = [h.strip('"') for h in header]
     assert names[0] == "time"
-    assert sorted(names[1:]) == sorted(models[q.ESTIMATOR].names("input"))
+    model = models[q.ESTIMATOR]
+    inputs = model.names("input")
+    calibrate_only = [n for n in inputs if (model.variables[n].description or "").startswith("Calibrate mode:")]
+    assert sorted(calibrate_only) == sorted(
+        [f"{b}[{i}]" for b in ("q_ref", "qd_ref", "qdd_ref") for i in q.JOINTS] + ["calibration_joint"]
+    )
+    assert sorted(names[1:]) == sorted(n for n in inputs if n not in calibrate_only)
 
 
 def run_estimator(packed, estimator=None, stop=1.5):

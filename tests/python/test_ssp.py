@@ -95,11 +95,12 @@ def test_extra_connectors_change_nothing(harness_gs, harness_default_gs):
         np.testing.assert_array_equal(harness_gs[name], harness_default_gs[name], err_msg=name)
 
 
-def test_python_jacobi_master_equals_harness_jacobi(models, harness_jacobi):
+def test_python_jacobi_master_equals_harness_jacobi(models, packed, harness_jacobi):
     """The harness's --jacobi follows its documented order: the Python master in Jacobi order
     (qddot_fmpy.Master) gives the same numbers, bit for bit."""
-    record = {i: CONNECTED_OUTPUTS.get(i, []) + EXTRA_OUTPUTS.get(i, []) for i in q.DEFAULT_COMPONENTS}
-    master = q.Master(models, q.DEFAULT_COMPONENTS, q.default_connections(), record, order="jacobi")
+    components = q.default_components(packed["default.ssp"])
+    record = {i: CONNECTED_OUTPUTS.get(i, []) + EXTRA_OUTPUTS.get(i, []) for i in components}
+    master = q.Master(models, components, q.default_connections(), record, order="jacobi")
     try:
         t, cols = master.run(STOP, H)
     finally:
@@ -207,9 +208,10 @@ def fmpy_ssp(system):
 
 
 @pytest.fixture(scope="module")
-def python_like_fmpy_ssp(models):
-    record = {i: CONNECTED_OUTPUTS.get(i, []) + EXTRA_OUTPUTS.get(i, []) for i in q.DEFAULT_COMPONENTS}
-    master = q.Master(models, q.DEFAULT_COMPONENTS, q.default_connections(), record, order="jacobi")
+def python_like_fmpy_ssp(models, packed):
+    components = q.default_components(packed["default.ssp"])
+    record = {i: CONNECTED_OUTPUTS.get(i, []) + EXTRA_OUTPUTS.get(i, []) for i in components}
+    master = q.Master(models, components, q.default_connections(), record, order="jacobi")
     try:
         return master.run_like_fmpy_ssp(STOP, H)
     finally:

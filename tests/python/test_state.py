@@ -72,8 +72,11 @@ def drive(inst: q.Instance, k0: int, k1: int) -> np.ndarray:
     names, values = inputs_for(inst.model.identifier)
     in_vrs = inst.vrs(names)
     out_vrs = inst.vrs(inst.model.names("output"))
-    out_real = [vr for vr, n in zip(out_vrs, inst.model.names("output")) if inst.model.variables[n].type == "Real"]
-    out_int = [vr for vr, n in zip(out_vrs, inst.model.names("output")) if inst.model.variables[n].type != "Real"]
+    types = [inst.model.variables[n].type for n in inst.model.names("output")]
+    out_real = [vr for vr, t in zip(out_vrs, types) if t == "Real"]
+    out_int = [vr for vr, t in zip(out_vrs, types) if t in ("Integer", "Enumeration")]
+    out_bool = [vr for vr, t in zip(out_vrs, types) if t == "Boolean"]
+    assert len(out_real) + len(out_int) + len(out_bool) == len(out_vrs), set(types)
     rows = []
     for k in range(k0, k1):
         if in_vrs:
@@ -82,6 +85,8 @@ def drive(inst: q.Instance, k0: int, k1: int) -> np.ndarray:
         row = list(inst.fmu.getReal(out_real))
         if out_int:
             row += [float(x) for x in inst.fmu.getInteger(out_int)]
+        if out_bool:
+            row += [float(x) for x in inst.fmu.getBoolean(out_bool)]
         rows.append(row)
     return np.array(rows)
 
