@@ -16,25 +16,32 @@ import pytest
 import qddot_fmpy as q
 
 
+SYSTEMS = ("default.ssp", "calibration.ssp")
+
+
 def _consistent(paths) -> bool:
-    """True when default.ssp embeds exactly the three .fmu files beside it."""
-    with zipfile.ZipFile(paths["default.ssp"]) as z:
-        for m in q.MODELS:
-            if z.read(f"resources/{m}.fmu") != paths[m].read_bytes():
-                return False
+    """True when default.ssp and calibration.ssp embed exactly the three .fmu files beside
+    them."""
+    for ssp in SYSTEMS:
+        with zipfile.ZipFile(paths[ssp]) as z:
+            for m in q.MODELS:
+                if z.read(f"resources/{m}.fmu") != paths[m].read_bytes():
+                    return False
     return True
 
 
 @pytest.fixture(scope="session")
 def packed(tmp_path_factory):
-    """A snapshot of the three FMUs and default.ssp of target/fmu, taken once per session.
+    """A snapshot of the three FMUs, default.ssp and calibration.ssp of target/fmu, taken once
+    per session.
 
     Fails clearly when `harness pack` did not run. The snapshot keeps a session consistent
-    while someone else repacks target/fmu; default.ssp must embed the same FMUs as the files
-    beside it (a pack in progress is waited for).
+    while someone else repacks target/fmu; the SSPs must embed the same FMUs as the files
+    beside them (a pack in progress is waited for).
     """
     src = {m: q.fmu_path(m) for m in q.MODELS}
-    src["default.ssp"] = q.fmu_dir() / "default.ssp"
+    for ssp in SYSTEMS:
+        src[ssp] = q.fmu_dir() / ssp
     missing = [str(p) for p in src.values() if not p.is_file()]
     if missing:
         pytest.fail(
@@ -51,7 +58,8 @@ def packed(tmp_path_factory):
             return dst
         time.sleep(2)
     pytest.fail(
-        f"{src['default.ssp']} does not embed the .fmu files beside it; repack with `{q.PACK_COMMAND}`",
+        f"{src['default.ssp']} or {src['calibration.ssp']} does not embed the .fmu files beside it; "
+        f"repack with `{q.PACK_COMMAND}`",
         pytrace=False,
     )
 
