@@ -115,6 +115,21 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
     Ok(c)
 }
 
+/// The configuration the estimator runs with: [`config_from`] the parameters, then the
+/// sensors of `calibration_file` (when given) in place of `acc_pose[i].*`, `acc_bias[i].*`.
+pub fn configured(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelError> {
+    let mut config = config_from(values, h)?;
+    let file = values.get_string(h.calibration_file);
+    if !file.trim().is_empty() {
+        let cal = read_calibration(Path::new(file.trim()))?;
+        for s in &cal.sensors {
+            config.sensor_poses[s.link - 1] = s.pose;
+            config.sensor_biases[s.link - 1] = Vector3::from(s.bias);
+        }
+    }
+    Ok(config)
+}
+
 impl Estimator {
     fn measurement(values: &Values, h: &Vars) -> Measurement {
         let [x, y, z] = h.acc.map(|b| values.get_block::<N>(b));
@@ -207,17 +222,10 @@ impl Model for Estimator {
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
         let h = &table().1;
-        let mut config = config_from(values, h)?;
-        let file = values.get_string(h.calibration_file);
-        if !file.trim().is_empty() {
-            let cal = read_calibration(Path::new(file.trim()))?;
-            for s in &cal.sensors {
-                config.sensor_poses[s.link - 1] = s.pose;
-                config.sensor_biases[s.link - 1] = Vector3::from(s.bias);
-            }
-            if log.info_enabled() {
-                log.log(Level::Info, &format!("calibration applied from {file}"));
-            }
+        let config = configured(values, h)?;
+        if log.info_enabled() && !values.get_string(h.calibration_file).trim().is_empty() {
+            let file = values.get_string(h.calibration_file);
+            log.log(Level::Info, &format!("calibration applied from {file}"));
         }
         self.calibration = match values.get_string(h.mode) {
             "estimate" => None,
