@@ -143,16 +143,17 @@ fn run(ws: &Workspace, out: &Path, temperature_cycle: bool) -> CalibrationReport
 }
 
 /// At 25 °C (the issue's condition). Measured with this sequence (217 s, tracked method,
-/// plant read at 1 kHz), position / orientation / bias error per link:
-/// 1: 0.37 mm / 0.025° / 0.003 mg (b_y; b_x, b_z unobservable), 2: 0.23 / 0.014 / 0.22,
-/// 3: 0.56 / 0.010 / 0.16, 4: 0.45 / 0.003 / 0.03, 5: 0.44 / 0.002 / 0.01,
-/// 6: 0.09 / 0.005 / 0.06, 7: **11.2 mm** / 0.003 / 0.24 (r_S 20.9 mm for 32 mm: the ~1 kHz
-/// wrist elastic mode aliases at 1 kHz).
-/// Asserted: links 1–6 within the issue's targets (1 mm, 0.2°, 2 mg) and their observable
-/// parameters within 5 reported σ (measured ≤ 3.3σ); link 7 within 0.2° and 2 mg, its
-/// position only within 15 mm (the known failure); link 1's b_x, b_z and nothing else flagged
-/// unobservable, pinned to the nominal 0; calibrated closer to the truth than nominal
-/// (position and orientation) on links 1–6; the residual at the noise floor.
+/// plant read at 1 kHz, Table I link 7 with its 0.5 kg tool: wrist mode ~280 Hz), position /
+/// orientation / bias error per link:
+/// 1: 0.11 mm / 0.025° / 0.004 mg (b_y; b_x, b_z unobservable), 2: 0.19 / 0.005 / 0.11,
+/// 3: 0.27 / 0.006 / 0.05, 4: 0.28 / 0.004 / 0.05, 5: 0.04 / 0.001 / 0.01,
+/// 6: 0.15 / 0.005 / 0.06, 7: 0.19 / 0.004 / 0.09; observable parameters within 3.2 reported
+/// σ; residual 0.0566–0.0568 m/s². (Before the tool was added, link 7's ~1 kHz mode aliased
+/// at 1 kHz and its position was 11 mm off.)
+/// Asserted: every link within the issue's targets (1 mm, 0.2°, 2 mg) and its observable
+/// parameters within 5 reported σ; link 1's b_x, b_z and nothing else flagged unobservable,
+/// pinned to the nominal 0; calibrated closer to the truth than nominal (position and
+/// orientation); the residual within 5 % of the noise floor.
 #[test]
 fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
     let ws = packed_workspace();
@@ -219,43 +220,31 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
             }
         }
         let floor = noise_floor();
-        let tol = if s.link == 7 { 0.10 } else { 0.05 };
         assert!(
-            (s.residual_rms / floor - 1.0).abs() < tol,
+            (s.residual_rms / floor - 1.0).abs() < 0.05,
             "link {}: residual {} vs noise floor {floor}",
             s.link,
             s.residual_rms
         );
-        if s.link <= 6 {
-            assert!(
-                *position <= TARGETS.position_mm
-                    && *orientation <= TARGETS.orientation_deg
-                    && *bias <= TARGETS.bias_mg,
-                "link {}: {position} mm, {orientation}°, {bias} mg",
-                s.link
-            );
-            assert_eq!(s.pass, [true; 3]);
-            assert!(z.iter().all(|z| z.abs() <= 5.0), "link {}: {z:?}", s.link);
-            assert!(s.error.position_mm < s.nominal_error.position_mm);
-            assert!(s.error.orientation_deg < s.nominal_error.orientation_deg);
-        } else {
-            assert!(*orientation <= TARGETS.orientation_deg, "{orientation}°");
-            assert!(*bias <= TARGETS.bias_mg, "{bias} mg");
-            assert!(*position <= 15.0, "link 7: {position} mm");
-            if *position > TARGETS.position_mm {
-                println!(
-                    "link 7 position error {position:.2} mm > {} mm (known: the wrist mode \
-                     aliases at 1 kHz)",
-                    TARGETS.position_mm
-                );
-            }
-        }
+        assert!(
+            *position <= TARGETS.position_mm
+                && *orientation <= TARGETS.orientation_deg
+                && *bias <= TARGETS.bias_mg,
+            "link {}: {position} mm, {orientation}°, {bias} mg",
+            s.link
+        );
+        assert_eq!(s.pass, [true; 3]);
+        assert!(z.iter().all(|z| z.abs() <= 5.0), "link {}: {z:?}", s.link);
+        assert!(s.error.position_mm < s.nominal_error.position_mm);
+        assert!(s.error.orientation_deg < s.nominal_error.orientation_deg);
     }
+    assert!(report.all_pass());
 
     // The demo reuses this file (fresh: newer than the packed FMUs) and its calibrated EKF is
     // within 10 % of the true-sensor EKF on every joint, while the nominal one is visibly
-    // worse. Measured (20 s): calibrated/true q̇ 0.997–1.057, q̈ 0.997–1.002; nominal/true q̈
-    // geometric mean 1.067, joints 4 and 6 1.18 and 1.22.
+    // worse. Measured (20 s): calibrated/true q̇ 0.993–1.009, q̈ 0.995–1.002; nominal/true q̈
+    // 1.15–4.38, geometric mean 2.54 (the sensors sit on 0.2 m brackets: millimetres and
+    // degrees of mounting error are a large error of the modelled acceleration).
     assert!(calibration_is_fresh(&ws, &file));
     let out = dir.path().join("demo");
     let d = demo(
@@ -301,8 +290,8 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
     println!(
         "q̈ nominal/true geometric mean {geo_nominal:.3}, worst nominal/calibrated {worst_nominal_over_cal:.3}"
     );
-    assert!(geo_nominal > 1.03, "{geo_nominal}");
-    assert!(worst_nominal_over_cal > 1.1, "{worst_nominal_over_cal}");
+    assert!(geo_nominal > 1.3, "{geo_nominal}");
+    assert!(worst_nominal_over_cal > 1.5, "{worst_nominal_over_cal}");
     assert!(
         d.table
             .contains("calibrated within 10 % of true on 7 of 7 joints")
@@ -312,8 +301,9 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
 /// With the plant's temperature cycle (25 ± 25 °C, period 4π s ≈ 12.6 s) the bias drifts
 /// ±25 mg during every 31 s window while the model holds it constant: the residual rises from
 /// the noise floor to about √(floor² + (25 mg)²/2) (less what the fit absorbs into the pose
-/// and bias), and the errors leave the targets. Measured: residual 0.175–0.189 m/s² (floor
-/// 0.057), every sensor fails; worst bias 15.9 mg, orientation 0.97°, position 8.5 mm.
+/// and bias), and the errors leave the targets. Measured: residual 0.173–0.190 m/s² (floor
+/// 0.057, expected 0.183), every sensor fails a target; worst bias 19 mg, orientation 1.1°,
+/// position 5.0 mm.
 #[test]
 fn the_temperature_cycle_leaves_the_drift_in_the_residual_and_the_errors_grow() {
     let ws = packed_workspace();
