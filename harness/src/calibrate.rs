@@ -472,8 +472,13 @@ impl CalibrationReport {
                     "all".to_owned()
                 } else {
                     format!(
-                        "all but {} (pinned to nominal, left out of the bias error)",
-                        flags.join(", ")
+                        "all but {} (pinned to nominal{})",
+                        flags.join(", "),
+                        if flags.iter().any(|f| f.starts_with("b_")) {
+                            "; unobservable bias axes are left out of the bias error"
+                        } else {
+                            ""
+                        }
                     )
                 }
             );
