@@ -76,6 +76,9 @@ pub struct Study {
     pub plant: PlantConfig,
     /// Reference motion.
     pub trajectory: MultiSineConfig,
+    /// Give the estimators the plant's true sensor poses and 25 °C biases (the brief's study);
+    /// `false` leaves them at their configured (nominal) values.
+    pub true_sensors: bool,
 }
 
 impl Default for Study {
@@ -86,12 +89,13 @@ impl Default for Study {
             score_from: 1.0,
             plant: PlantConfig::default(),
             trajectory: MultiSineConfig::default(),
+            true_sensors: true,
         }
     }
 }
 
 /// Run every estimator of `estimators` on the same measurements; the configs get the plant's
-/// true sensor poses and 25 °C biases.
+/// true sensor poses and 25 °C biases (if `study.true_sensors`).
 pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<Scores> {
     let mut plant = Plant::new(study.plant.clone()).expect("plant config");
     let traj = Trajectory::new(TrajectoryConfig::MultiSine(study.trajectory.clone()))
@@ -101,8 +105,10 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         .iter()
         .map(|(_, c)| {
             let mut c = c.clone();
-            c.sensor_poses = truth.true_poses;
-            c.sensor_biases = truth.bias;
+            if study.true_sensors {
+                c.sensor_poses = truth.true_poses;
+                c.sensor_biases = truth.bias;
+            }
             JointStateEstimator::new(c).expect("estimator config")
         })
         .collect();
@@ -638,7 +644,7 @@ fn diagnose_model_consistency() {
 /// poses (true = nominal + the default misplacement), `EXP_LINK`
 /// `[[i, m, cx, cy, cz, Ixx, Iyy, Izz], ..]` replaced link inertias (0-based i), `EXP_K`
 /// stiffness `[7]`, `EXP_ZETA` modal damping, `EXP_PLANT_SEED`, `EXP_OFF` effects switched off
-/// (comma-separated). Excitation: `EXP_TRAJ` partial multi-sine config. Estimators: `EXP_EKF`
+/// (comma-separated), `EXP_NOMINAL` (estimators keep their nominal poses and zero biases). Excitation: `EXP_TRAJ` partial multi-sine config. Estimators: `EXP_EKF`
 /// partial EKF config, `EXP_EKF_S` / `EXP_KF_S` / `EXP_CA_S` lists of densities, `EXP_BW`
 /// Butterworth cut-off pairs `v:a,..`. Prints the elastic modes at the initial posture, each
 /// sensor's axis distance / virtual-sensor lever and the reference's peaks, then the table.
@@ -700,6 +706,9 @@ fn explore() {
     }
     if let Some(s) = env("EXP_K") {
         study.plant.joint.stiffness = serde_json::from_str(&s).expect("EXP_K");
+    }
+    if env("EXP_NOMINAL").is_some() {
+        study.true_sensors = false;
     }
     if let Some(z) = env("EXP_PLANT_SEED").and_then(|v| v.parse().ok()) {
         study.plant.seed = z;
