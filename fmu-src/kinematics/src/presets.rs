@@ -84,7 +84,7 @@ pub const TABLE_ONE_TOOL_MASS: f64 = 0.5;
 /// disc: 0.8 kg, inertia about the joint-7 axis ≈ 3.4e-3 kg m². An arm is never run without a
 /// tool, and the bare flange (2.4e-4 kg m²) would put the wrist's elastic mode at ≈ 1 kHz at
 /// K = 1e4 Nm/rad, above the 500 Hz Nyquist frequency of a 1 kHz estimator (the mode aliases
-/// into every estimate). With the tool the joint-7 mode sits near 280 Hz (K = 1e4).
+/// into every estimate). With the tool the joint-7 mode sits near 300 Hz (K = 1e4).
 ///
 /// Rotor inertias (reflected through the gear) `B = [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15]` kg m²
 /// \[approx: no public LWR4+ figure; chosen in the range of the Panda/FR3 values\].

@@ -74,7 +74,7 @@ pub enum Integrator {
 #[serde(default)]
 pub struct JointConfig {
     /// Stiffness `K` per joint \[Nm/rad\] (> 0). Default 1e4 \[unverified: 1e3–1e4 typical\]:
-    /// elastic modes 25–67 Hz (joints 1–4) and 180–280 Hz (wrist; joint 7 with the preset's
+    /// elastic modes 25–66 Hz (joints 1–4) and 180–300 Hz (wrist; joint 7 with the preset's
     /// tool, `kinematics::presets::table_one`) on the Table I arm at its home posture, all
     /// below the 500 Hz Nyquist frequency of a 1 kHz estimator.
     pub stiffness: [f64; N],

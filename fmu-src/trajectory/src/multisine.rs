@@ -64,7 +64,7 @@ impl Default for MultiSineConfig {
     /// an accelerometer from encoder-only ones; with the earlier 0.1–2 Hz, p = 1 default the
     /// motion was gentle enough for a constant-jerk KF on the encoder (median q̈ RMSE 0.40 rad/s²
     /// on the Table I arm, against 1.9 here). The acceleration limits bind (peaks 6.9–14 rad/s²
-    /// against 10–20); the peak jerk, ≈ 200–320 rad/s³, is far inside the 5000–10000 limits.
+    /// against 10–20); the peak jerk, ≈ 190–320 rad/s³, is far inside the 5000–10000 limits.
     fn default() -> Self {
         Self {
             home: HOME,
