@@ -29,14 +29,14 @@
 //! | velocity Verlet    | 2.6e-7 rad | 0.19 rad/s² | 4.3e-5 Nm | 1 |
 //! | RK4                | 3.3e-10 rad | 0.015 rad/s² | 3.5e-6 Nm | ≈ 3.1 |
 //!
-//! (the q̈ error is the phase error of the ≈ 1 kHz wrist elastic mode; at K = 3e4 the figures
-//! are alike). Energy with controller, friction and damping off (the arm falls and swings for
+//! (measured before the Table I link 7 got its 0.5 kg tool: the q̈ error was the phase error of
+//! the then ≈ 1 kHz wrist elastic mode, now ≈ 300 Hz; at K = 3e4 the figures are alike). Energy with controller, friction and damping off (the arm falls and swings for
 //! 10 s, peak kinetic energy 82 J): max |E − E₀| = 0.22 J (symplectic Euler, which is not
 //! symplectic here: M depends on q), 2.1e-3 J (velocity Verlet), 3.3e-5 J (RK4). Velocity
 //! Verlet costs what symplectic Euler costs and is 100× more accurate; RK4 would cut the
 //! real-time factor by three. [`PlantConfig::validate`] rejects an internal step too large for
 //! a joint's elastic mode or damping rate ([`PlantError::UnstableStep`]); the defaults pass
-//! from K = 3e3 to 3e4 at 0.1 ms (the Table I wrist, I₇ ≈ 2.4e-4 kg m², has h ω ≈ 1.1 at 3e4).
+//! from K = 3e3 to 3e4 at 0.1 ms.
 //!
 //! # Speed
 //! `cargo bench -p plant --bench plant` (criterion's `Kelem/s` figure is the real-time factor

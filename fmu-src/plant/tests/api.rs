@@ -107,7 +107,7 @@ fn steps_too_large_for_the_stiffness_or_damping_are_rejected() {
         c.joint.stiffness = [k; 7];
         c.validate().unwrap();
     }
-    // K = 1e6 puts the wrist mode (I_7 ≈ 2.4e-4 kg m²) at ω ≈ 6.5e4 rad/s: h ω ≈ 6.5.
+    // K = 1e6 puts the wrist mode (link 7 with its 0.5 kg tool) far above what 0.1 ms resolves.
     let mut c = PlantConfig::default();
     c.joint.stiffness = [1e6; 7];
     let e = c.validate().unwrap_err();
@@ -117,10 +117,12 @@ fn steps_too_large_for_the_stiffness_or_damping_are_rejected() {
     );
     c.internal_step = 1e-5;
     c.validate().unwrap();
-    // Critical modal damping at K = 3e4 (measured to blow up at ζ = 1 and 0.1 ms).
+    // Over-critical modal damping at K = 3e4: the damping rate D/μ exceeds what an explicit
+    // 0.1 ms step can take (ζ = 2: h·c ≈ 1.07 at joint 5; ζ = 1 became stable once the tool
+    // lowered the wrist mode).
     let mut c = PlantConfig::default();
     c.joint.stiffness = [3e4; 7];
-    c.joint.damping = plant::Damping::ModalRatio { zeta: 1.0 };
+    c.joint.damping = plant::Damping::ModalRatio { zeta: 2.0 };
     let e = c.validate().unwrap_err();
     assert!(matches!(e, PlantError::UnstableStep { .. }), "{e}");
 }
