@@ -83,9 +83,11 @@ def truth_names() -> list[str]:
     return [f"{b}[{i}]" for b in ("q", "qd", "qdd") for i in q.JOINTS]
 
 
-def record_plant_motion():
-    """(time, measurements, truth) of trajectory → plant, every ESTIMATOR_STEP."""
-    models = {m: q.Model.load(q.fmu_path(m)) for m in (q.TRAJECTORY, q.PLANT)}
+def record_plant_motion(fmus: dict | None = None):
+    """(time, measurements, truth) of trajectory → plant, every ESTIMATOR_STEP; ``fmus``: model
+    name → .fmu path (default: target/fmu)."""
+    fmus = fmus or {}
+    models = {m: q.Model.load(fmus.get(m, q.fmu_path(m))) for m in (q.TRAJECTORY, q.PLANT)}
     components = {
         "trajectory": (q.TRAJECTORY, TRAJECTORY_PARAMETERS),
         "plant": (q.PLANT, PLANT_PARAMETERS),
@@ -104,20 +106,27 @@ def record_plant_motion():
     return t, meas, truth
 
 
-def main() -> None:
-    REFERENCE.mkdir(parents=True, exist_ok=True)
-    write_rows(REFERENCE / "FlexibleJointArm_in.csv", plant_input_header(), plant_input_rows())
-    t, meas, truth = record_plant_motion()
+def write_estimator_files(folder: Path, fmus: dict | None = None) -> None:
+    """``JointStateEstimator_in.csv`` and ``JointStateEstimator_truth.csv`` into ``folder``,
+    recorded from ``fmus`` (default: target/fmu)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    t, meas, truth = record_plant_motion(fmus)
     write_rows(
-        REFERENCE / "JointStateEstimator_in.csv",
+        folder / "JointStateEstimator_in.csv",
         ["time", *estimator_input_names()],
         np.column_stack([t, meas]),
     )
     write_rows(
-        REFERENCE / "JointStateEstimator_truth.csv",
+        folder / "JointStateEstimator_truth.csv",
         ["time", *truth_names()],
         np.column_stack([t, truth]),
     )
+
+
+def main() -> None:
+    REFERENCE.mkdir(parents=True, exist_ok=True)
+    write_rows(REFERENCE / "FlexibleJointArm_in.csv", plant_input_header(), plant_input_rows())
+    write_estimator_files(REFERENCE)
     for name in ("FlexibleJointArm_in.csv", "JointStateEstimator_in.csv", "JointStateEstimator_truth.csv"):
         print(REFERENCE / name)
 

@@ -240,6 +240,32 @@ def ssd_connections(ssp: Path) -> set[tuple[str, str, str, str]]:
     }
 
 
+def plant_true_sensors(plant: Model, plant_parameters: dict) -> dict[str, float]:
+    """The plant's true sensors read through fmpy, as the estimator parameters they become
+    (``TRUE_SENSOR_PARAMETERS`` order): ``acc_pose[i].f`` = the start value of the plant's
+    parameter ``acc_true[i].f``, ``acc_bias[i].a`` = its calculated parameter
+    ``acc_true[i].bias_a`` after initialization with ``plant_parameters`` (the seeded 25 °C
+    biases)."""
+    out = {}
+    for f in ("d", "theta", "r", "alpha"):
+        for i in JOINTS:
+            out[f"acc_pose[{i}].{f}"] = float(plant.variables[f"acc_true[{i}].{f}"].start)
+    inst = plant.instantiate("true_sensors")
+    try:
+        inst.fmu.setupExperiment(startTime=0.0)
+        for p, v in plant_parameters.items():
+            inst.set(p, v)
+        inst.fmu.enterInitializationMode()
+        inst.fmu.exitInitializationMode()
+        for a in "xyz":
+            for i in JOINTS:
+                (out[f"acc_bias[{i}].{a}"],) = inst.get_real([f"acc_true[{i}].bias_{a}"])
+    finally:
+        inst.fmu.terminate()
+        inst.fmu.freeInstance()
+    return out
+
+
 NS_SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 NS_SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 NS_SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"

@@ -38,32 +38,6 @@ def python_gs(models, packed):
         master.free()
 
 
-def plant_truth(models, plant_parameters):
-    """The plant's true sensors, read here through fmpy: poses = start values of its
-    parameters ``acc_true[i].*`` in its model description, biases = its calculated parameters
-    ``acc_true[i].bias_*`` after initialization with ``plant_parameters``. Returned as the
-    estimator bindings they should become: {``acc_pose[i].f`` | ``acc_bias[i].a``: value}."""
-    model = models[q.PLANT]
-    out = {}
-    for f in ("d", "theta", "r", "alpha"):
-        for i in q.JOINTS:
-            out[f"acc_pose[{i}].{f}"] = float(model.variables[f"acc_true[{i}].{f}"].start)
-    inst = model.instantiate("truth")
-    try:
-        inst.fmu.setupExperiment(startTime=0.0)
-        for p, v in plant_parameters.items():
-            inst.set(p, v)
-        inst.fmu.enterInitializationMode()
-        inst.fmu.exitInitializationMode()
-        for a in "xyz":
-            for i in q.JOINTS:
-                (out[f"acc_bias[{i}].{a}"],) = inst.get_real([f"acc_true[{i}].bias_{a}"])
-    finally:
-        inst.fmu.terminate()
-        inst.fmu.freeInstance()
-    return out
-
-
 def test_python_system_is_the_default_ssp(packed, models):
     """Same components and connections as the harness's default.ssp; its bindings are the
     design parameters (modes, seeds, robot, estimator names) plus, for every estimator, the 49
@@ -71,7 +45,7 @@ def test_python_system_is_the_default_ssp(packed, models):
     ssp = packed["default.ssp"]
     comps = q.default_components(ssp)
     assert {n: m for n, (m, _) in comps.items()} == {n: m for n, (m, _) in q.DEFAULT_DESIGN.items()}
-    truth = plant_truth(models, comps["plant"][1])
+    truth = q.plant_true_sensors(models[q.PLANT], comps["plant"][1])
     assert len(truth) == 49
     for name, (_, design) in q.DEFAULT_DESIGN.items():
         bound = comps[name][1]

@@ -1,6 +1,7 @@
 """Each packed FMU on its own: validators (fmpy, fmutool) and fmpy.simulate_fmu in
-Co-Simulation, with default and non-default parameters and with inputs from the CSV files of
-tests/reference (see tests/reference/README.md).
+Co-Simulation, with default and non-default parameters and with CSV inputs: tests/reference's
+(see tests/reference/README.md) and, for the estimator, a fresh recording of the packed plant
+in the same format (make_reference.py's, into a temporary folder).
 
 Expectations come from physics and closed forms, never from earlier runs of the FMUs:
 finite differences of the trajectory, Hooke's law for the joint spring, the Coulomb-friction
@@ -188,19 +189,34 @@ def test_plant_runs_with_default_inputs_at_rest(packed):
 EST_OUT = [f"{b}[{i}]" for b in ("q_hat", "qd_hat", "qdd_hat") for i in q.JOINTS]
 
 
-def estimator_input():
-    return fmpy_read_csv(str(REFERENCE / "JointStateEstimator_in.csv"))
+@pytest.fixture(scope="module")
+def recording(packed, tmp_path_factory):
+    """JointStateEstimator_in.csv and _truth.csv recorded afresh from the packed FMUs (the
+    recording of make_reference.py, same format, into a temporary folder): the estimator is
+    scored on the plant as it is now, whose sensor mounting may have changed since
+    tests/reference was recorded (its files only need to be realistic input)."""
+    import make_reference
+
+    folder = tmp_path_factory.mktemp("estimator_recording")
+    make_reference.write_estimator_files(folder, {m: packed[m] for m in (q.TRAJECTORY, q.PLANT)})
+    return folder
 
 
-def truth():
-    return q.read_csv(REFERENCE / "JointStateEstimator_truth.csv")
+def estimator_input(folder):
+    return fmpy_read_csv(str(folder / "JointStateEstimator_in.csv"))
 
 
-def test_estimator_input_csv_names_the_inputs(models):
+def truth(folder):
+    return q.read_csv(folder / "JointStateEstimator_truth.csv")
+
+
+@pytest.mark.parametrize("where", ["reference", "recording"])
+def test_estimator_input_csv_names_the_inputs(models, recording, where):
     """The CSV holds every input the estimate mode reads (q_meas, acc); the estimator's other
     inputs are those of its calibrate mode (described "Calibrate mode: ..."): the references
     q_ref, qd_ref, qdd_ref and calibration_joint, unused when estimating."""
-    header = open(REFERENCE / "JointStateEstimator_in.csv").readline().strip().split(",")
+    folder = REFERENCE if where == "reference" else recording
+    header = open(folder / "JointStateEstimator_in.csv").readline().strip().split(",")
     names = [h.strip('"') for h in header]
     assert names[0] == "time"
     model = models[q.ESTIMATOR]
@@ -212,20 +228,29 @@ def test_estimator_input_csv_names_the_inputs(models):
     assert sorted(names[1:]) == sorted(n for n in inputs if n not in calibrate_only)
 
 
-def run_estimator(packed, estimator=None, stop=1.5):
-    sv = {} if estimator is None else {"estimator": estimator}
+def make_reference_plant_parameters() -> dict:
+    import make_reference
+
+    return make_reference.PLANT_PARAMETERS
+
+
+def run_estimator(packed, folder, start_values, stop=1.5):
     return simulate(
-        packed[q.ESTIMATOR], stop_time=stop, output_interval=H, input=estimator_input(),
-        output=EST_OUT, start_values=sv,
+        packed[q.ESTIMATOR], stop_time=stop, output_interval=H, input=estimator_input(folder),
+        output=EST_OUT, start_values=start_values,
     )
 
 
-def test_estimator_default_ekf_follows_the_measurements(packed, models):
-    """The estimate at t_{k+1} is the filtered value of the sample taken at t_k (fmpy sets the
-    inputs at t_k before doStep(t_k, h)). It follows q_meas within the encoder noise, is closer
-    to the truth than q_meas itself, and its velocity beats a backward difference of q_meas."""
-    r = run_estimator(packed)
-    inp, tr = estimator_input(), truth()
+def test_estimator_default_ekf_follows_the_measurements(packed, models, recording):
+    """The default estimator (ekf) given the recorded plant's TRUE sensors (the study's
+    condition, as default.ssp binds them; with the nominal mounting on 0.2 m brackets the EKF's
+    accelerometer model is wrong by millimetres and degrees). The estimate at t_{k+1} is the
+    filtered value of the sample taken at t_k (fmpy sets the inputs at t_k before
+    doStep(t_k, h)). It follows q_meas within the encoder noise, is closer to the truth than
+    q_meas itself, and its velocity beats a backward difference of q_meas."""
+    sensors = q.plant_true_sensors(models[q.PLANT], make_reference_plant_parameters())
+    r = run_estimator(packed, recording, sensors)
+    inp, tr = estimator_input(recording), truth(recording)
     n = len(r) - 1
     settled = slice(300, n)  # after 0.3 s
     sigma_q = md_start(models, q.ESTIMATOR, "sigma_q")
@@ -242,10 +267,10 @@ def test_estimator_default_ekf_follows_the_measurements(packed, models):
         assert e_filter < 0.5 * e_fd, f"joint {i}: EKF q̇ RMSE {e_filter:.3e} vs backward difference {e_fd:.3e}"
 
 
-def test_estimator_fd_is_the_backward_difference(packed):
+def test_estimator_fd_is_the_backward_difference(packed, recording):
     """estimator = "fd": q̂ = y_k, q̂̇ = (y_k − y_{k−1})/h, q̂̈ = (y_k − 2y_{k−1} + y_{k−2})/h²."""
-    r = run_estimator(packed, "fd", stop=0.5)
-    inp = estimator_input()
+    r = run_estimator(packed, recording, {"estimator": "fd"}, stop=0.5)
+    inp = estimator_input(recording)
     n = len(r) - 1
     for i in q.JOINTS:
         y = inp[f"q_meas[{i}]"][:n]
