@@ -45,7 +45,7 @@ use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
-use crate::kalman::{UpdateError, UpdateOutcome, joseph_scalar_core, joseph_update};
+use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
 use kinematics::{DhJoint, SensorPose};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -178,12 +178,6 @@ fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
 }
 
-/// `∂(Rz(θ)ᵀ u)/∂θ = −z × (Rz(θ)ᵀ u)` for a rotated vector `w = Rz(θ)ᵀ u`.
-#[inline]
-fn d_rotate(w: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(w.y, -w.x, 0.0)
-}
-
 /// `(sin θ, cos θ)` from a cached anchor angle: within 0.01 rad of the anchor by the angle
 /// addition formula with 7th/8th-order Taylor series of `sin δ`, `cos δ` (truncation below
 /// 1e-20, i.e. exact to rounding), otherwise by `sin_cos` (which moves the anchor). The
@@ -236,6 +230,43 @@ impl AngleCache {
     }
 }
 
+/// `a × b` for `a` with a zero z entry (the products with it are skipped).
+#[inline(always)]
+fn cross_planar(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(a.y * b.z, -(a.x * b.z), a.x * b.y - a.y * b.x)
+}
+
+/// `z × v = [−v_y, v_x, 0]`.
+#[inline(always)]
+fn z_cross(v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(-v.y, v.x, 0.0)
+}
+
+/// `v × z = [v_y, −v_x, 0]`.
+#[inline(always)]
+fn cross_z(v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(v.y, -v.x, 0.0)
+}
+
+/// `M v` for `v` with a zero z entry.
+#[inline(always)]
+fn mul_planar(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    m.column(0) * v.x + m.column(1) * v.y
+}
+
+/// The shared part of [`link_kinematics_at`] and [`link_kinematics_jacobian_at`]:
+/// `(w, ω̇ − …, a_l, ω, ω̇)` with `w = Rz(θ)ᵀ Rx(α)ᵀ ω_{i−1}`.
+#[inline(always)]
+fn link_motion(up: &Upstream, sc: (f64, f64), qd: f64, qdd: f64) -> [Vector3<f64>; 5] {
+    let w = rz_t(sc, &up.omega);
+    let wd = rz_t(sc, &up.omega_dot);
+    let a_l = rz_t(sc, &up.a_v);
+    // (3b) ω = w + q̇ z; (3c) ω̇ = ẇ + (w × z) q̇ + q̈ z.
+    let omega = Vector3::new(w.x, w.y, w.z + qd);
+    let omega_dot = Vector3::new(wd.x + w.y * qd, wd.y - w.x * qd, wd.z + qdd);
+    [w, wd, a_l, omega, omega_dot]
+}
+
 /// Link i's kinematics and model reading (eqs. 3, 3b, 3c, 8 without the bias) from the
 /// upstream part and `(sin θ_i, cos θ_i)`.
 #[must_use]
@@ -247,11 +278,7 @@ pub fn link_kinematics_at(
     qd: f64,
     qdd: f64,
 ) -> LinkKinematics {
-    let w = rz_t(sc, &up.omega);
-    let wd = rz_t(sc, &up.omega_dot);
-    let a_l = rz_t(sc, &up.a_v);
-    let omega = w + Z * qd; // (3b)
-    let omega_dot = wd + w.cross(&Z) * qd + Z * qdd; // (3c)
+    let [_, _, a_l, omega, omega_dot] = link_motion(up, sc, qd, qdd);
     let x = &geom.x_s;
     let a_s = a_l + omega_dot.cross(x) + omega.cross(&omega.cross(x)); // (3)
     LinkKinematics {
@@ -273,33 +300,33 @@ pub fn link_kinematics_jacobian_at(
     qd: f64,
     qdd: f64,
 ) -> (LinkKinematics, Matrix3<f64>) {
-    let w = rz_t(sc, &up.omega);
-    let wd = rz_t(sc, &up.omega_dot);
-    let a_l = rz_t(sc, &up.a_v);
-    let w_x_z = w.cross(&Z);
-    let omega = w + Z * qd; // (3b)
-    let omega_dot = wd + w_x_z * qd + Z * qdd; // (3c)
+    let [w, wd, a_l, omega, omega_dot] = link_motion(up, sc, qd, qdd);
     let x = &geom.x_s;
     let omega_x_x = omega.cross(x);
     let a_s = a_l + omega_dot.cross(x) + omega.cross(&omega_x_x); // (3)
 
-    // ∂/∂q: every upstream vector is rotated by Rz(θ)ᵀ.
-    let dw = d_rotate(&w);
-    let dwd = d_rotate(&wd);
-    let dal = d_rotate(&a_l);
-    let domega_dot_q = dwd + dw.cross(&Z) * qd;
-    let da_q = dal + domega_dot_q.cross(x) + dw.cross(&omega_x_x) + omega.cross(&dw.cross(x));
+    // ∂/∂q: every upstream vector is rotated by Rz(θ)ᵀ, ∂(Rzᵀ u)/∂θ = (Rzᵀ u) × z.
+    let dw = cross_z(&w);
+    let dwd = cross_z(&wd);
+    let dal = cross_z(&a_l);
+    let dw_z = cross_z(&dw);
+    let domega_dot_q = Vector3::new(dwd.x + dw_z.x * qd, dwd.y + dw_z.y * qd, 0.0);
+    let da_q = dal
+        + cross_planar(&domega_dot_q, x)
+        + cross_planar(&dw, &omega_x_x)
+        + omega.cross(&cross_planar(&dw, x));
     // ∂/∂q̇: ∂ω = z, ∂ω̇ = w × z.
-    let da_qd = w_x_z.cross(x) + Z.cross(&omega_x_x) + omega.cross(&Z.cross(x));
+    let z_x = z_cross(x);
+    let da_qd = cross_planar(&cross_z(&w), x) + z_cross(&omega_x_x) + omega.cross(&z_x);
     // ∂/∂q̈: ∂ω̇ = z.
-    let da_qdd = Z.cross(x);
-    let jac = geom.r_s_i * Matrix3::from_columns(&[da_q, da_qd, da_qdd]);
+    let r = &geom.r_s_i;
+    let jac = Matrix3::from_columns(&[r * da_q, r * da_qd, mul_planar(r, &z_x)]);
     (
         LinkKinematics {
             omega,
             omega_dot,
             a_joint: a_l,
-            accel: geom.r_s_i * a_s,
+            accel: r * a_s,
         },
         jac,
     )
@@ -421,11 +448,17 @@ pub fn propagate_chain(
     (kin, out)
 }
 
-/// `(q, q̇, q̈)` at `t − δ`: `F(−δ)` (`fb[c][r] = F(−δ)(r, c)`) applied to the kinematic block
-/// of `x`.
+/// `(q, q̇, q̈)` at `t − δ`: `F(−δ)` (`fb[c][r] = F(−δ)(r, c)`, unit diagonal) applied to the
+/// kinematic block of `x`.
 #[inline]
 fn delayed<const NX: usize>(fb: &[[f64; 4]; 4], x: &SVector<f64, NX>) -> [f64; 3] {
-    std::array::from_fn(|r| (r..4).map(|c| fb[c][r] * x[c]).sum())
+    std::array::from_fn(|r| {
+        let mut acc = x[r];
+        for c in (r + 1)..4 {
+            acc += fb[c][r] * x[c];
+        }
+        acc
+    })
 }
 
 /// One joint's EKF: `NX = 4` (no bias states) or `NX = 7` (random-walk bias states).
@@ -461,52 +494,42 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Time update over `h`: constant jerk on the first four states (exact `F`, `Q`), random
-    /// walk on the bias. Exploits `F = blockdiag(F₄, I)` with `F₄` upper triangular.
+    /// walk on the bias. Exploits `F = blockdiag(F₄, I)` with `F₄` upper triangular with a unit
+    /// diagonal (its ones are not multiplied): `P_kk ← F₄ P_kk F₄ᵀ + Q` on the upper triangle,
+    /// `P_kb ← F₄ P_kb`, `P_bb ← P_bb + S_b h I`.
     pub fn predict(&mut self, h: f64) {
         let (f, q) = self.model.matrices(h);
         let f = f.data.0; // f[c][r] = F(r, c)
         let q = q.data.0;
-        let x = &mut self.x.data.0[0];
-        // x ← F x on the kinematic block (F upper triangular: row r uses x[r..4]).
-        for r in 0..4 {
-            let mut acc = 0.0;
-            for c in r..4 {
-                acc += f[c][r] * x[c];
-            }
-            x[r] = acc;
-        }
-        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
-        // Kinematic block: G = F P_kk (F upper triangular), then P_kk ← G Fᵀ + Q on the upper
-        // triangle. Cross block: P_kb ← F P_kb. Bias block: P_bb ← P_bb + S_b h I.
-        let mut g = [[0.0; 4]; 4]; // g[c][r] = G(r, c)
-        for c in 0..4 {
-            for r in 0..4 {
-                let mut acc = 0.0;
-                for j in r..4 {
-                    acc += f[j][r] * p[c][j];
+        // F₄ v: row r is v_r + Σ_{c > r} F(r, c) v_c.
+        let apply = |v: &[f64]| -> [f64; 4] {
+            std::array::from_fn(|r| {
+                let mut acc = v[r];
+                for c in (r + 1)..4 {
+                    acc += f[c][r] * v[c];
                 }
-                g[c][r] = acc;
-            }
-        }
+                acc
+            })
+        };
+        let x = &mut self.x.data.0[0];
+        let xk = apply(&x[..4]);
+        x[..4].copy_from_slice(&xk);
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        // G = F₄ P_kk column by column (g[c][r] = G(r, c)), then
+        // (G F₄ᵀ)(r, c) = G(r, c) + Σ_{j > c} G(r, j) F(c, j) on the upper triangle.
+        let g: [[f64; 4]; 4] = std::array::from_fn(|c| apply(&p[c][..4]));
         for c in 0..4 {
             for r in 0..=c {
-                // (G Fᵀ)(r, c) = Σ_{j ≥ c} G(r, j) F(c, j)
-                let mut acc = q[c][r];
-                for j in c..4 {
+                let mut acc = q[c][r] + g[c][r];
+                for j in (c + 1)..4 {
                     acc += g[j][r] * f[j][c];
                 }
                 p[c][r] = acc;
             }
         }
         for c in 4..NX {
-            let col = p[c];
-            for r in 0..4 {
-                let mut acc = 0.0;
-                for j in r..4 {
-                    acc += f[j][r] * col[j];
-                }
-                p[c][r] = acc;
-            }
+            let col = apply(&p[c][..4]);
+            p[c][..4].copy_from_slice(&col);
         }
         let qb = self.bias_density * h;
         for k in 4..NX {
@@ -519,37 +542,57 @@ impl<const NX: usize> JointEkf<NX> {
     /// exactly the batch EKF update, in Joseph form ([`crate::kalman::joseph_scalar_core`]),
     /// in place. A row whose innovation variance is not positive and finite stops the update
     /// there (the rows before it are valid updates on their own) and is reported as an error.
+    ///
+    /// Row j's Joseph step is `P_j = P_{j−1} − k_j w_jᵀ − w_j k_jᵀ` with `u_j = P_{j−1} h_j`,
+    /// `s_j = h_jᵀ u_j + r_j`, `k_j = u_j / s_j`, `w_j = u_j − (s_j/2) k_j`. The covariance is not
+    /// formed between rows: `u_j = P₀ h_j − Σ_{l<j} [k_l (w_l·h_j) + w_l (k_l·h_j)]`,
+    /// `h_jᵀ u_j = h_jᵀ P₀ h_j − 2 Σ_{l<j} (k_l·h_j)(w_l·h_j)` and the re-linearised innovation
+    /// `ν_j − h_j·(x − x⁻) = ν_j − Σ_{l<j} (k_l·h_j) ν_l` need only dot products with the earlier
+    /// gains, so a row waits for the previous one through a few short dot products instead of
+    /// a whole 7×7 update; the rank-2 terms are subtracted from `P` once, at the end, in row
+    /// order (the same sum as row by row).
     pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
         let x0 = self.x.data.0[0];
-        let x = &mut self.x.data.0[0];
-        let p = &mut self.p.data.0;
-        let mut nis = 0.0;
-        for row in rows {
-            let k = &row.kin;
-            let b = row.bias_axis.map(|a| 4 + a).filter(|&i| i < NX);
-            let u: [f64; NX] = std::array::from_fn(|i| {
-                let mut v = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
-                if let Some(bi) = b {
-                    v += p[bi][i];
+        // The chain's row patterns (encoder and/or the three accelerometer rows with their bias
+        // states) get their bias columns as constants.
+        let axes = |rows: &[MeasRow]| -> [Option<usize>; 4] {
+            std::array::from_fn(|j| rows.get(j).and_then(|r| r.bias_axis))
+        };
+        let acc = |a: usize| (4 + a < NX).then_some(4 + a);
+        let nis = match (rows, axes(rows)) {
+            ([e, a0, a1, a2], [None, Some(0), Some(1), Some(2)]) => self.update_chunk(
+                &[*e, *a0, *a1, *a2],
+                [None, acc(0), acc(1), acc(2)],
+                &x0,
+                false,
+            ),
+            ([a0, a1, a2], [Some(0), Some(1), Some(2), None]) => {
+                self.update_chunk(&[*a0, *a1, *a2], [acc(0), acc(1), acc(2)], &x0, false)
+            }
+            ([e], [None, None, None, None]) => self.update_chunk(&[*e], [None], &x0, false),
+            _ => {
+                let mut nis = 0.0;
+                for (n, chunk) in rows.chunks(MAX_ROWS).enumerate() {
+                    let moved = n > 0;
+                    let b = |r: &MeasRow| r.bias_axis.map(|a| 4 + a).filter(|&i| i < NX);
+                    nis += match *chunk {
+                        [a] => self.update_chunk(&[a], [b(&a)], &x0, moved),
+                        [a, c] => self.update_chunk(&[a, c], [b(&a), b(&c)], &x0, moved),
+                        [a, c, d] => {
+                            self.update_chunk(&[a, c, d], [b(&a), b(&c), b(&d)], &x0, moved)
+                        }
+                        [a, c, d, e] => self.update_chunk(
+                            &[a, c, d, e],
+                            [b(&a), b(&c), b(&d), b(&e)],
+                            &x0,
+                            moved,
+                        ),
+                        _ => Ok(0.0),
+                    }?;
                 }
-                v
-            });
-            let mut hu = k[0] * u[0] + k[1] * u[1] + k[2] * u[2] + k[3] * u[3];
-            let mut hdx = k[0] * (x[0] - x0[0])
-                + k[1] * (x[1] - x0[1])
-                + k[2] * (x[2] - x0[2])
-                + k[3] * (x[3] - x0[3]);
-            if let Some(bi) = b {
-                hu += u[bi];
-                hdx += x[bi] - x0[bi];
+                Ok(nis)
             }
-            let s = hu + row.r;
-            if !(s > 0.0 && s.is_finite()) {
-                return Err(UpdateError::SingularInnovation);
-            }
-            let nu = row.nu - hdx;
-            nis += joseph_scalar_core(x, p, &u, s, nu);
-        }
+        }?;
         if !nis.is_finite() {
             return Err(UpdateError::NonFinite);
         }
@@ -557,6 +600,144 @@ impl<const NX: usize> JointEkf<NX> {
             nis,
             dof: rows.len(),
         })
+    }
+
+    /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
+    /// the state index whose coefficient in row j is 1), linearised at `x0`; `moved`: the state
+    /// may already differ from `x0` (an earlier chunk). Returns `Σ ν_j² / s_j`.
+    #[inline(always)]
+    fn update_chunk<const M: usize>(
+        &mut self,
+        rows: &[MeasRow; M],
+        bias: [Option<usize>; M],
+        x0: &[f64; NX],
+        moved: bool,
+    ) -> Result<f64, UpdateError> {
+        // h_j · v for the sparse row h_j = [kin, 0…] + e_{bias[j]}.
+        let dot_h = |j: usize, v: &[f64; NX]| {
+            let k = &rows[j].kin;
+            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
+            match bias[j] {
+                Some(bi) => d + v[bi],
+                None => d,
+            }
+        };
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        let x = &mut self.x.data.0[0];
+        // u_j = P₀ h_j (whole columns of P, two states at a time) and h_jᵀ P₀ h_j.
+        let mut us = [[0.0; NX]; M];
+        for j in 0..M {
+            let k = rows[j].kin.map(F2::splat);
+            let u = &mut us[j];
+            pairwise::<NX>(|i| {
+                let v = F2::load(&p[0], i) * k[0]
+                    + F2::load(&p[1], i) * k[1]
+                    + F2::load(&p[2], i) * k[2]
+                    + F2::load(&p[3], i) * k[3];
+                match bias[j] {
+                    Some(bi) => (v + F2::load(&p[bi], i)).store(u, i),
+                    None => v.store(u, i),
+                }
+            });
+            if NX % 2 == 1 {
+                let i = NX - 1;
+                let k = &rows[j].kin;
+                u[i] = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
+                if let Some(bi) = bias[j] {
+                    u[i] += p[bi][i];
+                }
+            }
+        }
+        let mut hus: [f64; M] = std::array::from_fn(|j| dot_h(j, &us[j]));
+        let mut hdx = [0.0; M];
+        if moved {
+            let dx: [f64; NX] = std::array::from_fn(|i| x[i] - x0[i]);
+            for j in 0..M {
+                hdx[j] = dot_h(j, &dx);
+            }
+        }
+        let mut gains = [[0.0; NX]; M]; // k_j
+        let mut halves = [[0.0; NX]; M]; // w_j
+        let mut nis = 0.0;
+        let mut failed = None;
+        for j in 0..M {
+            let s = hus[j] + rows[j].r;
+            if !(s > 0.0 && s.is_finite()) {
+                failed = Some(j);
+                break;
+            }
+            let nu = rows[j].nu - hdx[j];
+            let inv_s = 1.0 / s;
+            let half_s = 0.5 * s;
+            let u = us[j];
+            let (inv_s2, half_s2, nu2) = (F2::splat(inv_s), F2::splat(half_s), F2::splat(nu));
+            let (g, h) = (&mut gains[j], &mut halves[j]);
+            pairwise::<NX>(|i| {
+                let ui = F2::load(&u, i);
+                let ki = ui * inv_s2;
+                ki.store(g, i);
+                (ui - half_s2 * ki).store(h, i);
+                (F2::load(x, i) + ki * nu2).store(x, i);
+            });
+            if NX % 2 == 1 {
+                let i = NX - 1;
+                let ki = u[i] * inv_s;
+                g[i] = ki;
+                h[i] = u[i] - half_s * ki;
+                x[i] += ki * nu;
+            }
+            nis += nu * nu * inv_s;
+            // Later rows: k_j·h_m = (h_m·u_j)/s_j, w_j·h_m = h_m·u_j − (s_j/2)(k_j·h_m), and
+            // k_j (w_j·h_m) + w_j (k_j·h_m) = u_j α with α = k_j·h_m + (w_j·h_m − (s_j/2) k_j·h_m)/s_j.
+            for m in (j + 1)..M {
+                let gm = dot_h(m, &u);
+                let kh = gm * inv_s;
+                let wh = gm - half_s * kh;
+                let alpha = kh + inv_s * (wh - half_s * kh);
+                let alpha2 = F2::splat(alpha);
+                let um = &mut us[m];
+                pairwise::<NX>(|i| (F2::load(um, i) - F2::load(&u, i) * alpha2).store(um, i));
+                if NX % 2 == 1 {
+                    um[NX - 1] -= u[NX - 1] * alpha;
+                }
+                hus[m] -= 2.0 * kh * wh;
+                hdx[m] += kh * nu;
+            }
+        }
+        // P ← P − Σ_j (k_j w_jᵀ + w_j k_jᵀ) on the upper triangle, each entry losing the rows'
+        // terms in row order (as a sequence of scalar Joseph steps would), two rows of a column
+        // at a time; then mirrored.
+        let applied = failed.unwrap_or(M);
+        for c in 0..NX {
+            let kc: [F2; M] = std::array::from_fn(|j| F2::splat(gains[j][c]));
+            let wc: [F2; M] = std::array::from_fn(|j| F2::splat(halves[j][c]));
+            let col = &mut p[c];
+            let mut r = 0;
+            while r < c {
+                let mut v = F2::load(col, r);
+                for j in 0..M {
+                    if j < applied {
+                        v = v - (F2::load(&gains[j], r) * wc[j] + F2::load(&halves[j], r) * kc[j]);
+                    }
+                }
+                v.store(col, r);
+                r += 2;
+            }
+            if r == c {
+                let mut v = col[r];
+                for j in 0..M {
+                    if j < applied {
+                        v -= gains[j][r] * halves[j][c] + halves[j][r] * gains[j][c];
+                    }
+                }
+                col[r] = v;
+            }
+        }
+        crate::kalman::mirror_upper(p);
+        match failed {
+            Some(_) => Err(UpdateError::SingularInnovation),
+            None => Ok(nis),
+        }
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), Joseph form.
@@ -569,6 +750,65 @@ impl<const NX: usize> JointEkf<NX> {
         joseph_update(&mut self.x, &mut self.p, h, innovation, r_diag)
     }
 }
+
+/// Two `f64` lanes: the update's loops over the state are written two states at a time so that
+/// they compile to 2-wide vector arithmetic (each lane does exactly the scalar operations).
+#[derive(Clone, Copy, Debug, Default)]
+struct F2([f64; 2]);
+
+impl F2 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self([v, v])
+    }
+
+    /// `a[i], a[i + 1]`.
+    #[inline(always)]
+    fn load(a: &[f64], i: usize) -> Self {
+        Self([a[i], a[i + 1]])
+    }
+
+    #[inline(always)]
+    fn store(self, a: &mut [f64], i: usize) {
+        a[i] = self.0[0];
+        a[i + 1] = self.0[1];
+    }
+}
+
+impl std::ops::Add for F2 {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+    }
+}
+
+impl std::ops::Sub for F2 {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self([self.0[0] - o.0[0], self.0[1] - o.0[1]])
+    }
+}
+
+impl std::ops::Mul for F2 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+    }
+}
+
+/// Calls `pair(i)` for `i = 0, 2, 4, …` below `N − 1`.
+#[inline(always)]
+fn pairwise<const N: usize>(mut pair: impl FnMut(usize)) {
+    for q in 0..N / 2 {
+        pair(2 * q);
+    }
+}
+
+/// Rows [`JointEkf::update_rows`] processes together (longer slices go in chunks).
+pub const MAX_ROWS: usize = 4;
 
 /// One scalar measurement row of a joint's EKF: `h = [kin, 0…] + e_{4 + bias_axis}`, with its
 /// innovation `ν = y − h(x⁻)` and variance `r`.
@@ -773,7 +1013,7 @@ impl<const NX: usize> EkfChain<NX> {
         reports: &mut [JointReport; 7],
     ) {
         let mut msg = LinkMessage::base(&self.gravity);
-        let enc_row = encoder_row_nx::<NX>(&self.encoder_row);
+        let e = self.encoder_row;
         for i in 0..7 {
             self.joints[i].predict(h);
             let geom = &self.geometry[i];
@@ -792,7 +1032,7 @@ impl<const NX: usize> EkfChain<NX> {
                         + xs2
                             * (msg.omega_dot_variance
                                 + 4.0 * kin.omega.norm_squared() * msg.omega_variance));
-            let nu_q = q_meas[i] - (enc_row * x)[0];
+            let nu_q = q_meas[i] - (e[0] * x[0] + e[1] * x[1] + e[2] * x[2] + e[3] * x[3]);
             let nu_a = acc[i] - (kin.accel + bias);
             let mut rows = [MeasRow::default(); 4];
             let mut m = 0;
@@ -815,8 +1055,14 @@ impl<const NX: usize> EkfChain<NX> {
                 for a in 0..3 {
                     // Chain rule through x_δ = F(−δ) x: row · F(−δ).
                     let j = [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0];
-                    let kin_row: [f64; 4] =
-                        std::array::from_fn(|c| (0..=c).map(|r| j[r] * fb[c][r]).sum());
+                    // (j F(−δ))_c = Σ_{r<c} j_r F(−δ)(r, c) + j_c (unit diagonal).
+                    let kin_row: [f64; 4] = std::array::from_fn(|c| {
+                        let mut acc = 0.0;
+                        for r in 0..c {
+                            acc += j[r] * fb[c][r];
+                        }
+                        acc + j[c]
+                    });
                     rows[m] = MeasRow {
                         kin: kin_row,
                         bias_axis: (NX >= 7).then_some(a),
