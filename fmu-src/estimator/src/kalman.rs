@@ -190,24 +190,64 @@ impl<const N: usize> IntegratorKf<N> {
         self.p = p0;
     }
 
-    /// Time update over `h`: `x ← F x`, `P ← F P Fᵀ + Q`.
+    /// Time update over `h`: `x ← F x`, `P ← F P Fᵀ + Q`, with `F` upper triangular with a
+    /// unit diagonal (its ones are not multiplied) and `P` formed on its upper triangle, then
+    /// mirrored.
     pub fn predict(&mut self, h: f64) {
         let (f, q) = self.model.matrices(h);
-        self.x = f * self.x;
-        self.p = f * self.p * f.transpose() + q;
-        symmetrise(&mut self.p);
+        let f = f.data.0; // f[c][r] = F(r, c)
+        let q = q.data.0;
+        // F v: row r is v_r + Σ_{c > r} F(r, c) v_c.
+        let apply = |v: &[f64; N]| -> [f64; N] {
+            std::array::from_fn(|r| {
+                let mut acc = v[r];
+                for c in (r + 1)..N {
+                    acc += f[c][r] * v[c];
+                }
+                acc
+            })
+        };
+        let x = &mut self.x.data.0[0];
+        *x = apply(x);
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        // G = F P column by column, then (G Fᵀ)(r, c) = G(r, c) + Σ_{j > c} G(r, j) F(c, j).
+        let g: [[f64; N]; N] = std::array::from_fn(|c| apply(&p[c]));
+        for c in 0..N {
+            for r in 0..=c {
+                let mut acc = q[c][r] + g[c][r];
+                for j in (c + 1)..N {
+                    acc += g[j][r] * f[j][c];
+                }
+                p[c][r] = acc;
+            }
+        }
+        mirror_upper(p);
     }
 
-    /// Measurement update with encoder reading `y` (Joseph form).
+    /// Measurement update with encoder reading `y` (Joseph form, [`joseph_scalar_core`]: the
+    /// scalar case of [`joseph_update`]). `x` and `P` change only on success.
     pub fn update(&mut self, y: f64) -> Result<UpdateOutcome, UpdateError> {
-        let nu = SVector::<f64, 1>::new(y - (self.h_row * self.x)[0]);
-        joseph_update(
-            &mut self.x,
-            &mut self.p,
-            &self.h_row,
-            &nu,
-            &SVector::<f64, 1>::new(self.r),
-        )
+        let h = &self.h_row.data.0; // h[c][0] = H(0, c)
+        let (mut x, mut p) = (self.x.data.0[0], self.p.data.0);
+        let hx = (0..N).fold(0.0, |acc, c| acc + h[c][0] * x[c]);
+        let nu = y - hx;
+        // u = P hᵀ, s = h u + r.
+        let u: [f64; N] =
+            std::array::from_fn(|i| (0..N).fold(0.0, |acc, c| acc + p[c][i] * h[c][0]));
+        let s = (0..N).fold(0.0, |acc, c| acc + h[c][0] * u[c]) + self.r;
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(UpdateError::SingularInnovation);
+        }
+        let nis = joseph_scalar_core(&mut x, &mut p, &u, s, nu);
+        if !(nis.is_finite()
+            && x.iter().all(|v| v.is_finite())
+            && p.iter().flatten().all(|v| v.is_finite()))
+        {
+            return Err(UpdateError::NonFinite);
+        }
+        self.x.data.0[0] = x;
+        self.p.data.0 = p;
+        Ok(UpdateOutcome { nis, dof: 1 })
     }
 }
 
