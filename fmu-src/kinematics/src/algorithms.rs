@@ -25,6 +25,95 @@ const POSITION: u8 = 0;
 const VELOCITY: u8 = 1;
 const ACCELERATION: u8 = 2;
 
+/// `(sin x, cos x)` to within an ulp, without the C library on the common path: Cody–Waite
+/// reduction by π/2 (in up to three steps, as fdlibm's `__ieee754_rem_pio2` for medium
+/// arguments) and fdlibm's polynomial kernels on [−π/4, π/4]. Arguments beyond 1e5 in magnitude
+/// and non-finite ones go to `f64::sin_cos`. (The kernels and constants are those of fdlibm,
+/// Copyright © 1993 Sun Microsystems, "freely distributable"; FreeBSD's form of `__kernel_cos`.)
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = 6.366_197_723_675_813_824_33e-1;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0; // first 33 bits of π/2
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_1
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11; // second 33 bits of π/2
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21; // π/2 − (PIO2_1 + PIO2_2)
+    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21; // third 33 bits of π/2
+    const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32; // π/2 − (PIO2_1 + PIO2_2 + PIO2_3)
+    const TO_INT: f64 = 1.5 / f64::EPSILON; // 1.5·2⁵²: (v + TO_INT) − TO_INT rounds v to an integer
+    let ax = x.abs();
+    if ax <= std::f64::consts::FRAC_PI_4 {
+        if x == 0.0 {
+            return (x, 1.0);
+        }
+        return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
+    }
+    if !(ax < 1.0e5) {
+        return x.sin_cos();
+    }
+    let n = (x * FRAC_2_PI + TO_INT) - TO_INT;
+    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
+    let ex = exponent(x);
+    let mut r = x - n * PIO2_1;
+    let mut w = n * PIO2_1T;
+    let mut y0 = r - w;
+    if ex - exponent(y0) > 16 {
+        // Cancellation: x is close to a multiple of π/2, take the next bits of π/2.
+        let t = r;
+        w = n * PIO2_2;
+        r = t - w;
+        w = n * PIO2_2T - ((t - r) - w);
+        y0 = r - w;
+        if ex - exponent(y0) > 49 {
+            let t = r;
+            w = n * PIO2_3;
+            r = t - w;
+            w = n * PIO2_3T - ((t - r) - w);
+            y0 = r - w;
+        }
+    }
+    let y1 = (r - y0) - w;
+    let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
+    match (n as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// fdlibm's `__kernel_sin(x, y)`: `sin(x + y)` for |x| ≤ π/4, `y` the tail of the reduced
+/// argument.
+#[inline(always)]
+fn kernel_sin(x: f64, y: f64) -> f64 {
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    let z = x * x;
+    let v = z * x;
+    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    x - ((z * (0.5 * y - v * r) - y) - v * S1)
+}
+
+/// fdlibm's `__kernel_cos(x, y)` (FreeBSD form): `cos(x + y)` for |x| ≤ π/4.
+#[inline(always)]
+fn kernel_cos(x: f64, y: f64) -> f64 {
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let z = x * x;
+    let w = z * z;
+    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + (z * r - x * y))
+}
+
 /// A rotation about a coordinate axis by an angle with `(sin, cos) = (s, c)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct PlaneRotation {
@@ -40,7 +129,7 @@ impl PlaneRotation {
 
     #[inline(always)]
     fn new(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = sin_cos(angle);
         Self { s, c }
     }
 
@@ -1212,6 +1301,63 @@ mod tests {
             }
             assert!(qd.amax() > 0.1, "the arm moved");
             assert!(worst < 1e-12, "worst difference {worst:e}");
+        }
+    }
+
+    /// Distance in ulps between two doubles of the same sign.
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    /// Our `sin_cos` is within 1 ulp of the C library's on small, medium, near-multiple-of-π/2
+    /// and special arguments, and bit-identical where it delegates.
+    #[test]
+    fn sin_cos_is_within_an_ulp_of_the_c_library() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x51c0);
+        let mut args: Vec<f64> = Vec::new();
+        for _ in 0..200_000 {
+            args.push(rng.random_range(-4.0..4.0));
+        }
+        for _ in 0..100_000 {
+            args.push(rng.random_range(-1.0e5..1.0e5));
+        }
+        for k in -2000_i32..=2000 {
+            // Close to multiples of π/2 (the reduction's cancellation cases).
+            let m = f64::from(k) * std::f64::consts::FRAC_PI_2;
+            args.extend([m, m.next_up(), m.next_down(), m + 1e-9, m - 3e-13]);
+        }
+        args.extend([
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-20,
+            0.785_398_163_397_448_3,
+            1e5,
+            2e5,
+            -7.5e6,
+            1e300,
+        ]);
+        let mut worst = 0;
+        for &x in &args {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            for (ours, libm) in [(s, s0), (c, c0)] {
+                let close = if ours.signum() == libm.signum() {
+                    ulps(ours, libm) <= 1
+                } else {
+                    // A sign change is only possible for results that round to about zero.
+                    (ours - libm).abs() <= 2.0 * f64::MIN_POSITIVE
+                };
+                assert!(close, "x = {x:e}: {ours:e} vs {libm:e}");
+                if ours.signum() == libm.signum() {
+                    worst = worst.max(ulps(ours, libm));
+                }
+            }
+        }
+        assert!(worst <= 1);
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (s, c) = sin_cos(x);
+            assert!(s.is_nan() && c.is_nan());
         }
     }
 
