@@ -28,17 +28,18 @@ const ACCELERATION: u8 = 2;
 /// `(sin x, cos x)` to within an ulp, without the C library on the common path: Cody–Waite
 /// reduction by π/2 (in up to three steps, as fdlibm's `__ieee754_rem_pio2` for medium
 /// arguments) and fdlibm's polynomial kernels on [−π/4, π/4]. Arguments beyond 1e5 in magnitude
-/// and non-finite ones go to `f64::sin_cos`. (The kernels and constants are those of fdlibm,
+/// and non-finite ones go to `f64::sin_cos`. (The kernels and constants — bit for bit, written
+/// here in their shortest decimals — are those of fdlibm,
 /// Copyright © 1993 Sun Microsystems, "freely distributable"; FreeBSD's form of `__kernel_cos`.)
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    const FRAC_2_PI: f64 = 6.366_197_723_675_813_824_33e-1;
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0; // first 33 bits of π/2
-    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_1
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11; // second 33 bits of π/2
-    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21; // π/2 − (PIO2_1 + PIO2_2)
-    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21; // third 33 bits of π/2
-    const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32; // π/2 − (PIO2_1 + PIO2_2 + PIO2_3)
+    use std::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.570_796_326_734_125_6; // first 33 bits of π/2
+    const PIO2_1T: f64 = 6.077_100_506_506_192e-11; // π/2 − PIO2_1
+    const PIO2_2: f64 = 6.077_100_506_303_966e-11; // second 33 bits of π/2
+    const PIO2_2T: f64 = 2.022_266_248_795_950_6e-21; // π/2 − (PIO2_1 + PIO2_2)
+    const PIO2_3: f64 = 2.022_266_248_711_166_5e-21; // third 33 bits of π/2
+    const PIO2_3T: f64 = 8.478_427_660_368_9e-32; // π/2 − (PIO2_1 + PIO2_2 + PIO2_3)
     const TO_INT: f64 = 1.5 / f64::EPSILON; // 1.5·2⁵²: (v + TO_INT) − TO_INT rounds v to an integer
     let ax = x.abs();
     if ax <= std::f64::consts::FRAC_PI_4 {
@@ -47,7 +48,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
         }
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
-    if !(ax < 1.0e5) {
+    if ax >= 1.0e5 || ax.is_nan() {
         return x.sin_cos();
     }
     let n = (x * FRAC_2_PI + TO_INT) - TO_INT;
@@ -85,12 +86,12 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 /// argument.
 #[inline(always)]
 fn kernel_sin(x: f64, y: f64) -> f64 {
-    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const S1: f64 = -1.666_666_666_666_663_2e-1;
+    const S2: f64 = 8.333_333_333_322_49e-3;
+    const S3: f64 = -1.984_126_982_985_795e-4;
+    const S4: f64 = 2.755_731_370_707_006_8e-6;
+    const S5: f64 = -2.505_076_025_340_686_3e-8;
+    const S6: f64 = 1.589_690_995_211_55e-10;
     let z = x * x;
     let v = z * x;
     let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
@@ -100,12 +101,12 @@ fn kernel_sin(x: f64, y: f64) -> f64 {
 /// fdlibm's `__kernel_cos(x, y)` (FreeBSD form): `cos(x + y)` for |x| ≤ π/4.
 #[inline(always)]
 fn kernel_cos(x: f64, y: f64) -> f64 {
-    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    const C1: f64 = 4.166_666_666_666_66e-2;
+    const C2: f64 = -1.388_888_888_887_411e-3;
+    const C3: f64 = 2.480_158_728_947_673e-5;
+    const C4: f64 = -2.755_731_435_139_066_3e-7;
+    const C5: f64 = 2.087_572_321_298_175e-9;
+    const C6: f64 = -1.135_964_755_778_819_5e-11;
     let z = x * x;
     let w = z * z;
     let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
@@ -1331,7 +1332,8 @@ mod tests {
             -0.0,
             1e-300,
             -1e-20,
-            0.785_398_163_397_448_3,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_4.next_up(),
             1e5,
             2e5,
             -7.5e6,
