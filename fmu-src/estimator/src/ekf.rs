@@ -705,9 +705,8 @@ impl<const NX: usize> JointEkf<NX> {
             }
         }
         // P ← P − Σ_j (k_j w_jᵀ + w_j k_jᵀ) on the upper triangle, each entry losing the rows'
-        // terms in row order (as a sequence of scalar Joseph steps would), two rows of a column
-        // at a time; then mirrored.
-        let applied = failed.unwrap_or(M);
+        // terms in row order (as a sequence of scalar Joseph steps would; rows not applied have
+        // zero gains and subtract nothing), two rows of a column at a time; then mirrored.
         for c in 0..NX {
             let kc: [F2; M] = std::array::from_fn(|j| F2::splat(gains[j][c]));
             let wc: [F2; M] = std::array::from_fn(|j| F2::splat(halves[j][c]));
@@ -716,9 +715,7 @@ impl<const NX: usize> JointEkf<NX> {
             while r < c {
                 let mut v = F2::load(col, r);
                 for j in 0..M {
-                    if j < applied {
-                        v = v - (F2::load(&gains[j], r) * wc[j] + F2::load(&halves[j], r) * kc[j]);
-                    }
+                    v = v - (F2::load(&gains[j], r) * wc[j] + F2::load(&halves[j], r) * kc[j]);
                 }
                 v.store(col, r);
                 r += 2;
@@ -726,9 +723,7 @@ impl<const NX: usize> JointEkf<NX> {
             if r == c {
                 let mut v = col[r];
                 for j in 0..M {
-                    if j < applied {
-                        v -= gains[j][r] * halves[j][c] + halves[j][r] * gains[j][c];
-                    }
+                    v -= gains[j][r] * halves[j][c] + halves[j][r] * gains[j][c];
                 }
                 col[r] = v;
             }
