@@ -1,6 +1,9 @@
-//! Criterion benchmarks of ABA, RNEA, CRBA and forward kinematics on the Panda.
+//! Criterion benchmarks of ABA, RNEA, CRBA and forward kinematics on the Panda and the
+//! Table I arm, with the previous ABA (general 6×6 Plücker algebra, kept below as
+//! [`reference`]) timed in the same run.
 //!
-//! `cargo bench -p kinematics --bench dynamics`
+//! `cargo bench -p kinematics --bench dynamics` ends with the lines
+//! `ABA <arm>: ours X µs, previous (general 6×6) Y µs, Y/X` (best of several timed batches).
 //!
 //! With `QDDOT_PYTHON=/path/to/python` (a Python with `pinocchio`, PyPI `pin`), the bench also
 //! runs `benches/pinocchio_aba.py` on the same model and prints
@@ -13,9 +16,151 @@ use std::process::Command;
 use std::time::Instant;
 
 use criterion::Criterion;
-use kinematics::presets::panda;
+use kinematics::presets::{panda, table_one};
 use kinematics::{Arm, Workspace, aba, forward_kinematics, mass_matrix, rnea};
 use nalgebra::SVector;
+
+/// The ABA as it stood before the structured version (commit 238a02f): Featherstone's table
+/// 7.1 on general 6×6 spatial algebra, the Plücker transform built from `^{i−1}R_i` and
+/// `^{i−1}p_i`, the twist's sine and cosine cached. Timed beside [`aba`] in the same run.
+mod reference {
+    use kinematics::{Arm, LinkInertia};
+    use nalgebra::{Matrix3, Matrix6, Rotation3, SVector, Vector3, Vector6};
+
+    fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+        Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+    }
+
+    fn split(m: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        (
+            m.fixed_rows::<3>(0).into_owned(),
+            m.fixed_rows::<3>(3).into_owned(),
+        )
+    }
+
+    fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+        Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+    }
+
+    fn spatial_inertia(link: &LinkInertia) -> Matrix6<f64> {
+        let (m, cx) = (link.mass, skew(&link.com));
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(link.inertia_com + m * cx * cx.transpose()));
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(m * cx));
+        out.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(m * cx.transpose()));
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&Matrix3::from_diagonal_element(m));
+        out
+    }
+
+    fn inertia_to_parent(e: &Matrix3<f64>, r: &Vector3<f64>, i: &Matrix6<f64>) -> Matrix6<f64> {
+        let rot = e.transpose();
+        let a = rot * i.fixed_view::<3, 3>(0, 0) * e;
+        let b = rot * i.fixed_view::<3, 3>(0, 3) * e;
+        let m = rot * i.fixed_view::<3, 3>(3, 3) * e;
+        let rx = skew(r);
+        let b_new = b + rx * m;
+        let a_new = a + rx * b.transpose() - b_new * rx;
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a_new);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b_new);
+        out.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&b_new.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&m);
+        out
+    }
+
+    /// Per-link scratch and the cached `(sin α, cos α)`, `^{i−1}p_i`.
+    pub struct Scratch {
+        sc_alpha: [(f64, f64); 7],
+        origin: [Vector3<f64>; 7],
+        e: [Matrix3<f64>; 7],
+        c: [Vector6<f64>; 7],
+        ia: [Matrix6<f64>; 7],
+        pa: [Vector6<f64>; 7],
+        u_vec: [Vector6<f64>; 7],
+        d: [f64; 7],
+        u: [f64; 7],
+    }
+
+    impl Scratch {
+        pub fn new(arm: &Arm) -> Self {
+            Self {
+                sc_alpha: arm.joints.map(|j| j.alpha.sin_cos()),
+                origin: arm.joints.map(|j| j.origin()),
+                e: [Matrix3::identity(); 7],
+                c: [Vector6::zeros(); 7],
+                ia: [Matrix6::zeros(); 7],
+                pa: [Vector6::zeros(); 7],
+                u_vec: [Vector6::zeros(); 7],
+                d: [0.0; 7],
+                u: [0.0; 7],
+            }
+        }
+    }
+
+    pub fn aba(
+        arm: &Arm,
+        ws: &mut Scratch,
+        q: &SVector<f64, 7>,
+        qd: &SVector<f64, 7>,
+        tau: &SVector<f64, 7>,
+    ) -> SVector<f64, 7> {
+        let z = Vector3::new(0.0, 0.0, 1.0);
+        let (mut rot_base, mut omega, mut vel) =
+            (Rotation3::identity(), Vector3::zeros(), Vector3::zeros());
+        for i in 0..7 {
+            let (sa, ca) = ws.sc_alpha[i];
+            let (st, ct) = (q[i] + arm.joints[i].theta_offset).sin_cos();
+            let r = Matrix3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca);
+            let p = ws.origin[i];
+            let e = r.transpose();
+            rot_base *= Rotation3::from_matrix_unchecked(r);
+            vel = e * (vel + omega.cross(&p));
+            omega = e * omega + qd[i] * z;
+            let v = join(&omega, &vel);
+            let inertia = spatial_inertia(&arm.links[i]);
+            let (w, vl) = split(&v);
+            let s_qd = Vector3::new(0.0, 0.0, qd[i]);
+            ws.e[i] = e;
+            ws.c[i] = join(&w.cross(&s_qd), &vl.cross(&s_qd));
+            let (n, f) = split(&(inertia * v));
+            ws.pa[i] = join(&(w.cross(&n) + vl.cross(&f)), &w.cross(&f));
+            ws.ia[i] = inertia;
+        }
+        std::hint::black_box(&rot_base);
+        for i in (0..7).rev() {
+            let u_vec: Vector6<f64> = ws.ia[i].column(2).into_owned();
+            let d = u_vec[2];
+            let u = tau[i] - ws.pa[i][2];
+            ws.u_vec[i] = u_vec;
+            ws.d[i] = d;
+            ws.u[i] = u;
+            if i > 0 {
+                let ia = ws.ia[i] - u_vec * (u_vec.transpose() / d);
+                let pa = ws.pa[i] + ia * ws.c[i] + u_vec * (u / d);
+                let (e, r) = (ws.e[i], ws.origin[i]);
+                ws.ia[i - 1] += inertia_to_parent(&e, &r, &ia);
+                let (n, f) = split(&pa);
+                let fl = e.tr_mul(&f);
+                ws.pa[i - 1] += join(&(e.tr_mul(&n) + r.cross(&fl)), &fl);
+            }
+        }
+        let mut qdd = SVector::<f64, 7>::zeros();
+        let mut a_parent = join(&Vector3::zeros(), &(-arm.gravity));
+        for i in 0..7 {
+            let (e, r) = (ws.e[i], ws.origin[i]);
+            let (w, v) = split(&a_parent);
+            let mut a = join(&(e * w), &(e * (v - r.cross(&w)))) + ws.c[i];
+            qdd[i] = (ws.u[i] - ws.u_vec[i].dot(&a)) / ws.d[i];
+            a[2] += qdd[i];
+            a_parent = a;
+        }
+        qdd
+    }
+}
 
 type V7 = SVector<f64, 7>;
 
@@ -28,22 +173,39 @@ fn state() -> (V7, V7, V7, V7) {
 }
 
 fn bench_dynamics(c: &mut Criterion) {
+    let (q, qd, qdd, tau) = state();
+    for (name, arm) in [("panda", panda()), ("table_one", table_one())] {
+        let mut ws = Workspace::new();
+        let mut scratch = reference::Scratch::new(&arm);
+        let mut group = c.benchmark_group(name);
+        group.bench_function("aba", |b| {
+            b.iter(|| {
+                aba(
+                    &arm,
+                    &mut ws,
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&tau),
+                    false,
+                )
+            })
+        });
+        group.bench_function("aba_previous_6x6", |b| {
+            b.iter(|| {
+                reference::aba(
+                    &arm,
+                    &mut scratch,
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&tau),
+                )
+            })
+        });
+        group.finish();
+    }
     let arm = panda();
     let mut ws = Workspace::new();
-    let (q, qd, qdd, tau) = state();
     let mut group = c.benchmark_group("panda");
-    group.bench_function("aba", |b| {
-        b.iter(|| {
-            aba(
-                &arm,
-                &mut ws,
-                black_box(&q),
-                black_box(&qd),
-                black_box(&tau),
-                false,
-            )
-        })
-    });
     group.bench_function("aba_with_rotor", |b| {
         b.iter(|| {
             aba(
@@ -212,9 +374,47 @@ fn compare_with_pinocchio() {
     }
 }
 
+/// Best-of-batches ABA times, ours and the previous implementation, in the same run.
+fn compare_with_previous() {
+    let (q, qd, _, tau) = state();
+    for (name, arm) in [("panda", panda()), ("table_one", table_one())] {
+        let mut ws = Workspace::new();
+        let mut scratch = reference::Scratch::new(&arm);
+        // The two agree (to rounding) before they are timed.
+        let ours = aba(&arm, &mut ws, &q, &qd, &tau, false);
+        let previous = reference::aba(&arm, &mut scratch, &q, &qd, &tau);
+        assert!((ours - previous).amax() < 1e-9 * previous.amax().max(1.0));
+        let n = 200_000;
+        let t_ours = best_us(n, || {
+            black_box(aba(
+                &arm,
+                &mut ws,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                false,
+            ));
+        });
+        let t_prev = best_us(n, || {
+            black_box(reference::aba(
+                &arm,
+                &mut scratch,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+            ));
+        });
+        println!(
+            "ABA {name}: ours {t_ours:.3} µs, previous (general 6×6) {t_prev:.3} µs, {:.2}× faster",
+            t_prev / t_ours
+        );
+    }
+}
+
 fn main() {
     let mut criterion = Criterion::default().configure_from_args();
     bench_dynamics(&mut criterion);
     criterion.final_summary();
+    compare_with_previous();
     compare_with_pinocchio();
 }
