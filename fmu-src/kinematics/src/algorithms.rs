@@ -18,7 +18,7 @@
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
 
 use crate::spatial::{cross_force, join, spatial_inertia};
-use crate::{Chain, DhJoint, LinkInertia, SensorPose, Workspace};
+use crate::{Chain, DhJoint, SensorPose, Workspace};
 
 /// How much of the forward recursion to run.
 const POSITION: u8 = 0;
@@ -608,47 +608,25 @@ impl BodyConstants {
     };
 }
 
-/// Whether two parameter sets differ in any bit (no early exit, no NaN special case: a chain
-/// with a NaN is cached like any other).
+/// The bits in which two sets of DH parameters differ (0: identical, NaN included).
 #[inline(always)]
-fn bits_differ<const K: usize>(a: &[f64; K], b: &[f64; K]) -> bool {
-    a.iter()
-        .zip(b.iter())
-        .fold(0_u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
-        != 0
-}
-
-#[inline(always)]
-fn dh_words(j: &DhJoint) -> [f64; 4] {
-    [j.a, j.alpha, j.d, j.theta_offset]
-}
-
-#[inline(always)]
-fn link_words(l: &LinkInertia) -> [f64; 13] {
-    let (c, i) = (&l.com, &l.inertia_com);
-    [
-        l.mass,
-        c.x,
-        c.y,
-        c.z,
-        i[(0, 0)],
-        i[(1, 0)],
-        i[(2, 0)],
-        i[(0, 1)],
-        i[(1, 1)],
-        i[(2, 1)],
-        i[(0, 2)],
-        i[(1, 2)],
-        i[(2, 2)],
-    ]
+fn dh_bits_differ(a: &DhJoint, b: &DhJoint) -> u64 {
+    (a.a.to_bits() ^ b.a.to_bits())
+        | (a.alpha.to_bits() ^ b.alpha.to_bits())
+        | (a.d.to_bits() ^ b.d.to_bits())
+        | (a.theta_offset.to_bits() ^ b.theta_offset.to_bits())
 }
 
 /// Refreshes the workspace's per-joint constants if the chain's DH parameters changed.
 #[inline]
 fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
-    let changed = (0..N).fold(false, |acc, i| {
-        acc | bits_differ(&dh_words(&ws.dh_cache[i]), &dh_words(&chain.joints[i]))
-    });
+    // Compared bit for bit, no early exit (a chain with a NaN is cached like any other).
+    let changed = ws
+        .dh_cache
+        .iter()
+        .zip(&chain.joints)
+        .fold(0, |acc, (a, b)| acc | dh_bits_differ(a, b))
+        != 0;
     if changed {
         for (i, joint) in chain.joints.iter().enumerate() {
             ws.dh_cache[i] = *joint;
@@ -665,9 +643,22 @@ fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
 /// Refreshes the workspace's rigid-body inertias if the chain's links changed.
 #[inline]
 fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
-    let changed = (0..N).fold(false, |acc, i| {
-        acc | bits_differ(&link_words(&ws.link_cache[i]), &link_words(&chain.links[i]))
-    });
+    // Compared bit for bit as for the joints.
+    let differ = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0_u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+    };
+    let changed = ws
+        .link_cache
+        .iter()
+        .zip(&chain.links)
+        .fold(0_u64, |acc, (a, b)| {
+            acc | (a.mass.to_bits() ^ b.mass.to_bits())
+                | differ(a.com.as_slice(), b.com.as_slice())
+                | differ(a.inertia_com.as_slice(), b.inertia_com.as_slice())
+        })
+        != 0;
     if changed {
         for (i, link) in chain.links.iter().enumerate() {
             ws.link_cache[i] = *link;
@@ -1189,6 +1180,7 @@ pub(crate) fn aba_reference<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::LinkInertia;
     use nalgebra::Rotation3;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -1273,6 +1265,42 @@ mod tests {
             worst = worst.max(rel);
         }
         assert!(worst < 1e-12, "worst relative difference {worst:e}");
+    }
+
+    /// The workspace's cached link inertias follow a chain edited between calls (inertia,
+    /// centre of mass, mass; a NaN and back), as its cached DH constants do.
+    #[test]
+    fn aba_follows_edited_link_inertias() {
+        let mut chain = crate::presets::panda();
+        let mut ws = Workspace::new();
+        let q = SVector::<f64, 7>::from([0.3, -0.4, 0.5, -1.8, 0.2, 1.5, -0.7]);
+        let qd = SVector::<f64, 7>::repeat(0.4);
+        let tau = SVector::<f64, 7>::repeat(2.0);
+        let first = aba(&chain, &mut ws, &q, &qd, &tau, false);
+        let edits: [fn(&mut Chain<7>); 4] = [
+            |c| c.links[3].mass *= 1.5,
+            |c| c.links[5].com.y += 0.02,
+            |c| c.links[0].inertia_com[(2, 2)] *= 2.0,
+            |c| c.joints[2].d += 0.05,
+        ];
+        for edit in edits {
+            edit(&mut chain);
+            let ours = aba(&chain, &mut ws, &q, &qd, &tau, false);
+            let reference = aba_reference(&chain, &q, &qd, &tau, false);
+            assert!((ours - reference).amax() < 1e-12 * reference.amax().max(1.0));
+            assert!((ours - first).amax() > 1e-6);
+        }
+        let saved = chain.links[4].mass;
+        chain.links[4].mass = f64::NAN;
+        assert!(
+            aba(&chain, &mut ws, &q, &qd, &tau, false)
+                .iter()
+                .any(|v| !v.is_finite())
+        );
+        chain.links[4].mass = saved;
+        let ours = aba(&chain, &mut ws, &q, &qd, &tau, false);
+        let reference = aba_reference(&chain, &q, &qd, &tau, false);
+        assert!((ours - reference).amax() < 1e-12 * reference.amax().max(1.0));
     }
 
     /// Integrating the Table I arm and the Panda for 1 s (semi-implicit Euler, 0.1 ms, joint
