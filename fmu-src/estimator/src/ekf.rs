@@ -230,6 +230,22 @@ impl AngleCache {
     }
 }
 
+/// `(sin(θ + Δ), cos(θ + Δ))` from `(sin θ, cos θ)` for the small corrections of a measurement
+/// update: with `|Δ| < 10⁻⁴` by the angle-addition formula and the series `sin Δ ≈ Δ − Δ³/6`,
+/// `cos Δ ≈ 1 − Δ²/2` (truncation below `Δ⁴/24 < 5·10⁻¹⁸`, i.e. exact to rounding); `None`
+/// for a larger step.
+#[inline]
+fn sin_cos_near((s, c): (f64, f64), delta: f64) -> Option<(f64, f64)> {
+    if delta.abs() < 1e-4 {
+        let d2 = delta * delta;
+        let sd = delta * (1.0 - d2 * (1.0 / 6.0));
+        let cd = 1.0 - 0.5 * d2;
+        Some((s * cd + c * sd, c * cd - s * sd))
+    } else {
+        None
+    }
+}
+
 /// `a × b` for `a` with a zero z entry (the products with it are skipped).
 #[inline(always)]
 fn cross_planar(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
@@ -602,6 +618,23 @@ impl<const NX: usize> JointEkf<NX> {
         })
     }
 
+    /// [`Self::update_rows`] for exactly `M ≤ MAX_ROWS` rows with their bias columns given
+    /// (`bias[j]`: the state index whose coefficient in row j is 1): the chain's fixed row
+    /// patterns, without the dispatch on the slice.
+    #[inline]
+    pub fn update_fixed<const M: usize>(
+        &mut self,
+        rows: &[MeasRow; M],
+        bias: [Option<usize>; M],
+    ) -> Result<UpdateOutcome, UpdateError> {
+        let x0 = self.x.data.0[0];
+        let nis = self.update_chunk(rows, bias, &x0, false)?;
+        if !nis.is_finite() {
+            return Err(UpdateError::NonFinite);
+        }
+        Ok(UpdateOutcome { nis, dof: M })
+    }
+
     /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
     /// the state index whose coefficient in row j is 1), linearised at `x0`; `moved`: the state
     /// may already differ from `x0` (an earlier chunk). Returns `Σ ν_j² / s_j`.
@@ -613,18 +646,8 @@ impl<const NX: usize> JointEkf<NX> {
         x0: &[f64; NX],
         moved: bool,
     ) -> Result<f64, UpdateError> {
-        // h_j · v for the sparse row h_j = [kin, 0…] + e_{bias[j]}.
-        let dot_h = |j: usize, v: &[f64; NX]| {
-            let k = &rows[j].kin;
-            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
-            match bias[j] {
-                Some(bi) => d + v[bi],
-                None => d,
-            }
-        };
-        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
-        let x = &mut self.x.data.0[0];
-        // u_j = P₀ h_j (whole columns of P, two states at a time) and h_jᵀ P₀ h_j.
+        let p = &self.p.data.0; // p[c][r] = P(r, c), symmetric
+        // u_j = P₀ h_j (whole columns of P, two states at a time).
         let mut us = [[0.0; NX]; M];
         for j in 0..M {
             let k = rows[j].kin.map(F2::splat);
@@ -648,74 +671,115 @@ impl<const NX: usize> JointEkf<NX> {
                 }
             }
         }
-        let mut hus: [f64; M] = std::array::from_fn(|j| dot_h(j, &us[j]));
-        let mut hdx = [0.0; M];
+        self.update_projected(rows, bias, us, x0, moved)
+    }
+
+    /// [`Self::update_chunk`] given `us[j] = P h_j` (computed by the caller, e.g. from a
+    /// precomputed `P Gᵀ`).
+    #[inline(always)]
+    fn update_projected<const M: usize>(
+        &mut self,
+        rows: &[MeasRow; M],
+        bias: [Option<usize>; M],
+        mut us: [[f64; NX]; M],
+        x0: &[f64; NX],
+        moved: bool,
+    ) -> Result<f64, UpdateError> {
+        // h_j · v for the sparse row h_j = [kin, 0…] + e_{bias[j]}.
+        let dot_h = |j: usize, v: &[f64; NX]| {
+            let k = &rows[j].kin;
+            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
+            match bias[j] {
+                Some(bi) => d + v[bi],
+                None => d,
+            }
+        };
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        let x = &mut self.x.data.0[0];
+        // The scalar part first (it is the chain each row waits on): a[j][m] = h_j·u_m (m ≤ j)
+        // for the original u, reduced below to h_j·ũ_m for the rows' sequential vectors ũ.
+        let mut a = [[0.0; M]; M];
+        for j in 0..M {
+            for m in 0..=j {
+                a[j][m] = dot_h(j, &us[m]);
+            }
+        }
+        let mut nu: [f64; M] = std::array::from_fn(|j| rows[j].nu);
         if moved {
             let dx: [f64; NX] = std::array::from_fn(|i| x[i] - x0[i]);
             for j in 0..M {
-                hdx[j] = dot_h(j, &dx);
+                nu[j] -= dot_h(j, &dx);
             }
         }
-        let mut gains = [[0.0; NX]; M]; // k_j
-        let mut halves = [[0.0; NX]; M]; // w_j
+        // LDLᵀ of S = H P Hᵀ + R, row by row: d_j = s_j of the sequential scalar updates,
+        // a[j][l] = h_j·ũ_l = (L d)_{jl}, ν̃_j the re-linearised innovation.
+        let mut inv_d = [0.0; M];
+        let mut applied = M;
         let mut nis = 0.0;
-        let mut failed = None;
         for j in 0..M {
-            let s = hus[j] + rows[j].r;
-            if !(s > 0.0 && s.is_finite()) {
-                failed = Some(j);
+            for l in 0..j {
+                let mut v = a[j][l];
+                for k in 0..l {
+                    v -= a[j][k] * a[l][k] * inv_d[k];
+                }
+                a[j][l] = v;
+            }
+            let mut d = a[j][j] + rows[j].r;
+            for l in 0..j {
+                d -= a[j][l] * a[j][l] * inv_d[l];
+                nu[j] -= a[j][l] * inv_d[l] * nu[l];
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                applied = j;
                 break;
             }
-            let nu = rows[j].nu - hdx[j];
-            let inv_s = 1.0 / s;
-            let half_s = 0.5 * s;
-            let u = us[j];
-            let (inv_s2, half_s2, nu2) = (F2::splat(inv_s), F2::splat(half_s), F2::splat(nu));
-            let (g, h) = (&mut gains[j], &mut halves[j]);
+            inv_d[j] = 1.0 / d;
+            nis += nu[j] * nu[j] * inv_d[j];
+        }
+        // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l, gains k_j = ũ_j/d_j, x ← x + Σ_j k_j ν̃_j.
+        // Rows not applied get zero vectors (they then subtract nothing).
+        let mut gains = [[0.0; NX]; M];
+        for j in 0..M {
+            if j >= applied {
+                us[j] = [0.0; NX];
+                continue;
+            }
+            for l in 0..j {
+                let c = F2::splat(a[j][l] * inv_d[l]);
+                let (done, rest) = us.split_at_mut(j);
+                let (ul, uj) = (&done[l], &mut rest[0]);
+                pairwise::<NX>(|i| (F2::load(uj, i) - F2::load(ul, i) * c).store(uj, i));
+                if NX % 2 == 1 {
+                    uj[NX - 1] -= ul[NX - 1] * (a[j][l] * inv_d[l]);
+                }
+            }
+            let (inv, n) = (inv_d[j], nu[j]);
+            let (inv2, nu2) = (F2::splat(inv), F2::splat(n));
+            let (u, g) = (&us[j], &mut gains[j]);
             pairwise::<NX>(|i| {
-                let ui = F2::load(&u, i);
-                let ki = ui * inv_s2;
+                let ki = F2::load(u, i) * inv2;
                 ki.store(g, i);
-                (ui - half_s2 * ki).store(h, i);
                 (F2::load(x, i) + ki * nu2).store(x, i);
             });
             if NX % 2 == 1 {
                 let i = NX - 1;
-                let ki = u[i] * inv_s;
+                let ki = u[i] * inv;
                 g[i] = ki;
-                h[i] = u[i] - half_s * ki;
-                x[i] += ki * nu;
-            }
-            nis += nu * nu * inv_s;
-            // Later rows: k_j·h_m = (h_m·u_j)/s_j, w_j·h_m = h_m·u_j − (s_j/2)(k_j·h_m), and
-            // k_j (w_j·h_m) + w_j (k_j·h_m) = u_j α with α = k_j·h_m + (w_j·h_m − (s_j/2) k_j·h_m)/s_j.
-            for m in (j + 1)..M {
-                let gm = dot_h(m, &u);
-                let kh = gm * inv_s;
-                let wh = gm - half_s * kh;
-                let alpha = kh + inv_s * (wh - half_s * kh);
-                let alpha2 = F2::splat(alpha);
-                let um = &mut us[m];
-                pairwise::<NX>(|i| (F2::load(um, i) - F2::load(&u, i) * alpha2).store(um, i));
-                if NX % 2 == 1 {
-                    um[NX - 1] -= u[NX - 1] * alpha;
-                }
-                hus[m] -= 2.0 * kh * wh;
-                hdx[m] += kh * nu;
+                x[i] += ki * n;
             }
         }
-        // P ← P − Σ_j (k_j w_jᵀ + w_j k_jᵀ) on the upper triangle, each entry losing the rows'
-        // terms in row order (as a sequence of scalar Joseph steps would; rows not applied have
-        // zero gains and subtract nothing), two rows of a column at a time; then mirrored.
+        let failed = (applied < M).then_some(applied);
+        // P ← P − Σ_j k_j ũ_jᵀ (each row's rank-one downdate `ũ_j ũ_jᵀ / d_j`) on the upper
+        // triangle, each entry losing the rows' terms in row order, two rows of a column at a
+        // time; then mirrored.
         for c in 0..NX {
-            let kc: [F2; M] = std::array::from_fn(|j| F2::splat(gains[j][c]));
-            let wc: [F2; M] = std::array::from_fn(|j| F2::splat(halves[j][c]));
+            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c]));
             let col = &mut p[c];
             let mut r = 0;
             while r < c {
                 let mut v = F2::load(col, r);
                 for j in 0..M {
-                    v = v - (F2::load(&gains[j], r) * wc[j] + F2::load(&halves[j], r) * kc[j]);
+                    v = v - F2::load(&gains[j], r) * uc[j];
                 }
                 v.store(col, r);
                 r += 2;
@@ -723,7 +787,7 @@ impl<const NX: usize> JointEkf<NX> {
             if r == c {
                 let mut v = col[r];
                 for j in 0..M {
-                    v -= gains[j][r] * halves[j][c] + halves[j][r] * gains[j][c];
+                    v -= gains[j][r] * us[j][c];
                 }
                 col[r] = v;
             }
@@ -1029,45 +1093,42 @@ impl<const NX: usize> EkfChain<NX> {
                                 + 4.0 * kin.omega.norm_squared() * msg.omega_variance));
             let nu_q = q_meas[i] - (e[0] * x[0] + e[1] * x[1] + e[2] * x[2] + e[3] * x[3]);
             let nu_a = acc[i] - (kin.accel + bias);
-            let mut rows = [MeasRow::default(); 4];
-            let mut m = 0;
-            if valid.encoder[i] {
-                rows[m] = MeasRow {
-                    kin: [
-                        self.encoder_row[0],
-                        self.encoder_row[1],
-                        self.encoder_row[2],
-                        self.encoder_row[3],
-                    ],
-                    bias_axis: None,
-                    nu: nu_q,
-                    r: self.sigma_q2,
-                };
-                m += 1;
-            }
-            if valid.accel[i] {
-                let fb = &self.delay_back; // fb[c][r] = F(−δ)(r, c)
-                for a in 0..3 {
-                    // Chain rule through x_δ = F(−δ) x: row · F(−δ).
-                    let j = [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0];
-                    // (j F(−δ))_c = Σ_{r<c} j_r F(−δ)(r, c) + j_c (unit diagonal).
-                    let kin_row: [f64; 4] = std::array::from_fn(|c| {
-                        let mut acc = 0.0;
-                        for r in 0..c {
-                            acc += j[r] * fb[c][r];
-                        }
-                        acc + j[c]
-                    });
-                    rows[m] = MeasRow {
-                        kin: kin_row,
-                        bias_axis: (NX >= 7).then_some(a),
-                        nu: nu_a[a],
-                        r: r_acc,
-                    };
-                    m += 1;
+            let enc_row = MeasRow {
+                kin: [e[0], e[1], e[2], e[3]],
+                bias_axis: None,
+                nu: nu_q,
+                r: self.sigma_q2,
+            };
+            let fb = &self.delay_back; // fb[c][r] = F(−δ)(r, c)
+            let acc_rows: [MeasRow; 3] = std::array::from_fn(|a| {
+                // Chain rule through x_δ = F(−δ) x: row · F(−δ).
+                let j = [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0];
+                // (j F(−δ))_c = Σ_{r<c} j_r F(−δ)(r, c) + j_c (unit diagonal).
+                let kin_row: [f64; 4] = std::array::from_fn(|c| {
+                    let mut acc = 0.0;
+                    for r in 0..c {
+                        acc += j[r] * fb[c][r];
+                    }
+                    acc + j[c]
+                });
+                MeasRow {
+                    kin: kin_row,
+                    bias_axis: (NX >= 7).then_some(a),
+                    nu: nu_a[a],
+                    r: r_acc,
                 }
-            }
-            let outcome = (m > 0).then(|| self.joints[i].update_rows(&rows[..m]));
+            });
+            let b = |a: usize| (NX >= 7).then_some(4 + a);
+            let joint = &mut self.joints[i];
+            let [a0, a1, a2] = acc_rows;
+            let outcome = match (valid.encoder[i], valid.accel[i]) {
+                (true, true) => {
+                    Some(joint.update_fixed(&[enc_row, a0, a1, a2], [None, b(0), b(1), b(2)]))
+                }
+                (false, true) => Some(joint.update_fixed(&[a0, a1, a2], [b(0), b(1), b(2)])),
+                (true, false) => Some(joint.update_fixed(&[enc_row], [None])),
+                (false, false) => None,
+            };
             reports[i] = match outcome {
                 Some(Ok(o)) => JointReport {
                     nis: o.nis,
@@ -1084,7 +1145,8 @@ impl<const NX: usize> EkfChain<NX> {
             let xp = &self.joints[i].x;
             let xpd = delayed(&self.delay_back, xp);
             let pp = &self.joints[i].p;
-            let sc_post = self.angles[i].sin_cos(xpd[0] + geom.theta_offset);
+            let sc_post = sin_cos_near(sc, xpd[0] - xd[0])
+                .unwrap_or_else(|| self.angles[i].sin_cos(xpd[0] + geom.theta_offset));
             let kin_post = link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);
             let bias_var = if NX >= 7 {
