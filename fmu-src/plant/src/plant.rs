@@ -1,5 +1,7 @@
 //! The simulated plant: flexible-joint dynamics, controller, integrator and sensors.
 
+mod reference;
+
 use kinematics::{Arm, SensorPose, Workspace, aba, kinetic_energy, potential_energy};
 use nalgebra::{Rotation3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
@@ -189,6 +191,24 @@ struct Params {
     sensor_x: [Vector3<f64>; N],
     /// True sensor axes `^iR_S`, precomputed from the poses.
     sensor_r: [Rotation3<f64>; N],
+    /// `1 / v_s` of the friction model \[s/rad\].
+    inv_vs: f64,
+    /// Accelerometer gain at 25 °C, `S / g₀` \[V per m/s²\].
+    acc_gain: f64,
+    /// Sensitivity temperature coefficient `TC_S` actually used (0 without temperature
+    /// effects) \[1/°C\].
+    acc_tempco: f64,
+    /// Voltage offset per sensor and axis at 25 °C, `V_0 + S b` \[V\].
+    acc_offset: [[f64; 3]; N],
+    /// Voltage offset drift per sensor and axis, `S δ` (0 without temperature effects)
+    /// \[V/°C\].
+    acc_offset_drift: [[f64; 3]; N],
+    /// Voltage noise per unit Gaussian sample per axis, `S σ` \[V\].
+    acc_noise: [f64; 3],
+    /// Whether any accelerometer axis draws noise.
+    acc_noise_any: bool,
+    /// `(sin ω h, cos ω h)` of the temperature cycle over one internal step.
+    temp_step: (f64, f64),
 }
 
 /// Sensor filter states and random streams.
@@ -294,6 +314,12 @@ impl Plant {
             [[0.0; 3]; N]
         };
         let to_ms2 = |v: &[[f64; 3]; N]| v.map(|r| Vector3::from(r) * STANDARD_GRAVITY);
+        // White noise of one-sided density N [g/√Hz] sampled at f_s: σ = N √(f_s / 2).
+        let accel_sigma = if a.noise {
+            a.noise_density.map(|n| n * (0.5 / h).sqrt())
+        } else {
+            [0.0; 3]
+        };
 
         let params = Params {
             h,
@@ -319,18 +345,25 @@ impl Plant {
             } else {
                 0.0
             },
-            // White noise of one-sided density N [g/√Hz] sampled at f_s: σ = N √(f_s / 2).
-            accel_sigma: if a.noise {
-                a.noise_density.map(|n| n * (0.5 / h).sqrt())
-            } else {
-                [0.0; 3]
-            },
+            accel_sigma,
             encoder_lpf: FirstOrderLowPass::new(e.cutoff_hz, h),
             accel_lpf: Butterworth2::new(a.cutoff_hz, h),
             bias_g,
             drift_g,
             sensor_x: a.true_poses.map(|p| p.position()),
             sensor_r: a.true_poses.map(|p| p.rotation()),
+            inv_vs: 1.0 / f.coulomb_velocity,
+            acc_gain: a.sensitivity / STANDARD_GRAVITY,
+            acc_tempco: if a.temperature_effects {
+                a.sensitivity_tempco
+            } else {
+                0.0
+            },
+            acc_offset: bias_g.map(|r| r.map(|b| a.zero_g_voltage + a.sensitivity * b)),
+            acc_offset_drift: drift_g.map(|r| r.map(|d| a.sensitivity * d)),
+            acc_noise: accel_sigma.map(|s| a.sensitivity * s),
+            acc_noise_any: accel_sigma.iter().any(|&s| s > 0.0),
+            temp_step: (config.temperature.angular_frequency * h).sin_cos(),
         };
         let truth = SensorTruth {
             nominal_poses: a.nominal_poses,
@@ -403,7 +436,7 @@ impl Plant {
                 kinematics::specific_force(&plant.chain, &plant.ws, i, &plant.truth.true_poses[i]);
             plant.sensors.accel_true[i] = f;
             for ax in 0..3 {
-                let v = plant.voltage(i, ax, f[ax], temp, 0.0);
+                let v = plant.voltage_reference(i, ax, f[ax], temp, 0.0);
                 plant.sensors.accel_state[i][ax] = plant.params.accel_lpf.steady_state(v);
                 plant.sensors.accel_voltage[i][ax] = v;
             }
@@ -481,6 +514,47 @@ impl Plant {
     /// state is untouched); [`PlantError::Diverged`] if the state became non-finite (the state
     /// at the start of the step is restored).
     pub fn step(&mut self, h: f64) -> Result<(), PlantError> {
+        let n = self.checked_substeps(h)?;
+        let saved = self.snapshot();
+        if self.dirty {
+            self.refresh_derivative();
+        }
+        let mut clock = TemperatureClock::new(self);
+        for _ in 0..n {
+            match self.config.integrator {
+                Integrator::SymplecticEuler => {
+                    self.step_symplectic();
+                    self.refresh_derivative();
+                }
+                Integrator::VelocityVerlet => self.step_verlet(),
+                Integrator::Rk4 => {
+                    self.step_rk4();
+                    self.refresh_derivative();
+                }
+            }
+            self.steps += 1;
+            let temp = clock.advance(self);
+            self.update_sensor_filters(temp);
+        }
+        let s = &self.state;
+        let finite = |v: &Vector7| v.iter().all(|x| x.is_finite());
+        if !(finite(&s.q) && finite(&s.qd) && finite(&s.theta) && finite(&s.theta_dot)) {
+            let time = self.time();
+            self.restore(&saved);
+            return Err(PlantError::Diverged {
+                time,
+                restored: self.time(),
+            });
+        }
+        self.sample_outputs();
+        Ok(())
+    }
+
+    /// The number of internal steps in the communication step `h`.
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidStep`] as documented on [`Plant::step`].
+    fn checked_substeps(&self, h: f64) -> Result<u64, PlantError> {
         let hi = self.params.h;
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::InvalidStep {
@@ -504,37 +578,40 @@ impl Plant {
                 reason: "must be a whole multiple of the internal step",
             });
         }
-        let saved = (self.state, self.deriv, self.steps, self.sensors.clone());
-        if self.dirty {
-            self.refresh_derivative();
+        Ok(n as u64)
+    }
+
+    /// What [`Plant::step`] restores on divergence: the state, the filters and the positions
+    /// of the random streams (a word offset restores a ChaCha stream exactly; cloning the
+    /// streams would copy their 256-byte buffers).
+    fn snapshot(&self) -> Snapshot {
+        let s = &self.sensors;
+        Snapshot {
+            state: self.state,
+            deriv: self.deriv,
+            steps: self.steps,
+            encoder: s.encoder,
+            accel_state: s.accel_state,
+            accel_voltage: s.accel_voltage,
+            accel_true: s.accel_true,
+            words: [
+                s.rng_encoder.get_word_pos(),
+                s.rng_torque.get_word_pos(),
+                s.rng_accel.get_word_pos(),
+            ],
         }
-        for _ in 0..n as u64 {
-            match self.config.integrator {
-                Integrator::SymplecticEuler => {
-                    self.step_symplectic();
-                    self.refresh_derivative();
-                }
-                Integrator::VelocityVerlet => self.step_verlet(),
-                Integrator::Rk4 => {
-                    self.step_rk4();
-                    self.refresh_derivative();
-                }
-            }
-            self.steps += 1;
-            self.update_sensor_filters();
-        }
-        let s = &self.state;
-        let finite = |v: &Vector7| v.iter().all(|x| x.is_finite());
-        if !(finite(&s.q) && finite(&s.qd) && finite(&s.theta) && finite(&s.theta_dot)) {
-            let time = self.time();
-            (self.state, self.deriv, self.steps, self.sensors) = saved;
-            return Err(PlantError::Diverged {
-                time,
-                restored: self.time(),
-            });
-        }
-        self.sample_outputs();
-        Ok(())
+    }
+
+    fn restore(&mut self, saved: &Snapshot) {
+        (self.state, self.deriv, self.steps) = (saved.state, saved.deriv, saved.steps);
+        let s = &mut self.sensors;
+        s.encoder = saved.encoder;
+        s.accel_state = saved.accel_state;
+        s.accel_voltage = saved.accel_voltage;
+        s.accel_true = saved.accel_true;
+        s.rng_encoder.set_word_pos(saved.words[0]);
+        s.rng_torque.set_word_pos(saved.words[1]);
+        s.rng_accel.set_word_pos(saved.words[2]);
     }
 
     /// Total energy and its parts at the current state (for tests and diagnostics).
@@ -688,23 +765,6 @@ impl Plant {
 
     // ---------------------------------------------------------------- sensors
 
-    /// Accelerometer voltage of sensor `i`, axis `ax` before the low-pass, for specific force
-    /// `f` \[m/s²\] at temperature `temp` with white-noise sample `noise` \[g\]:
-    /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n`, `ΔT = T − 25 °C`.
-    fn voltage(&self, i: usize, ax: usize, f: f64, temp: f64, noise: f64) -> f64 {
-        let a = &self.config.accelerometer;
-        let p = &self.params;
-        let dt = temp - REFERENCE_TEMPERATURE;
-        let (tc, drift) = if a.temperature_effects {
-            (a.sensitivity_tempco, p.drift_g[i][ax])
-        } else {
-            (0.0, 0.0)
-        };
-        a.zero_g_voltage
-            + a.sensitivity * (1.0 + tc * dt) * (f / STANDARD_GRAVITY)
-            + a.sensitivity * (p.bias_g[i][ax] + drift * dt + noise)
-    }
-
     /// Specific force at true sensor `i` from the workspace: what [`kinematics::specific_force`]
     /// computes (paper eq. 3: `^i a_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then
     /// `^S R_i`), with the pose's sines and cosines precomputed (saves ~15 % of a step).
@@ -719,35 +779,45 @@ impl Plant {
         self.params.sensor_r[i].inverse_transform_vector(&a)
     }
 
-    /// One internal step of every sensor filter, from the workspace of the new state.
-    fn update_sensor_filters(&mut self) {
-        let temp = self.temperature_at(self.time());
+    /// One internal step of every sensor filter at temperature `temp`, from the workspace of
+    /// the new state. The accelerometer voltage is
+    /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n` (`ΔT = T − 25 °C`; a, b, δ, n in g),
+    /// here `(S/g₀)(1 + TC_S ΔT) a + (V_0 + S b) + (S δ) ΔT + (S σ) z` with the constants
+    /// precomputed; the 21 Gaussian samples `z` are drawn first, in the order of the reference
+    /// implementation (sensor by sensor, axes x, y, z; an axis without noise draws nothing).
+    fn update_sensor_filters(&mut self, temp: f64) {
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
+        let f: [Vector3<f64>; N] = std::array::from_fn(|i| self.specific_force(i));
         let p = &self.params;
+        let s = &mut self.sensors;
         if filter_enc {
             for j in 0..N {
-                p.encoder_lpf
-                    .step(&mut self.sensors.encoder[j], self.state.theta[j]);
+                p.encoder_lpf.step(&mut s.encoder[j], self.state.theta[j]);
             }
         } else {
-            self.sensors.encoder = self.state.theta;
+            s.encoder = self.state.theta;
         }
+        let mut z = [[0.0; 3]; N];
+        if p.acc_noise_any {
+            for zi in &mut z {
+                for ax in 0..3 {
+                    if p.accel_sigma[ax] > 0.0 {
+                        zi[ax] = s.rng_accel.sample::<f64, _>(StandardNormal);
+                    }
+                }
+            }
+        }
+        let dt = temp - REFERENCE_TEMPERATURE;
+        let gain = p.acc_gain * (1.0 + p.acc_tempco * dt);
         for i in 0..N {
-            let f = self.specific_force(i);
-            self.sensors.accel_true[i] = f;
+            s.accel_true[i] = f[i];
             for ax in 0..3 {
-                let sigma = self.params.accel_sigma[ax];
-                let n = if sigma > 0.0 {
-                    sigma * self.sensors.rng_accel.sample::<f64, _>(StandardNormal)
-                } else {
-                    0.0
-                };
-                let v = self.voltage(i, ax, f[ax], temp, n);
-                self.sensors.accel_voltage[i][ax] = if filter_acc {
-                    self.params
-                        .accel_lpf
-                        .step(&mut self.sensors.accel_state[i][ax], v)
+                let v = gain * f[i][ax]
+                    + (p.acc_offset[i][ax] + p.acc_offset_drift[i][ax] * dt)
+                    + p.acc_noise[ax] * z[i][ax];
+                s.accel_voltage[i][ax] = if filter_acc {
+                    p.accel_lpf.step(&mut s.accel_state[i][ax], v)
                 } else {
                     v
                 };
@@ -814,13 +884,151 @@ impl Plant {
 }
 
 /// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (zero when friction is disabled: F_v = F_c = 0).
+/// A joint with `F_c = 0` skips the `tanh`: the result is the reference's in every case (for
+/// a velocity of ±∞ or NaN, `F_v θ̇` is ±∞ or NaN already, and `0 · tanh` adds nothing).
 fn friction(p: &Params, v: &Vector7) -> Vector7 {
-    Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * (v[i] / p.vs).tanh())
+    Vector7::from_fn(|i, _| {
+        let coulomb = if p.fc[i] == 0.0 {
+            0.0
+        } else {
+            p.fc[i] * tanh(v[i] * p.inv_vs)
+        };
+        p.fv[i] * v[i] + coulomb
+    })
+}
+
+/// `|x|` from which `tanh x` rounds to `±1`: `1 − tanh x = 2 / (e^{2x} + 1) < 2 e^{−38.2}
+/// ≈ 2.6e−17` for `x ≥ 19.1`, below half the spacing of the doubles under 1 (2⁻⁵⁴ ≈ 5.6e−17),
+/// so the correctly rounded result is exactly ±1 (fdlibm's `tanh`, glibc's, returns it from
+/// 22 on and computes it below).
+pub(crate) const TANH_SATURATION: f64 = 19.1;
+
+/// `f64::tanh` with its saturated tails short-cut: bit for bit the C library's result (a test
+/// checks it densely around the threshold), without the `expm1` for `|x| ≥ 19.1`, where the
+/// motor velocity is above `19.1 v_s` (0.19 rad/s by default): most of the time when moving.
+#[inline]
+pub(crate) fn tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATION {
+        1.0_f64.copysign(x)
+    } else {
+        x.tanh()
+    }
+}
+
+/// The temperature cycle `sin(ω t)` along the internal steps of one communication step, by
+/// angle addition from an exact `sin_cos` at its start (re-anchored every 64 steps: the
+/// recurrence drifts by about an ulp per step, so the temperature stays within ~1e-13 °C of
+/// `Plant::temperature_at`).
+struct TemperatureClock {
+    /// `(sin ω t, cos ω t)` at the current internal step.
+    phase: (f64, f64),
+    /// Internal steps since the last anchor.
+    since_anchor: u32,
+}
+
+impl TemperatureClock {
+    const ANCHOR_EVERY: u32 = 64;
+
+    fn new(plant: &Plant) -> Self {
+        Self {
+            phase: Self::exact(plant),
+            since_anchor: 0,
+        }
+    }
+
+    fn exact(plant: &Plant) -> (f64, f64) {
+        (plant.config.temperature.angular_frequency * plant.time()).sin_cos()
+    }
+
+    /// The temperature after the internal step just taken (`plant.time()` already advanced).
+    #[inline]
+    fn advance(&mut self, plant: &Plant) -> f64 {
+        let c = &plant.config.temperature;
+        if !c.varying {
+            return c.mean;
+        }
+        self.since_anchor += 1;
+        if self.since_anchor == Self::ANCHOR_EVERY {
+            self.phase = Self::exact(plant);
+            self.since_anchor = 0;
+        } else {
+            // sin(φ + ω h) = sin φ cos ω h + cos φ sin ω h; cos(φ + ω h) = cos φ cos ω h − sin φ sin ω h.
+            let (s, co) = self.phase;
+            let (sh, ch) = plant.params.temp_step;
+            self.phase = (s * ch + co * sh, co * ch - s * sh);
+        }
+        c.mean + c.amplitude * self.phase.0
+    }
+}
+
+/// What [`Plant::step`] restores when the state diverges.
+struct Snapshot {
+    state: PlantState,
+    deriv: Derivative,
+    steps: u64,
+    encoder: Vector7,
+    accel_state: [[[f64; 2]; 3]; N],
+    accel_voltage: [[f64; 3]; N],
+    accel_true: [Vector3<f64>; N],
+    /// Word positions of the encoder, torque and accelerometer streams.
+    words: [u128; 3],
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The short-cut `tanh` is bit for bit the C library's, densely around the saturation
+    /// threshold, at the special values and on random arguments.
+    #[test]
+    fn short_cut_tanh_is_the_c_library_tanh() {
+        use rand::Rng;
+        let mut rng = ChaCha8Rng::seed_from_u64(0x7a);
+        let mut args: Vec<f64> = (0..200_000)
+            .map(|_| rng.random_range(-40.0..40.0))
+            .collect();
+        for k in 0..100_000 {
+            let x = 18.0 + f64::from(k) * 5e-5; // 18 .. 23
+            args.extend([x, -x]);
+        }
+        let t = TANH_SATURATION;
+        args.extend([
+            t,
+            t.next_down(),
+            t.next_up(),
+            0.0,
+            -0.0,
+            1e-300,
+            f64::INFINITY,
+        ]);
+        args.push(f64::NEG_INFINITY);
+        for x in args {
+            assert_eq!(tanh(x).to_bits(), x.tanh().to_bits(), "x = {x:e}");
+        }
+        assert!(tanh(f64::NAN).is_nan());
+    }
+
+    /// The temperature along the internal steps (angle addition, re-anchored) stays within
+    /// 1e-12 °C of the direct `temperature_at`, over 1000-step communication steps late in
+    /// the cycle.
+    #[test]
+    fn temperature_clock_follows_the_direct_formula() {
+        let mut p = Plant::new(PlantConfig {
+            start_time: 1234.5,
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..5 {
+            let mut clock = TemperatureClock::new(&p);
+            for _ in 0..1000 {
+                p.steps += 1;
+                let t = clock.advance(&p);
+                worst = worst.max((t - p.temperature_at(p.time())).abs());
+            }
+        }
+        assert!(worst < 1e-12, "{worst:e}");
+    }
 
     #[test]
     fn precomputed_specific_force_equals_the_kinematics_one() {
