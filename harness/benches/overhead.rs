@@ -16,6 +16,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use harness::bench::PassThrough;
 use harness::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 
+/// A chain recording `record` (none: nothing recorded).
 fn chain(components: Vec<Component>, record: &[&str]) -> Master {
     let names: Vec<String> = components
         .iter()
@@ -36,6 +37,7 @@ fn chain(components: Vec<Component>, record: &[&str]) -> Master {
         schedule: StepSchedule::Fixed(1e-3),
         order: Order::GaussSeidel,
         record: record.iter().map(|s| s.to_string()).collect(),
+        record_nothing: record.is_empty(),
         progress: false,
     };
     let mut m = Master::new(components, &connections, config).expect("valid chain");
@@ -54,7 +56,7 @@ fn bench(c: &mut Criterion) {
                 parameters: vec![],
             })
             .collect();
-        let mut m = chain(comps, &["-"]);
+        let mut m = chain(comps, &[]);
         let mut t = 0.0;
         g.bench_with_input(BenchmarkId::new("in_process", n), &n, |b, _| {
             b.iter(|| {
@@ -77,7 +79,7 @@ fn bench(c: &mut Criterion) {
                 parameters: vec![],
             })
             .collect();
-        let mut m = chain(comps, &["-"]);
+        let mut m = chain(comps, &[]);
         let mut k = 0u64;
         g.bench_with_input(BenchmarkId::new("c_fmu", n), &n, |b, _| {
             b.iter(|| {

@@ -20,9 +20,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use crate::demo::{DemoError, DemoOptions, DemoTimings, demo, load_study_with};
+use crate::demo::{
+    DemoError, DemoOptions, DemoReport, DemoTimings, demo, load_study_with, recorded_patterns,
+};
 use crate::master::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 use crate::model_description::{Causality, ScalarVariable, VarType, Variability};
+use crate::pack::JOINTS;
 use crate::pack::{Workspace, needs_pack, pack};
 use crate::slave::{Slave, SlaveError};
 use crate::system::RunOptions;
@@ -201,7 +204,7 @@ impl Slave for PassThrough {
 }
 
 /// A Gauss–Seidel chain `p0.y → p1.u → …` of `n` [`PassThrough`]s, recording `record`
-/// patterns, initialized and ready to step from t = 0 with h = 1 ms.
+/// patterns (none: nothing recorded), initialized and ready to step from t = 0 with h = 1 ms.
 pub fn pass_through_chain(n: usize, record: &[&str]) -> Result<Master, crate::MasterError> {
     let components: Vec<Component> = (0..n)
         .map(|i| Component {
@@ -223,6 +226,7 @@ pub fn pass_through_chain(n: usize, record: &[&str]) -> Result<Master, crate::Ma
         schedule: StepSchedule::Fixed(1e-3),
         order: Order::GaussSeidel,
         record: record.iter().map(|s| s.to_string()).collect(),
+        record_nothing: record.is_empty(),
         progress: false,
     };
     let mut m = Master::new(components, &connections, config)?;
@@ -238,6 +242,8 @@ pub struct BenchOptions {
     pub demo: DemoOptions,
     /// Steps of the in-process overhead measurement.
     pub overhead_steps: usize,
+    /// Pairs of study runs (recording nothing, recording) for the cost of recording.
+    pub recording_repeats: usize,
 }
 
 impl Default for BenchOptions {
@@ -249,6 +255,7 @@ impl Default for BenchOptions {
                 ..DemoOptions::default()
             },
             overhead_steps: 200_000,
+            recording_repeats: 2,
         }
     }
 }
@@ -262,6 +269,29 @@ pub struct InstanceTiming {
     pub do_step_us: f64,
     /// Wall time in the `fmi2Set*`/`fmi2Get*` calls per communication step (µs).
     pub io_us: f64,
+}
+
+/// The cost of recording the demo's variables, from study runs without the CSV.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RecordingCost {
+    /// Co-simulation wall time recording nothing (s, fastest run).
+    pub nothing_wall: f64,
+    /// Co-simulation wall time recording the demo's variables (s, fastest run).
+    pub recording_wall: f64,
+    /// Thread CPU time recording nothing (s, fastest run; NaN when unknown).
+    pub nothing_cpu: f64,
+    /// Thread CPU time recording (s, fastest run).
+    pub recording_cpu: f64,
+    /// (recording − nothing) wall time per communication step (µs): the longer `fmi2GetReal`
+    /// value-reference lists plus the copy into the table.
+    pub wall_us_per_step: f64,
+    /// The same on thread CPU time (µs).
+    pub cpu_us_per_step: f64,
+    /// [`Master::record`] alone: copying one row of the values already read into the
+    /// preallocated table (µs per row).
+    pub copy_us_per_step: f64,
+    /// Recorded columns (without `time`).
+    pub columns: usize,
 }
 
 /// What [`bench_demo`] measured.
@@ -278,6 +308,8 @@ pub struct BenchReport {
     /// Simulated s per wall s of the whole demo after packing (load, run, CSV, metrics,
     /// plots).
     pub demo_rtf: f64,
+    /// The cost of recording.
+    pub recording: RecordingCost,
     /// Wall time of the instrumented run's co-simulation (s).
     pub instrumented_wall: f64,
     /// Thread CPU time of the instrumented run's co-simulation (s), when known.
@@ -309,13 +341,35 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  wall (s): pack {:.3} | calibrate {:.3} | load {:.3} | co-simulation {:.3} | csv {:.3} ∥ metrics {:.3} ∥ plots {:.3} = {:.3} in parallel | total after pack and calibration {:.3}",
-            d.pack, d.calibrate, d.load, d.cosim, d.csv, d.metrics, d.plots, d.post, d.total
+            "  wall (s): pack {:.3} | calibrate {:.3} | load {:.3} | co-simulation {:.3} (csv written beside it: {:.3} busy) | after it: csv end {:.3}, columns {:.3}, metrics {:.3} + plots {:.3} as jobs on {} threads => post {:.3} | total after pack and calibration {:.3}",
+            d.pack,
+            d.calibrate,
+            d.load,
+            d.cosim,
+            d.csv,
+            d.csv_finish,
+            d.columns,
+            d.metrics,
+            d.plots,
+            d.threads,
+            d.post,
+            d.total
         );
         let _ = writeln!(
             s,
-            "  real-time factor: co-simulation {:.1}x, whole demo {:.1}x (target >= 50x)",
-            self.cosim_rtf, self.demo_rtf
+            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
+            self.cosim_rtf, d.cosim, self.demo_rtf, d.total
+        );
+        let r = &self.recording;
+        let _ = writeln!(
+            s,
+            "recording {} columns: {:.2} µs per step on wall time ({:.3} s recording vs {:.3} s recording nothing, fastest runs), {:.2} µs on CPU time; of which the copy into the table {:.3} µs per step (target < 0.5 µs)",
+            r.columns,
+            r.wall_us_per_step,
+            r.recording_wall,
+            r.nothing_wall,
+            r.cpu_us_per_step,
+            r.copy_us_per_step
         );
         let _ = writeln!(
             s,
@@ -359,6 +413,11 @@ impl BenchReport {
     }
 }
 
+fn report_steps(report: &DemoReport) -> usize {
+    // The demo records every communication point and the row at t0.
+    report.rows.saturating_sub(1)
+}
+
 /// Runs the measurements described in the module docs.
 pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, DemoError> {
     let started = Instant::now();
@@ -375,7 +434,74 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
     timings.pack = pack_seconds;
     let simulated = report.simulated_seconds;
 
-    // 2. instrumented run.
+    // 2. the cost of recording: the study run recording nothing and recording the demo's
+    // variables (no CSV), alternated twice, the fastest of each kept.
+    let run_opts = |record_nothing: bool| RunOptions {
+        start_time: Some(0.0),
+        stop_time: Some(opts.demo.stop_time),
+        schedule: StepSchedule::Fixed(opts.demo.step),
+        order: opts.demo.order,
+        record: if record_nothing {
+            Vec::new()
+        } else {
+            recorded_patterns()
+        },
+        record_nothing,
+        progress: false,
+        fmu_logging: false,
+        parameters: Vec::new(),
+    };
+    let mut best = [(f64::INFINITY, f64::INFINITY); 2];
+    let mut copy_us = f64::NAN;
+    for _ in 0..opts.recording_repeats.max(1) {
+        for (k, record_nothing) in [true, false].into_iter().enumerate() {
+            let (_pkg, mut master) = load_study_with(
+                ws,
+                &report.calibration_file,
+                run_opts(record_nothing),
+                |c| c,
+            )?;
+            let mut results = master.new_results();
+            let cpu0 = thread_cpu_seconds();
+            let stats = master
+                .run(&mut results)
+                .map_err(|e| DemoError::System(e.into()))?;
+            let cpu = thread_cpu_seconds()
+                .zip(cpu0)
+                .map_or(f64::NAN, |(b, a)| b - a);
+            best[k].0 = best[k].0.min(stats.wall_seconds);
+            best[k].1 = best[k].1.min(cpu);
+            if !record_nothing {
+                // The copy alone: as many rows again into a fresh preallocated table.
+                let n = results.len();
+                let mut again = master.new_results();
+                again.reserve_rows(n);
+                let t = Instant::now();
+                for k in 0..n {
+                    master.record(k as f64, &mut again);
+                }
+                let us = 1e6 * t.elapsed().as_secs_f64() / n.max(1) as f64;
+                copy_us = if copy_us.is_nan() {
+                    us
+                } else {
+                    copy_us.min(us)
+                };
+            }
+        }
+    }
+    let steps_f = report_steps(&report).max(1) as f64;
+    let recording = RecordingCost {
+        nothing_wall: best[0].0,
+        recording_wall: best[1].0,
+        nothing_cpu: best[0].1,
+        recording_cpu: best[1].1,
+        wall_us_per_step: 1e6 * (best[1].0 - best[0].0) / steps_f,
+        cpu_us_per_step: 1e6 * (best[1].1 - best[0].1) / steps_f,
+        copy_us_per_step: copy_us,
+        columns: report.metrics.estimators.len() * 3 * JOINTS + 3 * JOINTS,
+    };
+
+    // 3. instrumented run.
     let mut handles = Vec::new();
     let (_pkg, mut master) = load_study_with(
         ws,
@@ -385,7 +511,8 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
             stop_time: Some(opts.demo.stop_time),
             schedule: StepSchedule::Fixed(opts.demo.step),
             order: opts.demo.order,
-            record: vec!["-".into()],
+            record: Vec::new(),
+            record_nothing: true,
             progress: false,
             fmu_logging: false,
             parameters: Vec::new(),
@@ -429,9 +556,9 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
     let per_step_us = 1e6 * stats.wall_seconds / steps;
     let master_rest_us = (per_step_us - inside) / order.len().max(1) as f64;
 
-    // 3. in-process master overhead.
+    // 4. in-process master overhead.
     let n = 6;
-    let mut chain = pass_through_chain(n, &["-"]).map_err(|e| DemoError::System(e.into()))?;
+    let mut chain = pass_through_chain(n, &[]).map_err(|e| DemoError::System(e.into()))?;
     let t = Instant::now();
     for k in 0..opts.overhead_steps {
         chain
@@ -447,6 +574,7 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
         cosim_rtf: simulated / timings.cosim,
         demo_rtf: simulated / timings.total,
         demo: timings,
+        recording,
         instrumented_wall: stats.wall_seconds,
         instrumented_cpu: cpu,
         instances,

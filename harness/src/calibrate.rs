@@ -1151,6 +1151,7 @@ pub fn calibrate(
                 format!("{TRAJECTORY_INSTANCE}.excited_joint"),
                 format!("{CALIBRATOR_INSTANCE}.cal[*].converged"),
             ],
+            record_nothing: false,
             progress: !opts.quiet,
         },
     )?;

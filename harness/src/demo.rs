@@ -25,10 +25,12 @@ use std::time::Instant;
 
 use crate::calibrate::{CalibrateError, CalibrateOptions, CalibrationFile, CalibrationReport};
 use crate::master::{Component, Master, Order, ParameterValue, StepSchedule};
-use crate::metrics::{MetricsConfig, MetricsError, StudyMetrics, study_metrics};
+use crate::metrics::{
+    EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
+};
 use crate::pack::{JOINTS, OUR_FMUS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
 use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
-use crate::results::Results;
+use crate::results::{CsvStream, Results};
 use crate::ssp::{Ssd, SspPackage};
 use crate::system::{RunOptions, SystemError, load_package_with};
 
@@ -138,14 +140,17 @@ pub struct DemoReport {
     pub timings: DemoTimings,
     /// Simulated time (s).
     pub simulated_seconds: f64,
+    /// Rows recorded (the row at t0 included).
+    pub rows: usize,
     /// The calibration file the `ekf` instance used.
     pub calibration_file: PathBuf,
     /// The calibration run, when the cached file was not fresh.
     pub calibration: Option<CalibrationReport>,
 }
 
-/// Wall time of each stage of [`demo`] (s). The CSV, the metrics and the figures (q̇ and q̈
-/// apart) are produced on parallel threads, so `total` is less than the sum of the stages.
+/// Wall time of each stage of [`demo`] (s). The CSV is written on its own thread while the
+/// co-simulation runs; after it, the metrics (one job per estimator) and the figures (one job
+/// per PNG) run as jobs on every core, so `total` is less than the sum of the stages.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct DemoTimings {
     /// Packing (0 when target/fmu was fresh).
@@ -154,18 +159,26 @@ pub struct DemoTimings {
     pub calibrate: f64,
     /// Opening the SSP, unpacking and loading the FMUs, instantiating.
     pub load: f64,
-    /// The co-simulation: initialization, loop, terminate.
+    /// The co-simulation: initialization, loop, terminate (recording included).
     pub cosim: f64,
-    /// Writing results.csv.
+    /// Busy time of the CSV writer thread (formatting and writing results.csv), beside the
+    /// co-simulation.
     pub csv: f64,
-    /// metrics.json.
+    /// Wait for the CSV writer after the co-simulation (its last rows and the flush).
+    pub csv_finish: f64,
+    /// Copying the recorded rows into columns for the metrics and figures.
+    pub columns: f64,
+    /// metrics.json: the metric jobs' wall time, added up.
     pub metrics: f64,
-    /// The PNG figures.
+    /// The PNG figures: the figure jobs' wall time, added up.
     pub plots: f64,
-    /// CSV, metrics and figures together (they run in parallel).
+    /// Everything after the co-simulation: columns, metrics and figures on every core, the CSV
+    /// writer's end, metrics.json.
     pub post: f64,
-    /// Everything after packing and calibrating.
+    /// Everything after packing and calibrating (load, co-simulation, post).
     pub total: f64,
+    /// Threads the metric and figure jobs ran on.
+    pub threads: usize,
 }
 
 /// Variables the study records.
@@ -316,6 +329,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
             schedule: StepSchedule::Fixed(opts.step),
             order: opts.order,
             record: recorded_patterns(),
+            record_nothing: false,
             progress: !opts.quiet,
             fmu_logging: false,
             parameters: Vec::new(),
@@ -324,11 +338,21 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     )?;
     timings.load = started.elapsed().as_secs_f64();
     let mut results = master.new_results();
-    let stats = match master.run(&mut results) {
+    std::fs::create_dir_all(&opts.out_dir).map_err(|source| DemoError::Io {
+        path: opts.out_dir.clone(),
+        source,
+    })?;
+    // results.csv is written on its own thread while the co-simulation runs.
+    let io = |source| DemoError::Io {
+        path: csv.clone(),
+        source,
+    };
+    let mut stream = CsvStream::for_results(&csv, &results).map_err(io)?;
+    let stats = match master.run_with_sink(&mut results, 1, &mut stream) {
         Ok(stats) => stats,
         Err(error) => {
             // Keep what was recorded before the failure.
-            write_csv(&results, &csv)?;
+            stream.finish().map_err(io)?;
             return Err(SystemError::Run {
                 error,
                 csv,
@@ -338,53 +362,70 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         }
     };
     timings.cosim = stats.wall_seconds;
-    std::fs::create_dir_all(&opts.out_dir).map_err(|source| DemoError::Io {
-        path: opts.out_dir.clone(),
-        source,
-    })?;
-    // The CSV, the metrics and the figures are produced on their own threads (they only read
-    // the results).
     let post = Instant::now();
-    let (csv_done, metrics, plots) = std::thread::scope(|scope| {
-        let writer = scope.spawn(|| {
-            let t = Instant::now();
-            write_csv(&results, &csv).map(|()| t.elapsed().as_secs_f64())
-        });
-        let metrics = scope.spawn(|| {
-            let t = Instant::now();
-            study_metrics(
-                &results,
-                PLANT_INSTANCE,
-                &STUDY_ESTIMATORS,
-                JOINTS,
-                &opts.metrics,
-            )
-            .map(|m| (m, t.elapsed().as_secs_f64()))
-        });
-        let t = Instant::now();
-        let plots = write_plots(
-            &results,
-            &opts.out_dir,
-            opts.stop_time,
-            opts.metrics.skip_initial,
-        )
-        .map(|f| (f, t.elapsed().as_secs_f64()));
-        let csv_done = writer.join().unwrap_or_else(|_| {
-            Err(DemoError::Io {
-                path: csv.clone(),
-                source: std::io::Error::other("the CSV writer panicked"),
-            })
-        });
-        let metrics = metrics.join().unwrap_or_else(|_| {
-            Err(MetricsError::MissingColumn(
-                "(the metrics thread panicked)".into(),
-            ))
-        });
-        (csv_done, metrics, plots)
-    });
-    timings.post = post.elapsed().as_secs_f64();
-    timings.csv = csv_done?;
-    let (metrics, metrics_seconds) = metrics?;
+    let t = Instant::now();
+    let columns = results.columns();
+    timings.columns = t.elapsed().as_secs_f64();
+    // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
+    let plots = PlotSetup::new(
+        &columns,
+        &opts.out_dir,
+        opts.stop_time,
+        opts.metrics.skip_initial,
+    );
+    let metric_jobs: Vec<Job<'_, JobOutput>> = STUDY_ESTIMATORS
+        .iter()
+        .map(|&e| {
+            let (columns, cfg) = (&columns, &opts.metrics);
+            Box::new(move || {
+                JobOutput::Metrics(
+                    e,
+                    estimator_metrics(columns, PLANT_INSTANCE, e, JOINTS, cfg),
+                )
+            }) as Job<'_, JobOutput>
+        })
+        .collect();
+    // Heaviest first (the error figures), the short metric jobs last to fill the gaps; the
+    // files are listed in the figures' order.
+    let mut figure_order: Vec<(usize, Figure)> = plots.figures().into_iter().enumerate().collect();
+    figure_order.sort_by_key(|(_, f)| !matches!(f, Figure::Error { .. }));
+    let mut jobs: Vec<Job<'_, JobOutput>> = figure_order
+        .iter()
+        .map(|&(rank, f)| {
+            let plots = &plots;
+            Box::new(move || JobOutput::Figure(rank, plots.draw(f))) as Job<'_, JobOutput>
+        })
+        .collect();
+    jobs.extend(metric_jobs);
+    let threads = job_threads();
+    timings.threads = threads;
+    let outputs = run_jobs(jobs, threads);
+    let mut estimators = std::collections::BTreeMap::new();
+    let mut figures = Vec::new();
+    for (output, seconds) in outputs {
+        match output {
+            JobOutput::Metrics(e, m) => {
+                timings.metrics += seconds;
+                estimators.insert(e.to_owned(), m?);
+            }
+            JobOutput::Figure(rank, f) => {
+                timings.plots += seconds;
+                if let Some(path) = f? {
+                    figures.push((rank, path));
+                }
+            }
+        }
+    }
+    let metrics = StudyMetrics {
+        config: opts.metrics,
+        truth_instance: PLANT_INSTANCE.to_owned(),
+        joints: JOINTS,
+        estimators,
+    };
+    let t = Instant::now();
+    let csv_stats = stream.finish().map_err(io)?;
+    timings.csv_finish = t.elapsed().as_secs_f64();
+    timings.csv = csv_stats.busy_seconds;
     let mut files = vec![csv];
     let json_path = opts.out_dir.join("metrics.json");
     let json = serde_json::to_string_pretty(&metrics).unwrap_or_default();
@@ -393,10 +434,9 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         source,
     })?;
     files.push(json_path);
-    timings.metrics = metrics_seconds;
-    let (figures, plot_seconds) = plots?;
-    files.extend(figures);
-    timings.plots = plot_seconds;
+    figures.sort_by_key(|(rank, _)| *rank);
+    files.extend(figures.into_iter().map(|(_, path)| path));
+    timings.post = post.elapsed().as_secs_f64();
     timings.total = started.elapsed().as_secs_f64();
     Ok(DemoReport {
         table: format_table(&metrics),
@@ -404,17 +444,70 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         files,
         wall_seconds: stats.wall_seconds,
         timings,
-        simulated_seconds: stats.end_time - results.time().first().copied().unwrap_or(0.0),
+        simulated_seconds: stats.end_time - columns.time().first().copied().unwrap_or(0.0),
+        rows: results.len(),
         calibration_file,
         calibration,
     })
 }
 
-fn write_csv(results: &Results, csv: &Path) -> Result<(), DemoError> {
-    results.write_csv(csv).map_err(|source| DemoError::Io {
-        path: csv.to_owned(),
-        source,
-    })
+/// A unit of post-processing work for [`run_jobs`].
+pub type Job<'a, T> = Box<dyn FnOnce() -> T + Send + 'a>;
+
+/// What a post-processing job of [`demo`] produced.
+enum JobOutput {
+    Metrics(&'static str, Result<EstimatorMetrics, MetricsError>),
+    Figure(usize, Result<Option<PathBuf>, DemoError>),
+}
+
+/// Threads for the post-processing jobs: the machine's parallelism (at least 1, at most 8).
+pub fn job_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().clamp(1, 8))
+}
+
+/// Runs `jobs` on `threads` threads (the calling one included), each thread taking the next
+/// job not yet taken; returns each job's output and wall time (s), in job order. A panicking
+/// job panics the caller (after the other threads finished).
+pub fn run_jobs<'a, T: Send>(jobs: Vec<Job<'a, T>>, threads: usize) -> Vec<(T, f64)> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let n = jobs.len();
+    let slots: Vec<Mutex<Option<Job<'a, T>>>> =
+        jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
+    let outputs: Vec<Mutex<Option<(T, f64)>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let work = || {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= n {
+                break;
+            }
+            let job = slots[i].lock().map_or(None, |mut s| s.take());
+            if let Some(job) = job {
+                let t = Instant::now();
+                let out = job();
+                let seconds = t.elapsed().as_secs_f64();
+                if let Ok(mut slot) = outputs[i].lock() {
+                    *slot = Some((out, seconds));
+                }
+            }
+        }
+    };
+    std::thread::scope(|scope| {
+        let helpers: Vec<_> = (1..threads.clamp(1, n.max(1)))
+            .map(|_| scope.spawn(work))
+            .collect();
+        work();
+        for h in helpers {
+            if let Err(panic) = h.join() {
+                std::panic::resume_unwind(panic);
+            }
+        }
+    });
+    outputs
+        .into_iter()
+        .filter_map(|m| m.into_inner().ok().flatten())
+        .collect()
 }
 
 /// Per-joint RMSE table of q̇ and q̈ for every estimator, with the ratios EKF/KF and
@@ -557,152 +650,247 @@ pub const OMIT_ABOVE_BEST_FACTOR: f64 = 10.0;
 /// Window of the moving RMS error in the error figures (s).
 pub const ERROR_WINDOW: f64 = 0.1;
 
-/// The figures described in the module docs; returns the files written.
+/// The figures described in the module docs; returns the files written (per quantity q̇
+/// then q̈: the joints' figures, then the error figure). One job per figure on every core.
 pub fn write_plots(
     results: &Results,
     dir: &Path,
     stop_time: f64,
     skip_initial: f64,
 ) -> Result<Vec<PathBuf>, DemoError> {
-    let time = results.time();
-    let t_end = time.last().copied().unwrap_or(stop_time);
-    let t_start = time.first().copied().unwrap_or(0.0);
-    let mid = 0.5 * (t_start + t_end);
-    let zoom = (mid, (mid + 0.5).min(t_end));
-    let scored = time.partition_point(|&t| t < t_start + skip_initial - 1e-12);
-    let dt = if time.len() > 1 {
-        (t_end - t_start) / (time.len() - 1) as f64
-    } else {
-        1.0
-    };
-    let window = ((ERROR_WINDOW / dt).round() as usize).max(1);
-    let estimators: Vec<&str> = STUDY_ESTIMATORS
-        .iter()
-        .copied()
-        .filter(|e| results.column_index(&format!("{e}.qd_hat[1]")).is_some())
+    let columns = results.columns();
+    let setup = PlotSetup::new(&columns, dir, stop_time, skip_initial);
+    let jobs: Vec<Job<'_, Result<Option<PathBuf>, DemoError>>> = setup
+        .figures()
+        .into_iter()
+        .map(|f| {
+            let setup = &setup;
+            Box::new(move || setup.draw(f)) as Job<'_, _>
+        })
         .collect();
-    // q̇ and q̈ figures on two threads (PNG encoding dominates).
-    let quantity =
-        |(q, est_suffix, sym, unit): (&str, &str, &str, &str)| -> Result<Vec<PathBuf>, DemoError> {
-            let mut files = Vec::new();
-            let mut error_panels = Vec::new();
-            for i in 1..=JOINTS {
-                let Some(truth) = results.column(&format!("{PLANT_INSTANCE}.{q}[{i}]")) else {
-                    continue;
-                };
-                let scored_truth = truth.get(scored..).unwrap_or(&[]);
-                let (lo, hi) = scored_truth
-                    .iter()
-                    .filter(|v| v.is_finite())
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                        (a.min(v), b.max(v))
-                    });
-                let range = hi - lo;
-                let mut series = vec![Series {
-                    label: "truth".into(),
-                    values: truth.clone(),
-                }];
-                let mut notes = Vec::new();
-                let mut errors = Vec::new();
-                let mut candidates = Vec::new();
-                for e in &estimators {
-                    let Some(v) = results.column(&format!("{e}.{est_suffix}[{i}]")) else {
-                        continue;
-                    };
-                    let err: Vec<f64> = v.iter().zip(&truth).map(|(a, b)| a - b).collect();
-                    let rms = crate::metrics::rmse(
-                        v.get(scored..).unwrap_or(&[]),
-                        truth.get(scored..).unwrap_or(&[]),
-                    );
-                    errors.push(Series {
-                        label: (*e).into(),
-                        values: crate::metrics::moving_rms(&err, window),
-                    });
-                    candidates.push((*e, v, rms));
-                }
-                let best = candidates
-                    .iter()
-                    .map(|c| c.2)
-                    .filter(|r| r.is_finite())
-                    .fold(f64::INFINITY, f64::min);
-                for (e, v, rms) in candidates {
-                    if rms > OMIT_ABOVE_RANGE_FRACTION * range
-                        || rms > OMIT_ABOVE_BEST_FACTOR * best
-                    {
-                        notes.push(format!(
-                            "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
-                        ));
-                    } else {
-                        series.push(Series {
-                            label: e.into(),
-                            values: v,
-                        });
-                    }
-                }
-                let y_label = format!("{sym} joint {i} [{unit}]");
-                let panels = [
-                    Panel {
-                        title: format!("joint {i}: {sym} estimates vs truth"),
-                        y_label: y_label.clone(),
-                        window: None,
-                        series: series.clone(),
-                        first_is_reference: true,
-                        y_axis: YAxis::Reference {
-                            below: 0.15,
-                            above: 0.65,
-                        },
-                        notes: notes.clone(),
-                        scale_from: Some(t_start + skip_initial),
-                    },
-                    Panel {
-                        title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
-                        y_label,
-                        window: Some(zoom),
-                        series,
-                        first_is_reference: true,
-                        y_axis: YAxis::Reference {
-                            below: 0.15,
-                            above: 0.65,
-                        },
-                        notes,
-                        scale_from: None,
-                    },
-                ];
-                let path = dir.join(format!("{q}_joint{i}.png"));
-                plot_panels(&path, &time, &panels, 1200, 420)?;
-                files.push(path);
-                error_panels.push(Panel {
-                    title: format!(
-                        "joint {i}: moving RMS of {sym} estimate − truth ({:.0} ms window)",
-                        1e3 * window as f64 * dt
-                    ),
-                    y_label: format!("RMS error [{unit}]"),
-                    window: None,
-                    series: errors,
-                    first_is_reference: false,
-                    y_axis: YAxis::Log,
-                    notes: Vec::new(),
-                    scale_from: Some(t_start + skip_initial),
+    let mut files = Vec::new();
+    for (file, _) in run_jobs(jobs, job_threads()) {
+        files.extend(file?);
+    }
+    Ok(files)
+}
+
+/// The quantities plotted: (truth variable, estimate variable, symbol, unit).
+const QUANTITIES: [(&str, &str, &str, &str); 2] = [
+    ("qd", "qd_hat", "dq/dt", "rad/s"),
+    ("qdd", "qdd_hat", "d²q/dt²", "rad/s²"),
+];
+
+/// One PNG of [`write_plots`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Figure {
+    /// `<q>_joint<joint>.png`: truth and estimates, whole run and zoom (`quantity` indexes
+    /// q̇, q̈).
+    Joint {
+        /// 0: q̇, 1: q̈.
+        quantity: usize,
+        /// 1-based joint.
+        joint: usize,
+    },
+    /// `error_<q>.png`: moving RMS error of every estimator, one panel per joint.
+    Error {
+        /// 0: q̇, 1: q̈.
+        quantity: usize,
+    },
+}
+
+/// What every figure of [`write_plots`] shares: the columns, the time grid, the zoom window,
+/// the scored part and the estimators present.
+pub struct PlotSetup<'a> {
+    columns: &'a crate::results::Columns,
+    dir: PathBuf,
+    t_start: f64,
+    skip_initial: f64,
+    zoom: (f64, f64),
+    scored: usize,
+    dt: f64,
+    window: usize,
+    estimators: Vec<&'static str>,
+}
+
+impl<'a> PlotSetup<'a> {
+    /// The figures' common settings from the recorded columns.
+    pub fn new(
+        columns: &'a crate::results::Columns,
+        dir: &Path,
+        stop_time: f64,
+        skip_initial: f64,
+    ) -> Self {
+        let time = columns.time();
+        let t_end = time.last().copied().unwrap_or(stop_time);
+        let t_start = time.first().copied().unwrap_or(0.0);
+        let mid = 0.5 * (t_start + t_end);
+        let dt = if time.len() > 1 {
+            (t_end - t_start) / (time.len() - 1) as f64
+        } else {
+            1.0
+        };
+        Self {
+            columns,
+            dir: dir.to_owned(),
+            t_start,
+            skip_initial,
+            zoom: (mid, (mid + 0.5).min(t_end)),
+            scored: time.partition_point(|&t| t < t_start + skip_initial - 1e-12),
+            dt,
+            window: ((ERROR_WINDOW / dt).round() as usize).max(1),
+            estimators: STUDY_ESTIMATORS
+                .iter()
+                .copied()
+                .filter(|e| columns.get(&format!("{e}.qd_hat[1]")).is_some())
+                .collect(),
+        }
+    }
+
+    /// Every figure, in the order of [`write_plots`]' file list.
+    pub fn figures(&self) -> Vec<Figure> {
+        (0..QUANTITIES.len())
+            .flat_map(|quantity| {
+                (1..=JOINTS)
+                    .map(move |joint| Figure::Joint { quantity, joint })
+                    .chain([Figure::Error { quantity }])
+            })
+            .collect()
+    }
+
+    /// Draws one figure; `None` when its columns were not recorded.
+    pub fn draw(&self, figure: Figure) -> Result<Option<PathBuf>, DemoError> {
+        match figure {
+            Figure::Joint { quantity, joint } => self.joint_figure(quantity, joint),
+            Figure::Error { quantity } => self.error_figure(quantity),
+        }
+    }
+
+    fn truth(&self, q: &str, i: usize) -> Option<&'a [f64]> {
+        self.columns.get(&format!("{PLANT_INSTANCE}.{q}[{i}]"))
+    }
+
+    fn joint_figure(&self, quantity: usize, i: usize) -> Result<Option<PathBuf>, DemoError> {
+        let (q, est_suffix, sym, unit) = QUANTITIES[quantity];
+        let Some(truth) = self.truth(q, i) else {
+            return Ok(None);
+        };
+        let scored = self.scored;
+        let scored_truth = truth.get(scored..).unwrap_or(&[]);
+        let (lo, hi) = scored_truth
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let range = hi - lo;
+        let mut series = vec![Series {
+            label: "truth".into(),
+            values: truth.to_vec(),
+        }];
+        let mut notes = Vec::new();
+        let mut candidates = Vec::new();
+        for e in &self.estimators {
+            let Some(v) = self.columns.get(&format!("{e}.{est_suffix}[{i}]")) else {
+                continue;
+            };
+            let rms = crate::metrics::rmse(
+                v.get(scored..).unwrap_or(&[]),
+                truth.get(scored..).unwrap_or(&[]),
+            );
+            candidates.push((*e, v, rms));
+        }
+        let best = candidates
+            .iter()
+            .map(|c| c.2)
+            .filter(|r| r.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        for (e, v, rms) in candidates {
+            if rms > OMIT_ABOVE_RANGE_FRACTION * range || rms > OMIT_ABOVE_BEST_FACTOR * best {
+                notes.push(format!(
+                    "{e}: left out (RMS error {rms:.2e} {unit}), see error_{q}.png"
+                ));
+            } else {
+                series.push(Series {
+                    label: e.into(),
+                    values: v.to_vec(),
                 });
             }
-            if !error_panels.is_empty() {
-                let path = dir.join(format!("error_{q}.png"));
-                plot_panels(&path, &time, &error_panels, 1200, 300)?;
-                files.push(path);
+        }
+        let y_label = format!("{sym} joint {i} [{unit}]");
+        let zoom = self.zoom;
+        let panels = [
+            Panel {
+                title: format!("joint {i}: {sym} estimates vs truth"),
+                y_label: y_label.clone(),
+                window: None,
+                series: series.clone(),
+                first_is_reference: true,
+                y_axis: YAxis::Reference {
+                    below: 0.15,
+                    above: 0.65,
+                },
+                notes: notes.clone(),
+                scale_from: Some(self.t_start + self.skip_initial),
+            },
+            Panel {
+                title: format!("joint {i}: {sym}, zoom {:.2} to {:.2} s", zoom.0, zoom.1),
+                y_label,
+                window: Some(zoom),
+                series,
+                first_is_reference: true,
+                y_axis: YAxis::Reference {
+                    below: 0.15,
+                    above: 0.65,
+                },
+                notes,
+                scale_from: None,
+            },
+        ];
+        let path = self.dir.join(format!("{q}_joint{i}.png"));
+        plot_panels(&path, self.columns.time(), &panels, 1200, 420)?;
+        Ok(Some(path))
+    }
+
+    fn error_figure(&self, quantity: usize) -> Result<Option<PathBuf>, DemoError> {
+        let (q, est_suffix, sym, unit) = QUANTITIES[quantity];
+        let mut panels = Vec::new();
+        let mut err = Vec::new();
+        for i in 1..=JOINTS {
+            let Some(truth) = self.truth(q, i) else {
+                continue;
+            };
+            let mut errors = Vec::new();
+            for e in &self.estimators {
+                let Some(v) = self.columns.get(&format!("{e}.{est_suffix}[{i}]")) else {
+                    continue;
+                };
+                err.clear();
+                err.extend(v.iter().zip(truth).map(|(a, b)| a - b));
+                errors.push(Series {
+                    label: (*e).into(),
+                    values: crate::metrics::moving_rms(&err, self.window),
+                });
             }
-            Ok(files)
-        };
-    let (qd, qdd) = std::thread::scope(|scope| {
-        let qd = scope.spawn(|| quantity(("qd", "qd_hat", "dq/dt", "rad/s")));
-        let qdd = quantity(("qdd", "qdd_hat", "d²q/dt²", "rad/s²"));
-        (qd.join(), qdd)
-    });
-    let mut files = qd.unwrap_or_else(|_| {
-        Err(DemoError::Plot(PlotError {
-            path: dir.display().to_string(),
-            message: "the q̇ figure thread panicked".into(),
-        }))
-    })?;
-    files.extend(qdd?);
-    Ok(files)
+            panels.push(Panel {
+                title: format!(
+                    "joint {i}: moving RMS of {sym} estimate − truth ({:.0} ms window)",
+                    1e3 * self.window as f64 * self.dt
+                ),
+                y_label: format!("RMS error [{unit}]"),
+                window: None,
+                series: errors,
+                first_is_reference: false,
+                y_axis: YAxis::Log,
+                notes: Vec::new(),
+                scale_from: Some(self.t_start + self.skip_initial),
+            });
+        }
+        if panels.is_empty() {
+            return Ok(None);
+        }
+        let path = self.dir.join(format!("error_{q}.png"));
+        plot_panels(&path, self.columns.time(), &panels, 1200, 300)?;
+        Ok(Some(path))
+    }
 }

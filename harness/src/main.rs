@@ -226,6 +226,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     schedule,
                     order: order(jacobi),
                     record,
+                    record_nothing: false,
                     progress: !quiet,
                     fmu_logging,
                     parameters: param,

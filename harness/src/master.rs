@@ -117,8 +117,11 @@ pub struct MasterConfig {
     /// Gauss–Seidel or Jacobi.
     pub order: Order,
     /// Name patterns of recorded variables (see [`glob_match`]); each pattern is tried on the
-    /// full name `instance.variable` and on the bare variable name. Empty: every output.
+    /// full name `instance.variable` and on the bare variable name. Empty: every output
+    /// (unless `record_nothing`).
     pub record: Vec<String>,
+    /// Record no variable at all (rows hold `time` only); `record` must then be empty.
+    pub record_nothing: bool,
     /// Show a progress bar when the run lasts more than a second of wall time.
     pub progress: bool,
 }
@@ -131,6 +134,7 @@ impl Default for MasterConfig {
             schedule: StepSchedule::Fixed(1e-3),
             order: Order::GaussSeidel,
             record: Vec::new(),
+            record_nothing: false,
             progress: false,
         }
     }
@@ -228,6 +232,48 @@ struct RecordColumn {
     idx: usize,
 }
 
+/// Consecutive recorded columns read from consecutive slots of one output port: one row is
+/// a few slice copies (`out_r.vals[src..src + len]`), with no per-variable work.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct RecordRun {
+    node: usize,
+    kind: Kind,
+    src: usize,
+    len: usize,
+}
+
+/// Merges the columns (in column order) into runs of consecutive slots of one port.
+fn record_runs(columns: &[RecordColumn]) -> Vec<RecordRun> {
+    let mut runs: Vec<RecordRun> = Vec::new();
+    for c in columns {
+        match runs.last_mut() {
+            Some(r) if r.node == c.node && r.kind == c.kind && r.src + r.len == c.idx => r.len += 1,
+            _ => runs.push(RecordRun {
+                node: c.node,
+                kind: c.kind,
+                src: c.idx,
+                len: 1,
+            }),
+        }
+    }
+    runs
+}
+
+/// Receives every recorded row as it is recorded (`[time, values...]`), e.g. to stream the
+/// CSV on another thread while the run goes on ([`crate::results::CsvStream`]).
+pub trait RowSink {
+    /// One recorded row.
+    fn row(&mut self, row: &[f64]);
+}
+
+/// A [`RowSink`] that drops every row.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoSink;
+
+impl RowSink for NoSink {
+    fn row(&mut self, _: &[f64]) {}
+}
+
 /// Statistics of a finished run.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RunStats {
@@ -243,11 +289,11 @@ pub struct RunStats {
 pub struct Master {
     nodes: Vec<Node>,
     order: Vec<usize>,
-    columns: Vec<RecordColumn>,
+    kinds: Vec<Kind>,
+    runs: Vec<RecordRun>,
     column_names: Vec<String>,
     config: MasterConfig,
     all_can_vary: bool,
-    row: Vec<f64>,
 }
 
 impl std::fmt::Debug for Master {
@@ -395,7 +441,13 @@ impl Master {
         let mut columns = Vec::new();
         let mut column_names = Vec::new();
         let mut matched = vec![false; config.record.len()];
-        for i in 0..nodes.len() {
+        if config.record_nothing && !config.record.is_empty() {
+            return Err(cfg(format!(
+                "record_nothing with record patterns {:?}",
+                config.record
+            )));
+        }
+        for i in (0..nodes.len()).filter(|_| !config.record_nothing) {
             let vars: Vec<_> = nodes[i]
                 .slave
                 .variables()
@@ -433,15 +485,14 @@ impl Master {
                 log::warn!("record pattern {p:?} matches no variable");
             }
         }
-        let row = Vec::with_capacity(columns.len());
         Ok(Self {
             nodes,
             order,
-            columns,
+            kinds: columns.iter().map(|c| c.kind).collect(),
+            runs: record_runs(&columns),
             column_names,
             config,
             all_can_vary,
-            row,
         })
     }
 
@@ -466,9 +517,9 @@ impl Master {
     /// An empty [`Results`] with this master's columns.
     pub fn new_results(&self) -> Results {
         let kinds = self
-            .columns
+            .kinds
             .iter()
-            .map(|c| match c.kind {
+            .map(|k| match k {
                 Kind::Real => ColumnKind::Real,
                 Kind::Integer => ColumnKind::Integer,
                 Kind::Boolean => ColumnKind::Boolean,
@@ -609,18 +660,36 @@ impl Master {
         self.get_outputs(n).map_err(|e| fail(&self.nodes, e))
     }
 
-    /// Appends the current values of the recorded variables as the row at `t`.
-    pub fn record(&mut self, t: f64, results: &mut Results) {
-        self.row.clear();
-        for c in &self.columns {
-            let node = &self.nodes[c.node];
-            self.row.push(match c.kind {
-                Kind::Real => node.out_r.vals[c.idx],
-                Kind::Integer => f64::from(node.out_i.vals[c.idx]),
-                Kind::Boolean => f64::from(u8::from(node.out_b.vals[c.idx])),
-            });
+    /// Appends the current values of the recorded variables as the row at `t`: a few slice
+    /// copies from the output buffers (already read by one `get_*` per instance and type)
+    /// into `results`' flat buffer. Allocates nothing when `results` has room reserved.
+    pub fn record(&self, t: f64, results: &mut Results) {
+        let nodes = &self.nodes;
+        results.push_row_with(t, |row| {
+            for r in &self.runs {
+                let node = &nodes[r.node];
+                let span = r.src..r.src + r.len;
+                match r.kind {
+                    Kind::Real => row.extend_from_slice(&node.out_r.vals[span]),
+                    Kind::Integer => {
+                        row.extend(node.out_i.vals[span].iter().map(|&v| f64::from(v)))
+                    }
+                    Kind::Boolean => row.extend(
+                        node.out_b.vals[span]
+                            .iter()
+                            .map(|&v| f64::from(u8::from(v))),
+                    ),
+                }
+            }
+        });
+    }
+
+    /// [`Master::record`], then hands the new row to `sink`.
+    fn record_into(&self, t: f64, results: &mut Results, sink: &mut dyn RowSink) {
+        self.record(t, results);
+        if let Some(row) = results.last_row() {
+            sink.row(row);
         }
-        results.push_row(t, self.row.iter().copied());
     }
 
     /// Initializes, steps to the stop time recording every communication point, terminates.
@@ -637,6 +706,18 @@ impl Master {
         results: &mut Results,
         every: usize,
     ) -> Result<RunStats, MasterError> {
+        self.run_with_sink(results, every, &mut NoSink)
+    }
+
+    /// [`Master::run_recording_every`], handing every recorded row to `sink` as soon as it is
+    /// recorded (the row at t0 included). On error the rows recorded so far are in `results`
+    /// and were all given to `sink`.
+    pub fn run_with_sink(
+        &mut self,
+        results: &mut Results,
+        every: usize,
+        sink: &mut dyn RowSink,
+    ) -> Result<RunStats, MasterError> {
         let every = every.max(1);
         let wall = Instant::now();
         let t0 = self.config.start_time;
@@ -645,6 +726,9 @@ impl Master {
             results.reserve_rows(((stop - t0) / h).ceil() as usize / every + 3);
         }
         self.initialize(results)?;
+        if let Some(row) = results.last_row() {
+            sink.row(row);
+        }
         let mut progress = Progress::new(self.config.progress, t0, stop);
         let mut t = t0;
         let mut k = 0usize;
@@ -682,14 +766,14 @@ impl Master {
             t = t_next;
             k += 1;
             if t >= stop - tol || k.is_multiple_of(every) {
-                self.record(t, results);
+                self.record_into(t, results, sink);
                 recorded = k;
             }
             progress.update(k, t);
         }
         if recorded != k {
             // Stopped early (a last step the FMUs cannot take): the last point reached.
-            self.record(t, results);
+            self.record_into(t, results, sink);
         }
         progress.finish();
         for k in 0..self.order.len() {

@@ -13,7 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::results::Results;
+use crate::results::{Columns, Results};
 
 /// Error figures of one estimated signal.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -129,6 +129,7 @@ fn centred(x: &[f64]) -> Vec<f64> {
     x.iter().map(|v| v - m).collect()
 }
 
+#[cfg(test)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -157,8 +158,25 @@ impl Correlator {
         }
     }
 
-    /// ρ of `estimate[k]` with `truth[k − lag]` over the overlap.
+    /// ρ of `estimate[k]` with `truth[k − lag]` over the overlap (one lag, the reference for
+    /// [`Correlator::all`]).
+    #[cfg(test)]
     fn at(&self, lag: isize) -> f64 {
+        let l = lag.unsigned_abs();
+        if l + 2 > self.e.len() {
+            return f64::NAN;
+        }
+        let m = self.e.len() - l;
+        let sxy = if lag >= 0 {
+            dot(&self.e[l..l + m], &self.t[..m])
+        } else {
+            dot(&self.e[..m], &self.t[l..l + m])
+        };
+        self.rho(lag, sxy)
+    }
+
+    /// ρ at `lag` from Σ e_k·t_{k−lag} over the overlap.
+    fn rho(&self, lag: isize, sxy: f64) -> f64 {
         let n = self.e.len();
         let l = lag.unsigned_abs();
         if l + 2 > n {
@@ -166,23 +184,80 @@ impl Correlator {
         }
         let m = n - l;
         let (a, b) = if lag >= 0 { (l, 0) } else { (0, l) };
-        let (e, t) = (&self.e[a..a + m], &self.t[b..b + m]);
         let mf = m as f64;
         let (se, see) = (self.pe[a + m] - self.pe[a], self.qe[a + m] - self.qe[a]);
         let (st, stt) = (self.pt[b + m] - self.pt[b], self.qt[b + m] - self.qt[b]);
-        let cov = dot(e, t) - se * st / mf;
+        let cov = sxy - se * st / mf;
         let ve = see - se * se / mf;
         let vt = stt - st * st / mf;
         cov / (ve * vt).sqrt()
+    }
+
+    /// ρ at every lag in `−max..=max` (index `max + lag`): the products Σ e_k·t_{k−lag} of
+    /// [`LAG_BLOCK`] neighbouring lags at once ([`cross_block`]), one load of t per sample for
+    /// all of them.
+    fn all(&self, max: usize) -> Vec<f64> {
+        let mut rho = vec![f64::NAN; 2 * max + 1];
+        let mut s = [0.0; LAG_BLOCK];
+        // lag = +l: Σ_k e[k + l]·t[k]; lag = −l: Σ_k t[k + l]·e[k].
+        for (x, y, sign) in [(&self.e, &self.t, 1isize), (&self.t, &self.e, -1)] {
+            let mut l0 = usize::from(sign < 0);
+            while l0 <= max {
+                cross_block(x, y, l0, &mut s);
+                for (j, &sxy) in s.iter().enumerate() {
+                    let l = l0 + j;
+                    if l <= max {
+                        let lag = sign * l as isize;
+                        rho[(max as isize + lag) as usize] = self.rho(lag, sxy);
+                    }
+                }
+                l0 += LAG_BLOCK;
+            }
+        }
+        rho
+    }
+}
+
+/// Lags computed together by [`cross_block`].
+const LAG_BLOCK: usize = 8;
+
+/// `s[j] = Σ_{k < n − l0 − j} x[k + l0 + j]·y[k]` for j < [`LAG_BLOCK`] (n = `x.len()` =
+/// `y.len()`; 0 for the shifts without overlap): the common part two samples at a time with
+/// two partial sums per lag (16 independent accumulators), then each lag's few extra terms.
+fn cross_block(x: &[f64], y: &[f64], l0: usize, s: &mut [f64; LAG_BLOCK]) {
+    const B: usize = LAG_BLOCK;
+    let n = x.len().min(y.len());
+    *s = [0.0; B];
+    if l0 >= n {
+        return;
+    }
+    let xs = &x[l0..n];
+    // The overlap of the longest shift, l0 + B − 1 (possibly none).
+    let m = n.saturating_sub(l0 + B - 1);
+    let mut acc = [[0.0f64; 2]; B];
+    let pairs = m / 2;
+    for p in 0..pairs {
+        let k = 2 * p;
+        let (y0, y1) = (y[k], y[k + 1]);
+        let xw = &xs[k..k + B + 1];
+        for j in 0..B {
+            acc[j][0] += xw[j] * y0;
+            acc[j][1] += xw[j + 1] * y1;
+        }
+    }
+    for (j, sj) in s.iter_mut().enumerate() {
+        let len = (n - l0).saturating_sub(j);
+        let tail: f64 = (2 * pairs..len).map(|k| xs[k + j] * y[k]).sum();
+        *sj = (acc[j][0] + acc[j][1]) + tail;
     }
 }
 
 /// The lag (in samples, sub-sample refined) maximising the cross-correlation, |lag| ≤ `max`.
 pub fn best_lag_samples(estimate: &[f64], truth: &[f64], max: usize) -> f64 {
     assert_eq!(estimate.len(), truth.len());
-    let max = max.min(estimate.len().saturating_sub(2)) as isize;
-    let c = Correlator::new(estimate, truth);
-    let rho: Vec<f64> = (-max..=max).map(|l| c.at(l)).collect();
+    let max = max.min(estimate.len().saturating_sub(2));
+    let rho = Correlator::new(estimate, truth).all(max);
+    let max = max as isize;
     let Some((best, _)) = rho
         .iter()
         .enumerate()
@@ -296,26 +371,10 @@ pub fn study_metrics(
     joints: usize,
     cfg: &MetricsConfig,
 ) -> Result<StudyMetrics, MetricsError> {
-    let time = results.time();
-    let col = |name: String| {
-        results
-            .column(&name)
-            .ok_or(MetricsError::MissingColumn(name))
-    };
+    let columns = results.columns();
     let mut out = BTreeMap::new();
     for &est in estimators {
-        let mut m = EstimatorMetrics {
-            qd: Vec::new(),
-            qdd: Vec::new(),
-        };
-        for i in 1..=joints {
-            let qd = col(format!("{truth_instance}.qd[{i}]"))?;
-            let qd_hat = col(format!("{est}.qd_hat[{i}]"))?;
-            m.qd.push(signal_metrics(&time, &qd_hat, &qd, cfg));
-            let qdd = col(format!("{truth_instance}.qdd[{i}]"))?;
-            let qdd_hat = col(format!("{est}.qdd_hat[{i}]"))?;
-            m.qdd.push(signal_metrics(&time, &qdd_hat, &qdd, cfg));
-        }
+        let m = estimator_metrics(&columns, truth_instance, est, joints, cfg)?;
         out.insert(est.to_owned(), m);
     }
     Ok(StudyMetrics {
@@ -324,6 +383,32 @@ pub fn study_metrics(
         joints,
         estimators: out,
     })
+}
+
+/// The metrics of one estimator of [`study_metrics`] (one entry of
+/// [`StudyMetrics::estimators`]), from the columns of the results.
+pub fn estimator_metrics(
+    columns: &Columns,
+    truth_instance: &str,
+    estimator: &str,
+    joints: usize,
+    cfg: &MetricsConfig,
+) -> Result<EstimatorMetrics, MetricsError> {
+    let time = columns.time();
+    let col = |name: String| columns.get(&name).ok_or(MetricsError::MissingColumn(name));
+    let mut m = EstimatorMetrics {
+        qd: Vec::with_capacity(joints),
+        qdd: Vec::with_capacity(joints),
+    };
+    for i in 1..=joints {
+        let qd = col(format!("{truth_instance}.qd[{i}]"))?;
+        let qd_hat = col(format!("{estimator}.qd_hat[{i}]"))?;
+        m.qd.push(signal_metrics(time, qd_hat, qd, cfg));
+        let qdd = col(format!("{truth_instance}.qdd[{i}]"))?;
+        let qdd_hat = col(format!("{estimator}.qdd_hat[{i}]"))?;
+        m.qdd.push(signal_metrics(time, qdd_hat, qdd, cfg));
+    }
+    Ok(m)
 }
 
 #[cfg(test)]
@@ -356,6 +441,28 @@ mod tests {
             );
         }
         assert!(c.at(n as isize).is_nan());
+        // Every lag at once (blocks of LAG_BLOCK lags): the direct correlation where the
+        // overlap is long; to the last valid lag n − 2 (an overlap of two samples, where the
+        // prefix-sum variances lose digits) the one-lag products.
+        for max in [0, 1, 7, 8, 9, 200, n - 2] {
+            let all = c.all(max);
+            assert_eq!(all.len(), 2 * max + 1);
+            for (i, &r) in all.iter().enumerate() {
+                let lag = i as isize - max as isize;
+                let one = c.at(lag);
+                assert!(
+                    (r - one).abs() <= 1e-12 * one.abs().max(1.0),
+                    "max {max} lag {lag}: {r} vs {one}"
+                );
+                if lag.abs() <= 200 {
+                    let direct = correlation(&estimate, &truth, lag);
+                    assert!(
+                        (r - direct).abs() < 1e-10,
+                        "max {max} lag {lag}: {r} vs {direct}"
+                    );
+                }
+            }
+        }
         let best = best_lag_samples(&estimate, &truth, 50);
         assert!((best - 7.0).abs() < 0.5, "{best}");
     }

@@ -3,6 +3,16 @@
 //!
 //! A figure is a vertical stack of [`Panel`]s sharing the time axis; each panel has its own
 //! time window (for zoomed views), y label with units, and legend.
+//!
+//! Speed: a curve is decimated before drawing to the samples that decide its pixels: per pixel
+//! column (the chart's own mapping of the sample times) the first, the lowest, the highest and
+//! the last sample, in time order (M4 aggregation). The pixels a 1-px curve covers inside a
+//! column are the vertical span between its lowest and highest sample there, and the segment
+//! into the next column starts at the column's last sample: the decimated curve paints the
+//! same pixels (the 2-px reference, drawn as one polygon, may differ by a pixel at the
+//! edges). The picture is rendered into memory and written as an 8-bit RGB PNG with the `png`
+//! crate's fast compression (fdeflate) and the `Up` filter, an order of magnitude faster than
+//! the default deflate with adaptive filtering; the pixels are the same.
 
 use std::path::Path;
 use std::sync::Once;
@@ -108,14 +118,94 @@ pub fn plot_panels(
         return Err(err("nothing to plot".into()));
     }
     let height = panel_height * panels.len() as u32;
-    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let areas = root.split_evenly((panels.len(), 1));
-    for (area, panel) in areas.iter().zip(panels) {
-        draw_panel(area, time, panel).map_err(err)?;
+    let pixels = render_panels(time, panels, width, panel_height).map_err(err)?;
+    write_png(path, &pixels, width, height).map_err(|e| err(e.to_string()))
+}
+
+/// Draws `panels` as [`plot_panels`] does, into an RGB buffer (3 bytes per pixel, row-major,
+/// `width` × (`panel_height` · n) pixels) instead of a file.
+pub fn render_panels(
+    time: &[f64],
+    panels: &[Panel],
+    width: u32,
+    panel_height: u32,
+) -> Result<Vec<u8>, String> {
+    register_font();
+    if time.is_empty() || panels.is_empty() {
+        return Err("nothing to plot".into());
     }
-    root.present().map_err(|e| err(e.to_string()))?;
-    Ok(())
+    let height = panel_height * panels.len() as u32;
+    // White background (what filling the root area with WHITE paints).
+    let mut pixels = vec![255u8; 3 * width as usize * height as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+        let areas = root.split_evenly((panels.len(), 1));
+        for (area, panel) in areas.iter().zip(panels) {
+            draw_panel(area, time, panel)?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(pixels)
+}
+
+/// Writes an 8-bit RGB PNG (fast compression, `Up` filter).
+fn write_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> std::io::Result<()> {
+    let file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
+    let mut enc = png::Encoder::new(file, width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::FilterType::Up);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut w = enc.write_header().map_err(std::io::Error::other)?;
+    w.write_image_data(rgb).map_err(std::io::Error::other)?;
+    w.finish().map_err(std::io::Error::other)
+}
+
+/// M4 decimation (see the module docs): of the samples `k` with `keep(values[k])`, keeps per
+/// run of equal pixel column `xs[k]` the first, the lowest, the highest and the last one, in
+/// time order, appending their indices to `out`. The y mapping of a chart is monotonic, so the
+/// lowest and highest values are the samples at the column's pixel extremes.
+pub fn decimate_m4(xs: &[i32], values: &[f64], keep: impl Fn(f64) -> bool, out: &mut Vec<usize>) {
+    assert_eq!(xs.len(), values.len());
+    // The current column: its pixel x and first, lowest, highest, last sample.
+    let mut col: Option<(i32, [usize; 4])> = None;
+    let flush = |c: [usize; 4], out: &mut Vec<usize>| {
+        let mut c = c;
+        c.sort_unstable();
+        let mut prev = usize::MAX;
+        for k in c {
+            if k != prev {
+                out.push(k);
+                prev = k;
+            }
+        }
+    };
+    for (k, (&x, &v)) in xs.iter().zip(values).enumerate() {
+        if !keep(v) {
+            continue;
+        }
+        match &mut col {
+            Some((cx, c)) if *cx == x => {
+                if v < values[c[1]] {
+                    c[1] = k;
+                }
+                if v > values[c[2]] {
+                    c[2] = k;
+                }
+                c[3] = k;
+            }
+            _ => {
+                if let Some((_, c)) = col {
+                    flush(c, out);
+                }
+                col = Some((x, [k; 4]));
+            }
+        }
+    }
+    if let Some((_, c)) = col {
+        flush(c, out);
+    }
 }
 
 /// The y range of a panel over samples `lo..hi`.
@@ -208,7 +298,9 @@ fn draw_panel(
             .axis_desc_style((FONT, 16))
             .draw()
             .map_err(|e| e.to_string())?;
-        draw_curves(&mut chart, time, lo, hi, panel, |v| v > 0.0)?;
+        draw_curves(&mut chart, time, lo, hi, panel, ymin, |v| {
+            v.is_finite() && v > 0.0
+        })?;
         finish_legend(&mut chart, panel)
     } else {
         let mut chart = builder
@@ -223,7 +315,7 @@ fn draw_panel(
             .draw()
             .map_err(|e| e.to_string())?;
         // Curves beyond the axis range are clipped at the plotting area's edge.
-        draw_curves(&mut chart, time, lo, hi, panel, |_| true)?;
+        draw_curves(&mut chart, time, lo, hi, panel, ymin, f64::is_finite)?;
         finish_legend(&mut chart, panel)
     }
 }
@@ -237,7 +329,8 @@ fn draw_curves<'a, X, Y>(
     lo: usize,
     hi: usize,
     panel: &Panel,
-    keep: impl Fn(f64) -> bool,
+    y_probe: f64,
+    keep: impl Fn(f64) -> bool + Copy,
 ) -> Result<(), String>
 where
     X: Ranged<ValueType = f64>,
@@ -261,17 +354,22 @@ where
             .label(note.as_str())
             .legend(|(x, y)| EmptyElement::at((x, y)));
     }
+    // The pixel column of every sample time (the x mapping does not depend on y).
+    let xs: Vec<i32> = time[lo..hi]
+        .iter()
+        .map(|&t| chart.backend_coord(&(t, y_probe)).0)
+        .collect();
+    let (mut kept, mut pts) = (Vec::new(), Vec::new());
     for i in (0..panel.series.len()).rev() {
         let s = &panel.series[i];
         let end = hi.min(s.values.len());
         let start = lo.min(end);
-        let pts = time[start..end]
-            .iter()
-            .zip(&s.values[start..end])
-            .filter(|(_, v)| v.is_finite() && keep(**v))
-            .map(|(&t, &v)| (t, v));
+        kept.clear();
+        decimate_m4(&xs[..end - start], &s.values[start..end], keep, &mut kept);
+        pts.clear();
+        pts.extend(kept.iter().map(|&k| (time[start + k], s.values[start + k])));
         chart
-            .draw_series(LineSeries::new(pts, style_of(panel, i)))
+            .draw_series(LineSeries::new(pts.iter().copied(), style_of(panel, i)))
             .map_err(|e| e.to_string())?;
     }
     Ok(())

@@ -31,6 +31,32 @@ pub struct Results {
     data: Vec<f64>,
 }
 
+/// The columns of a [`Results`], column-major (see [`Results::columns`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns {
+    names: Vec<String>,
+    /// `time`, then one vector per name.
+    cols: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    /// The time column.
+    pub fn time(&self) -> &[f64] {
+        self.cols.first().map_or(&[], Vec::as_slice)
+    }
+
+    /// The column called `name`.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        let j = self.names.iter().position(|n| n == name)?;
+        self.cols.get(j + 1).map(Vec::as_slice)
+    }
+
+    /// Column names, without `time`.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+}
+
 /// Why a CSV could not be read back.
 #[derive(Debug, thiserror::Error)]
 pub enum CsvError {
@@ -91,6 +117,45 @@ impl Results {
         assert_eq!(self.data.len() - before, self.names.len() + 1, "row width");
     }
 
+    /// Appends one row: `time`, then whatever `fill` appends to the buffer, which must be
+    /// exactly one value per column (checked). For the master's recording: slice copies
+    /// straight into the flat buffer.
+    pub fn push_row_with(&mut self, time: f64, fill: impl FnOnce(&mut Vec<f64>)) {
+        let before = self.data.len();
+        self.data.push(time);
+        fill(&mut self.data);
+        assert_eq!(self.data.len() - before, self.names.len() + 1, "row width");
+    }
+
+    /// The last row as `[time, values...]`.
+    pub fn last_row(&self) -> Option<&[f64]> {
+        let w = self.names.len() + 1;
+        let n = self.len();
+        (n > 0).then(|| &self.data[(n - 1) * w..n * w])
+    }
+
+    /// All rows, row-major: `[time, values...]` of row 0, then of row 1, ...
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// Every column copied out in one pass over the buffer ([`Columns`]), for consumers that
+    /// read whole columns (metrics, figures).
+    pub fn columns(&self) -> Columns {
+        let w = self.names.len() + 1;
+        let n = self.len();
+        let mut cols: Vec<Vec<f64>> = (0..w).map(|_| Vec::with_capacity(n)).collect();
+        for row in self.data.chunks_exact(w) {
+            for (c, &v) in cols.iter_mut().zip(row) {
+                c.push(v);
+            }
+        }
+        Columns {
+            names: self.names.clone(),
+            cols,
+        }
+    }
+
     /// Row `i` as `[time, values...]`.
     pub fn row(&self, i: usize) -> &[f64] {
         let w = self.names.len() + 1;
@@ -129,35 +194,16 @@ impl Results {
         w.flush()
     }
 
-    /// Writes the CSV to any writer. Reals go through `ryu` (shortest round-trip digits,
-    /// no `core::fmt` on the hot path); one line buffer is reused for every row.
+    /// Writes the CSV to any writer. Reals go through `ryu` (shortest round-trip digits),
+    /// Integers and Booleans through `itoa`; no `core::fmt` on the hot path.
     pub fn write_csv_to(&self, w: &mut impl Write) -> io::Result<()> {
-        let mut line: Vec<u8> = Vec::with_capacity(24 * (self.names.len() + 1));
-        line.extend_from_slice(b"\"time\"");
-        for n in &self.names {
-            line.extend_from_slice(b",\"");
-            line.extend_from_slice(n.replace('"', "\"\"").as_bytes());
-            line.push(b'"');
-        }
-        line.push(b'\n');
-        w.write_all(&line)?;
-        let mut real = ryu::Buffer::new();
-        for i in 0..self.len() {
-            line.clear();
-            let row = self.row(i);
-            push_real(&mut line, &mut real, row[0]);
-            for (&v, kind) in row[1..].iter().zip(&self.kinds) {
-                line.push(b',');
-                match kind {
-                    ColumnKind::Real => push_real(&mut line, &mut real, v),
-                    ColumnKind::Integer | ColumnKind::Boolean => {
-                        // Integer and Boolean values are exact in f64 (|i32| < 2^53).
-                        let _ = write!(line, "{}", v as i64);
-                    }
-                }
-            }
-            line.push(b'\n');
-            w.write_all(&line)?;
+        let mut f = CsvFormatter::new(self.kinds.clone());
+        let mut out = f.header(&self.names);
+        w.write_all(&out)?;
+        for rows in self.data.chunks(f.width() * 512) {
+            out.clear();
+            f.rows(rows, &mut out);
+            w.write_all(&out)?;
         }
         Ok(())
     }
@@ -211,10 +257,230 @@ impl Results {
     }
 }
 
+/// Formats rows (`[time, values...]`, row-major) as CSV lines in the module's format.
+struct CsvFormatter {
+    kinds: Vec<ColumnKind>,
+    real: ryu::Buffer,
+    int: itoa::Buffer,
+}
+
+impl CsvFormatter {
+    fn new(kinds: Vec<ColumnKind>) -> Self {
+        Self {
+            kinds,
+            real: ryu::Buffer::new(),
+            int: itoa::Buffer::new(),
+        }
+    }
+
+    /// Values per row, `time` included.
+    fn width(&self) -> usize {
+        self.kinds.len() + 1
+    }
+
+    /// The header line: every field double-quoted (`"` inside a name doubled).
+    fn header(&self, names: &[String]) -> Vec<u8> {
+        let mut line: Vec<u8> = Vec::with_capacity(24 * (names.len() + 1));
+        line.extend_from_slice(b"\"time\"");
+        for n in names {
+            line.extend_from_slice(b",\"");
+            line.extend_from_slice(n.replace('"', "\"\"").as_bytes());
+            line.push(b'"');
+        }
+        line.push(b'\n');
+        line
+    }
+
+    /// Appends one line per row of `rows` (a multiple of [`CsvFormatter::width`] values).
+    fn rows(&mut self, rows: &[f64], out: &mut Vec<u8>) {
+        for row in rows.chunks_exact(self.width()) {
+            push_real(out, &mut self.real, row[0]);
+            for (&v, kind) in row[1..].iter().zip(&self.kinds) {
+                out.push(b',');
+                match kind {
+                    ColumnKind::Real => push_real(out, &mut self.real, v),
+                    ColumnKind::Integer | ColumnKind::Boolean => {
+                        // Integer and Boolean values are exact in f64 (|i32| < 2^53).
+                        out.extend_from_slice(self.int.format(v as i64).as_bytes());
+                    }
+                }
+            }
+            out.push(b'\n');
+        }
+    }
+}
+
 /// Appends the shortest decimal that reads back as `v` (`ryu`; `NaN`, `inf`, `-inf` for the
 /// non-finite values, as Rust's `{:?}` writes and `str::parse::<f64>` reads them).
-fn push_real(line: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
-    line.extend_from_slice(buf.format(v).as_bytes());
+fn push_real(out: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
+    out.extend_from_slice(buf.format(v).as_bytes());
+}
+
+/// Rows per chunk handed to the [`CsvStream`] writer thread.
+const STREAM_CHUNK_ROWS: usize = 256;
+
+/// Chunks in flight between the recording thread and the [`CsvStream`] writer (the recording
+/// thread waits when the writer is this far behind).
+const STREAM_DEPTH: usize = 8;
+
+/// What a finished [`CsvStream`] did.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CsvStreamStats {
+    /// Rows written.
+    pub rows: usize,
+    /// Wall time the writer thread spent formatting and writing (s), header and flush
+    /// included (it runs beside the co-simulation).
+    pub busy_seconds: f64,
+    /// Wall time [`CsvStream::finish`] waited for the writer to catch up and flush (s).
+    pub finish_seconds: f64,
+}
+
+/// Writes a CSV (the module's format) on its own thread while rows are recorded: rows are
+/// copied into chunks of [`STREAM_CHUNK_ROWS`] rows handed over through a bounded channel; the
+/// writer formats them with `ryu`/`itoa` into a `BufWriter` and sends the emptied buffers back
+/// for reuse (so the recording side allocates only the first few chunks, never per row).
+///
+/// [`CsvStream::finish`] hands over the last partial chunk, waits for the writer and flushes
+/// the file: call it on error too, and every row given so far is in the file. An I/O error
+/// stops the writer; later rows are dropped and `finish` returns the error.
+pub struct CsvStream {
+    width: usize,
+    chunk: Vec<f64>,
+    rows: usize,
+    tx: Option<std::sync::mpsc::SyncSender<Vec<f64>>>,
+    spare: std::sync::mpsc::Receiver<Vec<f64>>,
+    writer: Option<std::thread::JoinHandle<io::Result<f64>>>,
+}
+
+impl std::fmt::Debug for CsvStream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvStream")
+            .field("width", &self.width)
+            .field("rows", &self.rows)
+            .finish_non_exhaustive()
+    }
+}
+
+impl CsvStream {
+    /// Creates `path` (and its parent directories) now, and starts the writer thread, which
+    /// writes the header line of `names` first. Rows are `[time, values...]` with one value
+    /// per entry of `kinds`.
+    pub fn create(path: &Path, names: &[String], kinds: &[ColumnKind]) -> io::Result<Self> {
+        assert_eq!(names.len(), kinds.len(), "one kind per column");
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        let file = std::fs::File::create(path)?;
+        let mut fmt = CsvFormatter::new(kinds.to_vec());
+        let header = fmt.header(names);
+        let width = fmt.width();
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<f64>>(STREAM_DEPTH);
+        let (back, spare) = std::sync::mpsc::sync_channel::<Vec<f64>>(STREAM_DEPTH + 2);
+        let writer = std::thread::Builder::new()
+            .name("csv-writer".into())
+            .spawn(move || -> io::Result<f64> {
+                let mut busy = 0.0;
+                let t = std::time::Instant::now();
+                let mut w = io::BufWriter::with_capacity(1 << 20, file);
+                w.write_all(&header)?;
+                let mut out = Vec::with_capacity(STREAM_CHUNK_ROWS * width * 24);
+                busy += t.elapsed().as_secs_f64();
+                while let Ok(mut chunk) = rx.recv() {
+                    let t = std::time::Instant::now();
+                    out.clear();
+                    fmt.rows(&chunk, &mut out);
+                    w.write_all(&out)?;
+                    chunk.clear();
+                    // The recording side may have finished: a failed send only drops the buffer.
+                    let _ = back.try_send(chunk);
+                    busy += t.elapsed().as_secs_f64();
+                }
+                let t = std::time::Instant::now();
+                w.flush()?;
+                Ok(busy + t.elapsed().as_secs_f64())
+            })?;
+        Ok(Self {
+            width,
+            chunk: Vec::with_capacity(STREAM_CHUNK_ROWS * width),
+            rows: 0,
+            tx: Some(tx),
+            spare,
+            writer: Some(writer),
+        })
+    }
+
+    /// [`CsvStream::create`] with the columns of `results` (its rows are not written).
+    pub fn for_results(path: &Path, results: &Results) -> io::Result<Self> {
+        Self::create(path, results.names(), results.kinds())
+    }
+
+    /// Hands one row (`[time, values...]`) to the writer.
+    pub fn push(&mut self, row: &[f64]) {
+        assert_eq!(row.len(), self.width, "row width");
+        if self.tx.is_none() {
+            return;
+        }
+        self.chunk.extend_from_slice(row);
+        self.rows += 1;
+        if self.chunk.len() >= STREAM_CHUNK_ROWS * self.width {
+            self.hand_over();
+        }
+    }
+
+    fn hand_over(&mut self) {
+        let next = self
+            .spare
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(STREAM_CHUNK_ROWS * self.width));
+        let full = std::mem::replace(&mut self.chunk, next);
+        if let Some(tx) = &self.tx
+            && tx.send(full).is_err()
+        {
+            // The writer stopped (an I/O error, returned by `finish`).
+            self.tx = None;
+        }
+    }
+
+    /// Hands over the last rows, waits for the writer and flushes the file.
+    pub fn finish(mut self) -> io::Result<CsvStreamStats> {
+        let t = std::time::Instant::now();
+        if !self.chunk.is_empty() {
+            self.hand_over();
+        }
+        self.tx = None;
+        let busy = match self.writer.take().map(std::thread::JoinHandle::join) {
+            Some(Ok(r)) => r?,
+            Some(Err(_)) => return Err(io::Error::other("the CSV writer thread panicked")),
+            None => 0.0,
+        };
+        Ok(CsvStreamStats {
+            rows: self.rows,
+            busy_seconds: busy,
+            finish_seconds: t.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+impl crate::master::RowSink for CsvStream {
+    fn row(&mut self, row: &[f64]) {
+        self.push(row);
+    }
+}
+
+impl Drop for CsvStream {
+    fn drop(&mut self) {
+        // Not finished (a panic or an early return): still hand over what was given and let
+        // the writer flush, so that no recorded row is lost.
+        if self.writer.is_some() {
+            if !self.chunk.is_empty() {
+                self.hand_over();
+            }
+            self.tx = None;
+            if let Some(w) = self.writer.take() {
+                let _ = w.join();
+            }
+        }
+    }
 }
 
 /// Splits a header line of double-quoted fields (`""` inside a field is a quote).

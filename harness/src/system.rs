@@ -13,7 +13,7 @@ use crate::master::{
     Component, Master, MasterConfig, MasterError, Order, ParameterValue, RunStats, StepSchedule,
 };
 use crate::model_description::VarType;
-use crate::results::Results;
+use crate::results::{CsvStream, Results};
 use crate::ssp::{SspError, SspPackage};
 
 /// Options of [`run_ssp`].
@@ -27,8 +27,10 @@ pub struct RunOptions {
     pub schedule: StepSchedule,
     /// Gauss–Seidel or Jacobi.
     pub order: Order,
-    /// Recorded name patterns (empty: every output).
+    /// Recorded name patterns (empty: every output, unless `record_nothing`).
     pub record: Vec<String>,
+    /// Record no variable (rows hold `time` only; `record` must be empty).
+    pub record_nothing: bool,
     /// Progress bar after one second of wall time.
     pub progress: bool,
     /// `loggingOn` passed to `fmi2Instantiate`.
@@ -46,6 +48,7 @@ impl Default for RunOptions {
             schedule: StepSchedule::Fixed(1e-3),
             order: Order::GaussSeidel,
             record: Vec::new(),
+            record_nothing: false,
             progress: false,
             fmu_logging: false,
             parameters: Vec::new(),
@@ -104,7 +107,7 @@ pub struct RunOutcome {
     pub order: Vec<String>,
     /// Wall time of opening the SSP, unpacking and loading its FMUs and instantiating (s).
     pub load_seconds: f64,
-    /// Wall time of writing the CSV (s).
+    /// Wall time the CSV writer thread was busy (s); it runs beside the co-simulation.
     pub csv_seconds: f64,
 }
 
@@ -210,6 +213,7 @@ pub fn load_package_with(
         schedule: opts.schedule,
         order: opts.order,
         record: opts.record,
+        record_nothing: opts.record_nothing,
         progress: opts.progress,
     };
     let components = components.into_iter().map(wrap).collect();
@@ -270,13 +274,15 @@ pub fn run_master_to_csv(master: &mut Master, csv: &Path) -> Result<RunOutcome, 
         .collect();
     log::info!("step order ({:?}): {:?}", master.config().order, order);
     let mut results = master.new_results();
-    let run = master.run(&mut results);
-    let started = std::time::Instant::now();
-    results.write_csv(csv).map_err(|source| SystemError::Io {
+    // The CSV is written on its own thread while the run goes on; `finish` flushes every row
+    // recorded, also when the run failed.
+    let io = |source| SystemError::Io {
         path: csv.to_owned(),
         source,
-    })?;
-    let csv_seconds = started.elapsed().as_secs_f64();
+    };
+    let mut stream = CsvStream::for_results(csv, &results).map_err(io)?;
+    let run = master.run_with_sink(&mut results, 1, &mut stream);
+    let csv_seconds = stream.finish().map_err(io)?.busy_seconds;
     match run {
         Ok(stats) => Ok(RunOutcome {
             results,

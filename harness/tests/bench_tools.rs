@@ -38,6 +38,7 @@ fn timed_slaves_forward_every_call_and_count_their_steps() {
             schedule: StepSchedule::Fixed(0.01),
             order: Order::GaussSeidel,
             record: vec!["p2.y".into()],
+            record_nothing: false,
             progress: false,
         },
     )

@@ -230,6 +230,7 @@ fn a_chain_of_c_fmus_matches_the_discrete_solution() {
                 "steps".into(),
                 "positive".into(),
             ],
+            record_nothing: false,
             progress: false,
         },
     )

@@ -35,6 +35,7 @@ fn cfg(stop: f64, schedule: StepSchedule, order: Order, record: &[&str]) -> Mast
         schedule,
         order,
         record: record.iter().map(|s| s.to_string()).collect(),
+        record_nothing: false,
         progress: false,
     }
 }

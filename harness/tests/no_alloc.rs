@@ -66,6 +66,7 @@ fn stepping_and_recording_do_not_allocate() {
             schedule: StepSchedule::Fixed(1e-3),
             order,
             record: vec!["*".into()], // Reals, Integers and Booleans of the C FMU
+            record_nothing: false,
             progress: false,
         };
         let mut m = Master::new(components, &[c("src", "c"), c("c", "r")], config).unwrap();
