@@ -50,6 +50,32 @@ use kinematics::{DhJoint, SensorPose};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
+/// Runs `$body` with `$j = 0, 1, 2, 3` (literals) for those below `$m` (a constant): the row
+/// loops of [`JointEkf::update_pattern`] unrolled, so that each row's bias column is a
+/// compile-time constant.
+macro_rules! unroll_rows {
+    ($m:expr, $j:ident, $body:block) => {
+        {
+            let $j: usize = 0;
+            if $j < $m $body
+        }
+        {
+            let $j: usize = 1;
+            if $j < $m $body
+        }
+        {
+            let $j: usize = 2;
+            if $j < $m $body
+        }
+        {
+            let $j: usize = 3;
+            if $j < $m $body
+        }
+    };
+}
+
+
+
 /// What link i−1 hands on to joint i's filter (everything in frame i−1), and nothing else:
 /// the decentralised scheme of the paper (Sec. III-B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -388,13 +414,32 @@ pub fn virtual_sensor(
     accel_meas_minus_bias: Option<&Vector3<f64>>,
     var: VirtualSensorVariance,
 ) -> LinkMessage {
+    let a_s = accel_meas_minus_bias.map_or(kin.accel, |m| *m);
+    virtual_sensor_from(
+        geom,
+        &kin.omega,
+        &kin.omega_dot,
+        &a_s,
+        accel_meas_minus_bias.is_some(),
+        var,
+    )
+}
+
+/// [`virtual_sensor`] from `ω_i`, `ω̇_i` and the sensor-axes specific force `a_s` (measured
+/// minus bias if `measured`, else the model reading).
+#[inline]
+fn virtual_sensor_from(
+    geom: &LinkGeometry,
+    omega: &Vector3<f64>,
+    omega_dot: &Vector3<f64>,
+    a_s: &Vector3<f64>,
+    measured: bool,
+    var: VirtualSensorVariance,
+) -> LinkMessage {
     let lever = geom.x_v - geom.x_s;
-    let a_s_meas = accel_meas_minus_bias.map_or(kin.accel, |m| *m);
-    let a_v = geom.r_i_s * a_s_meas
-        + kin.omega_dot.cross(&lever)
-        + kin.omega.cross(&kin.omega.cross(&lever)); // (4)
-    let omega_sq = kin.omega.norm_squared();
-    let a_v_variance = if accel_meas_minus_bias.is_some() {
+    let a_v = geom.r_i_s * a_s + omega_dot.cross(&lever) + omega.cross(&omega.cross(&lever)); // (4)
+    let omega_sq = omega.norm_squared();
+    let a_v_variance = if measured {
         var.sigma_a2
             + var.bias
             + lever.norm_squared() * (var.omega_dot + 4.0 * omega_sq * var.omega)
@@ -405,8 +450,8 @@ pub fn virtual_sensor(
         var.upstream_a_v + l2 * (var.omega_dot + 4.0 * omega_sq * var.omega)
     };
     LinkMessage {
-        omega: kin.omega,
-        omega_dot: kin.omega_dot,
+        omega: *omega,
+        omega_dot: *omega_dot,
         a_v,
         a_v_variance,
         omega_variance: var.omega,
@@ -618,17 +663,149 @@ impl<const NX: usize> JointEkf<NX> {
         })
     }
 
-    /// [`Self::update_rows`] for exactly `M ≤ MAX_ROWS` rows with their bias columns given
-    /// (`bias[j]`: the state index whose coefficient in row j is 1): the chain's fixed row
-    /// patterns, without the dispatch on the slice.
+    /// [`Self::update_rows`] for the chain's fixed row patterns, linearised at the current
+    /// (predicted) state: `E ∈ {0, 1}` encoder-like rows without a bias column first, then
+    /// `M − E` accelerometer rows, row `j` on axis `j − E` with the bias state `4 + j − E`
+    /// (if `NX = 7`). `kin[j]`: the row's coefficients of `(q, q̇, q̈, q⃛)`, `nu[j]` its
+    /// innovation, `r[j]` its variance.
+    ///
+    /// The same numbers as [`Self::update_rows`] (scalar LDLᵀ recursion of `S`, rank-one
+    /// downdates), with every row's sparsity a compile-time constant.
     #[inline]
-    pub fn update_fixed<const M: usize>(
+    pub fn update_pattern<const E: usize, const M: usize>(
         &mut self,
-        rows: &[MeasRow; M],
-        bias: [Option<usize>; M],
+        kin: &[[f64; 4]; M],
+        nu: &[f64; M],
+        r: &[f64; M],
     ) -> Result<UpdateOutcome, UpdateError> {
-        let x0 = self.x.data.0[0];
-        let nis = self.update_chunk(rows, bias, &x0, false)?;
+        const { assert!(M <= MAX_ROWS && E <= M) };
+        let bias_col = |j: usize| (j >= E && NX >= 7).then(|| (4 + j - E).min(NX - 1));
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        let x = &mut self.x.data.0[0];
+        // u_j = P h_j, whole columns of P two states at a time.
+        let mut us = [[0.0; NX]; M];
+        unroll_rows!(M, j, {
+            let k = kin[j];
+            let (k0, k1, k2, k3) = (F2::splat(k[0]), F2::splat(k[1]), F2::splat(k[2]), F2::splat(k[3]));
+            let u = &mut us[j];
+            pairwise::<NX>(|i| {
+                let v = F2::load(&p[0], i) * k0
+                    + F2::load(&p[1], i) * k1
+                    + F2::load(&p[2], i) * k2
+                    + F2::load(&p[3], i) * k3;
+                match bias_col(j) {
+                    Some(b) => (v + F2::load(&p[b], i)).store(u, i),
+                    None => v.store(u, i),
+                }
+            });
+            if NX % 2 == 1 {
+                let i = NX - 1;
+                let v = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
+                u[i] = match bias_col(j) {
+                    Some(b) => v + p[b][i],
+                    None => v,
+                };
+            }
+        });
+        let dot_h = |j: usize, v: &[f64; NX]| {
+            let k = &kin[j];
+            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
+            match bias_col(j) {
+                Some(b) => d + v[b],
+                None => d,
+            }
+        };
+        // a[j][m] = h_j·u_m (m ≤ j), reduced to h_j·ũ_m by the LDLᵀ recursion of S.
+        let mut a = [[0.0; M]; M];
+        unroll_rows!(M, j, {
+            for m in 0..=j {
+                a[j][m] = dot_h(j, &us[m]);
+            }
+        });
+        let mut nu = *nu;
+        let mut inv_d = [0.0; M];
+        let mut applied = M;
+        let mut nis = 0.0;
+        for j in 0..M {
+            for l in 0..j {
+                let mut v = a[j][l];
+                for k in 0..l {
+                    v -= a[j][k] * a[l][k] * inv_d[k];
+                }
+                a[j][l] = v;
+            }
+            let mut d = a[j][j] + r[j];
+            for l in 0..j {
+                d -= a[j][l] * a[j][l] * inv_d[l];
+                nu[j] -= a[j][l] * inv_d[l] * nu[l];
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                applied = j;
+                break;
+            }
+            inv_d[j] = 1.0 / d;
+            nis += nu[j] * nu[j] * inv_d[j];
+        }
+        // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l, k_j = ũ_j/d_j, x ← x + Σ_j k_j ν̃_j; rows not
+        // applied get zero vectors (they subtract nothing below).
+        let mut gains = [[0.0; NX]; M];
+        unroll_rows!(M, j, {
+            if j < applied {
+                let (done, rest) = us.split_at_mut(j);
+                let uj = &mut rest[0];
+                for l in 0..j {
+                    let cl = a[j][l] * inv_d[l];
+                    let c2 = F2::splat(cl);
+                    let ul = &done[l];
+                    pairwise::<NX>(|i| (F2::load(uj, i) - F2::load(ul, i) * c2).store(uj, i));
+                    if NX % 2 == 1 {
+                        uj[NX - 1] -= ul[NX - 1] * cl;
+                    }
+                }
+                let (inv, n) = (inv_d[j], nu[j]);
+                let (inv2, nu2) = (F2::splat(inv), F2::splat(n));
+                let g = &mut gains[j];
+                pairwise::<NX>(|i| {
+                    let ki = F2::load(uj, i) * inv2;
+                    ki.store(g, i);
+                    (F2::load(x, i) + ki * nu2).store(x, i);
+                });
+                if NX % 2 == 1 {
+                    let i = NX - 1;
+                    let ki = uj[i] * inv;
+                    g[i] = ki;
+                    x[i] += ki * n;
+                }
+            } else {
+                us[j] = [0.0; NX];
+            }
+        });
+        // P ← P − Σ_j k_j ũ_jᵀ on the upper triangle, two rows of a column at a time, then
+        // mirrored.
+        for c in 0..NX {
+            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c]));
+            let col = &mut p[c];
+            let mut rr = 0;
+            while rr < c {
+                let mut v = F2::load(col, rr);
+                for j in 0..M {
+                    v = v - F2::load(&gains[j], rr) * uc[j];
+                }
+                v.store(col, rr);
+                rr += 2;
+            }
+            if rr == c {
+                let mut v = col[rr];
+                for j in 0..M {
+                    v -= gains[j][rr] * us[j][c];
+                }
+                col[rr] = v;
+            }
+        }
+        crate::kalman::mirror_upper(p);
+        if applied < M {
+            return Err(UpdateError::SingularInnovation);
+        }
         if !nis.is_finite() {
             return Err(UpdateError::NonFinite);
         }
@@ -949,8 +1126,9 @@ pub struct EkfChain<const NX: usize> {
     sigma_a2: f64,
     /// Nominal biases (the constant bias for `NX = 4`).
     nominal_bias: [Vector3<f64>; 7],
-    /// Posterior link kinematics of the last step.
-    kinematics: [LinkKinematics; 7],
+    /// `(sin θ_i, cos θ_i)` of the last step's posterior (delayed) joint angles, from which
+    /// [`Self::kinematics`] rebuilds the model readings.
+    post_angle: [(f64, f64); 7],
     /// Messages handed on in the last step (`messages[i]` leaves link i).
     messages: [LinkMessage; 7],
     /// `sin`/`cos` anchors of the joint angles.
@@ -1007,7 +1185,7 @@ impl<const NX: usize> EkfChain<NX> {
             sigma_q2: params.sigma_q * params.sigma_q,
             sigma_a2: params.sigma_a * params.sigma_a,
             nominal_bias: params.nominal_bias,
-            kinematics: [LinkKinematics::default(); 7],
+            post_angle: [(0.0, 1.0); 7],
             messages: [LinkMessage::base(&params.gravity); 7],
             angles: [AngleCache::default(); 7],
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
@@ -1043,10 +1221,30 @@ impl<const NX: usize> EkfChain<NX> {
         }
     }
 
-    /// Posterior link kinematics of the last step.
+    /// Posterior link kinematics of the last step: `ω_i`, `ω̇_i` as handed on, and the model
+    /// readings at the posterior (computed here, on demand: the step itself needs them only
+    /// for a link whose accelerometer is invalid).
     #[must_use]
-    pub fn kinematics(&self) -> &[LinkKinematics; 7] {
-        &self.kinematics
+    pub fn kinematics(&self) -> [LinkKinematics; 7] {
+        std::array::from_fn(|i| {
+            let incoming = if i == 0 {
+                LinkMessage::base(&self.gravity)
+            } else {
+                self.messages[i - 1]
+            };
+            let geom = &self.geometry[i];
+            let up = Upstream::new(geom, &incoming);
+            let out = &self.messages[i];
+            let a_l = rz_t(self.post_angle[i], &up.a_v);
+            let x = &geom.x_s;
+            let a_s = a_l + out.omega_dot.cross(x) + out.omega.cross(&out.omega.cross(x)); // (3)
+            LinkKinematics {
+                omega: out.omega,
+                omega_dot: out.omega_dot,
+                a_joint: a_l,
+                accel: geom.r_s_i * a_s,
+            }
+        })
     }
 
     /// Messages handed on in the last step.
@@ -1118,15 +1316,22 @@ impl<const NX: usize> EkfChain<NX> {
                     r: r_acc,
                 }
             });
-            let b = |a: usize| (NX >= 7).then_some(4 + a);
             let joint = &mut self.joints[i];
             let [a0, a1, a2] = acc_rows;
             let outcome = match (valid.encoder[i], valid.accel[i]) {
-                (true, true) => {
-                    Some(joint.update_fixed(&[enc_row, a0, a1, a2], [None, b(0), b(1), b(2)]))
+                (true, true) => Some(joint.update_pattern::<1, 4>(
+                    &[enc_row.kin, a0.kin, a1.kin, a2.kin],
+                    &[enc_row.nu, a0.nu, a1.nu, a2.nu],
+                    &[enc_row.r, r_acc, r_acc, r_acc],
+                )),
+                (false, true) => Some(joint.update_pattern::<0, 3>(
+                    &[a0.kin, a1.kin, a2.kin],
+                    &[a0.nu, a1.nu, a2.nu],
+                    &[r_acc; 3],
+                )),
+                (true, false) => {
+                    Some(joint.update_pattern::<1, 1>(&[enc_row.kin], &[enc_row.nu], &[enc_row.r]))
                 }
-                (false, true) => Some(joint.update_fixed(&[a0, a1, a2], [b(0), b(1), b(2)])),
-                (true, false) => Some(joint.update_fixed(&[enc_row], [None])),
                 (false, false) => None,
             };
             reports[i] = match outcome {
@@ -1147,14 +1352,15 @@ impl<const NX: usize> EkfChain<NX> {
             let pp = &self.joints[i].p;
             let sc_post = sin_cos_near(sc, xpd[0] - xd[0])
                 .unwrap_or_else(|| self.angles[i].sin_cos(xpd[0] + geom.theta_offset));
-            let kin_post = link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]);
+            // (3b), (3c) at the posterior; the model reading only if it replaces the sensor.
+            let [_, _, _, omega, omega_dot] = link_motion(&up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);
             let bias_var = if NX >= 7 {
                 (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0
             } else {
                 0.0
             };
-            let w_sq = (kin_post.omega - Z * xp[1]).norm_squared();
+            let w_sq = (omega - Z * xp[1]).norm_squared();
             let var = VirtualSensorVariance {
                 sigma_a2: self.sigma_a2,
                 bias: bias_var,
@@ -1162,10 +1368,14 @@ impl<const NX: usize> EkfChain<NX> {
                 omega_dot: msg.omega_dot_variance + pp[(2, 2)] + w_sq * pp[(1, 1)],
                 upstream_a_v: msg.a_v_variance,
             };
-            let meas = valid.accel[i].then(|| acc[i] - bias_post);
-            reports[i].virtual_from_model = meas.is_none();
-            let out = virtual_sensor(geom, &kin_post, meas.as_ref(), var);
-            self.kinematics[i] = kin_post;
+            let a_s = if valid.accel[i] {
+                acc[i] - bias_post
+            } else {
+                link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]).accel
+            };
+            reports[i].virtual_from_model = !valid.accel[i];
+            let out = virtual_sensor_from(geom, &omega, &omega_dot, &a_s, valid.accel[i], var);
+            self.post_angle[i] = sc_post;
             self.messages[i] = out;
             msg = out;
         }

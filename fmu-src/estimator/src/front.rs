@@ -362,7 +362,7 @@ impl JointStateEstimator {
     /// The EKF's posterior link kinematics (`ω_i`, `ω̇_i`, model readings) of the last step;
     /// `None` for the other kinds.
     #[must_use]
-    pub fn link_kinematics(&self) -> Option<&[LinkKinematics; 7]> {
+    pub fn link_kinematics(&self) -> Option<[LinkKinematics; 7]> {
         match &self.filters {
             Filters::Ekf(c) => Some(c.kinematics()),
             Filters::EkfNoBias(c) => Some(c.kinematics()),
@@ -402,9 +402,19 @@ impl JointStateEstimator {
             est.counters.invalid_steps += 1;
             return &self.estimate;
         }
-        // Input checks and streaks.
+        // Input checks and streaks. Fast path: every reading finite (their sum is finite only
+        // then, or on overflow, which takes the per-sensor path) and no streak open.
         let mut valid = SensorValidity::default();
-        for i in 0..7 {
+        let sum = m.q_meas.iter().sum::<f64>() + m.acc.iter().map(|a| a.x + a.y + a.z).sum::<f64>();
+        let steady = sum.is_finite()
+            && self.prev_encoder_ok.iter().all(|&ok| ok)
+            && self.prev_accel_ok.iter().all(|&ok| ok);
+        if steady {
+            valid.encoder = [true; 7];
+            valid.accel = [true; 7];
+            self.last_q = m.q_meas;
+        }
+        for i in (0..7).filter(|_| !steady) {
             let enc = m.q_meas[i].is_finite();
             let acc = m.acc[i].iter().all(|v| v.is_finite());
             valid.encoder[i] = enc;
@@ -519,6 +529,31 @@ impl JointStateEstimator {
     /// Fill `self.estimate` from the filters; re-initialise any joint with a non-finite value.
     fn write_estimate(&mut self, h: f64) {
         let sigma_q = self.config.sigma_q;
+        // Fast path: all outputs finite (their sum is finite only then, or it overflowed, which
+        // takes the per-joint path below) and every joint initialised.
+        if self.joint_initialised.iter().all(|&ok| ok) {
+            let gains = self.noise_gains(h);
+            let out: [_; 7] = std::array::from_fn(|i| joint_output(&self.filters, i, sigma_q, gains));
+            let sum: f64 = out
+                .iter()
+                .map(|(d, std, bias)| {
+                    d.q + d.qd + d.qdd + std.q + std.qd + std.qdd + bias.x + bias.y + bias.z
+                })
+                .sum();
+            if sum.is_finite() {
+                let est = &mut self.estimate;
+                for (i, (d, std, bias)) in out.into_iter().enumerate() {
+                    est.q[i] = d.q;
+                    est.qd[i] = d.qd;
+                    est.qdd[i] = d.qdd;
+                    est.q_std[i] = std.q;
+                    est.qd_std[i] = std.qd;
+                    est.qdd_std[i] = std.qdd;
+                    est.bias[i] = bias;
+                }
+                return;
+            }
+        }
         for pass in 0..2 {
             let mut bad = [false; 7];
             let gains = self.noise_gains(h);
