@@ -81,6 +81,7 @@
 mod config;
 mod filters;
 mod plant;
+mod tanh;
 
 pub use config::{
     AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,

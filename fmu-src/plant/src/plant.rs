@@ -14,6 +14,7 @@ use crate::config::{
     AxisValues, Feedforward, Integrator, N, PlantConfig, REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
 };
 use crate::filters::{Butterworth2, FirstOrderLowPass};
+use crate::tanh::tanh_lanes;
 
 /// The most internal steps one [`Plant::step`] takes (1e8: 10⁴ s at 0.1 ms, minutes of
 /// computing); a longer step is refused instead of running for hours.
@@ -193,6 +194,8 @@ struct Params {
     sensor_r: [Rotation3<f64>; N],
     /// `1 / v_s` of the friction model \[s/rad\].
     inv_vs: f64,
+    /// Friction enabled.
+    friction: bool,
     /// Accelerometer gain at 25 °C, `S / g₀` \[V per m/s²\].
     acc_gain: f64,
     /// Sensitivity temperature coefficient `TC_S` actually used (0 without temperature
@@ -353,6 +356,7 @@ impl Plant {
             sensor_x: a.true_poses.map(|p| p.position()),
             sensor_r: a.true_poses.map(|p| p.rotation()),
             inv_vs: 1.0 / f.coulomb_velocity,
+            friction: f.enabled,
             acc_gain: a.sensitivity / STANDARD_GRAVITY,
             acc_tempco: if a.temperature_effects {
                 a.sensitivity_tempco
@@ -883,36 +887,19 @@ impl Plant {
     }
 }
 
-/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (zero when friction is disabled: F_v = F_c = 0).
-/// A joint with `F_c = 0` skips the `tanh`: the result is the reference's in every case (for
-/// a velocity of ±∞ or NaN, `F_v θ̇` is ±∞ or NaN already, and `0 · tanh` adds nothing).
-fn friction(p: &Params, v: &Vector7) -> Vector7 {
-    Vector7::from_fn(|i, _| {
-        let coulomb = if p.fc[i] == 0.0 {
-            0.0
-        } else {
-            p.fc[i] * tanh(v[i] * p.inv_vs)
-        };
-        p.fv[i] * v[i] + coulomb
-    })
-}
-
-/// `|x|` from which `tanh x` rounds to `±1`: `1 − tanh x = 2 / (e^{2x} + 1) < 2 e^{−38.2}
-/// ≈ 2.6e−17` for `x ≥ 19.1`, below half the spacing of the doubles under 1 (2⁻⁵⁴ ≈ 5.6e−17),
-/// so the correctly rounded result is exactly ±1 (fdlibm's `tanh`, glibc's, returns it from
-/// 22 on and computes it below).
-pub(crate) const TANH_SATURATION: f64 = 19.1;
-
-/// `f64::tanh` with its saturated tails short-cut: bit for bit the C library's result (a test
-/// checks it densely around the threshold), without the `expm1` for `|x| ≥ 19.1`, where the
-/// motor velocity is above `19.1 v_s` (0.19 rad/s by default): most of the time when moving.
+/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)`; zero without friction (`F_v = F_c = 0`, skipped).
+/// The seven `tanh` run side by side ([`tanh_lanes`], eight lanes, the last one idle).
 #[inline]
-pub(crate) fn tanh(x: f64) -> f64 {
-    if x.abs() >= TANH_SATURATION {
-        1.0_f64.copysign(x)
-    } else {
-        x.tanh()
+fn friction(p: &Params, v: &Vector7) -> Vector7 {
+    if !p.friction {
+        return Vector7::zeros();
     }
+    let mut x = [0.0; 8];
+    for i in 0..N {
+        x[i] = v[i] * p.inv_vs;
+    }
+    let t = tanh_lanes(&x);
+    Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * t[i])
 }
 
 /// The temperature cycle `sin(ω t)` along the internal steps of one communication step, by
@@ -977,36 +964,6 @@ struct Snapshot {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The short-cut `tanh` is bit for bit the C library's, densely around the saturation
-    /// threshold, at the special values and on random arguments.
-    #[test]
-    fn short_cut_tanh_is_the_c_library_tanh() {
-        use rand::Rng;
-        let mut rng = ChaCha8Rng::seed_from_u64(0x7a);
-        let mut args: Vec<f64> = (0..200_000)
-            .map(|_| rng.random_range(-40.0..40.0))
-            .collect();
-        for k in 0..100_000 {
-            let x = 18.0 + f64::from(k) * 5e-5; // 18 .. 23
-            args.extend([x, -x]);
-        }
-        let t = TANH_SATURATION;
-        args.extend([
-            t,
-            t.next_down(),
-            t.next_up(),
-            0.0,
-            -0.0,
-            1e-300,
-            f64::INFINITY,
-        ]);
-        args.push(f64::NEG_INFINITY);
-        for x in args {
-            assert_eq!(tanh(x).to_bits(), x.tanh().to_bits(), "x = {x:e}");
-        }
-        assert!(tanh(f64::NAN).is_nan());
-    }
 
     /// The temperature along the internal steps (angle addition, re-anchored) stays within
     /// 1e-12 °C of the direct `temperature_at`, over 1000-step communication steps late in
