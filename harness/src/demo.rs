@@ -166,14 +166,15 @@ pub struct DemoTimings {
     pub csv: f64,
     /// Wait for the CSV writer after the co-simulation (its last rows and the flush).
     pub csv_finish: f64,
-    /// Copying the recorded rows into columns for the metrics and figures.
+    /// Copying the recorded rows into columns for the metrics and figures after the
+    /// co-simulation (~0: the CSV writer thread builds them beside the run).
     pub columns: f64,
     /// metrics.json: the metric jobs' wall time, added up.
     pub metrics: f64,
     /// The PNG figures: the figure jobs' wall time, added up.
     pub plots: f64,
-    /// Everything after the co-simulation: columns, metrics and figures on every core, the CSV
-    /// writer's end, metrics.json.
+    /// Everything after the co-simulation: the CSV writer's end, metrics and figures on every
+    /// core, metrics.json.
     pub post: f64,
     /// Everything after packing and calibrating (load, co-simulation, post).
     pub total: f64,
@@ -347,7 +348,11 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         path: csv.clone(),
         source,
     };
-    let mut stream = CsvStream::for_results(&csv, &results).map_err(io)?;
+    // Its writer thread also copies the rows into columns for the metrics and figures.
+    let rows = (opts.stop_time / opts.step).ceil() as usize + 2;
+    let mut stream =
+        CsvStream::create_keeping_columns(&csv, results.names(), results.kinds(), rows)
+            .map_err(io)?;
     let stats = match master.run_with_sink(&mut results, 1, &mut stream) {
         Ok(stats) => stats,
         Err(error) => {
@@ -364,7 +369,11 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     timings.cosim = stats.wall_seconds;
     let post = Instant::now();
     let t = Instant::now();
-    let columns = results.columns();
+    let (csv_stats, columns) = stream.finish_with_columns().map_err(io)?;
+    timings.csv_finish = t.elapsed().as_secs_f64();
+    timings.csv = csv_stats.busy_seconds;
+    let t = Instant::now();
+    let columns = columns.unwrap_or_else(|| results.columns());
     timings.columns = t.elapsed().as_secs_f64();
     // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
     let plots = PlotSetup::new(
@@ -422,10 +431,6 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         joints: JOINTS,
         estimators,
     };
-    let t = Instant::now();
-    let csv_stats = stream.finish().map_err(io)?;
-    timings.csv_finish = t.elapsed().as_secs_f64();
-    timings.csv = csv_stats.busy_seconds;
     let mut files = vec![csv];
     let json_path = opts.out_dir.join("metrics.json");
     let json = serde_json::to_string_pretty(&metrics).unwrap_or_default();

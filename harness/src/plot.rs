@@ -130,6 +130,18 @@ pub fn render_panels(
     width: u32,
     panel_height: u32,
 ) -> Result<Vec<u8>, String> {
+    render_panels_with(time, panels, width, panel_height, true)
+}
+
+/// [`render_panels`], with (`decimate`, as [`plot_panels`] draws) or without the M4
+/// decimation of the curves (every sample drawn: the reference picture).
+pub fn render_panels_with(
+    time: &[f64],
+    panels: &[Panel],
+    width: u32,
+    panel_height: u32,
+    decimate: bool,
+) -> Result<Vec<u8>, String> {
     register_font();
     if time.is_empty() || panels.is_empty() {
         return Err("nothing to plot".into());
@@ -141,7 +153,7 @@ pub fn render_panels(
         let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
         let areas = root.split_evenly((panels.len(), 1));
         for (area, panel) in areas.iter().zip(panels) {
-            draw_panel(area, time, panel)?;
+            draw_panel(area, time, panel, decimate)?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -267,6 +279,7 @@ fn draw_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     time: &[f64],
     panel: &Panel,
+    decimate: bool,
 ) -> Result<(), String> {
     let (t0, t1) = panel.window.unwrap_or((time[0], time[time.len() - 1]));
     let lo = time.partition_point(|&t| t < t0);
@@ -298,9 +311,8 @@ fn draw_panel(
             .axis_desc_style((FONT, 16))
             .draw()
             .map_err(|e| e.to_string())?;
-        draw_curves(&mut chart, time, lo, hi, panel, ymin, |v| {
-            v.is_finite() && v > 0.0
-        })?;
+        let keep = |v: f64| v.is_finite() && v > 0.0;
+        draw_curves(&mut chart, time, lo..hi, panel, ymin, decimate, keep)?;
         finish_legend(&mut chart, panel)
     } else {
         let mut chart = builder
@@ -315,7 +327,15 @@ fn draw_panel(
             .draw()
             .map_err(|e| e.to_string())?;
         // Curves beyond the axis range are clipped at the plotting area's edge.
-        draw_curves(&mut chart, time, lo, hi, panel, ymin, f64::is_finite)?;
+        draw_curves(
+            &mut chart,
+            time,
+            lo..hi,
+            panel,
+            ymin,
+            decimate,
+            f64::is_finite,
+        )?;
         finish_legend(&mut chart, panel)
     }
 }
@@ -326,10 +346,10 @@ fn draw_panel(
 fn draw_curves<'a, X, Y>(
     chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
     time: &[f64],
-    lo: usize,
-    hi: usize,
+    span: std::ops::Range<usize>,
     panel: &Panel,
     y_probe: f64,
+    decimate: bool,
     keep: impl Fn(f64) -> bool + Copy,
 ) -> Result<(), String>
 where
@@ -355,6 +375,7 @@ where
             .legend(|(x, y)| EmptyElement::at((x, y)));
     }
     // The pixel column of every sample time (the x mapping does not depend on y).
+    let (lo, hi) = (span.start, span.end);
     let xs: Vec<i32> = time[lo..hi]
         .iter()
         .map(|&t| chart.backend_coord(&(t, y_probe)).0)
@@ -365,7 +386,11 @@ where
         let end = hi.min(s.values.len());
         let start = lo.min(end);
         kept.clear();
-        decimate_m4(&xs[..end - start], &s.values[start..end], keep, &mut kept);
+        if decimate {
+            decimate_m4(&xs[..end - start], &s.values[start..end], keep, &mut kept);
+        } else {
+            kept.extend((0..end - start).filter(|&k| keep(s.values[start + k])));
+        }
         pts.clear();
         pts.extend(kept.iter().map(|&k| (time[start + k], s.values[start + k])));
         chart

@@ -335,6 +335,9 @@ pub struct CsvStreamStats {
     pub finish_seconds: f64,
 }
 
+/// What the [`CsvStream`] writer thread returns: its busy time (s) and the columns it kept.
+type WriterResult = io::Result<(f64, Option<Columns>)>;
+
 /// Writes a CSV (the module's format) on its own thread while rows are recorded: rows are
 /// copied into chunks of [`STREAM_CHUNK_ROWS`] rows handed over through a bounded channel; the
 /// writer formats them with `ryu`/`itoa` into a `BufWriter` and sends the emptied buffers back
@@ -349,7 +352,7 @@ pub struct CsvStream {
     rows: usize,
     tx: Option<std::sync::mpsc::SyncSender<Vec<f64>>>,
     spare: std::sync::mpsc::Receiver<Vec<f64>>,
-    writer: Option<std::thread::JoinHandle<io::Result<f64>>>,
+    writer: Option<std::thread::JoinHandle<WriterResult>>,
 }
 
 impl std::fmt::Debug for CsvStream {
@@ -366,6 +369,27 @@ impl CsvStream {
     /// writes the header line of `names` first. Rows are `[time, values...]` with one value
     /// per entry of `kinds`.
     pub fn create(path: &Path, names: &[String], kinds: &[ColumnKind]) -> io::Result<Self> {
+        Self::start(path, names, kinds, None)
+    }
+
+    /// [`CsvStream::create`], the writer also copying every row into [`Columns`] (room for
+    /// `rows` rows reserved) for [`CsvStream::finish_with_columns`]: the transposition for
+    /// the metrics and figures is done beside the run, not after it.
+    pub fn create_keeping_columns(
+        path: &Path,
+        names: &[String],
+        kinds: &[ColumnKind],
+        rows: usize,
+    ) -> io::Result<Self> {
+        Self::start(path, names, kinds, Some(rows))
+    }
+
+    fn start(
+        path: &Path,
+        names: &[String],
+        kinds: &[ColumnKind],
+        keep_rows: Option<usize>,
+    ) -> io::Result<Self> {
         assert_eq!(names.len(), kinds.len(), "one kind per column");
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)?;
@@ -374,13 +398,16 @@ impl CsvStream {
         let mut fmt = CsvFormatter::new(kinds.to_vec());
         let header = fmt.header(names);
         let width = fmt.width();
+        let names = names.to_vec();
         let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<f64>>(STREAM_DEPTH);
         let (back, spare) = std::sync::mpsc::sync_channel::<Vec<f64>>(STREAM_DEPTH + 2);
         let writer = std::thread::Builder::new()
             .name("csv-writer".into())
-            .spawn(move || -> io::Result<f64> {
+            .spawn(move || -> WriterResult {
                 let mut busy = 0.0;
                 let t = std::time::Instant::now();
+                let mut cols: Option<Vec<Vec<f64>>> =
+                    keep_rows.map(|n| (0..width).map(|_| Vec::with_capacity(n)).collect());
                 let mut w = io::BufWriter::with_capacity(1 << 20, file);
                 w.write_all(&header)?;
                 let mut out = Vec::with_capacity(STREAM_CHUNK_ROWS * width * 24);
@@ -390,6 +417,13 @@ impl CsvStream {
                     out.clear();
                     fmt.rows(&chunk, &mut out);
                     w.write_all(&out)?;
+                    if let Some(cols) = &mut cols {
+                        for row in chunk.chunks_exact(width) {
+                            for (c, &v) in cols.iter_mut().zip(row) {
+                                c.push(v);
+                            }
+                        }
+                    }
                     chunk.clear();
                     // The recording side may have finished: a failed send only drops the buffer.
                     let _ = back.try_send(chunk);
@@ -397,7 +431,8 @@ impl CsvStream {
                 }
                 let t = std::time::Instant::now();
                 w.flush()?;
-                Ok(busy + t.elapsed().as_secs_f64())
+                let columns = cols.map(|cols| Columns { names, cols });
+                Ok((busy + t.elapsed().as_secs_f64(), columns))
             })?;
         Ok(Self {
             width,
@@ -442,22 +477,29 @@ impl CsvStream {
     }
 
     /// Hands over the last rows, waits for the writer and flushes the file.
-    pub fn finish(mut self) -> io::Result<CsvStreamStats> {
+    pub fn finish(self) -> io::Result<CsvStreamStats> {
+        self.finish_with_columns().map(|(stats, _)| stats)
+    }
+
+    /// [`CsvStream::finish`], also returning the rows as [`Columns`] when the stream was
+    /// created by [`CsvStream::create_keeping_columns`].
+    pub fn finish_with_columns(mut self) -> io::Result<(CsvStreamStats, Option<Columns>)> {
         let t = std::time::Instant::now();
         if !self.chunk.is_empty() {
             self.hand_over();
         }
         self.tx = None;
-        let busy = match self.writer.take().map(std::thread::JoinHandle::join) {
+        let (busy, columns) = match self.writer.take().map(std::thread::JoinHandle::join) {
             Some(Ok(r)) => r?,
             Some(Err(_)) => return Err(io::Error::other("the CSV writer thread panicked")),
-            None => 0.0,
+            None => (0.0, None),
         };
-        Ok(CsvStreamStats {
+        let stats = CsvStreamStats {
             rows: self.rows,
             busy_seconds: busy,
             finish_seconds: t.elapsed().as_secs_f64(),
-        })
+        };
+        Ok((stats, columns))
     }
 }
 

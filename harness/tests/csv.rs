@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule); helpers outside #[test] fns too
 
 use harness::Results;
-use harness::results::ColumnKind;
+use harness::results::{ColumnKind, CsvStream};
 
 #[test]
 fn header_is_quoted_time_first_and_values_round_trip() {
@@ -137,4 +137,90 @@ fn reals_are_the_shortest_round_trip_and_special_values_read_back() {
     assert_eq!(fields, ["NaN", "inf", "-inf"]);
     assert!(fields[0].parse::<f64>().unwrap().is_nan());
     assert_eq!(fields[2].parse::<f64>().unwrap(), f64::NEG_INFINITY);
+}
+
+/// A table of `rows` rows over Real, Integer and Boolean columns with awkward values.
+fn mixed_table(rows: usize) -> Results {
+    let mut r = Results::new(
+        vec!["a".into(), "n".into(), "flag".into(), "q\"uote".into()],
+        vec![
+            ColumnKind::Real,
+            ColumnKind::Integer,
+            ColumnKind::Boolean,
+            ColumnKind::Real,
+        ],
+    );
+    let special = [f64::NAN, f64::INFINITY, -0.0, 5e-324, 1.0 / 3.0, -2.5e17];
+    for k in 0..rows {
+        let i = k as i32 - 300;
+        r.push_row(
+            k as f64 * 1e-3,
+            [
+                (k as f64 * 0.37).sin() * 10f64.powi(k as i32 % 40 - 20),
+                f64::from(i * 7919),
+                f64::from(u8::from(k % 3 == 0)),
+                special[k % special.len()],
+            ],
+        );
+    }
+    r
+}
+
+#[test]
+fn the_streamed_csv_is_the_written_csv_over_many_chunks_and_keeps_the_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    // Row counts around the writer's chunk size (256 rows), and none.
+    for rows in [0usize, 1, 255, 256, 257, 2000] {
+        let r = mixed_table(rows);
+        let mut want = Vec::new();
+        r.write_csv_to(&mut want).unwrap();
+        let path = dir.path().join(format!("deep/{rows}/s.csv"));
+        let mut s = CsvStream::create_keeping_columns(&path, r.names(), r.kinds(), 10).unwrap();
+        for k in 0..r.len() {
+            s.push(r.row(k));
+        }
+        let (stats, columns) = s.finish_with_columns().unwrap();
+        assert_eq!(stats.rows, rows);
+        assert_eq!(std::fs::read(&path).unwrap(), want, "{rows} rows");
+        let columns = columns.unwrap();
+        let direct = r.columns();
+        assert_eq!(columns.names(), r.names());
+        assert_eq!(columns.time(), r.time().as_slice());
+        for name in r.names() {
+            let (a, b) = (columns.get(name).unwrap(), r.column(name).unwrap());
+            assert_eq!(a.len(), rows);
+            // Bit for bit (NaN included).
+            assert!(
+                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{name}"
+            );
+            assert_eq!(direct.get(name).unwrap().len(), rows);
+        }
+    }
+}
+
+#[test]
+fn a_stream_dropped_without_finish_still_writes_every_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = mixed_table(700);
+    let path = dir.path().join("dropped.csv");
+    {
+        let mut s = CsvStream::for_results(&path, &r).unwrap();
+        for k in 0..r.len() {
+            s.push(r.row(k));
+        }
+    }
+    let mut want = Vec::new();
+    r.write_csv_to(&mut want).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), want);
+}
+
+#[test]
+fn a_stream_into_an_unwritable_place_fails_at_creation() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    // A path below a regular file cannot be created.
+    let r = mixed_table(3);
+    assert!(CsvStream::for_results(&file.join("sub/r.csv"), &r).is_err());
 }

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{CallLog, FirstOrder, Ramp};
-use harness::master::RunStats;
+use harness::master::{RowSink, RunStats};
 use harness::system::run_master_to_csv;
 use harness::{
     Component, Connection, Master, MasterConfig, MasterError, Order, ParameterValue, Results,
@@ -441,4 +441,109 @@ fn recording_every_kth_point_keeps_t0_the_multiples_and_the_last_point() {
         m.run_recording_every(&mut r, every).unwrap();
         assert_eq!(r.len(), rows, "every = {every}: {:?}", r.time());
     }
+}
+
+#[test]
+fn record_nothing_records_the_time_only_and_rejects_patterns_beside_it() {
+    let build = |record: &[&str], nothing: bool| {
+        Master::new(
+            vec![comp(Ramp::new("src", 1.0)), comp(FirstOrder::new("b"))],
+            &[conn("src", "y", "b", "u")],
+            MasterConfig {
+                record_nothing: nothing,
+                ..cfg(0.3, StepSchedule::Fixed(0.1), Order::GaussSeidel, record)
+            },
+        )
+    };
+    let mut m = build(&[], true).unwrap();
+    assert!(m.column_names().is_empty());
+    let (r, s) = run(&mut m);
+    assert_eq!(s.unwrap().steps, 3);
+    assert_eq!(r.len(), 4);
+    assert_eq!(
+        r.row(3),
+        [0.3],
+        "time only; the last point is the stop time"
+    );
+    let Err(MasterError::Config(e)) = build(&["b.y"], true) else {
+        panic!("record_nothing with a pattern must be rejected");
+    };
+    assert!(e.contains("record_nothing"), "{e}");
+}
+
+/// Collects the rows handed to a [`RowSink`].
+#[derive(Default)]
+struct Collect(Vec<Vec<f64>>);
+
+impl RowSink for Collect {
+    fn row(&mut self, row: &[f64]) {
+        self.0.push(row.to_vec());
+    }
+}
+
+#[test]
+fn the_sink_gets_every_recorded_row_as_recorded_also_when_the_run_fails() {
+    // Columns of two instances interleaved with an input (b.u, a slot of its own) between
+    // outputs: the row copies must put every value in its column.
+    let mut b = FirstOrder::new("b");
+    b.y0 = 0.5;
+    let mut m = Master::new(
+        vec![comp(Ramp::new("src", 2.0)), comp(b)],
+        &[conn("src", "y", "b", "u")],
+        cfg(1.0, StepSchedule::Fixed(0.1), Order::GaussSeidel, &["*"]),
+    )
+    .unwrap();
+    let mut r = m.new_results();
+    let mut sink = Collect::default();
+    m.run_with_sink(&mut r, 3, &mut sink).unwrap();
+    assert_eq!(sink.0.len(), r.len());
+    for (k, row) in sink.0.iter().enumerate() {
+        assert_eq!(row.as_slice(), r.row(k));
+    }
+    // The recorded values against their definitions: src.y = 2t, b.u = src.y (Gauss–Seidel:
+    // the new output), b.y0 = 0.5.
+    let names = m.column_names().to_vec();
+    let at = |row: &[f64], name: &str| row[1 + names.iter().position(|n| n == name).unwrap()];
+    for row in &sink.0 {
+        let t = row[0];
+        assert!((at(row, "src.y") - 2.0 * t).abs() < 1e-12, "{row:?}");
+        assert_eq!(at(row, "b.u"), at(row, "src.y"));
+        assert_eq!(at(row, "b.y0"), 0.5);
+    }
+    // A failing step: the rows recorded before it reached the sink.
+    let mut failing = FirstOrder::new("b");
+    failing.fail_time = 0.45;
+    let mut m = Master::new(
+        vec![comp(Ramp::new("src", 1.0)), comp(failing)],
+        &[conn("src", "y", "b", "u")],
+        cfg(1.0, StepSchedule::Fixed(0.1), Order::GaussSeidel, &[]),
+    )
+    .unwrap();
+    let mut r = m.new_results();
+    let mut sink = Collect::default();
+    assert!(m.run_with_sink(&mut r, 1, &mut sink).is_err());
+    assert_eq!(sink.0.len(), r.len());
+    assert!(r.len() >= 2, "{} rows", r.len());
+}
+
+#[test]
+fn run_jobs_runs_every_job_once_and_returns_them_in_order() {
+    use harness::demo::{Job, run_jobs};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    for threads in [1, 2, 5] {
+        let calls = AtomicUsize::new(0);
+        let jobs: Vec<Job<'_, usize>> = (0..23usize)
+            .map(|i| {
+                let calls = &calls;
+                Box::new(move || {
+                    calls.fetch_add(1, Ordering::Relaxed);
+                    i * i
+                }) as Job<'_, usize>
+            })
+            .collect();
+        let out: Vec<usize> = run_jobs(jobs, threads).into_iter().map(|o| o.0).collect();
+        assert_eq!(out, (0..23).map(|i| i * i).collect::<Vec<_>>());
+        assert_eq!(calls.load(Ordering::Relaxed), 23);
+    }
+    assert!(run_jobs::<()>(Vec::new(), 2).is_empty());
 }
