@@ -113,8 +113,8 @@ impl LinkMessage {
 /// next joint's origin and the sensor pose).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LinkGeometry {
-    /// `Rx(α_{i−1})ᵀ`.
-    rx_alpha_t: Matrix3<f64>,
+    /// `(sin α_{i−1}, cos α_{i−1})` of `Rx(α_{i−1})`.
+    alpha_sin_cos: (f64, f64),
     /// `θ₀` of `θ_i = q_i + θ₀`.
     theta_offset: f64,
     /// `^iX_S`: sensor point in frame i (eq. 7).
@@ -125,6 +125,8 @@ pub struct LinkGeometry {
     r_i_s: Matrix3<f64>,
     /// `^iX_v = ^i p_{i+1}`: origin of the next joint in frame i (zero for the last link).
     x_v: Vector3<f64>,
+    /// `^S R_i (z × ^iX_S)`: the (constant) derivative of the model reading by `q̈`.
+    r_z_x: Vector3<f64>,
 }
 
 impl LinkGeometry {
@@ -132,19 +134,15 @@ impl LinkGeometry {
     /// accelerometer pose on the link.
     #[must_use]
     pub fn new(joint: &DhJoint, next: Option<&DhJoint>, pose: &SensorPose) -> Self {
-        let rx = DhJoint {
-            theta_offset: 0.0,
-            ..*joint
-        }
-        .rotation(0.0);
         let r_i_s = *pose.rotation().matrix();
         Self {
-            rx_alpha_t: rx.matrix().transpose(),
+            alpha_sin_cos: joint.alpha.sin_cos(),
             theta_offset: joint.theta_offset,
             x_s: pose.position(),
             r_s_i: r_i_s.transpose(),
             r_i_s,
             x_v: next.map_or_else(Vector3::zeros, DhJoint::origin),
+            r_z_x: r_i_s.transpose() * z_cross(&pose.position()),
         }
     }
 
@@ -191,11 +189,17 @@ impl Upstream {
     #[must_use]
     pub fn new(geom: &LinkGeometry, msg: &LinkMessage) -> Self {
         Self {
-            omega: geom.rx_alpha_t * msg.omega,
-            omega_dot: geom.rx_alpha_t * msg.omega_dot,
-            a_v: geom.rx_alpha_t * msg.a_v,
+            omega: rx_t(geom.alpha_sin_cos, &msg.omega),
+            omega_dot: rx_t(geom.alpha_sin_cos, &msg.omega_dot),
+            a_v: rx_t(geom.alpha_sin_cos, &msg.a_v),
         }
     }
+}
+
+/// `Rx(α)ᵀ u` given `(sin α, cos α)`.
+#[inline]
+fn rx_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(u.x, c * u.y + s * u.z, -s * u.y + c * u.z)
 }
 
 /// `Rz(θ)ᵀ u` given `(sin θ, cos θ)`.
@@ -290,12 +294,6 @@ fn cross_z(v: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(v.y, -v.x, 0.0)
 }
 
-/// `M v` for `v` with a zero z entry.
-#[inline(always)]
-fn mul_planar(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-    m.column(0) * v.x + m.column(1) * v.y
-}
-
 /// The shared part of [`link_kinematics_at`] and [`link_kinematics_jacobian_at`]:
 /// `(w, ω̇ − …, a_l, ω, ω̇)` with `w = Rz(θ)ᵀ Rx(α)ᵀ ω_{i−1}`.
 #[inline(always)]
@@ -362,7 +360,7 @@ pub fn link_kinematics_jacobian_at(
     let da_qd = cross_planar(&cross_z(&w), x) + z_cross(&omega_x_x) + omega.cross(&z_x);
     // ∂/∂q̈: ∂ω̇ = z.
     let r = &geom.r_s_i;
-    let jac = Matrix3::from_columns(&[r * da_q, r * da_qd, mul_planar(r, &z_x)]);
+    let jac = Matrix3::from_columns(&[r * da_q, r * da_qd, geom.r_z_x]);
     (
         LinkKinematics {
             omega,
@@ -578,6 +576,7 @@ impl<const NX: usize> JointEkf<NX> {
         let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
         // G = F₄ P_kk column by column (g[c][r] = G(r, c)), then
         // (G F₄ᵀ)(r, c) = G(r, c) + Σ_{j > c} G(r, j) F(c, j) on the upper triangle.
+        // Each entry is written to both triangles (no separate mirroring pass).
         let g: [[f64; 4]; 4] = std::array::from_fn(|c| apply(&p[c][..4]));
         for c in 0..4 {
             for r in 0..=c {
@@ -586,17 +585,20 @@ impl<const NX: usize> JointEkf<NX> {
                     acc += g[j][r] * f[j][c];
                 }
                 p[c][r] = acc;
+                p[r][c] = acc;
             }
         }
         for c in 4..NX {
             let col = apply(&p[c][..4]);
-            p[c][..4].copy_from_slice(&col);
+            for r in 0..4 {
+                p[c][r] = col[r];
+                p[r][c] = col[r];
+            }
         }
         let qb = self.bias_density * h;
         for k in 4..NX {
             p[k][k] += qb;
         }
-        crate::kalman::mirror_upper(p);
     }
 
     /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
@@ -671,7 +673,7 @@ impl<const NX: usize> JointEkf<NX> {
     ///
     /// The same numbers as [`Self::update_rows`] (scalar LDLᵀ recursion of `S`, rank-one
     /// downdates), with every row's sparsity a compile-time constant.
-    #[inline]
+    #[inline(never)]
     pub fn update_pattern<const E: usize, const M: usize>(
         &mut self,
         kin: &[[f64; 4]; M],
@@ -723,9 +725,9 @@ impl<const NX: usize> JointEkf<NX> {
             }
         });
         let mut nu = *nu;
+        let mut d = [0.0; M];
         let mut inv_d = [0.0; M];
-        let mut applied = M;
-        let mut nis = 0.0;
+        let mut nis_terms = [0.0; M];
         for j in 0..M {
             for l in 0..j {
                 let mut v = a[j][l];
@@ -734,21 +736,34 @@ impl<const NX: usize> JointEkf<NX> {
                 }
                 a[j][l] = v;
             }
-            let mut d = a[j][j] + r[j];
+            let mut dj = a[j][j] + r[j];
             for l in 0..j {
-                d -= a[j][l] * a[j][l] * inv_d[l];
+                dj -= a[j][l] * a[j][l] * inv_d[l];
                 nu[j] -= a[j][l] * inv_d[l] * nu[l];
             }
-            if !(d > 0.0 && d.is_finite()) {
-                applied = j;
-                break;
-            }
-            inv_d[j] = 1.0 / d;
-            nis += nu[j] * nu[j] * inv_d[j];
+            d[j] = dj;
+            inv_d[j] = 1.0 / dj;
+            nis_terms[j] = nu[j] * nu[j] * inv_d[j];
         }
-        // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l, k_j = ũ_j/d_j, x ← x + Σ_j k_j ν̃_j; rows not
-        // applied get zero vectors (they subtract nothing below).
-        let mut gains = [[0.0; NX]; M];
+        // Every d_j positive and finite (checked at once: the smallest positive and the sum
+        // finite; an overflowing sum takes the row-by-row scan), else the rows stop at the
+        // first one that is not (the rows before it depend only on each other).
+        let lowest = d.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+        let sum: f64 = d.iter().sum();
+        let applied = if lowest > 0.0 && sum < f64::INFINITY {
+            M
+        } else {
+            d.iter()
+                .position(|&v| !(v > 0.0 && v.is_finite()))
+                .unwrap_or(M)
+        };
+        let nis: f64 = if applied == M {
+            nis_terms.iter().sum()
+        } else {
+            nis_terms.iter().take(applied).sum()
+        };
+        // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l; x ← x + Σ_j ũ_j (ν̃_j/d_j). Rows not applied
+        // get ũ_j = 0 and 1/d_j = 0 (they change nothing below).
         unroll_rows!(M, j, {
             if j < applied {
                 let (done, rest) = us.split_at_mut(j);
@@ -762,34 +777,27 @@ impl<const NX: usize> JointEkf<NX> {
                         uj[NX - 1] -= ul[NX - 1] * cl;
                     }
                 }
-                let (inv, n) = (inv_d[j], nu[j]);
-                let (inv2, nu2) = (F2::splat(inv), F2::splat(n));
-                let g = &mut gains[j];
-                pairwise::<NX>(|i| {
-                    let ki = F2::load(uj, i) * inv2;
-                    ki.store(g, i);
-                    (F2::load(x, i) + ki * nu2).store(x, i);
-                });
+                let step = inv_d[j] * nu[j];
+                let step2 = F2::splat(step);
+                pairwise::<NX>(|i| (F2::load(x, i) + F2::load(uj, i) * step2).store(x, i));
                 if NX % 2 == 1 {
-                    let i = NX - 1;
-                    let ki = uj[i] * inv;
-                    g[i] = ki;
-                    x[i] += ki * n;
+                    x[NX - 1] += uj[NX - 1] * step;
                 }
             } else {
                 us[j] = [0.0; NX];
+                inv_d[j] = 0.0;
             }
         });
-        // P ← P − Σ_j k_j ũ_jᵀ on the upper triangle, two rows of a column at a time, then
-        // mirrored.
+        // P ← P − Σ_j ũ_j ũ_jᵀ/d_j on the upper triangle, two rows of a column at a time, each
+        // entry losing the rows' terms in row order; then mirrored.
         for c in 0..NX {
-            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c]));
+            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c] * inv_d[j]));
             let col = &mut p[c];
             let mut rr = 0;
             while rr < c {
                 let mut v = F2::load(col, rr);
                 for j in 0..M {
-                    v = v - F2::load(&gains[j], rr) * uc[j];
+                    v = v - F2::load(&us[j], rr) * uc[j];
                 }
                 v.store(col, rr);
                 rr += 2;
@@ -797,7 +805,7 @@ impl<const NX: usize> JointEkf<NX> {
             if rr == c {
                 let mut v = col[rr];
                 for j in 0..M {
-                    v -= gains[j][rr] * us[j][c];
+                    v -= us[j][rr] * (us[j][c] * inv_d[j]);
                 }
                 col[rr] = v;
             }
@@ -1297,24 +1305,18 @@ impl<const NX: usize> EkfChain<NX> {
                 nu: nu_q,
                 r: self.sigma_q2,
             };
+            // Chain rule through x_δ = G x (G: the first three rows of F(−δ), unit diagonal):
+            // the rows' coefficients of (q, q̇, q̈, q⃛) are the columns of J G.
             let fb = &self.delay_back; // fb[c][r] = F(−δ)(r, c)
-            let acc_rows: [MeasRow; 3] = std::array::from_fn(|a| {
-                // Chain rule through x_δ = F(−δ) x: row · F(−δ).
-                let j = [jac[(a, 0)], jac[(a, 1)], jac[(a, 2)], 0.0];
-                // (j F(−δ))_c = Σ_{r<c} j_r F(−δ)(r, c) + j_c (unit diagonal).
-                let kin_row: [f64; 4] = std::array::from_fn(|c| {
-                    let mut acc = 0.0;
-                    for r in 0..c {
-                        acc += j[r] * fb[c][r];
-                    }
-                    acc + j[c]
-                });
-                MeasRow {
-                    kin: kin_row,
-                    bias_axis: (NX >= 7).then_some(a),
-                    nu: nu_a[a],
-                    r: r_acc,
-                }
+            let (c0, c1, c2) = (jac.column(0), jac.column(1), jac.column(2));
+            let k1 = c1 + c0 * fb[1][0];
+            let k2 = c2 + c0 * fb[2][0] + c1 * fb[2][1];
+            let k3 = c0 * fb[3][0] + c1 * fb[3][1] + c2 * fb[3][2];
+            let acc_rows: [MeasRow; 3] = std::array::from_fn(|a| MeasRow {
+                kin: [c0[a], k1[a], k2[a], k3[a]],
+                bias_axis: (NX >= 7).then_some(a),
+                nu: nu_a[a],
+                r: r_acc,
             });
             let joint = &mut self.joints[i];
             let [a0, a1, a2] = acc_rows;
