@@ -619,7 +619,7 @@ fn dh_bits_differ(a: &DhJoint, b: &DhJoint) -> u64 {
 
 /// Refreshes the workspace's per-joint constants if the chain's DH parameters changed.
 #[inline]
-fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+pub(crate) fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
     // Compared bit for bit, no early exit (a chain with a NaN is cached like any other).
     let changed = ws
         .dh_cache
@@ -642,7 +642,7 @@ fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
 
 /// Refreshes the workspace's rigid-body inertias if the chain's links changed.
 #[inline]
-fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+pub(crate) fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
     // Compared bit for bit as for the joints.
     let differ = |a: &[f64], b: &[f64]| {
         a.iter()
@@ -673,12 +673,12 @@ fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
     }
 }
 
-/// One link of the forward recursion: updates the base pose and the motion of link i from
-/// link i−1 (eqs. 3b, 3c and the origin's velocity and acceleration), writes `ws.links[i]`
-/// and `ws.rz[i]`.
+/// One link of the forward recursion: updates the base pose (unless `!POSE`), gravity in the
+/// link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the origin's velocity
+/// and acceleration), writes `ws.links[i]` and `ws.rz[i]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn forward_link<const N: usize, const LEVEL: u8, T: TwistOps>(
+fn forward_link<const N: usize, const LEVEL: u8, const POSE: bool, T: TwistOps>(
     t: T,
     ws: &mut Workspace<N>,
     i: usize,
@@ -687,26 +687,30 @@ fn forward_link<const N: usize, const LEVEL: u8, T: TwistOps>(
     qdd: f64,
     rot_base: &mut Matrix3<f64>,
     pos_base: &mut Vector3<f64>,
-    m: &mut (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>),
+    m: &mut Motion,
 ) {
     let j = ws.joint[i];
     let rz = PlaneRotation::new(theta);
     ws.rz[i] = rz;
-    // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
-    let r = &mut *rot_base;
-    let (c0, c1, c2) = (
-        r.column(0).into_owned(),
-        r.column(1).into_owned(),
-        r.column(2).into_owned(),
-    );
-    let (c1x, c2x) = t.right_mul(&c1, &c2);
-    *pos_base += c0 * j.sx + c2x * j.sz;
-    let c0z = c0 * rz.c + c1x * rz.s;
-    let c1z = c1x * rz.c - c0 * rz.s;
-    r.set_column(0, &c0z);
-    r.set_column(1, &c1z);
-    r.set_column(2, &c2x);
-    let (omega, omega_dot, vel, acc) = m;
+    if POSE {
+        // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
+        let r = &mut *rot_base;
+        let (c0, c1, c2) = (
+            r.column(0).into_owned(),
+            r.column(1).into_owned(),
+            r.column(2).into_owned(),
+        );
+        let (c1x, c2x) = t.right_mul(&c1, &c2);
+        *pos_base += c0 * j.sx + c2x * j.sz;
+        let c0z = c0 * rz.c + c1x * rz.s;
+        let c1z = c1x * rz.c - c0 * rz.s;
+        r.set_column(0, &c0z);
+        r.set_column(1, &c1z);
+        r.set_column(2, &c2x);
+    }
+    let (omega, omega_dot, vel, acc, grav) = m;
+    // ^iR_0 g = Rz(θ)ᵀ Rx(α)ᵀ ^{i−1}R_0 g.
+    *grav = rz.rz_t(&t.rx_t(grav));
     if LEVEL >= VELOCITY {
         // In the axes after Rx(α) (origin i−1): ω̃ = Rxᵀ ω_{i−1}; the origin i sits at s.
         let w = t.rx_t(omega);
@@ -731,13 +735,26 @@ fn forward_link<const N: usize, const LEVEL: u8, T: TwistOps>(
         *vel = rz.rz_t(&v_s);
     }
     let link = &mut ws.links[i];
-    link.rotation_to_base = Rotation3::from_matrix_unchecked(*rot_base);
-    link.position = *pos_base;
+    if POSE {
+        link.rotation_to_base = Rotation3::from_matrix_unchecked(*rot_base);
+        link.position = *pos_base;
+    }
+    link.gravity = *grav;
     link.omega = *omega;
     link.velocity = *vel;
     link.omega_dot = *omega_dot;
     link.accel = *acc;
 }
+
+/// The motion carried along the forward recursion: `ω`, `ω̇`, `v`, `a` of the last link (in
+/// its frame) and gravity in its frame.
+type Motion = (
+    Vector3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+    Vector3<f64>,
+);
 
 /// The forward recursion shared by every algorithm. Fills `ws.links` and `ws.rz` up to
 /// `LEVEL`; fields above `LEVEL` are set to zero.
@@ -757,10 +774,11 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
         Vector3::zeros(),
         Vector3::zeros(),
         Vector3::zeros(),
+        chain.gravity,
     );
     for i in 0..N {
         let theta = q[i] + chain.joints[i].theta_offset;
-        with_twist!(ws.joint[i].twist, t => forward_link::<N, LEVEL, _>(
+        with_twist!(ws.joint[i].twist, t => forward_link::<N, LEVEL, true, _>(
             t,
             ws,
             i,
@@ -897,6 +915,21 @@ pub fn aba<const N: usize>(
 ) -> SVector<f64, N> {
     refresh_joints(chain, ws);
     refresh_bodies(chain, ws);
+    aba_cached::<N, true>(chain, ws, q, qd, tau, with_rotor)
+}
+
+/// [`aba`] on a workspace whose cached constants are those of `chain` (the caller's
+/// guarantee: [`crate::ChainDynamics`] owns both); without `POSE` the links' base poses are
+/// not updated.
+#[inline(always)]
+pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
+    chain: &Chain<N>,
+    ws: &mut Workspace<N>,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+    with_rotor: bool,
+) -> SVector<f64, N> {
     // Pass 1 (with the forward recursion): spatial velocities v_i = [ω_i; v_i],
     // velocity-product accelerations c_i = v_i ×m S q̇_i, rigid-body inertias and bias forces
     // p_i = v_i ×f I_i v_i.
@@ -907,10 +940,11 @@ pub fn aba<const N: usize>(
         Vector3::zeros(),
         Vector3::zeros(),
         Vector3::zeros(),
+        chain.gravity,
     );
     for i in 0..N {
         let theta = q[i] + chain.joints[i].theta_offset;
-        with_twist!(ws.joint[i].twist, t => forward_link::<N, VELOCITY, _>(
+        with_twist!(ws.joint[i].twist, t => forward_link::<N, VELOCITY, POSE, _>(
             t,
             ws,
             i,
@@ -1000,14 +1034,11 @@ pub fn aba<const N: usize>(
         let av = Vector3::new(v2.x + c[2], v2.y + c[3], v2.z);
         a_w = aw;
         a_v = av;
-        // Classical acceleration of origin i without gravity: spatial a + ω × v, plus g.
+        // Classical acceleration of origin i without gravity: spatial a + ω × v, plus g
+        // (`^iR_0 g` from the forward recursion).
         let link = &mut ws.links[i];
         link.omega_dot = aw;
-        link.accel = av
-            + link.omega.cross(&link.velocity)
-            + link
-                .rotation_to_base
-                .inverse_transform_vector(&chain.gravity);
+        link.accel = av + link.omega.cross(&link.velocity) + link.gravity;
     }
     qdd
 }

@@ -59,6 +59,7 @@
 #![deny(missing_docs)]
 
 mod algorithms;
+mod dynamics;
 mod model;
 pub mod presets;
 mod serde_array;
@@ -69,6 +70,7 @@ pub use algorithms::{
     aba, coriolis_and_gravity, forward_kinematics, gravity_torque, kinetic_energy, mass_matrix,
     potential_energy, rnea, sensor_position, specific_force,
 };
+pub use dynamics::ChainDynamics;
 pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose};
 pub use presets::JointLimits;
 pub use workspace::{LinkMotion, Workspace};

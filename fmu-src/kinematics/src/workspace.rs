@@ -22,6 +22,9 @@ pub struct LinkMotion {
     pub velocity: Vector3<f64>,
     /// Linear acceleration of the origin of frame i, in frame i, WITHOUT gravity \[m/s²\].
     pub accel: Vector3<f64>,
+    /// Gravity `^iR_0 g` in frame i \[m/s²\] (so `accel − gravity` is what an accelerometer
+    /// at the origin reads, paper eq. 3 without the lever terms).
+    pub gravity: Vector3<f64>,
 }
 
 impl Default for LinkMotion {
@@ -33,6 +36,7 @@ impl Default for LinkMotion {
             omega_dot: Vector3::zeros(),
             velocity: Vector3::zeros(),
             accel: Vector3::zeros(),
+            gravity: Vector3::zeros(),
         }
     }
 }

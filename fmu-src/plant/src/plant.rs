@@ -2,7 +2,7 @@
 
 mod reference;
 
-use kinematics::{Arm, SensorPose, Workspace, aba, kinetic_energy, potential_energy};
+use kinematics::{Arm, ChainDynamics, SensorPose, Workspace, kinetic_energy, potential_energy};
 use nalgebra::{Rotation3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -233,11 +233,12 @@ struct Sensors {
 /// The flexible-joint arm with its sensors (see the crate docs for the model).
 ///
 /// `Clone + Serialize + Deserialize`: the whole simulation state, random streams included, is
-/// saved by value; the kinematics workspace is scratch space and is rebuilt on deserialise.
+/// saved by value; the kinematics workspace is scratch space and is rebuilt on deserialise
+/// (the chain and its workspace are one [`ChainDynamics`], serialised as the chain).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plant {
     config: PlantConfig,
-    chain: Arm,
+    dynamics: ChainDynamics<N>,
     params: Params,
     truth: SensorTruth,
     inputs: PlantInputs,
@@ -250,8 +251,6 @@ pub struct Plant {
     steps: u64,
     sensors: Sensors,
     outputs: PlantOutputs,
-    #[serde(skip)]
-    ws: Workspace<N>,
 }
 
 impl Plant {
@@ -413,7 +412,7 @@ impl Plant {
                 temperature: 0.0,
                 time: config.start_time,
             },
-            chain,
+            dynamics: ChainDynamics::new(chain),
             params,
             truth,
             inputs: PlantInputs::at_rest(q0),
@@ -427,7 +426,6 @@ impl Plant {
             dirty: true,
             steps: 0,
             sensors,
-            ws,
             config,
         };
         plant.update_targets();
@@ -436,8 +434,7 @@ impl Plant {
         let t0 = plant.time();
         let temp = plant.temperature_at(t0);
         for i in 0..N {
-            let f =
-                kinematics::specific_force(&plant.chain, &plant.ws, i, &plant.truth.true_poses[i]);
+            let f = plant.specific_force(i);
             plant.sensors.accel_true[i] = f;
             for ax in 0..3 {
                 let v = plant.voltage_reference(i, ax, f[ax], temp, 0.0);
@@ -456,7 +453,7 @@ impl Plant {
 
     /// The chain model.
     pub fn chain(&self) -> &Arm {
-        &self.chain
+        self.dynamics.chain()
     }
 
     /// Sensor mountings, biases, drifts and joint parameters actually simulated.
@@ -624,8 +621,8 @@ impl Plant {
         let s = &self.state;
         let stretch = s.theta - s.q;
         Energy {
-            link_kinetic: kinetic_energy(&self.chain, &mut ws, &s.q, &s.qd),
-            link_potential: potential_energy(&self.chain, &mut ws, &s.q),
+            link_kinetic: kinetic_energy(self.chain(), &mut ws, &s.q, &s.qd),
+            link_potential: potential_energy(self.chain(), &mut ws, &s.q),
             motor_kinetic: 0.5 * s.theta_dot.dot(&self.params.b.component_mul(&s.theta_dot)),
             spring: 0.5 * stretch.dot(&self.params.k.component_mul(&stretch)),
         }
@@ -650,10 +647,8 @@ impl Plant {
         let ff = self.config.controller.feedforward;
         let tau_jd = match ff {
             Feedforward::None => Vector7::zeros(),
-            Feedforward::Gravity => kinematics::gravity_torque(&self.chain, &mut self.ws, &u.q_d),
-            Feedforward::InverseDynamics => {
-                kinematics::rnea(&self.chain, &mut self.ws, &u.q_d, &u.qd_d, &u.qdd_d)
-            }
+            Feedforward::Gravity => self.dynamics.gravity_torque(&u.q_d),
+            Feedforward::InverseDynamics => self.dynamics.rnea(&u.q_d, &u.qd_d, &u.qdd_d),
         };
         let mut tau_ff = tau_jd;
         if ff == Feedforward::InverseDynamics {
@@ -682,15 +677,11 @@ impl Plant {
         } else {
             Vector7::zeros()
         };
-        // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA).
-        let qdd = aba(
-            &self.chain,
-            &mut self.ws,
-            &s.q,
-            &s.qd,
-            &(tau_j + self.inputs.tau_ext),
-            false,
-        );
+        // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
+        // not their base poses).
+        let qdd = self
+            .dynamics
+            .aba_link_motion(&s.q, &s.qd, &(tau_j + self.inputs.tau_ext), false);
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
         let theta_ddot = (tau_m - tau_j - friction(p, &s.theta_dot)).component_mul(&p.b_inv);
         Derivative {
@@ -771,15 +762,15 @@ impl Plant {
 
     /// Specific force at true sensor `i` from the workspace: what [`kinematics::specific_force`]
     /// computes (paper eq. 3: `^i a_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then
-    /// `^S R_i`), with the pose's sines and cosines precomputed (saves ~15 % of a step).
-    #[inline]
+    /// `^S R_i`), with the pose's sines and cosines precomputed (saves ~15 % of a step) and
+    /// `^iR_0 g` the one the ABA's forward recursion carried (no base pose needed).
+    #[inline(always)]
     fn specific_force(&self, i: usize) -> Vector3<f64> {
-        let link = self.ws.link(i);
+        let link = self.dynamics.workspace().link(i);
         let x = &self.params.sensor_x[i];
-        let a = link.accel + link.omega_dot.cross(x) + link.omega.cross(&link.omega.cross(x))
-            - link
-                .rotation_to_base
-                .inverse_transform_vector(&self.chain.gravity);
+        let a = (link.accel - link.gravity)
+            + link.omega_dot.cross(x)
+            + link.omega.cross(&link.omega.cross(x));
         self.params.sensor_r[i].inverse_transform_vector(&a)
     }
 
@@ -792,7 +783,10 @@ impl Plant {
     fn update_sensor_filters(&mut self, temp: f64) {
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
-        let f: [Vector3<f64>; N] = std::array::from_fn(|i| self.specific_force(i));
+        let mut f = [Vector3::zeros(); N];
+        for (i, fi) in f.iter_mut().enumerate() {
+            *fi = self.specific_force(i);
+        }
         let p = &self.params;
         let s = &mut self.sensors;
         if filter_enc {
@@ -987,6 +981,8 @@ mod tests {
         assert!(worst < 1e-12, "{worst:e}");
     }
 
+    /// The sensors' specific force from the ABA's link motion (no base poses) equals
+    /// `kinematics::specific_force` after plain forward kinematics of the same `(q, q̇, q̈)`.
     #[test]
     fn precomputed_specific_force_equals_the_kinematics_one() {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
@@ -995,9 +991,13 @@ mod tests {
         p.set_inputs(&u).unwrap();
         p.step(5e-3).unwrap();
         assert!(p.outputs().qd.amax() > 1e-3);
+        p.refresh_derivative(); // the workspace at the state itself
+        let mut ws = Workspace::<N>::new();
+        let s = p.state;
+        kinematics::forward_kinematics(p.chain(), &mut ws, &s.q, &s.qd, &p.deriv.qdd);
         for i in 0..N {
             let ours = p.specific_force(i);
-            let theirs = kinematics::specific_force(&p.chain, &p.ws, i, &p.truth.true_poses[i]);
+            let theirs = kinematics::specific_force(p.chain(), &ws, i, &p.truth.true_poses[i]);
             assert!((ours - theirs).amax() < 1e-12, "link {}", i + 1);
         }
     }

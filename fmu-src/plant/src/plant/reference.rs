@@ -69,14 +69,9 @@ impl Plant {
             Vector7::zeros()
         };
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA).
-        let qdd = kinematics::aba(
-            &self.chain,
-            &mut self.ws,
-            &s.q,
-            &s.qd,
-            &(tau_j + self.inputs.tau_ext),
-            false,
-        );
+        let qdd = self
+            .dynamics
+            .aba(&s.q, &s.qd, &(tau_j + self.inputs.tau_ext), false);
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
         let theta_ddot =
             (tau_m - tau_j - friction_reference(p, &s.theta_dot)).component_mul(&p.b_inv);
@@ -170,12 +165,12 @@ impl Plant {
     /// Specific force at true sensor `i` from the workspace (paper eq. 3:
     /// `^i a_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then `^S R_i`).
     fn specific_force_reference(&self, i: usize) -> Vector3<f64> {
-        let link = self.ws.link(i);
+        let link = self.dynamics.workspace().link(i);
         let x = &self.params.sensor_x[i];
         let a = link.accel + link.omega_dot.cross(x) + link.omega.cross(&link.omega.cross(x))
             - link
                 .rotation_to_base
-                .inverse_transform_vector(&self.chain.gravity);
+                .inverse_transform_vector(&self.chain().gravity);
         self.params.sensor_r[i].inverse_transform_vector(&a)
     }
 
