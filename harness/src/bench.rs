@@ -287,8 +287,9 @@ pub struct RecordingCost {
     pub wall_us_per_step: f64,
     /// The same on thread CPU time (µs).
     pub cpu_us_per_step: f64,
-    /// [`Master::record`] alone: copying one row of the values already read into the
-    /// preallocated table (µs per row).
+    /// The stepping thread's part of recording without the `fmi2GetReal` calls:
+    /// [`Master::record`] of one row of the values already read into the reused row buffer
+    /// and its copy into a [`crate::results::CsvStream`]-sized hand-over chunk (µs per row).
     pub copy_us_per_step: f64,
     /// Recorded columns (without `time`).
     pub columns: usize,
@@ -341,14 +342,13 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  wall (s): pack {:.3} | calibrate {:.3} | load {:.3} | co-simulation {:.3} (csv written beside it: {:.3} busy) | after it: csv end {:.3}, columns {:.3}, metrics {:.3} + plots {:.3} as jobs on {} threads => post {:.3} | total after pack and calibration {:.3}",
+            "  wall (s): pack {:.3} | calibrate {:.3} | load {:.3} | co-simulation {:.3} (csv written beside it: {:.3} busy) | after it: csv end {:.3}, metrics {:.3} + plots {:.3} as jobs on {} threads => post {:.3} | total after pack and calibration {:.3}",
             d.pack,
             d.calibrate,
             d.load,
             d.cosim,
             d.csv,
             d.csv_finish,
-            d.columns,
             d.metrics,
             d.plots,
             d.threads,
@@ -357,13 +357,17 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
-            self.cosim_rtf, d.cosim, self.demo_rtf, d.total
+            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s; {:.1}x on its thread's CPU time) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
+            self.cosim_rtf,
+            d.cosim,
+            self.simulated_seconds / d.cosim_cpu,
+            self.demo_rtf,
+            d.total
         );
         let r = &self.recording;
         let _ = writeln!(
             s,
-            "recording {} columns: {:.2} µs per step on wall time ({:.3} s recording vs {:.3} s recording nothing, fastest runs), {:.2} µs on CPU time; of which the copy into the table {:.3} µs per step (target < 0.5 µs)",
+            "recording {} columns: {:.2} µs per step on wall time ({:.3} s recording vs {:.3} s recording nothing, fastest runs), {:.2} µs on CPU time; of which recording the row and copying it into the CSV hand-over chunk {:.3} µs per step (target < 0.5 µs)",
             r.columns,
             r.wall_us_per_step,
             r.recording_wall,
@@ -472,14 +476,28 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
             best[k].0 = best[k].0.min(stats.wall_seconds);
             best[k].1 = best[k].1.min(cpu);
             if !record_nothing {
-                // The copy alone: as many rows again into a fresh preallocated table.
+                // The stepping thread's part alone, as in the demo (`Master::run_streaming`):
+                // as many rows again copied into the reused row buffer and from there into a
+                // hand-over chunk of `CsvStream`'s size (without the channel: a writer thread
+                // that falls behind would make this measure the writer).
                 let n = results.len();
-                let mut again = master.new_results();
-                again.reserve_rows(n);
+                let mut row = master.new_results();
+                row.reserve_rows(1);
+                let width = row.names().len() + 1;
+                let mut chunk: Vec<f64> = Vec::with_capacity(256 * width);
                 let t = Instant::now();
                 for k in 0..n {
-                    master.record(k as f64, &mut again);
+                    master.record(k as f64, &mut row);
+                    if let Some(r) = row.last_row() {
+                        if chunk.len() + width > chunk.capacity() {
+                            std::hint::black_box(&chunk);
+                            chunk.clear();
+                        }
+                        chunk.extend_from_slice(r);
+                    }
+                    row.clear();
                 }
+                std::hint::black_box(&chunk);
                 let us = 1e6 * t.elapsed().as_secs_f64() / n.max(1) as f64;
                 copy_us = if copy_us.is_nan() {
                     us

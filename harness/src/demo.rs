@@ -161,14 +161,15 @@ pub struct DemoTimings {
     pub load: f64,
     /// The co-simulation: initialization, loop, terminate (recording included).
     pub cosim: f64,
+    /// CPU time of the co-simulation's thread (s; NaN where unknown): what `cosim` would be
+    /// on an otherwise idle machine.
+    pub cosim_cpu: f64,
     /// Busy time of the CSV writer thread (formatting and writing results.csv), beside the
     /// co-simulation.
     pub csv: f64,
-    /// Wait for the CSV writer after the co-simulation (its last rows and the flush).
+    /// Wait for the CSV writer after the co-simulation (its last rows and the flush; it also
+    /// hands over the rows as columns for the metrics and figures).
     pub csv_finish: f64,
-    /// Copying the recorded rows into columns for the metrics and figures after the
-    /// co-simulation (~0: the CSV writer thread builds them beside the run).
-    pub columns: f64,
     /// metrics.json: the metric jobs' wall time, added up.
     pub metrics: f64,
     /// The PNG figures: the figure jobs' wall time, added up.
@@ -338,7 +339,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         |c| c,
     )?;
     timings.load = started.elapsed().as_secs_f64();
-    let mut results = master.new_results();
+    let results = master.new_results();
     std::fs::create_dir_all(&opts.out_dir).map_err(|source| DemoError::Io {
         path: opts.out_dir.clone(),
         source,
@@ -353,17 +354,18 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     let mut stream =
         CsvStream::create_keeping_columns(&csv, results.names(), results.kinds(), rows)
             .map_err(io)?;
-    let stats = match master.run_with_sink(&mut results, 1, &mut stream) {
+    // The rows go to the writer only (it keeps them as columns): no table on this thread.
+    let cpu0 = crate::bench::thread_cpu_seconds();
+    let run = master.run_streaming(1, &mut stream);
+    timings.cosim_cpu = crate::bench::thread_cpu_seconds()
+        .zip(cpu0)
+        .map_or(f64::NAN, |(b, a)| b - a);
+    let stats = match run {
         Ok(stats) => stats,
         Err(error) => {
             // Keep what was recorded before the failure.
-            stream.finish().map_err(io)?;
-            return Err(SystemError::Run {
-                error,
-                csv,
-                rows: results.len(),
-            }
-            .into());
+            let rows = stream.finish().map_err(io)?.rows;
+            return Err(SystemError::Run { error, csv, rows }.into());
         }
     };
     timings.cosim = stats.wall_seconds;
@@ -372,9 +374,9 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     let (csv_stats, columns) = stream.finish_with_columns().map_err(io)?;
     timings.csv_finish = t.elapsed().as_secs_f64();
     timings.csv = csv_stats.busy_seconds;
-    let t = Instant::now();
-    let columns = columns.unwrap_or_else(|| results.columns());
-    timings.columns = t.elapsed().as_secs_f64();
+    let Some(columns) = columns else {
+        return Err(DemoError::Study("the CSV writer kept no columns".into()));
+    };
     // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
     let plots = PlotSetup::new(
         &columns,
@@ -450,7 +452,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         wall_seconds: stats.wall_seconds,
         timings,
         simulated_seconds: stats.end_time - columns.time().first().copied().unwrap_or(0.0),
-        rows: results.len(),
+        rows: csv_stats.rows,
         calibration_file,
         calibration,
     })

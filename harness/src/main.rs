@@ -282,15 +282,17 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             let t = &report.timings;
             println!(
                 "default study: {stop_time} s at h = {step} s ({:?}), co-simulation {:.2} s wall \
-                 ({:.1}x real time); load {:.2} s, csv {:.2} s, metrics {:.2} s, plots {:.2} s; \
-                 whole demo {:.1}x real time",
+                 ({:.1}x real time, results.csv written beside it); load {:.2} s; after the run \
+                 {:.2} s (metrics {:.2} s + plots {:.2} s of jobs on {} threads); whole demo \
+                 {:.1}x real time",
                 order(jacobi),
                 report.wall_seconds,
                 report.simulated_seconds / t.cosim,
                 t.load,
-                t.csv,
+                t.post,
                 t.metrics,
                 t.plots,
+                t.threads,
                 report.simulated_seconds / t.total,
             );
             print!("{}", report.table);

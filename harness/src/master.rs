@@ -685,10 +685,14 @@ impl Master {
     }
 
     /// [`Master::record`], then hands the new row to `sink`.
-    fn record_into(&self, t: f64, results: &mut Results, sink: &mut dyn RowSink) {
+    /// [`Master::record`], hands the row to `sink`, and forgets it unless `keep`.
+    fn record_into(&self, t: f64, results: &mut Results, sink: &mut dyn RowSink, keep: bool) {
         self.record(t, results);
         if let Some(row) = results.last_row() {
             sink.row(row);
+        }
+        if !keep {
+            results.clear();
         }
     }
 
@@ -718,16 +722,45 @@ impl Master {
         every: usize,
         sink: &mut dyn RowSink,
     ) -> Result<RunStats, MasterError> {
+        self.run_inner(results, every, sink, true)
+    }
+
+    /// [`Master::run_with_sink`] without keeping the rows: each row is recorded into one
+    /// reused row buffer and handed to `sink` (which then holds the only copy: e.g. a
+    /// [`crate::results::CsvStream`] keeping columns). No table of the whole run is built on
+    /// the stepping thread, so its memory is not first touched there.
+    pub fn run_streaming(
+        &mut self,
+        every: usize,
+        sink: &mut dyn RowSink,
+    ) -> Result<RunStats, MasterError> {
+        let mut row = self.new_results();
+        row.reserve_rows(1);
+        self.run_inner(&mut row, every, sink, false)
+    }
+
+    fn run_inner(
+        &mut self,
+        results: &mut Results,
+        every: usize,
+        sink: &mut dyn RowSink,
+        keep: bool,
+    ) -> Result<RunStats, MasterError> {
         let every = every.max(1);
         let wall = Instant::now();
         let t0 = self.config.start_time;
         let stop = self.config.stop_time;
-        if let StepSchedule::Fixed(h) = self.config.schedule {
+        if let StepSchedule::Fixed(h) = self.config.schedule
+            && keep
+        {
             results.reserve_rows(((stop - t0) / h).ceil() as usize / every + 3);
         }
         self.initialize(results)?;
         if let Some(row) = results.last_row() {
             sink.row(row);
+        }
+        if !keep {
+            results.clear();
         }
         let mut progress = Progress::new(self.config.progress, t0, stop);
         let mut t = t0;
@@ -766,14 +799,14 @@ impl Master {
             t = t_next;
             k += 1;
             if t >= stop - tol || k.is_multiple_of(every) {
-                self.record_into(t, results, sink);
+                self.record_into(t, results, sink, keep);
                 recorded = k;
             }
             progress.update(k, t);
         }
         if recorded != k {
             // Stopped early (a last step the FMUs cannot take): the last point reached.
-            self.record_into(t, results, sink);
+            self.record_into(t, results, sink, keep);
         }
         progress.finish();
         for k in 0..self.order.len() {

@@ -127,6 +127,11 @@ impl Results {
         assert_eq!(self.data.len() - before, self.names.len() + 1, "row width");
     }
 
+    /// Removes every row (the reserved room stays).
+    pub fn clear(&mut self) {
+        self.data.clear();
+    }
+
     /// The last row as `[time, values...]`.
     pub fn last_row(&self) -> Option<&[f64]> {
         let w = self.names.len() + 1;
@@ -319,9 +324,10 @@ fn push_real(out: &mut Vec<u8>, buf: &mut ryu::Buffer, v: f64) {
 /// Rows per chunk handed to the [`CsvStream`] writer thread.
 const STREAM_CHUNK_ROWS: usize = 256;
 
-/// Chunks in flight between the recording thread and the [`CsvStream`] writer (the recording
-/// thread waits when the writer is this far behind).
-const STREAM_DEPTH: usize = 8;
+/// Chunks in flight between the recording thread and the [`CsvStream`] writer: the recording
+/// thread waits when the writer is this far behind (8192 rows, ~10 MB for the demo's 148
+/// columns: the writer may lose its core to other work for a while without slowing the run).
+const STREAM_DEPTH: usize = 32;
 
 /// What a finished [`CsvStream`] did.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
