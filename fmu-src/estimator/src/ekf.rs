@@ -684,31 +684,38 @@ impl<const NX: usize> JointEkf<NX> {
         let bias_col = |j: usize| (j >= E && NX >= 7).then(|| (4 + j - E).min(NX - 1));
         let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
         let x = &mut self.x.data.0[0];
-        // u_j = P h_j, whole columns of P two states at a time.
+        // u_j = P h_j, two states at a time, every row from the same loaded pairs of P's
+        // first four columns.
         let mut us = [[0.0; NX]; M];
-        unroll_rows!(M, j, {
-            let k = kin[j];
-            let (k0, k1, k2, k3) = (F2::splat(k[0]), F2::splat(k[1]), F2::splat(k[2]), F2::splat(k[3]));
-            let u = &mut us[j];
-            pairwise::<NX>(|i| {
-                let v = F2::load(&p[0], i) * k0
-                    + F2::load(&p[1], i) * k1
-                    + F2::load(&p[2], i) * k2
-                    + F2::load(&p[3], i) * k3;
+        let ks: [[F2; 4]; M] = std::array::from_fn(|j| kin[j].map(F2::splat));
+        pairwise::<NX>(|i| {
+            let cols = [
+                F2::load(&p[0], i),
+                F2::load(&p[1], i),
+                F2::load(&p[2], i),
+                F2::load(&p[3], i),
+            ];
+            unroll_rows!(M, j, {
+                let k = &ks[j];
+                let v = cols[0] * k[0] + cols[1] * k[1] + cols[2] * k[2] + cols[3] * k[3];
                 match bias_col(j) {
-                    Some(b) => (v + F2::load(&p[b], i)).store(u, i),
-                    None => v.store(u, i),
+                    Some(b) => (v + F2::load(&p[b], i)).store(&mut us[j], i),
+                    None => v.store(&mut us[j], i),
                 }
             });
-            if NX % 2 == 1 {
-                let i = NX - 1;
-                let v = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
-                u[i] = match bias_col(j) {
+        });
+        if NX % 2 == 1 {
+            let i = NX - 1;
+            let cols = [p[0][i], p[1][i], p[2][i], p[3][i]];
+            unroll_rows!(M, j, {
+                let k = &kin[j];
+                let v = cols[0] * k[0] + cols[1] * k[1] + cols[2] * k[2] + cols[3] * k[3];
+                us[j][i] = match bias_col(j) {
                     Some(b) => v + p[b][i],
                     None => v,
                 };
-            }
-        });
+            });
+        }
         let dot_h = |j: usize, v: &[f64; NX]| {
             let k = &kin[j];
             let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];

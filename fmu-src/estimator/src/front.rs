@@ -532,6 +532,18 @@ impl JointStateEstimator {
         // Fast path: all outputs finite (their sum is finite only then, or it overflowed, which
         // takes the per-joint path below) and every joint initialised.
         if self.joint_initialised.iter().all(|&ok| ok) {
+            // The EKF: straight from the chain (a non-finite value is overwritten below).
+            let done = match &self.filters {
+                Filters::Ekf(c) => Some(fill_from_chain(&mut self.estimate, c)),
+                Filters::EkfNoBias(c) => Some(fill_from_chain(&mut self.estimate, c)),
+                _ => None,
+            };
+            if done == Some(true) {
+                return;
+            }
+        }
+        let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
+        if self.joint_initialised.iter().all(|&ok| ok) && !ekf {
             let gains = self.noise_gains(h);
             let out: [_; 7] = std::array::from_fn(|i| joint_output(&self.filters, i, sigma_q, gains));
             let sum: f64 = out
@@ -671,6 +683,30 @@ fn kf_step<const N: usize>(
             };
         }
     }
+}
+
+/// Every joint's estimate, standard deviations and bias straight from the EKF chain into `est`;
+/// whether all of them are finite (their sum is finite only then, or on overflow).
+fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) -> bool {
+    let mut sum = 0.0;
+    for i in 0..7 {
+        let (x, p) = (&chain.joints[i].x, &chain.joints[i].p);
+        let bias = chain.bias(i);
+        let std = [
+            p[(0, 0)].max(0.0).sqrt(),
+            p[(1, 1)].max(0.0).sqrt(),
+            p[(2, 2)].max(0.0).sqrt(),
+        ];
+        est.q[i] = x[0];
+        est.qd[i] = x[1];
+        est.qdd[i] = x[2];
+        est.q_std[i] = std[0];
+        est.qd_std[i] = std[1];
+        est.qdd_std[i] = std[2];
+        est.bias[i] = bias;
+        sum += x[0] + x[1] + x[2] + std[0] + std[1] + std[2] + bias.x + bias.y + bias.z;
+    }
+    sum.is_finite()
 }
 
 /// `(estimate, std, bias)` of joint `i`.
