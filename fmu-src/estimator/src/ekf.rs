@@ -797,6 +797,7 @@ impl<const NX: usize> JointEkf<NX> {
         });
         // P ← P − Σ_j ũ_j ũ_jᵀ/d_j on the upper triangle, two rows of a column at a time, each
         // entry losing the rows' terms in row order; then mirrored.
+        let mut lower = [[0.0; NX]; NX];
         for c in 0..NX {
             let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c] * inv_d[j]));
             let col = &mut p[c];
@@ -807,6 +808,8 @@ impl<const NX: usize> JointEkf<NX> {
                     v = v - F2::load(&us[j], rr) * uc[j];
                 }
                 v.store(col, rr);
+                lower[c][rr] = v.0[0];
+                lower[c][rr + 1] = v.0[1];
                 rr += 2;
             }
             if rr == c {
@@ -817,7 +820,12 @@ impl<const NX: usize> JointEkf<NX> {
                 col[rr] = v;
             }
         }
-        crate::kalman::mirror_upper(p);
+        // The lower triangle from the upper one just computed (row c < r of column r).
+        for c in 0..NX {
+            for r in (c + 1)..NX {
+                p[c][r] = lower[r][c];
+            }
+        }
         if applied < M {
             return Err(UpdateError::SingularInnovation);
         }
