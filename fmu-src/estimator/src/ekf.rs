@@ -74,8 +74,6 @@ macro_rules! unroll_rows {
     };
 }
 
-
-
 /// What link i−1 hands on to joint i's filter (everything in frame i−1), and nothing else:
 /// the decentralised scheme of the paper (Sec. III-B).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

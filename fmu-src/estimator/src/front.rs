@@ -545,7 +545,8 @@ impl JointStateEstimator {
         let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
         if self.joint_initialised.iter().all(|&ok| ok) && !ekf {
             let gains = self.noise_gains(h);
-            let out: [_; 7] = std::array::from_fn(|i| joint_output(&self.filters, i, sigma_q, gains));
+            let out: [_; 7] =
+                std::array::from_fn(|i| joint_output(&self.filters, i, sigma_q, gains));
             let sum: f64 = out
                 .iter()
                 .map(|(d, std, bias)| {

@@ -386,6 +386,16 @@ fn structured_update_equals_dense_reference() {
                 r: r[1 + a],
             };
         }
+        // The chain's compile-time row pattern (encoder row, then the three accelerometer rows on
+        // bias states 4, 5, 6) must give the same update.
+        let mut pattern = fast.clone();
+        let out_pattern = pattern
+            .update_pattern::<1, 4>(
+                &[rows[0].kin, rows[1].kin, rows[2].kin, rows[3].kin],
+                &[rows[0].nu, rows[1].nu, rows[2].nu, rows[3].nu],
+                &[rows[0].r, rows[1].r, rows[2].r, rows[3].r],
+            )
+            .expect("pattern");
         let out_fast = fast.update_rows(&rows).expect("fast");
         let mut hm = SMatrix::<f64, 4, 7>::zeros();
         hm.fixed_view_mut::<1, 7>(0, 0)
@@ -401,6 +411,10 @@ fn structured_update_equals_dense_reference() {
         );
         assert!((fast.x - dense.x).abs().max() < 1e-9 * dense.x.abs().max());
         assert!((out_fast.nis - out_dense.nis).abs() < 1e-8 * out_dense.nis.max(1.0));
+        assert!((pattern.p - dense.p).abs().max() < 1e-9 * scale);
+        assert!((pattern.x - dense.x).abs().max() < 1e-9 * dense.x.abs().max());
+        assert!((out_pattern.nis - out_dense.nis).abs() < 1e-8 * out_dense.nis.max(1.0));
+        assert_eq!(out_pattern.dof, 4);
     }
 }
 
@@ -422,4 +436,36 @@ fn angle_cache_equals_sin_cos() {
         worst = worst.max((s - s0).abs()).max((c - c0).abs());
     }
     assert!(worst < 1e-15, "worst {worst:e}");
+}
+
+/// A row whose innovation variance is not positive stops `update_pattern` there: the rows
+/// before it are applied (as `update_rows` on those rows alone does) and the call reports it.
+#[test]
+fn update_pattern_stops_at_a_non_positive_innovation_variance() {
+    use estimator::ekf::{JointEkf, MeasRow};
+    use estimator::kalman::UpdateError;
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0006);
+    let a = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let p0 = a * a.transpose() + SMatrix::identity() * 0.1;
+    let x0 = SVector::<f64, 7>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let kin: [[f64; 4]; 4] =
+        std::array::from_fn(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0)));
+    let nu = [0.01, -0.02, 0.03, 0.04];
+    let r = [1e-3, 2e-3, -1e6, 3e-3];
+    let mut pattern = JointEkf::<7>::new(1e6, 0.02, x0, p0);
+    let mut reference = pattern.clone();
+    let out = pattern.update_pattern::<1, 4>(&kin, &nu, &r);
+    assert_eq!(out.err(), Some(UpdateError::SingularInnovation));
+    let rows: Vec<MeasRow> = (0..2)
+        .map(|j| MeasRow {
+            kin: kin[j],
+            bias_axis: (j >= 1).then_some(j - 1),
+            nu: nu[j],
+            r: r[j],
+        })
+        .collect();
+    reference.update_rows(&rows).expect("the first two rows");
+    assert!((pattern.x - reference.x).abs().max() < 1e-12 * reference.x.abs().max());
+    assert!((pattern.p - reference.p).abs().max() < 1e-12 * reference.p.abs().max());
+    assert!(pattern.x != x0, "the rows before the bad one were applied");
 }
