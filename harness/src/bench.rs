@@ -357,14 +357,26 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s; {:.1}x on its thread's CPU time) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
+            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s, {}) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
             self.cosim_rtf,
             d.cosim,
-            self.simulated_seconds / d.cosim_cpu,
+            if d.pipelined {
+                "producers and estimators pipelined on two threads"
+            } else {
+                "one thread"
+            },
             self.demo_rtf,
             d.total
         );
         let r = &self.recording;
+        let _ = writeln!(
+            s,
+            "  for comparison, the sequential co-simulation on one thread (recording, no CSV): {:.3} s ({:.1}x); recording nothing: {:.3} s ({:.1}x)",
+            r.recording_wall,
+            self.simulated_seconds / r.recording_wall,
+            r.nothing_wall,
+            self.simulated_seconds / r.nothing_wall
+        );
         let _ = writeln!(
             s,
             "recording {} columns: {:.2} µs per step on wall time ({:.3} s recording vs {:.3} s recording nothing, fastest runs), {:.2} µs on CPU time; of which recording the row and copying it into the CSV hand-over chunk {:.3} µs per step (target < 0.5 µs)",

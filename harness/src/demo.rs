@@ -75,6 +75,10 @@ pub struct DemoOptions {
     pub calibration_file: PathBuf,
     /// Calibrate even if the calibration file looks fresh.
     pub recalibrate: bool,
+    /// Step the producers (trajectory, plant) and the estimators on two threads
+    /// ([`Master::run_pipelined`]: the same rows); `false`: one thread
+    /// ([`Master::run_streaming`]).
+    pub pipeline: bool,
 }
 
 impl Default for DemoOptions {
@@ -90,6 +94,7 @@ impl Default for DemoOptions {
             metrics: MetricsConfig::default(),
             calibration_file: PathBuf::from("out/calibration.json"),
             recalibrate: false,
+            pipeline: true,
         }
     }
 }
@@ -159,11 +164,9 @@ pub struct DemoTimings {
     pub calibrate: f64,
     /// Opening the SSP, unpacking and loading the FMUs, instantiating.
     pub load: f64,
-    /// The co-simulation: initialization, loop, terminate (recording included).
+    /// The co-simulation: initialization, loop, terminate (recording included); pipelined on
+    /// two threads unless [`DemoOptions::pipeline`] is off.
     pub cosim: f64,
-    /// CPU time of the co-simulation's thread (s; NaN where unknown): what `cosim` would be
-    /// on an otherwise idle machine.
-    pub cosim_cpu: f64,
     /// Busy time of the CSV writer thread (formatting and writing results.csv), beside the
     /// co-simulation.
     pub csv: f64,
@@ -181,6 +184,9 @@ pub struct DemoTimings {
     pub total: f64,
     /// Threads the metric and figure jobs ran on.
     pub threads: usize,
+    /// The co-simulation was pipelined on two threads ([`DemoOptions::pipeline`] and a
+    /// system with producers and pure consumers, [`Master::pipeline_split`]).
+    pub pipelined: bool,
 }
 
 /// Variables the study records.
@@ -355,11 +361,14 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         CsvStream::create_keeping_columns(&csv, results.names(), results.kinds(), rows)
             .map_err(io)?;
     // The rows go to the writer only (it keeps them as columns): no table on this thread.
-    let cpu0 = crate::bench::thread_cpu_seconds();
-    let run = master.run_streaming(1, &mut stream);
-    timings.cosim_cpu = crate::bench::thread_cpu_seconds()
-        .zip(cpu0)
-        .map_or(f64::NAN, |(b, a)| b - a);
+    // The producers (trajectory, plant) step on a helper thread, the estimators here: the
+    // same rows as the sequential Gauss–Seidel run (`Master::run_pipelined`).
+    timings.pipelined = opts.pipeline && master.pipeline_split().is_some();
+    let run = if opts.pipeline {
+        master.run_pipelined(1, &mut stream)
+    } else {
+        master.run_streaming(1, &mut stream)
+    };
     let stats = match run {
         Ok(stats) => stats,
         Err(error) => {

@@ -4,8 +4,8 @@
 //! harness pack [--no-build]
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
-//!              [--calibration out/calibration.json] [--recalibrate]
-//! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack]
+//!              [--calibration out/calibration.json] [--recalibrate] [--no-pipeline]
+//! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack] [--no-pipeline]
 //! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
 //! ```
 
@@ -112,6 +112,10 @@ enum Cmd {
         /// Calibrate even if the calibration file is fresh.
         #[arg(long)]
         recalibrate: bool,
+        /// Step every component on one thread (default: the trajectory and the plant on a
+        /// second thread, pipelined with the estimators; the same results).
+        #[arg(long)]
+        no_pipeline: bool,
     },
     /// Measure the default study's speed in one run: real-time factor of the co-simulation and
     /// of the whole demo, doStep time per instance, master overhead per step per instance.
@@ -134,6 +138,9 @@ enum Cmd {
         /// Never pack: run target/fmu/default.ssp as it is.
         #[arg(long)]
         no_pack: bool,
+        /// Run the demo's co-simulation on one thread (see `demo --no-pipeline`).
+        #[arg(long)]
+        no_pipeline: bool,
     },
     /// Calibrate the accelerometers' poses and biases (target/fmu/calibration.ssp, 217 s
     /// simulated), write the calibration file and score it against the plant's true sensors.
@@ -253,6 +260,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             no_pack,
             calibration,
             recalibrate,
+            no_pipeline,
         } => {
             let report = demo(
                 &ws,
@@ -266,6 +274,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     no_pack,
                     calibration_file: calibration,
                     recalibrate,
+                    pipeline: !no_pipeline,
                     ..DemoOptions::default()
                 },
             )?;
@@ -307,6 +316,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             json,
             repack,
             no_pack,
+            no_pipeline,
         } => {
             let report = bench_demo(
                 &ws,
@@ -318,6 +328,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                         quiet: true,
                         force_pack: repack,
                         no_pack,
+                        pipeline: !no_pipeline,
                         ..DemoOptions::default()
                     },
                     ..BenchOptions::default()

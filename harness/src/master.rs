@@ -34,6 +34,8 @@
 //! the status and the communication point; the rows recorded so far stay in the [`Results`]
 //! (see [`crate::system`] for the CSV flush).
 
+mod pipeline;
+
 use std::collections::{BTreeSet, HashMap};
 use std::time::{Duration, Instant};
 
@@ -207,6 +209,38 @@ struct Node {
     in_r: Port<f64>,
     in_i: Port<i32>,
     in_b: Port<bool>,
+}
+
+impl Node {
+    /// `set_*` of the input buffers (already gathered).
+    fn push_inputs(&mut self) -> Result<(), SlaveError> {
+        if !self.in_r.vrs.is_empty() {
+            self.slave.set_real(&self.in_r.vrs, &self.in_r.vals)?;
+        }
+        if !self.in_i.vrs.is_empty() {
+            self.slave.set_integer(&self.in_i.vrs, &self.in_i.vals)?;
+        }
+        if !self.in_b.vrs.is_empty() {
+            self.slave.set_boolean(&self.in_b.vrs, &self.in_b.vals)?;
+        }
+        Ok(())
+    }
+
+    /// `get_*` into the output buffers.
+    fn pull_outputs(&mut self) -> Result<(), SlaveError> {
+        if !self.out_r.vrs.is_empty() {
+            self.slave.get_real(&self.out_r.vrs, &mut self.out_r.vals)?;
+        }
+        if !self.out_i.vrs.is_empty() {
+            self.slave
+                .get_integer(&self.out_i.vrs, &mut self.out_i.vals)?;
+        }
+        if !self.out_b.vrs.is_empty() {
+            self.slave
+                .get_boolean(&self.out_b.vrs, &mut self.out_b.vals)?;
+        }
+        Ok(())
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -542,33 +576,11 @@ impl Master {
             let (p, s) = self.nodes[n].in_b.src[j];
             self.nodes[n].in_b.vals[j] = self.nodes[p].out_b.vals[s];
         }
-        let node = &mut self.nodes[n];
-        if !node.in_r.vrs.is_empty() {
-            node.slave.set_real(&node.in_r.vrs, &node.in_r.vals)?;
-        }
-        if !node.in_i.vrs.is_empty() {
-            node.slave.set_integer(&node.in_i.vrs, &node.in_i.vals)?;
-        }
-        if !node.in_b.vrs.is_empty() {
-            node.slave.set_boolean(&node.in_b.vrs, &node.in_b.vals)?;
-        }
-        Ok(())
+        self.nodes[n].push_inputs()
     }
 
     fn get_outputs(&mut self, n: usize) -> Result<(), SlaveError> {
-        let node = &mut self.nodes[n];
-        if !node.out_r.vrs.is_empty() {
-            node.slave.get_real(&node.out_r.vrs, &mut node.out_r.vals)?;
-        }
-        if !node.out_i.vrs.is_empty() {
-            node.slave
-                .get_integer(&node.out_i.vrs, &mut node.out_i.vals)?;
-        }
-        if !node.out_b.vrs.is_empty() {
-            node.slave
-                .get_boolean(&node.out_b.vrs, &mut node.out_b.vals)?;
-        }
-        Ok(())
+        self.nodes[n].pull_outputs()
     }
 
     fn apply_parameters(&mut self, n: usize) -> Result<(), MasterError> {
