@@ -1,18 +1,24 @@
 //! `harness bench-demo`: how fast the default study runs, measured in one process run.
 //!
 //! 1. The whole [`demo`] (packing first if needed, reported apart), with the wall time of
-//!    every stage: load, co-simulation, CSV, metrics, plots. Real-time factor (RTF) =
-//!    simulated seconds / wall seconds, for the co-simulation loop and for the whole demo
-//!    (everything after packing).
-//! 2. The same (study) system again, every instance wrapped in [`Timed`], recording nothing: wall
+//!    every stage: load, co-simulation (pipelined on two threads unless `--no-pipeline`;
+//!    results.csv written beside it by the CSV writer thread), then the metric and figure jobs
+//!    on every core. Real-time factor (RTF) = simulated seconds / wall seconds, for the
+//!    co-simulation and for the whole demo (everything after packing and calibrating: load,
+//!    co-simulation, CSV, metrics.json, PNGs).
+//! 2. The cost of recording: the study system run sequentially recording nothing and
+//!    recording the demo's 147 columns (no CSV), alternated, the fastest of each kept; and the
+//!    stepping thread's own part (copying a row of values already read into the row buffer
+//!    and the CSV hand-over chunk), timed apart.
+//! 3. The same system again, every instance wrapped in [`Timed`], recording nothing: wall
 //!    time per communication step spent in each instance's `fmi2DoStep` and in its
 //!    `fmi2Set*`/`fmi2Get*` calls, and the rest (the master itself) per step per instance.
 //!    The thread's CPU time is given beside the wall time (other engineers' builds share the
 //!    machine: CPU time is the figure that does not depend on them).
-//! 3. The master's own overhead per step per instance: a chain of [`PassThrough`] in-process
+//! 4. The master's own overhead per step per instance: a chain of [`PassThrough`] in-process
 //!    slaves (no FFI, no work), as in `benches/overhead.rs`.
 //!
-//! Timing a call costs two `Instant::now()` (some 20–50 ns): the per-call figures of 2.
+//! Timing a call costs two `Instant::now()` (some 20–50 ns): the per-call figures of 3.
 //! include that.
 
 use std::fmt::Write as _;

@@ -345,7 +345,7 @@ pub struct CsvStreamStats {
 type WriterResult = io::Result<(f64, Option<Columns>)>;
 
 /// Writes a CSV (the module's format) on its own thread while rows are recorded: rows are
-/// copied into chunks of [`STREAM_CHUNK_ROWS`] rows handed over through a bounded channel; the
+/// copied into chunks of 256 rows handed over through a bounded channel; the
 /// writer formats them with `ryu`/`itoa` into a `BufWriter` and sends the emptied buffers back
 /// for reuse (so the recording side allocates only the first few chunks, never per row).
 ///
