@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use criterion::Criterion;
 use kinematics::presets::{panda, table_one};
-use kinematics::{Arm, Workspace, aba, forward_kinematics, mass_matrix, rnea};
+use kinematics::{Arm, ChainDynamics, Workspace, aba, forward_kinematics, mass_matrix, rnea};
 use nalgebra::SVector;
 
 /// The ABA as it stood before the structured version (commit 238a02f): Featherstone's table
@@ -189,6 +189,13 @@ fn bench_dynamics(c: &mut Criterion) {
                     false,
                 )
             })
+        });
+        let mut bound = ChainDynamics::new(arm.clone());
+        group.bench_function("aba_bound_chain", |b| {
+            b.iter(|| bound.aba(black_box(&q), black_box(&qd), black_box(&tau), false))
+        });
+        group.bench_function("aba_bound_chain_link_motion", |b| {
+            b.iter(|| bound.aba_link_motion(black_box(&q), black_box(&qd), black_box(&tau), false))
         });
         group.bench_function("aba_previous_6x6", |b| {
             b.iter(|| {

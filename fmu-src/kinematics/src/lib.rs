@@ -26,6 +26,7 @@
 //! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
 //! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
 //! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits | `plant-and-sensors.md` §2 |
+//! | [`ChainDynamics`] | a chain bound to its workspace: ABA without the per-call cache checks, and an ABA that fills the links' motion but not their base poses | for simulation loops (the plant) |
 //!
 //! Internally ABA and CRBA use spatial (Plücker) vectors with the angular part first,
 //! `[ω; v]`, `[n; f]`, at each link frame's origin, in that frame's axes.

@@ -24,6 +24,17 @@ fn main() {
         acc += aba(&chain, &mut ws, black_box(&qq), &qd, &tau, false)[3];
     }
     println!("aba: {:.3} us", t.elapsed().as_secs_f64() / n as f64 * 1e6);
+    let mut bound = kinematics::ChainDynamics::new(chain.clone());
+    let t = Instant::now();
+    for k in 0..n {
+        let mut qq = q;
+        qq[0] += k as f64 * 1e-7;
+        acc += bound.aba_link_motion(black_box(&qq), &qd, &tau, false)[3];
+    }
+    println!(
+        "aba on the bound chain, link motion only (the plant's): {:.3} us",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
     let t = Instant::now();
     for k in 0..n {
         let mut qq = q;

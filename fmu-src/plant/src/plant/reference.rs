@@ -1,7 +1,8 @@
 //! The plant's step as it stood before the speed work of issue 6 ("demo ≥ 50× real time"):
-//! the same model written the straightforward way (one `tanh` per joint, the temperature's
-//! `sin` and the full voltage formula per internal step, the noise drawn between the filter
-//! updates, the random streams cloned into the divergence snapshot). [`Plant::step`] must
+//! the same model written the straightforward way (one C-library `tanh` per joint, the
+//! temperature's `sin` and the full voltage formula per internal step, the noise drawn
+//! between the filter updates, the sensors' gravity from the base poses, the random streams
+//! cloned into the divergence snapshot). [`Plant::step`] must
 //! agree with it to rounding (`tests/optimised_step.rs`); the plant bench times both.
 
 use nalgebra::Vector3;
@@ -14,9 +15,10 @@ use crate::config::{Integrator, REFERENCE_TEMPERATURE, STANDARD_GRAVITY};
 
 impl Plant {
     /// The reference implementation of [`Plant::step`]: same equations, integrator, internal
-    /// step and random draws, written the straightforward way (≈ 1.5–2× slower). Kept as the
-    /// test oracle of the optimised step and as the benchmark's baseline; a simulation may mix
-    /// the two freely (they share the state).
+    /// step and random draws, written the straightforward way. Kept as the test oracle of the
+    /// optimised step and as the benchmark's baseline; a simulation may mix the two freely
+    /// (they share the state). It runs on the same bound-chain ABA (full variant), so the
+    /// kinematics gains are in both and the bench's ratio shows the plant-side ones only.
     ///
     /// # Errors
     /// As [`Plant::step`].
