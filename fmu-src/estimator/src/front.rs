@@ -405,7 +405,9 @@ impl JointStateEstimator {
         // Input checks and streaks. Fast path: every reading finite (their sum is finite only
         // then, or on overflow, which takes the per-sensor path) and no streak open.
         let mut valid = SensorValidity::default();
-        let sum = m.q_meas.iter().sum::<f64>() + m.acc.iter().map(|a| a.x + a.y + a.z).sum::<f64>();
+        let per_joint: [f64; 7] =
+            std::array::from_fn(|i| (m.q_meas[i] + m.acc[i].x) + (m.acc[i].y + m.acc[i].z));
+        let sum = tree_sum(&per_joint);
         let steady = sum.is_finite()
             && self.prev_encoder_ok.iter().all(|&ok| ok)
             && self.prev_accel_ok.iter().all(|&ok| ok);
@@ -686,10 +688,16 @@ fn kf_step<const N: usize>(
     }
 }
 
+/// `Σ v` as a balanced tree (a short dependency chain: the sums only test finiteness).
+#[inline]
+fn tree_sum(v: &[f64; 7]) -> f64 {
+    ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + v[6])
+}
+
 /// Every joint's estimate, standard deviations and bias straight from the EKF chain into `est`;
 /// whether all of them are finite (their sum is finite only then, or on overflow).
 fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) -> bool {
-    let mut sum = 0.0;
+    let mut per_joint = [0.0; 7];
     for i in 0..7 {
         let (x, p) = (&chain.joints[i].x, &chain.joints[i].p);
         let bias = chain.bias(i);
@@ -705,9 +713,10 @@ fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) ->
         est.qd_std[i] = std[1];
         est.qdd_std[i] = std[2];
         est.bias[i] = bias;
-        sum += x[0] + x[1] + x[2] + std[0] + std[1] + std[2] + bias.x + bias.y + bias.z;
+        per_joint[i] = ((x[0] + x[1]) + (x[2] + std[0]))
+            + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
-    sum.is_finite()
+    tree_sum(&per_joint).is_finite()
 }
 
 /// `(estimate, std, bias)` of joint `i`.
