@@ -330,7 +330,7 @@ pub fn link_kinematics_at(
 /// As [`link_kinematics_at`], plus the analytic Jacobian of the model reading with respect to
 /// `(q, q̇, q̈)` (columns, sensor axes). W.r.t. `q⃛` it is zero, w.r.t. `b` it is `I₃`.
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn link_kinematics_jacobian_at(
     geom: &LinkGeometry,
     up: &Upstream,
@@ -423,7 +423,7 @@ pub fn virtual_sensor(
 
 /// [`virtual_sensor`] from `ω_i`, `ω̇_i` and the sensor-axes specific force `a_s` (measured
 /// minus bias if `measured`, else the model reading).
-#[inline]
+#[inline(always)]
 fn virtual_sensor_from(
     geom: &LinkGeometry,
     omega: &Vector3<f64>,
