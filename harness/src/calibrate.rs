@@ -1159,7 +1159,9 @@ pub fn calibrate(
     let started = Instant::now();
     // One row per simulated second is enough: only the last one and the temperature's range
     // are used.
-    let stats = master.run_recording_every(&mut results, (1.0 / STEP).round() as usize)?;
+    // Producers and pure consumers on two threads when the system has both (the same rows).
+    let every = (1.0 / STEP).round() as usize;
+    let stats = master.run_with_sink_pipelined(&mut results, every, &mut crate::master::NoSink)?;
     let wall_seconds = started.elapsed().as_secs_f64();
     drop(master);
     let temperature = results

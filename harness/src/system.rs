@@ -281,7 +281,8 @@ pub fn run_master_to_csv(master: &mut Master, csv: &Path) -> Result<RunOutcome, 
         source,
     };
     let mut stream = CsvStream::for_results(csv, &results).map_err(io)?;
-    let run = master.run_with_sink(&mut results, 1, &mut stream);
+    // Producers and pure consumers on two threads when the system has both (the same rows).
+    let run = master.run_with_sink_pipelined(&mut results, 1, &mut stream);
     let csv_seconds = stream.finish().map_err(io)?.busy_seconds;
     match run {
         Ok(stats) => Ok(RunOutcome {

@@ -131,6 +131,15 @@ fn the_pipelined_rows_are_the_sequential_rows() {
             assert_eq!((s.steps, s.end_time), (p.steps, p.end_time));
             assert!(seq.0.len() > 4, "{} rows", seq.0.len());
             assert_same_rows(&seq, &par);
+            // Keeping the rows in a table as well.
+            let mut m = system(sched(), stop, None, None);
+            let mut table = m.new_results();
+            let mut kept = Collect::default();
+            m.run_with_sink_pipelined(&mut table, every, &mut kept)
+                .unwrap();
+            assert_same_rows(&seq, &kept);
+            let rows = Collect((0..table.len()).map(|k| table.row(k).to_vec()).collect());
+            assert_same_rows(&seq, &rows);
         }
     }
 }

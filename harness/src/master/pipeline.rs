@@ -15,7 +15,8 @@ use std::sync::mpsc;
 use std::time::Instant;
 
 use super::{
-    Kind, Master, MasterError, Node, Order, Progress, RowSink, RunStats, SlaveError, StepSchedule,
+    Kind, Master, MasterError, Node, Order, Progress, Results, RowSink, RunStats, SlaveError,
+    StepSchedule,
 };
 
 /// Communication steps per batch handed from stage 1 to stage 2.
@@ -144,18 +145,48 @@ impl Master {
         if self.pipeline_split().is_none() {
             return self.run_streaming(every, sink);
         }
+        let mut row = self.new_results();
+        row.reserve_rows(1);
+        self.pipelined(&mut row, every, sink, false)
+    }
+
+    /// [`Master::run_with_sink`] on two threads when [`Master::pipeline_split`] finds a cut
+    /// (else [`Master::run_with_sink`] itself): every recorded row is kept in `results` too.
+    pub fn run_with_sink_pipelined(
+        &mut self,
+        results: &mut Results,
+        every: usize,
+        sink: &mut dyn RowSink,
+    ) -> Result<RunStats, MasterError> {
+        if self.pipeline_split().is_none() {
+            return self.run_with_sink(results, every, sink);
+        }
+        if let StepSchedule::Fixed(h) = self.config.schedule {
+            let span = self.config.stop_time - self.config.start_time;
+            results.reserve_rows((span / h).ceil() as usize / every.max(1) + 3);
+        }
+        self.pipelined(results, every, sink, true)
+    }
+
+    fn pipelined(
+        &mut self,
+        row: &mut Results,
+        every: usize,
+        sink: &mut dyn RowSink,
+        keep: bool,
+    ) -> Result<RunStats, MasterError> {
         let feeds = self.feeders();
         let every = every.max(1);
         let wall = Instant::now();
         let t0 = self.config.start_time;
         let stop = self.config.stop_time;
-        let mut row = self.new_results();
-        row.reserve_rows(1);
-        self.initialize(&mut row)?;
+        self.initialize(row)?;
         if let Some(r) = row.last_row() {
             sink.row(r);
         }
-        row.clear();
+        if !keep {
+            row.clear();
+        }
 
         // The two stages, the nodes moved out of `self` (put back below on every path).
         let mut taken: Vec<Option<Node>> = std::mem::take(&mut self.nodes)
@@ -327,7 +358,9 @@ impl Master {
                     if let Some(r) = row.last_row() {
                         sink.row(r);
                     }
-                    row.clear();
+                    if !keep {
+                        row.clear();
+                    }
                 };
                 loop {
                     match rx.recv() {
