@@ -400,7 +400,13 @@ impl CsvStream {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        let file = std::fs::File::create(path)?;
+        // Opened here (so that a bad path fails now), emptied by the writer thread: dropping
+        // the pages of a previous 60 MB results.csv is not the recording thread's work.
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)?;
         let mut fmt = CsvFormatter::new(kinds.to_vec());
         let header = fmt.header(names);
         let width = fmt.width();
@@ -412,6 +418,7 @@ impl CsvStream {
             .spawn(move || -> WriterResult {
                 let mut busy = 0.0;
                 let t = std::time::Instant::now();
+                file.set_len(0)?;
                 let mut cols: Option<Vec<Vec<f64>>> =
                     keep_rows.map(|n| (0..width).map(|_| Vec::with_capacity(n)).collect());
                 let mut w = io::BufWriter::with_capacity(1 << 20, file);

@@ -224,3 +224,19 @@ fn a_stream_into_an_unwritable_place_fails_at_creation() {
     let r = mixed_table(3);
     assert!(CsvStream::for_results(&file.join("sub/r.csv"), &r).is_err());
 }
+
+#[test]
+fn a_stream_over_a_longer_old_file_leaves_nothing_of_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("old.csv");
+    std::fs::write(&path, vec![b'x'; 1 << 20]).unwrap();
+    let r = mixed_table(10);
+    let mut s = CsvStream::for_results(&path, &r).unwrap();
+    for k in 0..r.len() {
+        s.push(r.row(k));
+    }
+    s.finish().unwrap();
+    let mut want = Vec::new();
+    r.write_csv_to(&mut want).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), want);
+}
