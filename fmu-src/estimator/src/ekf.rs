@@ -684,7 +684,10 @@ impl<const NX: usize> JointEkf<NX> {
         let x = &mut self.x.data.0[0];
         // u_j = P h_j, two states at a time, every row from the same loaded pairs of P's
         // first four columns.
-        let mut us = [[0.0; NX]; M];
+        // Rows padded to 8 entries: every pair of a row starts 16-byte aligned, so that pair
+        // loads read exactly what pair stores wrote (no store-forwarding stalls).
+        const { assert!(NX <= 8) };
+        let mut us = [[0.0; 8]; M];
         let ks: [[F2; 4]; M] = std::array::from_fn(|j| kin[j].map(F2::splat));
         pairwise::<NX>(|i| {
             let cols = [
@@ -714,7 +717,7 @@ impl<const NX: usize> JointEkf<NX> {
                 };
             });
         }
-        let dot_h = |j: usize, v: &[f64; NX]| {
+        let dot_h = |j: usize, v: &[f64; 8]| {
             let k = &kin[j];
             let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
             match bias_col(j) {
@@ -789,7 +792,7 @@ impl<const NX: usize> JointEkf<NX> {
                     x[NX - 1] += uj[NX - 1] * step;
                 }
             } else {
-                us[j] = [0.0; NX];
+                us[j] = [0.0; 8];
                 inv_d[j] = 0.0;
             }
         });
