@@ -437,7 +437,7 @@ impl Plant {
             let f = plant.specific_force(i);
             plant.sensors.accel_true[i] = f;
             for ax in 0..3 {
-                let v = plant.voltage_reference(i, ax, f[ax], temp, 0.0);
+                let v = plant.voltage(i, ax, f[ax], temp - REFERENCE_TEMPERATURE);
                 plant.sensors.accel_state[i][ax] = plant.params.accel_lpf.steady_state(v);
                 plant.sensors.accel_voltage[i][ax] = v;
             }
@@ -772,6 +772,14 @@ impl Plant {
             + link.omega_dot.cross(x)
             + link.omega.cross(&link.omega.cross(x));
         self.params.sensor_r[i].inverse_transform_vector(&a)
+    }
+
+    /// Noise-free accelerometer voltage of sensor `i`, axis `ax` for specific force `f`
+    /// \[m/s²\] at `ΔT = T − 25 °C`, as [`Self::update_sensor_filters`] computes it.
+    fn voltage(&self, i: usize, ax: usize, f: f64, dt: f64) -> f64 {
+        let p = &self.params;
+        let gain = p.acc_gain * (1.0 + p.acc_tempco * dt);
+        gain * f + (p.acc_offset[i][ax] + p.acc_offset_drift[i][ax] * dt)
     }
 
     /// One internal step of every sensor filter at temperature `temp`, from the workspace of

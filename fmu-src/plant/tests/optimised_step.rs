@@ -1,10 +1,12 @@
 //! The optimised [`Plant::step`] against the straightforward [`Plant::step_reference`] (the
 //! code before the speed work, same model): seeded studies run through both, every output
-//! compared after every communication step. They may differ only by floating-point
-//! reassociation (products by `1/v_s` instead of divisions, the voltage formula regrouped, the
-//! temperature's sine by angle addition), so they must agree to ~1e-9 relative on the whole
-//! run, random draws included (a reordered draw would make the noisy outputs differ at the
-//! noise level, 1e-3 relative and more).
+//! compared after every communication step. They may differ only by rounding (products by
+//! `1/v_s` instead of divisions, the inline `tanh` within 3 ulp of the C library's, the
+//! voltage formula regrouped, the temperature's sine by angle addition, the sensors' gravity
+//! from the forward recursion instead of the base pose), so they must agree to ~1e-9 relative
+//! on the whole run, random draws included (a reordered draw would make the noisy outputs
+//! differ at the noise level, 1e-3 relative and more). Measured: ≤ 8e-11 (q̈ over 0.1 s
+//! steps; the stiff friction slope 1/v_s amplifies the last bits), most cases ≤ 6e-14.
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests may unwrap; per-joint indexing
 
 mod common;

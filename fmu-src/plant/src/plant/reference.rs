@@ -143,14 +143,7 @@ impl Plant {
     /// Accelerometer voltage of sensor `i`, axis `ax` before the low-pass, for specific force
     /// `f` \[m/s²\] at temperature `temp` with white-noise sample `noise` \[g\]:
     /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n`, `ΔT = T − 25 °C`.
-    pub(super) fn voltage_reference(
-        &self,
-        i: usize,
-        ax: usize,
-        f: f64,
-        temp: f64,
-        noise: f64,
-    ) -> f64 {
+    fn voltage_reference(&self, i: usize, ax: usize, f: f64, temp: f64, noise: f64) -> f64 {
         let a = &self.config.accelerometer;
         let p = &self.params;
         let dt = temp - REFERENCE_TEMPERATURE;
