@@ -361,8 +361,8 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         CsvStream::create_keeping_columns(&csv, results.names(), results.kinds(), rows)
             .map_err(io)?;
     // The rows go to the writer only (it keeps them as columns): no table on this thread.
-    // The producers (trajectory, plant) step on a helper thread, the estimators here: the
-    // same rows as the sequential Gauss–Seidel run (`Master::run_pipelined`).
+    // Pipelined, the producers (trajectory, plant) step on a helper thread and the estimators
+    // here, with the rows of the sequential Gauss–Seidel run.
     timings.pipelined = opts.pipeline && master.pipeline_split().is_some();
     let run = if opts.pipeline {
         master.run_pipelined(1, &mut stream)

@@ -139,11 +139,6 @@ impl Results {
         (n > 0).then(|| &self.data[(n - 1) * w..n * w])
     }
 
-    /// All rows, row-major: `[time, values...]` of row 0, then of row 1, ...
-    pub fn data(&self) -> &[f64] {
-        &self.data
-    }
-
     /// Every column copied out in one pass over the buffer ([`Columns`]), for consumers that
     /// read whole columns (metrics, figures).
     pub fn columns(&self) -> Columns {
