@@ -459,6 +459,12 @@ impl SymSpatial {
         }
     }
 
+    /// Adds 1 to the first entry (tests: a visibly wrong inertia).
+    #[cfg(test)]
+    pub(crate) fn spoil(&mut self) {
+        self.a[0] += 1.0;
+    }
+
     /// `X e_z`, the column of the joint axis: `U = I S` for `S = e_z`.
     #[inline(always)]
     fn column_z(&self) -> [f64; 6] {
@@ -673,8 +679,8 @@ pub(crate) fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspac
     }
 }
 
-/// One link of the forward recursion: updates the base pose (unless `!POSE`), gravity in the
-/// link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the origin's velocity
+/// One link of the forward recursion, `rz = Rz(θ_i)`: updates the base pose (unless `!POSE`),
+/// gravity in the link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the origin's velocity
 /// and acceleration), writes `ws.links[i]` and `ws.rz[i]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -682,7 +688,7 @@ fn forward_link<const N: usize, const LEVEL: u8, const POSE: bool, T: TwistOps>(
     t: T,
     ws: &mut Workspace<N>,
     i: usize,
-    theta: f64,
+    rz: PlaneRotation,
     qd: f64,
     qdd: f64,
     rot_base: &mut Matrix3<f64>,
@@ -690,7 +696,6 @@ fn forward_link<const N: usize, const LEVEL: u8, const POSE: bool, T: TwistOps>(
     m: &mut Motion,
 ) {
     let j = ws.joint[i];
-    let rz = PlaneRotation::new(theta);
     ws.rz[i] = rz;
     if POSE {
         // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
@@ -767,6 +772,7 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
     qdd: &SVector<f64, N>,
 ) {
     refresh_joints(chain, ws);
+    ws.kept = None;
     let mut rot_base = Matrix3::identity();
     let mut pos_base = Vector3::zeros();
     let mut m = (
@@ -782,7 +788,7 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
             t,
             ws,
             i,
-            theta,
+            PlaneRotation::new(theta),
             qd[i],
             qdd[i],
             &mut rot_base,
@@ -915,14 +921,25 @@ pub fn aba<const N: usize>(
 ) -> SVector<f64, N> {
     refresh_joints(chain, ws);
     refresh_bodies(chain, ws);
-    aba_cached::<N, true>(chain, ws, q, qd, tau, with_rotor)
+    aba_cached::<N, true, PLAIN>(chain, ws, q, qd, tau, with_rotor)
 }
+
+/// [`aba_cached`] computes everything and keeps nothing for a later call.
+pub(crate) const PLAIN: u8 = 0;
+/// [`aba_cached`] computes everything and keeps the articulated inertias `I^A_i` with the key
+/// `(q, with_rotor)` for a later [`SAME_Q`] call.
+pub(crate) const KEEP: u8 = 1;
+/// [`aba_cached`] reuses what the last [`KEEP`] call left: the joint rotations, `I^A_i`,
+/// `Xᵀ U_i` and `1 / D_i` (all functions of `q` alone), and recomputes only what depends on
+/// `q̇` and `τ`: the same operations on the same numbers, so the same result bit for bit. The
+/// caller checks the key ([`Workspace::kept`]).
+pub(crate) const SAME_Q: u8 = 2;
 
 /// [`aba`] on a workspace whose cached constants are those of `chain` (the caller's
 /// guarantee: [`crate::ChainDynamics`] owns both); without `POSE` the links' base poses are
-/// not updated.
+/// not updated; `MODE` is [`PLAIN`], [`KEEP`] or [`SAME_Q`].
 #[inline(always)]
-pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
+pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
     chain: &Chain<N>,
     ws: &mut Workspace<N>,
     q: &SVector<f64, N>,
@@ -943,12 +960,16 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
         chain.gravity,
     );
     for i in 0..N {
-        let theta = q[i] + chain.joints[i].theta_offset;
+        let rz = if MODE == SAME_Q {
+            ws.rz[i]
+        } else {
+            PlaneRotation::new(q[i] + chain.joints[i].theta_offset)
+        };
         with_twist!(ws.joint[i].twist, t => forward_link::<N, VELOCITY, POSE, _>(
             t,
             ws,
             i,
-            theta,
+            rz,
             qd[i],
             0.0,
             &mut rot_base,
@@ -969,6 +990,58 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
     // with `u′ = u − Uᵀ c`: the congruence does not wait for the division. What link i hands
     // to its parent is carried in locals (`carry`, `carry_p`): a round trip through memory
     // would stall on store forwarding. I^A_i = I_i + carry, p^A_i = p_i + carry_p.
+    if MODE == SAME_Q {
+        bias_pass(ws, tau);
+    } else {
+        articulated_pass::<N, MODE>(chain, ws, tau, with_rotor);
+        ws.kept = if MODE == KEEP {
+            Some((q.map(f64::to_bits).into(), with_rotor))
+        } else {
+            None
+        };
+    }
+    acceleration_pass(chain, ws)
+}
+
+/// ABA pass 2 without the inertias: the bias forces from the tip with `I^A_i`, `Xᵀ U_i`,
+/// `1 / D_i` and the rotations a [`KEEP`] call left (the same operations as
+/// [`articulated_pass`] on them).
+#[inline(always)]
+fn bias_pass<const N: usize>(ws: &mut Workspace<N>, tau: &SVector<f64, N>) {
+    let mut carry_p = [0.0; 6];
+    for i in (0..N).rev() {
+        let ia = &ws.ia[i];
+        let bias = &ws.bias_a[i];
+        let pa: [f64; 6] = if i + 1 < N {
+            std::array::from_fn(|k| bias[k] + carry_p[k])
+        } else {
+            std::array::from_fn(|k| bias[k])
+        };
+        let u_vec = ia.column_z();
+        let c = &ws.c[i];
+        let u_c = (u_vec[0] * c[0] + u_vec[1] * c[1]) + (u_vec[3] * c[2] + u_vec[4] * c[3]);
+        let u_prime = (tau[i] - pa[2]) - u_c;
+        ws.u[i] = u_prime;
+        if i > 0 {
+            let (jc, rz) = (ws.joint[i], ws.rz[i]);
+            let ic = ia.mul_planar(c);
+            let p_ic: [f64; 6] = std::array::from_fn(|k| pa[k] + ic[k]);
+            let tp = with_twist!(jc.twist, t => jc.force_to_parent(t, &rz, &p_ic));
+            let (tu, d_inv) = (ws.u_vec[i], ws.d_inv[i]);
+            let ud = u_prime * d_inv;
+            carry_p = std::array::from_fn(|k| tp[k] + tu[k] * ud);
+        }
+    }
+}
+
+/// ABA pass 2: articulated inertias and bias forces from the tip (keeping `I^A_i` if `KEEP`).
+#[inline(always)]
+fn articulated_pass<const N: usize, const MODE: u8>(
+    chain: &Chain<N>,
+    ws: &mut Workspace<N>,
+    tau: &SVector<f64, N>,
+    with_rotor: bool,
+) {
     let mut carry = SymSpatial::default();
     let mut carry_p = [0.0; 6];
     for i in (0..N).rev() {
@@ -980,6 +1053,9 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
         } else {
             std::array::from_fn(|k| bias[k])
         };
+        if MODE == KEEP {
+            ws.ia[i] = ia;
+        }
         let u_vec = ia.column_z();
         let armature = if with_rotor {
             chain.rotor_inertia[i]
@@ -1011,6 +1087,11 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool>(
             carry_p = std::array::from_fn(|k| tp[k] + tu[k] * ud);
         }
     }
+}
+
+/// ABA pass 3: accelerations from the base, and the links' `ω̇`, `accel`.
+#[inline(always)]
+fn acceleration_pass<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) -> SVector<f64, N> {
     // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g];
     // q̈_i = (u′_i − (Xᵀ U_i) · a_{i−1}) / D_i, a_i = X a_{i−1} + c_i + S q̈_i.
     let mut qdd = SVector::<f64, N>::zeros();

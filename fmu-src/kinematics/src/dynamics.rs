@@ -4,7 +4,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use crate::algorithms::{aba_cached, refresh_bodies, refresh_joints};
+use crate::algorithms::{KEEP, PLAIN, SAME_Q, aba_cached, refresh_bodies, refresh_joints};
 use crate::{Chain, Workspace};
 
 /// A chain and a [`Workspace`] whose cached constants (twists, levers, spatial inertias) are
@@ -12,12 +12,17 @@ use crate::{Chain, Workspace};
 /// functions make (every DH parameter and link inertia compared bit for bit, ~20 ns of a
 /// 0.43 µs [`crate::aba`] on 7 joints) are not needed.
 ///
-/// Serialises as its chain; the workspace is rebuilt on deserialisation.
+/// [`Self::rnea`] and [`Self::gravity_torque`] run on a second workspace, so that the main one
+/// keeps what the last ABA left (its link motion, and for [`Self::aba_link_motion_same_q`] its
+/// position-only intermediates).
+///
+/// Serialises as its chain; the workspaces are rebuilt on deserialisation.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(bound = "", from = "Chain<N>", into = "Chain<N>")]
 pub struct ChainDynamics<const N: usize> {
     chain: Chain<N>,
     ws: Workspace<N>,
+    aux: Workspace<N>,
 }
 
 impl<const N: usize> From<Chain<N>> for ChainDynamics<N> {
@@ -38,7 +43,11 @@ impl<const N: usize> ChainDynamics<N> {
         let mut ws = Workspace::new();
         refresh_joints(&chain, &mut ws);
         refresh_bodies(&chain, &mut ws);
-        Self { chain, ws }
+        Self {
+            chain,
+            aux: ws.clone(),
+            ws,
+        }
     }
 
     /// The chain.
@@ -46,7 +55,7 @@ impl<const N: usize> ChainDynamics<N> {
         &self.chain
     }
 
-    /// The workspace as the last algorithm left it (see each method for what it fills).
+    /// The workspace as the last ABA left it (see each method for what it fills).
     pub fn workspace(&self) -> &Workspace<N> {
         &self.ws
     }
@@ -60,7 +69,7 @@ impl<const N: usize> ChainDynamics<N> {
         tau: &SVector<f64, N>,
         with_rotor: bool,
     ) -> SVector<f64, N> {
-        aba_cached::<N, true>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
+        aba_cached::<N, true, PLAIN>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
     }
 
     /// [`Self::aba`] without the links' base poses: the same `q̈`, and every field of the
@@ -75,22 +84,55 @@ impl<const N: usize> ChainDynamics<N> {
         tau: &SVector<f64, N>,
         with_rotor: bool,
     ) -> SVector<f64, N> {
-        aba_cached::<N, false>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
+        aba_cached::<N, false, PLAIN>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
     }
 
-    /// [`crate::rnea`] on the bound chain.
+    /// [`Self::aba_link_motion`] that also keeps its position-only intermediates (the joint
+    /// rotations, the articulated inertias `I^A_i`, `Xᵀ U_i`, `1 / D_i`) for a following
+    /// [`Self::aba_link_motion_same_q`] at the same `q`. Storing them costs ~5 % of the ABA.
+    pub fn aba_link_motion_keep(
+        &mut self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+        with_rotor: bool,
+    ) -> SVector<f64, N> {
+        aba_cached::<N, false, KEEP>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
+    }
+
+    /// [`Self::aba_link_motion`] at the `q` (bit for bit) and `with_rotor` of the last call,
+    /// if that was [`Self::aba_link_motion_keep`]: then only what depends on `q̇` and `τ` is
+    /// recomputed (velocities, bias forces, accelerations: about half the ABA), with the same
+    /// operations on the same numbers, so the result is the same bit for bit. Any other call
+    /// in between, or another `q`, falls back to [`Self::aba_link_motion_keep`].
+    pub fn aba_link_motion_same_q(
+        &mut self,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+        with_rotor: bool,
+    ) -> SVector<f64, N> {
+        let key: [u64; N] = q.map(f64::to_bits).into();
+        if self.ws.kept == Some((key, with_rotor)) {
+            aba_cached::<N, false, SAME_Q>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
+        } else {
+            self.aba_link_motion_keep(q, qd, tau, with_rotor)
+        }
+    }
+
+    /// [`crate::rnea`] on the bound chain (on the second workspace).
     pub fn rnea(
         &mut self,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
         qdd: &SVector<f64, N>,
     ) -> SVector<f64, N> {
-        crate::rnea(&self.chain, &mut self.ws, q, qd, qdd)
+        crate::rnea(&self.chain, &mut self.aux, q, qd, qdd)
     }
 
-    /// [`crate::gravity_torque`] on the bound chain.
+    /// [`crate::gravity_torque`] on the bound chain (on the second workspace).
     pub fn gravity_torque(&mut self, q: &SVector<f64, N>) -> SVector<f64, N> {
-        crate::gravity_torque(&self.chain, &mut self.ws, q)
+        crate::gravity_torque(&self.chain, &mut self.aux, q)
     }
 }
 
@@ -138,6 +180,31 @@ mod tests {
                         .inverse_transform_vector(&chain.gravity);
                     assert!((theirs.gravity - g).amax() < 1e-14);
                 }
+                // Keep, then the same q with other velocities and torques: bit for bit the
+                // plain ABA's; an rnea in between does not disturb it (second workspace).
+                restored.aba_link_motion_keep(&q, &tau, &qd, with_rotor);
+                restored.rnea(&tau, &qd, &q);
+                let [_, qd2, tau2] = state(f64::from(k) + 0.5);
+                let same_q = restored.aba_link_motion_same_q(&q, &qd2, &tau2, with_rotor);
+                assert_eq!(same_q, aba(&chain, &mut ws, &q, &qd2, &tau2, with_rotor));
+                for (ours, theirs) in restored.workspace().links().iter().zip(ws.links()) {
+                    assert_eq!(ours.omega_dot, theirs.omega_dot);
+                    assert_eq!(ours.accel, theirs.accel);
+                }
+                // It did reuse the kept inertias: spoiled, they change the result.
+                restored.ws.ia[3].spoil();
+                let spoiled = restored.aba_link_motion_same_q(&q, &qd2, &tau2, with_rotor);
+                assert!((spoiled - same_q).amax() > 1e-6);
+                // Another q falls back to the full computation.
+                let q3 = q.map(|x| x + 1e-3);
+                let other = restored.aba_link_motion_same_q(&q3, &qd2, &tau2, with_rotor);
+                assert_eq!(other, aba(&chain, &mut ws, &q3, &qd2, &tau2, with_rotor));
+                // And so does another with_rotor at the kept q.
+                let flipped = restored.aba_link_motion_same_q(&q3, &qd2, &tau2, !with_rotor);
+                assert_eq!(flipped, aba(&chain, &mut ws, &q3, &qd2, &tau2, !with_rotor));
+                // Back to this step's state for the check below.
+                restored.aba_link_motion(&q, &qd, &tau, with_rotor);
+                aba(&chain, &mut ws, &q, &qd, &tau, with_rotor);
                 // The sensor's specific force from `accel − gravity` (no base pose) equals
                 // the free function's.
                 let pose = crate::SensorPose {

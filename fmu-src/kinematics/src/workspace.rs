@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
 
-use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation};
+use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation, SymSpatial};
 use crate::{DhJoint, LinkInertia};
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
@@ -69,6 +69,11 @@ pub struct Workspace<const N: usize> {
     pub(crate) d_inv: [f64; N],
     /// ABA: `u′_i = τ_i − S_iᵀ p^A_i − U_iᵀ c_i`.
     pub(crate) u: [f64; N],
+    /// ABA: articulated inertias `I^A_i` of the last keeping call (see `kept`).
+    pub(crate) ia: [SymSpatial; N],
+    /// `(q bits, with_rotor)` for which `ia`, `rz`, `u_vec` and `d_inv` hold the position-only
+    /// intermediates of an ABA; `None` once anything else wrote them.
+    pub(crate) kept: Option<([u64; N], bool)>,
     /// CRBA: motion subspaces `S_i` in the base frame.
     pub(crate) crba_s: [Vector6<f64>; N],
     /// CRBA: `F_i = I^c_i S_i`.
@@ -99,6 +104,8 @@ impl<const N: usize> Workspace<N> {
             u_vec: [[0.0; 6]; N],
             d_inv: [0.0; N],
             u: [0.0; N],
+            ia: [SymSpatial::default(); N],
+            kept: None,
             crba_s: [Vector6::zeros(); N],
             crba_f: [Vector6::zeros(); N],
         }

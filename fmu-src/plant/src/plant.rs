@@ -518,19 +518,23 @@ impl Plant {
         let n = self.checked_substeps(h)?;
         let saved = self.snapshot();
         if self.dirty {
-            self.refresh_derivative();
+            // New inputs, same state: the ABA at the positions of the last step's final one.
+            self.refresh_derivative_with(Aba::SameQ);
         }
         let mut clock = TemperatureClock::new(self);
-        for _ in 0..n {
+        for k in 0..n {
+            // The last rate evaluation keeps the ABA's position-only intermediates for the
+            // refresh after the next `set_inputs`.
+            let aba = if k + 1 == n { Aba::Keep } else { Aba::Plain };
             match self.config.integrator {
                 Integrator::SymplecticEuler => {
                     self.step_symplectic();
-                    self.refresh_derivative();
+                    self.refresh_derivative_with(aba);
                 }
-                Integrator::VelocityVerlet => self.step_verlet(),
+                Integrator::VelocityVerlet => self.step_verlet(aba),
                 Integrator::Rk4 => {
                     self.step_rk4();
-                    self.refresh_derivative();
+                    self.refresh_derivative_with(aba);
                 }
             }
             self.steps += 1;
@@ -665,7 +669,7 @@ impl Plant {
     }
 
     /// Rates at `s`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
-    fn derivative(&mut self, s: &PlantState) -> Derivative {
+    fn derivative(&mut self, s: &PlantState, aba: Aba) -> Derivative {
         let p = &self.params;
         // τ_J = K (θ − q) + D (θ̇ − q̇)
         let tau_j = p.k.component_mul(&(s.theta - s.q)) + p.d.component_mul(&(s.theta_dot - s.qd));
@@ -679,9 +683,13 @@ impl Plant {
         };
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
         // not their base poses).
-        let qdd = self
-            .dynamics
-            .aba_link_motion(&s.q, &s.qd, &(tau_j + self.inputs.tau_ext), false);
+        let tau = tau_j + self.inputs.tau_ext;
+        let d = &mut self.dynamics;
+        let qdd = match aba {
+            Aba::Plain => d.aba_link_motion(&s.q, &s.qd, &tau, false),
+            Aba::Keep => d.aba_link_motion_keep(&s.q, &s.qd, &tau, false),
+            Aba::SameQ => d.aba_link_motion_same_q(&s.q, &s.qd, &tau, false),
+        };
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
         let theta_ddot = (tau_m - tau_j - friction(p, &s.theta_dot)).component_mul(&p.b_inv);
         Derivative {
@@ -693,8 +701,12 @@ impl Plant {
     }
 
     fn refresh_derivative(&mut self) {
+        self.refresh_derivative_with(Aba::Plain);
+    }
+
+    fn refresh_derivative_with(&mut self, aba: Aba) {
         let s = self.state;
-        self.deriv = self.derivative(&s);
+        self.deriv = self.derivative(&s, aba);
         self.dirty = false;
     }
 
@@ -710,7 +722,7 @@ impl Plant {
 
     /// Velocity Verlet with a velocity predictor; leaves `self.deriv` at the new positions and
     /// the predicted velocities (its error against the final velocities is O(h²)).
-    fn step_verlet(&mut self) {
+    fn step_verlet(&mut self, aba: Aba) {
         let h = self.params.h;
         let s0 = self.state;
         let a0 = self.deriv;
@@ -720,7 +732,7 @@ impl Plant {
             theta: s0.theta + s0.theta_dot * h + a0.theta_ddot * (0.5 * h * h),
             theta_dot: s0.theta_dot + a0.theta_ddot * h,
         };
-        let a1 = self.derivative(&predicted);
+        let a1 = self.derivative(&predicted, aba);
         self.state = PlantState {
             qd: s0.qd + (a0.qdd + a1.qdd) * (0.5 * h),
             theta_dot: s0.theta_dot + (a0.theta_ddot + a1.theta_ddot) * (0.5 * h),
@@ -742,11 +754,11 @@ impl Plant {
             theta_dot: s0.theta_dot + d.theta_ddot * c,
         };
         let s2 = at(&k1, &s0, 0.5 * h);
-        let k2 = self.derivative(&s2);
+        let k2 = self.derivative(&s2, Aba::Plain);
         let s3 = at(&k2, &s2, 0.5 * h);
-        let k3 = self.derivative(&s3);
+        let k3 = self.derivative(&s3, Aba::Plain);
         let s4 = at(&k3, &s3, h);
-        let k4 = self.derivative(&s4);
+        let k4 = self.derivative(&s4, Aba::Plain);
         let w = h / 6.0;
         self.state = PlantState {
             q: s0.q + (s0.qd + 2.0 * s2.qd + 2.0 * s3.qd + s4.qd) * w,
@@ -948,6 +960,18 @@ impl TemperatureClock {
         }
         c.mean + c.amplitude * self.phase.0
     }
+}
+
+/// Which of the bound chain's link-motion ABAs a rate evaluation runs (all give the same
+/// result bit for bit; see [`ChainDynamics::aba_link_motion_same_q`]).
+#[derive(Clone, Copy, Debug)]
+enum Aba {
+    /// Computes everything.
+    Plain,
+    /// Computes everything and keeps the position-only intermediates.
+    Keep,
+    /// Reuses them if the positions are those of the last `Keep`.
+    SameQ,
 }
 
 /// What [`Plant::step`] restores when the state diverges.
