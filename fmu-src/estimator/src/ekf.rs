@@ -50,6 +50,146 @@ use kinematics::{DhJoint, SensorPose};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
+/// The chain's common update (an optional encoder row, then three accelerometer rows) with
+/// the accelerometer rows as one block: after the encoder row's scalar update (`E = 1`), the
+/// reduced 3×3 innovation covariance `S'` is inverted in closed form (cofactors and one
+/// division, instead of three divisions in sequence: a shorter dependency chain), then
+/// `x ← x + k₀ ν₀ + W ν'` and `P ← P − u₀ u₀ᵀ/d₀ − Ũ W ᵀ` with `W = Ũ S'⁻¹` (`Ũ`: the rows'
+/// `P hᵀ` less their encoder part). The same batch update as the sequential rows of
+/// [`JointEkf::update_pattern`]; `None` (nothing changed) unless `d₀` and `S'` are positive
+/// definite and finite, in which case the sequential rows decide.
+///
+/// `us[j] = P h_j`, `a[j][m] = h_j·u_m` (`m ≤ j`), `nu`, `r` as in `update_pattern`.
+#[inline(always)]
+fn block_update<const NX: usize, const E: usize, const M: usize>(
+    p: &mut [[f64; NX]; NX],
+    x: &mut [f64; NX],
+    us: &[[f64; 8]; M],
+    a: &[[f64; M]; M],
+    nu: &[f64; M],
+    r: &[f64; M],
+) -> Option<f64> {
+    let g = |k: usize| E + k; // row of accelerometer axis k
+    let (d0, nu0) = if E == 1 { (a[0][0] + r[0], nu[0]) } else { (1.0, 0.0) };
+    let inv0 = if E == 1 { 1.0 / d0 } else { 0.0 };
+    // S' = S_aa − s_a0 s_0aᵀ/d₀ and ν' = ν_a − s_a0 ν₀/d₀.
+    let s: [[f64; 3]; 3] = std::array::from_fn(|j| {
+        std::array::from_fn(|k| {
+            let (hi, lo) = (g(j).max(g(k)), g(j).min(g(k)));
+            let mut v = a[hi][lo];
+            if j == k {
+                v += r[g(j)];
+            }
+            if E == 1 {
+                v -= a[g(j)][0] * a[g(k)][0] * inv0;
+            }
+            v
+        })
+    });
+    let nup: [f64; 3] = std::array::from_fn(|j| {
+        if E == 1 {
+            nu[g(j)] - a[g(j)][0] * inv0 * nu0
+        } else {
+            nu[g(j)]
+        }
+    });
+    // Cofactors of the symmetric S'; positive definite iff s00, the 2×2 minor and det > 0.
+    let c00 = s[1][1] * s[2][2] - s[1][2] * s[1][2];
+    let c01 = s[0][2] * s[1][2] - s[0][1] * s[2][2];
+    let c02 = s[0][1] * s[1][2] - s[0][2] * s[1][1];
+    let c11 = s[0][0] * s[2][2] - s[0][2] * s[0][2];
+    let c12 = s[0][1] * s[0][2] - s[0][0] * s[1][2];
+    let c22 = s[0][0] * s[1][1] - s[0][1] * s[0][1];
+    let det = s[0][0] * c00 + s[0][1] * c01 + s[0][2] * c02;
+    let spd = d0 > 0.0
+        && d0 < f64::INFINITY
+        && s[0][0] > 0.0
+        && c22 > 0.0
+        && det > 0.0
+        && det < f64::INFINITY;
+    if !spd {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let m = [
+        [c00 * inv_det, c01 * inv_det, c02 * inv_det],
+        [c01 * inv_det, c11 * inv_det, c12 * inv_det],
+        [c02 * inv_det, c12 * inv_det, c22 * inv_det],
+    ];
+    // Ũ_j = u_j − u₀ s_j0/d₀.
+    let ut: [[f64; 8]; 3] = std::array::from_fn(|j| {
+        let mut v = us[g(j)];
+        if E == 1 {
+            let c = F2::splat(a[g(j)][0] * inv0);
+            let u0 = &us[0];
+            pairwise::<8>(|i| (F2::load(&v, i) - F2::load(u0, i) * c).store(&mut v, i));
+        }
+        v
+    });
+    // W_j = Σ_k Ũ_k (S'⁻¹)_kj.
+    let w: [[f64; 8]; 3] = std::array::from_fn(|j| {
+        let mut v = [0.0; 8];
+        let (m0, m1, m2) = (F2::splat(m[0][j]), F2::splat(m[1][j]), F2::splat(m[2][j]));
+        pairwise::<8>(|i| {
+            (F2::load(&ut[0], i) * m0 + F2::load(&ut[1], i) * m1 + F2::load(&ut[2], i) * m2)
+                .store(&mut v, i);
+        });
+        v
+    });
+    // x ← x + u₀ ν₀/d₀ + Σ_j W_j ν'_j.
+    let step0 = F2::splat(inv0 * nu0);
+    let stepw = nup.map(F2::splat);
+    let mut xs = [0.0; 8];
+    xs[..NX].copy_from_slice(x);
+    pairwise::<8>(|i| {
+        let mut v = F2::load(&xs, i);
+        if E == 1 {
+            v = v + F2::load(&us[0], i) * step0;
+        }
+        v = v + F2::load(&w[0], i) * stepw[0] + F2::load(&w[1], i) * stepw[1] + F2::load(&w[2], i) * stepw[2];
+        v.store(&mut xs, i);
+    });
+    x.copy_from_slice(&xs[..NX]);
+    let nis_a: f64 = (0..3)
+        .map(|j| nup[j] * (m[j][0] * nup[0] + m[j][1] * nup[1] + m[j][2] * nup[2]))
+        .sum();
+    let nis = if E == 1 { nu0 * nu0 * inv0 + nis_a } else { nis_a };
+    // P ← P − u₀ u₀ᵀ/d₀ − Σ_j Ũ_j W_jᵀ on the upper triangle, then the lower from it.
+    let mut lower = [[0.0; NX]; NX];
+    for c in 0..NX {
+        let r0 = F2::splat(us[0][c] * inv0);
+        let rw = [F2::splat(w[0][c]), F2::splat(w[1][c]), F2::splat(w[2][c])];
+        let col = &mut p[c];
+        let mut rr = 0;
+        while rr < c {
+            let mut v = F2::load(col, rr);
+            if E == 1 {
+                v = v - F2::load(&us[0], rr) * r0;
+            }
+            v = v - F2::load(&ut[0], rr) * rw[0] - F2::load(&ut[1], rr) * rw[1]
+                - F2::load(&ut[2], rr) * rw[2];
+            v.store(col, rr);
+            lower[c][rr] = v.0[0];
+            lower[c][rr + 1] = v.0[1];
+            rr += 2;
+        }
+        if rr == c {
+            let mut v = col[rr];
+            if E == 1 {
+                v -= us[0][rr] * (us[0][c] * inv0);
+            }
+            v -= ut[0][rr] * w[0][c] + ut[1][rr] * w[1][c] + ut[2][rr] * w[2][c];
+            col[rr] = v;
+        }
+    }
+    for c in 0..NX {
+        for rr in (c + 1)..NX {
+            p[c][rr] = lower[rr][c];
+        }
+    }
+    Some(nis)
+}
+
 /// Runs `$body` with `$j = 0, 1, 2, 3` (literals) for those below `$m` (a constant): the row
 /// loops of [`JointEkf::update_pattern`] unrolled, so that each row's bias column is a
 /// compile-time constant.
@@ -732,6 +872,15 @@ impl<const NX: usize> JointEkf<NX> {
                 a[j][m] = dot_h(j, &us[m]);
             }
         });
+        if M == E + 3 {
+            if let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r) {
+                return if nis.is_finite() {
+                    Ok(UpdateOutcome { nis, dof: M })
+                } else {
+                    Err(UpdateError::NonFinite)
+                };
+            }
+        }
         let mut nu = *nu;
         let mut d = [0.0; M];
         let mut inv_d = [0.0; M];
