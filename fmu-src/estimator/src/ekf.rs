@@ -70,7 +70,11 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     r: &[f64; M],
 ) -> Option<f64> {
     let g = |k: usize| E + k; // row of accelerometer axis k
-    let (d0, nu0) = if E == 1 { (a[0][0] + r[0], nu[0]) } else { (1.0, 0.0) };
+    let (d0, nu0) = if E == 1 {
+        (a[0][0] + r[0], nu[0])
+    } else {
+        (1.0, 0.0)
+    };
     let inv0 = if E == 1 { 1.0 / d0 } else { 0.0 };
     // S' = S_aa − s_a0 s_0aᵀ/d₀ and ν' = ν_a − s_a0 ν₀/d₀.
     let s: [[f64; 3]; 3] = std::array::from_fn(|j| {
@@ -146,14 +150,21 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
         if E == 1 {
             v = v + F2::load(&us[0], i) * step0;
         }
-        v = v + F2::load(&w[0], i) * stepw[0] + F2::load(&w[1], i) * stepw[1] + F2::load(&w[2], i) * stepw[2];
+        v = v
+            + F2::load(&w[0], i) * stepw[0]
+            + F2::load(&w[1], i) * stepw[1]
+            + F2::load(&w[2], i) * stepw[2];
         v.store(&mut xs, i);
     });
     x.copy_from_slice(&xs[..NX]);
     let nis_a: f64 = (0..3)
         .map(|j| nup[j] * (m[j][0] * nup[0] + m[j][1] * nup[1] + m[j][2] * nup[2]))
         .sum();
-    let nis = if E == 1 { nu0 * nu0 * inv0 + nis_a } else { nis_a };
+    let nis = if E == 1 {
+        nu0 * nu0 * inv0 + nis_a
+    } else {
+        nis_a
+    };
     // P ← P − u₀ u₀ᵀ/d₀ − Σ_j Ũ_j W_jᵀ on the upper triangle, then the lower from it.
     let mut lower = [[0.0; NX]; NX];
     for c in 0..NX {
@@ -166,7 +177,9 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
             if E == 1 {
                 v = v - F2::load(&us[0], rr) * r0;
             }
-            v = v - F2::load(&ut[0], rr) * rw[0] - F2::load(&ut[1], rr) * rw[1]
+            v = v
+                - F2::load(&ut[0], rr) * rw[0]
+                - F2::load(&ut[1], rr) * rw[1]
                 - F2::load(&ut[2], rr) * rw[2];
             v.store(col, rr);
             lower[c][rr] = v.0[0];
@@ -740,18 +753,18 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
-    /// exactly the batch EKF update, in Joseph form ([`crate::kalman::joseph_scalar_core`]),
-    /// in place. A row whose innovation variance is not positive and finite stops the update
-    /// there (the rows before it are valid updates on their own) and is reported as an error.
+    /// exactly the batch EKF update, in place, for any rows (the chain itself uses
+    /// [`Self::update_pattern`]). A row whose innovation variance is not positive and finite
+    /// stops the update there (the rows before it are valid updates on their own) and is
+    /// reported as an error.
     ///
-    /// Row j's Joseph step is `P_j = P_{j−1} − k_j w_jᵀ − w_j k_jᵀ` with `u_j = P_{j−1} h_j`,
-    /// `s_j = h_jᵀ u_j + r_j`, `k_j = u_j / s_j`, `w_j = u_j − (s_j/2) k_j`. The covariance is not
-    /// formed between rows: `u_j = P₀ h_j − Σ_{l<j} [k_l (w_l·h_j) + w_l (k_l·h_j)]`,
-    /// `h_jᵀ u_j = h_jᵀ P₀ h_j − 2 Σ_{l<j} (k_l·h_j)(w_l·h_j)` and the re-linearised innovation
-    /// `ν_j − h_j·(x − x⁻) = ν_j − Σ_{l<j} (k_l·h_j) ν_l` need only dot products with the earlier
-    /// gains, so a row waits for the previous one through a few short dot products instead of
-    /// a whole 7×7 update; the rank-2 terms are subtracted from `P` once, at the end, in row
-    /// order (the same sum as row by row).
+    /// With `u_j = P₀ h_j` and `S = H P₀ Hᵀ + R = L D Lᵀ` (computed row by row from the scalars
+    /// `h_j·u_m`), row j's vector is `ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l`, its re-linearised
+    /// innovation `ν̃_j = ν_j − Σ_{l<j} (h_j·ũ_l) ν̃_l / d_l`, and the update
+    /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
+    /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
+    /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
+    /// it is then mirrored, so `P` stays exactly symmetric.
     pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
         let x0 = self.x.data.0[0];
         // The chain's row patterns (encoder and/or the three accelerometer rows with their bias
@@ -1149,7 +1162,8 @@ impl<const NX: usize> JointEkf<NX> {
         }
     }
 
-    /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), Joseph form.
+    /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), dense batch Joseph
+    /// form ([`joseph_update`]): the reference the fast paths are tested against.
     pub fn update<const M: usize>(
         &mut self,
         h: &SMatrix<f64, M, NX>,

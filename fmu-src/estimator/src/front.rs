@@ -713,8 +713,8 @@ fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) ->
         est.qd_std[i] = std[1];
         est.qdd_std[i] = std[2];
         est.bias[i] = bias;
-        per_joint[i] = ((x[0] + x[1]) + (x[2] + std[0]))
-            + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
+        per_joint[i] =
+            ((x[0] + x[1]) + (x[2] + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
     tree_sum(&per_joint).is_finite()
 }

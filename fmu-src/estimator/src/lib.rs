@@ -7,7 +7,11 @@
 //!   driven by white snap of density `S` (eq. 1); exact discretisation `F = exp(A h)`, `Q(h, S)`
 //!   ([`discrete`]).
 //! - Kalman notation: `F`, `Q`, `H`, `R`, `P`, `K`, innovation `ν`, `S = H P Hᵀ + R`, `NIS = νᵀS⁻¹ν`.
-//!   Every update is in Joseph form ([`kalman::joseph_update`]).
+//!   The linear KFs update in Joseph form ([`kalman::joseph_update`]); the EKF chain by
+//!   rank-one downdates `P − ũũᵀ/d` row by row (equal to the Joseph form for the optimal
+//!   gain; upper triangle computed and mirrored, so `P` stays exactly symmetric; positive
+//!   definiteness is checked by property tests over long random runs), see
+//!   [`ekf::JointEkf::update_pattern`].
 //! - Link kinematics in modified DH (see the `kinematics` crate): `ω_i`, `ω̇_i` (`omega`,
 //!   `omega_dot`) in frame i; `^iX_S` the accelerometer point (eq. 7), `^iX_v = ^ip_{i+1}` the
 //!   virtual sensor at the next joint (eq. 4); an accelerometer measures specific force `a − g`

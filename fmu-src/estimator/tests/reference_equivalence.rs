@@ -1,4 +1,5 @@
-//! The structured EKF chain and KF (block-triangular predict, deferred rank-2 Joseph rows,
+//! The structured EKF chain and KF (block-triangular predict, the EKF's rank-one row downdates
+//! with the accelerometer rows as one 3×3 block,
 //! component-wise kinematics, …) against straightforward reference implementations kept here:
 //! dense 7×7 `F P Fᵀ + Q`, the batch Joseph update with Cholesky ([`joseph_update`]), link
 //! kinematics from full rotation matrices, eqs. 3, 3b, 3c, 4, 8 written out as in the paper.
@@ -7,8 +8,8 @@
 //! arithmetic. That is the floor for any reordering: q̈ is the innovation (a difference of
 //! two nearly equal angles, known to an ulp) times a gain of order 1e4 s⁻², so a last-bit
 //! change of the innovation moves q̈ by ~1e-12 of its RMS. Measured (largest over the run of
-//! `|fast − ref| / (|ref| + RMS(ref))`, q, q̇, q̈): EKF 8e-16, 6e-13, 1.4e-12; KF 5e-16, 7e-13,
-//! 2.0e-12. The previous (pre-optimisation) EKF against the same reference: 9e-16, 6e-13,
+//! `|fast − ref| / (|ref| + RMS(ref))`, q, q̇, q̈): EKF 7e-16, 5e-13, 1.1e-12; KF 5e-16, 7e-13,
+//! 1.9e-12. The previous (pre-optimisation) EKF against the same reference: 9e-16, 6e-13,
 //! 6e-13 (its KF used these very dense expressions: 0).
 //!
 //! `cargo test -p estimator --test reference_equivalence -- --nocapture` prints the largest
