@@ -934,10 +934,13 @@ pub(crate) const KEEP: u8 = 1;
 /// `q̇` and `τ`: the same operations on the same numbers, so the same result bit for bit. The
 /// caller checks the key ([`Workspace::kept`]).
 pub(crate) const SAME_Q: u8 = 2;
+/// [`aba_cached`] computes everything but the joint rotations, which the caller has written
+/// into `ws.rz` (keeps nothing).
+pub(crate) const ROTATED: u8 = 3;
 
 /// [`aba`] on a workspace whose cached constants are those of `chain` (the caller's
 /// guarantee: [`crate::ChainDynamics`] owns both); without `POSE` the links' base poses are
-/// not updated; `MODE` is [`PLAIN`], [`KEEP`] or [`SAME_Q`].
+/// not updated; `MODE` is [`PLAIN`], [`KEEP`], [`SAME_Q`] or [`ROTATED`].
 #[inline(always)]
 pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
     chain: &Chain<N>,
@@ -960,7 +963,7 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
         chain.gravity,
     );
     for i in 0..N {
-        let rz = if MODE == SAME_Q {
+        let rz = if MODE == SAME_Q || MODE == ROTATED {
             ws.rz[i]
         } else {
             PlaneRotation::new(q[i] + chain.joints[i].theta_offset)

@@ -4,7 +4,9 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use crate::algorithms::{KEEP, PLAIN, SAME_Q, aba_cached, refresh_bodies, refresh_joints};
+use crate::algorithms::{
+    KEEP, PLAIN, PlaneRotation, ROTATED, SAME_Q, aba_cached, refresh_bodies, refresh_joints,
+};
 use crate::{Chain, Workspace};
 
 /// A chain and a [`Workspace`] whose cached constants (twists, levers, spatial inertias) are
@@ -85,6 +87,24 @@ impl<const N: usize> ChainDynamics<N> {
         with_rotor: bool,
     ) -> SVector<f64, N> {
         aba_cached::<N, false, PLAIN>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
+    }
+
+    /// [`Self::aba_link_motion`] with the joint rotations given: `rotations[i] = [sin θ_i,
+    /// cos θ_i]` for `θ_i = q_i + θ_offset,i` (the caller's guarantee; e.g. carried from the
+    /// previous step by angle addition), so the ABA computes no sine or cosine. The result is
+    /// the ABA's at the angles of those sines and cosines.
+    pub fn aba_link_motion_rotated(
+        &mut self,
+        q: &SVector<f64, N>,
+        rotations: &[[f64; 2]; N],
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+        with_rotor: bool,
+    ) -> SVector<f64, N> {
+        for (rz, [s, c]) in self.ws.rz.iter_mut().zip(rotations) {
+            *rz = PlaneRotation { s: *s, c: *c };
+        }
+        aba_cached::<N, false, ROTATED>(&self.chain, &mut self.ws, q, qd, tau, with_rotor)
     }
 
     /// [`Self::aba_link_motion`] that also keeps its position-only intermediates (the joint
@@ -202,6 +222,10 @@ mod tests {
                 // And so does another with_rotor at the kept q.
                 let flipped = restored.aba_link_motion_same_q(&q3, &qd2, &tau2, !with_rotor);
                 assert_eq!(flipped, aba(&chain, &mut ws, &q3, &qd2, &tau2, !with_rotor));
+                // Given the rotations the plain ABA used: the same result bit for bit.
+                let rot: [[f64; 2]; 7] = std::array::from_fn(|i| ws.joint_rotation(i));
+                let rotated = restored.aba_link_motion_rotated(&q3, &rot, &qd2, &tau2, false);
+                assert_eq!(rotated, aba(&chain, &mut ws, &q3, &qd2, &tau2, false));
                 // Back to this step's state for the check below.
                 restored.aba_link_motion(&q, &qd, &tau, with_rotor);
                 aba(&chain, &mut ws, &q, &qd, &tau, with_rotor);

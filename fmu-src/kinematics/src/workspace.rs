@@ -123,6 +123,15 @@ impl<const N: usize> Workspace<N> {
     pub fn links(&self) -> &[LinkMotion; N] {
         &self.links
     }
+
+    /// `[sin θ_i, cos θ_i]` of joint `i + 1` (0-based index; `θ_i = q_i + θ_offset,i`) as the
+    /// last algorithm run used them.
+    ///
+    /// # Panics
+    /// If `i >= N`.
+    pub fn joint_rotation(&self, i: usize) -> [f64; 2] {
+        [self.rz[i].s, self.rz[i].c]
+    }
 }
 
 impl<const N: usize> Default for Workspace<N> {

@@ -251,6 +251,12 @@ pub struct Plant {
     steps: u64,
     sensors: Sensors,
     outputs: PlantOutputs,
+    /// The joint rotations of the last rate evaluation: `[sin θ_i, cos θ_i]` of
+    /// `θ_i = q_i + θ_offset,i` for the angles `rotation_angles` (saved with the state, so
+    /// that a restored plant continues bit for bit).
+    rotations: [[f64; 2]; N],
+    /// The angles `θ_i` of `rotations`.
+    rotation_angles: [f64; N],
 }
 
 impl Plant {
@@ -427,6 +433,8 @@ impl Plant {
             steps: 0,
             sensors,
             config,
+            rotations: [[0.0, 1.0]; N],
+            rotation_angles: [0.0; N],
         };
         plant.update_targets();
         plant.refresh_derivative();
@@ -599,6 +607,8 @@ impl Plant {
             accel_state: s.accel_state,
             accel_voltage: s.accel_voltage,
             accel_true: s.accel_true,
+            rotations: self.rotations,
+            rotation_angles: self.rotation_angles,
             words: [
                 s.rng_encoder.get_word_pos(),
                 s.rng_torque.get_word_pos(),
@@ -614,6 +624,8 @@ impl Plant {
         s.accel_state = saved.accel_state;
         s.accel_voltage = saved.accel_voltage;
         s.accel_true = saved.accel_true;
+        self.rotations = saved.rotations;
+        self.rotation_angles = saved.rotation_angles;
         s.rng_encoder.set_word_pos(saved.words[0]);
         s.rng_torque.set_word_pos(saved.words[1]);
         s.rng_accel.set_word_pos(saved.words[2]);
@@ -684,12 +696,36 @@ impl Plant {
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
         // not their base poses).
         let tau = tau_j + self.inputs.tau_ext;
-        let d = &mut self.dynamics;
         let qdd = match aba {
-            Aba::Plain => d.aba_link_motion(&s.q, &s.qd, &tau, false),
-            Aba::Keep => d.aba_link_motion_keep(&s.q, &s.qd, &tau, false),
-            Aba::SameQ => d.aba_link_motion_same_q(&s.q, &s.qd, &tau, false),
+            Aba::Plain => {
+                let added = if self.steps % Self::ROTATION_ANCHOR_EVERY == 0 {
+                    None
+                } else {
+                    self.rotations_by_angle_addition(&s.q)
+                };
+                if let Some(rotations) = added {
+                    self.dynamics
+                        .aba_link_motion_rotated(&s.q, &rotations, &s.qd, &tau, false)
+                } else {
+                    let qdd = self.dynamics.aba_link_motion(&s.q, &s.qd, &tau, false);
+                    self.keep_rotations(&s.q);
+                    qdd
+                }
+            }
+            Aba::Keep => {
+                let qdd = self.dynamics.aba_link_motion_keep(&s.q, &s.qd, &tau, false);
+                self.keep_rotations(&s.q);
+                qdd
+            }
+            Aba::SameQ => {
+                let qdd = self
+                    .dynamics
+                    .aba_link_motion_same_q(&s.q, &s.qd, &tau, false);
+                self.keep_rotations(&s.q);
+                qdd
+            }
         };
+        let p = &self.params;
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
         let theta_ddot = (tau_m - tau_j - friction(p, &s.theta_dot)).component_mul(&p.b_inv);
         Derivative {
@@ -702,6 +738,55 @@ impl Plant {
 
     fn refresh_derivative(&mut self) {
         self.refresh_derivative_with(Aba::Plain);
+    }
+
+    /// Internal steps between exact joint rotations at most (see
+    /// [`Self::rotations_by_angle_addition`]).
+    const ROTATION_ANCHOR_EVERY: u64 = 64;
+
+    /// The joint rotations at `q` from the last ones by angle addition,
+    /// `sin(θ + δ) = sin θ cos δ + cos θ sin δ`, `cos(θ + δ) = cos θ cos δ − sin θ sin δ`, with
+    /// `sin δ`, `cos δ` by their Taylor series (`|δ| ≤ 0.01`: truncated below 1e-16 relative);
+    /// stores them as the last ones. `None` if a joint moved further (or the last ones are not
+    /// finite): then the ABA computes them. Each addition drifts by about half an ulp; the ABA
+    /// computes them exactly at the last internal step of every [`Plant::step`] (the `Keep`
+    /// ABA) and every [`Self::ROTATION_ANCHOR_EVERY`] internal steps, so they stay within
+    /// 5e-15 of `sin_cos(θ)`.
+    fn rotations_by_angle_addition(&mut self, q: &Vector7) -> Option<[[f64; 2]; N]> {
+        let chain = self.dynamics.chain();
+        let mut delta = [0.0; N];
+        let mut theta = [0.0; N];
+        let mut near = true;
+        for i in 0..N {
+            theta[i] = q[i] + chain.joints[i].theta_offset;
+            delta[i] = theta[i] - self.rotation_angles[i];
+            near &= delta[i].abs() <= 0.01;
+        }
+        if !near {
+            return None;
+        }
+        let mut out = [[0.0; 2]; N];
+        for i in 0..N {
+            let d = delta[i];
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)));
+            let cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
+            let [s, c] = self.rotations[i];
+            out[i] = [s * cd + c * sd, c * cd - s * sd];
+        }
+        self.rotations = out;
+        self.rotation_angles = theta;
+        Some(out)
+    }
+
+    /// Takes the rotations the ABA just computed at `q` as the last ones.
+    fn keep_rotations(&mut self, q: &Vector7) {
+        let chain = self.dynamics.chain();
+        let ws = self.dynamics.workspace();
+        for i in 0..N {
+            self.rotation_angles[i] = q[i] + chain.joints[i].theta_offset;
+            self.rotations[i] = ws.joint_rotation(i);
+        }
     }
 
     fn refresh_derivative_with(&mut self, aba: Aba) {
@@ -983,6 +1068,8 @@ struct Snapshot {
     accel_state: [[[f64; 2]; 3]; N],
     accel_voltage: [[f64; 3]; N],
     accel_true: [Vector3<f64>; N],
+    rotations: [[f64; 2]; N],
+    rotation_angles: [f64; N],
     /// Word positions of the encoder, torque and accelerometer streams.
     words: [u128; 3],
 }
@@ -1011,6 +1098,31 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "{worst:e}");
+    }
+
+    /// The joint rotations by angle addition stay within 5e-15 of `sin_cos(θ)` over the 64
+    /// additions between exact ones in fast motion, and a jump beyond 0.01 rad falls back to
+    /// the ABA's own.
+    #[test]
+    fn rotations_by_angle_addition_follow_sin_cos() {
+        let mut p = Plant::new(PlantConfig::default()).unwrap();
+        let q0 = p.state.q;
+        let offsets: Vector7 = Vector7::from_fn(|i, _| p.chain().joints[i].theta_offset);
+        let mut worst: f64 = 0.0;
+        for k in 1..=Plant::ROTATION_ANCHOR_EVERY {
+            // 2 rad/s on every joint, h = 0.1 ms: δ = 2e-4 rad per call.
+            let q = q0 + Vector7::from_fn(|i, _| 2e-4 * k as f64 * (1.0 + 0.1 * i as f64));
+            let rot = p.rotations_by_angle_addition(&q).unwrap();
+            for i in 0..N {
+                let (s, c) = (q[i] + offsets[i]).sin_cos();
+                worst = worst.max((rot[i][0] - s).abs()).max((rot[i][1] - c).abs());
+            }
+        }
+        assert!(worst < 5e-15, "{worst:e}");
+        let far = p.state.q + Vector7::repeat(0.05);
+        assert!(p.rotations_by_angle_addition(&far).is_none());
+        let nan = Vector7::repeat(f64::NAN);
+        assert!(p.rotations_by_angle_addition(&nan).is_none());
     }
 
     /// The sensors' specific force from the ABA's link motion (no base poses) equals
