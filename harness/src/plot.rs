@@ -11,8 +11,9 @@
 //! into the next column starts at the column's last sample: the decimated curve paints the
 //! same pixels (the 2-px reference, drawn as one polygon, may differ by a pixel at the
 //! edges). The picture is rendered into memory and written as an 8-bit RGB PNG with the `png`
-//! crate's fast compression (fdeflate) and the `Up` filter, an order of magnitude faster than
-//! the default deflate with adaptive filtering; the pixels are the same.
+//! crate's fast compression (fdeflate) and the `Paeth` filter: about 10x faster than the
+//! default deflate with adaptive filtering, and for these mostly white figures about as
+//! small (the demo's 16 figures: 7.2 MB, 7.0 MB with the default); the pixels are the same.
 
 use std::path::Path;
 use std::sync::Once;
@@ -160,14 +161,14 @@ pub fn render_panels_with(
     Ok(pixels)
 }
 
-/// Writes an 8-bit RGB PNG (fast compression, `Up` filter).
+/// Writes an 8-bit RGB PNG (fast compression, `Paeth` filter).
 fn write_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> std::io::Result<()> {
     let file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
     let mut enc = png::Encoder::new(file, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fast);
-    enc.set_filter(png::FilterType::Up);
+    enc.set_filter(png::FilterType::Paeth);
     enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
     let mut w = enc.write_header().map_err(std::io::Error::other)?;
     w.write_image_data(rgb).map_err(std::io::Error::other)?;
