@@ -885,14 +885,14 @@ impl<const NX: usize> JointEkf<NX> {
                 a[j][m] = dot_h(j, &us[m]);
             }
         });
-        if M == E + 3 {
-            if let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r) {
-                return if nis.is_finite() {
-                    Ok(UpdateOutcome { nis, dof: M })
-                } else {
-                    Err(UpdateError::NonFinite)
-                };
-            }
+        if M == E + 3
+            && let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r)
+        {
+            return if nis.is_finite() {
+                Ok(UpdateOutcome { nis, dof: M })
+            } else {
+                Err(UpdateError::NonFinite)
+            };
         }
         let mut nu = *nu;
         let mut d = [0.0; M];
