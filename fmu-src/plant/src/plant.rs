@@ -698,7 +698,7 @@ impl Plant {
         let tau = tau_j + self.inputs.tau_ext;
         let qdd = match aba {
             Aba::Plain => {
-                let added = if self.steps % Self::ROTATION_ANCHOR_EVERY == 0 {
+                let added = if self.steps.is_multiple_of(Self::ROTATION_ANCHOR_EVERY) {
                     None
                 } else {
                     self.rotations_by_angle_addition(&s.q)
