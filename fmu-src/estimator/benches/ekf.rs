@@ -2,7 +2,8 @@
 //! `QDDOT_PYTHON` names a Python with filterpy — filterpy's EKF on the same 4-state problem,
 //! printed in the same run.
 //!
-//! `cargo bench -p estimator --bench ekf` (add `QDDOT_PYTHON=/tmp/venv-bench/bin/python`).
+//! `cargo bench -p estimator --bench ekf` (filterpy from `.venv`, made by `.ci/setup`, or the
+//! python named by `QDDOT_PYTHON`).
 
 // Numerical code indexes several parallel per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
@@ -114,8 +115,16 @@ fn main() {
         "qddot EKF (7 joints, 7 states each incl. bias): {min:.3} µs per step \
          (minimum over 2000 batches of 200 steps; median batch {med:.3} µs)"
     );
-    match std::env::var("QDDOT_PYTHON") {
-        Ok(py) => {
+    // QDDOT_PYTHON, else the project's venv (made by .ci/setup, with filterpy pinned in
+    // tests/python/requirements.txt).
+    let py = std::env::var("QDDOT_PYTHON").ok().or_else(|| {
+        let venv = concat!(env!("CARGO_MANIFEST_DIR"), "/../../.venv/bin/python");
+        std::path::Path::new(venv)
+            .exists()
+            .then(|| venv.to_string())
+    });
+    match py {
+        Some(py) => {
             let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/filterpy_ekf.py");
             match std::process::Command::new(&py).arg(script).output() {
                 Ok(out) if out.status.success() => {
@@ -131,9 +140,9 @@ fn main() {
                 Err(e) => println!("filterpy comparison: cannot run {py}: {e}"),
             }
         }
-        Err(_) => println!(
-            "filterpy comparison skipped: set QDDOT_PYTHON to a python with filterpy \
-             (e.g. /tmp/venv-bench/bin/python)"
+        None => println!(
+            "filterpy comparison skipped: run `bash .ci/setup` (makes .venv with filterpy) or set \
+             QDDOT_PYTHON to a python with filterpy"
         ),
     }
 }

@@ -5,8 +5,8 @@ F and closed-form Q for white snap), measurement [q; accelerometer(3)] with the 
 model of paper eq. 3 (upstream message fixed), analytic Jacobian. Also times the 7-state
 variant with random-walk bias states. Prints one line per variant.
 
-Run: QDDOT_PYTHON=/tmp/venv-bench/bin/python cargo bench -p estimator --bench ekf
-or directly: /tmp/venv-bench/bin/python fmu-src/estimator/benches/filterpy_ekf.py
+Run: cargo bench -p estimator --bench ekf (uses .venv/bin/python, made by .ci/setup)
+or directly: .venv/bin/python fmu-src/estimator/benches/filterpy_ekf.py
 """
 
 import math
