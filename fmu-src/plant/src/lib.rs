@@ -40,27 +40,32 @@
 //!
 //! # Speed
 //! Per 1 ms communication step of the default study (10 internal steps), 2-core VM shared
-//! with other builds (load ≈ 1.5–2.5), December 2026:
+//! with other builds (load ≈ 1.5–3.5), December 2026:
 //! - co-simulation, `./target/release/harness pack && ./target/release/harness bench-demo
-//!   --no-pack`: plant `doStep` 7.6 µs (9.0 µs before the speed work of issue 6);
-//! - `cargo bench -p plant --bench plant`, interleaved A/B at its end (multi-sine sampling,
-//!   ≈ 0.45 µs, included): every sensor on 7.9 µs (real-time factor ≈ 127) against 8.8 µs for
-//!   [`Plant::step_reference`] on the same kinematics (9.3 µs for the code before, same
-//!   command then); ideal sensors 6.4 µs, symplectic Euler 8.1 µs, RK4 21.7 µs, K = 3e4 8.0 µs.
-//!   Criterion's own figures for the same cases swing by ±20 % with the load.
+//!   --no-pack`: plant `doStep` 7.3–7.5 µs at load ≈ 3.5 (9.0 µs before the speed work of
+//!   issue 6, at load ≈ 0.6);
+//! - `cargo bench -p plant --bench plant` (multi-sine sampling, ≈ 0.45 µs, included): every
+//!   sensor on 7.4–7.7 µs (real-time factor ≈ 130) against 9.3 µs for the code before, both
+//!   benches run alternately in the same minutes; the interleaved A/B at the bench's end:
+//!   7.3 µs against 8.8 µs for [`Plant::step_reference`] on the same kinematics, ideal sensors
+//!   5.9 µs, symplectic Euler 7.5 µs, RK4 19.9 µs, K = 3e4 7.3 µs. Criterion's own figures
+//!   swing by ±20 % with the load.
 //!
 //! Where a communication step goes (`perf record` on the bench): 11 ABAs (one per internal
 //! step, one more after each `set_inputs` since the rates at the state depend on the inputs)
-//! at ≈ 0.39 µs each, ≈ 55 %; 224 Gaussian draws (ChaCha8 + ziggurat) ≈ 12 %; the friction's
-//! 77 `tanh` (branch-free, vectorised over the joints, `src/tanh.rs`) ≈ 9 %; the
-//! sensors' specific forces, voltages and filters ≈ 10 %; the feed-forward RNEA ≈ 3 %.
-//! What made the step faster, with the model, integrator, internal step and random draws
-//! unchanged (`tests/optimised_step.rs` runs both steps on seeded studies and finds them
-//! within 1e-10 relative): the ABA on a [`kinematics::ChainDynamics`] (no per-call cache
-//! checks, no base poses: the sensors take gravity in the link frame from the recursion);
-//! the friction's `tanh` inline, branch-free and bit for bit ±1 where it saturates; the
-//! temperature's sine by angle addition; the voltage constants precomputed; the divergence
-//! snapshot without copying the random streams.
+//! ≈ 50 %; 224 Gaussian draws (ChaCha8 + ziggurat) ≈ 12 %; the friction's 77 `tanh`
+//! (branch-free, vectorised over the joints, `src/tanh.rs`) ≈ 9 %; the sensors' specific
+//! forces, voltages and filters ≈ 10 %; the feed-forward RNEA ≈ 3 %. What made the step
+//! faster, with the model, integrator, internal step and random draws unchanged
+//! (`tests/optimised_step.rs` runs both steps on seeded studies: within 1e-10 relative):
+//! - the ABA on a [`kinematics::ChainDynamics`]: no per-call cache checks, no base poses (the
+//!   sensors take gravity in the link frame from the recursion), the joint rotations carried
+//!   by angle addition between exact ones (every 64 internal steps and at each step's end),
+//!   and the refresh after `set_inputs` (same positions) reusing the last ABA's articulated
+//!   inertias bit for bit;
+//! - the friction's `tanh` inline and branch-free (bit for bit ±1 where it saturates);
+//! - the temperature's sine by angle addition, the voltage constants precomputed, the
+//!   divergence snapshot without copying the random streams.
 //!
 //! # Sensors (paper Section IV)
 //! - Motor encoder, 16 bit over 2π (1 LSB = 2π/2¹⁶ = 9.59e-5 rad): first-order 300 Hz low-pass
