@@ -77,19 +77,20 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     };
     let inv0 = if E == 1 { 1.0 / d0 } else { 0.0 };
     // S' = S_aa − s_a0 s_0aᵀ/d₀ and ν' = ν_a − s_a0 ν₀/d₀.
-    let s: [[f64; 3]; 3] = std::array::from_fn(|j| {
-        std::array::from_fn(|k| {
-            let (hi, lo) = (g(j).max(g(k)), g(j).min(g(k)));
-            let mut v = a[hi][lo];
-            if j == k {
-                v += r[g(j)];
-            }
-            if E == 1 {
-                v -= a[g(j)][0] * a[g(k)][0] * inv0;
-            }
-            v
-        })
-    });
+    let entry = |j: usize, k: usize| {
+        // k ≤ j
+        let mut v = a[g(j)][g(k)];
+        if j == k {
+            v += r[g(j)];
+        }
+        if E == 1 {
+            v -= a[g(j)][0] * a[g(k)][0] * inv0;
+        }
+        v
+    };
+    let (s00, s10, s11) = (entry(0, 0), entry(1, 0), entry(1, 1));
+    let (s20, s21, s22) = (entry(2, 0), entry(2, 1), entry(2, 2));
+    let s = [[s00, s10, s20], [s10, s11, s21], [s20, s21, s22]];
     let nup: [f64; 3] = std::array::from_fn(|j| {
         if E == 1 {
             nu[g(j)] - a[g(j)][0] * inv0 * nu0
@@ -105,12 +106,8 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     let c12 = s[0][1] * s[0][2] - s[0][0] * s[1][2];
     let c22 = s[0][0] * s[1][1] - s[0][1] * s[0][1];
     let det = s[0][0] * c00 + s[0][1] * c01 + s[0][2] * c02;
-    let spd = d0 > 0.0
-        && d0 < f64::INFINITY
-        && s[0][0] > 0.0
-        && c22 > 0.0
-        && det > 0.0
-        && det < f64::INFINITY;
+    // (Both positive: their sum is below f64::MAX only if both are finite.)
+    let spd = d0 > 0.0 && s[0][0] > 0.0 && c22 > 0.0 && det > 0.0 && d0 + det < f64::MAX;
     if !spd {
         return None;
     }
