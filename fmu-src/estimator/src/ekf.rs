@@ -356,10 +356,11 @@ fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
 }
 
-/// `(sin θ, cos θ)` from a cached anchor angle: within 0.01 rad of the anchor by the angle
+/// `(sin θ, cos θ)` from a cached anchor angle: within 0.05 rad of the anchor by the angle
 /// addition formula with 7th/8th-order Taylor series of `sin δ`, `cos δ` (truncation below
-/// 1e-20, i.e. exact to rounding), otherwise by `sin_cos` (which moves the anchor). The
-/// joint angles move by `h q̇` per step, so most evaluations skip `sin_cos`.
+/// `0.05⁹/9! < 6·10⁻¹⁸`, i.e. below the rounding of the result), otherwise by `sin_cos`
+/// (which moves the anchor). The joint angles move by `h q̇` per step, so most evaluations
+/// skip `sin_cos` (at 1 kHz and 2 rad/s, one in 25).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AngleCache {
     theta: f64,
@@ -382,7 +383,7 @@ impl AngleCache {
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         let d = theta - self.theta;
-        if d.abs() < 0.01 {
+        if d.abs() < 0.05 {
             let d2 = d * d;
             // Horner form of the Taylor series, with reciprocals (no divisions on this path).
             const I6: f64 = 1.0 / 6.0;

@@ -429,7 +429,7 @@ fn angle_cache_equals_sin_cos() {
         theta += if k % 1000 == 0 {
             rng.random_range(-3.0..3.0)
         } else {
-            rng.random_range(-0.004..0.004)
+            rng.random_range(-0.02..0.02)
         };
         let (s, c) = cache.sin_cos(theta);
         let (s0, c0) = theta.sin_cos();
