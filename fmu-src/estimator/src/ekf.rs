@@ -707,8 +707,14 @@ impl<const NX: usize> JointEkf<NX> {
     /// `P_kb ← F₄ P_kb`, `P_bb ← P_bb + S_b h I`.
     pub fn predict(&mut self, h: f64) {
         let (f, q) = self.model.matrices(h);
-        let f = f.data.0; // f[c][r] = F(r, c)
-        let q = q.data.0;
+        let (f, q) = (f.data.0, q.data.0);
+        self.predict_with(&f, &q, h);
+    }
+
+    /// [`Self::predict`] with `F(h)`, `Q(h, S)` of the constant-jerk part given (column-major
+    /// arrays, `f[c][r] = F(r, c)`; the chain computes them once for all its joints).
+    #[inline]
+    pub fn predict_with(&mut self, f: &[[f64; 4]; 4], q: &[[f64; 4]; 4], h: f64) {
         // F₄ v: row r is v_r + Σ_{c > r} F(r, c) v_c.
         let apply = |v: &[f64]| -> [f64; 4] {
             std::array::from_fn(|r| {
@@ -1297,7 +1303,8 @@ pub struct SensorValidity {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct EkfChain<const NX: usize> {
-    /// One filter per joint, 1..7.
+    /// One filter per joint, 1..7 (all with the chain's snap density: [`Self::step`] computes
+    /// `F(h)`, `Q(h, S)` once, from joint 1's model).
     pub joints: [JointEkf<NX>; 7],
     /// Link geometry, 1..7.
     geometry: [LinkGeometry; 7],
@@ -1456,8 +1463,13 @@ impl<const NX: usize> EkfChain<NX> {
     ) {
         let mut msg = LinkMessage::base(&self.gravity);
         let e = self.encoder_row;
+        // Every joint has the same snap density: F(h), Q(h, S) once for all of them.
+        let (f, q) = {
+            let (f, q) = self.joints[0].model.matrices(h);
+            (f.data.0, q.data.0)
+        };
         for i in 0..7 {
-            self.joints[i].predict(h);
+            self.joints[i].predict_with(&f, &q, h);
             let geom = &self.geometry[i];
             let x = &self.joints[i].x;
             let up = Upstream::new(geom, &msg);
