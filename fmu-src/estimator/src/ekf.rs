@@ -111,12 +111,10 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     if !spd {
         return None;
     }
+    // S'⁻¹ = cof / det; the division is applied last, so that the sums over the cofactors
+    // need not wait for it.
     let inv_det = 1.0 / det;
-    let m = [
-        [c00 * inv_det, c01 * inv_det, c02 * inv_det],
-        [c01 * inv_det, c11 * inv_det, c12 * inv_det],
-        [c02 * inv_det, c12 * inv_det, c22 * inv_det],
-    ];
+    let cof = [[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]];
     // Ũ_j = u_j − u₀ s_j0/d₀.
     let ut: [[f64; 8]; 3] = std::array::from_fn(|j| {
         let mut v = us[g(j)];
@@ -127,12 +125,18 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
         }
         v
     });
-    // W_j = Σ_k Ũ_k (S'⁻¹)_kj.
+    // W_j = Σ_k Ũ_k (S'⁻¹)_kj = (Σ_k Ũ_k cof_kj) / det.
+    let scale = F2::splat(inv_det);
     let w: [[f64; 8]; 3] = std::array::from_fn(|j| {
         let mut v = [0.0; 8];
-        let (m0, m1, m2) = (F2::splat(m[0][j]), F2::splat(m[1][j]), F2::splat(m[2][j]));
+        let (m0, m1, m2) = (
+            F2::splat(cof[0][j]),
+            F2::splat(cof[1][j]),
+            F2::splat(cof[2][j]),
+        );
         pairwise::<8>(|i| {
-            (F2::load(&ut[0], i) * m0 + F2::load(&ut[1], i) * m1 + F2::load(&ut[2], i) * m2)
+            ((F2::load(&ut[0], i) * m0 + F2::load(&ut[1], i) * m1 + F2::load(&ut[2], i) * m2)
+                * scale)
                 .store(&mut v, i);
         });
         v
@@ -155,8 +159,9 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     });
     x.copy_from_slice(&xs[..NX]);
     let nis_a: f64 = (0..3)
-        .map(|j| nup[j] * (m[j][0] * nup[0] + m[j][1] * nup[1] + m[j][2] * nup[2]))
-        .sum();
+        .map(|j| nup[j] * (cof[j][0] * nup[0] + cof[j][1] * nup[1] + cof[j][2] * nup[2]))
+        .sum::<f64>()
+        * inv_det;
     let nis = if E == 1 {
         nu0 * nu0 * inv0 + nis_a
     } else {
