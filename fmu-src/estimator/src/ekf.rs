@@ -390,15 +390,17 @@ impl AngleCache {
         let d = theta - self.theta;
         if d.abs() < 0.05 {
             let d2 = d * d;
-            // Horner form of the Taylor series, with reciprocals (no divisions on this path).
-            const I6: f64 = 1.0 / 6.0;
-            const I20: f64 = 1.0 / 20.0;
-            const I42: f64 = 1.0 / 42.0;
-            const I12: f64 = 1.0 / 12.0;
-            const I30: f64 = 1.0 / 30.0;
-            const I56: f64 = 1.0 / 56.0;
-            let sd = d * (1.0 - d2 * I6 * (1.0 - d2 * I20 * (1.0 - d2 * I42)));
-            let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * I12 * (1.0 - d2 * I30 * (1.0 - d2 * I56)));
+            // The Taylor series in Estrin's form (pairs of terms by powers of d⁴: a short
+            // dependency chain), with reciprocal coefficients (no divisions on this path).
+            const S3: f64 = 1.0 / 6.0;
+            const S5: f64 = 1.0 / 120.0;
+            const S7: f64 = 1.0 / 5040.0;
+            const C4: f64 = 1.0 / 24.0;
+            const C6: f64 = 1.0 / 720.0;
+            const C8: f64 = 1.0 / 40320.0;
+            let d4 = d2 * d2;
+            let sd = d * ((1.0 - d2 * S3) + d4 * (S5 - d2 * S7));
+            let cd = (1.0 - d2 * 0.5) + d4 * ((C4 - d2 * C6) + d4 * C8);
             (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
         } else {
             let (s, c) = theta.sin_cos();
