@@ -363,7 +363,7 @@ impl BenchReport {
         );
         let _ = writeln!(
             s,
-            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s, {}) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png) (target >= 50x)",
+            "  REAL-TIME FACTOR: co-simulation {:.1}x ({:.3} s, {}; target >= 50x) | whole demo {:.1}x ({:.3} s: load + co-simulation + csv/json/png)",
             self.cosim_rtf,
             d.cosim,
             if d.pipelined {
