@@ -167,22 +167,54 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     } else {
         nis_a
     };
-    // P ← P − u₀ u₀ᵀ/d₀ − Σ_j Ũ_j W_jᵀ on the upper triangle, then the lower from it.
+    // P ← P − u₀ u₀ᵀ/d₀ − Σ_j Ũ_j W_jᵀ.
+    let (l0, r0) = if E == 1 {
+        (us[0], scaled(&us[0], inv0))
+    } else {
+        ([0.0; 8], [0.0; 8])
+    };
+    downdate::<NX, 4>(p, &[l0, ut[0], ut[1], ut[2]], &[r0, w[0], w[1], w[2]]);
+    Some(nis)
+}
+
+/// `h·v` for the sparse row `h = [kin, 0…] + e_bias`.
+#[inline(always)]
+fn dot_row(kin: &[f64; 4], bias: Option<usize>, v: &[f64; 8]) -> f64 {
+    let d = kin[0] * v[0] + kin[1] * v[1] + kin[2] * v[2] + kin[3] * v[3];
+    match bias {
+        Some(b) => d + v[b],
+        None => d,
+    }
+}
+
+/// `s v`, two entries at a time.
+#[inline(always)]
+fn scaled(v: &[f64; 8], s: f64) -> [f64; 8] {
+    let (mut out, s2) = ([0.0; 8], F2::splat(s));
+    pairwise::<8>(|i| (F2::load(v, i) * s2).store(&mut out, i));
+    out
+}
+
+/// `P ← P − Σ_t l_t r_tᵀ`, where the terms sum to a symmetric matrix (an update's rank-one
+/// downdates `ũ_j (ũ_j/d_j)ᵀ`, or a block's `Ũ Wᵀ`): the upper triangle two rows of a column at
+/// a time, each entry losing the terms in order, then the lower triangle from it, through a
+/// local copy (so that later pair loads of `P` read what pair stores wrote).
+#[inline(always)]
+fn downdate<const NX: usize, const T: usize>(
+    p: &mut [[f64; NX]; NX],
+    left: &[[f64; 8]; T],
+    right: &[[f64; 8]; T],
+) {
     let mut lower = [[0.0; NX]; NX];
     for c in 0..NX {
-        let r0 = F2::splat(us[0][c] * inv0);
-        let rw = [F2::splat(w[0][c]), F2::splat(w[1][c]), F2::splat(w[2][c])];
+        let rc: [F2; T] = std::array::from_fn(|t| F2::splat(right[t][c]));
         let col = &mut p[c];
         let mut rr = 0;
         while rr < c {
             let mut v = F2::load(col, rr);
-            if E == 1 {
-                v = v - F2::load(&us[0], rr) * r0;
+            for t in 0..T {
+                v = v - F2::load(&left[t], rr) * rc[t];
             }
-            v = v
-                - F2::load(&ut[0], rr) * rw[0]
-                - F2::load(&ut[1], rr) * rw[1]
-                - F2::load(&ut[2], rr) * rw[2];
             v.store(col, rr);
             lower[c][rr] = v.0[0];
             lower[c][rr + 1] = v.0[1];
@@ -190,10 +222,9 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
         }
         if rr == c {
             let mut v = col[rr];
-            if E == 1 {
-                v -= us[0][rr] * (us[0][c] * inv0);
+            for t in 0..T {
+                v -= left[t][rr] * right[t][c];
             }
-            v -= ut[0][rr] * w[0][c] + ut[1][rr] * w[1][c] + ut[2][rr] * w[2][c];
             col[rr] = v;
         }
     }
@@ -202,7 +233,6 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
             p[c][rr] = lower[rr][c];
         }
     }
-    Some(nis)
 }
 
 /// Runs `$body` with `$j = 0, 1, 2, 3` (literals) for those below `$m` (a constant): the row
@@ -844,13 +874,36 @@ impl<const NX: usize> JointEkf<NX> {
     ) -> Result<UpdateOutcome, UpdateError> {
         const { assert!(M <= MAX_ROWS && E <= M) };
         let bias_col = |j: usize| (j >= E && NX >= 7).then(|| (4 + j - E).min(NX - 1));
-        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
-        let x = &mut self.x.data.0[0];
-        // u_j = P h_j, two states at a time, every row from the same loaded pairs of P's
-        // first four columns.
-        // Rows padded to 8 entries: every pair of a row starts 16-byte aligned, so that pair
-        // loads read exactly what pair stores wrote (no store-forwarding stalls).
+        let (us, a) = self.project(kin, bias_col);
+        if M == E + 3 {
+            let (p, x) = (&mut self.p.data.0, &mut self.x.data.0[0]);
+            if let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r) {
+                return if nis.is_finite() {
+                    Ok(UpdateOutcome { nis, dof: M })
+                } else {
+                    Err(UpdateError::NonFinite)
+                };
+            }
+        }
+        let nis = self.sequential_rows(kin, nu, r, bias_col, us, a, None)?;
+        if !nis.is_finite() {
+            return Err(UpdateError::NonFinite);
+        }
+        Ok(UpdateOutcome { nis, dof: M })
+    }
+
+    /// The rows' projections `us[j] = P h_j` (rows padded to 8 entries: every pair of a row
+    /// starts 16-byte aligned, so that pair loads read exactly what pair stores wrote) and
+    /// `a[j][m] = h_j·u_m` (`m ≤ j`), for rows `h_j = [kin_j, 0…] + e_{bias_col(j)}`.
+    #[inline(always)]
+    fn project<const M: usize>(
+        &self,
+        kin: &[[f64; 4]; M],
+        bias_col: impl Fn(usize) -> Option<usize> + Copy,
+    ) -> ([[f64; 8]; M], [[f64; M]; M]) {
         const { assert!(NX <= 8) };
+        let p = &self.p.data.0; // p[c][r] = P(r, c), symmetric
+        // Two states at a time, every row from the same loaded pairs of P's first four columns.
         let mut us = [[0.0; 8]; M];
         let ks: [[F2; 4]; M] = std::array::from_fn(|j| kin[j].map(F2::splat));
         pairwise::<NX>(|i| {
@@ -881,31 +934,45 @@ impl<const NX: usize> JointEkf<NX> {
                 };
             });
         }
-        let dot_h = |j: usize, v: &[f64; 8]| {
-            let k = &kin[j];
-            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
-            match bias_col(j) {
-                Some(b) => d + v[b],
-                None => d,
-            }
-        };
-        // a[j][m] = h_j·u_m (m ≤ j), reduced to h_j·ũ_m by the LDLᵀ recursion of S.
         let mut a = [[0.0; M]; M];
         unroll_rows!(M, j, {
             for m in 0..=j {
-                a[j][m] = dot_h(j, &us[m]);
+                a[j][m] = dot_row(&kin[j], bias_col(j), &us[m]);
             }
         });
-        if M == E + 3
-            && let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r)
-        {
-            return if nis.is_finite() {
-                Ok(UpdateOutcome { nis, dof: M })
-            } else {
-                Err(UpdateError::NonFinite)
-            };
-        }
+        (us, a)
+    }
+
+    /// The rows one after the other from their projections ([`Self::project`]): the LDLᵀ
+    /// recursion of `S` on the scalars `a`, then `ũ_j`, `x ← x + Σ_j ũ_j ν̃_j/d_j` and
+    /// `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` (see [`Self::update_rows`]). `x0`: the linearisation point, if
+    /// the state may already have moved from it (earlier rows of the same update): the
+    /// innovations are then re-linearised. Returns `Σ ν̃_j²/d_j`; a row whose `d_j` is not
+    /// positive and finite stops the update there (the rows before it are applied).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn sequential_rows<const M: usize>(
+        &mut self,
+        kin: &[[f64; 4]; M],
+        nu: &[f64; M],
+        r: &[f64; M],
+        bias_col: impl Fn(usize) -> Option<usize> + Copy,
+        mut us: [[f64; 8]; M],
+        mut a: [[f64; M]; M],
+        x0: Option<&[f64; NX]>,
+    ) -> Result<f64, UpdateError> {
+        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
+        let x = &mut self.x.data.0[0];
         let mut nu = *nu;
+        if let Some(x0) = x0 {
+            let mut dx = [0.0; 8];
+            for i in 0..NX {
+                dx[i] = x[i] - x0[i];
+            }
+            for j in 0..M {
+                nu[j] -= dot_row(&kin[j], bias_col(j), &dx);
+            }
+        }
         let mut d = [0.0; M];
         let mut inv_d = [0.0; M];
         let mut nis_terms = [0.0; M];
@@ -969,44 +1036,12 @@ impl<const NX: usize> JointEkf<NX> {
                 inv_d[j] = 0.0;
             }
         });
-        // P ← P − Σ_j ũ_j ũ_jᵀ/d_j on the upper triangle, two rows of a column at a time, each
-        // entry losing the rows' terms in row order; then mirrored.
-        let mut lower = [[0.0; NX]; NX];
-        for c in 0..NX {
-            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c] * inv_d[j]));
-            let col = &mut p[c];
-            let mut rr = 0;
-            while rr < c {
-                let mut v = F2::load(col, rr);
-                for j in 0..M {
-                    v = v - F2::load(&us[j], rr) * uc[j];
-                }
-                v.store(col, rr);
-                lower[c][rr] = v.0[0];
-                lower[c][rr + 1] = v.0[1];
-                rr += 2;
-            }
-            if rr == c {
-                let mut v = col[rr];
-                for j in 0..M {
-                    v -= us[j][rr] * (us[j][c] * inv_d[j]);
-                }
-                col[rr] = v;
-            }
-        }
-        // The lower triangle from the upper one just computed (row c < r of column r).
-        for c in 0..NX {
-            for r in (c + 1)..NX {
-                p[c][r] = lower[r][c];
-            }
-        }
+        let scaled_rows: [[f64; 8]; M] = std::array::from_fn(|j| scaled(&us[j], inv_d[j]));
+        downdate::<NX, M>(p, &us, &scaled_rows);
         if applied < M {
             return Err(UpdateError::SingularInnovation);
         }
-        if !nis.is_finite() {
-            return Err(UpdateError::NonFinite);
-        }
-        Ok(UpdateOutcome { nis, dof: M })
+        Ok(nis)
     }
 
     /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
@@ -1020,157 +1055,12 @@ impl<const NX: usize> JointEkf<NX> {
         x0: &[f64; NX],
         moved: bool,
     ) -> Result<f64, UpdateError> {
-        let p = &self.p.data.0; // p[c][r] = P(r, c), symmetric
-        // u_j = P₀ h_j (whole columns of P, two states at a time).
-        let mut us = [[0.0; NX]; M];
-        for j in 0..M {
-            let k = rows[j].kin.map(F2::splat);
-            let u = &mut us[j];
-            pairwise::<NX>(|i| {
-                let v = F2::load(&p[0], i) * k[0]
-                    + F2::load(&p[1], i) * k[1]
-                    + F2::load(&p[2], i) * k[2]
-                    + F2::load(&p[3], i) * k[3];
-                match bias[j] {
-                    Some(bi) => (v + F2::load(&p[bi], i)).store(u, i),
-                    None => v.store(u, i),
-                }
-            });
-            if NX % 2 == 1 {
-                let i = NX - 1;
-                let k = &rows[j].kin;
-                u[i] = p[0][i] * k[0] + p[1][i] * k[1] + p[2][i] * k[2] + p[3][i] * k[3];
-                if let Some(bi) = bias[j] {
-                    u[i] += p[bi][i];
-                }
-            }
-        }
-        self.update_projected(rows, bias, us, x0, moved)
-    }
-
-    /// [`Self::update_chunk`] given `us[j] = P h_j` (computed by the caller, e.g. from a
-    /// precomputed `P Gᵀ`).
-    #[inline(always)]
-    fn update_projected<const M: usize>(
-        &mut self,
-        rows: &[MeasRow; M],
-        bias: [Option<usize>; M],
-        mut us: [[f64; NX]; M],
-        x0: &[f64; NX],
-        moved: bool,
-    ) -> Result<f64, UpdateError> {
-        // h_j · v for the sparse row h_j = [kin, 0…] + e_{bias[j]}.
-        let dot_h = |j: usize, v: &[f64; NX]| {
-            let k = &rows[j].kin;
-            let d = k[0] * v[0] + k[1] * v[1] + k[2] * v[2] + k[3] * v[3];
-            match bias[j] {
-                Some(bi) => d + v[bi],
-                None => d,
-            }
-        };
-        let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
-        let x = &mut self.x.data.0[0];
-        // The scalar part first (it is the chain each row waits on): a[j][m] = h_j·u_m (m ≤ j)
-        // for the original u, reduced below to h_j·ũ_m for the rows' sequential vectors ũ.
-        let mut a = [[0.0; M]; M];
-        for j in 0..M {
-            for m in 0..=j {
-                a[j][m] = dot_h(j, &us[m]);
-            }
-        }
-        let mut nu: [f64; M] = std::array::from_fn(|j| rows[j].nu);
-        if moved {
-            let dx: [f64; NX] = std::array::from_fn(|i| x[i] - x0[i]);
-            for j in 0..M {
-                nu[j] -= dot_h(j, &dx);
-            }
-        }
-        // LDLᵀ of S = H P Hᵀ + R, row by row: d_j = s_j of the sequential scalar updates,
-        // a[j][l] = h_j·ũ_l = (L d)_{jl}, ν̃_j the re-linearised innovation.
-        let mut inv_d = [0.0; M];
-        let mut applied = M;
-        let mut nis = 0.0;
-        for j in 0..M {
-            for l in 0..j {
-                let mut v = a[j][l];
-                for k in 0..l {
-                    v -= a[j][k] * a[l][k] * inv_d[k];
-                }
-                a[j][l] = v;
-            }
-            let mut d = a[j][j] + rows[j].r;
-            for l in 0..j {
-                d -= a[j][l] * a[j][l] * inv_d[l];
-                nu[j] -= a[j][l] * inv_d[l] * nu[l];
-            }
-            if !(d > 0.0 && d.is_finite()) {
-                applied = j;
-                break;
-            }
-            inv_d[j] = 1.0 / d;
-            nis += nu[j] * nu[j] * inv_d[j];
-        }
-        // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l, gains k_j = ũ_j/d_j, x ← x + Σ_j k_j ν̃_j.
-        // Rows not applied get zero vectors (they then subtract nothing).
-        let mut gains = [[0.0; NX]; M];
-        for j in 0..M {
-            if j >= applied {
-                us[j] = [0.0; NX];
-                continue;
-            }
-            for l in 0..j {
-                let c = F2::splat(a[j][l] * inv_d[l]);
-                let (done, rest) = us.split_at_mut(j);
-                let (ul, uj) = (&done[l], &mut rest[0]);
-                pairwise::<NX>(|i| (F2::load(uj, i) - F2::load(ul, i) * c).store(uj, i));
-                if NX % 2 == 1 {
-                    uj[NX - 1] -= ul[NX - 1] * (a[j][l] * inv_d[l]);
-                }
-            }
-            let (inv, n) = (inv_d[j], nu[j]);
-            let (inv2, nu2) = (F2::splat(inv), F2::splat(n));
-            let (u, g) = (&us[j], &mut gains[j]);
-            pairwise::<NX>(|i| {
-                let ki = F2::load(u, i) * inv2;
-                ki.store(g, i);
-                (F2::load(x, i) + ki * nu2).store(x, i);
-            });
-            if NX % 2 == 1 {
-                let i = NX - 1;
-                let ki = u[i] * inv;
-                g[i] = ki;
-                x[i] += ki * n;
-            }
-        }
-        let failed = (applied < M).then_some(applied);
-        // P ← P − Σ_j k_j ũ_jᵀ (each row's rank-one downdate `ũ_j ũ_jᵀ / d_j`) on the upper
-        // triangle, each entry losing the rows' terms in row order, two rows of a column at a
-        // time; then mirrored.
-        for c in 0..NX {
-            let uc: [F2; M] = std::array::from_fn(|j| F2::splat(us[j][c]));
-            let col = &mut p[c];
-            let mut r = 0;
-            while r < c {
-                let mut v = F2::load(col, r);
-                for j in 0..M {
-                    v = v - F2::load(&gains[j], r) * uc[j];
-                }
-                v.store(col, r);
-                r += 2;
-            }
-            if r == c {
-                let mut v = col[r];
-                for j in 0..M {
-                    v -= gains[j][r] * us[j][c];
-                }
-                col[r] = v;
-            }
-        }
-        crate::kalman::mirror_upper(p);
-        match failed {
-            Some(_) => Err(UpdateError::SingularInnovation),
-            None => Ok(nis),
-        }
+        let kin = rows.map(|row| row.kin);
+        let nu = rows.map(|row| row.nu);
+        let r = rows.map(|row| row.r);
+        let bias_col = |j: usize| bias[j];
+        let (us, a) = self.project(&kin, bias_col);
+        self.sequential_rows(&kin, &nu, &r, bias_col, us, a, moved.then_some(x0))
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), dense batch Joseph

@@ -531,41 +531,15 @@ impl JointStateEstimator {
     /// Fill `self.estimate` from the filters; re-initialise any joint with a non-finite value.
     fn write_estimate(&mut self, h: f64) {
         let sigma_q = self.config.sigma_q;
-        // Fast path: all outputs finite (their sum is finite only then, or it overflowed, which
-        // takes the per-joint path below) and every joint initialised.
+        // The EKF's fast path, every joint initialised: straight from the chain, done if all
+        // outputs are finite (otherwise the per-joint path below overwrites them).
         if self.joint_initialised.iter().all(|&ok| ok) {
-            // The EKF: straight from the chain (a non-finite value is overwritten below).
             let done = match &self.filters {
                 Filters::Ekf(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 Filters::EkfNoBias(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 _ => None,
             };
             if done == Some(true) {
-                return;
-            }
-        }
-        let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
-        if self.joint_initialised.iter().all(|&ok| ok) && !ekf {
-            let gains = self.noise_gains(h);
-            let out: [_; 7] =
-                std::array::from_fn(|i| joint_output(&self.filters, i, sigma_q, gains));
-            let sum: f64 = out
-                .iter()
-                .map(|(d, std, bias)| {
-                    d.q + d.qd + d.qdd + std.q + std.qd + std.qdd + bias.x + bias.y + bias.z
-                })
-                .sum();
-            if sum.is_finite() {
-                let est = &mut self.estimate;
-                for (i, (d, std, bias)) in out.into_iter().enumerate() {
-                    est.q[i] = d.q;
-                    est.qd[i] = d.qd;
-                    est.qdd[i] = d.qdd;
-                    est.q_std[i] = std.q;
-                    est.qd_std[i] = std.qd;
-                    est.qdd_std[i] = std.qdd;
-                    est.bias[i] = bias;
-                }
                 return;
             }
         }
