@@ -73,6 +73,48 @@ impl std::fmt::Debug for StepSchedule {
     }
 }
 
+impl StepSchedule {
+    /// The end of communication step `k` (0-based) from `t`, with the run starting at `t0`
+    /// and stopping at `stop`, and the time tolerance `1e-6 h` of that step: `None` at the
+    /// end of the run, or when the last step would have to be shorter and not every FMU can
+    /// take a variable step (logged). The last step ends exactly at `stop`.
+    pub(crate) fn next_step(
+        &mut self,
+        (t0, k, t, stop): (f64, usize, f64, f64),
+        all_can_vary: bool,
+    ) -> Result<Option<(f64, f64)>, MasterError> {
+        let nominal = match self {
+            StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h - t,
+            StepSchedule::Sizes(v) => v[k.min(v.len() - 1)],
+            StepSchedule::Function(f) => f(k, t),
+        };
+        if !(nominal > 0.0 && nominal.is_finite()) {
+            return Err(MasterError::Config(format!(
+                "step {k} at t = {t}: step size must be > 0, got {nominal}"
+            )));
+        }
+        let tol = 1e-6 * nominal;
+        if t >= stop - tol {
+            return Ok(None);
+        }
+        let mut t_next = match self {
+            StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h,
+            _ => t + nominal,
+        };
+        if t_next >= stop - tol {
+            if t_next > stop + tol && !all_can_vary {
+                log::warn!(
+                    "stopping at t = {t}: the last step to {stop} would be shorter than {nominal} \
+                     and not every FMU can handle a variable communication step size"
+                );
+                return Ok(None);
+            }
+            t_next = stop;
+        }
+        Ok(Some((t_next, tol)))
+    }
+}
+
 /// A parameter value from an SSP binding or the command line.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub enum ParameterValue {
@@ -778,35 +820,11 @@ impl Master {
         let mut t = t0;
         let mut k = 0usize;
         let mut recorded = 0usize;
-        loop {
-            let nominal = match &mut self.config.schedule {
-                StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h - t,
-                StepSchedule::Sizes(v) => v[k.min(v.len() - 1)],
-                StepSchedule::Function(f) => f(k, t),
-            };
-            if !(nominal > 0.0 && nominal.is_finite()) {
-                return Err(MasterError::Config(format!(
-                    "step {k} at t = {t}: step size must be > 0, got {nominal}"
-                )));
-            }
-            let tol = 1e-6 * nominal;
-            if t >= stop - tol {
-                break;
-            }
-            let mut t_next = match self.config.schedule {
-                StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * h,
-                _ => t + nominal,
-            };
-            if t_next >= stop - tol {
-                if t_next > stop + tol && !self.all_can_vary {
-                    log::warn!(
-                        "stopping at t = {t}: the last step to {stop} would be shorter than {nominal} \
-                         and not every FMU can handle a variable communication step size"
-                    );
-                    break;
-                }
-                t_next = stop;
-            }
+        while let Some((t_next, tol)) = self
+            .config
+            .schedule
+            .next_step((t0, k, t, stop), self.all_can_vary)?
+        {
             self.step(t, t_next - t)?;
             t = t_next;
             k += 1;

@@ -272,35 +272,11 @@ impl Master {
                 let mut batch = Vec::with_capacity(BATCH_STEPS * per_step);
                 let (mut t, mut k) = (t0, 0usize);
                 let end = loop {
-                    let nominal = match schedule {
-                        StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h - t,
-                        StepSchedule::Sizes(v) => v[k.min(v.len() - 1)],
-                        StepSchedule::Function(f) => f(k, t),
+                    let (t_next, tol) = match schedule.next_step((t0, k, t, stop), all_can_vary) {
+                        Ok(Some(next)) => next,
+                        Ok(None) => break Ok((k, t)),
+                        Err(e) => break Err(e),
                     };
-                    if !(nominal > 0.0 && nominal.is_finite()) {
-                        break Err(MasterError::Config(format!(
-                            "step {k} at t = {t}: step size must be > 0, got {nominal}"
-                        )));
-                    }
-                    let tol = 1e-6 * nominal;
-                    if t >= stop - tol {
-                        break Ok((k, t));
-                    }
-                    let mut t_next = match schedule {
-                        StepSchedule::Fixed(h) => t0 + (k + 1) as f64 * *h,
-                        _ => t + nominal,
-                    };
-                    if t_next >= stop - tol {
-                        if t_next > stop + tol && !all_can_vary {
-                            log::warn!(
-                                "stopping at t = {t}: the last step to {stop} would be shorter \
-                                 than {nominal} and not every FMU can handle a variable \
-                                 communication step size"
-                            );
-                            break Ok((k, t));
-                        }
-                        t_next = stop;
-                    }
                     if let Err(e) = first.step(&[], t, t_next - t) {
                         break Err(e);
                     }
