@@ -1,13 +1,15 @@
-//! The exported C ABI against the official FMI 2.0 headers (`fmi2FunctionTypes.h`,
-//! `fmi2TypesPlatform.h`, as bound by the `fmi-sys` crate with bindgen).
+//! The project's one declaration of the FMI 2.0 C interface (`fmu-src/fmi2-api`) against the
+//! official headers (`fmi2FunctionTypes.h`, `fmi2TypesPlatform.h`, as bound by the `fmi-sys`
+//! crate with bindgen): checked here once, for the export layer, the engine's importer and the
+//! tests, which all use it.
 //!
-//! - The 34 functions are the ones `fmi2::export_fmu!` emits (every FMU crate exports through
-//!   that macro and nothing else, checked from the sources). The macro is expanded here over a
-//!   tiny model, and the type of every emitted function is compared, parameter by parameter,
-//!   with the standard's `fmi2<Name>TYPE`: sizes, alignments, integer signedness, pointer
-//!   constness and pointees, return types, variadics.
-//! - The layer's hand-declared typedefs, constants and the callbacks struct
-//!   (`fmu-src/fmi2/src/ffi.rs`) are compared with the headers' too.
+//! - The 34 function types of `fmi2-api` are compared, parameter by parameter, with the
+//!   standard's `fmi2<Name>TYPE`: sizes, alignments, integer signedness, pointer constness and
+//!   pointees, return types, variadics. The functions `fmi2::export_fmu!` emits have exactly
+//!   those types (the macro checks it at compile time; it is expanded here over a tiny model),
+//!   and every FMU crate exports through that macro and nothing else (checked from the sources).
+//! - The typedefs, constants and the callbacks struct of `fmi2-api` are compared with the
+//!   headers' too.
 //! - Each built library exports exactly the 34 symbols (ELF dynamic symbol table, read with
 //!   the `object` crate), and runs a short simulation called through the standard's types.
 //!
@@ -20,7 +22,7 @@
 //! strictly.
 
 use fmi_sys::fmi2 as std_h;
-use qddot_tests::{Kind, fmu};
+use qddot_tests::{Causality, Kind, Lookup, fmu};
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, offset_of, size_of};
 
@@ -342,117 +344,30 @@ mod probe {
 
 fmi2::export_fmu!(probe::Probe);
 
-/// `(name, our function's type, the standard's TYPE)` for one function of arity `n`.
-macro_rules! pair {
-    ($name:ident, $ty:ident, $($u:tt),*) => {{
-        let ours: unsafe extern "C" fn($($u),*) -> _ = __fmi2_exports::$name;
-        (stringify!($name), desc_of(&ours), <std_h::$ty as CType>::desc())
-    }};
-}
-
-fn exported_pairs() -> Vec<(&'static str, Desc, Desc)> {
-    vec![
-        pair!(fmi2GetTypesPlatform, fmi2GetTypesPlatformTYPE,),
-        pair!(fmi2GetVersion, fmi2GetVersionTYPE,),
-        pair!(fmi2SetDebugLogging, fmi2SetDebugLoggingTYPE, _, _, _, _),
-        pair!(fmi2Instantiate, fmi2InstantiateTYPE, _, _, _, _, _, _, _),
-        pair!(fmi2FreeInstance, fmi2FreeInstanceTYPE, _),
-        pair!(
-            fmi2SetupExperiment,
-            fmi2SetupExperimentTYPE,
-            _,
-            _,
-            _,
-            _,
-            _,
-            _
-        ),
-        pair!(
-            fmi2EnterInitializationMode,
-            fmi2EnterInitializationModeTYPE,
-            _
-        ),
-        pair!(
-            fmi2ExitInitializationMode,
-            fmi2ExitInitializationModeTYPE,
-            _
-        ),
-        pair!(fmi2Terminate, fmi2TerminateTYPE, _),
-        pair!(fmi2Reset, fmi2ResetTYPE, _),
-        pair!(fmi2GetReal, fmi2GetRealTYPE, _, _, _, _),
-        pair!(fmi2GetInteger, fmi2GetIntegerTYPE, _, _, _, _),
-        pair!(fmi2GetBoolean, fmi2GetBooleanTYPE, _, _, _, _),
-        pair!(fmi2GetString, fmi2GetStringTYPE, _, _, _, _),
-        pair!(fmi2SetReal, fmi2SetRealTYPE, _, _, _, _),
-        pair!(fmi2SetInteger, fmi2SetIntegerTYPE, _, _, _, _),
-        pair!(fmi2SetBoolean, fmi2SetBooleanTYPE, _, _, _, _),
-        pair!(fmi2SetString, fmi2SetStringTYPE, _, _, _, _),
-        pair!(fmi2GetFMUstate, fmi2GetFMUstateTYPE, _, _),
-        pair!(fmi2SetFMUstate, fmi2SetFMUstateTYPE, _, _),
-        pair!(fmi2FreeFMUstate, fmi2FreeFMUstateTYPE, _, _),
-        pair!(
-            fmi2SerializedFMUstateSize,
-            fmi2SerializedFMUstateSizeTYPE,
-            _,
-            _,
-            _
-        ),
-        pair!(fmi2SerializeFMUstate, fmi2SerializeFMUstateTYPE, _, _, _, _),
-        pair!(
-            fmi2DeSerializeFMUstate,
-            fmi2DeSerializeFMUstateTYPE,
-            _,
-            _,
-            _,
-            _
-        ),
-        pair!(
-            fmi2GetDirectionalDerivative,
-            fmi2GetDirectionalDerivativeTYPE,
-            _,
-            _,
-            _,
-            _,
-            _,
-            _,
-            _
-        ),
-        pair!(
-            fmi2SetRealInputDerivatives,
-            fmi2SetRealInputDerivativesTYPE,
-            _,
-            _,
-            _,
-            _,
-            _
-        ),
-        pair!(
-            fmi2GetRealOutputDerivatives,
-            fmi2GetRealOutputDerivativesTYPE,
-            _,
-            _,
-            _,
-            _,
-            _
-        ),
-        pair!(fmi2DoStep, fmi2DoStepTYPE, _, _, _, _),
-        pair!(fmi2CancelStep, fmi2CancelStepTYPE, _),
-        pair!(fmi2GetStatus, fmi2GetStatusTYPE, _, _, _),
-        pair!(fmi2GetRealStatus, fmi2GetRealStatusTYPE, _, _, _),
-        pair!(fmi2GetIntegerStatus, fmi2GetIntegerStatusTYPE, _, _, _),
-        pair!(fmi2GetBooleanStatus, fmi2GetBooleanStatusTYPE, _, _, _),
-        pair!(fmi2GetStringStatus, fmi2GetStringStatusTYPE, _, _, _),
-    ]
+/// `(name, the type fmi2-api declares, the standard's TYPE)` for each of the 34 functions,
+/// from the one list of `fmi2-api` (the export macro checks at compile time that every function
+/// it emits has the declared type: expanding it over the probe above compiles only if so).
+fn declared_pairs() -> Vec<(&'static str, Desc, Desc)> {
+    macro_rules! pairs {
+        ($($name:ident : $ty:ident = fn($($arg:ty),* $(,)?) $(-> $ret:ty)?;)*) => {
+            vec![$((
+                stringify!($name),
+                <fmi2_api::$ty as CType>::desc(),
+                <std_h::$ty as CType>::desc(),
+            )),*]
+        };
+    }
+    fmi2_api::with_fmi2_functions!(pairs)
 }
 
 #[test]
-fn exported_function_types_match_the_standard_headers() {
-    let pairs = exported_pairs();
+fn declared_function_types_match_the_standard_headers() {
+    let pairs = declared_pairs();
     assert_eq!(pairs.len(), 34);
     let names: Vec<&str> = pairs.iter().map(|p| p.0).collect();
     assert_eq!(
         names,
-        qddot_tests::fmu::FUNCTIONS,
+        fmi2_api::FUNCTION_NAMES,
         "the 34 common + Co-Simulation functions"
     );
     let mut problems = Vec::new();
@@ -507,7 +422,7 @@ unsafe extern "C" fn bogus_get(_: *mut c_void, _: *const c_int, _: usize, _: *co
 
 #[test]
 fn ffi_typedefs_constants_and_callbacks_match_the_standard_headers() {
-    use fmi2::ffi as ours;
+    use fmi2_api as ours;
     let mut p = Vec::new();
     macro_rules! same {
         ($($t:ident),*) => {$(
@@ -535,7 +450,7 @@ fn ffi_typedefs_constants_and_callbacks_match_the_standard_headers() {
         fmi2CallbackFunctions
     );
     assert!(p.is_empty(), "typedef mismatches:\n{}", p.join("\n"));
-    // fmi2Boolean is an int, never a Rust bool (checklist §8.13).
+    // fmi2Boolean is an int, never a Rust bool.
     assert_eq!(size_of::<ours::fmi2Boolean>(), 4);
     // The same enum values.
     let statuses = [
@@ -566,18 +481,6 @@ fn ffi_typedefs_constants_and_callbacks_match_the_standard_headers() {
     }
     assert_eq!(ours::fmi2True as u32, std_h::fmi2True);
     assert_eq!(ours::fmi2False as u32, std_h::fmi2False);
-    // The tests' own copy of the types agrees too (it is what every other test calls with).
-    let mut p = Vec::new();
-    compare(
-        &<qddot_tests::ffi::fmi2CallbackLogger as CType>::desc(),
-        &<std_h::fmi2CallbackLogger as CType>::desc(),
-        false,
-        "tests' logger",
-        &mut p,
-    );
-    assert!(p.is_empty(), "{p:?}");
-    // The export list in ffi.rs is the standard's.
-    assert_eq!(fmi2::ffi::EXPORTED_FUNCTIONS, qddot_tests::fmu::FUNCTIONS);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -606,7 +509,7 @@ fn each_library_exports_exactly_the_34_functions() {
             }
         }
         functions.sort();
-        let mut expected: Vec<String> = qddot_tests::fmu::FUNCTIONS
+        let mut expected: Vec<String> = fmi2_api::FUNCTION_NAMES
             .iter()
             .map(|s| s.to_string())
             .collect();
@@ -729,7 +632,7 @@ fn a_short_run_through_the_standard_types() {
         };
         let name = c"abi-run";
         let guid = qddot_tests::cstr(&f.md.guid);
-        let outputs = f.md.vrs("output", qddot_tests::BaseType::Real);
+        let outputs = f.md.vrs(Causality::Output, qddot_tests::BaseType::Real);
         let mut y = vec![f64::NAN; outputs.len()];
         // SAFETY: the standard's calling sequence with valid arguments.
         unsafe {

@@ -11,6 +11,7 @@
 use qddot_tests::child::{only_as_child, run_child};
 use qddot_tests::ffi::*;
 use qddot_tests::md::Variable;
+use qddot_tests::md::{ACCESS_TYPES, Causality, Lookup, Rules};
 use qddot_tests::{BaseType, Instance, Kind, Phase, cstr, fmu, thread_calls, total_calls};
 
 fn report(test: &str) {
@@ -178,10 +179,10 @@ enum Expect {
 /// (settable in the most states), else a parameter; `None` → the call passes nvr = 0.
 fn set_target(kind: Kind, ty: BaseType) -> Option<Variable> {
     let md = &fmu(kind).md;
-    md.filter(|v| v.ty == ty && v.causality == "input")
+    md.filter(|v| v.base_type == ty && v.causality == Causality::Input)
         .next()
         .or_else(|| {
-            md.filter(|v| v.ty == ty && v.causality == "parameter")
+            md.filter(|v| v.base_type == ty && v.causality == Causality::Parameter)
                 .next()
         })
         .cloned()
@@ -190,9 +191,9 @@ fn set_target(kind: Kind, ty: BaseType) -> Option<Variable> {
 /// The variable a cell reads for `fmi2Get<T>`: an output if there is one, else any variable.
 fn get_target(kind: Kind, ty: BaseType) -> Option<Variable> {
     let md = &fmu(kind).md;
-    md.filter(|v| v.ty == ty && v.causality == "output")
+    md.filter(|v| v.base_type == ty && v.causality == Causality::Output)
         .next()
-        .or_else(|| md.filter(|v| v.ty == ty).next())
+        .or_else(|| md.filter(|v| v.base_type == ty).next())
         .cloned()
 }
 
@@ -299,10 +300,13 @@ fn call(i: &mut Instance, f: Func, problems: &mut Vec<String>) -> Option<fmi2Sta
         Reset => i.reset(),
         GetReal | GetInteger | GetBoolean | GetString => {
             let ty = f.get_type().expect("a getter");
-            let vrs: Vec<u32> = get_target(kind, ty).map(|v| v.vr).into_iter().collect();
+            let vrs: Vec<u32> = get_target(kind, ty)
+                .map(|v| v.value_reference)
+                .into_iter()
+                .collect();
             match ty {
                 BaseType::Real => i.get_real(&vrs).0,
-                BaseType::Integer => i.get_integer(&vrs).0,
+                BaseType::Integer | BaseType::Enumeration => i.get_integer(&vrs).0,
                 BaseType::Boolean => i.get_boolean(&vrs).0,
                 BaseType::String => {
                     let (s, v) = i.get_string(&vrs);
@@ -318,19 +322,22 @@ fn call(i: &mut Instance, f: Func, problems: &mut Vec<String>) -> Option<fmi2Sta
             match set_target(kind, ty) {
                 None => match ty {
                     BaseType::Real => i.set_real(&[], &[]),
-                    BaseType::Integer => i.set_integer(&[], &[]),
+                    BaseType::Integer | BaseType::Enumeration => i.set_integer(&[], &[]),
                     BaseType::Boolean => i.set_boolean(&[], &[]),
                     BaseType::String => i.set_string(&[], &[]),
                 },
                 Some(v) => {
                     let start = v.start.clone().unwrap_or_default();
                     match ty {
-                        BaseType::Real => i.set_real(&[v.vr], &[start_real(&v)]),
-                        BaseType::Integer => i.set_integer(&[v.vr], &[start.parse().unwrap_or(0)]),
-                        BaseType::Boolean => {
-                            i.set_boolean(&[v.vr], &[fmi2Boolean::from(start == "true")])
+                        BaseType::Real => i.set_real(&[v.value_reference], &[start_real(&v)]),
+                        BaseType::Integer | BaseType::Enumeration => {
+                            i.set_integer(&[v.value_reference], &[start.parse().unwrap_or(0)])
                         }
-                        BaseType::String => i.set_string(&[v.vr], &[&start]),
+                        BaseType::Boolean => i.set_boolean(
+                            &[v.value_reference],
+                            &[fmi2Boolean::from(start == "true")],
+                        ),
+                        BaseType::String => i.set_string(&[v.value_reference], &[&start]),
                     }
                 }
             }
@@ -394,8 +401,8 @@ fn call(i: &mut Instance, f: Func, problems: &mut Vec<String>) -> Option<fmi2Sta
         }
         GetDirectionalDerivative => {
             let md = &fm.md;
-            let unknown = [md.vrs("output", BaseType::Real)[0]];
-            let known = [md.vrs("parameter", BaseType::Real)[0]];
+            let unknown = [md.vrs(Causality::Output, BaseType::Real)[0]];
+            let known = [md.vrs(Causality::Parameter, BaseType::Real)[0]];
             let dv_known = [1.0];
             let mut dv_unknown = [0.0];
             // SAFETY: arrays of the lengths passed.
@@ -414,17 +421,17 @@ fn call(i: &mut Instance, f: Func, problems: &mut Vec<String>) -> Option<fmi2Sta
         SetRealInputDerivatives => {
             let md = &fm.md;
             let vr = md
-                .vrs("input", BaseType::Real)
+                .vrs(Causality::Input, BaseType::Real)
                 .first()
                 .copied()
-                .unwrap_or(md.vrs("parameter", BaseType::Real)[0]);
+                .unwrap_or(md.vrs(Causality::Parameter, BaseType::Real)[0]);
             let order = [1];
             let value = [0.0];
             // SAFETY: arrays of one element.
             unsafe { fm.set_real_input_derivatives(c, &vr, 1, order.as_ptr(), value.as_ptr()) }
         }
         GetRealOutputDerivatives => {
-            let vr = fm.md.vrs("output", BaseType::Real)[0];
+            let vr = fm.md.vrs(Causality::Output, BaseType::Real)[0];
             let order = [1];
             let mut value = [0.0];
             // SAFETY: arrays of one element.
@@ -566,9 +573,9 @@ fn state_matrix_joint_trajectory() {
 unsafe fn every_function(kind: Kind, c: fmi2Component) -> Vec<(&'static str, fmi2Status)> {
     let f = fmu(kind);
     let md = &f.md;
-    let real = [md.vrs("output", BaseType::Real)[0]];
-    let int = [get_target(kind, BaseType::Integer).map_or(0, |v| v.vr)];
-    let string = [get_target(kind, BaseType::String).map_or(0, |v| v.vr)];
+    let real = [md.vrs(Causality::Output, BaseType::Real)[0]];
+    let int = [get_target(kind, BaseType::Integer).map_or(0, |v| v.value_reference)];
+    let string = [get_target(kind, BaseType::String).map_or(0, |v| v.value_reference)];
     let mut r = [0.0];
     let mut n = [0];
     let mut b = [0];
@@ -769,10 +776,10 @@ fn null_arrays_with_positive_length_are_refused() {
     for kind in Kind::ALL {
         let mut i = Instance::in_phase(kind, "null-arrays", Phase::StepComplete);
         let f = i.fmu;
-        let real = [f.md.vrs("output", BaseType::Real)[0]];
-        let input = get_target(kind, BaseType::Real).map_or(real[0], |v| v.vr);
-        let int = [get_target(kind, BaseType::Integer).map_or(0, |v| v.vr)];
-        let string = [get_target(kind, BaseType::String).map_or(0, |v| v.vr)];
+        let real = [f.md.vrs(Causality::Output, BaseType::Real)[0]];
+        let input = get_target(kind, BaseType::Real).map_or(real[0], |v| v.value_reference);
+        let int = [get_target(kind, BaseType::Integer).map_or(0, |v| v.value_reference)];
+        let string = [get_target(kind, BaseType::String).map_or(0, |v| v.value_reference)];
         let mut r = [0.0];
         let mut n = [0];
         let mut b = [0];
@@ -1012,7 +1019,7 @@ fn null_arrays_with_positive_length_are_refused() {
 fn get_status_of(i: &mut Instance, ty: BaseType, vrs: &[u32]) -> fmi2Status {
     match ty {
         BaseType::Real => i.get_real(vrs).0,
-        BaseType::Integer => i.get_integer(vrs).0,
+        BaseType::Integer | BaseType::Enumeration => i.get_integer(vrs).0,
         BaseType::Boolean => i.get_boolean(vrs).0,
         BaseType::String => i.get_string(vrs).0,
     }
@@ -1021,7 +1028,7 @@ fn get_status_of(i: &mut Instance, ty: BaseType, vrs: &[u32]) -> fmi2Status {
 fn set_status_of(i: &mut Instance, ty: BaseType, vrs: &[u32]) -> fmi2Status {
     match ty {
         BaseType::Real => i.set_real(vrs, &vec![0.5; vrs.len()]),
-        BaseType::Integer => i.set_integer(vrs, &vec![1; vrs.len()]),
+        BaseType::Integer | BaseType::Enumeration => i.set_integer(vrs, &vec![1; vrs.len()]),
         BaseType::Boolean => i.set_boolean(vrs, &vec![fmi2True; vrs.len()]),
         BaseType::String => i.set_string(vrs, &vec!["x"; vrs.len()]),
     }
@@ -1035,7 +1042,7 @@ fn unknown_value_references_are_refused_with_a_message_naming_them() {
         let reference = saved_state(&mut i);
         let unused = i.fmu.md.unused_vr();
         for vr in [unused, unused + 1000, u32::MAX] {
-            for ty in BaseType::ALL {
+            for ty in ACCESS_TYPES {
                 for (what, set) in [("get", false), ("set", true)] {
                     let mark = i.mark();
                     let s = if set {
@@ -1069,34 +1076,34 @@ fn value_references_of_another_type_are_refused() {
         let mut i = Instance::in_phase(kind, "wrong-type", Phase::StepComplete);
         let reference = saved_state(&mut i);
         let mut checked = 0;
-        for var_ty in BaseType::ALL {
+        for var_ty in ACCESS_TYPES {
             // A variable of each type that the call could otherwise legally get/set.
             let Some(get_v) = get_target(kind, var_ty) else {
                 continue;
             };
             let set_v = set_target(kind, var_ty).filter(|v| v.settable_in("StepComplete"));
-            for call_ty in BaseType::ALL.into_iter().filter(|t| *t != var_ty) {
+            for call_ty in ACCESS_TYPES.into_iter().filter(|t| *t != var_ty) {
                 let mark = i.mark();
-                let s = get_status_of(&mut i, call_ty, &[get_v.vr]);
+                let s = get_status_of(&mut i, call_ty, &[get_v.value_reference]);
                 expect_error_logged(
                     &i,
                     mark,
                     &format!("fmi2Get{call_ty:?} on {var_ty:?} `{}`", get_v.name),
                     s,
-                    &[&get_v.vr.to_string()],
+                    &[&get_v.value_reference.to_string()],
                 );
                 // SAFETY: a live state of this FMU.
                 let back = unsafe { i.set_state(reference) };
                 i.expect("fmi2SetFMUstate", back, &[fmi2OK]);
                 if let Some(v) = &set_v {
                     let mark = i.mark();
-                    let s = set_status_of(&mut i, call_ty, &[v.vr]);
+                    let s = set_status_of(&mut i, call_ty, &[v.value_reference]);
                     expect_error_logged(
                         &i,
                         mark,
                         &format!("fmi2Set{call_ty:?} on {var_ty:?} `{}`", v.name),
                         s,
-                        &[&v.vr.to_string()],
+                        &[&v.value_reference.to_string()],
                     );
                     // SAFETY: as above.
                     let back = unsafe { i.set_state(reference) };
@@ -1120,7 +1127,7 @@ fn a_set_with_one_bad_element_changes_nothing() {
     // The layer documents fmi2Set<T> as all-or-nothing.
     for kind in [Kind::Plant, Kind::Estimator] {
         let mut i = Instance::in_phase(kind, "all-or-nothing", Phase::StepComplete);
-        let inputs = i.vrs("input", BaseType::Real);
+        let inputs = i.vrs(Causality::Input, BaseType::Real);
         let (s, before) = i.get_real(&inputs[..2]);
         i.expect_ok("fmi2GetReal(inputs)", s);
         let bad = i.fmu.md.unused_vr();
@@ -1152,21 +1159,21 @@ fn a_set_with_one_bad_element_changes_nothing() {
 // ---------------------------------------------------------------------------------------------
 
 fn read_value(i: &mut Instance, v: &Variable) -> (fmi2Status, String) {
-    match v.ty {
+    match v.base_type {
         BaseType::Real => {
-            let (s, x) = i.get_real(&[v.vr]);
+            let (s, x) = i.get_real(&[v.value_reference]);
             (s, format!("{:?}", x[0].to_bits()))
         }
-        BaseType::Integer => {
-            let (s, x) = i.get_integer(&[v.vr]);
+        BaseType::Integer | BaseType::Enumeration => {
+            let (s, x) = i.get_integer(&[v.value_reference]);
             (s, x[0].to_string())
         }
         BaseType::Boolean => {
-            let (s, x) = i.get_boolean(&[v.vr]);
+            let (s, x) = i.get_boolean(&[v.value_reference]);
             (s, x[0].to_string())
         }
         BaseType::String => {
-            let (s, x) = i.get_string(&[v.vr]);
+            let (s, x) = i.get_string(&[v.value_reference]);
             (s, format!("{:?}", x[0]))
         }
     }
@@ -1174,17 +1181,17 @@ fn read_value(i: &mut Instance, v: &Variable) -> (fmi2Status, String) {
 
 /// A value different from the variable's start, of its type.
 fn write_other(i: &mut Instance, v: &Variable) -> fmi2Status {
-    match v.ty {
-        BaseType::Real => i.set_real(&[v.vr], &[start_real(v) + 1.5]),
-        BaseType::Integer => {
+    match v.base_type {
+        BaseType::Real => i.set_real(&[v.value_reference], &[start_real(v) + 1.5]),
+        BaseType::Integer | BaseType::Enumeration => {
             let n: i32 = v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(0);
-            i.set_integer(&[v.vr], &[n.wrapping_add(3)])
+            i.set_integer(&[v.value_reference], &[n.wrapping_add(3)])
         }
         BaseType::Boolean => i.set_boolean(
-            &[v.vr],
+            &[v.value_reference],
             &[fmi2Boolean::from(v.start.as_deref() != Some("true"))],
         ),
-        BaseType::String => i.set_string(&[v.vr], &["not-a-valid-choice"]),
+        BaseType::String => i.set_string(&[v.value_reference], &["not-a-valid-choice"]),
     }
 }
 
@@ -1197,8 +1204,8 @@ fn outputs_calculated_and_fixed_parameters_cannot_be_set_where_the_standard_forb
         let candidates: Vec<Variable> = md
             .filter(|v| {
                 matches!(
-                    v.causality.as_str(),
-                    "output" | "calculatedParameter" | "parameter"
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter | Causality::Parameter
                 )
             })
             .cloned()
@@ -1404,7 +1411,6 @@ fn empty_and_null_instance_names_return_null_with_a_message() {
 #[test]
 fn instance_name_and_callbacks_are_copied_at_instantiation() {
     // 2_1 l.379: the pointers are only valid during fmi2Instantiate.
-    let poison_before = qddot_tests::logger::poison_calls();
     for kind in Kind::ALL {
         let f = fmu(kind);
         let log = qddot_tests::logger::LogHandle::new();
@@ -1430,7 +1436,9 @@ fn instance_name_and_callbacks_are_copied_at_instantiation() {
         // Scribble over what the master passed: the FMU must not look at it again.
         name_c.iter_mut().for_each(|b| *b = b'#');
         *name_c.last_mut().expect("NUL") = 0;
-        cb.logger = qddot_tests::logger::poison_logger();
+        // A master's struct may be gone after the call: no logger, another environment. An FMU
+        // that read it again would log nowhere (no record below) or to the decoy.
+        cb.logger = None;
         cb.componentEnvironment = decoy.env();
         let mut i = qddot_tests::Instance::adopt(f, c, log, &name);
         // Provoke an error message.
@@ -1449,11 +1457,6 @@ fn instance_name_and_callbacks_are_copied_at_instantiation() {
         drop(name_c);
         drop(cb);
     }
-    assert_eq!(
-        qddot_tests::logger::poison_calls(),
-        poison_before,
-        "the overwritten logger was called"
-    );
     report("instance_name_and_callbacks_are_copied_at_instantiation");
 }
 
@@ -1772,11 +1775,11 @@ fn plant_refuses_non_finite_inputs_and_keeps_the_value() {
     let inputs: Vec<Variable> = i
         .fmu
         .md
-        .filter(|v| v.causality == "input")
+        .filter(|v| v.causality == Causality::Input)
         .cloned()
         .collect();
     assert_eq!(inputs.len(), 28);
-    let outputs = i.vrs("output", BaseType::Real);
+    let outputs = i.vrs(Causality::Output, BaseType::Real);
     for _ in 0..5 {
         let st = i.step();
         i.expect_ok("step", st);
@@ -1785,9 +1788,9 @@ fn plant_refuses_non_finite_inputs_and_keeps_the_value() {
     let (_, outs_before) = i.get_real(&outputs);
     for v in &inputs {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let (_, before) = i.get_real(&[v.vr]);
+            let (_, before) = i.get_real(&[v.value_reference]);
             let mark = i.mark();
-            let s = i.set_real(&[v.vr], &[bad]);
+            let s = i.set_real(&[v.value_reference], &[bad]);
             expect_error_logged(
                 &i,
                 mark,
@@ -1795,7 +1798,7 @@ fn plant_refuses_non_finite_inputs_and_keeps_the_value() {
                 s,
                 &[&v.name],
             );
-            let (s, after) = i.get_real(&[v.vr]);
+            let (s, after) = i.get_real(&[v.value_reference]);
             i.expect_ok("fmi2GetReal in Error (debug values)", s);
             assert_eq!(
                 after[0].to_bits(),
@@ -1819,7 +1822,7 @@ fn plant_refuses_non_finite_inputs_and_keeps_the_value() {
     for phase in [Phase::Fresh, Phase::InitializationMode] {
         let mut j = Instance::in_phase(Kind::Plant, "plant-nan-early", phase);
         let mark = j.mark();
-        let s = j.set_real(&[inputs[3].vr], &[f64::NAN]);
+        let s = j.set_real(&[inputs[3].value_reference], &[f64::NAN]);
         expect_error_logged(
             &j,
             mark,
@@ -1839,7 +1842,7 @@ fn estimator_accepts_non_finite_measurements_warns_once_per_streak_and_stays_fin
     // estimator-fmu/documentation.html: a NaN or infinite measurement skips that sensor's
     // update for the step, no output becomes NaN, and a warning is logged once per streak.
     let mut c = qddot_tests::coupled::Coupled::new("est-nan", 1);
-    let outputs = c.est.vrs("output", BaseType::Real);
+    let outputs = c.est.vrs(Causality::Output, BaseType::Real);
     let q3 = c.est.vr("q_meas[3]");
     let a5 = c.est.vr("acc[5].y");
     let q1 = c.est.vr("q_meas[1]");
@@ -1866,12 +1869,12 @@ fn estimator_accepts_non_finite_measurements_warns_once_per_streak_and_stays_fin
             est_statuses.push(se);
         } else {
             let t = c.steps as f64 * c.h;
-            let q_d: Vec<u32> = c.plant.vrs("input", BaseType::Real);
+            let q_d: Vec<u32> = c.plant.vrs(Causality::Input, BaseType::Real);
             let (src, dst): (Vec<u32>, Vec<u32>) = q_d
                 .iter()
                 .filter_map(|vr| {
                     let name = &c.plant.fmu.md.by_vr(*vr)?.name;
-                    Some((c.traj.fmu.md.by_name(name)?.vr, *vr))
+                    Some((c.traj.fmu.md.by_name(name)?.value_reference, *vr))
                 })
                 .unzip();
             let (_, v) = c.traj.get_real(&src);
@@ -1882,11 +1885,11 @@ fn estimator_accepts_non_finite_measurements_warns_once_per_streak_and_stays_fin
             // The estimator inputs the plant feeds (same names).
             let (pvrs, meas): (Vec<u32>, Vec<u32>) = c
                 .est
-                .vrs("input", BaseType::Real)
+                .vrs(Causality::Input, BaseType::Real)
                 .into_iter()
                 .filter_map(|vr| {
                     let name = &c.est.fmu.md.by_vr(vr)?.name;
-                    Some((c.plant.fmu.md.by_name(name)?.vr, vr))
+                    Some((c.plant.fmu.md.by_name(name)?.value_reference, vr))
                 })
                 .unzip();
             assert_eq!(meas.len(), 28);
@@ -1956,7 +1959,7 @@ fn init_with(i: &mut Instance, v: &Variable, x: f64) -> (fmi2Status, fmi2Status,
     let st = i.setup(0.0, None);
     i.expect_ok("setup", st);
     let mark = i.mark();
-    let set = i.set_real(&[v.vr], &[x]);
+    let set = i.set_real(&[v.value_reference], &[x]);
     if set == fmi2Error {
         return (
             set,
@@ -1977,7 +1980,7 @@ fn init_with(i: &mut Instance, v: &Variable, x: f64) -> (fmi2Status, fmi2Status,
 fn real_parameters(kind: Kind) -> Vec<Variable> {
     fmu(kind)
         .md
-        .filter(|v| v.causality == "parameter" && v.ty == BaseType::Real)
+        .filter(|v| v.causality == Causality::Parameter && v.base_type == BaseType::Real)
         .cloned()
         .collect()
 }
@@ -2042,7 +2045,7 @@ fn parameter_refusals_name_the_parameter() {
 }
 
 fn outputs_finite(i: &mut Instance) -> Result<(), String> {
-    let outs = i.vrs("output", BaseType::Real);
+    let outs = i.vrs(Causality::Output, BaseType::Real);
     let (s, v) = i.get_real(&outs);
     if s != fmi2OK && s != fmi2Warning {
         return Err(format!("fmi2GetReal(outputs) returned {}", status_name(s)));
@@ -2074,7 +2077,7 @@ fn huge_values_give_documented_statuses_and_never_non_finite_outputs() {
         let mut i = Instance::in_phase(kind, "huge", Phase::StepComplete);
         let reference = saved_state(&mut i);
         let t0 = i.time;
-        for vr in i.vrs("input", BaseType::Real) {
+        for vr in i.vrs(Causality::Input, BaseType::Real) {
             for x in [1e300, -1e300] {
                 let s = i.set_real(&[vr], &[x]);
                 tally(s);
@@ -2285,7 +2288,7 @@ fn panic_child() {
         );
         i.assert_log_well_formed(None);
         // The instance is in the error state: debug reads work, steps are refused.
-        let (s, _) = i.get_real(&i.vrs("output", BaseType::Real));
+        let (s, _) = i.get_real(&i.vrs(Causality::Output, BaseType::Real));
         assert_eq!(s, fmi2OK, "{kind:?}: fmi2GetReal after the panic");
         assert_eq!(i.do_step(i.time, i.h), fmi2Error);
         // Reset makes it usable again (it panics again at its next step: same name).

@@ -10,6 +10,7 @@
 
 use qddot_tests::child::{only_as_child, run_child};
 use qddot_tests::ffi::*;
+use qddot_tests::md::{Causality, Lookup};
 use qddot_tests::signals::{output_bits, run, set_inputs};
 use qddot_tests::{Instance, Kind, Phase, thread_calls, total_calls};
 use rand::{Rng, SeedableRng};
@@ -57,7 +58,7 @@ fn set_state(i: &mut Instance, s: fmi2FMUstate, time: f64) {
 /// and the trajectory's `seed` set to `seed` first.
 fn mid_run(kind: Kind, name: &str, seed: i32, steps: usize) -> Instance {
     let mut i = Instance::new(kind, name);
-    if let Some(v) = i.fmu.md.by_name("seed").map(|v| v.vr) {
+    if let Some(v) = i.fmu.md.by_name("seed").map(|v| v.value_reference) {
         let s = i.set_integer(&[v], &[seed]);
         i.expect_ok("fmi2SetInteger(seed)", s);
     }
@@ -498,7 +499,8 @@ fn forged_states_with_a_valid_checksum_never_crash() {
                 // Whatever state it claims to be in, a few calls must behave.
                 for _ in 0..3 {
                     let s1 = i.do_step(i.time, i.h);
-                    let (s2, _) = i.get_real(&i.vrs("output", qddot_tests::BaseType::Real));
+                    let (s2, _) =
+                        i.get_real(&i.vrs(Causality::Output, qddot_tests::BaseType::Real));
                     let s3 = i.terminate();
                     for x in [s1, s2, s3] {
                         assert!(

@@ -25,6 +25,7 @@
 //! does not exist (the estimator writes calibration files).
 
 use qddot_tests::ffi::*;
+use qddot_tests::md::{ACCESS_TYPES, Lookup};
 use qddot_tests::md::{BaseType, Variable};
 use qddot_tests::{Instance, Kind, Phase, cstr, fmu, thread_calls};
 use rand::seq::IndexedRandom;
@@ -159,19 +160,25 @@ impl Fuzz {
         let mut invalid = false;
         for _ in 0..n {
             let r = self.rng.random_range(0..10);
-            let same: Vec<u32> = md.filter(|v| v.ty == ty).map(|v| v.vr).collect();
+            let same: Vec<u32> = md
+                .filter(|v| v.base_type == ty)
+                .map(|v| v.value_reference)
+                .collect();
             let vr = if r < 7 && !same.is_empty() {
                 *same.choose(&mut self.rng).unwrap_or(&0)
             } else if r < 8 {
-                let v = md.variables.choose(&mut self.rng).map_or(0, |v| v.vr);
-                invalid |= md.by_vr(v).is_none_or(|v| v.ty != ty);
+                let v = md
+                    .variables
+                    .choose(&mut self.rng)
+                    .map_or(0, |v| v.value_reference);
+                invalid |= md.by_vr(v).is_none_or(|v| v.base_type != ty);
                 v
             } else if r < 9 {
                 invalid = true;
                 md.unused_vr() + self.rng.random_range(0..1000)
             } else {
                 let v: u32 = self.rng.random();
-                invalid |= md.by_vr(v).is_none_or(|v| v.ty != ty);
+                invalid |= md.by_vr(v).is_none_or(|v| v.base_type != ty);
                 v
             };
             out.push(vr);
@@ -261,7 +268,7 @@ impl Fuzz {
                 self.in_error = false;
             }
             7..=10 => {
-                let ty = BaseType::ALL[op - 7];
+                let ty = ACCESS_TYPES[op - 7];
                 let (vrs, invalid) = self.vrs(ty);
                 let n = vrs.len();
                 let s = if null_arrays && n > 0 {
@@ -269,7 +276,7 @@ impl Fuzz {
                     let s = unsafe {
                         match ty {
                             BaseType::Real => f.get_real(c, vrs.as_ptr(), n, std::ptr::null_mut()),
-                            BaseType::Integer => {
+                            BaseType::Integer | BaseType::Enumeration => {
                                 f.get_integer(c, std::ptr::null(), n, std::ptr::null_mut())
                             }
                             BaseType::Boolean => {
@@ -285,7 +292,7 @@ impl Fuzz {
                 } else {
                     let s = match ty {
                         BaseType::Real => self.i.get_real(&vrs).0,
-                        BaseType::Integer => self.i.get_integer(&vrs).0,
+                        BaseType::Integer | BaseType::Enumeration => self.i.get_integer(&vrs).0,
                         BaseType::Boolean => self.i.get_boolean(&vrs).0,
                         BaseType::String => {
                             let (s, strings) = self.i.get_string(&vrs);
@@ -306,7 +313,7 @@ impl Fuzz {
                 self.check(&format!("fmi2Get{ty:?}({vrs:?})"), s);
             }
             11..=15 => {
-                let ty = BaseType::ALL[(op - 11).min(3)];
+                let ty = ACCESS_TYPES[(op - 11).min(3)];
                 let (vrs, invalid) = self.vrs(ty);
                 let n = vrs.len();
                 let vars: Vec<Option<Variable>> = vrs.iter().map(|v| self.var(*v)).collect();
@@ -315,7 +322,7 @@ impl Fuzz {
                     let s = unsafe {
                         match ty {
                             BaseType::Real => f.set_real(c, vrs.as_ptr(), n, std::ptr::null()),
-                            BaseType::Integer => {
+                            BaseType::Integer | BaseType::Enumeration => {
                                 f.set_integer(c, std::ptr::null(), n, std::ptr::null())
                             }
                             BaseType::Boolean => {
@@ -342,7 +349,7 @@ impl Fuzz {
                             self.log(format!("  values {x:?}"));
                             self.i.set_real(&vrs, &x)
                         }
-                        BaseType::Integer => {
+                        BaseType::Integer | BaseType::Enumeration => {
                             let x: Vec<i32> = vars
                                 .iter()
                                 .map(|v| {

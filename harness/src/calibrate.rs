@@ -39,26 +39,26 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use nalgebra::{Rotation3, Vector3};
+use cosim::fmi::Fmu;
+use cosim::model_description::ModelDescription;
+use cosim::results::NoSink;
+use cosim::ssp::SspPackage;
+use cosim::system::{SystemError, components_from_ssp};
+use cosim::{Master, MasterConfig, Order, ParameterValue, StepSchedule};
+use estimator::calibration::{CalibrationFile, CalibrationFileError};
+use kinematics::SensorPose;
 use serde::{Deserialize, Serialize};
 
-use crate::fmi::Fmu;
-use crate::master::{Connection, Master, MasterConfig, Order, ParameterValue, StepSchedule};
-use crate::model_description::{Causality, ModelDescription, VarType};
-use crate::pack::{
-    AXES, ESTIMATOR, FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, PackError,
-    TRAJECTORY, TRAJECTORY_INSTANCE, Workspace, load_fresh, needs_pack, pack, true_sensor_bindings,
+use crate::fmus::{
+    AXES, CALIBRATOR_INSTANCE, JOINTS, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY_INSTANCE,
 };
-use crate::slave::Slave as _;
-use crate::ssp::{Connector, ConnectorKind, ConnectorType, Ssd, SspComponent, SspPackage};
-use crate::system::{SystemError, components_from_ssp};
+use crate::pack::{PackError, pack};
+use crate::systems::{
+    CalibrationSequence, EXTRA_STEPS, STEP, SystemsError, component_parameters,
+    read_model_description, sequence_duration, set_binding, start_value, true_sensor_bindings,
+};
+use crate::workspace::{Workspace, needs_pack};
 
-/// Instance name of the calibrating estimator in `calibration.ssp`.
-pub const CALIBRATOR_INSTANCE: &str = "calibrator";
-/// Communication step of the calibration run (s).
-pub const STEP: f64 = 1e-3;
-/// Steps simulated after the trajectory's `duration`, so that the last window closes.
-pub const EXTRA_STEPS: usize = 5;
 /// 1 mg in m/s² (g = 9.81 m/s², the plant's convention).
 pub const MG: f64 = 9.81e-3;
 
@@ -79,42 +79,6 @@ pub const TARGETS: Targets = Targets {
     orientation_deg: 0.2,
     bias_mg: 2.0,
 };
-
-/// The calibration sequence of JointTrajectory (`mode = "calibration"`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CalibrationSequence {
-    /// `calibration.amplitude[i]` \[rad\].
-    pub amplitude: [f64; JOINTS],
-    /// `calibration.move_duration`: each quarter-period move \[s\].
-    pub move_duration: f64,
-    /// `calibration.still_duration`: each still phase \[s\].
-    pub still_duration: f64,
-    /// `calibration.cycles`: full sine periods per joint.
-    pub cycles: i32,
-}
-
-impl Default for CalibrationSequence {
-    /// Quarter moves of 1.5 s, still phases of 1 s, 3 cycles, amplitudes
-    /// `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]`: 31 s per joint, 217 s in all.
-    fn default() -> Self {
-        Self {
-            amplitude: [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
-            move_duration: 1.5,
-            still_duration: 1.0,
-            cycles: 3,
-        }
-    }
-}
-
-impl CalibrationSequence {
-    /// Per joint `T_s + 4·cycles·(T_m + T_s)`, times 7 (JointTrajectory's documented
-    /// duration; the run itself uses the FMU's calculated `duration`).
-    pub fn documented_duration(&self) -> f64 {
-        JOINTS as f64
-            * (self.still_duration
-                + 4.0 * f64::from(self.cycles) * (self.move_duration + self.still_duration))
-    }
-}
 
 /// Settings of [`calibrate`].
 #[derive(Debug, Clone)]
@@ -152,24 +116,28 @@ impl Default for CalibrateOptions {
 /// Why the calibration failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CalibrateError {
-    /// Packing or reading a packed FMU failed.
+    /// Packing failed.
     #[error(transparent)]
     Pack(#[from] PackError),
+    /// The calibration system or a packed FMU is unusable.
+    #[error(transparent)]
+    Systems(#[from] SystemsError),
     /// Loading or running the system failed.
     #[error(transparent)]
     System(#[from] SystemError),
     /// The SSP could not be read.
     #[error(transparent)]
-    Ssp(#[from] crate::ssp::SspError),
+    Ssp(#[from] cosim::ssp::SspError),
     /// The run failed.
     #[error(transparent)]
-    Master(#[from] crate::master::MasterError),
+    Master(#[from] cosim::MasterError),
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The cause.
+        #[source]
         source: std::io::Error,
     },
     /// The calibration file is missing, malformed or incomplete.
@@ -185,33 +153,14 @@ pub enum CalibrateError {
     Invalid(String),
 }
 
-/// A sensor mounting (paper eq. 7) and its bias.
+/// A sensor mounting (paper eq. 7; JSON fields `d`, `theta`, `r`, `alpha`) and its bias.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Mounting {
-    /// `d_S` \[m\].
-    pub d: f64,
-    /// `θ_S` \[rad\].
-    pub theta: f64,
-    /// `r_S` \[m\].
-    pub r: f64,
-    /// `α_S` \[rad\].
-    pub alpha: f64,
+    /// The pose `(d_S, θ_S, r_S, α_S)`.
+    #[serde(flatten)]
+    pub pose: SensorPose,
     /// Bias `[b_x, b_y, b_z]`, sensor axes \[m/s²\].
     pub bias: [f64; 3],
-}
-
-impl Mounting {
-    /// `^iX_S = [r_S, −d_S sin α_S, d_S cos α_S]ᵀ` (eq. 7).
-    pub fn position(&self) -> Vector3<f64> {
-        let (s, c) = self.alpha.sin_cos();
-        Vector3::new(self.r, -self.d * s, self.d * c)
-    }
-
-    /// `^iR_S = Rx(α_S) Rz(θ_S)`.
-    pub fn rotation(&self) -> Rotation3<f64> {
-        Rotation3::from_axis_angle(&Vector3::x_axis(), self.alpha)
-            * Rotation3::from_axis_angle(&Vector3::z_axis(), self.theta)
-    }
 }
 
 /// Errors of an estimate against the truth.
@@ -230,8 +179,8 @@ pub struct MountingError {
 impl MountingError {
     /// `est` against `truth`; `bias_observable[a]` selects the axes of the bias norm.
     pub fn of(est: &Mounting, truth: &Mounting, bias_observable: [bool; 3]) -> Self {
-        let position_mm = 1e3 * (truth.position() - est.position()).norm();
-        let orientation_deg = (truth.rotation().inverse() * est.rotation())
+        let position_mm = 1e3 * (truth.pose.position() - est.pose.position()).norm();
+        let orientation_deg = (truth.pose.rotation().inverse() * est.pose.rotation())
             .angle()
             .to_degrees();
         let bias_axes_mg = std::array::from_fn(|a| (truth.bias[a] - est.bias[a]).abs() / MG);
@@ -255,84 +204,6 @@ impl MountingError {
             self.orientation_deg <= t.orientation_deg,
             self.bias_mg <= t.bias_mg,
         ]
-    }
-}
-
-/// One sensor of the calibration file (format `qddot-calibration/1`; the estimator's
-/// `CalibratedSensor`, read here independently).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FileSensor {
-    /// Link 1..7.
-    pub link: usize,
-    /// Mounting `{d, theta, r, alpha}`.
-    pub pose: FilePose,
-    /// `[b_x, b_y, b_z]` \[m/s²\].
-    pub bias: [f64; 3],
-    /// Posterior std of `[d, theta, r, alpha, b_x, b_y, b_z]`.
-    pub std: [f64; 7],
-    /// Observability of the seven parameters.
-    pub observable: [bool; 7],
-    /// RMS residual \[m/s²\].
-    pub residual_rms: f64,
-}
-
-/// The pose of a [`FileSensor`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FilePose {
-    /// `d_S` \[m\].
-    pub d: f64,
-    /// `θ_S` \[rad\].
-    pub theta: f64,
-    /// `r_S` \[m\].
-    pub r: f64,
-    /// `α_S` \[rad\].
-    pub alpha: f64,
-}
-
-/// The calibration file: `{"format": "qddot-calibration/1", "sensors": [...]}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CalibrationFile {
-    /// `qddot-calibration/1`.
-    pub format: String,
-    /// One entry per solved sensor.
-    pub sensors: Vec<FileSensor>,
-}
-
-/// The format tag of the calibration file.
-pub const CALIBRATION_FORMAT: &str = "qddot-calibration/1";
-
-impl CalibrationFile {
-    /// Reads and checks a calibration file: the format tag and one entry for each link 1..7.
-    pub fn read(path: &Path) -> Result<Self, CalibrateError> {
-        let bad = |message: String| CalibrateError::File {
-            path: path.to_owned(),
-            message,
-        };
-        let text = std::fs::read_to_string(path).map_err(|source| CalibrateError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let file: Self = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-        if file.format != CALIBRATION_FORMAT {
-            return Err(bad(format!(
-                "format {:?} is not {CALIBRATION_FORMAT}",
-                file.format
-            )));
-        }
-        for link in 1..=JOINTS {
-            let n = file.sensors.iter().filter(|s| s.link == link).count();
-            if n != 1 {
-                return Err(bad(format!(
-                    "{n} entries for link {link} (one per link 1..{JOINTS} expected)"
-                )));
-            }
-        }
-        Ok(file)
-    }
-
-    /// The entry of `link` (1-based).
-    pub fn sensor(&self, link: usize) -> Option<&FileSensor> {
-        self.sensors.iter().find(|s| s.link == link)
     }
 }
 
@@ -438,10 +309,10 @@ impl CalibrationReport {
                     s,
                     "  {:<9} {:>10.3} {:>10.4} {:>10.3} {:>10.4} {:>9.3} {:>9.3} {:>9.3}",
                     name,
-                    1e3 * m.d,
-                    m.theta.to_degrees(),
-                    1e3 * m.r,
-                    m.alpha.to_degrees(),
+                    1e3 * m.pose.d,
+                    m.pose.theta.to_degrees(),
+                    1e3 * m.pose.r,
+                    m.pose.alpha.to_degrees(),
                     m.bias[0] / MG,
                     m.bias[1] / MG,
                     m.bias[2] / MG
@@ -521,411 +392,20 @@ impl CalibrationReport {
     }
 }
 
-fn connector_type(md: &ModelDescription, name: &str) -> Option<ConnectorType> {
-    md.variable(name).map(|v| match v.var_type {
-        VarType::Real => ConnectorType::Real,
-        VarType::Integer | VarType::Enumeration => ConnectorType::Integer,
-        VarType::Boolean => ConnectorType::Boolean,
-        VarType::String => ConnectorType::String,
-    })
-}
-
-fn invalid_md(md: &ModelDescription, message: String) -> PackError {
-    PackError::Invalid {
-        path: PathBuf::from(&md.model_name),
-        message,
-    }
-}
-
-/// A parameter binding checked against the model description (an unknown name, a wrong
-/// causality or a type that cannot take the value is an error naming it).
-fn bind(
-    md: &ModelDescription,
-    inst: &str,
-    name: &str,
-    value: ParameterValue,
-) -> Result<(String, ParameterValue), PackError> {
-    let v = md
-        .variable(name)
-        .filter(|v| v.causality == Causality::Parameter)
-        .ok_or_else(|| {
-            invalid_md(
-                md,
-                format!("{inst}: {} has no parameter {name:?}", md.model_name),
-            )
-        })?;
-    let value = match (v.var_type, value) {
-        (VarType::Real, ParameterValue::Integer(x)) => ParameterValue::Real(f64::from(x)),
-        (VarType::Real, v @ ParameterValue::Real(_))
-        | (VarType::Integer | VarType::Enumeration, v @ ParameterValue::Integer(_))
-        | (VarType::Boolean, v @ ParameterValue::Boolean(_))
-        | (VarType::String, v @ ParameterValue::String(_)) => v,
-        (t, v) => {
-            return Err(invalid_md(
-                md,
-                format!("{inst}.{name} is {t}, cannot take {v:?}"),
-            ));
-        }
-    };
-    Ok((name.to_owned(), value))
-}
-
-fn start_value(md: &ModelDescription, name: &str) -> Result<f64, PackError> {
-    md.variable(name)
-        .and_then(|v| v.start.as_deref())
-        .and_then(|s| s.trim().parse::<f64>().ok())
-        .ok_or_else(|| {
-            invalid_md(
-                md,
-                format!("{} has no numeric start value for {name:?}", md.model_name),
-            )
-        })
-}
-
-fn start_bool(md: &ModelDescription, name: &str) -> Result<bool, PackError> {
-    match md.variable(name).and_then(|v| v.start.as_deref()) {
-        Some("true" | "1") => Ok(true),
-        Some("false" | "0") => Ok(false),
-        other => Err(invalid_md(
-            md,
-            format!(
-                "{} has no Boolean start value for {name:?} ({other:?})",
-                md.model_name
-            ),
-        )),
-    }
-}
-
-/// The calibration system described in the module docs, without its stop time
-/// (`stop_time` = `duration` + [`EXTRA_STEPS`]·[`STEP`] is set by [`write_calibration_ssp`],
-/// which knows the trajectory's calculated `duration`). Every connected or bound variable
-/// must exist with the right causality.
-pub fn calibration_ssd(
-    trajectory: &ModelDescription,
-    plant: &ModelDescription,
-    estimator: &ModelDescription,
-    sequence: &CalibrationSequence,
-) -> Result<Ssd, PackError> {
-    use ParameterValue::{Boolean, Integer, Real, String as Text};
-    let mut traj_params = vec![
-        bind(
-            trajectory,
-            TRAJECTORY_INSTANCE,
-            "mode",
-            Text("calibration".into()),
-        )?,
-        bind(
-            trajectory,
-            TRAJECTORY_INSTANCE,
-            "calibration.move_duration",
-            Real(sequence.move_duration),
-        )?,
-        bind(
-            trajectory,
-            TRAJECTORY_INSTANCE,
-            "calibration.still_duration",
-            Real(sequence.still_duration),
-        )?,
-        bind(
-            trajectory,
-            TRAJECTORY_INSTANCE,
-            "calibration.cycles",
-            Integer(sequence.cycles),
-        )?,
-    ];
-    for (i, a) in sequence.amplitude.iter().enumerate() {
-        traj_params.push(bind(
-            trajectory,
-            TRAJECTORY_INSTANCE,
-            &format!("calibration.amplitude[{}]", i + 1),
-            Real(*a),
-        )?);
-    }
-    let plant_params = vec![
-        bind(plant, PLANT_INSTANCE, "seed", Integer(1))?,
-        bind(plant, PLANT_INSTANCE, "robot", Text("table_one".into()))?,
-        bind(plant, PLANT_INSTANCE, "temperature.varying", Boolean(false))?,
-    ];
-    let cutoff = if start_bool(plant, "acc.filter")? {
-        start_value(plant, "acc.cutoff")?
-    } else {
-        0.0
-    };
-    let cal_params = vec![
-        bind(
-            estimator,
-            CALIBRATOR_INSTANCE,
-            "estimator",
-            Text("kf".into()),
-        )?,
-        bind(
-            estimator,
-            CALIBRATOR_INSTANCE,
-            "mode",
-            Text("calibrate".into()),
-        )?,
-        bind(
-            estimator,
-            CALIBRATOR_INSTANCE,
-            "calibration.method",
-            Text("tracked".into()),
-        )?,
-        bind(
-            estimator,
-            CALIBRATOR_INSTANCE,
-            "calibration.output_file",
-            Text("calibration.json".into()),
-        )?,
-        bind(
-            estimator,
-            CALIBRATOR_INSTANCE,
-            "calibration.sensor_cutoff",
-            Real(cutoff),
-        )?,
-    ];
-    let mut connections = Vec::new();
-    let mut connect = |from: &str, fv: String, to: &str, tv: String| {
-        connections.push(Connection {
-            from_instance: from.into(),
-            from_variable: fv,
-            to_instance: to.into(),
-            to_variable: tv,
-        });
-    };
-    for i in 1..=JOINTS {
-        for base in ["q_d", "qd_d", "qdd_d"] {
-            connect(
-                TRAJECTORY_INSTANCE,
-                format!("{base}[{i}]"),
-                PLANT_INSTANCE,
-                format!("{base}[{i}]"),
-            );
-        }
-    }
-    for i in 1..=JOINTS {
-        connect(
-            PLANT_INSTANCE,
-            format!("q_meas[{i}]"),
-            CALIBRATOR_INSTANCE,
-            format!("q_meas[{i}]"),
-        );
-        for axis in AXES {
-            connect(
-                PLANT_INSTANCE,
-                format!("acc[{i}].{axis}"),
-                CALIBRATOR_INSTANCE,
-                format!("acc[{i}].{axis}"),
-            );
-        }
-        for (truth, reference) in [("q", "q_ref"), ("qd", "qd_ref"), ("qdd", "qdd_ref")] {
-            connect(
-                PLANT_INSTANCE,
-                format!("{truth}[{i}]"),
-                CALIBRATOR_INSTANCE,
-                format!("{reference}[{i}]"),
-            );
-        }
-    }
-    connect(
-        TRAJECTORY_INSTANCE,
-        "excited_joint".into(),
-        CALIBRATOR_INSTANCE,
-        "calibration_joint".into(),
-    );
-    let component = |name: &str, fmu: FmuCrate, parameters| SspComponent {
-        name: name.into(),
-        source: format!("resources/{}.fmu", fmu.model_identifier),
-        component_type: Some("application/x-fmu-sharedlibrary".into()),
-        connectors: Vec::new(),
-        parameters,
-    };
-    let mut components = vec![
-        component(TRAJECTORY_INSTANCE, TRAJECTORY, traj_params),
-        component(PLANT_INSTANCE, PLANT, plant_params),
-        component(CALIBRATOR_INSTANCE, ESTIMATOR, cal_params),
-    ];
-    let md_of = |inst: &str| match inst {
-        TRAJECTORY_INSTANCE => trajectory,
-        PLANT_INSTANCE => plant,
-        _ => estimator,
-    };
-    for c in &connections {
-        for (inst, var, causality, kind) in [
-            (
-                &c.from_instance,
-                &c.from_variable,
-                Causality::Output,
-                ConnectorKind::Output,
-            ),
-            (
-                &c.to_instance,
-                &c.to_variable,
-                Causality::Input,
-                ConnectorKind::Input,
-            ),
-        ] {
-            let md = md_of(inst);
-            match md.variable(var) {
-                Some(v) if v.causality == causality => {}
-                Some(v) => {
-                    return Err(invalid_md(
-                        md,
-                        format!(
-                            "{inst}.{var} has causality {} (expected {causality})",
-                            v.causality
-                        ),
-                    ));
-                }
-                None => {
-                    return Err(invalid_md(
-                        md,
-                        format!("{inst}: {} has no variable {var:?}", md.model_name),
-                    ));
-                }
-            }
-            if let Some(comp) = components.iter_mut().find(|k| &k.name == inst)
-                && !comp.connectors.iter().any(|k| &k.name == var)
-            {
-                comp.connectors.push(Connector {
-                    name: var.clone(),
-                    kind,
-                    connector_type: connector_type(md, var),
-                });
-            }
-        }
-    }
-    for comp in &mut components {
-        let md = md_of(&comp.name);
-        for (name, _) in &comp.parameters {
-            comp.connectors.push(Connector {
-                name: name.clone(),
-                kind: ConnectorKind::Parameter,
-                connector_type: connector_type(md, name),
-            });
-        }
-    }
-    Ok(Ssd {
-        name: "qddot-calibration".into(),
-        system_name: "accelerometer_calibration".into(),
-        components,
-        connections,
-        start_time: Some(0.0),
-        stop_time: None,
-    })
-}
-
-/// Reads Real variables of `fmu` after initialization with `parameters` (instantiate →
-/// setupExperiment(t0) → parameters → enter/exit initialization → getReal → free): the
-/// calculated parameters of a configuration.
-pub fn values_after_initialization(
-    fmu: &Fmu,
-    fmu_path: &Path,
-    parameters: &[(String, ParameterValue)],
-    names: &[String],
-) -> Result<Vec<f64>, PackError> {
-    let md = fmu.model_description();
-    let fail = |message: String| PackError::Fmi {
-        fmu: fmu_path.to_owned(),
-        message,
-    };
-    let vrs = names
-        .iter()
-        .map(|n| {
-            md.variable(n)
-                .filter(|v| v.var_type == VarType::Real)
-                .map(|v| v.value_reference)
-                .ok_or_else(|| invalid_md(md, format!("{} has no Real {n:?}", md.model_name)))
-        })
-        .collect::<Result<Vec<u32>, _>>()?;
-    let mut inst = fmu
-        .instantiate("calibration_setup", false, false)
-        .map_err(|e| fail(e.to_string()))?;
-    let call = |e: crate::slave::SlaveError| fail(format!("instance calibration_setup: {e}"));
-    inst.setup_experiment(0.0, None).map_err(call)?;
-    for (name, value) in parameters {
-        crate::master::set_parameter(&mut inst, name, value, 0.0)
-            .map_err(|e| fail(e.to_string()))?;
-    }
-    inst.enter_initialization_mode().map_err(call)?;
-    inst.exit_initialization_mode().map_err(call)?;
-    let mut out = vec![f64::NAN; vrs.len()];
-    inst.get_real(&vrs, &mut out).map_err(call)?;
-    Ok(out)
-}
-
-/// `target/fmu/calibration.ssp`.
-pub fn calibration_ssp_path(ws: &Workspace) -> PathBuf {
-    ws.fmu_dir().join("calibration.ssp")
-}
-
-/// Writes `<fmu_dir>/calibration.ssp` ([`calibration_ssd`] with the default sequence) from the
-/// three FMUs in `fmu_dir`; its DefaultExperiment ends at the trajectory's calculated
-/// `duration` + [`EXTRA_STEPS`]·[`STEP`].
-pub fn write_calibration_ssp(fmu_dir: &Path) -> Result<PathBuf, PackError> {
-    let path_of = |c: FmuCrate| fmu_dir.join(format!("{}.fmu", c.model_identifier));
-    let loaded = OUR_FMUS
-        .iter()
-        .map(|&c| load_fresh(&path_of(c)))
-        .collect::<Result<Vec<_>, _>>()?;
-    let [trajectory, plant, estimator] = [&loaded[0], &loaded[1], &loaded[2]];
-    let mut ssd = calibration_ssd(
-        trajectory.model_description(),
-        plant.model_description(),
-        estimator.model_description(),
-        &CalibrationSequence::default(),
-    )?;
-    let duration = sequence_duration(&ssd, trajectory, &path_of(TRAJECTORY))?;
-    ssd.stop_time = Some(duration + EXTRA_STEPS as f64 * STEP);
-    let resources: Vec<(String, PathBuf)> = OUR_FMUS
-        .iter()
-        .map(|&c| (format!("{}.fmu", c.model_identifier), path_of(c)))
-        .collect();
-    let out = fmu_dir.join("calibration.ssp");
-    crate::ssp::write_ssp_zip(&ssd, &resources, &out)?;
-    Ok(out)
-}
-
-fn component_parameters(ssd: &Ssd, inst: &str) -> Vec<(String, ParameterValue)> {
-    ssd.components
-        .iter()
-        .find(|c| c.name == inst)
-        .map(|c| c.parameters.clone())
-        .unwrap_or_default()
-}
-
-/// The trajectory's calculated parameter `duration` for the parameters of `ssd`'s
-/// `trajectory` component.
-fn sequence_duration(ssd: &Ssd, trajectory: &Fmu, path: &Path) -> Result<f64, PackError> {
-    let params = component_parameters(ssd, TRAJECTORY_INSTANCE);
-    let d = values_after_initialization(trajectory, path, &params, &["duration".into()])?;
-    match d.first() {
-        Some(&d) if d.is_finite() && d > 0.0 => Ok(d),
-        other => Err(PackError::Fmi {
-            fmu: path.to_owned(),
-            message: format!("JointTrajectory's duration is {other:?}"),
-        }),
-    }
-}
-
-fn set_binding(ssd: &mut Ssd, inst: &str, name: &str, value: ParameterValue) {
-    if let Some(c) = ssd.components.iter_mut().find(|c| c.name == inst) {
-        c.parameters.retain(|(n, _)| n != name);
-        c.parameters.push((name.to_owned(), value));
-    }
-}
-
 /// The estimator's default sensors (`acc_pose[i].*`, `acc_bias[i].*` start values): the
 /// calibrator's prior.
-fn nominal_sensors(estimator: &ModelDescription) -> Result<Vec<Mounting>, PackError> {
+fn nominal_sensors(estimator: &ModelDescription) -> Result<Vec<Mounting>, SystemsError> {
     (1..=JOINTS)
         .map(|i| {
             let p = |f: &str| start_value(estimator, &format!("acc_pose[{i}].{f}"));
             let b = |a: &str| start_value(estimator, &format!("acc_bias[{i}].{a}"));
             Ok(Mounting {
-                d: p("d")?,
-                theta: p("theta")?,
-                r: p("r")?,
-                alpha: p("alpha")?,
+                pose: SensorPose {
+                    d: p("d")?,
+                    theta: p("theta")?,
+                    r: p("r")?,
+                    alpha: p("alpha")?,
+                },
                 bias: [b("x")?, b("y")?, b("z")?],
             })
         })
@@ -937,24 +417,29 @@ fn true_sensors(
     plant: &Fmu,
     path: &Path,
     plant_parameters: &[(String, ParameterValue)],
-) -> Result<Vec<Mounting>, PackError> {
+) -> Result<Vec<Mounting>, SystemsError> {
     let bindings = true_sensor_bindings(plant, path, plant_parameters, 0.0)?;
     let get = |name: String| {
         bindings
             .iter()
             .find(|(n, _)| *n == name)
             .map(|(_, v)| *v)
-            .ok_or_else(|| invalid_md(plant.model_description(), format!("no {name}")))
+            .ok_or_else(|| SystemsError::Invalid {
+                model: plant.model_description().model_name.clone(),
+                message: format!("no {name}"),
+            })
     };
     (1..=JOINTS)
         .map(|i| {
             let [d, theta, r, alpha] = POSE_FIELDS.map(|f| get(format!("acc_pose[{i}].{f}")));
             let [x, y, z] = AXES.map(|a| get(format!("acc_bias[{i}].{a}")));
             Ok(Mounting {
-                d: d?,
-                theta: theta?,
-                r: r?,
-                alpha: alpha?,
+                pose: SensorPose {
+                    d: d?,
+                    theta: theta?,
+                    r: r?,
+                    alpha: alpha?,
+                },
                 bias: [x?, y?, z?],
             })
         })
@@ -969,12 +454,9 @@ pub fn score(
 ) -> Vec<SensorReport> {
     (1..=JOINTS)
         .filter_map(|link| {
-            let s = file.sensor(link)?;
+            let s = file.sensors.iter().find(|s| s.link == link)?;
             let estimated = Mounting {
-                d: s.pose.d,
-                theta: s.pose.theta,
-                r: s.pose.r,
-                alpha: s.pose.alpha,
+                pose: s.pose,
                 bias: s.bias,
             };
             let (truth, nominal) = (truth.get(link - 1)?, nominal.get(link - 1)?);
@@ -1003,7 +485,7 @@ pub fn calibrate(
     ws: &Workspace,
     opts: &CalibrateOptions,
 ) -> Result<CalibrationReport, CalibrateError> {
-    let ssp = calibration_ssp_path(ws);
+    let ssp = ws.calibration_ssp();
     if opts.pack_if_needed && (needs_pack(ws) || !ssp.is_file()) {
         log::info!("target/fmu is missing or stale: packing first");
         pack(ws, true)?;
@@ -1103,15 +585,15 @@ pub fn calibrate(
         source(PLANT_INSTANCE)?,
         source(CALIBRATOR_INSTANCE)?,
     );
-    let trajectory = Fmu::from_file(&traj_path).map_err(|source| PackError::Load {
-        fmu: traj_path.clone(),
-        source,
-    })?;
-    let plant = Fmu::from_file(&plant_path).map_err(|source| PackError::Load {
-        fmu: plant_path.clone(),
-        source,
-    })?;
-    let estimator_md = crate::pack::read_model_description(&est_path)?;
+    let load = |path: &Path| {
+        Fmu::from_file(path).map_err(|source| SystemsError::Load {
+            fmu: path.to_owned(),
+            source,
+        })
+    };
+    let trajectory = load(&traj_path)?;
+    let plant = load(&plant_path)?;
+    let estimator_md = read_model_description(&est_path)?;
     let duration = sequence_duration(&pkg.ssd, &trajectory, &traj_path)?;
     let plant_params = component_parameters(&pkg.ssd, PLANT_INSTANCE);
     let truth = true_sensors(&plant, &plant_path, &plant_params)?;
@@ -1120,7 +602,7 @@ pub fn calibrate(
         let md = plant.model_description();
         let plant_nominal =
             POSE_FIELDS.map(|f| start_value(md, &format!("acc_nominal[{}].{f}", i + 1)).ok());
-        let mine = [n.d, n.theta, n.r, n.alpha];
+        let mine = [n.pose.d, n.pose.theta, n.pose.r, n.pose.alpha];
         if plant_nominal
             .iter()
             .zip(mine)
@@ -1161,7 +643,7 @@ pub fn calibrate(
     // are used.
     // Producers and pure consumers on two threads when the system has both (the same rows).
     let every = (1.0 / STEP).round() as usize;
-    let stats = master.run_with_sink_pipelined(&mut results, every, &mut crate::master::NoSink)?;
+    let stats = master.run_with_sink_pipelined(&mut results, every, &mut NoSink)?;
     let wall_seconds = started.elapsed().as_secs_f64();
     drop(master);
     let temperature = results
@@ -1184,7 +666,7 @@ pub fn calibrate(
             message: "the calibrator did not write the calibration file".into(),
         });
     }
-    let file = CalibrationFile::read(&out)?;
+    let file = read_calibration_file(&out)?;
     let sensors = score(&file, &truth, &nominal);
     Ok(CalibrationReport {
         file: out,
@@ -1196,4 +678,28 @@ pub fn calibrate(
         converged,
         sensors,
     })
+}
+
+/// Reads the calibration file at `path` (format of [`estimator::calibration`]) and checks that
+/// it has an entry for every link 1..7 (the demo's EKF needs all of them).
+pub fn read_calibration_file(path: &Path) -> Result<CalibrationFile, CalibrateError> {
+    let bad = |message: String| CalibrateError::File {
+        path: path.to_owned(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|source| CalibrateError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let file =
+        CalibrationFile::from_json(&text).map_err(|e: CalibrationFileError| bad(e.to_string()))?;
+    let missing: Vec<usize> = (1..=JOINTS)
+        .filter(|&link| !file.sensors.iter().any(|s| s.link == link))
+        .collect();
+    if !missing.is_empty() {
+        return Err(bad(format!(
+            "no entry for link(s) {missing:?} (one per link 1..{JOINTS} expected)"
+        )));
+    }
+    Ok(file)
 }

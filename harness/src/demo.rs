@@ -23,33 +23,25 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::calibrate::{CalibrateError, CalibrateOptions, CalibrationFile, CalibrationReport};
-use crate::master::{Component, Master, Order, ParameterValue, StepSchedule};
+use cosim::jobs::{Job, job_threads, run_jobs};
+use cosim::results::{CsvStream, Results};
+use cosim::ssp::SspPackage;
+use cosim::system::{RunOptions, SystemError, load_package_with};
+use cosim::{Component, Master, Order, StepSchedule};
+
+use crate::calibrate::{
+    CalibrateError, CalibrateOptions, CalibrationReport, read_calibration_file,
+};
+use crate::fmus::{
+    EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, JOINTS, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
+};
 use crate::metrics::{
     EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
 };
-use crate::pack::{JOINTS, OUR_FMUS, PLANT_INSTANCE, PackError, Workspace, needs_pack, pack};
+use crate::pack::{PackError, pack};
 use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
-use crate::results::{CsvStream, Results};
-use crate::ssp::{Ssd, SspPackage};
-use crate::system::{RunOptions, SystemError, load_package_with};
-
-/// The estimator instances of the study system, in table order (see the module docs).
-pub const STUDY_ESTIMATORS: [&str; 6] = [
-    "ekf",
-    "ekf_true",
-    "ekf_nominal",
-    "kf",
-    "fd_butterworth",
-    "fd",
-];
-
-/// The EKF with the calibrated sensors.
-pub const EKF_CALIBRATED: &str = "ekf";
-/// The EKF with the plant's true sensors.
-pub const EKF_TRUE: &str = "ekf_true";
-/// The EKF with the nominal sensors.
-pub const EKF_NOMINAL: &str = "ekf_nominal";
+use crate::systems::{SystemsError, study_ssd};
+use crate::workspace::{Workspace, needs_pack};
 
 /// Settings of the default study.
 #[derive(Debug, Clone)]
@@ -109,8 +101,11 @@ pub enum DemoError {
     #[error("calibration")]
     Calibrate(#[from] CalibrateError),
     /// The study system could not be built from default.ssp.
-    #[error("{0}")]
-    Study(String),
+    #[error(transparent)]
+    Study(#[from] SystemsError),
+    /// A step of the study broke one of its own invariants (a bug).
+    #[error("internal error: {0}")]
+    Internal(&'static str),
     /// The run failed.
     #[error("run")]
     System(#[from] SystemError),
@@ -215,7 +210,7 @@ pub fn calibration_is_fresh(ws: &Workspace, file: &Path) -> bool {
             .and_then(|m| m.modified())
             .is_ok_and(|packed| packed < written)
     });
-    fmus_older && CalibrationFile::read(file).is_ok()
+    fmus_older && read_calibration_file(file).is_ok()
 }
 
 /// Makes sure the calibration file is there and fresh ([`calibration_is_fresh`]), running the
@@ -247,58 +242,6 @@ pub fn ensure_calibration(
         },
     )?;
     Ok((file, Some(report)))
-}
-
-/// The study system from default.ssp's SSD (see the module docs): `ekf` gets
-/// `calibration_file` instead of the true-sensor bindings, which go to a copy named
-/// `ekf_true`; `ekf_nominal` is an `ekf` without sensor bindings; both copies receive the
-/// same plant outputs as `ekf`.
-pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, DemoError> {
-    let mut ssd = default.clone();
-    let Some(k) = ssd.components.iter().position(|c| c.name == EKF_CALIBRATED) else {
-        return Err(DemoError::Study(
-            "default.ssp has no component \"ekf\"".into(),
-        ));
-    };
-    let file = calibration_file.to_str().ok_or_else(|| {
-        DemoError::Study(format!("{} is not valid UTF-8", calibration_file.display()))
-    })?;
-    let ekf = ssd.components[k].clone();
-    let is_sensor = |n: &str| n.starts_with("acc_pose[") || n.starts_with("acc_bias[");
-    let mut truth = ekf.clone();
-    truth.name = EKF_TRUE.into();
-    let mut nominal = ekf.clone();
-    nominal.name = EKF_NOMINAL.into();
-    nominal.parameters.retain(|(n, _)| !is_sensor(n));
-    nominal.connectors.retain(|c| !is_sensor(&c.name));
-    let calibrated = &mut ssd.components[k];
-    calibrated.parameters.retain(|(n, _)| !is_sensor(n));
-    calibrated.connectors.retain(|c| !is_sensor(&c.name));
-    calibrated.parameters.push((
-        "calibration_file".into(),
-        ParameterValue::String(file.to_owned()),
-    ));
-    calibrated.connectors.push(crate::ssp::Connector {
-        name: "calibration_file".into(),
-        kind: crate::ssp::ConnectorKind::Parameter,
-        connector_type: Some(crate::ssp::ConnectorType::String),
-    });
-    ssd.components.insert(k + 1, truth);
-    ssd.components.insert(k + 2, nominal);
-    let extra: Vec<_> = ssd
-        .connections
-        .iter()
-        .filter(|c| c.to_instance == EKF_CALIBRATED)
-        .flat_map(|c| {
-            [EKF_TRUE, EKF_NOMINAL].map(|to| crate::master::Connection {
-                to_instance: to.into(),
-                ..c.clone()
-            })
-        })
-        .collect();
-    ssd.connections.extend(extra);
-    ssd.name = "qddot-study".into();
-    Ok(ssd)
 }
 
 /// Opens default.ssp, turns it into the study system ([`study_ssd`]) and builds its master,
@@ -384,7 +327,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     timings.csv_finish = t.elapsed().as_secs_f64();
     timings.csv = csv_stats.busy_seconds;
     let Some(columns) = columns else {
-        return Err(DemoError::Study("the CSV writer kept no columns".into()));
+        return Err(DemoError::Internal("the CSV writer kept no columns"));
     };
     // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
     let plots = PlotSetup::new(
@@ -467,63 +410,10 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     })
 }
 
-/// A unit of post-processing work for [`run_jobs`].
-pub type Job<'a, T> = Box<dyn FnOnce() -> T + Send + 'a>;
-
 /// What a post-processing job of [`demo`] produced.
 enum JobOutput {
     Metrics(&'static str, Result<EstimatorMetrics, MetricsError>),
     Figure(usize, Result<Option<PathBuf>, DemoError>),
-}
-
-/// Threads for the post-processing jobs: the machine's parallelism (at least 1, at most 8).
-pub fn job_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get().clamp(1, 8))
-}
-
-/// Runs `jobs` on `threads` threads (the calling one included), each thread taking the next
-/// job not yet taken; returns each job's output and wall time (s), in job order. A panicking
-/// job panics the caller (after the other threads finished).
-pub fn run_jobs<'a, T: Send>(jobs: Vec<Job<'a, T>>, threads: usize) -> Vec<(T, f64)> {
-    use std::sync::Mutex;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let n = jobs.len();
-    let slots: Vec<Mutex<Option<Job<'a, T>>>> =
-        jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
-    let outputs: Vec<Mutex<Option<(T, f64)>>> = (0..n).map(|_| Mutex::new(None)).collect();
-    let next = AtomicUsize::new(0);
-    let work = || {
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            if i >= n {
-                break;
-            }
-            let job = slots[i].lock().map_or(None, |mut s| s.take());
-            if let Some(job) = job {
-                let t = Instant::now();
-                let out = job();
-                let seconds = t.elapsed().as_secs_f64();
-                if let Ok(mut slot) = outputs[i].lock() {
-                    *slot = Some((out, seconds));
-                }
-            }
-        }
-    };
-    std::thread::scope(|scope| {
-        let helpers: Vec<_> = (1..threads.clamp(1, n.max(1)))
-            .map(|_| scope.spawn(work))
-            .collect();
-        work();
-        for h in helpers {
-            if let Err(panic) = h.join() {
-                std::panic::resume_unwind(panic);
-            }
-        }
-    });
-    outputs
-        .into_iter()
-        .filter_map(|m| m.into_inner().ok().flatten())
-        .collect()
 }
 
 /// Per-joint RMSE table of q̇ and q̈ for every estimator, with the ratios EKF/KF and
@@ -718,7 +608,7 @@ pub enum Figure {
 /// What every figure of [`write_plots`] shares: the columns, the time grid, the zoom window,
 /// the scored part and the estimators present.
 pub struct PlotSetup<'a> {
-    columns: &'a crate::results::Columns,
+    columns: &'a cosim::results::Columns,
     dir: PathBuf,
     t_start: f64,
     skip_initial: f64,
@@ -732,7 +622,7 @@ pub struct PlotSetup<'a> {
 impl<'a> PlotSetup<'a> {
     /// The figures' common settings from the recorded columns.
     pub fn new(
-        columns: &'a crate::results::Columns,
+        columns: &'a cosim::results::Columns,
         dir: &Path,
         stop_time: f64,
         skip_initial: f64,

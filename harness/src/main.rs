@@ -15,12 +15,13 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
+use cosim::system::{RunOptions, run_ssp};
+use cosim::{Order, StepSchedule};
 use harness::bench::{BenchOptions, bench_demo};
 use harness::calibrate::{CalibrateOptions, calibrate};
 use harness::demo::{DemoOptions, demo};
-use harness::master::{Order, StepSchedule};
-use harness::pack::{Workspace, pack};
-use harness::system::{RunOptions, run_ssp};
+use harness::pack::pack;
+use harness::workspace::Workspace;
 
 #[derive(Parser)]
 #[command(
@@ -184,14 +185,32 @@ fn main() -> ExitCode {
         | Cmd::Calibrate { quiet, .. } => *quiet,
         Cmd::BenchDemo { .. } => true,
     };
-    harness::logging::init(quiet);
+    cosim::logging::init(quiet, &["QDDOT_LOG", "RUST_LOG"]);
     match real_main(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_chain(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes as one line, `what: where: why`, each thing said once: a cause
+/// whose text the message so far already contains (an error that prints its source) is
+/// left out.
+fn error_chain(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if text.is_empty() || line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
 }
 
 fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {

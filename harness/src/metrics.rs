@@ -13,7 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::results::{Columns, Results};
+use cosim::results::{Columns, Results};
 
 /// Error figures of one estimated signal.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

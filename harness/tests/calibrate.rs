@@ -18,18 +18,18 @@
 use std::path::Path;
 use std::sync::Mutex;
 
+use cosim::master::ParameterValue;
+use cosim::model_description::BaseType;
+use cosim::model_description::ModelDescription;
 use harness::calibrate::{
-    CALIBRATOR_INSTANCE, CalibrateOptions, CalibrationReport, CalibrationSequence, MG, Mounting,
-    MountingError, TARGETS, calibrate, calibration_ssd, calibration_ssp_path,
+    CalibrateOptions, CalibrationReport, MG, Mounting, MountingError, TARGETS, calibrate,
 };
-use harness::demo::{
-    DemoOptions, EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, STUDY_ESTIMATORS, calibration_is_fresh,
-    demo, study_ssd,
-};
-use harness::master::ParameterValue;
-use harness::model_description::ModelDescription;
-use harness::pack::{Workspace, bind_estimator_parameters, default_ssd, needs_pack, pack};
-use harness::ssp::ConnectorType;
+use harness::demo::{DemoOptions, calibration_is_fresh, demo};
+use harness::fmus::{CALIBRATOR_INSTANCE, EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, STUDY_ESTIMATORS};
+use harness::pack::pack;
+use harness::systems::{CalibrationSequence, calibration_ssd, study_ssd};
+use harness::systems::{bind_estimator_parameters, default_ssd};
+use harness::workspace::{Workspace, needs_pack};
 use kinematics::SensorPose;
 
 /// Tests of this file that need packed FMUs pack one at a time.
@@ -38,7 +38,7 @@ static PACK: Mutex<()> = Mutex::new(());
 fn packed_workspace() -> Workspace {
     let ws = Workspace::locate();
     let _guard = PACK.lock().unwrap_or_else(|e| e.into_inner());
-    if needs_pack(&ws) || !calibration_ssp_path(&ws).is_file() {
+    if needs_pack(&ws) || !ws.calibration_ssp().is_file() {
         pack(&ws, true).unwrap();
     }
     ws
@@ -179,7 +179,13 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
         let i = s.link - 1;
         let t = poses[i];
         assert_eq!(
-            [s.truth.d, s.truth.theta, s.truth.r, s.truth.alpha].map(f64::to_bits),
+            [
+                s.truth.pose.d,
+                s.truth.pose.theta,
+                s.truth.pose.r,
+                s.truth.pose.alpha
+            ]
+            .map(f64::to_bits),
             [t.d, t.theta, t.r, t.alpha].map(f64::to_bits),
             "link {}",
             s.link
@@ -187,7 +193,12 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
         assert_eq!(s.truth.bias.map(f64::to_bits), biases[i].map(f64::to_bits));
         let n = nominal[i];
         assert_eq!(
-            [s.nominal.d, s.nominal.theta, s.nominal.r, s.nominal.alpha],
+            [
+                s.nominal.pose.d,
+                s.nominal.pose.theta,
+                s.nominal.pose.r,
+                s.nominal.pose.alpha
+            ],
             [n.d, n.theta, n.r, n.alpha]
         );
         assert_eq!(s.nominal.bias, [0.0; 3]);
@@ -338,26 +349,30 @@ fn the_temperature_cycle_leaves_the_drift_in_the_residual_and_the_errors_grow() 
 /// The scoring's geometry against closed forms (no FMU).
 #[test]
 fn mounting_errors_follow_eq_7_and_the_rotation_angle() {
-    let base = Mounting {
+    let pose = SensorPose {
         d: 0.1,
         theta: 0.3,
         r: 0.05,
         alpha: 1.2,
+    };
+    let base = Mounting {
+        pose,
         bias: [0.01, -0.02, 0.03],
     };
+    let with = |pose: SensorPose| Mounting { pose, ..base };
     let err = |m: Mounting, obs| MountingError::of(&m, &base, obs);
     // r moves the point along x only: 1 mm.
-    let e = err(Mounting { r: 0.051, ..base }, [true; 3]);
+    let e = err(with(SensorPose { r: 0.051, ..pose }), [true; 3]);
     assert!((e.position_mm - 1.0).abs() < 1e-9 && e.orientation_deg < 1e-9);
     // d moves it along [0, −sin α, cos α]: 2 mm.
-    let e = err(Mounting { d: 0.102, ..base }, [true; 3]);
+    let e = err(with(SensorPose { d: 0.102, ..pose }), [true; 3]);
     assert!((e.position_mm - 2.0).abs() < 1e-9);
     // θ turns about the sensor z axis only: 0.1°, the point does not move.
     let e = err(
-        Mounting {
+        with(SensorPose {
             theta: 0.3 + 0.1f64.to_radians(),
-            ..base
-        },
+            ..pose
+        }),
         [true; 3],
     );
     assert!((e.orientation_deg - 0.1).abs() < 1e-9 && e.position_mm < 1e-12);
@@ -365,10 +380,10 @@ fn mounting_errors_follow_eq_7_and_the_rotation_angle() {
     // 2 d sin(Δα/2).
     let da = 0.5f64.to_radians();
     let e = err(
-        Mounting {
+        with(SensorPose {
             alpha: 1.2 + da,
-            ..base
-        },
+            ..pose
+        }),
         [true; 3],
     );
     assert!((e.orientation_deg - 0.5).abs() < 1e-9);
@@ -447,7 +462,7 @@ fn the_calibration_system_connects_truth_references_and_the_excited_joint() {
         .iter()
         .find(|c| c.name == "calibration_joint")
         .unwrap();
-    assert_eq!(joint.connector_type, Some(ConnectorType::Integer));
+    assert_eq!(joint.connector_type, Some(BaseType::Integer));
     let param = |c: usize, n: &str| {
         ssd.components[c]
             .parameters

@@ -2,13 +2,15 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule)
 
+#[path = "../cosim/tests/common/mod.rs"]
 mod common;
 
 use std::process::Command;
 
-use harness::Results;
-use harness::master::ParameterValue;
-use harness::ssp::{Connector, ConnectorKind, ConnectorType, Ssd, SspComponent, write_ssp_zip};
+use cosim::Results;
+use cosim::master::ParameterValue;
+use cosim::model_description::BaseType;
+use cosim::ssp::{Connector, ConnectorKind, Ssd, SspComponent, write_ssp_zip};
 
 fn ssp(dir: &std::path::Path, fail_time: Option<f64>) -> std::path::PathBuf {
     let fmu = common::build_c_fmu(dir, &[], |x| x);
@@ -19,7 +21,7 @@ fn ssp(dir: &std::path::Path, fail_time: Option<f64>) -> std::path::PathBuf {
         connectors: vec![Connector {
             name: "y".into(),
             kind: ConnectorKind::Output,
-            connector_type: Some(ConnectorType::Real),
+            connector_type: Some(BaseType::Real),
         }],
         parameters: params,
     };
@@ -34,7 +36,7 @@ fn ssp(dir: &std::path::Path, fail_time: Option<f64>) -> std::path::PathBuf {
             comp("one", vec![("y0".into(), ParameterValue::Real(1.0))]),
             comp("two", second),
         ],
-        connections: vec![harness::Connection {
+        connections: vec![cosim::Connection {
             from_instance: "one".into(),
             from_variable: "y".into(),
             to_instance: "two".into(),

@@ -27,10 +27,12 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule)
 
+use cosim::master::{Order, StepSchedule};
+use cosim::system::{RunOptions, run_ssp};
 use estimator::{ChainPreset, ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator};
-use harness::master::{Order, StepSchedule};
-use harness::pack::{ESTIMATORS, JOINTS, Workspace, needs_pack, pack};
-use harness::system::{RunOptions, run_ssp};
+use harness::fmus::{ESTIMATORS, JOINTS};
+use harness::pack::pack;
+use harness::workspace::{Workspace, needs_pack};
 use plant::{Plant, PlantConfig, PlantInputs, Vector7};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
@@ -88,10 +90,9 @@ fn inputs(r: &trajectory::Reference) -> PlantInputs {
 fn assert_the_plant_fmu_integrates_like_the_crate_default() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../modelDescription/FlexibleJointArm.xml");
-    let md = harness::model_description::ModelDescription::parse(
-        &std::fs::read_to_string(&path).unwrap(),
-    )
-    .unwrap();
+    let md =
+        cosim::model_description::ModelDescription::parse(&std::fs::read_to_string(&path).unwrap())
+            .unwrap();
     let start = md
         .variable("integrator")
         .and_then(|v| v.start.clone())

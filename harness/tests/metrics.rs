@@ -4,11 +4,11 @@
 
 use std::f64::consts::PI;
 
-use harness::Results;
+use cosim::Results;
+use cosim::model_description::BaseType;
 use harness::metrics::{
     MetricsConfig, best_lag_samples, max_error, rmse, signal_metrics, study_metrics,
 };
-use harness::results::ColumnKind;
 
 fn grid(n: usize, h: f64) -> Vec<f64> {
     (0..n).map(|k| k as f64 * h).collect()
@@ -87,7 +87,7 @@ fn study_metrics_reads_the_master_column_names() {
     ];
     let mut r = Results::new(
         names.iter().map(|s| s.to_string()).collect(),
-        vec![ColumnKind::Real; 4],
+        vec![BaseType::Real; 4],
     );
     for k in 0..2000 {
         let t = k as f64 * 1e-3;

@@ -3,18 +3,20 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule); helpers outside #[test] fns too
 
+#[path = "../cosim/tests/common/mod.rs"]
 mod common;
 
 use std::path::Path;
 use std::process::Command;
 
-use harness::master::ParameterValue;
-use harness::model_description::ModelDescription;
-use harness::pack::{
-    ESTIMATORS, JOINTS, PackError, Workspace, bind_estimator_parameters, check_exports,
-    default_ssd, load_fresh, needs_pack, pack, strip_debug, true_sensor_bindings,
-};
-use harness::ssp::{ConnectorKind, SspPackage};
+use cosim::master::ParameterValue;
+use cosim::model_description::ModelDescription;
+use cosim::ssp::{ConnectorKind, SspPackage};
+use harness::fmus::{ESTIMATORS, JOINTS};
+use harness::pack::{check_exports, pack, strip_debug};
+use harness::systems::SystemsError;
+use harness::systems::{bind_estimator_parameters, default_ssd, load_fresh, true_sensor_bindings};
+use harness::workspace::{Workspace, needs_pack};
 
 fn workspace_md(id: &str) -> ModelDescription {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../modelDescription/{id}.xml"));
@@ -39,7 +41,7 @@ fn a_binary_refusing_its_guid_means_the_model_description_is_stale() {
         )
     });
     let err = load_fresh(&stale).unwrap_err();
-    assert!(matches!(err, PackError::Stale { .. }), "{err:?}");
+    assert!(matches!(err, SystemsError::Stale { .. }), "{err:?}");
     let msg = err.to_string();
     assert!(
         msg.starts_with("modelDescription/FirstOrder.xml is stale: run `QDDOT_BLESS=1 cargo test --workspace model_description` and commit it"),
@@ -148,7 +150,7 @@ fn estimator_bindings_go_to_every_estimator_and_unknown_names_are_refused() {
 fn a_plant_without_true_sensor_parameters_is_named() {
     let dir = tempfile::tempdir().unwrap();
     let fmu_path = common::build_c_fmu(dir.path(), &[], |x| x);
-    let fmu = harness::fmi::Fmu::from_file(&fmu_path).unwrap();
+    let fmu = cosim::fmi::Fmu::from_file(&fmu_path).unwrap();
     let err = true_sensor_bindings(&fmu, &fmu_path, &[], 0.0)
         .unwrap_err()
         .to_string();

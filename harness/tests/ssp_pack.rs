@@ -5,13 +5,15 @@
 use std::io::Read as _;
 use std::path::Path;
 
-use harness::Connection;
-use harness::master::ParameterValue;
-use harness::model_description::ModelDescription;
-use harness::pack::{self, ESTIMATORS, JOINTS, Workspace, default_ssd, needs_pack, package_fmu};
-use harness::ssp::{
-    Connector, ConnectorKind, ConnectorType, Ssd, SspComponent, SspPackage, write_ssp_zip,
-};
+use cosim::Connection;
+use cosim::master::ParameterValue;
+use cosim::model_description::BaseType;
+use cosim::model_description::ModelDescription;
+use cosim::ssp::{Connector, ConnectorKind, Ssd, SspComponent, SspPackage, write_ssp_zip};
+use harness::fmus::{ESTIMATORS, JOINTS};
+use harness::pack::{self};
+use harness::systems::default_ssd;
+use harness::workspace::{Workspace, needs_pack};
 
 fn sample_ssd() -> Ssd {
     Ssd {
@@ -25,7 +27,7 @@ fn sample_ssd() -> Ssd {
                 connectors: vec![Connector {
                     name: "acc[1].x".into(),
                     kind: ConnectorKind::Output,
-                    connector_type: Some(ConnectorType::Real),
+                    connector_type: Some(BaseType::Real),
                 }],
                 parameters: vec![
                     ("k".into(), ParameterValue::Real(0.1 + 0.2)),
@@ -42,12 +44,12 @@ fn sample_ssd() -> Ssd {
                     Connector {
                         name: "u".into(),
                         kind: ConnectorKind::Input,
-                        connector_type: Some(ConnectorType::Real),
+                        connector_type: Some(BaseType::Real),
                     },
                     Connector {
                         name: "seed".into(),
                         kind: ConnectorKind::Parameter,
-                        connector_type: Some(ConnectorType::Integer),
+                        connector_type: Some(BaseType::Integer),
                     },
                 ],
                 parameters: vec![],
@@ -85,11 +87,7 @@ fn ssp_zip_round_trip() {
         .unwrap()
         .read_to_string(&mut text)
         .unwrap();
-    for ns in [
-        harness::ssp::NS_SSD,
-        harness::ssp::NS_SSC,
-        harness::ssp::NS_SSV,
-    ] {
+    for ns in [cosim::ssp::NS_SSD, cosim::ssp::NS_SSC, cosim::ssp::NS_SSV] {
         assert!(text.contains(ns), "namespace {ns}");
     }
 }
@@ -199,58 +197,75 @@ fn default_system_refuses_a_missing_variable() {
 }
 
 #[test]
-fn packaged_fmu_layout() {
-    let dir = tempfile::tempdir().unwrap();
-    let so = dir.path().join("libfake.so");
-    std::fs::write(&so, b"\x7fELF fake").unwrap();
-    let md =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/JointStateEstimator.xml");
-    let out = dir.path().join("fmu/JointStateEstimator.fmu");
-    let parsed = package_fmu(&md, &so, &out).unwrap();
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
-    let names: Vec<String> = zip.file_names().map(str::to_owned).collect();
-    assert_eq!(
-        names,
-        [
-            "modelDescription.xml",
-            "binaries/linux64/JointStateEstimator.so",
-            "documentation/index.html"
-        ]
-    );
-    for i in 0..zip.len() {
-        let f = zip.by_index(i).unwrap();
-        assert_eq!(f.compression(), zip::CompressionMethod::Deflated);
-        assert!(!f.name().contains('\\'));
+fn every_packed_fmu_carries_its_documentation() {
+    let ws = Workspace::locate();
+    if needs_pack(&ws) {
+        pack::pack(&ws, true).unwrap();
     }
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml")
-        .unwrap()
-        .read_to_string(&mut xml)
+    for c in harness::fmus::OUR_FMUS {
+        let fmu = ws.packed(c);
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+        let names: Vec<String> = zip.file_names().map(str::to_owned).collect();
+        let so = format!("binaries/linux64/{}.so", c.model_identifier);
+        for want in [
+            "modelDescription.xml",
+            so.as_str(),
+            "documentation/index.html",
+        ] {
+            assert!(
+                names.iter().any(|n| n == want),
+                "{}: no {want} in {names:?}",
+                fmu.display()
+            );
+        }
+        let read = |zip: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+            let mut s = String::new();
+            zip.by_name(name).unwrap().read_to_string(&mut s).unwrap();
+            s
+        };
+        let xml = read(&mut zip, "modelDescription.xml");
+        let committed = std::fs::read_to_string(
+            ws.root
+                .join("modelDescription")
+                .join(format!("{}.xml", c.model_identifier)),
+        )
         .unwrap();
-    assert_eq!(
-        xml,
-        std::fs::read_to_string(&md).unwrap(),
-        "copied verbatim"
-    );
-    let mut html = String::new();
-    zip.by_name("documentation/index.html")
-        .unwrap()
-        .read_to_string(&mut html)
-        .unwrap();
-    assert!(html.contains("<th>causality</th><th>variability</th><th>type</th><th>start</th>"));
-    for v in &parsed.variables {
+        assert_eq!(
+            xml, committed,
+            "{}: the committed modelDescription, verbatim",
+            c.model_identifier
+        );
+        let html = read(&mut zip, "documentation/index.html");
+        let md = cosim::model_description::ModelDescription::parse(&xml).unwrap();
+        for v in &md.variables {
+            assert_eq!(
+                html.matches(&format!("<td><code>{}</code></td>", html_escape(&v.name)))
+                    .count(),
+                1,
+                "{}: {} listed once in documentation/index.html",
+                c.model_identifier,
+                v.name
+            );
+        }
+        for section in ["What it does", "Bad input", "How to couple it"] {
+            assert!(
+                html.contains(&format!("<h2>{section}</h2>")),
+                "{}: documentation lacks the section {section:?}",
+                c.model_identifier
+            );
+        }
         assert!(
-            html.contains(&format!("<code>{}</code>", v.name)),
-            "{} documented",
-            v.name
+            html.contains(&md.guid),
+            "{}: GUID in the documentation",
+            c.model_identifier
         );
     }
-    let mut bin = Vec::new();
-    zip.by_name("binaries/linux64/JointStateEstimator.so")
-        .unwrap()
-        .read_to_end(&mut bin)
-        .unwrap();
-    assert_eq!(bin, b"\x7fELF fake");
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 #[test]
@@ -270,5 +285,4 @@ fn staleness_follows_source_times() {
     std::thread::sleep(std::time::Duration::from_millis(20));
     std::fs::write(dir.path().join("fmu-src/x/src/lib.rs"), "// edited").unwrap();
     assert!(needs_pack(&ws), "a source newer than default.ssp");
-    let _ = pack::OUR_FMUS;
 }

@@ -21,7 +21,7 @@ fn main() {
         }
         // A life cycle touching every kind of allocation the layer makes.
         let mut i = Instance::in_phase(kind, "life-cycle", Phase::StepComplete);
-        let strings = i.vrs("parameter", qddot_tests::BaseType::String);
+        let strings = i.vrs(Causality::Parameter, qddot_tests::BaseType::String);
         let (s, _) = i.get_string(&strings);
         i.expect_ok("fmi2GetString", s);
         let mut state: fmi2FMUstate = std::ptr::null_mut();

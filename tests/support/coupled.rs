@@ -7,7 +7,7 @@
 use crate::ffi::*;
 use crate::fmu::Kind;
 use crate::instance::{Instance, Phase};
-use crate::md::BaseType;
+use crate::md::{BaseType, Causality, Lookup};
 
 /// The three instances and their connections.
 #[derive(Debug)]
@@ -33,14 +33,14 @@ fn connections(from: &Instance, to: &Instance) -> (Vec<u32>, Vec<u32>) {
     for o in from
         .fmu
         .md
-        .filter(|v| v.causality == "output" && v.ty == BaseType::Real)
+        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
     {
         if let Some(i) = to.fmu.md.by_name(&o.name)
-            && i.causality == "input"
-            && i.ty == BaseType::Real
+            && i.causality == Causality::Input
+            && i.base_type == BaseType::Real
         {
-            src.push(o.vr);
-            dst.push(i.vr);
+            src.push(o.value_reference);
+            dst.push(i.value_reference);
         }
     }
     (src, dst)
@@ -48,8 +48,8 @@ fn connections(from: &Instance, to: &Instance) -> (Vec<u32>, Vec<u32>) {
 
 fn outputs(i: &Instance) -> (Vec<u32>, Vec<u32>) {
     (
-        i.vrs("output", BaseType::Real),
-        i.vrs("output", BaseType::Integer),
+        i.vrs(Causality::Output, BaseType::Real),
+        i.vrs(Causality::Output, BaseType::Integer),
     )
 }
 

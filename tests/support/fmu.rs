@@ -2,7 +2,7 @@
 //! and calling their 34 functions through typed pointers, counting every call.
 
 use crate::ffi::*;
-use crate::md::ModelDescription;
+use crate::md::{ModelDescription, load as load_md};
 use libloading::Library;
 use std::cell::Cell;
 use std::ffi::{CStr, c_char};
@@ -42,44 +42,6 @@ impl Kind {
         }
     }
 }
-
-/// The 34 functions of the common and Co-Simulation API, in the standard's order.
-pub const FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
 
 /// The command that builds the libraries the tests load.
 pub const BUILD_COMMAND: &str =
@@ -123,46 +85,6 @@ pub fn model_description_path(kind: Kind) -> PathBuf {
         .join(format!("{}.xml", kind.model_identifier()))
 }
 
-/// Typed pointers to the 34 functions.
-#[allow(missing_docs)]
-#[derive(Clone, Copy, Debug)]
-pub struct Api {
-    pub get_types_platform: GetTypesPlatform,
-    pub get_version: GetVersion,
-    pub set_debug_logging: SetDebugLogging,
-    pub instantiate: Instantiate,
-    pub free_instance: FreeInstance,
-    pub setup_experiment: SetupExperiment,
-    pub enter_initialization_mode: Simple,
-    pub exit_initialization_mode: Simple,
-    pub terminate: Simple,
-    pub reset: Simple,
-    pub get_real: GetT<fmi2Real>,
-    pub get_integer: GetT<fmi2Integer>,
-    pub get_boolean: GetT<fmi2Boolean>,
-    pub get_string: GetT<fmi2String>,
-    pub set_real: SetT<fmi2Real>,
-    pub set_integer: SetT<fmi2Integer>,
-    pub set_boolean: SetT<fmi2Boolean>,
-    pub set_string: SetT<fmi2String>,
-    pub get_fmu_state: StatePtr,
-    pub set_fmu_state: SetFmuState,
-    pub free_fmu_state: StatePtr,
-    pub serialized_fmu_state_size: SerializedSize,
-    pub serialize_fmu_state: Serialize,
-    pub deserialize_fmu_state: DeSerialize,
-    pub get_directional_derivative: GetDirectionalDerivative,
-    pub set_real_input_derivatives: SetRealInputDerivatives,
-    pub get_real_output_derivatives: GetRealOutputDerivatives,
-    pub do_step: DoStep,
-    pub cancel_step: Simple,
-    pub get_status: GetStatusT<fmi2Status>,
-    pub get_real_status: GetStatusT<fmi2Real>,
-    pub get_integer_status: GetStatusT<fmi2Integer>,
-    pub get_boolean_status: GetStatusT<fmi2Boolean>,
-    pub get_string_status: GetStatusT<fmi2String>,
-}
-
 /// A loaded FMU: its library (kept loaded for the whole process), functions and description.
 #[derive(Debug)]
 pub struct Fmu {
@@ -173,7 +95,7 @@ pub struct Fmu {
     /// Its committed modelDescription.
     pub md: ModelDescription,
     /// The functions.
-    pub api: Api,
+    pub api: Fmi2Functions,
     _lib: Library,
 }
 
@@ -218,7 +140,7 @@ fn load(kind: Kind) -> Fmu {
             kind.lib_name()
         );
     }
-    let md = match ModelDescription::load(&model_description_path(kind)) {
+    let md = match load_md(&model_description_path(kind)) {
         Ok(md) => md,
         Err(e) => panic!("{e}"),
     };
@@ -228,42 +150,12 @@ fn load(kind: Kind) -> Fmu {
         Err(e) => panic!("cannot load {}: {e}", path.display()),
     };
     let p = path.as_path();
-    let api = Api {
-        get_types_platform: resolve(&lib, p, "fmi2GetTypesPlatform"),
-        get_version: resolve(&lib, p, "fmi2GetVersion"),
-        set_debug_logging: resolve(&lib, p, "fmi2SetDebugLogging"),
-        instantiate: resolve(&lib, p, "fmi2Instantiate"),
-        free_instance: resolve(&lib, p, "fmi2FreeInstance"),
-        setup_experiment: resolve(&lib, p, "fmi2SetupExperiment"),
-        enter_initialization_mode: resolve(&lib, p, "fmi2EnterInitializationMode"),
-        exit_initialization_mode: resolve(&lib, p, "fmi2ExitInitializationMode"),
-        terminate: resolve(&lib, p, "fmi2Terminate"),
-        reset: resolve(&lib, p, "fmi2Reset"),
-        get_real: resolve(&lib, p, "fmi2GetReal"),
-        get_integer: resolve(&lib, p, "fmi2GetInteger"),
-        get_boolean: resolve(&lib, p, "fmi2GetBoolean"),
-        get_string: resolve(&lib, p, "fmi2GetString"),
-        set_real: resolve(&lib, p, "fmi2SetReal"),
-        set_integer: resolve(&lib, p, "fmi2SetInteger"),
-        set_boolean: resolve(&lib, p, "fmi2SetBoolean"),
-        set_string: resolve(&lib, p, "fmi2SetString"),
-        get_fmu_state: resolve(&lib, p, "fmi2GetFMUstate"),
-        set_fmu_state: resolve(&lib, p, "fmi2SetFMUstate"),
-        free_fmu_state: resolve(&lib, p, "fmi2FreeFMUstate"),
-        serialized_fmu_state_size: resolve(&lib, p, "fmi2SerializedFMUstateSize"),
-        serialize_fmu_state: resolve(&lib, p, "fmi2SerializeFMUstate"),
-        deserialize_fmu_state: resolve(&lib, p, "fmi2DeSerializeFMUstate"),
-        get_directional_derivative: resolve(&lib, p, "fmi2GetDirectionalDerivative"),
-        set_real_input_derivatives: resolve(&lib, p, "fmi2SetRealInputDerivatives"),
-        get_real_output_derivatives: resolve(&lib, p, "fmi2GetRealOutputDerivatives"),
-        do_step: resolve(&lib, p, "fmi2DoStep"),
-        cancel_step: resolve(&lib, p, "fmi2CancelStep"),
-        get_status: resolve(&lib, p, "fmi2GetStatus"),
-        get_real_status: resolve(&lib, p, "fmi2GetRealStatus"),
-        get_integer_status: resolve(&lib, p, "fmi2GetIntegerStatus"),
-        get_boolean_status: resolve(&lib, p, "fmi2GetBooleanStatus"),
-        get_string_status: resolve(&lib, p, "fmi2GetStringStatus"),
-    };
+    macro_rules! resolve_all {
+        ($($name:ident : $ty:ident = fn($($arg:ty),* $(,)?) $(-> $ret:ty)?;)*) => {
+            Fmi2Functions { $($name: resolve::<$ty>(&lib, p, stringify!($name)),)* }
+        };
+    }
+    let api = fmi2_api::with_fmi2_functions!(resolve_all);
     Fmu {
         kind,
         path,
@@ -306,12 +198,12 @@ impl Fmu {
     pub fn get_types_platform(&self) -> Option<String> {
         count_call();
         // SAFETY: no arguments; returns a static string.
-        static_str(unsafe { (self.api.get_types_platform)() })
+        static_str(unsafe { (self.api.fmi2GetTypesPlatform)() })
     }
     pub fn get_version(&self) -> Option<String> {
         count_call();
         // SAFETY: as above.
-        static_str(unsafe { (self.api.get_version)() })
+        static_str(unsafe { (self.api.fmi2GetVersion)() })
     }
     pub unsafe fn set_debug_logging(
         &self,
@@ -321,7 +213,7 @@ impl Fmu {
         cats: *const fmi2String,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_debug_logging)(c, on, n, cats) }
+        unsafe { (self.api.fmi2SetDebugLogging)(c, on, n, cats) }
     }
     pub unsafe fn instantiate(
         &self,
@@ -334,11 +226,13 @@ impl Fmu {
         logging_on: fmi2Boolean,
     ) -> fmi2Component {
         count_call();
-        unsafe { (self.api.instantiate)(name, ty, guid, resources, functions, visible, logging_on) }
+        unsafe {
+            (self.api.fmi2Instantiate)(name, ty, guid, resources, functions, visible, logging_on)
+        }
     }
     pub unsafe fn free_instance(&self, c: fmi2Component) {
         count_call();
-        unsafe { (self.api.free_instance)(c) }
+        unsafe { (self.api.fmi2FreeInstance)(c) }
     }
     pub unsafe fn setup_experiment(
         &self,
@@ -351,28 +245,35 @@ impl Fmu {
     ) -> fmi2Status {
         count_call();
         unsafe {
-            (self.api.setup_experiment)(c, tolerance_defined, tolerance, start, stop_defined, stop)
+            (self.api.fmi2SetupExperiment)(
+                c,
+                tolerance_defined,
+                tolerance,
+                start,
+                stop_defined,
+                stop,
+            )
         }
     }
     pub unsafe fn enter_initialization_mode(&self, c: fmi2Component) -> fmi2Status {
         count_call();
-        unsafe { (self.api.enter_initialization_mode)(c) }
+        unsafe { (self.api.fmi2EnterInitializationMode)(c) }
     }
     pub unsafe fn exit_initialization_mode(&self, c: fmi2Component) -> fmi2Status {
         count_call();
-        unsafe { (self.api.exit_initialization_mode)(c) }
+        unsafe { (self.api.fmi2ExitInitializationMode)(c) }
     }
     pub unsafe fn terminate(&self, c: fmi2Component) -> fmi2Status {
         count_call();
-        unsafe { (self.api.terminate)(c) }
+        unsafe { (self.api.fmi2Terminate)(c) }
     }
     pub unsafe fn reset(&self, c: fmi2Component) -> fmi2Status {
         count_call();
-        unsafe { (self.api.reset)(c) }
+        unsafe { (self.api.fmi2Reset)(c) }
     }
     pub unsafe fn cancel_step(&self, c: fmi2Component) -> fmi2Status {
         count_call();
-        unsafe { (self.api.cancel_step)(c) }
+        unsafe { (self.api.fmi2CancelStep)(c) }
     }
     pub unsafe fn get_real(
         &self,
@@ -382,7 +283,7 @@ impl Fmu {
         v: *mut f64,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_real)(c, vr, n, v) }
+        unsafe { (self.api.fmi2GetReal)(c, vr, n, v) }
     }
     pub unsafe fn get_integer(
         &self,
@@ -392,7 +293,7 @@ impl Fmu {
         v: *mut i32,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_integer)(c, vr, n, v) }
+        unsafe { (self.api.fmi2GetInteger)(c, vr, n, v) }
     }
     pub unsafe fn get_boolean(
         &self,
@@ -402,7 +303,7 @@ impl Fmu {
         v: *mut fmi2Boolean,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_boolean)(c, vr, n, v) }
+        unsafe { (self.api.fmi2GetBoolean)(c, vr, n, v) }
     }
     pub unsafe fn get_string(
         &self,
@@ -412,7 +313,7 @@ impl Fmu {
         v: *mut fmi2String,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_string)(c, vr, n, v) }
+        unsafe { (self.api.fmi2GetString)(c, vr, n, v) }
     }
     pub unsafe fn set_real(
         &self,
@@ -422,7 +323,7 @@ impl Fmu {
         v: *const f64,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_real)(c, vr, n, v) }
+        unsafe { (self.api.fmi2SetReal)(c, vr, n, v) }
     }
     pub unsafe fn set_integer(
         &self,
@@ -432,7 +333,7 @@ impl Fmu {
         v: *const i32,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_integer)(c, vr, n, v) }
+        unsafe { (self.api.fmi2SetInteger)(c, vr, n, v) }
     }
     pub unsafe fn set_boolean(
         &self,
@@ -442,7 +343,7 @@ impl Fmu {
         v: *const fmi2Boolean,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_boolean)(c, vr, n, v) }
+        unsafe { (self.api.fmi2SetBoolean)(c, vr, n, v) }
     }
     pub unsafe fn set_string(
         &self,
@@ -452,19 +353,19 @@ impl Fmu {
         v: *const fmi2String,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_string)(c, vr, n, v) }
+        unsafe { (self.api.fmi2SetString)(c, vr, n, v) }
     }
     pub unsafe fn get_fmu_state(&self, c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_fmu_state)(c, s) }
+        unsafe { (self.api.fmi2GetFMUstate)(c, s) }
     }
     pub unsafe fn set_fmu_state(&self, c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_fmu_state)(c, s) }
+        unsafe { (self.api.fmi2SetFMUstate)(c, s) }
     }
     pub unsafe fn free_fmu_state(&self, c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
         count_call();
-        unsafe { (self.api.free_fmu_state)(c, s) }
+        unsafe { (self.api.fmi2FreeFMUstate)(c, s) }
     }
     pub unsafe fn serialized_fmu_state_size(
         &self,
@@ -473,7 +374,7 @@ impl Fmu {
         size: *mut usize,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.serialized_fmu_state_size)(c, s, size) }
+        unsafe { (self.api.fmi2SerializedFMUstateSize)(c, s, size) }
     }
     pub unsafe fn serialize_fmu_state(
         &self,
@@ -483,7 +384,7 @@ impl Fmu {
         size: usize,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.serialize_fmu_state)(c, s, b, size) }
+        unsafe { (self.api.fmi2SerializeFMUstate)(c, s, b, size) }
     }
     pub unsafe fn deserialize_fmu_state(
         &self,
@@ -493,7 +394,7 @@ impl Fmu {
         s: *mut fmi2FMUstate,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.deserialize_fmu_state)(c, b, size, s) }
+        unsafe { (self.api.fmi2DeSerializeFMUstate)(c, b, size, s) }
     }
     pub unsafe fn get_directional_derivative(
         &self,
@@ -507,7 +408,7 @@ impl Fmu {
     ) -> fmi2Status {
         count_call();
         unsafe {
-            (self.api.get_directional_derivative)(
+            (self.api.fmi2GetDirectionalDerivative)(
                 c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
             )
         }
@@ -521,7 +422,7 @@ impl Fmu {
         v: *const f64,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.set_real_input_derivatives)(c, vr, n, order, v) }
+        unsafe { (self.api.fmi2SetRealInputDerivatives)(c, vr, n, order, v) }
     }
     pub unsafe fn get_real_output_derivatives(
         &self,
@@ -532,7 +433,7 @@ impl Fmu {
         v: *mut f64,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_real_output_derivatives)(c, vr, n, order, v) }
+        unsafe { (self.api.fmi2GetRealOutputDerivatives)(c, vr, n, order, v) }
     }
     pub unsafe fn do_step(
         &self,
@@ -542,7 +443,7 @@ impl Fmu {
         no_set_prior: fmi2Boolean,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.do_step)(c, t, h, no_set_prior) }
+        unsafe { (self.api.fmi2DoStep)(c, t, h, no_set_prior) }
     }
     pub unsafe fn get_status(
         &self,
@@ -551,7 +452,7 @@ impl Fmu {
         v: *mut fmi2Status,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_status)(c, k, v) }
+        unsafe { (self.api.fmi2GetStatus)(c, k, v) }
     }
     pub unsafe fn get_real_status(
         &self,
@@ -560,7 +461,7 @@ impl Fmu {
         v: *mut f64,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_real_status)(c, k, v) }
+        unsafe { (self.api.fmi2GetRealStatus)(c, k, v) }
     }
     pub unsafe fn get_integer_status(
         &self,
@@ -569,7 +470,7 @@ impl Fmu {
         v: *mut i32,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_integer_status)(c, k, v) }
+        unsafe { (self.api.fmi2GetIntegerStatus)(c, k, v) }
     }
     pub unsafe fn get_boolean_status(
         &self,
@@ -578,7 +479,7 @@ impl Fmu {
         v: *mut fmi2Boolean,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_boolean_status)(c, k, v) }
+        unsafe { (self.api.fmi2GetBooleanStatus)(c, k, v) }
     }
     pub unsafe fn get_string_status(
         &self,
@@ -587,6 +488,6 @@ impl Fmu {
         v: *mut fmi2String,
     ) -> fmi2Status {
         count_call();
-        unsafe { (self.api.get_string_status)(c, k, v) }
+        unsafe { (self.api.fmi2GetStringStatus)(c, k, v) }
     }
 }

@@ -5,6 +5,7 @@
 use crate::ffi::*;
 use crate::fmu::{Fmu, Kind, fmu};
 use crate::logger::{LogHandle, LogRecord};
+use crate::md::{BaseType, Causality, Lookup};
 use std::ffi::{CStr, CString, c_void};
 
 unsafe extern "C" {
@@ -129,7 +130,9 @@ impl Instance {
         if c.is_null() {
             return Err(log.sink.records());
         }
-        let h = f.md.default_experiment.map_or(1e-3, |d| d.step_size);
+        let h =
+            f.md.default_experiment
+                .map_or(1e-3, |d| d.step_size.unwrap_or(1e-3));
         Ok(Instance {
             fmu: f,
             c,
@@ -144,7 +147,9 @@ impl Instance {
     /// Wrap a component the caller instantiated with `log`'s callbacks.
     pub fn adopt(f: &'static Fmu, c: fmi2Component, log: LogHandle, name: &str) -> Instance {
         assert!(!c.is_null(), "adopt: NULL component");
-        let h = f.md.default_experiment.map_or(1e-3, |d| d.step_size);
+        let h =
+            f.md.default_experiment
+                .map_or(1e-3, |d| d.step_size.unwrap_or(1e-3));
         Instance {
             fmu: f,
             c,
@@ -401,13 +406,13 @@ impl Instance {
     }
 
     /// Value references of this FMU's variables with `causality` and `ty`.
-    pub fn vrs(&self, causality: &str, ty: crate::md::BaseType) -> Vec<u32> {
+    pub fn vrs(&self, causality: Causality, ty: BaseType) -> Vec<u32> {
         self.fmu.md.vrs(causality, ty)
     }
     /// The value reference of the variable `name` (panics if there is none).
     pub fn vr(&self, name: &str) -> u32 {
         match self.fmu.md.by_name(name) {
-            Some(v) => v.vr,
+            Some(v) => v.value_reference,
             None => panic!("{:?} has no variable `{name}`", self.fmu.kind),
         }
     }
@@ -480,7 +485,7 @@ impl Instance {
             let s = self.step();
             self.expect_ok("fmi2DoStep (usable?)", s);
         }
-        let outs = self.vrs("output", crate::md::BaseType::Real);
+        let outs = self.vrs(Causality::Output, crate::md::BaseType::Real);
         let (s, v) = self.get_real(&outs);
         self.expect_ok("fmi2GetReal(outputs)", s);
         for (vr, x) in outs.iter().zip(&v) {

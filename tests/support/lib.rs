@@ -2,9 +2,10 @@
 //! built shared libraries (`target/release/lib{plant,estimator,trajectory}_fmu.so`, loaded with
 //! libloading, never linked), exactly as a C master would.
 //!
-//! - [`ffi`]: the FMI 2.0 C types, copied from the standard's headers;
-//! - [`logger`]: the recording logger (a C shim for the variadic callback, see `logger_shim.c`);
-//! - [`md`]: the committed modelDescriptions, where every expectation about variables comes from;
+//! - [`ffi`]: the FMI 2.0 C interface (the project's one declaration, `fmi2-api`);
+//! - [`logger`]: the recording logger (on the engine's logger, `cosim::fmi::logger`);
+//! - [`md`]: the committed modelDescriptions (read with the engine's reader), where every
+//!   expectation about variables comes from;
 //! - [`fmu`]: loading a library and calling its 34 functions, counted per thread and in total;
 //! - [`instance`]: an owned instance with safe wrappers and drivers into each reachable state;
 //! - [`coupled`]: the trajectory → plant → estimator loop;
@@ -25,7 +26,7 @@ pub mod signals;
 
 pub use fmu::{Fmu, Kind, fmu, thread_calls, total_calls};
 pub use instance::{Instance, Phase, cstr};
-pub use md::{BaseType, ModelDescription};
+pub use md::{ACCESS_TYPES, BaseType, Causality, Lookup, ModelDescription, Rules};
 
 /// Check one logger record against what the standard and the layer promise: the master's
 /// `componentEnvironment` handed back unchanged, the instance name given to `fmi2Instantiate`,
@@ -35,7 +36,7 @@ pub fn check_record(r: &logger::LogRecord, env: usize, name: &str, md: &ModelDes
     assert_eq!(r.env, env, "componentEnvironment not passed back: {r:?}");
     assert_eq!(r.instance.as_deref(), Some(name), "instance name: {r:?}");
     assert!(
-        r.format_is_percent_s && r.format.as_deref() == Some("%s"),
+        r.format_is_percent_s(),
         "the message must go out as format \"%s\" plus the text: {r:?}"
     );
     match &r.category {

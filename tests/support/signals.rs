@@ -1,7 +1,7 @@
 //! Deterministic input signals and output traces for the tests that compare runs bit by bit.
 
 use crate::instance::Instance;
-use crate::md::BaseType;
+use crate::md::{BaseType, Causality, Lookup};
 use crate::{Kind, ffi::*};
 
 /// Set every Real input of `i` to a smooth deterministic function of `t` around its start
@@ -11,11 +11,11 @@ pub fn set_inputs(i: &mut Instance, t: f64) {
     let inputs: Vec<(u32, f64, usize)> = i
         .fmu
         .md
-        .filter(|v| v.causality == "input" && v.ty == BaseType::Real)
+        .filter(|v| v.causality == Causality::Input && v.base_type == BaseType::Real)
         .enumerate()
         .map(|(k, v)| {
             (
-                v.vr,
+                v.value_reference,
                 v.start
                     .as_deref()
                     .and_then(|s| s.parse().ok())
@@ -55,9 +55,9 @@ pub fn set_inputs(i: &mut Instance, t: f64) {
 
 /// The bits of every Real, Integer and Boolean output, and of the FMU's last successful time.
 pub fn output_bits(i: &mut Instance) -> Vec<u64> {
-    let reals = i.vrs("output", BaseType::Real);
-    let ints = i.vrs("output", BaseType::Integer);
-    let bools = i.vrs("output", BaseType::Boolean);
+    let reals = i.vrs(Causality::Output, BaseType::Real);
+    let ints = i.vrs(Causality::Output, BaseType::Integer);
+    let bools = i.vrs(Causality::Output, BaseType::Boolean);
     let (s, r) = i.get_real(&reals);
     i.expect_ok("fmi2GetReal(outputs)", s);
     let (s, n) = i.get_integer(&ints);

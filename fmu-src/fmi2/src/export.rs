@@ -1023,6 +1023,20 @@ macro_rules! export_fmu {
             ) -> fmi2Status {
                 unsafe { x::get_status::<M>(c, k, "fmi2GetStringStatus") }
             }
+
+            // Every function above has the type `fmi2-api` declares for it, and none is
+            // missing: a compile-time check against the project's one declaration.
+            $crate::ffi::with_fmi2_functions!($crate::__check_exported_types);
         }
+    };
+}
+
+/// Used by [`export_fmu!`]: builds a [`crate::ffi::Fmi2Functions`] from the exported
+/// functions, which compiles only if each has its declared type.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __check_exported_types {
+    ($($name:ident : $ty:ident = fn($($arg:ty),* $(,)?) $(-> $ret:ty)?;)*) => {
+        const _: $crate::ffi::Fmi2Functions = $crate::ffi::Fmi2Functions { $($name),* };
     };
 }

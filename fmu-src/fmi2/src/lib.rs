@@ -20,8 +20,10 @@
 //! `fmi2FreeInstance(NULL)` is a no-op); lenient where real masters break the table (see
 //! [`state`]).
 
+pub mod doc;
 pub mod export;
-pub mod ffi;
+/// The FMI 2.0 C interface: the project's one declaration, in the `fmi2-api` crate.
+pub use fmi2_api as ffi;
 pub mod instance;
 pub mod logger;
 pub mod model;

@@ -9,75 +9,7 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-/// `causality` of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-/// `variability` of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-/// `initial` of a variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
-
-impl Causality {
-    /// The XML spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-}
-
-impl Variability {
-    /// The XML spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
-
-impl Initial {
-    /// The XML spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Approx => "approx",
-            Initial::Calculated => "calculated",
-        }
-    }
-}
+pub use fmi2_api::{BaseType, Causality, Initial, Variability};
 
 /// The base type of a variable and its start value (`None` where FMI forbids one).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -87,28 +19,6 @@ pub enum Start {
     Integer(Option<i32>),
     Boolean(Option<bool>),
     String(Option<String>),
-}
-
-/// The four FMI base types.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum BaseType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl BaseType {
-    /// The XML element name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            BaseType::Real => "Real",
-            BaseType::Integer => "Integer",
-            BaseType::Boolean => "Boolean",
-            BaseType::String => "String",
-        }
-    }
 }
 
 impl Start {
@@ -666,7 +576,7 @@ pub struct InterfaceBuilder {
     description: String,
     documentation: String,
     variables: Vec<Variable>,
-    counts: [usize; 4],
+    counts: [usize; 5],
     default_experiment: Option<DefaultExperiment>,
 }
 
@@ -678,7 +588,7 @@ impl InterfaceBuilder {
             description: description.to_owned(),
             documentation: String::new(),
             variables: Vec::new(),
-            counts: [0; 4],
+            counts: [0; 5],
             default_experiment: None,
         }
     }

@@ -1,0 +1,76 @@
+//! qddot's three FMUs and the names the studies give them: crates, model identifiers,
+//! instance names, the joint count, the sensor fields.
+
+/// One FMU crate of the workspace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FmuCrate {
+    /// Cargo package name.
+    pub package: &'static str,
+    /// `[lib] name` (the library is `lib<lib_name>.so`).
+    pub lib_name: &'static str,
+    /// `modelIdentifier` (the FMU and its binary are named after it).
+    pub model_identifier: &'static str,
+}
+
+impl FmuCrate {
+    /// `<model identifier>.fmu`, the name of the packed FMU.
+    pub fn file_name(self) -> String {
+        format!("{}.fmu", self.model_identifier)
+    }
+}
+
+/// The trajectory generator FMU.
+pub const TRAJECTORY: FmuCrate = FmuCrate {
+    package: "trajectory-fmu",
+    lib_name: "trajectory_fmu",
+    model_identifier: "JointTrajectory",
+};
+/// The plant FMU.
+pub const PLANT: FmuCrate = FmuCrate {
+    package: "plant-fmu",
+    lib_name: "plant_fmu",
+    model_identifier: "FlexibleJointArm",
+};
+/// The estimator FMU.
+pub const ESTIMATOR: FmuCrate = FmuCrate {
+    package: "estimator-fmu",
+    lib_name: "estimator_fmu",
+    model_identifier: "JointStateEstimator",
+};
+/// All three, in build order.
+pub const OUR_FMUS: [FmuCrate; 3] = [TRAJECTORY, PLANT, ESTIMATOR];
+
+/// Joints of the arm.
+pub const JOINTS: usize = 7;
+
+/// Instance name of the trajectory in every system.
+pub const TRAJECTORY_INSTANCE: &str = "trajectory";
+/// Instance name of the plant in every system.
+pub const PLANT_INSTANCE: &str = "plant";
+/// Instance name of the calibrating estimator in `calibration.ssp`.
+pub const CALIBRATOR_INSTANCE: &str = "calibrator";
+
+/// The estimator instances of the default system; each instance is named after the value of
+/// its `estimator` parameter.
+pub const ESTIMATORS: [&str; 4] = ["ekf", "kf", "fd_butterworth", "fd"];
+
+/// The EKF of the study system with the calibrated sensors (default.ssp's `ekf`).
+pub const EKF_CALIBRATED: &str = "ekf";
+/// The EKF of the study system with the plant's true sensors.
+pub const EKF_TRUE: &str = "ekf_true";
+/// The EKF of the study system with the nominal sensors.
+pub const EKF_NOMINAL: &str = "ekf_nominal";
+/// The estimator instances of the study system, in table order.
+pub const STUDY_ESTIMATORS: [&str; 6] = [
+    EKF_CALIBRATED,
+    EKF_TRUE,
+    EKF_NOMINAL,
+    "kf",
+    "fd_butterworth",
+    "fd",
+];
+
+/// The DH fields of a sensor mounting, in the names both FMUs use (paper eq. 7).
+pub const POSE_FIELDS: [&str; 4] = ["d", "theta", "r", "alpha"];
+/// Sensor axes.
+pub const AXES: [&str; 3] = ["x", "y", "z"];
