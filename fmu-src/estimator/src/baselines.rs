@@ -1,4 +1,4 @@
-//! Encoder-only baseline estimators (see `shared/docs/baselines.md`), one joint each:
+//! Encoder-only baseline estimators (see `fmu-src/estimator/METHOD.md` §9), one joint each:
 //! backward differences, backward differences + 2nd-order Butterworth, causal
 //! Savitzky–Golay and Levant's robust exact differentiator of order 2.
 //! (The constant-jerk and constant-acceleration KFs live in [`crate::kalman`].)
@@ -156,7 +156,7 @@ impl Butterworth2 {
 }
 
 /// Backward difference, then Butterworth on `v`; for `a`, the filtered `v` is differenced and
-/// filtered again (baselines.md, row 2).
+/// filtered again (`fmu-src/estimator/METHOD.md` §9, `fd_butterworth`).
 ///
 /// A missing sample holds the raw velocity (the filters keep running); the next valid sample is
 /// differenced over the whole elapsed time.
@@ -370,7 +370,8 @@ impl SavitzkyGolay {
 /// ż₂ =      −λ₀ L sign(z₂ − v₁)
 /// ```
 ///
-/// with `(λ₂, λ₁, λ₀) = (2, 1.5, 1.1)` \[unverified, baselines.md\] and `L ≥ sup |q⃛|`.
+/// with `(λ₂, λ₁, λ₀) = (2, 1.5, 1.1)` \[unverified: the usual values for this order,
+/// `fmu-src/estimator/METHOD.md` §9\] and `L ≥ sup |q⃛|`.
 /// Discretised by explicit Euler with `substeps` sub-steps per sample, `y` held over the step.
 /// A missing sample is replaced by the current `z₀` (no correction).
 #[derive(Debug, Clone, Serialize, Deserialize)]

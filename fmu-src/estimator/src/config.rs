@@ -188,11 +188,11 @@ impl Default for InitialStd {
 pub const ENCODER_LSB: f64 = 2.0 * std::f64::consts::PI / 65536.0;
 
 /// Full swing of the ADXL326 0 g offset over the paper's temperature cycle: 1 mg/°C × 25 °C
-/// \[m/s²\] (`plant-and-sensors.md` §4).
+/// \[m/s²\] (`fmu-src/plant/MODEL.md` §4.3).
 pub const BIAS_SWING: f64 = 25e-3 * 9.81;
 
 /// Everything [`crate::JointStateEstimator::new`] needs. Defaults are the paper's sensor figures
-/// (`plant-and-sensors.md` §3, §4) and the tuning the accuracy study uses.
+/// (`fmu-src/plant/MODEL.md` §4.1, §4.3) and the tuning the accuracy study uses.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EstimatorConfig {
@@ -211,7 +211,7 @@ pub struct EstimatorConfig {
     pub sigma_q: f64,
     /// Accelerometer noise standard deviation per axis and 1 kHz sample \[m/s²\], white-noise
     /// equivalent. Default 0.066 from the ADXL326 density `N` = 300 µg/√Hz (X, Y; Z is 350,
-    /// `plant-and-sensors.md` §4): `N √(f_s/2)` = 300e-6 · 9.80665 · √500. The per-sample RMS
+    /// `fmu-src/plant/MODEL.md` §4.3): `N √(f_s/2)` = 300e-6 · 9.80665 · √500. The per-sample RMS
     /// after the sensor's 300 Hz filter is smaller (0.054), but those samples are positively
     /// correlated; a filter that averages many samples sees the low-frequency density, which is
     /// what this figure matches (measured on the accuracy study: median q̈ RMSE 0.331 with
@@ -242,7 +242,7 @@ pub struct EstimatorConfig {
     /// White-snap density `S` of the constant-jerk KF baseline. Default 6e5: its best median
     /// q̈ RMSE on the accuracy study, grid-searched like the EKF's (1e5, 2e5, 3e5, 4e5, 5e5,
     /// 6e5, 7e5, 8e5, 1e6, 2e6: 2.27, 2.03, 1.94, 1.90, 1.881, 1.879, 1.885, 1.90, 1.93, 2.14
-    /// rad/s²), inside baselines.md's typical 1e5–1e6.
+    /// rad/s²), inside the typical 1e5–1e6 (`fmu-src/estimator/METHOD.md` §10).
     pub kf_snap_density: f64,
     /// White-jerk density of the constant-acceleration KF baseline.
     pub ca_jerk_density: f64,

@@ -2,7 +2,7 @@
 //! the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019), its linear
 //! constant-jerk KF, and encoder-only baselines, behind one front, [`JointStateEstimator`].
 //!
-//! # Notation (paper; `shared/docs/method.md`)
+//! # Notation (paper; `fmu-src/estimator/METHOD.md` §1)
 //! - Joint state `x_i = [q_i, q̇_i, q̈_i, q⃛_i]ᵀ` (`q`, `qd`, `qdd`, `qddd`), constant-jerk model
 //!   driven by white snap of density `S` (eq. 1); exact discretisation `F = exp(A h)`, `Q(h, S)`
 //!   ([`discrete`]).

@@ -127,8 +127,8 @@ fn first_step_initialises_from_the_measurement() {
 
 #[test]
 fn every_kind_tracks_a_smooth_motion() {
-    // Loose, kind-specific bounds on the q̇ RMSE after the start-up (from baselines.md: the
-    // encoder-only filters land near 0.02 rad/s, backward differences near 0.4 rad/s).
+    // Loose, kind-specific bounds on the q̇ RMSE after the start-up (`fmu-src/estimator/METHOD.md`
+    // §9: the encoder-only filters land near 0.02 rad/s, backward differences near 0.4 rad/s).
     for (kind, bound) in [
         (EstimatorKind::Ekf, 0.02),
         (EstimatorKind::Kf, 0.05),

@@ -1,6 +1,6 @@
 //! Serial-chain kinematics and rigid-body dynamics for revolute arms (pure Rust, no FMI).
 //!
-//! # Notation (fixed for the whole project; see `shared/docs/method.md`)
+//! # Notation (fixed for the whole project; see `fmu-src/estimator/METHOD.md` §1)
 //! - Modified (Craig) DH: frame i relative to frame i−1 is `Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)`,
 //!   with `θ_i = q_i + theta_offset_i`. So `^{i−1}R_i = Rx(α_{i−1}) Rz(θ_i)` and
 //!   `^{i−1}p_i = [a_{i−1}, −d_i sin α_{i−1}, d_i cos α_{i−1}]ᵀ`.
@@ -25,7 +25,7 @@
 //! | [`mass_matrix`] | `M(q)` (CRBA) | Featherstone table 6.2 |
 //! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
 //! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
-//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits | `plant-and-sensors.md` §2 |
+//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits | `fmu-src/plant/MODEL.md` §2 |
 //! | [`ChainDynamics`] | a chain bound to its workspace: ABA without the per-call cache checks, and an ABA that fills the links' motion but not their base poses | for simulation loops (the plant) |
 //!
 //! Internally ABA and CRBA use spatial (Plücker) vectors with the angular part first,

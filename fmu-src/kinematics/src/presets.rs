@@ -1,7 +1,8 @@
 //! Robot presets: the paper's Table I arm and the Franka Emika Panda, with joint limits.
 //!
-//! Tags as in `shared/docs/plant-and-sensors.md`: **\[src\]** read in a named public source,
-//! **\[approx\]** a documented stand-in where no public figure exists.
+//! Tags as defined in `fmu-src/plant/MODEL.md` §0: **\[src\]** read in a named public source,
+//! **\[approx\]** a documented stand-in where no public figure exists, **\[unverified\]** a
+//! typical value not checked against a primary source.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -70,7 +71,7 @@ pub const TABLE_ONE_TOOL_MASS: f64 = 0.5;
 ///
 /// Modified DH: `d = [0.31, 0, 0.40, 0, 0.39, 0, 0]` m, `a = 0`, `θ_i = q_i`, and the twists
 /// `α = [0, +π/2, −π/2, −π/2, +π/2, +π/2, −π/2]`. The paper's extracted text lost the twist
-/// signs; these are the KUKA LWR4+ convention (our choice, see `plant-and-sensors.md` §2a).
+/// signs; these are the KUKA LWR4+ convention (our choice, see `fmu-src/plant/MODEL.md` §2.1).
 ///
 /// Masses 4, 4, 3, 2.7, 1.7, 1.8, 0.3 kg \[src: Robotics Toolbox `mdl_LWR`, approximate\].
 /// **The inertias are approximate \[approx\]**: each link is a solid cylinder placed along the
@@ -196,7 +197,7 @@ pub fn joint_limits_table_one() -> JointLimits {
     }
 }
 
-/// Joint limits of the Panda \[src: libfranka figures in `plant-and-sensors.md` §2b; position
+/// Joint limits of the Panda \[src: libfranka figures, `fmu-src/plant/MODEL.md` §2.4; position
 /// limits as in example-robot-data's `panda.urdf`, which equal libfranka's\].
 pub fn joint_limits_panda() -> JointLimits {
     JointLimits {

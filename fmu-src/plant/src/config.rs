@@ -2,7 +2,7 @@
 //! its validation.
 //!
 //! Parameters without a public source are tagged **\[unverified\]** (see
-//! `shared/docs/plant-and-sensors.md`); they are documented defaults meant to be swept.
+//! `fmu-src/plant/MODEL.md` §0); they are documented defaults meant to be swept.
 
 use std::f64::consts::PI;
 
@@ -123,9 +123,9 @@ pub struct FrictionConfig {
 }
 
 impl Default for FrictionConfig {
-    /// LWR joint 1: `F_c = 11.6 Nm`, `F_v = 14.4 Nm·s/rad` \[src: see plant-and-sensors.md §2a\];
-    /// the other joints scaled by their torque rating (176, 176, 100, 100, 100, 38, 38 Nm)
-    /// \[unverified scaling\]. `v_s = 0.01 rad/s` \[unverified\].
+    /// LWR joint 1: `F_c = 11.6 Nm`, `F_v = 14.4 Nm·s/rad` \[src: see
+    /// `fmu-src/plant/MODEL.md` §3.2\]; the other joints scaled by their torque rating (176, 176,
+    /// 100, 100, 100, 38, 38 Nm) \[unverified scaling\]. `v_s = 0.01 rad/s` \[unverified\].
     fn default() -> Self {
         let scale = [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0].map(|t| t / 176.0);
         Self {
@@ -322,7 +322,7 @@ fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
 ///
 /// Where an integrator would put them \[approx: a design, no public source\]: every sensor on a
 /// bracket about 0.2 m from its own joint axis (the upper end of "a few cm to 0.2 m" of
-/// `plant-and-sensors.md` §5; `baselines.md`' one-joint sketch uses 0.2 m), since the
+/// `fmu-src/plant/MODEL.md` §4.5), since the
 /// accelerometer-derived q̈ noise is ∝ σ_a / lever. The sensors straddle joints 3, 5 and 7 in
 /// pairs 3 cm apart (links 2|3 at the joint-3 drive in mid upper arm, 4|5 at the joint-5
 /// drive in mid forearm, 6|7 across the flange), and sensor 1 sits straight below sensor 2

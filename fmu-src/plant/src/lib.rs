@@ -1,6 +1,6 @@
 //! Simulated flexible-joint arm with its sensors (pure Rust, no FMI).
 //!
-//! # Model (Spong's reduced flexible-joint model; `shared/docs/plant-and-sensors.md` §1)
+//! # Model (Spong's reduced flexible-joint model; `fmu-src/plant/MODEL.md` §1)
 //! ```text
 //! link side:   M(q) q̈ + C(q, q̇) q̇ + g(q) = τ_J + τ_ext
 //! motor side:  B θ̈ + τ_J + τ_f(θ̇) = τ_m
