@@ -535,7 +535,7 @@ fn ffi_typedefs_constants_and_callbacks_match_the_standard_headers() {
         fmi2CallbackFunctions
     );
     assert!(p.is_empty(), "typedef mismatches:\n{}", p.join("\n"));
-    // fmi2Boolean is an int, never a Rust bool (checklist §8.13).
+    // fmi2Boolean is an int, never a Rust bool (FMI 2.0 §2.1.2, fmi2TypesPlatform.h).
     assert_eq!(size_of::<ours::fmi2Boolean>(), 4);
     // The same enum values.
     let statuses = [

@@ -1,10 +1,25 @@
 //! The raw C API of the three FMUs, through their shared libraries, as a C master sees it.
 //!
-//! Expectations come from the FMI 2.0 standard (the Co-Simulation state table, §4.2.4, and the
-//! common rules of §2.1) as summarised in `/work/shared/docs/fmi2-checklist.md` §1–§2, plus the
-//! leniencies the export layer documents (`fmu-src/fmi2/src/state.rs`): inputs may be set in
-//! Instantiated, every variable may be read in Initialization Mode, `fmi2Terminate` is accepted
-//! after an error. They are written out here independently of the layer's own table.
+//! Expectations come from the FMI 2.0 standard (version 2.0.5; section numbers of its text):
+//! - the Co-Simulation state machine (§4.2.4): which function is legal in which state, e.g.
+//!   `fmi2DoStep` only in stepComplete, `fmi2SetupExperiment` only in Instantiated; and
+//!   `fmi2SetupExperiment` comes before `fmi2EnterInitializationMode` (§2.1.6);
+//! - status codes (§2.1.3): after `fmi2Error` the instance cannot go on until `fmi2Reset` or
+//!   `fmi2SetFMUstate`; a status kind that cannot be provided gets `fmi2Discard` (§4.2.3);
+//! - instances (§2.1.5): the string and callback arguments of `fmi2Instantiate` are valid only
+//!   during the call (so they are copied); `fmi2FreeInstance(NULL)` does nothing;
+//! - values (§2.1): an unknown value reference, or one of another base type, gets `fmi2Error`;
+//!   what may be set in which state follows the variable's causality, variability and initial;
+//! - steps (§4.2.2): `communicationStepSize > 0`, the first step starts at startTime and each
+//!   next one where the previous ended; with a stop time defined, a step past it is an error
+//!   (§2.1.6).
+//!
+//! The standard has no dedicated status for a call outside its states; these tests expect
+//! `fmi2Error` with a log message naming the function, as the Reference FMUs do. On top come
+//! the leniencies the export layer documents (`fmu-src/fmi2/src/state.rs`): inputs may be set
+//! in Instantiated, every variable may be read in Initialization Mode, `fmi2Terminate` is
+//! accepted after an error. All of it is written out here independently of the layer's own
+//! table.
 //!
 //! Every test prints the number of C-API calls it made (`--nocapture` shows them).
 
@@ -196,8 +211,8 @@ fn get_target(kind: Kind, ty: BaseType) -> Option<Variable> {
         .cloned()
 }
 
-/// The expected outcome of `f` in `phase`, from the standard's CS state table (FMI 2.0.5 §4.2.4;
-/// checklist §1 "Legal in (CS)") and the capability flags in the modelDescriptions
+/// The expected outcome of `f` in `phase`, from the standard's CS state table (FMI 2.0.5 §4.2.4)
+/// and the capability flags in the modelDescriptions
 /// (providesDirectionalDerivative, canInterpolateInputs and maxOutputDerivativeOrder are all
 /// false/0, there are no asynchronous steps).
 fn expected(kind: Kind, f: Func, phase: Phase) -> Expect {
@@ -217,7 +232,7 @@ fn expected(kind: Kind, f: Func, phase: Phase) -> Expect {
         | SerializeFmuState
         | DeSerializeFmuState => Ok,
         SetupExperiment if is(&["Instantiated"]) => Ok,
-        // fmi2SetupExperiment is required before fmi2EnterInitializationMode (§4.2.4, checklist §2).
+        // fmi2SetupExperiment is required before fmi2EnterInitializationMode (§2.1.6, §4.2.4).
         EnterInitializationMode if phase == Phase::Instantiated => Ok,
         ExitInitializationMode if is(&["InitializationMode"]) => Ok,
         // stepComplete (and stepFailed); after Error: the documented leniency (FMUChecker).
@@ -237,7 +252,7 @@ fn expected(kind: Kind, f: Func, phase: Phase) -> Expect {
             if legal { Ok } else { Error }
         }
         DoStep if is(&["StepComplete"]) => Ok,
-        // No status can be provided without asynchronous steps → Discard (4_2 l.162).
+        // No status can be provided without asynchronous steps → Discard (§4.2.3).
         GetStatus | GetIntegerStatus | GetStringStatus if is(&["StepComplete", "Terminated"]) => {
             Discard
         }
@@ -707,7 +722,7 @@ fn null_instance_every_function_returns_error_and_free_is_a_no_op() {
                 status_name(s)
             );
         }
-        // SAFETY: fmi2FreeInstance(NULL) must be a no-op (2_1 l.534).
+        // SAFETY: fmi2FreeInstance(NULL) must be a no-op (§2.1.5).
         unsafe { fmu(kind).free_instance(std::ptr::null_mut()) };
     }
     report("null_instance_every_function_returns_error_and_free_is_a_no_op");
@@ -1403,7 +1418,7 @@ fn empty_and_null_instance_names_return_null_with_a_message() {
 
 #[test]
 fn instance_name_and_callbacks_are_copied_at_instantiation() {
-    // 2_1 l.379: the pointers are only valid during fmi2Instantiate.
+    // §2.1.5: the pointers are only valid during fmi2Instantiate.
     let poison_before = qddot_tests::logger::poison_calls();
     for kind in Kind::ALL {
         let f = fmu(kind);
@@ -1644,7 +1659,7 @@ fn invalid_step_sizes_are_refused() {
 
 #[test]
 fn steps_must_start_at_the_fmus_time() {
-    // 4_2 l.96: the first step starts at startTime; each next one where the last ended,
+    // §4.2.2: the first step starts at startTime; each next one where the last ended,
     // "up to numerical accuracy" (fmi-standard#1924).
     for kind in Kind::ALL {
         let mut i = Instance::new(kind, "comm-points");
@@ -1673,7 +1688,7 @@ fn steps_must_start_at_the_fmus_time() {
         // Off by rounding only: accepted.
         let s = i.do_step(5.0 * (1.0 + 1e-14), h);
         i.expect_ok("fmi2DoStep at startTime·(1 + 1e-14)", s);
-        // fmpy's points: start + (n + 1)·interval, so steps jitter by an ulp (checklist §7.1).
+        // fmpy's points: start + (n + 1)·interval, computed from n, so steps jitter by an ulp.
         let mut t = 5.0 + h;
         for n in 1..200 {
             let next = 5.0 + (n + 1) as f64 * h;
@@ -1713,7 +1728,7 @@ fn steps_must_start_at_the_fmus_time() {
 
 #[test]
 fn steps_past_stop_time_are_refused() {
-    // 2_1 l.590: with stopTimeDefined, a step past stopTime "has to return fmi2Error".
+    // §2.1.6: with stopTimeDefined, a step past stopTime has to return fmi2Error.
     for kind in Kind::ALL {
         let mut i = Instance::new(kind, "stop-time");
         let h = i.h;

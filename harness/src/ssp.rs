@@ -695,7 +695,8 @@ mod tests {
 
     #[test]
     fn reads_the_checklist_skeleton_with_any_prefix() {
-        // The skeleton of fmi2-checklist.md §10, with the ssd prefix renamed.
+        // A minimal SSP 1.0 SystemStructure.ssd (two components, one connection, a
+        // DefaultExperiment), with the ssd prefix renamed.
         let xml = r#"<x:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
             xmlns:x="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="system">
           <x:System name="root">
