@@ -48,27 +48,7 @@ pub struct Vars {
     pub excited_joint: IntegerVar,
 }
 
-const DOC: &str = r#"<p>Reference motions for a 7-joint arm, as desired link positions, velocities and
-accelerations with analytic derivatives. <code>mode</code> selects the motion:</p>
-<ul>
-<li><b>multisine</b> (default): a band-limited multi-sine per joint (seeded frequencies and phases
-in [<code>multisine.f_min</code>, <code>multisine.f_max</code>]), scaled analytically so that position,
-velocity, acceleration and jerk stay within <code>multisine.margin</code> of the robot's joint limits,
-about <code>home[i]</code>, with a smooth ramp-in (q̇_d(0) = q̈_d(0) = 0).</li>
-<li><b>min_jerk</b>: minimum-jerk point-to-point moves (default waypoints; give your own in
-<code>config_json</code>).</li>
-<li><b>calibration</b>: the accelerometer calibration sequence: one joint at a time, joints 1..7 in
-order, each a sine with periods of stagnation (still phases), the other joints held at
-<code>home[i]</code>; <code>excited_joint</code> says which joint moves.</li>
-<li><b>hold</b>: rest at <code>home[i]</code>.</li>
-</ul>
-<p><code>config_json</code>, when not empty, is a complete trajectory configuration in JSON
-(<code>{"kind": "minimum_jerk", "start": [...], "waypoints": [{"q": [...], "duration": 2.0}]}</code>,
-kinds <code>hold</code>, <code>multi_sine</code>, <code>minimum_jerk</code>, <code>calibration</code>) and
-replaces every other parameter. Outputs after <code>fmi2DoStep(t, h)</code> are the reference at t + h.</p>
-<p>Bad input: a parameter out of range (a non-positive duration, an empty frequency band, a motion
-that would leave the joint limits) is refused at <code>fmi2ExitInitializationMode</code> with
-<code>fmi2Error</code> and a message naming the parameter.</p>"#;
+const DOC: &str = include_str!("../documentation.html");
 
 /// The table, built once.
 pub fn table() -> &'static (Interface, Vars) {
