@@ -671,7 +671,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn reads_the_checklist_skeleton_with_any_prefix() {
+    fn reads_a_minimal_ssd_with_any_namespace_prefix() {
         // A minimal SSP 1.0 SystemStructure.ssd (two components, one connection, a
         // DefaultExperiment), with the ssd prefix renamed.
         let xml = r#"<x:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
