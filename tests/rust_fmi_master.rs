@@ -503,7 +503,11 @@ fn ref_connections(from: &Instance, to: &Instance) -> Link {
 fn ref_outputs(i: &Instance) -> Outputs {
     let mut out = Outputs::default();
     for ty in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
-        for v in i.fmu.md.filter(|v| v.causality == Causes::Output && v.base_type == ty) {
+        for v in i
+            .fmu
+            .md
+            .filter(|v| v.causality == Causes::Output && v.base_type == ty)
+        {
             out.names.push(format!("{}.{}", i.name, v.name));
             match ty {
                 BaseType::Real => out.real.push(v.value_reference),

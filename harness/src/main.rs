@@ -259,7 +259,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 },
                 &csv,
             )
-            .with_context(|| format!("running {}", system.display()))?;
+            .context("running the system")?;
             println!(
                 "{} steps to t = {} s in {:.3} s wall; {} columns -> {}",
                 outcome.stats.steps,

@@ -12,9 +12,9 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
+use cosim::timing::PassThrough;
+use cosim::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use harness::bench::PassThrough;
-use harness::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
 
 /// A chain recording `record` (none: nothing recorded).
 fn chain(components: Vec<Component>, record: &[&str]) -> Master {
@@ -67,7 +67,7 @@ fn bench(c: &mut Criterion) {
     }
     let dir = tempfile::tempdir().expect("tempdir");
     let fmu_path = common::build_c_fmu(dir.path(), &[], |x| x);
-    let fmu = harness::fmi::Fmu::from_file(&fmu_path).expect("load C FMU");
+    let fmu = cosim::fmi::Fmu::from_file(&fmu_path).expect("load C FMU");
     for n in [1usize, 6] {
         g.throughput(Throughput::Elements(n as u64));
         let comps = (0..n)

@@ -208,12 +208,17 @@ pub enum MasterError {
 
 impl MasterError {
     fn slave(instance: &str, time: f64, e: SlaveError) -> Self {
+        // An FMU's message often starts with the call's name, which the error names already.
+        let message = match e.message.strip_prefix(e.call) {
+            Some(rest) if rest.starts_with(": ") => rest[2..].to_owned(),
+            _ => e.message,
+        };
         Self::Slave {
             instance: instance.to_owned(),
             call: e.call,
             status: e.status,
             time,
-            message: e.message,
+            message,
         }
     }
 }

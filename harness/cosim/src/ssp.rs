@@ -601,12 +601,27 @@ impl SspPackage {
             })?;
             (dir.path().to_owned(), Some(dir))
         };
+        // Errors inside an unpacked archive name the file as `<archive>/<entry>`, not the
+        // temporary folder it was unpacked to.
+        let relocate = |e: SspError| match e {
+            SspError::Io { path: p, source } => SspError::Io {
+                path: path.join(p.strip_prefix(&root).unwrap_or(&p)),
+                source,
+            },
+            SspError::Xml { path: p, source } => SspError::Xml {
+                path: path.join(p.strip_prefix(&root).unwrap_or(&p)),
+                source,
+            },
+            other => other,
+        };
         let ssd_path = root.join("SystemStructure.ssd");
-        let xml = std::fs::read_to_string(&ssd_path).map_err(|source| SspError::Io {
-            path: ssd_path.clone(),
-            source,
-        })?;
-        let ssd = Ssd::parse(&xml, Some(&root))?;
+        let xml = std::fs::read_to_string(&ssd_path)
+            .map_err(|source| SspError::Io {
+                path: ssd_path.clone(),
+                source,
+            })
+            .map_err(relocate)?;
+        let ssd = Ssd::parse(&xml, Some(&root)).map_err(relocate)?;
         Ok(Self {
             ssd,
             root,
