@@ -9,11 +9,11 @@ pub mod variables;
 
 use estimator::calibration::CalibrationFile;
 use estimator::{
-    ChainPreset, ChainSpec, EstimatorConfig, EstimatorKind, InitialStd, JointFlags,
-    JointStateEstimator, Measurement,
+    ChainSpec, EstimatorConfig, EstimatorKind, InitialStd, JointFlags, JointStateEstimator,
+    Measurement,
 };
 use fmi2::{Context, Interface, Level, Log, Model, ModelError, StepOutcome, Values};
-use kinematics::SensorPose;
+use kinematics::{RobotPreset, SensorPose, UnknownRobotPreset};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -75,15 +75,11 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
         ModelError::error(format!("parameter `estimator`: {e}"))
     })?;
     let mut c = EstimatorConfig::with_kind(kind);
-    c.chain = ChainSpec::Preset(match values.get_string(h.robot) {
-        "table_one" => ChainPreset::TableOne,
-        "panda" => ChainPreset::Panda,
-        other => {
-            return Err(ModelError::error(format!(
-                "parameter `robot` = \"{other}\" is not a known robot (table_one | panda)"
-            )));
-        }
-    });
+    let robot: RobotPreset = values
+        .get_string(h.robot)
+        .parse()
+        .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
+    c.chain = ChainSpec::Preset(robot);
     let d: [f64; N] = values.get_block(h.pose.d);
     let theta: [f64; N] = values.get_block(h.pose.theta);
     let r: [f64; N] = values.get_block(h.pose.r);
@@ -339,6 +335,22 @@ mod tests {
         let c = config_from(i.start_values(), h).unwrap();
         assert_eq!(c.sensor_poses, plant::default_nominal_poses());
         assert_eq!(c.kind, EstimatorKind::Ekf);
+    }
+
+    /// `robot` selects the preset's DH joints; an unknown name is refused with the valid ones.
+    #[test]
+    fn robot_names_a_preset() {
+        let (i, h) = table();
+        let mut v = i.start_values().clone();
+        v.set_string(h.robot, "panda");
+        let c = config_from(&v, h).unwrap();
+        assert_eq!(c.chain.joints(), kinematics::presets::panda().joints);
+        v.set_string(h.robot, "Panda");
+        let e = config_from(&v, h).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter `robot`: unknown robot \"Panda\" (expected one of: table_one, panda)"
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use kinematics::{DhJoint, GRAVITY, SensorPose};
+use kinematics::{DhJoint, GRAVITY, RobotPreset, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -62,11 +62,11 @@ impl fmt::Display for EstimatorKind {
     }
 }
 
-/// An unknown estimator or preset name.
+/// An unknown estimator name.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[error("unknown {what} {name:?} (expected one of: {expected})")]
 pub struct ParseNameError {
-    /// What was parsed ("estimator kind", "chain preset").
+    /// What was parsed ("estimator kind").
     pub what: &'static str,
     /// The rejected string.
     pub name: String,
@@ -88,58 +88,14 @@ impl FromStr for EstimatorKind {
     }
 }
 
-/// A named arm of `kinematics::presets`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ChainPreset {
-    /// The paper's Table I arm (KUKA LWR4+-like), `kinematics::presets::table_one`.
-    TableOne,
-    /// Franka Emika Panda, `kinematics::presets::panda`.
-    Panda,
-}
-
-impl ChainPreset {
-    /// `"table_one"` or `"panda"`.
-    #[must_use]
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Self::TableOne => "table_one",
-            Self::Panda => "panda",
-        }
-    }
-
-    /// The preset's DH joints.
-    #[must_use]
-    pub fn joints(self) -> [DhJoint; 7] {
-        match self {
-            Self::TableOne => kinematics::presets::table_one().joints,
-            Self::Panda => kinematics::presets::panda().joints,
-        }
-    }
-}
-
-impl FromStr for ChainPreset {
-    type Err = ParseNameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        [Self::TableOne, Self::Panda]
-            .into_iter()
-            .find(|k| k.as_str() == s)
-            .ok_or_else(|| ParseNameError {
-                what: "chain preset",
-                name: s.to_owned(),
-                expected: "table_one, panda",
-            })
-    }
-}
-
 /// The chain geometry the EKF uses: a preset or explicit modified-DH joints.
 // A configuration value, built once: the size difference of the variants does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChainSpec {
-    /// A named preset.
-    Preset(ChainPreset),
+    /// A named preset (`{"preset": "table_one"}`).
+    Preset(RobotPreset),
     /// Explicit joints 1..7.
     Dh([DhJoint; 7]),
 }
@@ -149,7 +105,7 @@ impl ChainSpec {
     #[must_use]
     pub fn joints(&self) -> [DhJoint; 7] {
         match self {
-            Self::Preset(p) => p.joints(),
+            Self::Preset(p) => p.chain().joints,
             Self::Dh(j) => *j,
         }
     }
@@ -313,7 +269,7 @@ impl Default for EstimatorConfig {
     fn default() -> Self {
         Self {
             kind: EstimatorKind::Ekf,
-            chain: ChainSpec::Preset(ChainPreset::TableOne),
+            chain: ChainSpec::Preset(RobotPreset::TableOne),
             sensor_poses: default_sensor_poses(),
             sensor_biases: [Vector3::zeros(); 7],
             gravity: GRAVITY,
@@ -550,6 +506,11 @@ mod tests {
                 .expect("partial");
         assert_eq!(partial.kind, EstimatorKind::FdButterworth);
         assert_eq!(partial.chain.joints(), kinematics::presets::panda().joints);
+        let json = serde_json::to_value(&c).expect("serialise");
+        assert_eq!(json["chain"], serde_json::json!({"preset": "table_one"}));
+        let e = serde_json::from_str::<EstimatorConfig>(r#"{"chain": {"preset": "lwr"}}"#)
+            .expect_err("unknown preset");
+        assert!(e.to_string().contains("unknown variant `lwr`"), "{e}");
         assert!(serde_json::from_str::<EstimatorConfig>(r#"{"sigma_qq": 1}"#).is_err());
     }
 

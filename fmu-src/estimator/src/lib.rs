@@ -44,7 +44,11 @@ pub use calibration::{
     SensorParameters,
 };
 pub use config::{
-    ChainPreset, ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
+    ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };
+pub use kinematics::RobotPreset;
+/// The former name of [`RobotPreset`] (the same type), kept only while the harness's
+/// `tests/in_process_study.rs` still imports it; to be removed when it names `RobotPreset`.
+pub type ChainPreset = RobotPreset;
 pub use ekf::{LinkKinematics, LinkMessage};
 pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};

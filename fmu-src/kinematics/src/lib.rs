@@ -25,7 +25,7 @@
 //! | [`mass_matrix`] | `M(q)` (CRBA) | Featherstone table 6.2 |
 //! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
 //! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
-//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits | `plant-and-sensors.md` §2 |
+//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits; [`RobotPreset`] names them | `plant-and-sensors.md` §2 |
 //! | [`ChainDynamics`] | a chain bound to its workspace: ABA without the per-call cache checks, and an ABA that fills the links' motion but not their base poses | for simulation loops (the plant) |
 //!
 //! Internally ABA and CRBA use spatial (Plücker) vectors with the angular part first,
@@ -73,7 +73,7 @@ pub use algorithms::{
 };
 pub use dynamics::ChainDynamics;
 pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose};
-pub use presets::JointLimits;
+pub use presets::{JointLimits, RobotPreset, UnknownRobotPreset};
 pub use workspace::{LinkMotion, Workspace};
 
 /// Errors of the chain model.

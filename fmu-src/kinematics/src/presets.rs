@@ -4,11 +4,96 @@
 //! **\[approx\]** a documented stand-in where no public figure exists.
 
 use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+use std::str::FromStr;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::{Arm, DhJoint, GRAVITY, LinkInertia};
+
+/// A named arm of this module: the one list of robot names every crate and FMU accepts
+/// (parameter `robot`, the `config_json` fields).
+///
+/// Serialised by its name ([`Self::as_str`]), as [`FromStr`] parses it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotPreset {
+    /// The paper's Table I arm (KUKA LWR4+-like): [`table_one`], [`joint_limits_table_one`].
+    TableOne,
+    /// Franka Emika Panda: [`panda`], [`joint_limits_panda`].
+    Panda,
+}
+
+impl RobotPreset {
+    /// Every preset, in the order of their names in messages.
+    pub const ALL: [Self; 2] = [Self::TableOne, Self::Panda];
+
+    /// The preset's name: `"table_one"` or `"panda"` (also its serde form).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::TableOne => "table_one",
+            Self::Panda => "panda",
+        }
+    }
+
+    /// The chain model: [`table_one`] or [`panda`].
+    pub fn chain(self) -> Arm {
+        match self {
+            Self::TableOne => table_one(),
+            Self::Panda => panda(),
+        }
+    }
+
+    /// The joint limits: [`joint_limits_table_one`] or [`joint_limits_panda`].
+    pub fn joint_limits(self) -> JointLimits {
+        match self {
+            Self::TableOne => joint_limits_table_one(),
+            Self::Panda => joint_limits_panda(),
+        }
+    }
+}
+
+impl fmt::Display for RobotPreset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A robot name that is not one of [`RobotPreset::ALL`].
+#[derive(thiserror::Error, Debug, Clone, PartialEq, Eq)]
+#[error("unknown robot {name:?} (expected one of: {})", ExpectedNames)]
+pub struct UnknownRobotPreset {
+    /// The rejected name.
+    pub name: String,
+}
+
+/// The accepted names, comma-separated (from [`RobotPreset::ALL`]).
+struct ExpectedNames;
+
+impl fmt::Display for ExpectedNames {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, p) in RobotPreset::ALL.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(p.as_str())?;
+        }
+        Ok(())
+    }
+}
+
+impl FromStr for RobotPreset {
+    type Err = UnknownRobotPreset;
+
+    /// Exactly the names of [`RobotPreset::as_str`] (case-sensitive, no surrounding blanks).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.as_str() == s)
+            .ok_or_else(|| UnknownRobotPreset { name: s.to_owned() })
+    }
+}
 
 /// Per-joint limits of a seven-joint arm (joint 1..7).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,6 +301,46 @@ mod tests {
     use super::*;
     use crate::{Workspace, mass_matrix};
     use nalgebra::SVector;
+
+    /// The names parse back to their presets and are the serde form; anything else is refused
+    /// with the list of valid names.
+    #[test]
+    fn robot_preset_names_parse_and_serialise() {
+        for (name, preset) in [
+            ("table_one", RobotPreset::TableOne),
+            ("panda", RobotPreset::Panda),
+        ] {
+            assert_eq!(name.parse::<RobotPreset>(), Ok(preset));
+            assert_eq!(preset.to_string(), name);
+            assert_eq!(
+                serde_json::to_string(&preset).unwrap(),
+                format!("\"{name}\"")
+            );
+            let back: RobotPreset = serde_json::from_str(&format!("\"{name}\"")).unwrap();
+            assert_eq!(back, preset);
+        }
+        for bad in ["Panda", " panda", "table one", "tableone", ""] {
+            let e = bad.parse::<RobotPreset>().unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("unknown robot {bad:?} (expected one of: table_one, panda)")
+            );
+        }
+        assert!(serde_json::from_str::<RobotPreset>("\"lwr\"").is_err());
+    }
+
+    /// Each preset carries its own chain and limits.
+    #[test]
+    fn robot_presets_give_their_chains_and_limits() {
+        assert_eq!(RobotPreset::TableOne.chain(), table_one());
+        assert_eq!(RobotPreset::Panda.chain(), panda());
+        assert_eq!(
+            RobotPreset::TableOne.joint_limits(),
+            joint_limits_table_one()
+        );
+        assert_eq!(RobotPreset::Panda.joint_limits(), joint_limits_panda());
+        assert_ne!(table_one(), panda());
+    }
 
     /// Inertia of a body about the frame origin, `I_c + m (|c|² 1 − c cᵀ)`.
     fn about_origin(l: &LinkInertia) -> Matrix3<f64> {

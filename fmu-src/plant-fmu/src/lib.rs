@@ -7,7 +7,7 @@
 pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, StepOutcome, Values};
-use kinematics::SensorPose;
+use kinematics::{RobotPreset, SensorPose, UnknownRobotPreset};
 use plant::{
     AxisValues, Damping, Feedforward, Integrator, N, Plant, PlantConfig, PlantInputs, Robot,
     Vector7,
@@ -47,15 +47,11 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
         });
     }
     let mut c = PlantConfig::default();
-    c.robot = match values.get_string(h.robot) {
-        "table_one" => Robot::TableOne,
-        "panda" => Robot::Panda,
-        other => {
-            return Err(ModelError::error(format!(
-                "parameter `robot` = \"{other}\" is not a known robot (table_one | panda)"
-            )));
-        }
-    };
+    let robot: RobotPreset = values
+        .get_string(h.robot)
+        .parse()
+        .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
+    c.robot = Robot::Preset(robot);
     c.seed = values.get_integer(h.seed) as u32 as u64;
     c.internal_step = values.get(h.internal_step);
     c.integrator = match values.get_string(h.integrator) {
@@ -274,6 +270,22 @@ mod tests {
         let (i, h) = table();
         let c = config_from(i.start_values(), h).unwrap();
         assert_eq!(c, PlantConfig::default());
+    }
+
+    /// `robot` selects the preset's chain; an unknown name is refused with the valid ones.
+    #[test]
+    fn robot_names_a_preset() {
+        let (i, h) = table();
+        let mut values = i.start_values().clone();
+        values.set_string(h.robot, "panda");
+        let c = config_from(&values, h).unwrap();
+        assert_eq!(c.robot.chain(), kinematics::presets::panda());
+        values.set_string(h.robot, "lwr4");
+        let e = config_from(&values, h).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter `robot`: unknown robot \"lwr4\" (expected one of: table_one, panda)"
+        );
     }
 
     #[test]

@@ -6,9 +6,9 @@
 
 use std::f64::consts::PI;
 
-use kinematics::{Arm, SensorPose, Workspace, mass_matrix};
+use kinematics::{Arm, RobotPreset, SensorPose, Workspace, mass_matrix};
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, de};
 
 use crate::PlantError;
 
@@ -26,14 +26,15 @@ pub const REFERENCE_TEMPERATURE: f64 = 25.0;
 /// Largest internal integration step accepted \[s\] (0.1 ms).
 pub const MAX_INTERNAL_STEP: f64 = 1e-4;
 
-/// Which arm the plant simulates.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// Which arm the plant simulates: a preset of `kinematics::presets`, or any seven-joint chain.
+///
+/// Serialised by name for a preset (`"table_one"`, `"panda"`: [`RobotPreset::as_str`]) and as
+/// `{"custom": {"chain": {..}}}` for a chain; in a binary format, as the variant index (the
+/// presets in the order of [`RobotPreset::ALL`], then `custom`) and the chain.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Robot {
-    /// The paper's Table I arm ([`kinematics::presets::table_one`]).
-    TableOne,
-    /// The Franka Emika Panda ([`kinematics::presets::panda`]).
-    Panda,
+    /// A named arm.
+    Preset(RobotPreset),
     /// Any seven-joint chain.
     Custom {
         /// The chain (its `rotor_inertia` is the motor-side `B`).
@@ -45,10 +46,126 @@ impl Robot {
     /// The chain model.
     pub fn chain(&self) -> Arm {
         match self {
-            Self::TableOne => kinematics::presets::table_one(),
-            Self::Panda => kinematics::presets::panda(),
+            Self::Preset(p) => p.chain(),
             Self::Custom { chain } => (**chain).clone(),
         }
+    }
+}
+
+impl From<RobotPreset> for Robot {
+    fn from(p: RobotPreset) -> Self {
+        Self::Preset(p)
+    }
+}
+
+/// The serde name of [`Robot::Custom`].
+const CUSTOM: &str = "custom";
+
+/// The serde variant names of [`Robot`]: the presets' names, then [`CUSTOM`] (the binary
+/// variant indices follow this order).
+const ROBOT_VARIANTS: [&str; RobotPreset::ALL.len() + 1] = {
+    let mut names = [CUSTOM; RobotPreset::ALL.len() + 1];
+    let mut i = 0;
+    while i < RobotPreset::ALL.len() {
+        names[i] = RobotPreset::ALL[i].as_str();
+        i += 1;
+    }
+    names
+};
+
+/// The body of [`Robot::Custom`] as serde writes it.
+#[derive(Serialize)]
+struct CustomRef<'a> {
+    chain: &'a Arm,
+}
+
+/// The body of [`Robot::Custom`] as serde reads it.
+#[derive(Deserialize)]
+struct CustomBody {
+    chain: Box<Arm>,
+}
+
+impl Serialize for Robot {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Preset(p) => {
+                let index = RobotPreset::ALL.iter().take_while(|q| *q != p).count();
+                s.serialize_unit_variant("Robot", index as u32, p.as_str())
+            }
+            Self::Custom { chain } => s.serialize_newtype_variant(
+                "Robot",
+                RobotPreset::ALL.len() as u32,
+                CUSTOM,
+                &CustomRef { chain },
+            ),
+        }
+    }
+}
+
+/// Which variant of [`Robot`] a serialised one is.
+enum RobotTag {
+    Preset(RobotPreset),
+    Custom,
+}
+
+impl<'de> Deserialize<'de> for RobotTag {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct TagVisitor;
+        impl de::Visitor<'_> for TagVisitor {
+            type Value = RobotTag;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("variant identifier")
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RobotTag, E> {
+                let n = RobotPreset::ALL.len();
+                match usize::try_from(v) {
+                    Ok(i) if i < n => Ok(RobotTag::Preset(RobotPreset::ALL[i])),
+                    Ok(i) if i == n => Ok(RobotTag::Custom),
+                    _ => Err(E::invalid_value(
+                        de::Unexpected::Unsigned(v),
+                        &"a variant index of Robot",
+                    )),
+                }
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RobotTag, E> {
+                if v == CUSTOM {
+                    return Ok(RobotTag::Custom);
+                }
+                v.parse()
+                    .map(RobotTag::Preset)
+                    .map_err(|_| E::unknown_variant(v, &ROBOT_VARIANTS))
+            }
+            fn visit_bytes<E: de::Error>(self, v: &[u8]) -> Result<RobotTag, E> {
+                match std::str::from_utf8(v) {
+                    Ok(s) => self.visit_str(s),
+                    Err(_) => Err(E::invalid_value(de::Unexpected::Bytes(v), &self)),
+                }
+            }
+        }
+        d.deserialize_identifier(TagVisitor)
+    }
+}
+
+impl<'de> Deserialize<'de> for Robot {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct RobotVisitor;
+        impl<'de> de::Visitor<'de> for RobotVisitor {
+            type Value = Robot;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("enum Robot")
+            }
+            fn visit_enum<A: de::EnumAccess<'de>>(self, data: A) -> Result<Robot, A::Error> {
+                use de::VariantAccess;
+                let (tag, variant) = data.variant::<RobotTag>()?;
+                match tag {
+                    RobotTag::Preset(p) => variant.unit_variant().map(|()| Robot::Preset(p)),
+                    RobotTag::Custom => variant
+                        .newtype_variant::<CustomBody>()
+                        .map(|b| Robot::Custom { chain: b.chain }),
+                }
+            }
+        }
+        d.deserialize_enum("Robot", &ROBOT_VARIANTS, RobotVisitor)
     }
 }
 
@@ -469,7 +586,7 @@ pub const DEFAULT_INITIAL_Q: [f64; N] = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
-            robot: Robot::TableOne,
+            robot: Robot::Preset(RobotPreset::TableOne),
             seed: 1,
             initial_q: DEFAULT_INITIAL_Q,
             start_time: 0.0,
@@ -736,5 +853,70 @@ fn axis_values(name: &str, v: &AxisValues) -> Result<(), PlantError> {
             non_negative(&format!("{name}.magnitude"), *magnitude)
         }
         AxisValues::SeededUniform { max_abs } => non_negative(&format!("{name}.max_abs"), *max_abs),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The robot field reads and writes the JSON it always had: a preset by name, a chain as
+    /// `{"custom": {"chain": ..}}`; unknown names are refused with the valid ones.
+    #[test]
+    fn robot_json_is_a_name_or_a_custom_chain() {
+        let json = serde_json::to_value(PlantConfig::default()).unwrap();
+        assert_eq!(json["robot"], "table_one");
+        for (name, preset) in [
+            ("table_one", RobotPreset::TableOne),
+            ("panda", RobotPreset::Panda),
+        ] {
+            let c: PlantConfig =
+                serde_json::from_str(&format!(r#"{{"robot": "{name}"}}"#)).unwrap();
+            assert_eq!(c.robot, Robot::Preset(preset));
+            assert_eq!(
+                serde_json::to_string(&c.robot).unwrap(),
+                format!("\"{name}\"")
+            );
+        }
+        let mut chain = kinematics::presets::panda();
+        chain.rotor_inertia[2] = 0.3;
+        let chain_json = serde_json::to_string(&chain).unwrap();
+        let text = format!(r#"{{"custom":{{"chain":{chain_json}}}}}"#);
+        let custom: Robot = serde_json::from_str(&text).unwrap();
+        assert_eq!(custom.chain(), chain);
+        assert_eq!(serde_json::to_string(&custom).unwrap(), text);
+        let e = serde_json::from_str::<Robot>(r#""lwr""#).unwrap_err();
+        assert!(
+            e.to_string().starts_with(
+                "unknown variant `lwr`, expected one of `table_one`, `panda`, `custom`"
+            ),
+            "{e}"
+        );
+        assert!(serde_json::from_str::<Robot>(r#"{"custom": {}}"#).is_err());
+        assert!(serde_json::from_str::<Robot>(r#"{"panda": {"chain": 1}}"#).is_err());
+    }
+
+    /// In postcard (the FMU state) a robot is its variant index, then the chain for `custom`.
+    #[test]
+    fn robot_postcard_is_the_variant_index_then_the_chain() {
+        let bytes = |r: &Robot| postcard::to_allocvec(r).unwrap();
+        assert_eq!(bytes(&Robot::Preset(RobotPreset::TableOne)), [0]);
+        assert_eq!(bytes(&Robot::Preset(RobotPreset::Panda)), [1]);
+        let chain = kinematics::presets::table_one();
+        let custom = Robot::Custom {
+            chain: Box::new(chain.clone()),
+        };
+        let encoded = bytes(&custom);
+        assert_eq!(encoded[0], 2);
+        assert_eq!(encoded[1..], postcard::to_allocvec(&chain).unwrap());
+        for r in [
+            Robot::Preset(RobotPreset::TableOne),
+            Robot::Preset(RobotPreset::Panda),
+            custom,
+        ] {
+            let back: Robot = postcard::from_bytes(&bytes(&r)).unwrap();
+            assert_eq!(back, r);
+        }
+        assert!(postcard::from_bytes::<Robot>(&[3]).is_err());
     }
 }

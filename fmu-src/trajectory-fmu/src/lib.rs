@@ -5,6 +5,7 @@
 pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, StepOutcome, Values};
+use kinematics::{RobotPreset, UnknownRobotPreset};
 use serde::{Deserialize, Serialize};
 use trajectory::{
     CalibrationConfig, Hold, MinimumJerkConfig, MultiSineConfig, Reference, Trajectory,
@@ -16,16 +17,6 @@ use variables::{Vars, table};
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct JointTrajectory {
     trajectory: Option<Trajectory>,
-}
-
-fn limits(robot: &str) -> Result<kinematics::JointLimits, ModelError> {
-    match robot {
-        "table_one" => Ok(kinematics::presets::joint_limits_table_one()),
-        "panda" => Ok(kinematics::presets::joint_limits_panda()),
-        other => Err(ModelError::error(format!(
-            "parameter `robot` = \"{other}\" is not a known robot (table_one | panda)"
-        ))),
-    }
 }
 
 fn count(name: &str, v: i32) -> Result<usize, ModelError> {
@@ -61,7 +52,11 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<TrajectoryConfig, ModelE
         });
     }
     let home: [f64; trajectory::N] = values.get_block(h.home);
-    let limits = limits(values.get_string(h.robot))?;
+    let robot: RobotPreset = values
+        .get_string(h.robot)
+        .parse()
+        .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
+    let limits = robot.joint_limits();
     Ok(match values.get_string(h.mode) {
         "multisine" => TrajectoryConfig::MultiSine(MultiSineConfig {
             home,
@@ -190,6 +185,25 @@ mod tests {
             .unwrap();
         let q: [f64; 7] = values.get_block(h.q_d);
         assert_eq!(q, direct.q);
+    }
+
+    /// `robot` selects the preset's joint limits; an unknown name is refused with the valid
+    /// ones.
+    #[test]
+    fn robot_names_a_preset() {
+        let (i, h) = table();
+        let mut values = i.start_values().clone();
+        values.set_string(h.robot, "panda");
+        let TrajectoryConfig::MultiSine(c) = config_from(&values, h).unwrap() else {
+            panic!("the default mode is multisine");
+        };
+        assert_eq!(c.limits, kinematics::presets::joint_limits_panda());
+        values.set_string(h.robot, "");
+        let e = config_from(&values, h).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter `robot`: unknown robot \"\" (expected one of: table_one, panda)"
+        );
     }
 
     #[test]

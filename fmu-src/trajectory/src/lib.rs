@@ -261,7 +261,7 @@ pub(crate) fn check_limits(limits: &JointLimits) -> Result<(), TrajectoryError> 
 
 /// Default limits: the Table I arm's.
 pub(crate) fn default_limits() -> JointLimits {
-    kinematics::presets::joint_limits_table_one()
+    kinematics::RobotPreset::TableOne.joint_limits()
 }
 
 #[cfg(test)]
