@@ -1001,41 +1001,19 @@ impl SensorCalibrator {
 /// column `3r + c` (entry `A_rc`) is `X_c C e_r`, column `9 + r` (entry `f_r`) is `C e_r`,
 /// column 12 is the bias `b`.
 fn model(x: &ParameterVector) -> (Model, [ColumnJacobian; FEATURES]) {
-    let (d, theta, r, alpha) = (x[0], x[1], x[2], x[3]);
-    let (st, ct) = theta.sin_cos();
-    let (sa, ca) = alpha.sin_cos();
-    #[rustfmt::skip]
-    let rz_t = Matrix3::new(
-         ct, st, 0.0,
-        -st, ct, 0.0,
-        0.0, 0.0, 1.0,
-    );
-    #[rustfmt::skip]
-    let drz_t = Matrix3::new(
-        -st,  ct, 0.0,
-        -ct, -st, 0.0,
-        0.0, 0.0, 0.0,
-    );
-    #[rustfmt::skip]
-    let rx_t = Matrix3::new(
-        1.0, 0.0, 0.0,
-        0.0,  ca,  sa,
-        0.0, -sa,  ca,
-    );
-    #[rustfmt::skip]
-    let drx_t = Matrix3::new(
-        0.0, 0.0, 0.0,
-        0.0, -sa,  ca,
-        0.0, -ca, -sa,
-    );
-    let c = rz_t * rx_t;
-    let c_theta = drz_t * rx_t;
-    let c_alpha = rz_t * drx_t;
-    // X = [r, −d sin α, d cos α] (eq. 7) and its derivatives.
-    let xs = Vector3::new(r, -d * sa, d * ca);
-    let x_d = Vector3::new(0.0, -sa, ca);
-    let x_r = Vector3::new(1.0, 0.0, 0.0);
-    let x_alpha = Vector3::new(0.0, -d * ca, -d * sa);
+    let pose = SensorPose {
+        d: x[0],
+        theta: x[1],
+        r: x[2],
+        alpha: x[3],
+    };
+    // C = (^iR_S)ᵀ and X = ^iX_S (eq. 7), and their derivatives.
+    let c = pose.rotation().matrix().transpose();
+    let xs = pose.position();
+    let dp = pose.derivatives();
+    let c_theta = dp.rotation_by_theta.transpose();
+    let c_alpha = dp.rotation_by_alpha.transpose();
+    let (x_d, x_r, x_alpha) = (dp.position_by_d, dp.position_by_r, dp.position_by_alpha);
     let mut m = Model::zeros();
     let mut dm = [ColumnJacobian::zeros(); FEATURES];
     for row in 0..3 {

@@ -235,18 +235,6 @@ pub struct EstimatorConfig {
     pub divergence_nis_ratio: f64,
 }
 
-/// A sensor pose in the paper's DH form (eq. 7) from its point `^iX_S = [x, y, z]` in link
-/// frame i and its spin `θ_S`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)`, so that
-/// `[r, −d sin α, d cos α] = [x, y, z]` (the same construction as the plant's table).
-fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
-    SensorPose {
-        d: y.hypot(z),
-        theta,
-        r: x,
-        alpha: (-y).atan2(z),
-    }
-}
-
 /// Nominal sensor poses used by default, link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
 /// the plant's nominal mounting (`plant::default_nominal_poses`, which documents the design;
 /// equality checked by a test). Points `^iX_S` \[m\]: (−0.105, 0.2, 0), (0, 0.185, −0.2),
@@ -255,13 +243,13 @@ fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
 #[must_use]
 pub fn default_sensor_poses() -> [SensorPose; 7] {
     [
-        pose_at(0.0, [-0.105, 0.2, 0.0]),
-        pose_at(0.0, [0.0, 0.185, -0.2]),
-        pose_at(0.0, [0.0, 0.2, -0.185]),
-        pose_at(0.0, [0.0, -0.185, 0.2]),
-        pose_at(0.0, [0.0, 0.2, -0.175]),
-        pose_at(0.0, [0.2, 0.05, 0.0]),
-        pose_at(0.0, [0.2, 0.0, 0.08]),
+        SensorPose::from_position([-0.105, 0.2, 0.0], 0.0),
+        SensorPose::from_position([0.0, 0.185, -0.2], 0.0),
+        SensorPose::from_position([0.0, 0.2, -0.185], 0.0),
+        SensorPose::from_position([0.0, -0.185, 0.2], 0.0),
+        SensorPose::from_position([0.0, 0.2, -0.175], 0.0),
+        SensorPose::from_position([0.2, 0.05, 0.0], 0.0),
+        SensorPose::from_position([0.2, 0.0, 0.08], 0.0),
     ]
 }
 

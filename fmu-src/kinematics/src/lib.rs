@@ -72,7 +72,7 @@ pub use algorithms::{
     potential_energy, rnea, sensor_position, specific_force,
 };
 pub use dynamics::ChainDynamics;
-pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose};
+pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, SensorPoseDerivatives};
 pub use presets::{JointLimits, RobotPreset, UnknownRobotPreset};
 pub use workspace::{LinkMotion, Workspace};
 

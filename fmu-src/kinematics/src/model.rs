@@ -80,6 +80,19 @@ pub struct SensorPose {
 }
 
 impl SensorPose {
+    /// The pose whose point [`Self::position`] is `^iX_S = [x, y, z]` (link frame i), with spin
+    /// `θ_S = theta`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)`, so that
+    /// `[r_S, −d_S sin α_S, d_S cos α_S] = [x, y, z]` (eq. 7 solved for the parameters; the
+    /// sensor's z axis points away from the link's x axis through the point).
+    pub fn from_position([x, y, z]: [f64; 3], theta: f64) -> Self {
+        Self {
+            d: y.hypot(z),
+            theta,
+            r: x,
+            alpha: (-y).atan2(z),
+        }
+    }
+
     /// `^iX_S = [r_S, −d_S sin α_S, d_S cos α_S]ᵀ` (eq. 7): sensor point in link frame i.
     pub fn position(&self) -> Vector3<f64> {
         let (sa, ca) = self.alpha.sin_cos();
@@ -97,10 +110,51 @@ impl SensorPose {
         .rotation(0.0)
     }
 
+    /// The derivatives of eq. 7 by the four parameters, for fitting them (calibration).
+    pub fn derivatives(&self) -> SensorPoseDerivatives {
+        let (sa, ca) = self.alpha.sin_cos();
+        let (st, ct) = self.theta.sin_cos();
+        #[rustfmt::skip]
+        let rotation_by_theta = Matrix3::new(
+            -st,      -ct,      0.0,
+            ct * ca,  -st * ca, 0.0,
+            ct * sa,  -st * sa, 0.0,
+        );
+        #[rustfmt::skip]
+        let rotation_by_alpha = Matrix3::new(
+            0.0,      0.0,      0.0,
+            -st * sa, -ct * sa, -ca,
+            st * ca,  ct * ca,  -sa,
+        );
+        SensorPoseDerivatives {
+            position_by_d: Vector3::new(0.0, -sa, ca),
+            position_by_r: Vector3::new(1.0, 0.0, 0.0),
+            position_by_alpha: Vector3::new(0.0, -self.d * ca, -self.d * sa),
+            rotation_by_theta,
+            rotation_by_alpha,
+        }
+    }
+
     /// Whether all four parameters are finite.
     pub fn is_finite(&self) -> bool {
         self.d.is_finite() && self.theta.is_finite() && self.r.is_finite() && self.alpha.is_finite()
     }
+}
+
+/// The derivatives of a sensor's mounting (eq. 7) by its parameters `(d_S, θ_S, r_S, α_S)`
+/// ([`SensorPose::derivatives`]); `^iX_S` does not depend on `θ_S`, `^iR_S` not on `d_S`, `r_S`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorPoseDerivatives {
+    /// `∂^iX_S/∂d_S = [0, −sin α_S, cos α_S]ᵀ`.
+    pub position_by_d: Vector3<f64>,
+    /// `∂^iX_S/∂r_S = [1, 0, 0]ᵀ`.
+    pub position_by_r: Vector3<f64>,
+    /// `∂^iX_S/∂α_S = [0, −d_S cos α_S, −d_S sin α_S]ᵀ`.
+    pub position_by_alpha: Vector3<f64>,
+    /// `∂^iR_S/∂θ_S = Rx(α_S) Rz′(θ_S)`, `Rz′(θ) = ∂Rz(θ)/∂θ`.
+    pub rotation_by_theta: Matrix3<f64>,
+    /// `∂^iR_S/∂α_S = Rx′(α_S) Rz(θ_S)`, `Rx′(α) = ∂Rx(α)/∂α`.
+    pub rotation_by_alpha: Matrix3<f64>,
 }
 
 /// Inertial parameters of one link, written in the link's own frame i.

@@ -76,6 +76,71 @@ fn sensor_pose_is_a_dh_frame_eq7() {
     assert!((SENSOR.rotation().matrix() - r_expected.matrix()).norm() < 1e-15);
 }
 
+/// `from_position` solves eq. 7 for the parameters: the pose's point is the given one, its
+/// spin the given one, and its z axis points from the link's x axis to the point.
+#[test]
+fn sensor_pose_from_its_point_inverts_eq7() {
+    for (point, theta) in [
+        ([-0.105, 0.2, 0.0], 0.0),
+        ([0.0, 0.185, -0.2], 0.3),
+        ([0.2, 0.0, 0.08], -1.2),
+        ([0.03, -0.07, -0.01], 2.9),
+        ([0.1, 0.0, -0.05], 0.0),
+    ] {
+        let pose = SensorPose::from_position(point, theta);
+        let p = Vector3::from(point);
+        assert!((pose.position() - p).amax() < 1e-16, "{point:?}");
+        assert_eq!(pose.theta, theta);
+        let off_axis = Vector3::new(0.0, p.y, p.z);
+        let z_axis = pose.rotation() * Vector3::z();
+        assert!(
+            (z_axis - off_axis / off_axis.norm()).amax() < 1e-15,
+            "{point:?}"
+        );
+    }
+}
+
+/// The derivatives of eq. 7 equal central differences of `position` and `rotation`.
+#[test]
+fn sensor_pose_derivatives_match_central_differences() {
+    let h = 1e-6;
+    for pose in [
+        SENSOR,
+        SensorPose::from_position([0.0, 0.185, -0.2], 0.0),
+        SensorPose {
+            d: 0.2,
+            theta: -2.5,
+            r: -0.1,
+            alpha: 2.8,
+        },
+    ] {
+        let dp = pose.derivatives();
+        let moved = |k: usize, by: f64| {
+            let mut p = pose;
+            match k {
+                0 => p.d += by,
+                1 => p.theta += by,
+                2 => p.r += by,
+                _ => p.alpha += by,
+            }
+            p
+        };
+        let dx = |k| (moved(k, h).position() - moved(k, -h).position()) / (2.0 * h);
+        let dr =
+            |k| (moved(k, h).rotation().matrix() - moved(k, -h).rotation().matrix()) / (2.0 * h);
+        assert!((dp.position_by_d - dx(0)).amax() < 1e-9);
+        assert!(dx(1).amax() < 1e-9, "the point does not depend on θ_S");
+        assert!((dp.position_by_r - dx(2)).amax() < 1e-9);
+        assert!((dp.position_by_alpha - dx(3)).amax() < 1e-9);
+        assert!(
+            dr(0).amax() < 1e-9 && dr(2).amax() < 1e-9,
+            "nor the axes on d_S, r_S"
+        );
+        assert!((dp.rotation_by_theta - dr(1)).amax() < 1e-9);
+        assert!((dp.rotation_by_alpha - dr(3)).amax() < 1e-9);
+    }
+}
+
 #[test]
 fn link_poses_are_products_of_joint_isometries() {
     let mut ws = Workspace::new();

@@ -421,21 +421,9 @@ pub struct AccelerometerConfig {
     pub saturation: bool,
 }
 
-/// A sensor pose in the paper's DH form (eq. 7) from its point `^iX_S = [x, y, z]` in link
-/// frame i and its spin `θ_S`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)` (so
-/// `[r, −d sin α, d cos α] = [x, y, z]`; the sensor's z axis points away from the link's x
-/// axis through the point).
-fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
-    SensorPose {
-        d: y.hypot(z),
-        theta,
-        r: x,
-        alpha: (-y).atan2(z),
-    }
-}
-
 /// Nominal sensor mountings of the Table I arm, link 1..7, in the paper's DH form
-/// `(d_S, θ_S, r_S, α_S)` (built by `pose_at` from the point `^iX_S` in link frame i, θ_S = 0).
+/// `(d_S, θ_S, r_S, α_S)` (built by [`SensorPose::from_position`] from the point `^iX_S` in link
+/// frame i, θ_S = 0).
 ///
 /// Where an integrator would put them \[approx: a design, no public source\]: every sensor on a
 /// bracket about 0.2 m from its own joint axis (the upper end of "a few cm to 0.2 m" of
@@ -461,13 +449,13 @@ fn pose_at(theta: f64, [x, y, z]: [f64; 3]) -> SensorPose {
 /// | 7 | (0.2, 0, 0.08) | tool bracket across the flange | 0.20 |
 pub fn default_nominal_poses() -> [SensorPose; N] {
     [
-        pose_at(0.0, [-0.105, 0.2, 0.0]),
-        pose_at(0.0, [0.0, 0.185, -0.2]),
-        pose_at(0.0, [0.0, 0.2, -0.185]),
-        pose_at(0.0, [0.0, -0.185, 0.2]),
-        pose_at(0.0, [0.0, 0.2, -0.175]),
-        pose_at(0.0, [0.2, 0.05, 0.0]),
-        pose_at(0.0, [0.2, 0.0, 0.08]),
+        SensorPose::from_position([-0.105, 0.2, 0.0], 0.0),
+        SensorPose::from_position([0.0, 0.185, -0.2], 0.0),
+        SensorPose::from_position([0.0, 0.2, -0.185], 0.0),
+        SensorPose::from_position([0.0, -0.185, 0.2], 0.0),
+        SensorPose::from_position([0.0, 0.2, -0.175], 0.0),
+        SensorPose::from_position([0.2, 0.05, 0.0], 0.0),
+        SensorPose::from_position([0.2, 0.0, 0.08], 0.0),
     ]
 }
 
