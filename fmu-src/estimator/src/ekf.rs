@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
 use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
-use kinematics::{DhJoint, SensorPose};
+use kinematics::{DhJoint, SensorPose, angle_addition_max_step, sin_cos_by_angle_addition};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
@@ -391,11 +391,10 @@ fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
 }
 
-/// `(sin θ, cos θ)` from a cached anchor angle: within 0.05 rad of the anchor by the angle
-/// addition formula with 7th/8th-order Taylor series of `sin δ`, `cos δ` (truncation below
-/// `0.05⁹/9! < 6·10⁻¹⁸`, i.e. below the rounding of the result), otherwise by `sin_cos`
-/// (which moves the anchor). The joint angles move by `h q̇` per step, so most evaluations
-/// skip `sin_cos` (at 1 kHz and 2 rad/s, one in 25).
+/// `(sin θ, cos θ)` from a cached anchor angle: within 0.05 rad of the anchor by angle
+/// addition ([`sin_cos_by_angle_addition`] of degree 8), otherwise by `sin_cos` (which moves
+/// the anchor). The joint angles move by `h q̇` per step, so most evaluations skip `sin_cos`
+/// (at 1 kHz and 2 rad/s, one in 25).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AngleCache {
     theta: f64,
@@ -414,24 +413,15 @@ impl Default for AngleCache {
 }
 
 impl AngleCache {
+    /// Degree of the series: steps up to 0.05 rad ([`angle_addition_max_step`]).
+    const DEGREE: usize = 8;
+
     /// `(sin θ, cos θ)`.
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         let d = theta - self.theta;
-        if d.abs() < 0.05 {
-            let d2 = d * d;
-            // The Taylor series in Estrin's form (pairs of terms by powers of d⁴: a short
-            // dependency chain), with reciprocal coefficients (no divisions on this path).
-            const S3: f64 = 1.0 / 6.0;
-            const S5: f64 = 1.0 / 120.0;
-            const S7: f64 = 1.0 / 5040.0;
-            const C4: f64 = 1.0 / 24.0;
-            const C6: f64 = 1.0 / 720.0;
-            const C8: f64 = 1.0 / 40320.0;
-            let d4 = d2 * d2;
-            let sd = d * ((1.0 - d2 * S3) + d4 * (S5 - d2 * S7));
-            let cd = (1.0 - d2 * 0.5) + d4 * ((C4 - d2 * C6) + d4 * C8);
-            (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
+        if d.abs() < angle_addition_max_step(Self::DEGREE) {
+            sin_cos_by_angle_addition::<{ Self::DEGREE }>((self.sin, self.cos), d)
         } else {
             let (s, c) = theta.sin_cos();
             if s.is_finite() {
@@ -446,21 +436,10 @@ impl AngleCache {
     }
 }
 
-/// `(sin(θ + Δ), cos(θ + Δ))` from `(sin θ, cos θ)` for the small corrections of a measurement
-/// update: with `|Δ| < 10⁻⁴` by the angle-addition formula and the series `sin Δ ≈ Δ − Δ³/6`,
-/// `cos Δ ≈ 1 − Δ²/2` (truncation below `Δ⁴/24 < 5·10⁻¹⁸`, i.e. exact to rounding); `None`
-/// for a larger step.
-#[inline]
-fn sin_cos_near((s, c): (f64, f64), delta: f64) -> Option<(f64, f64)> {
-    if delta.abs() < 1e-4 {
-        let d2 = delta * delta;
-        let sd = delta * (1.0 - d2 * (1.0 / 6.0));
-        let cd = 1.0 - 0.5 * d2;
-        Some((s * cd + c * sd, c * cd - s * sd))
-    } else {
-        None
-    }
-}
+/// Degree of the series that moves `(sin θ, cos θ)` by a measurement update's correction
+/// `Δ` ([`sin_cos_by_angle_addition`]): `|Δ| < 10⁻⁴`; a larger correction goes through the
+/// [`AngleCache`].
+const CORRECTION_DEGREE: usize = 3;
 
 /// `a × b` for `a` with a zero z entry (the products with it are skipped).
 #[inline(always)]
@@ -1438,8 +1417,12 @@ impl<const NX: usize> EkfChain<NX> {
             let xp = &self.joints[i].x;
             let xpd = delayed(&self.delay_back, xp);
             let pp = &self.joints[i].p;
-            let sc_post = sin_cos_near(sc, xpd[0] - xd[0])
-                .unwrap_or_else(|| self.angles[i].sin_cos(xpd[0] + geom.theta_offset));
+            let correction = xpd[0] - xd[0];
+            let sc_post = if correction.abs() < angle_addition_max_step(CORRECTION_DEGREE) {
+                sin_cos_by_angle_addition::<CORRECTION_DEGREE>(sc, correction)
+            } else {
+                self.angles[i].sin_cos(xpd[0] + geom.theta_offset)
+            };
             // (3b), (3c) at the posterior; the model reading only if it replaces the sensor.
             let [_, _, _, omega, omega_dot] = link_motion(&up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);

@@ -26,6 +26,7 @@
 //! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
 //! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
 //! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits; [`RobotPreset`] names them | `plant-and-sensors.md` §2 |
+//! | [`sin_cos_by_angle_addition`], [`sin_cos_of_sum`] | `sin`, `cos` of an angle moved by a small step, from the last ones (one accuracy bound, `2⁻⁵²`) | angle-addition formulas, Taylor series |
 //! | [`ChainDynamics`] | a chain bound to its workspace: ABA without the per-call cache checks, and an ABA that fills the links' motion but not their base poses | for simulation loops (the plant) |
 //!
 //! Internally ABA and CRBA use spatial (Plücker) vectors with the angular part first,
@@ -60,6 +61,7 @@
 #![deny(missing_docs)]
 
 mod algorithms;
+mod angle;
 mod dynamics;
 mod model;
 pub mod presets;
@@ -71,6 +73,7 @@ pub use algorithms::{
     aba, coriolis_and_gravity, forward_kinematics, gravity_torque, kinetic_energy, mass_matrix,
     potential_energy, rnea, sensor_position, specific_force,
 };
+pub use angle::{angle_addition_max_step, sin_cos_by_angle_addition, sin_cos_of_sum};
 pub use dynamics::ChainDynamics;
 pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, SensorPoseDerivatives};
 pub use presets::{JointLimits, RobotPreset, UnknownRobotPreset};

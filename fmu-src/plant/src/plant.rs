@@ -2,7 +2,10 @@
 
 mod reference;
 
-use kinematics::{Arm, ChainDynamics, SensorPose, Workspace, kinetic_energy, potential_energy};
+use kinematics::{
+    Arm, ChainDynamics, SensorPose, Workspace, angle_addition_max_step, kinetic_energy,
+    potential_energy, sin_cos_by_angle_addition, sin_cos_of_sum,
+};
 use nalgebra::{Rotation3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -744,15 +747,19 @@ impl Plant {
     /// [`Self::rotations_by_angle_addition`]).
     const ROTATION_ANCHOR_EVERY: u64 = 64;
 
-    /// The joint rotations at `q` from the last ones by angle addition,
-    /// `sin(θ + δ) = sin θ cos δ + cos θ sin δ`, `cos(θ + δ) = cos θ cos δ − sin θ sin δ`, with
-    /// `sin δ`, `cos δ` by their Taylor series (`|δ| ≤ 0.01`: truncated below 1e-16 relative);
-    /// stores them as the last ones. `None` if a joint moved further (or the last ones are not
-    /// finite): then the ABA computes them. Each addition drifts by about half an ulp; the ABA
-    /// computes them exactly at the last internal step of every [`Plant::step`] (the `Keep`
-    /// ABA) and every [`Self::ROTATION_ANCHOR_EVERY`] internal steps, so they stay within
-    /// 5e-15 of `sin_cos(θ)`.
+    /// Degree of the series of [`Self::rotations_by_angle_addition`]
+    /// ([`sin_cos_by_angle_addition`]: steps up to 0.01 rad).
+    const ROTATION_SERIES_DEGREE: usize = 6;
+
+    /// The joint rotations at `q` from the last ones by angle addition
+    /// ([`sin_cos_by_angle_addition`] of degree [`Self::ROTATION_SERIES_DEGREE`]); stores them
+    /// as the last ones. `None` if a joint moved further than the series' step (0.01 rad), or
+    /// the last ones are not finite: then the ABA computes them. Each addition drifts by about
+    /// half an ulp; the ABA computes them exactly at the last internal step of every
+    /// [`Plant::step`] (the `Keep` ABA) and every [`Self::ROTATION_ANCHOR_EVERY`] internal
+    /// steps, so they stay within 5e-15 of `sin_cos(θ)`.
     fn rotations_by_angle_addition(&mut self, q: &Vector7) -> Option<[[f64; 2]; N]> {
+        const DEGREE: usize = Plant::ROTATION_SERIES_DEGREE;
         let chain = self.dynamics.chain();
         let mut delta = [0.0; N];
         let mut theta = [0.0; N];
@@ -760,19 +767,16 @@ impl Plant {
         for i in 0..N {
             theta[i] = q[i] + chain.joints[i].theta_offset;
             delta[i] = theta[i] - self.rotation_angles[i];
-            near &= delta[i].abs() <= 0.01;
+            near &= delta[i].abs() <= angle_addition_max_step(DEGREE);
         }
         if !near {
             return None;
         }
         let mut out = [[0.0; 2]; N];
         for i in 0..N {
-            let d = delta[i];
-            let d2 = d * d;
-            let sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0)));
-            let cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
             let [s, c] = self.rotations[i];
-            out[i] = [s * cd + c * sd, c * cd - s * sd];
+            let (s, c) = sin_cos_by_angle_addition::<DEGREE>((s, c), delta[i]);
+            out[i] = [s, c];
         }
         self.rotations = out;
         self.rotation_angles = theta;
@@ -1038,10 +1042,8 @@ impl TemperatureClock {
             self.phase = Self::exact(plant);
             self.since_anchor = 0;
         } else {
-            // sin(φ + ω h) = sin φ cos ω h + cos φ sin ω h; cos(φ + ω h) = cos φ cos ω h − sin φ sin ω h.
-            let (s, co) = self.phase;
-            let (sh, ch) = plant.params.temp_step;
-            self.phase = (s * ch + co * sh, co * ch - s * sh);
+            // (sin(φ + ω h), cos(φ + ω h)).
+            self.phase = sin_cos_of_sum(self.phase, plant.params.temp_step);
         }
         c.mean + c.amplitude * self.phase.0
     }
@@ -1101,8 +1103,8 @@ mod tests {
     }
 
     /// The joint rotations by angle addition stay within 5e-15 of `sin_cos(θ)` over the 64
-    /// additions between exact ones in fast motion, and a jump beyond 0.01 rad falls back to
-    /// the ABA's own.
+    /// additions between exact ones in fast motion, and a jump beyond the series' step falls back
+    /// to the ABA's own.
     #[test]
     fn rotations_by_angle_addition_follow_sin_cos() {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
