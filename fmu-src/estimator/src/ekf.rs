@@ -45,7 +45,9 @@ use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
-use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
+#[cfg(feature = "reference")]
+use crate::kalman::joseph_update;
+use crate::kalman::{UpdateError, UpdateOutcome};
 use kinematics::{DhJoint, SensorPose, angle_addition_max_step, sin_cos_by_angle_addition};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -772,19 +774,13 @@ impl<const NX: usize> JointEkf<NX> {
         }
     }
 
-    /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
-    /// exactly the batch EKF update, in place, for any rows (the chain itself uses
-    /// [`Self::update_pattern`]). A row whose innovation variance is not positive and finite
-    /// stops the update there (the rows before it are valid updates on their own) and is
-    /// reported as an error.
-    ///
-    /// With `u_j = P₀ h_j` and `S = H P₀ Hᵀ + R = L D Lᵀ` (computed row by row from the scalars
-    /// `h_j·u_m`), row j's vector is `ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l`, its re-linearised
-    /// innovation `ν̃_j = ν_j − Σ_{l<j} (h_j·ũ_l) ν̃_l / d_l`, and the update
-    /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
-    /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
-    /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
-    /// it is then mirrored, so `P` stays exactly symmetric.
+    /// [`Self::update_pattern`]'s sequential scalar updates for any rows (in chunks of
+    /// [`MAX_ROWS`], each linearised at the state before the update): the test oracle of the
+    /// chain's fixed patterns (cargo feature `reference`; the chain itself uses
+    /// `update_pattern`). A row whose innovation variance is not positive and finite stops the
+    /// update there (the rows before it are valid updates on their own) and is reported as an
+    /// error.
+    #[cfg(feature = "reference")]
     pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
         let x0 = self.x.data.0[0];
         // The chain's row patterns (encoder and/or the three accelerometer rows with their bias
@@ -836,14 +832,21 @@ impl<const NX: usize> JointEkf<NX> {
         })
     }
 
-    /// [`Self::update_rows`] for the chain's fixed row patterns, linearised at the current
-    /// (predicted) state: `E ∈ {0, 1}` encoder-like rows without a bias column first, then
-    /// `M − E` accelerometer rows, row `j` on axis `j − E` with the bias state `4 + j − E`
-    /// (if `NX = 7`). `kin[j]`: the row's coefficients of `(q, q̇, q̈, q⃛)`, `nu[j]` its
-    /// innovation, `r[j]` its variance.
+    /// Sequential scalar updates (diagonal `R`) for the chain's fixed row patterns, linearised
+    /// at the current (predicted) state: exactly the batch EKF update, in place.
+    /// `E ∈ {0, 1}` encoder-like rows without a bias column first, then `M − E` accelerometer
+    /// rows, row `j` on axis `j − E` with the bias state `4 + j − E` (if `NX = 7`). `kin[j]`:
+    /// the row's coefficients of `(q, q̇, q̈, q⃛)`, `nu[j]` its innovation, `r[j]` its variance;
+    /// every row's sparsity is a compile-time constant.
     ///
-    /// The same numbers as [`Self::update_rows`] (scalar LDLᵀ recursion of `S`, rank-one
-    /// downdates), with every row's sparsity a compile-time constant.
+    /// With `u_j = P₀ h_j` and `S = H P₀ Hᵀ + R = L D Lᵀ` (computed row by row from the scalars
+    /// `h_j·u_m`), row j's vector is `ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l`, its re-linearised
+    /// innovation `ν̃_j = ν_j − Σ_{l<j} (h_j·ũ_l) ν̃_l / d_l`, and the update
+    /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
+    /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
+    /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
+    /// it is then mirrored, so `P` stays exactly symmetric. The three accelerometer rows after
+    /// the encoder row go as one block (`block_update`: the same update in closed form).
     #[inline(never)]
     pub fn update_pattern<const E: usize, const M: usize>(
         &mut self,
@@ -924,7 +927,7 @@ impl<const NX: usize> JointEkf<NX> {
 
     /// The rows one after the other from their projections ([`Self::project`]): the LDLᵀ
     /// recursion of `S` on the scalars `a`, then `ũ_j`, `x ← x + Σ_j ũ_j ν̃_j/d_j` and
-    /// `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` (see [`Self::update_rows`]). `x0`: the linearisation point, if
+    /// `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` (see [`Self::update_pattern`]). `x0`: the linearisation point, if
     /// the state may already have moved from it (earlier rows of the same update): the
     /// innovations are then re-linearised. Returns `Σ ν̃_j²/d_j`; a row whose `d_j` is not
     /// positive and finite stops the update there (the rows before it are applied).
@@ -1026,6 +1029,7 @@ impl<const NX: usize> JointEkf<NX> {
     /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
     /// the state index whose coefficient in row j is 1), linearised at `x0`; `moved`: the state
     /// may already differ from `x0` (an earlier chunk). Returns `Σ ν_j² / s_j`.
+    #[cfg(feature = "reference")]
     #[inline(always)]
     fn update_chunk<const M: usize>(
         &mut self,
@@ -1043,7 +1047,9 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), dense batch Joseph
-    /// form ([`joseph_update`]): the reference the fast paths are tested against.
+    /// form ([`joseph_update`]): the reference the fast paths are tested against (cargo
+    /// feature `reference`).
+    #[cfg(feature = "reference")]
     pub fn update<const M: usize>(
         &mut self,
         h: &SMatrix<f64, M, NX>,
@@ -1110,7 +1116,8 @@ fn pairwise<const N: usize>(mut pair: impl FnMut(usize)) {
     }
 }
 
-/// Rows [`JointEkf::update_rows`] processes together (longer slices go in chunks).
+/// Rows [`JointEkf::update_pattern`] takes at most (`update_rows` takes longer slices in
+/// chunks of this many).
 pub const MAX_ROWS: usize = 4;
 
 /// One scalar measurement row of a joint's EKF: `h = [kin, 0…] + e_{4 + bias_axis}`, with its
@@ -1128,7 +1135,9 @@ pub struct MeasRow {
 }
 
 /// Build the accelerometer rows of `H` for a state of dimension `NX`:
-/// `[∂a/∂q, ∂a/∂q̇, ∂a/∂q̈, 0, I₃ (if NX = 7)]`.
+/// `[∂a/∂q, ∂a/∂q̇, ∂a/∂q̈, 0, I₃ (if NX = 7)]` (for the dense oracle [`JointEkf::update`];
+/// cargo feature `reference`).
+#[cfg(feature = "reference")]
 #[must_use]
 pub fn accel_rows<const NX: usize>(jac: &Matrix3<f64>) -> SMatrix<f64, 3, NX> {
     let mut h = SMatrix::<f64, 3, NX>::zeros();
@@ -1143,7 +1152,9 @@ pub fn accel_rows<const NX: usize>(jac: &Matrix3<f64>) -> SMatrix<f64, 3, NX> {
     h
 }
 
-/// Build the encoder row of `H` (`[1, −τ, τ², −τ³, 0…]`).
+/// Build the encoder row of `H` (`[1, −τ, τ², −τ³, 0…]`) (for the dense oracle
+/// [`JointEkf::update`]; cargo feature `reference`).
+#[cfg(feature = "reference")]
 #[must_use]
 pub fn encoder_row_nx<const NX: usize>(row: &RowVector4<f64>) -> SMatrix<f64, 1, NX> {
     let mut h = SMatrix::<f64, 1, NX>::zeros();

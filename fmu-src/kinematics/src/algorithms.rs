@@ -15,7 +15,7 @@
 //! `U = I^A S` is a column and `D = Sᵀ U` an entry. `sin α`, `cos α`, `s_i` and the links'
 //! spatial inertias are cached in the workspace (refreshed when the chain changes).
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
 use crate::spatial::{cross_force, join, spatial_inertia};
 use crate::{Chain, DhJoint, SensorPose, Workspace};
@@ -1225,9 +1225,9 @@ pub fn potential_energy<const N: usize>(
 
 /// The textbook ABA on general 6×6 spatial algebra (Plücker transforms built from
 /// `^{i−1}R_i` and `^{i−1}p_i`), the way it stood before the structured version: the unit
-/// tests check [`aba`] against it. Own workspace-free storage; not used on any hot path.
-#[cfg_attr(not(test), allow(dead_code))]
-pub(crate) fn aba_reference<const N: usize>(
+/// tests check [`aba`] against it (compiled for them only). Own workspace-free storage.
+#[cfg(test)]
+fn aba_reference<const N: usize>(
     chain: &Chain<N>,
     q: &SVector<f64, N>,
     qd: &SVector<f64, N>,
@@ -1235,6 +1235,7 @@ pub(crate) fn aba_reference<const N: usize>(
     with_rotor: bool,
 ) -> SVector<f64, N> {
     use crate::spatial::{cross_motion, force_to_parent, inertia_to_parent, motion_to_child};
+    use nalgebra::Vector6;
     let z = Vector3::new(0.0, 0.0, 1.0);
     let mut e_all = [Matrix3::identity(); N];
     let mut r_all = [Vector3::zeros(); N];

@@ -2,7 +2,10 @@
 //! angular part first: motion `m = [ω; v]`, force `f = [n; f]`.
 //!
 //! A joint's transform from parent frame λ to child frame i is given by `E = ^iR_λ` and `r`,
-//! the child origin written in the parent frame: `^iX_λ = [E, 0; −E r×, E]`.
+//! the child origin written in the parent frame: `^iX_λ = [E, 0; −E r×, E]`. The general
+//! transforms and the motion cross product serve the tests' oracle (the textbook ABA the
+//! structured one is checked against) and are compiled for the tests only; the algorithms
+//! use the structured forms of `crate::algorithms`.
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -52,6 +55,7 @@ pub(crate) fn spatial_inertia(link: &LinkInertia) -> Matrix6<f64> {
 }
 
 /// `^iX_λ m`: a motion vector from the parent into the child frame.
+#[cfg(test)]
 #[inline]
 pub(crate) fn motion_to_child(
     e: &Matrix3<f64>,
@@ -64,6 +68,7 @@ pub(crate) fn motion_to_child(
 }
 
 /// `^iX_λᵀ f`: a force vector from the child into the parent frame.
+#[cfg(test)]
 #[inline]
 pub(crate) fn force_to_parent(
     e: &Matrix3<f64>,
@@ -77,6 +82,7 @@ pub(crate) fn force_to_parent(
 
 /// `^iX_λᵀ I ^iX_λ`: a (symmetric) spatial or articulated inertia from the child into the
 /// parent frame, by blocks `I = [A, B; Bᵀ, M]`.
+#[cfg(test)]
 pub(crate) fn inertia_to_parent(
     e: &Matrix3<f64>,
     r: &Vector3<f64>,
@@ -99,6 +105,7 @@ pub(crate) fn inertia_to_parent(
 }
 
 /// `v ×m m` (motion cross product).
+#[cfg(test)]
 #[inline]
 pub(crate) fn cross_motion(v: &Vector6<f64>, m: &Vector6<f64>) -> Vector6<f64> {
     let (w, vl) = (ang(v), lin(v));

@@ -47,7 +47,8 @@
 //! - `cargo bench -p plant --bench plant` (multi-sine sampling, ≈ 0.45 µs, included): every
 //!   sensor on 7.4–7.7 µs (real-time factor ≈ 130) against 9.3 µs for the code before, both
 //!   benches run alternately in the same minutes; the interleaved A/B at the bench's end:
-//!   7.3 µs against 8.8 µs for [`Plant::step_reference`] on the same kinematics, ideal sensors
+//!   7.3 µs against 8.8 µs for `Plant::step_reference` (the test oracle, cargo feature
+//!   `reference`) on the same kinematics, ideal sensors
 //!   5.9 µs, symplectic Euler 7.5 µs, RK4 19.9 µs, K = 3e4 7.3 µs. Criterion's own figures
 //!   swing by ±20 % with the load.
 //!

@@ -1,5 +1,6 @@
 //! The simulated plant: flexible-joint dynamics, controller, integrator and sensors.
 
+#[cfg(feature = "reference")]
 mod reference;
 
 use kinematics::{

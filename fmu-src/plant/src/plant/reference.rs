@@ -3,7 +3,9 @@
 //! temperature's `sin` and the full voltage formula per internal step, the noise drawn
 //! between the filter updates, the sensors' gravity from the base poses, the random streams
 //! cloned into the divergence snapshot). [`Plant::step`] must
-//! agree with it to rounding (`tests/optimised_step.rs`); the plant bench times both.
+//! agree with it to rounding (`tests/optimised_step.rs`); the plant bench times both. Compiled
+//! with the cargo feature `reference` only (the tests and the bench enable it; the FMU does
+//! not carry it).
 
 use nalgebra::Vector3;
 use rand::Rng;
