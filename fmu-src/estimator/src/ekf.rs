@@ -845,8 +845,8 @@ impl<const NX: usize> JointEkf<NX> {
     /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
     /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
     /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
-    /// it is then mirrored, so `P` stays exactly symmetric. The three accelerometer rows after
-    /// the encoder row go as one block (`block_update`: the same update in closed form).
+    /// it is then mirrored, so `P` stays exactly symmetric. Three accelerometer rows (after the
+    /// encoder row, if any) go as one block (`block_update`: the same update in closed form).
     #[inline(never)]
     pub fn update_pattern<const E: usize, const M: usize>(
         &mut self,

@@ -1,4 +1,5 @@
 //! Shared helpers of the plant's integration tests.
+// Each test binary compiles this module and uses some of the helpers: the others are dead there.
 #![allow(dead_code, clippy::unwrap_used)]
 
 use plant::{Plant, PlantInputs, Vector7};
@@ -28,12 +29,11 @@ pub fn drive(
     steps: usize,
     mut each: impl FnMut(&Plant, &Reference),
 ) {
-    for k in 0..steps {
+    for _ in 0..steps {
         let t = plant.time();
         let r = traj.sample(t).unwrap();
         plant.set_inputs(&inputs(&r)).unwrap();
         plant.step(h).unwrap();
-        let _ = k;
         let r1 = traj.sample(plant.time()).unwrap();
         each(plant, &r1);
     }
