@@ -415,14 +415,16 @@ impl Default for AngleCache {
 }
 
 impl AngleCache {
-    /// Degree of the series: steps up to 0.05 rad ([`angle_addition_max_step`]).
+    /// Degree of the series: steps up to [`Self::MAX_STEP`].
     const DEGREE: usize = 8;
+    /// 0.05 rad.
+    const MAX_STEP: f64 = angle_addition_max_step(Self::DEGREE);
 
     /// `(sin θ, cos θ)`.
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         let d = theta - self.theta;
-        if d.abs() < angle_addition_max_step(Self::DEGREE) {
+        if d.abs() < Self::MAX_STEP {
             sin_cos_by_angle_addition::<{ Self::DEGREE }>((self.sin, self.cos), d)
         } else {
             let (s, c) = theta.sin_cos();
@@ -442,6 +444,8 @@ impl AngleCache {
 /// `Δ` ([`sin_cos_by_angle_addition`]): `|Δ| < 10⁻⁴`; a larger correction goes through the
 /// [`AngleCache`].
 const CORRECTION_DEGREE: usize = 3;
+/// `10⁻⁴` rad.
+const CORRECTION_MAX_STEP: f64 = angle_addition_max_step(CORRECTION_DEGREE);
 
 /// `a × b` for `a` with a zero z entry (the products with it are skipped).
 #[inline(always)]
@@ -1429,7 +1433,7 @@ impl<const NX: usize> EkfChain<NX> {
             let xpd = delayed(&self.delay_back, xp);
             let pp = &self.joints[i].p;
             let correction = xpd[0] - xd[0];
-            let sc_post = if correction.abs() < angle_addition_max_step(CORRECTION_DEGREE) {
+            let sc_post = if correction.abs() < CORRECTION_MAX_STEP {
                 sin_cos_by_angle_addition::<CORRECTION_DEGREE>(sc, correction)
             } else {
                 self.angles[i].sin_cos(xpd[0] + geom.theta_offset)

@@ -14,8 +14,12 @@ pub fn sin_cos_of_sum((s, c): (f64, f64), (sb, cb): (f64, f64)) -> (f64, f64) {
 /// The largest step `|δ|` for which [`sin_cos_by_angle_addition`] with `degree` meets its
 /// accuracy bound: `1e-4` (degree 3), `0.01` (6), `0.05` (8).
 ///
+/// Callers bind it to a constant (`const MAX: f64 = angle_addition_max_step(8);`): evaluated
+/// at compile time, then.
+///
 /// # Panics
 /// For another degree (at compile time where it is evaluated in a constant).
+#[inline]
 pub const fn angle_addition_max_step(degree: usize) -> f64 {
     match degree {
         3 => 1e-4,

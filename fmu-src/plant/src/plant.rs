@@ -761,6 +761,7 @@ impl Plant {
     /// steps, so they stay within 5e-15 of `sin_cos(θ)`.
     fn rotations_by_angle_addition(&mut self, q: &Vector7) -> Option<[[f64; 2]; N]> {
         const DEGREE: usize = Plant::ROTATION_SERIES_DEGREE;
+        const MAX_STEP: f64 = angle_addition_max_step(DEGREE);
         let chain = self.dynamics.chain();
         let mut delta = [0.0; N];
         let mut theta = [0.0; N];
@@ -768,7 +769,7 @@ impl Plant {
         for i in 0..N {
             theta[i] = q[i] + chain.joints[i].theta_offset;
             delta[i] = theta[i] - self.rotation_angles[i];
-            near &= delta[i].abs() <= angle_addition_max_step(DEGREE);
+            near &= delta[i].abs() <= MAX_STEP;
         }
         if !near {
             return None;
