@@ -29,7 +29,7 @@
 
 use cosim::master::{Order, StepSchedule};
 use cosim::system::{RunOptions, run_ssp};
-use estimator::{ChainPreset, ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator};
+use estimator::{ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator};
 use harness::fmus::{ESTIMATORS, JOINTS};
 use harness::pack::pack;
 use harness::workspace::{Workspace, needs_pack};
@@ -142,7 +142,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
             assert_eq!(name, kind.as_str(), "instance named after its estimator");
             let c = EstimatorConfig {
                 kind,
-                chain: ChainSpec::Preset(ChainPreset::TableOne),
+                chain: ChainSpec::Preset(kinematics::RobotPreset::TableOne),
                 sensor_poses: true_poses,
                 sensor_biases: true_biases,
                 ..EstimatorConfig::default()

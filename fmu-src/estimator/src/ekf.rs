@@ -45,8 +45,10 @@ use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::discrete::DiscreteModel;
-use crate::kalman::{UpdateError, UpdateOutcome, joseph_update};
-use kinematics::{DhJoint, SensorPose};
+#[cfg(feature = "reference")]
+use crate::kalman::joseph_update;
+use crate::kalman::{UpdateError, UpdateOutcome};
+use kinematics::{DhJoint, SensorPose, angle_addition_max_step, sin_cos_by_angle_addition};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
@@ -391,11 +393,10 @@ fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
 }
 
-/// `(sin θ, cos θ)` from a cached anchor angle: within 0.05 rad of the anchor by the angle
-/// addition formula with 7th/8th-order Taylor series of `sin δ`, `cos δ` (truncation below
-/// `0.05⁹/9! < 6·10⁻¹⁸`, i.e. below the rounding of the result), otherwise by `sin_cos`
-/// (which moves the anchor). The joint angles move by `h q̇` per step, so most evaluations
-/// skip `sin_cos` (at 1 kHz and 2 rad/s, one in 25).
+/// `(sin θ, cos θ)` from a cached anchor angle: within 0.05 rad of the anchor by angle
+/// addition ([`sin_cos_by_angle_addition`] of degree 8), otherwise by `sin_cos` (which moves
+/// the anchor). The joint angles move by `h q̇` per step, so most evaluations skip `sin_cos`
+/// (at 1 kHz and 2 rad/s, one in 25).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AngleCache {
     theta: f64,
@@ -414,24 +415,17 @@ impl Default for AngleCache {
 }
 
 impl AngleCache {
+    /// Degree of the series: steps up to [`Self::MAX_STEP`].
+    const DEGREE: usize = 8;
+    /// 0.05 rad.
+    const MAX_STEP: f64 = angle_addition_max_step(Self::DEGREE);
+
     /// `(sin θ, cos θ)`.
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         let d = theta - self.theta;
-        if d.abs() < 0.05 {
-            let d2 = d * d;
-            // The Taylor series in Estrin's form (pairs of terms by powers of d⁴: a short
-            // dependency chain), with reciprocal coefficients (no divisions on this path).
-            const S3: f64 = 1.0 / 6.0;
-            const S5: f64 = 1.0 / 120.0;
-            const S7: f64 = 1.0 / 5040.0;
-            const C4: f64 = 1.0 / 24.0;
-            const C6: f64 = 1.0 / 720.0;
-            const C8: f64 = 1.0 / 40320.0;
-            let d4 = d2 * d2;
-            let sd = d * ((1.0 - d2 * S3) + d4 * (S5 - d2 * S7));
-            let cd = (1.0 - d2 * 0.5) + d4 * ((C4 - d2 * C6) + d4 * C8);
-            (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd)
+        if d.abs() < Self::MAX_STEP {
+            sin_cos_by_angle_addition::<{ Self::DEGREE }>((self.sin, self.cos), d)
         } else {
             let (s, c) = theta.sin_cos();
             if s.is_finite() {
@@ -446,21 +440,12 @@ impl AngleCache {
     }
 }
 
-/// `(sin(θ + Δ), cos(θ + Δ))` from `(sin θ, cos θ)` for the small corrections of a measurement
-/// update: with `|Δ| < 10⁻⁴` by the angle-addition formula and the series `sin Δ ≈ Δ − Δ³/6`,
-/// `cos Δ ≈ 1 − Δ²/2` (truncation below `Δ⁴/24 < 5·10⁻¹⁸`, i.e. exact to rounding); `None`
-/// for a larger step.
-#[inline]
-fn sin_cos_near((s, c): (f64, f64), delta: f64) -> Option<(f64, f64)> {
-    if delta.abs() < 1e-4 {
-        let d2 = delta * delta;
-        let sd = delta * (1.0 - d2 * (1.0 / 6.0));
-        let cd = 1.0 - 0.5 * d2;
-        Some((s * cd + c * sd, c * cd - s * sd))
-    } else {
-        None
-    }
-}
+/// Degree of the series that moves `(sin θ, cos θ)` by a measurement update's correction
+/// `Δ` ([`sin_cos_by_angle_addition`]): `|Δ| < 10⁻⁴`; a larger correction goes through the
+/// [`AngleCache`].
+const CORRECTION_DEGREE: usize = 3;
+/// `10⁻⁴` rad.
+const CORRECTION_MAX_STEP: f64 = angle_addition_max_step(CORRECTION_DEGREE);
 
 /// `a × b` for `a` with a zero z entry (the products with it are skipped).
 #[inline(always)]
@@ -793,19 +778,13 @@ impl<const NX: usize> JointEkf<NX> {
         }
     }
 
-    /// Sequential scalar updates (diagonal `R`), linearised at the current (predicted) state:
-    /// exactly the batch EKF update, in place, for any rows (the chain itself uses
-    /// [`Self::update_pattern`]). A row whose innovation variance is not positive and finite
-    /// stops the update there (the rows before it are valid updates on their own) and is
-    /// reported as an error.
-    ///
-    /// With `u_j = P₀ h_j` and `S = H P₀ Hᵀ + R = L D Lᵀ` (computed row by row from the scalars
-    /// `h_j·u_m`), row j's vector is `ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l`, its re-linearised
-    /// innovation `ν̃_j = ν_j − Σ_{l<j} (h_j·ũ_l) ν̃_l / d_l`, and the update
-    /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
-    /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
-    /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
-    /// it is then mirrored, so `P` stays exactly symmetric.
+    /// [`Self::update_pattern`]'s sequential scalar updates for any rows (in chunks of
+    /// [`MAX_ROWS`], each linearised at the state before the update): the test oracle of the
+    /// chain's fixed patterns (cargo feature `reference`; the chain itself uses
+    /// `update_pattern`). A row whose innovation variance is not positive and finite stops the
+    /// update there (the rows before it are valid updates on their own) and is reported as an
+    /// error.
+    #[cfg(feature = "reference")]
     pub fn update_rows(&mut self, rows: &[MeasRow]) -> Result<UpdateOutcome, UpdateError> {
         let x0 = self.x.data.0[0];
         // The chain's row patterns (encoder and/or the three accelerometer rows with their bias
@@ -857,14 +836,21 @@ impl<const NX: usize> JointEkf<NX> {
         })
     }
 
-    /// [`Self::update_rows`] for the chain's fixed row patterns, linearised at the current
-    /// (predicted) state: `E ∈ {0, 1}` encoder-like rows without a bias column first, then
-    /// `M − E` accelerometer rows, row `j` on axis `j − E` with the bias state `4 + j − E`
-    /// (if `NX = 7`). `kin[j]`: the row's coefficients of `(q, q̇, q̈, q⃛)`, `nu[j]` its
-    /// innovation, `r[j]` its variance.
+    /// Sequential scalar updates (diagonal `R`) for the chain's fixed row patterns, linearised
+    /// at the current (predicted) state: exactly the batch EKF update, in place.
+    /// `E ∈ {0, 1}` encoder-like rows without a bias column first, then `M − E` accelerometer
+    /// rows, row `j` on axis `j − E` with the bias state `4 + j − E` (if `NX = 7`). `kin[j]`:
+    /// the row's coefficients of `(q, q̇, q̈, q⃛)`, `nu[j]` its innovation, `r[j]` its variance;
+    /// every row's sparsity is a compile-time constant.
     ///
-    /// The same numbers as [`Self::update_rows`] (scalar LDLᵀ recursion of `S`, rank-one
-    /// downdates), with every row's sparsity a compile-time constant.
+    /// With `u_j = P₀ h_j` and `S = H P₀ Hᵀ + R = L D Lᵀ` (computed row by row from the scalars
+    /// `h_j·u_m`), row j's vector is `ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l`, its re-linearised
+    /// innovation `ν̃_j = ν_j − Σ_{l<j} (h_j·ũ_l) ν̃_l / d_l`, and the update
+    /// `x ← x + Σ_j ũ_j ν̃_j/d_j`, `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` — the scalar updates one after
+    /// the other (each a rank-one downdate, equal to the Joseph form for the optimal gain),
+    /// with `NIS = Σ_j ν̃_j²/d_j` the batch NIS. Only the upper triangle of `P` is computed;
+    /// it is then mirrored, so `P` stays exactly symmetric. Three accelerometer rows (after the
+    /// encoder row, if any) go as one block (`block_update`: the same update in closed form).
     #[inline(never)]
     pub fn update_pattern<const E: usize, const M: usize>(
         &mut self,
@@ -945,7 +931,7 @@ impl<const NX: usize> JointEkf<NX> {
 
     /// The rows one after the other from their projections ([`Self::project`]): the LDLᵀ
     /// recursion of `S` on the scalars `a`, then `ũ_j`, `x ← x + Σ_j ũ_j ν̃_j/d_j` and
-    /// `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` (see [`Self::update_rows`]). `x0`: the linearisation point, if
+    /// `P ← P − Σ_j ũ_j ũ_jᵀ/d_j` (see [`Self::update_pattern`]). `x0`: the linearisation point, if
     /// the state may already have moved from it (earlier rows of the same update): the
     /// innovations are then re-linearised. Returns `Σ ν̃_j²/d_j`; a row whose `d_j` is not
     /// positive and finite stops the update there (the rows before it are applied).
@@ -1047,6 +1033,7 @@ impl<const NX: usize> JointEkf<NX> {
     /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
     /// the state index whose coefficient in row j is 1), linearised at `x0`; `moved`: the state
     /// may already differ from `x0` (an earlier chunk). Returns `Σ ν_j² / s_j`.
+    #[cfg(feature = "reference")]
     #[inline(always)]
     fn update_chunk<const M: usize>(
         &mut self,
@@ -1064,7 +1051,9 @@ impl<const NX: usize> JointEkf<NX> {
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), dense batch Joseph
-    /// form ([`joseph_update`]): the reference the fast paths are tested against.
+    /// form ([`joseph_update`]): the reference the fast paths are tested against (cargo
+    /// feature `reference`).
+    #[cfg(feature = "reference")]
     pub fn update<const M: usize>(
         &mut self,
         h: &SMatrix<f64, M, NX>,
@@ -1131,7 +1120,8 @@ fn pairwise<const N: usize>(mut pair: impl FnMut(usize)) {
     }
 }
 
-/// Rows [`JointEkf::update_rows`] processes together (longer slices go in chunks).
+/// Rows [`JointEkf::update_pattern`] takes at most (`update_rows` takes longer slices in
+/// chunks of this many).
 pub const MAX_ROWS: usize = 4;
 
 /// One scalar measurement row of a joint's EKF: `h = [kin, 0…] + e_{4 + bias_axis}`, with its
@@ -1149,7 +1139,9 @@ pub struct MeasRow {
 }
 
 /// Build the accelerometer rows of `H` for a state of dimension `NX`:
-/// `[∂a/∂q, ∂a/∂q̇, ∂a/∂q̈, 0, I₃ (if NX = 7)]`.
+/// `[∂a/∂q, ∂a/∂q̇, ∂a/∂q̈, 0, I₃ (if NX = 7)]` (for the dense oracle [`JointEkf::update`];
+/// cargo feature `reference`).
+#[cfg(feature = "reference")]
 #[must_use]
 pub fn accel_rows<const NX: usize>(jac: &Matrix3<f64>) -> SMatrix<f64, 3, NX> {
     let mut h = SMatrix::<f64, 3, NX>::zeros();
@@ -1164,7 +1156,9 @@ pub fn accel_rows<const NX: usize>(jac: &Matrix3<f64>) -> SMatrix<f64, 3, NX> {
     h
 }
 
-/// Build the encoder row of `H` (`[1, −τ, τ², −τ³, 0…]`).
+/// Build the encoder row of `H` (`[1, −τ, τ², −τ³, 0…]`) (for the dense oracle
+/// [`JointEkf::update`]; cargo feature `reference`).
+#[cfg(feature = "reference")]
 #[must_use]
 pub fn encoder_row_nx<const NX: usize>(row: &RowVector4<f64>) -> SMatrix<f64, 1, NX> {
     let mut h = SMatrix::<f64, 1, NX>::zeros();
@@ -1438,8 +1432,12 @@ impl<const NX: usize> EkfChain<NX> {
             let xp = &self.joints[i].x;
             let xpd = delayed(&self.delay_back, xp);
             let pp = &self.joints[i].p;
-            let sc_post = sin_cos_near(sc, xpd[0] - xd[0])
-                .unwrap_or_else(|| self.angles[i].sin_cos(xpd[0] + geom.theta_offset));
+            let correction = xpd[0] - xd[0];
+            let sc_post = if correction.abs() < CORRECTION_MAX_STEP {
+                sin_cos_by_angle_addition::<CORRECTION_DEGREE>(sc, correction)
+            } else {
+                self.angles[i].sin_cos(xpd[0] + geom.theta_offset)
+            };
             // (3b), (3c) at the posterior; the model reading only if it replaces the sensor.
             let [_, _, _, omega, omega_dot] = link_motion(&up, sc_post, xpd[1], xpd[2]);
             let bias_post = self.bias(i);

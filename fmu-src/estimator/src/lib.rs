@@ -44,7 +44,8 @@ pub use calibration::{
     SensorParameters,
 };
 pub use config::{
-    ChainPreset, ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
+    ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };
+pub use kinematics::RobotPreset;
 pub use ekf::{LinkKinematics, LinkMessage};
 pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};
