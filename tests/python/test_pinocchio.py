@@ -4,11 +4,11 @@ Runs `cargo run --release -q -p kinematics --example dump_dynamics`, rebuilds bo
 (Table I arm, Panda) in Pinocchio from the dumped modified-DH parameters and inertias, and
 compares, for every seeded random state:
 
-* RNEA (link side, armature 0) to 1e-9 relative,
-* ABA without rotor inertia (armature 0) and with it (armature = rotor inertia B) to 1e-9,
-* CRBA mass matrix to 1e-9,
+* RNEA (link side, armature 0) to 1e-12 relative,
+* ABA without rotor inertia (armature 0) and with it (armature = rotor inertia B) to 1e-12,
+* CRBA mass matrix to 1e-12,
 * each link sensor's specific force a - g in sensor axes: Pinocchio's classical frame
-  acceleration (LOCAL) minus gravity rotated into the sensor frame, to 1e-9.
+  acceleration (LOCAL) minus gravity rotated into the sensor frame, to 1e-12.
 
 Needs `pinocchio` (PyPI package `pin`, tested with pin==4.1.0) and numpy; skipped otherwise.
 """
@@ -27,7 +27,7 @@ pin = pytest.importorskip("pinocchio", reason="PyPI package `pin` (pin==4.1.0) n
 np = pytest.importorskip("numpy")
 
 REPO = Path(__file__).resolve().parents[2]
-REL_TOL = 1e-9
+REL_TOL = 1e-12
 
 
 def _cargo() -> str:
