@@ -199,8 +199,8 @@ fn log_flags(e: &estimator::Estimate, t: f64, log: &mut dyn Log) -> bool {
 }
 
 impl Model for Estimator {
-    fn interface() -> &'static Interface {
-        &table().0
+    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(&table().0)
     }
 
     fn instantiate(ctx: &Context) -> Result<Self, ModelError> {

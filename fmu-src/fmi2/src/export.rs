@@ -205,7 +205,21 @@ pub unsafe fn instantiate<M: Model>(
             ));
             return std::ptr::null_mut();
         }
-        let expected = M::interface().guid();
+        // SAFETY: as above.
+        let resource_dir =
+            unsafe { c_str(resource_location) }.and_then(|u| crate::uri::uri_to_path(&u));
+        let ctx = Context {
+            instance_name: name,
+            resource_dir,
+        };
+        let interface = match M::interface(&ctx) {
+            Ok(i) => i,
+            Err(e) => {
+                logger.error(&format!("fmi2Instantiate: {}", e.message));
+                return std::ptr::null_mut();
+            }
+        };
+        let expected = interface.guid();
         // SAFETY: as above.
         match unsafe { c_str(guid) } {
             Some(g) if g == expected => {}
@@ -217,14 +231,7 @@ pub unsafe fn instantiate<M: Model>(
                 return std::ptr::null_mut();
             }
         }
-        // SAFETY: as above.
-        let resource_dir =
-            unsafe { c_str(resource_location) }.and_then(|u| crate::uri::uri_to_path(&u));
-        let ctx = Context {
-            instance_name: name,
-            resource_dir,
-        };
-        match Instance::<M>::new(ctx, logger) {
+        match Instance::<M>::new(ctx, logger, interface) {
             Ok(inst) => Box::into_raw(Box::new(Component {
                 magic: INSTANCE_MAGIC,
                 inst,
@@ -726,7 +733,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             inst.check_state_call(Func::DeSerializeFmuState, "fmi2DeSerializeFMUstate")?;
             let data =
                 in_slice(bytes as *const u8, size).ok_or_else(|| null_arg("serializedState"))?;
-            crate::saved::check(M::interface().guid(), data)?;
+            crate::saved::check(inst.interface().guid(), data)?;
             let slot = state
                 .as_mut()
                 .ok_or_else(|| ModelError::error("FMUstate* is NULL"))?;

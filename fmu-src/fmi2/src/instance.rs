@@ -52,9 +52,18 @@ fn err(msg: impl Into<String>) -> ModelError {
 }
 
 impl<M: Model> Instance<M> {
-    /// `fmi2Instantiate` after the C arguments were checked and copied.
-    pub fn new(ctx: Context, logger: Logger) -> Result<Self, ModelError> {
-        let interface = M::interface();
+    /// The instance's variables table.
+    pub fn interface(&self) -> &'static Interface {
+        self.interface
+    }
+
+    /// `fmi2Instantiate` after the C arguments were checked and copied, with the instance's
+    /// variables table ([`Model::interface`]).
+    pub fn new(
+        ctx: Context,
+        logger: Logger,
+        interface: &'static Interface,
+    ) -> Result<Self, ModelError> {
         let model = M::instantiate(&ctx)?;
         let force_panic = std::env::var("QDDOT_FORCE_PANIC").is_ok_and(|v| v == ctx.instance_name);
         Ok(Instance {

@@ -98,8 +98,14 @@ pub enum StepOutcome {
 /// The whole model is serialised by value for `fmi2GetFMUstate`/`fmi2SerializeFMUstate`, so it
 /// must be `Serialize + DeserializeOwned` and hold no pointers.
 pub trait Model: Sized + Serialize + DeserializeOwned + 'static {
-    /// The variables table and metadata, built once.
-    fn interface() -> &'static Interface;
+    /// The variables table and metadata of an instance made with `ctx`, checked against the
+    /// GUID the master passes to `fmi2Instantiate`. An FMU whose table depends on its
+    /// resources (the robot it was packed for) reads them here; build each distinct table
+    /// once and keep it for the process (`&'static`).
+    ///
+    /// # Errors
+    /// Resources that cannot be read: `fmi2Instantiate` then returns NULL, logging the message.
+    fn interface(ctx: &Context) -> Result<&'static Interface, ModelError>;
 
     /// A fresh model for `fmi2Instantiate` and `fmi2Reset` (cheap: real set-up happens in
     /// [`Model::initialize`], once parameters are known).

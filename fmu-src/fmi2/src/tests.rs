@@ -53,8 +53,8 @@ fn table() -> &'static (Interface, H) {
 }
 
 impl Model for Lag {
-    fn interface() -> &'static Interface {
-        &table().0
+    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(&table().0)
     }
     fn instantiate(_: &Context) -> Result<Self, ModelError> {
         Ok(Lag { x: 0.0 })
@@ -155,7 +155,7 @@ fn messages_for(name: &str) -> Vec<(usize, i32, String, String)> {
 
 fn instantiate(name: &str) -> fmi2Component {
     let n = CString::new(name).unwrap();
-    let g = CString::new(Lag::interface().guid()).unwrap();
+    let g = CString::new(table().0.guid()).unwrap();
     let cb = callbacks(0xabc);
     unsafe {
         x::instantiate::<Lag>(
@@ -217,7 +217,7 @@ fn a_run_gives_the_closed_form() {
 
 #[test]
 fn instantiate_refuses_bad_arguments_with_a_log_line() {
-    let g = CString::new(Lag::interface().guid()).unwrap();
+    let g = CString::new(table().0.guid()).unwrap();
     let cb = callbacks(7);
     unsafe {
         let c = x::instantiate::<Lag>(
@@ -645,7 +645,7 @@ fn reset_restores_start_values() {
         x::do_step::<Lag>(c, 0.0, 0.1, 1);
         assert_eq!(x::reset::<Lag>(c), fmi2OK);
         let comp = &*(c as *mut x::Component<Lag>);
-        assert_eq!(comp.inst.values(), Lag::interface().start_values());
+        assert_eq!(comp.inst.values(), table().0.start_values());
         assert_eq!(comp.inst.model().x, 0.0);
         assert_eq!(
             comp.inst.ctx.resource_dir.as_deref(),

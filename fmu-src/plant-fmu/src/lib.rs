@@ -196,8 +196,8 @@ impl FlexibleJointArm {
 }
 
 impl Model for FlexibleJointArm {
-    fn interface() -> &'static Interface {
-        &table().0
+    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(&table().0)
     }
 
     fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {

@@ -114,8 +114,8 @@ impl JointTrajectory {
 }
 
 impl Model for JointTrajectory {
-    fn interface() -> &'static Interface {
-        &table().0
+    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(&table().0)
     }
 
     fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
