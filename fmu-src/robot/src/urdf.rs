@@ -192,7 +192,8 @@ struct XmlLimit {
 /// Limits of one chain joint from its URDF `<limit>` (all `None` when absent).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct UrdfLimits {
-    /// `[lower, upper]` \[rad\]; `None` for a continuous joint.
+    /// `[lower, upper]` \[rad\]; `None` for a continuous joint, or when the URDF gives
+    /// `lower == upper` (a URDF that did not say, as Pinocchio reads it).
     pub position: Option<[f64; 2]>,
     /// `velocity` \[rad/s\].
     pub velocity: Option<f64>,
@@ -430,8 +431,10 @@ fn combined(bodies: &[(f64, Vector3<f64>, Matrix3<f64>)]) -> (f64, Vector3<f64>,
     (mass, com, inertia)
 }
 
-/// Checks a lumped inertia (see [`INERTIA_TOLERANCE`]).
-fn check_inertia(mass: f64, i: &Matrix3<f64>) -> Result<(), String> {
+/// Checks an inertia tensor (see [`INERTIA_TOLERANCE`]): positive definite when `definite`
+/// (a chain link, with everything lumped into it), else positive semi-definite (one URDF link:
+/// a point mass or a virtual frame is a body).
+fn check_inertia(mass: f64, i: &Matrix3<f64>, definite: bool) -> Result<(), String> {
     if mass <= 0.0 {
         return Err(format!("mass {mass} kg must be positive"));
     }
@@ -439,7 +442,8 @@ fn check_inertia(mass: f64, i: &Matrix3<f64>) -> Result<(), String> {
     let eig = sym.symmetric_eigenvalues();
     let largest = eig.iter().cloned().fold(0.0_f64, f64::max);
     let tol = INERTIA_TOLERANCE * largest.max(f64::MIN_POSITIVE);
-    if largest <= 0.0 || eig.iter().any(|&l| l < -tol) {
+    let not_definite = definite && (largest <= 0.0 || eig.iter().any(|&l| l <= tol * 1e-3));
+    if not_definite || eig.iter().any(|&l| l < -tol) {
         return Err(format!(
             "the inertia tensor is not positive definite (principal moments {:.3e}, {:.3e}, {:.3e} kg m²)",
             eig[0], eig[1], eig[2]
@@ -476,7 +480,11 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
     if link_index.len() != robot.links.len() {
         let mut seen = std::collections::HashSet::new();
         if let Some(dup) = robot.links.iter().find(|l| !seen.insert(l.name.as_str())) {
-            return Err(ctx.link(&dup.name, UrdfProblem::Tree, "a second link of this name".into()));
+            return Err(ctx.link(
+                &dup.name,
+                UrdfProblem::Tree,
+                "a second link of this name".into(),
+            ));
         }
     }
     // Parent joint of each link.
@@ -554,7 +562,12 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
         path.reverse();
         Ok(path)
     };
-    let movable = |j: usize| matches!(robot.joints[j].joint_type.as_str(), "revolute" | "continuous");
+    let movable = |j: usize| {
+        matches!(
+            robot.joints[j].joint_type.as_str(),
+            "revolute" | "continuous"
+        )
+    };
     let mut paths = Vec::with_capacity(robot.links.len());
     for l in 0..robot.links.len() {
         paths.push(path_of(l)?);
@@ -659,8 +672,13 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
     for &l in &order {
         let Some(j) = parent_joint[l] else { continue };
         let joint = &robot.joints[j];
-        let (r, p) = origin(joint.origin.as_ref())
-            .map_err(|m| ctx.joint(&joint.name, non_finite_or_malformed(&m), format!("<origin> {m}")))?;
+        let (r, p) = origin(joint.origin.as_ref()).map_err(|m| {
+            ctx.joint(
+                &joint.name,
+                non_finite_or_malformed(&m),
+                format!("<origin> {m}"),
+            )
+        })?;
         let parent = link_index[joint.parent.link.as_str()];
         if let Some(&i) = chain_index.get(&j) {
             owner[l] = Some(i);
@@ -678,8 +696,13 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
     for &j in chain_path.iter().filter(|&&j| movable(j)) {
         let joint = &robot.joints[j];
         let parent = link_index[joint.parent.link.as_str()];
-        let (r, p) = origin(joint.origin.as_ref())
-            .map_err(|m| ctx.joint(&joint.name, non_finite_or_malformed(&m), format!("<origin> {m}")))?;
+        let (r, p) = origin(joint.origin.as_ref()).map_err(|m| {
+            ctx.joint(
+                &joint.name,
+                non_finite_or_malformed(&m),
+                format!("<origin> {m}"),
+            )
+        })?;
         let axis = match &joint.axis {
             Some(a) => numbers::<3>(&a.xyz, "<axis> xyz")
                 .map_err(|m| ctx.joint(&joint.name, non_finite_or_malformed(&m), m))?,
@@ -723,13 +746,27 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
         let Some(inertial) = &link.inertial else {
             continue;
         };
-        let bad = |m: String| ctx.link(&link.name, non_finite_or_malformed(&m), format!("<inertial> {m}"));
+        let bad = |m: String| {
+            ctx.link(
+                &link.name,
+                non_finite_or_malformed(&m),
+                format!("<inertial> {m}"),
+            )
+        };
         let mass = number(&inertial.mass.value, "<mass> value").map_err(bad)?;
         let f = |t: &str, w: &str| number(t, w).map_err(bad);
         let o = |t: &Option<String>, w: &str| t.as_deref().map_or(Ok(0.0), |t| f(t, w));
         let ine = &inertial.inertia;
-        let (ixx, iyy, izz) = (f(&ine.ixx, "ixx")?, f(&ine.iyy, "iyy")?, f(&ine.izz, "izz")?);
-        let (ixy, ixz, iyz) = (o(&ine.ixy, "ixy")?, o(&ine.ixz, "ixz")?, o(&ine.iyz, "iyz")?);
+        let (ixx, iyy, izz) = (
+            f(&ine.ixx, "ixx")?,
+            f(&ine.iyy, "iyy")?,
+            f(&ine.izz, "izz")?,
+        );
+        let (ixy, ixz, iyz) = (
+            o(&ine.ixy, "ixy")?,
+            o(&ine.ixz, "ixz")?,
+            o(&ine.iyz, "iyz")?,
+        );
         #[rustfmt::skip]
         let tensor = Matrix3::new(
             ixx, ixy, ixz,
@@ -737,16 +774,29 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
             ixz, iyz, izz,
         );
         if mass < 0.0 {
-            return Err(ctx.link(&link.name, UrdfProblem::Inertia, format!("<mass value=\"{mass}\"> is negative")));
+            return Err(ctx.link(
+                &link.name,
+                UrdfProblem::Inertia,
+                format!("<mass value=\"{mass}\"> is negative"),
+            ));
         }
         if mass > 0.0 {
-            check_inertia(mass, &tensor).map_err(|m| ctx.link(&link.name, UrdfProblem::Inertia, m))?;
+            check_inertia(mass, &tensor, false)
+                .map_err(|m| ctx.link(&link.name, UrdfProblem::Inertia, m))?;
         }
         let (ri, pi) = origin(inertial.origin.as_ref()).map_err(bad)?;
         // In the URDF frame of the owning chain link, then in our frame i (Aᵢᵀ).
         let (pr, pp) = pose_in_owner[l];
-        let in_owner = transformed(transformed((mass, Vector3::zeros(), tensor), &ri, &pi), &pr, &pp);
-        let ours = transformed(in_owner, &joints[i].to_urdf_frame.inverse(), &Vector3::zeros());
+        let in_owner = transformed(
+            transformed((mass, Vector3::zeros(), tensor), &ri, &pi),
+            &pr,
+            &pp,
+        );
+        let ours = transformed(
+            in_owner,
+            &joints[i].to_urdf_frame.inverse(),
+            &Vector3::zeros(),
+        );
         bodies[i].push(ours);
     }
     let mut links = Vec::with_capacity(n);
@@ -764,8 +814,12 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
                 ),
             ));
         }
-        check_inertia(mass, &inertia_com).map_err(|m| {
-            ctx.link(link_name, UrdfProblem::Inertia, format!("with what is fixed to it: {m}"))
+        check_inertia(mass, &inertia_com, true).map_err(|m| {
+            ctx.link(
+                link_name,
+                UrdfProblem::Inertia,
+                format!("with what is fixed to it: {m}"),
+            )
         })?;
         links.push(UrdfInertia {
             mass,
@@ -788,29 +842,31 @@ fn limits_of(joint: &XmlJoint, ctx: &Ctx<'_>) -> Result<UrdfLimits, UrdfError> {
         return Ok(UrdfLimits::default());
     };
     let num = |t: &Option<String>, w: &str| -> Result<Option<f64>, UrdfError> {
-        t.as_deref()
-            .map(|t| number(t, w))
-            .transpose()
-            .map_err(|m| ctx.joint(&joint.name, non_finite_or_malformed(&m), format!("<limit> {m}")))
+        t.as_deref().map(|t| number(t, w)).transpose().map_err(|m| {
+            ctx.joint(
+                &joint.name,
+                non_finite_or_malformed(&m),
+                format!("<limit> {m}"),
+            )
+        })
     };
     let (lower, upper) = (num(&l.lower, "lower")?, num(&l.upper, "upper")?);
-    let position = if joint.joint_type == "continuous" {
-        None
-    } else {
-        match (lower, upper) {
-            (Some(a), Some(b)) if a < b => Some([a, b]),
-            (a, b) => {
-                let (a, b) = (a.unwrap_or(0.0), b.unwrap_or(0.0));
-                if a < b {
-                    Some([a, b])
-                } else {
-                    return Err(ctx.joint(
-                        &joint.name,
-                        UrdfProblem::Malformed,
-                        format!("<limit lower=\"{a}\" upper=\"{b}\">: a revolute joint needs lower < upper"),
-                    ));
-                }
-            }
+    // `lower == upper` (often both 0, or both absent) is a URDF that did not say: no position
+    // limit, as Pinocchio reads it; `lower > upper` is refused.
+    let position = match (
+        joint.joint_type.as_str(),
+        lower.unwrap_or(0.0),
+        upper.unwrap_or(0.0),
+    ) {
+        ("continuous", _, _) => None,
+        (_, a, b) if a < b => Some([a, b]),
+        (_, a, b) if a == b => None,
+        (_, a, b) => {
+            return Err(ctx.joint(
+                &joint.name,
+                UrdfProblem::Malformed,
+                format!("<limit lower=\"{a}\" upper=\"{b}\">: lower must not exceed upper"),
+            ));
         }
     };
     let positive = |v: Option<f64>, w: &str| -> Result<Option<f64>, UrdfError> {

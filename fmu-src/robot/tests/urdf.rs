@@ -97,7 +97,10 @@ fn a_prismatic_joint_on_the_chain_is_refused_naming_it_and_its_line() {
     assert_eq!(e.line, Some(16));
     assert!(e.to_string().contains("prismatic"), "{e}");
     for kind in ["floating", "planar"] {
-        let t = two_link().replace(r#"name="j2" type="continuous""#, &format!(r#"name="j2" type="{kind}""#));
+        let t = two_link().replace(
+            r#"name="j2" type="continuous""#,
+            &format!(r#"name="j2" type="{kind}""#),
+        );
         let e = refusal(&t, Some("l2"));
         assert_eq!(e.problem, UrdfProblem::JointType, "{kind}: {e}");
         assert!(e.to_string().contains(kind), "{e}");
@@ -116,9 +119,21 @@ fn a_zero_axis_is_refused() {
 #[test]
 fn non_finite_numbers_are_refused() {
     for (from, to, element) in [
-        (r#"<origin xyz="0 0 0.5""#, r#"<origin xyz="0 nan 0.5""#, "<joint name=\"j2\">"),
-        (r#"<mass value="0.5"/>"#, r#"<mass value="inf"/>"#, "<link name=\"flange\">"),
-        (r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 NaN"/>"#, "<joint name=\"j1\">"),
+        (
+            r#"<origin xyz="0 0 0.5""#,
+            r#"<origin xyz="0 nan 0.5""#,
+            "<joint name=\"j2\">",
+        ),
+        (
+            r#"<mass value="0.5"/>"#,
+            r#"<mass value="inf"/>"#,
+            "<link name=\"flange\">",
+        ),
+        (
+            r#"<axis xyz="0 0 1"/>"#,
+            r#"<axis xyz="0 0 NaN"/>"#,
+            "<joint name=\"j1\">",
+        ),
     ] {
         let t = two_link().replacen(from, to, 1);
         let e = refusal(&t, None);
@@ -130,13 +145,19 @@ fn non_finite_numbers_are_refused() {
 
 #[test]
 fn a_moving_link_without_inertial_is_refused() {
-    let t = two_link().replace(&format!(r#"<link name="l1">{BOX_INERTIA}</link>"#), r#"<link name="l1"/>"#);
+    let t = two_link().replace(
+        &format!(r#"<link name="l1">{BOX_INERTIA}</link>"#),
+        r#"<link name="l1"/>"#,
+    );
     let e = refusal(&t, None);
     assert_eq!(e.problem, UrdfProblem::NoInertial);
     assert_eq!(e.element.as_deref(), Some("<link name=\"l1\">"));
     assert_eq!(e.line, Some(4));
     // A massless link is fine when something fixed to it has mass.
-    let t = two_link().replace(&format!(r#"<link name="l2">{BOX_INERTIA}</link>"#), r#"<link name="l2"/>"#);
+    let t = two_link().replace(
+        &format!(r#"<link name="l2">{BOX_INERTIA}</link>"#),
+        r#"<link name="l2"/>"#,
+    );
     let c = parse_chain(&t, None).unwrap();
     assert!((c.links[1].mass - 0.6).abs() < 1e-12);
 }
@@ -170,7 +191,10 @@ fn impossible_inertias_are_refused_and_rounded_ones_accepted() {
 fn tips_unknown_ambiguous_or_too_deep_are_refused() {
     let e = refusal(&two_link(), Some("nope"));
     assert_eq!(e.problem, UrdfProblem::UnknownTip);
-    assert!(e.to_string().contains("\"nope\"") && e.to_string().contains("flange"), "{e}");
+    assert!(
+        e.to_string().contains("\"nope\"") && e.to_string().contains("flange"),
+        "{e}"
+    );
     // A second branch as deep as l2: ambiguous, both candidates named.
     let t = two_link().replace(
         "</robot>",
@@ -182,7 +206,10 @@ fn tips_unknown_ambiguous_or_too_deep_are_refused() {
     );
     let e = refusal(&t, None);
     assert_eq!(e.problem, UrdfProblem::AmbiguousTip);
-    assert!(e.to_string().contains("l2") && e.to_string().contains("other"), "{e}");
+    assert!(
+        e.to_string().contains("l2") && e.to_string().contains("other"),
+        "{e}"
+    );
     // Naming one resolves it; the other branch is lumped into l1.
     let c = parse_chain(&t, Some("other")).unwrap();
     assert_eq!(c.tip, "other");
@@ -190,7 +217,11 @@ fn tips_unknown_ambiguous_or_too_deep_are_refused() {
     // 13 joints.
     let mut long = String::from(r#"<robot name="long"><link name="b"/>"#);
     for i in 0..13 {
-        let parent = if i == 0 { "b".to_string() } else { format!("l{}", i - 1) };
+        let parent = if i == 0 {
+            "b".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
         long += &format!(
             r#"<link name="l{i}">{BOX_INERTIA}</link><joint name="j{i}" type="continuous"><parent link="{parent}"/><child link="l{i}"/><axis xyz="0 0 1"/></joint>"#
         );
