@@ -142,8 +142,10 @@ impl<'a> SystemBuilder<'a> {
         }
     }
 
-    /// Adds the instance `name` of `fmu` (its SSP source `resources/<id>.fmu`).
+    /// Adds the instance `name` (an identifier: OMSimulator requires one) of `fmu` (its SSP
+    /// source `resources/<id>.fmu`).
     pub fn component(&mut self, name: &str, fmu: FmuCrate, md: &'a ModelDescription) {
+        debug_assert!(cosim::ssp::is_identifier(name), "instance name {name:?}");
         self.components.push((
             SspComponent {
                 name: name.into(),
@@ -235,7 +237,9 @@ impl<'a> SystemBuilder<'a> {
         Ok(())
     }
 
-    /// The SSD, its connectors declared (see the type's docs).
+    /// The SSD, its connectors declared (see the type's docs), meant for the communication
+    /// step [`STEP`] (written as OMSimulator's system annotation). `name` and `system_name`
+    /// are identifiers.
     pub fn finish(
         mut self,
         name: &str,
@@ -287,6 +291,7 @@ impl<'a> SystemBuilder<'a> {
             connections: self.connections,
             start_time: Some(start_time),
             stop_time,
+            step_size: Some(STEP),
         }
     }
 }
@@ -362,7 +367,7 @@ pub fn default_ssd(
     for est in ESTIMATORS {
         b.bind(est, "estimator", Text(est.into()))?;
     }
-    Ok(b.finish("qddot-default", "arm_with_estimators", 0.0, Some(20.0)))
+    Ok(b.finish("qddot_default", "arm_with_estimators", 0.0, Some(20.0)))
 }
 
 /// The calibration sequence of JointTrajectory (`mode = "calibration"`).
@@ -488,7 +493,7 @@ pub fn calibration_ssd(
         CALIBRATOR_INSTANCE,
         "calibration_joint".into(),
     )?;
-    Ok(b.finish("qddot-calibration", "accelerometer_calibration", 0.0, None))
+    Ok(b.finish("qddot_calibration", "accelerometer_calibration", 0.0, None))
 }
 
 /// The study system from default.ssp's SSD (see the module docs): `ekf` gets
@@ -544,7 +549,7 @@ pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, SystemsE
         })
         .collect();
     ssd.connections.extend(extra);
-    ssd.name = "qddot-study".into();
+    ssd.name = "qddot_study".into();
     Ok(ssd)
 }
 

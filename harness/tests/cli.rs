@@ -44,6 +44,7 @@ fn ssp(dir: &std::path::Path, fail_time: Option<f64>) -> std::path::PathBuf {
         }],
         start_time: Some(0.0),
         stop_time: Some(1.0),
+        step_size: None,
     };
     let path = dir.join("cli.ssp");
     write_ssp_zip(&ssd, &[("FirstOrder.fmu".into(), fmu)], &path).unwrap();

@@ -63,6 +63,7 @@ fn sample_ssd() -> Ssd {
         }],
         start_time: Some(0.0),
         stop_time: Some(20.0),
+        step_size: Some(1e-3),
     }
 }
 

@@ -136,6 +136,25 @@ pub struct Ssd {
     pub start_time: Option<f64>,
     /// `ssd:DefaultExperiment stopTime`.
     pub stop_time: Option<f64>,
+    /// The communication step the system is meant for. When set, the writer also gives the
+    /// `ssd:System` OMSimulator's vendor annotation (`org.openmodelica`:
+    /// `oms:FixedStepMaster stepSize`), without which OMSimulator 3.0 cannot tell the system's
+    /// kind and refuses it; every other master ignores the annotation, as SSP 1.0 lets it.
+    pub step_size: Option<f64>,
+}
+
+/// The namespace of OMSimulator's annotations.
+pub const NS_OMS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+
+/// Whether `name` is an identifier (`[A-Za-z_][A-Za-z0-9_]*`), as OMSimulator requires of the
+/// names of the SSD, its systems and elements.
+pub fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 // ---- raw serde shapes (matched by local name) ------------------------------------------------
@@ -168,6 +187,41 @@ struct RawSystem {
     elements: RawElements,
     #[serde(rename = "Connections", default)]
     connections: RawConnections,
+    #[serde(rename = "Annotations")]
+    annotations: Option<RawAnnotations>,
+}
+
+/// `ssd:Annotations`: only OMSimulator's `oms:FixedStepMaster stepSize` is read.
+#[derive(Deserialize)]
+struct RawAnnotations {
+    #[serde(rename = "Annotation", default)]
+    annotations: Vec<RawAnnotation>,
+}
+
+#[derive(Deserialize)]
+struct RawAnnotation {
+    #[serde(rename = "@type", default)]
+    annotation_type: String,
+    #[serde(rename = "Annotations")]
+    oms: Option<RawOmsAnnotations>,
+}
+
+#[derive(Deserialize)]
+struct RawOmsAnnotations {
+    #[serde(rename = "SimulationInformation")]
+    simulation_information: Option<RawSimulationInformation>,
+}
+
+#[derive(Deserialize)]
+struct RawSimulationInformation {
+    #[serde(rename = "FixedStepMaster")]
+    fixed_step_master: Option<RawFixedStepMaster>,
+}
+
+#[derive(Deserialize)]
+struct RawFixedStepMaster {
+    #[serde(rename = "@stepSize")]
+    step_size: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -440,6 +494,12 @@ impl Ssd {
         let (start_time, stop_time) = raw
             .default_experiment
             .map_or((None, None), |d| (d.start_time, d.stop_time));
+        let step_size = raw.system.annotations.and_then(|a| {
+            a.annotations
+                .into_iter()
+                .filter(|a| a.annotation_type == "org.openmodelica")
+                .find_map(|a| a.oms?.simulation_information?.fixed_step_master?.step_size)
+        });
         Ok(Self {
             name: raw.name,
             system_name: raw.system.name,
@@ -447,6 +507,7 @@ impl Ssd {
             connections,
             start_time,
             stop_time,
+            step_size,
         })
     }
 
@@ -455,9 +516,14 @@ impl Ssd {
     pub fn to_xml(&self) -> String {
         let mut s = String::new();
         s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        let oms = if self.step_size.is_some() {
+            format!(" xmlns:oms=\"{NS_OMS}\"")
+        } else {
+            String::new()
+        };
         s.push_str(&format!(
             "<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" \
-             xmlns:ssv=\"{NS_SSV}\" version=\"1.0\" name=\"{}\">\n",
+             xmlns:ssv=\"{NS_SSV}\"{oms} version=\"1.0\" name=\"{}\">\n",
             esc(&self.name)
         ));
         s.push_str(&format!(
@@ -532,6 +598,16 @@ impl Ssd {
                 ));
             }
             s.push_str("    </ssd:Connections>\n");
+        }
+        if let Some(h) = self.step_size {
+            s.push_str(&format!(
+                "    <ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">\n        \
+                 <oms:Annotations>\n          <oms:SimulationInformation>\n            \
+                 <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{h:?}\" \
+                 absoluteTolerance=\"0.0001\" relativeTolerance=\"0.0001\"/>\n          \
+                 </oms:SimulationInformation>\n        </oms:Annotations>\n      \
+                 </ssc:Annotation>\n    </ssd:Annotations>\n"
+            ));
         }
         s.push_str("  </ssd:System>\n");
         if self.start_time.is_some() || self.stop_time.is_some() {
@@ -684,6 +760,46 @@ pub fn write_ssp_zip(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_omsimulator_annotation_is_written_and_read_back() {
+        let mut ssd = Ssd {
+            name: "my_system".into(),
+            system_name: "root".into(),
+            components: Vec::new(),
+            connections: Vec::new(),
+            start_time: Some(0.0),
+            stop_time: Some(2.0),
+            step_size: Some(2.5e-4),
+        };
+        let xml = ssd.to_xml();
+        assert!(xml.contains(&format!("xmlns:oms=\"{NS_OMS}\"")), "{xml}");
+        assert!(xml.contains("<oms:FixedStepMaster description=\"oms-ma\" stepSize=\"0.00025\""));
+        // The annotation is the System's last child, after its connections.
+        let at = xml.find("<ssd:Annotations>").unwrap();
+        assert!(
+            at > xml.find("</ssd:Elements>").unwrap() && at < xml.find("</ssd:System>").unwrap()
+        );
+        let back = Ssd::parse(&xml, None).unwrap();
+        assert_eq!(back, ssd);
+        ssd.step_size = None;
+        let plain = ssd.to_xml();
+        assert!(
+            !plain.contains("oms") && !plain.contains("Annotations"),
+            "{plain}"
+        );
+        assert_eq!(Ssd::parse(&plain, None).unwrap(), ssd);
+    }
+
+    #[test]
+    fn identifiers() {
+        for ok in ["a", "_x", "qddot_default", "ekf2"] {
+            assert!(is_identifier(ok), "{ok}");
+        }
+        for bad in ["", "2a", "qddot-default", "a b", "é"] {
+            assert!(!is_identifier(bad), "{bad}");
+        }
+    }
 
     #[test]
     fn reads_a_minimal_ssd_with_any_namespace_prefix() {
