@@ -119,43 +119,16 @@ const FUNCS: [Func; 33] = {
 };
 
 impl Func {
+    /// The C name, from the project's one list of the 34 functions (`fmi2-api`): the variant's
+    /// name is the C name without `fmi2`, compared without case (`GetFmuState` is
+    /// `fmi2GetFMUstate`).
     fn c_name(self) -> &'static str {
-        use Func::*;
-        match self {
-            GetTypesPlatform => "fmi2GetTypesPlatform",
-            GetVersion => "fmi2GetVersion",
-            SetDebugLogging => "fmi2SetDebugLogging",
-            SetupExperiment => "fmi2SetupExperiment",
-            EnterInitializationMode => "fmi2EnterInitializationMode",
-            ExitInitializationMode => "fmi2ExitInitializationMode",
-            Terminate => "fmi2Terminate",
-            Reset => "fmi2Reset",
-            GetReal => "fmi2GetReal",
-            GetInteger => "fmi2GetInteger",
-            GetBoolean => "fmi2GetBoolean",
-            GetString => "fmi2GetString",
-            SetReal => "fmi2SetReal",
-            SetInteger => "fmi2SetInteger",
-            SetBoolean => "fmi2SetBoolean",
-            SetString => "fmi2SetString",
-            GetFmuState => "fmi2GetFMUstate",
-            SetFmuState => "fmi2SetFMUstate",
-            FreeFmuState => "fmi2FreeFMUstate",
-            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            SerializeFmuState => "fmi2SerializeFMUstate",
-            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            DoStep => "fmi2DoStep",
-            CancelStep => "fmi2CancelStep",
-            GetStatus => "fmi2GetStatus",
-            GetRealStatus => "fmi2GetRealStatus",
-            GetIntegerStatus => "fmi2GetIntegerStatus",
-            GetBooleanStatus => "fmi2GetBooleanStatus",
-            GetStringStatus => "fmi2GetStringStatus",
-            FreeInstance => "fmi2FreeInstance",
-        }
+        let ours = format!("fmi2{self:?}");
+        FUNCTION_NAMES
+            .iter()
+            .copied()
+            .find(|n| n.eq_ignore_ascii_case(&ours))
+            .unwrap_or("<not an FMI 2.0 function>")
     }
     fn set_type(self) -> Option<BaseType> {
         match self {
@@ -610,66 +583,72 @@ unsafe fn every_function(kind: Kind, c: fmi2Component) -> Vec<(&'static str, fmi
     unsafe {
         vec![
             (
-                "fmi2SetDebugLogging",
+                Func::SetDebugLogging.c_name(),
                 f.set_debug_logging(c, 1, 1, cats.as_ptr()),
             ),
             (
-                "fmi2SetupExperiment",
+                Func::SetupExperiment.c_name(),
                 f.setup_experiment(c, 0, 0.0, 0.0, 0, 0.0),
             ),
             (
-                "fmi2EnterInitializationMode",
+                Func::EnterInitializationMode.c_name(),
                 f.enter_initialization_mode(c),
             ),
-            ("fmi2ExitInitializationMode", f.exit_initialization_mode(c)),
-            ("fmi2Terminate", f.terminate(c)),
-            ("fmi2Reset", f.reset(c)),
             (
-                "fmi2GetReal",
+                Func::ExitInitializationMode.c_name(),
+                f.exit_initialization_mode(c),
+            ),
+            (Func::Terminate.c_name(), f.terminate(c)),
+            (Func::Reset.c_name(), f.reset(c)),
+            (
+                Func::GetReal.c_name(),
                 f.get_real(c, real.as_ptr(), 1, r.as_mut_ptr()),
             ),
             (
-                "fmi2GetInteger",
+                Func::GetInteger.c_name(),
                 f.get_integer(c, int.as_ptr(), 1, n.as_mut_ptr()),
             ),
             (
-                "fmi2GetBoolean",
+                Func::GetBoolean.c_name(),
                 f.get_boolean(c, int.as_ptr(), 1, b.as_mut_ptr()),
             ),
             (
-                "fmi2GetString",
+                Func::GetString.c_name(),
                 f.get_string(c, string.as_ptr(), 1, s.as_mut_ptr()),
             ),
-            ("fmi2SetReal", f.set_real(c, real.as_ptr(), 1, r.as_ptr())),
             (
-                "fmi2SetInteger",
+                Func::SetReal.c_name(),
+                f.set_real(c, real.as_ptr(), 1, r.as_ptr()),
+            ),
+            (
+                Func::SetInteger.c_name(),
                 f.set_integer(c, int.as_ptr(), 1, n.as_ptr()),
             ),
             (
-                "fmi2SetBoolean",
+                Func::SetBoolean.c_name(),
                 f.set_boolean(c, int.as_ptr(), 1, b.as_ptr()),
             ),
             (
-                "fmi2SetString",
+                Func::SetString.c_name(),
                 f.set_string(c, string.as_ptr(), 1, strs.as_ptr()),
             ),
-            ("fmi2GetFMUstate", f.get_fmu_state(c, &mut state)),
-            ("fmi2SetFMUstate", f.set_fmu_state(c, state)),
-            ("fmi2FreeFMUstate", f.free_fmu_state(c, &mut state)),
+            (Func::GetFmuState.c_name(), f.get_fmu_state(c, &mut state)),
+            (Func::SetFmuState.c_name(), f.set_fmu_state(c, state)),
+            (Func::FreeFmuState.c_name(), f.free_fmu_state(c, &mut state)),
             (
-                "fmi2SerializedFMUstateSize",
+                Func::SerializedFmuStateSize.c_name(),
                 f.serialized_fmu_state_size(c, state, &mut size),
             ),
             (
-                "fmi2SerializeFMUstate",
+                Func::SerializeFmuState.c_name(),
                 f.serialize_fmu_state(c, state, bytes.as_mut_ptr(), 64),
             ),
             (
-                "fmi2DeSerializeFMUstate",
+                Func::DeSerializeFmuState.c_name(),
                 f.deserialize_fmu_state(c, bytes.as_ptr(), 64, &mut state),
             ),
             (
-                "fmi2GetDirectionalDerivative",
+                Func::GetDirectionalDerivative.c_name(),
                 f.get_directional_derivative(
                     c,
                     real.as_ptr(),
@@ -681,30 +660,33 @@ unsafe fn every_function(kind: Kind, c: fmi2Component) -> Vec<(&'static str, fmi
                 ),
             ),
             (
-                "fmi2SetRealInputDerivatives",
+                Func::SetRealInputDerivatives.c_name(),
                 f.set_real_input_derivatives(c, real.as_ptr(), 1, order.as_ptr(), r.as_ptr()),
             ),
             (
-                "fmi2GetRealOutputDerivatives",
+                Func::GetRealOutputDerivatives.c_name(),
                 f.get_real_output_derivatives(c, real.as_ptr(), 1, order.as_ptr(), r.as_mut_ptr()),
             ),
-            ("fmi2DoStep", f.do_step(c, 0.0, 1e-3, 1)),
-            ("fmi2CancelStep", f.cancel_step(c)),
-            ("fmi2GetStatus", f.get_status(c, fmi2DoStepStatus, &mut st)),
+            (Func::DoStep.c_name(), f.do_step(c, 0.0, 1e-3, 1)),
+            (Func::CancelStep.c_name(), f.cancel_step(c)),
             (
-                "fmi2GetRealStatus",
+                Func::GetStatus.c_name(),
+                f.get_status(c, fmi2DoStepStatus, &mut st),
+            ),
+            (
+                Func::GetRealStatus.c_name(),
                 f.get_real_status(c, fmi2LastSuccessfulTime, &mut t),
             ),
             (
-                "fmi2GetIntegerStatus",
+                Func::GetIntegerStatus.c_name(),
                 f.get_integer_status(c, fmi2DoStepStatus, &mut n[0]),
             ),
             (
-                "fmi2GetBooleanStatus",
+                Func::GetBooleanStatus.c_name(),
                 f.get_boolean_status(c, fmi2Terminated, &mut flag),
             ),
             (
-                "fmi2GetStringStatus",
+                Func::GetStringStatus.c_name(),
                 f.get_string_status(c, fmi2PendingStatus, &mut pending),
             ),
         ]
@@ -902,12 +884,12 @@ fn null_arrays_with_positive_length_are_refused() {
                 Box::new(|| unsafe { f.get_fmu_state(c, nul.cast()) }),
             ),
             (
-                "fmi2GetRealStatus",
+                Func::GetRealStatus.c_name(),
                 "NULL",
                 Box::new(|| unsafe { f.get_real_status(c, fmi2LastSuccessfulTime, nul.cast()) }),
             ),
             (
-                "fmi2GetBooleanStatus",
+                Func::GetBooleanStatus.c_name(),
                 "NULL",
                 Box::new(|| unsafe { f.get_boolean_status(c, fmi2Terminated, nul.cast()) }),
             ),
