@@ -13,37 +13,12 @@
 mod common;
 
 use cosim::timing::PassThrough;
-use cosim::{Component, Connection, Master, MasterConfig, Order, StepSchedule};
+use cosim::{Component, Master};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 /// A chain recording `record` (none: nothing recorded).
 fn chain(components: Vec<Component>, record: &[&str]) -> Master {
-    let names: Vec<String> = components
-        .iter()
-        .map(|c| c.slave.instance_name().to_owned())
-        .collect();
-    let connections: Vec<Connection> = names
-        .windows(2)
-        .map(|w| Connection {
-            from_instance: w[0].clone(),
-            from_variable: "y".into(),
-            to_instance: w[1].clone(),
-            to_variable: "u".into(),
-        })
-        .collect();
-    let config = MasterConfig {
-        start_time: 0.0,
-        stop_time: 1e9,
-        schedule: StepSchedule::Fixed(1e-3),
-        order: Order::GaussSeidel,
-        record: record.iter().map(|s| s.to_string()).collect(),
-        record_nothing: record.is_empty(),
-        progress: false,
-    };
-    let mut m = Master::new(components, &connections, config).expect("valid chain");
-    let mut r = m.new_results();
-    m.initialize(&mut r).expect("initialize");
-    m
+    cosim::timing::chain(components, record).expect("valid chain")
 }
 
 fn bench(c: &mut Criterion) {

@@ -865,15 +865,20 @@ impl Master {
             self.record_into(t, results, sink, keep);
         }
         progress.finish();
-        for k in 0..self.order.len() {
-            let n = self.order[k];
-            let node = &mut self.nodes[n];
+        self.finish(k, t, wall)
+    }
+
+    /// The end of a run that reached `t` in `steps` steps: every component terminated in step
+    /// order, and the run's statistics.
+    fn finish(&mut self, steps: usize, t: f64, wall: Instant) -> Result<RunStats, MasterError> {
+        for i in 0..self.order.len() {
+            let node = &mut self.nodes[self.order[i]];
             node.slave
                 .terminate()
                 .map_err(|e| MasterError::slave(&node.name, t, e))?;
         }
         Ok(RunStats {
-            steps: k,
+            steps,
             end_time: t,
             wall_seconds: wall.elapsed().as_secs_f64(),
         })

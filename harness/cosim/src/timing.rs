@@ -193,11 +193,23 @@ pub fn pass_through_chain(n: usize, record: &[&str]) -> Result<Master, crate::Ma
             parameters: vec![],
         })
         .collect();
-    let connections: Vec<Connection> = (1..n)
-        .map(|i| Connection {
-            from_instance: format!("p{}", i - 1),
+    chain(components, record)
+}
+
+/// A Gauss–Seidel chain of `components` in their order, each one's `y` driving the next one's
+/// `u`, recording `record` patterns (none: nothing recorded), initialized and ready to step
+/// from t = 0 with h = 1 ms.
+pub fn chain(components: Vec<Component>, record: &[&str]) -> Result<Master, crate::MasterError> {
+    let names: Vec<String> = components
+        .iter()
+        .map(|c| c.slave.instance_name().to_owned())
+        .collect();
+    let connections: Vec<Connection> = names
+        .windows(2)
+        .map(|w| Connection {
+            from_instance: w[0].clone(),
             from_variable: "y".into(),
-            to_instance: format!("p{i}"),
+            to_instance: w[1].clone(),
             to_variable: "u".into(),
         })
         .collect();

@@ -341,16 +341,6 @@ impl Master {
         }
         self.nodes = taken.into_iter().flatten().collect();
         let (k, t) = outcome?;
-        for i in 0..self.order.len() {
-            let node = &mut self.nodes[self.order[i]];
-            node.slave
-                .terminate()
-                .map_err(|e| MasterError::slave(&node.name, t, e))?;
-        }
-        Ok(RunStats {
-            steps: k,
-            end_time: t,
-            wall_seconds: wall.elapsed().as_secs_f64(),
-        })
+        self.finish(k, t, wall)
     }
 }
