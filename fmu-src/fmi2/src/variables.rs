@@ -575,6 +575,7 @@ pub struct InterfaceBuilder {
     model_identifier: String,
     description: String,
     documentation: String,
+    identity: String,
     variables: Vec<Variable>,
     counts: [usize; 5],
     default_experiment: Option<DefaultExperiment>,
@@ -587,6 +588,7 @@ impl InterfaceBuilder {
             model_identifier: model_identifier.to_owned(),
             description: description.to_owned(),
             documentation: String::new(),
+            identity: String::new(),
             variables: Vec::new(),
             counts: [0; 5],
             default_experiment: None,
@@ -603,6 +605,13 @@ impl InterfaceBuilder {
     /// Set the HTML documentation fragment.
     pub fn documentation(&mut self, html: &str) {
         html.clone_into(&mut self.documentation);
+    }
+    /// Data the FMU reads from its resources and that changes what it computes (the robot it
+    /// was packed for): mixed into the GUID, so that two FMUs with the same variables but
+    /// different data have different GUIDs. Empty (the default) leaves the GUID a hash of the
+    /// table alone.
+    pub fn identity(&mut self, data: &str) {
+        data.clone_into(&mut self.identity);
     }
     /// The value reference the next variable will get.
     pub fn next_vr(&self) -> u32 {
@@ -689,7 +698,7 @@ impl InterfaceBuilder {
                 Start::String(x) => start_values.string.push(x.clone().unwrap_or_default()),
             }
         }
-        let guid = table_guid(&self.model_identifier, &variables);
+        let guid = table_guid(&self.model_identifier, &variables, &self.identity);
         Interface {
             model_identifier: self.model_identifier,
             description: self.description,
@@ -759,9 +768,13 @@ fn check_variable(v: &Variable) -> Result<(), String> {
 }
 
 /// GUID of a table: SHA-256 over a canonical text of every variable, as `{8-4-4-4-12}`.
-fn table_guid(model_identifier: &str, variables: &[Variable]) -> String {
+fn table_guid(model_identifier: &str, variables: &[Variable], identity: &str) -> String {
     let mut h = Sha256::new();
     h.update(model_identifier.as_bytes());
+    if !identity.is_empty() {
+        h.update(b"\nidentity ");
+        h.update(identity.as_bytes());
+    }
     for v in variables {
         let line = format!(
             "\n{}|{}|{}|{}|{:?}|{:?}|{:?}|{:?}",
@@ -829,6 +842,16 @@ mod tests {
         assert_ne!(a.guid(), c.guid());
         assert_eq!(a.guid(), small().build().guid());
         assert_eq!(a.guid().len(), 38);
+        // The same table with resource data of its own: another GUID, the same for the same data.
+        let with = |data: &str| {
+            let mut b = small();
+            b.identity(data);
+            b.build().guid().to_owned()
+        };
+        assert_ne!(with("robot panda"), a.guid());
+        assert_ne!(with("robot panda"), with("robot ur5"));
+        assert_eq!(with("robot panda"), with("robot panda"));
+        assert_eq!(with(""), a.guid(), "no data: the table's GUID");
     }
 
     #[test]
