@@ -316,8 +316,8 @@ mod probe {
     }
 
     impl Model for Probe {
-        fn interface() -> &'static Interface {
-            table()
+        fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+            Ok(table())
         }
         fn instantiate(_: &Context) -> Result<Self, ModelError> {
             Ok(Probe)

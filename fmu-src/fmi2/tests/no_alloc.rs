@@ -43,8 +43,8 @@ fn table() -> &'static (Interface, RealVar, RealVar) {
 }
 
 impl Model for Gain {
-    fn interface() -> &'static Interface {
-        &table().0
+    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(&table().0)
     }
     fn instantiate(_: &Context) -> Result<Self, ModelError> {
         Ok(Gain)
