@@ -1,28 +1,40 @@
-//! Reference joint motions for the seven-joint arm, with analytic derivatives (pure Rust, no FMI).
+//! Reference joint motions for a serial arm of n joints (1 ≤ n ≤ 12), with analytic
+//! derivatives (pure Rust, no FMI).
 //!
 //! # Notation
 //! A trajectory gives, at time `t` \[s\], the desired link-side joint position `q_d` \[rad\],
-//! velocity `q̇_d` (`qd`) \[rad/s\] and acceleration `q̈_d` (`qdd`) \[rad/s²\] of joints 1..7
-//! (array index 0..6). Every derivative is analytic (no finite differences), so `q̇_d` and
+//! velocity `q̇_d` (`qd`) \[rad/s\] and acceleration `q̈_d` (`qdd`) \[rad/s²\] of joints 1..n
+//! (array index 0..n−1). Every derivative is analytic (no finite differences), so `q̇_d` and
 //! `q̈_d` can feed a controller's feed-forward and score an estimator.
 //!
 //! # Kinds
 //! - [`Hold`]: a constant posture.
 //! - [`MultiSine`]: band-limited excitation, per joint a sum of a few seeded sines around a
 //!   home posture, scaled analytically (`Σ A ω^k` bounds, including the ramp-in window) to stay
-//!   inside [`kinematics::JointLimits`] with a margin; smooth start with `q̇_d(0) = q̈_d(0) = 0`.
+//!   inside the [`JointLimits`] with a margin; smooth start with `q̇_d(0) = q̈_d(0) = 0`.
 //! - [`MinimumJerk`]: rest-to-rest quintic moves through waypoints with given durations.
 //! - [`Calibration`]: the paper's calibration excitation (Section III.C, after eq. 6): one joint
-//!   at a time, joints 1..7 in order, each a sine with periods of stagnation while the others are
+//!   at a time, joints 1..n in order, each a sine with periods of stagnation while the others are
 //!   held at home; [`Trajectory::calibration_schedule`] says which joint moves when.
 //!
-//! Build one from a serialisable [`TrajectoryConfig`] with [`Trajectory::new`] (which validates
-//! it), then call [`Trajectory::sample`]. Sampling allocates nothing.
+//! # The robot
+//! A trajectory knows a robot only through its [`JointLimits`] and the postures of a
+//! [`TrajectorySetup`] (home, excursion, calibration amplitudes, minimum-jerk waypoints). The
+//! Table I arm's are [`TrajectorySetup::table_one`] (every configuration's `Default`); any other
+//! robot's follow from its limits, [`TrajectorySetup::from_limits`] (the rules are written
+//! there). The number of joints n is the length of the configuration's posture (`home`,
+//! `start`, `q`); every other per-joint vector must have that length.
+//!
+//! Build a trajectory from a serialisable [`TrajectoryConfig`] with [`Trajectory::new`] (which
+//! validates it), then call [`Trajectory::sample`] with a [`Reference`] of n joints made once:
+//! sampling allocates nothing. ([`Trajectory::reference`] returns a new [`Reference`], for
+//! one-off use.)
 //!
 //! ```
-//! use trajectory::{Trajectory, TrajectoryConfig, MultiSineConfig};
+//! use trajectory::{MultiSineConfig, Reference, Trajectory, TrajectoryConfig};
 //! let traj = Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig::default())).unwrap();
-//! let r = traj.sample(0.0).unwrap();
+//! let mut r = Reference::zeros(traj.n());
+//! traj.sample(0.0, &mut r).unwrap();
 //! assert_eq!(r.qd, [0.0; 7]);
 //! assert_eq!(r.q, trajectory::HOME);
 //! ```
@@ -35,46 +47,61 @@ mod calibration;
 mod min_jerk;
 mod multisine;
 mod profile;
+mod setup;
 
 use serde::{Deserialize, Serialize};
 
 pub use calibration::{Calibration, CalibrationConfig, CalibrationWindow};
-pub use kinematics::JointLimits;
 pub use min_jerk::{MinimumJerk, MinimumJerkConfig, Waypoint};
-pub use multisine::{MultiSine, MultiSineConfig};
+pub use multisine::{MAX_SINES, MultiSine, MultiSineConfig, Sine};
+pub use setup::{
+    DEFAULT_MARGIN, EXCURSION_FRACTION, HOME, HOME_EXCURSION, JointLimits,
+    TABLE_ONE_CALIBRATION_AMPLITUDE, TrajectorySetup, UNBOUNDED_HALF_RANGE,
+};
 
-/// Number of joints.
-pub const N: usize = 7;
+/// Largest number of joints accepted.
+pub const MAX_JOINTS: usize = 12;
 
-/// Home posture of the Table I arm \[rad\]: elbow (q4) and wrist (q6) bent, shoulder (q2)
-/// raised, so that no two joint axes align (the LWR-type arm is singular at q2 = 0, q4 = 0 or
-/// q6 = 0). Every default trajectory starts and rests here; the plant's default initial
-/// posture is the same.
-pub const HOME: [f64; N] = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
-
-/// Largest excursion from [`HOME`] the default trajectories use \[rad\]: keeps q2, q4 and q6 at
-/// least 0.15 rad from their singular value 0 (with the default 0.8 margin: 0.24 rad).
-pub const HOME_EXCURSION: [f64; N] = [1.2, 0.45, 1.2, 0.7, 1.2, 0.6, 1.2];
-
-/// Desired joint motion at one instant.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Desired joint motion at one instant, n joints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
     /// `q_d` \[rad\].
-    pub q: [f64; N],
+    pub q: Vec<f64>,
     /// `q̇_d` \[rad/s\].
-    pub qd: [f64; N],
+    pub qd: Vec<f64>,
     /// `q̈_d` \[rad/s²\].
-    pub qdd: [f64; N],
+    pub qdd: Vec<f64>,
 }
 
 impl Reference {
-    /// At rest at posture `q`.
-    pub const fn at_rest(q: [f64; N]) -> Self {
+    /// `n` joints at rest at 0 (a buffer for [`Trajectory::sample`]).
+    pub fn zeros(n: usize) -> Self {
         Self {
-            q,
-            qd: [0.0; N],
-            qdd: [0.0; N],
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
         }
+    }
+
+    /// At rest at posture `q`.
+    pub fn at_rest(q: &[f64]) -> Self {
+        Self {
+            q: q.to_vec(),
+            qd: vec![0.0; q.len()],
+            qdd: vec![0.0; q.len()],
+        }
+    }
+
+    /// Number of joints (the length of `q`).
+    pub fn n(&self) -> usize {
+        self.q.len()
+    }
+
+    /// Sets `self` to rest at `q` (same length), in place.
+    pub(crate) fn rest_at(&mut self, q: &[f64]) {
+        self.q.copy_from_slice(q);
+        self.qd.fill(0.0);
+        self.qdd.fill(0.0);
     }
 }
 
@@ -90,6 +117,29 @@ pub enum TrajectoryError {
         value: f64,
         /// Why it is rejected.
         reason: &'static str,
+    },
+    /// A per-joint vector does not have one entry per joint.
+    #[error(
+        "trajectory parameter `{parameter}` has {len} entries, expected {expected} (one per joint)"
+    )]
+    WrongLength {
+        /// Path of the vector, e.g. `calibration.amplitude` or `multi_sine.limits.qd_max`.
+        parameter: String,
+        /// Its length.
+        len: usize,
+        /// The number of joints.
+        expected: usize,
+    },
+    /// The posture that sets the number of joints has none or more than [`MAX_JOINTS`].
+    #[error(
+        "trajectory parameter `{parameter}` has {len} entries: the number of joints must be 1..={}",
+        MAX_JOINTS
+    )]
+    JointCount {
+        /// Path of the posture, e.g. `multi_sine.home`.
+        parameter: String,
+        /// Its length.
+        len: usize,
     },
     /// The motion as configured would exceed a joint limit.
     #[error(
@@ -113,13 +163,23 @@ pub enum TrajectoryError {
 /// A constant posture.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hold {
-    /// The posture \[rad\].
-    pub q: [f64; N],
+    /// The posture \[rad\] (n joints).
+    pub q: Vec<f64>,
+}
+
+impl Hold {
+    /// Rest at the setup's home.
+    pub fn for_setup(setup: &TrajectorySetup) -> Self {
+        Self {
+            q: setup.home.clone(),
+        }
+    }
 }
 
 impl Default for Hold {
+    /// Rest at [`HOME`] (the Table I arm).
     fn default() -> Self {
-        Self { q: HOME }
+        Self::for_setup(&TrajectorySetup::table_one())
     }
 }
 
@@ -162,13 +222,16 @@ impl Trajectory {
     /// Validates `config` and precomputes what sampling needs (amplitudes, segment times).
     ///
     /// # Errors
+    /// [`TrajectoryError::JointCount`] for a posture of no or more than 12 joints,
+    /// [`TrajectoryError::WrongLength`] for a per-joint vector of another length,
     /// [`TrajectoryError::InvalidParameter`] for a value out of its domain (non-finite posture,
     /// non-positive duration, empty frequency band …) and [`TrajectoryError::ExceedsLimit`] for a
     /// minimum-jerk or calibration motion that would leave the joint limits.
     pub fn new(config: TrajectoryConfig) -> Result<Self, TrajectoryError> {
         Ok(match config {
             TrajectoryConfig::Hold(h) => {
-                check_posture("hold.q", &h.q)?;
+                let n = joint_count("hold.q", h.q.len())?;
+                check_posture("hold.q", &h.q, n)?;
                 Self::Hold(h)
             }
             TrajectoryConfig::MultiSine(c) => Self::MultiSine(MultiSine::new(c)?),
@@ -177,21 +240,59 @@ impl Trajectory {
         })
     }
 
-    /// `q_d, q̇_d, q̈_d` at time `t` \[s\]. Before the start every kind rests at its initial
-    /// posture; after its end a finite trajectory rests at its final posture.
+    /// Number of joints n.
+    pub fn n(&self) -> usize {
+        match self {
+            Self::Hold(h) => h.q.len(),
+            Self::MultiSine(m) => m.home().len(),
+            Self::MinimumJerk(m) => m.start().len(),
+            Self::Calibration(c) => c.schedule().len(),
+        }
+    }
+
+    /// Writes `q_d, q̇_d, q̈_d` at time `t` \[s\] into `out` (n joints), allocating nothing.
+    /// Before the start every kind rests at its initial posture; after its end a finite
+    /// trajectory rests at its final posture.
     ///
     /// # Errors
-    /// [`TrajectoryError::NonFiniteTime`] if `t` is NaN or infinite.
-    pub fn sample(&self, t: f64) -> Result<Reference, TrajectoryError> {
+    /// [`TrajectoryError::NonFiniteTime`] if `t` is NaN or infinite,
+    /// [`TrajectoryError::WrongLength`] if `out` is not of n joints (`out` is left unchanged).
+    pub fn sample(&self, t: f64, out: &mut Reference) -> Result<(), TrajectoryError> {
         if !t.is_finite() {
             return Err(TrajectoryError::NonFiniteTime(t));
         }
-        Ok(match self {
-            Self::Hold(h) => Reference::at_rest(h.q),
-            Self::MultiSine(m) => m.sample(t),
-            Self::MinimumJerk(m) => m.sample(t),
-            Self::Calibration(c) => c.sample(t),
-        })
+        let n = self.n();
+        for (name, v) in [
+            ("reference.q", &out.q),
+            ("reference.qd", &out.qd),
+            ("reference.qdd", &out.qdd),
+        ] {
+            if v.len() != n {
+                return Err(TrajectoryError::WrongLength {
+                    parameter: name.into(),
+                    len: v.len(),
+                    expected: n,
+                });
+            }
+        }
+        match self {
+            Self::Hold(h) => out.rest_at(&h.q),
+            Self::MultiSine(m) => m.sample(t, out),
+            Self::MinimumJerk(m) => m.sample(t, out),
+            Self::Calibration(c) => c.sample(t, out),
+        }
+        Ok(())
+    }
+
+    /// The reference at time `t` \[s\] in a new [`Reference`] (allocates; in a loop, use
+    /// [`Trajectory::sample`] with one buffer).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFiniteTime`] if `t` is NaN or infinite.
+    pub fn reference(&self, t: f64) -> Result<Reference, TrajectoryError> {
+        let mut r = Reference::zeros(self.n());
+        self.sample(t, &mut r)?;
+        Ok(r)
     }
 
     /// Time after which the reference stays constant, or `None` if it never does.
@@ -204,9 +305,9 @@ impl Trajectory {
         }
     }
 
-    /// For the calibration sequence, which joint is excited in which time window; `None` for the
-    /// other kinds.
-    pub fn calibration_schedule(&self) -> Option<&[CalibrationWindow; N]> {
+    /// For the calibration sequence, which joint is excited in which time window (n windows,
+    /// joints in order); `None` for the other kinds.
+    pub fn calibration_schedule(&self) -> Option<&[CalibrationWindow]> {
         match self {
             Self::Calibration(c) => Some(c.schedule()),
             _ => None,
@@ -214,8 +315,34 @@ impl Trajectory {
     }
 }
 
-/// Rejects a posture with a non-finite entry.
-pub(crate) fn check_posture(name: &str, q: &[f64; N]) -> Result<(), TrajectoryError> {
+/// The number of joints a posture of `len` entries sets: `len` if in 1..=[`MAX_JOINTS`].
+pub(crate) fn joint_count(name: &str, len: usize) -> Result<usize, TrajectoryError> {
+    if (1..=MAX_JOINTS).contains(&len) {
+        Ok(len)
+    } else {
+        Err(TrajectoryError::JointCount {
+            parameter: name.to_owned(),
+            len,
+        })
+    }
+}
+
+/// Rejects a per-joint vector whose length is not `n`.
+pub(crate) fn check_length(name: &str, len: usize, n: usize) -> Result<(), TrajectoryError> {
+    if len == n {
+        Ok(())
+    } else {
+        Err(TrajectoryError::WrongLength {
+            parameter: name.to_owned(),
+            len,
+            expected: n,
+        })
+    }
+}
+
+/// Rejects a posture that is not of `n` joints or has a non-finite entry.
+pub(crate) fn check_posture(name: &str, q: &[f64], n: usize) -> Result<(), TrajectoryError> {
+    check_length(name, q.len(), n)?;
     for (j, &v) in q.iter().enumerate() {
         if !v.is_finite() {
             return Err(TrajectoryError::InvalidParameter {
@@ -241,42 +368,32 @@ pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), TrajectoryError> 
     }
 }
 
-/// Checks a limit set is usable: finite, `q_min < q_max`, positive rates.
-pub(crate) fn check_limits(limits: &JointLimits) -> Result<(), TrajectoryError> {
-    for j in 0..N {
-        let (lo, hi) = (limits.q_min[j], limits.q_max[j]);
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(TrajectoryError::InvalidParameter {
-                parameter: format!("limits.q_max[{j}]"),
-                value: hi,
-                reason: "position limits must be finite with q_min < q_max",
-            });
-        }
-        check_positive(&format!("limits.qd_max[{j}]"), limits.qd_max[j])?;
-        check_positive(&format!("limits.qdd_max[{j}]"), limits.qdd_max[j])?;
-        check_positive(&format!("limits.qddd_max[{j}]"), limits.qddd_max[j])?;
+/// Rejects a value that is not finite.
+pub(crate) fn check_finite(name: &str, v: f64) -> Result<(), TrajectoryError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(TrajectoryError::InvalidParameter {
+            parameter: name.to_owned(),
+            value: v,
+            reason: "must be finite",
+        })
     }
-    Ok(())
-}
-
-/// Default limits: the Table I arm's.
-pub(crate) fn default_limits() -> JointLimits {
-    kinematics::RobotPreset::TableOne.joint_limits()
 }
 
 #[cfg(test)]
 pub(crate) mod test_util {
-    use super::{N, Reference, Trajectory};
+    use super::Trajectory;
 
     /// Checks `qd`, `qdd` against central differences of `q`, `qd` on a grid of `times`.
     /// Tolerance `tol·(1 + |value|)`.
     pub(crate) fn check_derivatives(traj: &Trajectory, times: impl Iterator<Item = f64>, tol: f64) {
         let h = 1e-5;
         for t in times {
-            let lo: Reference = traj.sample(t - h).unwrap();
-            let mid = traj.sample(t).unwrap();
-            let hi = traj.sample(t + h).unwrap();
-            for j in 0..N {
+            let lo = traj.reference(t - h).unwrap();
+            let mid = traj.reference(t).unwrap();
+            let hi = traj.reference(t + h).unwrap();
+            for j in 0..traj.n() {
                 let v = (hi.q[j] - lo.q[j]) / (2.0 * h);
                 let a = (hi.qd[j] - lo.qd[j]) / (2.0 * h);
                 assert!(
@@ -301,9 +418,10 @@ mod tests {
     #[test]
     fn hold_is_constant_and_rejects_nan() {
         let t = Trajectory::new(TrajectoryConfig::Hold(Hold::default())).unwrap();
-        assert_eq!(t.sample(3.0).unwrap(), Reference::at_rest(HOME));
+        assert_eq!(t.reference(3.0).unwrap(), Reference::at_rest(&HOME));
+        let mut r = Reference::zeros(7);
         assert!(matches!(
-            t.sample(f64::NAN),
+            t.sample(f64::NAN, &mut r),
             Err(TrajectoryError::NonFiniteTime(_))
         ));
         let mut bad = Hold::default();
@@ -322,11 +440,13 @@ mod tests {
                 j + 1
             );
         }
-        let l = default_limits();
-        for j in 0..N {
+        let l = JointLimits::table_one();
+        for j in 0..7 {
             assert!(HOME[j] - HOME_EXCURSION[j] > l.q_min[j]);
             assert!(HOME[j] + HOME_EXCURSION[j] < l.q_max[j]);
+            assert!(TABLE_ONE_CALIBRATION_AMPLITUDE[j] <= HOME_EXCURSION[j]);
         }
+        TrajectorySetup::table_one().check().unwrap();
     }
 
     #[test]
@@ -347,10 +467,145 @@ mod tests {
             assert_eq!(exact, t);
             let s = serde_json::to_string(&t).unwrap();
             let back: Trajectory = serde_json::from_str(&s).unwrap();
-            let (a, b) = (back.sample(1.234).unwrap(), t.sample(1.234).unwrap());
-            for j in 0..N {
+            let (a, b) = (back.reference(1.234).unwrap(), t.reference(1.234).unwrap());
+            for j in 0..7 {
                 assert!((a.q[j] - b.q[j]).abs() < 1e-12 && (a.qdd[j] - b.qdd[j]).abs() < 1e-10);
             }
+        }
+    }
+
+    /// The JSON of the seven-joint code (arrays of 7, the kinematics limits with their
+    /// `tau_max`) still reads, into the same values as the Table I defaults.
+    #[test]
+    fn seven_joint_json_of_before_still_reads() {
+        let limits = r#"{
+            "q_min": [-2.9670597283903604, -2.0943951023931953, -2.9670597283903604,
+                      -2.0943951023931953, -2.9670597283903604, -2.0943951023931953,
+                      -2.9670597283903604],
+            "q_max": [2.9670597283903604, 2.0943951023931953, 2.9670597283903604,
+                      2.0943951023931953, 2.9670597283903604, 2.0943951023931953,
+                      2.9670597283903604],
+            "qd_max": [1.9198621771937625, 1.9198621771937625, 2.234021442552742,
+                       2.234021442552742, 3.5604716740684323, 3.2114058236695664,
+                       3.2114058236695664],
+            "qdd_max": [10.0, 10.0, 10.0, 10.0, 15.0, 20.0, 20.0],
+            "qddd_max": [5000.0, 5000.0, 5000.0, 5000.0, 7500.0, 10000.0, 10000.0],
+            "tau_max": [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0]
+        }"#;
+        let json = format!(
+            r#"{{"multi_sine": {{"home": [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0], "seed": 1,
+                "max_excursion": [1.2, 0.45, 1.2, 0.7, 1.2, 0.6, 1.2], "limits": {limits}}}}}"#
+        );
+        let c: TrajectoryConfig = serde_json::from_str(&json).unwrap();
+        assert_eq!(c, TrajectoryConfig::MultiSine(MultiSineConfig::default()));
+        let json = r#"{"calibration": {"home": [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0],
+            "amplitude": [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0], "cycles": 3}}"#;
+        let TrajectoryConfig::Calibration(c) = serde_json::from_str(json).unwrap() else {
+            panic!("a calibration");
+        };
+        assert_eq!(c.amplitude, [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]);
+        assert_eq!(c.cycles, 3);
+        assert_eq!(c.limits, JointLimits::table_one());
+        Trajectory::new(TrajectoryConfig::Calibration(c)).unwrap();
+        let json = r#"{"minimum_jerk": {"start": [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0],
+            "waypoints": [{"q": [0.1, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0], "duration": 2.0}]}}"#;
+        let c: TrajectoryConfig = serde_json::from_str(json).unwrap();
+        assert_eq!(Trajectory::new(c).unwrap().duration(), Some(2.0));
+    }
+
+    /// Every per-joint vector must have one entry per joint, the error naming it; the joint
+    /// count is 1..=12.
+    #[test]
+    fn wrong_lengths_are_named() {
+        let mut c = CalibrationConfig::default();
+        c.amplitude.pop();
+        let e = Trajectory::new(TrajectoryConfig::Calibration(c)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "trajectory parameter `calibration.amplitude` has 6 entries, expected 7 (one per joint)"
+        );
+        let mut c = MultiSineConfig::default();
+        c.limits.qdd_max.push(1.0);
+        let e = Trajectory::new(TrajectoryConfig::MultiSine(c)).unwrap_err();
+        assert!(
+            matches!(&e, TrajectoryError::WrongLength { parameter, len: 8, expected: 7 }
+                if parameter == "multi_sine.limits.qdd_max"),
+            "{e}"
+        );
+        let mut c = MultiSineConfig::default();
+        c.max_excursion.truncate(3);
+        let e = Trajectory::new(TrajectoryConfig::MultiSine(c)).unwrap_err();
+        assert!(
+            e.to_string().contains("`multi_sine.max_excursion` has 3"),
+            "{e}"
+        );
+        let mut c = MinimumJerkConfig::default();
+        c.waypoints[2].q.push(0.0);
+        let e = Trajectory::new(TrajectoryConfig::MinimumJerk(c)).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("`minimum_jerk.waypoints[2].q` has 8"),
+            "{e}"
+        );
+        for len in [0, 13] {
+            let e =
+                Trajectory::new(TrajectoryConfig::Hold(Hold { q: vec![0.0; len] })).unwrap_err();
+            assert_eq!(
+                e,
+                TrajectoryError::JointCount {
+                    parameter: "hold.q".into(),
+                    len
+                }
+            );
+        }
+        let e = Trajectory::new(TrajectoryConfig::Hold(Hold { q: vec![0.0; 12] })).unwrap();
+        assert_eq!(e.n(), 12);
+    }
+
+    #[test]
+    fn a_buffer_of_another_size_is_refused_untouched() {
+        let t = Trajectory::new(TrajectoryConfig::default()).unwrap();
+        let mut r = Reference::zeros(6);
+        let e = t.sample(1.0, &mut r).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("`reference.q` has 6 entries, expected 7"),
+            "{e}"
+        );
+        assert_eq!(r, Reference::zeros(6));
+        let mut r = Reference::zeros(7);
+        r.qdd.pop();
+        let e = t.sample(1.0, &mut r).unwrap_err();
+        assert!(e.to_string().contains("`reference.qdd` has 6"), "{e}");
+    }
+
+    /// A joint without position limits: ±infinity in memory, `null` in JSON, exact through
+    /// postcard.
+    #[test]
+    fn unbounded_joints_round_trip() {
+        let mut l = JointLimits::table_one();
+        l.q_min[2] = f64::NEG_INFINITY;
+        l.q_max[2] = f64::INFINITY;
+        l.q_max[5] = f64::INFINITY;
+        l.qddd_max = None;
+        l.check("limits", 7).unwrap();
+        let s = serde_json::to_string(&l).unwrap();
+        assert_eq!(s.matches("null").count(), 4, "{s}"); // three bounds and the jerk limit
+        let back: JointLimits = serde_json::from_str(&s).unwrap();
+        assert_eq!(back, l);
+        let bytes = postcard::to_allocvec(&l).unwrap();
+        assert_eq!(postcard::from_bytes::<JointLimits>(&bytes).unwrap(), l);
+        // Without `qddd_max` at all: no jerk limit.
+        let s = s.replace(r#","qddd_max":null"#, "");
+        assert!(!s.contains("qddd"), "{s}");
+        assert_eq!(serde_json::from_str::<JointLimits>(&s).unwrap(), l);
+        // An inverted or NaN range is refused, naming the joint.
+        for (lo, hi) in [(1.0, -1.0), (f64::NAN, 1.0), (f64::INFINITY, f64::INFINITY)] {
+            let mut bad = l.clone();
+            bad.q_min[4] = lo;
+            bad.q_max[4] = hi;
+            let e = bad.check("limits", 7).unwrap_err();
+            assert!(e.to_string().contains("limits.q_max[4]"), "{e}");
         }
     }
 }

@@ -10,25 +10,26 @@ use serde::{Deserialize, Serialize};
 
 use crate::profile::{S1_MAX, S2_MAX, S3_MAX, quintic};
 use crate::{
-    HOME, JointLimits, N, Reference, TrajectoryError, check_limits, check_positive, check_posture,
-    default_limits,
+    JointLimits, Reference, TrajectoryError, TrajectorySetup, check_finite, check_positive,
+    check_posture, joint_count,
 };
 
 /// A target posture reached at rest after `duration` seconds.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Waypoint {
-    /// Target posture \[rad\].
-    pub q: [f64; N],
+    /// Target posture \[rad\] (n joints).
+    pub q: Vec<f64>,
     /// Time to reach it from the previous waypoint \[s\], > 0.
     pub duration: f64,
 }
 
-/// Configuration of a minimum-jerk sequence.
+/// Configuration of a minimum-jerk sequence. The number of joints n is the length of `start`;
+/// every waypoint and the limits have one entry per joint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct MinimumJerkConfig {
     /// Initial posture \[rad\].
-    pub start: [f64; N],
+    pub start: Vec<f64>,
     /// Waypoints, reached in order.
     pub waypoints: Vec<Waypoint>,
     /// Start time \[s\] of the first move.
@@ -38,99 +39,85 @@ pub struct MinimumJerkConfig {
     pub limits: Option<JointLimits>,
 }
 
-impl Default for MinimumJerkConfig {
-    /// From [`HOME`]: a 2 s move of the shoulder and elbow, a 1 s dwell, a wrist move and back
-    /// home.
-    fn default() -> Self {
-        let mut a = HOME;
-        a[0] += 0.5;
-        a[1] += 0.3;
-        a[3] += 0.4;
-        let mut b = a;
-        b[4] -= 0.6;
-        b[5] += 0.4;
-        b[6] += 0.8;
+impl MinimumJerkConfig {
+    /// The setup's moves ([`TrajectorySetup::waypoints`]) from its home, checked against its
+    /// limits.
+    pub fn for_setup(setup: &TrajectorySetup) -> Self {
         Self {
-            start: HOME,
-            waypoints: vec![
-                Waypoint {
-                    q: a,
-                    duration: 2.0,
-                },
-                Waypoint {
-                    q: a,
-                    duration: 1.0,
-                },
-                Waypoint {
-                    q: b,
-                    duration: 1.5,
-                },
-                Waypoint {
-                    q: HOME,
-                    duration: 2.5,
-                },
-            ],
+            start: setup.home.clone(),
+            waypoints: setup.waypoints.clone(),
             start_time: 0.0,
-            limits: Some(default_limits()),
+            limits: Some(setup.limits.clone()),
         }
+    }
+}
+
+impl Default for MinimumJerkConfig {
+    /// The Table I arm's ([`TrajectorySetup::table_one`]): from [`crate::HOME`], a 2 s move of
+    /// the shoulder and elbow, a 1 s dwell, a wrist move and back home.
+    fn default() -> Self {
+        Self::for_setup(&TrajectorySetup::table_one())
     }
 }
 
 /// A validated minimum-jerk sequence.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MinimumJerk {
-    start: [f64; N],
+    start: Vec<f64>,
     waypoints: Vec<Waypoint>,
     /// End time of each segment (absolute) \[s\].
     ends: Vec<f64>,
     start_time: f64,
 }
 
+/// `ExceedsLimit` for a posture outside the position limits of joint `j` (0-based), if it is.
+fn outside(l: &JointLimits, j: usize, q: f64) -> Result<(), TrajectoryError> {
+    if q < l.q_min[j] || q > l.q_max[j] {
+        return Err(TrajectoryError::ExceedsLimit {
+            joint: j + 1,
+            limit: "position",
+            needed: q,
+            allowed: if q < l.q_min[j] {
+                l.q_min[j]
+            } else {
+                l.q_max[j]
+            },
+        });
+    }
+    Ok(())
+}
+
 impl MinimumJerk {
-    /// Validates the waypoints (finite, positive durations, inside the limits if given).
+    /// Validates the waypoints (n finite entries, positive durations, inside the limits if
+    /// given).
     ///
     /// # Errors
-    /// [`TrajectoryError::InvalidParameter`] naming the waypoint, or
+    /// [`TrajectoryError::JointCount`] / [`TrajectoryError::WrongLength`] naming a vector of
+    /// the wrong length, [`TrajectoryError::InvalidParameter`] naming the waypoint, or
     /// [`TrajectoryError::ExceedsLimit`] naming the joint and limit a segment would exceed.
     pub fn new(c: MinimumJerkConfig) -> Result<Self, TrajectoryError> {
-        check_posture("minimum_jerk.start", &c.start)?;
-        if !c.start_time.is_finite() {
-            return Err(TrajectoryError::InvalidParameter {
-                parameter: "minimum_jerk.start_time".into(),
-                value: c.start_time,
-                reason: "must be finite",
-            });
-        }
+        let n = joint_count("minimum_jerk.start", c.start.len())?;
+        check_posture("minimum_jerk.start", &c.start, n)?;
+        check_finite("minimum_jerk.start_time", c.start_time)?;
         if let Some(l) = &c.limits {
-            check_limits(l)?;
+            l.check("minimum_jerk.limits", n)?;
         }
         let mut ends = Vec::with_capacity(c.waypoints.len());
         let mut t = c.start_time;
-        let mut prev = c.start;
+        let mut prev: &[f64] = &c.start;
         for (k, w) in c.waypoints.iter().enumerate() {
-            check_posture(&format!("minimum_jerk.waypoints[{k}].q"), &w.q)?;
+            check_posture(&format!("minimum_jerk.waypoints[{k}].q"), &w.q, n)?;
             check_positive(&format!("minimum_jerk.waypoints[{k}].duration"), w.duration)?;
             if let Some(l) = &c.limits {
-                for j in 0..N {
+                for j in 0..n {
                     let d = (w.q[j] - prev[j]).abs();
                     let tt = w.duration;
                     let checks = [
                         ("velocity", S1_MAX * d / tt, l.qd_max[j]),
                         ("acceleration", S2_MAX * d / (tt * tt), l.qdd_max[j]),
-                        ("jerk", S3_MAX * d / (tt * tt * tt), l.qddd_max[j]),
+                        ("jerk", S3_MAX * d / (tt * tt * tt), l.jerk(j)),
                     ];
-                    if w.q[j] < l.q_min[j] || w.q[j] > l.q_max[j] {
-                        return Err(TrajectoryError::ExceedsLimit {
-                            joint: j + 1,
-                            limit: "position",
-                            needed: w.q[j],
-                            allowed: if w.q[j] < l.q_min[j] {
-                                l.q_min[j]
-                            } else {
-                                l.q_max[j]
-                            },
-                        });
-                    }
+                    outside(l, j, w.q[j])?;
                     for (limit, needed, allowed) in checks {
                         if needed > allowed {
                             return Err(TrajectoryError::ExceedsLimit {
@@ -145,22 +132,11 @@ impl MinimumJerk {
             }
             t += w.duration;
             ends.push(t);
-            prev = w.q;
+            prev = &w.q;
         }
         if let Some(l) = &c.limits {
-            for j in 0..N {
-                if c.start[j] < l.q_min[j] || c.start[j] > l.q_max[j] {
-                    return Err(TrajectoryError::ExceedsLimit {
-                        joint: j + 1,
-                        limit: "position",
-                        needed: c.start[j],
-                        allowed: if c.start[j] < l.q_min[j] {
-                            l.q_min[j]
-                        } else {
-                            l.q_max[j]
-                        },
-                    });
-                }
+            for j in 0..n {
+                outside(l, j, c.start[j])?;
             }
         }
         Ok(Self {
@@ -171,36 +147,42 @@ impl MinimumJerk {
         })
     }
 
+    /// The initial posture (n joints).
+    pub fn start(&self) -> &[f64] {
+        &self.start
+    }
+
     /// Time the last waypoint is reached \[s\].
     pub fn end_time(&self) -> f64 {
         self.ends.last().copied().unwrap_or(self.start_time)
     }
 
-    pub(crate) fn sample(&self, t: f64) -> Reference {
+    /// `out` has n joints (checked by [`crate::Trajectory::sample`]).
+    pub(crate) fn sample(&self, t: f64, out: &mut Reference) {
         if t <= self.start_time {
-            return Reference::at_rest(self.start);
+            out.rest_at(&self.start);
+            return;
         }
         // First segment whose end lies after t.
         let k = self.ends.partition_point(|&e| e <= t);
         let Some(w) = self.waypoints.get(k) else {
-            return Reference::at_rest(self.waypoints.last().map_or(self.start, |w| w.q));
+            out.rest_at(self.waypoints.last().map_or(&self.start, |w| &w.q));
+            return;
         };
         let from = if k == 0 {
-            self.start
+            &self.start
         } else {
-            self.waypoints[k - 1].q
+            &self.waypoints[k - 1].q
         };
         let t_begin = self.ends[k] - w.duration;
         let tt = w.duration;
         let s = quintic((t - t_begin) / tt);
-        let mut r = Reference::at_rest(from);
-        for j in 0..N {
+        for j in 0..from.len() {
             let d = w.q[j] - from[j];
-            r.q[j] = from[j] + d * s[0];
-            r.qd[j] = d * s[1] / tt;
-            r.qdd[j] = d * s[2] / (tt * tt);
+            out.q[j] = from[j] + d * s[0];
+            out.qd[j] = d * s[1] / tt;
+            out.qdd[j] = d * s[2] / (tt * tt);
         }
-        r
     }
 }
 
@@ -208,7 +190,7 @@ impl MinimumJerk {
 mod tests {
     use super::*;
     use crate::test_util::check_derivatives;
-    use crate::{Trajectory, TrajectoryConfig};
+    use crate::{HOME, Trajectory, TrajectoryConfig};
 
     fn build(c: MinimumJerkConfig) -> Trajectory {
         Trajectory::new(TrajectoryConfig::MinimumJerk(c)).unwrap()
@@ -219,17 +201,17 @@ mod tests {
         let c = MinimumJerkConfig::default();
         let t = build(c.clone());
         let mut time = c.start_time;
-        assert_eq!(t.sample(time).unwrap(), Reference::at_rest(c.start));
+        assert_eq!(t.reference(time).unwrap(), Reference::at_rest(&c.start));
         for w in &c.waypoints {
             time += w.duration;
-            let r = t.sample(time).unwrap();
-            for j in 0..N {
+            let r = t.reference(time).unwrap();
+            for j in 0..7 {
                 assert!((r.q[j] - w.q[j]).abs() < 1e-12);
                 assert!(r.qd[j].abs() < 1e-12 && r.qdd[j].abs() < 1e-9);
             }
         }
         assert_eq!(t.duration(), Some(time));
-        assert_eq!(t.sample(time + 10.0).unwrap(), Reference::at_rest(HOME));
+        assert_eq!(t.reference(time + 10.0).unwrap(), Reference::at_rest(&HOME));
     }
 
     #[test]
@@ -241,7 +223,7 @@ mod tests {
     #[test]
     fn midpoint_and_peak_velocity_closed_form() {
         // One joint moves 1 rad in 2 s: at mid-time q = 0.5, q̇ = 15/8 · 1/2.
-        let mut target = HOME;
+        let mut target = HOME.to_vec();
         target[2] += 1.0;
         let t = build(MinimumJerkConfig {
             waypoints: vec![Waypoint {
@@ -250,7 +232,7 @@ mod tests {
             }],
             ..Default::default()
         });
-        let r = t.sample(1.0).unwrap();
+        let r = t.reference(1.0).unwrap();
         assert!((r.q[2] - HOME[2] - 0.5).abs() < 1e-12);
         assert!((r.qd[2] - 15.0 / 16.0).abs() < 1e-12);
         assert!(r.qdd[2].abs() < 1e-12);
@@ -259,13 +241,14 @@ mod tests {
     #[test]
     fn limits_respected_on_dense_grid() {
         let c = MinimumJerkConfig::default();
-        let l = default_limits();
+        let l = JointLimits::table_one();
         let t = build(c.clone());
         let end = t.duration().unwrap();
         let mut k = 0;
+        let mut r = Reference::zeros(7);
         while f64::from(k) * 1e-3 <= end {
-            let r = t.sample(f64::from(k) * 1e-3).unwrap();
-            for j in 0..N {
+            t.sample(f64::from(k) * 1e-3, &mut r).unwrap();
+            for j in 0..7 {
                 assert!(r.q[j] >= l.q_min[j] && r.q[j] <= l.q_max[j]);
                 assert!(r.qd[j].abs() <= l.qd_max[j]);
                 assert!(r.qdd[j].abs() <= l.qdd_max[j]);
@@ -276,7 +259,7 @@ mod tests {
 
     #[test]
     fn too_fast_move_is_rejected_with_joint_and_limit() {
-        let mut target = HOME;
+        let mut target = HOME.to_vec();
         target[0] += 2.0;
         let e = MinimumJerk::new(MinimumJerkConfig {
             waypoints: vec![Waypoint {
@@ -299,7 +282,7 @@ mod tests {
         );
         let e = MinimumJerk::new(MinimumJerkConfig {
             waypoints: vec![Waypoint {
-                q: HOME,
+                q: HOME.to_vec(),
                 duration: -1.0,
             }],
             ..Default::default()
