@@ -386,3 +386,110 @@ fn shortest_move(limits: &JointLimits, delta: &[f64]) -> f64 {
     }
     (2.0 * t).ceil() / 2.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{
+        CalibrationConfig, Hold, MinimumJerkConfig, MultiSineConfig, Trajectory, TrajectoryConfig,
+    };
+
+    /// Joint 1 bounded and asymmetric, joint 2 continuous with a tight velocity limit, joint 3
+    /// bounded below only with a tight acceleration limit; no jerk limits.
+    fn three_joints() -> JointLimits {
+        JointLimits {
+            q_min: vec![-2.0, f64::NEG_INFINITY, 0.5],
+            q_max: vec![1.0, f64::INFINITY, f64::INFINITY],
+            qd_max: vec![2.0, 0.5, 3.0],
+            qdd_max: vec![10.0, 10.0, 1.0],
+            qddd_max: None,
+        }
+    }
+
+    #[test]
+    fn rules_from_limits() {
+        let s = TrajectorySetup::from_limits(three_joints()).unwrap();
+        assert_eq!(s.n(), 3);
+        // home: the middle of the range; 0 without limits; π above a single lower bound.
+        assert_eq!(s.home, [-0.5, 0.0, 0.5 + PI]);
+        // excursion: 0.4 of the half range (π for the unbounded ones).
+        assert!((s.excursion[0] - 0.6).abs() < 1e-15);
+        assert!((s.excursion[1] - 0.4 * PI).abs() < 1e-15);
+        assert!((s.excursion[2] - 0.4 * PI).abs() < 1e-15);
+        // Calibration, T_m = 2 s: peak phase rate p1 = (π/2)(15/8)/2, p1² + p2 with
+        // p2 = (π/2)(10/√3)/4. Joint 1 by its excursion, joint 2 by its velocity, joint 3 by
+        // its acceleration limit; 0.8 of each.
+        let p1 = FRAC_PI_2 * 1.875 / 2.0;
+        let p2 = FRAC_PI_2 * (10.0 / 3.0_f64.sqrt()) / 4.0;
+        let expected = [0.8 * 0.6, 0.8 * 0.5 / p1, 0.8 * 1.0 / (p1 * p1 + p2)];
+        for (a, e) in s.calibration_amplitude.iter().zip(expected) {
+            assert!((a - e).abs() < 1e-12, "{a} vs {e}");
+        }
+        // Moves of excursion/2 out and back: joint 2's velocity needs
+        // (15/8)(0.2π)/(0.8·0.5) = 2.95 s → 3 s; the move across (0.4π) 5.9 s → 6 s.
+        let durations: Vec<f64> = s.waypoints.iter().map(|w| w.duration).collect();
+        assert_eq!(durations, [3.0, 1.0, 6.0, 3.0]);
+        assert_eq!(s.waypoints[3].q, s.home);
+        for j in 0..3 {
+            assert!((s.waypoints[0].q[j] - s.home[j] - 0.5 * s.excursion[j]).abs() < 1e-15);
+            assert!((s.waypoints[2].q[j] - s.home[j] + 0.5 * s.excursion[j]).abs() < 1e-15);
+        }
+        // Every default motion of the setup builds.
+        for c in [
+            TrajectoryConfig::Hold(Hold::for_setup(&s)),
+            TrajectoryConfig::MultiSine(MultiSineConfig::for_setup(&s)),
+            TrajectoryConfig::MinimumJerk(MinimumJerkConfig::for_setup(&s)),
+            TrajectoryConfig::Calibration(CalibrationConfig::for_setup(&s)),
+        ] {
+            assert_eq!(Trajectory::new(c).unwrap().n(), 3);
+        }
+    }
+
+    #[test]
+    fn unusable_limits_are_named() {
+        let mut l = three_joints();
+        l.qdd_max[1] = 0.0;
+        let e = TrajectorySetup::from_limits(l).unwrap_err();
+        assert!(e.to_string().contains("`limits.qdd_max[1]`"), "{e}");
+        let mut l = three_joints();
+        l.q_min.pop();
+        let e = TrajectorySetup::from_limits(l).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("`limits.q_min` has 2 entries, expected 3"),
+            "{e}"
+        );
+        for n in [0, 13] {
+            let l = JointLimits {
+                q_min: vec![-1.0; n],
+                q_max: vec![1.0; n],
+                qd_max: vec![1.0; n],
+                qdd_max: vec![1.0; n],
+                qddd_max: None,
+            };
+            assert!(matches!(
+                TrajectorySetup::from_limits(l),
+                Err(TrajectoryError::JointCount { len, .. }) if len == n
+            ));
+        }
+    }
+
+    #[test]
+    fn check_names_the_field() {
+        let mut s = TrajectorySetup::table_one();
+        s.home[3] = 2.5; // beyond the ±120° of joint 4
+        let e = s.check().unwrap_err();
+        assert!(e.to_string().contains("`setup.home[3]`"), "{e}");
+        let mut s = TrajectorySetup::table_one();
+        s.excursion.push(1.0);
+        let e = s.check().unwrap_err();
+        assert!(e.to_string().contains("`setup.excursion` has 8"), "{e}");
+        let mut s = TrajectorySetup::table_one();
+        s.calibration_amplitude[6] = -1.0;
+        let e = s.check().unwrap_err();
+        assert!(
+            e.to_string().contains("`setup.calibration_amplitude[6]`"),
+            "{e}"
+        );
+    }
+}
