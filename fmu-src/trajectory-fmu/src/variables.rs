@@ -2,66 +2,163 @@
 //! value-reference check come from here.
 
 use fmi2::{IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var};
+use kinematics::RobotPreset;
+use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
-use trajectory::{CalibrationConfig, HOME, MultiSineConfig, N};
+use trajectory::{CalibrationConfig, MultiSineConfig, TrajectoryError, TrajectorySetup};
 
-/// Handles of every variable.
-#[derive(Debug)]
+/// The robot a JointTrajectory instance is made for: its name (the `robot` parameter's start
+/// value) and what its trajectories need ([`TrajectorySetup`]: limits, home, excursion,
+/// calibration amplitudes, waypoints). The FMU's default is [`Robot::table_one`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Robot {
+    /// The robot's name.
+    pub name: String,
+    /// Its limits and default postures; n = `setup.n()`.
+    pub setup: TrajectorySetup,
+}
+
+impl Robot {
+    /// The Table I arm: `table_one` with [`TrajectorySetup::table_one`].
+    pub fn table_one() -> Self {
+        Self {
+            name: RobotPreset::TableOne.as_str().to_owned(),
+            setup: TrajectorySetup::table_one(),
+        }
+    }
+}
+
+/// Handles of every variable; the per-joint blocks have n entries. Serialisable, so that a
+/// model can keep its own (a saved FMU state carries it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Vars {
     /// `mode`.
+    #[serde(with = "StringVarDef")]
     pub mode: StringVar,
     /// `robot` (whose joint limits bound the motion).
+    #[serde(with = "StringVarDef")]
     pub robot: StringVar,
     /// `seed`.
+    #[serde(with = "IntegerVarDef")]
     pub seed: IntegerVar,
     /// `config_json`.
+    #[serde(with = "StringVarDef")]
     pub config_json: StringVar,
     /// `home[i]`.
+    #[serde(with = "RealBlockDef")]
     pub home: RealBlock,
     /// `multisine.f_min`.
+    #[serde(with = "RealVarDef")]
     pub f_min: RealVar,
     /// `multisine.f_max`.
+    #[serde(with = "RealVarDef")]
     pub f_max: RealVar,
     /// `multisine.sines_per_joint`.
+    #[serde(with = "IntegerVarDef")]
     pub sines_per_joint: IntegerVar,
     /// `multisine.margin`.
+    #[serde(with = "RealVarDef")]
     pub margin: RealVar,
     /// `multisine.ramp_duration`.
+    #[serde(with = "RealVarDef")]
     pub ramp_duration: RealVar,
     /// `calibration.amplitude[i]`.
+    #[serde(with = "RealBlockDef")]
     pub cal_amplitude: RealBlock,
     /// `calibration.move_duration`.
+    #[serde(with = "RealVarDef")]
     pub cal_move_duration: RealVar,
     /// `calibration.still_duration`.
+    #[serde(with = "RealVarDef")]
     pub cal_still_duration: RealVar,
     /// `calibration.cycles`.
+    #[serde(with = "IntegerVarDef")]
     pub cal_cycles: IntegerVar,
     /// `duration` (calculated).
+    #[serde(with = "RealVarDef")]
     pub duration: RealVar,
     /// `q_d[i]`.
+    #[serde(with = "RealBlockDef")]
     pub q_d: RealBlock,
     /// `qd_d[i]`.
+    #[serde(with = "RealBlockDef")]
     pub qd_d: RealBlock,
     /// `qdd_d[i]`.
+    #[serde(with = "RealBlockDef")]
     pub qdd_d: RealBlock,
     /// `excited_joint`.
+    #[serde(with = "IntegerVarDef")]
     pub excited_joint: IntegerVar,
+}
+
+impl Vars {
+    /// Number of joints (the length of the `q_d[i]` block).
+    pub fn n(&self) -> usize {
+        self.q_d.len
+    }
+}
+
+// The serde forms of fmi2's handles (plain fields), for `Vars`.
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "RealVar")]
+struct RealVarDef {
+    slot: usize,
+    vr: u32,
+}
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "RealBlock")]
+struct RealBlockDef {
+    first: usize,
+    len: usize,
+    first_vr: u32,
+}
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "IntegerVar")]
+struct IntegerVarDef {
+    slot: usize,
+    vr: u32,
+}
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "StringVar")]
+struct StringVarDef {
+    slot: usize,
+    vr: u32,
 }
 
 const DOC: &str = include_str!("../documentation.html");
 
-/// The table, built once.
+/// The table of the default robot ([`Robot::table_one`], 7 joints), built once: the one of
+/// `modelDescription/JointTrajectory.xml`.
 pub fn table() -> &'static (Interface, Vars) {
     static T: OnceLock<(Interface, Vars)> = OnceLock::new();
-    T.get_or_init(build)
+    T.get_or_init(|| build(&Robot::table_one()))
 }
 
-fn build() -> (Interface, Vars) {
-    let ms = MultiSineConfig::default();
-    let cal = CalibrationConfig::default();
+/// The table for `robot`, n = `robot.setup.n()` joints: the per-joint variables `home[i]`,
+/// `calibration.amplitude[i]`, `q_d[i]`, `qd_d[i]`, `qdd_d[i]` for i = 1..n, the start values
+/// of `home[i]` and `calibration.amplitude[i]` from the setup's `home` and
+/// `calibration_amplitude`, `robot`'s start value its name. For [`Robot::table_one`] it is
+/// [`table`]'s, byte for byte.
+///
+/// # Errors
+/// The setup's [`TrajectorySetup::check`] error (no or more than 12 joints, a vector of the
+/// wrong length, …).
+pub fn table_for(robot: &Robot) -> Result<(Interface, Vars), TrajectoryError> {
+    robot.setup.check()?;
+    Ok(build(robot))
+}
+
+/// `robot`'s table; its setup is checked.
+fn build(robot: &Robot) -> (Interface, Vars) {
+    let setup = &robot.setup;
+    let n = setup.n();
+    let ms = MultiSineConfig::for_setup(setup);
+    let cal = CalibrationConfig::for_setup(setup);
     let mut b = InterfaceBuilder::new(
         "JointTrajectory",
-        "Reference motions for a 7-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence",
+        &format!(
+            "Reference motions for a {n}-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence"
+        ),
     );
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
@@ -70,8 +167,10 @@ fn build() -> (Interface, Vars) {
             .description("Motion: multisine | min_jerk | calibration | hold"),
     );
     let robot = b.string(
-        Var::string_parameter("robot", "table_one")
-            .description("Robot whose joint limits bound the motion: table_one | panda"),
+        Var::string_parameter("robot", robot.name.as_str()).description(format!(
+            "Robot whose joint limits bound the motion: {}",
+            robot_names(&robot.name, n)
+        )),
     );
     let seed = b.integer(
         Var::integer_parameter("seed", ms.seed as i32)
@@ -80,8 +179,8 @@ fn build() -> (Interface, Vars) {
     let config_json = b.string(Var::string_parameter("config_json", "").description(
         "Complete trajectory configuration as JSON; replaces every other parameter when not empty",
     ));
-    let home = b.reals(N, |i| {
-        Var::real_parameter(format!("home[{i}]"), HOME[i - 1])
+    let home = b.reals(n, |i| {
+        Var::real_parameter(format!("home[{i}]"), setup.home[i - 1])
             .unit("rad")
             .description(format!(
                 "Rest posture of joint {i} (centre of the excitation)"
@@ -111,7 +210,7 @@ fn build() -> (Interface, Vars) {
             .unit("s")
             .description("Duration of the smooth ramp-in of the multi-sine"),
     );
-    let cal_amplitude = b.reals(N, |i| {
+    let cal_amplitude = b.reals(n, |i| {
         Var::real_parameter(format!("calibration.amplitude[{i}]"), cal.amplitude[i - 1])
             .unit("rad")
             .description(format!("Calibration sine amplitude of joint {i}"))
@@ -135,19 +234,19 @@ fn build() -> (Interface, Vars) {
             .unit("s")
             .description("Time after which the reference stays constant (end of the sequence); 0 for the unbounded multi-sine"),
     );
-    let q_d = b.reals(N, |i| {
+    let q_d = b.reals(n, |i| {
         Var::real_output(format!("q_d[{i}]"))
             .unit("rad")
             .depends_on(vec![])
             .description(format!("Desired link position of joint {i}"))
     });
-    let qd_d = b.reals(N, |i| {
+    let qd_d = b.reals(n, |i| {
         Var::real_output(format!("qd_d[{i}]"))
             .unit("rad/s")
             .depends_on(vec![])
             .description(format!("Desired link velocity of joint {i}"))
     });
-    let qdd_d = b.reals(N, |i| {
+    let qdd_d = b.reals(n, |i| {
         Var::real_output(format!("qdd_d[{i}]"))
             .unit("rad/s2")
             .depends_on(vec![])
@@ -156,7 +255,9 @@ fn build() -> (Interface, Vars) {
     let excited_joint = b.integer(
         Var::integer_output("excited_joint")
             .depends_on(vec![])
-            .description("Calibration mode: the joint being excited (1..7), 0 when none"),
+            .description(format!(
+                "Calibration mode: the joint being excited (1..{n}), 0 when none"
+            )),
     );
     let vars = Vars {
         mode,
@@ -180,4 +281,18 @@ fn build() -> (Interface, Vars) {
         excited_joint,
     };
     (b.build(), vars)
+}
+
+/// The names `robot` accepts, as its description lists them: the FMU's own robot, then the
+/// presets of the same joint count.
+fn robot_names(own: &str, n: usize) -> String {
+    let mut names = vec![own];
+    names.extend(
+        RobotPreset::ALL
+            .iter()
+            .filter(|p| p.joint_limits().qd_max.len() == n)
+            .map(|p| p.as_str())
+            .filter(|p| *p != own),
+    );
+    names.join(" | ")
 }

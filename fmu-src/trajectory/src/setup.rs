@@ -352,7 +352,8 @@ impl TrajectorySetup {
             n,
         )?;
         for j in 0..n {
-            if !(self.limits.room(j, self.home[j]) > 0.0) {
+            // home and the limits are checked: not NaN.
+            if self.limits.room(j, self.home[j]) <= 0.0 {
                 return Err(TrajectoryError::InvalidParameter {
                     parameter: format!("setup.home[{j}]"),
                     value: self.home[j],

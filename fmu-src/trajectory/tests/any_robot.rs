@@ -47,7 +47,8 @@ fn check_within(traj: &Trajectory, s: &TrajectorySetup, end: f64, what: &str) ->
     let mut used = vec![0.0_f64; n];
     let steps = (end / dt).ceil() as u32;
     for k in 0..=steps {
-        traj.sample(f64::from(k) * dt, &mut r).unwrap();
+        traj.sample(f64::from(k) * dt, &mut r)
+            .expect("a finite time");
         for j in 0..n {
             let ctx = || format!("{what}, n = {n}, joint {} at step {k}", j + 1);
             assert!(

@@ -77,7 +77,7 @@ fn setup(n: usize) -> TrajectorySetup {
         qdd_max: vec![10.0; n],
         qddd_max: Some(vec![5000.0; n]),
     })
-    .unwrap()
+    .expect("usable limits")
 }
 
 #[test]
