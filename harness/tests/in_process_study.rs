@@ -76,9 +76,9 @@ fn row(
 
 fn inputs(r: &trajectory::Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
+        q_d: Vector7::from_column_slice(&r.q),
+        qd_d: Vector7::from_column_slice(&r.qd),
+        qdd_d: Vector7::from_column_slice(&r.qdd),
         tau_ext: Vector7::zeros(),
     }
 }
@@ -115,7 +115,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
     let t0 = 0.0;
     let trajectory = Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig {
         seed: 1,
-        limits: kinematics::presets::joint_limits_table_one(),
+        limits: trajectory::JointLimits::table_one(),
         ..MultiSineConfig::default()
     }))
     .unwrap();
@@ -126,7 +126,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
     };
     let true_poses = config.accelerometer.true_poses;
     let mut plant = Plant::new(config).unwrap();
-    let r0 = trajectory.sample(t0).unwrap();
+    let r0 = trajectory.reference(t0).unwrap();
     plant.set_inputs(&inputs(&r0)).unwrap();
     let true_biases = plant.truth().bias;
     let kinds = [
@@ -164,7 +164,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
             t_next = stop;
         }
         let h = t_next - t;
-        let r = trajectory.sample(t + h).unwrap();
+        let r = trajectory.reference(t + h).unwrap();
         plant.set_inputs(&inputs(&r)).unwrap();
         plant.step(h).unwrap();
         let o = plant.outputs();

@@ -49,16 +49,16 @@ fn calibrate_mode_solves_each_sensor_and_writes_a_file_that_reads_back() {
     let steps = (end / dt).ceil() as usize + 10;
     for k in 0..steps {
         let t = k as f64 * dt;
-        let r = sequence.sample(t + dt).unwrap();
+        let r = sequence.reference(t + dt).unwrap();
         let excited = match &sequence {
             Trajectory::Calibration(c) => c.excited_joint(t + dt).map_or(0, |j| j as i32 + 1),
             _ => 0,
         };
         plant
             .set_inputs(&PlantInputs {
-                q_d: SVector::from(r.q),
-                qd_d: SVector::from(r.qd),
-                qdd_d: SVector::from(r.qdd),
+                q_d: SVector::from_column_slice(&r.q),
+                qd_d: SVector::from_column_slice(&r.qd),
+                qdd_d: SVector::from_column_slice(&r.qdd),
                 tau_ext: SVector::zeros(),
             })
             .unwrap();

@@ -129,12 +129,12 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
     let steps = (study.duration / study.h).round() as usize;
     for k in 0..steps {
         let t = k as f64 * study.h;
-        let r = traj.sample(t).expect("sample");
+        let r = traj.reference(t).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");
@@ -509,16 +509,16 @@ fn diagnose_truth_spectrum() {
         Trajectory::new(TrajectoryConfig::MultiSine(study.trajectory.clone())).expect("traj");
     let steps = (study.duration / study.h) as usize;
     let mut qdd: Vec<[f64; 7]> = Vec::with_capacity(steps);
-    let mut qdd_ref: Vec<[f64; 7]> = Vec::with_capacity(steps);
+    let mut qdd_ref: Vec<Vec<f64>> = Vec::with_capacity(steps);
     let mut qs: Vec<[f64; 7]> = Vec::with_capacity(steps);
     let mut qds: Vec<[f64; 7]> = Vec::with_capacity(steps);
     for k in 0..steps {
-        let r = traj.sample(k as f64 * study.h).expect("sample");
+        let r = traj.reference(k as f64 * study.h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");
@@ -599,12 +599,12 @@ fn diagnose_model_consistency() {
     let steps = (study.duration / study.h) as usize;
     let (mut e_model, mut e_meas, mut n) = ([0.0; 7], [0.0; 7], 0.0);
     for k in 0..steps {
-        let r = traj.sample(k as f64 * study.h).expect("sample");
+        let r = traj.reference(k as f64 * study.h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");
@@ -769,10 +769,10 @@ fn explore() {
     let traj =
         Trajectory::new(TrajectoryConfig::MultiSine(study.trajectory.clone())).expect("traj");
     let (mut pk_a, mut pk_j, mut rms_a) = ([0.0f64; 7], [0.0f64; 7], [0.0f64; 7]);
-    let mut prev = traj.sample(0.0).expect("sample");
+    let mut prev = traj.reference(0.0).expect("sample");
     let steps = (study.duration / study.h) as usize;
     for k in 1..steps {
-        let r = traj.sample(k as f64 * study.h).expect("sample");
+        let r = traj.reference(k as f64 * study.h).expect("sample");
         for i in 0..7 {
             pk_a[i] = pk_a[i].max(r.qdd[i].abs());
             pk_j[i] = pk_j[i].max((r.qdd[i] - prev.qdd[i]).abs() / study.h);
@@ -792,11 +792,11 @@ fn explore() {
         let mut p = Plant::new(study.plant.clone()).expect("plant");
         let mut qdd: Vec<[f64; 7]> = Vec::with_capacity(steps);
         for k in 0..steps {
-            let r = traj.sample(k as f64 * study.h).expect("sample");
+            let r = traj.reference(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");
@@ -831,11 +831,11 @@ fn explore() {
         let mut prev = (Vector7::zeros(), Vector7::zeros(), Vector7::zeros());
         let (mut e_model, mut e_meas, mut n) = ([0.0; 7], [0.0; 7], 0.0);
         for k in 0..steps {
-            let r = traj.sample(k as f64 * study.h).expect("sample");
+            let r = traj.reference(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");
@@ -890,11 +890,11 @@ fn explore() {
         let (mut ez, mut eup, mut exy, mut eq, mut n) =
             ([0.0; 7], [0.0; 7], [0.0; 7], [0.0; 7], 0.0);
         for k in 0..steps {
-            let r = traj.sample(k as f64 * study.h).expect("sample");
+            let r = traj.reference(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");

@@ -548,7 +548,7 @@ struct PlantRun {
 /// mode and 2 mm in the paper's; see the report printed by the tests).
 fn assertion_sequence() -> CalibrationConfig {
     CalibrationConfig {
-        amplitude: [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
+        amplitude: vec![0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
         quarter_move_duration: 1.5,
         cycles: 3,
         ..CalibrationConfig::default()
@@ -562,7 +562,7 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
     let wall = Instant::now();
     let mut plant = Plant::new(pc).unwrap();
     let traj = Trajectory::new(TrajectoryConfig::Calibration(cc)).unwrap();
-    let schedule = *traj.calibration_schedule().unwrap();
+    let schedule = traj.calibration_schedule().unwrap().to_vec();
     let duration = traj.duration().unwrap();
     let h = 1e-4;
     let per_input = 10;
@@ -584,12 +584,12 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
     let steps = (duration / h).round() as usize;
     for k in 0..steps {
         if k % per_input == 0 {
-            let r = traj.sample(plant.time()).unwrap();
+            let r = traj.reference(plant.time()).unwrap();
             plant
                 .set_inputs(&PlantInputs {
-                    q_d: Vector7::from(r.q),
-                    qd_d: Vector7::from(r.qd),
-                    qdd_d: Vector7::from(r.qdd),
+                    q_d: Vector7::from_column_slice(&r.q),
+                    qd_d: Vector7::from_column_slice(&r.qd),
+                    qdd_d: Vector7::from_column_slice(&r.qdd),
                     tau_ext: Vector7::zeros(),
                 })
                 .unwrap();

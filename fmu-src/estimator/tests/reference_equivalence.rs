@@ -196,12 +196,12 @@ fn study(seconds: f64) -> (PlantConfig, Vec<Measurement>) {
     let h = 1e-3;
     let mut out = Vec::new();
     for k in 0..(seconds / h).round() as usize {
-        let r = traj.sample(k as f64 * h).expect("sample");
+        let r = traj.reference(k as f64 * h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
+                q_d: Vector7::from_column_slice(&r.q),
+                qd_d: Vector7::from_column_slice(&r.qd),
+                qdd_d: Vector7::from_column_slice(&r.qdd),
                 tau_ext: Vector7::zeros(),
             })
             .expect("inputs");

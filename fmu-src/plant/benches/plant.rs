@@ -25,9 +25,9 @@ const COMM_STEPS: usize = 100;
 
 fn inputs(r: &Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
+        q_d: Vector7::from_column_slice(&r.q),
+        qd_d: Vector7::from_column_slice(&r.qd),
+        qdd_d: Vector7::from_column_slice(&r.qdd),
         tau_ext: Vector7::zeros(),
     }
 }
@@ -35,8 +35,9 @@ fn inputs(r: &Reference) -> PlantInputs {
 /// `COMM_STEPS` communication steps of 1 ms along `traj`, by the optimised step or the
 /// reference one.
 fn run(plant: &mut Plant, traj: &Trajectory, reference: bool) {
+    let mut r = Reference::zeros(traj.n());
     for _ in 0..COMM_STEPS {
-        let r = traj.sample(plant.time()).unwrap();
+        traj.sample(plant.time(), &mut r).unwrap();
         plant.set_inputs(&inputs(&r)).unwrap();
         if reference {
             plant.step_reference(1e-3).unwrap();

@@ -11,17 +11,17 @@ fn run(cfg: PlantConfig, secs: f64, traj: &Trajectory) -> (Plant, f64, f64) {
     let t0 = Instant::now();
     let mut max_err: f64 = 0.0;
     for k in 0..n {
-        let r = traj.sample(k as f64 * 1e-3).unwrap();
+        let r = traj.reference(k as f64 * 1e-3).unwrap();
         let inputs = PlantInputs {
-            q_d: Vector7::from(r.q),
-            qd_d: Vector7::from(r.qd),
-            qdd_d: Vector7::from(r.qdd),
+            q_d: Vector7::from_column_slice(&r.q),
+            qd_d: Vector7::from_column_slice(&r.qd),
+            qdd_d: Vector7::from_column_slice(&r.qdd),
             tau_ext: Vector7::zeros(),
         };
         p.set_inputs(&inputs).unwrap();
         p.step(1e-3).unwrap();
-        let r1 = traj.sample((k + 1) as f64 * 1e-3).unwrap();
-        max_err = max_err.max((p.outputs().q - Vector7::from(r1.q)).amax());
+        let r1 = traj.reference((k + 1) as f64 * 1e-3).unwrap();
+        max_err = max_err.max((p.outputs().q - Vector7::from_column_slice(&r1.q)).amax());
     }
     let wall = t0.elapsed().as_secs_f64();
     (p, secs / wall, max_err)

@@ -127,7 +127,7 @@ fn track(k: f64, seconds: f64) -> (f64, f64) {
         (seconds * 1e3) as usize,
         |p, r| {
             let o = p.outputs();
-            err = err.max((o.q - Vector7::from(r.q)).amax());
+            err = err.max((o.q - Vector7::from_column_slice(&r.q)).amax());
             defl = defl.max((o.theta - o.q).amax());
         },
     );

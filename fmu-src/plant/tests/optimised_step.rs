@@ -58,7 +58,7 @@ fn compare(
         let t = fast.time();
         assert_eq!(t, reference.time());
         let mut u = if follow {
-            inputs(&traj.sample(t).unwrap())
+            inputs(&traj.reference(t).unwrap())
         } else {
             PlantInputs::at_rest(q0)
         };
@@ -197,12 +197,12 @@ fn divergence_restores_the_state_and_the_random_streams() {
     for use_reference in [false, true] {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
         for _ in 0..50 {
-            p.set_inputs(&inputs(&traj.sample(p.time()).unwrap()))
+            p.set_inputs(&inputs(&traj.reference(p.time()).unwrap()))
                 .unwrap();
             p.step(1e-3).unwrap();
         }
         let mut untouched = p.clone();
-        let mut u = inputs(&traj.sample(p.time()).unwrap());
+        let mut u = inputs(&traj.reference(p.time()).unwrap());
         u.tau_ext[3] = 1e305;
         p.set_inputs(&u).unwrap();
         let err = if use_reference {
@@ -214,7 +214,7 @@ fn divergence_restores_the_state_and_the_random_streams() {
         assert_eq!(p.time(), untouched.time());
         assert_eq!(p.state(), untouched.state());
         for _ in 0..30 {
-            let u = inputs(&traj.sample(p.time()).unwrap());
+            let u = inputs(&traj.reference(p.time()).unwrap());
             p.set_inputs(&u).unwrap();
             untouched.set_inputs(&u).unwrap();
             p.step(1e-3).unwrap();

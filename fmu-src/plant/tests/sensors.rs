@@ -236,7 +236,7 @@ fn noise_samples(filter: bool) -> [Vec<f64>; 6] {
     let traj = multisine();
     let mut out: [Vec<f64>; 6] = Default::default();
     for _ in 0..1500 {
-        let r = traj.sample(a.time()).unwrap();
+        let r = traj.reference(a.time()).unwrap();
         let u = common::inputs(&r);
         a.set_inputs(&u).unwrap();
         b.set_inputs(&u).unwrap();

@@ -13,9 +13,9 @@ pub fn multisine() -> Trajectory {
 /// Plant inputs from a trajectory sample.
 pub fn inputs(r: &Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
+        q_d: Vector7::from_column_slice(&r.q),
+        qd_d: Vector7::from_column_slice(&r.qd),
+        qdd_d: Vector7::from_column_slice(&r.qdd),
         tau_ext: Vector7::zeros(),
     }
 }
@@ -31,10 +31,10 @@ pub fn drive(
 ) {
     for _ in 0..steps {
         let t = plant.time();
-        let r = traj.sample(t).unwrap();
+        let r = traj.reference(t).unwrap();
         plant.set_inputs(&inputs(&r)).unwrap();
         plant.step(h).unwrap();
-        let r1 = traj.sample(plant.time()).unwrap();
+        let r1 = traj.reference(plant.time()).unwrap();
         each(plant, &r1);
     }
 }
