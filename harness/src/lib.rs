@@ -18,4 +18,5 @@ pub mod metrics;
 pub mod pack;
 pub mod plot;
 pub mod systems;
+pub mod win64;
 pub mod workspace;

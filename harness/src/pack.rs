@@ -12,7 +12,9 @@
 //!    Co-Simulation functions;
 //! 3. `target/fmu/<modelIdentifier>.fmu` is written ([`cosim::archive::write_fmu`]):
 //!    `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`,
-//!    `documentation/index.html`.
+//!    `binaries/win64/<modelIdentifier>.dll` (cross-compiled, stripped and checked by
+//!    [`crate::win64`]; left out, with a warning saying why, when the machine has no
+//!    `x86_64-pc-windows-gnu` target or no mingw-w64 linker), `documentation/index.html`.
 //!
 //! Then [`crate::systems`] writes `target/fmu/default.ssp` and `target/fmu/calibration.ssp`,
 //! loading every packed FMU once with its modelDescription's GUID (a binary that refuses it is
@@ -78,6 +80,9 @@ pub enum PackError {
     /// A system could not be written.
     #[error(transparent)]
     Systems(#[from] SystemsError),
+    /// The Windows build or a Windows binary failed.
+    #[error(transparent)]
+    Win64(#[from] crate::win64::Win64Error),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackError + '_ {
@@ -266,6 +271,7 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
     if build {
         cargo_build_release(ws)?;
     }
+    let win64 = crate::win64::Win64Build::prepare(ws, build)?;
     let dir = ws.fmu_dir();
     let scratch = tempfile::Builder::new()
         .prefix("qddot-pack-")
@@ -308,11 +314,14 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
         let packed_lib = strip_debug(&lib, scratch.path()).unwrap_or(lib);
         check_exports(&packed_lib)?;
         let so = std::fs::read(&packed_lib).map_err(io(&packed_lib))?;
+        let dll = win64.dll(ws, c, scratch.path())?;
+        let mut binaries = vec![(Platform::Linux64, so.as_slice())];
+        binaries.extend(dll.as_deref().map(|d| (Platform::Win64, d)));
         let out = ws.packed(c);
         write_fmu(
             &FmuContents {
                 model_description: &xml,
-                binaries: vec![(Platform::Linux64, &so)],
+                binaries,
                 documentation: Some(&documentation),
                 resources: Vec::new(),
             },

@@ -84,9 +84,14 @@ impl SensorPose {
     /// `θ_S = theta`: `r_S = x`, `d_S = √(y² + z²)`, `α_S = atan2(−y, z)`, so that
     /// `[r_S, −d_S sin α_S, d_S cos α_S] = [x, y, z]` (eq. 7 solved for the parameters; the
     /// sensor's z axis points away from the link's x axis through the point).
+    ///
+    /// `√(y² + z²)` with `sqrt` (IEEE, correctly rounded everywhere), not `hypot`: the C
+    /// library's `hypot` is not, and differs by an ulp between glibc and Windows' msvcrt
+    /// (`hypot(0.2, −0.175)`), which made the FMUs' start values, hence their GUIDs, differ
+    /// between the linux64 and win64 binaries (found by `tests/win64`).
     pub fn from_position([x, y, z]: [f64; 3], theta: f64) -> Self {
         Self {
-            d: y.hypot(z),
+            d: (y * y + z * z).sqrt(),
             theta,
             r: x,
             alpha: (-y).atan2(z),
