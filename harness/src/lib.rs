@@ -1,12 +1,14 @@
 //! qddot's studies, on the generic [`cosim`] engine: the three FMUs and their names
 //! ([`fmus`]), where the workspace and the packed FMUs are ([`workspace`]), the three systems
-//! built in one place ([`systems`]: default, calibration, study), packing ([`pack`]), the
-//! accelerometer calibration and its scoring ([`calibrate`]), the default study ([`demo`]) with
-//! its error figures ([`metrics`]) and plots ([`plot`]), and its speed ([`bench`]).
+//! built in one place ([`systems`]: default, calibration, study), packing ([`pack`]) with the
+//! FMUs' Windows binaries ([`win64`]), the accelerometer calibration and its scoring
+//! ([`calibrate`]), the default study ([`demo`]) with its error figures ([`metrics`]) and plots
+//! ([`plot`]), and its speed ([`bench`]).
 //!
 //! Dependencies point one way: `fmus` ← `workspace` ← `systems` ← `pack` ← `calibrate` ←
-//! `demo` ← `bench`; `metrics` and `plot` stand alone. The harness never links the FMU crates
-//! (they all export `fmi2DoStep`): it loads their built shared libraries through [`cosim`].
+//! `demo` ← `bench`; `win64` (← `fmus`, `workspace`) ← `pack`; `metrics` and `plot` stand
+//! alone. The harness never links the FMU crates (they all export `fmi2DoStep`): it loads
+//! their built shared libraries through [`cosim`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 

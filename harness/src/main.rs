@@ -36,10 +36,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Build the FMU crates (release) and write target/fmu/*.fmu, target/fmu/default.ssp and
+    /// Build the FMU crates (release; for Windows too when the x86_64-pc-windows-gnu target
+    /// and mingw-w64 are installed) and write target/fmu/*.fmu, target/fmu/default.ssp and
     /// target/fmu/calibration.ssp.
     Pack {
-        /// Do not run cargo build; package the libraries already in target/release.
+        /// Do not run cargo build; package the libraries already in target/release (and the
+        /// Windows DLLs already in target/x86_64-pc-windows-gnu/release).
         #[arg(long)]
         no_build: bool,
         /// Less output.

@@ -453,10 +453,9 @@ mod tests {
         assert!(l.to_string().contains(LINKER_ENV), "{l}");
     }
 
-    #[test]
-    fn a_linker_that_cannot_run_makes_the_toolchain_unavailable() {
-        // The variable is set for a child process only (this test binary, running the ignored
-        // test below). A missing target is reported before the linker: also unavailable.
+    /// `toolchain()` in a child process (this test binary running `toolchain_in_child`) with
+    /// one variable set: the variable never touches this process.
+    fn toolchain_with(var: &str, value: &std::ffi::OsStr) -> String {
         let out = Command::new(std::env::current_exe().expect("test binary"))
             .args([
                 "--exact",
@@ -464,11 +463,18 @@ mod tests {
                 "--nocapture",
                 "--ignored",
             ])
-            .env(LINKER_ENV, "/nonexistent/x86_64-w64-mingw32-gcc")
+            .env(var, value)
             .output()
             .expect("the test binary runs");
-        let text = String::from_utf8_lossy(&out.stdout);
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
         assert!(out.status.success(), "{text}");
+        text
+    }
+
+    #[test]
+    fn a_linker_that_cannot_run_makes_the_toolchain_unavailable() {
+        let text = toolchain_with(LINKER_ENV, "/nonexistent/x86_64-w64-mingw32-gcc".as_ref());
+        // A missing target is reported before the linker: also unavailable.
         assert!(
             text.contains("toolchain: Err(Linker") || text.contains("toolchain: Err(Target"),
             "{text}"
@@ -481,9 +487,32 @@ mod tests {
         }
     }
 
-    /// Run by the test above in a child process with the linker variable set.
     #[test]
-    #[ignore = "run by a_linker_that_cannot_run_makes_the_toolchain_unavailable"]
+    fn a_target_without_its_standard_library_makes_the_toolchain_unavailable() {
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let rustc = dir.path().join("rustc");
+        std::fs::write(
+            &rustc,
+            "#!/bin/sh\necho /nonexistent/lib/rustlib/x86_64-pc-windows-gnu/lib\n",
+        )
+        .expect("the fake rustc");
+        let status = Command::new("chmod")
+            .arg("+x")
+            .arg(&rustc)
+            .status()
+            .expect("chmod");
+        assert!(status.success());
+        let text = toolchain_with("RUSTC", rustc.as_os_str());
+        assert!(text.contains("toolchain: Err(Target"), "{text}");
+        assert!(
+            text.contains("no libstd-*.rlib in /nonexistent/lib/rustlib/x86_64-pc-windows-gnu/lib"),
+            "{text}"
+        );
+    }
+
+    /// Run by the tests above in a child process.
+    #[test]
+    #[ignore = "run in a child process by toolchain_with"]
     fn toolchain_in_child() {
         println!("toolchain: {:?}", toolchain());
     }

@@ -64,6 +64,11 @@ struct Wine {
 /// `$QDDOT_WINE`, else Debian's `/usr/lib/wine/wine64` (package `wine64`, not on PATH), else
 /// `wine64` or `wine` on PATH; the server beside the loader, else on PATH.
 fn find_wine() -> Result<Wine, String> {
+    if let Some(w) = std::env::var_os("QDDOT_WINE").map(PathBuf::from)
+        && !w.is_file()
+    {
+        return Err(format!("QDDOT_WINE={} is not a file", w.display()));
+    }
     let loader = std::env::var_os("QDDOT_WINE")
         .map(PathBuf::from)
         .or_else(|| Some(PathBuf::from("/usr/lib/wine/wine64")).filter(|p| p.is_file()))
