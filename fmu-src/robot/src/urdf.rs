@@ -404,19 +404,19 @@ fn z_to(u: &Unit<Vector3<f64>>) -> Rotation3<f64> {
     }
 }
 
+/// A rigid body's inertial parameters: mass, centre of mass, inertia about the centre of mass,
+/// in one frame.
+type Body = (f64, Vector3<f64>, Matrix3<f64>);
+
 /// A rigid body's inertia moved into another frame: `(mass, com, I_com)` given in frame F,
 /// with F's pose `(R, p)` in the target frame.
-fn transformed(
-    (m, c, i): (f64, Vector3<f64>, Matrix3<f64>),
-    r: &Rotation3<f64>,
-    p: &Vector3<f64>,
-) -> (f64, Vector3<f64>, Matrix3<f64>) {
+fn transformed((m, c, i): Body, r: &Rotation3<f64>, p: &Vector3<f64>) -> Body {
     let rm = r.matrix();
     (m, r * c + p, rm * i * rm.transpose())
 }
 
 /// The sum of rigid bodies (each `(mass, com, I_com)` in one frame).
-fn combined(bodies: &[(f64, Vector3<f64>, Matrix3<f64>)]) -> (f64, Vector3<f64>, Matrix3<f64>) {
+fn combined(bodies: &[Body]) -> Body {
     let mass: f64 = bodies.iter().map(|b| b.0).sum();
     if mass <= 0.0 {
         return (0.0, Vector3::zeros(), Matrix3::zeros());
@@ -734,7 +734,7 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
         prev_align = align;
     }
     // Lumped inertias, in our frames.
-    let mut bodies: Vec<Vec<(f64, Vector3<f64>, Matrix3<f64>)>> = vec![Vec::new(); n];
+    let mut bodies: Vec<Vec<Body>> = vec![Vec::new(); n];
     let mut lumped: Vec<Vec<String>> = vec![Vec::new(); n];
     for (l, link) in robot.links.iter().enumerate() {
         let Some(i) = owner[l] else { continue };
@@ -876,7 +876,7 @@ fn limits_of(joint: &XmlJoint, ctx: &Ctx<'_>) -> Result<UrdfLimits, UrdfError> {
                 UrdfProblem::Malformed,
                 format!("<limit {w}=\"{x}\"> must not be negative"),
             )),
-            Some(x) if x == 0.0 => Ok(None),
+            Some(0.0) => Ok(None),
             other => Ok(other),
         }
     };
