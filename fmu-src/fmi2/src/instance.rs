@@ -122,8 +122,15 @@ impl<M: Model> Instance<M> {
                     Severity::Error => (fmi2Error, Category::StatusError),
                     Severity::Fatal => (fmi2Fatal, Category::StatusFatal),
                 };
-                self.logger
-                    .emit(status, cat, &format!("{func}: {}", e.message));
+                // The message names the function once (some are written with its name).
+                let text = if e.message.starts_with(func)
+                    && e.message[func.len()..].starts_with(": ")
+                {
+                    e.message.clone()
+                } else {
+                    format!("{func}: {}", e.message)
+                };
+                self.logger.emit(status, cat, &text);
                 match e.severity {
                     Severity::Error => self.snap.state = State::Error,
                     Severity::Fatal => self.snap.state = State::Fatal,
