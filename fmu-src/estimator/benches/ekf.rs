@@ -30,8 +30,10 @@ fn measurements() -> Vec<Measurement> {
             let qdd = SVector::<f64, 7>::from_fn(|i, _| -0.4 * w[i] * w[i] * (w[i] * t).sin());
             forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
             Measurement {
-                q_meas: q.into(),
-                acc: std::array::from_fn(|i| specific_force(&arm, &ws, i, &poses[i])),
+                q_meas: q.as_slice().to_vec(),
+                acc: (0..7)
+                    .map(|i| specific_force(&arm, &ws, i, &poses[i]))
+                    .collect(),
             }
         })
         .collect()

@@ -86,7 +86,8 @@
 
 use std::f64::consts::PI;
 
-use kinematics::{Chain, DhJoint, LinkMotion, SensorPose};
+use crate::MAX_JOINTS;
+use kinematics::{DhJoint, LinkMotion, SensorPose};
 use nalgebra::{Cholesky, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -144,6 +145,14 @@ pub enum CalibrationError {
         /// Number of joints of the chain.
         n: usize,
     },
+    /// A posture does not have one angle per joint of the chain.
+    #[error("a posture of {len} joint angles for a chain of {n} joints")]
+    PostureLength {
+        /// Angles given.
+        len: usize,
+        /// Number of joints of the chain.
+        n: usize,
+    },
     /// Not enough samples for the seven parameters and the noise variance.
     #[error("{samples} samples accumulated; at least {needed} needed")]
     TooFewSamples {
@@ -175,11 +184,14 @@ pub enum CalibrationFileError {
         /// The format found.
         found: String,
     },
-    /// A link number is outside `1..=7` or repeated.
-    #[error("sensor link {link} is out of 1..=7 or repeated")]
+    /// A link number is outside `1..=n` or repeated.
+    #[error("sensor link {link} is out of 1..={n} or repeated")]
     Link {
         /// The offending link.
         link: usize,
+        /// The number of links n it was checked against ([`MAX_JOINTS`] when the reader's
+        /// joint count was not given).
+        n: usize,
     },
     /// A pose, bias or standard deviation is NaN or infinite.
     #[error("sensor on link {link}: {what} is not finite")]
@@ -238,23 +250,30 @@ impl ExcitationGeometry {
     }
 
     /// The geometry of exciting joint `joint` (0-based) for a sensor on link `link` (0-based,
-    /// `joint <= link`), from the chain and the still posture `q` (the excited joint's entry is
-    /// not used): gravity through the upstream joints, the pose of link `link` in the frame of
-    /// `joint` through the joints in between.
+    /// `joint <= link`), from the chain's n joints (`joints`, base gravity `gravity`) and the
+    /// still posture `q` (n entries; the excited joint's is not used): gravity through the
+    /// upstream joints, the pose of link `link` in the frame of `joint` through the joints in
+    /// between.
     ///
     /// # Errors
-    /// [`CalibrationError::InvalidJoint`] unless `joint <= link < N`;
-    /// [`CalibrationError::NonFinite`] for a non-finite posture.
-    pub fn from_chain<const N: usize>(
-        chain: &Chain<N>,
-        q: &SVector<f64, N>,
+    /// [`CalibrationError::InvalidJoint`] unless `joint <= link < n`;
+    /// [`CalibrationError::PostureLength`] unless `q` has n entries;
+    /// [`CalibrationError::NonFinite`] for a non-finite posture or gravity.
+    pub fn from_chain(
+        joints: &[DhJoint],
+        gravity: &Vector3<f64>,
+        q: &[f64],
         joint: usize,
         link: usize,
     ) -> Result<Self, CalibrationError> {
-        if joint > link || link >= N {
-            return Err(CalibrationError::InvalidJoint { joint, link, n: N });
+        let n = joints.len();
+        if joint > link || link >= n {
+            return Err(CalibrationError::InvalidJoint { joint, link, n });
         }
-        if q.iter().any(|v| !v.is_finite()) || chain.gravity.iter().any(|v| !v.is_finite()) {
+        if q.len() != n {
+            return Err(CalibrationError::PostureLength { len: q.len(), n });
+        }
+        if q.iter().any(|v| !v.is_finite()) || gravity.iter().any(|v| !v.is_finite()) {
             return Err(CalibrationError::NonFinite {
                 what: "posture or gravity",
             });
@@ -262,21 +281,21 @@ impl ExcitationGeometry {
         // ^0R_{j−1}: the still upstream joints.
         let mut rot = Matrix3::identity();
         for k in 0..joint {
-            rot *= chain.joints[k].rotation(q[k]).matrix();
+            rot *= joints[k].rotation(q[k]).matrix();
         }
-        let twist = DhJoint::new(0.0, chain.joints[joint].alpha, 0.0).rotation(0.0);
+        let twist = DhJoint::new(0.0, joints[joint].alpha, 0.0).rotation(0.0);
         // g_j = Rx(α_{j−1})ᵀ ^{j−1}R_0 g.
-        let gravity = twist.matrix().transpose() * (rot.transpose() * chain.gravity);
+        let gravity = twist.matrix().transpose() * (rot.transpose() * gravity);
         // ^jT_i through the still joints j+1..i.
         let mut link_rotation = Matrix3::identity();
         let mut link_origin = Vector3::zeros();
         for k in joint + 1..=link {
-            link_origin += link_rotation * chain.joints[k].origin();
-            link_rotation *= chain.joints[k].rotation(q[k]).matrix();
+            link_origin += link_rotation * joints[k].origin();
+            link_rotation *= joints[k].rotation(q[k]).matrix();
         }
         Ok(Self {
             gravity,
-            theta_offset: chain.joints[joint].theta_offset,
+            theta_offset: joints[joint].theta_offset,
             link_rotation,
             link_origin,
         })
@@ -1043,7 +1062,7 @@ pub const CALIBRATION_FORMAT: &str = "qddot-calibration/1";
 /// One sensor of a [`CalibrationFile`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CalibratedSensor {
-    /// Link 1..7 (1-based).
+    /// Link 1..n (1-based).
     pub link: usize,
     /// Mounting; JSON fields `d`, `theta`, `r`, `alpha` \[m, rad\].
     pub pose: SensorPose,
@@ -1077,20 +1096,32 @@ impl CalibrationFile {
         }
     }
 
-    /// Checks the format tag, the link numbers (1..=7, each at most once) and finiteness.
+    /// Checks the format tag, the link numbers (1..=[`MAX_JOINTS`], each at most once) and
+    /// finiteness: what holds for any reader; [`Self::validate_for`] checks the links against
+    /// the reader's joint count.
     ///
     /// # Errors
     /// The first problem found.
     pub fn validate(&self) -> Result<(), CalibrationFileError> {
+        self.validate_for(MAX_JOINTS)
+    }
+
+    /// [`Self::validate`] for a reader with `n` links (`n ≤` [`MAX_JOINTS`]): link numbers
+    /// 1..=n, each at most once.
+    ///
+    /// # Errors
+    /// The first problem found.
+    pub fn validate_for(&self, n: usize) -> Result<(), CalibrationFileError> {
         if self.format != CALIBRATION_FORMAT {
             return Err(CalibrationFileError::Format {
                 found: self.format.clone(),
             });
         }
-        let mut seen = [false; 7];
+        let n = n.min(MAX_JOINTS);
+        let mut seen = [false; MAX_JOINTS];
         for s in &self.sensors {
-            if !(1..=7).contains(&s.link) || seen[s.link - 1] {
-                return Err(CalibrationFileError::Link { link: s.link });
+            if !(1..=n).contains(&s.link) || seen[s.link - 1] {
+                return Err(CalibrationFileError::Link { link: s.link, n });
             }
             seen[s.link - 1] = true;
             let nonfinite = |what| CalibrationFileError::NonFinite { link: s.link, what };
@@ -1112,13 +1143,21 @@ impl CalibrationFile {
         Ok(serde_json::to_string_pretty(self)?)
     }
 
-    /// Parses and validates JSON.
+    /// Parses and validates JSON ([`Self::validate`]).
     ///
     /// # Errors
     /// Malformed JSON or a failed [`Self::validate`].
     pub fn from_json(text: &str) -> Result<Self, CalibrationFileError> {
+        Self::from_json_for(text, MAX_JOINTS)
+    }
+
+    /// Parses and validates JSON for a reader with `n` links ([`Self::validate_for`]).
+    ///
+    /// # Errors
+    /// Malformed JSON or a failed [`Self::validate_for`].
+    pub fn from_json_for(text: &str, n: usize) -> Result<Self, CalibrationFileError> {
         let f: Self = serde_json::from_str(text)?;
-        f.validate()?;
+        f.validate_for(n)?;
         Ok(f)
     }
 }

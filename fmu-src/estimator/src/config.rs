@@ -3,6 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::MAX_JOINTS;
 use kinematics::{DhJoint, GRAVITY, RobotPreset, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -88,25 +89,33 @@ impl FromStr for EstimatorKind {
     }
 }
 
-/// The chain geometry the EKF uses: a preset or explicit modified-DH joints.
-// A configuration value, built once: the size difference of the variants does not matter.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The chain geometry the EKF uses: a preset or explicit modified-DH joints. Its length is the
+/// estimator's joint count n.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChainSpec {
     /// A named preset (`{"preset": "table_one"}`).
     Preset(RobotPreset),
-    /// Explicit joints 1..7.
-    Dh([DhJoint; 7]),
+    /// Explicit joints 1..n (`{"dh": [{"a": …, "alpha": …, "d": …, "theta_offset": …}, …]}`).
+    Dh(Vec<DhJoint>),
 }
 
 impl ChainSpec {
-    /// The DH joints 1..7.
+    /// The DH joints 1..n.
     #[must_use]
-    pub fn joints(&self) -> [DhJoint; 7] {
+    pub fn joints(&self) -> Vec<DhJoint> {
         match self {
-            Self::Preset(p) => p.chain().joints,
-            Self::Dh(j) => *j,
+            Self::Preset(p) => p.chain().joints.to_vec(),
+            Self::Dh(j) => j.clone(),
+        }
+    }
+
+    /// The number of joints n.
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        match self {
+            Self::Preset(p) => p.chain().joints.len(),
+            Self::Dh(j) => j.len(),
         }
     }
 }
@@ -154,13 +163,14 @@ pub const BIAS_SWING: f64 = 25e-3 * 9.81;
 pub struct EstimatorConfig {
     /// Which estimator runs.
     pub kind: EstimatorKind,
-    /// Kinematic chain (EKF only).
+    /// Kinematic chain; its length is the joint count n of every estimator (the geometry
+    /// itself is used by the EKF only).
     pub chain: ChainSpec,
-    /// Nominal accelerometer pose on each link (EKF only), paper eq. 7.
-    pub sensor_poses: [SensorPose; 7],
-    /// Nominal accelerometer bias of each sensor, sensor axes \[m/s²\]: the constant bias without
-    /// bias states, the initial bias estimate with them.
-    pub sensor_biases: [Vector3<f64>; 7],
+    /// Nominal accelerometer pose on each link 1..n (EKF only), paper eq. 7.
+    pub sensor_poses: Vec<SensorPose>,
+    /// Nominal accelerometer bias of each sensor 1..n, sensor axes \[m/s²\]: the constant bias
+    /// without bias states, the initial bias estimate with them.
+    pub sensor_biases: Vec<Vector3<f64>>,
     /// Gravity in the base frame \[m/s²\].
     pub gravity: Vector3<f64>,
     /// Encoder noise standard deviation \[rad\]; default 3 LSB of 16 bit.
@@ -235,14 +245,14 @@ pub struct EstimatorConfig {
     pub divergence_nis_ratio: f64,
 }
 
-/// Nominal sensor poses used by default, link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
+/// Nominal sensor poses of the default robot (the Table I arm), link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
 /// the plant's nominal mounting (`plant::default_nominal_poses`, which documents the design;
 /// equality checked by a test). Points `^iX_S` \[m\]: (−0.105, 0.2, 0), (0, 0.185, −0.2),
 /// (0, 0.2, −0.185), (0, −0.185, 0.2), (0, 0.2, −0.175), (0.2, 0.05, 0), (0.2, 0, 0.08), each
 /// about 0.2 m from its joint axis, sensors 2|3, 4|5 and 6|7 in pairs across joints 3, 5, 7.
 #[must_use]
-pub fn default_sensor_poses() -> [SensorPose; 7] {
-    [
+pub fn default_sensor_poses() -> Vec<SensorPose> {
+    vec![
         SensorPose::from_position([-0.105, 0.2, 0.0], 0.0),
         SensorPose::from_position([0.0, 0.185, -0.2], 0.0),
         SensorPose::from_position([0.0, 0.2, -0.185], 0.0),
@@ -259,7 +269,7 @@ impl Default for EstimatorConfig {
             kind: EstimatorKind::Ekf,
             chain: ChainSpec::Preset(RobotPreset::TableOne),
             sensor_poses: default_sensor_poses(),
-            sensor_biases: [Vector3::zeros(); 7],
+            sensor_biases: vec![Vector3::zeros(); 7],
             gravity: GRAVITY,
             sigma_q: 3.0 * ENCODER_LSB,
             sigma_a: 0.066,
@@ -330,6 +340,24 @@ pub enum ConfigError {
         /// The offending value.
         value: f64,
     },
+    /// A chain has no joints or more than [`MAX_JOINTS`].
+    #[error("{field} has {n} joints (expected 1 ..= {max})", max = MAX_JOINTS)]
+    JointCount {
+        /// Field name.
+        field: &'static str,
+        /// The number of joints found.
+        n: usize,
+    },
+    /// A per-joint list does not have one entry per joint of the chain.
+    #[error("{field} has {len} entries for {joints} joints")]
+    Length {
+        /// Field name.
+        field: &'static str,
+        /// The number of entries found.
+        len: usize,
+        /// The joint count n.
+        joints: usize,
+    },
     /// An integer is out of its range.
     #[error("{field} = {value} is out of range ({expected})")]
     OutOfRange {
@@ -381,6 +409,25 @@ fn non_negative(field: &'static str, value: f64) -> Result<(), ConfigError> {
 }
 
 impl EstimatorConfig {
+    /// The default configuration (tuning, sensor figures) for another chain, with its nominal
+    /// sensor poses (one per joint) and zero nominal biases. Not validated (see
+    /// [`Self::validate`]).
+    #[must_use]
+    pub fn for_chain(chain: ChainSpec, sensor_poses: Vec<SensorPose>) -> Self {
+        Self {
+            chain,
+            sensor_biases: vec![Vector3::zeros(); sensor_poses.len()],
+            sensor_poses,
+            ..Self::default()
+        }
+    }
+
+    /// The joint count n (the chain's length).
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        self.chain.joint_count()
+    }
+
     /// The default configuration with another estimator kind.
     #[must_use]
     pub fn with_kind(kind: EstimatorKind) -> Self {
@@ -392,6 +439,23 @@ impl EstimatorConfig {
 
     /// Check every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        let n = self.joint_count();
+        if !(1..=MAX_JOINTS).contains(&n) {
+            return Err(ConfigError::JointCount { field: "chain", n });
+        }
+        let per_joint = [
+            ("sensor_poses", self.sensor_poses.len()),
+            ("sensor_biases", self.sensor_biases.len()),
+        ];
+        for (field, len) in per_joint {
+            if len != n {
+                return Err(ConfigError::Length {
+                    field,
+                    len,
+                    joints: n,
+                });
+            }
+        }
         if let ChainSpec::Dh(joints) = &self.chain {
             for (i, j) in joints.iter().enumerate() {
                 finite("chain.dh.a", Some(i), j.a)?;
@@ -494,6 +558,7 @@ mod tests {
                 .expect("partial");
         assert_eq!(partial.kind, EstimatorKind::FdButterworth);
         assert_eq!(partial.chain.joints(), kinematics::presets::panda().joints);
+        assert_eq!(partial.joint_count(), 7);
         let json = serde_json::to_value(&c).expect("serialise");
         assert_eq!(json["chain"], serde_json::json!({"preset": "table_one"}));
         let e = serde_json::from_str::<EstimatorConfig>(r#"{"chain": {"preset": "lwr"}}"#)

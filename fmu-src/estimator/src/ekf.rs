@@ -41,9 +41,11 @@
 // Numerical code indexes several parallel per-joint / per-state arrays with one index.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, RowVector4, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Rotation3, RowVector4, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::MAX_JOINTS;
+use crate::config::ConfigError;
 use crate::discrete::DiscreteModel;
 #[cfg(feature = "reference")]
 use crate::kalman::joseph_update;
@@ -294,12 +296,33 @@ impl LinkMessage {
     }
 }
 
-/// Constant geometry of one link as the filter uses it (precomputed from the DH joint, the
-/// next joint's origin and the sensor pose).
+/// The fixed rotation `R₀` of a joint frame in its parent's: `^{i−1}R_i(q_i) = R₀ Rz(q_i + θ₀)`
+/// (design note §2: `kinematics::JointFrame::fixed_rotation`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FixedRotation {
+    /// `Rx(α_{i−1})` of a modified-DH joint, given by `α_{i−1}` \[rad\]: applied in structured
+    /// form (two products per row), as the DH presets always were.
+    Rx(f64),
+    /// Any rotation (a joint placed by a URDF `<origin>` and turned so that its axis is z).
+    General(Rotation3<f64>),
+}
+
+/// `R₀` as the filter applies it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+enum Twist {
+    /// `(sin α, cos α)` of `Rx(α)`.
+    Rx((f64, f64)),
+    /// The matrix of `R₀`.
+    General(Matrix3<f64>),
+}
+
+/// Constant geometry of one link as the filter uses it (precomputed from the joint's fixed
+/// rotation and offset, the next joint's origin and the sensor pose).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LinkGeometry {
-    /// `(sin α_{i−1}, cos α_{i−1})` of `Rx(α_{i−1})`.
-    alpha_sin_cos: (f64, f64),
+    /// `R₀` of `^{i−1}R_i = R₀ Rz(q_i + θ₀)`.
+    twist: Twist,
     /// `θ₀` of `θ_i = q_i + θ₀`.
     theta_offset: f64,
     /// `^iX_S`: sensor point in frame i (eq. 7).
@@ -315,20 +338,45 @@ pub struct LinkGeometry {
 }
 
 impl LinkGeometry {
-    /// Geometry of link i from its joint, the next joint (`None` for the last link) and the
-    /// accelerometer pose on the link.
+    /// Geometry of link i from its joint frame's fixed rotation `R₀` and offset `θ₀`
+    /// (`^{i−1}R_i = R₀ Rz(q_i + θ₀)`), the origin `^iX_v = ^ip_{i+1}` of the next joint in
+    /// frame i (zero for the last link) and the accelerometer pose on the link.
+    ///
+    /// For a `kinematics::JointFrame` (design note §2): `Dh(j)` gives
+    /// `FixedRotation::Rx(j.alpha)` and `j.theta_offset`, `Placement { rotation, .. }` gives
+    /// `FixedRotation::General(rotation)` and 0; `next_origin` is the next frame's `origin()`.
     #[must_use]
-    pub fn new(joint: &DhJoint, next: Option<&DhJoint>, pose: &SensorPose) -> Self {
+    pub fn new(
+        fixed_rotation: FixedRotation,
+        theta_offset: f64,
+        next_origin: Vector3<f64>,
+        pose: &SensorPose,
+    ) -> Self {
         let r_i_s = *pose.rotation().matrix();
         Self {
-            alpha_sin_cos: joint.alpha.sin_cos(),
-            theta_offset: joint.theta_offset,
+            twist: match fixed_rotation {
+                FixedRotation::Rx(alpha) => Twist::Rx(alpha.sin_cos()),
+                FixedRotation::General(r) => Twist::General(*r.matrix()),
+            },
+            theta_offset,
             x_s: pose.position(),
             r_s_i: r_i_s.transpose(),
             r_i_s,
-            x_v: next.map_or_else(Vector3::zeros, DhJoint::origin),
+            x_v: next_origin,
             r_z_x: r_i_s.transpose() * z_cross(&pose.position()),
         }
+    }
+
+    /// Geometry of link i from its modified-DH joint, the next joint (`None` for the last
+    /// link) and the accelerometer pose on the link.
+    #[must_use]
+    pub fn from_dh(joint: &DhJoint, next: Option<&DhJoint>, pose: &SensorPose) -> Self {
+        Self::new(
+            FixedRotation::Rx(joint.alpha),
+            joint.theta_offset,
+            next.map_or_else(Vector3::zeros, DhJoint::origin),
+            pose,
+        )
     }
 
     /// `^iX_S`.
@@ -357,26 +405,33 @@ pub struct LinkKinematics {
     pub accel: Vector3<f64>,
 }
 
-/// The incoming message with `Rx(α_{i−1})ᵀ` applied: the part of `^iR_{i−1} v` that does not
-/// depend on `q_i` (what is left is `Rz(θ_i)ᵀ`).
+/// The incoming message with `R₀ᵀ` applied (`Rx(α_{i−1})ᵀ` for a DH joint): the part of
+/// `^iR_{i−1} v` that does not depend on `q_i` (what is left is `Rz(θ_i)ᵀ`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Upstream {
-    /// `Rx(α)ᵀ ω_{i−1}`.
+    /// `R₀ᵀ ω_{i−1}`.
     omega: Vector3<f64>,
-    /// `Rx(α)ᵀ ω̇_{i−1}`.
+    /// `R₀ᵀ ω̇_{i−1}`.
     omega_dot: Vector3<f64>,
-    /// `Rx(α)ᵀ ^{i−1}a_v`.
+    /// `R₀ᵀ ^{i−1}a_v`.
     a_v: Vector3<f64>,
 }
 
 impl Upstream {
-    /// Apply `Rx(α_{i−1})ᵀ` of link `geom` to the message.
+    /// Apply `R₀ᵀ` of link `geom` to the message.
     #[must_use]
     pub fn new(geom: &LinkGeometry, msg: &LinkMessage) -> Self {
-        Self {
-            omega: rx_t(geom.alpha_sin_cos, &msg.omega),
-            omega_dot: rx_t(geom.alpha_sin_cos, &msg.omega_dot),
-            a_v: rx_t(geom.alpha_sin_cos, &msg.a_v),
+        match &geom.twist {
+            Twist::Rx(sc) => Self {
+                omega: rx_t(*sc, &msg.omega),
+                omega_dot: rx_t(*sc, &msg.omega_dot),
+                a_v: rx_t(*sc, &msg.a_v),
+            },
+            Twist::General(r) => Self {
+                omega: r.tr_mul(&msg.omega),
+                omega_dot: r.tr_mul(&msg.omega_dot),
+                a_v: r.tr_mul(&msg.a_v),
+            },
         }
     }
 }
@@ -643,28 +698,33 @@ pub struct VirtualSensorVariance {
     pub upstream_a_v: f64,
 }
 
-/// Accelerometer readings and the biases to remove from them, link 1..7 (sensor axes).
-pub type AccelReadings<'a> = (&'a [Vector3<f64>; 7], &'a [Vector3<f64>; 7]);
+/// Accelerometer readings and the biases to remove from them, link 1..n (sensor axes).
+pub type AccelReadings<'a> = (&'a [Vector3<f64>], &'a [Vector3<f64>]);
 
 /// Noise-free propagation of the chain (no filtering): given joint positions, velocities and
 /// accelerations and, optionally, accelerometer readings (with their biases), compute each
-/// link's [`LinkKinematics`] and the outgoing [`LinkMessage`]s exactly as the EKF does.
+/// link's [`LinkKinematics`] and the outgoing [`LinkMessage`]s exactly as the EKF does, for
+/// the `n = geometry.len()` links.
 ///
 /// With `accel = None` the virtual sensors are model-based. Used by the tests to compare with
 /// `kinematics::forward_kinematics` + `specific_force`.
+///
+/// # Panics
+/// If `q`, `qd`, `qdd` or the readings have fewer than n entries.
 #[must_use]
 pub fn propagate_chain(
-    geometry: &[LinkGeometry; 7],
+    geometry: &[LinkGeometry],
     gravity: &Vector3<f64>,
-    q: &[f64; 7],
-    qd: &[f64; 7],
-    qdd: &[f64; 7],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
     accel: Option<AccelReadings<'_>>,
-) -> ([LinkKinematics; 7], [LinkMessage; 7]) {
-    let mut kin = [LinkKinematics::default(); 7];
-    let mut out = [LinkMessage::base(gravity); 7];
+) -> (Vec<LinkKinematics>, Vec<LinkMessage>) {
+    let n = geometry.len();
+    let mut kin = vec![LinkKinematics::default(); n];
+    let mut out = vec![LinkMessage::base(gravity); n];
     let mut msg = LinkMessage::base(gravity);
-    for i in 0..7 {
+    for i in 0..n {
         kin[i] = link_kinematics(&geometry[i], &msg, q[i], qd[i], qdd[i]);
         let meas = accel.map(|(y, b)| y[i] - b[i]);
         out[i] = virtual_sensor(
@@ -1181,24 +1241,36 @@ pub struct JointReport {
     pub virtual_from_model: bool,
 }
 
-/// Validity of each sensor in one step (non-finite readings are skipped).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Validity of each sensor in one step (non-finite readings are skipped), joints 1..n.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SensorValidity {
     /// Encoder `i` finite.
-    pub encoder: [bool; 7],
+    pub encoder: Vec<bool>,
     /// All three axes of accelerometer `i` finite.
-    pub accel: [bool; 7],
+    pub accel: Vec<bool>,
 }
 
-/// The seven-joint EKF chain (see the module doc). `NX = 7` with bias states, `NX = 4` without.
+impl SensorValidity {
+    /// Every sensor of `n` joints valid.
+    #[must_use]
+    pub fn all_valid(n: usize) -> Self {
+        Self {
+            encoder: vec![true; n],
+            accel: vec![true; n],
+        }
+    }
+}
+
+/// The EKF chain of n joints (see the module doc), `1 ≤ n ≤` [`MAX_JOINTS`]. `NX = 7` with
+/// bias states, `NX = 4` without. Every per-joint vector is sized once, in [`Self::new`].
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct EkfChain<const NX: usize> {
-    /// One filter per joint, 1..7 (all with the chain's snap density: [`Self::step`] computes
+    /// One filter per joint, 1..n (all with the chain's snap density: [`Self::step`] computes
     /// `F(h)`, `Q(h, S)` once, from joint 1's model).
-    pub joints: [JointEkf<NX>; 7],
-    /// Link geometry, 1..7.
-    geometry: [LinkGeometry; 7],
+    pub joints: Vec<JointEkf<NX>>,
+    /// Link geometry, 1..n.
+    geometry: Vec<LinkGeometry>,
     /// Gravity in the base frame.
     gravity: Vector3<f64>,
     /// Encoder measurement row `[1, −τ, τ², −τ³]`.
@@ -1208,25 +1280,25 @@ pub struct EkfChain<const NX: usize> {
     /// `σ_a²`.
     sigma_a2: f64,
     /// Nominal biases (the constant bias for `NX = 4`).
-    nominal_bias: [Vector3<f64>; 7],
+    nominal_bias: Vec<Vector3<f64>>,
     /// `(sin θ_i, cos θ_i)` of the last step's posterior (delayed) joint angles, from which
     /// [`Self::kinematics`] rebuilds the model readings.
-    post_angle: [(f64, f64); 7],
+    post_angle: Vec<(f64, f64)>,
     /// Messages handed on in the last step (`messages[i]` leaves link i).
-    messages: [LinkMessage; 7],
+    messages: Vec<LinkMessage>,
     /// `sin`/`cos` anchors of the joint angles.
-    angles: [AngleCache; 7],
+    angles: Vec<AngleCache>,
     /// `F(−δ)`: takes the kinematic state back by the accelerometer delay `δ`.
     delay_back: [[f64; 4]; 4],
     /// Scale of the upstream (virtual-sensor) variance terms in `r_i`.
     virtual_scale: f64,
 }
 
-/// Parameters of [`EkfChain::new`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Parameters of [`EkfChain::new`]; `n = geometry.len()`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct EkfChainParams {
-    /// Link geometry 1..7.
-    pub geometry: [LinkGeometry; 7],
+    /// Link geometry 1..n.
+    pub geometry: Vec<LinkGeometry>,
     /// Gravity in the base frame.
     pub gravity: Vector3<f64>,
     /// Encoder noise standard deviation \[rad\].
@@ -1239,8 +1311,8 @@ pub struct EkfChainParams {
     pub snap_density: f64,
     /// Bias random-walk density `S_b`.
     pub bias_density: f64,
-    /// Nominal biases.
-    pub nominal_bias: [Vector3<f64>; 7],
+    /// Nominal biases, sensor 1..n.
+    pub nominal_bias: Vec<Vector3<f64>>,
     /// Delay `δ` of the accelerometer readings \[s\] (group delay of their low-pass): the
     /// accelerometer model is evaluated at the state taken back by `δ`, `F(−δ) x`.
     pub accel_delay: f64,
@@ -1248,36 +1320,69 @@ pub struct EkfChainParams {
     pub virtual_variance_scale: f64,
 }
 
+/// `b_i`: the estimated bias of state `x` (`NX = 7`), or the nominal constant (`NX = 4`).
+#[inline(always)]
+fn bias_of<const NX: usize>(x: &SVector<f64, NX>, nominal: &Vector3<f64>) -> Vector3<f64> {
+    if NX >= 7 {
+        Vector3::new(x[4], x[5], x[6])
+    } else {
+        *nominal
+    }
+}
+
 impl<const NX: usize> EkfChain<NX> {
-    /// A chain with all joints at `x = 0` (nominal bias) and covariance `p0`.
-    #[must_use]
-    pub fn new(params: &EkfChainParams, p0: &SMatrix<f64, NX, NX>) -> Self {
+    /// A chain of `n = params.geometry.len()` joints, all at `x = 0` (nominal bias) with
+    /// covariance `p0`.
+    ///
+    /// # Errors
+    /// [`ConfigError::JointCount`] unless `1 ≤ n ≤` [`MAX_JOINTS`];
+    /// [`ConfigError::Length`] unless `nominal_bias` has n entries.
+    pub fn new(params: &EkfChainParams, p0: &SMatrix<f64, NX, NX>) -> Result<Self, ConfigError> {
+        let n = params.geometry.len();
+        if !(1..=MAX_JOINTS).contains(&n) {
+            return Err(ConfigError::JointCount {
+                field: "geometry",
+                n,
+            });
+        }
+        if params.nominal_bias.len() != n {
+            return Err(ConfigError::Length {
+                field: "nominal_bias",
+                len: params.nominal_bias.len(),
+                joints: n,
+            });
+        }
         let enc = crate::kalman::encoder_row::<4>(params.encoder_lag);
+        let joint = JointEkf::new(
+            params.snap_density,
+            params.bias_density,
+            SVector::zeros(),
+            *p0,
+        );
         let mut chain = Self {
-            joints: std::array::from_fn(|_| {
-                JointEkf::new(
-                    params.snap_density,
-                    params.bias_density,
-                    SVector::zeros(),
-                    *p0,
-                )
-            }),
-            geometry: params.geometry,
+            joints: vec![joint; n],
+            geometry: params.geometry.clone(),
             gravity: params.gravity,
             encoder_row: RowVector4::new(enc[0], enc[1], enc[2], enc[3]),
             sigma_q2: params.sigma_q * params.sigma_q,
             sigma_a2: params.sigma_a * params.sigma_a,
-            nominal_bias: params.nominal_bias,
-            post_angle: [(0.0, 1.0); 7],
-            messages: [LinkMessage::base(&params.gravity); 7],
-            angles: [AngleCache::default(); 7],
+            nominal_bias: params.nominal_bias.clone(),
+            post_angle: vec![(0.0, 1.0); n],
+            messages: vec![LinkMessage::base(&params.gravity); n],
+            angles: vec![AngleCache::default(); n],
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
             virtual_scale: params.virtual_variance_scale,
         };
-        for i in 0..7 {
+        for i in 0..n {
             chain.reset_joint(i, 0.0, p0);
         }
-        chain
+        Ok(chain)
+    }
+
+    /// The number of joints n.
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
     }
 
     /// Re-initialise joint `i`: `x = [q, 0, 0, 0, b_nominal]`, `P = p0`.
@@ -1296,79 +1401,90 @@ impl<const NX: usize> EkfChain<NX> {
     /// Current bias of sensor `i` (estimated, or the nominal constant without bias states).
     #[must_use]
     pub fn bias(&self, i: usize) -> Vector3<f64> {
-        if NX >= 7 {
-            let x = &self.joints[i].x;
-            Vector3::new(x[4], x[5], x[6])
-        } else {
-            self.nominal_bias[i]
-        }
+        bias_of(&self.joints[i].x, &self.nominal_bias[i])
     }
 
-    /// Posterior link kinematics of the last step: `ω_i`, `ω̇_i` as handed on, and the model
-    /// readings at the posterior (computed here, on demand: the step itself needs them only
-    /// for a link whose accelerometer is invalid).
+    /// Posterior link kinematics of the last step, links 1..n: `ω_i`, `ω̇_i` as handed on, and
+    /// the model readings at the posterior (computed here, on demand: the step itself needs
+    /// them only for a link whose accelerometer is invalid).
     #[must_use]
-    pub fn kinematics(&self) -> [LinkKinematics; 7] {
-        std::array::from_fn(|i| {
-            let incoming = if i == 0 {
-                LinkMessage::base(&self.gravity)
-            } else {
-                self.messages[i - 1]
-            };
-            let geom = &self.geometry[i];
-            let up = Upstream::new(geom, &incoming);
-            let out = &self.messages[i];
-            let a_l = rz_t(self.post_angle[i], &up.a_v);
-            let x = &geom.x_s;
-            let a_s = a_l + out.omega_dot.cross(x) + out.omega.cross(&out.omega.cross(x)); // (3)
-            LinkKinematics {
-                omega: out.omega,
-                omega_dot: out.omega_dot,
-                a_joint: a_l,
-                accel: geom.r_s_i * a_s,
-            }
-        })
+    pub fn kinematics(&self) -> Vec<LinkKinematics> {
+        (0..self.joints.len())
+            .map(|i| {
+                let incoming = if i == 0 {
+                    LinkMessage::base(&self.gravity)
+                } else {
+                    self.messages[i - 1]
+                };
+                let geom = &self.geometry[i];
+                let up = Upstream::new(geom, &incoming);
+                let out = &self.messages[i];
+                let a_l = rz_t(self.post_angle[i], &up.a_v);
+                let x = &geom.x_s;
+                let a_s = a_l + out.omega_dot.cross(x) + out.omega.cross(&out.omega.cross(x)); // (3)
+                LinkKinematics {
+                    omega: out.omega,
+                    omega_dot: out.omega_dot,
+                    a_joint: a_l,
+                    accel: geom.r_s_i * a_s,
+                }
+            })
+            .collect()
     }
 
-    /// Messages handed on in the last step.
+    /// Messages handed on in the last step, links 1..n.
     #[must_use]
-    pub fn messages(&self) -> &[LinkMessage; 7] {
+    pub fn messages(&self) -> &[LinkMessage] {
         &self.messages
     }
 
-    /// Link geometry.
+    /// Link geometry, links 1..n.
     #[must_use]
-    pub fn geometry(&self) -> &[LinkGeometry; 7] {
+    pub fn geometry(&self) -> &[LinkGeometry] {
         &self.geometry
     }
 
-    /// One step: for joints 1 → 7, predict over `h`, update with the valid sensors, hand on the
-    /// message. `q_meas`/`acc` are the raw readings, `valid` says which to use.
+    /// One step: for joints 1 → n, predict over `h`, update with the valid sensors, hand on the
+    /// message. `q_meas`/`acc` are the raw readings, `valid` says which to use; `reports`
+    /// receives what happened to each joint. Allocates nothing.
+    ///
+    /// # Panics
+    /// If `q_meas`, `acc`, `valid`'s vectors or `reports` have fewer than n entries.
     pub fn step(
         &mut self,
         h: f64,
-        q_meas: &[f64; 7],
-        acc: &[Vector3<f64>; 7],
+        q_meas: &[f64],
+        acc: &[Vector3<f64>],
         valid: &SensorValidity,
-        reports: &mut [JointReport; 7],
+        reports: &mut [JointReport],
     ) {
+        let n = self.joints.len();
+        // Every per-joint slice cut to n once: the indexing below needs no further checks.
+        let (q_meas, acc, reports) = (&q_meas[..n], &acc[..n], &mut reports[..n]);
+        let (encoder_ok, accel_ok) = (&valid.encoder[..n], &valid.accel[..n]);
+        let joints = &mut self.joints[..n];
+        let geometry = &self.geometry[..n];
+        let nominal_bias = &self.nominal_bias[..n];
+        let angles = &mut self.angles[..n];
+        let post_angle = &mut self.post_angle[..n];
+        let messages = &mut self.messages[..n];
         let mut msg = LinkMessage::base(&self.gravity);
         let e = self.encoder_row;
         // Every joint has the same snap density: F(h), Q(h, S) once for all of them.
         let (f, q) = {
-            let (f, q) = self.joints[0].model.matrices(h);
+            let (f, q) = joints[0].model.matrices(h);
             (f.data.0, q.data.0)
         };
-        for i in 0..7 {
-            self.joints[i].predict_with(&f, &q, h);
-            let geom = &self.geometry[i];
-            let x = &self.joints[i].x;
+        for i in 0..n {
+            joints[i].predict_with(&f, &q, h);
+            let geom = &geometry[i];
+            let x = &joints[i].x;
             let up = Upstream::new(geom, &msg);
             // The accelerometer chain lives at t − δ: x_δ = F(−δ) x (kinematic block).
             let xd = delayed(&self.delay_back, x);
-            let sc = self.angles[i].sin_cos(xd[0] + geom.theta_offset);
+            let sc = angles[i].sin_cos(xd[0] + geom.theta_offset);
             let (kin, jac) = link_kinematics_jacobian_at(geom, &up, sc, xd[1], xd[2]);
-            let bias = self.bias(i);
+            let bias = bias_of(x, &nominal_bias[i]);
             // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
             let xs2 = geom.x_s.norm_squared();
             let r_acc = self.sigma_a2
@@ -1398,9 +1514,9 @@ impl<const NX: usize> EkfChain<NX> {
                 nu: nu_a[a],
                 r: r_acc,
             });
-            let joint = &mut self.joints[i];
+            let joint = &mut joints[i];
             let [a0, a1, a2] = acc_rows;
-            let outcome = match (valid.encoder[i], valid.accel[i]) {
+            let outcome = match (encoder_ok[i], accel_ok[i]) {
                 (true, true) => Some(joint.update_pattern::<1, 4>(
                     &[enc_row.kin, a0.kin, a1.kin, a2.kin],
                     &[enc_row.nu, a0.nu, a1.nu, a2.nu],
@@ -1429,18 +1545,18 @@ impl<const NX: usize> EkfChain<NX> {
                 None => JointReport::default(),
             };
             // Hand on (eq. 4), from the posterior.
-            let xp = &self.joints[i].x;
+            let xp = &joints[i].x;
             let xpd = delayed(&self.delay_back, xp);
-            let pp = &self.joints[i].p;
+            let pp = &joints[i].p;
             let correction = xpd[0] - xd[0];
             let sc_post = if correction.abs() < CORRECTION_MAX_STEP {
                 sin_cos_by_angle_addition::<CORRECTION_DEGREE>(sc, correction)
             } else {
-                self.angles[i].sin_cos(xpd[0] + geom.theta_offset)
+                angles[i].sin_cos(xpd[0] + geom.theta_offset)
             };
             // (3b), (3c) at the posterior; the model reading only if it replaces the sensor.
             let [_, _, _, omega, omega_dot] = link_motion(&up, sc_post, xpd[1], xpd[2]);
-            let bias_post = self.bias(i);
+            let bias_post = bias_of(xp, &nominal_bias[i]);
             let bias_var = if NX >= 7 {
                 (pp[(4, 4)] + pp[(5, 5)] + pp[(6, 6)]) / 3.0
             } else {
@@ -1454,15 +1570,15 @@ impl<const NX: usize> EkfChain<NX> {
                 omega_dot: msg.omega_dot_variance + pp[(2, 2)] + w_sq * pp[(1, 1)],
                 upstream_a_v: msg.a_v_variance,
             };
-            let a_s = if valid.accel[i] {
+            let a_s = if accel_ok[i] {
                 acc[i] - bias_post
             } else {
                 link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]).accel
             };
-            reports[i].virtual_from_model = !valid.accel[i];
-            let out = virtual_sensor_from(geom, &omega, &omega_dot, &a_s, valid.accel[i], var);
-            self.post_angle[i] = sc_post;
-            self.messages[i] = out;
+            reports[i].virtual_from_model = !accel_ok[i];
+            let out = virtual_sensor_from(geom, &omega, &omega_dot, &a_s, accel_ok[i], var);
+            post_angle[i] = sc_post;
+            messages[i] = out;
             msg = out;
         }
     }

@@ -1,6 +1,6 @@
 //! The common front: one [`JointStateEstimator`] runs the configured [`EstimatorKind`] on all
-//! seven joints, checks inputs, tracks invalid-sample streaks and divergence, and fills an
-//! [`Estimate`] without allocating.
+//! n joints of its chain, checks inputs, tracks invalid-sample streaks and divergence, and fills
+//! an [`Estimate`] without allocating (every per-joint vector is sized to n at construction).
 
 // Numerical code indexes several parallel per-joint / per-state arrays with one index.
 #![allow(clippy::needless_range_loop)]
@@ -8,6 +8,7 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::MAX_JOINTS;
 use crate::baselines::{
     BackwardDifference, FdButterworth, JointDerivatives, Levant, SavitzkyGolay, impulse_noise_gains,
 };
@@ -17,20 +18,23 @@ use crate::ekf::{
 };
 use crate::kalman::{ConstantAccelerationKf, ConstantJerkKf, IntegratorKf};
 
-/// One step's sensor readings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One step's sensor readings, joints 1..n (both vectors of length n: a caller keeps one
+/// [`Measurement::zeros`] and overwrites it each step).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measurement {
-    /// Joint encoder readings `q_1..q_7` \[rad\]; NaN/∞ = invalid this step.
-    pub q_meas: [f64; 7],
+    /// Joint encoder readings `q_1..q_n` \[rad\]; NaN/∞ = invalid this step.
+    pub q_meas: Vec<f64>,
     /// Link accelerometer readings, sensor axes \[m/s²\]; any non-finite axis = invalid.
-    pub acc: [Vector3<f64>; 7],
+    pub acc: Vec<Vector3<f64>>,
 }
 
-impl Default for Measurement {
-    fn default() -> Self {
+impl Measurement {
+    /// All-zero readings of `n` joints.
+    #[must_use]
+    pub fn zeros(n: usize) -> Self {
         Self {
-            q_meas: [0.0; 7],
-            acc: [Vector3::zeros(); 7],
+            q_meas: vec![0.0; n],
+            acc: vec![Vector3::zeros(); n],
         }
     }
 }
@@ -92,71 +96,90 @@ impl StepFlags {
     }
 }
 
-/// Cumulative event counters since construction (per joint).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// Cumulative event counters since construction (per joint, 1..n).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct EventCounters {
     /// Invalid encoder samples.
-    pub encoder_invalid: [u64; 7],
+    pub encoder_invalid: Vec<u64>,
     /// Invalid accelerometer samples (EKF only).
-    pub accel_invalid: [u64; 7],
+    pub accel_invalid: Vec<u64>,
     /// Invalid-encoder streaks started.
-    pub encoder_streaks: [u32; 7],
+    pub encoder_streaks: Vec<u32>,
     /// Invalid-accelerometer streaks started (EKF only).
-    pub accel_streaks: [u32; 7],
+    pub accel_streaks: Vec<u32>,
     /// Re-initialisations after a failed NIS test.
-    pub divergence_resets: [u32; 7],
+    pub divergence_resets: Vec<u32>,
     /// Re-initialisations after a non-finite internal value.
-    pub numeric_resets: [u32; 7],
+    pub numeric_resets: Vec<u32>,
     /// Rejected updates.
-    pub rejected_updates: [u32; 7],
+    pub rejected_updates: Vec<u32>,
     /// Steps ignored for an invalid `h`.
     pub invalid_steps: u64,
 }
 
-/// The estimator output of one step.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+impl EventCounters {
+    /// All counters of `n` joints at zero.
+    #[must_use]
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            encoder_invalid: vec![0; n],
+            accel_invalid: vec![0; n],
+            encoder_streaks: vec![0; n],
+            accel_streaks: vec![0; n],
+            divergence_resets: vec![0; n],
+            numeric_resets: vec![0; n],
+            rejected_updates: vec![0; n],
+            invalid_steps: 0,
+        }
+    }
+}
+
+/// The estimator output of one step, joints 1..n (every vector of length n).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// `q` \[rad\].
-    pub q: [f64; 7],
+    pub q: Vec<f64>,
     /// `q̇` \[rad/s\].
-    pub qd: [f64; 7],
+    pub qd: Vec<f64>,
     /// `q̈` \[rad/s²\].
-    pub qdd: [f64; 7],
+    pub qdd: Vec<f64>,
     /// Standard deviation of `q`: from `P` for the Kalman filters, the white-noise gain of the
     /// linear filter times `σ_q` for `fd`, `fd_butterworth`, `savitzky_golay` (noise only, no lag
     /// error); 0 (unknown) for `levant`.
-    pub q_std: [f64; 7],
+    pub q_std: Vec<f64>,
     /// Standard deviation of `q̇` (as `q_std`).
-    pub qd_std: [f64; 7],
+    pub qd_std: Vec<f64>,
     /// Standard deviation of `q̈` (as `q_std`).
-    pub qdd_std: [f64; 7],
+    pub qdd_std: Vec<f64>,
     /// Accelerometer bias, sensor axes \[m/s²\] (estimated with bias states, else nominal;
     /// zero for the encoder-only estimators).
-    pub bias: [Vector3<f64>; 7],
+    pub bias: Vec<Vector3<f64>>,
     /// NIS of the joint's update in this step (0 without one; Kalman filters only).
-    pub nis: [f64; 7],
+    pub nis: Vec<f64>,
     /// Per-joint status bits of this step.
-    pub flags: [JointFlags; 7],
+    pub flags: Vec<JointFlags>,
     /// Status bits of the step.
     pub step_flags: StepFlags,
     /// Cumulative counters.
     pub counters: EventCounters,
 }
 
-impl Default for Estimate {
-    fn default() -> Self {
+impl Estimate {
+    /// An all-zero estimate of `n` joints, no flags, counters at zero.
+    #[must_use]
+    pub fn zeros(n: usize) -> Self {
         Self {
-            q: [0.0; 7],
-            qd: [0.0; 7],
-            qdd: [0.0; 7],
-            q_std: [0.0; 7],
-            qd_std: [0.0; 7],
-            qdd_std: [0.0; 7],
-            bias: [Vector3::zeros(); 7],
-            nis: [0.0; 7],
-            flags: [JointFlags::default(); 7],
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            q_std: vec![0.0; n],
+            qd_std: vec![0.0; n],
+            qdd_std: vec![0.0; n],
+            bias: vec![Vector3::zeros(); n],
+            nis: vec![0.0; n],
+            flags: vec![JointFlags::default(); n],
             step_flags: StepFlags::default(),
-            counters: EventCounters::default(),
+            counters: EventCounters::zeros(n),
         }
     }
 }
@@ -204,20 +227,21 @@ impl Default for GainCache {
     }
 }
 
-/// The filters of the configured kind.
+/// The filters of the configured kind, one per joint (the EKF chain holds its n filters).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 enum Filters {
     Ekf(Box<EkfChain<7>>),
     EkfNoBias(Box<EkfChain<4>>),
-    Kf(Box<[ConstantJerkKf; 7]>),
-    CaKf(Box<[ConstantAccelerationKf; 7]>),
-    Fd([BackwardDifference; 7]),
-    FdButterworth(Box<[FdButterworth; 7]>),
-    SavitzkyGolay(Box<[SavitzkyGolay; 7]>),
-    Levant([Levant; 7]),
+    Kf(Vec<ConstantJerkKf>),
+    CaKf(Vec<ConstantAccelerationKf>),
+    Fd(Vec<BackwardDifference>),
+    FdButterworth(Vec<FdButterworth>),
+    SavitzkyGolay(Vec<SavitzkyGolay>),
+    Levant(Vec<Levant>),
 }
 
-/// Joint state estimator for a seven-joint arm: the common front over every [`EstimatorKind`].
+/// Joint state estimator for an n-joint arm (n from the configuration's chain, `1 ≤ n ≤`
+/// [`MAX_JOINTS`]): the common front over every [`EstimatorKind`].
 ///
 /// `Clone + Serialize + Deserialize`: the FMU saves and restores its state by value.
 /// [`step`](Self::step) allocates nothing.
@@ -228,17 +252,20 @@ pub struct JointStateEstimator {
     /// Whether the first step (initialisation) has happened.
     started: bool,
     /// Per joint: a valid encoder sample has initialised it.
-    joint_initialised: [bool; 7],
+    joint_initialised: Vec<bool>,
     /// Previous step's validity (streak tracking).
-    prev_encoder_ok: [bool; 7],
-    prev_accel_ok: [bool; 7],
+    prev_encoder_ok: Vec<bool>,
+    prev_accel_ok: Vec<bool>,
     /// Last valid encoder reading (re-initialisation source when the current one is invalid).
-    last_q: [f64; 7],
-    monitors: [NisMonitor; 7],
+    last_q: Vec<f64>,
+    monitors: Vec<NisMonitor>,
     gains: GainCache,
     estimate: Estimate,
-    #[serde(skip)]
-    reports: [JointReport; 7],
+    /// This step's sensor validity (kept between steps only so that the step allocates
+    /// nothing).
+    valid: SensorValidity,
+    /// This step's per-joint filter reports (as `valid`).
+    reports: Vec<JointReport>,
 }
 
 fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
@@ -250,12 +277,15 @@ impl JointStateEstimator {
     pub fn new(config: EstimatorConfig) -> Result<Self, ConfigError> {
         config.validate()?;
         let c = &config;
+        let n = c.joint_count();
         let filters = match c.kind {
             EstimatorKind::Ekf => {
                 let joints = c.chain.joints();
-                let geometry = std::array::from_fn(|i| {
-                    LinkGeometry::new(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
-                });
+                let geometry = (0..n)
+                    .map(|i| {
+                        LinkGeometry::from_dh(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
+                    })
+                    .collect();
                 let params = EkfChainParams {
                     geometry,
                     gravity: c.gravity,
@@ -264,43 +294,44 @@ impl JointStateEstimator {
                     encoder_lag: c.encoder_lag,
                     snap_density: c.snap_density,
                     bias_density: c.bias_random_walk_density,
-                    nominal_bias: c.sensor_biases,
+                    nominal_bias: c.sensor_biases.clone(),
                     accel_delay: c.accelerometer_delay,
                     virtual_variance_scale: c.virtual_sensor_variance_scale,
                 };
                 if c.bias_states {
-                    Filters::Ekf(Box::new(EkfChain::new(&params, &Self::p0_ekf::<7>(c))))
+                    Filters::Ekf(Box::new(EkfChain::new(&params, &Self::p0_ekf::<7>(c))?))
                 } else {
-                    Filters::EkfNoBias(Box::new(EkfChain::new(&params, &Self::p0_ekf::<4>(c))))
+                    Filters::EkfNoBias(Box::new(EkfChain::new(&params, &Self::p0_ekf::<4>(c))?))
                 }
             }
-            EstimatorKind::Kf => Filters::Kf(Box::new(std::array::from_fn(|_| {
+            EstimatorKind::Kf => Filters::Kf(vec![
                 IntegratorKf::new(
                     c.kf_snap_density,
                     c.sigma_q,
                     c.encoder_lag,
                     SVector::zeros(),
                     Self::p0_kf::<4>(c),
-                )
-            }))),
-            EstimatorKind::CaKf => Filters::CaKf(Box::new(std::array::from_fn(|_| {
+                );
+                n
+            ]),
+            EstimatorKind::CaKf => Filters::CaKf(vec![
                 IntegratorKf::new(
                     c.ca_jerk_density,
                     c.sigma_q,
                     c.encoder_lag,
                     SVector::zeros(),
                     Self::p0_kf::<3>(c),
-                )
-            }))),
-            EstimatorKind::Fd => Filters::Fd(Default::default()),
-            EstimatorKind::FdButterworth => {
-                Filters::FdButterworth(Box::new(std::array::from_fn(|_| {
-                    FdButterworth::new(
-                        c.butterworth_velocity_cutoff,
-                        c.butterworth_acceleration_cutoff,
-                    )
-                })))
-            }
+                );
+                n
+            ]),
+            EstimatorKind::Fd => Filters::Fd(vec![BackwardDifference::default(); n]),
+            EstimatorKind::FdButterworth => Filters::FdButterworth(vec![
+                FdButterworth::new(
+                    c.butterworth_velocity_cutoff,
+                    c.butterworth_acceleration_cutoff,
+                );
+                n
+            ]),
             EstimatorKind::SavitzkyGolay => {
                 let sg = SavitzkyGolay::new(c.savgol_window, c.savgol_order).map_err(|_| {
                     ConfigError::OutOfRange {
@@ -309,25 +340,32 @@ impl JointStateEstimator {
                         expected: "<= 5 and < savgol_window",
                     }
                 })?;
-                Filters::SavitzkyGolay(Box::new(std::array::from_fn(|_| sg.clone())))
+                Filters::SavitzkyGolay(vec![sg; n])
             }
-            EstimatorKind::Levant => Filters::Levant(std::array::from_fn(|_| {
-                Levant::new(c.levant_lipschitz, c.levant_substeps)
-            })),
+            EstimatorKind::Levant => {
+                Filters::Levant(vec![Levant::new(c.levant_lipschitz, c.levant_substeps); n])
+            }
         };
         Ok(Self {
             config,
             filters,
             started: false,
-            joint_initialised: [false; 7],
-            prev_encoder_ok: [true; 7],
-            prev_accel_ok: [true; 7],
-            last_q: [0.0; 7],
-            monitors: [NisMonitor::default(); 7],
+            joint_initialised: vec![false; n],
+            prev_encoder_ok: vec![true; n],
+            prev_accel_ok: vec![true; n],
+            last_q: vec![0.0; n],
+            monitors: vec![NisMonitor::default(); n],
             gains: GainCache::default(),
-            estimate: Estimate::default(),
-            reports: [JointReport::default(); 7],
+            estimate: Estimate::zeros(n),
+            valid: SensorValidity::all_valid(n),
+            reports: vec![JointReport::default(); n],
         })
+    }
+
+    /// The joint count n.
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        self.last_q.len()
     }
 
     fn p0_ekf<const NX: usize>(c: &EstimatorConfig) -> SMatrix<f64, NX, NX> {
@@ -359,10 +397,10 @@ impl JointStateEstimator {
         &self.estimate
     }
 
-    /// The EKF's posterior link kinematics (`ω_i`, `ω̇_i`, model readings) of the last step;
-    /// `None` for the other kinds.
+    /// The EKF's posterior link kinematics (`ω_i`, `ω̇_i`, model readings) of the last step,
+    /// links 1..n (computed on demand, allocating); `None` for the other kinds.
     #[must_use]
-    pub fn link_kinematics(&self) -> Option<[LinkKinematics; 7]> {
+    pub fn link_kinematics(&self) -> Option<Vec<LinkKinematics>> {
         match &self.filters {
             Filters::Ekf(c) => Some(c.kinematics()),
             Filters::EkfNoBias(c) => Some(c.kinematics()),
@@ -391,12 +429,22 @@ impl JointStateEstimator {
     /// The first call initialises every joint from its (valid) encoder reading and returns
     /// that state. Non-finite readings skip the respective update (flags and counters report
     /// them); `h` not finite and positive ignores the step. Outputs are always finite.
+    ///
+    /// # Panics
+    /// If `m` has not n joints ([`Measurement::zeros`] with [`Self::joint_count`] sizes it).
     pub fn step(&mut self, h: f64, m: &Measurement) -> &Estimate {
+        let n = self.last_q.len();
+        assert!(
+            m.q_meas.len() == n && m.acc.len() == n,
+            "a measurement of {} encoders and {} accelerometers for {n} joints",
+            m.q_meas.len(),
+            m.acc.len()
+        );
         let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
         let est = &mut self.estimate;
-        est.flags = [JointFlags::default(); 7];
+        est.flags.fill(JointFlags::default());
         est.step_flags = StepFlags::default();
-        est.nis = [0.0; 7];
+        est.nis.fill(0.0);
         if self.started && !(h.is_finite() && h > 0.0) {
             est.step_flags = StepFlags::INVALID_STEP;
             est.counters.invalid_steps += 1;
@@ -404,19 +452,19 @@ impl JointStateEstimator {
         }
         // Input checks and streaks. Fast path: every reading finite (their sum is finite only
         // then, or on overflow, which takes the per-sensor path) and no streak open.
-        let mut valid = SensorValidity::default();
-        let per_joint: [f64; 7] =
-            std::array::from_fn(|i| (m.q_meas[i] + m.acc[i].x) + (m.acc[i].y + m.acc[i].z));
-        let sum = tree_sum(&per_joint);
+        let valid = &mut self.valid;
+        let sum = pair_sum(n, |i| {
+            (m.q_meas[i] + m.acc[i].x) + (m.acc[i].y + m.acc[i].z)
+        });
         let steady = sum.is_finite()
             && self.prev_encoder_ok.iter().all(|&ok| ok)
             && self.prev_accel_ok.iter().all(|&ok| ok);
         if steady {
-            valid.encoder = [true; 7];
-            valid.accel = [true; 7];
-            self.last_q = m.q_meas;
+            valid.encoder.fill(true);
+            valid.accel.fill(true);
+            self.last_q.copy_from_slice(&m.q_meas);
         }
-        for i in (0..7).filter(|_| !steady) {
+        for i in (0..n).filter(|_| !steady) {
             let enc = m.q_meas[i].is_finite();
             let acc = m.acc[i].iter().all(|v| v.is_finite());
             valid.encoder[i] = enc;
@@ -455,9 +503,9 @@ impl JointStateEstimator {
         // Initialisation: the first step, and any joint whose first valid sample arrives later.
         let first = !self.started;
         self.started = true;
-        let mut fresh = [false; 7];
-        for i in 0..7 {
-            if !self.joint_initialised[i] && valid.encoder[i] {
+        let mut fresh = [false; MAX_JOINTS];
+        for i in 0..n {
+            if !self.joint_initialised[i] && self.valid.encoder[i] {
                 self.reset_joint(i, m.q_meas[i]);
                 self.joint_initialised[i] = true;
                 fresh[i] = true;
@@ -466,16 +514,18 @@ impl JointStateEstimator {
         if first {
             self.estimate.step_flags = StepFlags::INITIALISED;
         } else {
-            self.run_filters(h, m, &valid, &fresh);
+            self.run_filters(h, m, &fresh[..n]);
         }
         self.write_estimate(h);
         &self.estimate
     }
 
-    /// Advance the filters (not on the first step).
-    fn run_filters(&mut self, h: f64, m: &Measurement, valid: &SensorValidity, fresh: &[bool; 7]) {
+    /// Advance the filters (not on the first step) with this step's `self.valid`; `fresh[i]`:
+    /// joint i was initialised in this step.
+    fn run_filters(&mut self, h: f64, m: &Measurement, fresh: &[bool]) {
         let reports = &mut self.reports;
-        *reports = [JointReport::default(); 7];
+        reports.fill(JointReport::default());
+        let valid = &self.valid;
         let enc = |i: usize| valid.encoder[i].then_some(m.q_meas[i]);
         match &mut self.filters {
             Filters::Ekf(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
@@ -508,7 +558,7 @@ impl JointStateEstimator {
             self.config.divergence_window,
             self.config.divergence_nis_ratio,
         );
-        for i in 0..7 {
+        for i in 0..self.reports.len() {
             let r = self.reports[i];
             let f = &mut self.estimate.flags[i];
             if r.rejected {
@@ -543,11 +593,12 @@ impl JointStateEstimator {
                 return;
             }
         }
+        let n = self.last_q.len();
         for pass in 0..2 {
-            let mut bad = [false; 7];
+            let mut bad = [false; MAX_JOINTS];
             let gains = self.noise_gains(h);
             let est = &mut self.estimate;
-            for i in 0..7 {
+            for i in 0..n {
                 let (d, std, bias) = joint_output(&self.filters, i, sigma_q, gains);
                 let ok = [d.q, d.qd, d.qdd, std.q, std.qd, std.qdd]
                     .iter()
@@ -571,7 +622,7 @@ impl JointStateEstimator {
             if !bad.iter().any(|&b| b) {
                 return;
             }
-            for (i, &b) in bad.iter().enumerate() {
+            for (i, &b) in bad[..n].iter().enumerate() {
                 if b {
                     self.estimate.flags[i].insert(JointFlags::NUMERIC_RESET);
                     self.estimate.counters.numeric_resets[i] += 1;
@@ -586,7 +637,7 @@ impl JointStateEstimator {
         }
         // After a reset to a finite state every output is finite; keep the guard total anyway.
         let est = &mut self.estimate;
-        for i in 0..7 {
+        for i in 0..n {
             for v in [
                 &mut est.q[i],
                 &mut est.qd[i],
@@ -635,11 +686,11 @@ impl JointStateEstimator {
 }
 
 fn kf_step<const N: usize>(
-    f: &mut [IntegratorKf<N>; 7],
+    f: &mut [IntegratorKf<N>],
     h: f64,
     enc: &impl Fn(usize) -> Option<f64>,
-    fresh: &[bool; 7],
-    reports: &mut [JointReport; 7],
+    fresh: &[bool],
+    reports: &mut [JointReport],
 ) {
     for (i, kf) in f.iter_mut().enumerate() {
         if fresh[i] {
@@ -662,17 +713,29 @@ fn kf_step<const N: usize>(
     }
 }
 
-/// `Σ v` as a balanced tree (a short dependency chain: the sums only test finiteness).
+/// `Σ_{i<n} v(i)` in two interleaved partial sums (a short dependency chain: the sums only
+/// test finiteness).
 #[inline]
-fn tree_sum(v: &[f64; 7]) -> f64 {
-    ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + v[6])
+fn pair_sum(n: usize, v: impl Fn(usize) -> f64) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    let mut i = 0;
+    while i + 1 < n {
+        even += v(i);
+        odd += v(i + 1);
+        i += 2;
+    }
+    if i < n {
+        even += v(i);
+    }
+    even + odd
 }
 
 /// Every joint's estimate, standard deviations and bias straight from the EKF chain into `est`;
 /// whether all of them are finite (their sum is finite only then, or on overflow).
 fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) -> bool {
-    let mut per_joint = [0.0; 7];
-    for i in 0..7 {
+    let n = chain.joints.len();
+    let mut per_joint = [0.0; MAX_JOINTS];
+    for i in 0..n {
         let (x, p) = (&chain.joints[i].x, &chain.joints[i].p);
         let bias = chain.bias(i);
         let std = [
@@ -690,7 +753,7 @@ fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) ->
         per_joint[i] =
             ((x[0] + x[1]) + (x[2] + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
-    tree_sum(&per_joint).is_finite()
+    pair_sum(n, |i| per_joint[i]).is_finite()
 }
 
 /// `(estimate, std, bias)` of joint `i`.

@@ -12,23 +12,32 @@
 //!   gain; upper triangle computed and mirrored, so `P` stays exactly symmetric; positive
 //!   definiteness is checked by property tests over long random runs), see
 //!   [`ekf::JointEkf::update_pattern`].
-//! - Link kinematics in modified DH (see the `kinematics` crate): `ω_i`, `ω̇_i` (`omega`,
-//!   `omega_dot`) in frame i; `^iX_S` the accelerometer point (eq. 7), `^iX_v = ^ip_{i+1}` the
-//!   virtual sensor at the next joint (eq. 4); an accelerometer measures specific force `a − g`
-//!   in its axes, plus a bias `b` (eq. 8).
-//! - EKF chain ([`ekf`]): joints processed 1 → 7, each a 4-state EKF (+ 3 random-walk bias
+//! - A serial chain of n revolute joints, `1 ≤ n ≤` [`MAX_JOINTS`], each turning about the z
+//!   axis of its own frame: `^{i−1}R_i(q_i) = R₀ Rz(q_i + θ₀)` with a fixed rotation `R₀`
+//!   (`Rx(α_{i−1})` in modified DH, see the `kinematics` crate, or any rotation:
+//!   [`ekf::FixedRotation`]). Link kinematics: `ω_i`, `ω̇_i` (`omega`, `omega_dot`) in frame
+//!   i; `^iX_S` the accelerometer point (eq. 7), `^iX_v = ^ip_{i+1}` the virtual sensor at the
+//!   next joint (eq. 4); an accelerometer measures specific force `a − g` in its axes, plus a
+//!   bias `b` (eq. 8).
+//! - EKF chain ([`ekf`]): joints processed 1 → n, each a 4-state EKF (+ 3 random-walk bias
 //!   states by default) with measurement `[q_i; ^Sa_i(q_i, q̇_i, q̈_i) + b_i]` (eqs. 2, 3, 3b, 3c,
 //!   8); neighbours exchange only a [`ekf::LinkMessage`] `(ω, ω̇, a_v)` (eq. 4).
 //!
 //! # Invariants
 //! - No `unsafe`; no FMI, no I/O, no logging: events are returned in [`Estimate::flags`] and
 //!   [`Estimate::counters`].
-//! - [`JointStateEstimator::step`] allocates nothing (checked by `tests/no_alloc.rs`); all hot
-//!   maths is fixed-size nalgebra; `F`, `Q` are recomputed only when `h` changes.
+//! - The joint count n is a run-time value, fixed at construction: every per-joint vector
+//!   (configuration, filters, measurement, estimate) is sized to n there, validated with an
+//!   error naming the field. [`JointStateEstimator::step`] allocates nothing (checked by
+//!   `tests/no_alloc.rs` for n = 2, 3, 7 and 12); the per-joint maths is fixed-size nalgebra (the
+//!   7-state filter, 3×3 link algebra); `F`, `Q` are recomputed only when `h` changes.
 //! - Outputs are always finite: non-finite readings skip their update, non-finite internal
 //!   values re-initialise the joint.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
+
+/// The largest joint count n an estimator accepts (the smallest is 1).
+pub const MAX_JOINTS: usize = 12;
 
 pub mod baselines;
 pub mod calibration;
@@ -46,6 +55,6 @@ pub use calibration::{
 pub use config::{
     ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };
-pub use kinematics::RobotPreset;
-pub use ekf::{LinkKinematics, LinkMessage};
+pub use ekf::{FixedRotation, LinkGeometry, LinkKinematics, LinkMessage};
 pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};
+pub use kinematics::RobotPreset;

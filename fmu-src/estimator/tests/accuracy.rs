@@ -106,8 +106,8 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         .map(|(_, c)| {
             let mut c = c.clone();
             if study.true_sensors {
-                c.sensor_poses = truth.true_poses;
-                c.sensor_biases = truth.bias;
+                c.sensor_poses = truth.true_poses.to_vec();
+                c.sensor_biases = truth.bias.to_vec();
             }
             JointStateEstimator::new(c).expect("estimator config")
         })
@@ -141,8 +141,8 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         plant.step(study.h).expect("plant step");
         let out = plant.outputs();
         let m = Measurement {
-            q_meas: out.q_meas.into(),
-            acc: out.acc,
+            q_meas: out.q_meas.as_slice().to_vec(),
+            acc: out.acc.to_vec(),
         };
         let score = out.time >= study.score_from;
         for (j, est) in ests.iter_mut().enumerate() {
@@ -594,7 +594,7 @@ fn diagnose_model_consistency() {
     let truth = plant.truth().clone();
     let arm = kinematics::presets::table_one();
     let geometry: [LinkGeometry; 7] = std::array::from_fn(|i| {
-        LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
+        LinkGeometry::from_dh(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
     });
     let steps = (study.duration / study.h) as usize;
     let (mut e_model, mut e_meas, mut n) = ([0.0; 7], [0.0; 7], 0.0);
@@ -824,7 +824,7 @@ fn explore() {
         let mut p = Plant::new(study.plant.clone()).expect("plant");
         let truth = p.truth().clone();
         let geometry: [LinkGeometry; 7] = std::array::from_fn(|i| {
-            LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
+            LinkGeometry::from_dh(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
         });
         let delay = ekf.accelerometer_delay;
         let w = delay / study.h;
@@ -880,8 +880,8 @@ fn explore() {
         let mut p = Plant::new(study.plant.clone()).expect("plant");
         let truth = p.truth().clone();
         let mut c = ekf.clone();
-        c.sensor_poses = truth.true_poses;
-        c.sensor_biases = truth.bias;
+        c.sensor_poses = truth.true_poses.to_vec();
+        c.sensor_biases = truth.bias.to_vec();
         c.snap_density = list_first("EXP_EKF_S").unwrap_or(c.snap_density);
         let delay = c.accelerometer_delay;
         let mut est = JointStateEstimator::new(c).expect("est");
@@ -900,13 +900,15 @@ fn explore() {
             .expect("inputs");
             p.step(study.h).expect("step");
             let o = p.outputs();
-            let e = *est.step(
-                study.h,
-                &Measurement {
-                    q_meas: o.q_meas.into(),
-                    acc: o.acc,
-                },
-            );
+            let e = est
+                .step(
+                    study.h,
+                    &Measurement {
+                        q_meas: o.q_meas.as_slice().to_vec(),
+                        acc: o.acc.to_vec(),
+                    },
+                )
+                .clone();
             if k < 1000 {
                 prev = (o.q, o.qd, o.qdd);
                 continue;

@@ -83,7 +83,9 @@ fn single_joint_model_matches_kinematics_specific_force() {
         };
         for i in 0..7 {
             for j in 0..=i {
-                let g = ExcitationGeometry::from_chain(&arm, &q, j, i).unwrap();
+                let g =
+                    ExcitationGeometry::from_chain(&arm.joints, &arm.gravity, q.as_slice(), j, i)
+                        .unwrap();
                 let s = CalibrationSample {
                     q: rng.random_range(-3.0..3.0),
                     qd: rng.random_range(-3.0..3.0),
@@ -154,8 +156,11 @@ fn feed_synthetic(
     let mut ws = Workspace::<7>::new();
     let home = SVector::<f64, 7>::from(HOME);
     for &j in joints {
-        cal.begin_window(ExcitationGeometry::from_chain(arm, &home, j, i).unwrap())
-            .unwrap();
+        cal.begin_window(
+            ExcitationGeometry::from_chain(&arm.joints, &arm.gravity, home.as_slice(), j, i)
+                .unwrap(),
+        )
+        .unwrap();
         for k in 0..n {
             let (q, qd, qdd) = motion(k as f64 * 1e-3, HOME[j], 1.0);
             let acc = reading_by_kinematics(arm, &mut ws, &home, j, (q, qd, qdd), i, truth)
@@ -291,7 +296,9 @@ fn reported_std_matches_monte_carlo_spread() {
     let record: Vec<(ExcitationGeometry, Vec<CalibrationSample>)> = [0, 1]
         .iter()
         .map(|&j| {
-            let g = ExcitationGeometry::from_chain(&arm, &home, j, 1).unwrap();
+            let g =
+                ExcitationGeometry::from_chain(&arm.joints, &arm.gravity, home.as_slice(), j, 1)
+                    .unwrap();
             let samples = (0..600)
                 .map(|k| {
                     let (q, qd, qdd) = motion(k as f64 * 5e-3, HOME[j], 1.0);
@@ -378,7 +385,8 @@ fn feature_filter_matches_the_sensor_low_pass() {
     let mut matched = SensorCalibrator::new(options(true)).unwrap();
     let mut unmatched = SensorCalibrator::new(options(false)).unwrap();
     for j in [2, 3] {
-        let g = ExcitationGeometry::from_chain(&arm, &home, j, 3).unwrap();
+        let g = ExcitationGeometry::from_chain(&arm.joints, &arm.gravity, home.as_slice(), j, 3)
+            .unwrap();
         matched.begin_window(g).unwrap();
         unmatched.begin_window(g).unwrap();
         let mut state = [[0.0; 2]; 3];
@@ -450,7 +458,7 @@ fn bad_inputs_are_typed_errors() {
     let arm = presets::table_one();
     let q = SVector::<f64, 7>::from(HOME);
     assert!(matches!(
-        ExcitationGeometry::from_chain(&arm, &q, 3, 2),
+        ExcitationGeometry::from_chain(&arm.joints, &arm.gravity, q.as_slice(), 3, 2),
         Err(CalibrationError::InvalidJoint {
             joint: 3,
             link: 2,
@@ -613,7 +621,10 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
         };
         if begins {
             // The still posture at the start of the window fixes the geometry (eq. 5).
-            let g = |i| ExcitationGeometry::from_chain(&chain, &o.q, j, i).unwrap();
+            let g = |i| {
+                ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, o.q.as_slice(), j, i)
+                    .unwrap()
+            };
             own[j].begin_window(g(j)).unwrap();
             both[j].begin_window(g(j)).unwrap();
             if j + 1 < 7 {

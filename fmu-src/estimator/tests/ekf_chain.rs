@@ -5,13 +5,13 @@
 #![allow(clippy::needless_range_loop)]
 
 use estimator::ekf::{
-    EkfChain, EkfChainParams, JointReport, LinkGeometry, LinkMessage, SensorValidity,
-    link_kinematics, link_kinematics_jacobian, propagate_chain,
+    EkfChain, EkfChainParams, FixedRotation, JointReport, LinkGeometry, LinkMessage,
+    SensorValidity, link_kinematics, link_kinematics_jacobian, propagate_chain,
 };
 use kinematics::{
-    Arm, DhJoint, GRAVITY, SensorPose, Workspace, forward_kinematics, specific_force,
+    Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, Workspace, forward_kinematics, specific_force,
 };
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -32,12 +32,55 @@ fn random_vec(rng: &mut ChaCha8Rng, s: f64) -> Vector3<f64> {
     )
 }
 
-fn geometry_of(arm: &Arm, poses: &[SensorPose; 7]) -> [LinkGeometry; 7] {
-    std::array::from_fn(|i| LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &poses[i]))
+fn random_rotation(rng: &mut ChaCha8Rng) -> Rotation3<f64> {
+    Rotation3::from_scaled_axis(random_vec(rng, 2.0))
+}
+
+/// A random N-joint DH chain (with offsets θ₀); the inertias do not enter the kinematics.
+fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain<N> {
+    Chain {
+        joints: std::array::from_fn(|_| DhJoint {
+            a: rng.random_range(-0.3..0.3),
+            alpha: rng.random_range(-3.1..3.1),
+            d: rng.random_range(-0.4..0.4),
+            theta_offset: rng.random_range(-3.1..3.1),
+        }),
+        links: [LinkInertia {
+            mass: 1.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::identity() * 0.01,
+        }; N],
+        rotor_inertia: [0.0; N],
+        gravity: GRAVITY,
+    }
+}
+
+/// The filter's geometry of a DH chain, link by link (`LinkGeometry::from_dh`).
+fn geometry_of(joints: &[DhJoint], poses: &[SensorPose]) -> Vec<LinkGeometry> {
+    (0..joints.len())
+        .map(|i| LinkGeometry::from_dh(&joints[i], joints.get(i + 1), &poses[i]))
+        .collect()
+}
+
+/// The same chain written as general joint frames (what a URDF gives): the fixed rotation
+/// `R₀ = Rx(α) Rz(θ₀)` as a rotation matrix, no offset, the next joint's origin
+/// `[a, −d sin α, d cos α]` as a vector.
+fn general_geometry_of(joints: &[DhJoint], poses: &[SensorPose]) -> Vec<LinkGeometry> {
+    (0..joints.len())
+        .map(|i| {
+            let j = &joints[i];
+            let r0 = Rotation3::from_axis_angle(&Vector3::x_axis(), j.alpha)
+                * Rotation3::from_axis_angle(&Vector3::z_axis(), j.theta_offset);
+            let next = joints.get(i + 1).map_or_else(Vector3::zeros, |n| {
+                Vector3::new(n.a, -n.d * n.alpha.sin(), n.d * n.alpha.cos())
+            });
+            LinkGeometry::new(FixedRotation::General(r0), 0.0, next, &poses[i])
+        })
+        .collect()
 }
 
 /// ∂(^S a)/∂(q, q̇, q̈) analytic vs central differences, 1e-6 relative, on 2000 random
-/// joints, sensor poses, upstream messages and states.
+/// joints (DH or general fixed rotations), sensor poses, upstream messages and states.
 #[test]
 fn measurement_jacobian_matches_central_differences() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0001);
@@ -54,7 +97,14 @@ fn measurement_jacobian_matches_central_differences() {
             rng.random_range(-3.1..3.1),
             0.3,
         );
-        let geom = LinkGeometry::new(&joint, Some(&next), &random_pose(&mut rng));
+        let pose = random_pose(&mut rng);
+        // A DH joint, or a joint frame with a general fixed rotation (URDF).
+        let geom = if rng.random::<bool>() {
+            LinkGeometry::from_dh(&joint, Some(&next), &pose)
+        } else {
+            let r0 = FixedRotation::General(random_rotation(&mut rng));
+            LinkGeometry::new(r0, joint.theta_offset, random_vec(&mut rng, 0.4), &pose)
+        };
         let msg = LinkMessage {
             omega: random_vec(&mut rng, 3.0),
             omega_dot: random_vec(&mut rng, 20.0),
@@ -91,59 +141,62 @@ fn measurement_jacobian_matches_central_differences() {
     eprintln!("worst relative Jacobian error {worst:.2e}");
 }
 
-fn random_state(rng: &mut ChaCha8Rng) -> ([f64; 7], [f64; 7], [f64; 7]) {
+fn random_state(rng: &mut ChaCha8Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (
-        std::array::from_fn(|_| rng.random_range(-2.5..2.5)),
-        std::array::from_fn(|_| rng.random_range(-2.0..2.0)),
-        std::array::from_fn(|_| rng.random_range(-15.0..15.0)),
+        (0..n).map(|_| rng.random_range(-2.5..2.5)).collect(),
+        (0..n).map(|_| rng.random_range(-2.0..2.0)).collect(),
+        (0..n).map(|_| rng.random_range(-15.0..15.0)).collect(),
     )
 }
 
-fn truth(
-    arm: &Arm,
-    poses: &[SensorPose; 7],
-    q: &[f64; 7],
-    qd: &[f64; 7],
-    qdd: &[f64; 7],
-) -> (Workspace<7>, [Vector3<f64>; 7]) {
-    let mut ws = Workspace::<7>::new();
+/// `kinematics::forward_kinematics` and the noise-free readings `specific_force` of the chain.
+fn truth<const N: usize>(
+    arm: &Chain<N>,
+    poses: &[SensorPose],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> (Workspace<N>, Vec<Vector3<f64>>) {
+    let mut ws = Workspace::<N>::new();
     forward_kinematics(
         arm,
         &mut ws,
-        &SVector::from(*q),
-        &SVector::from(*qd),
-        &SVector::from(*qdd),
+        &SVector::from_column_slice(q),
+        &SVector::from_column_slice(qd),
+        &SVector::from_column_slice(qdd),
     );
-    let acc = std::array::from_fn(|i| specific_force(arm, &ws, i, &poses[i]));
+    let acc = (0..N)
+        .map(|i| specific_force(arm, &ws, i, &poses[i]))
+        .collect();
     (ws, acc)
 }
 
-/// Fed the true q, q̇, q̈ and noise-free readings, the chain's ω_i, ω̇_i and predicted readings
-/// equal the kinematics crate's truth to 1e-9, both with measured and with model-based
-/// virtual sensors; for both presets and random sensor poses.
-#[test]
-fn chain_recursion_equals_kinematics_truth() {
-    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0002);
-    for arm in [
-        kinematics::presets::table_one(),
-        kinematics::presets::panda(),
-    ] {
-        for _ in 0..200 {
-            let poses: [SensorPose; 7] = std::array::from_fn(|_| random_pose(&mut rng));
-            let geometry = geometry_of(&arm, &poses);
-            let (q, qd, qdd) = random_state(&mut rng);
-            let (ws, acc_true) = truth(&arm, &poses, &q, &qd, &qdd);
-            let bias: [Vector3<f64>; 7] = std::array::from_fn(|_| random_vec(&mut rng, 0.3));
-            let measured: [Vector3<f64>; 7] = std::array::from_fn(|i| acc_true[i] + bias[i]);
-            for accel in [None, Some((&measured, &bias))] {
+/// The chain recursion of `arm` (as DH joints and as general joint frames) against the
+/// kinematics crate, `reps` random states and sensor poses.
+fn check_recursion<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8Rng, reps: usize) {
+    for _ in 0..reps {
+        let poses: Vec<SensorPose> = (0..N).map(|_| random_pose(rng)).collect();
+        let (q, qd, qdd) = random_state(rng, N);
+        let (ws, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+        let bias: Vec<Vector3<f64>> = (0..N).map(|_| random_vec(rng, 0.3)).collect();
+        let measured: Vec<Vector3<f64>> = (0..N).map(|i| acc_true[i] + bias[i]).collect();
+        for geometry in [
+            geometry_of(&arm.joints, &poses),
+            general_geometry_of(&arm.joints, &poses),
+        ] {
+            for accel in [None, Some((&measured[..], &bias[..]))] {
                 let (kin, _) = propagate_chain(&geometry, &GRAVITY, &q, &qd, &qdd, accel);
-                for i in 0..7 {
+                assert_eq!(kin.len(), N);
+                for i in 0..N {
                     let link = ws.link(i);
-                    assert!((kin[i].omega - link.omega).norm() < 1e-9, "ω_{i}");
-                    assert!((kin[i].omega_dot - link.omega_dot).norm() < 1e-9, "ω̇_{i}");
+                    assert!((kin[i].omega - link.omega).norm() < 1e-9, "n = {N}: ω_{i}");
+                    assert!(
+                        (kin[i].omega_dot - link.omega_dot).norm() < 1e-9,
+                        "n = {N}: ω̇_{i}"
+                    );
                     assert!(
                         (kin[i].accel - acc_true[i]).norm() < 1e-9,
-                        "link {i}: {} vs {}",
+                        "n = {N}, link {i}: {} vs {}",
                         kin[i].accel,
                         acc_true[i]
                     );
@@ -153,38 +206,85 @@ fn chain_recursion_equals_kinematics_truth() {
     }
 }
 
-fn params(arm: &Arm, poses: &[SensorPose; 7], lag: f64) -> EkfChainParams {
+/// Fed the true q, q̇, q̈ and noise-free readings, the chain's ω_i, ω̇_i and predicted readings
+/// equal the kinematics crate's truth to 1e-9, both with measured and with model-based
+/// virtual sensors, with the joints as DH parameters and as general fixed rotations; for both
+/// presets and random chains of 1, 2, 3 and 12 joints, with random sensor poses.
+#[test]
+fn chain_recursion_equals_kinematics_truth() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0002);
+    for arm in [
+        kinematics::presets::table_one(),
+        kinematics::presets::panda(),
+    ] {
+        check_recursion(&arm, &mut rng, 200);
+    }
+    for _ in 0..20 {
+        check_recursion(&random_chain::<1>(&mut rng), &mut rng, 10);
+        check_recursion(&random_chain::<2>(&mut rng), &mut rng, 10);
+        check_recursion(&random_chain::<3>(&mut rng), &mut rng, 10);
+        check_recursion(&random_chain::<12>(&mut rng), &mut rng, 10);
+    }
+}
+
+fn params(geometry: Vec<LinkGeometry>, lag: f64) -> EkfChainParams {
+    let n = geometry.len();
     EkfChainParams {
-        geometry: geometry_of(arm, poses),
+        geometry,
         gravity: GRAVITY,
         sigma_q: 3e-4,
         sigma_a: 0.054,
         encoder_lag: lag,
         snap_density: 1e6,
         bias_density: 0.02,
-        nominal_bias: [Vector3::zeros(); 7],
+        nominal_bias: vec![Vector3::zeros(); n],
         accel_delay: 0.0,
         virtual_variance_scale: 1.0,
     }
 }
 
-/// The EKF itself: with its prediction on the true state and exact readings (zero innovation),
-/// the posterior kinematics it hands on equal the truth.
+/// The chain's sizes are checked: 1..=12 links, one nominal bias per link.
 #[test]
-fn ekf_step_on_exact_data_reproduces_truth() {
-    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0003);
-    let arm = kinematics::presets::table_one();
-    let poses: [SensorPose; 7] = std::array::from_fn(|_| random_pose(&mut rng));
+fn chain_sizes_are_validated() {
+    let p0 = SMatrix::<f64, 4, 4>::identity();
+    let pose = SensorPose::from_position([0.1, 0.0, 0.0], 0.0);
+    let link = LinkGeometry::from_dh(&DhJoint::new(0.0, 0.0, 0.0), None, &pose);
+    for n in [1, 2, 12] {
+        let chain = EkfChain::<4>::new(&params(vec![link; n], 0.0), &p0).expect("valid");
+        assert_eq!(chain.joint_count(), n);
+        assert_eq!(chain.messages().len(), n);
+        assert_eq!(chain.kinematics().len(), n);
+    }
+    for n in [0, 13] {
+        let e = EkfChain::<4>::new(&params(vec![link; n], 0.0), &p0).expect_err("size");
+        assert_eq!(
+            e.to_string(),
+            format!("geometry has {n} joints (expected 1 ..= 12)")
+        );
+    }
+    let mut p = params(vec![link; 3], 0.0);
+    p.nominal_bias.pop();
+    let e = EkfChain::<4>::new(&p, &p0).expect_err("short nominal_bias");
+    assert_eq!(e.to_string(), "nominal_bias has 2 entries for 3 joints");
+}
+
+/// The EKF itself on `arm`: with its prediction on the true state and exact readings (zero
+/// innovation), the posterior kinematics it hands on equal the truth.
+fn exact_data_reproduces_truth<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8Rng) {
+    let poses: Vec<SensorPose> = (0..N).map(|_| random_pose(rng)).collect();
     let p0 = SMatrix::<f64, 7, 7>::from_diagonal(&SVector::from([
         1e-6, 1e-2, 1.0, 100.0, 1e-2, 1e-2, 1e-2,
     ]));
-    let mut chain = EkfChain::<7>::new(&params(&arm, &poses, 0.0), &p0);
+    let geometry = geometry_of(&arm.joints, &poses);
+    let mut chain = EkfChain::<7>::new(&params(geometry, 0.0), &p0).expect("valid");
     let h = 1e-3;
+    let valid = SensorValidity::all_valid(N);
+    let mut reports = vec![JointReport::default(); N];
     for _ in 0..20 {
-        let (q0, qd0, qdd0) = random_state(&mut rng);
-        let qddd: [f64; 7] = std::array::from_fn(|_| rng.random_range(-100.0..100.0));
-        let bias: [Vector3<f64>; 7] = std::array::from_fn(|_| random_vec(&mut rng, 0.2));
-        for i in 0..7 {
+        let (q0, qd0, qdd0) = random_state(rng, N);
+        let qddd: Vec<f64> = (0..N).map(|_| rng.random_range(-100.0..100.0)).collect();
+        let bias: Vec<Vector3<f64>> = (0..N).map(|_| random_vec(rng, 0.2)).collect();
+        for i in 0..N {
             chain.joints[i].x = SVector::from([
                 q0[i], qd0[i], qdd0[i], qddd[i], bias[i].x, bias[i].y, bias[i].z,
             ]);
@@ -192,29 +292,153 @@ fn ekf_step_on_exact_data_reproduces_truth() {
         }
         // Truth after one constant-jerk step.
         let f = estimator::discrete::transition::<4>(h);
-        let mut q = [0.0; 7];
-        let mut qd = [0.0; 7];
-        let mut qdd = [0.0; 7];
-        for i in 0..7 {
+        let mut q = vec![0.0; N];
+        let mut qd = vec![0.0; N];
+        let mut qdd = vec![0.0; N];
+        for i in 0..N {
             let x = f * nalgebra::Vector4::new(q0[i], qd0[i], qdd0[i], qddd[i]);
             (q[i], qd[i], qdd[i]) = (x[0], x[1], x[2]);
         }
-        let (ws, acc_true) = truth(&arm, &poses, &q, &qd, &qdd);
-        let acc: [Vector3<f64>; 7] = std::array::from_fn(|i| acc_true[i] + bias[i]);
-        let valid = SensorValidity {
-            encoder: [true; 7],
-            accel: [true; 7],
-        };
-        let mut reports = [JointReport::default(); 7];
+        let (ws, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+        let acc: Vec<Vector3<f64>> = (0..N).map(|i| acc_true[i] + bias[i]).collect();
         chain.step(h, &q, &acc, &valid, &mut reports);
-        for i in 0..7 {
-            assert!(reports[i].nis < 1e-12, "joint {i} NIS {}", reports[i].nis);
-            let kin = chain.kinematics()[i];
-            assert!((kin.omega - ws.link(i).omega).norm() < 1e-9);
-            assert!((kin.omega_dot - ws.link(i).omega_dot).norm() < 1e-9);
-            assert!((kin.accel - acc_true[i]).norm() < 1e-9);
+        let kin = chain.kinematics();
+        for i in 0..N {
+            assert!(
+                reports[i].nis < 1e-12,
+                "n = {N}, joint {i} NIS {}",
+                reports[i].nis
+            );
+            assert!((kin[i].omega - ws.link(i).omega).norm() < 1e-9);
+            assert!((kin[i].omega_dot - ws.link(i).omega_dot).norm() < 1e-9);
+            assert!((kin[i].accel - acc_true[i]).norm() < 1e-9);
             assert!((chain.joints[i].x[2] - qdd[i]).abs() < 1e-9);
         }
+    }
+}
+
+/// [`exact_data_reproduces_truth`] on the Table I arm and random chains of 2 and 12 joints.
+#[test]
+fn ekf_step_on_exact_data_reproduces_truth() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0003);
+    exact_data_reproduces_truth(&kinematics::presets::table_one(), &mut rng);
+    exact_data_reproduces_truth(&random_chain::<2>(&mut rng), &mut rng);
+    exact_data_reproduces_truth(&random_chain::<12>(&mut rng), &mut rng);
+}
+
+/// Noisy readings of a multi-sine motion of `arm` (1 kHz), step by step.
+struct NoisyRun<'a, const N: usize> {
+    arm: &'a Chain<N>,
+    poses: Vec<SensorPose>,
+    amp: Vec<f64>,
+    freq: Vec<f64>,
+    rng: ChaCha8Rng,
+}
+
+impl<const N: usize> NoisyRun<'_, N> {
+    /// `(q_meas, acc)` at time `t`.
+    fn readings(&mut self, t: f64) -> (Vec<f64>, Vec<Vector3<f64>>) {
+        use rand_distr::{Distribution, Normal};
+        let noise_q = Normal::new(0.0, 3e-4).expect("normal");
+        let noise_a = Normal::new(0.0, 0.054).expect("normal");
+        let w: Vec<f64> = (0..N)
+            .map(|i| 2.0 * std::f64::consts::PI * self.freq[i])
+            .collect();
+        let q: Vec<f64> = (0..N).map(|i| self.amp[i] * (w[i] * t).sin()).collect();
+        let qd: Vec<f64> = (0..N)
+            .map(|i| self.amp[i] * w[i] * (w[i] * t).cos())
+            .collect();
+        let qdd: Vec<f64> = (0..N)
+            .map(|i| -self.amp[i] * w[i] * w[i] * (w[i] * t).sin())
+            .collect();
+        let (_, acc_true) = truth(self.arm, &self.poses, &q, &qd, &qdd);
+        let q_meas = (0..N)
+            .map(|i| q[i] + noise_q.sample(&mut self.rng))
+            .collect();
+        let acc = (0..N)
+            .map(|i| {
+                acc_true[i]
+                    + Vector3::new(
+                        noise_a.sample(&mut self.rng),
+                        noise_a.sample(&mut self.rng),
+                        noise_a.sample(&mut self.rng),
+                    )
+            })
+            .collect();
+        (q_meas, acc)
+    }
+}
+
+fn noisy_run<const N: usize>(arm: &Chain<N>, seed: u64) -> NoisyRun<'_, N> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    NoisyRun {
+        arm,
+        poses: (0..N).map(|_| random_pose(&mut rng)).collect(),
+        amp: (0..N).map(|_| rng.random_range(0.05..0.8)).collect(),
+        freq: (0..N).map(|_| rng.random_range(0.1..2.0)).collect(),
+        rng,
+    }
+}
+
+/// One chain written two ways, as DH joints (`Rx(α)` in structured form, `θ = q + θ₀`) and as
+/// general joint frames (`R₀ = Rx(α) Rz(θ₀)` as a matrix, `θ = q`): over a seeded noisy run
+/// the two EKF chains' estimates agree to 1e-12 relative (`|a − b| / (|b| + RMS(b))`, the
+/// floor of a last-bit change, see `tests/reference_equivalence.rs`), for both presets and a
+/// random 12-joint chain with offsets.
+#[test]
+fn dh_and_general_fixed_rotations_give_the_same_estimates() {
+    fn compare<const N: usize>(arm: &Chain<N>, seed: u64) -> f64 {
+        let mut run = noisy_run(arm, seed);
+        let p0 = SMatrix::<f64, 7, 7>::from_diagonal(&SVector::from([
+            1e-6, 1.0, 100.0, 1e5, 0.09, 0.09, 0.09,
+        ]));
+        let mut dh = EkfChain::<7>::new(&params(geometry_of(&arm.joints, &run.poses), 5e-4), &p0)
+            .expect("valid");
+        let general = general_geometry_of(&arm.joints, &run.poses);
+        let mut gen_chain = EkfChain::<7>::new(&params(general, 5e-4), &p0).expect("valid");
+        let valid = SensorValidity::all_valid(N);
+        let mut reports = vec![JointReport::default(); N];
+        let steps = 3000;
+        // Per joint and quantity (q, q̇, q̈): the largest |a − b|, and Σ b² for the RMS.
+        let mut worst = vec![[0.0f64; 3]; N];
+        let mut sum_sq = vec![[0.0f64; 3]; N];
+        let mut differing = 0usize;
+        for k in 1..=steps {
+            let (q_meas, acc) = run.readings(k as f64 * 1e-3);
+            dh.step(1e-3, &q_meas, &acc, &valid, &mut reports);
+            gen_chain.step(1e-3, &q_meas, &acc, &valid, &mut reports);
+            for i in 0..N {
+                for s in 0..3 {
+                    let (a, b) = (gen_chain.joints[i].x[s], dh.joints[i].x[s]);
+                    worst[i][s] = worst[i][s].max((a - b).abs());
+                    sum_sq[i][s] += b * b;
+                    differing += usize::from(a.to_bits() != b.to_bits());
+                }
+            }
+        }
+        assert!(
+            differing > 0 || N == 7,
+            "n = {N}: the two forms ran the same arithmetic"
+        );
+        let mut rel: f64 = 0.0;
+        for i in 0..N {
+            for s in 0..3 {
+                let rms = (sum_sq[i][s] / steps as f64).sqrt();
+                rel = rel.max(worst[i][s] / rms);
+            }
+        }
+        rel
+    }
+    let table_one = compare(&kinematics::presets::table_one(), 11);
+    let panda = compare(&kinematics::presets::panda(), 12);
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let random = compare(&random_chain::<12>(&mut rng), 14);
+    eprintln!(
+        "largest relative difference DH vs general: table_one {table_one:.1e}, panda {panda:.1e}, \
+         random 12 joints {random:.1e}"
+    );
+    for rel in [table_one, panda, random] {
+        assert!(rel <= 1e-12, "relative difference {rel:e}");
     }
 }
 
@@ -237,16 +461,17 @@ mod spd {
     use proptest::prelude::{ProptestConfig, any, proptest};
     use rand_distr::{Distribution, Normal};
 
-    /// Run the EKF chain on a random smooth motion with noisy readings and random dropouts;
-    /// every joint's covariance must stay symmetric positive definite at every step.
-    fn run<const NX: usize>(seed: u64, steps: usize, h: f64, drop_rate: f64) {
+    /// Run the EKF chain of `arm` on a random smooth motion with noisy readings and random
+    /// dropouts; every joint's covariance must stay symmetric positive definite at every step.
+    fn run_on<const NX: usize, const N: usize>(
+        arm: &Chain<N>,
+        seed: u64,
+        steps: usize,
+        h: f64,
+        drop_rate: f64,
+    ) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let arm = if seed.is_multiple_of(2) {
-            kinematics::presets::table_one()
-        } else {
-            kinematics::presets::panda()
-        };
-        let poses: [SensorPose; 7] = std::array::from_fn(|_| random_pose(&mut rng));
+        let poses: Vec<SensorPose> = (0..N).map(|_| random_pose(&mut rng)).collect();
         let p0 = SMatrix::<f64, NX, NX>::from_fn(|i, j| {
             if i == j {
                 [1e-6, 1.0, 100.0, 1e5, 0.09, 0.09, 0.09][i]
@@ -254,44 +479,74 @@ mod spd {
                 0.0
             }
         });
-        let mut chain = EkfChain::<NX>::new(&params(&arm, &poses, 5e-4), &p0);
-        let amp: [f64; 7] = std::array::from_fn(|_| rng.random_range(0.05..0.8));
-        let freq: [f64; 7] = std::array::from_fn(|_| rng.random_range(0.1..2.0));
+        let geometry = geometry_of(&arm.joints, &poses);
+        let mut chain = EkfChain::<NX>::new(&params(geometry, 5e-4), &p0).expect("valid");
+        let amp: Vec<f64> = (0..N).map(|_| rng.random_range(0.05..0.8)).collect();
+        let freq: Vec<f64> = (0..N).map(|_| rng.random_range(0.1..2.0)).collect();
         let noise_q = Normal::new(0.0, 3e-4).expect("normal");
         let noise_a = Normal::new(0.0, 0.054).expect("normal");
-        let mut reports = [JointReport::default(); 7];
+        let mut reports = vec![JointReport::default(); N];
+        let mut valid = SensorValidity::all_valid(N);
         for k in 1..=steps {
             let t = k as f64 * h;
-            let w: [f64; 7] = std::array::from_fn(|i| 2.0 * std::f64::consts::PI * freq[i]);
-            let q: [f64; 7] = std::array::from_fn(|i| amp[i] * (w[i] * t).sin());
-            let qd: [f64; 7] = std::array::from_fn(|i| amp[i] * w[i] * (w[i] * t).cos());
-            let qdd: [f64; 7] = std::array::from_fn(|i| -amp[i] * w[i] * w[i] * (w[i] * t).sin());
-            let (_, acc_true) = truth(&arm, &poses, &q, &qd, &qdd);
-            let q_meas: [f64; 7] = std::array::from_fn(|i| q[i] + noise_q.sample(&mut rng));
-            let acc: [Vector3<f64>; 7] = std::array::from_fn(|i| {
-                acc_true[i]
-                    + Vector3::new(
-                        noise_a.sample(&mut rng),
-                        noise_a.sample(&mut rng),
-                        noise_a.sample(&mut rng),
-                    )
-            });
-            let valid = SensorValidity {
-                encoder: std::array::from_fn(|_| rng.random::<f64>() >= drop_rate),
-                accel: std::array::from_fn(|_| rng.random::<f64>() >= drop_rate),
-            };
+            let w: Vec<f64> = (0..N)
+                .map(|i| 2.0 * std::f64::consts::PI * freq[i])
+                .collect();
+            let q: Vec<f64> = (0..N).map(|i| amp[i] * (w[i] * t).sin()).collect();
+            let qd: Vec<f64> = (0..N).map(|i| amp[i] * w[i] * (w[i] * t).cos()).collect();
+            let qdd: Vec<f64> = (0..N)
+                .map(|i| -amp[i] * w[i] * w[i] * (w[i] * t).sin())
+                .collect();
+            let (_, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+            let q_meas: Vec<f64> = (0..N).map(|i| q[i] + noise_q.sample(&mut rng)).collect();
+            let acc: Vec<Vector3<f64>> = (0..N)
+                .map(|i| {
+                    acc_true[i]
+                        + Vector3::new(
+                            noise_a.sample(&mut rng),
+                            noise_a.sample(&mut rng),
+                            noise_a.sample(&mut rng),
+                        )
+                })
+                .collect();
+            for i in 0..N {
+                valid.encoder[i] = rng.random::<f64>() >= drop_rate;
+                valid.accel[i] = rng.random::<f64>() >= drop_rate;
+            }
             chain.step(h, &q_meas, &acc, &valid, &mut reports);
             for (i, j) in chain.joints.iter().enumerate() {
                 assert!(
                     is_spd(&j.p),
-                    "seed {seed} step {k} joint {i}: P not SPD\n{}",
+                    "n = {N}, seed {seed} step {k} joint {i}: P not SPD\n{}",
                     j.p
                 );
                 assert!(
                     !reports[i].rejected,
-                    "seed {seed} step {k} joint {i}: update rejected"
+                    "n = {N}, seed {seed} step {k} joint {i}: update rejected"
                 );
             }
+        }
+    }
+
+    /// [`run_on`] on one of the presets.
+    fn run<const NX: usize>(seed: u64, steps: usize, h: f64, drop_rate: f64) {
+        let arm = if seed.is_multiple_of(2) {
+            kinematics::presets::table_one()
+        } else {
+            kinematics::presets::panda()
+        };
+        run_on::<NX, 7>(&arm, seed, steps, h, drop_rate);
+    }
+
+    /// [`run_on`] on random chains of 2 and 12 joints.
+    #[test]
+    fn covariance_stays_spd_on_2_and_12_joint_chains() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0007);
+        for seed in 0..2 {
+            run_on::<7, 2>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<4, 2>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<7, 12>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<4, 12>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
         }
     }
 

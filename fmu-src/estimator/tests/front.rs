@@ -30,7 +30,7 @@ fn motion(i: usize, t: f64) -> (f64, f64, f64) {
 /// Noisy measurements of `motion` (encoder σ_q, accelerometer σ_a, true = nominal poses).
 struct Sim {
     arm: kinematics::Arm,
-    poses: [SensorPose; 7],
+    poses: Vec<SensorPose>,
     ws: Workspace<7>,
     rng: ChaCha8Rng,
     nq: Normal<f64>,
@@ -41,7 +41,7 @@ impl Sim {
     fn new(config: &EstimatorConfig, seed: u64) -> Self {
         Self {
             arm: kinematics::presets::table_one(),
-            poses: config.sensor_poses,
+            poses: config.sensor_poses.clone(),
             ws: Workspace::new(),
             rng: ChaCha8Rng::seed_from_u64(seed),
             nq: Normal::new(0.0, config.sigma_q).expect("normal"),
@@ -68,7 +68,7 @@ impl Sim {
             &SVector::from(qd),
             &SVector::from(qdd),
         );
-        let mut m = Measurement::default();
+        let mut m = Measurement::zeros(7);
         for i in 0..7 {
             m.q_meas[i] = q[i] + self.nq.sample(&mut self.rng);
             let n = Vector3::new(
@@ -113,14 +113,14 @@ fn first_step_initialises_from_the_measurement() {
         let mut sim = Sim::new(&c, 1);
         let mut est = JointStateEstimator::new(c).expect("valid");
         let m = sim.measure(0.3);
-        let e = *est.step(H, &m);
+        let e = est.step(H, &m).clone();
         assert!(e.step_flags.contains(StepFlags::INITIALISED), "{kind}");
         for i in 0..7 {
             assert_eq!(e.q[i], m.q_meas[i], "{kind} joint {i}");
             assert_eq!(e.qd[i], 0.0);
             assert_eq!(e.qdd[i], 0.0);
         }
-        let e2 = *est.step(H, &sim.measure(0.3 + H));
+        let e2 = est.step(H, &sim.measure(0.3 + H)).clone();
         assert!(!e2.step_flags.contains(StepFlags::INITIALISED));
     }
 }
@@ -193,7 +193,7 @@ fn invalid_readings_are_skipped_and_streaks_reported_once() {
             }
             let e = est.step(H, &m);
             assert!(all_finite(e), "{kind} step {k}");
-            let f = e.flags;
+            let f = e.flags.clone();
             starts += (0..7)
                 .filter(|&i| f[i].contains(JointFlags::ENCODER_STREAK_START))
                 .count();
@@ -234,7 +234,7 @@ fn invalid_readings_are_skipped_and_streaks_reported_once() {
             expect_acc,
             "{kind} accelerometer streaks"
         );
-        let cnt = est.estimate().counters;
+        let cnt = est.estimate().counters.clone();
         assert_eq!(cnt.encoder_invalid[2], 50);
         assert_eq!(cnt.encoder_invalid[5], 10);
         assert_eq!(cnt.encoder_streaks[2], 1);
@@ -253,7 +253,7 @@ fn invalid_step_is_ignored() {
     for k in 0..100 {
         est.step(H, &sim.measure(k as f64 * H));
     }
-    let before = est.estimate().q;
+    let before = est.estimate().q.clone();
     for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         let e = est.step(h, &sim.measure(0.2));
         assert!(e.step_flags.contains(StepFlags::INVALID_STEP));
@@ -331,9 +331,9 @@ fn state_round_trips_by_value() {
         let mut cloned = est.clone();
         for k in 700..1200 {
             let m = sim.measure(k as f64 * H);
-            let a = *est.step(H, &m);
-            let b = *restored.step(H, &m);
-            let c = *cloned.step(H, &m);
+            let a = est.step(H, &m).clone();
+            let b = restored.step(H, &m).clone();
+            let c = cloned.step(H, &m).clone();
             assert_eq!(a, b, "{kind} step {k}: restored differs");
             assert_eq!(a, c, "{kind} step {k}: clone differs");
         }
@@ -379,7 +379,7 @@ fn reported_uncertainty_matches_monte_carlo() {
     let noise = Normal::new(0.0, sigma_q).expect("normal");
     let (mut s2, mut n, mut reported) = (0.0, 0, 0.0);
     for k in 0..50000 {
-        let mut m = Measurement::default();
+        let mut m = Measurement::zeros(7);
         for i in 0..7 {
             m.q_meas[i] = 0.5 * k as f64 * H + noise.sample(&mut rng);
         }

@@ -1,5 +1,6 @@
-//! `JointStateEstimator::step` allocates nothing: a counting global allocator around the
-//! system allocator counts the allocations made by the test thread while it steps.
+//! `JointStateEstimator::step` allocates nothing, for 2, 3, 7 and 12 joints: a counting global
+//! allocator around the system allocator counts the allocations made by the test thread while
+//! it steps.
 //!
 //! This test binary is the only place of the crate with `unsafe`: implementing `GlobalAlloc`
 //! requires it. The library itself is `#![forbid(unsafe_code)]`.
@@ -10,7 +11,10 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use estimator::{EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
+use std::f64::consts::FRAC_PI_2;
+
+use estimator::{ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
+use kinematics::{DhJoint, SensorPose};
 use nalgebra::Vector3;
 
 struct Counting;
@@ -66,19 +70,40 @@ fn allocations_during(f: impl FnOnce()) -> u64 {
     COUNT.with(Cell::get)
 }
 
-fn measurement(k: usize) -> Measurement {
+fn measurement(k: usize, n: usize) -> Measurement {
     let t = k as f64 * 1e-3;
-    let mut m = Measurement::default();
-    for i in 0..7 {
+    let mut m = Measurement::zeros(n);
+    for i in 0..n {
         m.q_meas[i] = 0.3 * (t * (1.0 + i as f64)).sin();
         m.acc[i] = Vector3::new(0.1 * t.cos(), 9.81 * (0.2 * t).cos(), 0.3);
     }
     // Exercise the skip paths as well.
     if k % 97 == 5 {
-        m.q_meas[2] = f64::NAN;
-        m.acc[4].x = f64::INFINITY;
+        m.q_meas[2 % n] = f64::NAN;
+        m.acc[4 % n].x = f64::INFINITY;
     }
     m
+}
+
+/// The default configuration of `kind` for the Table I arm (n = 7), or for an n-joint DH
+/// chain alternating twists of ±90° with sensors 0.2 m off each joint axis.
+fn config(kind: EstimatorKind, n: usize) -> EstimatorConfig {
+    if n == 7 {
+        return EstimatorConfig::with_kind(kind);
+    }
+    let joints = (0..n)
+        .map(|i| {
+            let alpha = if i % 2 == 0 { 0.0 } else { FRAC_PI_2 };
+            DhJoint::new(0.05 * i as f64, alpha, 0.1)
+        })
+        .collect();
+    let poses = (0..n)
+        .map(|_| SensorPose::from_position([0.0, 0.2, 0.05], 0.0))
+        .collect();
+    EstimatorConfig {
+        kind,
+        ..EstimatorConfig::for_chain(ChainSpec::Dh(joints), poses)
+    }
 }
 
 #[test]
@@ -92,38 +117,52 @@ fn counting_allocator_sees_allocations() {
 }
 
 #[test]
-fn seven_joint_ekf_step_allocates_nothing() {
-    for bias_states in [true, false] {
-        let config = EstimatorConfig {
-            bias_states,
-            ..EstimatorConfig::default()
-        };
-        let mut est = JointStateEstimator::new(config).expect("valid");
-        // The first steps initialise and fill the F/Q caches; the step size then changes once.
-        est.step(1e-3, &measurement(0));
-        let n = allocations_during(|| {
-            for k in 1..3000 {
-                let h = if k < 1500 { 1e-3 } else { 5e-4 };
-                std::hint::black_box(est.step(h, &measurement(k)));
-            }
-        });
-        assert_eq!(
-            n, 0,
-            "EKF (bias states {bias_states}): {n} allocations in 2999 steps"
-        );
+fn ekf_step_allocates_nothing_for_2_3_7_and_12_joints() {
+    for n in [2, 3, 7, 12] {
+        for bias_states in [true, false] {
+            let config = EstimatorConfig {
+                bias_states,
+                ..config(EstimatorKind::Ekf, n)
+            };
+            let mut est = JointStateEstimator::new(config).expect("valid");
+            assert_eq!(est.joint_count(), n);
+            // The first steps initialise and fill the F/Q caches; the step size then changes
+            // once.
+            let data: Vec<Measurement> = (0..3000).map(|k| measurement(k, n)).collect();
+            est.step(1e-3, &data[0]);
+            let count = allocations_during(|| {
+                for k in 1..3000 {
+                    let h = if k < 1500 { 1e-3 } else { 5e-4 };
+                    std::hint::black_box(est.step(h, &data[k]));
+                }
+            });
+            assert_eq!(
+                count, 0,
+                "EKF, {n} joints (bias states {bias_states}): {count} allocations in 2999 steps"
+            );
+            let e = est.estimate();
+            assert!(e.qd.iter().chain(&e.qdd).all(|v| v.is_finite()));
+            assert!(
+                e.qd.iter().any(|v| v.abs() > 1e-3),
+                "{n} joints: the estimates move"
+            );
+        }
     }
 }
 
 #[test]
 fn every_kind_steps_without_allocating() {
-    for kind in EstimatorKind::ALL {
-        let mut est = JointStateEstimator::new(EstimatorConfig::with_kind(kind)).expect("valid");
-        est.step(1e-3, &measurement(0));
-        let n = allocations_during(|| {
-            for k in 1..1000 {
-                std::hint::black_box(est.step(1e-3, &measurement(k)));
-            }
-        });
-        assert_eq!(n, 0, "{kind}: {n} allocations");
+    for n in [2, 3, 7, 12] {
+        let data: Vec<Measurement> = (0..1000).map(|k| measurement(k, n)).collect();
+        for kind in EstimatorKind::ALL {
+            let mut est = JointStateEstimator::new(config(kind, n)).expect("valid");
+            est.step(1e-3, &data[0]);
+            let count = allocations_during(|| {
+                for m in &data[1..] {
+                    std::hint::black_box(est.step(1e-3, m));
+                }
+            });
+            assert_eq!(count, 0, "{kind}, {n} joints: {count} allocations");
+        }
     }
 }

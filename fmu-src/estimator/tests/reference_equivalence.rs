@@ -78,13 +78,13 @@ struct Reference {
 }
 
 impl Reference {
-    fn new(cfg: &EstimatorConfig, q0: &[f64; 7]) -> Self {
+    fn new(cfg: &EstimatorConfig, q0: &[f64]) -> Self {
         let s = &cfg.initial_std;
         let std = [s.q, s.qd, s.qdd, s.qddd, s.bias, s.bias, s.bias];
         let p0 = M7::from_diagonal(&V7::from_fn(|i, _| std[i] * std[i]));
         Self {
             cfg: cfg.clone(),
-            joints: cfg.chain.joints(),
+            joints: std::array::from_fn(|i| cfg.chain.joints()[i]),
             x: std::array::from_fn(|i| {
                 let b = cfg.sensor_biases[i];
                 V7::from([q0[i], 0.0, 0.0, 0.0, b.x, b.y, b.z])
@@ -208,8 +208,8 @@ fn study(seconds: f64) -> (PlantConfig, Vec<Measurement>) {
         plant.step(h).expect("plant step");
         let o = plant.outputs();
         out.push(Measurement {
-            q_meas: o.q_meas.into(),
-            acc: o.acc,
+            q_meas: o.q_meas.as_slice().to_vec(),
+            acc: o.acc.to_vec(),
         });
     }
     (cfg, out)
@@ -244,8 +244,8 @@ fn ekf_chain_equals_the_dense_reference_on_a_study_run() {
     let (plant_cfg, data) = study(3.0);
     let truth = Plant::new(plant_cfg).expect("plant").truth().clone();
     let cfg = EstimatorConfig {
-        sensor_poses: truth.true_poses,
-        sensor_biases: truth.bias,
+        sensor_poses: truth.true_poses.to_vec(),
+        sensor_biases: truth.bias.to_vec(),
         ..EstimatorConfig::with_kind(EstimatorKind::Ekf)
     };
     assert!(cfg.bias_states);
@@ -265,7 +265,7 @@ fn ekf_chain_equals_the_dense_reference_on_a_study_run() {
         if k > 0 {
             reference.step(1e-3, m);
         }
-        a.push([e.q, e.qd, e.qdd]);
+        a.push([&e.q, &e.qd, &e.qdd].map(|v| std::array::from_fn(|i| v[i])));
         b.push(std::array::from_fn(|d| {
             std::array::from_fn(|i| reference.x[i][d])
         }));
@@ -316,7 +316,7 @@ fn kf_equals_the_dense_reference_on_a_study_run() {
                 joseph_update(&mut kf.x, &mut kf.p, &enc, &nu, &r).expect("update");
             }
         }
-        a.push([e.q, e.qd, e.qdd]);
+        a.push([&e.q, &e.qd, &e.qdd].map(|v| std::array::from_fn(|i| v[i])));
         b.push(std::array::from_fn(|d| {
             std::array::from_fn(|i| reference[i].x[d])
         }));
