@@ -16,15 +16,16 @@
 //! go to the `cal[i].*` outputs and, when `calibration.output_file` is set, to a calibration
 //! file.
 
-use crate::variables::{N, Vars};
+use crate::block;
+use crate::variables::Vars;
 use estimator::calibration::LinkSample;
 use estimator::calibration::{
     CalibrationFile, CalibrationOptions, CalibrationSample, ExcitationGeometry, FeatureFilter,
-    SensorCalibration, SensorCalibrator, SensorParameters,
+    PARAMETERS, SensorCalibration, SensorCalibrator, SensorParameters,
 };
 use fmi2::{Level, Log, ModelError, Values};
-use kinematics::{Arm, Workspace, forward_kinematics};
-use nalgebra::{SVector, Vector3};
+use kinematics::{Chain, DhJoint, LinkInertia, Workspace, forward_kinematics};
+use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// How samples reach the calibrators.
@@ -49,33 +50,35 @@ impl Method {
     }
 }
 
-/// One calibration run over the seven sensors.
+/// One calibration run over the n sensors of an n-joint chain.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CalibrationRun {
-    chain: Arm,
+    /// The chain's joints 1..n.
+    joints: Vec<DhJoint>,
+    /// Gravity in the base frame.
+    gravity: Vector3<f64>,
     method: Method,
-    #[serde(skip)]
-    ws: Workspace<N>,
     /// Some window was seen (so that the return to 0 ends the sequence).
     started: bool,
-    /// Prior (nominal) mounting and bias of each sensor.
-    nominal: [SensorParameters; N],
+    /// Prior (nominal) mounting and bias of each sensor 1..n.
+    nominal: Vec<SensorParameters>,
     sensor_cutoff: f64,
     output_file: String,
     /// Built at the first step, when the sample period is known.
     calibrators: Option<Vec<SensorCalibrator>>,
     /// The joint (0-based) whose window is open.
     current: Option<usize>,
-    results: [Option<SensorCalibration>; N],
+    results: Vec<Option<SensorCalibration>>,
 }
 
 impl CalibrationRun {
-    /// A run with the chain geometry, the nominal sensors, the sensor's low-pass cut-off
-    /// (0: off) and an output file (empty: none).
+    /// A run with the chain geometry (joints 1..n, base gravity), the nominal sensors (one per
+    /// link), the sensor's low-pass cut-off (0: off) and an output file (empty: none).
     pub fn new(
-        chain: Arm,
+        joints: Vec<DhJoint>,
+        gravity: Vector3<f64>,
         method: Method,
-        nominal: [SensorParameters; N],
+        nominal: Vec<SensorParameters>,
         sensor_cutoff: f64,
         output_file: &str,
     ) -> Result<Self, ModelError> {
@@ -84,30 +87,37 @@ impl CalibrationRun {
                 "parameter `calibration.sensor_cutoff` = {sensor_cutoff} must be finite and ≥ 0"
             )));
         }
+        let n = joints.len();
+        if nominal.len() != n {
+            return Err(ModelError::error(format!(
+                "calibration: {} nominal sensors for {n} joints",
+                nominal.len()
+            )));
+        }
         Ok(Self {
-            chain,
+            joints,
+            gravity,
             method,
-            ws: Workspace::new(),
             started: false,
             nominal,
             sensor_cutoff,
             output_file: output_file.trim().to_owned(),
             calibrators: None,
             current: None,
-            results: [None; N],
+            results: vec![None; n],
         })
     }
 
     /// Write the `cal[i].*` outputs (nominal values and prior-free std 0 before a result).
     pub fn write_outputs(&self, values: &mut Values, h: &Vars) {
-        for i in 0..N {
+        for i in 0..self.joints.len() {
             let (pose, bias, std, observable, converged) = match &self.results[i] {
                 Some(r) => (r.pose, r.bias, r.std, r.observable, true),
                 None => (
                     self.nominal[i].pose,
                     self.nominal[i].bias,
-                    [0.0; 7],
-                    [false; 7],
+                    [0.0; PARAMETERS],
+                    [false; PARAMETERS],
                     false,
                 ),
             };
@@ -179,7 +189,7 @@ impl CalibrationRun {
     /// The sequence ended: solve every sensor with all its data.
     fn close_all(&mut self, values: &mut Values, h: &Vars, t: f64, log: &mut dyn Log) {
         self.current = None;
-        for k in 0..N {
+        for k in 0..self.joints.len() {
             self.solve(k, t, log);
         }
         self.publish(values, h, log);
@@ -191,7 +201,7 @@ impl CalibrationRun {
         if self.output_file.is_empty() {
             return Ok(());
         }
-        let sensors = (0..N)
+        let sensors = (0..self.joints.len())
             .filter_map(|i| self.results[i].as_ref().map(|r| r.entry(i + 1)))
             .collect();
         let file = CalibrationFile::new(sensors);
@@ -213,9 +223,10 @@ impl CalibrationRun {
         h: &Vars,
         t_end: f64,
         dt: f64,
-        acc: &[Vector3<f64>; N],
+        acc: &[Vector3<f64>],
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
+        let n = self.joints.len();
         if self.calibrators.is_none() {
             let feature_filter = (self.sensor_cutoff > 0.0).then_some(FeatureFilter {
                 cutoff_hz: self.sensor_cutoff,
@@ -225,8 +236,8 @@ impl CalibrationRun {
                 feature_filter,
                 ..CalibrationOptions::default()
             };
-            let mut v = Vec::with_capacity(N);
-            for _ in 0..N {
+            let mut v = Vec::with_capacity(n);
+            for _ in 0..n {
                 v.push(
                     SensorCalibrator::new(options)
                         .map_err(|e| ModelError::error(format!("calibration: {e}")))?,
@@ -237,16 +248,16 @@ impl CalibrationRun {
         let joint = values.get_integer(h.calibration_joint);
         let wanted = usize::try_from(joint)
             .ok()
-            .filter(|j| (1..=N).contains(j))
+            .filter(|j| (1..=n).contains(j))
             .map(|j| j - 1);
         if wanted != self.current {
             self.close_window(values, h, t_end, log);
             if let Some(k) = wanted {
                 self.started = true;
                 if self.method == Method::SingleJoint {
-                    let q: [f64; N] = values.get_block(h.q_ref);
+                    let q = block(values, h.q_ref);
                     let geometry =
-                        ExcitationGeometry::from_chain(&self.chain, &SVector::from(q), k, k)
+                        ExcitationGeometry::from_chain(&self.joints, &self.gravity, q, k, k)
                             .map_err(|e| {
                                 ModelError::error(format!("calibration of sensor {}: {e}", k + 1))
                             })?;
@@ -280,15 +291,13 @@ impl CalibrationRun {
             }
             Method::Tracked => {
                 if self.current.is_some() {
-                    let q = SVector::from(values.get_block::<N>(h.q_ref));
-                    let qd = SVector::from(values.get_block::<N>(h.qd_ref));
-                    let qdd = SVector::from(values.get_block::<N>(h.qdd_ref));
-                    forward_kinematics(&self.chain, &mut self.ws, &q, &qd, &qdd);
-                    for (i, cal) in cals.iter_mut().enumerate() {
-                        let sample =
-                            LinkSample::from_motion(self.ws.link(i), &self.chain.gravity, acc[i]);
-                        let _ = cal.push_link(&sample);
-                    }
+                    let motion = TrackedMotion {
+                        q: block(values, h.q_ref),
+                        qd: block(values, h.qd_ref),
+                        qdd: block(values, h.qdd_ref),
+                        acc,
+                    };
+                    push_tracked(&self.joints, &self.gravity, &motion, cals);
                 }
             }
         }
@@ -302,4 +311,64 @@ impl CalibrationRun {
             self.close_all(values, h, t, log);
         }
     }
+}
+
+/// One step of the tracked references (n entries each) and the readings.
+struct TrackedMotion<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    qdd: &'a [f64],
+    acc: &'a [Vector3<f64>],
+}
+
+/// Pushes every link's sample (its `ω_i`, `ω̇_i`, specific force and reading) from all joints'
+/// references into its calibrator, through `kinematics::forward_kinematics`. That function still
+/// takes the joint count as a compile-time constant, so this picks its instance for n = 1..=12
+/// and builds the chain and workspace of that size on the stack (the forward pass reads only
+/// the joints and gravity, and keeps no state between calls that changes its results). With the
+/// run-time chain of the design (`kinematics::Chain`, `Workspace::new(n)`) it becomes one call.
+fn push_tracked(
+    joints: &[DhJoint],
+    gravity: &Vector3<f64>,
+    motion: &TrackedMotion<'_>,
+    cals: &mut [SensorCalibrator],
+) {
+    fn run<const N: usize>(
+        joints: &[DhJoint],
+        gravity: &Vector3<f64>,
+        m: &TrackedMotion<'_>,
+        cals: &mut [SensorCalibrator],
+    ) {
+        // Inertias do not enter the forward pass; a unit body stands in.
+        let body = LinkInertia {
+            mass: 1.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::identity(),
+        };
+        let chain = Chain::<N> {
+            joints: std::array::from_fn(|i| joints[i]),
+            links: [body; N],
+            rotor_inertia: [0.0; N],
+            gravity: *gravity,
+        };
+        let mut ws = Workspace::<N>::new();
+        let v = |x: &[f64]| SVector::<f64, N>::from_column_slice(&x[..N]);
+        forward_kinematics(&chain, &mut ws, &v(m.q), &v(m.qd), &v(m.qdd));
+        for (i, cal) in cals.iter_mut().enumerate().take(N) {
+            let sample = LinkSample::from_motion(ws.link(i), &chain.gravity, m.acc[i]);
+            // A non-finite sample is refused by the calibrator (nothing accumulated): skipped.
+            let _ = cal.push_link(&sample);
+        }
+    }
+    macro_rules! by_joint_count {
+        ($($n:literal)*) => {
+            match joints.len() {
+                $($n => run::<$n>(joints, gravity, motion, cals),)*
+                _ => {}
+            }
+        };
+    }
+    // n is checked at construction (the estimator's configuration: 1 ..= MAX_JOINTS).
+    const { assert!(estimator::MAX_JOINTS == 12) };
+    by_joint_count!(1 2 3 4 5 6 7 8 9 10 11 12);
 }

@@ -1,5 +1,9 @@
 //! The `JointStateEstimator` FMU: the [`estimator`] crate behind the FMI 2.0 Co-Simulation
 //! interface of [`fmi2`]. See `documentation.html` for the behaviour and the bad-input policy.
+//!
+//! A model instance works on the variables table it holds ([`Estimator::with_vars`], any
+//! joint count n of [`variables::table_for`]); the exported FMU's interface is still the
+//! default robot's [`variables::table`] (n = 7), which [`Estimator::instantiate`] uses.
 #![deny(missing_docs)]
 // Per-joint arrays of the estimate and value blocks are indexed in parallel.
 #![allow(clippy::needless_range_loop)]
@@ -12,29 +16,84 @@ use estimator::{
     ChainSpec, EstimatorConfig, EstimatorKind, InitialStd, JointFlags, JointStateEstimator,
     Measurement,
 };
-use fmi2::{Context, Interface, Level, Log, Model, ModelError, StepOutcome, Values};
+use fmi2::{Context, Interface, Level, Log, Model, ModelError, RealBlock, StepOutcome, Values};
 use kinematics::{RobotPreset, SensorPose, UnknownRobotPreset};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use variables::{N, Vars, table};
+use variables::{Vars, table};
 
-/// The model: the estimator, built at initialization.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// The model: the estimator, built at initialization, on the variables of n joints it holds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Estimator {
+    /// This instance's variables (serialised as their joint count n).
+    #[serde(with = "vars_by_joint_count")]
+    vars: Vars,
     est: Option<JointStateEstimator>,
+    /// This step's readings (sized n at initialization, overwritten each step).
+    measurement: Measurement,
     resource_dir: Option<PathBuf>,
     calibration: Option<calibration_mode::CalibrationRun>,
 }
 
-fn read_calibration(path: &Path) -> Result<CalibrationFile, ModelError> {
+impl Default for Estimator {
+    /// An instance of the default robot's table, not initialised.
+    fn default() -> Self {
+        Self::with_vars(table().1.clone())
+    }
+}
+
+impl Estimator {
+    /// An instance on the variables `vars` (of [`variables::table_for`] some n), not
+    /// initialised.
+    pub fn with_vars(vars: Vars) -> Self {
+        Self {
+            measurement: Measurement::zeros(vars.n),
+            vars,
+            est: None,
+            resource_dir: None,
+            calibration: None,
+        }
+    }
+
+    /// The variables this instance works on.
+    pub fn vars(&self) -> &Vars {
+        &self.vars
+    }
+}
+
+/// [`Vars`] in a saved state: the joint count n, from which [`variables::table_for`] rebuilds
+/// them.
+mod vars_by_joint_count {
+    use super::Vars;
+    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
+
+    pub fn serialize<S: Serializer>(vars: &Vars, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(vars.n as u64)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vars, D::Error> {
+        let n = u64::deserialize(d)?;
+        let n = usize::try_from(n).map_err(D::Error::custom)?;
+        crate::variables::table_for(n)
+            .map(|(_, vars)| vars)
+            .map_err(D::Error::custom)
+    }
+}
+
+/// The Reals of block `b`.
+fn block(values: &Values, b: RealBlock) -> &[f64] {
+    &values.real[b.first..b.first + b.len]
+}
+
+fn read_calibration(path: &Path, n: usize) -> Result<CalibrationFile, ModelError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         ModelError::error(format!(
             "parameter `calibration_file`: cannot read {}: {e}",
             path.display()
         ))
     })?;
-    CalibrationFile::from_json(&text).map_err(|e| {
+    CalibrationFile::from_json_for(&text, n).map_err(|e| {
         ModelError::error(format!(
             "parameter `calibration_file`: {}: {e}",
             path.display()
@@ -60,15 +119,23 @@ const NAMES: &[(&str, &str)] = &[
     ("chain.dh.theta_offset", "robot (DH θ offset of joint {i})"),
 ];
 
-/// The estimator configuration the parameters describe.
+/// The estimator configuration the parameters describe (for the n joints of `h`).
 pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelError> {
+    let n = h.n;
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
-        return serde_json::from_str(json).map_err(|e| {
+        let c: EstimatorConfig = serde_json::from_str(json).map_err(|e| {
             ModelError::error(format!(
                 "parameter `config_json` is not a valid estimator configuration: {e}"
             ))
-        });
+        })?;
+        if c.joint_count() != n {
+            return Err(ModelError::error(format!(
+                "parameter `config_json`: its chain has {} joints, this FMU has {n}",
+                c.joint_count()
+            )));
+        }
+        return Ok(c);
     }
     let name = values.get_string(h.estimator);
     let kind: EstimatorKind = name.parse().map_err(|e: estimator::ParseNameError| {
@@ -80,18 +147,24 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
         .parse()
         .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
     c.chain = ChainSpec::Preset(robot);
-    let d: [f64; N] = values.get_block(h.pose.d);
-    let theta: [f64; N] = values.get_block(h.pose.theta);
-    let r: [f64; N] = values.get_block(h.pose.r);
-    let alpha: [f64; N] = values.get_block(h.pose.alpha);
-    c.sensor_poses = std::array::from_fn(|i| SensorPose {
-        d: d[i],
-        theta: theta[i],
-        r: r[i],
-        alpha: alpha[i],
-    });
-    let [bx, by, bz] = h.bias.map(|b| values.get_block::<N>(b));
-    c.sensor_biases = std::array::from_fn(|i| Vector3::new(bx[i], by[i], bz[i]));
+    if c.joint_count() != n {
+        return Err(ModelError::error(format!(
+            "parameter `robot` = {robot} has {} joints, this FMU has {n} (give the chain in config_json)",
+            c.joint_count()
+        )));
+    }
+    let [d, theta, r, alpha] =
+        [h.pose.d, h.pose.theta, h.pose.r, h.pose.alpha].map(|b| block(values, b));
+    c.sensor_poses = (0..n)
+        .map(|i| SensorPose {
+            d: d[i],
+            theta: theta[i],
+            r: r[i],
+            alpha: alpha[i],
+        })
+        .collect();
+    let [bx, by, bz] = h.bias.map(|b| block(values, b));
+    c.sensor_biases = (0..n).map(|i| Vector3::new(bx[i], by[i], bz[i])).collect();
     c.sigma_q = values.get(h.sigma_q);
     c.sigma_a = values.get(h.sigma_a);
     c.encoder_lag = values.get(h.encoder_lag);
@@ -117,7 +190,7 @@ pub fn configured(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelErr
     let mut config = config_from(values, h)?;
     let file = values.get_string(h.calibration_file);
     if !file.trim().is_empty() {
-        let cal = read_calibration(Path::new(file.trim()))?;
+        let cal = read_calibration(Path::new(file.trim()), h.n)?;
         for s in &cal.sensors {
             config.sensor_poses[s.link - 1] = s.pose;
             config.sensor_biases[s.link - 1] = Vector3::from(s.bias);
@@ -127,11 +200,12 @@ pub fn configured(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelErr
 }
 
 impl Estimator {
-    fn measurement(values: &Values, h: &Vars) -> Measurement {
-        let [x, y, z] = h.acc.map(|b| values.get_block::<N>(b));
-        Measurement {
-            q_meas: values.get_block(h.q_meas),
-            acc: std::array::from_fn(|i| Vector3::new(x[i], y[i], z[i])),
+    /// This step's inputs into `m` (n joints), in place.
+    fn read_measurement(values: &Values, h: &Vars, m: &mut Measurement) {
+        m.q_meas.copy_from_slice(block(values, h.q_meas));
+        let [x, y, z] = h.acc.map(|b| block(values, b));
+        for (i, a) in m.acc.iter_mut().enumerate() {
+            *a = Vector3::new(x[i], y[i], z[i]);
         }
     }
 
@@ -143,7 +217,7 @@ impl Estimator {
         values.set_block(h.qd_std, &e.qd_std);
         values.set_block(h.qdd_std, &e.qdd_std);
         for (axis, block) in h.bias_hat.iter().enumerate() {
-            for i in 0..N {
+            for i in 0..h.n {
                 values.set(block.at(i), e.bias[i][axis]);
             }
         }
@@ -153,6 +227,19 @@ impl Estimator {
         values.set_integer(h.skipped_updates, skipped.min(i32::MAX as u64) as i32);
         values.set_integer(h.resets, resets.min(i32::MAX as u32) as i32);
     }
+}
+
+/// The configured sensors as the calibration's nominal (prior) parameters, link 1..n.
+fn nominal_sensors(config: &EstimatorConfig) -> Vec<estimator::calibration::SensorParameters> {
+    config
+        .sensor_poses
+        .iter()
+        .zip(&config.sensor_biases)
+        .map(|(pose, bias)| estimator::calibration::SensorParameters {
+            pose: *pose,
+            bias: *bias,
+        })
+        .collect()
 }
 
 fn log_flags(e: &estimator::Estimate, t: f64, log: &mut dyn Log) -> bool {
@@ -205,9 +292,8 @@ impl Model for Estimator {
 
     fn instantiate(ctx: &Context) -> Result<Self, ModelError> {
         Ok(Self {
-            est: None,
             resource_dir: ctx.resource_dir.clone(),
-            calibration: None,
+            ..Self::with_vars(table().1.clone())
         })
     }
 
@@ -217,7 +303,7 @@ impl Model for Estimator {
         _start_time: f64,
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
-        let h = &table().1;
+        let h = &self.vars;
         let config = configured(values, h)?;
         if log.info_enabled() && !values.get_string(h.calibration_file).trim().is_empty() {
             let file = values.get_string(h.calibration_file);
@@ -226,17 +312,11 @@ impl Model for Estimator {
         self.calibration = match values.get_string(h.mode) {
             "estimate" => None,
             "calibrate" => {
-                let mut chain = kinematics::presets::table_one();
-                chain.joints = config.chain.joints();
-                chain.gravity = config.gravity;
-                let nominal = std::array::from_fn(|i| estimator::calibration::SensorParameters {
-                    pose: config.sensor_poses[i],
-                    bias: config.sensor_biases[i],
-                });
                 let run = calibration_mode::CalibrationRun::new(
-                    chain,
+                    config.chain.joints(),
+                    config.gravity,
                     calibration_mode::Method::parse(values.get_string(h.calibration_method))?,
-                    nominal,
+                    nominal_sensors(&config),
                     values.get(h.calibration_sensor_cutoff),
                     values.get_string(h.calibration_output_file),
                 )?;
@@ -251,14 +331,11 @@ impl Model for Estimator {
         };
         if self.calibration.is_none() {
             // Outputs of the calibration mode are defined in every mode: nominal, not solved.
-            let nominal = std::array::from_fn(|i| estimator::calibration::SensorParameters {
-                pose: config.sensor_poses[i],
-                bias: config.sensor_biases[i],
-            });
             calibration_mode::CalibrationRun::new(
-                kinematics::presets::table_one(),
+                config.chain.joints(),
+                config.gravity,
                 calibration_mode::Method::Tracked,
-                nominal,
+                nominal_sensors(&config),
                 0.0,
                 "",
             )?
@@ -274,9 +351,10 @@ impl Model for Estimator {
             ModelError::error(format!("invalid parameter: {text}"))
         })?;
         // Initial outputs: the measured positions, at rest, until the first step.
-        let mut e = *est.estimate();
-        e.q = values.get_block(h.q_meas);
+        let mut e = est.estimate().clone();
+        e.q = block(values, h.q_meas).to_vec();
         Self::write(&e, values, h);
+        self.measurement = Measurement::zeros(h.n);
         self.est = Some(est);
         Ok(())
     }
@@ -288,12 +366,13 @@ impl Model for Estimator {
         dt: f64,
         log: &mut dyn Log,
     ) -> Result<StepOutcome, ModelError> {
-        let h = &table().1;
-        let m = Self::measurement(values, h);
+        let h = &self.vars;
         let Some(est) = self.est.as_mut() else {
             return Err(ModelError::error("the estimator is not initialized"));
         };
-        let e = est.step(dt, &m);
+        let m = &mut self.measurement;
+        Self::read_measurement(values, h, m);
+        let e = est.step(dt, m);
         let warned = log_flags(e, t + dt, log);
         Self::write(e, values, h);
         if let Some(run) = self.calibration.as_mut() {
@@ -308,7 +387,7 @@ impl Model for Estimator {
 
     fn terminate(&mut self, values: &mut Values, log: &mut dyn Log) -> Result<(), ModelError> {
         if let Some(run) = self.calibration.as_mut() {
-            run.finish(values, &table().1, f64::NAN, log);
+            run.finish(values, &self.vars, f64::NAN, log);
         }
         Ok(())
     }
@@ -327,6 +406,156 @@ mod tests {
         if let Err(e) = fmi2::check_model_description(&table().0, &path) {
             panic!("{e}");
         }
+        // The table for n = 7 is the default robot's, to the byte.
+        let (seven, vars) = variables::table_for(7).unwrap();
+        if let Err(e) = fmi2::check_model_description(&seven, &path) {
+            panic!("table_for(7): {e}");
+        }
+        assert_eq!(&vars, &table().1);
+    }
+
+    /// The names of the per-joint variables of an n-joint table (i = 1..n).
+    fn per_joint_names(n: usize) -> Vec<String> {
+        let mut names = Vec::new();
+        for i in 1..=n {
+            for f in ["d", "theta", "r", "alpha"] {
+                names.push(format!("acc_pose[{i}].{f}"));
+            }
+            for a in ["x", "y", "z"] {
+                names.push(format!("acc_bias[{i}].{a}"));
+                names.push(format!("acc[{i}].{a}"));
+                names.push(format!("bias_hat[{i}].{a}"));
+            }
+            for v in [
+                "q_meas", "q_ref", "qd_ref", "qdd_ref", "q_hat", "qd_hat", "qdd_hat", "q_std",
+                "qd_std", "qdd_std",
+            ] {
+                names.push(format!("{v}[{i}]"));
+            }
+            names.push(format!("cal[{i}].converged"));
+            names.push(format!("cal[{i}].observable"));
+        }
+        names
+    }
+
+    /// A table for n joints declares every per-joint variable for joints 1..n and none for
+    /// n + 1; the value references of a block follow each other; n outside 1..=12 is refused.
+    #[test]
+    fn tables_for_n_joints() {
+        for n in [1, 3, 12] {
+            let (i, h) = variables::table_for(n).unwrap();
+            assert_eq!(h.n, n);
+            for name in per_joint_names(n) {
+                assert!(i.by_name(&name).is_some(), "n = {n}: {name} missing");
+            }
+            for name in per_joint_names(n + 1).iter().skip(per_joint_names(n).len()) {
+                assert!(i.by_name(name).is_none(), "n = {n}: {name} declared");
+            }
+            for (b, name) in [(h.q_meas, "q_meas"), (h.qdd_hat, "qdd_hat")] {
+                assert_eq!(b.len, n);
+                for k in 0..n {
+                    let v = i.by_name(&format!("{name}[{}]", k + 1)).unwrap();
+                    assert_eq!(v.value_reference, b.first_vr + k as u32);
+                }
+            }
+            assert_eq!(h.cal.observable.len(), n);
+            assert!(i.description.contains(&format!("for a {n}-joint arm")));
+            let joint = i.by_name("calibration_joint").unwrap();
+            assert!(joint.description.contains(&format!("(1..{n}; 0: none)")));
+        }
+        // Another n, another GUID.
+        let guid = |n| variables::table_for(n).unwrap().0.guid().to_owned();
+        assert_ne!(guid(3), guid(7));
+        for n in [0, 13] {
+            let e = variables::table_for(n).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("robot has {n} joints (expected 1 ..= 12)")
+            );
+        }
+    }
+
+    /// A three-joint DH chain (two twists of ±90°) in `config_json`, for `kind`.
+    fn three_joint_config(kind: &str) -> String {
+        format!(
+            r#"{{"kind": "{kind}", "chain": {{"dh": [
+                {{"a": 0.0, "alpha": 0.0, "d": 0.3, "theta_offset": 0.0}},
+                {{"a": 0.0, "alpha": -1.5707963267948966, "d": 0.0, "theta_offset": 0.0}},
+                {{"a": 0.4, "alpha": 1.5707963267948966, "d": 0.0, "theta_offset": 0.1}}]}},
+              "sensor_poses": [{{"d": 0.0, "theta": 0.0, "r": 0.1, "alpha": 0.0}},
+                               {{"d": 0.0, "theta": 0.0, "r": 0.2, "alpha": 0.0}},
+                               {{"d": 0.0, "theta": 0.0, "r": 0.2, "alpha": 0.0}}],
+              "sensor_biases": [[0, 0, 0], [0, 0, 0], [0, 0, 0]]}}"#
+        )
+    }
+
+    /// An instance on a three-joint table runs the chain of `config_json`: its outputs follow a
+    /// ramp of the encoders (q̇ ≈ the slopes); a chain of another length, or the 7-joint
+    /// `robot` preset without `config_json`, is refused with the counts.
+    #[test]
+    fn a_three_joint_instance_follows_its_encoders() {
+        let (i, h) = variables::table_for(3).unwrap();
+        let mut m = Estimator::with_vars(h.clone());
+        let mut v = i.start_values().clone();
+        let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter `robot` = table_one has 7 joints, this FMU has 3 (give the chain in config_json)"
+        );
+        v.set_string(
+            h.config_json,
+            &serde_json::to_string(&EstimatorConfig::default()).unwrap(),
+        );
+        let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
+        assert_eq!(
+            e.message,
+            "parameter `config_json`: its chain has 7 joints, this FMU has 3"
+        );
+        v.set_string(h.config_json, &three_joint_config("kf"));
+        m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap();
+        let slope = [0.2, -0.5, 1.0];
+        let dt = 1e-3;
+        for k in 1..=2000 {
+            let t = k as f64 * dt;
+            for j in 0..3 {
+                v.set(h.q_meas.at(j), slope[j] * t);
+            }
+            m.do_step(&mut v, t - dt, dt, &mut fmi2::NoLog).unwrap();
+        }
+        let qd = block(&v, h.qd_hat);
+        assert_eq!(qd.len(), 3);
+        for j in 0..3 {
+            assert!((qd[j] - slope[j]).abs() < 1e-3, "joint {j}: q̇ {}", qd[j]);
+        }
+        // The saved state brings its table back.
+        let mut bytes = Vec::new();
+        fmi2::saved::encode("guid", &m, &mut bytes).unwrap();
+        let back: Estimator = fmi2::saved::decode("guid", &bytes).unwrap();
+        assert_eq!(back.vars(), &h);
+        assert_eq!(back.measurement.q_meas.len(), 3);
+    }
+
+    /// The EKF runs on a three-joint instance too (readings of a still arm).
+    #[test]
+    fn a_three_joint_ekf_instance_steps() {
+        let (i, h) = variables::table_for(3).unwrap();
+        let mut m = Estimator::with_vars(h.clone());
+        let mut v = i.start_values().clone();
+        v.set_string(h.config_json, &three_joint_config("ekf"));
+        m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap();
+        for k in 0..100 {
+            // Joint 1 turns about the vertical: its sensor reads −g along its z axis.
+            for j in 0..3 {
+                v.set(h.acc[2].at(j), if j == 0 { 9.81 } else { 0.0 });
+            }
+            m.do_step(&mut v, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                .unwrap();
+        }
+        for b in [h.q_hat, h.qd_hat, h.qdd_hat, h.q_std] {
+            let x = block(&v, b);
+            assert!(x.iter().all(|x| x.is_finite()), "{x:?}");
+        }
+        assert!(block(&v, h.q_std).iter().all(|&s| s > 0.0));
     }
 
     #[test]
@@ -389,7 +618,8 @@ mod tests {
             );
             m.do_step(&mut v, k as f64 * 1e-3, 1e-3, &mut log).unwrap();
             for b in [h.q_hat, h.qd_hat, h.qdd_hat] {
-                let x: [f64; N] = v.get_block(b);
+                let x = block(&v, b);
+                assert_eq!(x.len(), 7);
                 assert!(x.iter().all(|x| x.is_finite()), "step {k}: {x:?}");
             }
         }

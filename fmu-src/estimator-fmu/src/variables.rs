@@ -1,18 +1,71 @@
-//! The variables table of `JointStateEstimator`: declared once; the XML, the GUID and every
-//! value-reference check come from here.
+//! The variables table of `JointStateEstimator` for n joints (`1 ≤ n ≤` [`MAX_JOINTS`]):
+//! declared once; the XML, the GUID and every value-reference check come from here. The names
+//! are the same for every n (`q_meas[i]`, `acc[i].x`, `q_hat[i]`, … for i = 1..n); [`table`]
+//! is the default robot's (n = 7, the committed `modelDescription/JointStateEstimator.xml`).
 
-use estimator::EstimatorConfig;
+use estimator::calibration::PARAMETERS;
+use estimator::{ConfigError, EstimatorConfig, MAX_JOINTS};
 use fmi2::{
     BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
 };
+use kinematics::SensorPose;
+use nalgebra::Vector3;
 use std::sync::OnceLock;
 
-/// Joints.
-pub const N: usize = 7;
+/// The default robot's joint count (the Table I arm): the n of [`table`].
+pub const DEFAULT_JOINTS: usize = 7;
 const AXES: [&str; 3] = ["x", "y", "z"];
 
+/// Start values of the per-joint parameters and inputs of a table (each vector one entry per
+/// joint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointDefaults {
+    /// `acc_pose[i].*`: the nominal sensor mounting.
+    pub sensor_poses: Vec<SensorPose>,
+    /// `acc_bias[i].*`: the nominal sensor biases.
+    pub sensor_biases: Vec<Vector3<f64>>,
+    /// `q_meas[i]`: the initial joint positions.
+    pub initial_q: Vec<f64>,
+}
+
+impl JointDefaults {
+    /// The default robot's: the plant's nominal mounting, the estimator's default nominal
+    /// biases and the plant's initial posture.
+    pub fn default_robot() -> Self {
+        Self {
+            sensor_poses: plant::default_nominal_poses().to_vec(),
+            sensor_biases: EstimatorConfig::default().sensor_biases,
+            initial_q: plant::DEFAULT_INITIAL_Q.to_vec(),
+        }
+    }
+
+    /// Neutral start values for `n` joints: every sensor at its joint's origin with the link's
+    /// axes (`d = θ = r = α = 0`), no bias, the joints at 0 (for a robot other than the
+    /// default, whose own values come with its description).
+    pub fn neutral(n: usize) -> Self {
+        Self {
+            sensor_poses: vec![
+                SensorPose {
+                    d: 0.0,
+                    theta: 0.0,
+                    r: 0.0,
+                    alpha: 0.0,
+                };
+                n
+            ],
+            sensor_biases: vec![Vector3::zeros(); n],
+            initial_q: vec![0.0; n],
+        }
+    }
+
+    /// The joint count n.
+    pub fn joint_count(&self) -> usize {
+        self.initial_q.len()
+    }
+}
+
 /// Four Real parameters per sensor: the paper's DH form (d_S, θ_S, r_S, α_S).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(missing_docs)]
 pub struct PoseBlock {
     pub d: RealBlock,
@@ -22,7 +75,7 @@ pub struct PoseBlock {
 }
 
 /// The calibration-mode outputs, per sensor.
-#[derive(Debug)]
+#[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
 pub struct CalBlock {
     pub d: RealBlock,
@@ -31,15 +84,17 @@ pub struct CalBlock {
     pub alpha: RealBlock,
     pub bias: [RealBlock; 3],
     /// Standard deviations of [d, θ, r, α, b_x, b_y, b_z].
-    pub std: [RealBlock; 7],
-    pub observable: [IntegerVar; N],
-    pub converged: [BooleanVar; N],
+    pub std: [RealBlock; PARAMETERS],
+    pub observable: Vec<IntegerVar>,
+    pub converged: Vec<BooleanVar>,
 }
 
-/// Handles of every variable.
-#[derive(Debug)]
+/// Handles of every variable of a table for n joints (every block of length n).
+#[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
 pub struct Vars {
+    /// The joint count n.
+    pub n: usize,
     pub estimator: StringVar,
     pub mode: StringVar,
     pub calibration_output_file: StringVar,
@@ -86,10 +141,49 @@ pub struct Vars {
 
 const DOC: &str = include_str!("../documentation.html");
 
-/// The table, built once.
+/// The default robot's table (n = 7, [`JointDefaults::default_robot`]), built once.
 pub fn table() -> &'static (Interface, Vars) {
     static T: OnceLock<(Interface, Vars)> = OnceLock::new();
-    T.get_or_init(build)
+    T.get_or_init(|| build(&JointDefaults::default_robot()))
+}
+
+/// The table for `n` joints: the default robot's start values for n = 7 (the same table as
+/// [`table`]), [`JointDefaults::neutral`] otherwise.
+///
+/// # Errors
+/// [`ConfigError::JointCount`] unless `1 ≤ n ≤` [`MAX_JOINTS`].
+pub fn table_for(n: usize) -> Result<(Interface, Vars), ConfigError> {
+    if n == DEFAULT_JOINTS {
+        table_with(&JointDefaults::default_robot())
+    } else {
+        table_with(&JointDefaults::neutral(n))
+    }
+}
+
+/// The table for `defaults.joint_count()` joints with these per-joint start values.
+///
+/// # Errors
+/// [`ConfigError::JointCount`] unless `1 ≤ n ≤` [`MAX_JOINTS`]; [`ConfigError::Length`]
+/// unless every vector of `defaults` has n entries.
+pub fn table_with(defaults: &JointDefaults) -> Result<(Interface, Vars), ConfigError> {
+    let n = defaults.joint_count();
+    if !(1..=MAX_JOINTS).contains(&n) {
+        return Err(ConfigError::JointCount { field: "robot", n });
+    }
+    let lengths = [
+        ("sensor_poses", defaults.sensor_poses.len()),
+        ("sensor_biases", defaults.sensor_biases.len()),
+    ];
+    for (field, len) in lengths {
+        if len != n {
+            return Err(ConfigError::Length {
+                field,
+                len,
+                joints: n,
+            });
+        }
+    }
+    Ok(build(defaults))
 }
 
 fn real_p(
@@ -106,12 +200,16 @@ fn real_p(
     })
 }
 
-fn build() -> (Interface, Vars) {
+/// The table for the checked `defaults` (n = `defaults.joint_count()`).
+fn build(defaults: &JointDefaults) -> (Interface, Vars) {
+    let n = defaults.joint_count();
     let c = EstimatorConfig::default();
-    let nominal = plant::default_nominal_poses();
+    let nominal = &defaults.sensor_poses;
     let mut b = InterfaceBuilder::new(
         "JointStateEstimator",
-        "Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines",
+        &format!(
+            "Joint position, velocity and acceleration estimation for a {n}-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines"
+        ),
     );
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
@@ -146,7 +244,7 @@ fn build() -> (Interface, Vars) {
                   unit: &str,
                   what: &str,
                   f: &dyn Fn(usize) -> f64| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_parameter(format!("acc_pose[{i}].{field}"), f(i - 1))
                 .unit(unit)
                 .description(format!(
@@ -185,8 +283,8 @@ fn build() -> (Interface, Vars) {
         ),
     };
     let bias = std::array::from_fn(|axis| {
-        b.reals(N, |i| {
-            Var::real_parameter(format!("acc_bias[{i}].{}", AXES[axis]), c.sensor_biases[i - 1][axis])
+        b.reals(n, |i| {
+            Var::real_parameter(format!("acc_bias[{i}].{}", AXES[axis]), defaults.sensor_biases[i - 1][axis])
                 .unit("m/s2")
                 .description(format!(
                     "Nominal bias of the {} axis of the accelerometer on link {i} (initial estimate with bias states)",
@@ -292,15 +390,15 @@ fn build() -> (Interface, Vars) {
         "fd_butterworth: cut-off of the acceleration filter",
     );
 
-    let q_meas = b.reals(N, |i| {
-        Var::real_input(format!("q_meas[{i}]"), plant::DEFAULT_INITIAL_Q[i - 1])
+    let q_meas = b.reals(n, |i| {
+        Var::real_input(format!("q_meas[{i}]"), defaults.initial_q[i - 1])
             .unit("rad")
             .description(format!(
                 "Measured link position of joint {i} (NaN/Inf: update skipped)"
             ))
     });
     let acc = std::array::from_fn(|axis| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_input(format!("acc[{i}].{}", AXES[axis]), 0.0)
                 .unit("m/s2")
                 .description(format!(
@@ -310,7 +408,7 @@ fn build() -> (Interface, Vars) {
         })
     });
     let reference = |b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_input(format!("{name}[{i}]"), 0.0)
                 .unit(unit)
                 .description(format!("Calibrate mode: {what} of joint {i} (accurately known: external tracking, or the plant's truth)"))
@@ -320,12 +418,12 @@ fn build() -> (Interface, Vars) {
     let qd_ref = reference(&mut b, "qd_ref", "rad/s", "link velocity");
     let qdd_ref = reference(&mut b, "qdd_ref", "rad/s2", "link acceleration");
     let calibration_joint = b.integer(Var::integer_input("calibration_joint", 0).description(
-        "Calibrate mode: the joint being excited alone (1..7; 0: none). Connect JointTrajectory's excited_joint",
+        format!("Calibrate mode: the joint being excited alone (1..{n}; 0: none). Connect JointTrajectory's excited_joint"),
     ));
     let first_input = q_meas.first_vr;
-    let inputs: Vec<u32> = (first_input..first_input + 4 * N as u32).collect();
+    let inputs: Vec<u32> = (first_input..first_input + 4 * n as u32).collect();
     let out = |b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_output(format!("{name}[{i}]"))
                 .unit(unit)
                 .depends_on(inputs.clone())
@@ -354,7 +452,7 @@ fn build() -> (Interface, Vars) {
         "Standard deviation of the acceleration estimate",
     );
     let bias_hat = std::array::from_fn(|axis| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_output(format!("bias_hat[{i}].{}", AXES[axis]))
                 .unit("m/s2")
                 .depends_on(inputs.clone())
@@ -377,7 +475,7 @@ fn build() -> (Interface, Vars) {
             .description("Joint filters re-initialised so far (divergence or numeric failure)"),
     );
     let cal_real = |b: &mut InterfaceBuilder, field: &str, unit: &str, what: &str| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_output(format!("cal[{i}].{field}"))
                 .unit(unit)
                 .depends_on(vec![])
@@ -409,20 +507,21 @@ fn build() -> (Interface, Vars) {
             ("std_bias_z", "m/s2"),
         ]
         .map(|(f, u)| cal_real(&mut b, f, u, &format!("standard deviation {}", &f[4..]))),
-        observable: std::array::from_fn(|i| {
+        observable: (0..n).map(|i| {
             b.integer(Var::integer_output(format!("cal[{}].observable", i + 1)).depends_on(vec![]).description(format!(
                 "Calibrate mode: bit p set when parameter p of [d, θ, r, α, b_x, b_y, b_z] of sensor {} is determined by the excitation (the others stay at the nominal value)",
                 i + 1
             )))
-        }),
-        converged: std::array::from_fn(|i| {
+        }).collect(),
+        converged: (0..n).map(|i| {
             b.boolean(Var::boolean_output(format!("cal[{}].converged", i + 1)).depends_on(vec![]).description(format!(
                 "Calibrate mode: sensor {} has been solved (its window closed and the solution converged)",
                 i + 1
             )))
-        }),
+        }).collect(),
     };
     let vars = Vars {
+        n,
         estimator,
         mode,
         calibration_output_file,

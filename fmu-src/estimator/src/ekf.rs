@@ -308,21 +308,14 @@ pub enum FixedRotation {
     General(Rotation3<f64>),
 }
 
-/// `R₀` as the filter applies it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-enum Twist {
-    /// `(sin α, cos α)` of `Rx(α)`.
-    Rx((f64, f64)),
-    /// The matrix of `R₀`.
-    General(Matrix3<f64>),
-}
-
 /// Constant geometry of one link as the filter uses it (precomputed from the joint's fixed
 /// rotation and offset, the next joint's origin and the sensor pose).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LinkGeometry {
-    /// `R₀` of `^{i−1}R_i = R₀ Rz(q_i + θ₀)`.
-    twist: Twist,
+    /// `(sin α, cos α)` of `R₀ = Rx(α)` (`(0, 1)` with a `general` rotation).
+    alpha_sin_cos: (f64, f64),
+    /// `R₀` of `^{i−1}R_i = R₀ Rz(q_i + θ₀)` when it is not an `Rx(α)`.
+    general: Option<Matrix3<f64>>,
     /// `θ₀` of `θ_i = q_i + θ₀`.
     theta_offset: f64,
     /// `^iX_S`: sensor point in frame i (eq. 7).
@@ -353,11 +346,13 @@ impl LinkGeometry {
         pose: &SensorPose,
     ) -> Self {
         let r_i_s = *pose.rotation().matrix();
+        let (alpha_sin_cos, general) = match fixed_rotation {
+            FixedRotation::Rx(alpha) => (alpha.sin_cos(), None),
+            FixedRotation::General(r) => ((0.0, 1.0), Some(*r.matrix())),
+        };
         Self {
-            twist: match fixed_rotation {
-                FixedRotation::Rx(alpha) => Twist::Rx(alpha.sin_cos()),
-                FixedRotation::General(r) => Twist::General(*r.matrix()),
-            },
+            alpha_sin_cos,
+            general,
             theta_offset,
             x_s: pose.position(),
             r_s_i: r_i_s.transpose(),
@@ -390,6 +385,12 @@ impl LinkGeometry {
     pub fn next_joint_origin(&self) -> Vector3<f64> {
         self.x_v
     }
+
+    /// Whether `R₀` is an `Rx(α)` (a DH joint).
+    #[must_use]
+    pub fn is_rx(&self) -> bool {
+        self.general.is_none()
+    }
 }
 
 /// Kinematic quantities of link i (all in frame i).
@@ -420,18 +421,26 @@ pub struct Upstream {
 impl Upstream {
     /// Apply `R₀ᵀ` of link `geom` to the message.
     #[must_use]
+    #[inline]
     pub fn new(geom: &LinkGeometry, msg: &LinkMessage) -> Self {
-        match &geom.twist {
-            Twist::Rx(sc) => Self {
-                omega: rx_t(*sc, &msg.omega),
-                omega_dot: rx_t(*sc, &msg.omega_dot),
-                a_v: rx_t(*sc, &msg.a_v),
-            },
-            Twist::General(r) => Self {
+        match &geom.general {
+            None => Self::rx(geom, msg),
+            Some(r) => Self {
                 omega: r.tr_mul(&msg.omega),
                 omega_dot: r.tr_mul(&msg.omega_dot),
                 a_v: r.tr_mul(&msg.a_v),
             },
+        }
+    }
+
+    /// [`Self::new`] for a link whose `R₀` is an `Rx(α)` ([`LinkGeometry::is_rx`]), in
+    /// structured form.
+    #[inline(always)]
+    fn rx(geom: &LinkGeometry, msg: &LinkMessage) -> Self {
+        Self {
+            omega: rx_t(geom.alpha_sin_cos, &msg.omega),
+            omega_dot: rx_t(geom.alpha_sin_cos, &msg.omega_dot),
+            a_v: rx_t(geom.alpha_sin_cos, &msg.a_v),
         }
     }
 }
@@ -795,7 +804,7 @@ impl<const NX: usize> JointEkf<NX> {
 
     /// [`Self::predict`] with `F(h)`, `Q(h, S)` of the constant-jerk part given (column-major
     /// arrays, `f[c][r] = F(r, c)`; the chain computes them once for all its joints).
-    #[inline]
+    #[inline(always)]
     pub fn predict_with(&mut self, f: &[[f64; 4]; 4], q: &[[f64; 4]; 4], h: f64) {
         // F₄ v: row r is v_r + Σ_{c > r} F(r, c) v_c.
         let apply = |v: &[f64]| -> [f64; 4] {
@@ -1292,6 +1301,9 @@ pub struct EkfChain<const NX: usize> {
     delay_back: [[f64; 4]; 4],
     /// Scale of the upstream (virtual-sensor) variance terms in `r_i`.
     virtual_scale: f64,
+    /// Every link's `R₀` is an `Rx(α)` (a DH chain): [`Self::step`] takes the structured path
+    /// without a test per link.
+    all_rx: bool,
 }
 
 /// Parameters of [`EkfChain::new`]; `n = geometry.len()`.
@@ -1372,6 +1384,7 @@ impl<const NX: usize> EkfChain<NX> {
             angles: vec![AngleCache::default(); n],
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
             virtual_scale: params.virtual_variance_scale,
+            all_rx: params.geometry.iter().all(LinkGeometry::is_rx),
         };
         for i in 0..n {
             chain.reset_joint(i, 0.0, p0);
@@ -1400,8 +1413,13 @@ impl<const NX: usize> EkfChain<NX> {
 
     /// Current bias of sensor `i` (estimated, or the nominal constant without bias states).
     #[must_use]
+    #[inline]
     pub fn bias(&self, i: usize) -> Vector3<f64> {
-        bias_of(&self.joints[i].x, &self.nominal_bias[i])
+        if NX >= 7 {
+            bias_of(&self.joints[i].x, &Vector3::zeros())
+        } else {
+            self.nominal_bias[i]
+        }
     }
 
     /// Posterior link kinematics of the last step, links 1..n: `ω_i`, `ω̇_i` as handed on, and
@@ -1458,6 +1476,23 @@ impl<const NX: usize> EkfChain<NX> {
         valid: &SensorValidity,
         reports: &mut [JointReport],
     ) {
+        if self.all_rx {
+            self.step_with::<true>(h, q_meas, acc, valid, reports);
+        } else {
+            self.step_with::<false>(h, q_meas, acc, valid, reports);
+        }
+    }
+
+    /// [`Self::step`]; `ALL_RX`: every link's `R₀` is an `Rx(α)`.
+    #[inline(always)]
+    fn step_with<const ALL_RX: bool>(
+        &mut self,
+        h: f64,
+        q_meas: &[f64],
+        acc: &[Vector3<f64>],
+        valid: &SensorValidity,
+        reports: &mut [JointReport],
+    ) {
         let n = self.joints.len();
         // Every per-joint slice cut to n once: the indexing below needs no further checks.
         let (q_meas, acc, reports) = (&q_meas[..n], &acc[..n], &mut reports[..n]);
@@ -1479,7 +1514,11 @@ impl<const NX: usize> EkfChain<NX> {
             joints[i].predict_with(&f, &q, h);
             let geom = &geometry[i];
             let x = &joints[i].x;
-            let up = Upstream::new(geom, &msg);
+            let up = if ALL_RX {
+                Upstream::rx(geom, &msg)
+            } else {
+                Upstream::new(geom, &msg)
+            };
             // The accelerometer chain lives at t − δ: x_δ = F(−δ) x (kinematic block).
             let xd = delayed(&self.delay_back, x);
             let sc = angles[i].sin_cos(xd[0] + geom.theta_offset);

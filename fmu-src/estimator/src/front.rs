@@ -253,17 +253,18 @@ pub struct JointStateEstimator {
     started: bool,
     /// Per joint: a valid encoder sample has initialised it.
     joint_initialised: Vec<bool>,
-    /// Previous step's validity (streak tracking).
-    prev_encoder_ok: Vec<bool>,
-    prev_accel_ok: Vec<bool>,
+    /// Every joint initialised.
+    all_initialised: bool,
     /// Last valid encoder reading (re-initialisation source when the current one is invalid).
     last_q: Vec<f64>,
     monitors: Vec<NisMonitor>,
     gains: GainCache,
     estimate: Estimate,
-    /// This step's sensor validity (kept between steps only so that the step allocates
-    /// nothing).
+    /// This step's sensor validity; at the start of a step, the previous step's (streak
+    /// tracking).
     valid: SensorValidity,
+    /// Every sensor of `valid` valid.
+    all_valid: bool,
     /// This step's per-joint filter reports (as `valid`).
     reports: Vec<JointReport>,
 }
@@ -351,13 +352,13 @@ impl JointStateEstimator {
             filters,
             started: false,
             joint_initialised: vec![false; n],
-            prev_encoder_ok: vec![true; n],
-            prev_accel_ok: vec![true; n],
+            all_initialised: false,
             last_q: vec![0.0; n],
             monitors: vec![NisMonitor::default(); n],
             gains: GainCache::default(),
             estimate: Estimate::zeros(n),
             valid: SensorValidity::all_valid(n),
+            all_valid: true,
             reports: vec![JointReport::default(); n],
         })
     }
@@ -444,72 +445,78 @@ impl JointStateEstimator {
         let est = &mut self.estimate;
         est.flags.fill(JointFlags::default());
         est.step_flags = StepFlags::default();
-        est.nis.fill(0.0);
         if self.started && !(h.is_finite() && h > 0.0) {
+            est.nis.fill(0.0);
             est.step_flags = StepFlags::INVALID_STEP;
             est.counters.invalid_steps += 1;
             return &self.estimate;
         }
+        // (Every later path writes all of `nis`: the filters' reports, or the zeros they had
+        // before the first step.)
         // Input checks and streaks. Fast path: every reading finite (their sum is finite only
-        // then, or on overflow, which takes the per-sensor path) and no streak open.
-        let valid = &mut self.valid;
-        let sum = pair_sum(n, |i| {
-            (m.q_meas[i] + m.acc[i].x) + (m.acc[i].y + m.acc[i].z)
-        });
-        let steady = sum.is_finite()
-            && self.prev_encoder_ok.iter().all(|&ok| ok)
-            && self.prev_accel_ok.iter().all(|&ok| ok);
+        // then, or on overflow, which takes the per-sensor path) and no streak open (the
+        // previous step's sensors, still in `valid`, all valid: then `valid` stays as it is).
+        let sum = pair_sum(
+            m.q_meas
+                .iter()
+                .zip(&m.acc)
+                .map(|(q, a)| (q + a.x) + (a.y + a.z)),
+        );
+        let steady = sum.is_finite() && self.all_valid;
         if steady {
-            valid.encoder.fill(true);
-            valid.accel.fill(true);
             self.last_q.copy_from_slice(&m.q_meas);
-        }
-        for i in (0..n).filter(|_| !steady) {
-            let enc = m.q_meas[i].is_finite();
-            let acc = m.acc[i].iter().all(|v| v.is_finite());
-            valid.encoder[i] = enc;
-            valid.accel[i] = acc;
-            let f = &mut est.flags[i];
-            if enc {
-                self.last_q[i] = m.q_meas[i];
-                if !self.prev_encoder_ok[i] {
-                    f.insert(JointFlags::ENCODER_STREAK_END);
-                }
-            } else {
-                f.insert(JointFlags::ENCODER_INVALID);
-                est.counters.encoder_invalid[i] += 1;
-                if self.prev_encoder_ok[i] {
-                    f.insert(JointFlags::ENCODER_STREAK_START);
-                    est.counters.encoder_streaks[i] += 1;
-                }
-            }
-            if ekf {
-                if acc {
-                    if !self.prev_accel_ok[i] {
-                        f.insert(JointFlags::ACCEL_STREAK_END);
+        } else {
+            let valid = &mut self.valid;
+            for i in 0..n {
+                let enc = m.q_meas[i].is_finite();
+                let acc = m.acc[i].iter().all(|v| v.is_finite());
+                let (was_enc, was_acc) = (valid.encoder[i], valid.accel[i]);
+                valid.encoder[i] = enc;
+                valid.accel[i] = acc;
+                let f = &mut est.flags[i];
+                if enc {
+                    self.last_q[i] = m.q_meas[i];
+                    if !was_enc {
+                        f.insert(JointFlags::ENCODER_STREAK_END);
                     }
                 } else {
-                    f.insert(JointFlags::ACCEL_INVALID);
-                    est.counters.accel_invalid[i] += 1;
-                    if self.prev_accel_ok[i] {
-                        f.insert(JointFlags::ACCEL_STREAK_START);
-                        est.counters.accel_streaks[i] += 1;
+                    f.insert(JointFlags::ENCODER_INVALID);
+                    est.counters.encoder_invalid[i] += 1;
+                    if was_enc {
+                        f.insert(JointFlags::ENCODER_STREAK_START);
+                        est.counters.encoder_streaks[i] += 1;
+                    }
+                }
+                if ekf {
+                    if acc {
+                        if !was_acc {
+                            f.insert(JointFlags::ACCEL_STREAK_END);
+                        }
+                    } else {
+                        f.insert(JointFlags::ACCEL_INVALID);
+                        est.counters.accel_invalid[i] += 1;
+                        if was_acc {
+                            f.insert(JointFlags::ACCEL_STREAK_START);
+                            est.counters.accel_streaks[i] += 1;
+                        }
                     }
                 }
             }
-            self.prev_encoder_ok[i] = enc;
-            self.prev_accel_ok[i] = acc;
+            self.all_valid = valid.encoder.iter().chain(&valid.accel).all(|&ok| ok);
         }
         // Initialisation: the first step, and any joint whose first valid sample arrives later.
         let first = !self.started;
         self.started = true;
         let mut fresh = [false; MAX_JOINTS];
-        for i in 0..n {
-            if !self.joint_initialised[i] && self.valid.encoder[i] {
-                self.reset_joint(i, m.q_meas[i]);
-                self.joint_initialised[i] = true;
-                fresh[i] = true;
+        if !self.all_initialised {
+            for i in 0..n {
+                if !self.joint_initialised[i] && self.valid.encoder[i] {
+                    self.reset_joint(i, m.q_meas[i]);
+                    self.joint_initialised[i] = true;
+                    fresh[i] = true;
+                }
             }
+            self.all_initialised = self.joint_initialised.iter().all(|&ok| ok);
         }
         if first {
             self.estimate.step_flags = StepFlags::INITIALISED;
@@ -524,9 +531,12 @@ impl JointStateEstimator {
     /// joint i was initialised in this step.
     fn run_filters(&mut self, h: f64, m: &Measurement, fresh: &[bool]) {
         let reports = &mut self.reports;
-        reports.fill(JointReport::default());
         let valid = &self.valid;
         let enc = |i: usize| valid.encoder[i].then_some(m.q_meas[i]);
+        // The EKF chain writes every joint's report; the others only those they update.
+        if !matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_)) {
+            reports.fill(JointReport::default());
+        }
         match &mut self.filters {
             Filters::Ekf(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
             Filters::EkfNoBias(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
@@ -558,22 +568,36 @@ impl JointStateEstimator {
             self.config.divergence_window,
             self.config.divergence_nis_ratio,
         );
-        for i in 0..self.reports.len() {
-            let r = self.reports[i];
-            let f = &mut self.estimate.flags[i];
+        let est = &mut self.estimate;
+        // Joints to re-initialise after the loop (each reset touches only its own joint).
+        let (mut diverged, mut any) = ([false; MAX_JOINTS], false);
+        let per_joint = self
+            .reports
+            .iter()
+            .zip(&mut est.flags)
+            .zip(est.nis.iter_mut().zip(&mut self.monitors));
+        for (i, ((r, f), (nis, monitor))) in per_joint.enumerate() {
             if r.rejected {
                 f.insert(JointFlags::UPDATE_REJECTED);
-                self.estimate.counters.rejected_updates[i] += 1;
+                est.counters.rejected_updates[i] += 1;
             }
             if r.virtual_from_model {
                 f.insert(JointFlags::VIRTUAL_SENSOR_FROM_MODEL);
             }
-            self.estimate.nis[i] = r.nis;
-            if self.monitors[i].push(r.nis, r.dof, window, ratio) {
+            *nis = r.nis;
+            if monitor.push(r.nis, r.dof, window, ratio) {
                 f.insert(JointFlags::DIVERGENCE_RESET);
-                self.estimate.counters.divergence_resets[i] += 1;
-                let q = self.last_q[i];
-                self.reset_joint(i, q);
+                est.counters.divergence_resets[i] += 1;
+                diverged[i] = true;
+                any = true;
+            }
+        }
+        if any {
+            for i in 0..self.last_q.len() {
+                if diverged[i] {
+                    let q = self.last_q[i];
+                    self.reset_joint(i, q);
+                }
             }
         }
     }
@@ -583,7 +607,7 @@ impl JointStateEstimator {
         let sigma_q = self.config.sigma_q;
         // The EKF's fast path, every joint initialised: straight from the chain, done if all
         // outputs are finite (otherwise the per-joint path below overwrites them).
-        if self.joint_initialised.iter().all(|&ok| ok) {
+        if self.all_initialised {
             let done = match &self.filters {
                 Filters::Ekf(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 Filters::EkfNoBias(c) => Some(fill_from_chain(&mut self.estimate, c)),
@@ -713,47 +737,49 @@ fn kf_step<const N: usize>(
     }
 }
 
-/// `Σ_{i<n} v(i)` in two interleaved partial sums (a short dependency chain: the sums only
-/// test finiteness).
+/// `Σ v` in two interleaved partial sums (a short dependency chain: the sums only test
+/// finiteness).
 #[inline]
-fn pair_sum(n: usize, v: impl Fn(usize) -> f64) -> f64 {
-    let (mut even, mut odd) = (0.0, 0.0);
-    let mut i = 0;
-    while i + 1 < n {
-        even += v(i);
-        odd += v(i + 1);
-        i += 2;
+fn pair_sum(values: impl Iterator<Item = f64>) -> f64 {
+    let mut sums = [0.0, 0.0];
+    for (k, v) in values.enumerate() {
+        sums[k & 1] += v;
     }
-    if i < n {
-        even += v(i);
-    }
-    even + odd
+    sums[0] + sums[1]
 }
 
 /// Every joint's estimate, standard deviations and bias straight from the EKF chain into `est`;
 /// whether all of them are finite (their sum is finite only then, or on overflow).
 fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) -> bool {
     let n = chain.joints.len();
-    let mut per_joint = [0.0; MAX_JOINTS];
-    for i in 0..n {
-        let (x, p) = (&chain.joints[i].x, &chain.joints[i].p);
+    // Every output cut to n once: the indexing below needs no further checks.
+    let (q, qd, qdd) = (&mut est.q[..n], &mut est.qd[..n], &mut est.qdd[..n]);
+    let (q_std, qd_std, qdd_std) = (
+        &mut est.q_std[..n],
+        &mut est.qd_std[..n],
+        &mut est.qdd_std[..n],
+    );
+    let bias_out = &mut est.bias[..n];
+    let mut sums = [0.0, 0.0];
+    for (i, joint) in chain.joints.iter().enumerate() {
+        let (x, p) = (&joint.x, &joint.p);
         let bias = chain.bias(i);
         let std = [
             p[(0, 0)].max(0.0).sqrt(),
             p[(1, 1)].max(0.0).sqrt(),
             p[(2, 2)].max(0.0).sqrt(),
         ];
-        est.q[i] = x[0];
-        est.qd[i] = x[1];
-        est.qdd[i] = x[2];
-        est.q_std[i] = std[0];
-        est.qd_std[i] = std[1];
-        est.qdd_std[i] = std[2];
-        est.bias[i] = bias;
-        per_joint[i] =
+        q[i] = x[0];
+        qd[i] = x[1];
+        qdd[i] = x[2];
+        q_std[i] = std[0];
+        qd_std[i] = std[1];
+        qdd_std[i] = std[2];
+        bias_out[i] = bias;
+        sums[i & 1] +=
             ((x[0] + x[1]) + (x[2] + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
-    pair_sum(n, |i| per_joint[i]).is_finite()
+    (sums[0] + sums[1]).is_finite()
 }
 
 /// `(estimate, std, bias)` of joint `i`.
