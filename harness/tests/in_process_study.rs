@@ -43,7 +43,7 @@ fn stop_time() -> f64 {
 }
 
 /// An estimator instance's (name, q̂, q̇̂, q̈̂) at one communication point.
-type EstimateRow<'a> = (&'a str, [f64; 7], [f64; 7], [f64; 7]);
+type EstimateRow<'a> = (&'a str, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// One row of the in-process study, keyed like the harness's CSV columns.
 fn row(
@@ -143,17 +143,20 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
             let c = EstimatorConfig {
                 kind,
                 chain: ChainSpec::Preset(kinematics::RobotPreset::TableOne),
-                sensor_poses: true_poses,
-                sensor_biases: true_biases,
+                sensor_poses: true_poses.to_vec(),
+                sensor_biases: true_biases.to_vec(),
                 ..EstimatorConfig::default()
             };
             (name, JointStateEstimator::new(c).unwrap())
         })
         .collect();
-    let q_meas0: [f64; 7] = plant.outputs().q_meas.into();
+    let q_meas0 = plant.outputs().q_meas.as_slice().to_vec();
     let initial: Vec<_> = estimators
         .iter()
-        .map(|(n, e)| (*n, q_meas0, e.estimate().qd, e.estimate().qdd))
+        .map(|(n, e)| {
+            let x = e.estimate();
+            (*n, q_meas0.clone(), x.qd.clone(), x.qdd.clone())
+        })
         .collect();
     let mut rows = vec![(t0, row(&r0, &plant, &initial))];
     let mut t = t0;
@@ -169,13 +172,13 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
         plant.step(h).unwrap();
         let o = plant.outputs();
         let m = estimator::Measurement {
-            q_meas: o.q_meas.into(),
-            acc: o.acc,
+            q_meas: o.q_meas.as_slice().to_vec(),
+            acc: o.acc.to_vec(),
         };
         let mut est = Vec::new();
         for (name, e) in &mut estimators {
             let x = e.step(h, &m);
-            est.push((*name, x.q, x.qd, x.qdd));
+            est.push((*name, x.q.clone(), x.qd.clone(), x.qdd.clone()));
         }
         rows.push((t_next, row(&r, &plant, &est)));
         t = t_next;

@@ -567,6 +567,71 @@ mod tests {
         assert!(serde_json::from_str::<EstimatorConfig>(r#"{"sigma_qq": 1}"#).is_err());
     }
 
+    /// Today's JSON forms (explicit DH joints, per-joint arrays) are read for any joint count;
+    /// the per-joint lists must have one entry per joint, the chain 1..=12 joints.
+    #[test]
+    fn per_joint_fields_follow_the_chain_length() {
+        let joint = r#"{"a": 0.1, "alpha": 1.5707963267948966, "d": 0.2, "theta_offset": 0.0}"#;
+        let pose = r#"{"d": 0.0, "theta": 0.0, "r": 0.1, "alpha": 0.0}"#;
+        let json = |joints: usize, poses: usize, biases: usize| {
+            let list = |item: &str, k: usize| vec![item; k].join(", ");
+            format!(
+                r#"{{"chain": {{"dh": [{}]}}, "sensor_poses": [{}], "sensor_biases": [{}]}}"#,
+                list(joint, joints),
+                list(pose, poses),
+                list("[0.01, 0.0, -0.02]", biases)
+            )
+        };
+        for n in [1, 3, 7, 12] {
+            let c: EstimatorConfig = serde_json::from_str(&json(n, n, n)).expect("parse");
+            assert_eq!(c.joint_count(), n);
+            c.validate().expect("valid");
+            assert_eq!(c.sensor_biases[n - 1], Vector3::new(0.01, 0.0, -0.02));
+            // The serialised form is the same shape.
+            let back: EstimatorConfig =
+                serde_json::from_str(&serde_json::to_string(&c).expect("serialise"))
+                    .expect("parse back");
+            assert_eq!(back, c);
+        }
+        let c: EstimatorConfig = serde_json::from_str(&json(3, 2, 3)).expect("parse");
+        assert_eq!(
+            c.validate().expect_err("short").to_string(),
+            "sensor_poses has 2 entries for 3 joints"
+        );
+        let c: EstimatorConfig = serde_json::from_str(&json(3, 3, 4)).expect("parse");
+        assert_eq!(
+            c.validate().expect_err("long").to_string(),
+            "sensor_biases has 4 entries for 3 joints"
+        );
+        // The default poses (seven) do not fit another chain.
+        let c: EstimatorConfig =
+            serde_json::from_str(&format!(r#"{{"chain": {{"dh": [{joint}, {joint}]}}}}"#))
+                .expect("parse");
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::Length {
+                field: "sensor_poses",
+                len: 7,
+                joints: 2
+            })
+        ));
+        for n in [0, 13] {
+            let c: EstimatorConfig = serde_json::from_str(&json(n, n, n)).expect("parse");
+            assert_eq!(
+                c.validate().expect_err("joint count").to_string(),
+                format!("chain has {n} joints (expected 1 ..= 12)")
+            );
+        }
+        // `for_chain`: the chain's poses, zero biases, the default tuning.
+        let joints = vec![DhJoint::new(0.0, 0.0, 0.3); 2];
+        let poses = vec![SensorPose::from_position([0.1, 0.0, 0.0], 0.0); 2];
+        let c = EstimatorConfig::for_chain(ChainSpec::Dh(joints), poses.clone());
+        c.validate().expect("valid");
+        assert_eq!(c.sensor_poses, poses);
+        assert_eq!(c.sensor_biases, vec![Vector3::zeros(); 2]);
+        assert_eq!(c.snap_density, EstimatorConfig::default().snap_density);
+    }
+
     #[test]
     fn validation_names_the_bad_field() {
         let c = EstimatorConfig {

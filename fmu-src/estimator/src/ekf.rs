@@ -11,7 +11,9 @@
 //!
 //! The accelerometer model needs what link i−1 hands on, a [`LinkMessage`]
 //! `(ω_{i−1}, ω̇_{i−1}, ^{i−1}a_v)` in frame i−1, with `^{i−1}a_v` the specific force at the
-//! origin of joint i (the *virtual sensor*). With `R = ^{i−1}R_i(q_i) = Rx(α_{i−1}) Rz(q_i + θ₀)`:
+//! origin of joint i (the *virtual sensor*). With `R = ^{i−1}R_i(q_i) = R₀ Rz(q_i + θ₀)`, `R₀`
+//! the joint frame's fixed rotation ([`FixedRotation`]: `Rx(α_{i−1})` for a modified-DH joint,
+//! any rotation for a general joint frame) and `θ₀` its offset:
 //!
 //! ```text
 //! ω_i   = Rᵀ ω_{i−1} + q̇_i z                                   (3b)
@@ -28,7 +30,8 @@
 //! ```
 //!
 //! `^iX_v = ^i p_{i+1}` (origin of joint i+1). The base is fixed: `ω_0 = ω̇_0 = 0`,
-//! `^0a_v = −g_w`. Joints are processed 1 → n each step and only neighbours exchange messages.
+//! `^0a_v = −g_w`. Joints are processed 1 → n each step (`1 ≤ n ≤` [`MAX_JOINTS`], fixed when
+//! the chain is built) and only neighbours exchange messages.
 //!
 //! # Noise bookkeeping for the virtual sensor
 //! The virtual sensor carries the upstream accelerometer's noise (and the error of the upstream

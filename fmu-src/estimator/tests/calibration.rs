@@ -13,8 +13,11 @@ use estimator::calibration::{
     CalibrationSample, ExcitationGeometry, FeatureFilter, LinkSample, PARAMETER_NAMES,
     SensorCalibration, SensorCalibrator, SensorParameters,
 };
-use kinematics::{Arm, SensorPose, Workspace, forward_kinematics, presets, specific_force};
-use nalgebra::{SVector, Vector3};
+use kinematics::{
+    Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, Workspace, forward_kinematics, presets,
+    specific_force,
+};
+use nalgebra::{Matrix3, SVector, Vector3};
 use plant::{Butterworth2, Plant, PlantConfig, PlantInputs, SensorTruth, Vector7};
 use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -532,6 +535,114 @@ fn calibration_file_has_the_agreed_json_shape() {
     let mut dup = file.clone();
     dup.sensors[1].link = 1;
     assert!(dup.validate().is_err());
+}
+
+/// The link numbers of a calibration file are checked against the reader's joint count n:
+/// 1..=n, each at most once; without n, against 1..=12.
+#[test]
+fn calibration_file_links_are_checked_against_the_joint_count() {
+    let sensor = |link| CalibratedSensor {
+        link,
+        pose: SensorPose::from_position([0.0, 0.2, 0.0], 0.0),
+        bias: [0.0; 3],
+        std: [1e-3; 7],
+        observable: [true; 7],
+        residual_rms: 0.05,
+    };
+    let twelve = CalibrationFile::new((1..=12).map(sensor).collect());
+    let text = twelve.to_json().unwrap();
+    assert_eq!(CalibrationFile::from_json(&text).unwrap(), twelve);
+    assert_eq!(CalibrationFile::from_json_for(&text, 12).unwrap(), twelve);
+    let e = CalibrationFile::from_json_for(&text, 7).unwrap_err();
+    assert_eq!(e.to_string(), "sensor link 8 is out of 1..=7 or repeated");
+    // A three-joint reader takes links 1..3 in any order, and no link 0.
+    let three = CalibrationFile::new(vec![sensor(3), sensor(1)]);
+    three.validate_for(3).unwrap();
+    let e = CalibrationFile::new(vec![sensor(0)])
+        .validate_for(3)
+        .unwrap_err();
+    assert_eq!(e.to_string(), "sensor link 0 is out of 1..=3 or repeated");
+    let e = CalibrationFile::new(vec![sensor(13)])
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.to_string(), "sensor link 13 is out of 1..=12 or repeated");
+}
+
+/// A random N-joint DH chain with offsets (the inertias do not enter the kinematics).
+fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain<N> {
+    Chain {
+        joints: std::array::from_fn(|_| DhJoint {
+            a: rng.random_range(-0.3..0.3),
+            alpha: rng.random_range(-3.1..3.1),
+            d: rng.random_range(-0.4..0.4),
+            theta_offset: rng.random_range(-3.1..3.1),
+        }),
+        links: [LinkInertia {
+            mass: 1.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::identity() * 0.01,
+        }; N],
+        rotor_inertia: [0.0; N],
+        gravity: GRAVITY,
+    }
+}
+
+/// `ExcitationGeometry::from_chain` against forward kinematics on random chains of N joints:
+/// with the excited joint j at `θ_j = 0`, `g_j = ^0R_jᵀ g`, `^jR_i = ^0R_jᵀ ^0R_i` and
+/// `^jp_i = ^0R_jᵀ (^0p_i − ^0p_j)`.
+fn excitation_geometry_matches_forward_kinematics<const N: usize>(rng: &mut ChaCha8Rng) {
+    let chain = random_chain::<N>(rng);
+    let q: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
+    let zero = SVector::<f64, N>::zeros();
+    let mut ws = Workspace::<N>::new();
+    for j in 0..N {
+        let mut at_zero = q.clone();
+        at_zero[j] = -chain.joints[j].theta_offset;
+        forward_kinematics(
+            &chain,
+            &mut ws,
+            &SVector::from_column_slice(&at_zero),
+            &zero,
+            &zero,
+        );
+        let frame_j = ws.link(j);
+        let r_j = frame_j.rotation_to_base.matrix();
+        for i in j..N {
+            let g =
+                ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, &q, j, i).unwrap();
+            let link = ws.link(i);
+            let gravity = r_j.transpose() * chain.gravity;
+            let rotation = r_j.transpose() * link.rotation_to_base.matrix();
+            let origin = r_j.transpose() * (link.position - frame_j.position);
+            assert!(
+                (g.gravity - gravity).norm() < 1e-12,
+                "n = {N}, j = {j}, i = {i}"
+            );
+            assert!(
+                (g.link_rotation - rotation).norm() < 1e-12,
+                "n = {N}, j = {j}, i = {i}"
+            );
+            assert!(
+                (g.link_origin - origin).norm() < 1e-12,
+                "n = {N}, j = {j}, i = {i}"
+            );
+            assert_eq!(g.theta_offset, chain.joints[j].theta_offset);
+        }
+    }
+    // A posture of another length is refused.
+    assert_eq!(
+        ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, &q[1..], 0, 0),
+        Err(CalibrationError::PostureLength { len: N - 1, n: N })
+    );
+}
+
+#[test]
+fn excitation_geometry_of_3_and_12_joint_chains() {
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_00c3);
+    for _ in 0..20 {
+        excitation_geometry_matches_forward_kinematics::<3>(&mut rng);
+        excitation_geometry_matches_forward_kinematics::<12>(&mut rng);
+    }
 }
 
 // ------------------------------------------------------------------ the plant
