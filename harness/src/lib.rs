@@ -2,7 +2,8 @@
 //! ([`fmus`]), where the workspace and the packed FMUs are ([`workspace`]), the three systems
 //! built in one place ([`systems`]: default, calibration, study), packing ([`pack`]), the
 //! accelerometer calibration and its scoring ([`calibrate`]), the default study ([`demo`]) with
-//! its error figures ([`metrics`]) and plots ([`plot`]), and its speed ([`bench`]).
+//! its error figures ([`metrics`]) and plots ([`plot`]), its speed ([`bench`]), and one scored
+//! run, the unit of the studies ([`score`]).
 //!
 //! Dependencies point one way: `fmus` ← `workspace` ← `systems` ← `pack` ← `calibrate` ←
 //! `demo` ← `bench`; `metrics` and `plot` stand alone. The harness never links the FMU crates
@@ -17,5 +18,6 @@ pub mod fmus;
 pub mod metrics;
 pub mod pack;
 pub mod plot;
+pub mod score;
 pub mod systems;
 pub mod workspace;

@@ -7,6 +7,7 @@
 //!              [--calibration out/calibration.json] [--recalibrate] [--no-pipeline]
 //! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack] [--no-pipeline]
 //! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
+//! harness score [SYSTEM.ssp] [--param INST.VAR=VALUE]... [--robot NAME] [--estimators a,b] [--stop-time T] [--json FILE] [--check]
 //! ```
 
 use std::path::PathBuf;
@@ -166,6 +167,9 @@ enum Cmd {
         #[arg(long)]
         no_pack: bool,
     },
+    /// One scored run: run a system (default target/fmu/default.ssp) and write per estimator
+    /// and joint the q̇/q̈ RMSE, maximum error, lag and consistency as JSON.
+    Score(harness::score::ScoreArgs),
 }
 
 fn order(jacobi: bool) -> Order {
@@ -183,6 +187,7 @@ fn main() -> ExitCode {
         | Cmd::Run { quiet, .. }
         | Cmd::Demo { quiet, .. }
         | Cmd::Calibrate { quiet, .. } => *quiet,
+        Cmd::Score(a) => a.quiet,
         Cmd::BenchDemo { .. } => true,
     };
     cosim::logging::init(quiet, &["QDDOT_LOG", "RUST_LOG"]);
@@ -390,6 +395,11 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             if let Some(path) = json {
                 std::fs::write(&path, serde_json::to_string_pretty(&report)?)
                     .with_context(|| format!("writing {}", path.display()))?;
+            }
+        }
+        Cmd::Score(args) => {
+            if !harness::score::run_cli(&ws, &args)? {
+                return Ok(ExitCode::from(2));
             }
         }
     }
