@@ -26,8 +26,9 @@
 //! - **Run**: Gauss–Seidel at a fixed step on ONE thread (a study runs one sample per core;
 //!   `--pipeline`: two threads, the same numbers). Nothing but the JSON is written.
 //! - **Check** (`--check`): loads, applies every override (each error listed with its
-//!   `--param`) and builds the master, runs nothing; the JSON lists the instances, estimator
-//!   types, GUIDs and the problems.
+//!   `--param`), builds the master and, when all applied, initializes every instance (which
+//!   checks the values, e.g. a robot name); steps nothing. The JSON lists the instances,
+//!   estimator types, GUIDs and the problems (exit status 2 when there are any).
 
 use std::collections::{BTreeMap, HashMap};
 use std::io::Write as _;
@@ -592,7 +593,12 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         });
         let result = match not_parameter {
             Some(m) => Err(m),
-            None => apply_override(&mut components, spec).map_err(|e| e.to_string()),
+            // Its message names the override already: keep only the reason.
+            None => apply_override(&mut components, spec).map_err(|e| {
+                let text = e.to_string();
+                text.strip_prefix(&format!("--param {spec:?}: "))
+                    .map_or(text.clone(), str::to_owned)
+            }),
         };
         if let Err(e) = result {
             fail(format!("--param {spec}"), e)?;
@@ -651,14 +657,25 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
                 return Err(invalid(format!("no component {plant_name:?}")));
             };
             let plant_fmu = &loaded.components[k].2;
-            let plant_path = pkg.component_source(&pkg.ssd.components[k]);
-            let truth = true_sensors_for(
+            // Messages name the FMU inside the system file, not the unpacked copy.
+            let plant_path = system.join(&pkg.ssd.components[k].source);
+            let truth = match true_sensors_for(
                 plant_fmu,
                 &plant_path,
                 &components[k].parameters,
                 start_time,
-            )?;
-            for k in given {
+            ) {
+                Ok(t) => t,
+                Err(e) if opts.check => {
+                    problems.push(ParamProblem {
+                        param: "initialization".into(),
+                        error: chain(&e),
+                    });
+                    Vec::new()
+                }
+                Err(e) => return Err(e),
+            };
+            for k in given.into_iter().filter(|_| !truth.is_empty()) {
                 let c = &mut components[k];
                 c.parameters.retain(|(n, _)| !is_sensor(n));
                 c.parameters.extend(
@@ -712,6 +729,17 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         },
     };
     if opts.check {
+        // The values themselves (a robot name, a value out of range): every instance through
+        // its initialization with the parameters as given (for a repeated override, the last).
+        if report.problems.is_empty() {
+            let mut results = master.new_results();
+            if let Err(e) = master.initialize(&mut results) {
+                report.problems.push(ParamProblem {
+                    param: "initialization".into(),
+                    error: e.to_string(),
+                });
+            }
+        }
         report.wall_seconds.total = started.elapsed().as_secs_f64();
         return Ok(report);
     }
@@ -759,6 +787,21 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
     report.wall_seconds.metrics = t.elapsed().as_secs_f64();
     report.wall_seconds.total = started.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// An error and its causes as one line, each said once.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut line = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let text = c.to_string();
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        cause = c.source();
+    }
+    line
 }
 
 /// Writes `report` as pretty JSON to `path` through a temporary file in the same folder,
