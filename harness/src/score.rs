@@ -265,10 +265,7 @@ fn system_path(ws: &Workspace, opts: &ScoreOptions) -> Result<PathBuf, ScoreErro
 }
 
 /// The start value or the bound value of `name` in `params`.
-fn effective<'a>(
-    params: &'a [(String, ParameterValue)],
-    name: &str,
-) -> Option<&'a ParameterValue> {
+fn effective<'a>(params: &'a [(String, ParameterValue)], name: &str) -> Option<&'a ParameterValue> {
     params.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
 }
 
@@ -290,7 +287,9 @@ fn select_estimators(
     };
     let ssd = &mut pkg.ssd;
     let Some(template) = estimators.first().cloned() else {
-        return Err(invalid("the system has no JointStateEstimator instance".into()));
+        return Err(invalid(
+            "the system has no JointStateEstimator instance".into(),
+        ));
     };
     let Some(template) = ssd.components.iter().find(|c| c.name == template).cloned() else {
         return Err(invalid(format!("no component {template:?}")));
@@ -467,7 +466,10 @@ fn joint_score(m: SignalMetrics, claimed_std: Option<f64>) -> JointScore {
 pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreError> {
     let started = Instant::now();
     if !(opts.step.is_finite() && opts.step > 0.0) {
-        return Err(option(format!("--step {} is not a positive step", opts.step)));
+        return Err(option(format!(
+            "--step {} is not a positive step",
+            opts.step
+        )));
     }
     let system = system_path(ws, opts)?;
     let mut pkg = SspPackage::open(&system).map_err(SystemError::from)?;
@@ -508,7 +510,9 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
             .find(|(_, m, _)| m == ESTIMATOR.model_identifier)
             .map(|(_, _, f)| f.clone())
         else {
-            return Err(invalid("the system has no JointStateEstimator instance".into()));
+            return Err(invalid(
+                "the system has no JointStateEstimator instance".into(),
+            ));
         };
         let mut components = Vec::new();
         for c in &pkg.ssd.components {
@@ -524,7 +528,9 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         loaded.components = components;
     }
     if estimators.is_empty() {
-        return Err(invalid("the system has no JointStateEstimator instance".into()));
+        return Err(invalid(
+            "the system has no JointStateEstimator instance".into(),
+        ));
     }
     let mut fmus: BTreeMap<String, FmuInfo> = BTreeMap::new();
     for (name, id, fmu) in &loaded.components {
@@ -604,10 +610,7 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
             fail(format!("--param {spec}"), e)?;
         }
     }
-    let start_time = opts
-        .start_time
-        .or(pkg.ssd.start_time)
-        .unwrap_or(0.0);
+    let start_time = opts.start_time.or(pkg.ssd.start_time).unwrap_or(0.0);
     let stop_time = opts.stop_time.or(pkg.ssd.stop_time).unwrap_or(1.0);
     // Every estimator's type, after the overrides.
     let mut estimator_types = BTreeMap::new();
@@ -687,7 +690,10 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
             }
         }
     }
-    let mut record = vec![format!("{plant_name}.qd[*]"), format!("{plant_name}.qdd[*]")];
+    let mut record = vec![
+        format!("{plant_name}.qd[*]"),
+        format!("{plant_name}.qdd[*]"),
+    ];
     for e in &estimators {
         for v in ["qd_hat", "qdd_hat", "qd_std", "qdd_std"] {
             record.push(format!("{e}.{v}[*]"));
@@ -702,8 +708,8 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         record_nothing: false,
         progress: opts.progress,
     };
-    let mut master = Master::new(components, &pkg.ssd.connections, config)
-        .map_err(SystemError::from)?;
+    let mut master =
+        Master::new(components, &pkg.ssd.connections, config).map_err(SystemError::from)?;
     let load = started.elapsed().as_secs_f64();
     let mut report = ScoreReport {
         format: FORMAT,
@@ -961,8 +967,8 @@ pub fn run_cli(ws: &Workspace, args: &ScoreArgs) -> Result<bool, ScoreError> {
     let report = score(ws, &args.options())?;
     match &args.json {
         Some(p) if p.as_os_str() == "-" => {
-            let text = serde_json::to_string_pretty(&report)
-                .map_err(|e| option(format!("JSON: {e}")))?;
+            let text =
+                serde_json::to_string_pretty(&report).map_err(|e| option(format!("JSON: {e}")))?;
             println!("{text}");
         }
         Some(p) => write_json(&report, p)?,
