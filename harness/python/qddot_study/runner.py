@@ -227,6 +227,18 @@ def remote_task_module() -> types.ModuleType:
     return mod
 
 
+# A LocalCluster's housekeeping made cheap (its workers inherit the client's config): a sample
+# is one busy core, and the statistical profiler (every 10 ms), the event-loop tick (20 ms)
+# and the monitors would take a few % of the cores from the samples. A `dask worker` started
+# by hand takes the same keys from its own configuration (DASK_* variables or a YAML file).
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 def quiet_dask() -> None:
     """Dask's own logging down to warnings (it logs every connection at INFO)."""
     for name in ("distributed", "dask"):
@@ -238,6 +250,7 @@ def connect(scheduler: str | None = None, scheduler_file: str | None = None,
             workers: int | None = None, timeout: float = 30.0) -> Iterator[Any]:
     """A Dask client: to `scheduler` (tcp://host:8786) or `scheduler_file`, else on a new
     LocalCluster of `workers` single-threaded worker processes (default: one per core)."""
+    import dask
     from distributed import Client, LocalCluster
 
     quiet_dask()
@@ -254,6 +267,7 @@ def connect(scheduler: str | None = None, scheduler_file: str | None = None,
             client.close()
         return
     n = workers or len(os.sched_getaffinity(0))
+    dask.config.set(QUIET_WORKERS)
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=logging.WARNING)
     client = Client(cluster)

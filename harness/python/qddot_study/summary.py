@@ -108,30 +108,38 @@ def _markdown(study, summary: dict[str, Any], figures: list[str]) -> str:
     lines += [
         f"{summary['samples']} samples; stop time {study.stop_time} s at {study.step} s; "
         f"seeds {study.seeds[0]}..{study.seeds[-1]} ({len(study.seeds)} per point). "
-        f"Median, interquartile range and a bootstrap 95 % interval of the median "
-        f"({BOOTSTRAP} resamples, seed {BOOTSTRAP_SEED}).", "",
+        f"Each cell: the median over the samples, [the bootstrap 95 % interval of the median "
+        f"({BOOTSTRAP} resamples, seed {BOOTSTRAP_SEED})], and the interquartile range. "
+        "The numbers of every group are in summary.json.", "",
     ]
     if summary["points"]:
         lines += ["Points:", ""] + [f"- {k}: {v}" for k, v in summary["points"].items()] + [""]
     for title, entries in (("RMSE", summary["rmse"]), ("EKF/KF ratio of the RMSE",
                                                        summary["ekf_kf_ratio"])):
-        if not entries:
-            continue
-        for q in ("qd", "qdd"):
-            sym = "q̇" if q == "qd" else "q̈"
-            lines += [f"## {sym} {title}", ""]
-            point_col = " point |" if summary["points"] else ""
-            lines += [f"| estimator | robot |{point_col} joint | n | median | IQR | 95 % CI |",
-                      "|---|---|" + ("---|" if point_col else "") + "---|---|---|---|---|"]
-            for e in entries:
-                s = e[q]
-                pc = f" {e['point']} |" if point_col else ""
-                lines.append(
-                    f"| {e['estimator']} | {e['robot']} |{pc} {e['joint']} | {s['n']} | "
-                    f"{_fmt(s['median'])} | {_fmt(s['iqr'])} | "
-                    f"{_fmt(s['ci95'][0])} – {_fmt(s['ci95'][1])} |"
-                )
-            lines.append("")
+        groups: dict[tuple, list[dict]] = defaultdict(list)
+        for e in entries:
+            groups[(e["robot"], e.get("point"))].append(e)
+        for (robot, point), es in groups.items():
+            joints = sorted({e["joint"] for e in es})
+            names = list(dict.fromkeys(e["estimator"] for e in es))
+            for q in ("qd", "qdd"):
+                sym = "q̇" if q == "qd" else "q̈"
+                head = f"## {sym} {title}, robot {robot}"
+                if point is not None:
+                    head += f", point {point} ({summary['points'][str(point)]})"
+                lines += [head, "", "| estimator | " + " | ".join(f"joint {j}" for j in joints)
+                          + " |", "|---|" + "---|" * len(joints)]
+                for name in names:
+                    cells = []
+                    for j in joints:
+                        e = next((x for x in es if x["estimator"] == name and x["joint"] == j),
+                                 None)
+                        st = e[q] if e else None
+                        cells.append("—" if not st or st["median"] is None else
+                                     f"{_fmt(st['median'])} [{_fmt(st['ci95'][0])}, "
+                                     f"{_fmt(st['ci95'][1])}] IQR {_fmt(st['iqr'])}")
+                    lines.append(f"| {name} | " + " | ".join(cells) + " |")
+                lines.append("")
     if figures:
         lines += ["## Box plots", ""] + [f"![{f}]({f})" for f in figures] + [""]
     return "\n".join(lines)
@@ -183,6 +191,12 @@ def _box_plots(out: Path, samples: list[dict], parts: dict[str, dict]) -> list[s
                 ax.set_title(f"joint {j}", fontsize=9)
                 ax.grid(True, axis="y", alpha=0.3)
             axes[0][0].set_ylabel(QUANTITY_LABEL[q])
+            if len(points) > 1:
+                from matplotlib.patches import Patch
+
+                fig.legend(handles=[Patch(color=colors[k % len(colors)], alpha=0.6,
+                                          label=f"point {p}") for k, p in enumerate(points)],
+                           loc="upper right", fontsize=8)
             fig.suptitle(f"{QUANTITY_LABEL[q]} per sample, robot {robot}"
                          + (f", {len(points)} points (colours)" if len(points) > 1 else ""))
             fig.tight_layout()

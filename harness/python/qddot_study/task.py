@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import resource
 import subprocess
 import tempfile
 import time
@@ -53,6 +54,11 @@ def _worker_name() -> str:
         return get_worker().address
     except (ImportError, ValueError):
         return f"local-{os.getpid()}"
+
+
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def sha256_file(path: Path) -> str:
@@ -121,6 +127,7 @@ def run_sample(sample: dict[str, Any], data: bytes | None) -> dict[str, Any]:
         out = Path(tmp) / "score.json"
         cmd = score_command(harness, system, sample, out) + ["--exit-with-parent"]
         run_started = time.perf_counter()
+        cpu_before = _children_cpu()
         try:
             p = subprocess.run(cmd, capture_output=True, text=True, timeout=sample["timeout"],
                                cwd=tmp)
@@ -131,6 +138,7 @@ def run_sample(sample: dict[str, Any], data: bytes | None) -> dict[str, Any]:
             raise SampleFailed(f"sample {sample['id']}: harness score ran longer than "
                                f"{sample['timeout']} s") from None
         run_seconds = time.perf_counter() - run_started
+        cpu_seconds = _children_cpu() - cpu_before
         if p.returncode != 0:
             raise SampleFailed(f"sample {sample['id']} on {_worker_name()}: harness score exited "
                                f"{p.returncode}: {p.stderr.strip()[-2000:]}")
@@ -141,5 +149,8 @@ def run_sample(sample: dict[str, Any], data: bytes | None) -> dict[str, Any]:
         "report": report,
         "worker": _worker_name(),
         "process_seconds": run_seconds,
+        # CPU time of the score process (children's usage of this worker process: it runs one
+        # sample at a time).
+        "process_cpu_seconds": cpu_seconds,
         "task_seconds": time.perf_counter() - started,
     }
