@@ -43,7 +43,7 @@ def result_columns(varied: list[str]) -> list[str]:
 
 SAMPLE_COLUMNS = [
     "sample", "sample_id", "system", "robot", "seed", "point", "worker", "score_seconds",
-    "process_seconds", "task_seconds", "steps", "guids",
+    "process_seconds", "process_cpu_seconds", "task_seconds", "steps", "guids",
 ]
 
 
@@ -74,7 +74,8 @@ def sample_row(sample: dict[str, Any], part: dict[str, Any]) -> dict[str, Any]:
         "sample": sample["index"], "sample_id": sample["id"], "system": sample["system"],
         "robot": sample["robot"] or "", "seed": sample["seed"], "point": sample["point"],
         "worker": part["worker"], "score_seconds": r["wall_seconds"]["total"],
-        "process_seconds": part["process_seconds"], "task_seconds": part["task_seconds"],
+        "process_seconds": part["process_seconds"],
+        "process_cpu_seconds": part.get("process_cpu_seconds"), "task_seconds": part["task_seconds"],
         "steps": r["steps"],
         "guids": json.dumps({m: f["guid"] for m, f in sorted(r["fmus"].items())}),
     }
