@@ -204,6 +204,59 @@ def _box_plots(out: Path, samples: list[dict], parts: dict[str, dict]) -> list[s
             fig.savefig(out / name, dpi=90)
             plt.close(fig)
             files.append(name)
+    files += _ratio_plots(out, samples, parts, plt)
+    return files
+
+
+def _ratio_plots(out: Path, samples: list[dict], parts: dict[str, dict], plt) -> list[str]:
+    """Per robot: the EKF/KF ratio of the q̇ and q̈ RMSE per joint, one box per sample set."""
+    summary = summarize(samples, parts)
+    groups: dict[str, dict] = defaultdict(lambda: defaultdict(list))
+    for s in samples:
+        if s["id"] not in parts:
+            continue
+        rows = result_rows(s, parts[s["id"]]["report"])
+        kf = {r["joint"]: r for r in rows if r["estimator"] == "kf"} or {
+            r["joint"]: r for r in rows if r["estimator_type"] == "kf"}
+        for r in rows:
+            k = kf.get(r["joint"])
+            if r["estimator_type"] != "ekf" or k is None:
+                continue
+            for q in ("qd", "qdd"):
+                a, b = r[f"{q}_rmse"], k[f"{q}_rmse"]
+                if a is not None and b:
+                    groups[s["robot"] or "default"][(q, r["estimator"], r["joint"])].append(a / b)
+    files = []
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for robot, data in groups.items():
+        ekfs = list(dict.fromkeys(e for _, e, _ in data))
+        joints = sorted({j for _, _, j in data})
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), squeeze=False)
+        width = 0.8 / len(ekfs)
+        for ax, q in zip(axes[0], ("qd", "qdd")):
+            for k, e in enumerate(ekfs):
+                pos = [j + (k - (len(ekfs) - 1) / 2) * width for j in joints]
+                bp = ax.boxplot([data.get((q, e, j), []) for j in joints], positions=pos,
+                                widths=width * 0.9, patch_artist=True)
+                for b in bp["boxes"]:
+                    b.set_facecolor(colors[k % len(colors)])
+                    b.set_alpha(0.6)
+            ax.axhline(1.0, color="grey", lw=0.8, ls="--")
+            ax.set_yscale("log")
+            ax.set_xticks(joints)
+            ax.set_xticklabels([f"joint {j}" for j in joints], fontsize=8)
+            ax.set_title(f"{'q̇' if q == 'qd' else 'q̈'} RMSE of the EKF over the KF's", fontsize=10)
+            ax.grid(True, axis="y", alpha=0.3)
+        from matplotlib.patches import Patch
+
+        fig.legend(handles=[Patch(color=colors[k % len(colors)], alpha=0.6, label=f"{e}/kf")
+                            for k, e in enumerate(ekfs)], loc="upper right", fontsize=8)
+        fig.suptitle(f"EKF/KF ratio per sample, robot {robot} ({summary['samples']} samples)")
+        fig.tight_layout()
+        name = f"box_ekf_kf_ratio_{robot}.png"
+        fig.savefig(out / name, dpi=90)
+        plt.close(fig)
+        files.append(name)
     return files
 
 
