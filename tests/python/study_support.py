@@ -91,7 +91,8 @@ def _dask() -> list[str]:
 @contextlib.contextmanager
 def dask_cluster(tmp: Path, workers: int = 2, nanny: bool = False, timeout: float = 60.0):
     """A scheduler and `workers` single-threaded worker processes on 127.0.0.1; yields the
-    scheduler file and the worker processes. Workers are stopped before the scheduler."""
+    scheduler file, the worker processes and the worker address of each process id (without a
+    nanny the worker is the process itself). Workers are stopped before the scheduler."""
     sched_file = tmp / "scheduler.json"
     tmp.mkdir(parents=True, exist_ok=True)
     logs = [open(tmp / "scheduler.log", "w")]
@@ -124,7 +125,8 @@ def dask_cluster(tmp: Path, workers: int = 2, nanny: bool = False, timeout: floa
 
         with Client(scheduler_file=str(sched_file), timeout=20) as c:
             c.wait_for_workers(workers, timeout=timeout)
-        yield sched_file, procs
+            address = {pid: addr for addr, pid in c.run(os.getpid).items()}
+        yield sched_file, procs, address
     finally:
         for p in procs:
             _stop(p)

@@ -63,7 +63,7 @@ def test_local_cluster_real_cluster_and_by_hand_give_one_table(packed, tmp_path)
     local = tmp_path / "local"
     p = s.cli("run", str(study), "--workers", "2", "--out", str(local), "--no-progress")
     assert "4 samples run" in p.stdout and "on 2 workers" in p.stdout, p.stdout
-    with s.dask_cluster(tmp_path / "cluster", 2) as (sched_file, _):
+    with s.dask_cluster(tmp_path / "cluster", 2) as (sched_file, _, _):
         cluster = tmp_path / "cluster_out"
         p = s.cli("run", str(study), "--scheduler-file", str(sched_file), "--out", str(cluster),
                   "--no-progress")
@@ -118,7 +118,7 @@ def test_a_worker_killed_mid_sample_loses_and_repeats_no_sample(packed, tmp_path
     n = 10
     study = s.write_study(tmp_path / "k.toml", ssp, seeds=n, stop_time=3.0)
     out = tmp_path / "out"
-    with s.dask_cluster(tmp_path / "cluster", 2, nanny=False) as (sched_file, workers):
+    with s.dask_cluster(tmp_path / "cluster", 2, nanny=False) as (sched_file, workers, address):
         run = subprocess.Popen(
             [sys.executable, "-m", "qddot_study", "run", str(study), "--scheduler-file",
              str(sched_file), "--out", str(out), "--no-progress", "--timeout", "200"],
@@ -155,8 +155,7 @@ def test_a_worker_killed_mid_sample_loses_and_repeats_no_sample(packed, tmp_path
     # The interrupted sample ran again, on the surviving worker.
     seed = next(a.split("=")[1] for a in cmd if a.startswith("plant.seed="))
     killed = next(r for r in samples if r["seed"] == seed)
-    survivors = {r["worker"] for r in samples if r["seed"] != seed}
-    assert killed["worker"] in survivors
+    assert killed["worker"] == address[workers[1].pid] != address[victim.pid]
     assert len(list((out / "parts").glob("*.json"))) == n
 
 
