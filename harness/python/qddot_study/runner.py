@@ -268,14 +268,20 @@ def connect(scheduler: str | None = None, scheduler_file: str | None = None,
         return
     n = workers or len(os.sched_getaffinity(0))
     dask.config.set(QUIET_WORKERS)
+    # The workers' own logs silenced (their shutdown races print tracebacks); a sample's
+    # failure reaches the study through its future, with the harness's message.
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.WARNING)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     client = Client(cluster)
     try:
         yield client
     finally:
+        # Shutting a LocalCluster down races heartbeats against closing comms, which Dask
+        # logs as errors with tracebacks: nothing of the study's, so not shown.
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
         client.close()
         cluster.close()
+        quiet_dask()
 
 
 @dataclass
