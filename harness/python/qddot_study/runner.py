@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 import types
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterator
@@ -142,9 +143,44 @@ def _check_system(study: Study, harness: str, key: str, path: Path, robot: str |
     return report
 
 
+def _check_points(study: Study, harness: str, samples, systems: dict[str, "SystemInfo"]) -> None:
+    """Every point (its first seed) through `harness score --check`, which initializes every
+    instance with the point's values: a value the FMUs refuse (a stiffness ≤ 0) is found here,
+    not in the middle of the study. Points without varied parameters were checked already."""
+    if not study.varied_names():
+        return
+    firsts = {}
+    for smp in samples:
+        firsts.setdefault(smp.point, smp)
+
+    def check(smp):
+        cmd = [harness, "score", str(systems[smp.system].path), "--no-pack", "--check",
+               "--json", "-"] + study.score_options()
+        if smp.robot:
+            cmd += ["--robot", smp.robot]
+        for p in smp.params:
+            cmd += ["--param", p]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        try:
+            problems = json.loads(p.stdout)["problems"]
+        except (ValueError, KeyError):
+            problems = [{"error": p.stderr.strip().removeprefix("error: ")}]
+        return smp, problems
+
+    with ThreadPoolExecutor(max_workers=max(1, len(os.sched_getaffinity(0)))) as pool:
+        for smp, problems in pool.map(check, firsts.values()):
+            if problems:
+                keys = ", ".join(sorted({study.origin.get(n, n) for n in smp.varied}))
+                values = ", ".join(f"{n}={v}" for n, v in smp.varied.items())
+                raise StudyError(f"{study.path}: {keys}: the point {values}"
+                                 + (f" (robot {smp.robot})" if smp.robot else "")
+                                 + f" is refused: {problems[0]['error']}")
+
+
 def plan_study(study: Study, harness: str | None = None) -> Plan:
     """Plans and checks a study: the systems exist and load, every override of every sample
-    names a parameter of the system and has its type, every robot initializes."""
+    names a parameter of the system and has its type, every robot initializes, and so does
+    every point of varied parameters."""
     harness = find_harness(harness)
     samples = study.samples()
     specs: list[str] = []
@@ -165,6 +201,7 @@ def plan_study(study: Study, harness: str | None = None) -> Plan:
             g = {m: f["guid"] for m, f in report["fmus"].items()}
             guids = guids or g
         systems[key] = SystemInfo(key, path.resolve(), sha256_file(path), guids or {})
+    _check_points(study, harness, samples, systems)
     out = []
     for s in samples:
         sys_ = systems[s.system]
