@@ -12,6 +12,7 @@ cores can at best double the rate.
 
 from __future__ import annotations
 
+import os
 import statistics
 import subprocess
 import tempfile
@@ -43,6 +44,9 @@ def bench(samples: int = 8, stop_time: float = 20.0, harness: str | None = None,
         inside: list[float] = []
         own: list[float] = []
         own_per_round: list[tuple[float, float]] = []
+        busy: dict[int, list[float]] = {1: [], 2: []}
+        cpu_per_sample: dict[int, list[float]] = {1: [], 2: []}
+        load_before = os.getloadavg()
         print(f"{samples} samples of {stop_time} s (default system, every estimator), "
               f"{repeats} rounds")
         for rep in range(repeats):
@@ -61,6 +65,9 @@ def bench(samples: int = 8, stop_time: float = 20.0, harness: str | None = None,
                 if not (r.complete and r.ran == samples):
                     raise RuntimeError(f"{n} workers: {r.ran} of {samples} samples ran")
                 walls[n].append(r.wall_seconds)
+                cpu = sum(p.get("process_cpu_seconds", 0.0) for p in r.parts.values())
+                busy[n].append(cpu / (n * r.wall_seconds))
+                cpu_per_sample[n].append(cpu / samples)
                 if n == 1:
                     # The same run's own sample times: wall/N minus them is what the Dask path
                     # adds per sample, measured under the same load.
@@ -85,6 +92,12 @@ def bench(samples: int = 8, stop_time: float = 20.0, harness: str | None = None,
               f"wall time (its JSON) median {score_own:.3f} s")
         print(f"1 worker: {r1:.3f} samples/s; 2 workers: {r2:.3f} samples/s")
         print(f"parallel efficiency (2 workers vs 1): {eff:.3f}  (target >= 0.85)")
+        print("  the score processes' CPU time per sample: "
+              f"{statistics.median(cpu_per_sample[1]):.3f} s with 1 worker, "
+              f"{statistics.median(cpu_per_sample[2]):.3f} s with 2; the share of a core each "
+              f"worker's samples got: {statistics.median(busy[1]):.2f} with 1, "
+              f"{statistics.median(busy[2]):.2f} with 2 (below 1: the machine's other load); "
+              f"load average {load_before[0]:.2f} before, {os.getloadavg()[0]:.2f} after")
         print("Dask path overhead per sample, 1 worker, wall/N against the same run's score "
               "processes: " + ", ".join(f"{1e3 * (w - p):+.1f} ms ({100 * x:+.2f} %)"
                                         for (w, p), x in zip(own_per_round, rel))
@@ -92,7 +105,7 @@ def bench(samples: int = 8, stop_time: float = 20.0, harness: str | None = None,
         print(f"  against by hand (best rounds, {per_sample:.3f} s vs {hand:.3f} s): "
               f"{100 * vs_hand:+.2f} %; inside the task, around the score process, "
               f"{1e3 * in_task:.1f} ms")
-        return {"by_hand_seconds": hand, "rate_1": r1, "rate_2": r2, "efficiency": eff,
+        return {"by_hand_seconds": hand, "core_share": {n: statistics.median(v) for n, v in busy.items()}, "rate_1": r1, "rate_2": r2, "efficiency": eff,
                 "overhead": overhead, "overhead_vs_by_hand": vs_hand,
                 "task_overhead_seconds": in_task,
                 "score_seconds": score_own}

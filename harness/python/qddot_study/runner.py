@@ -268,7 +268,10 @@ def remote_task_module() -> types.ModuleType:
 # is one busy core, and the statistical profiler (every 10 ms), the event-loop tick (20 ms)
 # and the monitors would take a few % of the cores from the samples. A `dask worker` started
 # by hand takes the same keys from its own configuration (DASK_* variables or a YAML file).
+# The scheduler sends each worker thread its next sample while it runs the current one
+# (worker-saturation 2): no scheduler round trip between two samples (~20 ms a sample, queued).
 QUIET_WORKERS = {
+    "distributed.scheduler.worker-saturation": 2.0,
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
     "distributed.admin.system-monitor.interval": "2s",
