@@ -405,9 +405,13 @@ def run_plan(plan: Plan, client: Any, out: Path, *, progress: bool = True,
             if time.perf_counter() - last_parquet > PARQUET_EVERY:
                 output.write_parquet(plan.samples, parts)
                 last_parquet = time.perf_counter()
-    except BaseException:
+    except BaseException as e:
         for f, _ in futures.values():
             f.cancel()
+        if isinstance(e, TimeoutError):
+            raise StudyError(f"the study did not finish within --timeout {timeout} s "
+                             f"({len(parts)} of {len(plan.samples)} samples done; the same "
+                             "command resumes it)") from None
         raise
     finally:
         wall = time.perf_counter() - started
