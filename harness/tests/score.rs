@@ -192,6 +192,9 @@ fn selected_and_added_estimators_leave_the_others_unchanged() {
         ["ekf_nominal", "kf", "levant"]
     );
     assert_eq!(e["kf"], all["estimators"]["kf"], "kf alone = kf among all");
+    // Two threads give the same numbers as one.
+    let piped = score(&ssp, tmp.path(), "piped", &["--pipeline"]);
+    assert_eq!(piped["estimators"], all["estimators"]);
     assert_eq!(e["ekf_nominal"]["estimator"], "ekf");
     assert_eq!(e["levant"]["estimator"], "levant");
     // Levant claims no σ: null, not a number.
