@@ -3,12 +3,12 @@
 //! built in one place ([`systems`]: default, calibration, study), packing ([`pack`]) with the
 //! FMUs' Windows binaries ([`win64`]), the accelerometer calibration and its scoring
 //! ([`calibrate`]), the default study ([`demo`]) with its error figures ([`metrics`]) and plots
-//! ([`plot`]), and its speed ([`bench`]).
+//! ([`plot`]), its speed ([`bench`]), and one scored run, the unit of the studies ([`score`]).
 //!
 //! Dependencies point one way: `fmus` ← `workspace` ← `systems` ← `pack` ← `calibrate` ←
-//! `demo` ← `bench`; `win64` (← `fmus`, `workspace`) ← `pack`; `metrics` and `plot` stand
-//! alone. The harness never links the FMU crates (they all export `fmi2DoStep`): it loads
-//! their built shared libraries through [`cosim`].
+//! `demo` ← `bench`; `win64` (← `fmus`, `workspace`) ← `pack`; `score` ← `systems`,
+//! `metrics`; `metrics` and `plot` stand alone. The harness never links the FMU crates (they
+//! all export `fmi2DoStep`): it loads their built shared libraries through [`cosim`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -19,6 +19,7 @@ pub mod fmus;
 pub mod metrics;
 pub mod pack;
 pub mod plot;
+pub mod score;
 pub mod systems;
 pub mod win64;
 pub mod workspace;

@@ -1,0 +1,375 @@
+//! [`RobotModel`]: everything the three FMUs need to know about a robot, in one JSON document
+//! (`resources/robot.json` in every packed FMU): the chain, the joints' drive parameters and
+//! limits, the accelerometers' nominal layout and true mounting.
+//!
+//! Built from a preset (`table_one`, `panda`: exactly today's models) or from a URDF
+//! ([`crate::urdf`]) with an optional joints file ([`JointsFile`]) and sensor layout
+//! ([`Layout`]); what URDF does not say comes from documented defaults derived from the robot
+//! ([`JointParams::derived`], [`default_layout`]).
+
+use kinematics::{Chain, JointFrame, LinkInertia, SensorPose};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::urdf::{UrdfChain, UrdfLimits};
+
+/// The format tag of a robot description.
+pub const ROBOT_FORMAT: &str = "qddot-robot/1";
+
+/// Target of the default joint stiffness: the two-mass elastic mode of every joint at this
+/// frequency at the home posture \[Hz\] (below the 500 Hz Nyquist frequency of a 1 kHz
+/// estimator, above the controller's bandwidth; the Table I arm's modes are 25–66 Hz at its
+/// proximal joints).
+pub const DEFAULT_MODE_HZ: f64 = 40.0;
+/// Default reflected rotor inertia as a fraction of the link-side inertia `M_ii` the joint sees
+/// at the home posture (Table I: `B_i / M_ii` between 0.1 and 1).
+pub const DEFAULT_ROTOR_FRACTION: f64 = 0.5;
+/// Smallest default rotor inertia \[kg m²\] (a wrist joint with almost nothing beyond it).
+pub const MIN_ROTOR_INERTIA: f64 = 0.01;
+/// Bandwidth of the default motor-side PD controller \[Hz\]: `Kp = B (2π f)²`.
+pub const DEFAULT_CONTROL_HZ: f64 = 10.0;
+/// Damping ratio of the default PD controller: `Kd = 2 ζ B (2π f)`.
+pub const DEFAULT_CONTROL_DAMPING: f64 = 1.2;
+/// Default Coulomb friction per newton-metre of the joint's effort limit (the Table I arm's
+/// 11.6 Nm at 176 Nm).
+pub const COULOMB_PER_EFFORT: f64 = 11.6 / 176.0;
+/// Default viscous friction per newton-metre of the joint's effort limit \[s/rad\] (14.4 N m s
+/// at 176 Nm).
+pub const VISCOUS_PER_EFFORT: f64 = 14.4 / 176.0;
+
+/// Why a robot description could not be built or read.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    /// The URDF was refused.
+    #[error("{file}: {error}")]
+    Urdf {
+        /// The URDF file (as given).
+        file: String,
+        /// What was wrong.
+        #[source]
+        error: crate::urdf::UrdfError,
+    },
+    /// A joints or layout file was refused.
+    #[error("{file}: {message}")]
+    File {
+        /// The file.
+        file: String,
+        /// What was wrong, and where.
+        message: String,
+    },
+    /// The chain is not a valid one (the kinematics' check).
+    #[error("robot {robot:?}: {source}")]
+    Chain {
+        /// The robot.
+        robot: String,
+        /// The cause.
+        #[source]
+        source: kinematics::KinematicsError,
+    },
+    /// A robot description document is malformed.
+    #[error("robot description: {0}")]
+    Json(String),
+}
+
+/// Limits of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    /// `[lower, upper]` \[rad\]; `None` for a continuous joint.
+    pub position: Option<[f64; 2]>,
+    /// Velocity limit \[rad/s\].
+    pub velocity: f64,
+    /// Acceleration limit \[rad/s²\].
+    pub acceleration: f64,
+    /// Joint torque limit \[Nm\].
+    pub effort: f64,
+}
+
+/// Drive parameters of one joint (Spong's flexible joint: link side, spring, motor side).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointParams {
+    /// Joint stiffness `K` \[Nm/rad\].
+    pub stiffness: f64,
+    /// Modal damping ratio ζ of the joint's spring (`D = 2 ζ √(K μ)`).
+    pub damping_ratio: f64,
+    /// Reflected rotor inertia `B` \[kg m²\].
+    pub rotor_inertia: f64,
+    /// Viscous friction `F_v` \[Nm s/rad\].
+    pub viscous_friction: f64,
+    /// Coulomb friction `F_c` \[Nm\].
+    pub coulomb_friction: f64,
+    /// Motor-side PD controller gain `Kp` \[Nm/rad\].
+    pub kp: f64,
+    /// Motor-side PD controller gain `Kd` \[Nm s/rad\].
+    pub kd: f64,
+    /// Initial (and home) position \[rad\].
+    pub home: f64,
+    /// Limits.
+    pub limits: Limits,
+}
+
+/// A robot as the FMUs see it: the `robot.json` of every packed FMU.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotModel {
+    /// [`ROBOT_FORMAT`].
+    pub format: String,
+    /// The robot's name (a preset's name, or the URDF's `<robot name>`).
+    pub name: String,
+    /// Where it came from (`preset table_one`, `urdf panda.urdf, tip panda_link7`).
+    pub source: String,
+    /// The chain.
+    pub chain: Chain,
+    /// The joints' names (URDF joint names, or `joint1`…).
+    pub joint_names: Vec<String>,
+    /// The links' names (URDF child link names, or `link1`…).
+    pub link_names: Vec<String>,
+    /// Drive parameters and limits, joint 1..n.
+    pub joints: Vec<JointParams>,
+    /// The accelerometers' nominal mounting, link 1..n (the estimators' default).
+    pub sensors: Vec<SensorPose>,
+    /// The accelerometers' true mounting, link 1..n (the plant's).
+    pub true_sensors: Vec<SensorPose>,
+}
+
+impl RobotModel {
+    /// The number of joints.
+    pub fn n(&self) -> usize {
+        self.chain.n()
+    }
+
+    /// Checks sizes, the chain, and every number.
+    ///
+    /// # Errors
+    /// The first problem found.
+    pub fn validate(&self) -> Result<(), RobotError> {
+        let bad = |m: String| RobotError::Json(format!("robot {:?}: {m}", self.name));
+        if self.format != ROBOT_FORMAT {
+            return Err(bad(format!("format {:?} is not {ROBOT_FORMAT}", self.format)));
+        }
+        self.chain.validate().map_err(|source| RobotError::Chain {
+            robot: self.name.clone(),
+            source,
+        })?;
+        let n = self.n();
+        for (what, len) in [
+            ("joint_names", self.joint_names.len()),
+            ("link_names", self.link_names.len()),
+            ("joints", self.joints.len()),
+            ("sensors", self.sensors.len()),
+            ("true_sensors", self.true_sensors.len()),
+        ] {
+            if len != n {
+                return Err(bad(format!("{what} has {len} entries for {n} joints")));
+            }
+        }
+        for (i, j) in self.joints.iter().enumerate() {
+            let finite = [
+                j.stiffness,
+                j.damping_ratio,
+                j.rotor_inertia,
+                j.viscous_friction,
+                j.coulomb_friction,
+                j.kp,
+                j.kd,
+                j.home,
+                j.limits.velocity,
+                j.limits.acceleration,
+                j.limits.effort,
+            ]
+            .iter()
+            .all(|v| v.is_finite());
+            if !finite {
+                return Err(bad(format!("joint {}: a parameter is not finite", i + 1)));
+            }
+            if j.stiffness <= 0.0 || j.rotor_inertia <= 0.0 {
+                return Err(bad(format!(
+                    "joint {}: stiffness and rotor inertia must be positive",
+                    i + 1
+                )));
+            }
+            if let Some([lo, hi]) = j.limits.position
+                && !(lo < hi && lo <= j.home && j.home <= hi)
+            {
+                return Err(bad(format!(
+                    "joint {}: home {} outside its limits [{lo}, {hi}]",
+                    i + 1,
+                    j.home
+                )));
+            }
+        }
+        for (i, s) in self.sensors.iter().chain(&self.true_sensors).enumerate() {
+            if !s.is_finite() {
+                return Err(bad(format!("sensor {}: a pose is not finite", i % n + 1)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Parses and validates a robot description.
+    ///
+    /// # Errors
+    /// Malformed JSON or a failed [`Self::validate`].
+    pub fn from_json(text: &str) -> Result<Self, RobotError> {
+        let m: Self = serde_json::from_str(text).map_err(|e| RobotError::Json(e.to_string()))?;
+        m.validate()?;
+        Ok(m)
+    }
+}
+
+/// Rigid-body data the defaults need: the link-side inertia each joint sees at the home
+/// posture, `M_ii(q_home)`, from the chain's mass matrix.
+fn link_side_inertias(chain: &Chain, home: &[f64]) -> Vec<f64> {
+    let m = kinematics::mass_matrix_of(chain, home);
+    (0..chain.n()).map(|i| m[(i, i)]).collect()
+}
+
+impl JointParams {
+    /// The documented defaults of a joint that sees the link-side inertia `m_ii` at home and
+    /// has the URDF limits `limits`:
+    /// - rotor inertia `B = max(DEFAULT_ROTOR_FRACTION · M_ii, MIN_ROTOR_INERTIA)`;
+    /// - stiffness `K` putting the two-mass mode `ω² = K (1/B + 1/M_ii)` at
+    ///   [`DEFAULT_MODE_HZ`];
+    /// - spring damping ratio ζ = 0.05;
+    /// - controller `Kp = B (2π f_c)²`, `Kd = 2 ζ_c B (2π f_c)` with `f_c` =
+    ///   [`DEFAULT_CONTROL_HZ`], `ζ_c` = [`DEFAULT_CONTROL_DAMPING`];
+    /// - friction from the effort limit ([`COULOMB_PER_EFFORT`], [`VISCOUS_PER_EFFORT`]),
+    ///   none without one;
+    /// - home: 0 clamped into the position limits, moved 0.2 rad off a joint limit;
+    /// - limits: the URDF's, velocity 2 rad/s and effort `100 Nm` where it gives none,
+    ///   acceleration `10 rad/s²`.
+    pub fn derived(m_ii: f64, limits: &UrdfLimits) -> Self {
+        let b = (DEFAULT_ROTOR_FRACTION * m_ii).max(MIN_ROTOR_INERTIA);
+        let omega = std::f64::consts::TAU * DEFAULT_MODE_HZ;
+        let k = omega * omega / (1.0 / b + 1.0 / m_ii.max(f64::MIN_POSITIVE));
+        let wc = std::f64::consts::TAU * DEFAULT_CONTROL_HZ;
+        let effort = limits.effort.unwrap_or(100.0);
+        let home = match limits.position {
+            Some([lo, hi]) => {
+                let margin = (0.2_f64).min(0.25 * (hi - lo));
+                0.0_f64.clamp(lo + margin, hi - margin)
+            }
+            None => 0.0,
+        };
+        Self {
+            stiffness: k,
+            damping_ratio: 0.05,
+            rotor_inertia: b,
+            viscous_friction: limits.effort.map_or(0.0, |e| VISCOUS_PER_EFFORT * e),
+            coulomb_friction: limits.effort.map_or(0.0, |e| COULOMB_PER_EFFORT * e),
+            kp: b * wc * wc,
+            kd: 2.0 * DEFAULT_CONTROL_DAMPING * b * wc,
+            home,
+            limits: Limits {
+                position: limits.position,
+                velocity: limits.velocity.unwrap_or(2.0),
+                acceleration: 10.0,
+                effort,
+            },
+        }
+    }
+}
+
+/// Lever of the default sensor brackets from their own joint's axis \[m\]. Measured on the
+/// Panda (15 s multi-sine, seeds 11, 22, 33, 44, true poses given to the EKF): EKF/KF q̈ RMSE
+/// median over joints 0.15–0.21 and worst joint 0.47 with 0.2 m, 0.14–0.19 and 0.45 with
+/// 0.25 m, 0.13–0.18 and 0.42 with 0.3 m (Table I's hand-made layout on the Panda: 0.26–0.47,
+/// 0.64).
+pub const BRACKET: f64 = 0.25;
+/// How far before the next joint's origin the default sensor sits, along the link \[m\].
+pub const BEFORE_NEXT_JOINT: f64 = 0.05;
+
+/// The default nominal layout of a chain: on each link, near the next joint (so that the
+/// vector from one sensor to the next, through which upstream errors enter the EKF chain, is
+/// short), at least [`BRACKET`] from the link's own joint axis (the q̈ signal of an
+/// accelerometer grows with its lever): sensor i at the next joint's origin `^iX_v` pulled
+/// [`BEFORE_NEXT_JOINT`] back along the link, then pushed out radially from axis z_i to
+/// [`BRACKET`] if it is closer; on the last link, [`BRACKET`] out along x. Orientation θ_S = 0
+/// (the eq. 7 form, [`SensorPose::from_position`]).
+pub fn default_layout(chain: &Chain) -> Vec<SensorPose> {
+    let n = chain.n();
+    (0..n)
+        .map(|i| {
+            let next = if i + 1 < n {
+                chain.joints[i + 1].origin()
+            } else {
+                Vector3::zeros()
+            };
+            let mut x = if next.norm() > BEFORE_NEXT_JOINT {
+                next * (1.0 - BEFORE_NEXT_JOINT / next.norm())
+            } else {
+                next
+            };
+            let radial = Vector3::new(x.x, x.y, 0.0);
+            let r = radial.norm();
+            if r < BRACKET {
+                let dir = if r > 1e-9 {
+                    radial / r
+                } else {
+                    Vector3::x()
+                };
+                x += dir * (BRACKET - r);
+            }
+            SensorPose::from_position([x.x, x.y, x.z], 0.0)
+        })
+        .collect()
+}
+
+/// The true mounting of a layout: each sensor misplaced by a fixed, documented table of
+/// errors (1–4 mm in `d_S`, `r_S`, 0.5–2.5° in `θ_S`, `α_S`; the Table I arm's seven, repeated
+/// for more links), independent of any seed so that calibration scores compare.
+pub fn true_layout(nominal: &[SensorPose]) -> Vec<SensorPose> {
+    let deg = std::f64::consts::PI / 180.0;
+    // (Δd [m], Δθ [rad], Δr [m], Δα [rad])
+    let delta = [
+        (0.003, 1.5 * deg, -0.002, -0.75 * deg),
+        (-0.002, -2.0 * deg, 0.004, 0.75 * deg),
+        (0.004, 1.0 * deg, 0.002, 1.0 * deg),
+        (-0.003, 2.5 * deg, -0.003, -0.5 * deg),
+        (0.002, -1.5 * deg, 0.003, 0.5 * deg),
+        (-0.004, 0.5 * deg, -0.001, -2.0 * deg),
+        (0.001, -deg, 0.002, 1.5 * deg),
+    ];
+    nominal
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let (dd, dt, dr, da) = delta[i % delta.len()];
+            SensorPose {
+                d: p.d + dd,
+                theta: p.theta + dt,
+                r: p.r + dr,
+                alpha: p.alpha + da,
+            }
+        })
+        .collect()
+}
+
+/// A chain from an extracted URDF chain: every joint a placement, rotor inertias from the
+/// given parameters.
+pub fn chain_of(urdf: &UrdfChain, rotor_inertia: &[f64]) -> Chain {
+    Chain {
+        joints: urdf
+            .joints
+            .iter()
+            .map(|j| JointFrame::Placement {
+                rotation: j.rotation,
+                translation: j.translation,
+            })
+            .collect(),
+        links: urdf
+            .links
+            .iter()
+            .map(|l| LinkInertia {
+                mass: l.mass,
+                com: l.com,
+                inertia_com: l.inertia_com,
+            })
+            .collect(),
+        rotor_inertia: rotor_inertia.to_vec(),
+        gravity: kinematics::GRAVITY,
+    }
+}
