@@ -22,6 +22,9 @@ fn esc(s: &str) -> String {
 }
 
 fn start_text(v: &Variable) -> String {
+    if let (Some(e), Start::Integer(Some(x))) = (&v.enumeration, &v.start) {
+        return format!("{} ({x})", e.item(*x).unwrap_or("?"));
+    }
     match &v.start {
         Start::Real(Some(x)) => xml::fmt_real(*x),
         Start::Integer(Some(x)) => x.to_string(),
@@ -84,7 +87,34 @@ pub fn render_html(interface: &Interface) -> String {
         .map(|c| format!("<code>{}</code> ({})", esc(c.name), esc(c.description)))
         .collect();
     s.push_str(&cats.join(", "));
-    s.push_str(".</p>\n<h2>Variables</h2>\n");
+    s.push_str(".</p>\n");
+    let types = interface.enumeration_types();
+    if !types.is_empty() {
+        s.push_str(
+            "<h2>Choices (Enumerations)</h2>\n<p>Each is an FMI Enumeration: set it with \
+             <code>fmi2SetInteger</code> to an item's value (or by the item's name in tools \
+             that show enumerations); any other value is refused.</p>\n",
+        );
+        for e in types {
+            let _ = writeln!(
+                s,
+                "<h3><code>{}</code>: {}</h3>\n<table>\n<tr><th>value</th><th>item</th><th>description</th></tr>",
+                esc(&e.name),
+                esc(&e.description)
+            );
+            for (k, (n, d)) in e.items.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>",
+                    k + 1,
+                    esc(n),
+                    esc(d)
+                );
+            }
+            s.push_str("</table>\n");
+        }
+    }
+    s.push_str("<h2>Variables</h2>\n");
     let groups = [
         (Causality::Parameter, "Parameters"),
         (Causality::CalculatedParameter, "Calculated parameters"),
@@ -113,7 +143,10 @@ pub fn render_html(interface: &Interface) -> String {
                 s,
                 "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 esc(&v.name),
-                v.start.base_type(),
+                v.enumeration.as_ref().map_or_else(
+                    || v.start.base_type().to_string(),
+                    |e| format!("Enumeration {}", esc(&e.name))
+                ),
                 v.variability,
                 esc(&start_text(v)),
                 esc(v.unit.as_deref().unwrap_or("")),

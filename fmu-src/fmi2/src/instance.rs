@@ -123,13 +123,12 @@ impl<M: Model> Instance<M> {
                     Severity::Fatal => (fmi2Fatal, Category::StatusFatal),
                 };
                 // The message names the function once (some are written with its name).
-                let text = if e.message.starts_with(func)
-                    && e.message[func.len()..].starts_with(": ")
-                {
-                    e.message.clone()
-                } else {
-                    format!("{func}: {}", e.message)
-                };
+                let text =
+                    if e.message.starts_with(func) && e.message[func.len()..].starts_with(": ") {
+                        e.message.clone()
+                    } else {
+                        format!("{func}: {}", e.message)
+                    };
                 self.logger.emit(status, cat, &text);
                 match e.severity {
                     Severity::Error => self.snap.state = State::Error,
@@ -381,9 +380,22 @@ impl<M: Model> Instance<M> {
         }
         self.after_set(tunable)
     }
-    /// `fmi2SetInteger`.
+    /// `fmi2SetInteger`: all or nothing; an Enumeration takes only its items' values.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         let tunable = self.check_set("fmi2SetInteger", BaseType::Integer, vrs)?;
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = &self.interface.variables[*vr as usize];
+            if let Some(e) = &v.enumeration
+                && e.item(*x).is_none()
+            {
+                return Err(err(format!(
+                    "fmi2SetInteger: `{}` = {x} is not an item of {} ({}); the value is not changed",
+                    v.name,
+                    e.name,
+                    e.listing()
+                )));
+            }
+        }
         for (vr, x) in vrs.iter().zip(values) {
             let slot = self.interface.variables[*vr as usize].slot;
             self.snap.values.integer[slot] = *x;

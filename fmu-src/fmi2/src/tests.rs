@@ -23,6 +23,7 @@ struct H {
     n: IntegerVar,
     boom: BooleanVar,
     label: StringVar,
+    shape: IntegerVar,
 }
 
 fn table() -> &'static (Interface, H) {
@@ -36,6 +37,16 @@ fn table() -> &'static (Interface, H) {
         let n = b.integer(Var::integer_output("steps"));
         let boom = b.boolean(Var::boolean_parameter("boom", false));
         let label = b.string(Var::string_parameter("label", "lag"));
+        let shape_type = EnumType::new(
+            "Shape",
+            "the lag's shape",
+            &[("first_order", "one pole"), ("second_order", "two poles")],
+        );
+        let shape = b.integer(Var::enumeration_parameter(
+            "shape",
+            &shape_type,
+            "first_order",
+        ));
         b.default_experiment(0.0, 1.0, 0.01);
         (
             b.build(),
@@ -47,6 +58,7 @@ fn table() -> &'static (Interface, H) {
                 n,
                 boom,
                 label,
+                shape,
             },
         )
     })
@@ -284,6 +296,36 @@ fn instantiate_refuses_bad_arguments_with_a_log_line() {
             .iter()
             .any(|m| m.3.contains("Co-Simulation"))
     );
+}
+
+#[test]
+fn an_enumeration_takes_only_its_items() {
+    let h = &table().1;
+    let c = instantiate("enum");
+    unsafe {
+        assert_eq!(x::set_integer::<Lag>(c, &h.shape.vr, 1, &2), fmi2OK);
+        for bad in [0, 3, -1] {
+            assert_eq!(
+                x::set_integer::<Lag>(c, &h.shape.vr, 1, &bad),
+                fmi2Error,
+                "{bad}"
+            );
+            assert_eq!(x::reset::<Lag>(c), fmi2OK);
+            assert_eq!(x::set_integer::<Lag>(c, &h.shape.vr, 1, &2), fmi2OK);
+        }
+        assert_eq!(x::setup_experiment::<Lag>(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(x::enter_initialization_mode::<Lag>(c), fmi2OK);
+        let mut v = 0;
+        assert_eq!(x::get_integer::<Lag>(c, &h.shape.vr, 1, &mut v), fmi2OK);
+        assert_eq!(v, 2, "the refused values changed nothing");
+        assert!(
+            LOG.lock().unwrap().iter().any(|m| m
+                .4
+                .contains("`shape` = 3 is not an item of Shape (1 first_order, 2 second_order)")),
+            "the refusal names the variable, the value and the items"
+        );
+        x::free_instance::<Lag>(c);
+    }
 }
 
 #[test]

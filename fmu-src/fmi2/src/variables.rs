@@ -49,6 +49,56 @@ impl Start {
     }
 }
 
+/// An FMI enumeration type (`<TypeDefinitions><SimpleType name><Enumeration>`): its items,
+/// valued 1, 2, … in order. The FMUs declare their choices (estimator, mode, robot, …) as
+/// Enumerations, which every master can bind as Integers.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct EnumType {
+    /// The type's name (`declaredType` of its variables).
+    pub name: String,
+    /// What it chooses.
+    pub description: String,
+    /// `(item name, description)`, valued 1..=len.
+    pub items: Vec<(String, String)>,
+}
+
+impl EnumType {
+    /// A type of `items` `(name, description)`.
+    pub fn new(name: &str, description: &str, items: &[(&str, &str)]) -> Self {
+        Self {
+            name: name.to_owned(),
+            description: description.to_owned(),
+            items: items
+                .iter()
+                .map(|(n, d)| ((*n).to_owned(), (*d).to_owned()))
+                .collect(),
+        }
+    }
+    /// The value of the item `name`.
+    pub fn value_of(&self, name: &str) -> Option<i32> {
+        self.items
+            .iter()
+            .position(|(n, _)| n == name)
+            .map(|i| i as i32 + 1)
+    }
+    /// The name of the item valued `value`.
+    pub fn item(&self, value: i32) -> Option<&str> {
+        usize::try_from(value - 1)
+            .ok()
+            .and_then(|i| self.items.get(i))
+            .map(|(n, _)| n.as_str())
+    }
+    /// `1 ekf, 2 kf, …`, for messages.
+    pub fn listing(&self) -> String {
+        self.items
+            .iter()
+            .enumerate()
+            .map(|(i, (n, _))| format!("{} {n}", i + 1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// One `ScalarVariable`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Variable {
@@ -80,9 +130,21 @@ pub struct Variable {
     pub finite_only: bool,
     /// Slot in the [`Values`] array of its base type.
     pub slot: usize,
+    /// For an Enumeration: its type (the value lives in an Integer slot).
+    pub enumeration: Option<EnumType>,
 }
 
 impl Variable {
+    /// The type FMI declares: [`BaseType::Enumeration`] for an Enumeration (its value lives in
+    /// an Integer slot, read and written with `fmi2Get/SetInteger`), else the start's type.
+    pub fn declared_type(&self) -> BaseType {
+        if self.enumeration.is_some() {
+            BaseType::Enumeration
+        } else {
+            self.start.base_type()
+        }
+    }
+
     /// The `initial` that applies (given or the standard's default, §2.2.7 table).
     pub fn effective_initial(&self) -> Option<Initial> {
         if self.initial.is_some() {
@@ -219,6 +281,7 @@ impl Var {
             dependencies: None,
             finite_only: false,
             slot: 0,
+            enumeration: None,
         })
     }
     /// A continuous Real input with its start value (used until the master sets it).
@@ -309,6 +372,18 @@ impl Var {
             Variability::Discrete,
             Start::Boolean(None),
         )
+    }
+    /// A fixed Enumeration parameter of type `ty`, starting at the item `start`.
+    ///
+    /// # Panics
+    /// If `start` is not an item of `ty` (a programming error in the FMU crate).
+    pub fn enumeration_parameter(name: impl Into<String>, ty: &EnumType, start: &str) -> Self {
+        let value = ty
+            .value_of(start)
+            .unwrap_or_else(|| panic!("`{start}` is not an item of {}", ty.name));
+        let mut v = Self::integer_parameter(name, value);
+        v.0.enumeration = Some(ty.clone());
+        v
     }
     /// A fixed String parameter.
     pub fn string_parameter(name: impl Into<String>, start: impl Into<String>) -> Self {
@@ -567,6 +642,18 @@ impl Interface {
     pub fn by_name(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
+    /// The distinct Enumeration types of the variables, in order of first use.
+    pub fn enumeration_types(&self) -> Vec<&EnumType> {
+        let mut out: Vec<&EnumType> = Vec::new();
+        for v in &self.variables {
+            if let Some(e) = &v.enumeration
+                && !out.iter().any(|o| o.name == e.name)
+            {
+                out.push(e);
+            }
+        }
+        out
+    }
 }
 
 /// Builds an [`Interface`]; value references are handed out in declaration order.
@@ -788,6 +875,9 @@ fn table_guid(model_identifier: &str, variables: &[Variable], identity: &str) ->
             v.dependencies
         );
         h.update(line.as_bytes());
+        if let Some(e) = &v.enumeration {
+            h.update(format!("|enumeration {e:?}").as_bytes());
+        }
     }
     let d = h.finalize();
     let hex: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();

@@ -31,6 +31,8 @@ struct Fmd<'a> {
     co_simulation: CoSim<'a>,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     units: Option<Units>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    types: Option<TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     log_categories: Categories,
     #[serde(rename = "DefaultExperiment", skip_serializing_if = "Option::is_none")]
@@ -103,6 +105,35 @@ fn is_zero(x: &i32) -> bool {
 }
 
 #[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "SimpleType")]
+    simple_type: Vec<SimpleType>,
+}
+#[derive(Serialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
+    description: String,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationXml,
+}
+#[derive(Serialize)]
+struct EnumerationXml {
+    #[serde(rename = "Item")]
+    item: Vec<Item>,
+}
+#[derive(Serialize)]
+struct Item {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description", skip_serializing_if = "String::is_empty")]
+    description: String,
+}
+
+#[derive(Serialize)]
 struct Categories {
     #[serde(rename = "Category")]
     category: Vec<Category>,
@@ -153,6 +184,14 @@ enum TypeElem {
     Integer(OtherAttrs),
     Boolean(OtherAttrs),
     String(OtherAttrs),
+    Enumeration(EnumAttrs),
+}
+#[derive(Serialize)]
+struct EnumAttrs {
+    #[serde(rename = "@declaredType")]
+    declared_type: String,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
 }
 #[derive(Serialize)]
 struct RealAttrs {
@@ -281,9 +320,15 @@ pub fn render(i: &Interface) -> String {
                     max: v.max.map(fmt_real),
                     start: s.map(fmt_real),
                 }),
-                Start::Integer(s) => TypeElem::Integer(OtherAttrs {
-                    start: s.map(|x| x.to_string()),
-                }),
+                Start::Integer(s) => match &v.enumeration {
+                    Some(e) => TypeElem::Enumeration(EnumAttrs {
+                        declared_type: e.name.clone(),
+                        start: s.map(|x| x.to_string()),
+                    }),
+                    None => TypeElem::Integer(OtherAttrs {
+                        start: s.map(|x| x.to_string()),
+                    }),
+                },
                 Start::Boolean(s) => TypeElem::Boolean(OtherAttrs {
                     start: s.map(|x| x.to_string()),
                 }),
@@ -353,6 +398,30 @@ pub fn render(i: &Interface) -> String {
             directional_derivative: false,
         },
         units,
+        types: {
+            let types = i.enumeration_types();
+            (!types.is_empty()).then(|| TypeDefinitions {
+                simple_type: types
+                    .into_iter()
+                    .map(|e| SimpleType {
+                        name: e.name.clone(),
+                        description: e.description.clone(),
+                        enumeration: EnumerationXml {
+                            item: e
+                                .items
+                                .iter()
+                                .enumerate()
+                                .map(|(k, (n, d))| Item {
+                                    name: n.clone(),
+                                    value: k as i32 + 1,
+                                    description: d.clone(),
+                                })
+                                .collect(),
+                        },
+                    })
+                    .collect(),
+            })
+        },
         log_categories: Categories {
             category: LOG_CATEGORIES
                 .iter()
@@ -403,6 +472,47 @@ mod tests {
         b.string(Var::string_parameter("mode", "ekf"));
         b.default_experiment(0.0, 20.0, 1e-3);
         b.build()
+    }
+
+    #[test]
+    fn enumerations_are_declared_types_with_items() {
+        let kind = crate::variables::EnumType::new(
+            "Estimator",
+            "which estimator",
+            &[("ekf", "the EKF chain"), ("kf", "encoder only")],
+        );
+        let mut b = InterfaceBuilder::new("E", "d");
+        b.integer(Var::enumeration_parameter("estimator", &kind, "kf"));
+        b.integer(Var::enumeration_parameter("other", &kind, "ekf"));
+        b.real(Var::real_output("y"));
+        let i = b.build();
+        assert_eq!(i.enumeration_types().len(), 1, "one type, declared once");
+        let x = render(&i);
+        let pos = |s: &str| x.find(s).unwrap_or_else(|| panic!("{s} missing in\n{x}"));
+        assert!(pos("<CoSimulation") < pos("<TypeDefinitions"));
+        assert!(pos("<TypeDefinitions") < pos("<LogCategories"));
+        for line in [
+            r#"<SimpleType name="Estimator" description="which estimator">"#,
+            r#"<Item name="ekf" value="1" description="the EKF chain"/>"#,
+            r#"<Item name="kf" value="2" description="encoder only"/>"#,
+        ] {
+            assert!(x.contains(line), "{line} in\n{x}");
+        }
+        assert!(pos(r#"<Item name="ekf""#) < pos(r#"<Item name="kf""#));
+        assert!(
+            x.contains(r#"<Enumeration declaredType="Estimator" start="2"/>"#),
+            "{x}"
+        );
+        // A table of Integers with the same starts has another GUID.
+        let mut c = InterfaceBuilder::new("E", "d");
+        c.integer(Var::integer_parameter("estimator", 2));
+        c.integer(Var::integer_parameter("other", 1));
+        c.real(Var::real_output("y"));
+        assert_ne!(c.build().guid(), i.guid());
+        assert_eq!(kind.item(2), Some("kf"));
+        assert_eq!(kind.item(3), None);
+        assert_eq!(kind.item(0), None);
+        assert_eq!(kind.value_of("ekf"), Some(1));
     }
 
     #[test]
