@@ -17,14 +17,14 @@ use std::time::Instant;
 
 use criterion::Criterion;
 use kinematics::presets::{panda, table_one};
-use kinematics::{Arm, ChainDynamics, Workspace, aba, forward_kinematics, mass_matrix, rnea};
+use kinematics::{Chain, ChainDynamics, Workspace, aba, forward_kinematics, mass_matrix, rnea};
 use nalgebra::SVector;
 
 /// The ABA as it stood before the structured version (commit 238a02f): Featherstone's table
 /// 7.1 on general 6×6 spatial algebra, the Plücker transform built from `^{i−1}R_i` and
 /// `^{i−1}p_i`, the twist's sine and cosine cached. Timed beside [`aba`] in the same run.
 mod reference {
-    use kinematics::{Arm, LinkInertia};
+    use kinematics::{Chain, DhJoint, LinkInertia};
     use nalgebra::{Matrix3, Matrix6, Rotation3, SVector, Vector3, Vector6};
 
     fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
@@ -86,10 +86,16 @@ mod reference {
     }
 
     impl Scratch {
-        pub fn new(arm: &Arm) -> Self {
+        /// For a seven-joint DH chain (the presets).
+        pub fn new(arm: &Chain) -> Self {
+            let dh = |i: usize| -> DhJoint {
+                *arm.joints[i]
+                    .as_dh()
+                    .expect("the previous ABA takes DH chains")
+            };
             Self {
-                sc_alpha: arm.joints.map(|j| j.alpha.sin_cos()),
-                origin: arm.joints.map(|j| j.origin()),
+                sc_alpha: std::array::from_fn(|i| dh(i).alpha.sin_cos()),
+                origin: std::array::from_fn(|i| dh(i).origin()),
                 e: [Matrix3::identity(); 7],
                 c: [Vector6::zeros(); 7],
                 ia: [Matrix6::zeros(); 7],
@@ -102,7 +108,7 @@ mod reference {
     }
 
     pub fn aba(
-        arm: &Arm,
+        arm: &Chain,
         ws: &mut Scratch,
         q: &SVector<f64, 7>,
         qd: &SVector<f64, 7>,
@@ -113,7 +119,7 @@ mod reference {
             (Rotation3::identity(), Vector3::zeros(), Vector3::zeros());
         for i in 0..7 {
             let (sa, ca) = ws.sc_alpha[i];
-            let (st, ct) = (q[i] + arm.joints[i].theta_offset).sin_cos();
+            let (st, ct) = (q[i] + arm.joints[i].theta_offset()).sin_cos();
             let r = Matrix3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca);
             let p = ws.origin[i];
             let e = r.transpose();
@@ -175,7 +181,7 @@ fn state() -> (V7, V7, V7, V7) {
 fn bench_dynamics(c: &mut Criterion) {
     let (q, qd, qdd, tau) = state();
     for (name, arm) in [("panda", panda()), ("table_one", table_one())] {
-        let mut ws = Workspace::new();
+        let mut ws = Workspace::for_chain(&arm);
         let mut scratch = reference::Scratch::new(&arm);
         let mut group = c.benchmark_group(name);
         group.bench_function("aba", |b| {
@@ -187,15 +193,17 @@ fn bench_dynamics(c: &mut Criterion) {
                     black_box(&qd),
                     black_box(&tau),
                     false,
-                )
+                )[0]
             })
         });
         let mut bound = ChainDynamics::new(arm.clone());
         group.bench_function("aba_bound_chain", |b| {
-            b.iter(|| bound.aba(black_box(&q), black_box(&qd), black_box(&tau), false))
+            b.iter(|| bound.aba(black_box(&q), black_box(&qd), black_box(&tau), false)[0])
         });
         group.bench_function("aba_bound_chain_link_motion", |b| {
-            b.iter(|| bound.aba_link_motion(black_box(&q), black_box(&qd), black_box(&tau), false))
+            b.iter(|| {
+                bound.aba_link_motion(black_box(&q), black_box(&qd), black_box(&tau), false)[0]
+            })
         });
         group.bench_function("aba_previous_6x6", |b| {
             b.iter(|| {
@@ -211,7 +219,7 @@ fn bench_dynamics(c: &mut Criterion) {
         group.finish();
     }
     let arm = panda();
-    let mut ws = Workspace::new();
+    let mut ws = Workspace::for_chain(&arm);
     let mut group = c.benchmark_group("panda");
     group.bench_function("aba_with_rotor", |b| {
         b.iter(|| {
@@ -222,7 +230,7 @@ fn bench_dynamics(c: &mut Criterion) {
                 black_box(&qd),
                 black_box(&tau),
                 true,
-            )
+            )[0]
         })
     });
     group.bench_function("rnea", |b| {
@@ -233,11 +241,11 @@ fn bench_dynamics(c: &mut Criterion) {
                 black_box(&q),
                 black_box(&qd),
                 black_box(&qdd),
-            )
+            )[0]
         })
     });
     group.bench_function("crba", |b| {
-        b.iter(|| mass_matrix(&arm, &mut ws, black_box(&q)))
+        b.iter(|| mass_matrix(&arm, &mut ws, black_box(&q))[(0, 0)])
     });
     group.bench_function("forward_kinematics", |b| {
         b.iter(|| {
@@ -252,6 +260,48 @@ fn bench_dynamics(c: &mut Criterion) {
         })
     });
     group.finish();
+    // Other joint counts and the placement path.
+    let mut group = c.benchmark_group("sizes");
+    for (name, chain) in [
+        ("panda_as_placements", panda().to_placements()),
+        ("panda_first_3", first_joints(&panda(), 3)),
+        ("twelve_joints", twelve_joints()),
+    ] {
+        let n = chain.n();
+        let (q, qd, tau) = (vec![0.3; n], vec![-0.4; n], vec![2.0; n]);
+        let mut ws = Workspace::for_chain(&chain);
+        group.bench_function(format!("aba_{name}"), |b| {
+            b.iter(|| {
+                aba(
+                    &chain,
+                    &mut ws,
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&tau),
+                    false,
+                )[0]
+            })
+        });
+    }
+    group.finish();
+}
+
+/// The first `n` joints and links of `chain`.
+fn first_joints(chain: &Chain, n: usize) -> Chain {
+    let mut c = chain.clone();
+    c.joints.truncate(n);
+    c.links.truncate(n);
+    c.rotor_inertia.truncate(n);
+    c
+}
+
+/// The Table I arm followed by the Panda's first five joints (12 joints, DH).
+fn twelve_joints() -> Chain {
+    let (mut c, p) = (table_one(), panda());
+    c.joints.extend(&p.joints[..5]);
+    c.links.extend(&p.links[..5]);
+    c.rotor_inertia.extend(&p.rotor_inertia[..5]);
+    c
 }
 
 /// Best of 7 batches of `calls` calls, µs per call (robust against a busy machine).
@@ -268,8 +318,8 @@ fn best_us(calls: u32, mut f: impl FnMut()) -> f64 {
 }
 
 /// Our best-of-batches times for (aba, rnea, crba, fk_acc), µs.
-fn ours(arm: &Arm) -> [(&'static str, f64); 4] {
-    let mut ws = Workspace::new();
+fn ours(arm: &Chain) -> [(&'static str, f64); 4] {
+    let mut ws = Workspace::for_chain(arm);
     let (q, qd, qdd, tau) = state();
     let n = 200_000;
     [
@@ -385,10 +435,10 @@ fn compare_with_pinocchio() {
 fn compare_with_previous() {
     let (q, qd, _, tau) = state();
     for (name, arm) in [("panda", panda()), ("table_one", table_one())] {
-        let mut ws = Workspace::new();
+        let mut ws = Workspace::for_chain(&arm);
         let mut scratch = reference::Scratch::new(&arm);
         // The two agree (to rounding) before they are timed.
-        let ours = aba(&arm, &mut ws, &q, &qd, &tau, false);
+        let ours = SVector::<f64, 7>::from_column_slice(aba(&arm, &mut ws, &q, &qd, &tau, false));
         let previous = reference::aba(&arm, &mut scratch, &q, &qd, &tau);
         assert!((ours - previous).amax() < 1e-9 * previous.amax().max(1.0));
         let n = 200_000;

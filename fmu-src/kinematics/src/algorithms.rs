@@ -1,24 +1,34 @@
 //! Forward kinematics, sensor specific force, RNEA, ABA, CRBA and energies.
 //!
 //! All functions take the chain by reference and a [`Workspace`] for their intermediates; none
-//! allocates. Joint vectors `q, qd, qdd, tau` are `&SVector<f64, N>` (joint 1..N).
+//! allocates once the workspace is sized for the chain ([`Workspace::for_chain`]). Joint
+//! vectors `q, qd, qdd, tau` are anything that reads as `&[f64]` of length n (a slice, a `Vec`,
+//! a `DVector`, an `SVector`: `AsRef<[f64]>`), joint 1..n; results (`τ`, `q̈`, `M`) are returned
+//! by reference into the workspace (Pinocchio's `data.tau`, `data.ddq`, `data.M`).
+//!
+//! # Panics
+//! Every function panics if a joint vector's length is not the chain's n. A workspace sized for
+//! another n is resized first (which allocates; size it once for the chain).
 //!
 //! # Structure exploited on the hot paths
-//! Every joint is a revolute joint about its own z axis and, in modified DH, the transform from
-//! frame i−1 to frame i factors into elementary steps:
-//! `^{i−1}R_i = Rx(α_{i−1}) Rz(θ_i)`, `^{i−1}p_i = Rx(α_{i−1}) s_i` with `s_i = [a_{i−1}, 0, d_i]ᵀ`.
-//! So no 3×3 rotation matrix is ever multiplied in the recursions: a vector is turned by two
-//! plane rotations (4 products each) and shifted by a lever arm with two non-zero entries, and
-//! a spatial inertia `Xᵀ I X` is carried to the parent by a rotation in the x–y plane (θ_i), a
-//! shift by `s_i` and a rotation in the y–z plane (α_{i−1}), each on the 21 entries of the
-//! symmetric 6×6 matrix ([`SymSpatial`]). The motion subspace is `S = e_z` (index 2), so
-//! `U = I^A S` is a column and `D = Sᵀ U` an entry. `sin α`, `cos α`, `s_i` and the links'
-//! spatial inertias are cached in the workspace (refreshed when the chain changes).
+//! Every joint is a revolute joint about its own z axis and the transform from frame i−1 to
+//! frame i factors into elementary steps: `^{i−1}R_i = F_i Rz(θ_i)`, `^{i−1}p_i = F_i s_i`, with
+//! the fixed rotation `F_i` and the lever `s_i` (in the axes after `F_i`). In modified DH
+//! `F_i = Rx(α_{i−1})` and `s_i = [a_{i−1}, 0, d_i]ᵀ`; for a placement `(R, p)`, `F_i = R` and
+//! `s_i = Rᵀ p` (three entries). For DH no 3×3 rotation matrix is ever multiplied in the
+//! recursions: a vector is turned by two plane rotations (4 products each) and shifted by a
+//! lever arm with two non-zero entries, and a spatial inertia `Xᵀ I X` is carried to the parent
+//! by a rotation in the x–y plane (θ_i), a shift by `s_i` and a rotation in the y–z plane
+//! (α_{i−1}), each on the 21 entries of the symmetric 6×6 matrix ([`SymSpatial`]); a placement's
+//! `F_i` is applied as a full 3×3 rotation and its lever with its three entries. The motion
+//! subspace is `S = e_z` (index 2), so `U = I^A S` is a column and `D = Sᵀ U` an entry. `F_i`
+//! (for DH `sin α`, `cos α`), `s_i` and the links' spatial inertias are cached in the workspace
+//! (refreshed when the chain changes).
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
+use nalgebra::{DMatrix, Matrix3, Rotation3, SMatrix, Vector3};
 
-use crate::spatial::{cross_force, join, spatial_inertia};
-use crate::{Chain, DhJoint, SensorPose, Workspace};
+use crate::spatial::{cross_force, join, skew, spatial_inertia};
+use crate::{Chain, JointFrame, SensorPose, Workspace};
 
 /// How much of the forward recursion to run.
 const POSITION: u8 = 0;
@@ -175,9 +185,10 @@ impl PlaneRotation {
     }
 }
 
-/// `Rx(α_{i−1})` as the recursions apply it: the exact identity for `α = 0`, an exact signed
-/// permutation for `α = ±π/2` (`cos α` is 6e-17 in floating point: dropping it is a change
-/// below rounding), the plane rotation otherwise.
+/// The fixed rotation `F_i` as the recursions apply it. For DH, `Rx(α_{i−1})`: the exact
+/// identity for `α = 0`, an exact signed permutation for `α = ±π/2` (`cos α` is 6e-17 in
+/// floating point: dropping it is a change below rounding), the plane rotation otherwise; for a
+/// placement, its rotation matrix.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Twist {
     /// `α = 0`.
@@ -188,6 +199,8 @@ pub(crate) enum Twist {
     MinusQuarter,
     /// Any other `α`.
     General(PlaneRotation),
+    /// A placement's rotation `R` (any rotation; its lever has three entries).
+    Rotation(Matrix3<f64>),
 }
 
 impl Twist {
@@ -205,17 +218,45 @@ impl Twist {
     }
 }
 
-/// The operations of `Rx(α)` the recursions need, implemented per [`Twist`] case so that each
-/// case compiles to its own straight-line code.
+/// The operations of the fixed rotation `F` (`Rx(α)` for DH) and the lever `s` the recursions
+/// need, implemented per [`Twist`] case so that each case compiles to its own straight-line
+/// code. The lever operations default to the DH lever `s = [a, 0, d]`; a placement's
+/// ([`FixedRotation`]) has three entries.
 trait TwistOps: Copy {
-    /// `Rx v`.
+    /// `F v`.
     fn rx(self, v: &Vector3<f64>) -> Vector3<f64>;
-    /// `Rxᵀ v`.
+    /// `Fᵀ v`.
     fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64>;
-    /// Columns 1 and 2 of `R Rx` from columns 1 and 2 of `R` (column 0 is unchanged).
-    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>);
-    /// `X ← Rx X Rxᵀ` blockwise on a spatial inertia.
+    /// The columns of `R F` from the columns of `R`.
+    fn right_mul(
+        self,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+    /// `X ← F X Fᵀ` blockwise on a spatial inertia.
     fn congruence(self, x: &mut SymSpatial);
+    /// `s × v` for the joint's lever.
+    #[inline(always)]
+    fn lever_cross(self, j: &JointConstants, v: &Vector3<f64>) -> Vector3<f64> {
+        j.lever_cross(v)
+    }
+    /// Moves the reference point of `x` by the joint's lever (see [`SymSpatial::translate`]).
+    #[inline(always)]
+    fn translate(self, x: &mut SymSpatial, j: &JointConstants) {
+        x.translate(j);
+    }
+    /// `R F s` from the columns `c0, c1, c2` of `R F`.
+    #[inline(always)]
+    fn lever_through(
+        self,
+        j: &JointConstants,
+        c0: &Vector3<f64>,
+        _c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        c0 * j.sx + c2 * j.sz
+    }
 }
 
 impl TwistOps for PlaneRotation {
@@ -228,8 +269,13 @@ impl TwistOps for PlaneRotation {
         PlaneRotation::rx_t(&self, v)
     }
     #[inline(always)]
-    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        (c1 * self.c + c2 * self.s, c2 * self.c - c1 * self.s)
+    fn right_mul(
+        self,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        (*c0, c1 * self.c + c2 * self.s, c2 * self.c - c1 * self.s)
     }
     #[inline(always)]
     fn congruence(self, x: &mut SymSpatial) {
@@ -251,8 +297,13 @@ impl TwistOps for NoTwist {
         *v
     }
     #[inline(always)]
-    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        (*c1, *c2)
+    fn right_mul(
+        self,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        (*c0, *c1, *c2)
     }
     #[inline(always)]
     fn congruence(self, _: &mut SymSpatial) {}
@@ -280,8 +331,17 @@ impl<const PLUS: bool> TwistOps for QuarterTwist<PLUS> {
         }
     }
     #[inline(always)]
-    fn right_mul(self, c1: &Vector3<f64>, c2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        if PLUS { (*c2, -c1) } else { (-c2, *c1) }
+    fn right_mul(
+        self,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        if PLUS {
+            (*c0, *c2, -c1)
+        } else {
+            (*c0, -c2, *c1)
+        }
     }
     #[inline(always)]
     fn congruence(self, x: &mut SymSpatial) {
@@ -317,6 +377,55 @@ impl<const PLUS: bool> TwistOps for QuarterTwist<PLUS> {
     }
 }
 
+/// A placement's fixed rotation `F = R` (a full 3×3 rotation) with its three-entry lever
+/// `s = Rᵀ p`.
+#[derive(Clone, Copy)]
+struct FixedRotation(Matrix3<f64>);
+
+impl TwistOps for FixedRotation {
+    #[inline(always)]
+    fn rx(self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.0 * v
+    }
+    #[inline(always)]
+    fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.0.tr_mul(v)
+    }
+    #[inline(always)]
+    fn right_mul(
+        self,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let f = &self.0;
+        let col = |k: usize| c0 * f[(0, k)] + c1 * f[(1, k)] + c2 * f[(2, k)];
+        (col(0), col(1), col(2))
+    }
+    #[inline(always)]
+    fn congruence(self, x: &mut SymSpatial) {
+        x.rotate_by(&self.0);
+    }
+    #[inline(always)]
+    fn lever_cross(self, j: &JointConstants, v: &Vector3<f64>) -> Vector3<f64> {
+        j.lever().cross(v)
+    }
+    #[inline(always)]
+    fn translate(self, x: &mut SymSpatial, j: &JointConstants) {
+        x.translate_by(&j.lever());
+    }
+    #[inline(always)]
+    fn lever_through(
+        self,
+        j: &JointConstants,
+        c0: &Vector3<f64>,
+        c1: &Vector3<f64>,
+        c2: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        c0 * j.sx + c1 * j.sy + c2 * j.sz
+    }
+}
+
 /// Runs `$body` with `$t` bound to the [`TwistOps`] implementation of `$twist`.
 macro_rules! with_twist {
     ($twist:expr, $t:ident => $body:expr) => {
@@ -337,30 +446,76 @@ macro_rules! with_twist {
                 let $t = r;
                 $body
             }
+            Twist::Rotation(m) => {
+                let $t = FixedRotation(m);
+                $body
+            }
         }
     };
 }
 
-/// Per-joint constants of the DH parameters, cached in the workspace.
+/// Per-joint constants of the joint frame, cached in the workspace.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct JointConstants {
-    /// `Rx(α_{i−1})`.
+    /// The fixed rotation `F_i` (`Rx(α_{i−1})` for DH).
     pub(crate) twist: Twist,
-    /// `a_{i−1}`: x entry of the lever `s_i` (frame after `Rx(α_{i−1})`).
+    /// x entry of the lever `s_i` (in the axes after `F_i`): `a_{i−1}` for DH.
     pub(crate) sx: f64,
-    /// `d_i`: z entry of the lever `s_i`.
+    /// y entry of the lever: 0 for DH (and unused there).
+    pub(crate) sy: f64,
+    /// z entry of the lever: `d_i` for DH.
     pub(crate) sz: f64,
-    /// `^{i−1}p_i = Rx(α_{i−1}) s_i`.
+    /// `^{i−1}p_i` (`F_i s_i`; for DH [`crate::DhJoint::origin`], for a placement its
+    /// translation).
     pub(crate) origin: Vector3<f64>,
+    /// `θ_i − q_i` ([`JointFrame::theta_offset`]).
+    pub(crate) theta_offset: f64,
 }
 
 impl JointConstants {
     pub(crate) const IDENTITY: Self = Self {
         twist: Twist::Zero,
         sx: 0.0,
+        sy: 0.0,
         sz: 0.0,
         origin: Vector3::new(0.0, 0.0, 0.0),
+        theta_offset: 0.0,
     };
+
+    /// The constants of a joint frame.
+    pub(crate) fn of(frame: &JointFrame) -> Self {
+        match frame {
+            JointFrame::Dh(joint) => Self {
+                twist: Twist::new(joint.alpha),
+                sx: joint.a,
+                sy: 0.0,
+                sz: joint.d,
+                origin: joint.origin(),
+                theta_offset: joint.theta_offset,
+            },
+            JointFrame::Placement {
+                rotation,
+                translation,
+            } => {
+                let f = *rotation.matrix();
+                let s = f.tr_mul(translation);
+                Self {
+                    twist: Twist::Rotation(f),
+                    sx: s.x,
+                    sy: s.y,
+                    sz: s.z,
+                    origin: *translation,
+                    theta_offset: 0.0,
+                }
+            }
+        }
+    }
+
+    /// The lever `s_i` as a vector.
+    #[inline(always)]
+    fn lever(&self) -> Vector3<f64> {
+        Vector3::new(self.sx, self.sy, self.sz)
+    }
 
     /// `^iX_{i−1}ᵀ f`: a spatial force `[n; f]` from frame i into frame i−1 (`Rz(θ)`, shift by
     /// the lever, `Rx(α)`).
@@ -368,12 +523,12 @@ impl JointConstants {
     fn force_to_parent<T: TwistOps>(&self, t: T, rz: &PlaneRotation, x: &[f64; 6]) -> [f64; 6] {
         let n = rz.rz(&Vector3::new(x[0], x[1], x[2]));
         let f = rz.rz(&Vector3::new(x[3], x[4], x[5]));
-        let n = t.rx(&(n + self.lever_cross(&f)));
+        let n = t.rx(&(n + t.lever_cross(self, &f)));
         let f = t.rx(&f);
         [n.x, n.y, n.z, f.x, f.y, f.z]
     }
 
-    /// `s × v` for the lever `s = [a, 0, d]`.
+    /// `s × v` for the DH lever `s = [a, 0, d]`.
     #[inline(always)]
     fn lever_cross(&self, v: &Vector3<f64>) -> Vector3<f64> {
         Vector3::new(-self.sz * v.y, self.sz * v.x - self.sx * v.z, self.sx * v.y)
@@ -570,8 +725,45 @@ impl SymSpatial {
     #[inline(always)]
     fn move_to_parent<T: TwistOps>(&mut self, j: &JointConstants, t: T, rz: &PlaneRotation) {
         self.rotate::<0, 1, 2>(rz);
-        self.translate(j);
+        t.translate(self, j);
         t.congruence(self);
+    }
+
+    /// The blocks `(A, B, M)` as matrices.
+    fn blocks(&self) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+        let unpack = |x: &[f64; 6]| Matrix3::from_fn(|i, j| x[sym(i, j)]);
+        let b = Matrix3::from_fn(|i, j| self.b[i][j]);
+        (unpack(&self.a), b, unpack(&self.m))
+    }
+
+    /// Sets the blocks from matrices (`A`, `M` by their upper triangles).
+    fn set_blocks(&mut self, a: &Matrix3<f64>, b: &Matrix3<f64>, m: &Matrix3<f64>) {
+        for i in 0..3 {
+            for j in i..3 {
+                self.a[sym(i, j)] = a[(i, j)];
+                self.m[sym(i, j)] = m[(i, j)];
+            }
+            for j in 0..3 {
+                self.b[i][j] = b[(i, j)];
+            }
+        }
+    }
+
+    /// `X ← F X Fᵀ` blockwise for a general rotation `F` (a placement's).
+    fn rotate_by(&mut self, f: &Matrix3<f64>) {
+        let (a, b, m) = self.blocks();
+        let turn = |x: &Matrix3<f64>| f * x * f.transpose();
+        self.set_blocks(&turn(&a), &turn(&b), &turn(&m));
+    }
+
+    /// [`Self::translate`] for a general lever `s` (three entries): `B ← B + s× M`,
+    /// `A ← A + s× Bᵀ − B_new s×`.
+    fn translate_by(&mut self, s: &Vector3<f64>) {
+        let (a, b, m) = self.blocks();
+        let sx = skew(s);
+        let b2 = b + sx * m;
+        let a2 = a + sx * b.transpose() - b2 * sx;
+        self.set_blocks(&a2, &b2, &m);
     }
 
     #[inline(always)]
@@ -614,41 +806,58 @@ impl BodyConstants {
     };
 }
 
-/// The bits in which two sets of DH parameters differ (0: identical, NaN included).
+/// The bits in which two joint frames differ (0: identical, NaN included; another kind of frame
+/// differs always).
 #[inline(always)]
-fn dh_bits_differ(a: &DhJoint, b: &DhJoint) -> u64 {
-    (a.a.to_bits() ^ b.a.to_bits())
-        | (a.alpha.to_bits() ^ b.alpha.to_bits())
-        | (a.d.to_bits() ^ b.d.to_bits())
-        | (a.theta_offset.to_bits() ^ b.theta_offset.to_bits())
+fn frame_bits_differ(a: &JointFrame, b: &JointFrame) -> u64 {
+    let bits = |x: f64, y: f64| x.to_bits() ^ y.to_bits();
+    match (a, b) {
+        (JointFrame::Dh(a), JointFrame::Dh(b)) => {
+            bits(a.a, b.a)
+                | bits(a.alpha, b.alpha)
+                | bits(a.d, b.d)
+                | bits(a.theta_offset, b.theta_offset)
+        }
+        (
+            JointFrame::Placement {
+                rotation: ra,
+                translation: ta,
+            },
+            JointFrame::Placement {
+                rotation: rb,
+                translation: tb,
+            },
+        ) => ra
+            .matrix()
+            .iter()
+            .chain(ta.iter())
+            .zip(rb.matrix().iter().chain(tb.iter()))
+            .fold(0, |acc, (x, y)| acc | bits(*x, *y)),
+        _ => 1,
+    }
 }
 
-/// Refreshes the workspace's per-joint constants if the chain's DH parameters changed.
+/// Refreshes the workspace's per-joint constants if the chain's joint frames changed.
 #[inline]
-pub(crate) fn refresh_joints<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+pub(crate) fn refresh_joints(chain: &Chain, ws: &mut Workspace) {
     // Compared bit for bit, no early exit (a chain with a NaN is cached like any other).
     let changed = ws
-        .dh_cache
+        .frame_cache
         .iter()
         .zip(&chain.joints)
-        .fold(0, |acc, (a, b)| acc | dh_bits_differ(a, b))
+        .fold(0, |acc, (a, b)| acc | frame_bits_differ(a, b))
         != 0;
     if changed {
         for (i, joint) in chain.joints.iter().enumerate() {
-            ws.dh_cache[i] = *joint;
-            ws.joint[i] = JointConstants {
-                twist: Twist::new(joint.alpha),
-                sx: joint.a,
-                sz: joint.d,
-                origin: joint.origin(),
-            };
+            ws.frame_cache[i] = *joint;
+            ws.joint[i] = JointConstants::of(joint);
         }
     }
 }
 
 /// Refreshes the workspace's rigid-body inertias if the chain's links changed.
 #[inline]
-pub(crate) fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) {
+pub(crate) fn refresh_bodies(chain: &Chain, ws: &mut Workspace) {
     // Compared bit for bit as for the joints.
     let differ = |a: &[f64], b: &[f64]| {
         a.iter()
@@ -679,14 +888,55 @@ pub(crate) fn refresh_bodies<const N: usize>(chain: &Chain<N>, ws: &mut Workspac
     }
 }
 
+/// A joint-space input of the forward recursion: given values, or zeros (the same arithmetic
+/// as a vector of zeros, without one).
+pub(crate) trait JointInput: Copy {
+    /// Entry `i`.
+    fn at(self, i: usize) -> f64;
+}
+
+impl JointInput for &[f64] {
+    #[inline(always)]
+    fn at(self, i: usize) -> f64 {
+        self[i]
+    }
+}
+
+/// Every entry 0.
+#[derive(Clone, Copy)]
+pub(crate) struct Zeros;
+
+impl JointInput for Zeros {
+    #[inline(always)]
+    fn at(self, _: usize) -> f64 {
+        0.0
+    }
+}
+
+/// The joint vector `v` as a slice, checked to have `n` entries.
+///
+/// # Panics
+/// If it has another length.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn joints<'a>(name: &str, v: &'a (impl AsRef<[f64]> + ?Sized), n: usize) -> &'a [f64] {
+    let v = v.as_ref();
+    assert!(
+        v.len() == n,
+        "kinematics: `{name}` has {} entries, the chain {n} joints",
+        v.len()
+    );
+    v
+}
+
 /// One link of the forward recursion, `rz = Rz(θ_i)`: updates the base pose (unless `!POSE`),
 /// gravity in the link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the origin's velocity
 /// and acceleration), writes `ws.links[i]` and `ws.rz[i]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn forward_link<const N: usize, const LEVEL: u8, const POSE: bool, T: TwistOps>(
+fn forward_link<const LEVEL: u8, const POSE: bool, T: TwistOps>(
     t: T,
-    ws: &mut Workspace<N>,
+    ws: &mut Workspace,
     i: usize,
     rz: PlaneRotation,
     qd: f64,
@@ -698,35 +948,35 @@ fn forward_link<const N: usize, const LEVEL: u8, const POSE: bool, T: TwistOps>(
     let j = ws.joint[i];
     ws.rz[i] = rz;
     if POSE {
-        // ^0R_i = ^0R_{i−1} Rx(α) Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} Rx(α) s, column by column.
+        // ^0R_i = ^0R_{i−1} F Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} F s, column by column.
         let r = &mut *rot_base;
         let (c0, c1, c2) = (
             r.column(0).into_owned(),
             r.column(1).into_owned(),
             r.column(2).into_owned(),
         );
-        let (c1x, c2x) = t.right_mul(&c1, &c2);
-        *pos_base += c0 * j.sx + c2x * j.sz;
-        let c0z = c0 * rz.c + c1x * rz.s;
-        let c1z = c1x * rz.c - c0 * rz.s;
+        let (c0x, c1x, c2x) = t.right_mul(&c0, &c1, &c2);
+        *pos_base += t.lever_through(&j, &c0x, &c1x, &c2x);
+        let c0z = c0x * rz.c + c1x * rz.s;
+        let c1z = c1x * rz.c - c0x * rz.s;
         r.set_column(0, &c0z);
         r.set_column(1, &c1z);
         r.set_column(2, &c2x);
     }
     let (omega, omega_dot, vel, acc, grav) = m;
-    // ^iR_0 g = Rz(θ)ᵀ Rx(α)ᵀ ^{i−1}R_0 g.
+    // ^iR_0 g = Rz(θ)ᵀ Fᵀ ^{i−1}R_0 g.
     *grav = rz.rz_t(&t.rx_t(grav));
     if LEVEL >= VELOCITY {
-        // In the axes after Rx(α) (origin i−1): ω̃ = Rxᵀ ω_{i−1}; the origin i sits at s.
+        // In the axes after F (origin i−1): ω̃ = Fᵀ ω_{i−1}; the origin i sits at s.
         let w = t.rx_t(omega);
-        // v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i) = Rzᵀ(Rxᵀ v_{i−1} + ω̃ × s).
-        let v_s = t.rx_t(vel) - j.lever_cross(&w);
+        // v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i) = Rzᵀ(Fᵀ v_{i−1} + ω̃ × s).
+        let v_s = t.rx_t(vel) - t.lever_cross(&j, &w);
         let omega_in_i = rz.rz_t(&w); // ^iR_{i−1} ω_{i−1}
         if LEVEL >= ACCELERATION {
             // a_i = ^iR_{i−1}(a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
             let wd = t.rx_t(omega_dot);
-            let w_x_s = -j.lever_cross(&w);
-            *acc = rz.rz_t(&(t.rx_t(acc) - j.lever_cross(&wd) + w.cross(&w_x_s)));
+            let w_x_s = -t.lever_cross(&j, &w);
+            *acc = rz.rz_t(&(t.rx_t(acc) - t.lever_cross(&j, &wd) + w.cross(&w_x_s)));
             // ω̇_i = ^iR_{i−1} ω̇_{i−1} + (^iR_{i−1} ω_{i−1}) × q̇_i z + q̈_i z   (eq. 3c)
             let wd_i = rz.rz_t(&wd);
             *omega_dot = Vector3::new(
@@ -762,14 +1012,15 @@ type Motion = (
 );
 
 /// The forward recursion shared by every algorithm. Fills `ws.links` and `ws.rz` up to
-/// `LEVEL`; fields above `LEVEL` are set to zero.
+/// `LEVEL`; fields above `LEVEL` are set to zero. The workspace has the chain's size and `q`
+/// its n entries (the callers' guarantee).
 #[inline(always)]
-fn forward_pass<const N: usize, const LEVEL: u8>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    qdd: &SVector<f64, N>,
+fn forward_pass<const LEVEL: u8>(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: impl JointInput,
+    qdd: impl JointInput,
 ) {
     refresh_joints(chain, ws);
     ws.kept = None;
@@ -782,15 +1033,15 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
         Vector3::zeros(),
         chain.gravity,
     );
-    for i in 0..N {
-        let theta = q[i] + chain.joints[i].theta_offset;
-        with_twist!(ws.joint[i].twist, t => forward_link::<N, LEVEL, true, _>(
+    for (i, &qi) in q.iter().enumerate() {
+        let theta = qi + ws.joint[i].theta_offset;
+        with_twist!(ws.joint[i].twist, t => forward_link::<LEVEL, true, _>(
             t,
             ws,
             i,
             PlaneRotation::new(theta),
-            qd[i],
-            qdd[i],
+            qd.at(i),
+            qdd.at(i),
             &mut rot_base,
             &mut pos_base,
             &mut m,
@@ -803,14 +1054,24 @@ fn forward_pass<const N: usize, const LEVEL: u8>(
 /// Afterwards [`Workspace::link`]`(i)` holds, for link i+1: `^0R_i`, `^0p_i`, and in frame i
 /// `ω_i`, `ω̇_i`, the origin's linear velocity and its linear acceleration **without** gravity.
 /// The base is fixed (`ω_0 = ω̇_0 = 0`).
-pub fn forward_kinematics<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    qdd: &SVector<f64, N>,
+///
+/// # Panics
+/// If a joint vector's length is not the chain's n.
+pub fn forward_kinematics(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    qd: &(impl AsRef<[f64]> + ?Sized),
+    qdd: &(impl AsRef<[f64]> + ?Sized),
 ) {
-    forward_pass::<N, ACCELERATION>(chain, ws, q, qd, qdd);
+    let n = chain.n();
+    let (q, qd, qdd) = (
+        joints("q", q, n),
+        joints("qd", qd, n),
+        joints("qdd", qdd, n),
+    );
+    ws.fit(n);
+    forward_pass::<ACCELERATION>(chain, ws, q, qd, qdd);
 }
 
 /// Specific force `a − g` at a sensor fixed on link `i` (0-based: `i = 0` is link 1), written
@@ -821,13 +1082,8 @@ pub fn forward_kinematics<const N: usize>(
 /// `^iX_S`), then `^S a = ^S R_i · ^i a_S`.
 ///
 /// # Panics
-/// If `i >= N`.
-pub fn specific_force<const N: usize>(
-    chain: &Chain<N>,
-    ws: &Workspace<N>,
-    i: usize,
-    pose: &SensorPose,
-) -> Vector3<f64> {
+/// If `i >= n`.
+pub fn specific_force(chain: &Chain, ws: &Workspace, i: usize, pose: &SensorPose) -> Vector3<f64> {
     let link = &ws.links[i];
     let x = pose.position();
     let a_point = link.accel + link.omega_dot.cross(&x) + link.omega.cross(&link.omega.cross(&x));
@@ -842,35 +1098,53 @@ pub fn specific_force<const N: usize>(
 /// forward pass: `^0p_i + ^0R_i ^iX_S`.
 ///
 /// # Panics
-/// If `i >= N`.
-pub fn sensor_position<const N: usize>(
-    ws: &Workspace<N>,
-    i: usize,
-    pose: &SensorPose,
-) -> Vector3<f64> {
+/// If `i >= n`.
+pub fn sensor_position(ws: &Workspace, i: usize, pose: &SensorPose) -> Vector3<f64> {
     let link = &ws.links[i];
     link.position + link.rotation_to_base * pose.position()
 }
 
 /// Inverse dynamics of the link side by the recursive Newton–Euler algorithm:
 /// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` (no rotor inertia; add `B q̈` for the rigid-joint limit).
+/// Returns `τ` (joint 1..n, held by the workspace).
 ///
 /// Afterwards the workspace holds the forward kinematics of `(q, q̇, q̈)` as
 /// [`forward_kinematics`] leaves it.
-pub fn rnea<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    qdd: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    forward_pass::<N, ACCELERATION>(chain, ws, q, qd, qdd);
+///
+/// # Panics
+/// If a joint vector's length is not the chain's n.
+pub fn rnea<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    qd: &(impl AsRef<[f64]> + ?Sized),
+    qdd: &(impl AsRef<[f64]> + ?Sized),
+) -> &'w [f64] {
+    let n = chain.n();
+    let (q, qd, qdd) = (
+        joints("q", q, n),
+        joints("qd", qd, n),
+        joints("qdd", qdd, n),
+    );
+    ws.fit(n);
+    rnea_with(chain, ws, q, qd, qdd)
+}
+
+/// [`rnea`] on checked inputs and a sized workspace, `q̇` and `q̈` given or zero.
+fn rnea_with<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &[f64],
+    qd: impl JointInput,
+    qdd: impl JointInput,
+) -> &'w [f64] {
+    forward_pass::<ACCELERATION>(chain, ws, q, qd, qdd);
+    let n = ws.n();
     // Newton–Euler per link (frame i), gravity entering as a base acceleration −g; forces
     // f_i, moments n_i exerted on link i by link i−1, accumulated from the tip.
-    let mut tau = SVector::<f64, N>::zeros();
     let mut f_child = Vector3::zeros(); // ^{i+1}f_{i+1}
     let mut n_child = Vector3::zeros(); // ^{i+1}n_{i+1}
-    for i in (0..N).rev() {
+    for i in (0..n).rev() {
         let link = &ws.links[i];
         let body = &chain.links[i];
         let a_g = link.accel
@@ -881,8 +1155,8 @@ pub fn rnea<const N: usize>(
         let a_c = a_g + wd.cross(c) + w.cross(&w.cross(c));
         let force = body.mass * a_c;
         let moment = body.inertia_com * wd + w.cross(&(body.inertia_com * w));
-        let (f_from_child, n_from_child) = if i + 1 < N {
-            // ^iR_{i+1} = Rx(α_i) Rz(θ_{i+1}); ^ip_{i+1} = Rx(α_i) s_{i+1}.
+        let (f_from_child, n_from_child) = if i + 1 < n {
+            // ^iR_{i+1} = F_{i+1} Rz(θ_{i+1}); ^ip_{i+1} = F_{i+1} s_{i+1}.
             let jc = &ws.joint[i + 1];
             let rz = &ws.rz[i + 1];
             with_twist!(jc.twist, t => {
@@ -894,14 +1168,15 @@ pub fn rnea<const N: usize>(
         };
         f_child = force + f_from_child;
         n_child = moment + c.cross(&force) + n_from_child;
-        tau[i] = n_child.z;
+        ws.tau[i] = n_child.z;
     }
-    tau
+    &ws.tau
 }
 
-/// Forward dynamics by Featherstone's articulated-body algorithm (O(N)):
+/// Forward dynamics by Featherstone's articulated-body algorithm (O(n)):
 /// `q̈ = M⁻¹(τ − C q̇ − g)`, with `M` replaced by `M + diag(B)` when `with_rotor` (the
-/// rigid-joint limit; Pinocchio's "armature", added to each joint's `D_i`).
+/// rigid-joint limit; Pinocchio's "armature", added to each joint's `D_i`). Returns `q̈`
+/// (joint 1..n, held by the workspace).
 ///
 /// Afterwards the workspace holds the forward kinematics of `(q, q̇, q̈)` with the returned q̈,
 /// so [`specific_force`] can be read without another pass.
@@ -909,19 +1184,30 @@ pub fn rnea<const N: usize>(
 /// The chain should pass [`Chain::validate`]: with a massless link the result is not finite
 /// (no panic).
 ///
-/// Featherstone, *RBDA* (2008) table 7.1, specialised to revolute joints about z in modified
-/// DH (see the module doc): `S = e_z`, the inertia congruences done by plane rotations.
-pub fn aba<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    tau: &SVector<f64, N>,
+/// Featherstone, *RBDA* (2008) table 7.1, specialised to revolute joints about z (see the
+/// module doc): `S = e_z`, the inertia congruences done by plane rotations for DH joints.
+///
+/// # Panics
+/// If a joint vector's length is not the chain's n.
+pub fn aba<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    qd: &(impl AsRef<[f64]> + ?Sized),
+    tau: &(impl AsRef<[f64]> + ?Sized),
     with_rotor: bool,
-) -> SVector<f64, N> {
+) -> &'w [f64] {
+    let n = chain.n();
+    let (q, qd, tau) = (
+        joints("q", q, n),
+        joints("qd", qd, n),
+        joints("tau", tau, n),
+    );
+    ws.fit(n);
     refresh_joints(chain, ws);
     refresh_bodies(chain, ws);
-    aba_cached::<N, true, PLAIN>(chain, ws, q, qd, tau, with_rotor)
+    aba_cached::<true, PLAIN>(chain, ws, q, qd, tau, with_rotor);
+    &ws.qdd
 }
 
 /// [`aba_cached`] computes everything and keeps nothing for a later call.
@@ -938,18 +1224,20 @@ pub(crate) const SAME_Q: u8 = 2;
 /// into `ws.rz` (keeps nothing).
 pub(crate) const ROTATED: u8 = 3;
 
-/// [`aba`] on a workspace whose cached constants are those of `chain` (the caller's
-/// guarantee: [`crate::ChainDynamics`] owns both); without `POSE` the links' base poses are
-/// not updated; `MODE` is [`PLAIN`], [`KEEP`], [`SAME_Q`] or [`ROTATED`].
+/// [`aba`] on a workspace of the chain's size whose cached constants are those of `chain`
+/// (the caller's guarantee: [`crate::ChainDynamics`] owns both), joint vectors of n entries;
+/// writes `q̈` into `ws.qdd`. Without `POSE` the links' base poses are not updated; `MODE` is
+/// [`PLAIN`], [`KEEP`], [`SAME_Q`] or [`ROTATED`].
 #[inline(always)]
-pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    tau: &SVector<f64, N>,
+pub(crate) fn aba_cached<const POSE: bool, const MODE: u8>(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
     with_rotor: bool,
-) -> SVector<f64, N> {
+) {
+    let n = ws.n();
     // Pass 1 (with the forward recursion): spatial velocities v_i = [ω_i; v_i],
     // velocity-product accelerations c_i = v_i ×m S q̇_i, rigid-body inertias and bias forces
     // p_i = v_i ×f I_i v_i.
@@ -962,13 +1250,13 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
         Vector3::zeros(),
         chain.gravity,
     );
-    for i in 0..N {
+    for i in 0..n {
         let rz = if MODE == SAME_Q || MODE == ROTATED {
             ws.rz[i]
         } else {
-            PlaneRotation::new(q[i] + chain.joints[i].theta_offset)
+            PlaneRotation::new(q[i] + ws.joint[i].theta_offset)
         };
-        with_twist!(ws.joint[i].twist, t => forward_link::<N, VELOCITY, POSE, _>(
+        with_twist!(ws.joint[i].twist, t => forward_link::<VELOCITY, POSE, _>(
             t,
             ws,
             i,
@@ -984,9 +1272,9 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
         // c_i = q̇ [ω × z; v × z] = q̇ [ω_y, −ω_x, 0, v_y, −v_x, 0].
         ws.c[i] = [qd[i] * w.y, -qd[i] * w.x, qd[i] * v.y, -qd[i] * v.x];
         // I v = [A ω + h × v; m v + ω × h].
-        let n = body.a * w + body.h.cross(v);
+        let nv = body.a * w + body.h.cross(v);
         let f = v * body.mass + w.cross(&body.h);
-        ws.bias_a[i] = cross_force(&join(w, v), &join(&n, &f));
+        ws.bias_a[i] = cross_force(&join(w, v), &join(&nv, &f));
     }
     // Pass 2: articulated inertias from the tip, S = e_z. Carried to the parent unprojected,
     // `Xᵀ I^a X = Xᵀ I^A X − (Xᵀ U)(Xᵀ U)ᵀ / D` and `Xᵀ p^a = Xᵀ(p^A + I^A c) + (Xᵀ U) u′ / D`
@@ -996,26 +1284,30 @@ pub(crate) fn aba_cached<const N: usize, const POSE: bool, const MODE: u8>(
     if MODE == SAME_Q {
         bias_pass(ws, tau);
     } else {
-        articulated_pass::<N, MODE>(chain, ws, tau, with_rotor);
+        articulated_pass::<MODE>(chain, ws, tau, with_rotor);
         ws.kept = if MODE == KEEP {
-            Some((q.map(f64::to_bits).into(), with_rotor))
+            for (k, x) in ws.kept_q.iter_mut().zip(q) {
+                *k = x.to_bits();
+            }
+            Some(with_rotor)
         } else {
             None
         };
     }
-    acceleration_pass(chain, ws)
+    acceleration_pass(chain, ws);
 }
 
 /// ABA pass 2 without the inertias: the bias forces from the tip with `I^A_i`, `Xᵀ U_i`,
 /// `1 / D_i` and the rotations a [`KEEP`] call left (the same operations as
 /// [`articulated_pass`] on them).
 #[inline(always)]
-fn bias_pass<const N: usize>(ws: &mut Workspace<N>, tau: &SVector<f64, N>) {
+fn bias_pass(ws: &mut Workspace, tau: &[f64]) {
+    let n = ws.n();
     let mut carry_p = [0.0; 6];
-    for i in (0..N).rev() {
+    for i in (0..n).rev() {
         let ia = &ws.ia[i];
         let bias = &ws.bias_a[i];
-        let pa: [f64; 6] = if i + 1 < N {
+        let pa: [f64; 6] = if i + 1 < n {
             std::array::from_fn(|k| bias[k] + carry_p[k])
         } else {
             std::array::from_fn(|k| bias[k])
@@ -1039,18 +1331,19 @@ fn bias_pass<const N: usize>(ws: &mut Workspace<N>, tau: &SVector<f64, N>) {
 
 /// ABA pass 2: articulated inertias and bias forces from the tip (keeping `I^A_i` if `KEEP`).
 #[inline(always)]
-fn articulated_pass<const N: usize, const MODE: u8>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    tau: &SVector<f64, N>,
+fn articulated_pass<const MODE: u8>(
+    chain: &Chain,
+    ws: &mut Workspace,
+    tau: &[f64],
     with_rotor: bool,
 ) {
+    let n = ws.n();
     let mut carry = SymSpatial::default();
     let mut carry_p = [0.0; 6];
-    for i in (0..N).rev() {
+    for i in (0..n).rev() {
         let mut ia = ws.body[i].inertia;
         let bias = &ws.bias_a[i];
-        let pa: [f64; 6] = if i + 1 < N {
+        let pa: [f64; 6] = if i + 1 < n {
             ia.add_assign(&carry);
             std::array::from_fn(|k| bias[k] + carry_p[k])
         } else {
@@ -1092,29 +1385,32 @@ fn articulated_pass<const N: usize, const MODE: u8>(
     }
 }
 
-/// ABA pass 3: accelerations from the base, and the links' `ω̇`, `accel`.
+/// ABA pass 3: accelerations from the base into `ws.qdd`, and the links' `ω̇`, `accel`.
 #[inline(always)]
-fn acceleration_pass<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) -> SVector<f64, N> {
+fn acceleration_pass(chain: &Chain, ws: &mut Workspace) {
     // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g];
     // q̈_i = (u′_i − (Xᵀ U_i) · a_{i−1}) / D_i, a_i = X a_{i−1} + c_i + S q̈_i.
-    let mut qdd = SVector::<f64, N>::zeros();
+    let n = ws.n();
     let mut a_w = Vector3::zeros();
     let mut a_v = -chain.gravity;
-    for i in 0..N {
+    for i in 0..n {
         let tu = &ws.u_vec[i];
         // Pairwise sum: three short chains instead of one long one (pass 3 is latency-bound).
         let ua = (tu[0] * a_w.x + tu[1] * a_w.y)
             + (tu[2] * a_w.z + tu[3] * a_v.x)
             + (tu[4] * a_v.y + tu[5] * a_v.z);
-        qdd[i] = (ws.u[i] - ua) * ws.d_inv[i];
-        // a′_i = ^iX_{i−1} a_{i−1} + c_i: Rx(α)ᵀ, shift by −s, Rz(θ)ᵀ.
+        let qdd = (ws.u[i] - ua) * ws.d_inv[i];
+        ws.qdd[i] = qdd;
+        // a′_i = ^iX_{i−1} a_{i−1} + c_i: Fᵀ, shift by −s, Rz(θ)ᵀ.
         let (jc, rz) = (&ws.joint[i], &ws.rz[i]);
-        let (w1, v1) = with_twist!(jc.twist, t => (t.rx_t(&a_w), t.rx_t(&a_v)));
-        let v1 = v1 - jc.lever_cross(&w1);
+        let (w1, v1) = with_twist!(jc.twist, t => {
+            let w1 = t.rx_t(&a_w);
+            (w1, t.rx_t(&a_v) - t.lever_cross(jc, &w1))
+        });
         let c = &ws.c[i];
         let w2 = rz.rz_t(&w1);
         let v2 = rz.rz_t(&v1);
-        let aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z + qdd[i]);
+        let aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z + qdd);
         let av = Vector3::new(v2.x + c[2], v2.y + c[3], v2.z);
         a_w = aw;
         a_v = av;
@@ -1124,23 +1420,28 @@ fn acceleration_pass<const N: usize>(chain: &Chain<N>, ws: &mut Workspace<N>) ->
         link.omega_dot = aw;
         link.accel = av + link.omega.cross(&link.velocity) + link.gravity;
     }
-    qdd
 }
 
-/// Joint-space mass matrix of the link side by the composite-rigid-body algorithm
-/// (no rotor inertia: add `diag(B)` for the rigid-joint limit).
-pub fn mass_matrix<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-) -> SMatrix<f64, N, N> {
-    forward_pass::<N, POSITION>(chain, ws, q, q, q);
+/// Joint-space mass matrix `M(q)` (n × n, held by the workspace) of the link side by the
+/// composite-rigid-body algorithm (no rotor inertia: add `diag(B)` for the rigid-joint limit).
+///
+/// # Panics
+/// If `q`'s length is not the chain's n.
+pub fn mass_matrix<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+) -> &'w DMatrix<f64> {
+    let n = chain.n();
+    let q = joints("q", q, n);
+    ws.fit(n);
+    forward_pass::<POSITION>(chain, ws, q, Zeros, Zeros);
     // Everything in the base frame, spatial vectors at the base origin. A set of rigid bodies
-    // is a rigid body, so the composite inertia of links i..N is the suffix sum of
+    // is a rigid body, so the composite inertia of links i..n is the suffix sum of
     // (m, h = m c, I_O about the base origin). Joint i's motion subspace is S_i = [z_i; p_i × z_i]
     // and H_ij = S_jᵀ I^c_i S_i for j ≤ i.
     let (mut mass, mut h, mut inertia_o) = (0.0, Vector3::zeros(), Matrix3::zeros());
-    for i in (0..N).rev() {
+    for i in (0..n).rev() {
         let link = &ws.links[i];
         let body = &chain.links[i];
         let r = link.rotation_to_base.matrix();
@@ -1156,46 +1457,62 @@ pub fn mass_matrix<const N: usize>(
         ws.crba_s[i] = join(&z, &v);
         ws.crba_f[i] = join(&(inertia_o * z + h.cross(&v)), &(z.cross(&h) + mass * v));
     }
-    let mut m = SMatrix::<f64, N, N>::zeros();
-    for i in 0..N {
+    for i in 0..n {
         for j in 0..=i {
             let h_ij = ws.crba_s[j].dot(&ws.crba_f[i]);
-            m[(i, j)] = h_ij;
-            m[(j, i)] = h_ij;
+            ws.mass[(i, j)] = h_ij;
+            ws.mass[(j, i)] = h_ij;
         }
     }
-    m
+    &ws.mass
 }
 
-/// Gravity torque `g(q)` (RNEA at rest).
-pub fn gravity_torque<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    let zero = SVector::zeros();
-    rnea(chain, ws, q, &zero, &zero)
+/// Gravity torque `g(q)` (RNEA at rest), held by the workspace.
+///
+/// # Panics
+/// If `q`'s length is not the chain's n.
+pub fn gravity_torque<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+) -> &'w [f64] {
+    let n = chain.n();
+    let q = joints("q", q, n);
+    ws.fit(n);
+    rnea_with(chain, ws, q, Zeros, Zeros)
 }
 
-/// `C(q, q̇) q̇ + g(q)` (RNEA with `q̈ = 0`).
-pub fn coriolis_and_gravity<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    rnea(chain, ws, q, qd, &SVector::zeros())
+/// `C(q, q̇) q̇ + g(q)` (RNEA with `q̈ = 0`), held by the workspace.
+///
+/// # Panics
+/// If a joint vector's length is not the chain's n.
+pub fn coriolis_and_gravity<'w>(
+    chain: &Chain,
+    ws: &'w mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    qd: &(impl AsRef<[f64]> + ?Sized),
+) -> &'w [f64] {
+    let n = chain.n();
+    let (q, qd) = (joints("q", q, n), joints("qd", qd, n));
+    ws.fit(n);
+    rnea_with(chain, ws, q, qd, Zeros)
 }
 
 /// Link-side kinetic energy `T = ½ q̇ᵀ M(q) q̇ = Σ ½ m_i |v_ci|² + ½ ω_iᵀ I_ci ω_i` \[J\]
 /// (no rotor; the plant adds `½ θ̇ᵀ B θ̇`).
-pub fn kinetic_energy<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
+///
+/// # Panics
+/// If a joint vector's length is not the chain's n.
+pub fn kinetic_energy(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
+    qd: &(impl AsRef<[f64]> + ?Sized),
 ) -> f64 {
-    forward_pass::<N, VELOCITY>(chain, ws, q, qd, qd);
+    let n = chain.n();
+    let (q, qd) = (joints("q", q, n), joints("qd", qd, n));
+    ws.fit(n);
+    forward_pass::<VELOCITY>(chain, ws, q, qd, Zeros);
     let mut t = 0.0;
     for (link, body) in ws.links.iter().zip(chain.links.iter()) {
         let v_c = link.velocity + link.omega.cross(&body.com);
@@ -1207,12 +1524,18 @@ pub fn kinetic_energy<const N: usize>(
 
 /// Potential energy of the links in gravity, `V = −Σ m_i gᵀ ^0c_i` \[J\] (zero at the base
 /// origin), so that `g(q) = ∂V/∂q`.
-pub fn potential_energy<const N: usize>(
-    chain: &Chain<N>,
-    ws: &mut Workspace<N>,
-    q: &SVector<f64, N>,
+///
+/// # Panics
+/// If `q`'s length is not the chain's n.
+pub fn potential_energy(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &(impl AsRef<[f64]> + ?Sized),
 ) -> f64 {
-    forward_pass::<N, POSITION>(chain, ws, q, q, q);
+    let n = chain.n();
+    let q = joints("q", q, n);
+    ws.fit(n);
+    forward_pass::<POSITION>(chain, ws, q, Zeros, Zeros);
     ws.links
         .iter()
         .zip(chain.links.iter())
@@ -1224,27 +1547,22 @@ pub fn potential_energy<const N: usize>(
 }
 
 /// The textbook ABA on general 6×6 spatial algebra (Plücker transforms built from
-/// `^{i−1}R_i` and `^{i−1}p_i`), the way it stood before the structured version: the unit
-/// tests check [`aba`] against it (compiled for them only). Own workspace-free storage.
+/// `^{i−1}R_i` and `^{i−1}p_i` of [`JointFrame::rotation`], [`JointFrame::origin`]), the way it
+/// stood before the structured version: the unit tests check [`aba`] against it (compiled for
+/// them only). Own storage.
 #[cfg(test)]
-fn aba_reference<const N: usize>(
-    chain: &Chain<N>,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    tau: &SVector<f64, N>,
-    with_rotor: bool,
-) -> SVector<f64, N> {
+fn aba_reference(chain: &Chain, q: &[f64], qd: &[f64], tau: &[f64], with_rotor: bool) -> Vec<f64> {
     use crate::spatial::{cross_motion, force_to_parent, inertia_to_parent, motion_to_child};
     use nalgebra::Vector6;
+    let n = chain.n();
     let z = Vector3::new(0.0, 0.0, 1.0);
-    let mut e_all = [Matrix3::identity(); N];
-    let mut r_all = [Vector3::zeros(); N];
-    let mut v_all = [Vector6::zeros(); N];
-    let mut c_all = [Vector6::zeros(); N];
-    let mut ia_all = [SMatrix::<f64, 6, 6>::zeros(); N];
-    let mut pa_all = [Vector6::zeros(); N];
+    let mut e_all = vec![Matrix3::identity(); n];
+    let mut r_all = vec![Vector3::zeros(); n];
+    let mut c_all = vec![Vector6::zeros(); n];
+    let mut ia_all = vec![SMatrix::<f64, 6, 6>::zeros(); n];
+    let mut pa_all = vec![Vector6::zeros(); n];
     let (mut omega, mut vel) = (Vector3::zeros(), Vector3::zeros());
-    for i in 0..N {
+    for i in 0..n {
         let joint = &chain.joints[i];
         let r = *joint.rotation(q[i]).matrix(); // ^{i−1}R_i
         let p = joint.origin();
@@ -1255,15 +1573,14 @@ fn aba_reference<const N: usize>(
         let inertia = spatial_inertia(&chain.links[i]);
         e_all[i] = e;
         r_all[i] = p;
-        v_all[i] = v;
         c_all[i] = cross_motion(&v, &Vector6::new(0.0, 0.0, qd[i], 0.0, 0.0, 0.0));
         pa_all[i] = cross_force(&v, &(inertia * v));
         ia_all[i] = inertia;
     }
-    let mut u_all = [Vector6::zeros(); N];
-    let mut d_all = [0.0; N];
-    let mut uu_all = [0.0; N];
-    for i in (0..N).rev() {
+    let mut u_all = vec![Vector6::zeros(); n];
+    let mut d_all = vec![0.0; n];
+    let mut uu_all = vec![0.0; n];
+    for i in (0..n).rev() {
         let u_vec: Vector6<f64> = ia_all[i].column(2).into_owned();
         let armature = if with_rotor {
             chain.rotor_inertia[i]
@@ -1278,13 +1595,14 @@ fn aba_reference<const N: usize>(
         if i > 0 {
             let ia = ia_all[i] - u_vec * (u_vec.transpose() / d);
             let pa = pa_all[i] + ia * c_all[i] + u_vec * (u / d);
-            ia_all[i - 1] += inertia_to_parent(&e_all[i], &r_all[i], &ia);
+            let to_parent = inertia_to_parent(&e_all[i], &r_all[i], &ia);
+            ia_all[i - 1] += to_parent;
             pa_all[i - 1] += force_to_parent(&e_all[i], &r_all[i], &pa);
         }
     }
-    let mut qdd = SVector::<f64, N>::zeros();
+    let mut qdd = vec![0.0; n];
     let mut a_parent = join(&Vector3::zeros(), &(-chain.gravity));
-    for i in 0..N {
+    for i in 0..n {
         let mut a = motion_to_child(&e_all[i], &r_all[i], &a_parent) + c_all[i];
         qdd[i] = (uu_all[i] - u_all[i].dot(&a)) / d_all[i];
         a[2] += qdd[i];
@@ -1296,8 +1614,8 @@ fn aba_reference<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::LinkInertia;
-    use nalgebra::Rotation3;
+    use crate::{DhJoint, LinkInertia};
+    use nalgebra::{Rotation3, UnitQuaternion};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -1320,91 +1638,146 @@ mod tests {
         }
     }
 
-    /// A random but physical 7-joint chain with general DH parameters.
-    fn random_chain(rng: &mut ChaCha8Rng) -> Chain<7> {
-        let joints = std::array::from_fn(|_| DhJoint {
-            a: random_lever(rng, 0.3),
-            alpha: random_twist(rng),
-            d: random_lever(rng, 0.4),
-            theta_offset: rng.random_range(-3.2..3.2),
-        });
-        let links = std::array::from_fn(|_| {
-            let rot = Rotation3::from_euler_angles(
-                rng.random_range(-3.0..3.0),
-                rng.random_range(-1.5..1.5),
-                rng.random_range(-3.0..3.0),
-            );
-            let (l0, l1): (f64, f64) = (rng.random_range(0.01..0.1), rng.random_range(0.01..0.1));
-            // Principal moments satisfying the triangle inequality.
-            let l2 = rng.random_range((l0 - l1).abs() + 1e-3..l0 + l1);
-            let d = Matrix3::from_diagonal(&Vector3::new(l0, l1, l2));
-            let inertia = rot.matrix() * d * rot.matrix().transpose();
-            LinkInertia {
-                mass: rng.random_range(0.3..5.0),
-                com: Vector3::new(
-                    rng.random_range(-0.15..0.15),
-                    rng.random_range(-0.15..0.15),
-                    rng.random_range(-0.15..0.15),
+    /// A random rotation (uniform enough: a random unit quaternion).
+    fn random_rotation(rng: &mut ChaCha8Rng) -> Rotation3<f64> {
+        let q = nalgebra::Quaternion::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        UnitQuaternion::from_quaternion(q).to_rotation_matrix()
+    }
+
+    /// A random joint frame: DH with general parameters, or (if `placements`) as often a
+    /// placement with a random rotation and translation.
+    fn random_joint(rng: &mut ChaCha8Rng, placements: bool) -> JointFrame {
+        if placements && rng.random::<bool>() {
+            JointFrame::Placement {
+                rotation: random_rotation(rng),
+                translation: Vector3::new(
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.4..0.4),
                 ),
-                inertia_com: (inertia + inertia.transpose()) * 0.5,
             }
-        });
+        } else {
+            JointFrame::Dh(DhJoint {
+                a: random_lever(rng, 0.3),
+                alpha: random_twist(rng),
+                d: random_lever(rng, 0.4),
+                theta_offset: rng.random_range(-3.2..3.2),
+            })
+        }
+    }
+
+    /// A random but physical n-joint chain.
+    fn random_chain(rng: &mut ChaCha8Rng, n: usize, placements: bool) -> Chain {
+        let joints = (0..n).map(|_| random_joint(rng, placements)).collect();
+        let links = (0..n)
+            .map(|_| {
+                let rot = Rotation3::from_euler_angles(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-1.5..1.5),
+                    rng.random_range(-3.0..3.0),
+                );
+                let (l0, l1): (f64, f64) =
+                    (rng.random_range(0.01..0.1), rng.random_range(0.01..0.1));
+                // Principal moments satisfying the triangle inequality.
+                let l2 = rng.random_range((l0 - l1).abs() + 1e-3..l0 + l1);
+                let d = Matrix3::from_diagonal(&Vector3::new(l0, l1, l2));
+                let inertia = rot.matrix() * d * rot.matrix().transpose();
+                LinkInertia {
+                    mass: rng.random_range(0.3..5.0),
+                    com: Vector3::new(
+                        rng.random_range(-0.15..0.15),
+                        rng.random_range(-0.15..0.15),
+                        rng.random_range(-0.15..0.15),
+                    ),
+                    inertia_com: (inertia + inertia.transpose()) * 0.5,
+                }
+            })
+            .collect();
         Chain {
             joints,
             links,
-            rotor_inertia: std::array::from_fn(|_| rng.random_range(0.0..0.5)),
+            rotor_inertia: (0..n).map(|_| rng.random_range(0.0..0.5)).collect(),
             gravity: crate::GRAVITY,
         }
     }
 
-    fn random_vector(rng: &mut ChaCha8Rng, scale: f64) -> SVector<f64, 7> {
-        SVector::<f64, 7>::from_fn(|_, _| rng.random_range(-scale..scale))
+    fn random_vector(rng: &mut ChaCha8Rng, n: usize, scale: f64) -> Vec<f64> {
+        (0..n).map(|_| rng.random_range(-scale..scale)).collect()
     }
 
-    /// The structured ABA equals the general 6×6 one on random chains and states, with and
-    /// without rotor inertia, to rounding (1e-12 relative).
+    fn amax(v: &[f64]) -> f64 {
+        v.iter().fold(0.0, |m, x| m.max(x.abs()))
+    }
+
+    fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+    }
+
+    /// The structured ABA equals the general 6×6 one on random chains of 1, 2, 3, 7 and 12
+    /// joints (DH, and DH mixed with placements of random rotations) and random states, with
+    /// and without rotor inertia, to rounding (1e-12 relative); one workspace serves them all.
     #[test]
     fn structured_aba_equals_general_spatial_aba() {
         let mut rng = ChaCha8Rng::seed_from_u64(0xaba);
-        let mut ws = Workspace::new();
+        let mut ws = Workspace::new(7);
         let mut worst: f64 = 0.0;
-        for k in 0..400 {
-            let chain = random_chain(&mut rng);
+        let mut placements_seen = 0;
+        for k in 0..600 {
+            let n = [1, 2, 3, 7, 12][k % 5];
+            let chain = random_chain(&mut rng, n, k % 3 != 0);
             chain.validate().expect("random chain is physical");
-            let q = random_vector(&mut rng, 3.2);
-            let qd = random_vector(&mut rng, 3.0);
-            let tau = random_vector(&mut rng, 20.0);
+            placements_seen += chain.joints.iter().filter(|j| j.as_dh().is_none()).count();
+            let q = random_vector(&mut rng, n, 3.2);
+            let qd = random_vector(&mut rng, n, 3.0);
+            let tau = random_vector(&mut rng, n, 20.0);
             let with_rotor = k % 2 == 1;
-            let fast = aba(&chain, &mut ws, &q, &qd, &tau, with_rotor);
+            let fast = aba(&chain, &mut ws, &q, &qd, &tau, with_rotor).to_vec();
             let reference = aba_reference(&chain, &q, &qd, &tau, with_rotor);
-            let rel = (fast - reference).amax() / reference.amax().max(1.0);
+            let rel = max_diff(&fast, &reference) / amax(&reference).max(1.0);
             worst = worst.max(rel);
         }
+        assert!(placements_seen > 500, "{placements_seen}");
         assert!(worst < 1e-12, "worst relative difference {worst:e}");
     }
 
     /// The workspace's cached link inertias follow a chain edited between calls (inertia,
-    /// centre of mass, mass; a NaN and back), as its cached DH constants do.
+    /// centre of mass, mass; a NaN and back), as its cached joint constants do (a DH
+    /// parameter, a DH joint replaced by a placement).
     #[test]
     fn aba_follows_edited_link_inertias() {
         let mut chain = crate::presets::panda();
-        let mut ws = Workspace::new();
-        let q = SVector::<f64, 7>::from([0.3, -0.4, 0.5, -1.8, 0.2, 1.5, -0.7]);
-        let qd = SVector::<f64, 7>::repeat(0.4);
-        let tau = SVector::<f64, 7>::repeat(2.0);
-        let first = aba(&chain, &mut ws, &q, &qd, &tau, false);
-        let edits: [fn(&mut Chain<7>); 4] = [
+        let mut ws = Workspace::for_chain(&chain);
+        let q = [0.3, -0.4, 0.5, -1.8, 0.2, 1.5, -0.7];
+        let qd = [0.4; 7];
+        let tau = [2.0; 7];
+        let first = aba(&chain, &mut ws, &q, &qd, &tau, false).to_vec();
+        let edits: [fn(&mut Chain); 5] = [
             |c| c.links[3].mass *= 1.5,
             |c| c.links[5].com.y += 0.02,
             |c| c.links[0].inertia_com[(2, 2)] *= 2.0,
-            |c| c.joints[2].d += 0.05,
+            |c| {
+                if let JointFrame::Dh(j) = &mut c.joints[2] {
+                    j.d += 0.05;
+                }
+            },
+            |c| {
+                c.joints[4] = JointFrame::Placement {
+                    rotation: Rotation3::from_euler_angles(0.3, -0.2, 1.1),
+                    translation: Vector3::new(0.05, -0.1, 0.2),
+                }
+            },
         ];
         for edit in edits {
             edit(&mut chain);
-            let ours = aba(&chain, &mut ws, &q, &qd, &tau, false);
+            let ours = aba(&chain, &mut ws, &q, &qd, &tau, false).to_vec();
             let reference = aba_reference(&chain, &q, &qd, &tau, false);
-            assert!((ours - reference).amax() < 1e-12 * reference.amax().max(1.0));
-            assert!((ours - first).amax() > 1e-6);
+            assert!(max_diff(&ours, &reference) < 1e-12 * amax(&reference).max(1.0));
+            assert!(max_diff(&ours, &first) > 1e-6);
         }
         let saved = chain.links[4].mass;
         chain.links[4].mass = f64::NAN;
@@ -1414,9 +1787,30 @@ mod tests {
                 .any(|v| !v.is_finite())
         );
         chain.links[4].mass = saved;
-        let ours = aba(&chain, &mut ws, &q, &qd, &tau, false);
+        let ours = aba(&chain, &mut ws, &q, &qd, &tau, false).to_vec();
         let reference = aba_reference(&chain, &q, &qd, &tau, false);
-        assert!((ours - reference).amax() < 1e-12 * reference.amax().max(1.0));
+        assert!(max_diff(&ours, &reference) < 1e-12 * amax(&reference).max(1.0));
+    }
+
+    /// A workspace sized for one chain serves a chain of another length (it is resized), and
+    /// gives what a fresh one gives.
+    #[test]
+    fn a_workspace_follows_a_chain_of_another_length() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0x515e);
+        let mut ws = Workspace::new(12);
+        for n in [12, 3, 7, 1, 12] {
+            let chain = random_chain(&mut rng, n, true);
+            let (q, qd, tau) = (
+                random_vector(&mut rng, n, 3.0),
+                random_vector(&mut rng, n, 2.0),
+                random_vector(&mut rng, n, 10.0),
+            );
+            let ours = aba(&chain, &mut ws, &q, &qd, &tau, true).to_vec();
+            assert_eq!(ws.n(), n);
+            assert_eq!(ws.links().len(), n);
+            let mut fresh = Workspace::for_chain(&chain);
+            assert_eq!(ours, aba(&chain, &mut fresh, &q, &qd, &tau, true));
+        }
     }
 
     /// Integrating the Table I arm and the Panda for 1 s (semi-implicit Euler, 0.1 ms, joint
@@ -1424,27 +1818,32 @@ mod tests {
     #[test]
     fn structured_aba_follows_the_general_one_over_a_simulated_second() {
         for chain in [crate::presets::table_one(), crate::presets::panda()] {
-            let mut ws = Workspace::new();
-            let (mut q, mut qd) = (SVector::<f64, 7>::repeat(0.2), SVector::<f64, 7>::zeros());
-            let (mut q_ref, mut qd_ref) = (q, qd);
+            let mut ws = Workspace::for_chain(&chain);
+            let (mut q, mut qd) = (vec![0.2; 7], vec![0.0; 7]);
+            let (mut q_ref, mut qd_ref) = (q.clone(), qd.clone());
             let h = 1e-4;
             let mut worst: f64 = 0.0;
             for k in 0..10_000 {
                 let t = k as f64 * h;
-                let target = SVector::<f64, 7>::from_fn(|i, _| (2.0 * t + i as f64).sin());
-                let torque =
-                    |q: &SVector<f64, 7>, qd: &SVector<f64, 7>| (target - q) * 50.0 - qd * 5.0;
-                let a = aba(&chain, &mut ws, &q, &qd, &torque(&q, &qd), true);
+                let target: Vec<f64> = (0..7).map(|i| (2.0 * t + i as f64).sin()).collect();
+                let torque = |q: &[f64], qd: &[f64]| -> Vec<f64> {
+                    (0..7)
+                        .map(|i| (target[i] - q[i]) * 50.0 - qd[i] * 5.0)
+                        .collect()
+                };
+                let a = aba(&chain, &mut ws, &q, &qd, &torque(&q, &qd), true).to_vec();
                 let a_ref = aba_reference(&chain, &q_ref, &qd_ref, &torque(&q_ref, &qd_ref), true);
-                qd += a * h;
-                q += qd * h;
-                qd_ref += a_ref * h;
-                q_ref += qd_ref * h;
+                for i in 0..7 {
+                    qd[i] += a[i] * h;
+                    q[i] += qd[i] * h;
+                    qd_ref[i] += a_ref[i] * h;
+                    q_ref[i] += qd_ref[i] * h;
+                }
                 worst = worst
-                    .max((q - q_ref).amax())
-                    .max((qd - qd_ref).amax() * 0.1);
+                    .max(max_diff(&q, &q_ref))
+                    .max(max_diff(&qd, &qd_ref) * 0.1);
             }
-            assert!(qd.amax() > 0.1, "the arm moved");
+            assert!(amax(&qd) > 0.1, "the arm moved");
             assert!(worst < 1e-12, "worst difference {worst:e}");
         }
     }
@@ -1507,30 +1906,24 @@ mod tests {
         }
     }
 
-    /// The plane-rotation congruences and the shift equal the explicit 6×6 Plücker
-    /// congruence `Xᵀ I X` of `inertia_to_parent`.
+    /// The structured congruences and the shift (DH: plane rotations; a placement: its full
+    /// rotation and three-entry lever) equal the explicit 6×6 Plücker congruence `Xᵀ I X` of
+    /// `inertia_to_parent`.
     #[test]
     fn inertia_to_parent_by_plane_rotations_equals_the_general_congruence() {
         let mut rng = ChaCha8Rng::seed_from_u64(0x5f5);
-        for _ in 0..200 {
+        for k in 0..400 {
             let g = SMatrix::<f64, 6, 6>::from_fn(|_, _| rng.random_range(-1.0..1.0));
             let i6 = g + g.transpose();
-            let joint = DhJoint {
-                a: random_lever(&mut rng, 0.5),
-                alpha: random_twist(&mut rng),
-                d: random_lever(&mut rng, 0.5),
-                theta_offset: 0.0,
-            };
+            let mut joint = random_joint(&mut rng, k % 2 == 1);
+            if let JointFrame::Dh(j) = &mut joint {
+                j.theta_offset = 0.0;
+            }
             let theta: f64 = rng.random_range(-3.2..3.2);
             let e = joint.rotation(theta).matrix().transpose();
             let expected = crate::spatial::inertia_to_parent(&e, &joint.origin(), &i6);
             let mut s = SymSpatial::from_matrix(&i6);
-            let jc = JointConstants {
-                twist: Twist::new(joint.alpha),
-                sx: joint.a,
-                sz: joint.d,
-                origin: joint.origin(),
-            };
+            let jc = JointConstants::of(&joint);
             with_twist!(jc.twist, t => s.move_to_parent(&jc, t, &PlaneRotation::new(theta)));
             let got = SymSpatial::from_matrix(&expected);
             let diff =

@@ -1,10 +1,20 @@
-//! Serial-chain kinematics and rigid-body dynamics for revolute arms (pure Rust, no FMI).
+//! Serial-chain kinematics and rigid-body dynamics for revolute arms of any joint count n
+//! (1 ≤ n ≤ [`MAX_JOINTS`]; pure Rust, no FMI).
 //!
 //! # Notation (fixed for the whole project; see `fmu-src/estimator/METHOD.md` §1)
-//! - Modified (Craig) DH: frame i relative to frame i−1 is `Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)`,
-//!   with `θ_i = q_i + theta_offset_i`. So `^{i−1}R_i = Rx(α_{i−1}) Rz(θ_i)` and
-//!   `^{i−1}p_i = [a_{i−1}, −d_i sin α_{i−1}, d_i cos α_{i−1}]ᵀ`.
-//! - Joint i turns about the local z axis of frame i; link i is fixed to frame i.
+//! - A [`Chain`] of n joints; joint i turns about the local z axis of frame i; link i is fixed to
+//!   frame i. How frame i sits in frame i−1 is its [`JointFrame`], either
+//!   - modified (Craig) DH ([`JointFrame::Dh`]): frame i relative to frame i−1 is
+//!     `Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)`, with `θ_i = q_i + theta_offset_i`. So
+//!     `^{i−1}R_i = Rx(α_{i−1}) Rz(θ_i)` and
+//!     `^{i−1}p_i = [a_{i−1}, −d_i sin α_{i−1}, d_i cos α_{i−1}]ᵀ`; or
+//!   - a placement ([`JointFrame::Placement`], what a URDF gives): a fixed pose `(R_i, p_i)` of
+//!     frame i in frame i−1 at `q_i = 0`, then the joint's rotation: `^{i−1}R_i = R_i Rz(q_i)`,
+//!     `^{i−1}p_i = p_i`.
+//!
+//!   Both read `^{i−1}R_i = F_i Rz(θ_i)` with the fixed rotation `F_i`
+//!   ([`JointFrame::fixed_rotation`]: `Rx(α_{i−1})` or `R_i`) and `θ_i = q_i + θ₀`
+//!   ([`JointFrame::theta_offset`]: the DH offset, or 0).
 //! - ω_i, ω̇_i (`omega`, `omega_dot`): angular velocity / acceleration of link i, in frame i.
 //! - Gravity `g_w = [0, 0, −9.81]ᵀ` in the base frame 0. An accelerometer measures the specific
 //!   force `a − g` in its own axes.
@@ -13,7 +23,11 @@
 //!   `^iR_S = Rx(α_S) Rz(θ_S)`.
 //!
 //! Algorithms are free functions over an immutable [`Chain`] and a reusable [`Workspace`]
-//! (Pinocchio's shape); nothing allocates per call.
+//! (Pinocchio's shape): the workspace is sized once for the chain's n ([`Workspace::for_chain`])
+//! and nothing allocates per call. Joint vectors are passed as anything that reads as a slice of
+//! n numbers (`&[f64]`, `Vec<f64>`, `DVector<f64>`, `[f64; n]`: `AsRef<[f64]>`); results (`τ`,
+//! `q̈`, `M`) are returned by reference into the workspace. A joint vector of another length is
+//! a panic (a programming error, as an index out of bounds).
 //!
 //! # What is here
 //! | function | computes | reference |
@@ -25,7 +39,7 @@
 //! | [`mass_matrix`] | `M(q)` (CRBA) | Featherstone table 6.2 |
 //! | [`gravity_torque`], [`coriolis_and_gravity`] | `g(q)`, `C q̇ + g` | via RNEA |
 //! | [`kinetic_energy`], [`potential_energy`] | `T = ½ q̇ᵀ M q̇`, `V = −Σ m_i gᵀ ^0c_i` | |
-//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda, joint limits; [`RobotPreset`] names them | `fmu-src/plant/MODEL.md` §2 |
+//! | [`presets`] | Table I arm (LWR4+-like), Franka Emika Panda (7 joints, modified DH), joint limits; [`RobotPreset`] names them | `fmu-src/plant/MODEL.md` §2 |
 //! | [`sin_cos_by_angle_addition`], [`sin_cos_of_sum`] | `sin`, `cos` of an angle moved by a small step, from the last ones (one accuracy bound, `2⁻⁵²`) | angle-addition formulas, Taylor series |
 //! | [`ChainDynamics`] | a chain bound to its workspace: ABA without the per-call cache checks, and an ABA that fills the links' motion but not their base poses | for simulation loops (the plant) |
 //!
@@ -39,22 +53,24 @@
 //! # Example
 //! ```
 //! use kinematics::{Workspace, aba, forward_kinematics, presets, rnea, specific_force, SensorPose};
-//! use nalgebra::SVector;
 //!
 //! let arm = presets::panda();
 //! arm.validate()?;
-//! let mut ws = Workspace::new();
-//! let q = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.0, 0.0, 1.6, 0.8]);
-//! let qd = SVector::<f64, 7>::repeat(0.2);
-//! let qdd = SVector::<f64, 7>::repeat(-0.5);
-//! let tau = rnea(&arm, &mut ws, &q, &qd, &qdd);
+//! let mut ws = Workspace::for_chain(&arm);
+//! let q = [0.0, -0.3, 0.0, -2.0, 0.0, 1.6, 0.8];
+//! let qd = vec![0.2; 7];
+//! let qdd = nalgebra::DVector::from_element(7, -0.5);
+//! let tau = rnea(&arm, &mut ws, &q, &qd, &qdd).to_vec();
 //! let back = aba(&arm, &mut ws, &q, &qd, &tau, false);
-//! assert!((back - qdd).norm() < 1e-9);
+//! assert!(back.iter().all(|a| (a + 0.5).abs() < 1e-9));
 //! // At rest an accelerometer reads g = 9.81 m/s² in magnitude, whatever its pose.
-//! let zero = SVector::<f64, 7>::zeros();
-//! forward_kinematics(&arm, &mut ws, &q, &zero, &zero);
+//! forward_kinematics(&arm, &mut ws, &q, &[0.0; 7], &[0.0; 7]);
 //! let pose = SensorPose { d: 0.05, theta: 0.3, r: 0.08, alpha: 1.0 };
 //! assert!((specific_force(&arm, &ws, 3, &pose).norm() - 9.81).abs() < 1e-12);
+//! // The same arm with its joints written as placements has the same dynamics.
+//! let placed = arm.to_placements();
+//! let again = aba(&placed, &mut ws, &q, &qd, &tau, false);
+//! assert!(again.iter().all(|a| (a + 0.5).abs() < 1e-9));
 //! # Ok::<(), kinematics::KinematicsError>(())
 //! ```
 #![forbid(unsafe_code)]
@@ -65,7 +81,6 @@ mod angle;
 mod dynamics;
 mod model;
 pub mod presets;
-mod serde_array;
 mod spatial;
 mod workspace;
 
@@ -75,13 +90,37 @@ pub use algorithms::{
 };
 pub use angle::{angle_addition_max_step, sin_cos_by_angle_addition, sin_cos_of_sum};
 pub use dynamics::ChainDynamics;
-pub use model::{Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, SensorPoseDerivatives};
+pub use model::{
+    Chain, DhJoint, GRAVITY, JointFrame, LinkInertia, MAX_JOINTS, SensorPose, SensorPoseDerivatives,
+};
 pub use presets::{JointLimits, RobotPreset, UnknownRobotPreset};
 pub use workspace::{LinkMotion, Workspace};
 
 /// Errors of the chain model.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
 pub enum KinematicsError {
+    /// The chain has no joint, or more than [`MAX_JOINTS`].
+    #[error("a chain has 1 to {max} joints, not {n}", max = MAX_JOINTS)]
+    JointCount {
+        /// The number of joints.
+        n: usize,
+    },
+    /// A per-joint vector of the chain does not have one entry per joint.
+    #[error("the chain has {n} joints but {len} {what}")]
+    LengthMismatch {
+        /// Which vector: `links` or `rotor_inertia`.
+        what: &'static str,
+        /// Its length.
+        len: usize,
+        /// The number of joints.
+        n: usize,
+    },
+    /// A placement's rotation is not a rotation (not orthonormal, or a reflection).
+    #[error("joint {joint}: the placement's rotation is not a rotation matrix")]
+    NotARotation {
+        /// 0-based joint index.
+        joint: usize,
+    },
     /// A parameter is NaN or infinite.
     #[error("{what} {index} is not finite")]
     NonFinite {

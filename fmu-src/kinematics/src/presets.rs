@@ -11,7 +11,7 @@ use std::str::FromStr;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::{Arm, DhJoint, GRAVITY, LinkInertia};
+use crate::{Chain, DhJoint, GRAVITY, JointFrame, LinkInertia};
 
 /// A named arm of this module: the one list of robot names every crate and FMU accepts
 /// (parameter `robot`, the `config_json` fields).
@@ -39,10 +39,19 @@ impl RobotPreset {
     }
 
     /// The chain model: [`table_one`] or [`panda`].
-    pub fn chain(self) -> Arm {
+    pub fn chain(self) -> Chain {
         match self {
             Self::TableOne => table_one(),
             Self::Panda => panda(),
+        }
+    }
+
+    /// The preset's seven joints in modified DH (the `joints` of [`Self::chain`], every one a
+    /// [`JointFrame::Dh`]).
+    pub fn dh_joints(self) -> [DhJoint; 7] {
+        match self {
+            Self::TableOne => table_one_joints(),
+            Self::Panda => panda_joints(),
         }
     }
 
@@ -174,12 +183,7 @@ pub const TABLE_ONE_TOOL_MASS: f64 = 0.5;
 ///
 /// Rotor inertias (reflected through the gear) `B = [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15]` kg m²
 /// \[approx: no public LWR4+ figure; chosen in the range of the Panda/FR3 values\].
-pub fn table_one() -> Arm {
-    let alpha = [
-        0.0, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2,
-    ];
-    let d = [0.31, 0.0, 0.40, 0.0, 0.39, 0.0, 0.0];
-    let joints = std::array::from_fn(|i| DhJoint::new(0.0, alpha[i], d[i]));
+pub fn table_one() -> Chain {
     // (mass, com, cylinder radius, length, axis)
     type Row = (f64, [f64; 3], f64, f64, usize);
     #[rustfmt::skip]
@@ -203,12 +207,21 @@ pub fn table_one() -> Arm {
         inertia_com: cuboid(TABLE_ONE_TOOL_MASS, [0.24, 0.08, 0.04]),
     };
     links[6] = join(&links[6], &tool);
-    Arm {
-        joints,
-        links,
-        rotor_inertia: [0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15],
+    Chain {
+        joints: table_one_joints().map(JointFrame::Dh).to_vec(),
+        links: links.to_vec(),
+        rotor_inertia: vec![0.6, 0.6, 0.4, 0.4, 0.2, 0.15, 0.15],
         gravity: GRAVITY,
     }
+}
+
+/// The modified-DH joints of [`table_one`].
+fn table_one_joints() -> [DhJoint; 7] {
+    let alpha = [
+        0.0, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2,
+    ];
+    let d = [0.31, 0.0, 0.40, 0.0, 0.39, 0.0, 0.0];
+    std::array::from_fn(|i| DhJoint::new(0.0, alpha[i], d[i]))
 }
 
 /// Distance of the Panda's flange frame along z_7 from frame 7 \[m\] (a fixed frame, not a joint).
@@ -223,13 +236,7 @@ pub const PANDA_FLANGE_D: f64 = 0.107;
 /// is −0.04762 m \[src: `panda.urdf` of PyPI example-robot-data 6.0.0, whose other inertial
 /// figures equal Gaz et al.'s\]. Reflected motor inertias 0.6057 (A1, A2), 0.4625 (A3, A4),
 /// 0.2055 (A5–A7) kg m² \[src: FR3 figures in Drake's README\].
-pub fn panda() -> Arm {
-    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
-    let alpha = [
-        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
-    ];
-    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
-    let joints = std::array::from_fn(|i| DhJoint::new(a[i], alpha[i], d[i]));
+pub fn panda() -> Chain {
     // (mass, com, [Ixx, Iyy, Izz], [Ixy, Ixz, Iyz])
     type Row = (f64, [f64; 3], [f64; 3], [f64; 3]);
     #[rustfmt::skip]
@@ -255,12 +262,22 @@ pub fn panda() -> Arm {
             inertia_com,
         }
     });
-    Arm {
-        joints,
-        links,
-        rotor_inertia: [0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055],
+    Chain {
+        joints: panda_joints().map(JointFrame::Dh).to_vec(),
+        links: links.to_vec(),
+        rotor_inertia: vec![0.6057, 0.6057, 0.4625, 0.4625, 0.2055, 0.2055, 0.2055],
         gravity: GRAVITY,
     }
+}
+
+/// The modified-DH joints of [`panda`].
+fn panda_joints() -> [DhJoint; 7] {
+    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+    let alpha = [
+        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
+    ];
+    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+    std::array::from_fn(|i| DhJoint::new(a[i], alpha[i], d[i]))
 }
 
 /// Joint limits of the Table I arm, LWR4+-like **\[approx\]**.
@@ -301,7 +318,6 @@ pub fn joint_limits_panda() -> JointLimits {
 mod tests {
     use super::*;
     use crate::{Workspace, mass_matrix};
-    use nalgebra::SVector;
 
     /// The names parse back to their presets and are the serde form; anything else is refused
     /// with the list of valid names.
@@ -341,6 +357,12 @@ mod tests {
         );
         assert_eq!(RobotPreset::Panda.joint_limits(), joint_limits_panda());
         assert_ne!(table_one(), panda());
+        for p in RobotPreset::ALL {
+            let chain = p.chain();
+            assert_eq!(chain.n(), 7);
+            assert_eq!(chain.joints, p.dh_joints().map(JointFrame::Dh));
+            chain.validate().unwrap();
+        }
     }
 
     /// Inertia of a body about the frame origin, `I_c + m (|c|² 1 − c cᵀ)`.
@@ -384,9 +406,13 @@ mod tests {
     #[test]
     fn table_one_wrist_mode_is_below_nyquist() {
         let arm = table_one();
-        let mut ws = Workspace::<7>::new();
-        let q = SVector::from([0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0]);
-        let m_inv = mass_matrix(&arm, &mut ws, &q).cholesky().unwrap().inverse();
+        let mut ws = Workspace::for_chain(&arm);
+        let q = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
+        let m_inv = mass_matrix(&arm, &mut ws, &q)
+            .clone()
+            .cholesky()
+            .unwrap()
+            .inverse();
         let f = (1e4 * (m_inv[(6, 6)] + 1.0 / arm.rotor_inertia[6])).sqrt() / std::f64::consts::TAU;
         assert!(f > 200.0 && f < 350.0, "{f} Hz");
         let mut bare = arm.clone();
@@ -396,6 +422,7 @@ mod tests {
             inertia_com: cylinder(0.3, 0.04, 0.03, 2),
         };
         let m_inv = mass_matrix(&bare, &mut ws, &q)
+            .clone()
             .cholesky()
             .unwrap()
             .inverse();

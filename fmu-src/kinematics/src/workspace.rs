@@ -1,9 +1,9 @@
 //! Preallocated per-link storage shared by all algorithms.
 
-use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3, Vector6};
 
 use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation, SymSpatial};
-use crate::{DhJoint, LinkInertia};
+use crate::{Chain, DhJoint, JointFrame, LinkInertia};
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
 ///
@@ -41,86 +41,123 @@ impl Default for LinkMotion {
     }
 }
 
-/// Reusable workspace: per-link motions, cached chain constants and the ABA/CRBA
-/// intermediates, all in fixed-size arrays (nothing is allocated by the algorithms).
+/// Reusable workspace for an n-joint chain: per-link motions, cached chain constants, the
+/// ABA/CRBA intermediates and the algorithms' results, all allocated once by [`Self::new`]
+/// (nothing is allocated by the algorithms while the chain keeps its n).
+///
+/// An algorithm given a chain of another n first resizes the workspace ([`Self::fit`]), which
+/// allocates; `Default` is the empty workspace (n = 0), sized by its first use.
 #[derive(Clone, Debug)]
-pub struct Workspace<const N: usize> {
-    /// Per-link motion, index 0..N−1 = link 1..N.
-    pub(crate) links: [LinkMotion; N],
-    /// The DH parameters `joint` was computed from (NaN at first, so the first pass always
+pub struct Workspace {
+    /// Per-link motion, index 0..n−1 = link 1..n.
+    pub(crate) links: Vec<LinkMotion>,
+    /// The joint frames `joint` was computed from (NaN at first, so the first pass always
     /// fills the cache; a changed chain refills it).
-    pub(crate) dh_cache: [DhJoint; N],
-    /// `Rx(α_{i−1})`, the lever `s_i = [a_{i−1}, 0, d_i]` and `^{i−1}p_i` of `dh_cache`.
-    pub(crate) joint: [JointConstants; N],
+    pub(crate) frame_cache: Vec<JointFrame>,
+    /// The fixed rotation, the lever `s_i`, `^{i−1}p_i` and `θ_i − q_i` of `frame_cache`.
+    pub(crate) joint: Vec<JointConstants>,
     /// The link inertias `body` was computed from (NaN at first).
-    pub(crate) link_cache: [LinkInertia; N],
+    pub(crate) link_cache: Vec<LinkInertia>,
     /// Spatial inertia, `I_c + m c× c×ᵀ` and `m c` of `link_cache`.
-    pub(crate) body: [BodyConstants; N],
+    pub(crate) body: Vec<BodyConstants>,
     /// `Rz(θ_i)` of the last evaluated configuration.
-    pub(crate) rz: [PlaneRotation; N],
+    pub(crate) rz: Vec<PlaneRotation>,
     /// ABA: velocity-product acceleration `c_i = q̇_i [ω_y, −ω_x, 0, v_y, −v_x, 0]` by its four
     /// non-zero entries.
-    pub(crate) c: [[f64; 4]; N],
+    pub(crate) c: Vec<[f64; 4]>,
     /// ABA: articulated bias forces `p^A_i`.
-    pub(crate) bias_a: [Vector6<f64>; N],
+    pub(crate) bias_a: Vec<Vector6<f64>>,
     /// ABA: `^iX_{i−1}ᵀ U_i`, `U_i = I^A_i S_i` carried into frame i−1.
-    pub(crate) u_vec: [[f64; 6]; N],
+    pub(crate) u_vec: Vec<[f64; 6]>,
     /// ABA: `1 / D_i`, `D_i = S_iᵀ U_i` (+ armature).
-    pub(crate) d_inv: [f64; N],
+    pub(crate) d_inv: Vec<f64>,
     /// ABA: `u′_i = τ_i − S_iᵀ p^A_i − U_iᵀ c_i`.
-    pub(crate) u: [f64; N],
+    pub(crate) u: Vec<f64>,
     /// ABA: articulated inertias `I^A_i` of the last keeping call (see `kept`).
-    pub(crate) ia: [SymSpatial; N],
-    /// `(q bits, with_rotor)` for which `ia`, `rz`, `u_vec` and `d_inv` hold the position-only
-    /// intermediates of an ABA; `None` once anything else wrote them.
-    pub(crate) kept: Option<([u64; N], bool)>,
+    pub(crate) ia: Vec<SymSpatial>,
+    /// `Some(with_rotor)` while `ia`, `rz`, `u_vec` and `d_inv` hold the position-only
+    /// intermediates of an ABA at the positions whose bits are `kept_q`; `None` once anything
+    /// else wrote them.
+    pub(crate) kept: Option<bool>,
+    /// The bits of the positions of `kept`.
+    pub(crate) kept_q: Vec<u64>,
     /// CRBA: motion subspaces `S_i` in the base frame.
-    pub(crate) crba_s: [Vector6<f64>; N],
+    pub(crate) crba_s: Vec<Vector6<f64>>,
     /// CRBA: `F_i = I^c_i S_i`.
-    pub(crate) crba_f: [Vector6<f64>; N],
+    pub(crate) crba_f: Vec<Vector6<f64>>,
+    /// RNEA's result `τ`.
+    pub(crate) tau: Vec<f64>,
+    /// ABA's result `q̈`.
+    pub(crate) qdd: Vec<f64>,
+    /// CRBA's result `M(q)`, n × n.
+    pub(crate) mass: DMatrix<f64>,
 }
 
-impl<const N: usize> Workspace<N> {
-    /// A zeroed workspace for an N-joint chain.
-    pub fn new() -> Self {
+impl Workspace {
+    /// A zeroed workspace for an n-joint chain.
+    pub fn new(n: usize) -> Self {
+        let nan_joint = JointFrame::Dh(DhJoint {
+            a: f64::NAN,
+            alpha: f64::NAN,
+            d: f64::NAN,
+            theta_offset: f64::NAN,
+        });
+        let nan_link = LinkInertia {
+            mass: f64::NAN,
+            com: Vector3::repeat(f64::NAN),
+            inertia_com: Matrix3::repeat(f64::NAN),
+        };
         Self {
-            links: [LinkMotion::default(); N],
-            dh_cache: [DhJoint {
-                a: f64::NAN,
-                alpha: f64::NAN,
-                d: f64::NAN,
-                theta_offset: f64::NAN,
-            }; N],
-            joint: [JointConstants::IDENTITY; N],
-            link_cache: [LinkInertia {
-                mass: f64::NAN,
-                com: Vector3::repeat(f64::NAN),
-                inertia_com: Matrix3::repeat(f64::NAN),
-            }; N],
-            body: [BodyConstants::ZERO; N],
-            rz: [PlaneRotation::IDENTITY; N],
-            c: [[0.0; 4]; N],
-            bias_a: [Vector6::zeros(); N],
-            u_vec: [[0.0; 6]; N],
-            d_inv: [0.0; N],
-            u: [0.0; N],
-            ia: [SymSpatial::default(); N],
+            links: vec![LinkMotion::default(); n],
+            frame_cache: vec![nan_joint; n],
+            joint: vec![JointConstants::IDENTITY; n],
+            link_cache: vec![nan_link; n],
+            body: vec![BodyConstants::ZERO; n],
+            rz: vec![PlaneRotation::IDENTITY; n],
+            c: vec![[0.0; 4]; n],
+            bias_a: vec![Vector6::zeros(); n],
+            u_vec: vec![[0.0; 6]; n],
+            d_inv: vec![0.0; n],
+            u: vec![0.0; n],
+            ia: vec![SymSpatial::default(); n],
             kept: None,
-            crba_s: [Vector6::zeros(); N],
-            crba_f: [Vector6::zeros(); N],
+            kept_q: vec![0; n],
+            crba_s: vec![Vector6::zeros(); n],
+            crba_f: vec![Vector6::zeros(); n],
+            tau: vec![0.0; n],
+            qdd: vec![0.0; n],
+            mass: DMatrix::zeros(n, n),
+        }
+    }
+
+    /// A zeroed workspace sized for `chain`.
+    pub fn for_chain(chain: &Chain) -> Self {
+        Self::new(chain.n())
+    }
+
+    /// The number of links the workspace is sized for.
+    pub fn n(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Resizes the workspace for an n-joint chain (a fresh one) unless it has that size
+    /// already; the algorithms call it first.
+    pub fn fit(&mut self, n: usize) {
+        if self.n() != n {
+            *self = Self::new(n);
         }
     }
 
     /// Motion of link `i + 1` (0-based index) from the last algorithm run.
     ///
     /// # Panics
-    /// If `i >= N`.
+    /// If `i >= n`.
     pub fn link(&self, i: usize) -> &LinkMotion {
         &self.links[i]
     }
 
-    /// All link motions, link 1..N.
-    pub fn links(&self) -> &[LinkMotion; N] {
+    /// All link motions, link 1..n.
+    pub fn links(&self) -> &[LinkMotion] {
         &self.links
     }
 
@@ -128,14 +165,15 @@ impl<const N: usize> Workspace<N> {
     /// last algorithm run used them.
     ///
     /// # Panics
-    /// If `i >= N`.
+    /// If `i >= n`.
     pub fn joint_rotation(&self, i: usize) -> [f64; 2] {
         [self.rz[i].s, self.rz[i].c]
     }
 }
 
-impl<const N: usize> Default for Workspace<N> {
+impl Default for Workspace {
+    /// The empty workspace (n = 0), sized by its first use.
     fn default() -> Self {
-        Self::new()
+        Self::new(0)
     }
 }
