@@ -1,43 +1,123 @@
 //! The `FlexibleJointArm` FMU: the [`plant`] crate behind the FMI 2.0 Co-Simulation interface
 //! of [`fmi2`]. Parameters map onto [`plant::PlantConfig`]; see `documentation.html`.
+//!
+//! The model works with the variables of any joint count n ([`variables::table_for`],
+//! [`variables::table_with`]): an instance holds its [`Vars`] (and, for a custom robot, the
+//! chain the `robot = "custom"` parameter selects); [`FlexibleJointArm::default`] is the
+//! default robot's, whose table ([`variables::table`]) is the FMU's interface.
 #![deny(missing_docs)]
 // Per-joint arrays of the plant and value blocks are indexed in parallel.
 #![allow(clippy::needless_range_loop)]
 
 pub mod variables;
 
-use fmi2::{Context, Interface, Log, Model, ModelError, StepOutcome, Values};
-use kinematics::{RobotPreset, SensorPose, UnknownRobotPreset};
-use plant::{
-    AxisValues, Damping, Feedforward, Integrator, N, Plant, PlantConfig, PlantInputs, Robot,
-    Vector7,
-};
+use fmi2::{Context, Interface, Log, Model, ModelError, RealBlock, StepOutcome, Values};
+use kinematics::{Chain, RobotPreset, SensorPose, UnknownRobotPreset};
+use plant::{AxisValues, Damping, Feedforward, Integrator, Plant, PlantConfig, PlantInputs, Robot};
 use serde::{Deserialize, Serialize};
-use variables::{PoseBlock, Vars, table};
+use variables::{PoseBlock, Vars, table, vars_for};
 
-/// The model: the plant, built at initialization.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// The model: its variables (n joints), the custom chain if it has one, the plant (built at
+/// initialization) and the inputs' buffer.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct FlexibleJointArm {
+    /// The handles of the instance's variables (serialised as their n).
+    #[serde(with = "vars_as_n")]
+    vars: Vars,
+    /// The chain `robot = "custom"` selects (none: the presets only).
+    custom: Option<Box<Chain>>,
     plant: Option<Plant>,
+    /// The inputs of the step being taken, read from the values without allocating.
+    inputs: PlantInputs,
 }
 
-fn pose_array(values: &Values, p: &PoseBlock) -> [SensorPose; N] {
-    let d: [f64; N] = values.get_block(p.d);
-    let theta: [f64; N] = values.get_block(p.theta);
-    let r: [f64; N] = values.get_block(p.r);
-    let alpha: [f64; N] = values.get_block(p.alpha);
-    std::array::from_fn(|i| SensorPose {
-        d: d[i],
-        theta: theta[i],
-        r: r[i],
-        alpha: alpha[i],
-    })
+impl Default for FlexibleJointArm {
+    /// The default robot's model: the 7 joints of [`table`], no custom chain.
+    fn default() -> Self {
+        Self::with_vars(table().1.clone(), None)
+    }
 }
 
-/// The plant configuration the parameters describe (`config_json` replaces all when given).
+impl FlexibleJointArm {
+    /// A model on the variables `vars` (of [`variables::table_for`] or
+    /// [`variables::table_with`]), with the chain `robot = "custom"` selects, if any.
+    pub fn with_vars(vars: Vars, custom: Option<Chain>) -> Self {
+        Self {
+            inputs: PlantInputs::zeros(vars.n),
+            vars,
+            custom: custom.map(Box::new),
+            plant: None,
+        }
+    }
+
+    /// The model of `robot` on the variables of its n joints: a preset's (with no custom
+    /// chain), or a custom chain's (`robot = "custom"` selects it); `None` unless the chain has
+    /// 1 to 12 joints.
+    pub fn for_robot(robot: &Robot) -> Option<Self> {
+        let vars = vars_for(robot.n())?.clone();
+        Some(match robot {
+            Robot::Preset(_) => Self::with_vars(vars, None),
+            Robot::Custom { chain } => Self::with_vars(vars, Some((**chain).clone())),
+        })
+    }
+
+    /// The instance's variables.
+    pub fn vars(&self) -> &Vars {
+        &self.vars
+    }
+}
+
+/// Serde of the model's [`Vars`]: as their joint count, back through [`vars_for`].
+mod vars_as_n {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use crate::variables::{Vars, vars_for};
+
+    pub(super) fn serialize<S: Serializer>(v: &Vars, s: S) -> Result<S::Ok, S::Error> {
+        (v.n as u64).serialize(s)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vars, D::Error> {
+        let n = u64::deserialize(d)?;
+        usize::try_from(n)
+            .ok()
+            .and_then(vars_for)
+            .cloned()
+            .ok_or_else(|| serde::de::Error::custom(format!("no FlexibleJointArm of {n} joints")))
+    }
+}
+
+/// The values of a block.
+fn block(values: &Values, b: RealBlock) -> &[f64] {
+    &values.real[b.first..b.first + b.len]
+}
+
+fn pose_array(values: &Values, p: &PoseBlock) -> Vec<SensorPose> {
+    let (d, theta, r, alpha) = (
+        block(values, p.d),
+        block(values, p.theta),
+        block(values, p.r),
+        block(values, p.alpha),
+    );
+    (0..d.len())
+        .map(|i| SensorPose {
+            d: d[i],
+            theta: theta[i],
+            r: r[i],
+            alpha: alpha[i],
+        })
+        .collect()
+}
+
+/// The plant configuration the parameters describe (`config_json` replaces all when given);
+/// `robot = "custom"` selects `custom` when there is one.
 // Field by field from the defaults reads like the variables table it mirrors.
 #[allow(clippy::field_reassign_with_default)]
-pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError> {
+pub fn config_from(
+    values: &Values,
+    h: &Vars,
+    custom: Option<&Chain>,
+) -> Result<PlantConfig, ModelError> {
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
         return serde_json::from_str(json).map_err(|e| {
@@ -47,11 +127,18 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
         });
     }
     let mut c = PlantConfig::default();
-    let robot: RobotPreset = values
-        .get_string(h.robot)
-        .parse()
-        .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
-    c.robot = Robot::Preset(robot);
+    let name = values.get_string(h.robot);
+    c.robot = match custom {
+        Some(chain) if name == "custom" => Robot::Custom {
+            chain: Box::new(chain.clone()),
+        },
+        _ => {
+            let preset: RobotPreset = name.parse().map_err(|e: UnknownRobotPreset| {
+                ModelError::error(format!("parameter `robot`: {e}"))
+            })?;
+            Robot::Preset(preset)
+        }
+    };
     c.seed = values.get_integer(h.seed) as u32 as u64;
     c.internal_step = values.get(h.internal_step);
     c.integrator = match values.get_string(h.integrator) {
@@ -64,17 +151,17 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<PlantConfig, ModelError>
             )));
         }
     };
-    c.initial_q = values.get_block(h.initial_q);
-    c.joint.stiffness = values.get_block(h.stiffness);
+    c.initial_q = block(values, h.initial_q).to_vec();
+    c.joint.stiffness = block(values, h.stiffness).to_vec();
     c.joint.damping = Damping::ModalRatio {
         zeta: values.get(h.damping_ratio),
     };
     c.friction.enabled = values.get_boolean(h.friction_enabled);
-    c.friction.viscous = values.get_block(h.friction_viscous);
-    c.friction.coulomb = values.get_block(h.friction_coulomb);
+    c.friction.viscous = block(values, h.friction_viscous).to_vec();
+    c.friction.coulomb = block(values, h.friction_coulomb).to_vec();
     c.controller.enabled = values.get_boolean(h.controller_enabled);
-    c.controller.kp = values.get_block(h.kp);
-    c.controller.kd = values.get_block(h.kd);
+    c.controller.kp = block(values, h.kp).to_vec();
+    c.controller.kd = block(values, h.kd).to_vec();
     c.controller.feedforward = match values.get_string(h.feedforward) {
         "none" => Feedforward::None,
         "gravity" => Feedforward::Gravity,
@@ -174,7 +261,7 @@ impl FlexibleJointArm {
         values.set_block(h.theta_meas, o.theta_meas.as_slice());
         values.set_block(h.tau_j_meas, o.tau_j_meas.as_slice());
         for (axis, block) in h.acc.iter().enumerate() {
-            for i in 0..N {
+            for i in 0..h.n {
                 values.set(block.at(i), o.acc[i][axis]);
             }
         }
@@ -184,14 +271,12 @@ impl FlexibleJointArm {
         values.set(h.temperature, o.temperature);
     }
 
-    fn read_inputs(values: &Values, h: &Vars) -> PlantInputs {
-        let v = |b| Vector7::from(values.get_block::<N>(b));
-        PlantInputs {
-            q_d: v(h.q_d),
-            qd_d: v(h.qd_d),
-            qdd_d: v(h.qdd_d),
-            tau_ext: v(h.tau_ext),
-        }
+    /// The inputs in `values` into `inputs` (no allocation).
+    fn read_inputs(values: &Values, h: &Vars, inputs: &mut PlantInputs) {
+        inputs.q_d.copy_from_slice(block(values, h.q_d));
+        inputs.qd_d.copy_from_slice(block(values, h.qd_d));
+        inputs.qdd_d.copy_from_slice(block(values, h.qdd_d));
+        inputs.tau_ext.copy_from_slice(block(values, h.tau_ext));
     }
 }
 
@@ -210,17 +295,28 @@ impl Model for FlexibleJointArm {
         start_time: f64,
         _log: &mut dyn Log,
     ) -> Result<(), ModelError> {
-        let h = &table().1;
-        let mut config = config_from(values, h)?;
+        let h = &self.vars;
+        let mut config = config_from(values, h, self.custom.as_deref())?;
         config.start_time = start_time;
         let from_json = !values.get_string(h.config_json).trim().is_empty();
+        if config.n() != h.n {
+            let source = if from_json {
+                "the plant configuration of `config_json`"
+            } else {
+                "parameter `robot`"
+            };
+            return Err(ModelError::error(format!(
+                "{source} describes a robot of {} joints; this FMU's variables are for {}",
+                config.n(),
+                h.n
+            )));
+        }
         let mut plant = Plant::new(config).map_err(|e| config_error(e, from_json))?;
-        plant
-            .set_inputs(&Self::read_inputs(values, h))
-            .map_err(plant_error)?;
-        let bias = plant.truth().bias;
+        Self::read_inputs(values, h, &mut self.inputs);
+        plant.set_inputs(&self.inputs).map_err(plant_error)?;
+        let bias = &plant.truth().bias;
         for (axis, block) in h.true_bias.iter().enumerate() {
-            for i in 0..N {
+            for i in 0..h.n {
                 values.set(block.at(i), bias[i][axis]);
             }
         }
@@ -236,13 +332,12 @@ impl Model for FlexibleJointArm {
         dt: f64,
         _log: &mut dyn Log,
     ) -> Result<StepOutcome, ModelError> {
-        let h = &table().1;
+        let h = &self.vars;
         let Some(plant) = self.plant.as_mut() else {
             return Err(ModelError::error("the plant is not initialized"));
         };
-        plant
-            .set_inputs(&Self::read_inputs(values, h))
-            .map_err(plant_error)?;
+        Self::read_inputs(values, h, &mut self.inputs);
+        plant.set_inputs(&self.inputs).map_err(plant_error)?;
         plant.step(dt).map_err(plant_error)?;
         Self::write_outputs(plant, values, h);
         Ok(StepOutcome::Completed)
@@ -268,7 +363,7 @@ mod tests {
     #[test]
     fn start_values_give_the_default_configuration() {
         let (i, h) = table();
-        let c = config_from(i.start_values(), h).unwrap();
+        let c = config_from(i.start_values(), h, None).unwrap();
         assert_eq!(c, PlantConfig::default());
     }
 
@@ -278,10 +373,10 @@ mod tests {
         let (i, h) = table();
         let mut values = i.start_values().clone();
         values.set_string(h.robot, "panda");
-        let c = config_from(&values, h).unwrap();
+        let c = config_from(&values, h, None).unwrap();
         assert_eq!(c.robot.chain(), kinematics::presets::panda());
         values.set_string(h.robot, "lwr4");
-        let e = config_from(&values, h).unwrap_err();
+        let e = config_from(&values, h, None).unwrap_err();
         assert_eq!(
             e.message,
             "parameter `robot`: unknown robot \"lwr4\" (expected one of: table_one, panda)"
@@ -311,7 +406,7 @@ mod tests {
                 .unwrap();
             direct.step(1e-3).unwrap();
         }
-        let q: [f64; N] = values.get_block(h.q_meas);
+        let q: [f64; 7] = values.get_block(h.q_meas);
         assert_eq!(q.as_slice(), direct.outputs().q_meas.as_slice());
         assert_eq!(values.get(h.acc[2].at(3)), direct.outputs().acc[3][2]);
     }

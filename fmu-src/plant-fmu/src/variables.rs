@@ -1,12 +1,15 @@
-//! The variables table of `FlexibleJointArm`: declared once; the XML, the GUID and every
-//! value-reference check come from here.
+//! The variables table of `FlexibleJointArm` for a robot of n joints (1 ≤ n ≤ 12): declared
+//! once; the XML, the GUID and every value-reference check come from here. The per-joint
+//! variables are `name[i]`, i = 1..n; the table of the default robot (the Table I arm, n = 7,
+//! [`table`]) is the one of `modelDescription/FlexibleJointArm.xml`.
 
 use fmi2::{
     BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
 };
+use kinematics::MAX_JOINTS;
 use plant::{
-    AccelerometerConfig, ControllerConfig, EncoderConfig, FrictionConfig, JointConfig, N,
-    PlantConfig, TemperatureConfig, TorqueSensorConfig,
+    AccelerometerConfig, ControllerConfig, EncoderConfig, FrictionConfig, JointConfig, PlantConfig,
+    PlantError, Robot, TemperatureConfig, TorqueSensorConfig,
 };
 use std::sync::OnceLock;
 
@@ -23,10 +26,12 @@ pub struct PoseBlock {
     pub alpha: RealBlock,
 }
 
-/// Handles of every variable.
-#[derive(Debug)]
+/// Handles of every variable (they depend on n alone, not on the start values).
+#[derive(Debug, Clone)]
 #[allow(missing_docs)]
 pub struct Vars {
+    /// The number of joints n: every per-joint block has n entries.
+    pub n: usize,
     // general
     pub robot: StringVar,
     pub seed: IntegerVar,
@@ -95,10 +100,72 @@ pub struct Vars {
 
 const DOC: &str = include_str!("../documentation.html");
 
-/// The table, built once.
+/// The table of the default robot (the Table I arm, 7 joints, the start values of
+/// `PlantConfig::default()`), built once: the FMU's interface
+/// (`modelDescription/FlexibleJointArm.xml`).
 pub fn table() -> &'static (Interface, Vars) {
     static T: OnceLock<(Interface, Vars)> = OnceLock::new();
-    T.get_or_init(build)
+    T.get_or_init(|| build(&PlantConfig::default()))
+}
+
+/// The table of a robot whose configuration defaults are `defaults` (n from its robot; the
+/// parameters' start values from its fields): for `PlantConfig::default()` the table of
+/// [`table`]. For a custom robot the `robot` parameter's start value is `"custom"`.
+///
+/// # Errors
+/// As [`PlantConfig::validate`] (in particular a per-joint vector without n entries).
+pub fn table_with(defaults: &PlantConfig) -> Result<(Interface, Vars), PlantError> {
+    defaults.validate()?;
+    Ok(build(defaults))
+}
+
+/// The table of n joints: the variables of [`table_with`] for an n-joint robot, with
+/// placeholder start values: the default configuration's, joint by joint, the seventh joint's
+/// for joints beyond it (so for n = 7 exactly [`table`]'s); `robot` starts at `"table_one"`
+/// for n = 7, at `"custom"` otherwise. A robot's own table, with its own start values, is
+/// [`table_with`]'s.
+///
+/// # Panics
+/// Unless 1 ≤ n ≤ 12 (`kinematics::MAX_JOINTS`).
+pub fn table_for(n: usize) -> (Interface, Vars) {
+    assert!(
+        (1..=MAX_JOINTS).contains(&n),
+        "a FlexibleJointArm has 1 to {MAX_JOINTS} joints, not {n}"
+    );
+    if n == 7 {
+        return build(&PlantConfig::default());
+    }
+    let mut c = PlantConfig::default();
+    let fit = |v: &mut Vec<f64>| {
+        let last = v[v.len() - 1];
+        v.resize(n, last);
+    };
+    fit(&mut c.initial_q);
+    fit(&mut c.joint.stiffness);
+    fit(&mut c.friction.viscous);
+    fit(&mut c.friction.coulomb);
+    fit(&mut c.controller.kp);
+    fit(&mut c.controller.kd);
+    let a = &mut c.accelerometer;
+    for poses in [&mut a.nominal_poses, &mut a.true_poses] {
+        let last = poses[poses.len() - 1];
+        poses.resize(n, last);
+    }
+    build_n(&c, n, "custom")
+}
+
+/// The handles of the table of n joints ([`table_for`]'s `Vars`, which depend on n alone),
+/// built once per n; `None` unless 1 ≤ n ≤ 12.
+pub fn vars_for(n: usize) -> Option<&'static Vars> {
+    static V: [OnceLock<Vars>; MAX_JOINTS] = [const { OnceLock::new() }; MAX_JOINTS];
+    let cell = V.get(n.checked_sub(1)?)?;
+    Some(cell.get_or_init(|| {
+        if n == 7 {
+            table().1.clone()
+        } else {
+            table_for(n).1
+        }
+    }))
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -106,11 +173,11 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 fn joint_reals(
     b: &mut InterfaceBuilder,
     name: &str,
-    start: &[f64; N],
+    start: &[f64],
     unit: &str,
     what: &str,
 ) -> RealBlock {
-    b.reals(N, |i| {
+    b.reals(start.len(), |i| {
         Var::real_parameter(format!("{name}[{i}]"), start[i - 1])
             .unit(unit)
             .description(format!("{what}, joint {i}"))
@@ -120,13 +187,13 @@ fn joint_reals(
 fn poses(
     b: &mut InterfaceBuilder,
     prefix: &str,
-    p: &[kinematics::SensorPose; N],
+    p: &[kinematics::SensorPose],
     what: &str,
 ) -> PoseBlock {
-    let d: [f64; N] = std::array::from_fn(|i| p[i].d);
-    let theta: [f64; N] = std::array::from_fn(|i| p[i].theta);
-    let r: [f64; N] = std::array::from_fn(|i| p[i].r);
-    let alpha: [f64; N] = std::array::from_fn(|i| p[i].alpha);
+    let d: Vec<f64> = p.iter().map(|p| p.d).collect();
+    let theta: Vec<f64> = p.iter().map(|p| p.theta).collect();
+    let r: Vec<f64> = p.iter().map(|p| p.r).collect();
+    let alpha: Vec<f64> = p.iter().map(|p| p.alpha).collect();
     PoseBlock {
         d: sensor_reals(
             b,
@@ -167,11 +234,11 @@ fn sensor_reals(
     b: &mut InterfaceBuilder,
     prefix: &str,
     field: &str,
-    start: &[f64; N],
+    start: &[f64],
     unit: &str,
     what: &str,
 ) -> RealBlock {
-    b.reals(N, |i| {
+    b.reals(start.len(), |i| {
         Var::real_parameter(format!("{prefix}[{i}].{field}"), start[i - 1])
             .unit(unit)
             .description(format!("{what}, accelerometer on link {i}"))
@@ -195,8 +262,8 @@ fn bool_p(b: &mut InterfaceBuilder, name: &str, start: bool, what: &str) -> Bool
     b.boolean(Var::boolean_parameter(name, start).description(what))
 }
 
-fn outputs(b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str) -> RealBlock {
-    b.reals(N, |i| {
+fn outputs(b: &mut InterfaceBuilder, n: usize, name: &str, unit: &str, what: &str) -> RealBlock {
+    b.reals(n, |i| {
         Var::real_output(format!("{name}[{i}]"))
             .unit(unit)
             .depends_on(vec![])
@@ -204,8 +271,18 @@ fn outputs(b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str) -> Real
     })
 }
 
-fn build() -> (Interface, Vars) {
-    let c = PlantConfig::default();
+/// The table of `c` (valid: every per-joint vector has n entries).
+fn build(c: &PlantConfig) -> (Interface, Vars) {
+    let robot = match &c.robot {
+        Robot::Preset(p) => p.as_str(),
+        Robot::Custom { .. } => "custom",
+    };
+    build_n(c, c.n(), robot)
+}
+
+/// The table of n joints with the start values of `c` (whose per-joint vectors have n
+/// entries) and `robot` the `robot` parameter's start value.
+fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
     let (j, f, ctl, enc, tq, acc, temp): (
         JointConfig,
         FrictionConfig,
@@ -237,12 +314,21 @@ fn build() -> (Interface, Vars) {
     };
     let mut b = InterfaceBuilder::new(
         "FlexibleJointArm",
-        "7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link",
+        &format!(
+            "{n}-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link"
+        ),
     );
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
 
-    let robot = b.string(Var::string_parameter("robot", "table_one").description("Arm: table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)"));
+    let presets =
+        "table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)";
+    let robot_description = if robot == "custom" {
+        format!("Arm: custom (the instance's own robot) | {presets}")
+    } else {
+        format!("Arm: {presets}")
+    };
+    let robot = b.string(Var::string_parameter("robot", robot).description(robot_description));
     let seed = b.integer(
         Var::integer_parameter("seed", c.seed as i32)
             .description("Seed of every random source (sensor noise, seeded biases and drifts)"),
@@ -478,15 +564,15 @@ fn build() -> (Interface, Vars) {
     );
 
     let true_bias = AXES.map(|ax| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_calculated_parameter(format!("acc_true[{i}].bias_{ax}"))
                 .unit("m/s2")
                 .description(format!("True 25 °C bias of the {ax} axis of the accelerometer on link {i} (what calibration should find)"))
         })
     });
 
-    let input = |b: &mut InterfaceBuilder, name: &str, start: &[f64; N], unit: &str, what: &str| {
-        b.reals(N, |i| {
+    let input = |b: &mut InterfaceBuilder, name: &str, start: &[f64], unit: &str, what: &str| {
+        b.reals(start.len(), |i| {
             Var::real_input(format!("{name}[{i}]"), start[i - 1])
                 .unit(unit)
                 .finite()
@@ -497,50 +583,53 @@ fn build() -> (Interface, Vars) {
     let qd_d = input(
         &mut b,
         "qd_d",
-        &[0.0; N],
+        &vec![0.0; n],
         "rad/s",
         "Desired link velocity (controller feed-forward)",
     );
     let qdd_d = input(
         &mut b,
         "qdd_d",
-        &[0.0; N],
+        &vec![0.0; n],
         "rad/s2",
         "Desired link acceleration (controller feed-forward)",
     );
     let tau_ext = input(
         &mut b,
         "tau_ext",
-        &[0.0; N],
+        &vec![0.0; n],
         "N.m",
         "External joint torque on the link side",
     );
 
     let q_meas = outputs(
         &mut b,
+        n,
         "q_meas",
         "rad",
         "Measured link position q_meas = θ_meas − τ_J,meas/K (paper eq. 9)",
     );
     let theta_meas = outputs(
         &mut b,
+        n,
         "theta_meas",
         "rad",
         "Measured motor position (encoder)",
     );
-    let tau_j_meas = outputs(&mut b, "tau_J_meas", "N.m", "Measured joint torque");
+    let tau_j_meas = outputs(&mut b, n, "tau_J_meas", "N.m", "Measured joint torque");
     let acc_out = AXES.map(|ax| {
-        b.reals(N, |i| {
+        b.reals(n, |i| {
             Var::real_output(format!("acc[{i}].{ax}"))
                 .unit("m/s2")
                 .depends_on(vec![])
                 .description(format!("Accelerometer on link {i}, {ax} axis of the sensor frame: specific force read back with the nominal figures"))
         })
     });
-    let q = outputs(&mut b, "q", "rad", "True link position (for scoring)");
-    let qd = outputs(&mut b, "qd", "rad/s", "True link velocity (for scoring)");
+    let q = outputs(&mut b, n, "q", "rad", "True link position (for scoring)");
+    let qd = outputs(&mut b, n, "qd", "rad/s", "True link velocity (for scoring)");
     let qdd = outputs(
         &mut b,
+        n,
         "qdd",
         "rad/s2",
         "True link acceleration (for scoring)",
@@ -552,6 +641,7 @@ fn build() -> (Interface, Vars) {
             .description("Sensor temperature (not measured by the estimator; for scoring)"),
     );
     let vars = Vars {
+        n,
         robot,
         seed,
         config_json,

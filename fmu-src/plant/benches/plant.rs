@@ -16,7 +16,7 @@
 #![allow(clippy::unwrap_used, missing_docs)] // set-up may unwrap; criterion macros lack docs
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use plant::{Integrator, Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{Integrator, JointVector, Plant, PlantConfig, PlantInputs};
 use std::hint::black_box;
 use std::time::Instant;
 use trajectory::{MultiSineConfig, Reference, Trajectory, TrajectoryConfig};
@@ -25,10 +25,10 @@ const COMM_STEPS: usize = 100;
 
 fn inputs(r: &Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
-        tau_ext: Vector7::zeros(),
+        q_d: JointVector::from_column_slice(&r.q),
+        qd_d: JointVector::from_column_slice(&r.qd),
+        qdd_d: JointVector::from_column_slice(&r.qdd),
+        tau_ext: JointVector::zeros(r.q.len()),
     }
 }
 
@@ -50,7 +50,7 @@ fn run(plant: &mut Plant, traj: &Trajectory, reference: bool) {
 fn cases() -> Vec<(&'static str, PlantConfig)> {
     let stiff = {
         let mut c = PlantConfig::default();
-        c.joint.stiffness = [3e4; 7];
+        c.joint.stiffness = vec![3e4; 7];
         c
     };
     vec![

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 fn main() {
     let chain = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let q = SVector::<f64, 7>::from([0.1, 0.6, 0.2, -1.3, 0.3, 0.9, 0.1]);
     let qd = SVector::<f64, 7>::repeat(0.3);
     let tau = SVector::<f64, 7>::repeat(1.0);

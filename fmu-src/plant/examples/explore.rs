@@ -1,7 +1,7 @@
 //! Exploration: tracking, speed and integrator accuracy (development aid; see the crate docs
 //! for the figures it produced). `cargo run --release -p plant --example explore`
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests may unwrap; per-joint indexing
-use plant::{Damping, Integrator, Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{Damping, Integrator, JointVector, Plant, PlantConfig, PlantInputs};
 use std::time::Instant;
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
@@ -13,15 +13,15 @@ fn run(cfg: PlantConfig, secs: f64, traj: &Trajectory) -> (Plant, f64, f64) {
     for k in 0..n {
         let r = traj.sample(k as f64 * 1e-3).unwrap();
         let inputs = PlantInputs {
-            q_d: Vector7::from(r.q),
-            qd_d: Vector7::from(r.qd),
-            qdd_d: Vector7::from(r.qdd),
-            tau_ext: Vector7::zeros(),
+            q_d: JointVector::from_column_slice(&r.q),
+            qd_d: JointVector::from_column_slice(&r.qd),
+            qdd_d: JointVector::from_column_slice(&r.qdd),
+            tau_ext: JointVector::zeros(r.q.len()),
         };
         p.set_inputs(&inputs).unwrap();
         p.step(1e-3).unwrap();
         let r1 = traj.sample((k + 1) as f64 * 1e-3).unwrap();
-        max_err = max_err.max((p.outputs().q - Vector7::from(r1.q)).amax());
+        max_err = max_err.max((&p.outputs().q - JointVector::from_column_slice(&r1.q)).amax());
     }
     let wall = t0.elapsed().as_secs_f64();
     (p, secs / wall, max_err)
@@ -31,7 +31,7 @@ fn main() {
     let traj = Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig::default())).unwrap();
     for k in [3e3, 1e4, 3e4] {
         let mut cfg = PlantConfig::default();
-        cfg.joint.stiffness = [k; 7];
+        cfg.joint.stiffness = vec![k; 7];
         let (p, rtf, err) = run(cfg, 10.0, &traj);
         println!(
             "K={k:e}: RTF {rtf:.1}, max tracking error {err:.2e} rad, D = {:?}",
@@ -43,7 +43,7 @@ fn main() {
     reference.integrator = Integrator::Rk4;
     reference.internal_step = 1e-5;
     for k in [1e4, 3e4] {
-        reference.joint.stiffness = [k; 7];
+        reference.joint.stiffness = vec![k; 7];
         let (pr, _, _) = run(reference.clone(), 2.0, &traj);
         for integ in [
             Integrator::SymplecticEuler,
@@ -54,9 +54,9 @@ fn main() {
             c.integrator = integ;
             c.internal_step = 1e-4;
             let (p, rtf, _) = run(c, 2.0, &traj);
-            let eq = (p.outputs().q - pr.outputs().q).amax();
-            let eqdd = (p.outputs().qdd - pr.outputs().qdd).amax();
-            let etau = (p.outputs().tau_j - pr.outputs().tau_j).amax();
+            let eq = (&p.outputs().q - &pr.outputs().q).amax();
+            let eqdd = (&p.outputs().qdd - &pr.outputs().qdd).amax();
+            let etau = (&p.outputs().tau_j - &pr.outputs().tau_j).amax();
             println!(
                 "K={k:e} {integ:?}: |dq| {eq:.2e} rad, |dqdd| {eqdd:.2e} rad/s2, |dtau_J| {etau:.2e} Nm, RTF {rtf:.1}"
             );
@@ -71,7 +71,7 @@ fn main() {
         let mut cfg = PlantConfig::default().ideal_sensors();
         cfg.controller.enabled = false;
         cfg.friction.enabled = false;
-        cfg.joint.damping = Damping::Explicit { d: [0.0; 7] };
+        cfg.joint.damping = Damping::Explicit { d: vec![0.0; 7] };
         cfg.integrator = integ;
         cfg.internal_step = h;
         let mut p = Plant::new(cfg).unwrap();

@@ -1,19 +1,19 @@
-//! Serialisable plant configuration, its defaults (Table I arm, every effect on, seed 1) and
-//! its validation.
+//! Serialisable plant configuration, its defaults (Table I arm, every effect on, seed 1), the
+//! configuration of a custom robot ([`PlantConfig::for_custom_robot`]) and the validation.
+//!
+//! Every per-joint (per-link) parameter is a vector of the robot's n entries, joint (link)
+//! 1..n; [`PlantConfig::validate`] checks the lengths and names the field of a wrong one. The
+//! defaults' vectors have the Table I arm's 7 entries.
 //!
 //! Parameters without a public source are tagged **\[unverified\]** (see
 //! `fmu-src/plant/MODEL.md` §0); they are documented defaults meant to be swept.
 
 use std::f64::consts::PI;
 
-use kinematics::{Arm, RobotPreset, SensorPose, Workspace, mass_matrix};
-use nalgebra::SVector;
+use kinematics::{Chain, RobotPreset, SensorPose, Workspace, mass_matrix};
 use serde::{Deserialize, Serialize, de};
 
 use crate::PlantError;
-
-/// Number of joints / links.
-pub const N: usize = 7;
 
 /// Standard gravity, the unit "g" of the accelerometer's data sheet \[m/s²\]. (The chain's own
 /// gravity vector may use 9.81; the sensor converts with this constant both ways, so the choice
@@ -26,7 +26,8 @@ pub const REFERENCE_TEMPERATURE: f64 = 25.0;
 /// Largest internal integration step accepted \[s\] (0.1 ms).
 pub const MAX_INTERNAL_STEP: f64 = 1e-4;
 
-/// Which arm the plant simulates: a preset of `kinematics::presets`, or any seven-joint chain.
+/// Which arm the plant simulates: a preset of `kinematics::presets` (7 joints), or any chain of
+/// 1 to 12 joints ([`kinematics::MAX_JOINTS`]).
 ///
 /// Serialised by name for a preset (`"table_one"`, `"panda"`: [`RobotPreset::as_str`]) and as
 /// `{"custom": {"chain": {..}}}` for a chain; in a binary format, as the variant index (the
@@ -35,19 +36,27 @@ pub const MAX_INTERNAL_STEP: f64 = 1e-4;
 pub enum Robot {
     /// A named arm.
     Preset(RobotPreset),
-    /// Any seven-joint chain.
+    /// Any chain of 1 to 12 joints.
     Custom {
         /// The chain (its `rotor_inertia` is the motor-side `B`).
-        chain: Box<Arm>,
+        chain: Box<Chain>,
     },
 }
 
 impl Robot {
     /// The chain model.
-    pub fn chain(&self) -> Arm {
+    pub fn chain(&self) -> Chain {
         match self {
             Self::Preset(p) => p.chain(),
             Self::Custom { chain } => (**chain).clone(),
+        }
+    }
+
+    /// The number of joints n.
+    pub fn n(&self) -> usize {
+        match self {
+            Self::Preset(_) => 7,
+            Self::Custom { chain } => chain.n(),
         }
     }
 }
@@ -76,13 +85,13 @@ const ROBOT_VARIANTS: [&str; RobotPreset::ALL.len() + 1] = {
 /// The body of [`Robot::Custom`] as serde writes it.
 #[derive(Serialize)]
 struct CustomRef<'a> {
-    chain: &'a Arm,
+    chain: &'a Chain,
 }
 
 /// The body of [`Robot::Custom`] as serde reads it.
 #[derive(Deserialize)]
 struct CustomBody {
-    chain: Box<Arm>,
+    chain: Box<Chain>,
 }
 
 impl Serialize for Robot {
@@ -194,7 +203,7 @@ pub struct JointConfig {
     /// elastic modes 25–66 Hz (joints 1–4) and 180–300 Hz (wrist; joint 7 with the preset's
     /// tool, `kinematics::presets::table_one`) on the Table I arm at its home posture, all
     /// below the 500 Hz Nyquist frequency of a 1 kHz estimator.
-    pub stiffness: [f64; N],
+    pub stiffness: Vec<f64>,
     /// Damping `D`.
     pub damping: Damping,
 }
@@ -202,7 +211,7 @@ pub struct JointConfig {
 impl Default for JointConfig {
     fn default() -> Self {
         Self {
-            stiffness: [1e4; N],
+            stiffness: vec![1e4; 7],
             damping: Damping::ModalRatio { zeta: 0.05 },
         }
     }
@@ -221,7 +230,7 @@ pub enum Damping {
     /// Explicit values \[Nm·s/rad\] (≥ 0).
     Explicit {
         /// `D` per joint.
-        d: [f64; N],
+        d: Vec<f64>,
     },
 }
 
@@ -231,10 +240,10 @@ pub enum Damping {
 pub struct FrictionConfig {
     /// Friction on or off.
     pub enabled: bool,
-    /// Viscous coefficient `F_v` \[Nm·s/rad\].
-    pub viscous: [f64; N],
-    /// Coulomb level `F_c` \[Nm\].
-    pub coulomb: [f64; N],
+    /// Viscous coefficient `F_v` per joint \[Nm·s/rad\].
+    pub viscous: Vec<f64>,
+    /// Coulomb level `F_c` per joint \[Nm\].
+    pub coulomb: Vec<f64>,
     /// Smoothing velocity `v_s` of the Coulomb term \[rad/s\] (> 0).
     pub coulomb_velocity: f64,
 }
@@ -247,8 +256,8 @@ impl Default for FrictionConfig {
         let scale = [176.0, 176.0, 100.0, 100.0, 100.0, 38.0, 38.0].map(|t| t / 176.0);
         Self {
             enabled: true,
-            viscous: scale.map(|s| 14.4 * s),
-            coulomb: scale.map(|s| 11.6 * s),
+            viscous: scale.map(|s| 14.4 * s).to_vec(),
+            coulomb: scale.map(|s| 11.6 * s).to_vec(),
             coulomb_velocity: 0.01,
         }
     }
@@ -275,10 +284,10 @@ pub enum Feedforward {
 pub struct ControllerConfig {
     /// Controller on; off means `τ_m = 0`.
     pub enabled: bool,
-    /// Proportional gain on the motor position \[Nm/rad\].
-    pub kp: [f64; N],
-    /// Derivative gain on the motor velocity \[Nm·s/rad\].
-    pub kd: [f64; N],
+    /// Proportional gain on the motor position per joint \[Nm/rad\].
+    pub kp: Vec<f64>,
+    /// Derivative gain on the motor velocity per joint \[Nm·s/rad\].
+    pub kd: Vec<f64>,
     /// Feed-forward kind.
     pub feedforward: Feedforward,
     /// Add the friction model at `q̇_d` to the motor torque (only if friction is enabled).
@@ -289,8 +298,8 @@ impl Default for ControllerConfig {
     fn default() -> Self {
         Self {
             enabled: true,
-            kp: [3000.0, 3000.0, 2000.0, 2000.0, 1000.0, 500.0, 500.0],
-            kd: [120.0, 120.0, 80.0, 80.0, 40.0, 20.0, 20.0],
+            kp: vec![3000.0, 3000.0, 2000.0, 2000.0, 1000.0, 500.0, 500.0],
+            kd: vec![120.0, 120.0, 80.0, 80.0, 40.0, 20.0, 20.0],
             feedforward: Feedforward::InverseDynamics,
             friction_feedforward: true,
         }
@@ -347,7 +356,7 @@ pub struct TorqueSensorConfig {
     pub noise: bool,
     /// Stiffness used in `q_meas = θ_meas − τ_J,meas / K` (paper eq. 9: the *estimated* `K_J`);
     /// `None` uses the true `K`.
-    pub eq9_stiffness: Option<[f64; N]>,
+    pub eq9_stiffness: Option<Vec<f64>>,
 }
 
 impl Default for TorqueSensorConfig {
@@ -364,10 +373,10 @@ impl Default for TorqueSensorConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AxisValues {
-    /// Given values, link 1..7 × axis x, y, z.
+    /// Given values, link 1..n × axis x, y, z.
     Explicit {
         /// The values.
-        values: [[f64; 3]; N],
+        values: Vec<[f64; 3]>,
     },
     /// `±magnitude`, the sign of each axis drawn from the seed.
     SeededSigns {
@@ -389,10 +398,10 @@ pub enum AxisValues {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct AccelerometerConfig {
-    /// Nominal mounting (what a designer would write down; the estimator's prior).
-    pub nominal_poses: [SensorPose; N],
-    /// True mounting (the plant simulates these; calibration is scored against them).
-    pub true_poses: [SensorPose; N],
+    /// Nominal mounting per link (what a designer would write down; the estimator's prior).
+    pub nominal_poses: Vec<SensorPose>,
+    /// True mounting per link (the plant simulates these; calibration is scored against them).
+    pub true_poses: Vec<SensorPose>,
     /// 0 g level `V_0` \[V\] (1.5 V at 3 V supply).
     pub zero_g_voltage: f64,
     /// Sensitivity `S` \[V/g\] (0.057).
@@ -447,7 +456,7 @@ pub struct AccelerometerConfig {
 /// | 5 | (0, 0.2, −0.175) | start of link 5 across the joint-5 drive | 0.20 |
 /// | 6 | (0.2, 0.05, 0) | wrist housing, flange side | 0.21 |
 /// | 7 | (0.2, 0, 0.08) | tool bracket across the flange | 0.20 |
-pub fn default_nominal_poses() -> [SensorPose; N] {
+pub fn default_nominal_poses() -> [SensorPose; 7] {
     [
         SensorPose::from_position([-0.105, 0.2, 0.0], 0.0),
         SensorPose::from_position([0.0, 0.185, -0.2], 0.0),
@@ -463,7 +472,7 @@ pub fn default_nominal_poses() -> [SensorPose; N] {
 /// `α_S` (the `α_S` errors kept ≤ 1° on the long brackets of links 1–5, where `d_S α_S` moves
 /// the point: at most ≈ 6 mm in all), a fixed, documented table independent of the seed, so
 /// calibration scores are comparable across seeds.
-pub fn default_true_poses() -> [SensorPose; N] {
+pub fn default_true_poses() -> [SensorPose; 7] {
     let deg = PI / 180.0;
     // (Δd [m], Δθ [rad], Δr [m], Δα [rad])
     let delta = [
@@ -490,8 +499,8 @@ pub fn default_true_poses() -> [SensorPose; N] {
 impl Default for AccelerometerConfig {
     fn default() -> Self {
         Self {
-            nominal_poses: default_nominal_poses(),
-            true_poses: default_true_poses(),
+            nominal_poses: default_nominal_poses().to_vec(),
+            true_poses: default_true_poses().to_vec(),
             zero_g_voltage: 1.5,
             sensitivity: 0.057,
             sensitivity_tempco: 1e-4,
@@ -544,8 +553,8 @@ pub struct PlantConfig {
     /// Seed of every random source (encoder, torque sensor and accelerometer noise; seeded
     /// bias and drift values), each its own ChaCha8 stream.
     pub seed: u64,
-    /// Initial posture \[rad\]; the plant starts at rest in equilibrium there.
-    pub initial_q: [f64; N],
+    /// Initial posture per joint \[rad\]; the plant starts at rest in equilibrium there.
+    pub initial_q: Vec<f64>,
     /// Initial time `t_0` \[s\]; time is `t_0 + n · internal_step`.
     pub start_time: f64,
     /// Internal integration step \[s\], at most 1e-4 (default 1e-4).
@@ -569,14 +578,14 @@ pub struct PlantConfig {
 }
 
 /// Home posture of the Table I arm (equal to `trajectory::HOME`; a test checks it).
-pub const DEFAULT_INITIAL_Q: [f64; N] = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
+pub const DEFAULT_INITIAL_Q: [f64; 7] = [0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0];
 
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
             robot: Robot::Preset(RobotPreset::TableOne),
             seed: 1,
-            initial_q: DEFAULT_INITIAL_Q,
+            initial_q: DEFAULT_INITIAL_Q.to_vec(),
             start_time: 0.0,
             internal_step: 1e-4,
             integrator: Integrator::VelocityVerlet,
@@ -591,7 +600,91 @@ impl Default for PlantConfig {
     }
 }
 
+/// The per-joint parameters of a custom robot ([`PlantConfig::for_custom_robot`]), each a
+/// vector of the chain's n entries (joint, or link, 1..n). These have no default a plant could
+/// derive from the chain: they describe the drives, the controller tuning and the sensor
+/// mounting.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotParameters {
+    /// Initial posture \[rad\] (the plant starts at rest in equilibrium there).
+    pub initial_q: Vec<f64>,
+    /// Joint stiffness `K` \[Nm/rad\] (> 0).
+    pub stiffness: Vec<f64>,
+    /// Viscous motor friction `F_v` \[Nm·s/rad\] (≥ 0).
+    pub friction_viscous: Vec<f64>,
+    /// Coulomb motor friction `F_c` \[Nm\] (≥ 0).
+    pub friction_coulomb: Vec<f64>,
+    /// Controller proportional gain on the motor position \[Nm/rad\] (≥ 0).
+    pub kp: Vec<f64>,
+    /// Controller derivative gain on the motor velocity \[Nm·s/rad\] (≥ 0).
+    pub kd: Vec<f64>,
+    /// Nominal accelerometer mountings, one per link (paper eq. 7).
+    pub nominal_poses: Vec<SensorPose>,
+    /// True accelerometer mountings, one per link (what the plant simulates).
+    pub true_poses: Vec<SensorPose>,
+}
+
 impl PlantConfig {
+    /// The configuration of a custom robot: `chain` (any n of 1 to 12; its `rotor_inertia` is
+    /// the motor-side `B`, which must be > 0) with the per-joint parameters `joints`, and
+    /// everything else as the default configuration has it, validated.
+    ///
+    /// What the caller supplies and what is derived:
+    /// - supplied (per joint, [`RobotParameters`]): `initial_q`, `K`, friction `F_v`, `F_c`,
+    ///   controller `kp`, `kd`, the nominal and true sensor mountings; and, in the chain, the
+    ///   rotor inertia `B`;
+    /// - derived: the joint damping `D_i = 2 ζ √(K_i μ_i)` with `ζ = 0.05`
+    ///   ([`Damping::ModalRatio`]; `μ_i` from the mass matrix at `initial_q` and `B_i`), and
+    ///   eq. 9's stiffness is the true `K` (`eq9_stiffness: None`); the accelerometers' seeded
+    ///   biases and drifts are drawn for the n sensors;
+    /// - the defaults, the same for every robot: seed 1, internal step 0.1 ms, velocity Verlet,
+    ///   the friction's `v_s`, the controller's inverse-dynamics and friction feed-forward,
+    ///   the encoder (16 bit), the torque sensor, the ADXL326's electrical figures, the
+    ///   temperature cycle.
+    ///
+    /// Any field can be changed afterwards (e.g. `joint.damping = Damping::Explicit { d }`);
+    /// then [`Self::validate`] again.
+    ///
+    /// # Errors
+    /// As [`Self::validate`]: a vector without n entries ([`PlantError::WrongLength`], naming
+    /// the field), a value out of its domain, an invalid chain, an unstable internal step.
+    pub fn for_custom_robot(chain: Chain, joints: RobotParameters) -> Result<Self, PlantError> {
+        let defaults = Self::default();
+        let c = Self {
+            robot: Robot::Custom {
+                chain: Box::new(chain),
+            },
+            initial_q: joints.initial_q,
+            joint: JointConfig {
+                stiffness: joints.stiffness,
+                ..defaults.joint
+            },
+            friction: FrictionConfig {
+                viscous: joints.friction_viscous,
+                coulomb: joints.friction_coulomb,
+                ..defaults.friction
+            },
+            controller: ControllerConfig {
+                kp: joints.kp,
+                kd: joints.kd,
+                ..defaults.controller
+            },
+            accelerometer: AccelerometerConfig {
+                nominal_poses: joints.nominal_poses,
+                true_poses: joints.true_poses,
+                ..defaults.accelerometer
+            },
+            ..defaults
+        };
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The number of joints n of the robot.
+    pub fn n(&self) -> usize {
+        self.robot.n()
+    }
+
     /// Every switchable sensor effect off (noise, filters, quantisation, saturation, bias,
     /// temperature): the sensors return the true signals. Dynamics unchanged.
     pub fn ideal_sensors(mut self) -> Self {
@@ -614,13 +707,15 @@ impl PlantConfig {
     ///
     /// # Errors
     /// [`PlantError::InvalidParameter`] (negative stiffness, non-finite value, step too large,
-    /// cut-off above Nyquist …) or [`PlantError::Robot`] for an invalid chain (zero mass …).
+    /// cut-off above Nyquist …), [`PlantError::WrongLength`] for a per-joint vector without
+    /// the robot's n entries, or [`PlantError::Robot`] for an invalid chain (zero mass …).
     pub fn validate(&self) -> Result<(), PlantError> {
         let chain = self.robot.chain();
         chain.validate()?;
         for (i, &b) in chain.rotor_inertia.iter().enumerate() {
             positive(&format!("robot.rotor_inertia[{i}]"), b)?;
         }
+        self.check_lengths(chain.n())?;
         finite_all("initial_q", &self.initial_q)?;
         finite("start_time", self.start_time)?;
         let h = self.internal_step;
@@ -702,18 +797,65 @@ impl PlantConfig {
         self.check_step_stability(&chain)
     }
 
+    /// Every per-joint (per-link) vector has the robot's `n` entries.
+    fn check_lengths(&self, n: usize) -> Result<(), PlantError> {
+        let mut lengths = vec![
+            ("initial_q", self.initial_q.len()),
+            ("joint.stiffness", self.joint.stiffness.len()),
+            ("friction.viscous", self.friction.viscous.len()),
+            ("friction.coulomb", self.friction.coulomb.len()),
+            ("controller.kp", self.controller.kp.len()),
+            ("controller.kd", self.controller.kd.len()),
+            (
+                "accelerometer.nominal_poses",
+                self.accelerometer.nominal_poses.len(),
+            ),
+            (
+                "accelerometer.true_poses",
+                self.accelerometer.true_poses.len(),
+            ),
+        ];
+        if let Damping::Explicit { d } = &self.joint.damping {
+            lengths.push(("joint.damping.d", d.len()));
+        }
+        if let Some(k) = &self.torque_sensor.eq9_stiffness {
+            lengths.push(("torque_sensor.eq9_stiffness", k.len()));
+        }
+        for (name, v) in [
+            (
+                "accelerometer.offset_drift.values",
+                &self.accelerometer.offset_drift,
+            ),
+            ("accelerometer.bias.values", &self.accelerometer.bias),
+        ] {
+            if let AxisValues::Explicit { values } = v {
+                lengths.push((name, values.len()));
+            }
+        }
+        match lengths.into_iter().find(|&(_, len)| len != n) {
+            Some((parameter, len)) => Err(PlantError::WrongLength {
+                parameter: parameter.to_owned(),
+                len,
+                n,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Joint damping `D` per joint: explicit, or from the modal ratio at the initial posture.
-    pub(crate) fn resolve_damping(&self, chain: &Arm) -> [f64; N] {
+    pub(crate) fn resolve_damping(&self, chain: &Chain) -> Vec<f64> {
         match &self.joint.damping {
-            Damping::Explicit { d } => *d,
+            Damping::Explicit { d } => d.clone(),
             Damping::ModalRatio { zeta } => {
-                let mut ws = Workspace::<N>::new();
-                let m = mass_matrix(chain, &mut ws, &SVector::from(self.initial_q));
-                std::array::from_fn(|i| {
-                    let b = chain.rotor_inertia[i];
-                    let mu = b * m[(i, i)] / (b + m[(i, i)]);
-                    2.0 * zeta * (self.joint.stiffness[i] * mu).sqrt()
-                })
+                let mut ws = Workspace::for_chain(chain);
+                let m = mass_matrix(chain, &mut ws, &self.initial_q);
+                (0..chain.n())
+                    .map(|i| {
+                        let b = chain.rotor_inertia[i];
+                        let mu = b * m[(i, i)] / (b + m[(i, i)]);
+                        2.0 * zeta * (self.joint.stiffness[i] * mu).sqrt()
+                    })
+                    .collect()
             }
         }
     }
@@ -724,14 +866,14 @@ impl PlantConfig {
     /// `h ω` and `h c` are inside the scalar stability regions of each scheme (symplectic Euler
     /// and velocity Verlet: `h ω < 2` undamped, shrinking to `h ω < 1/ζ` when damped; RK4
     /// `h ω < 2.8`), with margin for the posture dependence of M.
-    fn check_step_stability(&self, chain: &Arm) -> Result<(), PlantError> {
+    fn check_step_stability(&self, chain: &Chain) -> Result<(), PlantError> {
         let (omega_limit, damping_limit) = match self.integrator {
             Integrator::SymplecticEuler => (1.8, 0.8),
             Integrator::VelocityVerlet => (1.8, 1.0),
             Integrator::Rk4 => (2.5, 2.0),
         };
-        let mut ws = Workspace::<N>::new();
-        let m = mass_matrix(chain, &mut ws, &SVector::from(self.initial_q));
+        let mut ws = Workspace::for_chain(chain);
+        let m = mass_matrix(chain, &mut ws, &self.initial_q).clone();
         let Some(chol) = m.cholesky() else {
             return Err(invalid(
                 "initial_q",
@@ -743,7 +885,7 @@ impl PlantConfig {
         let d = self.resolve_damping(chain);
         let h = self.internal_step;
         let f = &self.friction;
-        for i in 0..N {
+        for i in 0..chain.n() {
             let b = chain.rotor_inertia[i];
             let inv_mu = m_inv[(i, i)] + 1.0 / b;
             let omega = (self.joint.stiffness[i] * inv_mu).sqrt();

@@ -89,11 +89,11 @@
 //! ```
 //! use plant::{Plant, PlantConfig, PlantInputs};
 //! let mut p = Plant::new(PlantConfig::default()).unwrap();
-//! let q0 = p.outputs().q;
-//! p.set_inputs(&PlantInputs::at_rest(q0)).unwrap();
+//! let q0 = p.outputs().q.clone();
+//! p.set_inputs(&PlantInputs::at_rest(&q0)).unwrap();
 //! p.step(1e-3).unwrap();
 //! assert!((p.outputs().time - 1e-3).abs() < 1e-15);
-//! assert!((p.outputs().q - q0).amax() < 1e-9); // at rest in equilibrium
+//! assert!((&p.outputs().q - &q0).amax() < 1e-9); // at rest in equilibrium
 //! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -107,12 +107,12 @@ mod tanh;
 
 pub use config::{
     AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,
-    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, N, PlantConfig,
-    REFERENCE_TEMPERATURE, Robot, STANDARD_GRAVITY, TemperatureConfig, TorqueSensorConfig,
-    default_nominal_poses, default_true_poses,
+    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, PlantConfig,
+    REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY, TemperatureConfig,
+    TorqueSensorConfig, default_nominal_poses, default_true_poses,
 };
 pub use filters::{Butterworth2, FirstOrderLowPass};
-pub use plant::{Energy, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth, Vector7};
+pub use plant::{Energy, JointVector, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth};
 
 /// Errors of the plant. Every variant names what was wrong.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
@@ -127,9 +127,29 @@ pub enum PlantError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A per-joint (or per-link) parameter does not have one entry per joint of the robot.
+    #[error("plant parameter `{parameter}` has {len} entries; the robot has {n} joints")]
+    WrongLength {
+        /// Path of the parameter, e.g. `joint.stiffness`.
+        parameter: String,
+        /// Its number of entries.
+        len: usize,
+        /// The robot's number of joints.
+        n: usize,
+    },
     /// The robot model is invalid (zero mass, non-SPD inertia …).
     #[error("invalid robot model: {0}")]
     Robot(#[from] kinematics::KinematicsError),
+    /// An input does not have one entry per joint; the previous inputs are kept.
+    #[error("input `{input}` has {len} entries; the robot has {n} joints; inputs unchanged")]
+    InputLength {
+        /// Input name: `q_d`, `qd_d`, `qdd_d` or `tau_ext`.
+        input: &'static str,
+        /// Its number of entries.
+        len: usize,
+        /// The robot's number of joints.
+        n: usize,
+    },
     /// An input is NaN or infinite; the previous inputs are kept.
     #[error("input `{input}[{joint}]` = {value} is not finite; inputs unchanged")]
     NonFiniteInput {

@@ -1,21 +1,22 @@
-//! The simulated plant: flexible-joint dynamics, controller, integrator and sensors.
+//! The simulated plant: flexible-joint dynamics, controller, integrator and sensors, for a
+//! robot of any joint count n (every per-joint buffer sized once, in [`Plant::new`]).
 
 #[cfg(feature = "reference")]
 mod reference;
 
 use kinematics::{
-    Arm, ChainDynamics, SensorPose, Workspace, angle_addition_max_step, kinetic_energy,
-    potential_energy, sin_cos_by_angle_addition, sin_cos_of_sum,
+    Chain, ChainDynamics, MAX_JOINTS, SensorPose, Workspace, angle_addition_max_step,
+    kinetic_energy, potential_energy, sin_cos_by_angle_addition, sin_cos_of_sum,
 };
-use nalgebra::{Rotation3, SVector, Vector3};
+use nalgebra::{DVector, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::PlantError;
 use crate::config::{
-    AxisValues, Feedforward, Integrator, N, PlantConfig, REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
+    AxisValues, Feedforward, Integrator, PlantConfig, REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
 };
 use crate::filters::{Butterworth2, FirstOrderLowPass};
 use crate::tanh::tanh_lanes;
@@ -24,79 +25,110 @@ use crate::tanh::tanh_lanes;
 /// computing); a longer step is refused instead of running for hours.
 pub const MAX_STEPS_PER_CALL: f64 = 1e8;
 
-/// A joint-space vector (joint 1..7).
-pub type Vector7 = SVector<f64, N>;
+/// A joint-space vector (joint 1..n).
+pub type JointVector = DVector<f64>;
 
-/// Inputs held over one communication step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Inputs held over one communication step (each a vector of the robot's n entries).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantInputs {
     /// Desired link position `q_d` \[rad\].
-    pub q_d: Vector7,
+    pub q_d: JointVector,
     /// Desired link velocity `q̇_d` \[rad/s\].
-    pub qd_d: Vector7,
+    pub qd_d: JointVector,
     /// Desired link acceleration `q̈_d` \[rad/s²\].
-    pub qdd_d: Vector7,
+    pub qdd_d: JointVector,
     /// External torque on the link side `τ_ext` \[Nm\].
-    pub tau_ext: Vector7,
+    pub tau_ext: JointVector,
 }
 
 impl PlantInputs {
-    /// At rest at posture `q`, no external torque.
-    pub fn at_rest(q: Vector7) -> Self {
+    /// At rest at posture `q` (its length is the joint count), no external torque.
+    pub fn at_rest(q: impl AsRef<[f64]>) -> Self {
+        let q = q.as_ref();
+        let n = q.len();
         Self {
-            q_d: q,
-            qd_d: Vector7::zeros(),
-            qdd_d: Vector7::zeros(),
-            tau_ext: Vector7::zeros(),
+            q_d: JointVector::from_column_slice(q),
+            qd_d: JointVector::zeros(n),
+            qdd_d: JointVector::zeros(n),
+            tau_ext: JointVector::zeros(n),
         }
+    }
+
+    /// All zero, for n joints.
+    pub fn zeros(n: usize) -> Self {
+        Self::at_rest(vec![0.0; n])
     }
 }
 
 /// What the plant shows after each communication step (sensors sampled at its end) and the
-/// truth behind it.
+/// truth behind it; joint vectors of n entries, one accelerometer per link.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantOutputs {
     /// Measured link position `q_meas = θ_meas − τ_J,meas / K` (paper eq. 9) \[rad\].
-    pub q_meas: Vector7,
+    pub q_meas: JointVector,
     /// Measured motor position (encoder) \[rad\].
-    pub theta_meas: Vector7,
+    pub theta_meas: JointVector,
     /// Measured joint torque \[Nm\].
-    pub tau_j_meas: Vector7,
-    /// Accelerometer readings, link 1..7, in sensor axes \[m/s²\].
-    pub acc: [Vector3<f64>; N],
+    pub tau_j_meas: JointVector,
+    /// Accelerometer readings, link 1..n, in sensor axes \[m/s²\].
+    pub acc: Vec<Vector3<f64>>,
     /// True specific force at the true sensor poses, in sensor axes \[m/s²\].
-    pub acc_true: [Vector3<f64>; N],
+    pub acc_true: Vec<Vector3<f64>>,
     /// True link position `q` \[rad\].
-    pub q: Vector7,
+    pub q: JointVector,
     /// True link velocity `q̇` \[rad/s\].
-    pub qd: Vector7,
+    pub qd: JointVector,
     /// True link acceleration `q̈` \[rad/s²\].
-    pub qdd: Vector7,
+    pub qdd: JointVector,
     /// True motor position `θ` \[rad\].
-    pub theta: Vector7,
+    pub theta: JointVector,
     /// True motor velocity `θ̇` \[rad/s\].
-    pub theta_dot: Vector7,
+    pub theta_dot: JointVector,
     /// True joint torque `τ_J` \[Nm\].
-    pub tau_j: Vector7,
+    pub tau_j: JointVector,
     /// Motor torque `τ_m` \[Nm\].
-    pub tau_m: Vector7,
+    pub tau_m: JointVector,
     /// Accelerometer temperature \[°C\].
     pub temperature: f64,
     /// Time \[s\].
     pub time: f64,
 }
 
-/// Mechanical state (link and motor side).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Mechanical state (link and motor side), joint vectors of n entries.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantState {
     /// Link position `q` \[rad\].
-    pub q: Vector7,
+    pub q: JointVector,
     /// Link velocity `q̇` \[rad/s\].
-    pub qd: Vector7,
+    pub qd: JointVector,
     /// Motor position `θ` \[rad\].
-    pub theta: Vector7,
+    pub theta: JointVector,
     /// Motor velocity `θ̇` \[rad/s\].
-    pub theta_dot: Vector7,
+    pub theta_dot: JointVector,
+}
+
+impl PlantState {
+    fn zeros(n: usize) -> Self {
+        Self {
+            q: JointVector::zeros(n),
+            qd: JointVector::zeros(n),
+            theta: JointVector::zeros(n),
+            theta_dot: JointVector::zeros(n),
+        }
+    }
+
+    /// `self ← other` without allocating (same n).
+    fn copy_from(&mut self, other: &Self) {
+        self.q.copy_from(&other.q);
+        self.qd.copy_from(&other.qd);
+        self.theta.copy_from(&other.theta);
+        self.theta_dot.copy_from(&other.theta_dot);
+    }
+
+    fn is_finite(&self) -> bool {
+        let finite = |v: &JointVector| v.iter().all(|x| x.is_finite());
+        finite(&self.q) && finite(&self.qd) && finite(&self.theta) && finite(&self.theta_dot)
+    }
 }
 
 /// The parts of the total energy \[J\].
@@ -119,68 +151,77 @@ impl Energy {
     }
 }
 
-/// The sensor parameters the plant simulates, for scoring calibration and estimation.
+/// The sensor parameters the plant simulates, for scoring calibration and estimation (one
+/// entry per joint or link).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorTruth {
     /// Nominal accelerometer mountings.
-    pub nominal_poses: [SensorPose; N],
+    pub nominal_poses: Vec<SensorPose>,
     /// True accelerometer mountings.
-    pub true_poses: [SensorPose; N],
+    pub true_poses: Vec<SensorPose>,
     /// Bias at 25 °C per sensor, sensor axes, as read back \[m/s²\] (zero if disabled).
-    pub bias: [Vector3<f64>; N],
+    pub bias: Vec<Vector3<f64>>,
     /// Offset drift per sensor, sensor axes, as read back \[m/s² per °C\] (zero if disabled).
-    pub offset_drift: [Vector3<f64>; N],
+    pub offset_drift: Vec<Vector3<f64>>,
     /// Joint stiffness `K` \[Nm/rad\].
-    pub stiffness: Vector7,
+    pub stiffness: JointVector,
     /// Joint damping `D` actually used \[Nm·s/rad\].
-    pub damping: Vector7,
+    pub damping: JointVector,
     /// Rotor inertia `B` \[kg m²\].
-    pub rotor_inertia: Vector7,
+    pub rotor_inertia: JointVector,
 }
 
 /// Rates of the state and the torques behind them, at one state.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Derivative {
-    qdd: Vector7,
-    theta_ddot: Vector7,
-    tau_j: Vector7,
-    tau_m: Vector7,
+    qdd: JointVector,
+    theta_ddot: JointVector,
+    tau_j: JointVector,
+    tau_m: JointVector,
 }
 
 impl Derivative {
-    fn zeros() -> Self {
+    fn zeros(n: usize) -> Self {
         Self {
-            qdd: Vector7::zeros(),
-            theta_ddot: Vector7::zeros(),
-            tau_j: Vector7::zeros(),
-            tau_m: Vector7::zeros(),
+            qdd: JointVector::zeros(n),
+            theta_ddot: JointVector::zeros(n),
+            tau_j: JointVector::zeros(n),
+            tau_m: JointVector::zeros(n),
         }
+    }
+
+    /// `self ← other` without allocating (same n).
+    fn copy_from(&mut self, other: &Self) {
+        self.qdd.copy_from(&other.qdd);
+        self.theta_ddot.copy_from(&other.theta_ddot);
+        self.tau_j.copy_from(&other.tau_j);
+        self.tau_m.copy_from(&other.tau_m);
     }
 }
 
 /// Controller set-points computed from the inputs once per `set_inputs`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Targets {
-    theta_d: Vector7,
-    theta_dot_d: Vector7,
-    tau_ff: Vector7,
+    theta_d: JointVector,
+    theta_dot_d: JointVector,
+    tau_ff: JointVector,
 }
 
 /// Resolved, immutable parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Params {
     h: f64,
-    k: Vector7,
-    d: Vector7,
-    b_inv: Vector7,
-    b: Vector7,
-    fv: Vector7,
-    fc: Vector7,
+    k: JointVector,
+    d: JointVector,
+    b_inv: JointVector,
+    b: JointVector,
+    fv: JointVector,
+    fc: JointVector,
     vs: f64,
-    kp: Vector7,
-    kd: Vector7,
+    kp: JointVector,
+    kd: JointVector,
     controller: bool,
-    eq9_k_inv: Vector7,
+    eq9_k_inv: JointVector,
     lsb: f64,
     encoder_sigma: f64,
     torque_sigma: f64,
@@ -189,13 +230,13 @@ struct Params {
     encoder_lpf: FirstOrderLowPass,
     accel_lpf: Butterworth2,
     /// Bias per sensor and axis \[g\].
-    bias_g: [[f64; 3]; N],
+    bias_g: Vec<[f64; 3]>,
     /// Offset drift per sensor and axis \[g/°C\].
-    drift_g: [[f64; 3]; N],
+    drift_g: Vec<[f64; 3]>,
     /// True sensor points `^iX_S` (paper eq. 7), precomputed from the poses.
-    sensor_x: [Vector3<f64>; N],
+    sensor_x: Vec<Vector3<f64>>,
     /// True sensor axes `^iR_S`, precomputed from the poses.
-    sensor_r: [Rotation3<f64>; N],
+    sensor_r: Vec<Rotation3<f64>>,
     /// `1 / v_s` of the friction model \[s/rad\].
     inv_vs: f64,
     /// Friction enabled.
@@ -206,10 +247,10 @@ struct Params {
     /// effects) \[1/°C\].
     acc_tempco: f64,
     /// Voltage offset per sensor and axis at 25 °C, `V_0 + S b` \[V\].
-    acc_offset: [[f64; 3]; N],
+    acc_offset: Vec<[f64; 3]>,
     /// Voltage offset drift per sensor and axis, `S δ` (0 without temperature effects)
     /// \[V/°C\].
-    acc_offset_drift: [[f64; 3]; N],
+    acc_offset_drift: Vec<[f64; 3]>,
     /// Voltage noise per unit Gaussian sample per axis, `S σ` \[V\].
     acc_noise: [f64; 3],
     /// Whether any accelerometer axis draws noise.
@@ -222,31 +263,136 @@ struct Params {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Sensors {
     /// Encoder low-pass output (filtered θ) \[rad\].
-    encoder: Vector7,
+    encoder: JointVector,
     /// Accelerometer low-pass states, per sensor and axis.
-    accel_state: [[[f64; 2]; 3]; N],
+    accel_state: Vec<[[f64; 2]; 3]>,
     /// Accelerometer voltages after the low-pass \[V\].
-    accel_voltage: [[f64; 3]; N],
+    accel_voltage: Vec<[f64; 3]>,
     /// True specific force at the last internal step \[m/s²\].
-    accel_true: [Vector3<f64>; N],
+    accel_true: Vec<Vector3<f64>>,
     rng_encoder: ChaCha8Rng,
     rng_torque: ChaCha8Rng,
     rng_accel: ChaCha8Rng,
 }
 
+/// What a rate evaluation reads and writes besides the state it evaluates at and its result:
+/// the bound chain, the parameters, the inputs and set-points, the joint rotations carried by
+/// angle addition, and scratch space.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Rates {
+    dynamics: ChainDynamics,
+    params: Params,
+    inputs: PlantInputs,
+    targets: Targets,
+    /// The joint rotations of the last rate evaluation: `[sin θ_i, cos θ_i]` of
+    /// `θ_i = q_i + θ_offset,i` for the angles `rotation_angles` (saved with the state, so
+    /// that a restored plant continues bit for bit).
+    rotations: Vec<[f64; 2]>,
+    /// The angles `θ_i` of `rotations`.
+    rotation_angles: Vec<f64>,
+    scratch: RateScratch,
+}
+
+/// Scratch space of a rate evaluation (serialised as its size, rebuilt on deserialisation).
+#[derive(Clone, Debug)]
+struct RateScratch {
+    /// `τ_J + τ_ext`, the ABA's torques.
+    tau: Vec<f64>,
+    /// The friction torques.
+    friction: Vec<f64>,
+    /// Angle addition: the new angles and their steps.
+    theta: Vec<f64>,
+    delta: Vec<f64>,
+    /// n zeros (the feed-forward `τ_J,d` without feed-forward).
+    zeros: Vec<f64>,
+}
+
+impl RateScratch {
+    fn new(n: usize) -> Self {
+        Self {
+            tau: vec![0.0; n],
+            friction: vec![0.0; n],
+            theta: vec![0.0; n],
+            delta: vec![0.0; n],
+            zeros: vec![0.0; n],
+        }
+    }
+}
+
+/// Buffers of the integrators, the sensors and the divergence snapshot (serialised as their
+/// size, rebuilt on deserialisation): what [`Plant::step`] works in without allocating.
+#[derive(Clone, Debug)]
+struct Work {
+    /// Velocity Verlet's predicted state; RK4's stage states.
+    s2: PlantState,
+    s3: PlantState,
+    s4: PlantState,
+    /// Velocity Verlet's rates at the predicted state; RK4's stage rates.
+    k2: Derivative,
+    k3: Derivative,
+    k4: Derivative,
+    /// The sensors' specific forces of one internal step.
+    force: Vec<Vector3<f64>>,
+    /// The accelerometers' Gaussian samples of one internal step.
+    noise: Vec<[f64; 3]>,
+    /// What [`Plant::step`] restores when the state diverges.
+    snapshot: Snapshot,
+}
+
+impl Work {
+    fn new(n: usize) -> Self {
+        Self {
+            s2: PlantState::zeros(n),
+            s3: PlantState::zeros(n),
+            s4: PlantState::zeros(n),
+            k2: Derivative::zeros(n),
+            k3: Derivative::zeros(n),
+            k4: Derivative::zeros(n),
+            force: vec![Vector3::zeros(); n],
+            noise: vec![[0.0; 3]; n],
+            snapshot: Snapshot::new(n),
+        }
+    }
+}
+
+/// Serialises scratch space as its size `n` and deserialises it as fresh space of that size.
+macro_rules! serde_as_size {
+    ($t:ty, $len:expr) => {
+        impl Serialize for $t {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                let len: fn(&$t) -> usize = $len;
+                (len(self) as u64).serialize(s)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $t {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let n = u64::deserialize(d)?;
+                match usize::try_from(n) {
+                    Ok(n) if n <= MAX_JOINTS => Ok(Self::new(n)),
+                    _ => Err(serde::de::Error::custom(format!(
+                        "a plant has at most {MAX_JOINTS} joints, not {n}"
+                    ))),
+                }
+            }
+        }
+    };
+}
+
+serde_as_size!(RateScratch, |s| s.tau.len());
+serde_as_size!(Work, |w| w.force.len());
+
 /// The flexible-joint arm with its sensors (see the crate docs for the model).
 ///
 /// `Clone + Serialize + Deserialize`: the whole simulation state, random streams included, is
 /// saved by value; the kinematics workspace is scratch space and is rebuilt on deserialise
-/// (the chain and its workspace are one [`ChainDynamics`], serialised as the chain).
+/// (the chain and its workspace are one [`ChainDynamics`], serialised as the chain), as are the
+/// integrators' and sensors' buffers.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plant {
     config: PlantConfig,
-    dynamics: ChainDynamics<N>,
-    params: Params,
+    rates: Rates,
     truth: SensorTruth,
-    inputs: PlantInputs,
-    targets: Targets,
     state: PlantState,
     /// Rates at `state` with the current inputs (valid unless `dirty`).
     deriv: Derivative,
@@ -255,36 +401,36 @@ pub struct Plant {
     steps: u64,
     sensors: Sensors,
     outputs: PlantOutputs,
-    /// The joint rotations of the last rate evaluation: `[sin θ_i, cos θ_i]` of
-    /// `θ_i = q_i + θ_offset,i` for the angles `rotation_angles` (saved with the state, so
-    /// that a restored plant continues bit for bit).
-    rotations: [[f64; 2]; N],
-    /// The angles `θ_i` of `rotations`.
-    rotation_angles: [f64; N],
+    work: Work,
 }
 
 impl Plant {
     /// Validates `config` and builds the plant at rest in equilibrium at `config.initial_q`:
     /// `q = q_0`, `θ = q_0 + K⁻¹ g(q_0)`, all rates zero, sensor filters at their steady state,
-    /// inputs `q_d = q_0` at rest. The outputs at `t_0` are available at once.
+    /// inputs `q_d = q_0` at rest. The outputs at `t_0` are available at once. Every buffer a
+    /// step needs is allocated here, for the robot's n joints.
     ///
     /// # Errors
     /// As [`PlantConfig::validate`].
     pub fn new(config: PlantConfig) -> Result<Self, PlantError> {
         config.validate()?;
         let chain = config.robot.chain();
-        let mut ws = Workspace::<N>::new();
+        let n = chain.n();
+        let mut ws = Workspace::for_chain(&chain);
         let h = config.internal_step;
-        let q0 = Vector7::from(config.initial_q);
-        let k = Vector7::from(config.joint.stiffness);
-        let b = Vector7::from(chain.rotor_inertia);
+        let q0 = JointVector::from_column_slice(&config.initial_q);
+        let k = JointVector::from_column_slice(&config.joint.stiffness);
+        let b = JointVector::from_column_slice(&chain.rotor_inertia);
 
-        let d = Vector7::from(config.resolve_damping(&chain));
+        let d = JointVector::from_vec(config.resolve_damping(&chain));
         let f = &config.friction;
         let (fv, fc) = if f.enabled {
-            (Vector7::from(f.viscous), Vector7::from(f.coulomb))
+            (
+                JointVector::from_column_slice(&f.viscous),
+                JointVector::from_column_slice(&f.coulomb),
+            )
         } else {
-            (Vector7::zeros(), Vector7::zeros())
+            (JointVector::zeros(n), JointVector::zeros(n))
         };
         let e = &config.encoder;
         let lsb = std::f64::consts::TAU / f64::from(1_u32 << e.bits);
@@ -298,34 +444,43 @@ impl Plant {
             r
         };
         let mut rng_params = stream(4);
-        let mut resolve = |v: &AxisValues| -> [[f64; 3]; N] {
+        // Sensor by sensor, axes x, y, z.
+        let mut resolve = |v: &AxisValues| -> Vec<[f64; 3]> {
             match v {
-                AxisValues::Explicit { values } => *values,
-                AxisValues::SeededSigns { magnitude } => std::array::from_fn(|_| {
-                    std::array::from_fn(|_| {
-                        if rng_params.random::<bool>() {
-                            *magnitude
-                        } else {
-                            -*magnitude
-                        }
+                AxisValues::Explicit { values } => values.clone(),
+                AxisValues::SeededSigns { magnitude } => (0..n)
+                    .map(|_| {
+                        std::array::from_fn(|_| {
+                            if rng_params.random::<bool>() {
+                                *magnitude
+                            } else {
+                                -*magnitude
+                            }
+                        })
                     })
-                }),
-                AxisValues::SeededUniform { max_abs } => std::array::from_fn(|_| {
-                    std::array::from_fn(|_| max_abs * (2.0 * rng_params.random::<f64>() - 1.0))
-                }),
+                    .collect(),
+                AxisValues::SeededUniform { max_abs } => (0..n)
+                    .map(|_| {
+                        std::array::from_fn(|_| max_abs * (2.0 * rng_params.random::<f64>() - 1.0))
+                    })
+                    .collect(),
             }
         };
         let drift_g = if a.temperature_effects {
             resolve(&a.offset_drift)
         } else {
-            [[0.0; 3]; N]
+            vec![[0.0; 3]; n]
         };
         let bias_g = if a.bias_enabled {
             resolve(&a.bias)
         } else {
-            [[0.0; 3]; N]
+            vec![[0.0; 3]; n]
         };
-        let to_ms2 = |v: &[[f64; 3]; N]| v.map(|r| Vector3::from(r) * STANDARD_GRAVITY);
+        let to_ms2 = |v: &[[f64; 3]]| -> Vec<Vector3<f64>> {
+            v.iter()
+                .map(|r| Vector3::from(*r) * STANDARD_GRAVITY)
+                .collect()
+        };
         // White noise of one-sided density N [g/√Hz] sampled at f_s: σ = N √(f_s / 2).
         let accel_sigma = if a.noise {
             a.noise_density.map(|n| n * (0.5 / h).sqrt())
@@ -335,21 +490,21 @@ impl Plant {
 
         let params = Params {
             h,
-            k,
-            d,
+            k: k.clone(),
+            d: d.clone(),
             b_inv: b.map(|x| 1.0 / x),
-            b,
+            b: b.clone(),
             fv,
             fc,
             vs: f.coulomb_velocity,
-            kp: Vector7::from(config.controller.kp),
-            kd: Vector7::from(config.controller.kd),
+            kp: JointVector::from_column_slice(&config.controller.kp),
+            kd: JointVector::from_column_slice(&config.controller.kd),
             controller: config.controller.enabled,
-            eq9_k_inv: config
-                .torque_sensor
-                .eq9_stiffness
-                .map_or(k, Vector7::from)
-                .map(|x| 1.0 / x),
+            eq9_k_inv: match &config.torque_sensor.eq9_stiffness {
+                Some(k9) => JointVector::from_column_slice(k9),
+                None => k.clone(),
+            }
+            .map(|x| 1.0 / x),
             lsb,
             encoder_sigma: if e.noise { e.noise_lsb * lsb } else { 0.0 },
             torque_sigma: if config.torque_sensor.noise {
@@ -360,10 +515,10 @@ impl Plant {
             accel_sigma,
             encoder_lpf: FirstOrderLowPass::new(e.cutoff_hz, h),
             accel_lpf: Butterworth2::new(a.cutoff_hz, h),
-            bias_g,
-            drift_g,
-            sensor_x: a.true_poses.map(|p| p.position()),
-            sensor_r: a.true_poses.map(|p| p.rotation()),
+            bias_g: bias_g.clone(),
+            drift_g: drift_g.clone(),
+            sensor_x: a.true_poses.iter().map(SensorPose::position).collect(),
+            sensor_r: a.true_poses.iter().map(SensorPose::rotation).collect(),
             inv_vs: 1.0 / f.coulomb_velocity,
             friction: f.enabled,
             acc_gain: a.sensitivity / STANDARD_GRAVITY,
@@ -372,85 +527,97 @@ impl Plant {
             } else {
                 0.0
             },
-            acc_offset: bias_g.map(|r| r.map(|b| a.zero_g_voltage + a.sensitivity * b)),
-            acc_offset_drift: drift_g.map(|r| r.map(|d| a.sensitivity * d)),
+            acc_offset: bias_g
+                .iter()
+                .map(|r| r.map(|b| a.zero_g_voltage + a.sensitivity * b))
+                .collect(),
+            acc_offset_drift: drift_g
+                .iter()
+                .map(|r| r.map(|d| a.sensitivity * d))
+                .collect(),
             acc_noise: accel_sigma.map(|s| a.sensitivity * s),
             acc_noise_any: accel_sigma.iter().any(|&s| s > 0.0),
             temp_step: (config.temperature.angular_frequency * h).sin_cos(),
         };
         let truth = SensorTruth {
-            nominal_poses: a.nominal_poses,
-            true_poses: a.true_poses,
+            nominal_poses: a.nominal_poses.clone(),
+            true_poses: a.true_poses.clone(),
             bias: to_ms2(&bias_g),
             offset_drift: to_ms2(&drift_g),
-            stiffness: k,
+            stiffness: k.clone(),
             damping: d,
             rotor_inertia: b,
         };
 
         // Equilibrium: g(q0) = τ_J = K (θ − q0).
-        let g0 = kinematics::gravity_torque(&chain, &mut ws, &q0);
+        let g0 = JointVector::from_column_slice(kinematics::gravity_torque(&chain, &mut ws, &q0));
+        let theta0 = JointVector::from_fn(n, |i, _| q0[i] + g0[i] / k[i]);
         let state = PlantState {
-            q: q0,
-            qd: Vector7::zeros(),
-            theta: q0 + g0.component_div(&k),
-            theta_dot: Vector7::zeros(),
+            q: q0.clone(),
+            qd: JointVector::zeros(n),
+            theta: theta0.clone(),
+            theta_dot: JointVector::zeros(n),
         };
         let sensors = Sensors {
-            encoder: state.theta,
-            accel_state: [[[0.0; 2]; 3]; N],
-            accel_voltage: [[0.0; 3]; N],
-            accel_true: [Vector3::zeros(); N],
+            encoder: theta0.clone(),
+            accel_state: vec![[[0.0; 2]; 3]; n],
+            accel_voltage: vec![[0.0; 3]; n],
+            accel_true: vec![Vector3::zeros(); n],
             rng_encoder: stream(1),
             rng_torque: stream(2),
             rng_accel: stream(3),
         };
+        let rates = Rates {
+            dynamics: ChainDynamics::new(chain),
+            params,
+            inputs: PlantInputs::at_rest(&q0),
+            targets: Targets {
+                theta_d: theta0.clone(),
+                theta_dot_d: JointVector::zeros(n),
+                tau_ff: JointVector::zeros(n),
+            },
+            rotations: vec![[0.0, 1.0]; n],
+            rotation_angles: vec![0.0; n],
+            scratch: RateScratch::new(n),
+        };
         let mut plant = Self {
             outputs: PlantOutputs {
-                q_meas: q0,
-                theta_meas: state.theta,
-                tau_j_meas: g0,
-                acc: [Vector3::zeros(); N],
-                acc_true: [Vector3::zeros(); N],
+                q_meas: q0.clone(),
+                theta_meas: theta0.clone(),
+                tau_j_meas: g0.clone(),
+                acc: vec![Vector3::zeros(); n],
+                acc_true: vec![Vector3::zeros(); n],
                 q: q0,
-                qd: Vector7::zeros(),
-                qdd: Vector7::zeros(),
-                theta: state.theta,
-                theta_dot: Vector7::zeros(),
+                qd: JointVector::zeros(n),
+                qdd: JointVector::zeros(n),
+                theta: theta0,
+                theta_dot: JointVector::zeros(n),
                 tau_j: g0,
-                tau_m: Vector7::zeros(),
+                tau_m: JointVector::zeros(n),
                 temperature: 0.0,
                 time: config.start_time,
             },
-            dynamics: ChainDynamics::new(chain),
-            params,
+            rates,
             truth,
-            inputs: PlantInputs::at_rest(q0),
-            targets: Targets {
-                theta_d: state.theta,
-                theta_dot_d: Vector7::zeros(),
-                tau_ff: Vector7::zeros(),
-            },
             state,
-            deriv: Derivative::zeros(),
+            deriv: Derivative::zeros(n),
             dirty: true,
             steps: 0,
             sensors,
             config,
-            rotations: [[0.0, 1.0]; N],
-            rotation_angles: [0.0; N],
+            work: Work::new(n),
         };
         plant.update_targets();
         plant.refresh_derivative();
         // Accelerometer filters start at rest at the noise-free voltage of t0 (nothing jumps).
         let t0 = plant.time();
         let temp = plant.temperature_at(t0);
-        for i in 0..N {
+        for i in 0..n {
             let f = plant.specific_force(i);
             plant.sensors.accel_true[i] = f;
             for ax in 0..3 {
                 let v = plant.voltage(i, ax, f[ax], temp - REFERENCE_TEMPERATURE);
-                plant.sensors.accel_state[i][ax] = plant.params.accel_lpf.steady_state(v);
+                plant.sensors.accel_state[i][ax] = plant.rates.params.accel_lpf.steady_state(v);
                 plant.sensors.accel_voltage[i][ax] = v;
             }
         }
@@ -464,8 +631,13 @@ impl Plant {
     }
 
     /// The chain model.
-    pub fn chain(&self) -> &Arm {
-        self.dynamics.chain()
+    pub fn chain(&self) -> &Chain {
+        self.rates.dynamics.chain()
+    }
+
+    /// The number of joints n.
+    pub fn n(&self) -> usize {
+        self.state.q.len()
     }
 
     /// Sensor mountings, biases, drifts and joint parameters actually simulated.
@@ -480,12 +652,12 @@ impl Plant {
 
     /// Current inputs.
     pub fn inputs(&self) -> &PlantInputs {
-        &self.inputs
+        &self.rates.inputs
     }
 
     /// Current time `t_0 + n · h_internal` \[s\].
     pub fn time(&self) -> f64 {
-        self.config.start_time + self.steps as f64 * self.params.h
+        self.config.start_time + self.steps as f64 * self.rates.params.h
     }
 
     /// Outputs sampled at the end of the last communication step (or at `t_0`).
@@ -493,18 +665,30 @@ impl Plant {
         &self.outputs
     }
 
-    /// Sets the inputs held over the following steps.
+    /// Sets the inputs held over the following steps (copied: allocates nothing).
     ///
     /// # Errors
+    /// [`PlantError::InputLength`] naming the first input without n entries, then
     /// [`PlantError::NonFiniteInput`] naming the first NaN / infinite entry; the previous
     /// inputs and the state are kept.
     pub fn set_inputs(&mut self, inputs: &PlantInputs) -> Result<(), PlantError> {
-        for (name, v) in [
+        let n = self.n();
+        let named = [
             ("q_d", &inputs.q_d),
             ("qd_d", &inputs.qd_d),
             ("qdd_d", &inputs.qdd_d),
             ("tau_ext", &inputs.tau_ext),
-        ] {
+        ];
+        for (name, v) in named {
+            if v.len() != n {
+                return Err(PlantError::InputLength {
+                    input: name,
+                    len: v.len(),
+                    n,
+                });
+            }
+        }
+        for (name, v) in named {
             if let Some(j) = v.iter().position(|x| !x.is_finite()) {
                 return Err(PlantError::NonFiniteInput {
                     input: name,
@@ -513,7 +697,11 @@ impl Plant {
                 });
             }
         }
-        self.inputs = *inputs;
+        let u = &mut self.rates.inputs;
+        u.q_d.copy_from(&inputs.q_d);
+        u.qd_d.copy_from(&inputs.qd_d);
+        u.qdd_d.copy_from(&inputs.qdd_d);
+        u.tau_ext.copy_from(&inputs.tau_ext);
         self.update_targets();
         self.dirty = true;
         Ok(())
@@ -528,7 +716,7 @@ impl Plant {
     /// at the start of the step is restored).
     pub fn step(&mut self, h: f64) -> Result<(), PlantError> {
         let n = self.checked_substeps(h)?;
-        let saved = self.snapshot();
+        self.save_snapshot();
         if self.dirty {
             // New inputs, same state: the ABA at the positions of the last step's final one.
             self.refresh_derivative_with(Aba::SameQ);
@@ -553,11 +741,9 @@ impl Plant {
             let temp = clock.advance(self);
             self.update_sensor_filters(temp);
         }
-        let s = &self.state;
-        let finite = |v: &Vector7| v.iter().all(|x| x.is_finite());
-        if !(finite(&s.q) && finite(&s.qd) && finite(&s.theta) && finite(&s.theta_dot)) {
+        if !self.state.is_finite() {
             let time = self.time();
-            self.restore(&saved);
+            self.restore_snapshot();
             return Err(PlantError::Diverged {
                 time,
                 restored: self.time(),
@@ -572,7 +758,7 @@ impl Plant {
     /// # Errors
     /// [`PlantError::InvalidStep`] as documented on [`Plant::step`].
     fn checked_substeps(&self, h: f64) -> Result<u64, PlantError> {
-        let hi = self.params.h;
+        let hi = self.rates.params.h;
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::InvalidStep {
                 h,
@@ -598,53 +784,54 @@ impl Plant {
         Ok(n as u64)
     }
 
-    /// What [`Plant::step`] restores on divergence: the state, the filters and the positions
-    /// of the random streams (a word offset restores a ChaCha stream exactly; cloning the
-    /// streams would copy their 256-byte buffers).
-    fn snapshot(&self) -> Snapshot {
-        let s = &self.sensors;
-        Snapshot {
-            state: self.state,
-            deriv: self.deriv,
-            steps: self.steps,
-            encoder: s.encoder,
-            accel_state: s.accel_state,
-            accel_voltage: s.accel_voltage,
-            accel_true: s.accel_true,
-            rotations: self.rotations,
-            rotation_angles: self.rotation_angles,
-            words: [
-                s.rng_encoder.get_word_pos(),
-                s.rng_torque.get_word_pos(),
-                s.rng_accel.get_word_pos(),
-            ],
-        }
+    /// Saves what [`Plant::step`] restores on divergence into the snapshot buffer: the state,
+    /// the filters and the positions of the random streams (a word offset restores a ChaCha
+    /// stream exactly; cloning the streams would copy their 256-byte buffers).
+    fn save_snapshot(&mut self) {
+        let (w, s, r) = (&mut self.work.snapshot, &self.sensors, &self.rates);
+        w.state.copy_from(&self.state);
+        w.deriv.copy_from(&self.deriv);
+        w.steps = self.steps;
+        w.encoder.copy_from(&s.encoder);
+        w.accel_state.copy_from_slice(&s.accel_state);
+        w.accel_voltage.copy_from_slice(&s.accel_voltage);
+        w.accel_true.copy_from_slice(&s.accel_true);
+        w.rotations.copy_from_slice(&r.rotations);
+        w.rotation_angles.copy_from_slice(&r.rotation_angles);
+        w.words = [
+            s.rng_encoder.get_word_pos(),
+            s.rng_torque.get_word_pos(),
+            s.rng_accel.get_word_pos(),
+        ];
     }
 
-    fn restore(&mut self, saved: &Snapshot) {
-        (self.state, self.deriv, self.steps) = (saved.state, saved.deriv, saved.steps);
-        let s = &mut self.sensors;
-        s.encoder = saved.encoder;
-        s.accel_state = saved.accel_state;
-        s.accel_voltage = saved.accel_voltage;
-        s.accel_true = saved.accel_true;
-        self.rotations = saved.rotations;
-        self.rotation_angles = saved.rotation_angles;
-        s.rng_encoder.set_word_pos(saved.words[0]);
-        s.rng_torque.set_word_pos(saved.words[1]);
-        s.rng_accel.set_word_pos(saved.words[2]);
+    fn restore_snapshot(&mut self) {
+        let (w, s, r) = (&self.work.snapshot, &mut self.sensors, &mut self.rates);
+        self.state.copy_from(&w.state);
+        self.deriv.copy_from(&w.deriv);
+        self.steps = w.steps;
+        s.encoder.copy_from(&w.encoder);
+        s.accel_state.copy_from_slice(&w.accel_state);
+        s.accel_voltage.copy_from_slice(&w.accel_voltage);
+        s.accel_true.copy_from_slice(&w.accel_true);
+        r.rotations.copy_from_slice(&w.rotations);
+        r.rotation_angles.copy_from_slice(&w.rotation_angles);
+        s.rng_encoder.set_word_pos(w.words[0]);
+        s.rng_torque.set_word_pos(w.words[1]);
+        s.rng_accel.set_word_pos(w.words[2]);
     }
 
-    /// Total energy and its parts at the current state (for tests and diagnostics).
+    /// Total energy and its parts at the current state (for tests and diagnostics; allocates).
     pub fn energy(&self) -> Energy {
-        let mut ws = Workspace::<N>::new();
+        let mut ws = Workspace::for_chain(self.chain());
         let s = &self.state;
-        let stretch = s.theta - s.q;
+        let p = &self.rates.params;
+        let stretch = &s.theta - &s.q;
         Energy {
             link_kinetic: kinetic_energy(self.chain(), &mut ws, &s.q, &s.qd),
             link_potential: potential_energy(self.chain(), &mut ws, &s.q),
-            motor_kinetic: 0.5 * s.theta_dot.dot(&self.params.b.component_mul(&s.theta_dot)),
-            spring: 0.5 * stretch.dot(&self.params.k.component_mul(&stretch)),
+            motor_kinetic: 0.5 * s.theta_dot.dot(&p.b.component_mul(&s.theta_dot)),
+            spring: 0.5 * stretch.dot(&p.k.component_mul(&stretch)),
         }
     }
 
@@ -662,203 +849,98 @@ impl Plant {
 
     /// Recomputes the controller set-points from the inputs.
     fn update_targets(&mut self) {
-        let p = &self.params;
-        let u = &self.inputs;
-        let ff = self.config.controller.feedforward;
-        let tau_jd = match ff {
-            Feedforward::None => Vector7::zeros(),
-            Feedforward::Gravity => self.dynamics.gravity_torque(&u.q_d),
-            Feedforward::InverseDynamics => self.dynamics.rnea(&u.q_d, &u.qd_d, &u.qdd_d),
-        };
-        let mut tau_ff = tau_jd;
-        if ff == Feedforward::InverseDynamics {
-            tau_ff += p.b.component_mul(&u.qdd_d);
-        }
-        if self.config.controller.friction_feedforward {
-            tau_ff += friction(p, &u.qd_d);
-        }
-        self.targets = Targets {
-            theta_d: u.q_d + tau_jd.component_mul(&p.k.map(|x| 1.0 / x)),
-            theta_dot_d: u.qd_d,
-            tau_ff,
-        };
-    }
-
-    /// Rates at `s`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
-    fn derivative(&mut self, s: &PlantState, aba: Aba) -> Derivative {
-        let p = &self.params;
-        // τ_J = K (θ − q) + D (θ̇ − q̇)
-        let tau_j = p.k.component_mul(&(s.theta - s.q)) + p.d.component_mul(&(s.theta_dot - s.qd));
-        let tau_m = if p.controller {
-            let t = &self.targets;
-            p.kp.component_mul(&(t.theta_d - s.theta))
-                + p.kd.component_mul(&(t.theta_dot_d - s.theta_dot))
-                + t.tau_ff
-        } else {
-            Vector7::zeros()
-        };
-        // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
-        // not their base poses).
-        let tau = tau_j + self.inputs.tau_ext;
-        let qdd = match aba {
-            Aba::Plain => {
-                let added = if self.steps.is_multiple_of(Self::ROTATION_ANCHOR_EVERY) {
-                    None
-                } else {
-                    self.rotations_by_angle_addition(&s.q)
-                };
-                if let Some(rotations) = added {
-                    self.dynamics
-                        .aba_link_motion_rotated(&s.q, &rotations, &s.qd, &tau, false)
-                } else {
-                    let qdd = self.dynamics.aba_link_motion(&s.q, &s.qd, &tau, false);
-                    self.keep_rotations(&s.q);
-                    qdd
-                }
-            }
-            Aba::Keep => {
-                let qdd = self.dynamics.aba_link_motion_keep(&s.q, &s.qd, &tau, false);
-                self.keep_rotations(&s.q);
-                qdd
-            }
-            Aba::SameQ => {
-                let qdd = self
-                    .dynamics
-                    .aba_link_motion_same_q(&s.q, &s.qd, &tau, false);
-                self.keep_rotations(&s.q);
-                qdd
-            }
-        };
-        let p = &self.params;
-        // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
-        let theta_ddot = (tau_m - tau_j - friction(p, &s.theta_dot)).component_mul(&p.b_inv);
-        Derivative {
-            qdd,
-            theta_ddot,
-            tau_j,
-            tau_m,
-        }
+        let c = &self.config.controller;
+        self.rates
+            .update_targets(c.feedforward, c.friction_feedforward);
     }
 
     fn refresh_derivative(&mut self) {
         self.refresh_derivative_with(Aba::Plain);
     }
 
-    /// Internal steps between exact joint rotations at most (see
-    /// [`Self::rotations_by_angle_addition`]).
-    const ROTATION_ANCHOR_EVERY: u64 = 64;
-
-    /// Degree of the series of [`Self::rotations_by_angle_addition`]
-    /// ([`sin_cos_by_angle_addition`]: steps up to 0.01 rad).
-    const ROTATION_SERIES_DEGREE: usize = 6;
-
-    /// The joint rotations at `q` from the last ones by angle addition
-    /// ([`sin_cos_by_angle_addition`] of degree [`Self::ROTATION_SERIES_DEGREE`]); stores them
-    /// as the last ones. `None` if a joint moved further than the series' step (0.01 rad), or
-    /// the last ones are not finite: then the ABA computes them. Each addition drifts by about
-    /// half an ulp; the ABA computes them exactly at the last internal step of every
-    /// [`Plant::step`] (the `Keep` ABA) and every [`Self::ROTATION_ANCHOR_EVERY`] internal
-    /// steps, so they stay within 5e-15 of `sin_cos(θ)`.
-    fn rotations_by_angle_addition(&mut self, q: &Vector7) -> Option<[[f64; 2]; N]> {
-        const DEGREE: usize = Plant::ROTATION_SERIES_DEGREE;
-        const MAX_STEP: f64 = angle_addition_max_step(DEGREE);
-        let chain = self.dynamics.chain();
-        let mut delta = [0.0; N];
-        let mut theta = [0.0; N];
-        let mut near = true;
-        for i in 0..N {
-            theta[i] = q[i] + chain.joints[i].theta_offset;
-            delta[i] = theta[i] - self.rotation_angles[i];
-            near &= delta[i].abs() <= MAX_STEP;
-        }
-        if !near {
-            return None;
-        }
-        let mut out = [[0.0; 2]; N];
-        for i in 0..N {
-            let [s, c] = self.rotations[i];
-            let (s, c) = sin_cos_by_angle_addition::<DEGREE>((s, c), delta[i]);
-            out[i] = [s, c];
-        }
-        self.rotations = out;
-        self.rotation_angles = theta;
-        Some(out)
-    }
-
-    /// Takes the rotations the ABA just computed at `q` as the last ones.
-    fn keep_rotations(&mut self, q: &Vector7) {
-        let chain = self.dynamics.chain();
-        let ws = self.dynamics.workspace();
-        for i in 0..N {
-            self.rotation_angles[i] = q[i] + chain.joints[i].theta_offset;
-            self.rotations[i] = ws.joint_rotation(i);
-        }
-    }
-
     fn refresh_derivative_with(&mut self, aba: Aba) {
-        let s = self.state;
-        self.deriv = self.derivative(&s, aba);
+        self.rates
+            .derivative(&self.state, self.steps, aba, &mut self.deriv);
         self.dirty = false;
     }
 
     /// Symplectic Euler with the rates at the current state (`self.deriv`).
     fn step_symplectic(&mut self) {
-        let h = self.params.h;
+        let h = self.rates.params.h;
         let (s, d) = (&mut self.state, &self.deriv);
-        s.qd += d.qdd * h;
-        s.theta_dot += d.theta_ddot * h;
-        s.q += s.qd * h;
-        s.theta += s.theta_dot * h;
+        for i in 0..s.q.len() {
+            s.qd[i] += d.qdd[i] * h;
+            s.theta_dot[i] += d.theta_ddot[i] * h;
+            s.q[i] += s.qd[i] * h;
+            s.theta[i] += s.theta_dot[i] * h;
+        }
     }
 
     /// Velocity Verlet with a velocity predictor; leaves `self.deriv` at the new positions and
     /// the predicted velocities (its error against the final velocities is O(h²)).
     fn step_verlet(&mut self, aba: Aba) {
-        let h = self.params.h;
-        let s0 = self.state;
-        let a0 = self.deriv;
-        let predicted = PlantState {
-            q: s0.q + s0.qd * h + a0.qdd * (0.5 * h * h),
-            qd: s0.qd + a0.qdd * h,
-            theta: s0.theta + s0.theta_dot * h + a0.theta_ddot * (0.5 * h * h),
-            theta_dot: s0.theta_dot + a0.theta_ddot * h,
-        };
-        let a1 = self.derivative(&predicted, aba);
-        self.state = PlantState {
-            qd: s0.qd + (a0.qdd + a1.qdd) * (0.5 * h),
-            theta_dot: s0.theta_dot + (a0.theta_ddot + a1.theta_ddot) * (0.5 * h),
-            ..predicted
-        };
-        self.deriv = a1;
+        let h = self.rates.params.h;
+        let hh = 0.5 * h * h;
+        let (s0, a0, predicted) = (&self.state, &self.deriv, &mut self.work.s2);
+        for i in 0..s0.q.len() {
+            predicted.q[i] = s0.q[i] + s0.qd[i] * h + a0.qdd[i] * hh;
+            predicted.qd[i] = s0.qd[i] + a0.qdd[i] * h;
+            predicted.theta[i] = s0.theta[i] + s0.theta_dot[i] * h + a0.theta_ddot[i] * hh;
+            predicted.theta_dot[i] = s0.theta_dot[i] + a0.theta_ddot[i] * h;
+        }
+        self.rates
+            .derivative(&self.work.s2, self.steps, aba, &mut self.work.k2);
+        let (s, a0, a1, predicted) = (&mut self.state, &self.deriv, &self.work.k2, &self.work.s2);
+        let half = 0.5 * h;
+        for i in 0..s.q.len() {
+            s.qd[i] += (a0.qdd[i] + a1.qdd[i]) * half;
+            s.theta_dot[i] += (a0.theta_ddot[i] + a1.theta_ddot[i]) * half;
+            s.q[i] = predicted.q[i];
+            s.theta[i] = predicted.theta[i];
+        }
+        std::mem::swap(&mut self.deriv, &mut self.work.k2);
         self.dirty = false;
     }
 
     /// Classical RK4; stage 1 is `self.deriv`.
     fn step_rk4(&mut self) {
-        let h = self.params.h;
-        let s0 = self.state;
-        let k1 = self.deriv;
-        let at = |d: &Derivative, v: &PlantState, c: f64| PlantState {
-            q: s0.q + v.qd * c,
-            qd: s0.qd + d.qdd * c,
-            theta: s0.theta + v.theta_dot * c,
-            theta_dot: s0.theta_dot + d.theta_ddot * c,
-        };
-        let s2 = at(&k1, &s0, 0.5 * h);
-        let k2 = self.derivative(&s2, Aba::Plain);
-        let s3 = at(&k2, &s2, 0.5 * h);
-        let k3 = self.derivative(&s3, Aba::Plain);
-        let s4 = at(&k3, &s3, h);
-        let k4 = self.derivative(&s4, Aba::Plain);
-        let w = h / 6.0;
-        self.state = PlantState {
-            q: s0.q + (s0.qd + 2.0 * s2.qd + 2.0 * s3.qd + s4.qd) * w,
-            qd: s0.qd + (k1.qdd + 2.0 * k2.qdd + 2.0 * k3.qdd + k4.qdd) * w,
-            theta: s0.theta
-                + (s0.theta_dot + 2.0 * s2.theta_dot + 2.0 * s3.theta_dot + s4.theta_dot) * w,
-            theta_dot: s0.theta_dot
-                + (k1.theta_ddot + 2.0 * k2.theta_ddot + 2.0 * k3.theta_ddot + k4.theta_ddot) * w,
-        };
+        let h = self.rates.params.h;
+        let n = self.n();
+        // Stage state `s0 + c (v_q̇, k_q̈)` from the velocities of `v` and the rates `k`.
+        fn stage(s0: &PlantState, k: &Derivative, v: &PlantState, c: f64, out: &mut PlantState) {
+            for i in 0..s0.q.len() {
+                out.q[i] = s0.q[i] + v.qd[i] * c;
+                out.qd[i] = s0.qd[i] + k.qdd[i] * c;
+                out.theta[i] = s0.theta[i] + v.theta_dot[i] * c;
+                out.theta_dot[i] = s0.theta_dot[i] + k.theta_ddot[i] * c;
+            }
+        }
+        let w = &mut self.work;
+        stage(&self.state, &self.deriv, &self.state, 0.5 * h, &mut w.s2);
+        self.rates
+            .derivative(&w.s2, self.steps, Aba::Plain, &mut w.k2);
+        stage(&self.state, &w.k2, &w.s2, 0.5 * h, &mut w.s3);
+        self.rates
+            .derivative(&w.s3, self.steps, Aba::Plain, &mut w.k3);
+        stage(&self.state, &w.k3, &w.s3, h, &mut w.s4);
+        self.rates
+            .derivative(&w.s4, self.steps, Aba::Plain, &mut w.k4);
+        let wt = h / 6.0;
+        let (s, k1) = (&mut self.state, &self.deriv);
+        let (s2, s3, s4, k2, k3, k4) = (&w.s2, &w.s3, &w.s4, &w.k2, &w.k3, &w.k4);
+        for i in 0..n {
+            let (q0, qd0, th0, thd0) = (s.q[i], s.qd[i], s.theta[i], s.theta_dot[i]);
+            s.q[i] = q0 + (qd0 + 2.0 * s2.qd[i] + 2.0 * s3.qd[i] + s4.qd[i]) * wt;
+            s.qd[i] = qd0 + (k1.qdd[i] + 2.0 * k2.qdd[i] + 2.0 * k3.qdd[i] + k4.qdd[i]) * wt;
+            s.theta[i] =
+                th0 + (thd0 + 2.0 * s2.theta_dot[i] + 2.0 * s3.theta_dot[i] + s4.theta_dot[i]) * wt;
+            s.theta_dot[i] = thd0
+                + (k1.theta_ddot[i]
+                    + 2.0 * k2.theta_ddot[i]
+                    + 2.0 * k3.theta_ddot[i]
+                    + k4.theta_ddot[i])
+                    * wt;
+        }
     }
 
     // ---------------------------------------------------------------- sensors
@@ -869,18 +951,18 @@ impl Plant {
     /// `^iR_0 g` the one the ABA's forward recursion carried (no base pose needed).
     #[inline(always)]
     fn specific_force(&self, i: usize) -> Vector3<f64> {
-        let link = self.dynamics.workspace().link(i);
-        let x = &self.params.sensor_x[i];
+        let link = self.rates.dynamics.workspace().link(i);
+        let x = &self.rates.params.sensor_x[i];
         let a = (link.accel - link.gravity)
             + link.omega_dot.cross(x)
             + link.omega.cross(&link.omega.cross(x));
-        self.params.sensor_r[i].inverse_transform_vector(&a)
+        self.rates.params.sensor_r[i].inverse_transform_vector(&a)
     }
 
     /// Noise-free accelerometer voltage of sensor `i`, axis `ax` for specific force `f`
     /// \[m/s²\] at `ΔT = T − 25 °C`, as [`Self::update_sensor_filters`] computes it.
     fn voltage(&self, i: usize, ax: usize, f: f64, dt: f64) -> f64 {
-        let p = &self.params;
+        let p = &self.rates.params;
         let gain = p.acc_gain * (1.0 + p.acc_tempco * dt);
         gain * f + (p.acc_offset[i][ax] + p.acc_offset_drift[i][ax] * dt)
     }
@@ -889,27 +971,29 @@ impl Plant {
     /// the new state. The accelerometer voltage is
     /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n` (`ΔT = T − 25 °C`; a, b, δ, n in g),
     /// here `(S/g₀)(1 + TC_S ΔT) a + (V_0 + S b) + (S δ) ΔT + (S σ) z` with the constants
-    /// precomputed; the 21 Gaussian samples `z` are drawn first, in the order of the reference
+    /// precomputed; the 3n Gaussian samples `z` are drawn first, in the order of the reference
     /// implementation (sensor by sensor, axes x, y, z; an axis without noise draws nothing).
     fn update_sensor_filters(&mut self, temp: f64) {
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
-        let mut f = [Vector3::zeros(); N];
-        for (i, fi) in f.iter_mut().enumerate() {
-            *fi = self.specific_force(i);
+        let n = self.n();
+        for i in 0..n {
+            let f = self.specific_force(i);
+            self.work.force[i] = f;
         }
-        let p = &self.params;
+        let p = &self.rates.params;
         let s = &mut self.sensors;
         if filter_enc {
-            for j in 0..N {
+            for j in 0..n {
                 p.encoder_lpf.step(&mut s.encoder[j], self.state.theta[j]);
             }
         } else {
-            s.encoder = self.state.theta;
+            s.encoder.copy_from(&self.state.theta);
         }
-        let mut z = [[0.0; 3]; N];
+        // Axes without noise keep their 0 (the buffer starts at 0 and they are never drawn).
+        let z = &mut self.work.noise;
         if p.acc_noise_any {
-            for zi in &mut z {
+            for zi in z.iter_mut() {
                 for ax in 0..3 {
                     if p.accel_sigma[ax] > 0.0 {
                         zi[ax] = s.rng_accel.sample::<f64, _>(StandardNormal);
@@ -919,10 +1003,11 @@ impl Plant {
         }
         let dt = temp - REFERENCE_TEMPERATURE;
         let gain = p.acc_gain * (1.0 + p.acc_tempco * dt);
-        for i in 0..N {
-            s.accel_true[i] = f[i];
+        for i in 0..n {
+            let f = self.work.force[i];
+            s.accel_true[i] = f;
             for ax in 0..3 {
-                let v = gain * f[i][ax]
+                let v = gain * f[ax]
                     + (p.acc_offset[i][ax] + p.acc_offset_drift[i][ax] * dt)
                     + p.acc_noise[ax] * z[i][ax];
                 s.accel_voltage[i][ax] = if filter_acc {
@@ -938,12 +1023,12 @@ impl Plant {
     fn sample_outputs(&mut self) {
         let time = self.time();
         let temperature = self.temperature_at(time);
-        let p = &self.params;
+        let p = &self.rates.params;
         let e = &self.config.encoder;
         let a = &self.config.accelerometer;
         let sensors = &mut self.sensors;
         let o = &mut self.outputs;
-        for j in 0..N {
+        for j in 0..o.q.len() {
             // Encoder: filter (already run), noise, quantise, saturate.
             let mut th = sensors.encoder[j];
             if p.encoder_sigma > 0.0 {
@@ -968,43 +1053,179 @@ impl Plant {
             a.zero_g_voltage - a.range_g * a.sensitivity,
             a.zero_g_voltage + a.range_g * a.sensitivity,
         );
-        for i in 0..N {
+        for (i, acc) in o.acc.iter_mut().enumerate() {
             for ax in 0..3 {
                 let mut v = sensors.accel_voltage[i][ax];
                 if a.saturation {
                     v = v.clamp(v_lo, v_hi);
                 }
                 // Read back with the nominal sensitivity and 0 g level.
-                o.acc[i][ax] = (v - a.zero_g_voltage) / a.sensitivity * STANDARD_GRAVITY;
+                acc[ax] = (v - a.zero_g_voltage) / a.sensitivity * STANDARD_GRAVITY;
             }
         }
-        o.acc_true = sensors.accel_true;
+        o.acc_true.copy_from_slice(&sensors.accel_true);
         let s = &self.state;
-        o.q = s.q;
-        o.qd = s.qd;
-        o.qdd = self.deriv.qdd;
-        o.theta = s.theta;
-        o.theta_dot = s.theta_dot;
-        o.tau_j = self.deriv.tau_j;
-        o.tau_m = self.deriv.tau_m;
+        o.q.copy_from(&s.q);
+        o.qd.copy_from(&s.qd);
+        o.qdd.copy_from(&self.deriv.qdd);
+        o.theta.copy_from(&s.theta);
+        o.theta_dot.copy_from(&s.theta_dot);
+        o.tau_j.copy_from(&self.deriv.tau_j);
+        o.tau_m.copy_from(&self.deriv.tau_m);
         o.temperature = temperature;
         o.time = time;
     }
 }
 
-/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)`; zero without friction (`F_v = F_c = 0`, skipped).
-/// The seven `tanh` run side by side ([`tanh_lanes`], eight lanes, the last one idle).
+impl Rates {
+    /// Recomputes the controller set-points from the inputs.
+    fn update_targets(&mut self, ff: Feedforward, friction_feedforward: bool) {
+        let u = &self.inputs;
+        let tau_jd: &[f64] = match ff {
+            Feedforward::None => &self.scratch.zeros,
+            Feedforward::Gravity => self.dynamics.gravity_torque(&u.q_d),
+            Feedforward::InverseDynamics => self.dynamics.rnea(&u.q_d, &u.qd_d, &u.qdd_d),
+        };
+        let p = &self.params;
+        if friction_feedforward {
+            friction(p, u.qd_d.as_slice(), &mut self.scratch.friction);
+        }
+        let t = &mut self.targets;
+        for i in 0..tau_jd.len() {
+            let mut tau_ff = tau_jd[i];
+            if ff == Feedforward::InverseDynamics {
+                tau_ff += p.b[i] * u.qdd_d[i];
+            }
+            if friction_feedforward {
+                tau_ff += self.scratch.friction[i];
+            }
+            t.tau_ff[i] = tau_ff;
+            t.theta_d[i] = u.q_d[i] + tau_jd[i] * (1.0 / p.k[i]);
+            t.theta_dot_d[i] = u.qd_d[i];
+        }
+    }
+
+    /// Rates at `s` (after `steps` internal steps) into `out`; leaves the workspace holding the
+    /// link motion of `(q, q̇, q̈)`.
+    fn derivative(&mut self, s: &PlantState, steps: u64, aba: Aba, out: &mut Derivative) {
+        let n = s.q.len();
+        let p = &self.params;
+        let t = &self.targets;
+        for i in 0..n {
+            // τ_J = K (θ − q) + D (θ̇ − q̇)
+            let tau_j = p.k[i] * (s.theta[i] - s.q[i]) + p.d[i] * (s.theta_dot[i] - s.qd[i]);
+            out.tau_j[i] = tau_j;
+            out.tau_m[i] = if p.controller {
+                p.kp[i] * (t.theta_d[i] - s.theta[i])
+                    + p.kd[i] * (t.theta_dot_d[i] - s.theta_dot[i])
+                    + t.tau_ff[i]
+            } else {
+                0.0
+            };
+            self.scratch.tau[i] = tau_j + self.inputs.tau_ext[i];
+        }
+        // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
+        // not their base poses).
+        let rotated = matches!(aba, Aba::Plain)
+            && !steps.is_multiple_of(Plant::ROTATION_ANCHOR_EVERY)
+            && self.rotations_by_angle_addition(s.q.as_slice());
+        let (q, qd, tau) = (s.q.as_slice(), s.qd.as_slice(), self.scratch.tau.as_slice());
+        let d = &mut self.dynamics;
+        let qdd = match aba {
+            Aba::Plain if rotated => d.aba_link_motion_rotated(q, &self.rotations, qd, tau, false),
+            Aba::Plain => d.aba_link_motion(q, qd, tau, false),
+            Aba::Keep => d.aba_link_motion_keep(q, qd, tau, false),
+            Aba::SameQ => d.aba_link_motion_same_q(q, qd, tau, false),
+        };
+        out.qdd.copy_from_slice(qdd);
+        if !rotated {
+            self.keep_rotations(q);
+        }
+        // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
+        friction(
+            &self.params,
+            s.theta_dot.as_slice(),
+            &mut self.scratch.friction,
+        );
+        let p = &self.params;
+        for i in 0..n {
+            out.theta_ddot[i] =
+                (out.tau_m[i] - out.tau_j[i] - self.scratch.friction[i]) * p.b_inv[i];
+        }
+    }
+
+    /// Replaces the joint rotations by those at `q`, from the last ones by angle addition
+    /// ([`sin_cos_by_angle_addition`] of degree [`Plant::ROTATION_SERIES_DEGREE`]); `false`
+    /// (nothing changed) if a joint moved further than the series' step (0.01 rad), or the last
+    /// ones are not finite: then the ABA computes them. Each addition drifts by about half an
+    /// ulp; the ABA computes them exactly at the last internal step of every [`Plant::step`]
+    /// (the `Keep` ABA) and every [`Plant::ROTATION_ANCHOR_EVERY`] internal steps, so they stay
+    /// within 5e-15 of `sin_cos(θ)`.
+    fn rotations_by_angle_addition(&mut self, q: &[f64]) -> bool {
+        const DEGREE: usize = Plant::ROTATION_SERIES_DEGREE;
+        const MAX_STEP: f64 = angle_addition_max_step(DEGREE);
+        let chain = self.dynamics.chain();
+        let (theta, delta) = (&mut self.scratch.theta, &mut self.scratch.delta);
+        let mut near = true;
+        for i in 0..q.len() {
+            theta[i] = q[i] + chain.joints[i].theta_offset();
+            delta[i] = theta[i] - self.rotation_angles[i];
+            near &= delta[i].abs() <= MAX_STEP;
+        }
+        if !near {
+            return false;
+        }
+        for (r, &d) in self.rotations.iter_mut().zip(delta.iter()) {
+            let (s, c) = sin_cos_by_angle_addition::<DEGREE>((r[0], r[1]), d);
+            *r = [s, c];
+        }
+        self.rotation_angles.copy_from_slice(theta);
+        true
+    }
+
+    /// Takes the rotations the ABA just computed at `q` as the last ones.
+    fn keep_rotations(&mut self, q: &[f64]) {
+        let chain = self.dynamics.chain();
+        let ws = self.dynamics.workspace();
+        for i in 0..q.len() {
+            self.rotation_angles[i] = q[i] + chain.joints[i].theta_offset();
+            self.rotations[i] = ws.joint_rotation(i);
+        }
+    }
+}
+
+impl Plant {
+    /// Internal steps between exact joint rotations at most (see
+    /// [`Rates::rotations_by_angle_addition`]).
+    const ROTATION_ANCHOR_EVERY: u64 = 64;
+
+    /// Degree of the series of [`Rates::rotations_by_angle_addition`]
+    /// ([`sin_cos_by_angle_addition`]: steps up to 0.01 rad).
+    const ROTATION_SERIES_DEGREE: usize = 6;
+}
+
+/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` into `out`; zero without friction (`F_v = F_c = 0`,
+/// skipped). The `tanh` run side by side, eight joints at a time ([`tanh_lanes`]; idle lanes
+/// beyond n).
 #[inline]
-fn friction(p: &Params, v: &Vector7) -> Vector7 {
+fn friction(p: &Params, v: &[f64], out: &mut [f64]) {
     if !p.friction {
-        return Vector7::zeros();
+        out.fill(0.0);
+        return;
     }
-    let mut x = [0.0; 8];
-    for i in 0..N {
-        x[i] = v[i] * p.inv_vs;
+    const LANES: usize = 8;
+    for start in (0..v.len()).step_by(LANES) {
+        let m = (v.len() - start).min(LANES);
+        let mut x = [0.0; LANES];
+        for k in 0..m {
+            x[k] = v[start + k] * p.inv_vs;
+        }
+        let t = tanh_lanes(&x);
+        for k in 0..m {
+            let i = start + k;
+            out[i] = p.fv[i] * v[i] + p.fc[i] * t[k];
+        }
     }
-    let t = tanh_lanes(&x);
-    Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * t[i])
 }
 
 /// The temperature cycle `sin(ω t)` along the internal steps of one communication step, by
@@ -1045,7 +1266,7 @@ impl TemperatureClock {
             self.since_anchor = 0;
         } else {
             // (sin(φ + ω h), cos(φ + ω h)).
-            self.phase = sin_cos_of_sum(self.phase, plant.params.temp_step);
+            self.phase = sin_cos_of_sum(self.phase, plant.rates.params.temp_step);
         }
         c.mean + c.amplitude * self.phase.0
     }
@@ -1063,19 +1284,37 @@ enum Aba {
     SameQ,
 }
 
-/// What [`Plant::step`] restores when the state diverges.
+/// What [`Plant::step`] restores when the state diverges (a buffer of [`Work`]).
+#[derive(Clone, Debug)]
 struct Snapshot {
     state: PlantState,
     deriv: Derivative,
     steps: u64,
-    encoder: Vector7,
-    accel_state: [[[f64; 2]; 3]; N],
-    accel_voltage: [[f64; 3]; N],
-    accel_true: [Vector3<f64>; N],
-    rotations: [[f64; 2]; N],
-    rotation_angles: [f64; N],
+    encoder: JointVector,
+    accel_state: Vec<[[f64; 2]; 3]>,
+    accel_voltage: Vec<[f64; 3]>,
+    accel_true: Vec<Vector3<f64>>,
+    rotations: Vec<[f64; 2]>,
+    rotation_angles: Vec<f64>,
     /// Word positions of the encoder, torque and accelerometer streams.
     words: [u128; 3],
+}
+
+impl Snapshot {
+    fn new(n: usize) -> Self {
+        Self {
+            state: PlantState::zeros(n),
+            deriv: Derivative::zeros(n),
+            steps: 0,
+            encoder: JointVector::zeros(n),
+            accel_state: vec![[[0.0; 2]; 3]; n],
+            accel_voltage: vec![[0.0; 3]; n],
+            accel_true: vec![Vector3::zeros(); n],
+            rotations: vec![[0.0, 1.0]; n],
+            rotation_angles: vec![0.0; n],
+            words: [0; 3],
+        }
+    }
 }
 
 #[cfg(test)]
@@ -1106,27 +1345,32 @@ mod tests {
 
     /// The joint rotations by angle addition stay within 5e-15 of `sin_cos(θ)` over the 64
     /// additions between exact ones in fast motion, and a jump beyond the series' step falls back
-    /// to the ABA's own.
+    /// to the ABA's own (leaving the last rotations as they were).
     #[test]
     fn rotations_by_angle_addition_follow_sin_cos() {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
-        let q0 = p.state.q;
-        let offsets: Vector7 = Vector7::from_fn(|i, _| p.chain().joints[i].theta_offset);
+        let n = p.n();
+        let q0 = p.state.q.clone();
+        let offsets: Vec<f64> = p.chain().joints.iter().map(|j| j.theta_offset()).collect();
         let mut worst: f64 = 0.0;
         for k in 1..=Plant::ROTATION_ANCHOR_EVERY {
             // 2 rad/s on every joint, h = 0.1 ms: δ = 2e-4 rad per call.
-            let q = q0 + Vector7::from_fn(|i, _| 2e-4 * k as f64 * (1.0 + 0.1 * i as f64));
-            let rot = p.rotations_by_angle_addition(&q).unwrap();
-            for i in 0..N {
+            let q: Vec<f64> = (0..n)
+                .map(|i| q0[i] + 2e-4 * k as f64 * (1.0 + 0.1 * i as f64))
+                .collect();
+            assert!(p.rates.rotations_by_angle_addition(&q));
+            for i in 0..n {
                 let (s, c) = (q[i] + offsets[i]).sin_cos();
-                worst = worst.max((rot[i][0] - s).abs()).max((rot[i][1] - c).abs());
+                let rot = p.rates.rotations[i];
+                worst = worst.max((rot[0] - s).abs()).max((rot[1] - c).abs());
             }
         }
         assert!(worst < 5e-15, "{worst:e}");
-        let far = p.state.q + Vector7::repeat(0.05);
-        assert!(p.rotations_by_angle_addition(&far).is_none());
-        let nan = Vector7::repeat(f64::NAN);
-        assert!(p.rotations_by_angle_addition(&nan).is_none());
+        let before = p.rates.rotations.clone();
+        let far: Vec<f64> = p.state.q.iter().map(|q| q + 0.05).collect();
+        assert!(!p.rates.rotations_by_angle_addition(&far));
+        assert!(!p.rates.rotations_by_angle_addition(&vec![f64::NAN; n]));
+        assert_eq!(p.rates.rotations, before);
     }
 
     /// The sensors' specific force from the ABA's link motion (no base poses) equals
@@ -1134,19 +1378,33 @@ mod tests {
     #[test]
     fn precomputed_specific_force_equals_the_kinematics_one() {
         let mut p = Plant::new(PlantConfig::default()).unwrap();
-        let mut u = PlantInputs::at_rest(p.outputs().q);
+        let mut u = PlantInputs::at_rest(&p.outputs().q);
         u.tau_ext[1] = 15.0; // get the arm moving
         p.set_inputs(&u).unwrap();
         p.step(5e-3).unwrap();
         assert!(p.outputs().qd.amax() > 1e-3);
         p.refresh_derivative(); // the workspace at the state itself
-        let mut ws = Workspace::<N>::new();
-        let s = p.state;
+        let mut ws = Workspace::for_chain(p.chain());
+        let s = &p.state;
         kinematics::forward_kinematics(p.chain(), &mut ws, &s.q, &s.qd, &p.deriv.qdd);
-        for i in 0..N {
+        for i in 0..p.n() {
             let ours = p.specific_force(i);
             let theirs = kinematics::specific_force(p.chain(), &ws, i, &p.truth.true_poses[i]);
             assert!((ours - theirs).amax() < 1e-12, "link {}", i + 1);
         }
+    }
+
+    /// The scratch space serialises as its size and comes back as fresh space of that size; a
+    /// size beyond the joint limit is refused.
+    #[test]
+    fn scratch_space_serialises_as_its_size() {
+        let work = Work::new(5);
+        let json = serde_json::to_string(&work).unwrap();
+        assert_eq!(json, "5");
+        let back: Work = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.force.len(), 5);
+        assert_eq!(back.snapshot.rotations.len(), 5);
+        assert!(serde_json::from_str::<Work>("13").is_err());
+        assert!(serde_json::from_str::<RateScratch>("1000000000000").is_err());
     }
 }

@@ -5,7 +5,7 @@ mod common;
 
 use common::{drive, multisine};
 use kinematics::{KinematicsError, presets};
-use plant::{Plant, PlantConfig, PlantError, PlantInputs, Robot, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantError, PlantInputs, Robot};
 
 fn err_of(cfg: PlantConfig) -> PlantError {
     let e = cfg.validate().unwrap_err();
@@ -104,12 +104,12 @@ fn steps_too_large_for_the_stiffness_or_damping_are_rejected() {
     // The defaults span the stiffness range at 0.1 ms.
     for k in [3e3, 1e4, 3e4] {
         let mut c = PlantConfig::default();
-        c.joint.stiffness = [k; 7];
+        c.joint.stiffness = vec![k; 7];
         c.validate().unwrap();
     }
     // K = 1e6 puts the wrist mode (link 7 with its 0.5 kg tool) far above what 0.1 ms resolves.
     let mut c = PlantConfig::default();
-    c.joint.stiffness = [1e6; 7];
+    c.joint.stiffness = vec![1e6; 7];
     let e = c.validate().unwrap_err();
     assert!(
         matches!(e, PlantError::UnstableStep { joint: 7, .. }),
@@ -121,7 +121,7 @@ fn steps_too_large_for_the_stiffness_or_damping_are_rejected() {
     // 0.1 ms step can take (ζ = 2: h·c ≈ 1.07 at joint 5; ζ = 1 became stable once the tool
     // lowered the wrist mode).
     let mut c = PlantConfig::default();
-    c.joint.stiffness = [3e4; 7];
+    c.joint.stiffness = vec![3e4; 7];
     c.joint.damping = plant::Damping::ModalRatio { zeta: 2.0 };
     let e = c.validate().unwrap_err();
     assert!(matches!(e, PlantError::UnstableStep { .. }), "{e}");
@@ -130,8 +130,8 @@ fn steps_too_large_for_the_stiffness_or_damping_are_rejected() {
 #[test]
 fn non_finite_inputs_are_rejected_and_nothing_changes() {
     let mut p = Plant::new(PlantConfig::default()).unwrap();
-    let good = *p.inputs();
-    let mut bad = good;
+    let good = p.inputs().clone();
+    let mut bad = good.clone();
     bad.qdd_d[3] = f64::NAN;
     let e = p.set_inputs(&bad).unwrap_err();
     assert!(
@@ -206,8 +206,8 @@ fn clone_and_serde_restore_continue_identically() {
             } else {
                 // JSON may round the last bit of a float; the random streams are exact, so the
                 // noisy readings agree to rounding too.
-                assert!((x.q - y.q).amax() < 1e-9 && (x.acc[3] - y.acc[3]).amax() < 1e-6);
-                assert!((x.theta_meas - y.theta_meas).amax() < 1e-12);
+                assert!((&x.q - &y.q).amax() < 1e-9 && (x.acc[3] - y.acc[3]).amax() < 1e-6);
+                assert!((&x.theta_meas - &y.theta_meas).amax() < 1e-12);
             }
         }
     }
@@ -239,8 +239,8 @@ fn same_seed_same_noise_other_seed_other_noise() {
 #[test]
 fn external_torque_moves_the_arm() {
     let mut p = Plant::new(PlantConfig::default().ideal_sensors()).unwrap();
-    let q0 = p.outputs().q;
-    let mut u = PlantInputs::at_rest(q0);
+    let q0 = p.outputs().q.clone();
+    let mut u = PlantInputs::at_rest(&q0);
     u.tau_ext[0] = 20.0;
     p.set_inputs(&u).unwrap();
     for _ in 0..100 {
@@ -252,5 +252,5 @@ fn external_torque_moves_the_arm() {
         "{}",
         p.outputs().q[0] - q0[0]
     );
-    assert!(Vector7::from(p.outputs().q - q0).amax() < 0.1);
+    assert!(JointVector::from(&p.outputs().q - &q0).amax() < 0.1);
 }

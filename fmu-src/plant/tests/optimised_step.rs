@@ -12,12 +12,12 @@
 mod common;
 
 use common::{inputs, multisine};
-use plant::{Integrator, Plant, PlantConfig, PlantError, PlantInputs, PlantOutputs, Vector7};
+use plant::{Integrator, JointVector, Plant, PlantConfig, PlantError, PlantInputs, PlantOutputs};
 
 /// The outputs as named lists of numbers (so every field is compared the same way).
 fn fields(o: &PlantOutputs) -> Vec<(&'static str, Vec<f64>)> {
-    let v = |x: &Vector7| x.iter().copied().collect::<Vec<_>>();
-    let acc = |a: &[nalgebra::Vector3<f64>; 7]| a.iter().flat_map(|x| x.iter().copied()).collect();
+    let v = |x: &JointVector| x.iter().copied().collect::<Vec<_>>();
+    let acc = |a: &[nalgebra::Vector3<f64>]| a.iter().flat_map(|x| x.iter().copied()).collect();
     vec![
         ("q_meas", v(&o.q_meas)),
         ("theta_meas", v(&o.theta_meas)),
@@ -44,7 +44,7 @@ fn compare(
     h: f64,
     steps: usize,
     follow: bool,
-    push: impl Fn(f64) -> Vector7,
+    push: impl Fn(f64) -> JointVector,
 ) -> Vec<(&'static str, f64)> {
     let traj = multisine();
     let mut fast = Plant::new(cfg.clone()).unwrap();
@@ -53,14 +53,14 @@ fn compare(
         .into_iter()
         .map(|(name, _)| (name, 0.0, 0.0))
         .collect();
-    let q0 = fast.outputs().q;
+    let q0 = fast.outputs().q.clone();
     for _ in 0..steps {
         let t = fast.time();
         assert_eq!(t, reference.time());
         let mut u = if follow {
             inputs(&traj.sample(t).unwrap())
         } else {
-            PlantInputs::at_rest(q0)
+            PlantInputs::at_rest(&q0)
         };
         u.tau_ext = push(t);
         fast.set_inputs(&u).unwrap();
@@ -97,8 +97,8 @@ fn assert_agree(label: &str, rel: &[(&'static str, f64)]) {
 
 /// A push on joints 2 and 4 for 50 ms every 0.5 s (so the arm also changes direction and the
 /// motor velocities cross zero, where the friction's `tanh` is not saturated).
-fn pulses(t: f64) -> Vector7 {
-    let mut tau = Vector7::zeros();
+fn pulses(t: f64) -> JointVector {
+    let mut tau = JointVector::zeros(7);
     if t % 0.5 < 0.05 {
         tau[1] = 25.0;
         tau[3] = -12.0;
@@ -117,7 +117,9 @@ fn default_study_agrees_with_the_reference_step() {
 fn slow_motion_and_rest_agree_with_the_reference_step() {
     // Held at home and pushed lightly: motor velocities around v_s, the unsaturated tanh.
     let rel = compare(PlantConfig::default(), 1e-3, 500, false, |t| {
-        Vector7::from_fn(|i, _| 0.5 * (i as f64 + 1.0) * (7.0 * t + i as f64).sin())
+        JointVector::from_fn(7, |i, _| {
+            0.5 * (i as f64 + 1.0) * (7.0 * t + i as f64).sin()
+        })
     });
     assert_agree("near rest, 0.5 s", &rel);
 }

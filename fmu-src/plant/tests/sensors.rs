@@ -15,7 +15,7 @@ const LSB: f64 = std::f64::consts::TAU / 65536.0;
 /// kinematics (the plant itself reads it from the ABA's workspace).
 fn specific_forces(p: &Plant) -> [nalgebra::Vector3<f64>; 7] {
     let o = p.outputs();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     forward_kinematics(p.chain(), &mut ws, &o.q, &o.qd, &o.qdd);
     std::array::from_fn(|i| specific_force(p.chain(), &ws, i, &p.truth().true_poses[i]))
 }
@@ -30,7 +30,7 @@ fn accelerometer_without_effects_reads_the_specific_force_at_the_true_pose() {
     drive(&mut p, &traj, 1e-3, 2000, |p, _| {
         let f = specific_forces(p);
         let o = p.outputs();
-        let mut ws = Workspace::<7>::new();
+        let mut ws = Workspace::new(7);
         forward_kinematics(p.chain(), &mut ws, &o.q, &o.qd, &o.qdd);
         for i in 0..7 {
             max_err = max_err.max((o.acc[i] - f[i]).amax());
@@ -89,7 +89,7 @@ fn accelerometer_low_pass_matches_an_analogue_300_hz_butterworth() {
     let traj = multisine();
     // Communication step = internal step: the truth is seen at every filter update.
     let h = p.config().internal_step;
-    let start = p.outputs().acc_true;
+    let start = p.outputs().acc_true.clone();
     let mut analogue: Vec<AnalogueButterworth> = (0..21)
         .map(|k| AnalogueButterworth {
             y: start[k / 3][k % 3],
@@ -106,7 +106,7 @@ fn accelerometer_low_pass_matches_an_analogue_300_hz_butterworth() {
             effect = effect.max((o.acc[i][ax] - o.acc_true[i][ax]).abs());
             mismatch = mismatch.max((o.acc[i][ax] - y).abs());
         }
-        prev = o.acc_true;
+        prev = o.acc_true.clone();
     });
     println!(
         "filtered accelerometer over 1 s: max |acc − a_S| = {effect:.3e} m/s² (what the filter \
@@ -180,13 +180,13 @@ fn accelerometer_saturates_at_its_range() {
 fn measured_link_position_equals_q_to_the_quantisation_step() {
     let mut cfg = PlantConfig::default().ideal_sensors();
     cfg.encoder.quantization = true;
-    cfg.joint.damping = Damping::Explicit { d: [0.0; 7] };
+    cfg.joint.damping = Damping::Explicit { d: vec![0.0; 7] };
     let mut p = Plant::new(cfg.clone()).unwrap();
     let traj = multisine();
     let mut max_err = 0.0_f64;
     drive(&mut p, &traj, 1e-3, 1500, |p, _| {
         let o = p.outputs();
-        max_err = max_err.max((o.q_meas - o.q).amax());
+        max_err = max_err.max((&o.q_meas - &o.q).amax());
     });
     println!(
         "q_meas − q, filter and damping off: {:.3} LSB",
@@ -205,7 +205,7 @@ fn measured_link_position_equals_q_to_the_quantisation_step() {
         let (mut max_err, mut max_lag_bound) = (0.0_f64, 0.0_f64);
         drive(&mut p, &traj, 1e-3, 1500, |p, _| {
             let o = p.outputs();
-            max_err = max_err.max((o.q_meas - o.q).amax());
+            max_err = max_err.max((&o.q_meas - &o.q).amax());
             // First-order lag 1/ω_c times the motor speed.
             max_lag_bound = max_lag_bound.max(o.theta_dot.amax() / (std::f64::consts::TAU * 300.0));
         });

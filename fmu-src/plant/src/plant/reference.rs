@@ -5,13 +5,14 @@
 //! cloned into the divergence snapshot). [`Plant::step`] must
 //! agree with it to rounding (`tests/optimised_step.rs`); the plant bench times both. Compiled
 //! with the cargo feature `reference` only (the tests and the bench enable it; the FMU does
-//! not carry it).
+//! not carry it). For any n it works in the plant's preallocated buffers, as the optimised
+//! step does (neither allocates: the bench compares the steps' arithmetic).
 
 use nalgebra::Vector3;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-use super::{Derivative, Params, Plant, PlantState, Vector7};
+use super::{Derivative, Params, Plant, PlantState};
 use crate::PlantError;
 use crate::config::{Integrator, REFERENCE_TEMPERATURE, STANDARD_GRAVITY};
 
@@ -26,7 +27,13 @@ impl Plant {
     /// As [`Plant::step`].
     pub fn step_reference(&mut self, h: f64) -> Result<(), PlantError> {
         let n = self.checked_substeps(h)?;
-        let saved = (self.state, self.deriv, self.steps, self.sensors.clone());
+        // The snapshot of the optimised step, and the random streams cloned.
+        self.save_snapshot();
+        let streams = (
+            self.sensors.rng_encoder.clone(),
+            self.sensors.rng_torque.clone(),
+            self.sensors.rng_accel.clone(),
+        );
         if self.dirty {
             self.refresh_derivative_reference();
         }
@@ -45,11 +52,14 @@ impl Plant {
             self.steps += 1;
             self.update_sensor_filters_reference();
         }
-        let s = &self.state;
-        let finite = |v: &Vector7| v.iter().all(|x| x.is_finite());
-        if !(finite(&s.q) && finite(&s.qd) && finite(&s.theta) && finite(&s.theta_dot)) {
+        if !self.state.is_finite() {
             let time = self.time();
-            (self.state, self.deriv, self.steps, self.sensors) = saved;
+            self.restore_snapshot();
+            (
+                self.sensors.rng_encoder,
+                self.sensors.rng_torque,
+                self.sensors.rng_accel,
+            ) = streams;
             return Err(PlantError::Diverged {
                 time,
                 restored: self.time(),
@@ -59,87 +69,116 @@ impl Plant {
         Ok(())
     }
 
-    /// Rates at `s`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
-    fn derivative_reference(&mut self, s: &PlantState) -> Derivative {
-        let p = &self.params;
-        // τ_J = K (θ − q) + D (θ̇ − q̇)
-        let tau_j = p.k.component_mul(&(s.theta - s.q)) + p.d.component_mul(&(s.theta_dot - s.qd));
-        let tau_m = if p.controller {
-            let t = &self.targets;
-            p.kp.component_mul(&(t.theta_d - s.theta))
-                + p.kd.component_mul(&(t.theta_dot_d - s.theta_dot))
-                + t.tau_ff
-        } else {
-            Vector7::zeros()
-        };
+    /// Rates at `s` into `out`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
+    fn derivative_reference(&mut self, s: &PlantState, out: &mut Derivative) {
+        let r = &mut self.rates;
+        let p = &r.params;
+        let t = &r.targets;
+        for i in 0..s.q.len() {
+            // τ_J = K (θ − q) + D (θ̇ − q̇)
+            out.tau_j[i] = p.k[i] * (s.theta[i] - s.q[i]) + p.d[i] * (s.theta_dot[i] - s.qd[i]);
+            out.tau_m[i] = if p.controller {
+                p.kp[i] * (t.theta_d[i] - s.theta[i])
+                    + p.kd[i] * (t.theta_dot_d[i] - s.theta_dot[i])
+                    + t.tau_ff[i]
+            } else {
+                0.0
+            };
+            r.scratch.tau[i] = out.tau_j[i] + r.inputs.tau_ext[i];
+        }
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA).
-        let qdd = self
-            .dynamics
-            .aba(&s.q, &s.qd, &(tau_j + self.inputs.tau_ext), false);
+        let qdd = r.dynamics.aba(&s.q, &s.qd, &r.scratch.tau, false);
+        out.qdd.copy_from_slice(qdd);
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
-        let theta_ddot =
-            (tau_m - tau_j - friction_reference(p, &s.theta_dot)).component_mul(&p.b_inv);
-        Derivative {
-            qdd,
-            theta_ddot,
-            tau_j,
-            tau_m,
+        for i in 0..s.q.len() {
+            out.theta_ddot[i] =
+                (out.tau_m[i] - out.tau_j[i] - friction_reference(&r.params, i, s.theta_dot[i]))
+                    * r.params.b_inv[i];
         }
     }
 
     fn refresh_derivative_reference(&mut self) {
-        let s = self.state;
-        self.deriv = self.derivative_reference(&s);
+        let (state, mut deriv) = (
+            std::mem::replace(&mut self.state, PlantState::zeros(0)),
+            std::mem::replace(&mut self.deriv, Derivative::zeros(0)),
+        );
+        self.derivative_reference(&state, &mut deriv);
+        (self.state, self.deriv) = (state, deriv);
         self.dirty = false;
     }
 
     /// Velocity Verlet with a velocity predictor (see [`Plant::step_verlet`]).
     fn step_verlet_reference(&mut self) {
-        let h = self.params.h;
-        let s0 = self.state;
-        let a0 = self.deriv;
-        let predicted = PlantState {
-            q: s0.q + s0.qd * h + a0.qdd * (0.5 * h * h),
-            qd: s0.qd + a0.qdd * h,
-            theta: s0.theta + s0.theta_dot * h + a0.theta_ddot * (0.5 * h * h),
-            theta_dot: s0.theta_dot + a0.theta_ddot * h,
-        };
-        let a1 = self.derivative_reference(&predicted);
-        self.state = PlantState {
-            qd: s0.qd + (a0.qdd + a1.qdd) * (0.5 * h),
-            theta_dot: s0.theta_dot + (a0.theta_ddot + a1.theta_ddot) * (0.5 * h),
-            ..predicted
-        };
-        self.deriv = a1;
+        let h = self.rates.params.h;
+        let (s0, a0) = (&self.state, &self.deriv);
+        let mut predicted = std::mem::replace(&mut self.work.s2, PlantState::zeros(0));
+        let mut a1 = std::mem::replace(&mut self.work.k2, Derivative::zeros(0));
+        for i in 0..s0.q.len() {
+            predicted.q[i] = s0.q[i] + s0.qd[i] * h + a0.qdd[i] * (0.5 * h * h);
+            predicted.qd[i] = s0.qd[i] + a0.qdd[i] * h;
+            predicted.theta[i] =
+                s0.theta[i] + s0.theta_dot[i] * h + a0.theta_ddot[i] * (0.5 * h * h);
+            predicted.theta_dot[i] = s0.theta_dot[i] + a0.theta_ddot[i] * h;
+        }
+        self.derivative_reference(&predicted, &mut a1);
+        let (s, a0) = (&mut self.state, &self.deriv);
+        for i in 0..s.q.len() {
+            s.qd[i] += (a0.qdd[i] + a1.qdd[i]) * (0.5 * h);
+            s.theta_dot[i] += (a0.theta_ddot[i] + a1.theta_ddot[i]) * (0.5 * h);
+            s.q[i] = predicted.q[i];
+            s.theta[i] = predicted.theta[i];
+        }
+        self.work.k2 = std::mem::replace(&mut self.deriv, a1);
+        self.work.s2 = predicted;
         self.dirty = false;
     }
 
     /// Classical RK4; stage 1 is `self.deriv`.
     fn step_rk4_reference(&mut self) {
-        let h = self.params.h;
-        let s0 = self.state;
-        let k1 = self.deriv;
-        let at = |d: &Derivative, v: &PlantState, c: f64| PlantState {
-            q: s0.q + v.qd * c,
-            qd: s0.qd + d.qdd * c,
-            theta: s0.theta + v.theta_dot * c,
-            theta_dot: s0.theta_dot + d.theta_ddot * c,
+        let h = self.rates.params.h;
+        let take_state = |s: &mut PlantState| std::mem::replace(s, PlantState::zeros(0));
+        let take_deriv = |d: &mut Derivative| std::mem::replace(d, Derivative::zeros(0));
+        let (mut s2, mut s3, mut s4) = (
+            take_state(&mut self.work.s2),
+            take_state(&mut self.work.s3),
+            take_state(&mut self.work.s4),
+        );
+        let (mut k2, mut k3, mut k4) = (
+            take_deriv(&mut self.work.k2),
+            take_deriv(&mut self.work.k3),
+            take_deriv(&mut self.work.k4),
+        );
+        let at = |s0: &PlantState, d: &Derivative, v: &PlantState, c: f64, out: &mut PlantState| {
+            for i in 0..s0.q.len() {
+                out.q[i] = s0.q[i] + v.qd[i] * c;
+                out.qd[i] = s0.qd[i] + d.qdd[i] * c;
+                out.theta[i] = s0.theta[i] + v.theta_dot[i] * c;
+                out.theta_dot[i] = s0.theta_dot[i] + d.theta_ddot[i] * c;
+            }
         };
-        let s2 = at(&k1, &s0, 0.5 * h);
-        let k2 = self.derivative_reference(&s2);
-        let s3 = at(&k2, &s2, 0.5 * h);
-        let k3 = self.derivative_reference(&s3);
-        let s4 = at(&k3, &s3, h);
-        let k4 = self.derivative_reference(&s4);
+        at(&self.state, &self.deriv, &self.state, 0.5 * h, &mut s2);
+        self.derivative_reference(&s2, &mut k2);
+        at(&self.state, &k2, &s2, 0.5 * h, &mut s3);
+        self.derivative_reference(&s3, &mut k3);
+        at(&self.state, &k3, &s3, h, &mut s4);
+        self.derivative_reference(&s4, &mut k4);
         let w = h / 6.0;
-        self.state = PlantState {
-            q: s0.q + (s0.qd + 2.0 * s2.qd + 2.0 * s3.qd + s4.qd) * w,
-            qd: s0.qd + (k1.qdd + 2.0 * k2.qdd + 2.0 * k3.qdd + k4.qdd) * w,
-            theta: s0.theta
-                + (s0.theta_dot + 2.0 * s2.theta_dot + 2.0 * s3.theta_dot + s4.theta_dot) * w,
-            theta_dot: s0.theta_dot
-                + (k1.theta_ddot + 2.0 * k2.theta_ddot + 2.0 * k3.theta_ddot + k4.theta_ddot) * w,
-        };
+        let (s0, k1) = (&mut self.state, &self.deriv);
+        for i in 0..s0.q.len() {
+            let (q, qd, th, thd) = (s0.q[i], s0.qd[i], s0.theta[i], s0.theta_dot[i]);
+            s0.q[i] = q + (qd + 2.0 * s2.qd[i] + 2.0 * s3.qd[i] + s4.qd[i]) * w;
+            s0.qd[i] = qd + (k1.qdd[i] + 2.0 * k2.qdd[i] + 2.0 * k3.qdd[i] + k4.qdd[i]) * w;
+            s0.theta[i] =
+                th + (thd + 2.0 * s2.theta_dot[i] + 2.0 * s3.theta_dot[i] + s4.theta_dot[i]) * w;
+            s0.theta_dot[i] = thd
+                + (k1.theta_ddot[i]
+                    + 2.0 * k2.theta_ddot[i]
+                    + 2.0 * k3.theta_ddot[i]
+                    + k4.theta_ddot[i])
+                    * w;
+        }
+        (self.work.s2, self.work.s3, self.work.s4) = (s2, s3, s4);
+        (self.work.k2, self.work.k3, self.work.k4) = (k2, k3, k4);
     }
 
     /// Accelerometer voltage of sensor `i`, axis `ax` before the low-pass, for specific force
@@ -147,7 +186,7 @@ impl Plant {
     /// `V = V_0 + S (1 + TC_S ΔT) a + S (b + δ ΔT) + S n`, `ΔT = T − 25 °C`.
     fn voltage_reference(&self, i: usize, ax: usize, f: f64, temp: f64, noise: f64) -> f64 {
         let a = &self.config.accelerometer;
-        let p = &self.params;
+        let p = &self.rates.params;
         let dt = temp - REFERENCE_TEMPERATURE;
         let (tc, drift) = if a.temperature_effects {
             (a.sensitivity_tempco, p.drift_g[i][ax])
@@ -162,13 +201,13 @@ impl Plant {
     /// Specific force at true sensor `i` from the workspace (paper eq. 3:
     /// `^i a_i + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then `^S R_i`).
     fn specific_force_reference(&self, i: usize) -> Vector3<f64> {
-        let link = self.dynamics.workspace().link(i);
-        let x = &self.params.sensor_x[i];
+        let link = self.rates.dynamics.workspace().link(i);
+        let x = &self.rates.params.sensor_x[i];
         let a = link.accel + link.omega_dot.cross(x) + link.omega.cross(&link.omega.cross(x))
             - link
                 .rotation_to_base
                 .inverse_transform_vector(&self.chain().gravity);
-        self.params.sensor_r[i].inverse_transform_vector(&a)
+        self.rates.params.sensor_r[i].inverse_transform_vector(&a)
     }
 
     /// One internal step of every sensor filter, from the workspace of the new state.
@@ -176,20 +215,20 @@ impl Plant {
         let temp = self.temperature_at(self.time());
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
-        let p = &self.params;
+        let p = &self.rates.params;
         if filter_enc {
-            for j in 0..super::N {
+            for j in 0..self.state.theta.len() {
                 p.encoder_lpf
                     .step(&mut self.sensors.encoder[j], self.state.theta[j]);
             }
         } else {
-            self.sensors.encoder = self.state.theta;
+            self.sensors.encoder.copy_from(&self.state.theta);
         }
-        for i in 0..super::N {
+        for i in 0..self.sensors.accel_true.len() {
             let f = self.specific_force_reference(i);
             self.sensors.accel_true[i] = f;
             for ax in 0..3 {
-                let sigma = self.params.accel_sigma[ax];
+                let sigma = self.rates.params.accel_sigma[ax];
                 let n = if sigma > 0.0 {
                     sigma * self.sensors.rng_accel.sample::<f64, _>(StandardNormal)
                 } else {
@@ -197,7 +236,8 @@ impl Plant {
                 };
                 let v = self.voltage_reference(i, ax, f[ax], temp, n);
                 self.sensors.accel_voltage[i][ax] = if filter_acc {
-                    self.params
+                    self.rates
+                        .params
                         .accel_lpf
                         .step(&mut self.sensors.accel_state[i][ax], v)
                 } else {
@@ -208,7 +248,8 @@ impl Plant {
     }
 }
 
-/// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (zero when friction is disabled: F_v = F_c = 0).
-pub(super) fn friction_reference(p: &Params, v: &Vector7) -> Vector7 {
-    Vector7::from_fn(|i, _| p.fv[i] * v[i] + p.fc[i] * (v[i] / p.vs).tanh())
+/// `τ_f(θ̇_i) = F_v θ̇_i + F_c tanh(θ̇_i / v_s)` of joint `i` (zero when friction is disabled:
+/// F_v = F_c = 0).
+pub(super) fn friction_reference(p: &Params, i: usize, v: f64) -> f64 {
+    p.fv[i] * v + p.fc[i] * (v / p.vs).tanh()
 }

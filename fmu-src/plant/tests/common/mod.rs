@@ -2,7 +2,7 @@
 // Each test binary compiles this module and uses some of the helpers: the others are dead there.
 #![allow(dead_code, clippy::unwrap_used)]
 
-use plant::{Plant, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantInputs};
 use trajectory::{MultiSineConfig, Reference, Trajectory, TrajectoryConfig};
 
 /// The default multi-sine excitation around the home posture.
@@ -13,10 +13,10 @@ pub fn multisine() -> Trajectory {
 /// Plant inputs from a trajectory sample.
 pub fn inputs(r: &Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
-        tau_ext: Vector7::zeros(),
+        q_d: JointVector::from_column_slice(&r.q),
+        qd_d: JointVector::from_column_slice(&r.qd),
+        qdd_d: JointVector::from_column_slice(&r.qdd),
+        tau_ext: JointVector::zeros(r.q.len()),
     }
 }
 
