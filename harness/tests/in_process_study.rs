@@ -33,7 +33,7 @@ use estimator::{ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator};
 use harness::fmus::{ESTIMATORS, JOINTS};
 use harness::pack::pack;
 use harness::workspace::{Workspace, needs_pack};
-use plant::{Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantInputs};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
 const H: f64 = 1e-3;
@@ -76,10 +76,10 @@ fn row(
 
 fn inputs(r: &trajectory::Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from(r.q),
-        qd_d: Vector7::from(r.qd),
-        qdd_d: Vector7::from(r.qdd),
-        tau_ext: Vector7::zeros(),
+        q_d: JointVector::from_column_slice(&r.q),
+        qd_d: JointVector::from_column_slice(&r.qd),
+        qdd_d: JointVector::from_column_slice(&r.qdd),
+        tau_ext: JointVector::zeros(7),
     }
 }
 
@@ -124,11 +124,12 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
         start_time: t0,
         ..PlantConfig::default()
     };
-    let true_poses = config.accelerometer.true_poses;
+    let true_poses: [kinematics::SensorPose; 7] =
+        std::array::from_fn(|i| config.accelerometer.true_poses[i]);
     let mut plant = Plant::new(config).unwrap();
     let r0 = trajectory.sample(t0).unwrap();
     plant.set_inputs(&inputs(&r0)).unwrap();
-    let true_biases = plant.truth().bias;
+    let true_biases: [nalgebra::Vector3<f64>; 7] = std::array::from_fn(|i| plant.truth().bias[i]);
     let kinds = [
         EstimatorKind::Ekf,
         EstimatorKind::Kf,
@@ -150,7 +151,7 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
             (name, JointStateEstimator::new(c).unwrap())
         })
         .collect();
-    let q_meas0: [f64; 7] = plant.outputs().q_meas.into();
+    let q_meas0: [f64; 7] = std::array::from_fn(|i| plant.outputs().q_meas[i]);
     let initial: Vec<_> = estimators
         .iter()
         .map(|(n, e)| (*n, q_meas0, e.estimate().qd, e.estimate().qdd))
@@ -169,8 +170,8 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
         plant.step(h).unwrap();
         let o = plant.outputs();
         let m = estimator::Measurement {
-            q_meas: o.q_meas.into(),
-            acc: o.acc,
+            q_meas: std::array::from_fn(|i| o.q_meas[i]),
+            acc: std::array::from_fn(|i| o.acc[i]),
         };
         let mut est = Vec::new();
         for (name, e) in &mut estimators {

@@ -170,8 +170,8 @@ fn default_ssp_binds_the_plant_truth_to_every_estimator() {
         seed: 1,
         ..plant::PlantConfig::default()
     };
-    let poses = config.accelerometer.true_poses;
-    let biases = plant::Plant::new(config).unwrap().truth().bias;
+    let poses = config.accelerometer.true_poses.clone();
+    let biases = plant::Plant::new(config).unwrap().truth().bias.clone();
     let plant_seed = pkg
         .ssd
         .components

@@ -23,7 +23,7 @@ use estimator::calibration::{
     SensorCalibration, SensorCalibrator, SensorParameters,
 };
 use fmi2::{Level, Log, ModelError, Values};
-use kinematics::{Arm, Workspace, forward_kinematics};
+use kinematics::{Chain, Workspace, forward_kinematics};
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -52,10 +52,10 @@ impl Method {
 /// One calibration run over the seven sensors.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CalibrationRun {
-    chain: Arm,
+    chain: Chain,
     method: Method,
     #[serde(skip)]
-    ws: Workspace<N>,
+    ws: Workspace,
     /// Some window was seen (so that the return to 0 ends the sequence).
     started: bool,
     /// Prior (nominal) mounting and bias of each sensor.
@@ -73,7 +73,7 @@ impl CalibrationRun {
     /// A run with the chain geometry, the nominal sensors, the sensor's low-pass cut-off
     /// (0: off) and an output file (empty: none).
     pub fn new(
-        chain: Arm,
+        chain: Chain,
         method: Method,
         nominal: [SensorParameters; N],
         sensor_cutoff: f64,
@@ -87,7 +87,7 @@ impl CalibrationRun {
         Ok(Self {
             chain,
             method,
-            ws: Workspace::new(),
+            ws: Workspace::new(N),
             started: false,
             nominal,
             sensor_cutoff,

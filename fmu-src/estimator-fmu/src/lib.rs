@@ -227,7 +227,11 @@ impl Model for Estimator {
             "estimate" => None,
             "calibrate" => {
                 let mut chain = kinematics::presets::table_one();
-                chain.joints = config.chain.joints();
+                chain.joints = config
+                    .chain
+                    .joints()
+                    .map(kinematics::JointFrame::Dh)
+                    .to_vec();
                 chain.gravity = config.gravity;
                 let nominal = std::array::from_fn(|i| estimator::calibration::SensorParameters {
                     pose: config.sensor_poses[i],
@@ -344,7 +348,7 @@ mod tests {
         let mut v = i.start_values().clone();
         v.set_string(h.robot, "panda");
         let c = config_from(&v, h).unwrap();
-        assert_eq!(c.chain.joints(), kinematics::presets::panda().joints);
+        assert_eq!(c.chain.joints(), kinematics::RobotPreset::Panda.dh_joints());
         v.set_string(h.robot, "Panda");
         let e = config_from(&v, h).unwrap_err();
         assert_eq!(

@@ -16,7 +16,7 @@ impl Log for NoWarnings {
         false
     }
 }
-use nalgebra::SVector;
+use nalgebra::DVector;
 use plant::{Plant, PlantConfig, PlantInputs};
 use trajectory::{CalibrationConfig, Trajectory, TrajectoryConfig};
 
@@ -56,10 +56,10 @@ fn calibrate_mode_solves_each_sensor_and_writes_a_file_that_reads_back() {
         };
         plant
             .set_inputs(&PlantInputs {
-                q_d: SVector::from(r.q),
-                qd_d: SVector::from(r.qd),
-                qdd_d: SVector::from(r.qdd),
-                tau_ext: SVector::zeros(),
+                q_d: DVector::from_column_slice(&r.q),
+                qd_d: DVector::from_column_slice(&r.qd),
+                qdd_d: DVector::from_column_slice(&r.qdd),
+                tau_ext: DVector::zeros(7),
             })
             .unwrap();
         plant.step(dt).unwrap();

@@ -20,7 +20,7 @@ use nalgebra::SVector;
 fn measurements() -> Vec<Measurement> {
     let arm = kinematics::presets::table_one();
     let poses = EstimatorConfig::default().sensor_poses;
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     (0..2000)
         .map(|k| {
             let t = k as f64 * 1e-3;

@@ -86,7 +86,7 @@
 
 use std::f64::consts::PI;
 
-use kinematics::{Chain, DhJoint, LinkMotion, SensorPose};
+use kinematics::{Chain, LinkMotion, SensorPose};
 use nalgebra::{Cholesky, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -246,12 +246,12 @@ impl ExcitationGeometry {
     /// [`CalibrationError::InvalidJoint`] unless `joint <= link < N`;
     /// [`CalibrationError::NonFinite`] for a non-finite posture.
     pub fn from_chain<const N: usize>(
-        chain: &Chain<N>,
+        chain: &Chain,
         q: &SVector<f64, N>,
         joint: usize,
         link: usize,
     ) -> Result<Self, CalibrationError> {
-        if joint > link || link >= N {
+        if joint > link || link >= N || chain.n() != N {
             return Err(CalibrationError::InvalidJoint { joint, link, n: N });
         }
         if q.iter().any(|v| !v.is_finite()) || chain.gravity.iter().any(|v| !v.is_finite()) {
@@ -264,7 +264,7 @@ impl ExcitationGeometry {
         for k in 0..joint {
             rot *= chain.joints[k].rotation(q[k]).matrix();
         }
-        let twist = DhJoint::new(0.0, chain.joints[joint].alpha, 0.0).rotation(0.0);
+        let twist = chain.joints[joint].fixed_rotation();
         // g_j = Rx(α_{j−1})ᵀ ^{j−1}R_0 g.
         let gravity = twist.matrix().transpose() * (rot.transpose() * chain.gravity);
         // ^jT_i through the still joints j+1..i.
@@ -276,7 +276,7 @@ impl ExcitationGeometry {
         }
         Ok(Self {
             gravity,
-            theta_offset: chain.joints[joint].theta_offset,
+            theta_offset: chain.joints[joint].theta_offset(),
             link_rotation,
             link_origin,
         })

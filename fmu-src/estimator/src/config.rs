@@ -105,7 +105,7 @@ impl ChainSpec {
     #[must_use]
     pub fn joints(&self) -> [DhJoint; 7] {
         match self {
-            Self::Preset(p) => p.chain().joints,
+            Self::Preset(p) => p.dh_joints(),
             Self::Dh(j) => *j,
         }
     }
@@ -493,7 +493,10 @@ mod tests {
             serde_json::from_str(r#"{"kind": "fd_butterworth", "chain": {"preset": "panda"}}"#)
                 .expect("partial");
         assert_eq!(partial.kind, EstimatorKind::FdButterworth);
-        assert_eq!(partial.chain.joints(), kinematics::presets::panda().joints);
+        assert_eq!(
+            partial.chain.joints(),
+            kinematics::RobotPreset::Panda.dh_joints()
+        );
         let json = serde_json::to_value(&c).expect("serialise");
         assert_eq!(json["chain"], serde_json::json!({"preset": "table_one"}));
         let e = serde_json::from_str::<EstimatorConfig>(r#"{"chain": {"preset": "lwr"}}"#)

@@ -46,6 +46,6 @@ pub use calibration::{
 pub use config::{
     ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };
-pub use kinematics::RobotPreset;
 pub use ekf::{LinkKinematics, LinkMessage};
 pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};
+pub use kinematics::RobotPreset;

@@ -43,7 +43,12 @@
 use std::sync::OnceLock;
 
 use estimator::{EstimatorConfig, EstimatorKind, JointFlags, JointStateEstimator, Measurement};
-use plant::{Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantInputs};
+
+/// The first seven entries of a plant vector, as the seven-joint estimator takes them.
+fn arr7<T: Copy>(v: &[T]) -> [T; 7] {
+    std::array::from_fn(|i| v[i])
+}
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
 /// Per-joint RMSE of one estimator over the scored part of the run.
@@ -106,8 +111,8 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         .map(|(_, c)| {
             let mut c = c.clone();
             if study.true_sensors {
-                c.sensor_poses = truth.true_poses;
-                c.sensor_biases = truth.bias;
+                c.sensor_poses = arr7(&truth.true_poses);
+                c.sensor_biases = arr7(&truth.bias);
             }
             JointStateEstimator::new(c).expect("estimator config")
         })
@@ -132,17 +137,17 @@ pub fn run_study(study: &Study, estimators: &[(&str, EstimatorConfig)]) -> Vec<S
         let r = traj.sample(t).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
         plant.step(study.h).expect("plant step");
         let out = plant.outputs();
         let m = Measurement {
-            q_meas: out.q_meas.into(),
-            acc: out.acc,
+            q_meas: arr7(out.q_meas.as_slice()),
+            acc: arr7(&out.acc),
         };
         let score = out.time >= study.score_from;
         for (j, est) in ests.iter_mut().enumerate() {
@@ -516,17 +521,17 @@ fn diagnose_truth_spectrum() {
         let r = traj.sample(k as f64 * study.h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
         plant.step(study.h).expect("step");
-        qdd.push(plant.outputs().qdd.into());
+        qdd.push(arr7(plant.outputs().qdd.as_slice()));
         qdd_ref.push(r.qdd);
-        qs.push(plant.outputs().q.into());
-        qds.push(plant.outputs().qd.into());
+        qs.push(arr7(plant.outputs().q.as_slice()));
+        qds.push(arr7(plant.outputs().qd.as_slice()));
     }
     // Consistency of the plant's truth: q̈ vs the central second difference of q, q̇ vs the
     // central difference of q, q̈ vs the central difference of q̇.
@@ -594,7 +599,11 @@ fn diagnose_model_consistency() {
     let truth = plant.truth().clone();
     let arm = kinematics::presets::table_one();
     let geometry: [LinkGeometry; 7] = std::array::from_fn(|i| {
-        LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
+        LinkGeometry::new(
+            arm.joints[i].as_dh().expect("DH preset"),
+            arm.joints.get(i + 1).and_then(|j| j.as_dh()),
+            &truth.true_poses[i],
+        )
     });
     let steps = (study.duration / study.h) as usize;
     let (mut e_model, mut e_meas, mut n) = ([0.0; 7], [0.0; 7], 0.0);
@@ -602,10 +611,10 @@ fn diagnose_model_consistency() {
         let r = traj.sample(k as f64 * study.h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
         plant.step(study.h).expect("step");
@@ -613,7 +622,11 @@ fn diagnose_model_consistency() {
         if k < 1000 {
             continue;
         }
-        let (q, qd, qdd): ([f64; 7], [f64; 7], [f64; 7]) = (o.q.into(), o.qd.into(), o.qdd.into());
+        let (q, qd, qdd): ([f64; 7], [f64; 7], [f64; 7]) = (
+            arr7(o.q.as_slice()),
+            arr7(o.qd.as_slice()),
+            arr7(o.qdd.as_slice()),
+        );
         let (kin_m, _) = propagate_chain(&geometry, &kinematics::GRAVITY, &q, &qd, &qdd, None);
         let (kin_s, _) = propagate_chain(
             &geometry,
@@ -621,7 +634,7 @@ fn diagnose_model_consistency() {
             &q,
             &qd,
             &qdd,
-            Some((&o.acc, &truth.bias)),
+            Some((&arr7(&o.acc), &arr7(&truth.bias))),
         );
         for i in 0..7 {
             e_model[i] += (kin_m[i].accel + truth.bias[i] - o.acc[i]).norm_squared();
@@ -656,7 +669,7 @@ fn diagnose_model_consistency() {
 #[ignore = "exploration aid, prints a table"]
 fn explore() {
     use kinematics::{Workspace, mass_matrix};
-    use nalgebra::{Matrix3, SVector, Vector3};
+    use nalgebra::{Matrix3, Vector3};
     let env = |k: &str| std::env::var(k).ok();
     let mut study = Study::default();
     if let Some(s) = env("EXP_POSES") {
@@ -737,8 +750,8 @@ fn explore() {
         ekf = serde_json::from_value(v).expect("EXP_EKF fields");
     }
     // Elastic modes at the initial posture and sensor levers.
-    let mut ws = Workspace::<7>::new();
-    let m = mass_matrix(&arm, &mut ws, &SVector::from(study.plant.initial_q));
+    let mut ws = Workspace::new(7);
+    let m = mass_matrix(&arm, &mut ws, &study.plant.initial_q).clone();
     let m_inv = m.cholesky().expect("spd").inverse();
     let modes: Vec<String> = (0..7)
         .map(|i| {
@@ -794,14 +807,14 @@ fn explore() {
         for k in 0..steps {
             let r = traj.sample(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
             p.step(study.h).expect("step");
-            qdd.push(p.outputs().qdd.into());
+            qdd.push(arr7(p.outputs().qdd.as_slice()));
         }
         let w = 25;
         let mut hf = [0.0f64; 7];
@@ -824,34 +837,46 @@ fn explore() {
         let mut p = Plant::new(study.plant.clone()).expect("plant");
         let truth = p.truth().clone();
         let geometry: [LinkGeometry; 7] = std::array::from_fn(|i| {
-            LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &truth.true_poses[i])
+            LinkGeometry::new(
+                arm.joints[i].as_dh().expect("DH preset"),
+                arm.joints.get(i + 1).and_then(|j| j.as_dh()),
+                &truth.true_poses[i],
+            )
         });
         let delay = ekf.accelerometer_delay;
         let w = delay / study.h;
-        let mut prev = (Vector7::zeros(), Vector7::zeros(), Vector7::zeros());
+        let mut prev = (
+            JointVector::zeros(7),
+            JointVector::zeros(7),
+            JointVector::zeros(7),
+        );
         let (mut e_model, mut e_meas, mut n) = ([0.0; 7], [0.0; 7], 0.0);
         for k in 0..steps {
             let r = traj.sample(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
             p.step(study.h).expect("step");
             let o = p.outputs();
-            let cur = (o.q, o.qd, o.qdd);
+            let cur = (o.q.clone(), o.qd.clone(), o.qdd.clone());
             let (q, qd, qdd) = (
-                cur.0 * (1.0 - w) + prev.0 * w,
-                cur.1 * (1.0 - w) + prev.1 * w,
-                cur.2 * (1.0 - w) + prev.2 * w,
+                &cur.0 * (1.0 - w) + &prev.0 * w,
+                &cur.1 * (1.0 - w) + &prev.1 * w,
+                &cur.2 * (1.0 - w) + &prev.2 * w,
             );
             prev = cur;
             if k < 1000 {
                 continue;
             }
-            let (q, qd, qdd): ([f64; 7], [f64; 7], [f64; 7]) = (q.into(), qd.into(), qdd.into());
+            let (q, qd, qdd): ([f64; 7], [f64; 7], [f64; 7]) = (
+                arr7(q.as_slice()),
+                arr7(qd.as_slice()),
+                arr7(qdd.as_slice()),
+            );
             let (kin_m, _) = propagate_chain(&geometry, &arm.gravity, &q, &qd, &qdd, None);
             let (kin_s, _) = propagate_chain(
                 &geometry,
@@ -859,7 +884,7 @@ fn explore() {
                 &q,
                 &qd,
                 &qdd,
-                Some((&o.acc, &truth.bias)),
+                Some((&arr7(&o.acc), &arr7(&truth.bias))),
             );
             for i in 0..7 {
                 e_model[i] += (kin_m[i].accel + truth.bias[i] - o.acc[i]).norm_squared();
@@ -880,22 +905,26 @@ fn explore() {
         let mut p = Plant::new(study.plant.clone()).expect("plant");
         let truth = p.truth().clone();
         let mut c = ekf.clone();
-        c.sensor_poses = truth.true_poses;
-        c.sensor_biases = truth.bias;
+        c.sensor_poses = arr7(&truth.true_poses);
+        c.sensor_biases = arr7(&truth.bias);
         c.snap_density = list_first("EXP_EKF_S").unwrap_or(c.snap_density);
         let delay = c.accelerometer_delay;
         let mut est = JointStateEstimator::new(c).expect("est");
-        let mut prev = (Vector7::zeros(), Vector7::zeros(), Vector7::zeros());
-        let mut ws = Workspace::<7>::new();
+        let mut prev = (
+            JointVector::zeros(7),
+            JointVector::zeros(7),
+            JointVector::zeros(7),
+        );
+        let mut ws = Workspace::new(7);
         let (mut ez, mut eup, mut exy, mut eq, mut n) =
             ([0.0; 7], [0.0; 7], [0.0; 7], [0.0; 7], 0.0);
         for k in 0..steps {
             let r = traj.sample(k as f64 * study.h).expect("sample");
             p.set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
             p.step(study.h).expect("step");
@@ -903,22 +932,22 @@ fn explore() {
             let e = *est.step(
                 study.h,
                 &Measurement {
-                    q_meas: o.q_meas.into(),
-                    acc: o.acc,
+                    q_meas: arr7(o.q_meas.as_slice()),
+                    acc: arr7(&o.acc),
                 },
             );
             if k < 1000 {
-                prev = (o.q, o.qd, o.qdd);
+                prev = (o.q.clone(), o.qd.clone(), o.qdd.clone());
                 continue;
             }
             // The posterior kinematics live at t − δ: interpolate the truth there.
             let w = delay / study.h;
             let (q, qd, qdd) = (
-                o.q * (1.0 - w) + prev.0 * w,
-                o.qd * (1.0 - w) + prev.1 * w,
-                o.qdd * (1.0 - w) + prev.2 * w,
+                &o.q * (1.0 - w) + &prev.0 * w,
+                &o.qd * (1.0 - w) + &prev.1 * w,
+                &o.qdd * (1.0 - w) + &prev.2 * w,
             );
-            prev = (o.q, o.qd, o.qdd);
+            prev = (o.q.clone(), o.qd.clone(), o.qdd.clone());
             kinematics::forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
             let kin = est.link_kinematics().expect("ekf");
             for i in 0..7 {

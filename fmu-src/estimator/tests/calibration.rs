@@ -13,9 +13,9 @@ use estimator::calibration::{
     CalibrationSample, ExcitationGeometry, FeatureFilter, LinkSample, PARAMETER_NAMES,
     SensorCalibration, SensorCalibrator, SensorParameters,
 };
-use kinematics::{Arm, SensorPose, Workspace, forward_kinematics, presets, specific_force};
+use kinematics::{Chain, SensorPose, Workspace, forward_kinematics, presets, specific_force};
 use nalgebra::{SVector, Vector3};
-use plant::{Butterworth2, Plant, PlantConfig, PlantInputs, SensorTruth, Vector7};
+use plant::{Butterworth2, JointVector, Plant, PlantConfig, PlantInputs, SensorTruth};
 use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -49,8 +49,8 @@ fn gaussian(rng: &mut ChaCha8Rng, sigma: f64) -> Vector3<f64> {
 /// Specific force of a sensor on link `i` (0-based) plus bias, by the kinematics crate, when
 /// only joint `j` moves (at `q_j`, `q̇_j`, `q̈_j`) from the posture `q`.
 fn reading_by_kinematics(
-    arm: &Arm,
-    ws: &mut Workspace<7>,
+    arm: &Chain,
+    ws: &mut Workspace,
     q: &SVector<f64, 7>,
     j: usize,
     s: (f64, f64, f64),
@@ -72,7 +72,7 @@ fn reading_by_kinematics(
 #[test]
 fn single_joint_model_matches_kinematics_specific_force() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut rng = ChaCha8Rng::seed_from_u64(0xca1_0001);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
@@ -103,7 +103,7 @@ fn single_joint_model_matches_kinematics_specific_force() {
 #[test]
 fn link_model_matches_kinematics_specific_force() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut rng = ChaCha8Rng::seed_from_u64(0xca1_0002);
     let mut worst: f64 = 0.0;
     for _ in 0..500 {
@@ -143,7 +143,7 @@ fn motion(t: f64, home: f64, amp: f64) -> (f64, f64, f64) {
 #[allow(clippy::too_many_arguments)]
 fn feed_synthetic(
     cal: &mut SensorCalibrator,
-    arm: &Arm,
+    arm: &Chain,
     joints: &[usize],
     i: usize,
     truth: &SensorParameters,
@@ -151,7 +151,7 @@ fn feed_synthetic(
     sigma: f64,
     rng: &mut ChaCha8Rng,
 ) {
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let home = SVector::<f64, 7>::from(HOME);
     for &j in joints {
         cal.begin_window(ExcitationGeometry::from_chain(arm, &home, j, i).unwrap())
@@ -287,7 +287,7 @@ fn reported_std_matches_monte_carlo_spread() {
     };
     // Noise-free readings once (kinematics crate), fresh noise per trial.
     let home = SVector::<f64, 7>::from(HOME);
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let record: Vec<(ExcitationGeometry, Vec<CalibrationSample>)> = [0, 1]
         .iter()
         .map(|&j| {
@@ -354,7 +354,7 @@ fn reported_std_matches_monte_carlo_spread() {
 #[test]
 fn feature_filter_matches_the_sensor_low_pass() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let home = SVector::<f64, 7>::from(HOME);
     let truth = SensorParameters {
         pose: SensorPose {
@@ -579,7 +579,7 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
     };
     let (mut own, mut both, mut tracked) = (new(), new(), new());
     let chain = plant.chain().clone();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut window = None;
     let steps = (duration / h).round() as usize;
     for k in 0..steps {
@@ -587,10 +587,10 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
             let r = traj.sample(plant.time()).unwrap();
             plant
                 .set_inputs(&PlantInputs {
-                    q_d: Vector7::from(r.q),
-                    qd_d: Vector7::from(r.qd),
-                    qdd_d: Vector7::from(r.qdd),
-                    tau_ext: Vector7::zeros(),
+                    q_d: JointVector::from_column_slice(&r.q),
+                    qd_d: JointVector::from_column_slice(&r.qd),
+                    qdd_d: JointVector::from_column_slice(&r.qdd),
+                    tau_ext: JointVector::zeros(7),
                 })
                 .unwrap();
         }
@@ -613,7 +613,8 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
         };
         if begins {
             // The still posture at the start of the window fixes the geometry (eq. 5).
-            let g = |i| ExcitationGeometry::from_chain(&chain, &o.q, j, i).unwrap();
+            let q = nalgebra::SVector::<f64, 7>::from_column_slice(o.q.as_slice());
+            let g = |i| ExcitationGeometry::from_chain(&chain, &q, j, i).unwrap();
             own[j].begin_window(g(j)).unwrap();
             both[j].begin_window(g(j)).unwrap();
             if j + 1 < 7 {

@@ -9,7 +9,7 @@ use estimator::ekf::{
     link_kinematics, link_kinematics_jacobian, propagate_chain,
 };
 use kinematics::{
-    Arm, DhJoint, GRAVITY, SensorPose, Workspace, forward_kinematics, specific_force,
+    Chain, DhJoint, GRAVITY, SensorPose, Workspace, forward_kinematics, specific_force,
 };
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use rand::{Rng as _, SeedableRng};
@@ -32,8 +32,14 @@ fn random_vec(rng: &mut ChaCha8Rng, s: f64) -> Vector3<f64> {
     )
 }
 
-fn geometry_of(arm: &Arm, poses: &[SensorPose; 7]) -> [LinkGeometry; 7] {
-    std::array::from_fn(|i| LinkGeometry::new(&arm.joints[i], arm.joints.get(i + 1), &poses[i]))
+fn geometry_of(arm: &Chain, poses: &[SensorPose; 7]) -> [LinkGeometry; 7] {
+    std::array::from_fn(|i| {
+        LinkGeometry::new(
+            arm.joints[i].as_dh().expect("DH preset"),
+            arm.joints.get(i + 1).and_then(|j| j.as_dh()),
+            &poses[i],
+        )
+    })
 }
 
 /// ∂(^S a)/∂(q, q̇, q̈) analytic vs central differences, 1e-6 relative, on 2000 random
@@ -100,13 +106,13 @@ fn random_state(rng: &mut ChaCha8Rng) -> ([f64; 7], [f64; 7], [f64; 7]) {
 }
 
 fn truth(
-    arm: &Arm,
+    arm: &Chain,
     poses: &[SensorPose; 7],
     q: &[f64; 7],
     qd: &[f64; 7],
     qdd: &[f64; 7],
-) -> (Workspace<7>, [Vector3<f64>; 7]) {
-    let mut ws = Workspace::<7>::new();
+) -> (Workspace, [Vector3<f64>; 7]) {
+    let mut ws = Workspace::new(7);
     forward_kinematics(
         arm,
         &mut ws,
@@ -153,7 +159,7 @@ fn chain_recursion_equals_kinematics_truth() {
     }
 }
 
-fn params(arm: &Arm, poses: &[SensorPose; 7], lag: f64) -> EkfChainParams {
+fn params(arm: &Chain, poses: &[SensorPose; 7], lag: f64) -> EkfChainParams {
     EkfChainParams {
         geometry: geometry_of(arm, poses),
         gravity: GRAVITY,

@@ -29,9 +29,9 @@ fn motion(i: usize, t: f64) -> (f64, f64, f64) {
 
 /// Noisy measurements of `motion` (encoder σ_q, accelerometer σ_a, true = nominal poses).
 struct Sim {
-    arm: kinematics::Arm,
+    arm: kinematics::Chain,
     poses: [SensorPose; 7],
-    ws: Workspace<7>,
+    ws: Workspace,
     rng: ChaCha8Rng,
     nq: Normal<f64>,
     na: Normal<f64>,
@@ -42,7 +42,7 @@ impl Sim {
         Self {
             arm: kinematics::presets::table_one(),
             poses: config.sensor_poses,
-            ws: Workspace::new(),
+            ws: Workspace::new(7),
             rng: ChaCha8Rng::seed_from_u64(seed),
             nq: Normal::new(0.0, config.sigma_q).expect("normal"),
             na: Normal::new(0.0, config.sigma_a).expect("normal"),

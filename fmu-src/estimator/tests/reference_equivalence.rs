@@ -20,7 +20,7 @@ use estimator::kalman::joseph_update;
 use estimator::{EstimatorConfig, EstimatorKind, JointFlags, JointStateEstimator, Measurement};
 use kinematics::{DhJoint, SensorPose};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-use plant::{Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantInputs};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
 type M7 = SMatrix<f64, 7, 7>;
@@ -199,17 +199,17 @@ fn study(seconds: f64) -> (PlantConfig, Vec<Measurement>) {
         let r = traj.sample(k as f64 * h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from(r.q),
-                qd_d: Vector7::from(r.qd),
-                qdd_d: Vector7::from(r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
         plant.step(h).expect("plant step");
         let o = plant.outputs();
         out.push(Measurement {
-            q_meas: o.q_meas.into(),
-            acc: o.acc,
+            q_meas: std::array::from_fn(|i| o.q_meas[i]),
+            acc: std::array::from_fn(|i| o.acc[i]),
         });
     }
     (cfg, out)
@@ -244,8 +244,8 @@ fn ekf_chain_equals_the_dense_reference_on_a_study_run() {
     let (plant_cfg, data) = study(3.0);
     let truth = Plant::new(plant_cfg).expect("plant").truth().clone();
     let cfg = EstimatorConfig {
-        sensor_poses: truth.true_poses,
-        sensor_biases: truth.bias,
+        sensor_poses: std::array::from_fn(|i| truth.true_poses[i]),
+        sensor_biases: std::array::from_fn(|i| truth.bias[i]),
         ..EstimatorConfig::with_kind(EstimatorKind::Ekf)
     };
     assert!(cfg.bias_states);
