@@ -410,4 +410,196 @@ mod tests {
         assert_eq!(q.as_slice(), direct.outputs().q_meas.as_slice());
         assert_eq!(values.get(h.acc[2].at(3)), direct.outputs().acc[3][2]);
     }
+
+    /// A custom chain of n joints from the presets' joints and links (Table I, then the
+    /// Panda; every other joint a placement) with per-joint parameters, validated.
+    fn custom_config(n: usize) -> PlantConfig {
+        let (t, p) = (
+            kinematics::presets::table_one(),
+            kinematics::presets::panda(),
+        );
+        let mut chain = Chain {
+            joints: t.joints.iter().chain(&p.joints).take(n).copied().collect(),
+            links: t.links.iter().chain(&p.links).take(n).copied().collect(),
+            rotor_inertia: t
+                .rotor_inertia
+                .iter()
+                .chain(&p.rotor_inertia)
+                .take(n)
+                .copied()
+                .collect(),
+            gravity: t.gravity,
+        };
+        for j in chain.joints.iter_mut().skip(1).step_by(2) {
+            *j = j.to_placement();
+        }
+        let scale = |i: usize| 1.0 / (1.0 + 0.15 * i as f64);
+        let per_joint = |f: &dyn Fn(usize) -> f64| (0..n).map(f).collect::<Vec<f64>>();
+        let poses: Vec<SensorPose> = (0..n)
+            .map(|i| SensorPose::from_position([0.05, 0.15, 0.01 * i as f64], 0.0))
+            .collect();
+        PlantConfig::for_custom_robot(
+            chain,
+            plant::RobotParameters {
+                initial_q: per_joint(&|i| 0.2 + 0.1 * i as f64),
+                stiffness: vec![1e4; n],
+                friction_viscous: per_joint(&|i| 14.4 * scale(i)),
+                friction_coulomb: per_joint(&|i| 11.6 * scale(i)),
+                kp: per_joint(&|i| 3000.0 * scale(i)),
+                kd: per_joint(&|i| 120.0 * scale(i)),
+                nominal_poses: poses.clone(),
+                true_poses: poses,
+            },
+        )
+        .unwrap()
+    }
+
+    /// The tables of n joints name joints 1..n and nothing beyond, with the same variables per
+    /// joint as the default table; n = 7 is the default table (its XML is the committed one).
+    #[test]
+    fn tables_of_n_joints_name_joints_one_to_n() {
+        let default = &table().0;
+        let per_joint = default
+            .variables
+            .iter()
+            .filter(|v| v.name.contains("[7]"))
+            .count();
+        let global = default.variables.len() - 7 * per_joint;
+        assert!(per_joint > 20, "{per_joint}");
+        for n in [1, 3, 7, 12] {
+            let (i, h) = variables::table_for(n);
+            assert_eq!(h.n, n);
+            assert_eq!(i.variables.len(), global + n * per_joint, "n = {n}");
+            for name in ["q_meas", "K", "tau_ext", "acc_true"] {
+                let first = format!("{name}[1]");
+                assert!(
+                    i.variables.iter().any(|v| v.name.starts_with(&first)),
+                    "{first}"
+                );
+                let last = format!("{name}[{n}]");
+                assert!(
+                    i.variables.iter().any(|v| v.name.starts_with(&last)),
+                    "{last}"
+                );
+                let beyond = format!("{name}[{}]", n + 1);
+                assert!(
+                    !i.variables.iter().any(|v| v.name.starts_with(&beyond)),
+                    "{beyond}"
+                );
+            }
+            assert!(i.description.starts_with(&format!("{n}-DoF")));
+            assert_eq!(h.q_meas.len, n);
+            assert_eq!(h.acc[2].len, n);
+            // The cached handles are the table's.
+            let cached = vars_for(n).unwrap();
+            assert_eq!(
+                (cached.q_meas, cached.tau_ext, cached.temperature),
+                (h.q_meas, h.tau_ext, h.temperature)
+            );
+        }
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../modelDescription/FlexibleJointArm.xml");
+        if let Err(e) = fmi2::check_model_description(&variables::table_for(7).0, &path) {
+            panic!("{e}");
+        }
+        assert_eq!(variables::table_for(7).0.guid(), default.guid());
+        assert!(vars_for(0).is_none() && vars_for(13).is_none());
+    }
+
+    /// A custom robot's FMU model (its own table and start values, `robot = "custom"`)
+    /// integrates as the pure plant of its configuration, and its serialised state continues
+    /// identically.
+    #[test]
+    fn a_custom_robot_model_equals_the_pure_plant() {
+        for n in [1, 3, 12] {
+            let config = custom_config(n);
+            let (i, h) = variables::table_with(&config).unwrap();
+            assert_eq!(h.n, n);
+            let mut values = i.start_values().clone();
+            assert_eq!(values.get_string(h.robot), "custom");
+            let mut m = FlexibleJointArm::for_robot(&config.robot).unwrap();
+            assert_eq!(m.vars().n, n);
+            assert_eq!(
+                config_from(&values, m.vars(), m.custom.as_deref()).unwrap(),
+                config
+            );
+            m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
+            let mut direct = Plant::new(config.clone()).unwrap();
+            let q0 = config.initial_q.clone();
+            let mut saved = None;
+            for k in 0..40 {
+                let mut u = PlantInputs::at_rest(&q0);
+                u.tau_ext[n - 1] = 2.0 * (0.1 * k as f64).sin();
+                values.set_block(h.tau_ext, u.tau_ext.as_slice());
+                m.do_step(&mut values, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                    .unwrap();
+                direct.set_inputs(&u).unwrap();
+                direct.step(1e-3).unwrap();
+                assert_eq!(block(&values, h.q_meas), direct.outputs().q_meas.as_slice());
+                assert_eq!(
+                    values.get(h.acc[1].at(n - 1)),
+                    direct.outputs().acc[n - 1][1]
+                );
+                if k == 20 {
+                    saved = Some((postcard::to_allocvec(&m).unwrap(), values.clone()));
+                }
+            }
+            let (bytes, mut v2) = saved.unwrap();
+            let mut restored: FlexibleJointArm = postcard::from_bytes(&bytes).unwrap();
+            assert_eq!(restored.vars().n, n);
+            let mut again = Plant::new(config.clone()).unwrap();
+            for k in 0..40 {
+                let mut u = PlantInputs::at_rest(&q0);
+                u.tau_ext[n - 1] = 2.0 * (0.1 * k as f64).sin();
+                again.set_inputs(&u).unwrap();
+                again.step(1e-3).unwrap();
+                if k > 20 {
+                    v2.set_block(h.tau_ext, u.tau_ext.as_slice());
+                    restored
+                        .do_step(&mut v2, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                        .unwrap();
+                    assert_eq!(block(&v2, h.q_meas), again.outputs().q_meas.as_slice());
+                }
+            }
+        }
+    }
+
+    /// A configuration whose robot has another n than the FMU's variables is refused, naming
+    /// both; `robot = "custom"` without a custom chain is an unknown robot.
+    #[test]
+    fn a_robot_of_another_joint_count_is_refused() {
+        let (i, h) = table();
+        let mut values = i.start_values().clone();
+        let json = serde_json::to_string(&custom_config(12)).unwrap();
+        values.set_string(h.config_json, &json);
+        let e = FlexibleJointArm::default()
+            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
+        assert_eq!(
+            e.message,
+            "the plant configuration of `config_json` describes a robot of 12 joints; this \
+             FMU's variables are for 7"
+        );
+        let (i3, h3) = variables::table_for(3);
+        let mut values = i3.start_values().clone();
+        values.set_string(h3.robot, "panda");
+        let e = FlexibleJointArm::with_vars(h3.clone(), None)
+            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+            .unwrap_err();
+        assert!(
+            e.message
+                .contains("robot of 7 joints; this FMU's variables are for 3"),
+            "{}",
+            e.message
+        );
+        let mut values = i.start_values().clone();
+        values.set_string(h.robot, "custom");
+        let e = config_from(&values, h, None).unwrap_err();
+        assert!(
+            e.message
+                .starts_with("parameter `robot`: unknown robot \"custom\""),
+            "{}",
+            e.message
+        );
+    }
 }

@@ -47,22 +47,35 @@ fn compare(
     push: impl Fn(f64) -> JointVector,
 ) -> Vec<(&'static str, f64)> {
     let traj = multisine();
-    let mut fast = Plant::new(cfg.clone()).unwrap();
-    let mut reference = Plant::new(cfg).unwrap();
-    let mut worst: Vec<(&'static str, f64, f64)> = fields(fast.outputs())
-        .into_iter()
-        .map(|(name, _)| (name, 0.0, 0.0))
-        .collect();
-    let q0 = fast.outputs().q.clone();
-    for _ in 0..steps {
-        let t = fast.time();
-        assert_eq!(t, reference.time());
+    let q0 = cfg.initial_q.clone();
+    compare_with(cfg, h, steps, |t| {
         let mut u = if follow {
             inputs(&traj.sample(t).unwrap())
         } else {
             PlantInputs::at_rest(&q0)
         };
         u.tau_ext = push(t);
+        u
+    })
+}
+
+/// [`compare`] with the inputs `input(t)` at the start of each communication step.
+fn compare_with(
+    cfg: PlantConfig,
+    h: f64,
+    steps: usize,
+    input: impl Fn(f64) -> PlantInputs,
+) -> Vec<(&'static str, f64)> {
+    let mut fast = Plant::new(cfg.clone()).unwrap();
+    let mut reference = Plant::new(cfg).unwrap();
+    let mut worst: Vec<(&'static str, f64, f64)> = fields(fast.outputs())
+        .into_iter()
+        .map(|(name, _)| (name, 0.0, 0.0))
+        .collect();
+    for _ in 0..steps {
+        let t = fast.time();
+        assert_eq!(t, reference.time());
+        let u = input(t);
         fast.set_inputs(&u).unwrap();
         reference.set_inputs(&u).unwrap();
         fast.step(h).unwrap();
@@ -188,6 +201,33 @@ fn long_and_single_internal_steps_agree_with_the_reference_step() {
     assert_agree("0.1 s steps", &rel);
     let rel = compare(late, 1e-4, 3000, true, pulses);
     assert_agree("0.1 ms steps", &rel);
+}
+
+/// Custom robots of 1, 3 and 12 joints (DH joints and placements) through both steps, every
+/// effect on, with each integrator: the same agreement as the preset's.
+#[test]
+fn custom_robots_agree_with_the_reference_step() {
+    for n in [1, 3, 12] {
+        for integrator in [
+            Integrator::VelocityVerlet,
+            Integrator::SymplecticEuler,
+            Integrator::Rk4,
+        ] {
+            let cfg = PlantConfig {
+                integrator,
+                ..common::custom_config(n)
+            };
+            let q0 = cfg.initial_q.clone();
+            let rel = compare_with(cfg, 1e-3, 400, |t| {
+                let mut u = common::sine_inputs(&q0, t);
+                if t % 0.2 < 0.02 {
+                    u.tau_ext[n - 1] = 3.0;
+                }
+                u
+            });
+            assert_agree(&format!("custom n = {n}, {integrator:?}"), &rel);
+        }
+    }
 }
 
 #[test]

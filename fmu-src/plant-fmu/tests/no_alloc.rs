@@ -1,0 +1,124 @@
+//! `FlexibleJointArm::do_step` allocates nothing (the FMI layer's contract), for the default
+//! robot and for models of 3 and 12 joints: a counting global allocator around the system
+//! allocator counts the allocations made by the test thread while the model steps.
+//!
+//! This test binary is the only place of the crate with `unsafe`: implementing `GlobalAlloc`
+//! requires it.
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fmi2::Model;
+use plant_fmu::FlexibleJointArm;
+use plant_fmu::variables::{Vars, table, table_for};
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread while `ARMED` is set.
+    static COUNT: Cell<u64> = const { Cell::new(0) };
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    // `try_with`: the thread-local may be gone during thread teardown.
+    let _ = ARMED.try_with(|a| {
+        if a.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged, so the
+// `GlobalAlloc` contract holds exactly as for `System`; the bookkeeping touches only
+// const-initialised thread-locals of `Cell` type, which never allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract (see the impl comment).
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded contract.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    COUNT.with(|c| c.set(0));
+    ARMED.with(|a| a.set(true));
+    f();
+    ARMED.with(|a| a.set(false));
+    COUNT.with(Cell::get)
+}
+
+/// A custom chain of n joints from the presets' joints and links (Table I, then the Panda).
+fn chain(n: usize) -> kinematics::Chain {
+    let (t, p) = (
+        kinematics::presets::table_one(),
+        kinematics::presets::panda(),
+    );
+    kinematics::Chain {
+        joints: t.joints.iter().chain(&p.joints).take(n).copied().collect(),
+        links: t.links.iter().chain(&p.links).take(n).copied().collect(),
+        rotor_inertia: t
+            .rotor_inertia
+            .iter()
+            .chain(&p.rotor_inertia)
+            .take(n)
+            .copied()
+            .collect(),
+        gravity: t.gravity,
+    }
+}
+
+#[test]
+fn do_step_allocates_nothing() {
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![0.0_f64; 7]))) > 0);
+    for n in [3, 7, 12] {
+        let (interface, vars) = if n == 7 {
+            table().clone()
+        } else {
+            table_for(n)
+        };
+        let mut values = interface.start_values().clone();
+        // The placeholder table of another n starts at robot = "custom": a chain of n joints.
+        let mut m = if n == 7 {
+            FlexibleJointArm::default()
+        } else {
+            FlexibleJointArm::with_vars(vars.clone(), Some(chain(n)))
+        };
+        m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
+        run(&mut m, &mut values, &vars, n);
+    }
+}
+
+fn run(m: &mut FlexibleJointArm, values: &mut fmi2::Values, vars: &Vars, n: usize) {
+    m.do_step(values, 0.0, 1e-3, &mut fmi2::NoLog).unwrap();
+    let count = allocations_during(|| {
+        for k in 1..200 {
+            values.set(vars.tau_ext.at(n - 1), 3.0 * (0.05 * f64::from(k)).sin());
+            m.do_step(values, f64::from(k) * 1e-3, 1e-3, &mut fmi2::NoLog)
+                .unwrap();
+        }
+    });
+    assert_eq!(count, 0, "n = {n}: {count} allocations");
+    assert!(
+        values.get(vars.qd.at(n - 1)).abs() > 1e-6,
+        "n = {n}: the arm moved"
+    );
+}

@@ -1,0 +1,153 @@
+//! `Plant::set_inputs` and `Plant::step` allocate nothing, for 1, 3, 7 and 12 joints and every
+//! integrator: a counting global allocator around the system allocator counts the allocations
+//! made by the test thread while the plant steps.
+//!
+//! This test binary is the only place of the crate with `unsafe`: implementing `GlobalAlloc`
+//! requires it. The library itself is `#![forbid(unsafe_code)]`.
+#![allow(clippy::unwrap_used)] // tests may unwrap
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use plant::{Integrator, Plant, PlantConfig, PlantInputs};
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread while `ARMED` is set.
+    static COUNT: Cell<u64> = const { Cell::new(0) };
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    // `try_with`: the thread-local may be gone during thread teardown.
+    let _ = ARMED.try_with(|a| {
+        if a.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged, so the
+// `GlobalAlloc` contract holds exactly as for `System`; the bookkeeping touches only
+// const-initialised thread-locals of `Cell` type, which never allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract (see the impl comment).
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        // SAFETY: forwarded contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded contract.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    COUNT.with(|c| c.set(0));
+    ARMED.with(|a| a.set(true));
+    f();
+    ARMED.with(|a| a.set(false));
+    COUNT.with(Cell::get)
+}
+
+/// Every feed-forward kind and the friction feed-forward, with every sensor effect on.
+fn configs(n: usize) -> Vec<PlantConfig> {
+    let base = if n == 7 {
+        PlantConfig::default()
+    } else {
+        common::custom_config(n)
+    };
+    let mut out = vec![];
+    for integrator in [
+        Integrator::VelocityVerlet,
+        Integrator::SymplecticEuler,
+        Integrator::Rk4,
+    ] {
+        for feedforward in [
+            plant::Feedforward::InverseDynamics,
+            plant::Feedforward::Gravity,
+            plant::Feedforward::None,
+        ] {
+            let mut c = PlantConfig {
+                integrator,
+                ..base.clone()
+            };
+            c.controller.feedforward = feedforward;
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[test]
+fn set_inputs_and_step_allocate_nothing() {
+    // The counter sees an allocation (the check below can fail).
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![0.0_f64; 7]))) > 0);
+    for n in [1, 3, 7, 12] {
+        for cfg in configs(n) {
+            let label = format!(
+                "n = {n}, {:?}, {:?}",
+                cfg.integrator, cfg.controller.feedforward
+            );
+            let q0 = cfg.initial_q.clone();
+            let mut p = Plant::new(cfg).unwrap();
+            // Inputs built outside the counted region (building them allocates).
+            let inputs: Vec<PlantInputs> = (0..300)
+                .map(|k| common::sine_inputs(&q0, f64::from(k) * 1e-3))
+                .collect();
+            p.set_inputs(&inputs[0]).unwrap();
+            p.step(1e-3).unwrap();
+            let count = allocations_during(|| {
+                for u in &inputs {
+                    p.set_inputs(u).unwrap();
+                    p.step(1e-3).unwrap();
+                }
+                // A longer step (re-anchored rotations and temperature) and a refused one.
+                p.step(0.02).unwrap();
+                assert!(p.step(1.5e-4).is_err());
+            });
+            assert_eq!(count, 0, "{label}: {count} allocations");
+            assert!(p.outputs().qd.amax() > 1e-3, "{label}: the arm moved");
+        }
+    }
+}
+
+/// A restored plant (postcard) steps without allocating from its first step on: its buffers
+/// are rebuilt on deserialisation, not on first use.
+#[test]
+fn a_restored_plant_steps_without_allocating() {
+    for n in [3, 12] {
+        let cfg = common::custom_config(n);
+        let q0 = cfg.initial_q.clone();
+        let mut p = Plant::new(cfg).unwrap();
+        p.set_inputs(&common::sine_inputs(&q0, 0.0)).unwrap();
+        p.step(1e-3).unwrap();
+        let bytes = postcard::to_allocvec(&p).unwrap();
+        let mut restored: Plant = postcard::from_bytes(&bytes).unwrap();
+        let u = common::sine_inputs(&q0, 1e-3);
+        let count = allocations_during(|| {
+            restored.set_inputs(&u).unwrap();
+            restored.step(1e-3).unwrap();
+        });
+        assert_eq!(count, 0, "n = {n}");
+        p.set_inputs(&u).unwrap();
+        p.step(1e-3).unwrap();
+        assert_eq!(p.outputs(), restored.outputs());
+    }
+}
