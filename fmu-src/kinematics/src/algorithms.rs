@@ -28,7 +28,7 @@
 use nalgebra::{DMatrix, Matrix3, Rotation3, SMatrix, Vector3};
 
 use crate::spatial::{cross_force, join, skew, spatial_inertia};
-use crate::{Chain, JointFrame, SensorPose, Workspace};
+use crate::{Chain, JointFrame, LinkMotion, SensorPose, Workspace};
 
 /// How much of the forward recursion to run.
 const POSITION: u8 = 0;
@@ -199,8 +199,9 @@ pub(crate) enum Twist {
     MinusQuarter,
     /// Any other `α`.
     General(PlaneRotation),
-    /// A placement's rotation `R` (any rotation; its lever has three entries).
-    Rotation(Matrix3<f64>),
+    /// A placement's rotation `R` (any rotation; its lever has three entries): the matrix and
+    /// the lever are the joint's [`PlacementConstants`].
+    Rotation,
 }
 
 impl Twist {
@@ -377,19 +378,36 @@ impl<const PLUS: bool> TwistOps for QuarterTwist<PLUS> {
     }
 }
 
-/// A placement's fixed rotation `F = R` (a full 3×3 rotation) with its three-entry lever
-/// `s = Rᵀ p`.
+/// A placement's fixed rotation `F = R` (a full 3×3 rotation) and its three-entry lever
+/// `s = Rᵀ p`, cached per joint in the workspace (unused, identity and zero, for a DH joint: its
+/// twist and lever are in [`JointConstants`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PlacementConstants {
+    /// `F = R`.
+    pub(crate) rotation: Matrix3<f64>,
+    /// `s = Rᵀ p`.
+    pub(crate) lever: Vector3<f64>,
+}
+
+impl PlacementConstants {
+    pub(crate) const NONE: Self = Self {
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        lever: Vector3::new(0.0, 0.0, 0.0),
+    };
+}
+
+/// The [`TwistOps`] of a placement (its [`PlacementConstants`]).
 #[derive(Clone, Copy)]
-struct FixedRotation(Matrix3<f64>);
+struct FixedRotation(PlacementConstants);
 
 impl TwistOps for FixedRotation {
     #[inline(always)]
     fn rx(self, v: &Vector3<f64>) -> Vector3<f64> {
-        self.0 * v
+        self.0.rotation * v
     }
     #[inline(always)]
     fn rx_t(self, v: &Vector3<f64>) -> Vector3<f64> {
-        self.0.tr_mul(v)
+        self.0.rotation.tr_mul(v)
     }
     #[inline(always)]
     fn right_mul(
@@ -398,37 +416,77 @@ impl TwistOps for FixedRotation {
         c1: &Vector3<f64>,
         c2: &Vector3<f64>,
     ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let f = &self.0;
+        let f = &self.0.rotation;
         let col = |k: usize| c0 * f[(0, k)] + c1 * f[(1, k)] + c2 * f[(2, k)];
         (col(0), col(1), col(2))
     }
     #[inline(always)]
     fn congruence(self, x: &mut SymSpatial) {
-        x.rotate_by(&self.0);
+        x.rotate_by(&self.0.rotation);
     }
     #[inline(always)]
-    fn lever_cross(self, j: &JointConstants, v: &Vector3<f64>) -> Vector3<f64> {
-        j.lever().cross(v)
+    fn lever_cross(self, _: &JointConstants, v: &Vector3<f64>) -> Vector3<f64> {
+        self.0.lever.cross(v)
     }
     #[inline(always)]
-    fn translate(self, x: &mut SymSpatial, j: &JointConstants) {
-        x.translate_by(&j.lever());
+    fn translate(self, x: &mut SymSpatial, _: &JointConstants) {
+        x.translate_by(&self.0.lever);
     }
     #[inline(always)]
     fn lever_through(
         self,
-        j: &JointConstants,
+        _: &JointConstants,
         c0: &Vector3<f64>,
         c1: &Vector3<f64>,
         c2: &Vector3<f64>,
     ) -> Vector3<f64> {
-        c0 * j.sx + c1 * j.sy + c2 * j.sz
+        let s = &self.0.lever;
+        c0 * s.x + c1 * s.y + c2 * s.z
     }
 }
 
-/// Runs `$body` with `$t` bound to the [`TwistOps`] implementation of `$twist`.
+/// Which kinds of joint a chain has: [`DhOnly`] (every joint modified DH) or [`AnyJoint`]. The
+/// recursions are compiled for each: without placements the loops carry no code for them (a
+/// placement's full-rotation arm in the dispatch of [`with_twist!`] costs the DH path ~10 %
+/// through register pressure). The workspace knows which applies (`Workspace::all_dh`).
+pub(crate) trait Kinds {
+    /// Whether a joint may be a placement.
+    const PLACEMENTS: bool;
+}
+
+/// Every joint modified DH.
+pub(crate) struct DhOnly;
+
+impl Kinds for DhOnly {
+    const PLACEMENTS: bool = false;
+}
+
+/// DH joints and placements.
+pub(crate) struct AnyJoint;
+
+impl Kinds for AnyJoint {
+    const PLACEMENTS: bool = true;
+}
+
+/// Runs `$body` with `$k` the [`Kinds`] of the workspace's chain (`$ws.all_dh`).
+macro_rules! by_kinds {
+    ($ws:expr, $k:ident => $body:expr) => {
+        if $ws.all_dh {
+            type $k = DhOnly;
+            $body
+        } else {
+            type $k = AnyJoint;
+            $body
+        }
+    };
+}
+
+/// Runs `$body` with `$t` bound to the [`TwistOps`] implementation of `$twist`; `$placement`
+/// (the joint's [`PlacementConstants`], evaluated for a placement only) gives a placement's.
+/// For the kinds `$k` = [`DhOnly`] a placement's arm is the identity's code: never run (such a
+/// chain has no placement), it keeps the arms' code to the DH cases.
 macro_rules! with_twist {
-    ($twist:expr, $t:ident => $body:expr) => {
+    ($k:ty, $twist:expr, $placement:expr, $t:ident => $body:expr) => {
         match $twist {
             Twist::Zero => {
                 let $t = NoTwist;
@@ -446,24 +504,27 @@ macro_rules! with_twist {
                 let $t = r;
                 $body
             }
-            Twist::Rotation(m) => {
-                let $t = FixedRotation(m);
+            Twist::Rotation if <$k as Kinds>::PLACEMENTS => {
+                let $t = FixedRotation($placement);
+                $body
+            }
+            Twist::Rotation => {
+                let $t = NoTwist;
                 $body
             }
         }
     };
 }
 
-/// Per-joint constants of the joint frame, cached in the workspace.
+/// Per-joint constants of the joint frame, cached in the workspace (a placement's rotation
+/// and lever are its [`PlacementConstants`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct JointConstants {
     /// The fixed rotation `F_i` (`Rx(α_{i−1})` for DH).
     pub(crate) twist: Twist,
-    /// x entry of the lever `s_i` (in the axes after `F_i`): `a_{i−1}` for DH.
+    /// x entry of the DH lever `s_i = [a_{i−1}, 0, d_i]` (in the axes after `Rx(α_{i−1})`).
     pub(crate) sx: f64,
-    /// y entry of the lever: 0 for DH (and unused there).
-    pub(crate) sy: f64,
-    /// z entry of the lever: `d_i` for DH.
+    /// z entry of the DH lever.
     pub(crate) sz: f64,
     /// `^{i−1}p_i` (`F_i s_i`; for DH [`crate::DhJoint::origin`], for a placement its
     /// translation).
@@ -476,45 +537,45 @@ impl JointConstants {
     pub(crate) const IDENTITY: Self = Self {
         twist: Twist::Zero,
         sx: 0.0,
-        sy: 0.0,
         sz: 0.0,
         origin: Vector3::new(0.0, 0.0, 0.0),
         theta_offset: 0.0,
     };
 
-    /// The constants of a joint frame.
-    pub(crate) fn of(frame: &JointFrame) -> Self {
+    /// The constants of a joint frame, and a placement's rotation and lever
+    /// ([`PlacementConstants::NONE`] for a DH joint).
+    pub(crate) fn of(frame: &JointFrame) -> (Self, PlacementConstants) {
         match frame {
-            JointFrame::Dh(joint) => Self {
-                twist: Twist::new(joint.alpha),
-                sx: joint.a,
-                sy: 0.0,
-                sz: joint.d,
-                origin: joint.origin(),
-                theta_offset: joint.theta_offset,
-            },
+            JointFrame::Dh(joint) => (
+                Self {
+                    twist: Twist::new(joint.alpha),
+                    sx: joint.a,
+                    sz: joint.d,
+                    origin: joint.origin(),
+                    theta_offset: joint.theta_offset,
+                },
+                PlacementConstants::NONE,
+            ),
             JointFrame::Placement {
                 rotation,
                 translation,
             } => {
                 let f = *rotation.matrix();
-                let s = f.tr_mul(translation);
-                Self {
-                    twist: Twist::Rotation(f),
-                    sx: s.x,
-                    sy: s.y,
-                    sz: s.z,
-                    origin: *translation,
-                    theta_offset: 0.0,
-                }
+                (
+                    Self {
+                        twist: Twist::Rotation,
+                        sx: 0.0,
+                        sz: 0.0,
+                        origin: *translation,
+                        theta_offset: 0.0,
+                    },
+                    PlacementConstants {
+                        rotation: f,
+                        lever: f.tr_mul(translation),
+                    },
+                )
             }
         }
-    }
-
-    /// The lever `s_i` as a vector.
-    #[inline(always)]
-    fn lever(&self) -> Vector3<f64> {
-        Vector3::new(self.sx, self.sy, self.sz)
     }
 
     /// `^iX_{i−1}ᵀ f`: a spatial force `[n; f]` from frame i into frame i−1 (`Rz(θ)`, shift by
@@ -766,15 +827,17 @@ impl SymSpatial {
         self.set_blocks(&a2, &b2, &m);
     }
 
+    /// `self ← base + self` entry by entry (floating-point addition commutes: the same numbers
+    /// as `base`'s copy plus `self`, what the ABA computed before it updated in place).
     #[inline(always)]
-    fn add_assign(&mut self, o: &Self) {
+    fn add_to(&mut self, base: &Self) {
         for k in 0..6 {
-            self.a[k] += o.a[k];
-            self.m[k] += o.m[k];
+            self.a[k] += base.a[k];
+            self.m[k] += base.m[k];
         }
         for r in 0..3 {
             for c in 0..3 {
-                self.b[r][c] += o.b[r][c];
+                self.b[r][c] += base.b[r][c];
             }
         }
     }
@@ -850,8 +913,9 @@ pub(crate) fn refresh_joints(chain: &Chain, ws: &mut Workspace) {
     if changed {
         for (i, joint) in chain.joints.iter().enumerate() {
             ws.frame_cache[i] = *joint;
-            ws.joint[i] = JointConstants::of(joint);
+            (ws.joint[i], ws.placement[i]) = JointConstants::of(joint);
         }
+        ws.all_dh = chain.joints.iter().all(|j| j.as_dh().is_some());
     }
 }
 
@@ -930,23 +994,21 @@ pub(crate) fn joints<'a>(name: &str, v: &'a (impl AsRef<[f64]> + ?Sized), n: usi
 }
 
 /// One link of the forward recursion, `rz = Rz(θ_i)`: updates the base pose (unless `!POSE`),
-/// gravity in the link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the origin's velocity
-/// and acceleration), writes `ws.links[i]` and `ws.rz[i]`.
+/// gravity in the link frame and the motion of link i from link i−1 (eqs. 3b, 3c and the
+/// origin's velocity and acceleration), and writes them into `link`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn forward_link<const LEVEL: u8, const POSE: bool, T: TwistOps>(
     t: T,
-    ws: &mut Workspace,
-    i: usize,
+    j: &JointConstants,
     rz: PlaneRotation,
     qd: f64,
     qdd: f64,
     rot_base: &mut Matrix3<f64>,
     pos_base: &mut Vector3<f64>,
     m: &mut Motion,
+    link: &mut LinkMotion,
 ) {
-    let j = ws.joint[i];
-    ws.rz[i] = rz;
     if POSE {
         // ^0R_i = ^0R_{i−1} F Rz(θ), ^0p_i = ^0p_{i−1} + ^0R_{i−1} F s, column by column.
         let r = &mut *rot_base;
@@ -956,7 +1018,7 @@ fn forward_link<const LEVEL: u8, const POSE: bool, T: TwistOps>(
             r.column(2).into_owned(),
         );
         let (c0x, c1x, c2x) = t.right_mul(&c0, &c1, &c2);
-        *pos_base += t.lever_through(&j, &c0x, &c1x, &c2x);
+        *pos_base += t.lever_through(j, &c0x, &c1x, &c2x);
         let c0z = c0x * rz.c + c1x * rz.s;
         let c1z = c1x * rz.c - c0x * rz.s;
         r.set_column(0, &c0z);
@@ -970,13 +1032,13 @@ fn forward_link<const LEVEL: u8, const POSE: bool, T: TwistOps>(
         // In the axes after F (origin i−1): ω̃ = Fᵀ ω_{i−1}; the origin i sits at s.
         let w = t.rx_t(omega);
         // v_i = ^iR_{i−1}(v_{i−1} + ω_{i−1} × p_i) = Rzᵀ(Fᵀ v_{i−1} + ω̃ × s).
-        let v_s = t.rx_t(vel) - t.lever_cross(&j, &w);
+        let v_s = t.rx_t(vel) - t.lever_cross(j, &w);
         let omega_in_i = rz.rz_t(&w); // ^iR_{i−1} ω_{i−1}
         if LEVEL >= ACCELERATION {
             // a_i = ^iR_{i−1}(a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i))
             let wd = t.rx_t(omega_dot);
-            let w_x_s = -t.lever_cross(&j, &w);
-            *acc = rz.rz_t(&(t.rx_t(acc) - t.lever_cross(&j, &wd) + w.cross(&w_x_s)));
+            let w_x_s = -t.lever_cross(j, &w);
+            *acc = rz.rz_t(&(t.rx_t(acc) - t.lever_cross(j, &wd) + w.cross(&w_x_s)));
             // ω̇_i = ^iR_{i−1} ω̇_{i−1} + (^iR_{i−1} ω_{i−1}) × q̇_i z + q̈_i z   (eq. 3c)
             let wd_i = rz.rz_t(&wd);
             *omega_dot = Vector3::new(
@@ -989,7 +1051,6 @@ fn forward_link<const LEVEL: u8, const POSE: bool, T: TwistOps>(
         *omega = Vector3::new(omega_in_i.x, omega_in_i.y, omega_in_i.z + qd);
         *vel = rz.rz_t(&v_s);
     }
-    let link = &mut ws.links[i];
     if POSE {
         link.rotation_to_base = Rotation3::from_matrix_unchecked(*rot_base);
         link.position = *pos_base;
@@ -1024,6 +1085,18 @@ fn forward_pass<const LEVEL: u8>(
 ) {
     refresh_joints(chain, ws);
     ws.kept = None;
+    by_kinds!(ws, K => forward_loop::<LEVEL, K>(chain, ws, q, qd, qdd));
+}
+
+/// [`forward_pass`]'s loop for the joint kinds `K`.
+#[inline(always)]
+fn forward_loop<const LEVEL: u8, K: Kinds>(
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: impl JointInput,
+    qdd: impl JointInput,
+) {
     let mut rot_base = Matrix3::identity();
     let mut pos_base = Vector3::zeros();
     let mut m = (
@@ -1033,18 +1106,30 @@ fn forward_pass<const LEVEL: u8>(
         Vector3::zeros(),
         chain.gravity,
     );
-    for (i, &qi) in q.iter().enumerate() {
-        let theta = qi + ws.joint[i].theta_offset;
-        with_twist!(ws.joint[i].twist, t => forward_link::<LEVEL, true, _>(
+    let n = q.len();
+    let Workspace {
+        links,
+        joint,
+        placement,
+        rz: rzs,
+        ..
+    } = ws;
+    let (links, joint, placement, rzs) =
+        (&mut links[..n], &joint[..n], &placement[..n], &mut rzs[..n]);
+    for i in 0..n {
+        let j = &joint[i];
+        let rz = PlaneRotation::new(q[i] + j.theta_offset);
+        rzs[i] = rz;
+        with_twist!(K, j.twist, placement[i], t => forward_link::<LEVEL, true, _>(
             t,
-            ws,
-            i,
-            PlaneRotation::new(theta),
+            j,
+            rz,
             qd.at(i),
             qdd.at(i),
             &mut rot_base,
             &mut pos_base,
             &mut m,
+            &mut links[i],
         ));
     }
 }
@@ -1139,14 +1224,30 @@ fn rnea_with<'w>(
     qdd: impl JointInput,
 ) -> &'w [f64] {
     forward_pass::<ACCELERATION>(chain, ws, q, qd, qdd);
+    by_kinds!(ws, K => newton_euler::<K>(chain, ws));
+    &ws.tau
+}
+
+/// RNEA's backward pass for the joint kinds `K`, from the workspace's forward kinematics into
+/// `ws.tau`.
+#[inline(always)]
+fn newton_euler<K: Kinds>(chain: &Chain, ws: &mut Workspace) {
     let n = ws.n();
     // Newton–Euler per link (frame i), gravity entering as a base acceleration −g; forces
     // f_i, moments n_i exerted on link i by link i−1, accumulated from the tip.
     let mut f_child = Vector3::zeros(); // ^{i+1}f_{i+1}
     let mut n_child = Vector3::zeros(); // ^{i+1}n_{i+1}
+    let (links, bodies, joint, placement, rzs, tau) = (
+        &ws.links[..n],
+        &chain.links[..n],
+        &ws.joint[..n],
+        &ws.placement[..n],
+        &ws.rz[..n],
+        &mut ws.tau[..n],
+    );
     for i in (0..n).rev() {
-        let link = &ws.links[i];
-        let body = &chain.links[i];
+        let link = &links[i];
+        let body = &bodies[i];
         let a_g = link.accel
             - link
                 .rotation_to_base
@@ -1157,9 +1258,9 @@ fn rnea_with<'w>(
         let moment = body.inertia_com * wd + w.cross(&(body.inertia_com * w));
         let (f_from_child, n_from_child) = if i + 1 < n {
             // ^iR_{i+1} = F_{i+1} Rz(θ_{i+1}); ^ip_{i+1} = F_{i+1} s_{i+1}.
-            let jc = &ws.joint[i + 1];
-            let rz = &ws.rz[i + 1];
-            with_twist!(jc.twist, t => {
+            let jc = &joint[i + 1];
+            let rz = &rzs[i + 1];
+            with_twist!(K, jc.twist, placement[i + 1], t => {
                 let f = t.rx(&rz.rz(&f_child));
                 (f, t.rx(&rz.rz(&n_child)) + jc.origin.cross(&f))
             })
@@ -1168,9 +1269,8 @@ fn rnea_with<'w>(
         };
         f_child = force + f_from_child;
         n_child = moment + c.cross(&force) + n_from_child;
-        ws.tau[i] = n_child.z;
+        tau[i] = n_child.z;
     }
-    &ws.tau
 }
 
 /// Forward dynamics by Featherstone's articulated-body algorithm (O(n)):
@@ -1237,7 +1337,58 @@ pub(crate) fn aba_cached<const POSE: bool, const MODE: u8>(
     tau: &[f64],
     with_rotor: bool,
 ) {
-    let n = ws.n();
+    match ws.n() {
+        7 => {
+            by_kinds!(ws, K => aba_of::<POSE, MODE, K>(Fixed::<7>, chain, ws, q, qd, tau, with_rotor))
+        }
+        n => {
+            by_kinds!(ws, K => aba_of::<POSE, MODE, K>(Dynamic(n), chain, ws, q, qd, tau, with_rotor))
+        }
+    }
+}
+
+/// The number of joints the ABA's passes run over: a constant ([`Fixed`], for the 7-joint
+/// presets: the passes compile as for a const-generic chain) or the chain's n at run time
+/// ([`Dynamic`]). Both give the same operations on the same numbers.
+pub(crate) trait Length: Copy {
+    /// The number of joints.
+    fn get(self) -> usize;
+}
+
+/// A number of joints known at compile time.
+#[derive(Clone, Copy)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<const N: usize> Length for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+/// A number of joints known at run time.
+#[derive(Clone, Copy)]
+pub(crate) struct Dynamic(usize);
+
+impl Length for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+/// [`aba_cached`] for the joint kinds `K` of the chain.
+#[inline(always)]
+fn aba_of<const POSE: bool, const MODE: u8, K: Kinds>(
+    len: impl Length,
+    chain: &Chain,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    with_rotor: bool,
+) {
+    let n = len.get();
     // Pass 1 (with the forward recursion): spatial velocities v_i = [ω_i; v_i],
     // velocity-product accelerations c_i = v_i ×m S q̇_i, rigid-body inertias and bias forces
     // p_i = v_i ×f I_i v_i.
@@ -1250,41 +1401,65 @@ pub(crate) fn aba_cached<const POSE: bool, const MODE: u8>(
         Vector3::zeros(),
         chain.gravity,
     );
-    for i in 0..n {
-        let rz = if MODE == SAME_Q || MODE == ROTATED {
-            ws.rz[i]
-        } else {
-            PlaneRotation::new(q[i] + ws.joint[i].theta_offset)
-        };
-        with_twist!(ws.joint[i].twist, t => forward_link::<VELOCITY, POSE, _>(
-            t,
-            ws,
-            i,
-            rz,
-            qd[i],
-            0.0,
-            &mut rot_base,
-            &mut pos_base,
-            &mut m,
-        ));
-        let (w, v) = (&m.0, &m.2);
-        let body = &ws.body[i];
-        // c_i = q̇ [ω × z; v × z] = q̇ [ω_y, −ω_x, 0, v_y, −v_x, 0].
-        ws.c[i] = [qd[i] * w.y, -qd[i] * w.x, qd[i] * v.y, -qd[i] * v.x];
-        // I v = [A ω + h × v; m v + ω × h].
-        let nv = body.a * w + body.h.cross(v);
-        let f = v * body.mass + w.cross(&body.h);
-        ws.bias_a[i] = cross_force(&join(w, v), &join(&nv, &f));
+    {
+        let Workspace {
+            links,
+            joint,
+            placement,
+            rz: rzs,
+            body,
+            c,
+            bias_a,
+            ..
+        } = &mut *ws;
+        let (links, joint, placement, rzs, body, c, bias_a) = (
+            &mut links[..n],
+            &joint[..n],
+            &placement[..n],
+            &mut rzs[..n],
+            &body[..n],
+            &mut c[..n],
+            &mut bias_a[..n],
+        );
+        let (q, qd) = (&q[..n], &qd[..n]);
+        for i in 0..n {
+            let j = &joint[i];
+            let rz = if MODE == SAME_Q || MODE == ROTATED {
+                rzs[i]
+            } else {
+                PlaneRotation::new(q[i] + j.theta_offset)
+            };
+            rzs[i] = rz;
+            with_twist!(K, j.twist, placement[i], t => forward_link::<VELOCITY, POSE, _>(
+                t,
+                j,
+                rz,
+                qd[i],
+                0.0,
+                &mut rot_base,
+                &mut pos_base,
+                &mut m,
+                &mut links[i],
+            ));
+            let (w, v) = (&m.0, &m.2);
+            let body = &body[i];
+            // c_i = q̇ [ω × z; v × z] = q̇ [ω_y, −ω_x, 0, v_y, −v_x, 0].
+            c[i] = [qd[i] * w.y, -qd[i] * w.x, qd[i] * v.y, -qd[i] * v.x];
+            // I v = [A ω + h × v; m v + ω × h].
+            let nv = body.a * w + body.h.cross(v);
+            let f = v * body.mass + w.cross(&body.h);
+            bias_a[i] = cross_force(&join(w, v), &join(&nv, &f));
+        }
     }
     // Pass 2: articulated inertias from the tip, S = e_z. Carried to the parent unprojected,
     // `Xᵀ I^a X = Xᵀ I^A X − (Xᵀ U)(Xᵀ U)ᵀ / D` and `Xᵀ p^a = Xᵀ(p^A + I^A c) + (Xᵀ U) u′ / D`
     // with `u′ = u − Uᵀ c`: the congruence does not wait for the division. What link i hands
-    // to its parent is carried in locals (`carry`, `carry_p`): a round trip through memory
-    // would stall on store forwarding. I^A_i = I_i + carry, p^A_i = p_i + carry_p.
+    // to its parent is carried in locals (`ia`, updated in place, and `carry_p`): a round trip
+    // through memory would stall on store forwarding. I^A_i = I_i + carry, p^A_i = p_i + carry_p.
     if MODE == SAME_Q {
-        bias_pass(ws, tau);
+        bias_pass::<K>(len, ws, tau);
     } else {
-        articulated_pass::<MODE>(chain, ws, tau, with_rotor);
+        articulated_pass::<MODE, K>(len, chain, ws, tau, with_rotor);
         ws.kept = if MODE == KEEP {
             for (k, x) in ws.kept_q.iter_mut().zip(q) {
                 *k = x.to_bits();
@@ -1294,35 +1469,59 @@ pub(crate) fn aba_cached<const POSE: bool, const MODE: u8>(
             None
         };
     }
-    acceleration_pass(chain, ws);
+    acceleration_pass::<K>(len, chain, ws);
 }
 
 /// ABA pass 2 without the inertias: the bias forces from the tip with `I^A_i`, `Xᵀ U_i`,
 /// `1 / D_i` and the rotations a [`KEEP`] call left (the same operations as
 /// [`articulated_pass`] on them).
 #[inline(always)]
-fn bias_pass(ws: &mut Workspace, tau: &[f64]) {
-    let n = ws.n();
+fn bias_pass<K: Kinds>(len: impl Length, ws: &mut Workspace, tau: &[f64]) {
+    let n = len.get();
+    let Workspace {
+        ia,
+        bias_a,
+        c,
+        joint,
+        placement,
+        rz: rzs,
+        u_vec: tus,
+        d_inv: d_invs,
+        u: us,
+        ..
+    } = ws;
+    let (ia, bias_a, c, joint, placement, rzs, tus, d_invs, us, tau) = (
+        &ia[..n],
+        &bias_a[..n],
+        &c[..n],
+        &joint[..n],
+        &placement[..n],
+        &rzs[..n],
+        &tus[..n],
+        &d_invs[..n],
+        &mut us[..n],
+        &tau[..n],
+    );
     let mut carry_p = [0.0; 6];
     for i in (0..n).rev() {
-        let ia = &ws.ia[i];
-        let bias = &ws.bias_a[i];
+        let ia = &ia[i];
+        let bias = &bias_a[i];
         let pa: [f64; 6] = if i + 1 < n {
             std::array::from_fn(|k| bias[k] + carry_p[k])
         } else {
             std::array::from_fn(|k| bias[k])
         };
         let u_vec = ia.column_z();
-        let c = &ws.c[i];
+        let c = &c[i];
         let u_c = (u_vec[0] * c[0] + u_vec[1] * c[1]) + (u_vec[3] * c[2] + u_vec[4] * c[3]);
         let u_prime = (tau[i] - pa[2]) - u_c;
-        ws.u[i] = u_prime;
+        us[i] = u_prime;
         if i > 0 {
-            let (jc, rz) = (ws.joint[i], ws.rz[i]);
+            let (jc, rz) = (&joint[i], &rzs[i]);
             let ic = ia.mul_planar(c);
             let p_ic: [f64; 6] = std::array::from_fn(|k| pa[k] + ic[k]);
-            let tp = with_twist!(jc.twist, t => jc.force_to_parent(t, &rz, &p_ic));
-            let (tu, d_inv) = (ws.u_vec[i], ws.d_inv[i]);
+            let tp = with_twist!(K, jc.twist, placement[i], t => jc.force_to_parent(t, rz, &p_ic));
+            let (tu, d_inv) = (&tus[i], d_invs[i]);
             let ud = u_prime * d_inv;
             carry_p = std::array::from_fn(|k| tp[k] + tu[k] * ud);
         }
@@ -1331,55 +1530,82 @@ fn bias_pass(ws: &mut Workspace, tau: &[f64]) {
 
 /// ABA pass 2: articulated inertias and bias forces from the tip (keeping `I^A_i` if `KEEP`).
 #[inline(always)]
-fn articulated_pass<const MODE: u8>(
+fn articulated_pass<const MODE: u8, K: Kinds>(
+    len: impl Length,
     chain: &Chain,
     ws: &mut Workspace,
     tau: &[f64],
     with_rotor: bool,
 ) {
-    let n = ws.n();
-    let mut carry = SymSpatial::default();
+    let n = len.get();
+    let Workspace {
+        ia: kept,
+        body,
+        bias_a,
+        c,
+        joint,
+        placement,
+        rz: rzs,
+        u_vec: tus,
+        d_inv: d_invs,
+        u: us,
+        ..
+    } = ws;
+    let (kept, body, bias_a, c, joint, placement, rzs) = (
+        &mut kept[..n],
+        &body[..n],
+        &bias_a[..n],
+        &c[..n],
+        &joint[..n],
+        &placement[..n],
+        &rzs[..n],
+    );
+    let (tus, d_invs, us, tau, rotor) = (
+        &mut tus[..n],
+        &mut d_invs[..n],
+        &mut us[..n],
+        &tau[..n],
+        &chain.rotor_inertia[..n],
+    );
+    // What link i hands to its parent, then (in place) the parent's I^A.
+    let mut ia = SymSpatial::default();
     let mut carry_p = [0.0; 6];
     for i in (0..n).rev() {
-        let mut ia = ws.body[i].inertia;
-        let bias = &ws.bias_a[i];
+        let bias = &bias_a[i];
         let pa: [f64; 6] = if i + 1 < n {
-            ia.add_assign(&carry);
+            // I^A_i = I_i + carry.
+            ia.add_to(&body[i].inertia);
             std::array::from_fn(|k| bias[k] + carry_p[k])
         } else {
+            ia = body[i].inertia;
             std::array::from_fn(|k| bias[k])
         };
         if MODE == KEEP {
-            ws.ia[i] = ia;
+            kept[i] = ia;
         }
         let u_vec = ia.column_z();
-        let armature = if with_rotor {
-            chain.rotor_inertia[i]
-        } else {
-            0.0
-        };
+        let armature = if with_rotor { rotor[i] } else { 0.0 };
         let d_inv = 1.0 / (u_vec[2] + armature);
-        let c = &ws.c[i];
+        let c = &c[i];
         // u′ = τ − Sᵀ p^A − Uᵀ c.
         let u_c = (u_vec[0] * c[0] + u_vec[1] * c[1]) + (u_vec[3] * c[2] + u_vec[4] * c[3]);
         let u_prime = (tau[i] - pa[2]) - u_c;
-        let (jc, rz) = (ws.joint[i], ws.rz[i]);
+        let (jc, rz) = (&joint[i], &rzs[i]);
         // Xᵀ U, kept for pass 3: U · a′_i = (Xᵀ U) · a_{i−1} + Uᵀ c.
-        let tu = with_twist!(jc.twist, t => jc.force_to_parent(t, &rz, &u_vec));
-        ws.u_vec[i] = tu;
-        ws.d_inv[i] = d_inv;
-        ws.u[i] = u_prime;
+        let tu = with_twist!(K, jc.twist, placement[i], t => jc.force_to_parent(t, rz, &u_vec));
+        tus[i] = tu;
+        d_invs[i] = d_inv;
+        us[i] = u_prime;
         if i > 0 {
             let ic = ia.mul_planar(c);
             let p_ic: [f64; 6] = std::array::from_fn(|k| pa[k] + ic[k]);
-            let tp = with_twist!(jc.twist, t => {
-                ia.move_to_parent(&jc, t, &rz);
-                jc.force_to_parent(t, &rz, &p_ic)
+            let tp = with_twist!(K, jc.twist, placement[i], t => {
+                ia.move_to_parent(jc, t, rz);
+                jc.force_to_parent(t, rz, &p_ic)
             });
             let w: [f64; 6] = std::array::from_fn(|k| tu[k] * d_inv);
             ia.sub_outer(&tu, &w);
             let ud = u_prime * d_inv;
-            carry = ia;
             carry_p = std::array::from_fn(|k| tp[k] + tu[k] * ud);
         }
     }
@@ -1387,27 +1613,50 @@ fn articulated_pass<const MODE: u8>(
 
 /// ABA pass 3: accelerations from the base into `ws.qdd`, and the links' `ω̇`, `accel`.
 #[inline(always)]
-fn acceleration_pass(chain: &Chain, ws: &mut Workspace) {
+fn acceleration_pass<K: Kinds>(len: impl Length, chain: &Chain, ws: &mut Workspace) {
     // Pass 3: accelerations from the base, a_0 = −a_g = [0; −g];
     // q̈_i = (u′_i − (Xᵀ U_i) · a_{i−1}) / D_i, a_i = X a_{i−1} + c_i + S q̈_i.
-    let n = ws.n();
+    let n = len.get();
+    let Workspace {
+        u_vec: tus,
+        u: us,
+        d_inv: d_invs,
+        qdd: qdds,
+        joint,
+        placement,
+        rz: rzs,
+        c,
+        links,
+        ..
+    } = ws;
+    let (tus, us, d_invs, qdds, joint, placement, rzs, c, links) = (
+        &tus[..n],
+        &us[..n],
+        &d_invs[..n],
+        &mut qdds[..n],
+        &joint[..n],
+        &placement[..n],
+        &rzs[..n],
+        &c[..n],
+        &mut links[..n],
+    );
     let mut a_w = Vector3::zeros();
     let mut a_v = -chain.gravity;
     for i in 0..n {
-        let tu = &ws.u_vec[i];
+        let tu = &tus[i];
         // Pairwise sum: three short chains instead of one long one (pass 3 is latency-bound).
         let ua = (tu[0] * a_w.x + tu[1] * a_w.y)
             + (tu[2] * a_w.z + tu[3] * a_v.x)
             + (tu[4] * a_v.y + tu[5] * a_v.z);
-        let qdd = (ws.u[i] - ua) * ws.d_inv[i];
-        ws.qdd[i] = qdd;
+        let qdd = (us[i] - ua) * d_invs[i];
+        qdds[i] = qdd;
         // a′_i = ^iX_{i−1} a_{i−1} + c_i: Fᵀ, shift by −s, Rz(θ)ᵀ.
-        let (jc, rz) = (&ws.joint[i], &ws.rz[i]);
-        let (w1, v1) = with_twist!(jc.twist, t => {
+        let (jc, rz) = (&joint[i], &rzs[i]);
+        let (w1, v1) = with_twist!(K, jc.twist, placement[i], t => {
             let w1 = t.rx_t(&a_w);
             (w1, t.rx_t(&a_v) - t.lever_cross(jc, &w1))
         });
-        let c = &ws.c[i];
+        let c = &c[i];
         let w2 = rz.rz_t(&w1);
         let v2 = rz.rz_t(&v1);
         let aw = Vector3::new(w2.x + c[0], w2.y + c[1], w2.z + qdd);
@@ -1416,7 +1665,7 @@ fn acceleration_pass(chain: &Chain, ws: &mut Workspace) {
         a_v = av;
         // Classical acceleration of origin i without gravity: spatial a + ω × v, plus g
         // (`^iR_0 g` from the forward recursion).
-        let link = &mut ws.links[i];
+        let link = &mut links[i];
         link.omega_dot = aw;
         link.accel = av + link.omega.cross(&link.velocity) + link.gravity;
     }
@@ -1792,6 +2041,61 @@ mod tests {
         assert!(max_diff(&ours, &reference) < 1e-12 * amax(&reference).max(1.0));
     }
 
+    /// The ABA run over a compile-time number of joints (`Fixed`, the 7-joint chains') and over
+    /// the run-time one (`Dynamic`) gives the same result bit for bit, for each kind of chain
+    /// and each mode; as do the DH-only and the any-joint code of a DH chain.
+    #[test]
+    fn fixed_and_dynamic_lengths_and_kinds_give_the_same_bits() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0xf1ed);
+        for k in 0..40 {
+            let chain = random_chain(&mut rng, 7, k % 2 == 1);
+            let (q, qd, tau) = (
+                random_vector(&mut rng, 7, 3.0),
+                random_vector(&mut rng, 7, 2.0),
+                random_vector(&mut rng, 7, 10.0),
+            );
+            let mut fixed = Workspace::for_chain(&chain);
+            refresh_joints(&chain, &mut fixed);
+            refresh_bodies(&chain, &mut fixed);
+            let mut dynamic = fixed.clone();
+            let mut any = fixed.clone();
+            let rotor = k % 3 == 0;
+            by_kinds!(fixed, K => aba_of::<true, KEEP, K>(Fixed::<7>, &chain, &mut fixed, &q, &qd, &tau, rotor));
+            by_kinds!(dynamic, K => aba_of::<true, KEEP, K>(Dynamic(7), &chain, &mut dynamic, &q, &qd, &tau, rotor));
+            aba_of::<true, KEEP, AnyJoint>(Dynamic(7), &chain, &mut any, &q, &qd, &tau, rotor);
+            let bits = |ws: &Workspace| -> Vec<u64> {
+                ws.qdd
+                    .iter()
+                    .chain(
+                        ws.links
+                            .iter()
+                            .flat_map(|l| l.omega_dot.iter().chain(l.accel.iter())),
+                    )
+                    .map(|x| x.to_bits())
+                    .collect()
+            };
+            assert_eq!(bits(&fixed), bits(&dynamic), "chain {k}");
+            assert_eq!(bits(&fixed), bits(&any), "chain {k}");
+            let (qd2, tau2) = (
+                random_vector(&mut rng, 7, 2.0),
+                random_vector(&mut rng, 7, 5.0),
+            );
+            aba_of::<false, SAME_Q, AnyJoint>(
+                Fixed::<7>, &chain, &mut fixed, &q, &qd2, &tau2, rotor,
+            );
+            aba_of::<false, SAME_Q, AnyJoint>(
+                Dynamic(7),
+                &chain,
+                &mut dynamic,
+                &q,
+                &qd2,
+                &tau2,
+                rotor,
+            );
+            assert_eq!(bits(&fixed), bits(&dynamic), "chain {k}, same q");
+        }
+    }
+
     /// A workspace sized for one chain serves a chain of another length (it is resized), and
     /// gives what a fresh one gives.
     #[test]
@@ -1923,8 +2227,8 @@ mod tests {
             let e = joint.rotation(theta).matrix().transpose();
             let expected = crate::spatial::inertia_to_parent(&e, &joint.origin(), &i6);
             let mut s = SymSpatial::from_matrix(&i6);
-            let jc = JointConstants::of(&joint);
-            with_twist!(jc.twist, t => s.move_to_parent(&jc, t, &PlaneRotation::new(theta)));
+            let (jc, pc) = JointConstants::of(&joint);
+            with_twist!(AnyJoint, jc.twist, pc, t => s.move_to_parent(&jc, t, &PlaneRotation::new(theta)));
             let got = SymSpatial::from_matrix(&expected);
             let diff =
                 s.a.iter()

@@ -2,7 +2,9 @@
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3, Vector6};
 
-use crate::algorithms::{BodyConstants, JointConstants, PlaneRotation, SymSpatial};
+use crate::algorithms::{
+    BodyConstants, JointConstants, PlacementConstants, PlaneRotation, SymSpatial,
+};
 use crate::{Chain, DhJoint, JointFrame, LinkInertia};
 
 /// Motion of link i after [`crate::forward_kinematics`] (or [`crate::rnea`], [`crate::aba`]).
@@ -56,6 +58,11 @@ pub struct Workspace {
     pub(crate) frame_cache: Vec<JointFrame>,
     /// The fixed rotation, the lever `s_i`, `^{i−1}p_i` and `θ_i − q_i` of `frame_cache`.
     pub(crate) joint: Vec<JointConstants>,
+    /// A placement's rotation and lever (of `frame_cache`; unused for DH joints).
+    pub(crate) placement: Vec<PlacementConstants>,
+    /// Whether every joint of `frame_cache` is modified DH (the recursions then run their
+    /// DH-only code, `crate::algorithms::DhOnly`).
+    pub(crate) all_dh: bool,
     /// The link inertias `body` was computed from (NaN at first).
     pub(crate) link_cache: Vec<LinkInertia>,
     /// Spatial inertia, `I_c + m c× c×ᵀ` and `m c` of `link_cache`.
@@ -111,6 +118,8 @@ impl Workspace {
             links: vec![LinkMotion::default(); n],
             frame_cache: vec![nan_joint; n],
             joint: vec![JointConstants::IDENTITY; n],
+            placement: vec![PlacementConstants::NONE; n],
+            all_dh: true,
             link_cache: vec![nan_link; n],
             body: vec![BodyConstants::ZERO; n],
             rz: vec![PlaneRotation::IDENTITY; n],

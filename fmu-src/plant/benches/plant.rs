@@ -16,28 +16,28 @@
 #![allow(clippy::unwrap_used, missing_docs)] // set-up may unwrap; criterion macros lack docs
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use plant::{Integrator, JointVector, Plant, PlantConfig, PlantInputs};
+use plant::{Integrator, Plant, PlantConfig, PlantInputs};
 use std::hint::black_box;
 use std::time::Instant;
 use trajectory::{MultiSineConfig, Reference, Trajectory, TrajectoryConfig};
 
 const COMM_STEPS: usize = 100;
 
-fn inputs(r: &Reference) -> PlantInputs {
-    PlantInputs {
-        q_d: JointVector::from_column_slice(&r.q),
-        qd_d: JointVector::from_column_slice(&r.qd),
-        qdd_d: JointVector::from_column_slice(&r.qdd),
-        tau_ext: JointVector::zeros(r.q.len()),
-    }
+/// The inputs of a trajectory sample, written into `u` (no allocation, as a master's).
+fn inputs(u: &mut PlantInputs, r: &Reference) {
+    u.q_d.copy_from_slice(&r.q);
+    u.qd_d.copy_from_slice(&r.qd);
+    u.qdd_d.copy_from_slice(&r.qdd);
 }
 
 /// `COMM_STEPS` communication steps of 1 ms along `traj`, by the optimised step or the
 /// reference one.
 fn run(plant: &mut Plant, traj: &Trajectory, reference: bool) {
+    let mut u = PlantInputs::zeros(plant.n());
     for _ in 0..COMM_STEPS {
         let r = traj.sample(plant.time()).unwrap();
-        plant.set_inputs(&inputs(&r)).unwrap();
+        inputs(&mut u, &r);
+        plant.set_inputs(&u).unwrap();
         if reference {
             plant.step_reference(1e-3).unwrap();
         } else {

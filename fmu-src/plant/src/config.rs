@@ -55,7 +55,7 @@ impl Robot {
     /// The number of joints n.
     pub fn n(&self) -> usize {
         match self {
-            Self::Preset(_) => 7,
+            Self::Preset(p) => p.dh_joints().len(),
             Self::Custom { chain } => chain.n(),
         }
     }

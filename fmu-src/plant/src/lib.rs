@@ -1,4 +1,6 @@
-//! Simulated flexible-joint arm with its sensors (pure Rust, no FMI).
+//! Simulated flexible-joint arm with its sensors (pure Rust, no FMI), for any serial chain of
+//! n = 1 to 12 revolute joints ([`kinematics::Chain`]): the Table I arm (the default, 7 joints),
+//! the Panda, or a custom chain ([`PlantConfig::for_custom_robot`]; `MODEL.md` §2.5).
 //!
 //! # Model (Spong's reduced flexible-joint model; `fmu-src/plant/MODEL.md` §1)
 //! ```text
@@ -11,7 +13,8 @@
 //!              τ_J,d = g(q_d) (gravity compensation) or RNEA(q_d, q̇_d, q̈_d)
 //! ```
 //! `q` link position, `θ` motor position (reflected through the gear), `B` the reflected rotor
-//! inertia (the chain's `rotor_inertia`), `K`, `D` joint stiffness and damping. The link side is
+//! inertia (the chain's `rotor_inertia`), `K`, `D` joint stiffness and damping, each a vector of
+//! n entries (joint 1..n; [`JointVector`], a `DVector`). The link side is
 //! solved by the articulated-body algorithm ([`kinematics::aba`], no rotor); the rigid limit
 //! `K → ∞` is `(M + B) q̈ + C q̇ + g = τ_m − τ_f` (`aba(.., with_rotor = true)`).
 //!
@@ -84,7 +87,8 @@
 //!   [`SensorTruth`].
 //!
 //! Every effect is switchable in [`PlantConfig`]; every random source is a ChaCha8 stream of
-//! the one seed. [`Plant::step`] allocates nothing.
+//! the one seed. [`Plant::step`] and [`Plant::set_inputs`] allocate nothing: every buffer is
+//! sized for the robot's n in [`Plant::new`] (`tests/no_alloc.rs`).
 //!
 //! ```
 //! use plant::{Plant, PlantConfig, PlantInputs};

@@ -107,7 +107,70 @@ pub struct PlantState {
     pub theta_dot: JointVector,
 }
 
+/// Re-slices each slice to its first `n` entries (a panic if one is shorter), so that the
+/// loops over `0..n` that follow index without bounds checks.
+macro_rules! first {
+    (mut $n:expr; $($v:ident),+ $(,)?) => {
+        $(let $v = &mut $v[..$n];)+
+    };
+    ($n:expr; $($v:ident),+ $(,)?) => {
+        $(let $v = &$v[..$n];)+
+    };
+}
+
+/// The number of joints a step's loops run over: a constant ([`Fixed`], for the 7 joints of
+/// the default robot: the loops compile to straight-line code, as they did with `N = 7`) or the
+/// robot's n at run time ([`Dynamic`]). Both run the same operations on the same numbers.
+trait Length: Copy {
+    /// The number of joints.
+    fn get(self) -> usize;
+}
+
+/// A number of joints known at compile time.
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>;
+
+impl<const N: usize> Length for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+/// A number of joints known at run time.
+#[derive(Clone, Copy)]
+struct Dynamic(usize);
+
+impl Length for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
 impl PlantState {
+    /// `[q, q̇, θ, θ̇]` as slices.
+    #[inline(always)]
+    fn slices(&self) -> [&[f64]; 4] {
+        [
+            self.q.as_slice(),
+            self.qd.as_slice(),
+            self.theta.as_slice(),
+            self.theta_dot.as_slice(),
+        ]
+    }
+
+    /// `[q, q̇, θ, θ̇]` as mutable slices.
+    #[inline(always)]
+    fn slices_mut(&mut self) -> [&mut [f64]; 4] {
+        [
+            self.q.as_mut_slice(),
+            self.qd.as_mut_slice(),
+            self.theta.as_mut_slice(),
+            self.theta_dot.as_mut_slice(),
+        ]
+    }
+
     fn zeros(n: usize) -> Self {
         Self {
             q: JointVector::zeros(n),
@@ -126,7 +189,7 @@ impl PlantState {
     }
 
     fn is_finite(&self) -> bool {
-        let finite = |v: &JointVector| v.iter().all(|x| x.is_finite());
+        let finite = |v: &JointVector| v.as_slice().iter().all(|x| x.is_finite());
         finite(&self.q) && finite(&self.qd) && finite(&self.theta) && finite(&self.theta_dot)
     }
 }
@@ -181,6 +244,28 @@ struct Derivative {
 }
 
 impl Derivative {
+    /// `[q̈, θ̈, τ_J, τ_m]` as slices.
+    #[inline(always)]
+    fn slices(&self) -> [&[f64]; 4] {
+        [
+            self.qdd.as_slice(),
+            self.theta_ddot.as_slice(),
+            self.tau_j.as_slice(),
+            self.tau_m.as_slice(),
+        ]
+    }
+
+    /// `[q̈, θ̈, τ_J, τ_m]` as mutable slices.
+    #[inline(always)]
+    fn slices_mut(&mut self) -> [&mut [f64]; 4] {
+        [
+            self.qdd.as_mut_slice(),
+            self.theta_ddot.as_mut_slice(),
+            self.tau_j.as_mut_slice(),
+            self.tau_m.as_mut_slice(),
+        ]
+    }
+
     fn zeros(n: usize) -> Self {
         Self {
             qdd: JointVector::zeros(n),
@@ -331,8 +416,6 @@ struct Work {
     k2: Derivative,
     k3: Derivative,
     k4: Derivative,
-    /// The sensors' specific forces of one internal step.
-    force: Vec<Vector3<f64>>,
     /// The accelerometers' Gaussian samples of one internal step.
     noise: Vec<[f64; 3]>,
     /// What [`Plant::step`] restores when the state diverges.
@@ -348,7 +431,6 @@ impl Work {
             k2: Derivative::zeros(n),
             k3: Derivative::zeros(n),
             k4: Derivative::zeros(n),
-            force: vec![Vector3::zeros(); n],
             noise: vec![[0.0; 3]; n],
             snapshot: Snapshot::new(n),
         }
@@ -380,7 +462,7 @@ macro_rules! serde_as_size {
 }
 
 serde_as_size!(RateScratch, |s| s.tau.len());
-serde_as_size!(Work, |w| w.force.len());
+serde_as_size!(Work, |w| w.noise.len());
 
 /// The flexible-joint arm with its sensors (see the crate docs for the model).
 ///
@@ -689,7 +771,7 @@ impl Plant {
             }
         }
         for (name, v) in named {
-            if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+            if let Some(j) = v.as_slice().iter().position(|x| !x.is_finite()) {
                 return Err(PlantError::NonFiniteInput {
                     input: name,
                     joint: j,
@@ -717,29 +799,9 @@ impl Plant {
     pub fn step(&mut self, h: f64) -> Result<(), PlantError> {
         let n = self.checked_substeps(h)?;
         self.save_snapshot();
-        if self.dirty {
-            // New inputs, same state: the ABA at the positions of the last step's final one.
-            self.refresh_derivative_with(Aba::SameQ);
-        }
-        let mut clock = TemperatureClock::new(self);
-        for k in 0..n {
-            // The last rate evaluation keeps the ABA's position-only intermediates for the
-            // refresh after the next `set_inputs`.
-            let aba = if k + 1 == n { Aba::Keep } else { Aba::Plain };
-            match self.config.integrator {
-                Integrator::SymplecticEuler => {
-                    self.step_symplectic();
-                    self.refresh_derivative_with(aba);
-                }
-                Integrator::VelocityVerlet => self.step_verlet(aba),
-                Integrator::Rk4 => {
-                    self.step_rk4();
-                    self.refresh_derivative_with(aba);
-                }
-            }
-            self.steps += 1;
-            let temp = clock.advance(self);
-            self.update_sensor_filters(temp);
+        match self.n() {
+            7 => self.advance(Fixed::<7>, n),
+            joints => self.advance(Dynamic(joints), n),
         }
         if !self.state.is_finite() {
             let time = self.time();
@@ -751,6 +813,35 @@ impl Plant {
         }
         self.sample_outputs();
         Ok(())
+    }
+
+    /// The internal steps of [`Plant::step`], for `len` (the robot's n) joints.
+    #[inline(always)]
+    fn advance(&mut self, len: impl Length, n: u64) {
+        if self.dirty {
+            // New inputs, same state: the ABA at the positions of the last step's final one.
+            self.refresh_derivative_with(len, Aba::SameQ);
+        }
+        let mut clock = TemperatureClock::new(self);
+        for k in 0..n {
+            // The last rate evaluation keeps the ABA's position-only intermediates for the
+            // refresh after the next `set_inputs`.
+            let aba = if k + 1 == n { Aba::Keep } else { Aba::Plain };
+            match self.config.integrator {
+                Integrator::SymplecticEuler => {
+                    self.step_symplectic(len);
+                    self.refresh_derivative_with(len, aba);
+                }
+                Integrator::VelocityVerlet => self.step_verlet(len, aba),
+                Integrator::Rk4 => {
+                    self.step_rk4(len);
+                    self.refresh_derivative_with(len, aba);
+                }
+            }
+            self.steps += 1;
+            let temp = clock.advance(self);
+            self.update_sensor_filters(len, temp);
+        }
     }
 
     /// The number of internal steps in the communication step `h`.
@@ -855,55 +946,78 @@ impl Plant {
     }
 
     fn refresh_derivative(&mut self) {
-        self.refresh_derivative_with(Aba::Plain);
+        self.refresh_derivative_with(Dynamic(self.n()), Aba::Plain);
     }
 
-    fn refresh_derivative_with(&mut self, aba: Aba) {
+    #[inline(always)]
+    fn refresh_derivative_with(&mut self, len: impl Length, aba: Aba) {
         self.rates
-            .derivative(&self.state, self.steps, aba, &mut self.deriv);
+            .derivative(len, &self.state, self.steps, aba, &mut self.deriv);
         self.dirty = false;
     }
 
     /// Symplectic Euler with the rates at the current state (`self.deriv`).
-    fn step_symplectic(&mut self) {
+    #[inline(always)]
+    fn step_symplectic(&mut self, len: impl Length) {
         let h = self.rates.params.h;
-        let (s, d) = (&mut self.state, &self.deriv);
-        for i in 0..s.q.len() {
-            s.qd[i] += d.qdd[i] * h;
-            s.theta_dot[i] += d.theta_ddot[i] * h;
-            s.q[i] += s.qd[i] * h;
-            s.theta[i] += s.theta_dot[i] * h;
+        let [q, qd, th, thd] = self.state.slices_mut();
+        let [qdd, thdd, ..] = self.deriv.slices();
+        let n = len.get();
+        first!(mut n; q);
+        first!(mut n; qd, th, thd);
+        first!(n; qdd, thdd);
+        for i in 0..n {
+            qd[i] += qdd[i] * h;
+            thd[i] += thdd[i] * h;
+            q[i] += qd[i] * h;
+            th[i] += thd[i] * h;
         }
     }
 
     /// Velocity Verlet with a velocity predictor; leaves `self.deriv` at the new positions and
     /// the predicted velocities (its error against the final velocities is O(h²)).
-    fn step_verlet(&mut self, aba: Aba) {
+    #[inline(always)]
+    fn step_verlet(&mut self, len: impl Length, aba: Aba) {
         let h = self.rates.params.h;
         let hh = 0.5 * h * h;
-        let (s0, a0, predicted) = (&self.state, &self.deriv, &mut self.work.s2);
-        for i in 0..s0.q.len() {
-            predicted.q[i] = s0.q[i] + s0.qd[i] * h + a0.qdd[i] * hh;
-            predicted.qd[i] = s0.qd[i] + a0.qdd[i] * h;
-            predicted.theta[i] = s0.theta[i] + s0.theta_dot[i] * h + a0.theta_ddot[i] * hh;
-            predicted.theta_dot[i] = s0.theta_dot[i] + a0.theta_ddot[i] * h;
+        {
+            let [q, qd, th, thd] = self.state.slices();
+            let [qdd, thdd, ..] = self.deriv.slices();
+            let [pq, pqd, pth, pthd] = self.work.s2.slices_mut();
+            let n = len.get();
+            first!(n; q, qd, th, thd, qdd, thdd);
+            first!(mut n; pq, pqd, pth, pthd);
+            for i in 0..n {
+                pq[i] = q[i] + qd[i] * h + qdd[i] * hh;
+                pqd[i] = qd[i] + qdd[i] * h;
+                pth[i] = th[i] + thd[i] * h + thdd[i] * hh;
+                pthd[i] = thd[i] + thdd[i] * h;
+            }
         }
         self.rates
-            .derivative(&self.work.s2, self.steps, aba, &mut self.work.k2);
-        let (s, a0, a1, predicted) = (&mut self.state, &self.deriv, &self.work.k2, &self.work.s2);
-        let half = 0.5 * h;
-        for i in 0..s.q.len() {
-            s.qd[i] += (a0.qdd[i] + a1.qdd[i]) * half;
-            s.theta_dot[i] += (a0.theta_ddot[i] + a1.theta_ddot[i]) * half;
-            s.q[i] = predicted.q[i];
-            s.theta[i] = predicted.theta[i];
+            .derivative(len, &self.work.s2, self.steps, aba, &mut self.work.k2);
+        {
+            let [q, qd, th, thd] = self.state.slices_mut();
+            let [qdd0, thdd0, ..] = self.deriv.slices();
+            let [qdd1, thdd1, ..] = self.work.k2.slices();
+            let [pq, _, pth, _] = self.work.s2.slices();
+            let half = 0.5 * h;
+            let n = len.get();
+            first!(mut n; q, qd, th, thd);
+            first!(n; qdd0, thdd0, qdd1, thdd1, pq, pth);
+            for i in 0..n {
+                qd[i] += (qdd0[i] + qdd1[i]) * half;
+                thd[i] += (thdd0[i] + thdd1[i]) * half;
+            }
+            q.copy_from_slice(pq);
+            th.copy_from_slice(pth);
         }
         std::mem::swap(&mut self.deriv, &mut self.work.k2);
         self.dirty = false;
     }
 
     /// Classical RK4; stage 1 is `self.deriv`.
-    fn step_rk4(&mut self) {
+    fn step_rk4(&mut self, len: impl Length) {
         let h = self.rates.params.h;
         let n = self.n();
         // Stage state `s0 + c (v_q̇, k_q̈)` from the velocities of `v` and the rates `k`.
@@ -918,13 +1032,13 @@ impl Plant {
         let w = &mut self.work;
         stage(&self.state, &self.deriv, &self.state, 0.5 * h, &mut w.s2);
         self.rates
-            .derivative(&w.s2, self.steps, Aba::Plain, &mut w.k2);
+            .derivative(len, &w.s2, self.steps, Aba::Plain, &mut w.k2);
         stage(&self.state, &w.k2, &w.s2, 0.5 * h, &mut w.s3);
         self.rates
-            .derivative(&w.s3, self.steps, Aba::Plain, &mut w.k3);
+            .derivative(len, &w.s3, self.steps, Aba::Plain, &mut w.k3);
         stage(&self.state, &w.k3, &w.s3, h, &mut w.s4);
         self.rates
-            .derivative(&w.s4, self.steps, Aba::Plain, &mut w.k4);
+            .derivative(len, &w.s4, self.steps, Aba::Plain, &mut w.k4);
         let wt = h / 6.0;
         let (s, k1) = (&mut self.state, &self.deriv);
         let (s2, s3, s4, k2, k3, k4) = (&w.s2, &w.s3, &w.s4, &w.k2, &w.k3, &w.k4);
@@ -951,12 +1065,12 @@ impl Plant {
     /// `^iR_0 g` the one the ABA's forward recursion carried (no base pose needed).
     #[inline(always)]
     fn specific_force(&self, i: usize) -> Vector3<f64> {
-        let link = self.rates.dynamics.workspace().link(i);
-        let x = &self.rates.params.sensor_x[i];
-        let a = (link.accel - link.gravity)
-            + link.omega_dot.cross(x)
-            + link.omega.cross(&link.omega.cross(x));
-        self.rates.params.sensor_r[i].inverse_transform_vector(&a)
+        let p = &self.rates.params;
+        sensor_specific_force(
+            self.rates.dynamics.workspace().link(i),
+            &p.sensor_x[i],
+            &p.sensor_r[i],
+        )
     }
 
     /// Noise-free accelerometer voltage of sensor `i`, axis `ax` for specific force `f`
@@ -973,19 +1087,30 @@ impl Plant {
     /// here `(S/g₀)(1 + TC_S ΔT) a + (V_0 + S b) + (S δ) ΔT + (S σ) z` with the constants
     /// precomputed; the 3n Gaussian samples `z` are drawn first, in the order of the reference
     /// implementation (sensor by sensor, axes x, y, z; an axis without noise draws nothing).
-    fn update_sensor_filters(&mut self, temp: f64) {
+    #[inline(always)]
+    fn update_sensor_filters(&mut self, len: impl Length, temp: f64) {
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
-        let n = self.n();
-        for i in 0..n {
-            let f = self.specific_force(i);
-            self.work.force[i] = f;
-        }
         let p = &self.rates.params;
         let s = &mut self.sensors;
+        let links = self.rates.dynamics.workspace().links();
+        let (accel_true, sensor_x, sensor_r) = (
+            s.accel_true.as_mut_slice(),
+            p.sensor_x.as_slice(),
+            p.sensor_r.as_slice(),
+        );
+        let n = len.get();
+        first!(mut n; accel_true);
+        first!(n; links, sensor_x, sensor_r);
+        for i in 0..n {
+            accel_true[i] = sensor_specific_force(&links[i], &sensor_x[i], &sensor_r[i]);
+        }
         if filter_enc {
+            let (encoder, theta) = (s.encoder.as_mut_slice(), self.state.theta.as_slice());
+            first!(mut n; encoder);
+            first!(n; theta);
             for j in 0..n {
-                p.encoder_lpf.step(&mut s.encoder[j], self.state.theta[j]);
+                p.encoder_lpf.step(&mut encoder[j], theta[j]);
             }
         } else {
             s.encoder.copy_from(&self.state.theta);
@@ -1003,15 +1128,25 @@ impl Plant {
         }
         let dt = temp - REFERENCE_TEMPERATURE;
         let gain = p.acc_gain * (1.0 + p.acc_tempco * dt);
+        let (accel_true, voltage, state) = (
+            s.accel_true.as_slice(),
+            s.accel_voltage.as_mut_slice(),
+            s.accel_state.as_mut_slice(),
+        );
+        let (offset, drift, z) = (
+            p.acc_offset.as_slice(),
+            p.acc_offset_drift.as_slice(),
+            z.as_slice(),
+        );
+        first!(n; accel_true, offset, drift, z);
+        first!(mut n; voltage, state);
         for i in 0..n {
-            let f = self.work.force[i];
-            s.accel_true[i] = f;
+            let f = accel_true[i];
             for ax in 0..3 {
-                let v = gain * f[ax]
-                    + (p.acc_offset[i][ax] + p.acc_offset_drift[i][ax] * dt)
-                    + p.acc_noise[ax] * z[i][ax];
-                s.accel_voltage[i][ax] = if filter_acc {
-                    p.accel_lpf.step(&mut s.accel_state[i][ax], v)
+                let v =
+                    gain * f[ax] + (offset[i][ax] + drift[i][ax] * dt) + p.acc_noise[ax] * z[i][ax];
+                voltage[i][ax] = if filter_acc {
+                    p.accel_lpf.step(&mut state[i][ax], v)
                 } else {
                     v
                 };
@@ -1053,9 +1188,9 @@ impl Plant {
             a.zero_g_voltage - a.range_g * a.sensitivity,
             a.zero_g_voltage + a.range_g * a.sensitivity,
         );
-        for (i, acc) in o.acc.iter_mut().enumerate() {
+        for (acc, voltage) in o.acc.iter_mut().zip(&sensors.accel_voltage) {
             for ax in 0..3 {
-                let mut v = sensors.accel_voltage[i][ax];
+                let mut v = voltage[ax];
                 if a.saturation {
                     v = v.clamp(v_lo, v_hi);
                 }
@@ -1088,7 +1223,12 @@ impl Rates {
         };
         let p = &self.params;
         if friction_feedforward {
-            friction(p, u.qd_d.as_slice(), &mut self.scratch.friction);
+            friction(
+                Dynamic(tau_jd.len()),
+                p,
+                u.qd_d.as_slice(),
+                &mut self.scratch.friction,
+            );
         }
         let t = &mut self.targets;
         for i in 0..tau_jd.len() {
@@ -1107,28 +1247,55 @@ impl Rates {
 
     /// Rates at `s` (after `steps` internal steps) into `out`; leaves the workspace holding the
     /// link motion of `(q, q̇, q̈)`.
-    fn derivative(&mut self, s: &PlantState, steps: u64, aba: Aba, out: &mut Derivative) {
-        let n = s.q.len();
-        let p = &self.params;
-        let t = &self.targets;
-        for i in 0..n {
-            // τ_J = K (θ − q) + D (θ̇ − q̇)
-            let tau_j = p.k[i] * (s.theta[i] - s.q[i]) + p.d[i] * (s.theta_dot[i] - s.qd[i]);
-            out.tau_j[i] = tau_j;
-            out.tau_m[i] = if p.controller {
-                p.kp[i] * (t.theta_d[i] - s.theta[i])
-                    + p.kd[i] * (t.theta_dot_d[i] - s.theta_dot[i])
-                    + t.tau_ff[i]
-            } else {
-                0.0
-            };
-            self.scratch.tau[i] = tau_j + self.inputs.tau_ext[i];
+    #[inline(always)]
+    fn derivative(
+        &mut self,
+        len: impl Length,
+        s: &PlantState,
+        steps: u64,
+        aba: Aba,
+        out: &mut Derivative,
+    ) {
+        {
+            let p = &self.params;
+            let t = &self.targets;
+            let [q, qd, th, thd] = s.slices();
+            let [_, _, out_tau_j, out_tau_m] = out.slices_mut();
+            let (k, d, kp, kd) = (
+                p.k.as_slice(),
+                p.d.as_slice(),
+                p.kp.as_slice(),
+                p.kd.as_slice(),
+            );
+            let (theta_d, theta_dot_d, tau_ff) = (
+                t.theta_d.as_slice(),
+                t.theta_dot_d.as_slice(),
+                t.tau_ff.as_slice(),
+            );
+            let (tau, tau_ext) = (
+                self.scratch.tau.as_mut_slice(),
+                self.inputs.tau_ext.as_slice(),
+            );
+            let n = len.get();
+            first!(n; q, qd, th, thd, k, d, kp, kd, theta_d, theta_dot_d, tau_ff, tau_ext);
+            first!(mut n; out_tau_j, out_tau_m, tau);
+            for i in 0..n {
+                // τ_J = K (θ − q) + D (θ̇ − q̇)
+                let tau_j = k[i] * (th[i] - q[i]) + d[i] * (thd[i] - qd[i]);
+                out_tau_j[i] = tau_j;
+                out_tau_m[i] = if p.controller {
+                    kp[i] * (theta_d[i] - th[i]) + kd[i] * (theta_dot_d[i] - thd[i]) + tau_ff[i]
+                } else {
+                    0.0
+                };
+                tau[i] = tau_j + tau_ext[i];
+            }
         }
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA; the sensors need the links' motion,
         // not their base poses).
         let rotated = matches!(aba, Aba::Plain)
             && !steps.is_multiple_of(Plant::ROTATION_ANCHOR_EVERY)
-            && self.rotations_by_angle_addition(s.q.as_slice());
+            && self.rotations_by_angle_addition(len, s.q.as_slice());
         let (q, qd, tau) = (s.q.as_slice(), s.qd.as_slice(), self.scratch.tau.as_slice());
         let d = &mut self.dynamics;
         let qdd = match aba {
@@ -1139,18 +1306,25 @@ impl Rates {
         };
         out.qdd.copy_from_slice(qdd);
         if !rotated {
-            self.keep_rotations(q);
+            self.keep_rotations(len, q);
         }
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
         friction(
+            len,
             &self.params,
             s.theta_dot.as_slice(),
             &mut self.scratch.friction,
         );
-        let p = &self.params;
+        let [_, theta_ddot, tau_j, tau_m] = out.slices_mut();
+        let (friction, b_inv) = (
+            self.scratch.friction.as_slice(),
+            self.params.b_inv.as_slice(),
+        );
+        let n = len.get();
+        first!(mut n; theta_ddot);
+        first!(n; tau_j, tau_m, friction, b_inv);
         for i in 0..n {
-            out.theta_ddot[i] =
-                (out.tau_m[i] - out.tau_j[i] - self.scratch.friction[i]) * p.b_inv[i];
+            theta_ddot[i] = (tau_m[i] - tau_j[i] - friction[i]) * b_inv[i];
         }
     }
 
@@ -1161,15 +1335,23 @@ impl Rates {
     /// ulp; the ABA computes them exactly at the last internal step of every [`Plant::step`]
     /// (the `Keep` ABA) and every [`Plant::ROTATION_ANCHOR_EVERY`] internal steps, so they stay
     /// within 5e-15 of `sin_cos(θ)`.
-    fn rotations_by_angle_addition(&mut self, q: &[f64]) -> bool {
+    #[inline(always)]
+    fn rotations_by_angle_addition(&mut self, len: impl Length, q: &[f64]) -> bool {
         const DEGREE: usize = Plant::ROTATION_SERIES_DEGREE;
         const MAX_STEP: f64 = angle_addition_max_step(DEGREE);
         let chain = self.dynamics.chain();
-        let (theta, delta) = (&mut self.scratch.theta, &mut self.scratch.delta);
+        let (theta, delta) = (
+            self.scratch.theta.as_mut_slice(),
+            self.scratch.delta.as_mut_slice(),
+        );
+        let (joints, angles) = (chain.joints.as_slice(), self.rotation_angles.as_slice());
+        let n = len.get();
+        first!(mut n; theta, delta);
+        first!(n; q, joints, angles);
         let mut near = true;
-        for i in 0..q.len() {
-            theta[i] = q[i] + chain.joints[i].theta_offset();
-            delta[i] = theta[i] - self.rotation_angles[i];
+        for i in 0..n {
+            theta[i] = q[i] + joints[i].theta_offset();
+            delta[i] = theta[i] - angles[i];
             near &= delta[i].abs() <= MAX_STEP;
         }
         if !near {
@@ -1184,12 +1366,20 @@ impl Rates {
     }
 
     /// Takes the rotations the ABA just computed at `q` as the last ones.
-    fn keep_rotations(&mut self, q: &[f64]) {
-        let chain = self.dynamics.chain();
+    #[inline(always)]
+    fn keep_rotations(&mut self, len: impl Length, q: &[f64]) {
+        let joints = self.dynamics.chain().joints.as_slice();
         let ws = self.dynamics.workspace();
-        for i in 0..q.len() {
-            self.rotation_angles[i] = q[i] + chain.joints[i].theta_offset();
-            self.rotations[i] = ws.joint_rotation(i);
+        let (angles, rotations) = (
+            self.rotation_angles.as_mut_slice(),
+            self.rotations.as_mut_slice(),
+        );
+        let n = len.get();
+        first!(n; q, joints);
+        first!(mut n; angles, rotations);
+        for i in 0..n {
+            angles[i] = q[i] + joints[i].theta_offset();
+            rotations[i] = ws.joint_rotation(i);
         }
     }
 }
@@ -1204,27 +1394,55 @@ impl Plant {
     const ROTATION_SERIES_DEGREE: usize = 6;
 }
 
+/// Specific force at a sensor at `x` with axes `r` on a link moving as `link`: what
+/// [`kinematics::specific_force`] computes (paper eq. 3: `^i a_i + ω̇_i × ^iX_S +
+/// ω_i × (ω_i × ^iX_S) − ^iR_0 g`, then `^S R_i`), with `^iR_0 g` the one the ABA's forward
+/// recursion carried (no base pose needed).
+#[inline(always)]
+fn sensor_specific_force(
+    link: &kinematics::LinkMotion,
+    x: &Vector3<f64>,
+    r: &Rotation3<f64>,
+) -> Vector3<f64> {
+    let a = (link.accel - link.gravity)
+        + link.omega_dot.cross(x)
+        + link.omega.cross(&link.omega.cross(x));
+    r.inverse_transform_vector(&a)
+}
+
 /// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` into `out`; zero without friction (`F_v = F_c = 0`,
 /// skipped). The `tanh` run side by side, eight joints at a time ([`tanh_lanes`]; idle lanes
 /// beyond n).
 #[inline]
-fn friction(p: &Params, v: &[f64], out: &mut [f64]) {
+fn friction(len: impl Length, p: &Params, v: &[f64], out: &mut [f64]) {
     if !p.friction {
         out.fill(0.0);
         return;
     }
     const LANES: usize = 8;
-    for start in (0..v.len()).step_by(LANES) {
-        let m = (v.len() - start).min(LANES);
+    let (fv, fc) = (p.fv.as_slice(), p.fc.as_slice());
+    let n = len.get();
+    let mut start = 0;
+    while start < n {
+        let end = (start + LANES).min(n);
+        let (v, out, fv, fc) = (
+            &v[start..end],
+            &mut out[start..end],
+            &fv[start..end],
+            &fc[start..end],
+        );
+        let m = v.len();
+        first!(mut m; out);
+        first!(m; fv, fc);
         let mut x = [0.0; LANES];
         for k in 0..m {
-            x[k] = v[start + k] * p.inv_vs;
+            x[k] = v[k] * p.inv_vs;
         }
         let t = tanh_lanes(&x);
         for k in 0..m {
-            let i = start + k;
-            out[i] = p.fv[i] * v[i] + p.fc[i] * t[k];
+            out[k] = fv[k] * v[k] + fc[k] * t[k];
         }
+        start = end;
     }
 }
 
@@ -1358,7 +1576,7 @@ mod tests {
             let q: Vec<f64> = (0..n)
                 .map(|i| q0[i] + 2e-4 * k as f64 * (1.0 + 0.1 * i as f64))
                 .collect();
-            assert!(p.rates.rotations_by_angle_addition(&q));
+            assert!(p.rates.rotations_by_angle_addition(Dynamic(n), &q));
             for i in 0..n {
                 let (s, c) = (q[i] + offsets[i]).sin_cos();
                 let rot = p.rates.rotations[i];
@@ -1368,8 +1586,11 @@ mod tests {
         assert!(worst < 5e-15, "{worst:e}");
         let before = p.rates.rotations.clone();
         let far: Vec<f64> = p.state.q.iter().map(|q| q + 0.05).collect();
-        assert!(!p.rates.rotations_by_angle_addition(&far));
-        assert!(!p.rates.rotations_by_angle_addition(&vec![f64::NAN; n]));
+        assert!(!p.rates.rotations_by_angle_addition(Dynamic(n), &far));
+        assert!(
+            !p.rates
+                .rotations_by_angle_addition(Dynamic(n), &vec![f64::NAN; n])
+        );
         assert_eq!(p.rates.rotations, before);
     }
 
@@ -1394,6 +1615,36 @@ mod tests {
         }
     }
 
+    /// The internal steps over the compile-time 7 joints and over the run-time 7 give the same
+    /// plant bit for bit, with every integrator.
+    #[test]
+    fn fixed_and_dynamic_lengths_give_the_same_bits() {
+        for integrator in [
+            Integrator::VelocityVerlet,
+            Integrator::SymplecticEuler,
+            Integrator::Rk4,
+        ] {
+            let mut a = Plant::new(PlantConfig {
+                integrator,
+                ..PlantConfig::default()
+            })
+            .unwrap();
+            let mut b = a.clone();
+            let mut u = PlantInputs::at_rest(&a.outputs().q);
+            for k in 0..30 {
+                u.tau_ext[k % 7] = 10.0 * (0.3 * k as f64).sin();
+                a.set_inputs(&u).unwrap();
+                b.set_inputs(&u).unwrap();
+                a.advance(Fixed::<7>, 10);
+                b.advance(Dynamic(7), 10);
+                a.sample_outputs();
+                b.sample_outputs();
+                assert_eq!(a.outputs(), b.outputs(), "{integrator:?} step {k}");
+            }
+            assert!(a.outputs().qd.amax() > 1e-3);
+        }
+    }
+
     /// The scratch space serialises as its size and comes back as fresh space of that size; a
     /// size beyond the joint limit is refused.
     #[test]
@@ -1402,7 +1653,7 @@ mod tests {
         let json = serde_json::to_string(&work).unwrap();
         assert_eq!(json, "5");
         let back: Work = serde_json::from_str(&json).unwrap();
-        assert_eq!(back.force.len(), 5);
+        assert_eq!(back.noise.len(), 5);
         assert_eq!(back.snapshot.rotations.len(), 5);
         assert!(serde_json::from_str::<Work>("13").is_err());
         assert!(serde_json::from_str::<RateScratch>("1000000000000").is_err());

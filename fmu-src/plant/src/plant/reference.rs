@@ -40,7 +40,7 @@ impl Plant {
         for _ in 0..n {
             match self.config.integrator {
                 Integrator::SymplecticEuler => {
-                    self.step_symplectic();
+                    self.step_symplectic(super::Dynamic(self.n()));
                     self.refresh_derivative_reference();
                 }
                 Integrator::VelocityVerlet => self.step_verlet_reference(),
