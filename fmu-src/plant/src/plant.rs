@@ -107,6 +107,13 @@ pub struct PlantState {
     pub theta_dot: JointVector,
 }
 
+/// `dst ← src` for two joint vectors of the same length, as slices (no allocation; a panic for
+/// another length).
+#[inline(always)]
+fn copy(dst: &mut JointVector, src: &JointVector) {
+    dst.as_mut_slice().copy_from_slice(src.as_slice());
+}
+
 /// Re-slices each slice to its first `n` entries (a panic if one is shorter), so that the
 /// loops over `0..n` that follow index without bounds checks.
 macro_rules! first {
@@ -182,10 +189,10 @@ impl PlantState {
 
     /// `self ← other` without allocating (same n).
     fn copy_from(&mut self, other: &Self) {
-        self.q.copy_from(&other.q);
-        self.qd.copy_from(&other.qd);
-        self.theta.copy_from(&other.theta);
-        self.theta_dot.copy_from(&other.theta_dot);
+        copy(&mut self.q, &other.q);
+        copy(&mut self.qd, &other.qd);
+        copy(&mut self.theta, &other.theta);
+        copy(&mut self.theta_dot, &other.theta_dot);
     }
 
     fn is_finite(&self) -> bool {
@@ -277,10 +284,10 @@ impl Derivative {
 
     /// `self ← other` without allocating (same n).
     fn copy_from(&mut self, other: &Self) {
-        self.qdd.copy_from(&other.qdd);
-        self.theta_ddot.copy_from(&other.theta_ddot);
-        self.tau_j.copy_from(&other.tau_j);
-        self.tau_m.copy_from(&other.tau_m);
+        copy(&mut self.qdd, &other.qdd);
+        copy(&mut self.theta_ddot, &other.theta_ddot);
+        copy(&mut self.tau_j, &other.tau_j);
+        copy(&mut self.tau_m, &other.tau_m);
     }
 }
 
@@ -780,10 +787,10 @@ impl Plant {
             }
         }
         let u = &mut self.rates.inputs;
-        u.q_d.copy_from(&inputs.q_d);
-        u.qd_d.copy_from(&inputs.qd_d);
-        u.qdd_d.copy_from(&inputs.qdd_d);
-        u.tau_ext.copy_from(&inputs.tau_ext);
+        copy(&mut u.q_d, &inputs.q_d);
+        copy(&mut u.qd_d, &inputs.qd_d);
+        copy(&mut u.qdd_d, &inputs.qdd_d);
+        copy(&mut u.tau_ext, &inputs.tau_ext);
         self.update_targets();
         self.dirty = true;
         Ok(())
@@ -883,7 +890,7 @@ impl Plant {
         w.state.copy_from(&self.state);
         w.deriv.copy_from(&self.deriv);
         w.steps = self.steps;
-        w.encoder.copy_from(&s.encoder);
+        copy(&mut w.encoder, &s.encoder);
         w.accel_state.copy_from_slice(&s.accel_state);
         w.accel_voltage.copy_from_slice(&s.accel_voltage);
         w.accel_true.copy_from_slice(&s.accel_true);
@@ -901,7 +908,7 @@ impl Plant {
         self.state.copy_from(&w.state);
         self.deriv.copy_from(&w.deriv);
         self.steps = w.steps;
-        s.encoder.copy_from(&w.encoder);
+        copy(&mut s.encoder, &w.encoder);
         s.accel_state.copy_from_slice(&w.accel_state);
         s.accel_voltage.copy_from_slice(&w.accel_voltage);
         s.accel_true.copy_from_slice(&w.accel_true);
@@ -1019,16 +1026,23 @@ impl Plant {
     /// Classical RK4; stage 1 is `self.deriv`.
     fn step_rk4(&mut self, len: impl Length) {
         let h = self.rates.params.h;
-        let n = self.n();
         // Stage state `s0 + c (v_q̇, k_q̈)` from the velocities of `v` and the rates `k`.
-        fn stage(s0: &PlantState, k: &Derivative, v: &PlantState, c: f64, out: &mut PlantState) {
-            for i in 0..s0.q.len() {
-                out.q[i] = s0.q[i] + v.qd[i] * c;
-                out.qd[i] = s0.qd[i] + k.qdd[i] * c;
-                out.theta[i] = s0.theta[i] + v.theta_dot[i] * c;
-                out.theta_dot[i] = s0.theta_dot[i] + k.theta_ddot[i] * c;
-            }
-        }
+        let stage =
+            |s0: &PlantState, k: &Derivative, v: &PlantState, c: f64, out: &mut PlantState| {
+                let [q, qd, th, thd] = s0.slices();
+                let [qdd, thdd, ..] = k.slices();
+                let [_, vqd, _, vthd] = v.slices();
+                let [oq, oqd, oth, othd] = out.slices_mut();
+                let n = len.get();
+                first!(n; q, qd, th, thd, qdd, thdd, vqd, vthd);
+                first!(mut n; oq, oqd, oth, othd);
+                for i in 0..n {
+                    oq[i] = q[i] + vqd[i] * c;
+                    oqd[i] = qd[i] + qdd[i] * c;
+                    oth[i] = th[i] + vthd[i] * c;
+                    othd[i] = thd[i] + thdd[i] * c;
+                }
+            };
         let w = &mut self.work;
         stage(&self.state, &self.deriv, &self.state, 0.5 * h, &mut w.s2);
         self.rates
@@ -1040,20 +1054,21 @@ impl Plant {
         self.rates
             .derivative(len, &w.s4, self.steps, Aba::Plain, &mut w.k4);
         let wt = h / 6.0;
-        let (s, k1) = (&mut self.state, &self.deriv);
-        let (s2, s3, s4, k2, k3, k4) = (&w.s2, &w.s3, &w.s4, &w.k2, &w.k3, &w.k4);
+        let [q, qd, th, thd] = self.state.slices_mut();
+        let [k1q, k1th, ..] = self.deriv.slices();
+        let ([_, s2qd, _, s2thd], [_, s3qd, _, s3thd], [_, s4qd, _, s4thd]) =
+            (w.s2.slices(), w.s3.slices(), w.s4.slices());
+        let ([k2q, k2th, ..], [k3q, k3th, ..], [k4q, k4th, ..]) =
+            (w.k2.slices(), w.k3.slices(), w.k4.slices());
+        let n = len.get();
+        first!(mut n; q, qd, th, thd);
+        first!(n; k1q, k1th, s2qd, s2thd, s3qd, s3thd, s4qd, s4thd, k2q, k2th, k3q, k3th, k4q, k4th);
         for i in 0..n {
-            let (q0, qd0, th0, thd0) = (s.q[i], s.qd[i], s.theta[i], s.theta_dot[i]);
-            s.q[i] = q0 + (qd0 + 2.0 * s2.qd[i] + 2.0 * s3.qd[i] + s4.qd[i]) * wt;
-            s.qd[i] = qd0 + (k1.qdd[i] + 2.0 * k2.qdd[i] + 2.0 * k3.qdd[i] + k4.qdd[i]) * wt;
-            s.theta[i] =
-                th0 + (thd0 + 2.0 * s2.theta_dot[i] + 2.0 * s3.theta_dot[i] + s4.theta_dot[i]) * wt;
-            s.theta_dot[i] = thd0
-                + (k1.theta_ddot[i]
-                    + 2.0 * k2.theta_ddot[i]
-                    + 2.0 * k3.theta_ddot[i]
-                    + k4.theta_ddot[i])
-                    * wt;
+            let (q0, qd0, th0, thd0) = (q[i], qd[i], th[i], thd[i]);
+            q[i] = q0 + (qd0 + 2.0 * s2qd[i] + 2.0 * s3qd[i] + s4qd[i]) * wt;
+            qd[i] = qd0 + (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]) * wt;
+            th[i] = th0 + (thd0 + 2.0 * s2thd[i] + 2.0 * s3thd[i] + s4thd[i]) * wt;
+            thd[i] = thd0 + (k1th[i] + 2.0 * k2th[i] + 2.0 * k3th[i] + k4th[i]) * wt;
         }
     }
 
@@ -1113,7 +1128,7 @@ impl Plant {
                 p.encoder_lpf.step(&mut encoder[j], theta[j]);
             }
         } else {
-            s.encoder.copy_from(&self.state.theta);
+            copy(&mut s.encoder, &self.state.theta);
         }
         // Axes without noise keep their 0 (the buffer starts at 0 and they are never drawn).
         let z = &mut self.work.noise;
@@ -1163,9 +1178,22 @@ impl Plant {
         let a = &self.config.accelerometer;
         let sensors = &mut self.sensors;
         let o = &mut self.outputs;
-        for j in 0..o.q.len() {
+        let (theta_meas, tau_j_meas, q_meas) = (
+            o.theta_meas.as_mut_slice(),
+            o.tau_j_meas.as_mut_slice(),
+            o.q_meas.as_mut_slice(),
+        );
+        let (encoder, tau_j, eq9_k_inv) = (
+            sensors.encoder.as_slice(),
+            self.deriv.tau_j.as_slice(),
+            p.eq9_k_inv.as_slice(),
+        );
+        let n = encoder.len();
+        first!(mut n; theta_meas, tau_j_meas, q_meas);
+        first!(n; tau_j, eq9_k_inv);
+        for j in 0..n {
             // Encoder: filter (already run), noise, quantise, saturate.
-            let mut th = sensors.encoder[j];
+            let mut th = encoder[j];
             if p.encoder_sigma > 0.0 {
                 th += p.encoder_sigma * sensors.rng_encoder.sample::<f64, _>(StandardNormal);
             }
@@ -1175,14 +1203,14 @@ impl Plant {
             if e.saturation {
                 th = th.clamp(e.range_min, e.range_max);
             }
-            o.theta_meas[j] = th;
-            let mut tau = self.deriv.tau_j[j];
+            theta_meas[j] = th;
+            let mut tau = tau_j[j];
             if p.torque_sigma > 0.0 {
                 tau += p.torque_sigma * sensors.rng_torque.sample::<f64, _>(StandardNormal);
             }
-            o.tau_j_meas[j] = tau;
+            tau_j_meas[j] = tau;
             // Paper eq. 9: q = θ − K⁻¹ τ_J.
-            o.q_meas[j] = th - tau * p.eq9_k_inv[j];
+            q_meas[j] = th - tau * eq9_k_inv[j];
         }
         let (v_lo, v_hi) = (
             a.zero_g_voltage - a.range_g * a.sensitivity,
@@ -1200,13 +1228,13 @@ impl Plant {
         }
         o.acc_true.copy_from_slice(&sensors.accel_true);
         let s = &self.state;
-        o.q.copy_from(&s.q);
-        o.qd.copy_from(&s.qd);
-        o.qdd.copy_from(&self.deriv.qdd);
-        o.theta.copy_from(&s.theta);
-        o.theta_dot.copy_from(&s.theta_dot);
-        o.tau_j.copy_from(&self.deriv.tau_j);
-        o.tau_m.copy_from(&self.deriv.tau_m);
+        copy(&mut o.q, &s.q);
+        copy(&mut o.qd, &s.qd);
+        copy(&mut o.qdd, &self.deriv.qdd);
+        copy(&mut o.theta, &s.theta);
+        copy(&mut o.theta_dot, &s.theta_dot);
+        copy(&mut o.tau_j, &self.deriv.tau_j);
+        copy(&mut o.tau_m, &self.deriv.tau_m);
         o.temperature = temperature;
         o.time = time;
     }
@@ -1231,18 +1259,28 @@ impl Rates {
             );
         }
         let t = &mut self.targets;
-        for i in 0..tau_jd.len() {
-            let mut tau_ff = tau_jd[i];
+        let (tau_ff, theta_d) = (t.tau_ff.as_mut_slice(), t.theta_d.as_mut_slice());
+        let (b, k, fr) = (
+            p.b.as_slice(),
+            p.k.as_slice(),
+            self.scratch.friction.as_slice(),
+        );
+        let (q_d, qdd_d) = (u.q_d.as_slice(), u.qdd_d.as_slice());
+        let n = tau_jd.len();
+        first!(mut n; tau_ff, theta_d);
+        first!(n; b, k, fr, q_d, qdd_d);
+        for i in 0..n {
+            let mut ff_i = tau_jd[i];
             if ff == Feedforward::InverseDynamics {
-                tau_ff += p.b[i] * u.qdd_d[i];
+                ff_i += b[i] * qdd_d[i];
             }
             if friction_feedforward {
-                tau_ff += self.scratch.friction[i];
+                ff_i += fr[i];
             }
-            t.tau_ff[i] = tau_ff;
-            t.theta_d[i] = u.q_d[i] + tau_jd[i] * (1.0 / p.k[i]);
-            t.theta_dot_d[i] = u.qd_d[i];
+            tau_ff[i] = ff_i;
+            theta_d[i] = q_d[i] + tau_jd[i] * (1.0 / k[i]);
         }
+        copy(&mut t.theta_dot_d, &u.qd_d);
     }
 
     /// Rates at `s` (after `steps` internal steps) into `out`; leaves the workspace holding the

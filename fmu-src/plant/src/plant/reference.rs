@@ -74,26 +74,29 @@ impl Plant {
         let r = &mut self.rates;
         let p = &r.params;
         let t = &r.targets;
-        for i in 0..s.q.len() {
+        let [q, qd, th, thd] = s.slices();
+        let [_, _, tau_j, tau_m] = out.slices_mut();
+        let tau = r.scratch.tau.as_mut_slice();
+        for i in 0..q.len() {
             // τ_J = K (θ − q) + D (θ̇ − q̇)
-            out.tau_j[i] = p.k[i] * (s.theta[i] - s.q[i]) + p.d[i] * (s.theta_dot[i] - s.qd[i]);
-            out.tau_m[i] = if p.controller {
-                p.kp[i] * (t.theta_d[i] - s.theta[i])
-                    + p.kd[i] * (t.theta_dot_d[i] - s.theta_dot[i])
+            tau_j[i] = p.k[i] * (th[i] - q[i]) + p.d[i] * (thd[i] - qd[i]);
+            tau_m[i] = if p.controller {
+                p.kp[i] * (t.theta_d[i] - th[i])
+                    + p.kd[i] * (t.theta_dot_d[i] - thd[i])
                     + t.tau_ff[i]
             } else {
                 0.0
             };
-            r.scratch.tau[i] = out.tau_j[i] + r.inputs.tau_ext[i];
+            tau[i] = tau_j[i] + r.inputs.tau_ext[i];
         }
         // Link side: M(q) q̈ + C q̇ + g = τ_J + τ_ext (ABA).
         let qdd = r.dynamics.aba(&s.q, &s.qd, &r.scratch.tau, false);
         out.qdd.copy_from_slice(qdd);
         // Motor side: B θ̈ = τ_m − τ_J − τ_f(θ̇).
-        for i in 0..s.q.len() {
-            out.theta_ddot[i] =
-                (out.tau_m[i] - out.tau_j[i] - friction_reference(&r.params, i, s.theta_dot[i]))
-                    * r.params.b_inv[i];
+        let [_, theta_ddot, tau_j, tau_m] = out.slices_mut();
+        for i in 0..q.len() {
+            theta_ddot[i] = (tau_m[i] - tau_j[i] - friction_reference(&r.params, i, thd[i]))
+                * r.params.b_inv[i];
         }
     }
 
