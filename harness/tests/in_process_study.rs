@@ -33,7 +33,7 @@ use estimator::{ChainSpec, EstimatorConfig, EstimatorKind, JointStateEstimator};
 use harness::fmus::{ESTIMATORS, JOINTS};
 use harness::pack::pack;
 use harness::workspace::{Workspace, needs_pack};
-use plant::{Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantInputs};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
 const H: f64 = 1e-3;
@@ -76,10 +76,10 @@ fn row(
 
 fn inputs(r: &trajectory::Reference) -> PlantInputs {
     PlantInputs {
-        q_d: Vector7::from_column_slice(&r.q),
-        qd_d: Vector7::from_column_slice(&r.qd),
-        qdd_d: Vector7::from_column_slice(&r.qdd),
-        tau_ext: Vector7::zeros(),
+        q_d: JointVector::from_column_slice(&r.q),
+        qd_d: JointVector::from_column_slice(&r.qd),
+        qdd_d: JointVector::from_column_slice(&r.qdd),
+        tau_ext: JointVector::zeros(7),
     }
 }
 
@@ -124,11 +124,11 @@ fn in_process(stop: f64) -> Vec<(f64, Vec<(String, f64)>)> {
         start_time: t0,
         ..PlantConfig::default()
     };
-    let true_poses = config.accelerometer.true_poses;
+    let true_poses = config.accelerometer.true_poses.clone();
     let mut plant = Plant::new(config).unwrap();
     let r0 = trajectory.reference(t0).unwrap();
     plant.set_inputs(&inputs(&r0)).unwrap();
-    let true_biases = plant.truth().bias;
+    let true_biases = plant.truth().bias.clone();
     let kinds = [
         EstimatorKind::Ekf,
         EstimatorKind::Kf,

@@ -24,8 +24,8 @@ use estimator::calibration::{
     PARAMETERS, SensorCalibration, SensorCalibrator, SensorParameters,
 };
 use fmi2::{Level, Log, ModelError, Values};
-use kinematics::{Chain, DhJoint, LinkInertia, Workspace, forward_kinematics};
-use nalgebra::{Matrix3, SVector, Vector3};
+use kinematics::{Chain, JointFrame, LinkInertia, Workspace, forward_kinematics};
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// How samples reach the calibrators.
@@ -54,7 +54,7 @@ impl Method {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CalibrationRun {
     /// The chain's joints 1..n.
-    joints: Vec<DhJoint>,
+    joints: Vec<JointFrame>,
     /// Gravity in the base frame.
     gravity: Vector3<f64>,
     method: Method,
@@ -69,13 +69,17 @@ pub struct CalibrationRun {
     /// The joint (0-based) whose window is open.
     current: Option<usize>,
     results: Vec<Option<SensorCalibration>>,
+    /// The tracked method's forward pass, built with the calibrators (not part of a saved
+    /// state: rebuilt from the joints when needed).
+    #[serde(skip)]
+    forward: Option<ForwardPass>,
 }
 
 impl CalibrationRun {
     /// A run with the chain geometry (joints 1..n, base gravity), the nominal sensors (one per
     /// link), the sensor's low-pass cut-off (0: off) and an output file (empty: none).
     pub fn new(
-        joints: Vec<DhJoint>,
+        joints: Vec<JointFrame>,
         gravity: Vector3<f64>,
         method: Method,
         nominal: Vec<SensorParameters>,
@@ -105,6 +109,7 @@ impl CalibrationRun {
             calibrators: None,
             current: None,
             results: vec![None; n],
+            forward: None,
         })
     }
 
@@ -297,7 +302,11 @@ impl CalibrationRun {
                         qdd: block(values, h.qdd_ref),
                         acc,
                     };
-                    push_tracked(&self.joints, &self.gravity, &motion, cals);
+                    let joints = &self.joints;
+                    let gravity = &self.gravity;
+                    self.forward
+                        .get_or_insert_with(|| ForwardPass::new(joints, gravity))
+                        .push(&motion, cals);
                 }
             }
         }
@@ -321,54 +330,47 @@ struct TrackedMotion<'a> {
     acc: &'a [Vector3<f64>],
 }
 
-/// Pushes every link's sample (its `ω_i`, `ω̇_i`, specific force and reading) from all joints'
-/// references into its calibrator, through `kinematics::forward_kinematics`. That function still
-/// takes the joint count as a compile-time constant, so this picks its instance for n = 1..=12
-/// and builds the chain and workspace of that size on the stack (the forward pass reads only
-/// the joints and gravity, and keeps no state between calls that changes its results). With the
-/// run-time chain of the design (`kinematics::Chain`, `Workspace::new(n)`) it becomes one call.
-fn push_tracked(
-    joints: &[DhJoint],
-    gravity: &Vector3<f64>,
-    motion: &TrackedMotion<'_>,
-    cals: &mut [SensorCalibrator],
-) {
-    fn run<const N: usize>(
-        joints: &[DhJoint],
-        gravity: &Vector3<f64>,
-        m: &TrackedMotion<'_>,
-        cals: &mut [SensorCalibrator],
-    ) {
-        // Inertias do not enter the forward pass; a unit body stands in.
+/// The forward pass of the tracked method: the chain (its joints and gravity; inertias do not
+/// enter the forward pass, so unit bodies stand in) and its workspace, both sized once.
+#[derive(Clone, Debug)]
+struct ForwardPass {
+    chain: Chain,
+    ws: Workspace,
+}
+
+impl ForwardPass {
+    fn new(joints: &[JointFrame], gravity: &Vector3<f64>) -> Self {
+        let n = joints.len();
         let body = LinkInertia {
             mass: 1.0,
             com: Vector3::zeros(),
             inertia_com: Matrix3::identity(),
         };
-        let chain = Chain::<N> {
-            joints: std::array::from_fn(|i| joints[i]),
-            links: [body; N],
-            rotor_inertia: [0.0; N],
+        let chain = Chain {
+            joints: joints.to_vec(),
+            links: vec![body; n],
+            rotor_inertia: vec![0.0; n],
             gravity: *gravity,
         };
-        let mut ws = Workspace::<N>::new();
-        let v = |x: &[f64]| SVector::<f64, N>::from_column_slice(&x[..N]);
-        forward_kinematics(&chain, &mut ws, &v(m.q), &v(m.qd), &v(m.qdd));
-        for (i, cal) in cals.iter_mut().enumerate().take(N) {
-            let sample = LinkSample::from_motion(ws.link(i), &chain.gravity, m.acc[i]);
+        let ws = Workspace::for_chain(&chain);
+        Self { chain, ws }
+    }
+
+    /// Pushes every link's sample (its `ω_i`, `ω̇_i`, specific force and reading) from all
+    /// joints' references into its calibrator, through `kinematics::forward_kinematics`.
+    fn push(&mut self, m: &TrackedMotion<'_>, cals: &mut [SensorCalibrator]) {
+        let n = self.chain.n();
+        forward_kinematics(
+            &self.chain,
+            &mut self.ws,
+            &m.q[..n],
+            &m.qd[..n],
+            &m.qdd[..n],
+        );
+        for (i, cal) in cals.iter_mut().enumerate().take(n) {
+            let sample = LinkSample::from_motion(self.ws.link(i), &self.chain.gravity, m.acc[i]);
             // A non-finite sample is refused by the calibrator (nothing accumulated): skipped.
             let _ = cal.push_link(&sample);
         }
     }
-    macro_rules! by_joint_count {
-        ($($n:literal)*) => {
-            match joints.len() {
-                $($n => run::<$n>(joints, gravity, motion, cals),)*
-                _ => {}
-            }
-        };
-    }
-    // n is checked at construction (the estimator's configuration: 1 ..= MAX_JOINTS).
-    const { assert!(estimator::MAX_JOINTS == 12) };
-    by_joint_count!(1 2 3 4 5 6 7 8 9 10 11 12);
 }

@@ -16,7 +16,7 @@ impl Log for NoWarnings {
         false
     }
 }
-use nalgebra::SVector;
+use nalgebra::DVector;
 use plant::{Plant, PlantConfig, PlantInputs};
 use trajectory::{CalibrationConfig, Trajectory, TrajectoryConfig};
 
@@ -56,10 +56,10 @@ fn calibrate_mode_solves_each_sensor_and_writes_a_file_that_reads_back() {
         };
         plant
             .set_inputs(&PlantInputs {
-                q_d: SVector::from_column_slice(&r.q),
-                qd_d: SVector::from_column_slice(&r.qd),
-                qdd_d: SVector::from_column_slice(&r.qdd),
-                tau_ext: SVector::zeros(),
+                q_d: DVector::from_column_slice(&r.q),
+                qd_d: DVector::from_column_slice(&r.qd),
+                qdd_d: DVector::from_column_slice(&r.qdd),
+                tau_ext: DVector::zeros(r.q.len()),
             })
             .unwrap();
         plant.step(dt).unwrap();
@@ -168,7 +168,7 @@ impl Noise {
 #[test]
 fn calibrate_mode_on_a_three_joint_chain() {
     use estimator::{ChainSpec, EstimatorConfig, EstimatorKind};
-    use kinematics::{Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, Workspace};
+    use kinematics::{Chain, DhJoint, GRAVITY, JointFrame, LinkInertia, SensorPose, Workspace};
     use nalgebra::{Matrix3, Vector3};
     use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -185,14 +185,17 @@ fn calibrate_mode_on_a_three_joint_chain() {
             theta_offset: 0.1,
         },
     ];
-    let arm = Chain::<3> {
-        joints,
-        links: [LinkInertia {
-            mass: 1.0,
-            com: Vector3::zeros(),
-            inertia_com: Matrix3::identity() * 0.01,
-        }; 3],
-        rotor_inertia: [0.0; 3],
+    let arm = Chain {
+        joints: joints.iter().copied().map(JointFrame::Dh).collect(),
+        links: vec![
+            LinkInertia {
+                mass: 1.0,
+                com: Vector3::zeros(),
+                inertia_com: Matrix3::identity() * 0.01,
+            };
+            3
+        ],
+        rotor_inertia: vec![0.0; 3],
         gravity: GRAVITY,
     };
     let truth = [
@@ -232,7 +235,7 @@ fn calibrate_mode_on_a_three_joint_chain() {
 
     let (dt, window) = (1e-3, 4000);
     let home = [0.3, -0.6, 0.9];
-    let mut ws = Workspace::<3>::new();
+    let mut ws = Workspace::new(3);
     let mut noise = Noise(0x5eed_0ca1);
     for k in 0..3 * window + 20 {
         let t = (k + 1) as f64 * dt;

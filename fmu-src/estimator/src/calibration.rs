@@ -87,7 +87,7 @@
 use std::f64::consts::PI;
 
 use crate::MAX_JOINTS;
-use kinematics::{DhJoint, LinkMotion, SensorPose};
+use kinematics::{JointFrame, LinkMotion, SensorPose};
 use nalgebra::{Cholesky, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -260,7 +260,7 @@ impl ExcitationGeometry {
     /// [`CalibrationError::PostureLength`] unless `q` has n entries;
     /// [`CalibrationError::NonFinite`] for a non-finite posture or gravity.
     pub fn from_chain(
-        joints: &[DhJoint],
+        joints: &[JointFrame],
         gravity: &Vector3<f64>,
         q: &[f64],
         joint: usize,
@@ -283,8 +283,8 @@ impl ExcitationGeometry {
         for k in 0..joint {
             rot *= joints[k].rotation(q[k]).matrix();
         }
-        let twist = DhJoint::new(0.0, joints[joint].alpha, 0.0).rotation(0.0);
-        // g_j = Rx(α_{j−1})ᵀ ^{j−1}R_0 g.
+        let twist = joints[joint].fixed_rotation();
+        // g_j = R₀ᵀ ^{j−1}R_0 g (R₀ = Rx(α_{j−1}) for a DH joint).
         let gravity = twist.matrix().transpose() * (rot.transpose() * gravity);
         // ^jT_i through the still joints j+1..i.
         let mut link_rotation = Matrix3::identity();
@@ -295,7 +295,7 @@ impl ExcitationGeometry {
         }
         Ok(Self {
             gravity,
-            theta_offset: joints[joint].theta_offset,
+            theta_offset: joints[joint].theta_offset(),
             link_rotation,
             link_origin,
         })

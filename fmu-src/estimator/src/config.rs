@@ -4,7 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::MAX_JOINTS;
-use kinematics::{DhJoint, GRAVITY, RobotPreset, SensorPose};
+use kinematics::{DhJoint, GRAVITY, JointFrame, RobotPreset, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -89,8 +89,8 @@ impl FromStr for EstimatorKind {
     }
 }
 
-/// The chain geometry the EKF uses: a preset or explicit modified-DH joints. Its length is the
-/// estimator's joint count n.
+/// The chain geometry the EKF uses: a preset, explicit modified-DH joints, or explicit joint
+/// frames (DH or placements, as a URDF gives). Its length is the estimator's joint count n.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChainSpec {
@@ -98,15 +98,19 @@ pub enum ChainSpec {
     Preset(RobotPreset),
     /// Explicit joints 1..n (`{"dh": [{"a": …, "alpha": …, "d": …, "theta_offset": …}, …]}`).
     Dh(Vec<DhJoint>),
+    /// Explicit joint frames 1..n, each DH or a placement (`{"joints": [{"rotation": [[…], …],
+    /// "translation": [x, y, z]}, …]}`; see `kinematics::JointFrame`).
+    Joints(Vec<JointFrame>),
 }
 
 impl ChainSpec {
-    /// The DH joints 1..n.
+    /// The joint frames 1..n.
     #[must_use]
-    pub fn joints(&self) -> Vec<DhJoint> {
+    pub fn joints(&self) -> Vec<JointFrame> {
         match self {
-            Self::Preset(p) => p.chain().joints.to_vec(),
-            Self::Dh(j) => j.clone(),
+            Self::Preset(p) => p.chain().joints,
+            Self::Dh(j) => j.iter().copied().map(JointFrame::Dh).collect(),
+            Self::Joints(j) => j.clone(),
         }
     }
 
@@ -116,6 +120,7 @@ impl ChainSpec {
         match self {
             Self::Preset(p) => p.chain().joints.len(),
             Self::Dh(j) => j.len(),
+            Self::Joints(j) => j.len(),
         }
     }
 }
@@ -358,6 +363,16 @@ pub enum ConfigError {
         /// The joint count n.
         joints: usize,
     },
+    /// A matrix that must be a rotation is not orthonormal with determinant +1.
+    #[error("{field}{index} is not a rotation (|RᵀR − I| = {deviation:e}, or det R < 0)")]
+    NotARotation {
+        /// Field name.
+        field: &'static str,
+        /// Array index.
+        index: Index,
+        /// The largest entry of `RᵀR − I`.
+        deviation: f64,
+    },
     /// An integer is out of its range.
     #[error("{field} = {value} is out of range ({expected})")]
     OutOfRange {
@@ -368,6 +383,22 @@ pub enum ConfigError {
         /// The accepted range, in words.
         expected: &'static str,
     },
+}
+
+/// Every number of a joint frame.
+fn joint_numbers(j: &JointFrame) -> Vec<f64> {
+    match j {
+        JointFrame::Dh(d) => vec![d.a, d.alpha, d.d, d.theta_offset],
+        JointFrame::Placement {
+            rotation,
+            translation,
+        } => rotation
+            .matrix()
+            .iter()
+            .chain(translation.iter())
+            .copied()
+            .collect(),
+    }
 }
 
 fn finite(field: &'static str, index: Option<usize>, value: f64) -> Result<(), ConfigError> {
@@ -462,6 +493,24 @@ impl EstimatorConfig {
                 finite("chain.dh.alpha", Some(i), j.alpha)?;
                 finite("chain.dh.d", Some(i), j.d)?;
                 finite("chain.dh.theta_offset", Some(i), j.theta_offset)?;
+            }
+        }
+        if let ChainSpec::Joints(joints) = &self.chain {
+            for (i, j) in joints.iter().enumerate() {
+                if let Some(v) = joint_numbers(j).into_iter().find(|v| !v.is_finite()) {
+                    finite("chain.joints", Some(i), v)?;
+                }
+                if let JointFrame::Placement { rotation, .. } = j {
+                    let r = rotation.matrix();
+                    let off = (r.transpose() * r - nalgebra::Matrix3::identity()).amax();
+                    if off > 1e-9 || r.determinant() < 0.0 {
+                        return Err(ConfigError::NotARotation {
+                            field: "chain.joints.rotation",
+                            index: Index(Some(i)),
+                            deviation: off,
+                        });
+                    }
+                }
             }
         }
         for (i, p) in self.sensor_poses.iter().enumerate() {

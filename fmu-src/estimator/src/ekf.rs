@@ -53,7 +53,9 @@ use crate::discrete::DiscreteModel;
 #[cfg(feature = "reference")]
 use crate::kalman::joseph_update;
 use crate::kalman::{UpdateError, UpdateOutcome};
-use kinematics::{DhJoint, SensorPose, angle_addition_max_step, sin_cos_by_angle_addition};
+use kinematics::{
+    DhJoint, JointFrame, SensorPose, angle_addition_max_step, sin_cos_by_angle_addition,
+};
 
 const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
@@ -373,6 +375,24 @@ impl LinkGeometry {
             FixedRotation::Rx(joint.alpha),
             joint.theta_offset,
             next.map_or_else(Vector3::zeros, DhJoint::origin),
+            pose,
+        )
+    }
+
+    /// Geometry of link i from its joint frame (DH or placement), the next joint's frame
+    /// (`None` for the last link) and the accelerometer pose on the link: `Dh(j)` gives
+    /// `FixedRotation::Rx(j.alpha)` and `j.theta_offset` (as [`Self::from_dh`]), a placement
+    /// `FixedRotation::General(rotation)` and 0.
+    #[must_use]
+    pub fn from_joint(joint: &JointFrame, next: Option<&JointFrame>, pose: &SensorPose) -> Self {
+        let fixed_rotation = match joint {
+            JointFrame::Dh(j) => FixedRotation::Rx(j.alpha),
+            JointFrame::Placement { rotation, .. } => FixedRotation::General(*rotation),
+        };
+        Self::new(
+            fixed_rotation,
+            joint.theta_offset(),
+            next.map_or_else(Vector3::zeros, JointFrame::origin),
             pose,
         )
     }

@@ -284,7 +284,7 @@ impl JointStateEstimator {
                 let joints = c.chain.joints();
                 let geometry = (0..n)
                     .map(|i| {
-                        LinkGeometry::from_dh(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
+                        LinkGeometry::from_joint(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
                     })
                     .collect();
                 let params = EkfChainParams {

@@ -14,11 +14,11 @@ use estimator::calibration::{
     SensorCalibration, SensorCalibrator, SensorParameters,
 };
 use kinematics::{
-    Arm, Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, Workspace, forward_kinematics, presets,
-    specific_force,
+    Chain, DhJoint, GRAVITY, JointFrame, LinkInertia, SensorPose, Workspace, forward_kinematics,
+    presets, specific_force,
 };
 use nalgebra::{Matrix3, SVector, Vector3};
-use plant::{Butterworth2, Plant, PlantConfig, PlantInputs, SensorTruth, Vector7};
+use plant::{Butterworth2, JointVector, Plant, PlantConfig, PlantInputs, SensorTruth};
 use rand::{Rng as _, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -52,8 +52,8 @@ fn gaussian(rng: &mut ChaCha8Rng, sigma: f64) -> Vector3<f64> {
 /// Specific force of a sensor on link `i` (0-based) plus bias, by the kinematics crate, when
 /// only joint `j` moves (at `q_j`, `q̇_j`, `q̈_j`) from the posture `q`.
 fn reading_by_kinematics(
-    arm: &Arm,
-    ws: &mut Workspace<7>,
+    arm: &Chain,
+    ws: &mut Workspace,
     q: &SVector<f64, 7>,
     j: usize,
     s: (f64, f64, f64),
@@ -75,7 +75,7 @@ fn reading_by_kinematics(
 #[test]
 fn single_joint_model_matches_kinematics_specific_force() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut rng = ChaCha8Rng::seed_from_u64(0xca1_0001);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
@@ -108,7 +108,7 @@ fn single_joint_model_matches_kinematics_specific_force() {
 #[test]
 fn link_model_matches_kinematics_specific_force() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut rng = ChaCha8Rng::seed_from_u64(0xca1_0002);
     let mut worst: f64 = 0.0;
     for _ in 0..500 {
@@ -148,7 +148,7 @@ fn motion(t: f64, home: f64, amp: f64) -> (f64, f64, f64) {
 #[allow(clippy::too_many_arguments)]
 fn feed_synthetic(
     cal: &mut SensorCalibrator,
-    arm: &Arm,
+    arm: &Chain,
     joints: &[usize],
     i: usize,
     truth: &SensorParameters,
@@ -156,7 +156,7 @@ fn feed_synthetic(
     sigma: f64,
     rng: &mut ChaCha8Rng,
 ) {
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let home = SVector::<f64, 7>::from(HOME);
     for &j in joints {
         cal.begin_window(
@@ -295,7 +295,7 @@ fn reported_std_matches_monte_carlo_spread() {
     };
     // Noise-free readings once (kinematics crate), fresh noise per trial.
     let home = SVector::<f64, 7>::from(HOME);
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let record: Vec<(ExcitationGeometry, Vec<CalibrationSample>)> = [0, 1]
         .iter()
         .map(|&j| {
@@ -364,7 +364,7 @@ fn reported_std_matches_monte_carlo_spread() {
 #[test]
 fn feature_filter_matches_the_sensor_low_pass() {
     let arm = presets::table_one();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let home = SVector::<f64, 7>::from(HOME);
     let truth = SensorParameters {
         pose: SensorPose {
@@ -569,20 +569,27 @@ fn calibration_file_links_are_checked_against_the_joint_count() {
 }
 
 /// A random N-joint DH chain with offsets (the inertias do not enter the kinematics).
-fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain<N> {
+fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain {
     Chain {
-        joints: std::array::from_fn(|_| DhJoint {
-            a: rng.random_range(-0.3..0.3),
-            alpha: rng.random_range(-3.1..3.1),
-            d: rng.random_range(-0.4..0.4),
-            theta_offset: rng.random_range(-3.1..3.1),
-        }),
-        links: [LinkInertia {
-            mass: 1.0,
-            com: Vector3::zeros(),
-            inertia_com: Matrix3::identity() * 0.01,
-        }; N],
-        rotor_inertia: [0.0; N],
+        joints: (0..N)
+            .map(|_| {
+                JointFrame::Dh(DhJoint {
+                    a: rng.random_range(-0.3..0.3),
+                    alpha: rng.random_range(-3.1..3.1),
+                    d: rng.random_range(-0.4..0.4),
+                    theta_offset: rng.random_range(-3.1..3.1),
+                })
+            })
+            .collect(),
+        links: vec![
+            LinkInertia {
+                mass: 1.0,
+                com: Vector3::zeros(),
+                inertia_com: Matrix3::identity() * 0.01,
+            };
+            N
+        ],
+        rotor_inertia: vec![0.0; N],
         gravity: GRAVITY,
     }
 }
@@ -591,44 +598,42 @@ fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain<N> {
 /// with the excited joint j at `θ_j = 0`, `g_j = ^0R_jᵀ g`, `^jR_i = ^0R_jᵀ ^0R_i` and
 /// `^jp_i = ^0R_jᵀ (^0p_i − ^0p_j)`.
 fn excitation_geometry_matches_forward_kinematics<const N: usize>(rng: &mut ChaCha8Rng) {
-    let chain = random_chain::<N>(rng);
+    let dh_chain = random_chain::<N>(rng);
     let q: Vec<f64> = (0..N).map(|_| rng.random_range(-3.0..3.0)).collect();
-    let zero = SVector::<f64, N>::zeros();
-    let mut ws = Workspace::<N>::new();
-    for j in 0..N {
-        let mut at_zero = q.clone();
-        at_zero[j] = -chain.joints[j].theta_offset;
-        forward_kinematics(
-            &chain,
-            &mut ws,
-            &SVector::from_column_slice(&at_zero),
-            &zero,
-            &zero,
-        );
-        let frame_j = ws.link(j);
-        let r_j = frame_j.rotation_to_base.matrix();
-        for i in j..N {
-            let g =
-                ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, &q, j, i).unwrap();
-            let link = ws.link(i);
-            let gravity = r_j.transpose() * chain.gravity;
-            let rotation = r_j.transpose() * link.rotation_to_base.matrix();
-            let origin = r_j.transpose() * (link.position - frame_j.position);
-            assert!(
-                (g.gravity - gravity).norm() < 1e-12,
-                "n = {N}, j = {j}, i = {i}"
-            );
-            assert!(
-                (g.link_rotation - rotation).norm() < 1e-12,
-                "n = {N}, j = {j}, i = {i}"
-            );
-            assert!(
-                (g.link_origin - origin).norm() < 1e-12,
-                "n = {N}, j = {j}, i = {i}"
-            );
-            assert_eq!(g.theta_offset, chain.joints[j].theta_offset);
+    let zero = vec![0.0; N];
+    let mut ws = Workspace::new(N);
+    // The same chain as DH joints and as placements (what a URDF gives).
+    for chain in [dh_chain.clone(), dh_chain.to_placements()] {
+        for j in 0..N {
+            let mut at_zero = q.clone();
+            at_zero[j] = -chain.joints[j].theta_offset();
+            forward_kinematics(&chain, &mut ws, &at_zero, &zero, &zero);
+            let frame_j = ws.link(j);
+            let r_j = frame_j.rotation_to_base.matrix();
+            for i in j..N {
+                let g = ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, &q, j, i)
+                    .unwrap();
+                let link = ws.link(i);
+                let gravity = r_j.transpose() * chain.gravity;
+                let rotation = r_j.transpose() * link.rotation_to_base.matrix();
+                let origin = r_j.transpose() * (link.position - frame_j.position);
+                assert!(
+                    (g.gravity - gravity).norm() < 1e-12,
+                    "n = {N}, j = {j}, i = {i}"
+                );
+                assert!(
+                    (g.link_rotation - rotation).norm() < 1e-12,
+                    "n = {N}, j = {j}, i = {i}"
+                );
+                assert!(
+                    (g.link_origin - origin).norm() < 1e-12,
+                    "n = {N}, j = {j}, i = {i}"
+                );
+                assert_eq!(g.theta_offset, chain.joints[j].theta_offset());
+            }
         }
     }
+    let chain = dh_chain;
     // A posture of another length is refused.
     assert_eq!(
         ExcitationGeometry::from_chain(&chain.joints, &chain.gravity, &q[1..], 0, 0),
@@ -698,7 +703,7 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
     };
     let (mut own, mut both, mut tracked) = (new(), new(), new());
     let chain = plant.chain().clone();
-    let mut ws = Workspace::<7>::new();
+    let mut ws = Workspace::new(7);
     let mut window = None;
     let steps = (duration / h).round() as usize;
     for k in 0..steps {
@@ -706,10 +711,10 @@ fn run_plant(pc: PlantConfig, cc: CalibrationConfig) -> PlantRun {
             let r = traj.reference(plant.time()).unwrap();
             plant
                 .set_inputs(&PlantInputs {
-                    q_d: Vector7::from_column_slice(&r.q),
-                    qd_d: Vector7::from_column_slice(&r.qd),
-                    qdd_d: Vector7::from_column_slice(&r.qdd),
-                    tau_ext: Vector7::zeros(),
+                    q_d: JointVector::from_column_slice(&r.q),
+                    qd_d: JointVector::from_column_slice(&r.qd),
+                    qdd_d: JointVector::from_column_slice(&r.qdd),
+                    tau_ext: JointVector::zeros(7),
                 })
                 .unwrap();
         }

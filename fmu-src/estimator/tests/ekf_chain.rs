@@ -9,7 +9,8 @@ use estimator::ekf::{
     SensorValidity, link_kinematics, link_kinematics_jacobian, propagate_chain,
 };
 use kinematics::{
-    Chain, DhJoint, GRAVITY, LinkInertia, SensorPose, Workspace, forward_kinematics, specific_force,
+    Chain, DhJoint, GRAVITY, JointFrame, LinkInertia, SensorPose, Workspace, forward_kinematics,
+    specific_force,
 };
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 use rand::{Rng as _, SeedableRng};
@@ -37,22 +38,39 @@ fn random_rotation(rng: &mut ChaCha8Rng) -> Rotation3<f64> {
 }
 
 /// A random N-joint DH chain (with offsets θ₀); the inertias do not enter the kinematics.
-fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain<N> {
+fn random_chain<const N: usize>(rng: &mut ChaCha8Rng) -> Chain {
+    let joints = (0..N)
+        .map(|_| {
+            JointFrame::Dh(DhJoint {
+                a: rng.random_range(-0.3..0.3),
+                alpha: rng.random_range(-3.1..3.1),
+                d: rng.random_range(-0.4..0.4),
+                theta_offset: rng.random_range(-3.1..3.1),
+            })
+        })
+        .collect();
     Chain {
-        joints: std::array::from_fn(|_| DhJoint {
-            a: rng.random_range(-0.3..0.3),
-            alpha: rng.random_range(-3.1..3.1),
-            d: rng.random_range(-0.4..0.4),
-            theta_offset: rng.random_range(-3.1..3.1),
-        }),
-        links: [LinkInertia {
-            mass: 1.0,
-            com: Vector3::zeros(),
-            inertia_com: Matrix3::identity() * 0.01,
-        }; N],
-        rotor_inertia: [0.0; N],
+        joints,
+        links: vec![
+            LinkInertia {
+                mass: 1.0,
+                com: Vector3::zeros(),
+                inertia_com: Matrix3::identity() * 0.01,
+            };
+            N
+        ],
+        rotor_inertia: vec![0.0; N],
         gravity: GRAVITY,
     }
+}
+
+/// The DH joints of a chain built from DH joints (the presets, `random_chain`).
+fn dh_joints(arm: &Chain) -> Vec<DhJoint> {
+    arm.joints
+        .iter()
+        .filter_map(JointFrame::as_dh)
+        .copied()
+        .collect()
 }
 
 /// The filter's geometry of a DH chain, link by link (`LinkGeometry::from_dh`).
@@ -151,20 +169,14 @@ fn random_state(rng: &mut ChaCha8Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>
 
 /// `kinematics::forward_kinematics` and the noise-free readings `specific_force` of the chain.
 fn truth<const N: usize>(
-    arm: &Chain<N>,
+    arm: &Chain,
     poses: &[SensorPose],
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-) -> (Workspace<N>, Vec<Vector3<f64>>) {
-    let mut ws = Workspace::<N>::new();
-    forward_kinematics(
-        arm,
-        &mut ws,
-        &SVector::from_column_slice(q),
-        &SVector::from_column_slice(qd),
-        &SVector::from_column_slice(qdd),
-    );
+) -> (Workspace, Vec<Vector3<f64>>) {
+    let mut ws = Workspace::new(N);
+    forward_kinematics(arm, &mut ws, q, qd, qdd);
     let acc = (0..N)
         .map(|i| specific_force(arm, &ws, i, &poses[i]))
         .collect();
@@ -173,16 +185,16 @@ fn truth<const N: usize>(
 
 /// The chain recursion of `arm` (as DH joints and as general joint frames) against the
 /// kinematics crate, `reps` random states and sensor poses.
-fn check_recursion<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8Rng, reps: usize) {
+fn check_recursion<const N: usize>(arm: &Chain, rng: &mut ChaCha8Rng, reps: usize) {
     for _ in 0..reps {
         let poses: Vec<SensorPose> = (0..N).map(|_| random_pose(rng)).collect();
         let (q, qd, qdd) = random_state(rng, N);
-        let (ws, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+        let (ws, acc_true) = truth::<N>(arm, &poses, &q, &qd, &qdd);
         let bias: Vec<Vector3<f64>> = (0..N).map(|_| random_vec(rng, 0.3)).collect();
         let measured: Vec<Vector3<f64>> = (0..N).map(|i| acc_true[i] + bias[i]).collect();
         for geometry in [
-            geometry_of(&arm.joints, &poses),
-            general_geometry_of(&arm.joints, &poses),
+            geometry_of(&dh_joints(arm), &poses),
+            general_geometry_of(&dh_joints(arm), &poses),
         ] {
             for accel in [None, Some((&measured[..], &bias[..]))] {
                 let (kin, _) = propagate_chain(&geometry, &GRAVITY, &q, &qd, &qdd, accel);
@@ -217,13 +229,13 @@ fn chain_recursion_equals_kinematics_truth() {
         kinematics::presets::table_one(),
         kinematics::presets::panda(),
     ] {
-        check_recursion(&arm, &mut rng, 200);
+        check_recursion::<7>(&arm, &mut rng, 200);
     }
     for _ in 0..20 {
-        check_recursion(&random_chain::<1>(&mut rng), &mut rng, 10);
-        check_recursion(&random_chain::<2>(&mut rng), &mut rng, 10);
-        check_recursion(&random_chain::<3>(&mut rng), &mut rng, 10);
-        check_recursion(&random_chain::<12>(&mut rng), &mut rng, 10);
+        check_recursion::<1>(&random_chain::<1>(&mut rng), &mut rng, 10);
+        check_recursion::<2>(&random_chain::<2>(&mut rng), &mut rng, 10);
+        check_recursion::<3>(&random_chain::<3>(&mut rng), &mut rng, 10);
+        check_recursion::<12>(&random_chain::<12>(&mut rng), &mut rng, 10);
     }
 }
 
@@ -270,12 +282,12 @@ fn chain_sizes_are_validated() {
 
 /// The EKF itself on `arm`: with its prediction on the true state and exact readings (zero
 /// innovation), the posterior kinematics it hands on equal the truth.
-fn exact_data_reproduces_truth<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8Rng) {
+fn exact_data_reproduces_truth<const N: usize>(arm: &Chain, rng: &mut ChaCha8Rng) {
     let poses: Vec<SensorPose> = (0..N).map(|_| random_pose(rng)).collect();
     let p0 = SMatrix::<f64, 7, 7>::from_diagonal(&SVector::from([
         1e-6, 1e-2, 1.0, 100.0, 1e-2, 1e-2, 1e-2,
     ]));
-    let geometry = geometry_of(&arm.joints, &poses);
+    let geometry = geometry_of(&dh_joints(arm), &poses);
     let mut chain = EkfChain::<7>::new(&params(geometry, 0.0), &p0).expect("valid");
     let h = 1e-3;
     let valid = SensorValidity::all_valid(N);
@@ -299,7 +311,7 @@ fn exact_data_reproduces_truth<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8
             let x = f * nalgebra::Vector4::new(q0[i], qd0[i], qdd0[i], qddd[i]);
             (q[i], qd[i], qdd[i]) = (x[0], x[1], x[2]);
         }
-        let (ws, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+        let (ws, acc_true) = truth::<N>(arm, &poses, &q, &qd, &qdd);
         let acc: Vec<Vector3<f64>> = (0..N).map(|i| acc_true[i] + bias[i]).collect();
         chain.step(h, &q, &acc, &valid, &mut reports);
         let kin = chain.kinematics();
@@ -321,14 +333,14 @@ fn exact_data_reproduces_truth<const N: usize>(arm: &Chain<N>, rng: &mut ChaCha8
 #[test]
 fn ekf_step_on_exact_data_reproduces_truth() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0003);
-    exact_data_reproduces_truth(&kinematics::presets::table_one(), &mut rng);
-    exact_data_reproduces_truth(&random_chain::<2>(&mut rng), &mut rng);
-    exact_data_reproduces_truth(&random_chain::<12>(&mut rng), &mut rng);
+    exact_data_reproduces_truth::<7>(&kinematics::presets::table_one(), &mut rng);
+    exact_data_reproduces_truth::<2>(&random_chain::<2>(&mut rng), &mut rng);
+    exact_data_reproduces_truth::<12>(&random_chain::<12>(&mut rng), &mut rng);
 }
 
 /// Noisy readings of a multi-sine motion of `arm` (1 kHz), step by step.
 struct NoisyRun<'a, const N: usize> {
-    arm: &'a Chain<N>,
+    arm: &'a Chain,
     poses: Vec<SensorPose>,
     amp: Vec<f64>,
     freq: Vec<f64>,
@@ -351,7 +363,7 @@ impl<const N: usize> NoisyRun<'_, N> {
         let qdd: Vec<f64> = (0..N)
             .map(|i| -self.amp[i] * w[i] * w[i] * (w[i] * t).sin())
             .collect();
-        let (_, acc_true) = truth(self.arm, &self.poses, &q, &qd, &qdd);
+        let (_, acc_true) = truth::<N>(self.arm, &self.poses, &q, &qd, &qdd);
         let q_meas = (0..N)
             .map(|i| q[i] + noise_q.sample(&mut self.rng))
             .collect();
@@ -369,7 +381,7 @@ impl<const N: usize> NoisyRun<'_, N> {
     }
 }
 
-fn noisy_run<const N: usize>(arm: &Chain<N>, seed: u64) -> NoisyRun<'_, N> {
+fn noisy_run<const N: usize>(arm: &Chain, seed: u64) -> NoisyRun<'_, N> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     NoisyRun {
         arm,
@@ -387,14 +399,15 @@ fn noisy_run<const N: usize>(arm: &Chain<N>, seed: u64) -> NoisyRun<'_, N> {
 /// random 12-joint chain with offsets.
 #[test]
 fn dh_and_general_fixed_rotations_give_the_same_estimates() {
-    fn compare<const N: usize>(arm: &Chain<N>, seed: u64) -> f64 {
-        let mut run = noisy_run(arm, seed);
+    fn compare<const N: usize>(arm: &Chain, seed: u64) -> f64 {
+        let mut run = noisy_run::<N>(arm, seed);
         let p0 = SMatrix::<f64, 7, 7>::from_diagonal(&SVector::from([
             1e-6, 1.0, 100.0, 1e5, 0.09, 0.09, 0.09,
         ]));
-        let mut dh = EkfChain::<7>::new(&params(geometry_of(&arm.joints, &run.poses), 5e-4), &p0)
-            .expect("valid");
-        let general = general_geometry_of(&arm.joints, &run.poses);
+        let mut dh =
+            EkfChain::<7>::new(&params(geometry_of(&dh_joints(arm), &run.poses), 5e-4), &p0)
+                .expect("valid");
+        let general = general_geometry_of(&dh_joints(arm), &run.poses);
         let mut gen_chain = EkfChain::<7>::new(&params(general, 5e-4), &p0).expect("valid");
         let valid = SensorValidity::all_valid(N);
         let mut reports = vec![JointReport::default(); N];
@@ -429,10 +442,10 @@ fn dh_and_general_fixed_rotations_give_the_same_estimates() {
         }
         rel
     }
-    let table_one = compare(&kinematics::presets::table_one(), 11);
-    let panda = compare(&kinematics::presets::panda(), 12);
+    let table_one = compare::<7>(&kinematics::presets::table_one(), 11);
+    let panda = compare::<7>(&kinematics::presets::panda(), 12);
     let mut rng = ChaCha8Rng::seed_from_u64(13);
-    let random = compare(&random_chain::<12>(&mut rng), 14);
+    let random = compare::<12>(&random_chain::<12>(&mut rng), 14);
     eprintln!(
         "largest relative difference DH vs general: table_one {table_one:.1e}, panda {panda:.1e}, \
          random 12 joints {random:.1e}"
@@ -464,7 +477,7 @@ mod spd {
     /// Run the EKF chain of `arm` on a random smooth motion with noisy readings and random
     /// dropouts; every joint's covariance must stay symmetric positive definite at every step.
     fn run_on<const NX: usize, const N: usize>(
-        arm: &Chain<N>,
+        arm: &Chain,
         seed: u64,
         steps: usize,
         h: f64,
@@ -479,7 +492,7 @@ mod spd {
                 0.0
             }
         });
-        let geometry = geometry_of(&arm.joints, &poses);
+        let geometry = geometry_of(&dh_joints(arm), &poses);
         let mut chain = EkfChain::<NX>::new(&params(geometry, 5e-4), &p0).expect("valid");
         let amp: Vec<f64> = (0..N).map(|_| rng.random_range(0.05..0.8)).collect();
         let freq: Vec<f64> = (0..N).map(|_| rng.random_range(0.1..2.0)).collect();
@@ -497,7 +510,7 @@ mod spd {
             let qdd: Vec<f64> = (0..N)
                 .map(|i| -amp[i] * w[i] * w[i] * (w[i] * t).sin())
                 .collect();
-            let (_, acc_true) = truth(arm, &poses, &q, &qd, &qdd);
+            let (_, acc_true) = truth::<N>(arm, &poses, &q, &qd, &qdd);
             let q_meas: Vec<f64> = (0..N).map(|i| q[i] + noise_q.sample(&mut rng)).collect();
             let acc: Vec<Vector3<f64>> = (0..N)
                 .map(|i| {
@@ -543,10 +556,10 @@ mod spd {
     fn covariance_stays_spd_on_2_and_12_joint_chains() {
         let mut rng = ChaCha8Rng::seed_from_u64(0x5eed_0007);
         for seed in 0..2 {
-            run_on::<7, 2>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
-            run_on::<4, 2>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
-            run_on::<7, 12>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
-            run_on::<4, 12>(&random_chain(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<7, 2>(&random_chain::<2>(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<4, 2>(&random_chain::<2>(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<7, 12>(&random_chain::<12>(&mut rng), seed, 2500, 1e-3, 0.1);
+            run_on::<4, 12>(&random_chain::<12>(&mut rng), seed, 2500, 1e-3, 0.1);
         }
     }
 

@@ -20,7 +20,7 @@ use estimator::kalman::joseph_update;
 use estimator::{EstimatorConfig, EstimatorKind, JointFlags, JointStateEstimator, Measurement};
 use kinematics::{DhJoint, SensorPose};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-use plant::{Plant, PlantConfig, PlantInputs, Vector7};
+use plant::{JointVector, Plant, PlantConfig, PlantInputs};
 use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
 
 type M7 = SMatrix<f64, 7, 7>;
@@ -84,7 +84,11 @@ impl Reference {
         let p0 = M7::from_diagonal(&V7::from_fn(|i, _| std[i] * std[i]));
         Self {
             cfg: cfg.clone(),
-            joints: std::array::from_fn(|i| cfg.chain.joints()[i]),
+            joints: std::array::from_fn(|i| {
+                *cfg.chain.joints()[i]
+                    .as_dh()
+                    .expect("the reference is for DH chains")
+            }),
             x: std::array::from_fn(|i| {
                 let b = cfg.sensor_biases[i];
                 V7::from([q0[i], 0.0, 0.0, 0.0, b.x, b.y, b.z])
@@ -199,10 +203,10 @@ fn study(seconds: f64) -> (PlantConfig, Vec<Measurement>) {
         let r = traj.reference(k as f64 * h).expect("sample");
         plant
             .set_inputs(&PlantInputs {
-                q_d: Vector7::from_column_slice(&r.q),
-                qd_d: Vector7::from_column_slice(&r.qd),
-                qdd_d: Vector7::from_column_slice(&r.qdd),
-                tau_ext: Vector7::zeros(),
+                q_d: JointVector::from_column_slice(&r.q),
+                qd_d: JointVector::from_column_slice(&r.qd),
+                qdd_d: JointVector::from_column_slice(&r.qdd),
+                tau_ext: JointVector::zeros(7),
             })
             .expect("inputs");
         plant.step(h).expect("plant step");

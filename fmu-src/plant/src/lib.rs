@@ -1,4 +1,6 @@
-//! Simulated flexible-joint arm with its sensors (pure Rust, no FMI).
+//! Simulated flexible-joint arm with its sensors (pure Rust, no FMI), for any serial chain of
+//! n = 1 to 12 revolute joints ([`kinematics::Chain`]): the Table I arm (the default, 7 joints),
+//! the Panda, or a custom chain ([`PlantConfig::for_custom_robot`]; `MODEL.md` §2.5).
 //!
 //! # Model (Spong's reduced flexible-joint model; `fmu-src/plant/MODEL.md` §1)
 //! ```text
@@ -11,7 +13,8 @@
 //!              τ_J,d = g(q_d) (gravity compensation) or RNEA(q_d, q̇_d, q̈_d)
 //! ```
 //! `q` link position, `θ` motor position (reflected through the gear), `B` the reflected rotor
-//! inertia (the chain's `rotor_inertia`), `K`, `D` joint stiffness and damping. The link side is
+//! inertia (the chain's `rotor_inertia`), `K`, `D` joint stiffness and damping, each a vector of
+//! n entries (joint 1..n; [`JointVector`], a `DVector`). The link side is
 //! solved by the articulated-body algorithm ([`kinematics::aba`], no rotor); the rigid limit
 //! `K → ∞` is `(M + B) q̈ + C q̇ + g = τ_m − τ_f` (`aba(.., with_rotor = true)`).
 //!
@@ -84,16 +87,17 @@
 //!   [`SensorTruth`].
 //!
 //! Every effect is switchable in [`PlantConfig`]; every random source is a ChaCha8 stream of
-//! the one seed. [`Plant::step`] allocates nothing.
+//! the one seed. [`Plant::step`] and [`Plant::set_inputs`] allocate nothing: every buffer is
+//! sized for the robot's n in [`Plant::new`] (`tests/no_alloc.rs`).
 //!
 //! ```
 //! use plant::{Plant, PlantConfig, PlantInputs};
 //! let mut p = Plant::new(PlantConfig::default()).unwrap();
-//! let q0 = p.outputs().q;
-//! p.set_inputs(&PlantInputs::at_rest(q0)).unwrap();
+//! let q0 = p.outputs().q.clone();
+//! p.set_inputs(&PlantInputs::at_rest(&q0)).unwrap();
 //! p.step(1e-3).unwrap();
 //! assert!((p.outputs().time - 1e-3).abs() < 1e-15);
-//! assert!((p.outputs().q - q0).amax() < 1e-9); // at rest in equilibrium
+//! assert!((&p.outputs().q - &q0).amax() < 1e-9); // at rest in equilibrium
 //! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -107,12 +111,12 @@ mod tanh;
 
 pub use config::{
     AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,
-    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, N, PlantConfig,
-    REFERENCE_TEMPERATURE, Robot, STANDARD_GRAVITY, TemperatureConfig, TorqueSensorConfig,
-    default_nominal_poses, default_true_poses,
+    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, PlantConfig,
+    REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY, TemperatureConfig,
+    TorqueSensorConfig, default_nominal_poses, default_true_poses,
 };
 pub use filters::{Butterworth2, FirstOrderLowPass};
-pub use plant::{Energy, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth, Vector7};
+pub use plant::{Energy, JointVector, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth};
 
 /// Errors of the plant. Every variant names what was wrong.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
@@ -127,9 +131,29 @@ pub enum PlantError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A per-joint (or per-link) parameter does not have one entry per joint of the robot.
+    #[error("plant parameter `{parameter}` has {len} entries; the robot has {n} joints")]
+    WrongLength {
+        /// Path of the parameter, e.g. `joint.stiffness`.
+        parameter: String,
+        /// Its number of entries.
+        len: usize,
+        /// The robot's number of joints.
+        n: usize,
+    },
     /// The robot model is invalid (zero mass, non-SPD inertia …).
     #[error("invalid robot model: {0}")]
     Robot(#[from] kinematics::KinematicsError),
+    /// An input does not have one entry per joint; the previous inputs are kept.
+    #[error("input `{input}` has {len} entries; the robot has {n} joints; inputs unchanged")]
+    InputLength {
+        /// Input name: `q_d`, `qd_d`, `qdd_d` or `tau_ext`.
+        input: &'static str,
+        /// Its number of entries.
+        len: usize,
+        /// The robot's number of joints.
+        n: usize,
+    },
     /// An input is NaN or infinite; the previous inputs are kept.
     #[error("input `{input}[{joint}]` = {value} is not finite; inputs unchanged")]
     NonFiniteInput {

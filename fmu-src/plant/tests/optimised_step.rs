@@ -12,12 +12,12 @@
 mod common;
 
 use common::{inputs, multisine};
-use plant::{Integrator, Plant, PlantConfig, PlantError, PlantInputs, PlantOutputs, Vector7};
+use plant::{Integrator, JointVector, Plant, PlantConfig, PlantError, PlantInputs, PlantOutputs};
 
 /// The outputs as named lists of numbers (so every field is compared the same way).
 fn fields(o: &PlantOutputs) -> Vec<(&'static str, Vec<f64>)> {
-    let v = |x: &Vector7| x.iter().copied().collect::<Vec<_>>();
-    let acc = |a: &[nalgebra::Vector3<f64>; 7]| a.iter().flat_map(|x| x.iter().copied()).collect();
+    let v = |x: &JointVector| x.iter().copied().collect::<Vec<_>>();
+    let acc = |a: &[nalgebra::Vector3<f64>]| a.iter().flat_map(|x| x.iter().copied()).collect();
     vec![
         ("q_meas", v(&o.q_meas)),
         ("theta_meas", v(&o.theta_meas)),
@@ -44,25 +44,38 @@ fn compare(
     h: f64,
     steps: usize,
     follow: bool,
-    push: impl Fn(f64) -> Vector7,
+    push: impl Fn(f64) -> JointVector,
 ) -> Vec<(&'static str, f64)> {
     let traj = multisine();
+    let q0 = cfg.initial_q.clone();
+    compare_with(cfg, h, steps, |t| {
+        let mut u = if follow {
+            inputs(&traj.reference(t).unwrap())
+        } else {
+            PlantInputs::at_rest(&q0)
+        };
+        u.tau_ext = push(t);
+        u
+    })
+}
+
+/// [`compare`] with the inputs `input(t)` at the start of each communication step.
+fn compare_with(
+    cfg: PlantConfig,
+    h: f64,
+    steps: usize,
+    input: impl Fn(f64) -> PlantInputs,
+) -> Vec<(&'static str, f64)> {
     let mut fast = Plant::new(cfg.clone()).unwrap();
     let mut reference = Plant::new(cfg).unwrap();
     let mut worst: Vec<(&'static str, f64, f64)> = fields(fast.outputs())
         .into_iter()
         .map(|(name, _)| (name, 0.0, 0.0))
         .collect();
-    let q0 = fast.outputs().q;
     for _ in 0..steps {
         let t = fast.time();
         assert_eq!(t, reference.time());
-        let mut u = if follow {
-            inputs(&traj.reference(t).unwrap())
-        } else {
-            PlantInputs::at_rest(q0)
-        };
-        u.tau_ext = push(t);
+        let u = input(t);
         fast.set_inputs(&u).unwrap();
         reference.set_inputs(&u).unwrap();
         fast.step(h).unwrap();
@@ -97,8 +110,8 @@ fn assert_agree(label: &str, rel: &[(&'static str, f64)]) {
 
 /// A push on joints 2 and 4 for 50 ms every 0.5 s (so the arm also changes direction and the
 /// motor velocities cross zero, where the friction's `tanh` is not saturated).
-fn pulses(t: f64) -> Vector7 {
-    let mut tau = Vector7::zeros();
+fn pulses(t: f64) -> JointVector {
+    let mut tau = JointVector::zeros(7);
     if t % 0.5 < 0.05 {
         tau[1] = 25.0;
         tau[3] = -12.0;
@@ -117,7 +130,9 @@ fn default_study_agrees_with_the_reference_step() {
 fn slow_motion_and_rest_agree_with_the_reference_step() {
     // Held at home and pushed lightly: motor velocities around v_s, the unsaturated tanh.
     let rel = compare(PlantConfig::default(), 1e-3, 500, false, |t| {
-        Vector7::from_fn(|i, _| 0.5 * (i as f64 + 1.0) * (7.0 * t + i as f64).sin())
+        JointVector::from_fn(7, |i, _| {
+            0.5 * (i as f64 + 1.0) * (7.0 * t + i as f64).sin()
+        })
     });
     assert_agree("near rest, 0.5 s", &rel);
 }
@@ -186,6 +201,33 @@ fn long_and_single_internal_steps_agree_with_the_reference_step() {
     assert_agree("0.1 s steps", &rel);
     let rel = compare(late, 1e-4, 3000, true, pulses);
     assert_agree("0.1 ms steps", &rel);
+}
+
+/// Custom robots of 1, 3 and 12 joints (DH joints and placements) through both steps, every
+/// effect on, with each integrator: the same agreement as the preset's.
+#[test]
+fn custom_robots_agree_with_the_reference_step() {
+    for n in [1, 3, 12] {
+        for integrator in [
+            Integrator::VelocityVerlet,
+            Integrator::SymplecticEuler,
+            Integrator::Rk4,
+        ] {
+            let cfg = PlantConfig {
+                integrator,
+                ..common::custom_config(n)
+            };
+            let q0 = cfg.initial_q.clone();
+            let rel = compare_with(cfg, 1e-3, 400, |t| {
+                let mut u = common::sine_inputs(&q0, t);
+                if t % 0.2 < 0.02 {
+                    u.tau_ext[n - 1] = 3.0;
+                }
+                u
+            });
+            assert_agree(&format!("custom n = {n}, {integrator:?}"), &rel);
+        }
+    }
 }
 
 #[test]
