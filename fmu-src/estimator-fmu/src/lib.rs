@@ -2,13 +2,15 @@
 //! interface of [`fmi2`]. See `documentation.html` for the behaviour and the bad-input policy.
 //!
 //! A model instance works on the variables table it holds ([`Estimator::with_vars`], any
-//! joint count n of [`variables::table_for`]); the exported FMU's interface is still the
-//! default robot's [`variables::table`] (n = 7), which [`Estimator::instantiate`] uses.
+//! joint count n of [`variables::table_for`]); the exported FMU's interface is the default
+//! robot's [`variables::table`] (n = 7), or, for an FMU packed for a robot
+//! (`resources/robot.json`), that robot's ([`packed`]), which [`Estimator::instantiate`] uses.
 #![deny(missing_docs)]
 // Per-joint arrays of the estimate and value blocks are indexed in parallel.
 #![allow(clippy::needless_range_loop)]
 
 pub mod calibration_mode;
+pub mod packed;
 pub mod variables;
 
 use estimator::calibration::CalibrationFile;
@@ -17,7 +19,7 @@ use estimator::{
     Measurement,
 };
 use fmi2::{Context, Interface, Level, Log, Model, ModelError, RealBlock, StepOutcome, Values};
-use kinematics::{RobotPreset, SensorPose, UnknownRobotPreset};
+use kinematics::{Chain, RobotPreset, SensorPose, UnknownRobotPreset};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,6 +36,8 @@ pub struct Estimator {
     measurement: Measurement,
     resource_dir: Option<PathBuf>,
     calibration: Option<calibration_mode::CalibrationRun>,
+    /// The chain `robot = "custom"` selects: the packed robot's (none: the presets only).
+    chain: Option<Box<Chain>>,
 }
 
 impl Default for Estimator {
@@ -53,6 +57,15 @@ impl Estimator {
             est: None,
             resource_dir: None,
             calibration: None,
+            chain: None,
+        }
+    }
+
+    /// An instance on `vars` whose `robot = "custom"` is `chain`.
+    pub fn with_chain(vars: Vars, chain: Chain) -> Self {
+        Self {
+            chain: Some(Box::new(chain)),
+            ..Self::with_vars(vars)
         }
     }
 
@@ -119,8 +132,19 @@ const NAMES: &[(&str, &str)] = &[
     ("chain.dh.theta_offset", "robot (DH θ offset of joint {i})"),
 ];
 
-/// The estimator configuration the parameters describe (for the n joints of `h`).
+/// The estimator configuration the parameters describe (for the n joints of `h`), for an FMU
+/// without a packed robot.
 pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelError> {
+    config_for(values, h, None)
+}
+
+/// The estimator configuration the parameters describe (for the n joints of `h`);
+/// `robot = "custom"` selects `packed`, the chain of the robot the FMU was packed for.
+pub fn config_for(
+    values: &Values,
+    h: &Vars,
+    packed: Option<&Chain>,
+) -> Result<EstimatorConfig, ModelError> {
     let n = h.n;
     let json = values.get_string(h.config_json);
     if !json.trim().is_empty() {
@@ -142,11 +166,21 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
         ModelError::error(format!("parameter `estimator`: {e}"))
     })?;
     let mut c = EstimatorConfig::with_kind(kind);
-    let robot: RobotPreset = values
-        .get_string(h.robot)
-        .parse()
-        .map_err(|e: UnknownRobotPreset| ModelError::error(format!("parameter `robot`: {e}")))?;
-    c.chain = ChainSpec::Preset(robot);
+    let robot = values.get_string(h.robot);
+    if robot == "custom" {
+        let Some(chain) = packed else {
+            return Err(ModelError::error(
+                "parameter `robot` = \"custom\": this FMU carries no robot (pack one with `harness pack --robot`); give the chain in config_json",
+            ));
+        };
+        c.chain = ChainSpec::Joints(chain.joints.clone());
+        c.gravity = chain.gravity;
+    } else {
+        let preset: RobotPreset = robot.parse().map_err(|e: UnknownRobotPreset| {
+            ModelError::error(format!("parameter `robot`: {e}"))
+        })?;
+        c.chain = ChainSpec::Preset(preset);
+    }
     if c.joint_count() != n {
         return Err(ModelError::error(format!(
             "parameter `robot` = {robot} has {} joints, this FMU has {n} (give the chain in config_json)",
@@ -187,7 +221,16 @@ pub fn config_from(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelEr
 /// The configuration the estimator runs with: [`config_from`] the parameters, then the
 /// sensors of `calibration_file` (when given) in place of `acc_pose[i].*`, `acc_bias[i].*`.
 pub fn configured(values: &Values, h: &Vars) -> Result<EstimatorConfig, ModelError> {
-    let mut config = config_from(values, h)?;
+    configured_for(values, h, None)
+}
+
+/// [`configured`] for an FMU packed for a robot whose chain is `packed` ([`config_for`]).
+pub fn configured_for(
+    values: &Values,
+    h: &Vars,
+    packed: Option<&Chain>,
+) -> Result<EstimatorConfig, ModelError> {
+    let mut config = config_for(values, h, packed)?;
     let file = values.get_string(h.calibration_file);
     if !file.trim().is_empty() {
         let cal = read_calibration(Path::new(file.trim()), h.n)?;
@@ -286,14 +329,21 @@ fn log_flags(e: &estimator::Estimate, t: f64, log: &mut dyn Log) -> bool {
 }
 
 impl Model for Estimator {
-    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
-        Ok(&table().0)
+    fn interface(ctx: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(match packed::packed(ctx)? {
+            Some(p) => &p.interface,
+            None => &table().0,
+        })
     }
 
     fn instantiate(ctx: &Context) -> Result<Self, ModelError> {
+        let model = match packed::packed(ctx)? {
+            Some(p) => Self::with_chain(p.vars.clone(), p.chain.clone()),
+            None => Self::with_vars(table().1.clone()),
+        };
         Ok(Self {
             resource_dir: ctx.resource_dir.clone(),
-            ..Self::with_vars(table().1.clone())
+            ..model
         })
     }
 
@@ -304,7 +354,7 @@ impl Model for Estimator {
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
         let h = &self.vars;
-        let config = configured(values, h)?;
+        let config = configured_for(values, h, self.chain.as_deref())?;
         if log.info_enabled() && !values.get_string(h.calibration_file).trim().is_empty() {
             let file = values.get_string(h.calibration_file);
             log.log(Level::Info, &format!("calibration applied from {file}"));

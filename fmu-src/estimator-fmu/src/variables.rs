@@ -26,6 +26,8 @@ pub struct JointDefaults {
     pub sensor_biases: Vec<Vector3<f64>>,
     /// `q_meas[i]`: the initial joint positions.
     pub initial_q: Vec<f64>,
+    /// `robot`: a preset's name, or `custom` (the chain an FMU packed for a robot carries).
+    pub robot: String,
 }
 
 impl JointDefaults {
@@ -36,6 +38,7 @@ impl JointDefaults {
             sensor_poses: plant::default_nominal_poses().to_vec(),
             sensor_biases: EstimatorConfig::default().sensor_biases,
             initial_q: plant::DEFAULT_INITIAL_Q.to_vec(),
+            robot: "table_one".to_owned(),
         }
     }
 
@@ -55,6 +58,7 @@ impl JointDefaults {
             ],
             sensor_biases: vec![Vector3::zeros(); n],
             initial_q: vec![0.0; n],
+            robot: "custom".to_owned(),
         }
     }
 
@@ -230,9 +234,11 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
     let calibration_method = b.string(Var::string_parameter("calibration.method", "tracked").description(
         "Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)",
     ));
-    let robot = b.string(Var::string_parameter("robot", "table_one").description(
-        "Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json",
-    ));
+    let robot = b.string(
+        Var::string_parameter("robot", defaults.robot.as_str()).description(
+            "Kinematic chain (EKF): table_one | panda | custom (the robot this FMU was packed for, resources/robot.json); any other chain goes in config_json",
+        ),
+    );
     let config_json = b.string(Var::string_parameter("config_json", "").description(
         "Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty",
     ));

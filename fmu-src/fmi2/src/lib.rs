@@ -35,7 +35,7 @@ pub mod variables;
 pub mod xml;
 
 pub use instance::Instance;
-pub use model::{Context, Level, Log, Model, ModelError, NoLog, Severity, StepOutcome};
+pub use model::{Cache, Context, Level, Log, Model, ModelError, NoLog, Severity, StepOutcome};
 pub use state::State;
 pub use variables::{
     BooleanVar, Causality, Initial, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar,

@@ -147,3 +147,47 @@ pub trait Model: Sized + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 }
+
+/// The interfaces (or any per-resources data) a process has built, each once, keyed by the
+/// resource text they were built from: what [`Model::interface`] returns as `&'static` for an
+/// FMU whose table depends on its resources. Entries live for the process (a handful of
+/// robots per process at most).
+pub struct Cache<T: 'static> {
+    entries: std::sync::Mutex<Vec<(String, &'static T)>>,
+}
+
+impl<T: 'static> Cache<T> {
+    /// An empty cache (for a `static`).
+    pub const fn new() -> Self {
+        Self {
+            entries: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The entry built from `key`, building it with `build` the first time.
+    ///
+    /// # Errors
+    /// `build`'s error (nothing is cached then).
+    pub fn get_or_try_insert<E>(
+        &self,
+        key: &str,
+        build: impl FnOnce() -> Result<T, E>,
+    ) -> Result<&'static T, E> {
+        let mut entries = self
+            .entries
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, v)) = entries.iter().find(|(k, _)| k == key) {
+            return Ok(v);
+        }
+        let v: &'static T = Box::leak(Box::new(build()?));
+        entries.push((key.to_owned(), v));
+        Ok(v)
+    }
+}
+
+impl<T: 'static> Default for Cache<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}

@@ -629,6 +629,14 @@ impl Interface {
     pub fn guid(&self) -> &str {
         &self.guid
     }
+    /// The same interface for an FMU whose resources carry `identity` (the data
+    /// [`InterfaceBuilder::identity`] describes, e.g. the robot it was packed for): the GUID is
+    /// recomputed with it, so that the packer's modelDescription and the instance agree.
+    #[must_use]
+    pub fn with_identity(mut self, identity: &str) -> Self {
+        self.guid = table_guid(&self.model_identifier, &self.variables, identity);
+        self
+    }
     /// Values at their start (what `fmi2Instantiate` and `fmi2Reset` give).
     pub fn start_values(&self) -> &Values {
         &self.start_values

@@ -9,6 +9,7 @@
 // Per-joint arrays of the plant and value blocks are indexed in parallel.
 #![allow(clippy::needless_range_loop)]
 
+pub mod packed;
 pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, RealBlock, StepOutcome, Values};
@@ -281,12 +282,18 @@ impl FlexibleJointArm {
 }
 
 impl Model for FlexibleJointArm {
-    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
-        Ok(&table().0)
+    fn interface(ctx: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(match packed::packed(ctx)? {
+            Some(p) => &p.interface,
+            None => &table().0,
+        })
     }
 
-    fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
-        Ok(Self::default())
+    fn instantiate(ctx: &Context) -> Result<Self, ModelError> {
+        Ok(match packed::packed(ctx)? {
+            Some(p) => Self::with_vars(p.vars.clone(), Some(p.chain.clone())),
+            None => Self::default(),
+        })
     }
 
     fn initialize(

@@ -2,6 +2,7 @@
 //! Co-Simulation interface of [`fmi2`].
 #![deny(missing_docs)]
 
+pub mod packed;
 pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, RealBlock, StepOutcome, Values};
@@ -209,12 +210,18 @@ impl JointTrajectory {
 }
 
 impl Model for JointTrajectory {
-    fn interface(_: &Context) -> Result<&'static Interface, ModelError> {
-        Ok(&table().0)
+    fn interface(ctx: &Context) -> Result<&'static Interface, ModelError> {
+        Ok(match packed::packed(ctx)? {
+            Some(p) => &p.interface,
+            None => &table().0,
+        })
     }
 
-    fn instantiate(_ctx: &Context) -> Result<Self, ModelError> {
-        Ok(Self::default())
+    fn instantiate(ctx: &Context) -> Result<Self, ModelError> {
+        match packed::packed(ctx)? {
+            Some(p) => Self::new(p.robot.clone(), p.vars.clone()),
+            None => Ok(Self::default()),
+        }
     }
 
     fn initialize(
