@@ -2,7 +2,8 @@
 `kinematics` algorithms on its chains against Pinocchio's own URDF parser.
 
 For each robot of example-robot-data (Panda to its default tip panda_link7 and cut at
-panda_link4, UR5, the double pendulum with revolute and with continuous joints) this runs
+panda_link4, UR5, the double pendulum with revolute and with continuous joints), and for our
+fixture `fmu-src/robot/tests/data/table_one.urdf` (the Table I preset as a URDF), this runs
 `cargo run --release -q -p robot --example dump_urdf_dynamics -- URDF [TIP]` once (128 seeded
 random states, 3 seeded sensor points per link), loads the same URDF with
 `pin.buildModelFromUrdf`, locks every movable joint that is not on our chain at its neutral
@@ -56,6 +57,8 @@ ROBOTS = [
         "double_pendulum_description/urdf/double_pendulum_continuous.urdf",
         None,
     ),
+    # Our fixture: the Table I preset written as a URDF (fmu-src/robot/tests/table_one_urdf.rs).
+    ("table_one_fixture", "repo:fmu-src/robot/tests/data/table_one.urdf", None),
 ]
 
 
@@ -193,7 +196,7 @@ def compare(name: str, urdf: Path, dump: dict) -> dict:
 
 @pytest.mark.parametrize("name,path,tip", ROBOTS, ids=[r[0] for r in ROBOTS])
 def test_urdf_chain_dynamics_match_pinocchio(name: str, path: str, tip: str | None) -> None:
-    urdf = robots_dir() / path
+    urdf = REPO / path.removeprefix("repo:") if path.startswith("repo:") else robots_dir() / path
     if not urdf.exists():
         pytest.skip(f"{urdf} not found")
     dump = run_dump(urdf, tip, ["--seed", str(4000 + len(name)), "--count", str(N_STATES)])
