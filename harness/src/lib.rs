@@ -19,6 +19,7 @@ pub mod fmus;
 pub mod metrics;
 pub mod pack;
 pub mod plot;
+pub mod robots;
 pub mod score;
 pub mod systems;
 pub mod win64;

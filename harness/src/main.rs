@@ -1,7 +1,7 @@
 //! `harness`: pack the qddot FMUs, run SSP systems, run the default study.
 //!
 //! ```text
-//! harness pack [--no-build]
+//! harness pack [--no-build] [--robot table_one|panda|FILE.urdf] [--tip LINK] [--joints FILE] [--sensors FILE] [--out DIR]
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
 //!              [--calibration out/calibration.json] [--recalibrate] [--no-pipeline]
@@ -21,7 +21,8 @@ use cosim::{Order, StepSchedule};
 use harness::bench::{BenchOptions, bench_demo};
 use harness::calibrate::{CalibrateOptions, calibrate};
 use harness::demo::{DemoOptions, demo};
-use harness::pack::pack;
+use harness::pack::pack_into;
+use harness::robots::{RobotRequest, robot_model};
 use harness::workspace::Workspace;
 
 #[derive(Parser)]
@@ -39,12 +40,32 @@ struct Cli {
 enum Cmd {
     /// Build the FMU crates (release; for Windows too when the x86_64-pc-windows-gnu target
     /// and mingw-w64 are installed) and write target/fmu/*.fmu, target/fmu/default.ssp and
-    /// target/fmu/calibration.ssp.
+    /// target/fmu/calibration.ssp; with --robot, the same for that robot into
+    /// target/fmu/<robot>/ (each FMU carrying the robot as resources/robot.json).
     Pack {
         /// Do not run cargo build; package the libraries already in target/release (and the
         /// Windows DLLs already in target/x86_64-pc-windows-gnu/release).
         #[arg(long)]
         no_build: bool,
+        /// The robot: `table_one` (the default), `panda`, or the path of a URDF file.
+        #[arg(long)]
+        robot: Option<String>,
+        /// The URDF link the chain ends at (default: the unique deepest link reached through
+        /// revolute/continuous joints).
+        #[arg(long)]
+        tip: Option<String>,
+        /// What URDF does not say (stiffness, rotor inertia, friction, controller gains, home):
+        /// a joints file (see fmu-src/robot/README.md); default: derived from the robot.
+        #[arg(long)]
+        joints: Option<PathBuf>,
+        /// Where each link's accelerometer sits: a layout file (see fmu-src/robot/README.md);
+        /// default: derived from each link's geometry.
+        #[arg(long)]
+        sensors: Option<PathBuf>,
+        /// Output directory (default: target/fmu for the default robot, else
+        /// target/fmu/<robot name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Less output.
         #[arg(long)]
         quiet: bool,
@@ -223,8 +244,25 @@ fn error_chain(e: &anyhow::Error) -> String {
 fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
     let ws = Workspace::locate();
     match cli.command {
-        Cmd::Pack { no_build, .. } => {
-            let report = pack(&ws, !no_build)?;
+        Cmd::Pack {
+            no_build,
+            robot,
+            tip,
+            joints,
+            sensors,
+            out,
+            ..
+        } => {
+            let req = RobotRequest {
+                robot,
+                tip,
+                joints,
+                sensors,
+            };
+            // Every input is read and checked before anything is built or written.
+            let model = robot_model(&req)?;
+            let dir = out.unwrap_or_else(|| ws.robot_fmu_dir(&req));
+            let report = pack_into(&ws, !no_build, &dir, model.as_ref())?;
             for f in report
                 .fmus
                 .iter()

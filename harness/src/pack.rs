@@ -114,6 +114,17 @@ pub fn cargo_build_release(ws: &Workspace) -> Result<(), PackError> {
 /// The modelDescription and documentation of `fmu`, written by its crate's `describe`
 /// binary into `dir`: `(modelDescription.xml, documentation/index.html)`.
 pub fn describe(ws: &Workspace, fmu: FmuCrate, dir: &Path) -> Result<(String, String), PackError> {
+    describe_with(ws, fmu, dir, None)
+}
+
+/// [`describe`] of the FMU whose resources are in `resources` (`--resources DIR`: the robot
+/// its `robot.json` describes).
+pub fn describe_with(
+    ws: &Workspace,
+    fmu: FmuCrate,
+    dir: &Path,
+    resources: Option<&Path>,
+) -> Result<(String, String), PackError> {
     let bin = ws
         .target
         .join("release")
@@ -125,11 +136,12 @@ pub fn describe(ws: &Workspace, fmu: FmuCrate, dir: &Path) -> Result<(String, St
             hint: format!("cargo build --release -p {}", fmu.package),
         });
     }
-    let out = Command::new(&bin)
-        .arg("--out")
-        .arg(dir)
-        .output()
-        .map_err(io(&bin))?;
+    let mut cmd = Command::new(&bin);
+    cmd.arg("--out").arg(dir);
+    if let Some(r) = resources {
+        cmd.arg("--resources").arg(r);
+    }
+    let out = cmd.output().map_err(io(&bin))?;
     if !out.status.success() {
         return Err(PackError::Build(format!(
             "{} --out {} failed ({}): {}",
@@ -268,15 +280,35 @@ pub struct PackReport {
 /// Builds (when `build`) and packs every FMU crate (see the module docs), then writes
 /// default.ssp and calibration.ssp.
 pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
+    pack_into(ws, build, &ws.fmu_dir(), None)
+}
+
+/// [`pack`] for a robot: the FMUs and systems into `dir`, each FMU carrying `robot` as
+/// `resources/robot.json` (its modelDescription generated for that robot, with its own GUID);
+/// `None`: the default robot, whose modelDescriptions must equal the committed ones.
+pub fn pack_into(
+    ws: &Workspace,
+    build: bool,
+    dir: &Path,
+    robot: Option<&robot::RobotModel>,
+) -> Result<PackReport, PackError> {
     if build {
         cargo_build_release(ws)?;
     }
     let win64 = crate::win64::Win64Build::prepare(ws, build)?;
-    let dir = ws.fmu_dir();
+    let dir = dir.to_path_buf();
     let scratch = tempfile::Builder::new()
         .prefix("qddot-pack-")
         .tempdir()
         .map_err(io(&dir))?;
+    let robot_json = robot.map(robot::RobotModel::to_json);
+    let resources_dir = scratch.path().join("resources");
+    if let Some(text) = &robot_json {
+        std::fs::create_dir_all(&resources_dir).map_err(io(&resources_dir))?;
+        let f = resources_dir.join(robot::resources::ROBOT_FILE);
+        std::fs::write(&f, text).map_err(io(&f))?;
+    }
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
     let mut fmus = Vec::new();
     for c in OUR_FMUS {
         let committed = ws
@@ -284,8 +316,14 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
             .join("modelDescription")
             .join(format!("{}.xml", c.model_identifier));
         let described = scratch.path().join(c.model_identifier);
-        let (xml, documentation) = describe(ws, c, &described)?;
+        let (xml, documentation) = describe_with(
+            ws,
+            c,
+            &described,
+            robot_json.as_ref().map(|_| resources_dir.as_path()),
+        )?;
         match std::fs::read_to_string(&committed) {
+            _ if robot_json.is_some() => {}
             Ok(text) if text == xml => {}
             Ok(_) => {
                 return Err(PackError::Stale {
@@ -317,13 +355,18 @@ pub fn pack(ws: &Workspace, build: bool) -> Result<PackReport, PackError> {
         let dll = win64.dll(ws, c, scratch.path())?;
         let mut binaries = vec![(Platform::Linux64, so.as_slice())];
         binaries.extend(dll.as_deref().map(|d| (Platform::Win64, d)));
-        let out = ws.packed(c);
+        let out = dir.join(c.file_name());
+        let resources = robot_json
+            .as_ref()
+            .map(|t| (robot::resources::ROBOT_FILE.to_owned(), t.as_bytes()))
+            .into_iter()
+            .collect();
         write_fmu(
             &FmuContents {
                 model_description: &xml,
                 binaries,
                 documentation: Some(&documentation),
-                resources: Vec::new(),
+                resources,
             },
             &out,
         )?;

@@ -39,6 +39,16 @@ impl Workspace {
         self.target.join("fmu")
     }
 
+    /// Where `pack` writes the FMUs of `req`'s robot: [`Self::fmu_dir`] for the default robot,
+    /// `target/fmu/<robot name>` otherwise.
+    pub fn robot_fmu_dir(&self, req: &crate::robots::RobotRequest) -> PathBuf {
+        if req.is_default() {
+            self.fmu_dir()
+        } else {
+            self.fmu_dir().join(req.name())
+        }
+    }
+
     /// `target/fmu/default.ssp`.
     pub fn default_ssp(&self) -> PathBuf {
         self.fmu_dir().join("default.ssp")

@@ -55,8 +55,8 @@ static PACKED: Cache<Packed> = Cache::new();
 /// # Errors
 /// A `robot.json` that cannot be read or used.
 pub fn packed(ctx: &Context) -> Result<Option<&'static Packed>, ModelError> {
-    let Some(p) = read_packed(ctx.resource_dir.as_deref())
-        .map_err(|e| ModelError::error(e.to_string()))?
+    let Some(p) =
+        read_packed(ctx.resource_dir.as_deref()).map_err(|e| ModelError::error(e.to_string()))?
     else {
         return Ok(None);
     };

@@ -9,8 +9,9 @@
 //! crate calls it; `harness pack` packs what it writes).
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use crate::model::{Context, Model};
 use crate::variables::{Causality, Interface, Start, Variable};
 use crate::xml;
 
@@ -180,20 +181,33 @@ pub fn write_description(interface: &Interface, dir: &Path) -> Result<(), String
     Ok(())
 }
 
-/// The `main` of an FMU crate's `describe` binary: `<bin> --out DIR` writes the FMU's
-/// modelDescription.xml and documentation/index.html into DIR ([`write_description`]).
-/// Returns the process exit code (2 on bad arguments or a failed write, with a message on
-/// stderr).
-pub fn describe_main(interface: &Interface) -> std::process::ExitCode {
+/// `main` of an FMU crate's `describe` binary: `--out DIR [--resources DIR]` writes
+/// DIR/modelDescription.xml and DIR/documentation/index.html of the interface an instance of
+/// `M` has when its resources are in the `--resources` directory (the default robot's without
+/// one: [`Model::interface`] with an empty [`Context`]). What `harness pack` packs.
+pub fn describe_main<M: Model>() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let dir = match args.as_slice() {
-        [flag, dir] if flag == "--out" => dir,
+    let (dir, resources) = match args.as_slice() {
+        [flag, dir] if flag == "--out" => (dir, None),
+        [flag, dir, rflag, res] if flag == "--out" && rflag == "--resources" => {
+            (dir, Some(PathBuf::from(res)))
+        }
         _ => {
             eprintln!(
-                "usage: {} --out DIR  (writes DIR/modelDescription.xml and \
-                 DIR/documentation/index.html)",
-                interface.model_identifier
+                "usage: describe --out DIR [--resources DIR]  (writes DIR/modelDescription.xml \
+                 and DIR/documentation/index.html of the FMU with those resources)"
             );
+            return std::process::ExitCode::from(2);
+        }
+    };
+    let ctx = Context {
+        instance_name: "describe".to_owned(),
+        resource_dir: resources,
+    };
+    let interface = match M::interface(&ctx) {
+        Ok(i) => i,
+        Err(e) => {
+            eprintln!("error: {}", e.message);
             return std::process::ExitCode::from(2);
         }
     };

@@ -66,8 +66,8 @@ pub fn plant_config(model: &RobotModel) -> Result<PlantConfig, ModelError> {
 /// As [`plant_config`] and [`table_with`].
 pub fn robot_table(model: &RobotModel, identity: &str) -> Result<Packed, ModelError> {
     let c = plant_config(model)?;
-    let (interface, vars) = table_with(&c)
-        .map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
+    let (interface, vars) =
+        table_with(&c).map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
     Ok(Packed {
         interface: interface.with_identity(identity),
         vars,
@@ -83,8 +83,8 @@ static PACKED: Cache<Packed> = Cache::new();
 /// # Errors
 /// A `robot.json` that cannot be read or used.
 pub fn packed(ctx: &Context) -> Result<Option<&'static Packed>, ModelError> {
-    let Some(p) = read_packed(ctx.resource_dir.as_deref())
-        .map_err(|e| ModelError::error(e.to_string()))?
+    let Some(p) =
+        read_packed(ctx.resource_dir.as_deref()).map_err(|e| ModelError::error(e.to_string()))?
     else {
         return Ok(None);
     };

@@ -46,9 +46,8 @@ pub fn joint_limits(model: &RobotModel) -> JointLimits {
 /// # Errors
 /// Limits the trajectory cannot use, or a home whose motions leave the limits, named.
 pub fn trajectory_robot(model: &RobotModel) -> Result<Robot, ModelError> {
-    let bad = |e: trajectory::TrajectoryError| {
-        ModelError::error(format!("robot {:?}: {e}", model.name))
-    };
+    let bad =
+        |e: trajectory::TrajectoryError| ModelError::error(format!("robot {:?}: {e}", model.name));
     let limits = joint_limits(model);
     let mut setup = TrajectorySetup::from_limits(limits).map_err(bad)?;
     for (j, p) in model.joints.iter().enumerate() {
@@ -86,8 +85,8 @@ pub fn trajectory_robot(model: &RobotModel) -> Result<Robot, ModelError> {
 /// As [`trajectory_robot`] and [`table_for`].
 pub fn robot_table(model: &RobotModel, identity: &str) -> Result<Packed, ModelError> {
     let robot = trajectory_robot(model)?;
-    let (interface, vars) = table_for(&robot)
-        .map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
+    let (interface, vars) =
+        table_for(&robot).map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
     Ok(Packed {
         interface: interface.with_identity(identity),
         vars,
@@ -103,8 +102,8 @@ static PACKED: Cache<Packed> = Cache::new();
 /// # Errors
 /// A `robot.json` that cannot be read or used.
 pub fn packed(ctx: &Context) -> Result<Option<&'static Packed>, ModelError> {
-    let Some(p) = read_packed(ctx.resource_dir.as_deref())
-        .map_err(|e| ModelError::error(e.to_string()))?
+    let Some(p) =
+        read_packed(ctx.resource_dir.as_deref()).map_err(|e| ModelError::error(e.to_string()))?
     else {
         return Ok(None);
     };

@@ -1,6 +1,6 @@
-//! `estimator-fmu-describe --out DIR`: writes JointStateEstimator's modelDescription.xml and
+//! `estimator-fmu-describe --out DIR [--resources DIR]`: writes JointStateEstimator's modelDescription.xml and
 //! documentation/index.html into DIR, from the variables table (what `harness pack` packs).
 
 fn main() -> std::process::ExitCode {
-    fmi2::doc::describe_main(&estimator_fmu::variables::table().0)
+    fmi2::doc::describe_main::<estimator_fmu::Estimator>()
 }

@@ -1,6 +1,6 @@
-//! `plant-fmu-describe --out DIR`: writes FlexibleJointArm's modelDescription.xml and
+//! `plant-fmu-describe --out DIR [--resources DIR]`: writes FlexibleJointArm's modelDescription.xml and
 //! documentation/index.html into DIR, from the variables table (what `harness pack` packs).
 
 fn main() -> std::process::ExitCode {
-    fmi2::doc::describe_main(&plant_fmu::variables::table().0)
+    fmi2::doc::describe_main::<plant_fmu::FlexibleJointArm>()
 }
