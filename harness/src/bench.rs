@@ -31,9 +31,8 @@ use cosim::timing::{Timed, pass_through_chain, thread_cpu_seconds};
 use cosim::{Component, StepSchedule};
 
 use crate::demo::{
-    DemoError, DemoOptions, DemoReport, DemoTimings, demo, load_study_with, recorded_patterns,
+    DemoError, DemoOptions, DemoReport, DemoTimings, demo, load_study_in, recorded_patterns,
 };
-use crate::fmus::JOINTS;
 use crate::pack::pack;
 use crate::workspace::{Workspace, needs_pack};
 
@@ -239,10 +238,14 @@ fn report_steps(report: &DemoReport) -> usize {
 /// Runs the measurements described in the module docs.
 pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, DemoError> {
     let started = Instant::now();
-    if !opts.demo.no_pack && (opts.demo.force_pack || needs_pack(ws)) {
+    if opts.demo.workspace_fmus(ws)
+        && !opts.demo.no_pack
+        && (opts.demo.force_pack || needs_pack(ws))
+    {
         pack(ws, true)?;
     }
     let pack_seconds = started.elapsed().as_secs_f64();
+    let fmu_dir = opts.demo.fmus(ws);
     let demo_opts = DemoOptions {
         no_pack: true,
         ..opts.demo.clone()
@@ -273,8 +276,8 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
     let mut copy_us = f64::NAN;
     for _ in 0..opts.recording_repeats.max(1) {
         for (k, record_nothing) in [true, false].into_iter().enumerate() {
-            let (_pkg, mut master) = load_study_with(
-                ws,
+            let (_pkg, mut master) = load_study_in(
+                &fmu_dir,
                 &report.calibration_file,
                 run_opts(record_nothing),
                 |c| c,
@@ -330,13 +333,13 @@ pub fn bench_demo(ws: &Workspace, opts: &BenchOptions) -> Result<BenchReport, De
         wall_us_per_step: 1e6 * (best[1].0 - best[0].0) / steps_f,
         cpu_us_per_step: 1e6 * (best[1].1 - best[0].1) / steps_f,
         copy_us_per_step: copy_us,
-        columns: report.metrics.estimators.len() * 3 * JOINTS + 3 * JOINTS,
+        columns: (report.metrics.estimators.len() * 3 + 3) * report.metrics.joints,
     };
 
     // 3. instrumented run.
     let mut handles = Vec::new();
-    let (_pkg, mut master) = load_study_with(
-        ws,
+    let (_pkg, mut master) = load_study_in(
+        &fmu_dir,
         &report.calibration_file,
         RunOptions {
             start_time: Some(0.0),

@@ -2,7 +2,7 @@
 //! eqs. 5–7.
 //!
 //! # The system (`target/fmu/calibration.ssp`, written by `pack`)
-//! `trajectory` (JointTrajectory, `mode = "calibration"`: joints 1..7 one at a time, a sine
+//! `trajectory` (JointTrajectory, `mode = "calibration"`: joints 1..n one at a time, a sine
 //! with still phases) → `plant` (FlexibleJointArm, `seed = 1`, `temperature.varying = false`:
 //! 25 °C, the condition) → `calibrator` (JointStateEstimator, `mode = "calibrate"`,
 //! `calibration.method = "tracked"`). The calibrator reads the plant's measured `q_meas[i]` and
@@ -17,7 +17,9 @@
 //!
 //! The sequence ([`CalibrationSequence::default`], the values the calibration engineer found
 //! to reach the targets): quarter moves of 1.5 s, still phases of 1 s, 3 cycles, amplitudes
-//! `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]` rad; 31 s per joint, **217 s simulated**. The run
+//! `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]` rad; 31 s per joint, **217 s simulated**. For FMUs
+//! packed for another robot (n joints, [`CalibrateOptions::fmu_dir`]) the same timing with the
+//! robot's amplitudes ([`CalibrationSequence::for_trajectory`]): 31 s per joint, n sensors. The run
 //! stops at the trajectory's calculated parameter `duration` plus [`EXTRA_STEPS`]
 //! communication steps (the last window closes when `excited_joint` returns to 0; the FMU
 //! also writes the file at `fmi2Terminate`). Gauss–Seidel at 1 ms.
@@ -49,12 +51,10 @@ use estimator::calibration::{CalibrationFile, CalibrationFileError};
 use kinematics::SensorPose;
 use serde::{Deserialize, Serialize};
 
-use crate::fmus::{
-    AXES, CALIBRATOR_INSTANCE, JOINTS, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY_INSTANCE,
-};
+use crate::fmus::{AXES, CALIBRATOR_INSTANCE, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY_INSTANCE};
 use crate::pack::{PackError, pack};
 use crate::systems::{
-    CalibrationSequence, EXTRA_STEPS, STEP, SystemsError, component_parameters,
+    CalibrationSequence, EXTRA_STEPS, STEP, SystemsError, component_parameters, joint_count,
     read_model_description, sequence_duration, set_binding, start_value, true_sensor_bindings,
 };
 use crate::workspace::{Workspace, needs_pack};
@@ -95,8 +95,13 @@ pub struct CalibrateOptions {
     pub plant_parameters: Vec<(String, ParameterValue)>,
     /// No progress bar.
     pub quiet: bool,
-    /// Pack first when target/fmu is missing or stale.
+    /// Pack first when target/fmu is missing or stale (only for the workspace's target/fmu:
+    /// FMUs in another `fmu_dir` are never packed here).
     pub pack_if_needed: bool,
+    /// The folder of the packed FMUs and their `calibration.ssp` (`None`: the workspace's
+    /// target/fmu, the default robot's; e.g. `target/fmu/<robot>` written by
+    /// `harness pack --robot`).
+    pub fmu_dir: Option<PathBuf>,
 }
 
 impl Default for CalibrateOptions {
@@ -109,6 +114,7 @@ impl Default for CalibrateOptions {
             plant_parameters: Vec::new(),
             quiet: false,
             pack_if_needed: true,
+            fmu_dir: None,
         }
     }
 }
@@ -151,6 +157,17 @@ pub enum CalibrateError {
     /// The system lacks something the calibration needs.
     #[error("{0}")]
     Invalid(String),
+    /// The FMU folder has no calibration.ssp (and is not the workspace's target/fmu, which
+    /// would be packed).
+    #[error(
+        "{} not found: pack the FMUs for this robot first (`harness pack --robot ROBOT --out {}`)",
+        ssp.display(),
+        ssp.parent().map(Path::display).map(|d| d.to_string()).unwrap_or_default()
+    )]
+    NotPacked {
+        /// The missing calibration.ssp.
+        ssp: PathBuf,
+    },
 }
 
 /// A sensor mounting (paper eq. 7; JSON fields `d`, `theta`, `r`, `alpha`) and its bias.
@@ -210,7 +227,7 @@ impl MountingError {
 /// One sensor's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SensorReport {
-    /// Link 1..7.
+    /// Link 1..n.
     pub link: usize,
     /// The calibration's estimate.
     pub estimated: Mounting,
@@ -247,8 +264,9 @@ pub struct CalibrationReport {
     pub temperature_cycle: bool,
     /// Range of the plant's sensor temperature over the run (°C).
     pub temperature_range: (f64, f64),
-    /// Whether the calibrator reported every sensor solved (`cal[i].converged`) at the end.
-    pub converged: [bool; JOINTS],
+    /// Whether the calibrator reported each sensor solved (`cal[i].converged`) at the end, one
+    /// entry per link 1..n.
+    pub converged: Vec<bool>,
     /// Per sensor.
     pub sensors: Vec<SensorReport>,
 }
@@ -289,7 +307,7 @@ impl CalibrationReport {
                 "\nsensor {} (residual {:.4} m/s², {}):",
                 r.link,
                 r.residual_rms,
-                if self.converged[r.link - 1] {
+                if self.converged.get(r.link - 1).copied().unwrap_or(false) {
                     "converged"
                 } else {
                     "NOT converged"
@@ -392,10 +410,10 @@ impl CalibrationReport {
     }
 }
 
-/// The estimator's default sensors (`acc_pose[i].*`, `acc_bias[i].*` start values): the
-/// calibrator's prior.
-fn nominal_sensors(estimator: &ModelDescription) -> Result<Vec<Mounting>, SystemsError> {
-    (1..=JOINTS)
+/// The estimator's default sensors (`acc_pose[i].*`, `acc_bias[i].*` start values, i = 1..n):
+/// the calibrator's prior.
+fn nominal_sensors(estimator: &ModelDescription, n: usize) -> Result<Vec<Mounting>, SystemsError> {
+    (1..=n)
         .map(|i| {
             let p = |f: &str| start_value(estimator, &format!("acc_pose[{i}].{f}"));
             let b = |a: &str| start_value(estimator, &format!("acc_bias[{i}].{a}"));
@@ -412,12 +430,14 @@ fn nominal_sensors(estimator: &ModelDescription) -> Result<Vec<Mounting>, System
         .collect()
 }
 
-/// The plant's true sensors for its parameters `plant_parameters` (see the module docs).
+/// The plant's true sensors for its parameters `plant_parameters` (see the module docs), one
+/// per joint of the plant.
 fn true_sensors(
     plant: &Fmu,
     path: &Path,
     plant_parameters: &[(String, ParameterValue)],
 ) -> Result<Vec<Mounting>, SystemsError> {
+    let n = joint_count(plant.model_description())?;
     let bindings = true_sensor_bindings(plant, path, plant_parameters, 0.0)?;
     let get = |name: String| {
         bindings
@@ -429,7 +449,7 @@ fn true_sensors(
                 message: format!("no {name}"),
             })
     };
-    (1..=JOINTS)
+    (1..=n)
         .map(|i| {
             let [d, theta, r, alpha] = POSE_FIELDS.map(|f| get(format!("acc_pose[{i}].{f}")));
             let [x, y, z] = AXES.map(|a| get(format!("acc_bias[{i}].{a}")));
@@ -446,13 +466,14 @@ fn true_sensors(
         .collect()
 }
 
-/// Scores `file` against `truth` and `nominal` (one entry per link, in link order).
+/// Scores `file` against `truth` and `nominal` (one entry per link, in link order: links
+/// 1..n, n = `truth.len()`).
 pub fn score(
     file: &CalibrationFile,
     truth: &[Mounting],
     nominal: &[Mounting],
 ) -> Vec<SensorReport> {
-    (1..=JOINTS)
+    (1..=truth.len())
         .filter_map(|link| {
             let s = file.sensors.iter().find(|s| s.link == link)?;
             let estimated = Mounting {
@@ -478,17 +499,28 @@ pub fn score(
         .collect()
 }
 
-/// Runs the calibration system (`target/fmu/calibration.ssp`, packing first when
-/// `pack_if_needed` and target/fmu is missing or stale) to the trajectory's `duration` +
-/// [`EXTRA_STEPS`] steps, checks that the calibration file was written, and scores it.
+/// Runs the calibration system (`<fmu_dir>/calibration.ssp`, default target/fmu; packing
+/// target/fmu first when `pack_if_needed` and it is missing or stale) to the trajectory's
+/// `duration` + [`EXTRA_STEPS`] steps, checks that the calibration file was written with an
+/// entry for each of the n sensors, and scores it.
 pub fn calibrate(
     ws: &Workspace,
     opts: &CalibrateOptions,
 ) -> Result<CalibrationReport, CalibrateError> {
-    let ssp = ws.calibration_ssp();
-    if opts.pack_if_needed && (needs_pack(ws) || !ssp.is_file()) {
+    let workspace_fmus = opts
+        .fmu_dir
+        .as_deref()
+        .is_none_or(|d| d == ws.fmu_dir().as_path());
+    let ssp = match &opts.fmu_dir {
+        Some(dir) => dir.join("calibration.ssp"),
+        None => ws.calibration_ssp(),
+    };
+    if workspace_fmus && opts.pack_if_needed && (needs_pack(ws) || !ssp.is_file()) {
         log::info!("target/fmu is missing or stale: packing first");
         pack(ws, true)?;
+    }
+    if !workspace_fmus && !ssp.is_file() {
+        return Err(CalibrateError::NotPacked { ssp });
     }
     let mut pkg = SspPackage::open(&ssp)?;
     let out = std::path::absolute(&opts.out).map_err(|source| CalibrateError::Io {
@@ -594,10 +626,24 @@ pub fn calibrate(
     let trajectory = load(&traj_path)?;
     let plant = load(&plant_path)?;
     let estimator_md = read_model_description(&est_path)?;
+    let n = crate::systems::check_joint_counts(
+        trajectory.model_description(),
+        plant.model_description(),
+        &estimator_md,
+    )?;
+    if let Some(seq) = &opts.sequence
+        && seq.joints() != n
+    {
+        return Err(CalibrateError::Invalid(format!(
+            "the calibration sequence has {} amplitudes, the FMUs of {} have {n} joints",
+            seq.joints(),
+            ssp.display()
+        )));
+    }
     let duration = sequence_duration(&pkg.ssd, &trajectory, &traj_path)?;
     let plant_params = component_parameters(&pkg.ssd, PLANT_INSTANCE);
     let truth = true_sensors(&plant, &plant_path, &plant_params)?;
-    let nominal = nominal_sensors(&estimator_md)?;
+    let nominal = nominal_sensors(&estimator_md, n)?;
     for (i, n) in nominal.iter().enumerate() {
         let md = plant.model_description();
         let plant_nominal =
@@ -654,19 +700,21 @@ pub fn calibrate(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
             (a.min(t), b.max(t))
         });
-    let converged = std::array::from_fn(|i| {
-        results
-            .column(&format!("{CALIBRATOR_INSTANCE}.cal[{}].converged", i + 1))
-            .and_then(|c| c.last().copied())
-            .is_some_and(|v| v == 1.0)
-    });
+    let converged = (1..=n)
+        .map(|i| {
+            results
+                .column(&format!("{CALIBRATOR_INSTANCE}.cal[{i}].converged"))
+                .and_then(|c| c.last().copied())
+                .is_some_and(|v| v == 1.0)
+        })
+        .collect();
     if !out.is_file() {
         return Err(CalibrateError::File {
             path: out,
             message: "the calibrator did not write the calibration file".into(),
         });
     }
-    let file = read_calibration_file(&out)?;
+    let file = read_calibration_file(&out, n)?;
     let sensors = score(&file, &truth, &nominal);
     Ok(CalibrationReport {
         file: out,
@@ -680,9 +728,10 @@ pub fn calibrate(
     })
 }
 
-/// Reads the calibration file at `path` (format of [`estimator::calibration`]) and checks that
-/// it has an entry for every link 1..7 (the demo's EKF needs all of them).
-pub fn read_calibration_file(path: &Path) -> Result<CalibrationFile, CalibrateError> {
+/// Reads the calibration file at `path` (format of [`estimator::calibration`]) for a robot of
+/// `n` joints and checks that it has an entry for every link 1..n (the demo's EKF needs all of
+/// them) and none beyond.
+pub fn read_calibration_file(path: &Path, n: usize) -> Result<CalibrationFile, CalibrateError> {
     let bad = |message: String| CalibrateError::File {
         path: path.to_owned(),
         message,
@@ -691,14 +740,14 @@ pub fn read_calibration_file(path: &Path) -> Result<CalibrationFile, CalibrateEr
         path: path.to_owned(),
         source,
     })?;
-    let file =
-        CalibrationFile::from_json(&text).map_err(|e: CalibrationFileError| bad(e.to_string()))?;
-    let missing: Vec<usize> = (1..=JOINTS)
+    let file = CalibrationFile::from_json_for(&text, n)
+        .map_err(|e: CalibrationFileError| bad(e.to_string()))?;
+    let missing: Vec<usize> = (1..=n)
         .filter(|&link| !file.sensors.iter().any(|s| s.link == link))
         .collect();
     if !missing.is_empty() {
         return Err(bad(format!(
-            "no entry for link(s) {missing:?} (one per link 1..{JOINTS} expected)"
+            "no entry for link(s) {missing:?} (one per link 1..{n} expected)"
         )));
     }
     Ok(file)

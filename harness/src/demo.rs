@@ -15,9 +15,14 @@
 //! - `kf`, `fd_butterworth`, `fd` as in default.ssp.
 //!
 //! Writes to the output folder (default `out/demo`): `results.csv`, `metrics.json`,
-//! `qd_joint<i>.png` / `qdd_joint<i>.png` (truth and every estimate, whole run plus a zoomed
-//! 0.5 s window in the middle) and `error_qd.png` / `error_qdd.png` (estimate − truth per
-//! estimator, one panel each, all joints).
+//! `qd_joint<i>.png` / `qdd_joint<i>.png` for i = 1..n (truth and every estimate, whole run
+//! plus a zoomed 0.5 s window in the middle) and `error_qd.png` / `error_qdd.png` (estimate −
+//! truth per estimator, one panel each, all joints).
+//!
+//! **Robots.** The FMUs come from [`DemoOptions::fmu_dir`] (default the workspace's
+//! target/fmu, the default robot's, packed here when stale); the joint count n is the packed
+//! FMUs' ([`fmu_dir_joint_count`]): tables, metrics and figures cover joints 1..n. FMUs in
+//! another folder (`harness pack --robot ROBOT --out DIR`) are never packed by the demo.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -33,14 +38,14 @@ use crate::calibrate::{
     CalibrateError, CalibrateOptions, CalibrationReport, read_calibration_file,
 };
 use crate::fmus::{
-    EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, JOINTS, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
+    EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
 };
 use crate::metrics::{
     EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
 };
 use crate::pack::{PackError, pack};
 use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
-use crate::systems::{SystemsError, study_ssd};
+use crate::systems::{SystemsError, fmu_dir_joint_count, study_ssd};
 use crate::workspace::{Workspace, needs_pack};
 
 /// Settings of the default study.
@@ -71,6 +76,10 @@ pub struct DemoOptions {
     /// ([`Master::run_pipelined`]: the same rows); `false`: one thread
     /// ([`Master::run_streaming`]).
     pub pipeline: bool,
+    /// The folder of the packed FMUs and their default.ssp / calibration.ssp (`None`: the
+    /// workspace's target/fmu, the default robot's, packed first when stale; another folder,
+    /// e.g. `target/fmu/<robot>` of `harness pack --robot`, is used as it is).
+    pub fmu_dir: Option<PathBuf>,
 }
 
 impl Default for DemoOptions {
@@ -87,7 +96,23 @@ impl Default for DemoOptions {
             calibration_file: PathBuf::from("out/calibration.json"),
             recalibrate: false,
             pipeline: true,
+            fmu_dir: None,
         }
+    }
+}
+
+impl DemoOptions {
+    /// The folder of the FMUs the demo runs ([`DemoOptions::fmu_dir`], else the workspace's
+    /// target/fmu).
+    pub fn fmus(&self, ws: &Workspace) -> PathBuf {
+        self.fmu_dir.clone().unwrap_or_else(|| ws.fmu_dir())
+    }
+
+    /// Whether the FMUs are the workspace's target/fmu (which the demo may pack).
+    pub fn workspace_fmus(&self, ws: &Workspace) -> bool {
+        self.fmu_dir
+            .as_deref()
+            .is_none_or(|d| d == ws.fmu_dir().as_path())
     }
 }
 
@@ -115,6 +140,17 @@ pub enum DemoError {
     /// A figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// The FMU folder has no default.ssp (and is not the workspace's target/fmu, which
+    /// would be packed).
+    #[error(
+        "{} not found: pack the FMUs for this robot first (`harness pack --robot ROBOT --out {}`)",
+        ssp.display(),
+        ssp.parent().map(Path::display).map(|d| d.to_string()).unwrap_or_default()
+    )]
+    NotPacked {
+        /// The missing default.ssp.
+        ssp: PathBuf,
+    },
     /// Writing an output failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -200,17 +236,25 @@ pub fn recorded_patterns() -> Vec<String> {
 }
 
 /// True when `file` exists, reads as a complete calibration file and is newer than every
-/// packed FMU in target/fmu (a missing FMU makes it stale).
+/// packed FMU in target/fmu (a missing FMU makes it stale): [`calibration_is_fresh_in`] of
+/// the workspace's target/fmu.
 pub fn calibration_is_fresh(ws: &Workspace, file: &Path) -> bool {
+    calibration_is_fresh_in(&ws.fmu_dir(), file)
+}
+
+/// True when `file` exists, is newer than every packed FMU in `fmu_dir` (a missing FMU makes
+/// it stale) and reads as a complete calibration file for their n joints (an entry per link
+/// 1..n).
+pub fn calibration_is_fresh_in(fmu_dir: &Path, file: &Path) -> bool {
     let Ok(written) = std::fs::metadata(file).and_then(|m| m.modified()) else {
         return false;
     };
     let fmus_older = OUR_FMUS.iter().all(|c| {
-        std::fs::metadata(ws.fmu_dir().join(format!("{}.fmu", c.model_identifier)))
+        std::fs::metadata(fmu_dir.join(format!("{}.fmu", c.model_identifier)))
             .and_then(|m| m.modified())
             .is_ok_and(|packed| packed < written)
     });
-    fmus_older && read_calibration_file(file).is_ok()
+    fmus_older && fmu_dir_joint_count(fmu_dir).is_ok_and(|n| read_calibration_file(file, n).is_ok())
 }
 
 /// Makes sure the calibration file is there and fresh ([`calibration_is_fresh`]), running the
@@ -224,7 +268,7 @@ pub fn ensure_calibration(
         path: opts.calibration_file.clone(),
         source,
     })?;
-    if !opts.recalibrate && calibration_is_fresh(ws, &file) {
+    if !opts.recalibrate && calibration_is_fresh_in(&opts.fmus(ws), &file) {
         log::info!("reusing {} (newer than the packed FMUs)", file.display());
         return Ok((file, None));
     }
@@ -238,41 +282,62 @@ pub fn ensure_calibration(
             out: file.clone(),
             quiet: opts.quiet,
             pack_if_needed: !opts.no_pack,
+            fmu_dir: opts.fmu_dir.clone(),
             ..CalibrateOptions::default()
         },
     )?;
     Ok((file, Some(report)))
 }
 
-/// Opens default.ssp, turns it into the study system ([`study_ssd`]) and builds its master,
-/// passing every component through `wrap`.
+/// Opens the workspace's target/fmu/default.ssp, turns it into the study system
+/// ([`study_ssd`]) and builds its master, passing every component through `wrap`
+/// ([`load_study_in`] of target/fmu).
 pub fn load_study_with(
     ws: &Workspace,
     calibration_file: &Path,
     opts: RunOptions,
     wrap: impl FnMut(Component) -> Component,
 ) -> Result<(SspPackage, Master), DemoError> {
-    let mut pkg = SspPackage::open(&ws.default_ssp()).map_err(SystemError::from)?;
+    load_study_in(&ws.fmu_dir(), calibration_file, opts, wrap)
+}
+
+/// Opens `<fmu_dir>/default.ssp`, turns it into the study system ([`study_ssd`]) and builds
+/// its master, passing every component through `wrap`.
+pub fn load_study_in(
+    fmu_dir: &Path,
+    calibration_file: &Path,
+    opts: RunOptions,
+    wrap: impl FnMut(Component) -> Component,
+) -> Result<(SspPackage, Master), DemoError> {
+    let mut pkg = SspPackage::open(&fmu_dir.join("default.ssp")).map_err(SystemError::from)?;
     pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
     Ok(load_package_with(pkg, opts, wrap)?)
 }
 
-/// Runs the default study.
+/// Runs the default study on the FMUs of [`DemoOptions::fmu_dir`] (see the module docs).
 pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError> {
     let mut timings = DemoTimings::default();
     let started = Instant::now();
-    if !opts.no_pack && (opts.force_pack || needs_pack(ws)) {
-        log::info!("target/fmu is missing or stale: packing first");
-        pack(ws, true)?;
+    let fmu_dir = opts.fmus(ws);
+    if opts.workspace_fmus(ws) {
+        if !opts.no_pack && (opts.force_pack || needs_pack(ws)) {
+            log::info!("target/fmu is missing or stale: packing first");
+            pack(ws, true)?;
+        }
+    } else if !fmu_dir.join("default.ssp").is_file() {
+        return Err(DemoError::NotPacked {
+            ssp: fmu_dir.join("default.ssp"),
+        });
     }
     timings.pack = started.elapsed().as_secs_f64();
+    let joints = fmu_dir_joint_count(&fmu_dir)?;
     let started = Instant::now();
     let (calibration_file, calibration) = ensure_calibration(ws, opts)?;
     timings.calibrate = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let csv = opts.out_dir.join("results.csv");
-    let (_pkg, mut master) = load_study_with(
-        ws,
+    let (_pkg, mut master) = load_study_in(
+        &fmu_dir,
         &calibration_file,
         RunOptions {
             start_time: Some(0.0),
@@ -330,11 +395,12 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         return Err(DemoError::Internal("the CSV writer kept no columns"));
     };
     // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
-    let plots = PlotSetup::new(
+    let plots = PlotSetup::for_joints(
         &columns,
         &opts.out_dir,
         opts.stop_time,
         opts.metrics.skip_initial,
+        joints,
     );
     let metric_jobs: Vec<Job<'_, JobOutput>> = STUDY_ESTIMATORS
         .iter()
@@ -343,7 +409,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
             Box::new(move || {
                 JobOutput::Metrics(
                     e,
-                    estimator_metrics(columns, PLANT_INSTANCE, e, JOINTS, cfg),
+                    estimator_metrics(columns, PLANT_INSTANCE, e, joints, cfg),
                 )
             }) as Job<'_, JobOutput>
         })
@@ -382,7 +448,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     let metrics = StudyMetrics {
         config: opts.metrics,
         truth_instance: PLANT_INSTANCE.to_owned(),
-        joints: JOINTS,
+        joints,
         estimators,
     };
     let mut files = vec![csv];
@@ -556,8 +622,9 @@ pub const OMIT_ABOVE_BEST_FACTOR: f64 = 10.0;
 /// Window of the moving RMS error in the error figures (s).
 pub const ERROR_WINDOW: f64 = 0.1;
 
-/// The figures described in the module docs; returns the files written (per quantity q̇
-/// then q̈: the joints' figures, then the error figure). One job per figure on every core.
+/// The figures described in the module docs, for the joints recorded (`plant.qd[i]`,
+/// [`PlotSetup::new`]); returns the files written (per quantity q̇ then q̈: the joints'
+/// figures, then the error figure). One job per figure on every core.
 pub fn write_plots(
     results: &Results,
     dir: &Path,
@@ -606,9 +673,10 @@ pub enum Figure {
 }
 
 /// What every figure of [`write_plots`] shares: the columns, the time grid, the zoom window,
-/// the scored part and the estimators present.
+/// the scored part, the joints and the estimators present.
 pub struct PlotSetup<'a> {
     columns: &'a cosim::results::Columns,
+    joints: usize,
     dir: PathBuf,
     t_start: f64,
     skip_initial: f64,
@@ -620,12 +688,27 @@ pub struct PlotSetup<'a> {
 }
 
 impl<'a> PlotSetup<'a> {
-    /// The figures' common settings from the recorded columns.
+    /// The figures' common settings from the recorded columns, for the joints whose truth
+    /// `plant.qd[i]` was recorded (i = 1, 2, … while there is a column).
     pub fn new(
         columns: &'a cosim::results::Columns,
         dir: &Path,
         stop_time: f64,
         skip_initial: f64,
+    ) -> Self {
+        let joints = (1..)
+            .take_while(|i| columns.get(&format!("{PLANT_INSTANCE}.qd[{i}]")).is_some())
+            .count();
+        Self::for_joints(columns, dir, stop_time, skip_initial, joints)
+    }
+
+    /// The figures' common settings from the recorded columns, for joints 1..=`joints`.
+    pub fn for_joints(
+        columns: &'a cosim::results::Columns,
+        dir: &Path,
+        stop_time: f64,
+        skip_initial: f64,
+        joints: usize,
     ) -> Self {
         let time = columns.time();
         let t_end = time.last().copied().unwrap_or(stop_time);
@@ -638,6 +721,7 @@ impl<'a> PlotSetup<'a> {
         };
         Self {
             columns,
+            joints,
             dir: dir.to_owned(),
             t_start,
             skip_initial,
@@ -655,9 +739,10 @@ impl<'a> PlotSetup<'a> {
 
     /// Every figure, in the order of [`write_plots`]' file list.
     pub fn figures(&self) -> Vec<Figure> {
+        let joints = self.joints;
         (0..QUANTITIES.len())
             .flat_map(|quantity| {
-                (1..=JOINTS)
+                (1..=joints)
                     .map(move |joint| Figure::Joint { quantity, joint })
                     .chain([Figure::Error { quantity }])
             })
@@ -762,7 +847,7 @@ impl<'a> PlotSetup<'a> {
         let (q, est_suffix, sym, unit) = QUANTITIES[quantity];
         let mut panels = Vec::new();
         let mut err = Vec::new();
-        for i in 1..=JOINTS {
+        for i in 1..=self.joints {
             let Some(truth) = self.truth(q, i) else {
                 continue;
             };

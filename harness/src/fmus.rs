@@ -1,5 +1,5 @@
 //! qddot's three FMUs and the names the studies give them: crates, model identifiers,
-//! instance names, the joint count, the sensor fields.
+//! instance names, the default robot's joint count, the sensor fields.
 
 /// One FMU crate of the workspace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,7 +40,9 @@ pub const ESTIMATOR: FmuCrate = FmuCrate {
 /// All three, in build order.
 pub const OUR_FMUS: [FmuCrate; 3] = [TRAJECTORY, PLANT, ESTIMATOR];
 
-/// Joints of the arm.
+/// Joints of the DEFAULT robot (the Table I arm the committed `modelDescription/` describe).
+/// The systems, the demo, the calibration and the scoring take the joint count of the packed
+/// FMUs instead ([`crate::systems::joint_count`]): FMUs packed for another robot have 1 to 12.
 pub const JOINTS: usize = 7;
 
 /// Instance name of the trajectory in every system.

@@ -42,10 +42,10 @@ use cosim::system::{SystemError, apply_override};
 use cosim::{Component, Master, MasterConfig, Order, ParameterValue, Results, StepSchedule};
 use serde::Serialize;
 
-use crate::fmus::{AXES, ESTIMATOR, JOINTS, PLANT, POSE_FIELDS};
+use crate::fmus::{AXES, ESTIMATOR, PLANT, POSE_FIELDS};
 use crate::metrics::{MetricsConfig, SignalMetrics, signal_metrics};
 use crate::pack::{PackError, pack};
-use crate::systems::{SystemsError, values_after_initialization};
+use crate::systems::{SystemsError, joint_count, values_after_initialization};
 use crate::workspace::{Workspace, needs_pack};
 
 /// The `format` field of the score JSON.
@@ -409,7 +409,8 @@ fn real_of(v: &ParameterValue) -> Option<f64> {
     }
 }
 
-/// The true-sensor bindings for the plant's parameters `plant_params` (see the module docs).
+/// The true-sensor bindings for the plant's parameters `plant_params` (see the module docs),
+/// for its n joints.
 fn true_sensors_for(
     plant: &Fmu,
     plant_path: &Path,
@@ -417,9 +418,10 @@ fn true_sensors_for(
     start_time: f64,
 ) -> Result<Vec<(String, f64)>, ScoreError> {
     let md = plant.model_description();
-    let mut out = Vec::with_capacity(JOINTS * (POSE_FIELDS.len() + AXES.len()));
+    let n = joint_count(md)?;
+    let mut out = Vec::with_capacity(n * (POSE_FIELDS.len() + AXES.len()));
     for field in POSE_FIELDS {
-        for i in 1..=JOINTS {
+        for i in 1..=n {
             let name = format!("acc_true[{i}].{field}");
             let value = match effective(plant_params, &name).and_then(real_of) {
                 Some(x) => x,
@@ -431,7 +433,7 @@ fn true_sensors_for(
     let mut names = Vec::new();
     let mut targets = Vec::new();
     for axis in AXES {
-        for i in 1..=JOINTS {
+        for i in 1..=n {
             names.push(format!("acc_true[{i}].bias_{axis}"));
             targets.push(format!("acc_bias[{i}].{axis}"));
         }
@@ -496,6 +498,14 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         )));
     };
     let plant_name = plant_name.clone();
+    // The joints scored: the plant's (its q_meas[i] outputs).
+    let joints = loaded
+        .components
+        .iter()
+        .find(|(n, _, _)| *n == plant_name)
+        .map(|(_, _, f)| joint_count(f.model_description()))
+        .transpose()?
+        .unwrap_or(0);
     let mut estimators = of_model(ESTIMATOR.model_identifier);
     let mut loaded = loaded;
     if let Some(keep) = &opts.estimators {
@@ -723,7 +733,7 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         steps: 0,
         metrics: opts.metrics,
         truth_instance: plant_name.clone(),
-        joints: JOINTS,
+        joints,
         true_sensors: rebound,
         fmus,
         estimators: BTreeMap::new(),
@@ -773,10 +783,10 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
     for e in &estimators {
         let mut s = EstimatorScore {
             estimator: report.estimator_types.get(e).cloned().unwrap_or_default(),
-            qd: Vec::with_capacity(JOINTS),
-            qdd: Vec::with_capacity(JOINTS),
+            qd: Vec::with_capacity(joints),
+            qdd: Vec::with_capacity(joints),
         };
-        for i in 1..=JOINTS {
+        for i in 1..=joints {
             for (truth, hat, std, out) in [
                 ("qd", "qd_hat", "qd_std", &mut s.qd),
                 ("qdd", "qdd_hat", "qdd_std", &mut s.qdd),

@@ -7,7 +7,7 @@
 //!   `plant.acc[i].{x,y,z}`; 0–20 s. Every estimator is given the plant's TRUE sensors
 //!   ([`true_sensor_bindings`]), the estimator study's condition.
 //! - **calibration** (`target/fmu/calibration.ssp`, [`calibration_ssd`]): `trajectory`
-//!   (`mode="calibration"`: joints 1..7 one at a time) → `plant` (`seed=1`,
+//!   (`mode="calibration"`: joints 1..n one at a time) → `plant` (`seed=1`,
 //!   `temperature.varying=false`: 25 °C) → `calibrator` (JointStateEstimator,
 //!   `mode="calibrate"`, `calibration.method="tracked"`, `estimator="kf"`). The calibrator
 //!   reads the plant's measurements, its truth `q`, `qd`, `qdd` as `q_ref`, `qd_ref`, `qdd_ref`
@@ -21,6 +21,13 @@
 //! Every connected or bound variable must exist in the modelDescription with the right
 //! causality and a type that can take the value, else the system is refused naming it
 //! ([`SystemBuilder`]).
+//!
+//! **Joints.** The systems are built for the joint count n of the FMUs (1 ≤ n ≤
+//! [`MAX_JOINTS`]): the plant's number of `q_meas[i]` outputs ([`joint_count`]), which the
+//! trajectory (`q_d[i]` outputs) and the estimator (`q_meas[i]` inputs) must share
+//! ([`check_joint_counts`]); every per-joint loop runs over i = 1..n. The plant's `robot`
+//! binding is its modelDescription's start value (`table_one` for the default robot,
+//! `custom` for an FMU packed for another robot).
 
 use std::path::{Path, PathBuf};
 
@@ -36,6 +43,9 @@ use crate::fmus::{
     FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY,
     TRAJECTORY_INSTANCE,
 };
+
+/// The largest joint count the FMUs support (`kinematics::MAX_JOINTS`).
+pub const MAX_JOINTS: usize = kinematics::MAX_JOINTS;
 
 /// Communication step of the calibration run (s).
 pub const STEP: f64 = 1e-3;
@@ -120,6 +130,119 @@ pub fn start_bool(md: &ModelDescription, name: &str) -> Result<bool, SystemsErro
             format!("no Boolean start value for {name:?} ({other:?})"),
         )),
     }
+}
+
+/// The start value of a String variable of `md`.
+pub fn start_string(md: &ModelDescription, name: &str) -> Result<String, SystemsError> {
+    md.variable(name)
+        .filter(|v| v.base_type == BaseType::String)
+        .and_then(|v| v.start.clone())
+        .ok_or_else(|| invalid(md, format!("no String start value for {name:?}")))
+}
+
+/// The indices i of the variables `base[i]` of `md` with `causality` that are 1..=n, n their
+/// count; an error naming `what` when there are none, more than [`MAX_JOINTS`], or a gap.
+fn indexed_count(
+    md: &ModelDescription,
+    base: &str,
+    causality: Causality,
+    what: &str,
+) -> Result<usize, SystemsError> {
+    let prefix = format!("{base}[");
+    let mut indices: Vec<usize> = md
+        .variables
+        .iter()
+        .filter(|v| v.causality == causality)
+        .filter_map(|v| {
+            v.name
+                .strip_prefix(&prefix)?
+                .strip_suffix(']')?
+                .parse()
+                .ok()
+        })
+        .collect();
+    indices.sort_unstable();
+    let n = indices.len();
+    if n == 0 || n > MAX_JOINTS || indices.iter().enumerate().any(|(k, &i)| i != k + 1) {
+        return Err(invalid(
+            md,
+            format!(
+                "{what}: expected {causality} variables {base}[1]..{base}[n] with 1 <= n <= \
+                 {MAX_JOINTS}, found the indices {indices:?}"
+            ),
+        ));
+    }
+    Ok(n)
+}
+
+/// The joint count n of the robot a FlexibleJointArm modelDescription is for: the number of
+/// its `q_meas[i]` outputs (i = 1..n, 1 ≤ n ≤ [`MAX_JOINTS`]).
+pub fn joint_count(md: &ModelDescription) -> Result<usize, SystemsError> {
+    indexed_count(md, "q_meas", Causality::Output, "the plant's joint count")
+}
+
+/// The joint count of a JointTrajectory modelDescription: its `q_d[i]` outputs.
+pub fn trajectory_joint_count(md: &ModelDescription) -> Result<usize, SystemsError> {
+    indexed_count(md, "q_d", Causality::Output, "the trajectory's joint count")
+}
+
+/// The joint count of a JointStateEstimator modelDescription: its `q_meas[i]` inputs.
+pub fn estimator_joint_count(md: &ModelDescription) -> Result<usize, SystemsError> {
+    indexed_count(
+        md,
+        "q_meas",
+        Causality::Input,
+        "the estimator's joint count",
+    )
+}
+
+/// The joint count n the three FMUs agree on ([`joint_count`] of the plant, the trajectory's
+/// `q_d[i]` outputs, the estimator's `q_meas[i]` inputs); an error naming the FMUs and their
+/// counts when they differ (FMUs packed for different robots).
+pub fn check_joint_counts(
+    trajectory: &ModelDescription,
+    plant: &ModelDescription,
+    estimator: &ModelDescription,
+) -> Result<usize, SystemsError> {
+    let n = joint_count(plant)?;
+    let counts = [
+        (
+            TRAJECTORY,
+            trajectory_joint_count(trajectory)?,
+            "q_d[i] outputs",
+        ),
+        (PLANT, n, "q_meas[i] outputs"),
+        (
+            ESTIMATOR,
+            estimator_joint_count(estimator)?,
+            "q_meas[i] inputs",
+        ),
+    ];
+    if counts.iter().any(|&(_, k, _)| k != n) {
+        let list: Vec<String> = counts
+            .iter()
+            .map(|(c, k, what)| format!("{} has {k} joints ({what})", c.file_name()))
+            .collect();
+        return Err(SystemsError::Invalid {
+            model: "the FMUs".into(),
+            message: format!(
+                "they are packed for different robots: {}; pack all three for the same robot",
+                list.join(", ")
+            ),
+        });
+    }
+    Ok(n)
+}
+
+/// The joint count of the three packed FMUs in `fmu_dir` ([`check_joint_counts`] of their
+/// modelDescriptions, read without loading the binaries).
+pub fn fmu_dir_joint_count(fmu_dir: &Path) -> Result<usize, SystemsError> {
+    let [t, p, e] = OUR_FMUS.map(|c| fmu_dir.join(c.file_name()));
+    check_joint_counts(
+        &read_model_description(&t)?,
+        &read_model_description(&p)?,
+        &read_model_description(&e)?,
+    )
 }
 
 /// Builds an SSD of our FMUs, checking every binding and connection against the
@@ -302,9 +425,9 @@ impl Default for SystemBuilder<'_> {
     }
 }
 
-/// `trajectory.{q_d,qd_d,qdd_d}[i] → plant.{q_d,qd_d,qdd_d}[i]` for every joint.
-fn connect_trajectory_to_plant(b: &mut SystemBuilder<'_>) -> Result<(), SystemsError> {
-    for i in 1..=JOINTS {
+/// `trajectory.{q_d,qd_d,qdd_d}[i] → plant.{q_d,qd_d,qdd_d}[i]` for i = 1..n.
+fn connect_trajectory_to_plant(b: &mut SystemBuilder<'_>, n: usize) -> Result<(), SystemsError> {
+    for i in 1..=n {
         for base in ["q_d", "qd_d", "qdd_d"] {
             b.connect(
                 TRAJECTORY_INSTANCE,
@@ -341,29 +464,32 @@ fn connect_measurements(
 }
 
 /// The default system (see the module docs) without the true-sensor bindings, which
-/// [`write_default_ssp`] adds from the packed plant.
+/// [`write_default_ssp`] adds from the packed plant; for the n joints of the FMUs
+/// ([`check_joint_counts`]).
 pub fn default_ssd(
     trajectory: &ModelDescription,
     plant: &ModelDescription,
     estimator: &ModelDescription,
 ) -> Result<Ssd, SystemsError> {
     use ParameterValue::{Integer, String as Text};
+    let n = check_joint_counts(trajectory, plant, estimator)?;
+    let robot = start_string(plant, "robot")?;
     let mut b = SystemBuilder::new();
     b.component(TRAJECTORY_INSTANCE, TRAJECTORY, trajectory);
     b.component(PLANT_INSTANCE, PLANT, plant);
     for est in ESTIMATORS {
         b.component(est, ESTIMATOR, estimator);
     }
-    connect_trajectory_to_plant(&mut b)?;
+    connect_trajectory_to_plant(&mut b, n)?;
     for est in ESTIMATORS {
-        for i in 1..=JOINTS {
+        for i in 1..=n {
             connect_measurements(&mut b, est, i)?;
         }
     }
     b.bind(TRAJECTORY_INSTANCE, "mode", Text("multisine".into()))?;
     b.bind(TRAJECTORY_INSTANCE, "seed", Integer(1))?;
     b.bind(PLANT_INSTANCE, "seed", Integer(1))?;
-    b.bind(PLANT_INSTANCE, "robot", Text("table_one".into()))?;
+    b.bind(PLANT_INSTANCE, "robot", Text(robot))?;
     for est in ESTIMATORS {
         b.bind(est, "estimator", Text(est.into()))?;
     }
@@ -373,8 +499,8 @@ pub fn default_ssd(
 /// The calibration sequence of JointTrajectory (`mode = "calibration"`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CalibrationSequence {
-    /// `calibration.amplitude[i]` \[rad\].
-    pub amplitude: [f64; JOINTS],
+    /// `calibration.amplitude[i]` \[rad\], one per joint (n entries).
+    pub amplitude: Vec<f64>,
     /// `calibration.move_duration`: each quarter-period move \[s\].
     pub move_duration: f64,
     /// `calibration.still_duration`: each still phase \[s\].
@@ -384,12 +510,12 @@ pub struct CalibrationSequence {
 }
 
 impl Default for CalibrationSequence {
-    /// Quarter moves of 1.5 s, still phases of 1 s, 3 cycles, amplitudes
-    /// `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]`: 31 s per joint, 217 s in all (the values the
-    /// calibration engineer found to reach the targets).
+    /// The default robot's ([`JOINTS`] = 7 joints): quarter moves of 1.5 s, still phases of
+    /// 1 s, 3 cycles, amplitudes `[0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0]`: 31 s per joint, 217 s
+    /// in all (the values the calibration engineer found to reach the targets).
     fn default() -> Self {
         Self {
-            amplitude: [0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
+            amplitude: vec![0.95, 0.45, 1.0, 0.7, 1.0, 0.6, 1.0],
             move_duration: 1.5,
             still_duration: 1.0,
             cycles: 3,
@@ -398,10 +524,36 @@ impl Default for CalibrationSequence {
 }
 
 impl CalibrationSequence {
-    /// Per joint `T_s + 4·cycles·(T_m + T_s)`, times 7 (JointTrajectory's documented
+    /// The sequence for the robot of `trajectory` (a JointTrajectory modelDescription): for
+    /// the default robot (`robot` starting at `table_one`, [`JOINTS`] joints)
+    /// [`CalibrationSequence::default`]; for any other robot the same timing (quarter moves,
+    /// still phases, cycles) with the amplitudes the FMU was packed with, the start values of
+    /// its `calibration.amplitude[i]`, i = 1..n.
+    pub fn for_trajectory(trajectory: &ModelDescription) -> Result<Self, SystemsError> {
+        let n = trajectory_joint_count(trajectory)?;
+        let default = Self::default();
+        let robot = start_string(trajectory, "robot").unwrap_or_default();
+        if n == JOINTS && robot == "table_one" {
+            return Ok(default);
+        }
+        let amplitude = (1..=n)
+            .map(|i| start_value(trajectory, &format!("calibration.amplitude[{i}]")))
+            .collect::<Result<Vec<f64>, _>>()?;
+        Ok(Self {
+            amplitude,
+            ..default
+        })
+    }
+
+    /// The joints the sequence excites (one amplitude each).
+    pub fn joints(&self) -> usize {
+        self.amplitude.len()
+    }
+
+    /// Per joint `T_s + 4·cycles·(T_m + T_s)`, times the joints (JointTrajectory's documented
     /// duration; the run itself uses the FMU's calculated `duration`).
     pub fn documented_duration(&self) -> f64 {
-        JOINTS as f64
+        self.joints() as f64
             * (self.still_duration
                 + 4.0 * f64::from(self.cycles) * (self.move_duration + self.still_duration))
     }
@@ -434,7 +586,8 @@ impl CalibrationSequence {
 
 /// The calibration system (see the module docs) without its stop time (`duration` +
 /// [`EXTRA_STEPS`]·[`STEP`], set by [`write_calibration_ssp`], which knows the trajectory's
-/// calculated `duration`).
+/// calculated `duration`); for the n joints of the FMUs ([`check_joint_counts`]), `sequence`
+/// having one amplitude per joint.
 pub fn calibration_ssd(
     trajectory: &ModelDescription,
     plant: &ModelDescription,
@@ -442,6 +595,17 @@ pub fn calibration_ssd(
     sequence: &CalibrationSequence,
 ) -> Result<Ssd, SystemsError> {
     use ParameterValue::{Boolean, Integer, Real, String as Text};
+    let n = check_joint_counts(trajectory, plant, estimator)?;
+    if sequence.joints() != n {
+        return Err(invalid(
+            trajectory,
+            format!(
+                "the calibration sequence has {} amplitudes, the FMUs {n} joints",
+                sequence.joints()
+            ),
+        ));
+    }
+    let robot = start_string(plant, "robot")?;
     let mut b = SystemBuilder::new();
     b.component(TRAJECTORY_INSTANCE, TRAJECTORY, trajectory);
     b.component(PLANT_INSTANCE, PLANT, plant);
@@ -451,7 +615,7 @@ pub fn calibration_ssd(
         b.bind(TRAJECTORY_INSTANCE, &name, value)?;
     }
     b.bind(PLANT_INSTANCE, "seed", Integer(1))?;
-    b.bind(PLANT_INSTANCE, "robot", Text("table_one".into()))?;
+    b.bind(PLANT_INSTANCE, "robot", Text(robot))?;
     b.bind(PLANT_INSTANCE, "temperature.varying", Boolean(false))?;
     let cutoff = if start_bool(plant, "acc.filter")? {
         start_value(plant, "acc.cutoff")?
@@ -475,8 +639,8 @@ pub fn calibration_ssd(
         "calibration.sensor_cutoff",
         Real(cutoff),
     )?;
-    connect_trajectory_to_plant(&mut b)?;
-    for i in 1..=JOINTS {
+    connect_trajectory_to_plant(&mut b, n)?;
+    for i in 1..=n {
         connect_measurements(&mut b, CALIBRATOR_INSTANCE, i)?;
         for (truth, reference) in [("q", "q_ref"), ("qd", "qd_ref"), ("qdd", "qdd_ref")] {
             b.connect(
@@ -646,7 +810,7 @@ pub fn values_after_initialization(
 }
 
 /// The estimator parameters that give every estimator the plant's TRUE sensors, as
-/// `(estimator parameter, value)`, for i = 1..7:
+/// `(estimator parameter, value)`, for i = 1..n (the plant's [`joint_count`]):
 /// - `acc_pose[i].{d,theta,r,alpha}` = the start values of the plant's parameters
 ///   `acc_true[i].{d,theta,r,alpha}` in its modelDescription;
 /// - `acc_bias[i].{x,y,z}` = the plant's calculated parameters `acc_true[i].bias_{x,y,z}` (the
@@ -661,9 +825,10 @@ pub fn true_sensor_bindings(
     start_time: f64,
 ) -> Result<Vec<(String, f64)>, SystemsError> {
     let md = plant.model_description();
-    let mut out = Vec::with_capacity(JOINTS * (POSE_FIELDS.len() + AXES.len()));
+    let n = joint_count(md)?;
+    let mut out = Vec::with_capacity(n * (POSE_FIELDS.len() + AXES.len()));
     for field in POSE_FIELDS {
-        for i in 1..=JOINTS {
+        for i in 1..=n {
             let name = format!("acc_true[{i}].{field}");
             md.variable(&name)
                 .filter(|v| v.causality == Causality::Parameter && v.base_type == BaseType::Real)
@@ -679,10 +844,10 @@ pub fn true_sensor_bindings(
             out.push((format!("acc_pose[{i}].{field}"), start_value(md, &name)?));
         }
     }
-    let mut names = Vec::with_capacity(JOINTS * AXES.len());
-    let mut bindings = Vec::with_capacity(JOINTS * AXES.len());
+    let mut names = Vec::with_capacity(n * AXES.len());
+    let mut bindings = Vec::with_capacity(n * AXES.len());
     for axis in AXES {
-        for i in 1..=JOINTS {
+        for i in 1..=n {
             names.push(format!("acc_true[{i}].bias_{axis}"));
             bindings.push(format!("acc_bias[{i}].{axis}"));
         }
@@ -799,16 +964,17 @@ pub fn write_default_ssp(fmu_dir: &Path) -> Result<PathBuf, SystemsError> {
     Ok(out)
 }
 
-/// Writes `<fmu_dir>/calibration.ssp` ([`calibration_ssd`] with the default sequence) from the
-/// three FMUs in `fmu_dir`; its DefaultExperiment ends at the trajectory's calculated
-/// `duration` + [`EXTRA_STEPS`]·[`STEP`].
+/// Writes `<fmu_dir>/calibration.ssp` ([`calibration_ssd`] with the sequence of the packed
+/// trajectory's robot, [`CalibrationSequence::for_trajectory`]) from the three FMUs in
+/// `fmu_dir`; its DefaultExperiment ends at the trajectory's calculated `duration` +
+/// [`EXTRA_STEPS`]·[`STEP`].
 pub fn write_calibration_ssp(fmu_dir: &Path) -> Result<PathBuf, SystemsError> {
     let [trajectory, plant, estimator] = load_ours(fmu_dir)?;
     let mut ssd = calibration_ssd(
         trajectory.model_description(),
         plant.model_description(),
         estimator.model_description(),
-        &CalibrationSequence::default(),
+        &CalibrationSequence::for_trajectory(trajectory.model_description())?,
     )?;
     let duration = sequence_duration(&ssd, &trajectory, &fmu_dir.join(TRAJECTORY.file_name()))?;
     ssd.stop_time = Some(duration + EXTRA_STEPS as f64 * STEP);

@@ -10,9 +10,11 @@ use cosim::master::ParameterValue;
 use cosim::model_description::BaseType;
 use cosim::model_description::ModelDescription;
 use cosim::ssp::{Connector, ConnectorKind, Ssd, SspComponent, SspPackage, write_ssp_zip};
-use harness::fmus::{ESTIMATORS, JOINTS};
+use harness::fmus::{CALIBRATOR_INSTANCE, ESTIMATORS, JOINTS};
 use harness::pack::{self};
-use harness::systems::default_ssd;
+use harness::systems::{
+    CalibrationSequence, calibration_ssd, check_joint_counts, default_ssd, joint_count, study_ssd,
+};
 use harness::workspace::{Workspace, needs_pack};
 
 fn sample_ssd() -> Ssd {
@@ -179,6 +181,220 @@ fn default_system_connects_every_estimator_to_the_same_plant_outputs() {
     assert!(
         Ssd::parse(&ssd.to_xml(), None).unwrap() == ssd,
         "SSD round trip"
+    );
+}
+
+/// The committed (default robot, 7-joint) modelDescription of `id` cut to `n` joints: every
+/// per-joint variable `name[i]…` with i > n removed (and the ModelStructure, whose indices no
+/// longer hold, emptied); for n ≠ 7 the `robot` parameters start at `custom`, as in FMUs
+/// packed for another robot. What an n-joint FMU declares, as far as the systems look.
+fn md_for_joints(id: &str, n: usize) -> ModelDescription {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../modelDescription/{id}.xml"));
+    let xml = std::fs::read_to_string(&p).unwrap();
+    let mut out = String::new();
+    let mut skipping = false;
+    let mut in_structure = false;
+    for line in xml.lines() {
+        let t = line.trim_start();
+        if t.starts_with("<ModelStructure") {
+            in_structure = true;
+            out.push_str("  <ModelStructure/>\n");
+            continue;
+        }
+        if in_structure {
+            in_structure = !t.starts_with("</ModelStructure>");
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("<ScalarVariable name=\"") {
+            let name = &rest[..rest.find('"').unwrap()];
+            let index = name
+                .split_once('[')
+                .and_then(|(_, r)| r.split_once(']'))
+                .map(|(i, _)| i.parse::<usize>().unwrap());
+            skipping = index.is_some_and(|i| i > n);
+        }
+        if !skipping {
+            let line = if n != 7 {
+                line.replace("start=\"table_one\"", "start=\"custom\"")
+            } else {
+                line.to_owned()
+            };
+            out.push_str(&line);
+            out.push('\n');
+        }
+        if t.starts_with("</ScalarVariable>") {
+            skipping = false;
+        }
+    }
+    ModelDescription::parse(&out).unwrap()
+}
+
+fn mds_for_joints(n: usize) -> [ModelDescription; 3] {
+    ["JointTrajectory", "FlexibleJointArm", "JointStateEstimator"].map(|id| md_for_joints(id, n))
+}
+
+/// The index i of a per-joint variable `name[i]…`.
+fn joint_index(name: &str) -> Option<usize> {
+    let (_, rest) = name.split_once('[')?;
+    rest.split_once(']')?.0.parse().ok()
+}
+
+#[test]
+fn the_joint_count_is_the_plants_q_meas_outputs() {
+    let [traj, plant, est] = mds_for_joints(7);
+    assert_eq!(joint_count(&plant).unwrap(), JOINTS);
+    assert_eq!(check_joint_counts(&traj, &plant, &est).unwrap(), JOINTS);
+    assert_eq!(
+        CalibrationSequence::for_trajectory(&traj).unwrap(),
+        CalibrationSequence::default(),
+        "the default robot keeps the tuned sequence"
+    );
+    for n in 1..=7 {
+        let [traj, plant, est] = mds_for_joints(n);
+        assert_eq!(joint_count(&plant).unwrap(), n);
+        assert_eq!(check_joint_counts(&traj, &plant, &est).unwrap(), n);
+    }
+    // Not a plant (no q_meas[i] outputs): refused, naming the variable looked for.
+    let err = joint_count(&traj).unwrap_err().to_string();
+    assert!(err.contains("q_meas[1]"), "{err}");
+    // FMUs packed for different robots: refused, naming the FMUs and their counts.
+    let [traj3, plant3, _] = mds_for_joints(3);
+    let [_, _, est7] = mds_for_joints(7);
+    let err = check_joint_counts(&traj3, &plant3, &est7)
+        .unwrap_err()
+        .to_string();
+    for want in [
+        "JointTrajectory.fmu has 3",
+        "FlexibleJointArm.fmu has 3",
+        "JointStateEstimator.fmu has 7",
+    ] {
+        assert!(err.contains(want), "{want:?} in {err}");
+    }
+    let err = default_ssd(&traj3, &plant3, &est7).unwrap_err().to_string();
+    assert!(err.contains("JointStateEstimator.fmu has 7"), "{err}");
+}
+
+/// The systems of a 3-joint robot: every per-joint connection for joints 1..3 and none
+/// beyond; the plant's `robot` is its start value (`custom`); the calibration sequence takes
+/// the trajectory's amplitudes, one per joint.
+#[test]
+fn the_systems_of_a_three_joint_robot_cover_joints_one_to_three() {
+    let n = 3;
+    let [traj, plant, est] = mds_for_joints(n);
+    let ssd = default_ssd(&traj, &plant, &est).unwrap();
+    assert_eq!(ssd.connections.len(), 3 * n + ESTIMATORS.len() * 4 * n);
+    let has = |ssd: &Ssd, a: &str, av: &str, b: &str, bv: &str| {
+        ssd.connections.iter().any(|c| {
+            c.from_instance == a
+                && c.from_variable == av
+                && c.to_instance == b
+                && c.to_variable == bv
+        })
+    };
+    for i in 1..=n {
+        for base in ["q_d", "qd_d", "qdd_d"] {
+            let v = format!("{base}[{i}]");
+            assert!(has(&ssd, "trajectory", &v, "plant", &v), "{v}");
+        }
+        for est in ESTIMATORS {
+            for v in [
+                format!("q_meas[{i}]"),
+                format!("acc[{i}].x"),
+                format!("acc[{i}].y"),
+                format!("acc[{i}].z"),
+            ] {
+                assert!(has(&ssd, "plant", &v, est, &v), "{est}.{v}");
+            }
+        }
+    }
+    let beyond = |ssd: &Ssd| {
+        ssd.connections
+            .iter()
+            .flat_map(|c| [&c.from_variable, &c.to_variable])
+            .filter(|v| joint_index(v).is_some_and(|i| i > n))
+            .cloned()
+            .collect::<Vec<String>>()
+    };
+    assert_eq!(beyond(&ssd), Vec::<String>::new());
+    let plant_c = ssd.components.iter().find(|c| c.name == "plant").unwrap();
+    assert!(
+        plant_c
+            .parameters
+            .contains(&("robot".into(), ParameterValue::String("custom".into())))
+    );
+
+    // The study system copies the ekf's n-joint inputs.
+    let study = study_ssd(&ssd, Path::new("/x/calibration.json")).unwrap();
+    for e in ["ekf_true", "ekf_nominal"] {
+        assert_eq!(
+            study
+                .connections
+                .iter()
+                .filter(|c| c.to_instance == e)
+                .count(),
+            4 * n
+        );
+    }
+
+    // Calibration: the trajectory's own amplitudes (start values), the tuned timing.
+    let seq = CalibrationSequence::for_trajectory(&traj).unwrap();
+    let starts: Vec<f64> = (1..=n)
+        .map(|i| {
+            traj.variable(&format!("calibration.amplitude[{i}]"))
+                .and_then(|v| v.start.as_deref())
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(seq.amplitude, starts);
+    let default = CalibrationSequence::default();
+    assert_eq!(
+        (seq.move_duration, seq.still_duration, seq.cycles),
+        (
+            default.move_duration,
+            default.still_duration,
+            default.cycles
+        )
+    );
+    assert_eq!(seq.documented_duration(), 31.0 * n as f64);
+    let cal = calibration_ssd(&traj, &plant, &est, &seq).unwrap();
+    // 3n reference lines, n × (1 encoder + 3 axes + 3 references), the excited joint.
+    assert_eq!(cal.connections.len(), 3 * n + 7 * n + 1);
+    for i in 1..=n {
+        for (truth, reference) in [("q", "q_ref"), ("qd", "qd_ref"), ("qdd", "qdd_ref")] {
+            assert!(has(
+                &cal,
+                "plant",
+                &format!("{truth}[{i}]"),
+                CALIBRATOR_INSTANCE,
+                &format!("{reference}[{i}]")
+            ));
+        }
+    }
+    assert_eq!(beyond(&cal), Vec::<String>::new());
+    let traj_c = &cal.components[0];
+    let bound: Vec<&str> = traj_c
+        .parameters
+        .iter()
+        .map(|(name, _)| name.as_str())
+        .filter(|name| name.starts_with("calibration.amplitude["))
+        .collect();
+    assert_eq!(
+        bound,
+        [
+            "calibration.amplitude[1]",
+            "calibration.amplitude[2]",
+            "calibration.amplitude[3]"
+        ]
+    );
+    // A sequence for another joint count is refused.
+    let err = calibration_ssd(&traj, &plant, &est, &CalibrationSequence::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("7 amplitudes") && err.contains("3 joints"),
+        "{err}"
     );
 }
 

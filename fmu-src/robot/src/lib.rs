@@ -4,13 +4,18 @@
 //!   revolute joints, each a fixed placement and a rotation about its own z axis, with the
 //!   inertia of everything off the chain lumped into the chain link it hangs from.
 //! - [`model`] is what the FMUs receive: the chain, the joints' drive parameters and limits,
-//!   the sensors' layout ([`RobotModel`], `resources/robot.json`).
+//!   the sensors' layout ([`RobotModel`], `resources/robot.json`), built from a URDF
+//!   ([`RobotModel::from_urdf`]) or a preset's chain ([`RobotModel::from_chain`]).
+//! - [`files`] reads the joints file and the layout file (JSON or TOML): what a URDF does
+//!   not say, over the defaults derived from the robot.
 #![forbid(unsafe_code)]
 
+pub mod files;
 pub mod model;
 pub mod resources;
 pub mod urdf;
 
+pub use files::{JointOverrides, JointsFile, LayoutFile};
 pub use model::{JointParams, Limits, RobotError, RobotModel};
 
 pub use urdf::{UrdfChain, UrdfError, UrdfProblem, parse_chain};

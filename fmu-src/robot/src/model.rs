@@ -4,13 +4,14 @@
 //!
 //! Built from a preset (`table_one`, `panda`: exactly today's models) or from a URDF
 //! ([`crate::urdf`]) with an optional joints file ([`JointsFile`]) and sensor layout
-//! ([`Layout`]); what URDF does not say comes from documented defaults derived from the robot
+//! ([`LayoutFile`]); what URDF does not say comes from documented defaults derived from the robot
 //! ([`JointParams::derived`], [`default_layout`]).
 
 use kinematics::{Chain, JointFrame, LinkInertia, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::files::{JointOverrides, JointsFile, LayoutFile};
 use crate::urdf::{UrdfChain, UrdfLimits};
 
 /// The format tag of a robot description.
@@ -36,6 +37,17 @@ pub const COULOMB_PER_EFFORT: f64 = 11.6 / 176.0;
 /// Default viscous friction per newton-metre of the joint's effort limit \[s/rad\] (14.4 N m s
 /// at 176 Nm).
 pub const VISCOUS_PER_EFFORT: f64 = 14.4 / 176.0;
+/// Default modal damping ratio ζ of a joint's spring (`D = 2 ζ √(K μ)`).
+pub const DEFAULT_SPRING_DAMPING: f64 = 0.05;
+/// Default effort limit where the URDF gives none \[Nm\] (the frictions then default to 0).
+pub const DEFAULT_EFFORT: f64 = 100.0;
+/// Default velocity limit where the URDF gives none \[rad/s\].
+pub const DEFAULT_VELOCITY: f64 = 2.0;
+/// Default acceleration limit \[rad/s²\] (URDF has none).
+pub const DEFAULT_ACCELERATION: f64 = 10.0;
+/// How far inside its position limits the default home stays \[rad\] (at most a quarter of the
+/// range).
+pub const HOME_MARGIN: f64 = 0.2;
 
 /// Why a robot description could not be built or read.
 #[derive(Debug, thiserror::Error)]
@@ -136,6 +148,167 @@ impl RobotModel {
         self.chain.n()
     }
 
+    /// The robot of a URDF: the serial chain from its root to `tip` ([`crate::urdf`]; `None`
+    /// chooses the deepest link), with the joints file `joints` and the layout file `layout`
+    /// (each `(text, file name)`; the name is for messages and chooses JSON or TOML) over the
+    /// derived defaults. Names: the URDF joint names and their child links.
+    ///
+    /// What is derived, in order (the defaults' circularity: home comes from the limits, the
+    /// link-side inertia from home, the rotor inertia from that):
+    /// 1. each joint's home: the joints file's, else [`JointParams::default_home`];
+    /// 2. `M_ii` from the chain's mass matrix at that home (gravity [`kinematics::GRAVITY`]);
+    /// 3. each joint's parameters, [`JointParams::with_overrides`] (rotor inertia, then
+    ///    stiffness and gains from it);
+    /// 4. the chain's `rotor_inertia` = the joints' `B`;
+    /// 5. the sensors: the layout file's poses over [`default_layout`], the true mounting
+    ///    the file's `true` section over [`true_layout`] of the nominal one.
+    ///
+    /// `source` reads `urdf <file>, tip <tip>` (and `, joints <file>`, `, layout <file>`).
+    ///
+    /// # Errors
+    /// The URDF's refusal ([`RobotError::Urdf`]); a joints or layout file's
+    /// ([`RobotError::File`], naming the file, the joint or link and the field); a model that
+    /// fails [`Self::validate`].
+    pub fn from_urdf(
+        urdf_text: &str,
+        urdf_file: &str,
+        tip: Option<&str>,
+        joints: Option<(&str, &str)>,
+        layout: Option<(&str, &str)>,
+    ) -> Result<Self, RobotError> {
+        let urdf = crate::urdf::parse_chain(urdf_text, tip).map_err(|error| RobotError::Urdf {
+            file: urdf_file.to_string(),
+            error,
+        })?;
+        let n = urdf.joints.len();
+        let joint_names: Vec<String> = urdf.joints.iter().map(|j| j.name.clone()).collect();
+        let link_names: Vec<String> = urdf.joints.iter().map(|j| j.link.clone()).collect();
+        let overrides = match joints {
+            Some((text, file)) => JointsFile::parse(text, file)?.for_joints(&joint_names, file)?,
+            None => vec![JointOverrides::default(); n],
+        };
+        let layout_file = layout
+            .map(|(text, file)| LayoutFile::parse(text, file).map(|l| (l, file)))
+            .transpose()?;
+        let joints_file = joints.map_or("", |(_, f)| f);
+        let refused = |i: usize, message: String| RobotError::File {
+            file: joints_file.to_string(),
+            message: format!("joint {:?}: {message}", joint_names[i]),
+        };
+        let home: Vec<f64> = urdf
+            .joints
+            .iter()
+            .zip(&overrides)
+            .map(|(j, o)| {
+                o.home
+                    .unwrap_or_else(|| JointParams::default_home(&j.limits))
+            })
+            .collect();
+        let mut chain = chain_of(&urdf, &vec![0.0; n]);
+        chain.validate().map_err(|source| RobotError::Chain {
+            robot: urdf.robot_name.clone(),
+            source,
+        })?;
+        let m_ii = link_side_inertias(&chain, &home);
+        let mut params = Vec::with_capacity(n);
+        for (i, (j, o)) in urdf.joints.iter().zip(&overrides).enumerate() {
+            params.push(
+                JointParams::with_overrides(m_ii[i], &j.limits, o).map_err(|m| refused(i, m))?,
+            );
+        }
+        chain.rotor_inertia = params.iter().map(|p| p.rotor_inertia).collect();
+        let defaults = default_layout(&chain);
+        let (sensors, true_sensors) = match &layout_file {
+            Some((l, file)) => l.resolve(&link_names, &defaults, file)?,
+            None => {
+                let t = true_layout(&defaults);
+                (defaults, t)
+            }
+        };
+        let mut source = format!("urdf {urdf_file}, tip {}", urdf.tip);
+        if let Some((_, f)) = joints {
+            source.push_str(&format!(", joints {f}"));
+        }
+        if let Some((_, f)) = layout {
+            source.push_str(&format!(", layout {f}"));
+        }
+        let model = Self {
+            format: ROBOT_FORMAT.to_string(),
+            name: urdf.robot_name.clone(),
+            source,
+            chain,
+            joint_names,
+            link_names,
+            joints: params,
+            sensors,
+            true_sensors,
+        };
+        model.validate()?;
+        Ok(model)
+    }
+
+    /// A robot from a chain and its joints' parameters (the presets: the caller gives the
+    /// plant's preset defaults), with the layout file `layout` (`(text, file name)`) over
+    /// [`default_layout`], or [`default_layout`] itself, and the true mounting as in
+    /// [`Self::from_urdf`]. Names: `joint1`…, `link1`… (a layout file may key by either the
+    /// link name or its 1-based index). The chain's `rotor_inertia` is set to the joints' `B`.
+    ///
+    /// # Errors
+    /// An invalid chain, a joints vector of another length, a refused layout file, a model
+    /// that fails [`Self::validate`].
+    pub fn from_chain(
+        name: &str,
+        source: &str,
+        mut chain: Chain,
+        joints: Vec<JointParams>,
+        layout: Option<(&str, &str)>,
+    ) -> Result<Self, RobotError> {
+        chain.validate().map_err(|source| RobotError::Chain {
+            robot: name.to_string(),
+            source,
+        })?;
+        let n = chain.n();
+        if joints.len() != n {
+            return Err(RobotError::Json(format!(
+                "robot {name:?}: {} joint parameter sets for {n} joints",
+                joints.len()
+            )));
+        }
+        chain.rotor_inertia = joints.iter().map(|p| p.rotor_inertia).collect();
+        let link_names: Vec<String> = (1..=n).map(|i| format!("link{i}")).collect();
+        let defaults = default_layout(&chain);
+        let (sensors, true_sensors) = match layout {
+            Some((text, file)) => {
+                LayoutFile::parse(text, file)?.resolve(&link_names, &defaults, file)?
+            }
+            None => {
+                let t = true_layout(&defaults);
+                (defaults, t)
+            }
+        };
+        let model = Self {
+            format: ROBOT_FORMAT.to_string(),
+            name: name.to_string(),
+            source: source.to_string(),
+            chain,
+            joint_names: (1..=n).map(|i| format!("joint{i}")).collect(),
+            link_names,
+            joints,
+            sensors,
+            true_sensors,
+        };
+        model.validate()?;
+        Ok(model)
+    }
+
+    /// The link-side inertia `M_ii` each joint sees at the home posture (the joints' `home`),
+    /// from the chain's mass matrix: what the default rotor inertia and stiffness are derived
+    /// from.
+    pub fn link_side_inertias(&self) -> Vec<f64> {
+        let home: Vec<f64> = self.joints.iter().map(|j| j.home).collect();
+        link_side_inertias(&self.chain, &home)
+    }
+
     /// Checks sizes, the chain, and every number.
     ///
     /// # Errors
@@ -143,7 +316,10 @@ impl RobotModel {
     pub fn validate(&self) -> Result<(), RobotError> {
         let bad = |m: String| RobotError::Json(format!("robot {:?}: {m}", self.name));
         if self.format != ROBOT_FORMAT {
-            return Err(bad(format!("format {:?} is not {ROBOT_FORMAT}", self.format)));
+            return Err(bad(format!(
+                "format {:?} is not {ROBOT_FORMAT}",
+                self.format
+            )));
         }
         self.chain.validate().map_err(|source| RobotError::Chain {
             robot: self.name.clone(),
@@ -186,6 +362,35 @@ impl RobotModel {
                     i + 1
                 )));
             }
+            if [
+                j.damping_ratio,
+                j.viscous_friction,
+                j.coulomb_friction,
+                j.kp,
+                j.kd,
+            ]
+            .iter()
+            .any(|&v| v < 0.0)
+            {
+                return Err(bad(format!(
+                    "joint {}: damping ratio, frictions and gains must not be negative",
+                    i + 1
+                )));
+            }
+            if j.limits.velocity <= 0.0 || j.limits.acceleration <= 0.0 || j.limits.effort <= 0.0 {
+                return Err(bad(format!(
+                    "joint {}: velocity, acceleration and effort limits must be positive",
+                    i + 1
+                )));
+            }
+            if let Some([lo, hi]) = j.limits.position
+                && !(lo.is_finite() && hi.is_finite())
+            {
+                return Err(bad(format!(
+                    "joint {}: a position limit is not finite",
+                    i + 1
+                )));
+            }
             if let Some([lo, hi]) = j.limits.position
                 && !(lo < hi && lo <= j.home && j.home <= hi)
             {
@@ -223,7 +428,8 @@ impl RobotModel {
 /// Rigid-body data the defaults need: the link-side inertia each joint sees at the home
 /// posture, `M_ii(q_home)`, from the chain's mass matrix.
 fn link_side_inertias(chain: &Chain, home: &[f64]) -> Vec<f64> {
-    let m = kinematics::mass_matrix_of(chain, home);
+    let mut ws = kinematics::Workspace::for_chain(chain);
+    let m = kinematics::mass_matrix(chain, &mut ws, home);
     (0..chain.n()).map(|i| m[(i, i)]).collect()
 }
 
@@ -233,44 +439,127 @@ impl JointParams {
     /// - rotor inertia `B = max(DEFAULT_ROTOR_FRACTION · M_ii, MIN_ROTOR_INERTIA)`;
     /// - stiffness `K` putting the two-mass mode `ω² = K (1/B + 1/M_ii)` at
     ///   [`DEFAULT_MODE_HZ`];
-    /// - spring damping ratio ζ = 0.05;
+    /// - spring damping ratio ζ = [`DEFAULT_SPRING_DAMPING`];
     /// - controller `Kp = B (2π f_c)²`, `Kd = 2 ζ_c B (2π f_c)` with `f_c` =
     ///   [`DEFAULT_CONTROL_HZ`], `ζ_c` = [`DEFAULT_CONTROL_DAMPING`];
     /// - friction from the effort limit ([`COULOMB_PER_EFFORT`], [`VISCOUS_PER_EFFORT`]),
     ///   none without one;
-    /// - home: 0 clamped into the position limits, moved 0.2 rad off a joint limit;
-    /// - limits: the URDF's, velocity 2 rad/s and effort `100 Nm` where it gives none,
-    ///   acceleration `10 rad/s²`.
+    /// - home: [`Self::default_home`] (0 clamped into the position limits, [`HOME_MARGIN`]
+    ///   inside them);
+    /// - limits: the URDF's, velocity [`DEFAULT_VELOCITY`] and effort [`DEFAULT_EFFORT`] where
+    ///   it gives none, acceleration [`DEFAULT_ACCELERATION`].
     pub fn derived(m_ii: f64, limits: &UrdfLimits) -> Self {
         let b = (DEFAULT_ROTOR_FRACTION * m_ii).max(MIN_ROTOR_INERTIA);
-        let omega = std::f64::consts::TAU * DEFAULT_MODE_HZ;
-        let k = omega * omega / (1.0 / b + 1.0 / m_ii.max(f64::MIN_POSITIVE));
-        let wc = std::f64::consts::TAU * DEFAULT_CONTROL_HZ;
-        let effort = limits.effort.unwrap_or(100.0);
-        let home = match limits.position {
-            Some([lo, hi]) => {
-                let margin = (0.2_f64).min(0.25 * (hi - lo));
-                0.0_f64.clamp(lo + margin, hi - margin)
-            }
-            None => 0.0,
-        };
+        let (k, kp, kd) = drive_defaults(m_ii, b);
+        let effort = limits.effort.unwrap_or(DEFAULT_EFFORT);
         Self {
             stiffness: k,
-            damping_ratio: 0.05,
+            damping_ratio: DEFAULT_SPRING_DAMPING,
             rotor_inertia: b,
             viscous_friction: limits.effort.map_or(0.0, |e| VISCOUS_PER_EFFORT * e),
             coulomb_friction: limits.effort.map_or(0.0, |e| COULOMB_PER_EFFORT * e),
-            kp: b * wc * wc,
-            kd: 2.0 * DEFAULT_CONTROL_DAMPING * b * wc,
-            home,
+            kp,
+            kd,
+            home: Self::default_home(limits),
             limits: Limits {
                 position: limits.position,
-                velocity: limits.velocity.unwrap_or(2.0),
-                acceleration: 10.0,
+                velocity: limits.velocity.unwrap_or(DEFAULT_VELOCITY),
+                acceleration: DEFAULT_ACCELERATION,
                 effort,
             },
         }
     }
+
+    /// The default home of a joint with the limits `limits`: 0 clamped into the position
+    /// limits, at least 0.2 rad (or a quarter of the range, if smaller) inside them.
+    pub fn default_home(limits: &UrdfLimits) -> f64 {
+        match limits.position {
+            Some([lo, hi]) => {
+                let margin = HOME_MARGIN.min(0.25 * (hi - lo));
+                0.0_f64.clamp(lo + margin, hi - margin)
+            }
+            None => 0.0,
+        }
+    }
+
+    /// [`Self::derived`] with what a joints file gives for the joint ([`JointOverrides`],
+    /// already merged with the file's `defaults`) put over it, in this order:
+    /// - the limits: `velocity_limit`, `acceleration_limit`, `effort_limit` replace the
+    ///   URDF's (or the defaults); the friction defaults follow the effort limit used;
+    /// - the rotor inertia `B`: `rotor_inertia · gear_ratio²` when both are given (a
+    ///   motor-side inertia reflected through the gear), `rotor_inertia` alone as given (link
+    ///   side), else the default; `gear_ratio` without `rotor_inertia` is refused;
+    /// - the stiffness and controller defaults are derived from that `B` (the mode at
+    ///   [`DEFAULT_MODE_HZ`], the bandwidth [`DEFAULT_CONTROL_HZ`]), unless given;
+    /// - every other field as given.
+    ///
+    /// `m_ii` is the link-side inertia at the home posture (the given homes included).
+    ///
+    /// # Errors
+    /// `gear_ratio` without `rotor_inertia`; a `home` outside the position limits (the message
+    /// names the field).
+    pub fn with_overrides(
+        m_ii: f64,
+        limits: &UrdfLimits,
+        o: &JointOverrides,
+    ) -> Result<Self, String> {
+        let merged = UrdfLimits {
+            position: limits.position,
+            velocity: o.velocity_limit.or(limits.velocity),
+            effort: o.effort_limit.or(limits.effort),
+        };
+        let base = Self::derived(m_ii, &merged);
+        let b = match (o.rotor_inertia, o.gear_ratio) {
+            (Some(b), Some(n)) => b * n * n,
+            (Some(b), None) => b,
+            (None, Some(_)) => {
+                return Err(
+                    "field `gear_ratio` is given without `rotor_inertia` (the gear ratio only reflects a motor-side rotor inertia)"
+                        .into(),
+                );
+            }
+            (None, None) => base.rotor_inertia,
+        };
+        let (k, kp, kd) = drive_defaults(m_ii, b);
+        let home = o.home.unwrap_or(base.home);
+        if let Some([lo, hi]) = limits.position
+            && !(lo <= home && home <= hi)
+        {
+            return Err(format!(
+                "field `home` is {home}, outside the joint's position limits [{lo}, {hi}]"
+            ));
+        }
+        Ok(Self {
+            stiffness: o.stiffness.unwrap_or(k),
+            damping_ratio: o.damping_ratio.unwrap_or(base.damping_ratio),
+            rotor_inertia: b,
+            viscous_friction: o.viscous_friction.unwrap_or(base.viscous_friction),
+            coulomb_friction: o.coulomb_friction.unwrap_or(base.coulomb_friction),
+            kp: o.kp.unwrap_or(kp),
+            kd: o.kd.unwrap_or(kd),
+            home,
+            limits: Limits {
+                acceleration: o.acceleration_limit.unwrap_or(base.limits.acceleration),
+                ..base.limits
+            },
+        })
+    }
+
+    /// The two-mass elastic mode of this joint \[Hz\] against the link-side inertia `m_ii`:
+    /// `√(K (1/B + 1/M_ii)) / 2π`.
+    pub fn mode_hz(&self, m_ii: f64) -> f64 {
+        (self.stiffness * (1.0 / self.rotor_inertia + 1.0 / m_ii)).sqrt() / std::f64::consts::TAU
+    }
+}
+
+/// The default stiffness and controller gains of a joint with link-side inertia `m_ii` and
+/// rotor inertia `b`: `K` putting `ω² = K (1/B + 1/M_ii)` at [`DEFAULT_MODE_HZ`], `Kp = B ω_c²`,
+/// `Kd = 2 ζ_c B ω_c`.
+fn drive_defaults(m_ii: f64, b: f64) -> (f64, f64, f64) {
+    let omega = std::f64::consts::TAU * DEFAULT_MODE_HZ;
+    let k = omega * omega / (1.0 / b + 1.0 / m_ii.max(f64::MIN_POSITIVE));
+    let wc = std::f64::consts::TAU * DEFAULT_CONTROL_HZ;
+    (k, b * wc * wc, 2.0 * DEFAULT_CONTROL_DAMPING * b * wc)
 }
 
 /// Lever of the default sensor brackets from their own joint's axis \[m\]. Measured on the
@@ -306,11 +595,7 @@ pub fn default_layout(chain: &Chain) -> Vec<SensorPose> {
             let radial = Vector3::new(x.x, x.y, 0.0);
             let r = radial.norm();
             if r < BRACKET {
-                let dir = if r > 1e-9 {
-                    radial / r
-                } else {
-                    Vector3::x()
-                };
+                let dir = if r > 1e-9 { radial / r } else { Vector3::x() };
                 x += dir * (BRACKET - r);
             }
             SensorPose::from_position([x.x, x.y, x.z], 0.0)
