@@ -130,6 +130,7 @@ fn inertial(b: &Body, r: &Matrix3<f64>, origin: &Vector3<f64>) -> String {
     )
 }
 
+#[allow(clippy::too_many_arguments)] // one argument per part of a URDF joint
 fn joint(
     name: &str,
     kind: &str,
