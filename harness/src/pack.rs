@@ -308,8 +308,8 @@ pub fn pack_into(
         let f = resources_dir.join(robot::resources::ROBOT_FILE);
         std::fs::write(&f, text).map_err(io(&f))?;
     }
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let mut fmus = Vec::new();
+    // Every modelDescription first: a robot one of the FMUs refuses leaves `dir` untouched.
+    let mut descriptions = Vec::with_capacity(OUR_FMUS.len());
     for c in OUR_FMUS {
         let committed = ws
             .root
@@ -338,6 +338,11 @@ pub fn pack_into(
                 });
             }
         }
+        descriptions.push((c, xml, documentation));
+    }
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let mut fmus = Vec::new();
+    for (c, xml, documentation) in descriptions {
         let lib = ws
             .target
             .join("release")
