@@ -340,8 +340,11 @@ pub fn pack_into(
         }
         descriptions.push((c, xml, documentation));
     }
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let mut fmus = Vec::new();
+    // The FMUs and systems are made in a staging folder and copied into `dir` once all of
+    // them are (a robot the systems refuse leaves `dir` untouched too).
+    let staging = scratch.path().join("out");
+    std::fs::create_dir_all(&staging).map_err(io(&staging))?;
+    let mut staged = Vec::new();
     for (c, xml, documentation) in descriptions {
         let lib = ws
             .target
@@ -360,7 +363,7 @@ pub fn pack_into(
         let dll = win64.dll(ws, c, scratch.path())?;
         let mut binaries = vec![(Platform::Linux64, so.as_slice())];
         binaries.extend(dll.as_deref().map(|d| (Platform::Win64, d)));
-        let out = dir.join(c.file_name());
+        let out = staging.join(c.file_name());
         let resources = robot_json
             .as_ref()
             .map(|t| (robot::resources::ROBOT_FILE.to_owned(), t.as_bytes()))
@@ -375,13 +378,23 @@ pub fn pack_into(
             },
             &out,
         )?;
-        log::info!("wrote {}", out.display());
-        fmus.push(out);
+        staged.push(out);
     }
-    let ssp = write_default_ssp(&dir)?;
-    log::info!("wrote {}", ssp.display());
-    let calibration_ssp = write_calibration_ssp(&dir)?;
-    log::info!("wrote {}", calibration_ssp.display());
+    let ssp = write_default_ssp(&staging)?;
+    let calibration_ssp = write_calibration_ssp(&staging)?;
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let place = |staged: &Path| -> Result<PathBuf, PackError> {
+        let to = dir.join(staged.file_name().unwrap_or_default());
+        std::fs::copy(staged, &to).map_err(io(&to))?;
+        log::info!("wrote {}", to.display());
+        Ok(to)
+    };
+    let fmus = staged
+        .iter()
+        .map(|f: &PathBuf| place(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let ssp = place(&ssp)?;
+    let calibration_ssp = place(&calibration_ssp)?;
     Ok(PackReport {
         fmus,
         ssp,

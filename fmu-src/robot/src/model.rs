@@ -25,8 +25,12 @@ pub const DEFAULT_MODE_HZ: f64 = 40.0;
 /// Default reflected rotor inertia as a fraction of the link-side inertia `M_ii` the joint sees
 /// at the home posture (Table I: `B_i / M_ii` between 0.1 and 1).
 pub const DEFAULT_ROTOR_FRACTION: f64 = 0.5;
-/// Smallest default rotor inertia \[kg m²\] (a wrist joint with almost nothing beyond it).
-pub const MIN_ROTOR_INERTIA: f64 = 0.01;
+/// Smallest default rotor inertia \[kg m²\] (a wrist joint with almost nothing beyond it): a
+/// geared drive reflects its rotor's inertia by the gear ratio squared (1e-5 kg m² through
+/// 100:1 is 0.1 kg m²; the Table I arm's and the Panda preset's wrists have 0.15–0.2). A
+/// smaller `B` with the effort-derived Coulomb friction would also make the motor side too
+/// stiff for the plant's 0.1 ms internal step (UR5 wrist 3: `h·F_c/(v_s B)` = 1.9 at 0.01).
+pub const MIN_ROTOR_INERTIA: f64 = 0.1;
 /// Bandwidth of the default motor-side PD controller \[Hz\]: `Kp = B (2π f)²`.
 pub const DEFAULT_CONTROL_HZ: f64 = 10.0;
 /// Damping ratio of the default PD controller: `Kd = 2 ζ B (2π f)`.
@@ -45,9 +49,6 @@ pub const DEFAULT_EFFORT: f64 = 100.0;
 pub const DEFAULT_VELOCITY: f64 = 2.0;
 /// Default acceleration limit \[rad/s²\] (URDF has none).
 pub const DEFAULT_ACCELERATION: f64 = 10.0;
-/// How far inside its position limits the default home stays \[rad\] (at most a quarter of the
-/// range).
-pub const HOME_MARGIN: f64 = 0.2;
 
 /// Why a robot description could not be built or read.
 #[derive(Debug, thiserror::Error)]
@@ -444,7 +445,7 @@ impl JointParams {
     ///   [`DEFAULT_CONTROL_HZ`], `ζ_c` = [`DEFAULT_CONTROL_DAMPING`];
     /// - friction from the effort limit ([`COULOMB_PER_EFFORT`], [`VISCOUS_PER_EFFORT`]),
     ///   none without one;
-    /// - home: [`Self::default_home`] (0 clamped into the position limits, [`HOME_MARGIN`]
+    /// - home: [`Self::default_home`] (the middle of the position limits
     ///   inside them);
     /// - limits: the URDF's, velocity [`DEFAULT_VELOCITY`] and effort [`DEFAULT_EFFORT`] where
     ///   it gives none, acceleration [`DEFAULT_ACCELERATION`].
@@ -470,14 +471,14 @@ impl JointParams {
         }
     }
 
-    /// The default home of a joint with the limits `limits`: 0 clamped into the position
-    /// limits, at least 0.2 rad (or a quarter of the range, if smaller) inside them.
+    /// The default home of a joint with the limits `limits`: the middle of its position range
+    /// (0 for a continuous joint), as the JointTrajectory's default motions centre on it
+    /// (`trajectory::TrajectorySetup::from_limits`), so that the plant starts where the
+    /// reference does. (The middle keeps the arm away from the stretched postures that limits
+    /// like the Panda's joint 4, [−3.07, −0.07], put at one end.)
     pub fn default_home(limits: &UrdfLimits) -> f64 {
         match limits.position {
-            Some([lo, hi]) => {
-                let margin = HOME_MARGIN.min(0.25 * (hi - lo));
-                0.0_f64.clamp(lo + margin, hi - margin)
-            }
+            Some([lo, hi]) => 0.5 * (lo + hi),
             None => 0.0,
         }
     }

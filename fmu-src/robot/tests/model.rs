@@ -107,8 +107,9 @@ fn a_one_joint_urdf() {
     // About z through the base: izz + m r² (parallel axes) = 0.02 + 2 · 0.1².
     let m11 = 0.02 + 2.0 * 0.01;
     assert!(close(m_diag(&m)[0], m11, 1e-12));
-    // The documented rotor fraction 0.5, and the chain carries the same B.
-    assert!(close(j.rotor_inertia, 0.5 * m11, 1e-12));
+    // The documented rotor fraction 0.5 of M_11 = 0.04 is below the documented floor of
+    // 0.1 kg m²: B is the floor, and the chain carries the same B.
+    assert!(close(j.rotor_inertia, 0.1, 1e-12));
     assert_eq!(m.chain.rotor_inertia, [j.rotor_inertia]);
     assert!(close(
         mode(j.stiffness, j.rotor_inertia, m11),
@@ -137,8 +138,8 @@ fn a_two_joint_urdf() {
     let m = build(None, None).unwrap();
     assert_eq!(m.joint_names, ["j1", "j2"]);
     assert_eq!(m.link_names, ["l1", "l2"]);
-    // j1's limits [0.5, 2] exclude 0: home 0.2 rad inside the lower limit.
-    assert!(close(m.joints[0].home, 0.7, 1e-12));
+    // j1's limits [0.5, 2]: home in the middle.
+    assert!(close(m.joints[0].home, 1.25, 1e-12));
     // j2 is continuous: no position limits, home 0, URDF-less limits defaulted, no friction.
     let j2 = &m.joints[1];
     assert_eq!((j2.home, j2.limits.position), (0.0, None));
@@ -280,7 +281,8 @@ fn the_home_moves_the_link_side_inertia() {
     ));
     let straight = build(None, None).unwrap();
     assert!(md[0] < m_diag(&straight)[0] - 0.01);
-    assert!(j1.rotor_inertia < straight.joints[0].rotor_inertia);
+    // B sits at its floor both ways; the stiffness follows M_11.
+    assert!(j1.stiffness < straight.joints[0].stiffness);
 }
 
 #[test]
