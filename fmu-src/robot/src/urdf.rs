@@ -44,6 +44,11 @@ pub const MAX_JOINTS: usize = 12;
 /// inequality (of its largest principal moment): CAD-exported tensors are rounded.
 pub const INERTIA_TOLERANCE: f64 = 1e-9;
 
+/// Largest link mass accepted \[kg\] (beyond it the dynamics lose all precision).
+pub const MAX_MASS: f64 = 1e6;
+/// Largest inertia tensor entry accepted \[kg m²\].
+pub const MAX_INERTIA: f64 = 1e6;
+
 /// What was wrong with a URDF (for tests and programs; the message says it for people).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum UrdfProblem {
@@ -778,6 +783,16 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
                 &link.name,
                 UrdfProblem::Inertia,
                 format!("<mass value=\"{mass}\"> is negative"),
+            ));
+        }
+        // Finite but absurd numbers overflow the dynamics (a 1e308 kg link gives NaN torques).
+        if mass > MAX_MASS || tensor.iter().any(|v| v.abs() > MAX_INERTIA) {
+            return Err(ctx.link(
+                &link.name,
+                UrdfProblem::Inertia,
+                format!(
+                    "<mass value=\"{mass}\"> or an <inertia> entry is beyond {MAX_MASS:e} kg / {MAX_INERTIA:e} kg m²: not an arm's link"
+                ),
             ));
         }
         if mass > 0.0 {

@@ -178,6 +178,11 @@ fn impossible_inertias_are_refused_and_rounded_ones_accepted() {
     assert!(e.to_string().contains("not positive definite"), "{e}");
     let negative = two_link().replacen(r#"<mass value="2"/>"#, r#"<mass value="-2"/>"#, 1);
     assert_eq!(refusal(&negative, None).problem, UrdfProblem::Inertia);
+    // Finite but absurd: the dynamics would overflow (found by the fuzz test).
+    let huge = two_link().replacen(r#"<mass value="2"/>"#, r#"<mass value="1e308"/>"#, 1);
+    let e = refusal(&huge, None);
+    assert_eq!(e.problem, UrdfProblem::Inertia);
+    assert!(e.to_string().contains("1e308"), "{e}");
     // A CAD-rounded tensor (triangle inequality off by 1e-12 of the largest moment).
     let rounded = two_link().replacen(
         r#"ixx="0.01" iyy="0.02" izz="0.02""#,
