@@ -7,9 +7,9 @@
 //!    co-simulation and for the whole demo (everything after packing and calibrating: load,
 //!    co-simulation, CSV, metrics.json, PNGs).
 //! 2. The cost of recording: the study system run sequentially recording nothing and
-//!    recording the demo's 147 columns (no CSV), alternated, the fastest of each kept; and the
-//!    stepping thread's own part (copying a row of values already read into the row buffer
-//!    and the CSV hand-over chunk), timed apart.
+//!    recording the demo's columns (147 for the 7 joints of the default robot; no CSV),
+//!    alternated, the fastest of each kept; and the stepping thread's own part (copying a row
+//!    of values already read into the row buffer and the CSV hand-over chunk), timed apart.
 //! 3. The same system again, every instance wrapped in [`cosim::timing::Timed`], recording nothing: wall
 //!    time per communication step spent in each instance's `fmi2DoStep` and in its
 //!    `fmi2Set*`/`fmi2Get*` calls, and the rest (the master itself) per step per instance.

@@ -6,7 +6,9 @@
 //!
 //! - **System**: an SSP of our FMUs, default `target/fmu/default.ssp` (packed first when
 //!   stale, unless `--no-pack`). The truth is the one FlexibleJointArm instance; the scored
-//!   estimators are the JointStateEstimator instances.
+//!   estimators are the JointStateEstimator instances; the joints scored are the plant's
+//!   (its `q_meas[i]` outputs, [`crate::systems::joint_count`]): 1..n for FMUs packed for any
+//!   robot.
 //! - **Estimators** (`--estimators a,b`): only these are kept (the others are removed with
 //!   their connections: an estimator feeds nothing, so the rest of the run is unchanged); a
 //!   name that is no instance of the system but an estimator type (`ekf`, `kf`, `ca_kf`, …) is

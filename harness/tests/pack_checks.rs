@@ -149,12 +149,26 @@ fn estimator_bindings_go_to_every_estimator_and_unknown_names_are_refused() {
 #[test]
 fn a_plant_without_true_sensor_parameters_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    let fmu_path = common::build_c_fmu(dir.path(), &[], |x| x);
+    // A one-joint "plant" (its one output renamed q_meas[1]) without acc_true[i].*.
+    let fmu_path = common::build_c_fmu(dir.path(), &[], |x| {
+        x.replace("name=\"y_out\"", "name=\"q_meas[1]\"")
+    });
     let fmu = cosim::fmi::Fmu::from_file(&fmu_path).unwrap();
     let err = true_sensor_bindings(&fmu, &fmu_path, &[], 0.0)
         .unwrap_err()
         .to_string();
     assert!(err.contains("\"acc_true[1].d\""), "{err}");
+    // Without q_meas[i] outputs it has no joint count: named.
+    let other = tempfile::tempdir().unwrap();
+    let fmu_path = common::build_c_fmu(other.path(), &[], |x| x);
+    let fmu = cosim::fmi::Fmu::from_file(&fmu_path).unwrap();
+    let err = true_sensor_bindings(&fmu, &fmu_path, &[], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("joint count") && err.contains("q_meas[1]"),
+        "{err}"
+    );
 }
 
 /// The packed default.ssp gives every estimator the pure plant's true poses and its seeded
@@ -165,6 +179,11 @@ fn default_ssp_binds_the_plant_truth_to_every_estimator() {
     if needs_pack(&ws) {
         pack(&ws, true).unwrap();
     }
+    assert_eq!(
+        harness::systems::fmu_dir_joint_count(&ws.fmu_dir()).unwrap(),
+        JOINTS,
+        "the default robot's FMUs"
+    );
     let pkg = SspPackage::open(&ws.default_ssp()).unwrap();
     let config = plant::PlantConfig {
         seed: 1,
