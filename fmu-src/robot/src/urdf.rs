@@ -791,7 +791,7 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
                 &link.name,
                 UrdfProblem::Inertia,
                 format!(
-                    "<mass value=\"{mass}\"> or an <inertia> entry is beyond {MAX_MASS:e} kg / {MAX_INERTIA:e} kg m²: not an arm's link"
+                    "<mass value=\"{mass:e}\"> or an <inertia> entry is beyond {MAX_MASS:e} kg / {MAX_INERTIA:e} kg m²: not an arm's link"
                 ),
             ));
         }
