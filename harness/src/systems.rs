@@ -221,7 +221,10 @@ pub fn check_joint_counts(
     if counts.iter().any(|&(_, k, _)| k != n) {
         let list: Vec<String> = counts
             .iter()
-            .map(|(c, k, what)| format!("{} has {k} joints ({what})", c.file_name()))
+            .map(|(c, k, what)| {
+                let joints = if *k == 1 { "joint" } else { "joints" };
+                format!("{} has {k} {joints} ({what})", c.file_name())
+            })
             .collect();
         return Err(SystemsError::Invalid {
             model: "the FMUs".into(),
