@@ -5,8 +5,10 @@
 //! harness run SYSTEM.ssp [--stop-time T] [--step H] [--record PATTERN]... [--out DIR] [--jacobi] [--quiet]
 //! harness demo [--stop-time 20] [--step 0.001] [--out out/demo] [--jacobi] [--quiet] [--repack | --no-pack]
 //!              [--calibration out/calibration.json] [--recalibrate] [--no-pipeline]
+//!              [--robot table_one|panda|FILE.urdf [--tip LINK] [--joints FILE] [--sensors FILE]]
 //! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack] [--no-pipeline]
 //! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
+//!                   [--robot table_one|panda|FILE.urdf [--tip LINK] [--joints FILE] [--sensors FILE]]
 //! harness score [SYSTEM.ssp] [--param INST.VAR=VALUE]... [--robot NAME] [--estimators a,b] [--stop-time T] [--json FILE] [--check]
 //! ```
 
@@ -115,9 +117,9 @@ enum Cmd {
         /// Communication step (s).
         #[arg(long, default_value_t = 1e-3)]
         step: f64,
-        /// Output folder.
-        #[arg(long, default_value = "out/demo")]
-        out: PathBuf,
+        /// Output folder (default out/demo; with --robot, out/<robot>/demo).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Jacobi instead of Gauss–Seidel.
         #[arg(long)]
         jacobi: bool,
@@ -131,9 +133,24 @@ enum Cmd {
         #[arg(long)]
         no_pack: bool,
         /// The calibration file of the `ekf` instance (reused when newer than the packed
-        /// FMUs, else written by a calibration run first).
-        #[arg(long, default_value = "out/calibration.json")]
-        calibration: PathBuf,
+        /// FMUs, else written by a calibration run first; default out/calibration.json, with
+        /// --robot out/<robot>/calibration.json).
+        #[arg(long)]
+        calibration: Option<PathBuf>,
+        /// The robot (as `pack --robot`): `table_one` (the default), `panda`, or a URDF path;
+        /// its FMUs are target/fmu/<robot>, packed first when missing or stale.
+        #[arg(long)]
+        robot: Option<String>,
+        /// `pack --tip` of the robot's URDF.
+        #[arg(long)]
+        tip: Option<String>,
+        /// `pack --joints` of the robot.
+        #[arg(long)]
+        joints: Option<PathBuf>,
+        /// `pack --sensors` of the robot.
+        #[arg(long)]
+        sensors: Option<PathBuf>,
+
         /// Calibrate even if the calibration file is fresh.
         #[arg(long)]
         recalibrate: bool,
@@ -189,10 +206,61 @@ enum Cmd {
         /// Never pack: run target/fmu/calibration.ssp as it is.
         #[arg(long)]
         no_pack: bool,
+        /// The robot (as `pack --robot`): `table_one` (the default), `panda`, or a URDF path;
+        /// its FMUs are target/fmu/<robot>, packed first when missing or stale.
+        #[arg(long)]
+        robot: Option<String>,
+        /// `pack --tip` of the robot's URDF.
+        #[arg(long)]
+        tip: Option<String>,
+        /// `pack --joints` of the robot.
+        #[arg(long)]
+        joints: Option<PathBuf>,
+        /// `pack --sensors` of the robot.
+        #[arg(long)]
+        sensors: Option<PathBuf>,
     },
     /// One scored run: run a system (default target/fmu/default.ssp) and write per estimator
     /// and joint the q̇/q̈ RMSE, maximum error, lag and consistency as JSON.
     Score(harness::score::ScoreArgs),
+}
+
+/// Where the outputs of `req`'s robot go: `out` for the default robot, `out/<robot>` otherwise.
+fn out_root(req: &RobotRequest) -> PathBuf {
+    if req.is_default() {
+        PathBuf::from("out")
+    } else {
+        PathBuf::from("out").join(req.name())
+    }
+}
+
+/// The packed FMUs of `req`'s robot: `None` for the default robot (the demo and calibration
+/// pack target/fmu themselves), else target/fmu/<robot>, packed first (the robot's inputs
+/// read and checked before anything is written) when missing, older than the sources or the
+/// robot's files, or when `repack`.
+fn robot_fmus(
+    ws: &Workspace,
+    req: &RobotRequest,
+    repack: bool,
+    no_pack: bool,
+) -> anyhow::Result<Option<PathBuf>> {
+    if req.is_default() {
+        return Ok(None);
+    }
+    let dir = ws.robot_fmu_dir(req);
+    let inputs: Vec<PathBuf> = req
+        .robot
+        .iter()
+        .map(PathBuf::from)
+        .filter(|p| p.is_file())
+        .chain(req.joints.iter().cloned())
+        .chain(req.sensors.iter().cloned())
+        .collect();
+    if !no_pack && (repack || harness::workspace::needs_pack_in(ws, &dir, &inputs)) {
+        let model = robot_model(req)?;
+        pack_into(ws, true, &dir, model.as_ref())?;
+    }
+    Ok(Some(dir))
 }
 
 fn order(jacobi: bool) -> Order {
@@ -325,7 +393,21 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             calibration,
             recalibrate,
             no_pipeline,
+            robot,
+            tip,
+            joints,
+            sensors,
         } => {
+            let req = RobotRequest {
+                robot,
+                tip,
+                joints,
+                sensors,
+            };
+            let fmu_dir = robot_fmus(&ws, &req, repack, no_pack)?;
+            let out_root = out_root(&req);
+            let out = out.unwrap_or_else(|| out_root.join("demo"));
+            let calibration = calibration.unwrap_or_else(|| out_root.join("calibration.json"));
             let report = demo(
                 &ws,
                 &DemoOptions {
@@ -339,6 +421,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     calibration_file: calibration,
                     recalibrate,
                     pipeline: !no_pipeline,
+                    fmu_dir,
                     ..DemoOptions::default()
                 },
             )?;
@@ -411,12 +494,23 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             json,
             quiet,
             no_pack,
+            robot,
+            tip,
+            joints,
+            sensors,
         } => {
+            let req = RobotRequest {
+                robot,
+                tip,
+                joints,
+                sensors,
+            };
+            let fmu_dir = robot_fmus(&ws, &req, false, no_pack)?;
             let out = out.unwrap_or_else(|| {
-                PathBuf::from(if temperature_cycle {
-                    "out/calibration_temperature_cycle.json"
+                out_root(&req).join(if temperature_cycle {
+                    "calibration_temperature_cycle.json"
                 } else {
-                    "out/calibration.json"
+                    "calibration.json"
                 })
             });
             let report = calibrate(
@@ -427,6 +521,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     method,
                     quiet,
                     pack_if_needed: !no_pack,
+                    fmu_dir,
                     ..CalibrateOptions::default()
                 },
             )?;

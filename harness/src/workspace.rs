@@ -91,12 +91,21 @@ fn newest_mtime(path: &Path, newest: &mut SystemTime) {
 /// True when `target/fmu/default.ssp` is missing or older than any file under `fmu-src/`,
 /// `modelDescription/`, or the root `Cargo.toml` / `Cargo.lock`.
 pub fn needs_pack(ws: &Workspace) -> bool {
-    let Ok(packed) = std::fs::metadata(ws.default_ssp()).and_then(|m| m.modified()) else {
+    needs_pack_in(ws, &ws.fmu_dir(), &[])
+}
+
+/// True when `dir/default.ssp` is missing or older than the sources [`needs_pack`] watches or
+/// any of `inputs` (a robot's URDF, joints and layout files).
+pub fn needs_pack_in(ws: &Workspace, dir: &Path, inputs: &[PathBuf]) -> bool {
+    let Ok(packed) = std::fs::metadata(dir.join("default.ssp")).and_then(|m| m.modified()) else {
         return true;
     };
     let mut newest = SystemTime::UNIX_EPOCH;
     for p in ["fmu-src", "modelDescription", "Cargo.toml", "Cargo.lock"] {
         newest_mtime(&ws.root.join(p), &mut newest);
+    }
+    for p in inputs {
+        newest_mtime(p, &mut newest);
     }
     newest > packed
 }
