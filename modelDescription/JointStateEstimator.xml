@@ -59,7 +59,7 @@
     <ScalarVariable name="calibration.method" valueReference="4" description="Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)" causality="parameter" variability="fixed">
       <String start="tracked"/>
     </ScalarVariable>
-    <ScalarVariable name="robot" valueReference="5" description="Kinematic chain (EKF): table_one | panda; a custom DH table goes in config_json" causality="parameter" variability="fixed">
+    <ScalarVariable name="robot" valueReference="5" description="Kinematic chain (EKF): table_one | panda | custom (the robot this FMU was packed for, resources/robot.json); any other chain goes in config_json" causality="parameter" variability="fixed">
       <String start="table_one"/>
     </ScalarVariable>
     <ScalarVariable name="config_json" valueReference="6" description="Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">

@@ -529,8 +529,9 @@ impl Default for CalibrationSequence {
 impl CalibrationSequence {
     /// The sequence for the robot of `trajectory` (a JointTrajectory modelDescription): for
     /// the default robot (`robot` starting at `table_one`, [`JOINTS`] joints)
-    /// [`CalibrationSequence::default`]; for any other robot the same timing (quarter moves,
-    /// still phases, cycles) with the amplitudes the FMU was packed with, the start values of
+    /// [`CalibrationSequence::default`]; for any other robot the FMU's own quarter-move and
+    /// still durations and the default cycles, with the amplitudes the FMU was packed with
+    /// (sized for those durations), the start values of
     /// its `calibration.amplitude[i]`, i = 1..n.
     pub fn for_trajectory(trajectory: &ModelDescription) -> Result<Self, SystemsError> {
         let n = trajectory_joint_count(trajectory)?;
@@ -542,8 +543,12 @@ impl CalibrationSequence {
         let amplitude = (1..=n)
             .map(|i| start_value(trajectory, &format!("calibration.amplitude[{i}]")))
             .collect::<Result<Vec<f64>, _>>()?;
+        // The amplitudes were sized for the FMU's own quarter-move and still durations
+        // (`TrajectorySetup::from_limits`): keep them with the amplitudes.
         Ok(Self {
             amplitude,
+            move_duration: start_value(trajectory, "calibration.move_duration")?,
+            still_duration: start_value(trajectory, "calibration.still_duration")?,
             ..default
         })
     }
