@@ -57,7 +57,32 @@ ONE_JOINT = """<?xml version="1.0"?>
 </robot>
 """
 
-PRISMATIC = ONE_JOINT.replace('type="revolute"', 'type="prismatic"')
+# The pendulum with a prismatic slide between its hinge and a second, revolute joint: on the
+# chain, so refused.
+PRISMATIC = ONE_JOINT.replace(
+    "</robot>",
+    """  <link name="slider">
+    <inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
+  </link>
+  <link name="forearm">
+    <inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
+  </link>
+  <joint name="slide" type="prismatic">
+    <parent link="arm"/>
+    <child link="slider"/>
+    <origin xyz="0.4 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.1" velocity="1" effort="10"/>
+  </joint>
+  <joint name="wrist" type="revolute">
+    <parent link="slider"/>
+    <child link="forearm"/>
+    <origin xyz="0.1 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="3" effort="10"/>
+  </joint>
+</robot>""",
+)
 
 
 def pack(robot: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
@@ -168,6 +193,6 @@ def test_a_refused_urdf_writes_nothing(tmp_path):
     p = pack(bad, out)
     assert p.returncode != 0
     message = p.stderr
-    assert "prismatic" in message and "hinge" in message, message
+    assert "prismatic" in message and "slide" in message and "line 24" in message, message
     assert str(bad) in message, message
     assert not out.exists()
