@@ -540,13 +540,21 @@ mod tests {
     }
 
     /// An instance on a three-joint table runs the chain of `config_json`: its outputs follow a
-    /// ramp of the encoders (q̇ ≈ the slopes); a chain of another length, or the 7-joint
-    /// `robot` preset without `config_json`, is refused with the counts.
+    /// ramp of the encoders (q̇ ≈ the slopes); `robot = custom` without a packed robot, a chain
+    /// of another length, or the 7-joint `robot` preset without `config_json`, is refused.
     #[test]
     fn a_three_joint_instance_follows_its_encoders() {
         let (i, h) = variables::table_for(3).unwrap();
         let mut m = Estimator::with_vars(h.clone());
         let mut v = i.start_values().clone();
+        // A table for n joints starts at `robot = custom`, which needs a packed robot.
+        let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
+        assert!(
+            e.message.starts_with("parameter `robot` = \"custom\": this FMU carries no robot"),
+            "{}",
+            e.message
+        );
+        v.set_string(h.robot, "table_one");
         let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
         assert_eq!(
             e.message,
