@@ -336,7 +336,7 @@ fn the_systems_of_a_three_joint_robot_cover_joints_one_to_three() {
         );
     }
 
-    // Calibration: the trajectory's own amplitudes (start values), the tuned timing.
+    // Calibration: the trajectory's own amplitudes and durations (start values).
     let seq = CalibrationSequence::for_trajectory(&traj).unwrap();
     let starts: Vec<f64> = (1..=n)
         .map(|i| {
@@ -348,16 +348,28 @@ fn the_systems_of_a_three_joint_robot_cover_joints_one_to_three() {
         })
         .collect();
     assert_eq!(seq.amplitude, starts);
+    // The durations the amplitudes were sized for: the FMU's own start values.
+    let start = |name: &str| -> f64 {
+        traj.variable(name)
+            .and_then(|v| v.start.as_deref())
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (tm, ts) = (
+        start("calibration.move_duration"),
+        start("calibration.still_duration"),
+    );
     let default = CalibrationSequence::default();
     assert_eq!(
         (seq.move_duration, seq.still_duration, seq.cycles),
-        (
-            default.move_duration,
-            default.still_duration,
-            default.cycles
-        )
+        (tm, ts, default.cycles)
     );
-    assert_eq!(seq.documented_duration(), 31.0 * n as f64);
+    let cycles = f64::from(default.cycles);
+    assert_eq!(
+        seq.documented_duration(),
+        n as f64 * (ts + 4.0 * cycles * (tm + ts))
+    );
     let cal = calibration_ssd(&traj, &plant, &est, &seq).unwrap();
     // 3n reference lines, n × (1 encoder + 3 axes + 3 references), the excited joint.
     assert_eq!(cal.connections.len(), 3 * n + 7 * n + 1);
