@@ -550,7 +550,8 @@ mod tests {
         // A table for n joints starts at `robot = custom`, which needs a packed robot.
         let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
         assert!(
-            e.message.starts_with("parameter `robot` = \"custom\": this FMU carries no robot"),
+            e.message
+                .starts_with("parameter `robot` = \"custom\": this FMU carries no robot"),
             "{}",
             e.message
         );
