@@ -1,6 +1,7 @@
 //! Fuzzing the URDF reader: valid URDF texts mutated at random (byte edits, truncations,
 //! attribute values swapped for NaN, inf, huge, negative, empty or malformed ones, deleted and
-//! duplicated elements, random tips). `parse_chain` must never panic, and either accept with a
+//! duplicated elements, random tips). `parse_chain` and `RobotModel::from_urdf` (what the
+//! packer builds) must never panic, and either accept with a
 //! chain that passes `Chain::validate` (and whose dynamics at rest are finite) or refuse with a
 //! non-empty message.
 //!
@@ -245,6 +246,20 @@ fn plausible(chain: &kinematics::Chain) -> bool {
 
 /// Parses; checks the outcome (see the module docs).
 fn check(text: &str, tip: Option<&str>) -> Result<(), TestCaseError> {
+    // What `harness pack --robot` builds from the URDF (the chain, the derived defaults, the
+    // default layout, the validation): never panics, accepts only a description that
+    // validates, or refuses with a message.
+    match robot::RobotModel::from_urdf(text, "fuzz.urdf", tip, None, None) {
+        Ok(m) => {
+            if let Err(e) = m.validate() {
+                return Err(TestCaseError::fail(format!(
+                    "from_urdf accepted a description that does not validate: {e}\n{text}"
+                )));
+            }
+            prop_assert!(robot::RobotModel::from_json(&m.to_json()).is_ok());
+        }
+        Err(e) => prop_assert!(!e.to_string().trim().is_empty()),
+    }
     let result = robot::parse_chain(text, tip);
     if std::env::var_os("QDDOT_FUZZ_STATS").is_some() {
         match &result {
@@ -265,9 +280,10 @@ fn check(text: &str, tip: Option<&str>) -> Result<(), TestCaseError> {
                 )));
             }
             if !plausible(&chain) {
-                // Accepted, valid, but with a mass or a length so large that the dynamics
-                // overflow (`<mass value="1e308">` gives τ = NaN): the reader has no bound on
-                // magnitudes (reported, not a panic); the dynamics are checked only below it.
+                // Accepted, valid, but with a length so large that the dynamics may overflow
+                // (masses and inertias beyond 1e6 are refused since the fuzz found
+                // `<mass value="1e308">` giving τ = NaN; lengths have no bound): the dynamics
+                // are checked only below it.
                 return Ok(());
             }
             let mut ws = kinematics::Workspace::for_chain(&chain);
