@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{57d5d4a9-2fc7-b7fc-1d5f-dbc55c6f7a06}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{9221af4f-965e-203c-ec59-6db2a2dbae68}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="FlexibleJointArm" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -45,6 +45,29 @@
       <BaseUnit/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="PlantRobot" description="The arm">
+      <Enumeration>
+        <Item name="table_one" value="1" description="the paper's Table I arm (LWR4+-like)"/>
+        <Item name="panda" value="2" description="Franka Emika Panda (Gaz et al. 2019)"/>
+        <Item name="custom" value="3" description="the instance's own robot (the one this FMU was packed for)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Integrator" description="The internal integrator">
+      <Enumeration>
+        <Item name="velocity_verlet" value="1" description="velocity Verlet with a velocity predictor: second order, one ABA per step"/>
+        <Item name="symplectic_euler" value="2" description="semi-implicit Euler: first order, one ABA per step"/>
+        <Item name="rk4" value="3" description="classical fourth-order Runge-Kutta: four ABAs per step"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Feedforward" description="The joint controller's feed-forward">
+      <Enumeration>
+        <Item name="none" value="1" description="no feed-forward: the desired joint torque is 0"/>
+        <Item name="gravity" value="2" description="gravity compensation g(q_d)"/>
+        <Item name="inverse_dynamics" value="3" description="rigid inverse dynamics M(q_d) qdd_d + C qd_d + g(q_d), plus B qdd_d on the motor"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Model events: re-initialisations, mode changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -57,7 +80,7 @@
   <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="robot" valueReference="0" description="Arm: table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)" causality="parameter" variability="fixed">
-      <String start="table_one"/>
+      <Enumeration declaredType="PlantRobot" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="1" description="Seed of every random source (sensor noise, seeded biases and drifts)" causality="parameter" variability="fixed">
       <Integer start="1"/>
@@ -69,7 +92,7 @@
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="integrator" valueReference="4" description="Internal integrator: velocity_verlet (default) | symplectic_euler | rk4" causality="parameter" variability="fixed">
-      <String start="velocity_verlet"/>
+      <Enumeration declaredType="Integrator" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="initial_q[1]" valueReference="5" description="Initial link position (the arm starts at rest in equilibrium there), joint 1" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
@@ -207,7 +230,7 @@
       <Real unit="N.m.s/rad" start="20.0"/>
     </ScalarVariable>
     <ScalarVariable name="controller.feedforward" valueReference="50" description="Controller feed-forward: none | gravity | inverse_dynamics" causality="parameter" variability="fixed">
-      <String start="inverse_dynamics"/>
+      <Enumeration declaredType="Feedforward" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="encoder.bits" valueReference="51" description="Motor encoder resolution in bits over 2π" causality="parameter" variability="fixed">
       <Integer start="16"/>

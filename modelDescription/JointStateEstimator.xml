@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{2932f1bc-2eea-4829-221e-adf3c0bb8b99}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{bf8cbaee-b0fd-633c-32cb-ce4dbf4cc796}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -33,6 +33,38 @@
       <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="EstimatorKind" description="The estimator that runs">
+      <Enumeration>
+        <Item name="ekf" value="1" description="EKF chain on encoder + link accelerometers (the paper's method)"/>
+        <Item name="kf" value="2" description="constant-jerk Kalman filter on the encoder alone"/>
+        <Item name="fd" value="3" description="backward differences of the encoder"/>
+        <Item name="fd_butterworth" value="4" description="backward differences + 2nd-order Butterworth low-pass"/>
+        <Item name="ca_kf" value="5" description="constant-acceleration Kalman filter on the encoder alone"/>
+        <Item name="savitzky_golay" value="6" description="causal Savitzky-Golay differentiator"/>
+        <Item name="levant" value="7" description="Levant's robust exact differentiator, order 2"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="EstimatorMode" description="What the estimator does">
+      <Enumeration>
+        <Item name="estimate" value="1" description="run the estimator"/>
+        <Item name="calibrate" value="2" description="also calibrate each accelerometer's mounting and bias while its joint is excited"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CalibrationMethod" description="How calibrate mode models each link's motion">
+      <Enumeration>
+        <Item name="tracked" value="1" description="every link's motion from all joints' references by forward kinematics"/>
+        <Item name="single_joint" value="2" description="the paper's: only the excited joint's motion, in its own window"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="EstimatorRobot" description="The kinematic chain (EKF)">
+      <Enumeration>
+        <Item name="table_one" value="1" description="the paper's Table I arm (KUKA LWR4+-like)"/>
+        <Item name="panda" value="2" description="Franka Emika Panda"/>
+        <Item name="custom" value="3" description="the robot this FMU was packed for (resources/robot.json)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Model events: re-initialisations, mode changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -45,10 +77,10 @@
   <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="estimator" valueReference="0" description="Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant" causality="parameter" variability="fixed">
-      <String start="ekf"/>
+      <Enumeration declaredType="EstimatorKind" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="mode" valueReference="1" description="estimate: run the estimator | calibrate: also calibrate each accelerometer's mounting and bias while its joint is excited (inputs q_ref[i], qd_ref[i], qdd_ref[i], calibration_joint; outputs cal[i].*)" causality="parameter" variability="fixed">
-      <String start="estimate"/>
+      <Enumeration declaredType="EstimatorMode" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="calibration.output_file" valueReference="2" description="Calibrate mode: path of the calibration file (JSON, format qddot-calibration/1) written each time a sensor is solved and at fmi2Terminate; empty: none" causality="parameter" variability="fixed">
       <String start=""/>
@@ -57,10 +89,10 @@
       <Real unit="Hz" start="300.0"/>
     </ScalarVariable>
     <ScalarVariable name="calibration.method" valueReference="4" description="Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)" causality="parameter" variability="fixed">
-      <String start="tracked"/>
+      <Enumeration declaredType="CalibrationMethod" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="robot" valueReference="5" description="Kinematic chain (EKF): table_one | panda | custom (the robot this FMU was packed for, resources/robot.json); any other chain goes in config_json" causality="parameter" variability="fixed">
-      <String start="table_one"/>
+      <Enumeration declaredType="EstimatorRobot" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="config_json" valueReference="6" description="Complete estimator configuration as JSON (schema: estimator::EstimatorConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">
       <String start=""/>

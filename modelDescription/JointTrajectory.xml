@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointTrajectory" guid="{a1966a67-7edb-58fd-76cf-53731d80c4e1}" description="Reference motions for a 7-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointTrajectory" guid="{ec8074fa-5a62-0ea3-71f8-fdd16b5b51b0}" description="Reference motions for a 7-joint arm: multi-sine excitation, minimum-jerk moves, and the one-joint-at-a-time accelerometer calibration sequence" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointTrajectory" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -21,6 +21,23 @@
       <BaseUnit/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="TrajectoryMode" description="The reference motion">
+      <Enumeration>
+        <Item name="multisine" value="1" description="multi-sine excitation of every joint about home"/>
+        <Item name="min_jerk" value="2" description="minimum-jerk moves through the robot's waypoints"/>
+        <Item name="calibration" value="3" description="the one-joint-at-a-time accelerometer calibration sequence"/>
+        <Item name="hold" value="4" description="stay at home"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="TrajectoryRobot" description="The robot whose joint limits bound the motion">
+      <Enumeration>
+        <Item name="table_one" value="1" description="the paper's Table I arm's joint limits"/>
+        <Item name="panda" value="2" description="the Franka Emika Panda's joint limits"/>
+        <Item name="custom" value="3" description="the joint limits of this FMU's own robot (the one it was packed for)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Model events: re-initialisations, mode changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -33,10 +50,10 @@
   <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="mode" valueReference="0" description="Motion: multisine | min_jerk | calibration | hold" causality="parameter" variability="fixed">
-      <String start="multisine"/>
+      <Enumeration declaredType="TrajectoryMode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="robot" valueReference="1" description="Robot whose joint limits bound the motion: table_one | panda" causality="parameter" variability="fixed">
-      <String start="table_one"/>
+    <ScalarVariable name="robot" valueReference="1" description="Robot whose joint limits bound the motion: table_one | panda | custom (this FMU's own robot, table_one)" causality="parameter" variability="fixed">
+      <Enumeration declaredType="TrajectoryRobot" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="2" description="Seed of the multi-sine frequencies, phases and amplitudes" causality="parameter" variability="fixed">
       <Integer start="1"/>

@@ -161,13 +161,14 @@ pub fn config_for(
         }
         return Ok(c);
     }
-    let name = values.get_string(h.estimator);
+    let name =
+        variables::estimator_type().parameter_item("estimator", values.get_integer(h.estimator))?;
     let kind: EstimatorKind = name.parse().map_err(|e: estimator::ParseNameError| {
         ModelError::error(format!("parameter `estimator`: {e}"))
     })?;
     let mut c = EstimatorConfig::with_kind(kind);
-    let robot = values.get_string(h.robot);
-    if robot == "custom" {
+    let robot = variables::robot_type().parameter_item("robot", values.get_integer(h.robot))?;
+    if robot == variables::CUSTOM_ROBOT {
         let Some(chain) = packed else {
             return Err(ModelError::error(
                 "parameter `robot` = \"custom\": this FMU carries no robot (pack one with `harness pack --robot`); give the chain in config_json",
@@ -359,13 +360,18 @@ impl Model for Estimator {
             let file = values.get_string(h.calibration_file);
             log.log(Level::Info, &format!("calibration applied from {file}"));
         }
-        self.calibration = match values.get_string(h.mode) {
+        let mode = variables::mode_type().parameter_item("mode", values.get_integer(h.mode))?;
+        self.calibration = match mode {
             "estimate" => None,
             "calibrate" => {
+                let method = variables::calibration_method_type().parameter_item(
+                    "calibration.method",
+                    values.get_integer(h.calibration_method),
+                )?;
                 let run = calibration_mode::CalibrationRun::new(
                     config.chain.joints(),
                     config.gravity,
-                    calibration_mode::Method::parse(values.get_string(h.calibration_method))?,
+                    calibration_mode::Method::parse(method)?,
                     nominal_sensors(&config),
                     values.get(h.calibration_sensor_cutoff),
                     values.get_string(h.calibration_output_file),
@@ -555,7 +561,10 @@ mod tests {
             "{}",
             e.message
         );
-        v.set_string(h.robot, "table_one");
+        v.set_integer(
+            h.robot,
+            variables::robot_type().value_of("table_one").unwrap(),
+        );
         let e = m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap_err();
         assert_eq!(
             e.message,
@@ -630,14 +639,14 @@ mod tests {
     fn robot_names_a_preset() {
         let (i, h) = table();
         let mut v = i.start_values().clone();
-        v.set_string(h.robot, "panda");
+        v.set_integer(h.robot, variables::robot_type().value_of("panda").unwrap());
         let c = config_from(&v, h).unwrap();
         assert_eq!(c.chain.joints(), kinematics::presets::panda().joints);
-        v.set_string(h.robot, "Panda");
+        v.set_integer(h.robot, 4);
         let e = config_from(&v, h).unwrap_err();
         assert_eq!(
             e.message,
-            "parameter `robot`: unknown robot \"Panda\" (expected one of: table_one, panda)"
+            "parameter `robot` = 4 is not an item of EstimatorRobot (1 table_one, 2 panda, 3 custom)"
         );
     }
 
@@ -645,7 +654,7 @@ mod tests {
     fn unknown_estimator_is_named() {
         let (i, h) = table();
         let mut v = i.start_values().clone();
-        v.set_string(h.estimator, "magic");
+        v.set_integer(h.estimator, 0);
         let e = Estimator::default()
             .initialize(&mut v, 0.0, &mut fmi2::NoLog)
             .unwrap_err();

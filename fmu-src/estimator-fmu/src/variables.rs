@@ -3,11 +3,14 @@
 //! are the same for every n (`q_meas[i]`, `acc[i].x`, `q_hat[i]`, … for i = 1..n); [`table`]
 //! is the default robot's (n = 7, the committed `modelDescription/JointStateEstimator.xml`).
 
+use estimator::EstimatorKind;
 use estimator::calibration::PARAMETERS;
 use estimator::{ConfigError, EstimatorConfig, MAX_JOINTS};
 use fmi2::{
-    BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
+    BooleanVar, EnumType, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar,
+    Var,
 };
+use kinematics::RobotPreset;
 use kinematics::SensorPose;
 use nalgebra::Vector3;
 use std::sync::OnceLock;
@@ -99,12 +102,12 @@ pub struct CalBlock {
 pub struct Vars {
     /// The joint count n.
     pub n: usize,
-    pub estimator: StringVar,
-    pub mode: StringVar,
+    pub estimator: IntegerVar,
+    pub mode: IntegerVar,
     pub calibration_output_file: StringVar,
     pub calibration_sensor_cutoff: RealVar,
-    pub calibration_method: StringVar,
-    pub robot: StringVar,
+    pub calibration_method: IntegerVar,
+    pub robot: IntegerVar,
     pub config_json: StringVar,
     pub calibration_file: StringVar,
     pub pose: PoseBlock,
@@ -144,6 +147,106 @@ pub struct Vars {
 }
 
 const DOC: &str = include_str!("../documentation.html");
+
+/// The item `robot` takes for the chain the FMU was packed for (`resources/robot.json`).
+pub const CUSTOM_ROBOT: &str = "custom";
+
+/// `estimator` (Enumeration `EstimatorKind`): 1 ekf, 2 kf, 3 fd, 4 fd_butterworth, 5 ca_kf,
+/// 6 savitzky_golay, 7 levant (the order of [`EstimatorKind::ALL`]; the names are
+/// [`EstimatorKind::as_str`]).
+pub fn estimator_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        let items: Vec<(&str, &str)> = EstimatorKind::ALL
+            .iter()
+            .map(|k| {
+                (
+                    k.as_str(),
+                    match k {
+                        EstimatorKind::Ekf => {
+                            "EKF chain on encoder + link accelerometers (the paper's method)"
+                        }
+                        EstimatorKind::Kf => "constant-jerk Kalman filter on the encoder alone",
+                        EstimatorKind::Fd => "backward differences of the encoder",
+                        EstimatorKind::FdButterworth => {
+                            "backward differences + 2nd-order Butterworth low-pass"
+                        }
+                        EstimatorKind::CaKf => {
+                            "constant-acceleration Kalman filter on the encoder alone"
+                        }
+                        EstimatorKind::SavitzkyGolay => "causal Savitzky-Golay differentiator",
+                        EstimatorKind::Levant => "Levant's robust exact differentiator, order 2",
+                    },
+                )
+            })
+            .collect();
+        EnumType::new("EstimatorKind", "The estimator that runs", &items)
+    })
+}
+
+/// `mode` (Enumeration `EstimatorMode`): 1 estimate, 2 calibrate.
+pub fn mode_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "EstimatorMode",
+            "What the estimator does",
+            &[
+                ("estimate", "run the estimator"),
+                (
+                    "calibrate",
+                    "also calibrate each accelerometer's mounting and bias while its joint is excited",
+                ),
+            ],
+        )
+    })
+}
+
+/// `calibration.method` (Enumeration `CalibrationMethod`): 1 tracked, 2 single_joint.
+pub fn calibration_method_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "CalibrationMethod",
+            "How calibrate mode models each link's motion",
+            &[
+                (
+                    "tracked",
+                    "every link's motion from all joints' references by forward kinematics",
+                ),
+                (
+                    "single_joint",
+                    "the paper's: only the excited joint's motion, in its own window",
+                ),
+            ],
+        )
+    })
+}
+
+/// `robot` (Enumeration `EstimatorRobot`): 1 table_one, 2 panda (the presets, in the order of
+/// [`RobotPreset::ALL`]), 3 custom (the chain the FMU was packed for).
+pub fn robot_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut items: Vec<(&str, &str)> = RobotPreset::ALL
+            .iter()
+            .map(|p| {
+                (
+                    p.as_str(),
+                    match p {
+                        RobotPreset::TableOne => "the paper's Table I arm (KUKA LWR4+-like)",
+                        RobotPreset::Panda => "Franka Emika Panda",
+                    },
+                )
+            })
+            .collect();
+        items.push((
+            CUSTOM_ROBOT,
+            "the robot this FMU was packed for (resources/robot.json)",
+        ));
+        EnumType::new("EstimatorRobot", "The kinematic chain (EKF)", &items)
+    })
+}
 
 /// The default robot's table (n = 7, [`JointDefaults::default_robot`]), built once.
 pub fn table() -> &'static (Interface, Vars) {
@@ -217,10 +320,10 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
     );
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
-    let estimator = b.string(Var::string_parameter("estimator", c.kind.as_str()).description(
+    let estimator = b.integer(Var::enumeration_parameter("estimator", estimator_type(), c.kind.as_str()).description(
         "Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant",
     ));
-    let mode = b.string(Var::string_parameter("mode", "estimate").description(
+    let mode = b.integer(Var::enumeration_parameter("mode", mode_type(), "estimate").description(
         "estimate: run the estimator | calibrate: also calibrate each accelerometer's mounting and bias while its joint is excited (inputs q_ref[i], qd_ref[i], qdd_ref[i], calibration_joint; outputs cal[i].*)",
     ));
     let calibration_output_file = b.string(Var::string_parameter("calibration.output_file", "").description(
@@ -231,11 +334,11 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
             .unit("Hz")
             .description("Calibrate mode: cut-off of the accelerometer's own 2nd-order low-pass, applied to the modelled readings (0: off)"),
     );
-    let calibration_method = b.string(Var::string_parameter("calibration.method", "tracked").description(
+    let calibration_method = b.integer(Var::enumeration_parameter("calibration.method", calibration_method_type(), "tracked").description(
         "Calibrate mode: tracked (every link's motion from all joints' references by forward kinematics; default) | single_joint (the paper's: only the excited joint's motion, in its own window)",
     ));
-    let robot = b.string(
-        Var::string_parameter("robot", defaults.robot.as_str()).description(
+    let robot = b.integer(
+        Var::enumeration_parameter("robot", robot_type(), defaults.robot.as_str()).description(
             "Kinematic chain (EKF): table_one | panda | custom (the robot this FMU was packed for, resources/robot.json); any other chain goes in config_json",
         ),
     );

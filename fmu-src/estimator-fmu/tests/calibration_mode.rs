@@ -40,7 +40,12 @@ fn calibrate_mode_solves_each_sensor_and_writes_a_file_that_reads_back() {
     let end = sequence.duration().unwrap();
 
     let mut values = interface.start_values().clone();
-    values.set_string(h.mode, "calibrate");
+    values.set_integer(
+        h.mode,
+        estimator_fmu::variables::mode_type()
+            .value_of("calibrate")
+            .unwrap(),
+    );
     values.set_string(h.calibration_output_file, file.to_str().unwrap());
     let mut model = Estimator::instantiate(&fmi2::Context::default()).unwrap();
     model.initialize(&mut values, 0.0, &mut NoLog).unwrap();
@@ -227,7 +232,12 @@ fn calibrate_mode_on_a_three_joint_chain() {
     };
     let mut values = interface.start_values().clone();
     values.set_string(h.config_json, &serde_json::to_string(&config).unwrap());
-    values.set_string(h.mode, "calibrate");
+    values.set_integer(
+        h.mode,
+        estimator_fmu::variables::mode_type()
+            .value_of("calibrate")
+            .unwrap(),
+    );
     values.set(h.calibration_sensor_cutoff, 0.0);
     values.set_string(h.calibration_output_file, file.to_str().unwrap());
     let mut model = Estimator::with_vars(h.clone());

@@ -38,8 +38,8 @@ pub use instance::Instance;
 pub use model::{Cache, Context, Level, Log, Model, ModelError, NoLog, Severity, StepOutcome};
 pub use state::State;
 pub use variables::{
-    BooleanVar, Causality, Initial, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar,
-    StringVar, Values, Var, Variability,
+    BooleanVar, Causality, EnumType, Initial, IntegerVar, Interface, InterfaceBuilder, RealBlock,
+    RealVar, StringVar, Values, Var, Variability,
 };
 
 /// Compare the committed `modelDescription/<id>.xml` with a fresh rendering of `interface`.

@@ -88,6 +88,20 @@ impl EnumType {
             .and_then(|i| self.items.get(i))
             .map(|(n, _)| n.as_str())
     }
+    /// The item the Enumeration parameter `parameter` holds as `value`, or an error naming
+    /// the parameter, the value and the items (for a model reading its parameters).
+    ///
+    /// # Errors
+    /// `value` is not an item's.
+    pub fn parameter_item(&self, parameter: &str, value: i32) -> Result<&str, crate::ModelError> {
+        self.item(value).ok_or_else(|| {
+            crate::ModelError::error(format!(
+                "parameter `{parameter}` = {value} is not an item of {} ({})",
+                self.name,
+                self.listing()
+            ))
+        })
+    }
     /// `1 ekf, 2 kf, …`, for messages.
     pub fn listing(&self) -> String {
         self.items

@@ -128,9 +128,9 @@ pub fn config_from(
         });
     }
     let mut c = PlantConfig::default();
-    let name = values.get_string(h.robot);
+    let name = variables::robot_type().parameter_item("robot", values.get_integer(h.robot))?;
     c.robot = match custom {
-        Some(chain) if name == "custom" => Robot::Custom {
+        Some(chain) if name == variables::CUSTOM_ROBOT => Robot::Custom {
             chain: Box::new(chain.clone()),
         },
         _ => {
@@ -142,7 +142,9 @@ pub fn config_from(
     };
     c.seed = values.get_integer(h.seed) as u32 as u64;
     c.internal_step = values.get(h.internal_step);
-    c.integrator = match values.get_string(h.integrator) {
+    let integrator = variables::integrator_type()
+        .parameter_item("integrator", values.get_integer(h.integrator))?;
+    c.integrator = match integrator {
         "velocity_verlet" => Integrator::VelocityVerlet,
         "symplectic_euler" => Integrator::SymplecticEuler,
         "rk4" => Integrator::Rk4,
@@ -163,7 +165,9 @@ pub fn config_from(
     c.controller.enabled = values.get_boolean(h.controller_enabled);
     c.controller.kp = block(values, h.kp).to_vec();
     c.controller.kd = block(values, h.kd).to_vec();
-    c.controller.feedforward = match values.get_string(h.feedforward) {
+    let feedforward = variables::feedforward_type()
+        .parameter_item("controller.feedforward", values.get_integer(h.feedforward))?;
+    c.controller.feedforward = match feedforward {
         "none" => Feedforward::None,
         "gravity" => Feedforward::Gravity,
         "inverse_dynamics" => Feedforward::InverseDynamics,
@@ -379,14 +383,14 @@ mod tests {
     fn robot_names_a_preset() {
         let (i, h) = table();
         let mut values = i.start_values().clone();
-        values.set_string(h.robot, "panda");
+        values.set_integer(h.robot, variables::robot_type().value_of("panda").unwrap());
         let c = config_from(&values, h, None).unwrap();
         assert_eq!(c.robot.chain(), kinematics::presets::panda());
-        values.set_string(h.robot, "lwr4");
+        values.set_integer(h.robot, 4);
         let e = config_from(&values, h, None).unwrap_err();
         assert_eq!(
             e.message,
-            "parameter `robot`: unknown robot \"lwr4\" (expected one of: table_one, panda)"
+            "parameter `robot` = 4 is not an item of PlantRobot (1 table_one, 2 panda, 3 custom)"
         );
     }
 
@@ -523,7 +527,10 @@ mod tests {
             let (i, h) = variables::table_with(&config).unwrap();
             assert_eq!(h.n, n);
             let mut values = i.start_values().clone();
-            assert_eq!(values.get_string(h.robot), "custom");
+            assert_eq!(
+                variables::robot_type().item(values.get_integer(h.robot)),
+                Some("custom")
+            );
             let mut m = FlexibleJointArm::for_robot(&config.robot).unwrap();
             assert_eq!(m.vars().n, n);
             assert_eq!(
@@ -589,7 +596,7 @@ mod tests {
         );
         let (i3, h3) = variables::table_for(3);
         let mut values = i3.start_values().clone();
-        values.set_string(h3.robot, "panda");
+        values.set_integer(h3.robot, variables::robot_type().value_of("panda").unwrap());
         let e = FlexibleJointArm::with_vars(h3.clone(), None)
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
             .unwrap_err();
@@ -600,7 +607,7 @@ mod tests {
             e.message
         );
         let mut values = i.start_values().clone();
-        values.set_string(h.robot, "custom");
+        values.set_integer(h.robot, variables::robot_type().value_of("custom").unwrap());
         let e = config_from(&values, h, None).unwrap_err();
         assert!(
             e.message

@@ -4,9 +4,10 @@
 //! [`table`]) is the one of `modelDescription/FlexibleJointArm.xml`.
 
 use fmi2::{
-    BooleanVar, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var,
+    BooleanVar, EnumType, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar,
+    Var,
 };
-use kinematics::MAX_JOINTS;
+use kinematics::{MAX_JOINTS, RobotPreset};
 use plant::{
     AccelerometerConfig, ControllerConfig, EncoderConfig, FrictionConfig, JointConfig, PlantConfig,
     PlantError, Robot, TemperatureConfig, TorqueSensorConfig,
@@ -33,11 +34,11 @@ pub struct Vars {
     /// The number of joints n: every per-joint block has n entries.
     pub n: usize,
     // general
-    pub robot: StringVar,
+    pub robot: IntegerVar,
     pub seed: IntegerVar,
     pub config_json: StringVar,
     pub internal_step: RealVar,
-    pub integrator: StringVar,
+    pub integrator: IntegerVar,
     pub initial_q: RealBlock,
     // joints
     pub stiffness: RealBlock,
@@ -49,7 +50,7 @@ pub struct Vars {
     pub controller_enabled: BooleanVar,
     pub kp: RealBlock,
     pub kd: RealBlock,
-    pub feedforward: StringVar,
+    pub feedforward: IntegerVar,
     // encoder and torque sensor
     pub encoder_bits: IntegerVar,
     pub encoder_noise_lsb: RealVar,
@@ -271,11 +272,84 @@ fn outputs(b: &mut InterfaceBuilder, n: usize, name: &str, unit: &str, what: &st
     })
 }
 
+/// The item `robot` takes for the instance's own robot (a packed or custom chain).
+pub const CUSTOM_ROBOT: &str = "custom";
+
+/// `robot` (Enumeration `PlantRobot`): 1 table_one, 2 panda (the presets, in the order of
+/// [`RobotPreset::ALL`]), 3 custom (the instance's own robot, when it has one).
+pub fn robot_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut items: Vec<(&str, &str)> = RobotPreset::ALL
+            .iter()
+            .map(|p| {
+                (
+                    p.as_str(),
+                    match p {
+                        RobotPreset::TableOne => "the paper's Table I arm (LWR4+-like)",
+                        RobotPreset::Panda => "Franka Emika Panda (Gaz et al. 2019)",
+                    },
+                )
+            })
+            .collect();
+        items.push((
+            CUSTOM_ROBOT,
+            "the instance's own robot (the one this FMU was packed for)",
+        ));
+        EnumType::new("PlantRobot", "The arm", &items)
+    })
+}
+
+/// `integrator` (Enumeration `Integrator`): 1 velocity_verlet, 2 symplectic_euler, 3 rk4.
+pub fn integrator_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "Integrator",
+            "The internal integrator",
+            &[
+                (
+                    "velocity_verlet",
+                    "velocity Verlet with a velocity predictor: second order, one ABA per step",
+                ),
+                (
+                    "symplectic_euler",
+                    "semi-implicit Euler: first order, one ABA per step",
+                ),
+                (
+                    "rk4",
+                    "classical fourth-order Runge-Kutta: four ABAs per step",
+                ),
+            ],
+        )
+    })
+}
+
+/// `controller.feedforward` (Enumeration `Feedforward`): 1 none, 2 gravity,
+/// 3 inverse_dynamics.
+pub fn feedforward_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "Feedforward",
+            "The joint controller's feed-forward",
+            &[
+                ("none", "no feed-forward: the desired joint torque is 0"),
+                ("gravity", "gravity compensation g(q_d)"),
+                (
+                    "inverse_dynamics",
+                    "rigid inverse dynamics M(q_d) qdd_d + C qd_d + g(q_d), plus B qdd_d on the motor",
+                ),
+            ],
+        )
+    })
+}
+
 /// The table of `c` (valid: every per-joint vector has n entries).
 fn build(c: &PlantConfig) -> (Interface, Vars) {
     let robot = match &c.robot {
         Robot::Preset(p) => p.as_str(),
-        Robot::Custom { .. } => "custom",
+        Robot::Custom { .. } => CUSTOM_ROBOT,
     };
     build_n(c, c.n(), robot)
 }
@@ -323,12 +397,14 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
 
     let presets =
         "table_one (the paper's Table I, LWR4+-like) | panda (Franka Emika Panda, Gaz et al. 2019)";
-    let robot_description = if robot == "custom" {
+    let robot_description = if robot == CUSTOM_ROBOT {
         format!("Arm: custom (the instance's own robot) | {presets}")
     } else {
         format!("Arm: {presets}")
     };
-    let robot = b.string(Var::string_parameter("robot", robot).description(robot_description));
+    let robot = b.integer(
+        Var::enumeration_parameter("robot", robot_type(), robot).description(robot_description),
+    );
     let seed = b.integer(
         Var::integer_parameter("seed", c.seed as i32)
             .description("Seed of every random source (sensor noise, seeded biases and drifts)"),
@@ -341,8 +417,8 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
         "s",
         "Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps",
     );
-    let integrator = b.string(
-        Var::string_parameter("integrator", "velocity_verlet")
+    let integrator = b.integer(
+        Var::enumeration_parameter("integrator", integrator_type(), "velocity_verlet")
             .description("Internal integrator: velocity_verlet (default) | symplectic_euler | rk4"),
     );
     let initial_q = joint_reals(
@@ -397,9 +473,13 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
         "N.m.s/rad",
         "Derivative gain on the motor velocity",
     );
-    let feedforward = b.string(
-        Var::string_parameter("controller.feedforward", "inverse_dynamics")
-            .description("Controller feed-forward: none | gravity | inverse_dynamics"),
+    let feedforward = b.integer(
+        Var::enumeration_parameter(
+            "controller.feedforward",
+            feedforward_type(),
+            "inverse_dynamics",
+        )
+        .description("Controller feed-forward: none | gravity | inverse_dynamics"),
     );
 
     let encoder_bits = b.integer(

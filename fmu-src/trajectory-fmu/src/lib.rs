@@ -111,7 +111,7 @@ impl JointTrajectory {
     /// The joint limits the parameter `robot` names: the model's own robot's, or a preset's
     /// of the same joint count.
     fn limits(&self, name: &str) -> Result<JointLimits, ModelError> {
-        if name == self.robot.name {
+        if name == variables::CUSTOM_ROBOT || name == self.robot.name {
             return Ok(self.robot.setup.limits.clone());
         }
         let preset: RobotPreset = name.parse().map_err(|e: UnknownRobotPreset| {
@@ -150,8 +150,10 @@ impl JointTrajectory {
             });
         }
         let home = block(values, h.home);
-        let limits = self.limits(values.get_string(h.robot))?;
-        Ok(match values.get_string(h.mode) {
+        let robot = variables::robot_type().parameter_item("robot", values.get_integer(h.robot))?;
+        let limits = self.limits(robot)?;
+        let mode = variables::mode_type().parameter_item("mode", values.get_integer(h.mode))?;
+        Ok(match mode {
             "multisine" => TrajectoryConfig::MultiSine(MultiSineConfig {
                 home,
                 seed: values.get_integer(h.seed) as u32 as u64,
@@ -322,7 +324,7 @@ mod tests {
         let (i, h) = table();
         let m = JointTrajectory::default();
         let mut values = i.start_values().clone();
-        values.set_string(h.robot, "panda");
+        values.set_integer(h.robot, variables::robot_type().value_of("panda").unwrap());
         let TrajectoryConfig::MultiSine(c) = m.config_from(&values).unwrap() else {
             panic!("the default mode is multisine");
         };
@@ -330,11 +332,20 @@ mod tests {
         assert_eq!(c.limits.q_min, panda.q_min);
         assert_eq!(c.limits.q_max, panda.q_max);
         assert_eq!(c.limits.qdd_max, panda.qdd_max);
-        values.set_string(h.robot, "");
+        values.set_integer(h.robot, 0);
         let e = m.config_from(&values).unwrap_err();
         assert_eq!(
             e.message,
-            "parameter `robot`: unknown robot \"\" (expected one of: table_one, panda)"
+            "parameter `robot` = 0 is not an item of TrajectoryRobot (1 table_one, 2 panda, 3 custom)"
+        );
+        // `custom` is the FMU's own robot (here the default's, table_one).
+        values.set_integer(h.robot, variables::robot_type().value_of("custom").unwrap());
+        let TrajectoryConfig::MultiSine(c) = m.config_from(&values).unwrap() else {
+            panic!("the default mode is multisine");
+        };
+        assert_eq!(
+            c.limits.q_max,
+            kinematics::presets::joint_limits_table_one().q_max
         );
     }
 
@@ -342,7 +353,7 @@ mod tests {
     fn bad_parameters_are_named() {
         let (i, h) = table();
         let mut values = i.start_values().clone();
-        values.set_string(h.mode, "zigzag");
+        values.set_integer(h.mode, 5);
         let mut m = JointTrajectory::default();
         let e = m
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
@@ -356,7 +367,10 @@ mod tests {
         assert!(e.message.contains("multisine.f_max"), "{}", e.message);
         let mut values = i.start_values().clone();
         values.set(h.cal_amplitude.at(3), 2.0);
-        values.set_string(h.mode, "calibration");
+        values.set_integer(
+            h.mode,
+            variables::mode_type().value_of("calibration").unwrap(),
+        );
         let e = m
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
             .unwrap_err();
@@ -367,7 +381,10 @@ mod tests {
     fn calibration_mode_reports_the_excited_joint() {
         let (i, h) = table();
         let mut values = i.start_values().clone();
-        values.set_string(h.mode, "calibration");
+        values.set_integer(
+            h.mode,
+            variables::mode_type().value_of("calibration").unwrap(),
+        );
         let mut m = JointTrajectory::default();
         m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         let d = values.get(h.duration);
@@ -412,7 +429,10 @@ mod tests {
         let v = i.start_values();
         assert_eq!(block(v, h.home), robot.setup.home);
         assert_eq!(block(v, h.cal_amplitude), robot.setup.calibration_amplitude);
-        assert_eq!(v.get_string(h.robot), "three");
+        assert_eq!(
+            variables::robot_type().item(v.get_integer(h.robot)),
+            Some("custom")
+        );
         assert!(
             i.description
                 .starts_with("Reference motions for a 3-joint arm")
@@ -458,7 +478,10 @@ mod tests {
         assert_eq!(values, other);
         // Calibration: 3 windows, the last joint excited in the last.
         let mut values = i.start_values().clone();
-        values.set_string(h.mode, "calibration");
+        values.set_integer(
+            h.mode,
+            variables::mode_type().value_of("calibration").unwrap(),
+        );
         m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         let d = values.get(h.duration);
         assert!((d - 75.0).abs() < 1e-9, "{d}");
@@ -468,7 +491,7 @@ mod tests {
         // Minimum-jerk and hold end at home.
         for mode in ["min_jerk", "hold"] {
             let mut values = i.start_values().clone();
-            values.set_string(h.mode, mode);
+            values.set_integer(h.mode, variables::mode_type().value_of(mode).unwrap());
             m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
             let d = values.get(h.duration);
             m.do_step(&mut values, 0.0, d + 1.0, &mut fmi2::NoLog)
@@ -477,7 +500,7 @@ mod tests {
         }
         // A preset of another joint count and a configuration of another are refused.
         let mut values = i.start_values().clone();
-        values.set_string(h.robot, "panda");
+        values.set_integer(h.robot, variables::robot_type().value_of("panda").unwrap());
         let e = m
             .initialize(&mut values, 0.0, &mut fmi2::NoLog)
             .unwrap_err();
@@ -486,15 +509,8 @@ mod tests {
             "parameter `robot` = \"panda\": a robot of 7 joints, this FMU's has 3"
         );
         let mut values = i.start_values().clone();
-        values.set_string(h.robot, "lwr");
-        let e = m
-            .initialize(&mut values, 0.0, &mut fmi2::NoLog)
-            .unwrap_err();
-        assert!(
-            e.message.ends_with(", or this FMU's robot \"three\""),
-            "{}",
-            e.message
-        );
+        values.set_integer(h.robot, variables::robot_type().value_of("custom").unwrap());
+        m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
         let mut values = i.start_values().clone();
         values.set_string(h.config_json, r#"{"hold": {"q": [0.0, 0.0]}}"#);
         let e = m

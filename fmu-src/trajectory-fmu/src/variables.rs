@@ -1,7 +1,7 @@
 //! The variables table of `JointTrajectory`: declared once; the XML, the GUID and every
 //! value-reference check come from here.
 
-use fmi2::{IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var};
+use fmi2::{EnumType, IntegerVar, Interface, InterfaceBuilder, RealBlock, RealVar, StringVar, Var};
 use kinematics::RobotPreset;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -32,12 +32,12 @@ impl Robot {
 /// model can keep its own (a saved FMU state carries it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Vars {
-    /// `mode`.
-    #[serde(with = "StringVarDef")]
-    pub mode: StringVar,
-    /// `robot` (whose joint limits bound the motion).
-    #[serde(with = "StringVarDef")]
-    pub robot: StringVar,
+    /// `mode` (Enumeration [`mode_type`]).
+    #[serde(with = "IntegerVarDef")]
+    pub mode: IntegerVar,
+    /// `robot` (Enumeration [`robot_type`]: whose joint limits bound the motion).
+    #[serde(with = "IntegerVarDef")]
+    pub robot: IntegerVar,
     /// `seed`.
     #[serde(with = "IntegerVarDef")]
     pub seed: IntegerVar,
@@ -127,6 +127,74 @@ struct StringVarDef {
 
 const DOC: &str = include_str!("../documentation.html");
 
+/// The item `robot` takes for the FMU's own robot (the one it was packed for, or the
+/// default's, whatever its name).
+pub const CUSTOM_ROBOT: &str = "custom";
+
+/// `mode` (Enumeration `TrajectoryMode`): 1 multisine, 2 min_jerk, 3 calibration, 4 hold.
+pub fn mode_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "TrajectoryMode",
+            "The reference motion",
+            &[
+                (
+                    "multisine",
+                    "multi-sine excitation of every joint about home",
+                ),
+                (
+                    "min_jerk",
+                    "minimum-jerk moves through the robot's waypoints",
+                ),
+                (
+                    "calibration",
+                    "the one-joint-at-a-time accelerometer calibration sequence",
+                ),
+                ("hold", "stay at home"),
+            ],
+        )
+    })
+}
+
+/// `robot` (Enumeration `TrajectoryRobot`): 1 table_one, 2 panda (the presets, in the order
+/// of [`RobotPreset::ALL`]), 3 custom (this FMU's own robot).
+pub fn robot_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut items: Vec<(&str, &str)> = RobotPreset::ALL
+            .iter()
+            .map(|p| {
+                (
+                    p.as_str(),
+                    match p {
+                        RobotPreset::TableOne => "the paper's Table I arm's joint limits",
+                        RobotPreset::Panda => "the Franka Emika Panda's joint limits",
+                    },
+                )
+            })
+            .collect();
+        items.push((
+            CUSTOM_ROBOT,
+            "the joint limits of this FMU's own robot (the one it was packed for)",
+        ));
+        EnumType::new(
+            "TrajectoryRobot",
+            "The robot whose joint limits bound the motion",
+            &items,
+        )
+    })
+}
+
+/// The `robot` item a table for `robot` starts at: its name when that is a preset's,
+/// `custom` otherwise.
+pub fn robot_start(robot: &Robot) -> &'static str {
+    robot
+        .name
+        .parse::<RobotPreset>()
+        .map_or(CUSTOM_ROBOT, RobotPreset::as_str)
+}
+
 /// The table of the default robot ([`Robot::table_one`], 7 joints), built once: the one of
 /// `modelDescription/JointTrajectory.xml`.
 pub fn table() -> &'static (Interface, Vars) {
@@ -162,12 +230,12 @@ fn build(robot: &Robot) -> (Interface, Vars) {
     );
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
-    let mode = b.string(
-        Var::string_parameter("mode", "multisine")
+    let mode = b.integer(
+        Var::enumeration_parameter("mode", mode_type(), "multisine")
             .description("Motion: multisine | min_jerk | calibration | hold"),
     );
-    let robot = b.string(
-        Var::string_parameter("robot", robot.name.as_str()).description(format!(
+    let robot = b.integer(
+        Var::enumeration_parameter("robot", robot_type(), robot_start(robot)).description(format!(
             "Robot whose joint limits bound the motion: {}",
             robot_names(&robot.name, n)
         )),
@@ -283,16 +351,14 @@ fn build(robot: &Robot) -> (Interface, Vars) {
     (b.build(), vars)
 }
 
-/// The names `robot` accepts, as its description lists them: the FMU's own robot, then the
-/// presets of the same joint count.
+/// The items `robot` accepts, as its description lists them: the FMU's own robot, then the
+/// presets of the same joint count, then `custom` (the own robot, named).
 fn robot_names(own: &str, n: usize) -> String {
-    let mut names = vec![own];
-    names.extend(
-        RobotPreset::ALL
-            .iter()
-            .filter(|p| p.joint_limits().qd_max.len() == n)
-            .map(|p| p.as_str())
-            .filter(|p| *p != own),
-    );
+    let mut names: Vec<String> = RobotPreset::ALL
+        .iter()
+        .filter(|p| p.joint_limits().qd_max.len() == n)
+        .map(|p| p.as_str().to_owned())
+        .collect();
+    names.push(format!("{CUSTOM_ROBOT} (this FMU's own robot, {own})"));
     names.join(" | ")
 }
