@@ -26,6 +26,13 @@ pub const REFERENCE_TEMPERATURE: f64 = 25.0;
 /// Largest internal integration step accepted \[s\] (0.1 ms).
 pub const MAX_INTERNAL_STEP: f64 = 1e-4;
 
+/// Smallest internal integration step accepted \[s\] (1 µs): a 1 ms communication step is then
+/// 1000 internal steps, ~1 ms of computing for the default arm (100× the default's cost,
+/// real time at best); below it a step would take seconds (1e-9 s: ~1 s per 1 ms step) for no
+/// accuracy a 1 kHz estimator could see (velocity Verlet's error falls as h², ~1e-11 rad at
+/// 1 µs).
+pub const MIN_INTERNAL_STEP: f64 = 1e-6;
+
 /// Which arm the plant simulates: a preset of `kinematics::presets` (7 joints), or any chain of
 /// 1 to 12 joints ([`kinematics::MAX_JOINTS`]).
 ///
@@ -90,6 +97,7 @@ struct CustomRef<'a> {
 
 /// The body of [`Robot::Custom`] as serde reads it.
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct CustomBody {
     chain: Box<Chain>,
 }
@@ -197,7 +205,7 @@ pub enum Integrator {
 
 /// Joint elasticity `τ_J = K (θ − q) + D (θ̇ − q̇)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct JointConfig {
     /// Stiffness `K` per joint \[Nm/rad\] (> 0). Default 1e4 \[unverified: 1e3–1e4 typical\]:
     /// elastic modes 25–66 Hz (joints 1–4) and 180–300 Hz (wrist; joint 7 with the preset's
@@ -219,7 +227,7 @@ impl Default for JointConfig {
 
 /// How the joint damping `D` is given.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Damping {
     /// `D_i = 2 ζ √(K_i μ_i)` with the two-mass reduced inertia `μ_i = B_i M_ii / (B_i + M_ii)`,
     /// `M_ii` the link-side mass-matrix diagonal at the initial posture \[unverified: ζ ≈ 0.01–0.1\].
@@ -236,7 +244,7 @@ pub enum Damping {
 
 /// Motor-side friction `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` (viscous + smooth Coulomb).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FrictionConfig {
     /// Friction on or off.
     pub enabled: bool,
@@ -280,7 +288,7 @@ pub enum Feedforward {
 /// `τ_m = Kp (θ_d − θ) + Kd (θ̇_d − θ̇) + τ_J,d [+ B q̈_d] [+ τ_f(q̇_d)]`,
 /// `θ_d = q_d + K⁻¹ τ_J,d`, `θ̇_d = q̇_d`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ControllerConfig {
     /// Controller on; off means `τ_m = 0`.
     pub enabled: bool,
@@ -308,7 +316,7 @@ impl Default for ControllerConfig {
 
 /// Motor encoder (paper Section IV.A). Order of effects: filter, noise, quantise, saturate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct EncoderConfig {
     /// Resolution in bits over 2π (16: 1 LSB = 9.59e-5 rad).
     pub bits: u32,
@@ -348,7 +356,7 @@ impl Default for EncoderConfig {
 
 /// Joint torque sensor: `τ_J,meas = τ_J + n`, `n ~ N(0, σ_τ²)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TorqueSensorConfig {
     /// Noise standard deviation `σ_τ` \[Nm\] \[unverified: 0.01–0.1\].
     pub sigma: f64,
@@ -371,7 +379,7 @@ impl Default for TorqueSensorConfig {
 
 /// Per-sensor, per-axis values (accelerometer bias, offset drift), given or drawn from the seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum AxisValues {
     /// Given values, link 1..n × axis x, y, z.
     Explicit {
@@ -396,7 +404,7 @@ pub enum AxisValues {
 /// second-order 300 Hz Butterworth low-pass (bilinear at the internal rate), ±16 g saturation,
 /// and read back as `a_meas = (V − V_0) / S · g0` with the nominal `S`, `V_0`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AccelerometerConfig {
     /// Nominal mounting per link (what a designer would write down; the estimator's prior).
     pub nominal_poses: Vec<SensorPose>,
@@ -521,7 +529,7 @@ impl Default for AccelerometerConfig {
 /// Sensor temperature `T(t) = mean + amplitude · sin(ω t)` (paper eq. 11: 25 + 25 sin(t/2) °C);
 /// held at `mean` when not varying. Not measured: the estimator never sees it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TemperatureConfig {
     /// Time-varying (true) or held at `mean` (false).
     pub varying: bool,
@@ -546,7 +554,7 @@ impl Default for TemperatureConfig {
 
 /// Everything the plant needs. `Default`: the Table I arm, every effect on, seed 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlantConfig {
     /// The arm.
     pub robot: Robot,
@@ -555,9 +563,9 @@ pub struct PlantConfig {
     pub seed: u64,
     /// Initial posture per joint \[rad\]; the plant starts at rest in equilibrium there.
     pub initial_q: Vec<f64>,
-    /// Initial time `t_0` \[s\]; time is `t_0 + n · internal_step`.
+    /// Initial time `t_0` \[s\]; time is `t_0 + k · internal_step + r` (`Plant::time`).
     pub start_time: f64,
-    /// Internal integration step \[s\], at most 1e-4 (default 1e-4).
+    /// Internal integration step \[s\], from 1e-6 to 1e-4 (default 1e-4).
     pub internal_step: f64,
     /// Integration scheme.
     pub integrator: Integrator,
@@ -605,6 +613,7 @@ impl Default for PlantConfig {
 /// derive from the chain: they describe the drives, the controller tuning and the sensor
 /// mounting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RobotParameters {
     /// Initial posture \[rad\] (the plant starts at rest in equilibrium there).
     pub initial_q: Vec<f64>,
@@ -722,6 +731,14 @@ impl PlantConfig {
         positive("internal_step", h)?;
         if h > MAX_INTERNAL_STEP * (1.0 + 1e-12) {
             return Err(invalid("internal_step", h, "must be <= 1e-4 s (0.1 ms)"));
+        }
+        if h < MIN_INTERNAL_STEP * (1.0 - 1e-12) {
+            return Err(invalid(
+                "internal_step",
+                h,
+                "must be >= 1e-6 s (MIN_INTERNAL_STEP, 1 µs: shorter steps take seconds per \
+                 communication step)",
+            ));
         }
         let nyquist = 0.5 / h;
 
@@ -1024,6 +1041,85 @@ mod tests {
         );
         assert!(serde_json::from_str::<Robot>(r#"{"custom": {}}"#).is_err());
         assert!(serde_json::from_str::<Robot>(r#"{"panda": {"chain": 1}}"#).is_err());
+    }
+
+    /// An unknown key anywhere in the configuration is refused, naming it (a misspelt key
+    /// used to be ignored silently: `{"stifness": 5}` gave the default stiffness); what the
+    /// configuration writes parses back.
+    #[test]
+    fn unknown_keys_are_refused_with_their_names() {
+        for (json, key) in [
+            (r#"{"stifness": 5}"#, "stifness"),
+            (r#"{"joint": {"stifness": [5]}}"#, "stifness"),
+            (
+                r#"{"joint": {"damping": {"modal_ratio": {"zeta": 0.1, "z": 1}}}}"#,
+                "z",
+            ),
+            (r#"{"friction": {"coulomb_vel": 0.1}}"#, "coulomb_vel"),
+            (r#"{"controller": {"kpp": [1]}}"#, "kpp"),
+            (r#"{"encoder": {"bit": 12}}"#, "bit"),
+            (r#"{"torque_sensor": {"sigma_nm": 0.1}}"#, "sigma_nm"),
+            (r#"{"accelerometer": {"cutoff": 100}}"#, "cutoff"),
+            (
+                r#"{"accelerometer": {"bias": {"seeded_signs": {"magnitude": 1, "m": 2}}}}"#,
+                "m",
+            ),
+            (r#"{"temperature": {"omega": 1}}"#, "omega"),
+            (
+                r#"{"robot": {"custom": {"gears": 1, "chain": null}}}"#,
+                "gears",
+            ),
+        ] {
+            let e = serde_json::from_str::<PlantConfig>(json)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(&format!("unknown field `{key}`")), "{json}: {e}");
+        }
+        let e = serde_json::from_str::<PlantConfig>(r#"{"stifness": 5}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("expected one of `robot`, `seed`"), "{e}");
+        let written = serde_json::to_string(&PlantConfig::default()).unwrap();
+        let back: PlantConfig = serde_json::from_str(&written).unwrap();
+        assert_eq!(back, PlantConfig::default());
+        let params = RobotParameters {
+            initial_q: vec![0.0],
+            stiffness: vec![1.0],
+            friction_viscous: vec![0.0],
+            friction_coulomb: vec![0.0],
+            kp: vec![0.0],
+            kd: vec![0.0],
+            nominal_poses: vec![],
+            true_poses: vec![],
+        };
+        let mut v = serde_json::to_value(&params).unwrap();
+        let back: RobotParameters = serde_json::from_value(v.clone()).unwrap();
+        assert_eq!(back, params);
+        v["gain"] = 1.0.into();
+        let e = serde_json::from_value::<RobotParameters>(v).unwrap_err();
+        assert!(e.to_string().contains("unknown field `gain`"), "{e}");
+    }
+
+    /// The internal step's bounds, refused naming the value and the bound.
+    #[test]
+    fn internal_step_bounds_are_named() {
+        let at = |h: f64| {
+            PlantConfig {
+                internal_step: h,
+                ..PlantConfig::default()
+            }
+            .validate()
+        };
+        let e = at(1e-9).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "invalid plant parameter `internal_step` = 0.000000001: must be >= 1e-6 s \
+             (MIN_INTERNAL_STEP, 1 µs: shorter steps take seconds per communication step)"
+        );
+        let e = at(2e-4).unwrap_err().to_string();
+        assert!(e.contains("= 0.0002: must be <= 1e-4 s"), "{e}");
+        at(MIN_INTERNAL_STEP).unwrap();
+        at(MAX_INTERNAL_STEP).unwrap();
     }
 
     /// In postcard (the FMU state) a robot is its variant index, then the chain for `custom`.

@@ -19,9 +19,13 @@
 //! `K → ∞` is `(M + B) q̈ + C q̇ + g = τ_m − τ_f` (`aba(.., with_rotor = true)`).
 //!
 //! # Integration
-//! The internal step `h` (≤ 0.1 ms, default 0.1 ms) divides the communication step into a whole
-//! number of steps; inputs are held over the communication step; time is `t_0 + n h`. Sensors'
-//! filters run at the internal rate; sensors are sampled at the end of each communication step.
+//! The state is integrated on the grid of internal steps `t_0 + k h` (1 µs ≤ h ≤ 0.1 ms, default
+//! 0.1 ms): a communication step of any length takes the whole internal steps between the ticks
+//! it passes and shorter pieces where it begins or ends between ticks (a step of `m h` is
+//! exactly `m` internal steps; [`Plant::step`], `MODEL.md` §3.3); inputs are held over the
+//! communication step; time is `t_0 + k h + r`. Sensors' filters run at the internal rate, on
+//! the ticks; sensors are sampled at the end of each communication step (between ticks, the
+//! filtered ones hold their last tick's sample).
 //! Three schemes ([`Integrator`]); the default is velocity Verlet with a velocity predictor
 //! (one ABA per step, second order). Measured (`cargo run --release -p plant --example
 //! explore`; 2 s of the default multi-sine, ideal sensors, against RK4 at h = 10 µs; h = 0.1 ms):
@@ -111,12 +115,15 @@ mod tanh;
 
 pub use config::{
     AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,
-    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, PlantConfig,
-    REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY, TemperatureConfig,
-    TorqueSensorConfig, default_nominal_poses, default_true_poses,
+    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, MIN_INTERNAL_STEP,
+    PlantConfig, REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY,
+    TemperatureConfig, TorqueSensorConfig, default_nominal_poses, default_true_poses,
 };
 pub use filters::{Butterworth2, FirstOrderLowPass};
-pub use plant::{Energy, JointVector, Plant, PlantInputs, PlantOutputs, PlantState, SensorTruth};
+pub use plant::{
+    Energy, GRID_SNAP, JointVector, MAX_STEPS_PER_CALL, Plant, PlantInputs, PlantOutputs,
+    PlantState, SensorTruth,
+};
 
 /// Errors of the plant. Every variant names what was wrong.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]

@@ -25,6 +25,14 @@ use crate::tanh::tanh_lanes;
 /// computing); a longer step is refused instead of running for hours.
 pub const MAX_STEPS_PER_CALL: f64 = 1e8;
 
+/// A communication step ending within this fraction of the internal step of a tick of the
+/// internal grid `t_0 + k h` ends on that tick (1e-9: 1e-13 s at 0.1 ms). The difference is the
+/// rounding of the master's time arithmetic (`10 · 1e-4 ≠ 1e-3` in floating point), not time
+/// to simulate: the clock stays on the grid, so that steps which are whole multiples of the
+/// internal step take exactly those whole steps. The tolerance is also at least 4 ulps of the
+/// time itself (what a master's `t_{k+1} − t_k` can be off by late in a long run).
+pub const GRID_SNAP: f64 = 1e-9;
+
 /// A joint-space vector (joint 1..n).
 pub type JointVector = DVector<f64>;
 
@@ -360,7 +368,7 @@ struct Sensors {
     accel_state: Vec<[[f64; 2]; 3]>,
     /// Accelerometer voltages after the low-pass \[V\].
     accel_voltage: Vec<[f64; 3]>,
-    /// True specific force at the last internal step \[m/s²\].
+    /// True specific force at the end of the last internal step or piece \[m/s²\].
     accel_true: Vec<Vector3<f64>>,
     rng_encoder: ChaCha8Rng,
     rng_torque: ChaCha8Rng,
@@ -486,8 +494,13 @@ pub struct Plant {
     /// Rates at `state` with the current inputs (valid unless `dirty`).
     deriv: Derivative,
     dirty: bool,
-    /// Internal steps taken since `start_time`.
+    /// Ticks of the internal grid `t_0 + k h` passed since `start_time` (whole internal steps,
+    /// and the shorter pieces that completed one).
     steps: u64,
+    /// Seconds integrated past the last tick (`0 ≤ partial < h`): nonzero after a
+    /// communication step that ended between ticks.
+    #[serde(default)]
+    partial: f64,
     sensors: Sensors,
     outputs: PlantOutputs,
     work: Work,
@@ -692,6 +705,7 @@ impl Plant {
             deriv: Derivative::zeros(n),
             dirty: true,
             steps: 0,
+            partial: 0.0,
             sensors,
             config,
             work: Work::new(n),
@@ -744,9 +758,11 @@ impl Plant {
         &self.rates.inputs
     }
 
-    /// Current time `t_0 + n · h_internal` \[s\].
+    /// Current time `t_0 + k · h_internal + r` \[s\]: `k` ticks of the internal grid passed,
+    /// `r` seconds past the last one (0 unless the last communication step ended between
+    /// ticks; see [`Plant::step`]).
     pub fn time(&self) -> f64 {
-        self.config.start_time + self.steps as f64 * self.rates.params.h
+        self.config.start_time + self.steps as f64 * self.rates.params.h + self.partial
     }
 
     /// Outputs sampled at the end of the last communication step (or at `t_0`).
@@ -796,19 +812,33 @@ impl Plant {
         Ok(())
     }
 
-    /// Advances by the communication step `h`, a whole number of internal steps, then samples
-    /// the sensors. Allocates nothing.
+    /// Advances by the communication step `h` (any finite `h > 0`), then samples the sensors.
+    /// Allocates nothing.
+    ///
+    /// The state is integrated on the fixed grid of internal steps `t_0 + k h_i`: whole
+    /// internal steps from tick to tick, and where the step begins or ends between ticks,
+    /// shorter pieces (the same integrator with the shorter step) up to the next tick and from
+    /// the last tick to the end. A step of `m h_i` from a tick is exactly `m` internal steps (as
+    /// the plant always did); an end within [`GRID_SNAP`] `h_i` of a tick is that tick.
+    ///
+    /// The sensors sample on the ticks only (their filters, and the accelerometer noise, run at
+    /// the internal rate, unchanged): at an end between ticks the encoder and accelerometer
+    /// readings are the samples of the last tick (sample and hold, at most one internal step
+    /// old), with the encoder's read noise, quantisation and saturation applied as at any
+    /// sample; the torque sensor, the truth outputs (`q`, `q̇`, `q̈`, `τ_J`, `acc_true` …) and
+    /// the temperature are those at the end of the step itself.
     ///
     /// # Errors
-    /// [`PlantError::InvalidStep`] if `h` is not a positive multiple of the internal step (the
-    /// state is untouched); [`PlantError::Diverged`] if the state became non-finite (the state
-    /// at the start of the step is restored).
+    /// [`PlantError::InvalidStep`] if `h` is not finite and > 0, or spans more than
+    /// [`MAX_STEPS_PER_CALL`] internal steps (the state is untouched);
+    /// [`PlantError::Diverged`] if the state became non-finite (the state at the start of the
+    /// step is restored).
     pub fn step(&mut self, h: f64) -> Result<(), PlantError> {
-        let n = self.checked_substeps(h)?;
+        let plan = self.plan_step(h)?;
         self.save_snapshot();
         match self.n() {
-            7 => self.advance(Fixed::<7>, n),
-            joints => self.advance(Dynamic(joints), n),
+            7 => self.advance(Fixed::<7>, plan),
+            joints => self.advance(Dynamic(joints), plan),
         }
         if !self.state.is_finite() {
             let time = self.time();
@@ -822,40 +852,89 @@ impl Plant {
         Ok(())
     }
 
-    /// The internal steps of [`Plant::step`], for `len` (the robot's n) joints.
+    /// The pieces of [`Plant::step`], for `len` (the robot's n) joints: completes the internal
+    /// step begun by the last communication step (if it ended between ticks and this one
+    /// reaches the next tick), takes the whole internal steps, then the piece past the last
+    /// tick.
     #[inline(always)]
-    fn advance(&mut self, len: impl Length, n: u64) {
+    fn advance(&mut self, len: impl Length, plan: StepPlan) {
         if self.dirty {
             // New inputs, same state: the ABA at the positions of the last step's final one.
             self.refresh_derivative_with(len, Aba::SameQ);
         }
+        let mut ticks = plan.ticks;
+        if ticks > 0 && self.partial > 0.0 {
+            let last = ticks == 1 && plan.rem == 0.0;
+            let aba = if last { Aba::Keep } else { Aba::Plain };
+            self.piece(len, self.rates.params.h - self.partial, aba);
+            self.steps += 1;
+            self.partial = 0.0;
+            let temp = self.temperature_at(self.time());
+            self.update_sensor_filters(len, temp);
+            ticks -= 1;
+        }
+        if ticks > 0 {
+            self.whole_steps(len, ticks, plan.rem == 0.0);
+        }
+        if plan.rem > self.partial {
+            self.piece(len, plan.rem - self.partial, Aba::Keep);
+            self.partial = plan.rem;
+            // The truth at the end of the step (the sensors hold their last tick's samples).
+            self.true_specific_forces(len);
+        }
+    }
+
+    /// `n` whole internal steps from a tick, each followed by the sensors' sample; the last
+    /// rate evaluation keeps the ABA's position-only intermediates if `keep_last`.
+    #[inline(always)]
+    fn whole_steps(&mut self, len: impl Length, n: u64, keep_last: bool) {
+        let h = self.rates.params.h;
         let mut clock = TemperatureClock::new(self);
         for k in 0..n {
-            // The last rate evaluation keeps the ABA's position-only intermediates for the
-            // refresh after the next `set_inputs`.
-            let aba = if k + 1 == n { Aba::Keep } else { Aba::Plain };
-            match self.config.integrator {
-                Integrator::SymplecticEuler => {
-                    self.step_symplectic(len);
-                    self.refresh_derivative_with(len, aba);
-                }
-                Integrator::VelocityVerlet => self.step_verlet(len, aba),
-                Integrator::Rk4 => {
-                    self.step_rk4(len);
-                    self.refresh_derivative_with(len, aba);
-                }
-            }
+            // The last rate evaluation of the step keeps the ABA's position-only intermediates
+            // for the refresh after the next `set_inputs`.
+            let aba = if keep_last && k + 1 == n {
+                Aba::Keep
+            } else {
+                Aba::Plain
+            };
+            self.integrate(len, h, aba);
             self.steps += 1;
             let temp = clock.advance(self);
             self.update_sensor_filters(len, temp);
         }
     }
 
-    /// The number of internal steps in the communication step `h`.
+    /// One integrator step of `dt` (an internal step or a shorter piece) and the rates at the
+    /// new state; the sensors are not sampled.
+    #[inline(always)]
+    fn integrate(&mut self, len: impl Length, dt: f64, aba: Aba) {
+        match self.config.integrator {
+            Integrator::SymplecticEuler => {
+                self.step_symplectic(len, dt);
+                self.refresh_derivative_with(len, aba);
+            }
+            Integrator::VelocityVerlet => self.step_verlet(len, dt, aba),
+            Integrator::Rk4 => {
+                self.step_rk4(len, dt);
+                self.refresh_derivative_with(len, aba);
+            }
+        }
+    }
+
+    /// A piece `0 < dt < h` of an internal step (out of line: at most two per communication
+    /// step, none at whole multiples of the internal step).
+    #[inline(never)]
+    fn piece(&mut self, len: impl Length, dt: f64, aba: Aba) {
+        self.integrate(len, dt, aba);
+    }
+
+    /// Where the communication step `h` ends: the ticks of the internal grid it passes and
+    /// the seconds past the last of them.
     ///
     /// # Errors
     /// [`PlantError::InvalidStep`] as documented on [`Plant::step`].
-    fn checked_substeps(&self, h: f64) -> Result<u64, PlantError> {
+    fn plan_step(&self, h: f64) -> Result<StepPlan, PlantError> {
         let hi = self.rates.params.h;
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::InvalidStep {
@@ -864,22 +943,29 @@ impl Plant {
                 reason: "must be finite and > 0",
             });
         }
-        let n = (h / hi).round();
-        if n > MAX_STEPS_PER_CALL {
+        // The end, in seconds and in internal steps past the last tick.
+        let end = self.partial + h;
+        let x = end / hi;
+        if x > MAX_STEPS_PER_CALL {
             return Err(PlantError::InvalidStep {
                 h,
                 internal_step: hi,
                 reason: "is longer than 1e8 internal steps: split it into shorter steps",
             });
         }
-        if n < 1.0 || (n * hi - h).abs() > 1e-6 * hi {
-            return Err(PlantError::InvalidStep {
-                h,
-                internal_step: hi,
-                reason: "must be a whole multiple of the internal step",
+        let tol = (GRID_SNAP * hi).max(4.0 * f64::EPSILON * (self.time() + h).abs());
+        let m = x.round();
+        if (m * hi - end).abs() <= tol {
+            return Ok(StepPlan {
+                ticks: m as u64,
+                rem: 0.0,
             });
         }
-        Ok(n as u64)
+        let whole = x.floor();
+        Ok(StepPlan {
+            ticks: whole as u64,
+            rem: (end - whole * hi).clamp(0.0, hi),
+        })
     }
 
     /// Saves what [`Plant::step`] restores on divergence into the snapshot buffer: the state,
@@ -890,6 +976,7 @@ impl Plant {
         w.state.copy_from(&self.state);
         w.deriv.copy_from(&self.deriv);
         w.steps = self.steps;
+        w.partial = self.partial;
         copy(&mut w.encoder, &s.encoder);
         w.accel_state.copy_from_slice(&s.accel_state);
         w.accel_voltage.copy_from_slice(&s.accel_voltage);
@@ -908,6 +995,7 @@ impl Plant {
         self.state.copy_from(&w.state);
         self.deriv.copy_from(&w.deriv);
         self.steps = w.steps;
+        self.partial = w.partial;
         copy(&mut s.encoder, &w.encoder);
         s.accel_state.copy_from_slice(&w.accel_state);
         s.accel_voltage.copy_from_slice(&w.accel_voltage);
@@ -963,10 +1051,9 @@ impl Plant {
         self.dirty = false;
     }
 
-    /// Symplectic Euler with the rates at the current state (`self.deriv`).
+    /// Symplectic Euler over `h` with the rates at the current state (`self.deriv`).
     #[inline(always)]
-    fn step_symplectic(&mut self, len: impl Length) {
-        let h = self.rates.params.h;
+    fn step_symplectic(&mut self, len: impl Length, h: f64) {
         let [q, qd, th, thd] = self.state.slices_mut();
         let [qdd, thdd, ..] = self.deriv.slices();
         let n = len.get();
@@ -981,11 +1068,10 @@ impl Plant {
         }
     }
 
-    /// Velocity Verlet with a velocity predictor; leaves `self.deriv` at the new positions and
-    /// the predicted velocities (its error against the final velocities is O(h²)).
+    /// Velocity Verlet over `h` with a velocity predictor; leaves `self.deriv` at the new
+    /// positions and the predicted velocities (its error against the final velocities is O(h²)).
     #[inline(always)]
-    fn step_verlet(&mut self, len: impl Length, aba: Aba) {
-        let h = self.rates.params.h;
+    fn step_verlet(&mut self, len: impl Length, h: f64, aba: Aba) {
         let hh = 0.5 * h * h;
         {
             let [q, qd, th, thd] = self.state.slices();
@@ -1023,9 +1109,8 @@ impl Plant {
         self.dirty = false;
     }
 
-    /// Classical RK4; stage 1 is `self.deriv`.
-    fn step_rk4(&mut self, len: impl Length) {
-        let h = self.rates.params.h;
+    /// Classical RK4 over `h`; stage 1 is `self.deriv`.
+    fn step_rk4(&mut self, len: impl Length, h: f64) {
         // Stage state `s0 + c (v_q̇, k_q̈)` from the velocities of `v` and the rates `k`.
         let stage =
             |s0: &PlantState, k: &Derivative, v: &PlantState, c: f64, out: &mut PlantState| {
@@ -1104,22 +1189,12 @@ impl Plant {
     /// implementation (sensor by sensor, axes x, y, z; an axis without noise draws nothing).
     #[inline(always)]
     fn update_sensor_filters(&mut self, len: impl Length, temp: f64) {
+        self.true_specific_forces(len);
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
         let p = &self.rates.params;
         let s = &mut self.sensors;
-        let links = self.rates.dynamics.workspace().links();
-        let (accel_true, sensor_x, sensor_r) = (
-            s.accel_true.as_mut_slice(),
-            p.sensor_x.as_slice(),
-            p.sensor_r.as_slice(),
-        );
         let n = len.get();
-        first!(mut n; accel_true);
-        first!(n; links, sensor_x, sensor_r);
-        for i in 0..n {
-            accel_true[i] = sensor_specific_force(&links[i], &sensor_x[i], &sensor_r[i]);
-        }
         if filter_enc {
             let (encoder, theta) = (s.encoder.as_mut_slice(), self.state.theta.as_slice());
             first!(mut n; encoder);
@@ -1166,6 +1241,25 @@ impl Plant {
                     v
                 };
             }
+        }
+    }
+
+    /// The true specific force at every sensor, from the workspace of the new state, into
+    /// `self.sensors.accel_true`.
+    #[inline(always)]
+    fn true_specific_forces(&mut self, len: impl Length) {
+        let p = &self.rates.params;
+        let links = self.rates.dynamics.workspace().links();
+        let (accel_true, sensor_x, sensor_r) = (
+            self.sensors.accel_true.as_mut_slice(),
+            p.sensor_x.as_slice(),
+            p.sensor_r.as_slice(),
+        );
+        let n = len.get();
+        first!(mut n; accel_true);
+        first!(n; links, sensor_x, sensor_r);
+        for i in 0..n {
+            accel_true[i] = sensor_specific_force(&links[i], &sensor_x[i], &sensor_r[i]);
         }
     }
 
@@ -1540,12 +1634,22 @@ enum Aba {
     SameQ,
 }
 
+/// Where a communication step ends ([`Plant::plan_step`]).
+#[derive(Clone, Copy, Debug)]
+struct StepPlan {
+    /// Ticks of the internal grid passed.
+    ticks: u64,
+    /// Seconds past the last of them (`0 ≤ rem < h`; 0 on a tick).
+    rem: f64,
+}
+
 /// What [`Plant::step`] restores when the state diverges (a buffer of [`Work`]).
 #[derive(Clone, Debug)]
 struct Snapshot {
     state: PlantState,
     deriv: Derivative,
     steps: u64,
+    partial: f64,
     encoder: JointVector,
     accel_state: Vec<[[f64; 2]; 3]>,
     accel_voltage: Vec<[f64; 3]>,
@@ -1562,6 +1666,7 @@ impl Snapshot {
             state: PlantState::zeros(n),
             deriv: Derivative::zeros(n),
             steps: 0,
+            partial: 0.0,
             encoder: JointVector::zeros(n),
             accel_state: vec![[[0.0; 2]; 3]; n],
             accel_voltage: vec![[0.0; 3]; n],
@@ -1673,8 +1778,12 @@ mod tests {
                 u.tau_ext[k % 7] = 10.0 * (0.3 * k as f64).sin();
                 a.set_inputs(&u).unwrap();
                 b.set_inputs(&u).unwrap();
-                a.advance(Fixed::<7>, 10);
-                b.advance(Dynamic(7), 10);
+                let plan = StepPlan {
+                    ticks: 10,
+                    rem: 0.0,
+                };
+                a.advance(Fixed::<7>, plan);
+                b.advance(Dynamic(7), plan);
                 a.sample_outputs();
                 b.sample_outputs();
                 assert_eq!(a.outputs(), b.outputs(), "{integrator:?} step {k}");

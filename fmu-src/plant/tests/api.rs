@@ -153,18 +153,27 @@ fn non_finite_inputs_are_rejected_and_nothing_changes() {
 }
 
 #[test]
-fn steps_must_be_whole_multiples_of_the_internal_step() {
+fn steps_must_be_finite_positive_and_not_too_long() {
     let mut p = Plant::new(PlantConfig::default()).unwrap();
     let before = p.outputs().clone();
     // 1e300 (and anything over 1e8 internal steps) is refused at once instead of looping for ages.
-    for h in [1.5e-4, 0.0, -1e-3, f64::NAN, 5e-5, 1e300, 1e5] {
+    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e300, 1e5] {
         let e = p.step(h).unwrap_err();
         assert!(matches!(e, PlantError::InvalidStep { .. }), "{h}: {e}");
     }
     assert_eq!(*p.outputs(), before);
+    let e = p.step(-1e-3).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "communication step -0.001 s (internal step 0.0001 s) must be finite and > 0"
+    );
+    // Any other step is taken (whole internal steps and shorter pieces: tests/any_step.rs).
     p.step(2e-3).unwrap();
     p.step(1e-4).unwrap();
     assert!((p.time() - 2.1e-3).abs() < 1e-15);
+    p.step(1.5e-4).unwrap();
+    p.step(5e-5).unwrap();
+    assert!((p.time() - 2.3e-3).abs() < 1e-15);
 }
 
 #[test]

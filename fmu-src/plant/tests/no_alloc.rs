@@ -118,9 +118,13 @@ fn set_inputs_and_step_allocate_nothing() {
                     p.set_inputs(u).unwrap();
                     p.step(1e-3).unwrap();
                 }
-                // A longer step (re-anchored rotations and temperature) and a refused one.
+                // A longer step (re-anchored rotations and temperature), steps that end
+                // between internal steps (the pieces of `Plant::step`) and a refused one.
                 p.step(0.02).unwrap();
-                assert!(p.step(1.5e-4).is_err());
+                for h in [1.5e-4, 1e-13, 3.7e-4, 1.7e-3, 5e-5] {
+                    p.step(h).unwrap();
+                }
+                assert!(p.step(-1e-3).is_err());
             });
             assert_eq!(count, 0, "{label}: {count} allocations");
             assert!(p.outputs().qd.amax() > 1e-3, "{label}: the arm moved");

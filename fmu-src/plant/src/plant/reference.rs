@@ -26,7 +26,7 @@ impl Plant {
     /// # Errors
     /// As [`Plant::step`].
     pub fn step_reference(&mut self, h: f64) -> Result<(), PlantError> {
-        let n = self.checked_substeps(h)?;
+        let n = self.whole_substeps(h)?;
         // The snapshot of the optimised step, and the random streams cloned.
         self.save_snapshot();
         let streams = (
@@ -40,7 +40,7 @@ impl Plant {
         for _ in 0..n {
             match self.config.integrator {
                 Integrator::SymplecticEuler => {
-                    self.step_symplectic(super::Dynamic(self.n()));
+                    self.step_symplectic(super::Dynamic(self.n()), self.rates.params.h);
                     self.refresh_derivative_reference();
                 }
                 Integrator::VelocityVerlet => self.step_verlet_reference(),
@@ -67,6 +67,39 @@ impl Plant {
         }
         self.sample_outputs();
         Ok(())
+    }
+
+    /// The number of internal steps in the communication step `h`: the reference step takes
+    /// whole internal steps from a tick of the internal grid only (the pieces of
+    /// [`Plant::step`] between ticks are not part of the code it reproduces).
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidStep`] if `h` is not finite and > 0, spans more than 1e8 internal
+    /// steps, is not a whole multiple of the internal step (`|n h_i − h| ≤ 1e-6 h_i`), or the
+    /// plant is between ticks (the state is untouched).
+    fn whole_substeps(&self, h: f64) -> Result<u64, PlantError> {
+        let hi = self.rates.params.h;
+        let refuse = |reason| {
+            Err(PlantError::InvalidStep {
+                h,
+                internal_step: hi,
+                reason,
+            })
+        };
+        if !(h.is_finite() && h > 0.0) {
+            return refuse("must be finite and > 0");
+        }
+        let n = (h / hi).round();
+        if n > super::MAX_STEPS_PER_CALL {
+            return refuse("is longer than 1e8 internal steps: split it into shorter steps");
+        }
+        if n < 1.0 || (n * hi - h).abs() > 1e-6 * hi {
+            return refuse("must be a whole multiple of the internal step (reference step)");
+        }
+        if self.partial != 0.0 {
+            return refuse("starts between internal steps (reference step: whole steps only)");
+        }
+        Ok(n as u64)
     }
 
     /// Rates at `s` into `out`; leaves the workspace holding the link motion of `(q, q̇, q̈)`.
