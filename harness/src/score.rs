@@ -38,7 +38,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use cosim::fmi::Fmu;
-use cosim::model_description::{BaseType, Causality};
+use cosim::model_description::{BaseType, Causality, ScalarVariable};
 use cosim::ssp::SspPackage;
 use cosim::system::{SystemError, apply_override};
 use cosim::{Component, Master, MasterConfig, Order, ParameterValue, Results, StepSchedule};
@@ -396,10 +396,21 @@ fn override_target(spec: &str) -> Option<(&str, &str)> {
     spec.split_once('=').and_then(|(t, _)| t.split_once('.'))
 }
 
-fn parameter_value_text(v: &ParameterValue) -> Option<&str> {
-    match v {
-        ParameterValue::String(s) => Some(s),
+/// The choice `value` makes for the Enumeration (or String) `var`: the item's name.
+fn choice_text(var: Option<&ScalarVariable>, value: &ParameterValue) -> Option<String> {
+    match value {
+        ParameterValue::String(s) => Some(s.clone()),
+        ParameterValue::Integer(x) => var?.item_name(*x).map(str::to_owned),
         _ => None,
+    }
+}
+
+/// The start choice of the Enumeration (or String) `var`: its start item's name.
+fn start_choice(var: &ScalarVariable) -> Option<String> {
+    let start = var.start.as_deref()?;
+    match var.base_type {
+        BaseType::Enumeration => var.item_name(start.trim().parse().ok()?).map(str::to_owned),
+        _ => Some(start.to_owned()),
     }
 }
 
@@ -577,22 +588,35 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
     if let Some(robot) = &opts.robot {
         let mut set = 0;
         for c in &mut components {
-            let has = c.slave.variables().iter().any(|v| {
+            let Some(v) = c.slave.variables().iter().find(|v| {
                 v.name == "robot"
                     && v.causality == Causality::Parameter
-                    && v.base_type == BaseType::String
-            });
-            if has {
-                c.parameters.retain(|(n, _)| n != "robot");
-                c.parameters
-                    .push(("robot".into(), ParameterValue::String(robot.clone())));
-                set += 1;
+                    && matches!(v.base_type, BaseType::Enumeration | BaseType::String)
+            }) else {
+                continue;
+            };
+            // An Enumeration takes the item's value; a String (an older FMU) the name.
+            let value = match v.base_type {
+                BaseType::Enumeration => v.enumeration_value(robot).map(ParameterValue::Integer),
+                _ => Ok(ParameterValue::String(robot.clone())),
+            };
+            match value {
+                Ok(value) => {
+                    c.parameters.retain(|(n, _)| n != "robot");
+                    c.parameters.push(("robot".into(), value));
+                    set += 1;
+                }
+                Err(e) => {
+                    let inst = c.slave.instance_name().to_owned();
+                    fail(format!("--robot {robot}"), format!("{inst}.robot: {e}"))?;
+                    set += 1;
+                }
             }
         }
         if set == 0 {
             fail(
                 format!("--robot {robot}"),
-                "no instance has a String parameter \"robot\"".into(),
+                "no instance has a parameter \"robot\"".into(),
             )?;
         }
     }
@@ -630,16 +654,13 @@ pub fn score(ws: &Workspace, opts: &ScoreOptions) -> Result<ScoreReport, ScoreEr
         let Some(k) = components.iter().position(|c| c.slave.instance_name() == e) else {
             continue;
         };
+        let var = loaded.components[k]
+            .2
+            .model_description()
+            .variable("estimator");
         let kind = effective(&components[k].parameters, "estimator")
-            .and_then(parameter_value_text)
-            .map(str::to_owned)
-            .or_else(|| {
-                loaded.components[k]
-                    .2
-                    .model_description()
-                    .variable("estimator")
-                    .and_then(|v| v.start.clone())
-            })
+            .and_then(|value| choice_text(var, value))
+            .or_else(|| var.and_then(start_choice))
             .unwrap_or_default();
         estimator_types.insert(e.clone(), kind);
     }

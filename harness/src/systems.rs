@@ -132,12 +132,21 @@ pub fn start_bool(md: &ModelDescription, name: &str) -> Result<bool, SystemsErro
     }
 }
 
-/// The start value of a String variable of `md`.
-pub fn start_string(md: &ModelDescription, name: &str) -> Result<String, SystemsError> {
-    md.variable(name)
-        .filter(|v| v.base_type == BaseType::String)
-        .and_then(|v| v.start.clone())
-        .ok_or_else(|| invalid(md, format!("no String start value for {name:?}")))
+/// The start value of a choice of `md`: the name of an Enumeration's start item (or a String
+/// variable's start value).
+pub fn start_item(md: &ModelDescription, name: &str) -> Result<String, SystemsError> {
+    let v = md.variable(name);
+    match v.map(|v| (v, v.base_type)) {
+        Some((v, BaseType::String)) => v.start.clone(),
+        Some((v, BaseType::Enumeration)) => v
+            .start
+            .as_deref()
+            .and_then(|s| s.trim().parse().ok())
+            .and_then(|x| v.item_name(x))
+            .map(str::to_owned),
+        _ => None,
+    }
+    .ok_or_else(|| invalid(md, format!("no Enumeration start item for {name:?}")))
 }
 
 /// The indices i of the variables `base[i]` of `md` with `causality` that are 1..=n, n their
@@ -250,7 +259,8 @@ pub fn fmu_dir_joint_count(fmu_dir: &Path) -> Result<usize, SystemsError> {
 
 /// Builds an SSD of our FMUs, checking every binding and connection against the
 /// modelDescriptions: a parameter must exist as a `parameter` whose type can take the value
-/// (an Integer value is taken as a Real by a Real parameter), a connection must go from an
+/// (an Integer value is taken as a Real by a Real parameter, an item's name as its value by
+/// an Enumeration, bound as `ssv:Integer`), a connection must go from an
 /// output to an input. Connectors are declared for every connected variable (in connection
 /// order, the producer's first) and then for every bound parameter, typed from the
 /// modelDescription.
@@ -311,6 +321,12 @@ impl<'a> SystemBuilder<'a> {
             .ok_or_else(|| invalid(md, format!("{instance}: no parameter {name:?}")))?;
         let value = match (v.base_type, value) {
             (BaseType::Real, ParameterValue::Integer(x)) => ParameterValue::Real(f64::from(x)),
+            // An item's name binds as its value: `ssv:Integer`, which every master reads
+            // (libcosim refuses `ssv:Enumeration`, fmpy.ssp sets it with int(value)).
+            (BaseType::Enumeration, ParameterValue::String(item)) => ParameterValue::Integer(
+                v.enumeration_value(&item)
+                    .map_err(|e| invalid(md, format!("{instance}.{name}: {e}")))?,
+            ),
             (BaseType::Real, v @ ParameterValue::Real(_))
             | (BaseType::Integer | BaseType::Enumeration, v @ ParameterValue::Integer(_))
             | (BaseType::Boolean, v @ ParameterValue::Boolean(_))
@@ -476,7 +492,7 @@ pub fn default_ssd(
 ) -> Result<Ssd, SystemsError> {
     use ParameterValue::{Integer, String as Text};
     let n = check_joint_counts(trajectory, plant, estimator)?;
-    let robot = start_string(plant, "robot")?;
+    let robot = start_item(plant, "robot")?;
     let mut b = SystemBuilder::new();
     b.component(TRAJECTORY_INSTANCE, TRAJECTORY, trajectory);
     b.component(PLANT_INSTANCE, PLANT, plant);
@@ -536,7 +552,7 @@ impl CalibrationSequence {
     pub fn for_trajectory(trajectory: &ModelDescription) -> Result<Self, SystemsError> {
         let n = trajectory_joint_count(trajectory)?;
         let default = Self::default();
-        let robot = start_string(trajectory, "robot").unwrap_or_default();
+        let robot = start_item(trajectory, "robot").unwrap_or_default();
         if n == JOINTS && robot == "table_one" {
             return Ok(default);
         }
@@ -613,7 +629,7 @@ pub fn calibration_ssd(
             ),
         ));
     }
-    let robot = start_string(plant, "robot")?;
+    let robot = start_item(plant, "robot")?;
     let mut b = SystemBuilder::new();
     b.component(TRAJECTORY_INSTANCE, TRAJECTORY, trajectory);
     b.component(PLANT_INSTANCE, PLANT, plant);

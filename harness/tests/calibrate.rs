@@ -470,10 +470,9 @@ fn the_calibration_system_connects_truth_references_and_the_excited_joint() {
             .find(|(m, _)| m == n)
             .map(|(_, v)| v.clone())
     };
-    assert_eq!(
-        param(0, "mode"),
-        Some(ParameterValue::String("calibration".into()))
-    );
+    // Enumerations bind as their items' values (`ssv:Integer`): JointTrajectory's mode 3
+    // calibration, JointStateEstimator's mode 2 calibrate, calibration.method 1 tracked.
+    assert_eq!(param(0, "mode"), Some(ParameterValue::Integer(3)));
     assert_eq!(
         param(0, "calibration.cycles"),
         Some(ParameterValue::Integer(3))
@@ -491,13 +490,10 @@ fn the_calibration_system_connects_truth_references_and_the_excited_joint() {
         Some(ParameterValue::Boolean(false))
     );
     assert_eq!(param(1, "seed"), Some(ParameterValue::Integer(1)));
-    assert_eq!(
-        param(2, "mode"),
-        Some(ParameterValue::String("calibrate".into()))
-    );
+    assert_eq!(param(2, "mode"), Some(ParameterValue::Integer(2)));
     assert_eq!(
         param(2, "calibration.method"),
-        Some(ParameterValue::String("tracked".into()))
+        Some(ParameterValue::Integer(1))
     );
     // The calibrator's matched filter is the plant's sensor low-pass.
     let cutoff = plant::PlantConfig::default().accelerometer.cutoff_hz;
@@ -577,10 +573,8 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
     assert_eq!(
         params("ekf"),
         [
-            (
-                "estimator".to_string(),
-                ParameterValue::String("ekf".into())
-            ),
+            // estimator = 1: ekf
+            ("estimator".to_string(), ParameterValue::Integer(1)),
             (
                 "calibration_file".to_string(),
                 ParameterValue::String("/some/where/calibration.json".into())
@@ -589,10 +583,7 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
     );
     assert_eq!(
         params("ekf_nominal"),
-        [(
-            "estimator".to_string(),
-            ParameterValue::String("ekf".into())
-        )]
+        [("estimator".to_string(), ParameterValue::Integer(1))]
     );
     assert_eq!(params("kf"), default.components[3].parameters);
     let inputs = |n: &str| {

@@ -123,7 +123,12 @@ fn estimator_bindings_go_to_every_estimator_and_unknown_names_are_refused() {
         assert_eq!(
             c.parameters,
             [
-                ("estimator".to_string(), ParameterValue::String(name.into())),
+                (
+                    "estimator".to_string(),
+                    ParameterValue::Integer(
+                        est.variable("estimator").unwrap().item_value(name).unwrap()
+                    )
+                ),
                 ("acc_pose[3].d".to_string(), ParameterValue::Real(-0.096)),
                 ("acc_bias[7].z".to_string(), ParameterValue::Real(0.0125)),
             ]

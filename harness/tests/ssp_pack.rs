@@ -162,9 +162,15 @@ fn default_system_connects_every_estimator_to_the_same_plant_outputs() {
                 .all(|c| c.from_instance == "plant" && c.from_variable == c.to_variable)
         );
         let comp = ssd.components.iter().find(|c| c.name == est).unwrap();
+        // The item's value (an Enumeration binds as ssv:Integer).
+        let value = workspace_md("JointStateEstimator")
+            .variable("estimator")
+            .unwrap()
+            .item_value(est)
+            .unwrap();
         assert_eq!(
             comp.parameters,
-            [("estimator".to_string(), ParameterValue::String(est.into()))]
+            [("estimator".to_string(), ParameterValue::Integer(value))]
         );
     }
     assert!(
@@ -320,7 +326,8 @@ fn the_systems_of_a_three_joint_robot_cover_joints_one_to_three() {
     assert!(
         plant_c
             .parameters
-            .contains(&("robot".into(), ParameterValue::String("custom".into())))
+            .contains(&("robot".into(), ParameterValue::Integer(3))),
+        "robot = 3: custom"
     );
 
     // The study system copies the ekf's n-joint inputs.

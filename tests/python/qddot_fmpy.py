@@ -92,8 +92,34 @@ class Model:
         slave.instantiate(visible=False, loggingOn=logging_on)
         return Instance(self, instance_name, slave)
 
+    def items(self, name: str) -> dict[str, int]:
+        """The items of the Enumeration variable ``name``: item name → value."""
+        return enumeration_items(self.variables[name])
+
+    def item_value(self, name: str, item) -> int:
+        """The value of the Enumeration ``name`` for ``item``: an item's name, or a value."""
+        items = self.items(name)
+        if isinstance(item, str) and item in items:
+            return items[item]
+        if isinstance(item, int) or (isinstance(item, str) and item.strip().lstrip("-").isdigit()):
+            return int(item)
+        raise ValueError(f"{name}: {item!r} is not one of {', '.join(items)}")
+
     def cleanup(self) -> None:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+def enumeration_items(variable) -> dict[str, int]:
+    """Item name → value of an fmpy Enumeration variable (its declared type's items)."""
+    t = variable.declaredType
+    return {i.name: int(i.value) for i in (t.items if t is not None else [])}
+
+
+def fmu_items(fmu: Path, name: str) -> dict[str, int]:
+    """The items (name → value) of the Enumeration variable ``name`` of the FMU ``fmu``."""
+    md = read_model_description(str(fmu), validate=False)
+    (v,) = [v for v in md.modelVariables if v.name == name]
+    return enumeration_items(v)
 
 
 class Instance:
@@ -108,12 +134,15 @@ class Instance:
         return [self.model.variables[n].valueReference for n in names]
 
     def set(self, name: str, value) -> None:
-        """Sets one variable of any type (Strings, Integers, Booleans, Reals)."""
+        """Sets one variable of any type (Strings, Integers, Booleans, Reals; an Enumeration
+        takes an item's name or its value)."""
         v = self.model.variables[name]
         vr = [v.valueReference]
         if v.type == "Real":
             self.fmu.setReal(vr, [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
+        elif v.type == "Enumeration":
+            self.fmu.setInteger(vr, [self.model.item_value(name, value)])
+        elif v.type == "Integer":
             self.fmu.setInteger(vr, [int(value)])
         elif v.type == "Boolean":
             self.fmu.setBoolean(vr, [bool(value)])

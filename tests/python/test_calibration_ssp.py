@@ -43,9 +43,12 @@ def test_calibration_ssp_declares_the_calibration_system(packed):
     assert {n: m for n, (m, _) in comps.items()} == {
         "trajectory": q.TRAJECTORY, "plant": q.PLANT, "calibrator": q.ESTIMATOR,
     }
-    assert comps["trajectory"][1]["mode"] == "calibration"
+    # Enumerations are bound as their items' values (ssv:Integer).
+    traj_mode = q.fmu_items(ssp.parent / f"{q.TRAJECTORY}.fmu", "mode")
+    est_mode = q.fmu_items(ssp.parent / f"{q.ESTIMATOR}.fmu", "mode")
+    assert comps["trajectory"][1]["mode"] == traj_mode["calibration"]
     assert comps["plant"][1]["temperature.varying"] is False
-    assert comps["calibrator"][1]["mode"] == "calibrate"
+    assert comps["calibrator"][1]["mode"] == est_mode["calibrate"]
     assert comps["calibrator"][1]["calibration.output_file"] == "calibration.json"
     conns = q.ssd_connections(ssp)
     assert ("trajectory", "excited_joint", "calibrator", "calibration_joint") in conns

@@ -11,9 +11,10 @@ Documented step orders (see harness/src/master.rs and the fmpy.ssp / libcosim so
   every input is 0 instead of the producer's initial output; nothing is exchanged during
   initialization; time accumulates (``time += h``); row k is labelled with the start of the
   step it follows. It also ignores the SSD's ParameterBindings, cannot set String variables
-  and matches parameter names by prefix without the dot (instance ``fd`` takes
-  ``fd_butterworth.estimator``); here the bindings are passed as its ``parameter_set``
-  argument and those two defects are patched around, nothing else.
+  (default.ssp binds none: its choices are Enumerations, bound as ``ssv:Integer``, which
+  fmpy.ssp sets with ``setInteger``) and matches parameter names by prefix without the dot
+  (instance ``fd`` takes ``fd_butterworth.estimator``); here the bindings are passed as its
+  ``parameter_set`` argument and those defects are patched around, nothing else.
 
 Comparisons:
 

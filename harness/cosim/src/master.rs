@@ -886,7 +886,8 @@ impl Master {
 }
 
 /// Sets the parameter `name` of `slave` (found by name in its variables) to `value`, typed by
-/// the variable: an Integer value is accepted for a Real variable. An unknown name or a type
+/// the variable: an Integer value is accepted for a Real variable, an item's name (a String
+/// value, as an SSP `ssv:Enumeration` gives it) or its value for an Enumeration. An unknown name or a type
 /// mismatch is [`MasterError::Config`]; a failing call is [`MasterError::Slave`] at `t0`.
 pub fn set_parameter(
     slave: &mut dyn Slave,
@@ -906,6 +907,12 @@ pub fn set_parameter(
         (BaseType::Real, ParameterValue::Integer(x)) => slave.set_real(&vr, &[f64::from(*x)]),
         (BaseType::Integer | BaseType::Enumeration, ParameterValue::Integer(x)) => {
             slave.set_integer(&vr, &[*x])
+        }
+        (BaseType::Enumeration, ParameterValue::String(item)) => {
+            let x = var.enumeration_value(item).map_err(|e| {
+                MasterError::Config(format!("{}.{name}: {e}", slave.instance_name()))
+            })?;
+            slave.set_integer(&vr, &[x])
         }
         (BaseType::Boolean, ParameterValue::Boolean(x)) => slave.set_boolean(&vr, &[*x]),
         (BaseType::String, ParameterValue::String(x)) => slave.set_string(&vr, &[x]),

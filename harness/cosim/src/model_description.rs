@@ -5,7 +5,8 @@
 //! `<Annotations>` ...), and what we keep is kept faithfully: an absent `dependencies`
 //! attribute ("depends on all knowns") stays distinct from `dependencies=""` ("depends on
 //! nothing"), String start values are kept, defaults follow the FMI 2.0 standard
-//! (`causality="local"`, `variability="continuous"`).
+//! (`causality="local"`, `variability="continuous"`). Enumeration variables carry the items of
+//! their `<TypeDefinitions><SimpleType><Enumeration>` (name ↔ value).
 
 use std::collections::HashMap;
 
@@ -52,6 +53,59 @@ pub struct ScalarVariable {
     pub unit: Option<String>,
     /// `declaredType`, if given.
     pub declared_type: Option<String>,
+    /// For an Enumeration: the items of its declared type, `(name, value)` in file order
+    /// (empty for other types, or when the type is not declared).
+    pub items: Vec<(String, i32)>,
+}
+
+impl ScalarVariable {
+    /// The value of the Enumeration item `name`.
+    pub fn item_value(&self, name: &str) -> Option<i32> {
+        self.items.iter().find(|(n, _)| n == name).map(|&(_, v)| v)
+    }
+
+    /// The name of the Enumeration item valued `value`.
+    pub fn item_name(&self, value: i32) -> Option<&str> {
+        self.items
+            .iter()
+            .find(|&&(_, v)| v == value)
+            .map(|(n, _)| n.as_str())
+    }
+
+    /// `1 ekf, 2 kf, …`: the items, for messages.
+    pub fn item_listing(&self) -> String {
+        self.items
+            .iter()
+            .map(|(n, v)| format!("{v} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The Integer an Enumeration parameter takes for `text`: an item's name, or its value as
+    /// a number. An error listing the items otherwise.
+    pub fn enumeration_value(&self, text: &str) -> Result<i32, String> {
+        let text = text.trim();
+        if let Some(v) = self.item_value(text) {
+            return Ok(v);
+        }
+        match text.parse::<i32>() {
+            Ok(v) if self.items.is_empty() || self.item_name(v).is_some() => Ok(v),
+            _ => Err(format!(
+                "{text:?} is not an item of {} ({})",
+                self.declared_type.as_deref().unwrap_or("the enumeration"),
+                self.item_listing()
+            )),
+        }
+    }
+}
+
+/// One `<TypeDefinitions><SimpleType>` with an `<Enumeration>`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EnumerationType {
+    /// The type's name (the `declaredType` of its variables).
+    pub name: String,
+    /// `(item name, value)`, in file order.
+    pub items: Vec<(String, i32)>,
 }
 
 /// `<CoSimulation>` capabilities we care about.
@@ -115,6 +169,8 @@ pub struct ModelDescription {
     pub default_experiment: Option<DefaultExperiment>,
     /// The names of `<LogCategories><Category>`, in file order.
     pub log_categories: Vec<String>,
+    /// The Enumeration types of `<TypeDefinitions>`, in file order.
+    pub enumeration_types: Vec<EnumerationType>,
     /// Every `<ScalarVariable>`, in file order (index = position + 1).
     pub variables: Vec<ScalarVariable>,
     /// `<ModelStructure><Outputs>`.
@@ -167,6 +223,8 @@ struct RawModelDescription {
     default_experiment: Option<RawDefaultExperiment>,
     #[serde(rename = "LogCategories")]
     log_categories: Option<RawLogCategories>,
+    #[serde(rename = "TypeDefinitions")]
+    type_definitions: Option<RawTypeDefinitions>,
     #[serde(rename = "ModelVariables", default)]
     model_variables: RawModelVariables,
     #[serde(rename = "ModelStructure", default)]
@@ -197,6 +255,34 @@ struct RawLogCategories {
 struct RawCategory {
     #[serde(rename = "@name")]
     name: String,
+}
+
+#[derive(Deserialize)]
+struct RawTypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    types: Vec<RawSimpleType>,
+}
+
+#[derive(Deserialize)]
+struct RawSimpleType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<RawEnumeration>,
+}
+
+#[derive(Deserialize)]
+struct RawEnumeration {
+    #[serde(rename = "Item", default)]
+    items: Vec<RawItem>,
+}
+
+#[derive(Deserialize)]
+struct RawItem {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@value")]
+    value: String,
 }
 
 #[derive(Deserialize)]
@@ -381,6 +467,28 @@ impl RawModelDescription {
             })
             .transpose()?;
 
+        let mut enumeration_types = Vec::new();
+        for t in self.type_definitions.map(|t| t.types).unwrap_or_default() {
+            let Some(e) = t.enumeration else { continue };
+            let items = e
+                .items
+                .into_iter()
+                .map(|i| {
+                    let value = i.value.trim().parse::<i32>().map_err(|_| {
+                        invalid(
+                            "",
+                            format!("type {:?}: item {:?} value={:?}", t.name, i.name, i.value),
+                        )
+                    })?;
+                    Ok((i.name, value))
+                })
+                .collect::<Result<Vec<_>, ModelDescriptionError>>()?;
+            enumeration_types.push(EnumerationType {
+                name: t.name,
+                items,
+            });
+        }
+
         let mut variables = Vec::with_capacity(self.model_variables.variables.len());
         let mut by_name = HashMap::new();
         for raw in self.model_variables.variables {
@@ -421,6 +529,16 @@ impl RawModelDescription {
             if by_name.insert(name.clone(), variables.len()).is_some() {
                 return Err(invalid(&name, "duplicate variable name"));
             }
+            let items = match (base_type, attrs.declared_type.as_deref()) {
+                (BaseType::Enumeration, Some(ty)) => enumeration_types
+                    .iter()
+                    .find(|e| e.name == ty)
+                    .map(|e| e.items.clone())
+                    .ok_or_else(|| {
+                        invalid(&name, format!("declaredType {ty:?} is not a declared type"))
+                    })?,
+                _ => Vec::new(),
+            };
             variables.push(ScalarVariable {
                 name,
                 value_reference,
@@ -432,6 +550,7 @@ impl RawModelDescription {
                 start: attrs.start,
                 unit: attrs.unit,
                 declared_type: attrs.declared_type,
+                items,
             });
         }
         Ok(ModelDescription {
@@ -447,6 +566,7 @@ impl RawModelDescription {
                 .log_categories
                 .map(|l| l.categories.into_iter().map(|c| c.name).collect())
                 .unwrap_or_default(),
+            enumeration_types,
             variables,
             outputs: parse_unknowns(self.model_structure.outputs)?,
             initial_unknowns: parse_unknowns(self.model_structure.initial_unknowns)?,
@@ -484,6 +604,10 @@ mod tests {
   modelName="M" guid="{abc}" author="me" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="M" canHandleVariableCommunicationStepSize="true" vendorThing="x"/>
   <LogCategories><Category name="logAll"/></LogCategories>
+  <TypeDefinitions>
+    <SimpleType name="Kind" description="d"><Enumeration><Item name="ekf" value="1"/><Item name="kf" value="2" description="x"/></Enumeration></SimpleType>
+    <SimpleType name="Angle"><Real unit="rad"/></SimpleType>
+  </TypeDefinitions>
   <DefaultExperiment startTime="0" stopTime="2.5" stepSize="1e-3"/>
   <VendorAnnotations><Tool name="t"><x/></Tool></VendorAnnotations>
   <ModelVariables>
@@ -494,6 +618,7 @@ mod tests {
     <ScalarVariable name="y" valueReference="2" causality="output" initial="exact"><Real start="1"/></ScalarVariable>
     <ScalarVariable name="mode" valueReference="0" causality="parameter" variability="fixed"><String start="multi sine"/></ScalarVariable>
     <ScalarVariable name="n" valueReference="0" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="kind" valueReference="1" causality="parameter" variability="fixed"><Enumeration declaredType="Kind" start="2"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="2" dependencies=""/><Unknown index="4"/></Outputs>
@@ -513,7 +638,25 @@ mod tests {
                 .can_handle_variable_communication_step_size
         );
         assert_eq!(md.default_experiment.unwrap().stop_time, Some(2.5));
-        assert_eq!(md.variables.len(), 4);
+        assert_eq!(md.variables.len(), 5);
+        let kind = md.variable("kind").unwrap();
+        assert_eq!(kind.base_type, BaseType::Enumeration);
+        assert_eq!(kind.items, [("ekf".to_owned(), 1), ("kf".to_owned(), 2)]);
+        assert_eq!(kind.item_value("kf"), Some(2));
+        assert_eq!(kind.item_name(1), Some("ekf"));
+        assert_eq!(kind.enumeration_value("ekf"), Ok(1));
+        assert_eq!(kind.enumeration_value(" 2 "), Ok(2));
+        assert_eq!(
+            kind.enumeration_value("fd"),
+            Err("\"fd\" is not an item of Kind (1 ekf, 2 kf)".to_owned())
+        );
+        assert!(kind.enumeration_value("3").is_err());
+        assert_eq!(
+            md.enumeration_types.len(),
+            1,
+            "the Real SimpleType is not kept"
+        );
+        assert!(md.variable("n").unwrap().items.is_empty());
         assert_eq!(md.log_categories, ["logAll"]);
         let u = md.variable("u").unwrap();
         assert_eq!(

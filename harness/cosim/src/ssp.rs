@@ -266,6 +266,8 @@ struct RawConnector {
     boolean: Option<serde::de::IgnoredAny>,
     #[serde(rename = "String")]
     string: Option<serde::de::IgnoredAny>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize, Default)]
@@ -332,6 +334,8 @@ struct RawParameter {
     boolean: Option<RawValue>,
     #[serde(rename = "String")]
     string: Option<RawValue>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<RawValue>,
 }
 
 #[derive(Deserialize)]
@@ -364,9 +368,12 @@ fn convert_parameter(p: RawParameter) -> Result<(String, ParameterValue), SspErr
         })
     } else if let Some(v) = &p.string {
         ParameterValue::String(v.value.clone())
+    } else if let Some(v) = &p.enumeration {
+        // The item's name; the variable's type maps it to its value when it is set.
+        ParameterValue::String(v.value.trim().to_owned())
     } else {
         return Err(SspError::Invalid(format!(
-            "parameter {:?}: no Real/Integer/Boolean/String value (Enumeration is not supported)",
+            "parameter {:?}: no Real/Integer/Boolean/String/Enumeration value",
             p.name
         )));
     };
@@ -442,6 +449,8 @@ impl Ssd {
                         Some(BaseType::Boolean)
                     } else if k.string.is_some() {
                         Some(BaseType::String)
+                    } else if k.enumeration.is_some() {
+                        Some(BaseType::Enumeration)
                     } else {
                         None
                     },
@@ -544,9 +553,14 @@ impl Ssd {
             if !c.connectors.is_empty() {
                 s.push_str("        <ssd:Connectors>\n");
                 for k in &c.connectors {
+                    // An Enumeration connector is written as an Integer one: `ssc:Enumeration`
+                    // needs an `ssd:Enumerations` definition, and libcosim refuses it.
                     let ty = k
                         .connector_type
-                        .map(|t| format!("<ssc:{}/>", t.as_str()))
+                        .map(|t| match t {
+                            BaseType::Enumeration => "<ssc:Integer/>".to_owned(),
+                            t => format!("<ssc:{}/>", t.as_str()),
+                        })
                         .unwrap_or_default();
                     s.push_str(&format!(
                         "          <ssd:Connector name=\"{}\" kind=\"{}\">{ty}</ssd:Connector>\n",
@@ -850,5 +864,33 @@ mod tests {
             ssd.components[0].parameters,
             vec![("k".into(), ParameterValue::Real(2.5))]
         );
+    }
+
+    /// `ssv:Enumeration` gives an item's name (resolved by the variable when it is set);
+    /// an Enumeration connector is written as `ssc:Integer` and read back as one.
+    #[test]
+    fn enumeration_bindings_and_connectors() {
+        let xml = r#"<ssd:SystemStructureDescription xmlns:ssd="a" xmlns:ssc="c" xmlns:ssv="b" version="1.0" name="s">
+          <ssd:System name="root"><ssd:Elements>
+            <ssd:Component name="c" source="resources/C.fmu">
+              <ssd:Connectors><ssd:Connector name="kind" kind="parameter"><ssc:Enumeration name="Kind"/></ssd:Connector></ssd:Connectors>
+              <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+                <ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+                  <ssv:Parameter name="kind"><ssv:Enumeration value=" kf "/></ssv:Parameter>
+                </ssv:Parameters></ssv:ParameterSet>
+              </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+            </ssd:Component>
+          </ssd:Elements></ssd:System>
+        </ssd:SystemStructureDescription>"#;
+        let ssd = Ssd::parse(xml, None).unwrap();
+        let c = &ssd.components[0];
+        assert_eq!(
+            c.parameters,
+            vec![("kind".into(), ParameterValue::String("kf".into()))]
+        );
+        assert_eq!(c.connectors[0].connector_type, Some(BaseType::Enumeration));
+        let text = ssd.to_xml();
+        assert!(text.contains("<ssc:Integer/>"), "{text}");
+        assert!(!text.contains("ssc:Enumeration"), "{text}");
     }
 }

@@ -248,11 +248,15 @@ pub fn apply_override(components: &mut [Component], spec: &str) -> Result<(), Sy
             .parse()
             .map(ParameterValue::Real)
             .map_err(|e| bad(e.to_string()))?,
-        BaseType::Integer | BaseType::Enumeration => value
+        BaseType::Integer => value
             .trim()
             .parse()
             .map(ParameterValue::Integer)
             .map_err(|e| bad(e.to_string()))?,
+        BaseType::Enumeration => v
+            .enumeration_value(value)
+            .map(ParameterValue::Integer)
+            .map_err(bad)?,
         BaseType::Boolean => match value.trim() {
             "true" | "1" => ParameterValue::Boolean(true),
             "false" | "0" => ParameterValue::Boolean(false),

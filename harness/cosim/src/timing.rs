@@ -137,6 +137,7 @@ impl PassThrough {
             start: None,
             unit: None,
             declared_type: None,
+            items: Vec::new(),
         };
         Self {
             name: name.into(),

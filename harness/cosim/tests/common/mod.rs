@@ -73,6 +73,7 @@ fn var(name: &str, vr: u32, ty: BaseType, causality: Causality) -> ScalarVariabl
         start: None,
         unit: None,
         declared_type: None,
+        items: Vec::new(),
     }
 }
 
