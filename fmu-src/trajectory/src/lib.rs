@@ -53,7 +53,7 @@ use serde::{Deserialize, Serialize};
 
 pub use calibration::{Calibration, CalibrationConfig, CalibrationWindow};
 pub use min_jerk::{MinimumJerk, MinimumJerkConfig, Waypoint};
-pub use multisine::{MAX_SINES, MultiSine, MultiSineConfig, Sine};
+pub use multisine::{MAX_BAND_HZ, MAX_SINES, MultiSine, MultiSineConfig, Sine};
 pub use setup::{
     DEFAULT_MARGIN, EXCURSION_FRACTION, HOME, HOME_EXCURSION, JointLimits,
     TABLE_ONE_CALIBRATION_AMPLITUDE, TrajectorySetup, UNBOUNDED_HALF_RANGE,

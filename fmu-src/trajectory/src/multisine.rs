@@ -28,6 +28,18 @@ use crate::{
 /// Largest number of sines per joint accepted.
 pub const MAX_SINES: usize = 16;
 
+/// Highest upper band edge `f_max_hz` accepted \[Hz\]. Above it an excitation is pointless or
+/// misrepresented:
+/// - the scaling makes the amplitude of a component at the top of the band at most
+///   `q̈_max / ω²` (and `q⃛_max / ω³` with a jerk limit): at 50 Hz and the Table I arm's
+///   10 rad/s² that is 1.0e-4 rad, one LSB of the plant's 16-bit encoder (9.6e-5 rad), so
+///   higher components move the arm by less than the encoder resolves;
+/// - at the FMU's default 1 ms communication step (Nyquist 500 Hz) a 50 Hz component is held
+///   over 1/20 of its period (the hold's H/2 delay is a 9° phase lag at 50 Hz), and the
+///   plant's elastic modes start at 25 Hz: a reference above that excites the joints'
+///   springs rather than the rigid motion the estimators are scored on.
+pub const MAX_BAND_HZ: f64 = 50.0;
+
 /// Configuration of the multi-sine excitation. The number of joints n is the length of
 /// `home`; `max_excursion` and the `limits` have one entry per joint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -141,6 +153,14 @@ impl MultiSine {
                 parameter: "multi_sine.f_max_hz".into(),
                 value: c.f_max_hz,
                 reason: "must be finite and > f_min_hz",
+            });
+        }
+        if c.f_max_hz > MAX_BAND_HZ {
+            return Err(TrajectoryError::InvalidParameter {
+                parameter: "multi_sine.f_max_hz".into(),
+                value: c.f_max_hz,
+                reason: "must be <= 50 Hz (MAX_BAND_HZ: above it the limits leave amplitudes \
+                         below one encoder LSB and the 1 ms step holds the reference too long)",
             });
         }
         if !(1..=MAX_SINES).contains(&c.sines_per_joint) {
@@ -398,6 +418,27 @@ mod tests {
         }
         // Joints get different frequencies (independent draws).
         assert_ne!(a.components(0)[0].omega, a.components(1)[0].omega);
+    }
+
+    /// A band above 50 Hz (up to 1 MHz used to pass) is refused naming the value and the
+    /// limit; 50 Hz itself is accepted.
+    #[test]
+    fn a_band_above_the_limit_is_refused() {
+        let at = |f_max_hz: f64| {
+            MultiSine::new(MultiSineConfig {
+                f_max_hz,
+                ..Default::default()
+            })
+        };
+        let e = at(1e6).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "invalid trajectory parameter `multi_sine.f_max_hz` = 1000000: must be <= 50 Hz \
+             (MAX_BAND_HZ: above it the limits leave amplitudes below one encoder LSB and the \
+             1 ms step holds the reference too long)"
+        );
+        assert!(at(50.1).is_err());
+        at(MAX_BAND_HZ).unwrap();
     }
 
     #[test]
