@@ -257,6 +257,15 @@ pub fn fmu_dir_joint_count(fmu_dir: &Path) -> Result<usize, SystemsError> {
     )
 }
 
+/// The SSP connector type of a variable of type `t`: an Enumeration's is `ssc:Integer`
+/// (`ssc:Enumeration` needs an `ssd:Enumerations` definition, and libcosim refuses it).
+fn connector_type(t: BaseType) -> BaseType {
+    match t {
+        BaseType::Enumeration => BaseType::Integer,
+        t => t,
+    }
+}
+
 /// Builds an SSD of our FMUs, checking every binding and connection against the
 /// modelDescriptions: a parameter must exist as a `parameter` whose type can take the value
 /// (an Integer value is taken as a Real by a Real parameter, an item's name as its value by
@@ -394,7 +403,7 @@ impl<'a> SystemBuilder<'a> {
                 c.0.connectors.push(Connector {
                     name: var.to_owned(),
                     kind,
-                    connector_type: c.1.variable(var).map(|v| v.base_type),
+                    connector_type: c.1.variable(var).map(|v| connector_type(v.base_type)),
                 });
             }
         };
@@ -422,7 +431,7 @@ impl<'a> SystemBuilder<'a> {
                 c.0.connectors.push(Connector {
                     name: n.clone(),
                     kind: ConnectorKind::Parameter,
-                    connector_type: c.1.variable(&n).map(|v| v.base_type),
+                    connector_type: c.1.variable(&n).map(|v| connector_type(v.base_type)),
                 });
             }
         }

@@ -93,9 +93,13 @@ fn assert_the_plant_fmu_integrates_like_the_crate_default() {
     let md =
         cosim::model_description::ModelDescription::parse(&std::fs::read_to_string(&path).unwrap())
             .unwrap();
+    // An Enumeration: the start item's name.
     let start = md
         .variable("integrator")
-        .and_then(|v| v.start.clone())
+        .and_then(|v| {
+            v.item_name(v.start.as_deref()?.parse().ok()?)
+                .map(str::to_owned)
+        })
         .unwrap_or_default();
     let declared = match start.as_str() {
         "symplectic_euler" => plant::Integrator::SymplecticEuler,

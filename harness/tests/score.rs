@@ -279,7 +279,7 @@ fn bad_input_is_refused_before_anything_is_written() {
         (&["--param", "plant.seed=1.5"], "plant.seed=1.5"),
         (&["--param", "plant.q[1]=1"], "not a parameter"),
         (&["--estimators", "ekf,kalman"], "\"kalman\" is neither"),
-        (&["--robot", "ur5e"], "unknown robot \"ur5e\""),
+        (&["--robot", "ur5e"], "\"ur5e\" is not an item of"),
         (&["--step", "0"], "--step 0"),
     ] {
         let out = run(extra);

@@ -220,8 +220,9 @@ fn md_for_joints(id: &str, n: usize) -> ModelDescription {
             skipping = index.is_some_and(|i| i > n);
         }
         if !skipping {
-            let line = if n != 7 {
-                line.replace("start=\"table_one\"", "start=\"custom\"")
+            // A packed robot's `robot` starts at the item custom (3, after the presets).
+            let line = if n != 7 && line.contains("Robot\" start=\"1\"") {
+                line.replace("start=\"1\"", "start=\"3\"")
             } else {
                 line.to_owned()
             };
