@@ -1180,9 +1180,19 @@ fn read_value(i: &mut Instance, v: &Variable) -> (fmi2Status, String) {
 fn write_other(i: &mut Instance, v: &Variable) -> fmi2Status {
     match v.base_type {
         BaseType::Real => i.set_real(&[v.value_reference], &[start_real(v) + 1.5]),
-        BaseType::Integer | BaseType::Enumeration => {
+        BaseType::Integer => {
             let n: i32 = v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(0);
             i.set_integer(&[v.value_reference], &[n.wrapping_add(3)])
+        }
+        // Another item (the first or the last): an Enumeration refuses a non-item value.
+        BaseType::Enumeration => {
+            let n: i32 = v.start.as_deref().and_then(|s| s.parse().ok()).unwrap_or(1);
+            let first = v.items.first().map_or(1, |&(_, x)| x);
+            let last = v.items.last().map_or(1, |&(_, x)| x);
+            i.set_integer(
+                &[v.value_reference],
+                &[if n == first { last } else { first }],
+            )
         }
         BaseType::Boolean => i.set_boolean(
             &[v.value_reference],

@@ -25,7 +25,7 @@
 //! does not exist (the estimator writes calibration files).
 
 use qddot_tests::ffi::*;
-use qddot_tests::md::{ACCESS_TYPES, Lookup};
+use qddot_tests::md::{ACCESS_TYPES, Lookup, access_type};
 use qddot_tests::md::{BaseType, Variable};
 use qddot_tests::{Instance, Kind, Phase, cstr, fmu, thread_calls};
 use rand::seq::IndexedRandom;
@@ -161,7 +161,7 @@ impl Fuzz {
         for _ in 0..n {
             let r = self.rng.random_range(0..10);
             let same: Vec<u32> = md
-                .filter(|v| v.base_type == ty)
+                .filter(|v| access_type(v.base_type) == ty)
                 .map(|v| v.value_reference)
                 .collect();
             let vr = if r < 7 && !same.is_empty() {
@@ -171,14 +171,14 @@ impl Fuzz {
                     .variables
                     .choose(&mut self.rng)
                     .map_or(0, |v| v.value_reference);
-                invalid |= md.by_vr(v).is_none_or(|v| v.base_type != ty);
+                invalid |= md.by_vr(v).is_none_or(|v| access_type(v.base_type) != ty);
                 v
             } else if r < 9 {
                 invalid = true;
                 md.unused_vr() + self.rng.random_range(0..1000)
             } else {
                 let v: u32 = self.rng.random();
-                invalid |= md.by_vr(v).is_none_or(|v| v.base_type != ty);
+                invalid |= md.by_vr(v).is_none_or(|v| access_type(v.base_type) != ty);
                 v
             };
             out.push(vr);

@@ -56,7 +56,15 @@ use qddot_tests::ffi::fmi2Status;
 use qddot_tests::fmu::{library_path, target_dir};
 use qddot_tests::md::Causality as Causes;
 use qddot_tests::{BaseType, Instance, Kind, Lookup};
-use std::ffi::CString;
+
+/// The value of the estimator `name` (an item of the Enumeration `estimator`).
+fn estimator_item(name: &str) -> i32 {
+    qddot_tests::fmu(Kind::Estimator)
+        .md
+        .by_name("estimator")
+        .and_then(|v| v.item_value(name))
+        .unwrap_or_else(|| panic!("{name:?} is not an item of `estimator`"))
+}
 use std::path::PathBuf;
 use std::sync::{Mutex, Once};
 use std::time::Instant;
@@ -386,9 +394,8 @@ impl FmiSystem {
         }
         let estimator_vr = fmi_vr(imps.est.model_description(), "estimator");
         for (s, e) in ests.iter_mut().zip(estimators) {
-            let value = CString::new(*e).expect("estimator names have no NUL");
-            let r = s.inst.set_string(&[estimator_vr], &[value]);
-            s.check("set_string(estimator)", r);
+            let r = s.inst.set_integer(&[estimator_vr], &[estimator_item(e)]);
+            s.check("set_integer(estimator)", r);
         }
         for s in [&mut traj, &mut plant].into_iter().chain(ests.iter_mut()) {
             let r = Common::enter_initialization_mode(&mut s.inst);
@@ -548,8 +555,8 @@ impl RefSystem {
         }
         for (i, e) in ests.iter_mut().zip(estimators) {
             let vr = i.vr("estimator");
-            let s = i.set_string(&[vr], &[e]);
-            i.expect_ok("fmi2SetString(estimator)", s);
+            let s = i.set_integer(&[vr], &[estimator_item(e)]);
+            i.expect_ok("fmi2SetInteger(estimator)", s);
         }
         for i in [&mut traj, &mut plant].into_iter().chain(ests.iter_mut()) {
             let s = i.setup(0.0, None);

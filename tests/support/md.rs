@@ -19,6 +19,15 @@ pub const ACCESS_TYPES: [BaseType; 4] = [
     BaseType::String,
 ];
 
+/// The type of the `fmi2Get/Set` calls that access a variable of type `t`: an Enumeration's
+/// are the Integer ones.
+pub fn access_type(t: BaseType) -> BaseType {
+    match t {
+        BaseType::Enumeration => BaseType::Integer,
+        t => t,
+    }
+}
+
 /// Reads and parses a modelDescription file.
 pub fn load(path: &Path) -> Result<ModelDescription, String> {
     let text = std::fs::read_to_string(path)
