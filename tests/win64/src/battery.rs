@@ -205,13 +205,6 @@ impl<'f> Instance<'f> {
         };
         (s, v)
     }
-    /// `fmi2SetString` of one variable.
-    pub fn set_string(&self, vr: u32, value: &str) -> fmi2Status {
-        let v = c_string(value);
-        let p = [v.as_ptr()];
-        // SAFETY: one value reference, one string, alive during the call.
-        unsafe { (self.fmu.api.fmi2SetString)(self.c, &vr, 1, p.as_ptr()) }
-    }
     /// `fmi2GetFMUstate` into a fresh state.
     pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
@@ -555,10 +548,11 @@ pub fn coupled(fmus: [&Fmu; 3], imported: Option<&[Vec<u8>]>, report: &mut Repor
         expect_ok(i, "fmi2SetInteger(seed = 3)", i.set_integer(&[vr], &[3]))?;
     }
     let vr = ef.variable("estimator")?.vr;
+    // An Enumeration: item 1 is ekf.
     expect_ok(
         &est,
-        "fmi2SetString(estimator = ekf)",
-        est.set_string(vr, "ekf"),
+        "fmi2SetInteger(estimator = 1, ekf)",
+        est.set_integer(&[vr], &[1]),
     )?;
     for i in [&traj, &plant, &est] {
         expect_ok(i, "fmi2SetupExperiment", i.setup())?;
