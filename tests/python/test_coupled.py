@@ -47,9 +47,12 @@ def test_python_system_is_the_default_ssp(packed, models):
     assert {n: m for n, (m, _) in comps.items()} == {n: m for n, (m, _) in q.DEFAULT_DESIGN.items()}
     truth = q.plant_true_sensors(models[q.PLANT], comps["plant"][1])
     assert len(truth) == 49
-    for name, (_, design) in q.DEFAULT_DESIGN.items():
+    for name, (model, design) in q.DEFAULT_DESIGN.items():
         bound = comps[name][1]
         for k, v in design.items():
+            # An Enumeration's item is bound as its value (ssv:Integer).
+            if models[model].variables[k].type == "Enumeration":
+                v = models[model].item_value(k, v)
             assert k in bound and bound[k] == v and type(bound[k]) is type(v), (name, k, bound.get(k))
         extra = {k: v for k, v in bound.items() if k not in design}
         if name in q.ESTIMATORS:

@@ -96,7 +96,8 @@ def test_trajectory_seed_changes_the_motion_reproducibly(packed):
 
 def test_trajectory_hold_stays_at_home(packed):
     home = [0.1, 0.5, -0.2, -1.0, 0.3, 0.8, -0.4]
-    sv = {"mode": "hold", **{f"home[{i}]": home[i - 1] for i in q.JOINTS}}
+    hold = q.fmu_items(packed[q.TRAJECTORY], "mode")["hold"]  # an Enumeration: its value
+    sv = {"mode": hold, **{f"home[{i}]": home[i - 1] for i in q.JOINTS}}
     r = simulate(packed[q.TRAJECTORY], stop_time=1.0, output_interval=0.01, start_values=sv)
     qd, v, a = trajectory_columns(r)
     assert np.allclose(qd, np.array(home)[None, :], rtol=0, atol=1e-12)
@@ -269,7 +270,8 @@ def test_estimator_default_ekf_follows_the_measurements(packed, models, recordin
 
 def test_estimator_fd_is_the_backward_difference(packed, recording):
     """estimator = "fd": q̂ = y_k, q̂̇ = (y_k − y_{k−1})/h, q̂̈ = (y_k − 2y_{k−1} + y_{k−2})/h²."""
-    r = run_estimator(packed, recording, {"estimator": "fd"}, stop=0.5)
+    fd = q.fmu_items(packed[q.ESTIMATOR], "estimator")["fd"]  # an Enumeration: its value
+    r = run_estimator(packed, recording, {"estimator": fd}, stop=0.5)
     inp = estimator_input(recording)
     n = len(r) - 1
     for i in q.JOINTS:

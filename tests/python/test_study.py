@@ -222,7 +222,7 @@ BAD = [
     ("[study]\nname = 't'\n[grid]\n'plant.stiffness' = [1.0, 2.0]\n", 'grid."plant.stiffness": plant has no variable "stiffness"'),
     ("[study]\nname = 't'\n[parameters]\n'plant.encoder.bits' = 12.5\n", 'parameters."plant.encoder.bits": invalid digit'),
     ("[study]\nname = 't'\n[parameters]\n'plant.q[1]' = 0.5\n", 'parameters."plant.q[1]": plant.q[1] is not a parameter'),
-    ("[study]\nname = 't'\nrobots = ['table_one', 'ur5e']\n", 'unknown robot "ur5e"'),
+    ("[study]\nname = 't'\nrobots = ['table_one', 'ur5e']\n", '"ur5e" is not an item of'),
     # A value of the right type that the plant refuses, at one point of the grid:
     ("[study]\nname = 't'\n[grid]\n'plant.K[1]' = [-5.0, 10000.0]\n",
      'grid."plant.K[1]": the point plant.K[1]=-5.0 is refused: '),
