@@ -88,7 +88,7 @@
     <ScalarVariable name="config_json" valueReference="2" description="Complete plant configuration as JSON (schema: plant::PlantConfig); replaces every other parameter when not empty" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
-    <ScalarVariable name="internal_step" valueReference="3" description="Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps" causality="parameter" variability="fixed">
+    <ScalarVariable name="internal_step" valueReference="3" description="Internal integration step (1e-6 s ≤ h ≤ 1e-4 s); a communication step of any length is integrated in internal steps on the grid t0 + k·h, with shorter pieces where it starts or ends between grid points" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="integrator" valueReference="4" description="Internal integrator: velocity_verlet (default) | symplectic_euler | rk4" causality="parameter" variability="fixed">

@@ -415,7 +415,7 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
         "internal_step",
         c.internal_step,
         "s",
-        "Internal integration step (≤ 1e-4 s); the communication step is split into whole internal steps",
+        "Internal integration step (1e-6 s ≤ h ≤ 1e-4 s); a communication step of any length is integrated in internal steps on the grid t0 + k·h, with shorter pieces where it starts or ends between grid points",
     );
     let integrator = b.integer(
         Var::enumeration_parameter("integrator", integrator_type(), "velocity_verlet")
