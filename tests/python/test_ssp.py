@@ -91,6 +91,25 @@ def harness_gs(system, tmp_path_factory):
     return q.run_harness(system[1], tmp_path_factory.mktemp("hg"), "--stop-time", str(STOP))
 
 
+#: libcosim (libcosimpy 0.0.6) ignores FMI 2.0 Enumeration variables ("Enumeration variable type
+#: not supported, variable … will be ignored"): every instance keeps its Enumerations' start
+#: values, so all four estimator instances run the default `ekf`. The harness runs that same
+#: configuration for the libcosim comparisons.
+AS_LIBCOSIM = [a for e in q.ESTIMATORS if e != "ekf" for a in ("--param", f"{e}.estimator=ekf")]
+
+
+@pytest.fixture(scope="module")
+def harness_jacobi_as_libcosim(system, tmp_path_factory):
+    return q.run_harness(
+        system[1], tmp_path_factory.mktemp("hjl"), "--stop-time", str(STOP), "--jacobi", *AS_LIBCOSIM
+    )
+
+
+@pytest.fixture(scope="module")
+def harness_gs_as_libcosim(system, tmp_path_factory):
+    return q.run_harness(system[1], tmp_path_factory.mktemp("hgl"), "--stop-time", str(STOP), *AS_LIBCOSIM)
+
+
 def test_extra_connectors_change_nothing(harness_gs, harness_default_gs):
     for name in COMPARED:
         np.testing.assert_array_equal(harness_gs[name], harness_default_gs[name], err_msg=name)
@@ -130,12 +149,21 @@ def libcosim(system, tmp_path_factory):
     return q.read_csv(out)
 
 
-def test_libcosim_equals_harness_jacobi(libcosim, harness_jacobi):
+def test_libcosim_ignores_enumerations_so_every_estimator_runs_ekf(libcosim, harness_jacobi):
+    """The limitation the comparisons below work around, checked so that it is noticed when
+    libcosim starts setting Enumerations: its kf instance gives the ekf's numbers, the harness's
+    does not."""
+    for i in q.JOINTS:
+        np.testing.assert_array_equal(libcosim[f"kf.qdd_hat[{i}]"], libcosim[f"ekf.qdd_hat[{i}]"])
+    assert not np.array_equal(harness_jacobi["kf.qdd_hat[1]"], harness_jacobi["ekf.qdd_hat[1]"])
+
+
+def test_libcosim_equals_harness_jacobi(libcosim, harness_jacobi_as_libcosim):
     """Both Jacobi. libcosim records from t_1 (its first step() also initializes). Its time is
     integer nanoseconds, converted to the double t and h it passes to doStep, which differ from
     the harness's t0 + k·h by an ulp now and then; positions agree to ~1e-15, accelerations (the
     stiff joint springs amplify those ulps) to a few 1e-9 of their range."""
-    lc, hj = libcosim, harness_jacobi
+    lc, hj = libcosim, harness_jacobi_as_libcosim
     assert len(lc["time"]) == N
     np.testing.assert_allclose(lc["time"], hj["time"][1:], rtol=0, atol=1e-12)
     worst = {}
@@ -282,7 +310,7 @@ def best_lag(jacobi: np.ndarray, gs: np.ndarray, lags=range(-1, 5), skip=200):
 @pytest.mark.parametrize(
     "jacobi_source", ["harness_jacobi", "libcosim"],
 )
-def test_gauss_seidel_to_jacobi_is_one_step_per_connection(request, jacobi_source, harness_gs):
+def test_gauss_seidel_to_jacobi_is_one_step_per_connection(request, jacobi_source):
     """trajectory → plant is one connection: the Jacobi plant follows the Gauss–Seidel plant
     one step later; trajectory → plant → estimator is two: the estimates lag two steps. The
     trajectory itself (no inputs) does not lag. Measured on smooth signals: the truth q, qd
@@ -290,7 +318,11 @@ def test_gauss_seidel_to_jacobi_is_one_step_per_connection(request, jacobi_sourc
     estimate, show lag 0 or 1 instead: the encoder noise is drawn per plant step, so it is
     aligned with the plant's own step, not delayed with the reference.)"""
     j = request.getfixturevalue(jacobi_source)
-    offset = 1 if jacobi_source == "libcosim" else 0  # libcosim has no t0 row
+    # libcosim runs every estimator as ekf (AS_LIBCOSIM), and has no t0 row.
+    harness_gs = request.getfixturevalue(
+        "harness_gs_as_libcosim" if jacobi_source == "libcosim" else "harness_gs"
+    )
+    offset = 1 if jacobi_source == "libcosim" else 0
     g = {n: harness_gs[n][offset:] for n in COMPARED}
     expected = {"trajectory.q_d": 0, "plant.q": 1, "plant.qd": 1, "ekf.q_hat": 2, "kf.q_hat": 2}
     print(f"\n{jacobi_source} vs harness (Gauss–Seidel): RMS difference per lag, joint 2")

@@ -22,6 +22,10 @@ pub struct JointDerivatives {
     pub qdd: f64,
 }
 
+/// Shortest interval [`BackwardDifference`] differences over \[s\] (1 µs: a thousandth of the
+/// usual 1 ms step, far above floating-point remainders of a master's time sums).
+pub const MIN_DIFFERENCE_INTERVAL: f64 = 1e-6;
+
 /// Backward differences: `v_k = (y_k − y_{k−1})/T`, `a_k = (v_k − v_{k−1})/T`.
 ///
 /// A missing sample holds `v` and `a`; the next valid sample is differenced over the whole
@@ -59,10 +63,13 @@ impl BackwardDifference {
         self.out
     }
 
-    /// One sample after a step `h`.
+    /// One sample after a step `h`. A sample less than [`MIN_DIFFERENCE_INTERVAL`] after the
+    /// last one used is not differenced (its quotient would be read noise over a rounding
+    /// remainder, such as the 1e-13 s last step a master takes to reach its stop time): the
+    /// estimate holds, and the next sample is differenced over the whole interval.
     pub fn step(&mut self, h: f64, y: Option<f64>) -> JointDerivatives {
         self.elapsed += h;
-        if let Some(y) = y {
+        if let Some(y) = y.filter(|_| self.elapsed >= MIN_DIFFERENCE_INTERVAL) {
             let v = (y - self.y_prev) / self.elapsed;
             let a = if self.seen >= 2 {
                 (v - self.out.qd) / self.elapsed
@@ -454,6 +461,27 @@ pub fn impulse_noise_gains(n: usize, mut run: impl FnMut(f64) -> (f64, f64)) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn backward_difference_holds_over_a_rounding_remainder_step() {
+        // y = c t² sampled at 1 ms, then a 1.6e-13 s remainder step whose reading carries a
+        // read-noise jump of 1e-5 rad: held, not differenced (it would give ~6e7 rad/s).
+        let (c, h) = (3.0, 1e-3);
+        let mut bd = BackwardDifference::default();
+        bd.reset(0.0);
+        let mut out = JointDerivatives::default();
+        for k in 1..=10 {
+            let t = k as f64 * h;
+            out = bd.step(h, Some(c * t * t));
+        }
+        let held = bd.step(1.6e-13, Some(c * 1e-4 + 1e-5));
+        assert_eq!((held.qd, held.qdd), (out.qd, out.qdd));
+        // The next sample is differenced over the whole interval since the last one used.
+        let t = 11.0 * h + 1.6e-13;
+        let next = bd.step(h, Some(c * t * t));
+        let v = (c * t * t - c * 1e-4) / (h + 1.6e-13);
+        assert!((next.qd - v).abs() < 1e-9, "{} vs {v}", next.qd);
+    }
 
     #[test]
     fn backward_difference_matches_closed_form_on_quadratic() {
