@@ -49,21 +49,8 @@ enum Cmd {
         /// Windows DLLs already in target/x86_64-pc-windows-gnu/release).
         #[arg(long)]
         no_build: bool,
-        /// The robot: `table_one` (the default), `panda`, or the path of a URDF file.
-        #[arg(long)]
-        robot: Option<String>,
-        /// The URDF link the chain ends at (default: the unique deepest link reached through
-        /// revolute/continuous joints).
-        #[arg(long)]
-        tip: Option<String>,
-        /// What URDF does not say (stiffness, rotor inertia, friction, controller gains, home):
-        /// a joints file (see fmu-src/robot/README.md); default: derived from the robot.
-        #[arg(long)]
-        joints: Option<PathBuf>,
-        /// Where each link's accelerometer sits: a layout file (see fmu-src/robot/README.md);
-        /// default: derived from each link's geometry.
-        #[arg(long)]
-        sensors: Option<PathBuf>,
+        #[command(flatten)]
+        robot: RobotArgs,
         /// Output directory (default: target/fmu for the default robot, else
         /// target/fmu/<robot name>).
         #[arg(long)]
@@ -137,19 +124,8 @@ enum Cmd {
         /// --robot out/<robot>/calibration.json).
         #[arg(long)]
         calibration: Option<PathBuf>,
-        /// The robot (as `pack --robot`): `table_one` (the default), `panda`, or a URDF path;
-        /// its FMUs are target/fmu/<robot>, packed first when missing or stale.
-        #[arg(long)]
-        robot: Option<String>,
-        /// `pack --tip` of the robot's URDF.
-        #[arg(long)]
-        tip: Option<String>,
-        /// `pack --joints` of the robot.
-        #[arg(long)]
-        joints: Option<PathBuf>,
-        /// `pack --sensors` of the robot.
-        #[arg(long)]
-        sensors: Option<PathBuf>,
+        #[command(flatten)]
+        robot: RobotArgs,
 
         /// Calibrate even if the calibration file is fresh.
         #[arg(long)]
@@ -206,19 +182,8 @@ enum Cmd {
         /// Never pack: run target/fmu/calibration.ssp as it is.
         #[arg(long)]
         no_pack: bool,
-        /// The robot (as `pack --robot`): `table_one` (the default), `panda`, or a URDF path;
-        /// its FMUs are target/fmu/<robot>, packed first when missing or stale.
-        #[arg(long)]
-        robot: Option<String>,
-        /// `pack --tip` of the robot's URDF.
-        #[arg(long)]
-        tip: Option<String>,
-        /// `pack --joints` of the robot.
-        #[arg(long)]
-        joints: Option<PathBuf>,
-        /// `pack --sensors` of the robot.
-        #[arg(long)]
-        sensors: Option<PathBuf>,
+        #[command(flatten)]
+        robot: RobotArgs,
     },
     /// One scored run: run a system (default target/fmu/default.ssp) and write per estimator
     /// and joint the q̇/q̈ RMSE, maximum error, lag and consistency as JSON.
@@ -261,6 +226,38 @@ fn robot_fmus(
         pack_into(ws, true, &dir, model.as_ref())?;
     }
     Ok(Some(dir))
+}
+
+/// The robot a command is for (`pack`, `demo`, `calibrate`).
+#[derive(clap::Args)]
+struct RobotArgs {
+    /// The robot: `table_one` (the default), `panda`, or the path of a URDF file (`demo` and
+    /// `calibrate`: its FMUs are target/fmu/<robot>, packed first when missing or stale).
+    #[arg(long)]
+    robot: Option<String>,
+    /// The URDF link the chain ends at (default: the unique deepest link reached through
+    /// revolute/continuous joints).
+    #[arg(long)]
+    tip: Option<String>,
+    /// What URDF does not say (stiffness, rotor inertia, friction, controller gains, home):
+    /// a joints file (see fmu-src/robot/README.md); default: derived from the robot.
+    #[arg(long)]
+    joints: Option<PathBuf>,
+    /// Where each link's accelerometer sits: a layout file (see fmu-src/robot/README.md);
+    /// default: derived from each link's geometry.
+    #[arg(long)]
+    sensors: Option<PathBuf>,
+}
+
+impl From<RobotArgs> for RobotRequest {
+    fn from(a: RobotArgs) -> Self {
+        Self {
+            robot: a.robot,
+            tip: a.tip,
+            joints: a.joints,
+            sensors: a.sensors,
+        }
+    }
 }
 
 fn order(jacobi: bool) -> Order {
@@ -315,18 +312,10 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
         Cmd::Pack {
             no_build,
             robot,
-            tip,
-            joints,
-            sensors,
             out,
             ..
         } => {
-            let req = RobotRequest {
-                robot,
-                tip,
-                joints,
-                sensors,
-            };
+            let req = RobotRequest::from(robot);
             // Every input is read and checked before anything is built or written.
             let model = robot_model(&req)?;
             let dir = out.unwrap_or_else(|| ws.robot_fmu_dir(&req));
@@ -394,16 +383,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             recalibrate,
             no_pipeline,
             robot,
-            tip,
-            joints,
-            sensors,
         } => {
-            let req = RobotRequest {
-                robot,
-                tip,
-                joints,
-                sensors,
-            };
+            let req = RobotRequest::from(robot);
             let fmu_dir = robot_fmus(&ws, &req, repack, no_pack)?;
             let out_root = out_root(&req);
             let out = out.unwrap_or_else(|| out_root.join("demo"));
@@ -495,16 +476,8 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             no_pack,
             robot,
-            tip,
-            joints,
-            sensors,
         } => {
-            let req = RobotRequest {
-                robot,
-                tip,
-                joints,
-                sensors,
-            };
+            let req = RobotRequest::from(robot);
             let fmu_dir = robot_fmus(&ws, &req, false, no_pack)?;
             let out = out.unwrap_or_else(|| {
                 out_root(&req).join(if temperature_cycle {
