@@ -1,68 +1,15 @@
 //! `Trajectory::sample` allocates nothing, for n = 2, 7 and 12 and every kind: a counting
 //! global allocator counts the allocations made by the test thread while it samples.
-//!
-//! This test binary is the only place of the crate with `unsafe`: implementing `GlobalAlloc`
-//! requires it. The library itself is `#![forbid(unsafe_code)]`.
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use trajectory::{
     CalibrationConfig, Hold, JointLimits, MinimumJerkConfig, MultiSineConfig, Reference,
     Trajectory, TrajectoryConfig, TrajectorySetup,
 };
 
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread while `ARMED` is set.
-    static COUNT: Cell<u64> = const { Cell::new(0) };
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note() {
-    // `try_with`: the thread-local may be gone during thread teardown.
-    let _ = ARMED.try_with(|a| {
-        if a.get() {
-            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-        }
-    });
-}
-
-// SAFETY: every method forwards to `System` with the caller's arguments unchanged, so the
-// `GlobalAlloc` contract holds exactly as for `System`; the bookkeeping touches only
-// const-initialised thread-locals of `Cell` type, which never allocate.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        // SAFETY: forwarded contract (see the impl comment).
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        // SAFETY: forwarded contract.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        // SAFETY: forwarded contract.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded contract.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
+/// Allocations made by this thread while `f` runs: the `allocation-counter` crate's counting
+/// global allocator (per thread, so the test harness's own threads do not count).
 fn allocations_during(f: impl FnOnce()) -> u64 {
-    COUNT.with(|c| c.set(0));
-    ARMED.with(|a| a.set(true));
-    f();
-    ARMED.with(|a| a.set(false));
-    COUNT.with(Cell::get)
+    allocation_counter::measure(f).count_total
 }
 
 /// The Table I arm for n = 7, else n bounded joints of ±2 rad.
