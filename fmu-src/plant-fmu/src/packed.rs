@@ -22,8 +22,8 @@ pub struct Packed {
 }
 
 /// The plant configuration of `model`: its chain (with the joints' rotor inertias `B`), and per
-/// joint the initial posture (`home`), `K`, friction, controller gains and the sensors'
-/// nominal and true mountings; everything else as [`PlantConfig::default`] has it. The
+/// joint the initial posture (`home`), `K`, friction, controller gains, the motor torque
+/// limit (the joint's effort limit) and the sensors' nominal and true mountings; everything else as [`PlantConfig::default`] has it. The
 /// plant takes one modal damping ratio for all joints: the joints' `damping_ratio` must agree.
 ///
 /// # Errors
@@ -54,6 +54,8 @@ pub fn plant_config(model: &RobotModel) -> Result<PlantConfig, ModelError> {
     let mut c = PlantConfig::for_custom_robot(chain, params)
         .map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
     c.joint.damping = Damping::ModalRatio { zeta };
+    // URDF `<limit effort>` (or the joints file's `effort_limit`): the drive's torque bound.
+    c.controller.torque_limit = Some(j.iter().map(|p| p.limits.effort).collect());
     c.validate()
         .map_err(|e| ModelError::error(format!("robot {:?}: {e}", model.name)))?;
     Ok(c)
@@ -91,4 +93,44 @@ pub fn packed(ctx: &Context) -> Result<Option<&'static Packed>, ModelError> {
     PACKED
         .get_or_try_insert(&p.text, || robot_table(&p.model, &p.text))
         .map(Some)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)] // tests may unwrap
+
+    use super::*;
+    use robot::{JointParams, Limits};
+
+    /// A packed robot's plant clips each motor torque at the joint's effort limit (the
+    /// URDF's `<limit effort>`, or the joints file's `effort_limit`).
+    #[test]
+    fn the_effort_limits_bound_the_motor_torque() {
+        let chain = kinematics::presets::panda();
+        let effort = [87.0, 86.0, 85.0, 84.0, 12.0, 11.0, 10.0];
+        let joints = (0..7)
+            .map(|i| JointParams {
+                stiffness: 1e4,
+                damping_ratio: 0.05,
+                rotor_inertia: 0.3,
+                viscous_friction: 0.0,
+                coulomb_friction: 0.0,
+                kp: 1000.0,
+                kd: 50.0,
+                home: 0.0,
+                limits: Limits {
+                    position: None,
+                    velocity: 2.0,
+                    acceleration: 10.0,
+                    effort: effort[i],
+                },
+            })
+            .collect();
+        let model = RobotModel::from_chain("arm", "test", chain, joints, None).unwrap();
+        let c = plant_config(&model).unwrap();
+        assert_eq!(
+            c.controller.torque_limit.as_deref(),
+            Some(effort.as_slice())
+        );
+    }
 }

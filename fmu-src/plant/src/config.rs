@@ -300,6 +300,10 @@ pub struct ControllerConfig {
     pub feedforward: Feedforward,
     /// Add the friction model at `q̇_d` to the motor torque (only if friction is enabled).
     pub friction_feedforward: bool,
+    /// Motor torque saturation per joint \[Nm\] (> 0): the commanded `τ_m` is clipped to
+    /// `±torque_limit[i]`, as a drive's current limit does. `None` (the default): unlimited.
+    /// A robot packed from a URDF takes its joints' `<limit effort>` here.
+    pub torque_limit: Option<Vec<f64>>,
 }
 
 impl Default for ControllerConfig {
@@ -310,6 +314,7 @@ impl Default for ControllerConfig {
             kd: vec![120.0, 120.0, 80.0, 80.0, 40.0, 20.0, 20.0],
             feedforward: Feedforward::InverseDynamics,
             friction_feedforward: true,
+            torque_limit: None,
         }
     }
 }
@@ -758,6 +763,11 @@ impl PlantConfig {
         let c = &self.controller;
         non_negative_all("controller.kp", &c.kp)?;
         non_negative_all("controller.kd", &c.kd)?;
+        if let Some(limit) = &c.torque_limit {
+            for (i, &v) in limit.iter().enumerate() {
+                positive(&format!("controller.torque_limit[{i}]"), v)?;
+            }
+        }
 
         let e = &self.encoder;
         if !(1..=31).contains(&e.bits) {
@@ -837,6 +847,9 @@ impl PlantConfig {
         }
         if let Some(k) = &self.torque_sensor.eq9_stiffness {
             lengths.push(("torque_sensor.eq9_stiffness", k.len()));
+        }
+        if let Some(l) = &self.controller.torque_limit {
+            lengths.push(("controller.torque_limit", l.len()));
         }
         for (name, v) in [
             (

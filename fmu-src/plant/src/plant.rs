@@ -320,6 +320,9 @@ struct Params {
     vs: f64,
     kp: JointVector,
     kd: JointVector,
+    /// `|τ_m|` bound per joint (`f64::MAX` without `controller.torque_limit`: finite, so that
+    /// the state's JSON form keeps it).
+    tau_m_max: JointVector,
     controller: bool,
     eq9_k_inv: JointVector,
     lsb: f64,
@@ -601,6 +604,10 @@ impl Plant {
             vs: f.coulomb_velocity,
             kp: JointVector::from_column_slice(&config.controller.kp),
             kd: JointVector::from_column_slice(&config.controller.kd),
+            tau_m_max: match &config.controller.torque_limit {
+                Some(l) => JointVector::from_column_slice(l),
+                None => JointVector::from_element(n, f64::MAX),
+            },
             controller: config.controller.enabled,
             eq9_k_inv: match &config.torque_sensor.eq9_stiffness {
                 Some(k9) => JointVector::from_column_slice(k9),
@@ -1393,11 +1400,12 @@ impl Rates {
             let t = &self.targets;
             let [q, qd, th, thd] = s.slices();
             let [_, _, out_tau_j, out_tau_m] = out.slices_mut();
-            let (k, d, kp, kd) = (
+            let (k, d, kp, kd, tau_m_max) = (
                 p.k.as_slice(),
                 p.d.as_slice(),
                 p.kp.as_slice(),
                 p.kd.as_slice(),
+                p.tau_m_max.as_slice(),
             );
             let (theta_d, theta_dot_d, tau_ff) = (
                 t.theta_d.as_slice(),
@@ -1409,14 +1417,19 @@ impl Rates {
                 self.inputs.tau_ext.as_slice(),
             );
             let n = len.get();
-            first!(n; q, qd, th, thd, k, d, kp, kd, theta_d, theta_dot_d, tau_ff, tau_ext);
+            first!(n; q, qd, th, thd, k, d, kp, kd, tau_m_max, theta_d, theta_dot_d, tau_ff, tau_ext);
             first!(mut n; out_tau_j, out_tau_m, tau);
             for i in 0..n {
                 // τ_J = K (θ − q) + D (θ̇ − q̇)
                 let tau_j = k[i] * (th[i] - q[i]) + d[i] * (thd[i] - qd[i]);
                 out_tau_j[i] = tau_j;
                 out_tau_m[i] = if p.controller {
-                    kp[i] * (theta_d[i] - th[i]) + kd[i] * (theta_dot_d[i] - thd[i]) + tau_ff[i]
+                    let tau_m = kp[i] * (theta_d[i] - th[i])
+                        + kd[i] * (theta_dot_d[i] - thd[i])
+                        + tau_ff[i];
+                    // Drive saturation; `clamp` at ±f64::MAX returns a finite τ_m unchanged
+                    // (bit-identical without a limit).
+                    tau_m.clamp(-tau_m_max[i], tau_m_max[i])
                 } else {
                     0.0
                 };

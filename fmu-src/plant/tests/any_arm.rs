@@ -297,3 +297,62 @@ fn custom_robots_save_and_restore() {
         }
     }
 }
+
+/// `controller.torque_limit` (a URDF's `<limit effort>` for packed robots) clips the motor
+/// torque: never beyond the bound, at the bound while the unclipped drive asked for more, and
+/// tracking suffers; a bound nothing reaches changes no bit of the run; a bound of the wrong
+/// length or not positive is refused, naming it.
+#[test]
+fn motor_torque_limit_saturates_the_drive() {
+    let n = 3;
+    let base = custom_config(n).ideal_sensors();
+    let run = |cfg: &PlantConfig| {
+        let mut p = Plant::new(cfg.clone()).unwrap();
+        let mut tau_m = Vec::new();
+        let mut q = Vec::new();
+        drive_sine(&mut p, 800, |p| {
+            tau_m.push(p.outputs().tau_m.clone());
+            q.push(p.outputs().q.clone());
+        });
+        (tau_m, q)
+    };
+    let (free_tau, free_q) = run(&base);
+    let peak: Vec<f64> = (0..n)
+        .map(|i| free_tau.iter().map(|t| t[i].abs()).fold(0.0, f64::max))
+        .collect();
+    assert!(peak.iter().all(|&m| m > 0.0), "{peak:?}");
+
+    let mut unreached = base.clone();
+    unreached.controller.torque_limit = Some(peak.iter().map(|m| 2.0 * m).collect());
+    assert_eq!(run(&unreached), (free_tau.clone(), free_q.clone()));
+
+    let limit: Vec<f64> = peak.iter().map(|m| 0.6 * m).collect();
+    let mut clipped = base.clone();
+    clipped.controller.torque_limit = Some(limit.clone());
+    let (tau, q) = run(&clipped);
+    for i in 0..n {
+        assert!(tau.iter().all(|t| t[i].abs() <= limit[i]), "joint {i}");
+        assert!(
+            tau.iter().any(|t| t[i].abs() == limit[i]),
+            "joint {i} never saturated"
+        );
+    }
+    let deviation = |a: &[JointVector], b: &[JointVector]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).amax())
+            .fold(0.0, f64::max)
+    };
+    assert!(deviation(&q, &free_q) > 1e-4, "{}", deviation(&q, &free_q));
+
+    let mut short = base.clone();
+    short.controller.torque_limit = Some(vec![1.0; n - 1]);
+    assert!(matches!(
+        short.validate(),
+        Err(PlantError::WrongLength { ref parameter, len: 2, n: 3 }) if parameter == "controller.torque_limit"
+    ));
+    let mut zero = base;
+    zero.controller.torque_limit = Some(vec![1.0, 0.0, 1.0]);
+    let e = zero.validate().unwrap_err();
+    assert!(e.to_string().contains("controller.torque_limit[1]"), "{e}");
+}
