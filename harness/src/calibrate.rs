@@ -10,9 +10,9 @@
 //! (`q_ref[i]`, `qd_ref[i]`, `qdd_ref[i]`; the paper's external tracking), and the
 //! trajectory's `excited_joint` (`calibration_joint`). Its `calibration.sensor_cutoff` is the
 //! plant's `acc.cutoff` (0 when the plant's `acc.filter` is off): the calibrator runs the
-//! sensor's own low-pass on its motion features. `calibration.output_file` is
-//! `calibration.json` (relative: the runner's working directory; `harness calibrate` replaces
-//! it with `--out`). The calibrator's estimator is `kf` (encoder only: its estimates are not
+//! sensor's own low-pass on its motion features. The SSP binds no String
+//! (masters such as OMSimulator refuse String bindings): its calibration is the calibrator's
+//! `cal[i].*` outputs, and `harness calibrate` adds `calibration.output_file` = `--out`. The calibrator's estimator is `kf` (encoder only: its estimates are not
 //! used here and it does not need the sensor model being calibrated).
 //!
 //! The sequence ([`CalibrationSequence::default`], the values the calibration engineer found

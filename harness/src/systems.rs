@@ -14,6 +14,8 @@
 //!   (the paper's external tracking) and `trajectory.excited_joint` as `calibration_joint`;
 //!   `calibration.sensor_cutoff` is the plant's `acc.cutoff` (0 when `acc.filter` is off); it
 //!   ends at the trajectory's calculated `duration` plus [`EXTRA_STEPS`] steps of [`STEP`].
+//!   It binds no String: the calibration is the calibrator's `cal[i].*` outputs; a runner
+//!   that wants the file sets `calibration.output_file` (`harness calibrate` does, `--out`).
 //! - **study** ([`study_ssd`], built from default.ssp by `demo`): default.ssp with `ekf` given
 //!   a calibration file instead of the true sensors, which go to a copy `ekf_true`, and
 //!   `ekf_nominal`, an `ekf` with the estimator's default (nominal) sensors.
@@ -661,11 +663,6 @@ pub fn calibration_ssd(
         CALIBRATOR_INSTANCE,
         "calibration.method",
         Text("tracked".into()),
-    )?;
-    b.bind(
-        CALIBRATOR_INSTANCE,
-        "calibration.output_file",
-        Text("calibration.json".into()),
     )?;
     b.bind(
         CALIBRATOR_INSTANCE,

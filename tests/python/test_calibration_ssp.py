@@ -4,8 +4,9 @@ harness.
 The system: JointTrajectory (``mode = "calibration"``) → FlexibleJointArm (25 °C) →
 JointStateEstimator (``mode = "calibrate"``), with an Integer connection
 (``trajectory.excited_joint → calibrator.calibration_joint``) and String, Integer and Boolean
-parameter bindings. Its calibrator writes ``calibration.output_file = "calibration.json"``,
-relative to the master's working directory.
+parameter bindings and no String binding (OMSimulator and Simulink-style masters refuse them):
+the calibration is the calibrator's ``cal[i].*`` outputs; a runner that wants the JSON file
+sets ``calibration.output_file`` (``harness calibrate`` does, and so does this test).
 
 libcosim runs it in its own working directory for 31.5 s: joint 1's window (31 s) closes, the
 calibrator solves sensor 1 and writes the file; libcosim's teardown terminates the FMU, which
@@ -37,6 +38,13 @@ def ssd_text(ssp):
         return z.read("SystemStructure.ssd").decode()
 
 
+def test_no_packed_system_binds_a_string(packed):
+    for name in ("default.ssp", "calibration.ssp"):
+        text = ssd_text(packed[name])
+        assert "<ssv:Parameter" in text, name
+        assert "ssv:String" not in text, name
+
+
 def test_calibration_ssp_declares_the_calibration_system(packed):
     ssp = packed["calibration.ssp"]
     comps = q.ssd_components(ssp)
@@ -49,7 +57,7 @@ def test_calibration_ssp_declares_the_calibration_system(packed):
     assert comps["trajectory"][1]["mode"] == traj_mode["calibration"]
     assert comps["plant"][1]["temperature.varying"] is False
     assert comps["calibrator"][1]["mode"] == est_mode["calibrate"]
-    assert comps["calibrator"][1]["calibration.output_file"] == "calibration.json"
+    assert "calibration.output_file" not in comps["calibrator"][1]
     conns = q.ssd_connections(ssp)
     assert ("trajectory", "excited_joint", "calibrator", "calibration_joint") in conns
     for i in q.JOINTS:
