@@ -531,6 +531,128 @@ impl Default for AccelerometerConfig {
     }
 }
 
+/// Degrees to radians.
+const DEG: f64 = PI / 180.0;
+
+/// One MEMS rate gyroscope per link, in the accelerometer's (true) sensor frame: the gyro of a
+/// Bosch BMI088 6-axis IMU (`fmu-src/plant/MODEL.md` §4.6 has every figure with its tag).
+///
+/// Per axis, at every internal step: `y = ω_S + b + w(t) + δ (T − 25) + σ n`, with `ω_S = ^SR_i
+/// ω_i` the link's true angular velocity in sensor axes, `b` the constant zero-rate offset,
+/// `w` a random walk (the bias instability), `δ` the offset's temperature drift and `n` white
+/// noise; then a second-order Butterworth low-pass (bilinear at the internal rate) and, at each
+/// sample, saturation at `±range`. Everything in rad/s. Off by default (`enabled = false`):
+/// the plant then draws nothing for it and every other output is what it was without a gyro.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GyroConfig {
+    /// Gyroscopes simulated (and their outputs written); false: outputs 0.
+    pub enabled: bool,
+    /// Rate noise density, axes x, y, z \[(rad/s)/√Hz\], one-sided (0.014 °/s/√Hz
+    /// \[unverified\]: 2.44e-4).
+    pub noise_density: [f64; 3],
+    /// Zero-rate offset at 25 °C per sensor and axis \[rad/s\] (uniform in ±1 °/s
+    /// \[unverified\]).
+    pub bias: AxisValues,
+    /// Rate random walk of the bias `w` \[(rad/s)/√s\]: per internal step `w` moves by
+    /// `bias_random_walk · √h · N(0, 1)`. Default 1.68e-6, derived from the bias instability of
+    /// 2 °/h \[unverified\] (`MODEL.md` §4.6).
+    pub bias_random_walk: f64,
+    /// Zero-rate offset temperature drift `δ` per sensor and axis \[rad/s per °C\] (±0.015 °/s/K
+    /// \[unverified\], signs drawn from the seed).
+    pub offset_drift: AxisValues,
+    /// Low-pass cut-off \[Hz\] (230 \[unverified\]: a BMI088 filter setting).
+    pub cutoff_hz: f64,
+    /// Measurement range ± \[rad/s\] (2000 °/s \[src: BMI088 data sheet\] = 34.9 rad/s).
+    pub range: f64,
+    /// White noise on.
+    pub noise: bool,
+    /// Low-pass filter on.
+    pub filter: bool,
+    /// Constant zero-rate offset on.
+    pub bias_enabled: bool,
+    /// Bias random walk (bias instability) on.
+    pub random_walk: bool,
+    /// Offset temperature drift on.
+    pub temperature_effects: bool,
+    /// Saturation at the range on.
+    pub saturation: bool,
+}
+
+impl Default for GyroConfig {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            noise_density: [0.014 * DEG; 3],
+            bias: AxisValues::SeededUniform { max_abs: DEG },
+            bias_random_walk: DEFAULT_GYRO_RANDOM_WALK,
+            offset_drift: AxisValues::SeededSigns {
+                magnitude: 0.015 * DEG,
+            },
+            cutoff_hz: 230.0,
+            range: 2000.0 * DEG,
+            noise: true,
+            filter: true,
+            bias_enabled: true,
+            random_walk: true,
+            temperature_effects: true,
+            saturation: true,
+        }
+    }
+}
+
+/// The default rate random walk of the gyro's bias \[(rad/s)/√s\], derived from the BMI088's
+/// bias instability `B` = 2 °/h \[unverified\]: the random walk whose Allan deviation
+/// `K √(τ/3)` reaches `B` at τ = 100 s, `K = B √(3/τ)` = 1.68e-6 \[derived, approx: a
+/// random walk stands in for the flicker floor the figure describes\].
+pub const DEFAULT_GYRO_RANDOM_WALK: f64 = 2.0 / 3600.0 * DEG * 0.173_205_080_756_887_72;
+
+/// Which sensor of a link a fault hits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultSensor {
+    /// The accelerometer (all three axes).
+    #[default]
+    Acc,
+    /// The gyroscope (all three axes; needs `gyro.enabled`).
+    Gyro,
+}
+
+/// What a fault does to its sensor's three axes (`MODEL.md` §4.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// No fault.
+    #[default]
+    None,
+    /// The reading holds the sample of the last internal step at or before `time`.
+    Stuck,
+    /// `size` (m/s² for the accelerometer, rad/s for the gyro) is added to every reading from
+    /// `time` on (before saturation).
+    BiasStep,
+    /// Every reading from `time` on is NaN.
+    Dropout,
+    /// The sensor's white noise is multiplied by `size` (≥ 0) on the internal steps in
+    /// `[time, time + duration)`.
+    NoiseBurst,
+}
+
+/// One fault slot of a link.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaultConfig {
+    /// The sensor it hits.
+    pub sensor: FaultSensor,
+    /// What it does.
+    pub kind: FaultKind,
+    /// Onset, simulation time \[s\] (≥ 0).
+    pub time: f64,
+    /// Size: the bias step (m/s² or rad/s), or the noise factor of a burst (≥ 0).
+    pub size: f64,
+    /// Length of a noise burst \[s\] (≥ 0).
+    pub duration: f64,
+}
+
 /// Sensor temperature `T(t) = mean + amplitude · sin(ω t)` (paper eq. 11: 25 + 25 sin(t/2) °C);
 /// held at `mean` when not varying. Not measured: the estimator never sees it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -586,8 +708,12 @@ pub struct PlantConfig {
     pub torque_sensor: TorqueSensorConfig,
     /// Link accelerometers.
     pub accelerometer: AccelerometerConfig,
-    /// Accelerometer temperature.
+    /// Accelerometer (and gyro) temperature.
     pub temperature: TemperatureConfig,
+    /// Link gyroscopes (off by default).
+    pub gyro: GyroConfig,
+    /// Sensor faults: empty (none, the default) or one slot per link 1..n.
+    pub faults: Vec<FaultConfig>,
 }
 
 /// Home posture of the Table I arm (equal to `trajectory::HOME`; a test checks it).
@@ -609,6 +735,8 @@ impl Default for PlantConfig {
             torque_sensor: TorqueSensorConfig::default(),
             accelerometer: AccelerometerConfig::default(),
             temperature: TemperatureConfig::default(),
+            gyro: GyroConfig::default(),
+            faults: Vec::new(),
         }
     }
 }
@@ -713,6 +841,15 @@ impl PlantConfig {
             a.bias_enabled,
             a.saturation,
         ) = (false, false, false, false, false);
+        let g = &mut self.gyro;
+        (
+            g.noise,
+            g.filter,
+            g.bias_enabled,
+            g.random_walk,
+            g.temperature_effects,
+            g.saturation,
+        ) = (false, false, false, false, false, false);
         self.temperature.varying = false;
         self
     }
@@ -821,6 +958,35 @@ impl PlantConfig {
         finite("temperature.mean", tc.mean)?;
         finite("temperature.amplitude", tc.amplitude)?;
         finite("temperature.angular_frequency", tc.angular_frequency)?;
+
+        let g = &self.gyro;
+        non_negative_all("gyro.noise_density", &g.noise_density)?;
+        axis_values("gyro.bias", &g.bias)?;
+        non_negative("gyro.bias_random_walk", g.bias_random_walk)?;
+        axis_values("gyro.offset_drift", &g.offset_drift)?;
+        cutoff("gyro.cutoff_hz", g.cutoff_hz, nyquist)?;
+        positive("gyro.range", g.range)?;
+
+        for (i, f) in self.faults.iter().enumerate() {
+            let name = |field: &str| format!("faults[{i}].{field}");
+            non_negative(&name("time"), f.time)?;
+            finite(&name("size"), f.size)?;
+            non_negative(&name("duration"), f.duration)?;
+            if f.kind == FaultKind::NoiseBurst && f.size < 0.0 {
+                return Err(invalid(
+                    &name("size"),
+                    f.size,
+                    "must be >= 0 for a noise burst (the noise's factor)",
+                ));
+            }
+            if f.kind != FaultKind::None && f.sensor == FaultSensor::Gyro && !g.enabled {
+                return Err(invalid(
+                    &name("sensor"),
+                    f64::NAN,
+                    "is the gyro, but the gyro is disabled (gyro.enabled = false)",
+                ));
+            }
+        }
         self.check_step_stability(&chain)
     }
 
@@ -857,10 +1023,15 @@ impl PlantConfig {
                 &self.accelerometer.offset_drift,
             ),
             ("accelerometer.bias.values", &self.accelerometer.bias),
+            ("gyro.offset_drift.values", &self.gyro.offset_drift),
+            ("gyro.bias.values", &self.gyro.bias),
         ] {
             if let AxisValues::Explicit { values } = v {
                 lengths.push((name, values.len()));
             }
+        }
+        if !self.faults.is_empty() {
+            lengths.push(("faults", self.faults.len()));
         }
         match lengths.into_iter().find(|&(_, len)| len != n) {
             Some((parameter, len)) => Err(PlantError::WrongLength {

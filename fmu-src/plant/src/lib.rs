@@ -114,10 +114,11 @@ mod plant;
 mod tanh;
 
 pub use config::{
-    AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_INITIAL_Q, Damping, EncoderConfig,
-    Feedforward, FrictionConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, MIN_INTERNAL_STEP,
-    PlantConfig, REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY,
-    TemperatureConfig, TorqueSensorConfig, default_nominal_poses, default_true_poses,
+    AccelerometerConfig, AxisValues, ControllerConfig, DEFAULT_GYRO_RANDOM_WALK, DEFAULT_INITIAL_Q,
+    Damping, EncoderConfig, FaultConfig, FaultKind, FaultSensor, Feedforward, FrictionConfig,
+    GyroConfig, Integrator, JointConfig, MAX_INTERNAL_STEP, MIN_INTERNAL_STEP, PlantConfig,
+    REFERENCE_TEMPERATURE, Robot, RobotParameters, STANDARD_GRAVITY, TemperatureConfig,
+    TorqueSensorConfig, default_nominal_poses, default_true_poses,
 };
 pub use filters::{Butterworth2, FirstOrderLowPass};
 pub use plant::{

@@ -16,7 +16,8 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::PlantError;
 use crate::config::{
-    AxisValues, Feedforward, Integrator, PlantConfig, REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
+    AxisValues, FaultKind, FaultSensor, Feedforward, Integrator, PlantConfig,
+    REFERENCE_TEMPERATURE, STANDARD_GRAVITY,
 };
 use crate::filters::{Butterworth2, FirstOrderLowPass};
 use crate::tanh::tanh_lanes;
@@ -82,6 +83,12 @@ pub struct PlantOutputs {
     pub acc: Vec<Vector3<f64>>,
     /// True specific force at the true sensor poses, in sensor axes \[m/s²\].
     pub acc_true: Vec<Vector3<f64>>,
+    /// Gyroscope readings, link 1..n, in the accelerometer's sensor axes \[rad/s\] (0 with
+    /// the gyro disabled).
+    pub gyro: Vec<Vector3<f64>>,
+    /// True angular velocity of each link in its sensor axes, `^SR_i ω_i` \[rad/s\] (0 with
+    /// the gyro disabled).
+    pub gyro_true: Vec<Vector3<f64>>,
     /// True link position `q` \[rad\].
     pub q: JointVector,
     /// True link velocity `q̇` \[rad/s\].
@@ -241,6 +248,10 @@ pub struct SensorTruth {
     pub bias: Vec<Vector3<f64>>,
     /// Offset drift per sensor, sensor axes, as read back \[m/s² per °C\] (zero if disabled).
     pub offset_drift: Vec<Vector3<f64>>,
+    /// Gyro zero-rate offset at 25 °C per sensor, sensor axes \[rad/s\] (zero if disabled).
+    pub gyro_bias: Vec<Vector3<f64>>,
+    /// Gyro offset drift per sensor, sensor axes \[rad/s per °C\] (zero if disabled).
+    pub gyro_offset_drift: Vec<Vector3<f64>>,
     /// Joint stiffness `K` \[Nm/rad\].
     pub stiffness: JointVector,
     /// Joint damping `D` actually used \[Nm·s/rad\].
@@ -360,6 +371,89 @@ struct Params {
     acc_noise_any: bool,
     /// `(sin ω h, cos ω h)` of the temperature cycle over one internal step.
     temp_step: (f64, f64),
+    /// Gyroscopes simulated.
+    gyro: bool,
+    /// Per-sample σ of the gyro white noise at the internal rate per axis \[rad/s\].
+    gyro_sigma: [f64; 3],
+    /// Whether any gyro axis draws noise.
+    gyro_noise_any: bool,
+    /// σ of the bias random walk's move per internal step \[rad/s\] (0: off).
+    gyro_walk_sigma: f64,
+    /// Gyro low-pass (used with `gyro.filter`).
+    gyro_lpf: Butterworth2,
+    /// Gyro zero-rate offset per sensor and axis \[rad/s\].
+    gyro_bias: Vec<[f64; 3]>,
+    /// Gyro offset drift per sensor and axis \[rad/s per °C\].
+    gyro_drift: Vec<[f64; 3]>,
+    /// The fixed part `F_i` of each joint's rotation `^{i−1}R_i = F_i Rz(θ_i)` (the gyros'
+    /// angular-velocity recursion).
+    joint_fixed: Vec<Rotation3<f64>>,
+    /// One fault per link (`FaultKind::None` without one).
+    faults: Vec<Fault>,
+    /// Whether any link has a fault.
+    faults_any: bool,
+}
+
+/// A link's fault as the sensors apply it (`MODEL.md` §4.7).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Fault {
+    /// On the gyro (else the accelerometer).
+    gyro: bool,
+    kind: FaultKind,
+    /// Onset \[s\].
+    time: f64,
+    /// End of a noise burst, `time + duration` \[s\].
+    end: f64,
+    /// A bias step in the sensor's internal unit (V for the accelerometer, rad/s for the
+    /// gyro), or a noise burst's factor.
+    size: f64,
+}
+
+impl Fault {
+    const NONE: Self = Self {
+        gyro: false,
+        kind: FaultKind::None,
+        time: 0.0,
+        end: 0.0,
+        size: 0.0,
+    };
+
+    #[inline(always)]
+    fn is(&self, gyro: bool, kind: FaultKind) -> bool {
+        self.kind == kind && self.gyro == gyro
+    }
+
+    /// The white noise's factor at the internal step ending at `t`.
+    #[inline(always)]
+    fn noise_factor(&self, gyro: bool, t: f64) -> f64 {
+        if self.is(gyro, FaultKind::NoiseBurst) && t >= self.time && t < self.end {
+            self.size
+        } else {
+            1.0
+        }
+    }
+
+    /// Whether the sensor's held sample stays as it is at the internal step ending at `t`.
+    #[inline(always)]
+    fn holds(&self, gyro: bool, t: f64) -> bool {
+        self.is(gyro, FaultKind::Stuck) && t > self.time
+    }
+
+    /// The bias step added to a reading sampled at `t` (0 before the onset).
+    #[inline(always)]
+    fn step_at(&self, gyro: bool, t: f64) -> f64 {
+        if self.is(gyro, FaultKind::BiasStep) && t >= self.time {
+            self.size
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether a reading sampled at `t` is lost (NaN).
+    #[inline(always)]
+    fn drops(&self, gyro: bool, t: f64) -> bool {
+        self.is(gyro, FaultKind::Dropout) && t >= self.time
+    }
 }
 
 /// Sensor filter states and random streams.
@@ -376,6 +470,19 @@ struct Sensors {
     rng_encoder: ChaCha8Rng,
     rng_torque: ChaCha8Rng,
     rng_accel: ChaCha8Rng,
+    /// Gyro low-pass states, per sensor and axis.
+    gyro_state: Vec<[[f64; 2]; 3]>,
+    /// Gyro rates after the low-pass (the held samples) \[rad/s\].
+    gyro_rate: Vec<[f64; 3]>,
+    /// True angular velocity in sensor axes at the end of the last internal step or piece
+    /// \[rad/s\].
+    gyro_true: Vec<Vector3<f64>>,
+    /// The gyros' bias random walk \[rad/s\].
+    gyro_walk: Vec<[f64; 3]>,
+    /// Stream 5: gyro white noise.
+    rng_gyro: ChaCha8Rng,
+    /// Stream 6: the gyro bias random walk.
+    rng_gyro_walk: ChaCha8Rng,
 }
 
 /// What a rate evaluation reads and writes besides the state it evaluates at and its result:
@@ -436,6 +543,8 @@ struct Work {
     k4: Derivative,
     /// The accelerometers' Gaussian samples of one internal step.
     noise: Vec<[f64; 3]>,
+    /// The gyros' Gaussian samples of one internal step.
+    gyro_noise: Vec<[f64; 3]>,
     /// What [`Plant::step`] restores when the state diverges.
     snapshot: Snapshot,
 }
@@ -450,6 +559,7 @@ impl Work {
             k3: Derivative::zeros(n),
             k4: Derivative::zeros(n),
             noise: vec![[0.0; 3]; n],
+            gyro_noise: vec![[0.0; 3]; n],
             snapshot: Snapshot::new(n),
         }
     }
@@ -549,37 +659,56 @@ impl Plant {
             r
         };
         let mut rng_params = stream(4);
-        // Sensor by sensor, axes x, y, z.
-        let mut resolve = |v: &AxisValues| -> Vec<[f64; 3]> {
-            match v {
-                AxisValues::Explicit { values } => values.clone(),
-                AxisValues::SeededSigns { magnitude } => (0..n)
-                    .map(|_| {
-                        std::array::from_fn(|_| {
-                            if rng_params.random::<bool>() {
-                                *magnitude
-                            } else {
-                                -*magnitude
-                            }
-                        })
-                    })
-                    .collect(),
-                AxisValues::SeededUniform { max_abs } => (0..n)
-                    .map(|_| {
-                        std::array::from_fn(|_| max_abs * (2.0 * rng_params.random::<f64>() - 1.0))
-                    })
-                    .collect(),
-            }
-        };
         let drift_g = if a.temperature_effects {
-            resolve(&a.offset_drift)
+            resolve_axis_values(&a.offset_drift, n, &mut rng_params)
         } else {
             vec![[0.0; 3]; n]
         };
         let bias_g = if a.bias_enabled {
-            resolve(&a.bias)
+            resolve_axis_values(&a.bias, n, &mut rng_params)
         } else {
             vec![[0.0; 3]; n]
+        };
+        // The gyros' seeded values on a stream of their own (7), drawn only with the gyro on.
+        let g = &config.gyro;
+        let mut rng_gyro_params = stream(7);
+        let gyro_drift = if g.enabled && g.temperature_effects {
+            resolve_axis_values(&g.offset_drift, n, &mut rng_gyro_params)
+        } else {
+            vec![[0.0; 3]; n]
+        };
+        let gyro_bias = if g.enabled && g.bias_enabled {
+            resolve_axis_values(&g.bias, n, &mut rng_gyro_params)
+        } else {
+            vec![[0.0; 3]; n]
+        };
+        let gyro_sigma = if g.enabled && g.noise {
+            g.noise_density.map(|d| d * (0.5 / h).sqrt())
+        } else {
+            [0.0; 3]
+        };
+        let faults: Vec<Fault> = if config.faults.is_empty() {
+            vec![Fault::NONE; n]
+        } else {
+            config
+                .faults
+                .iter()
+                .map(|f| {
+                    let gyro = f.sensor == FaultSensor::Gyro;
+                    Fault {
+                        gyro,
+                        kind: f.kind,
+                        time: f.time,
+                        end: f.time + f.duration,
+                        // A bias step on the accelerometer in volts, read back as `size` m/s².
+                        size: if f.kind == FaultKind::BiasStep && !gyro {
+                            f.size * a.sensitivity / STANDARD_GRAVITY
+                        } else {
+                            f.size
+                        },
+                    }
+                })
+                .collect()
         };
         let to_ms2 = |v: &[[f64; 3]]| -> Vec<Vector3<f64>> {
             v.iter()
@@ -647,12 +776,28 @@ impl Plant {
             acc_noise: accel_sigma.map(|s| a.sensitivity * s),
             acc_noise_any: accel_sigma.iter().any(|&s| s > 0.0),
             temp_step: (config.temperature.angular_frequency * h).sin_cos(),
+            gyro: g.enabled,
+            gyro_sigma,
+            gyro_noise_any: gyro_sigma.iter().any(|&s| s > 0.0),
+            gyro_walk_sigma: if g.enabled && g.random_walk {
+                g.bias_random_walk * h.sqrt()
+            } else {
+                0.0
+            },
+            gyro_lpf: Butterworth2::new(g.cutoff_hz, h),
+            gyro_bias: gyro_bias.clone(),
+            gyro_drift: gyro_drift.clone(),
+            joint_fixed: chain.joints.iter().map(|j| j.fixed_rotation()).collect(),
+            faults_any: faults.iter().any(|f| f.kind != FaultKind::None),
+            faults,
         };
         let truth = SensorTruth {
             nominal_poses: a.nominal_poses.clone(),
             true_poses: a.true_poses.clone(),
             bias: to_ms2(&bias_g),
             offset_drift: to_ms2(&drift_g),
+            gyro_bias: gyro_bias.iter().map(|r| Vector3::from(*r)).collect(),
+            gyro_offset_drift: gyro_drift.iter().map(|r| Vector3::from(*r)).collect(),
             stiffness: k.clone(),
             damping: d,
             rotor_inertia: b,
@@ -675,6 +820,12 @@ impl Plant {
             rng_encoder: stream(1),
             rng_torque: stream(2),
             rng_accel: stream(3),
+            gyro_state: vec![[[0.0; 2]; 3]; n],
+            gyro_rate: vec![[0.0; 3]; n],
+            gyro_true: vec![Vector3::zeros(); n],
+            gyro_walk: vec![[0.0; 3]; n],
+            rng_gyro: stream(5),
+            rng_gyro_walk: stream(6),
         };
         let rates = Rates {
             dynamics: ChainDynamics::new(chain),
@@ -696,6 +847,8 @@ impl Plant {
                 tau_j_meas: g0.clone(),
                 acc: vec![Vector3::zeros(); n],
                 acc_true: vec![Vector3::zeros(); n],
+                gyro: vec![Vector3::zeros(); n],
+                gyro_true: vec![Vector3::zeros(); n],
                 q: q0,
                 qd: JointVector::zeros(n),
                 qdd: JointVector::zeros(n),
@@ -729,6 +882,21 @@ impl Plant {
                 let v = plant.voltage(i, ax, f[ax], temp - REFERENCE_TEMPERATURE);
                 plant.sensors.accel_state[i][ax] = plant.rates.params.accel_lpf.steady_state(v);
                 plant.sensors.accel_voltage[i][ax] = v;
+            }
+        }
+        // The gyro filters likewise, at the noise-free rate of t0 (the bias walk starts at 0).
+        if plant.rates.params.gyro {
+            plant.true_angular_rates(Dynamic(n));
+            let p = &plant.rates.params;
+            let s = &mut plant.sensors;
+            for i in 0..n {
+                for ax in 0..3 {
+                    let y = s.gyro_true[i][ax]
+                        + p.gyro_bias[i][ax]
+                        + p.gyro_drift[i][ax] * (temp - REFERENCE_TEMPERATURE);
+                    s.gyro_state[i][ax] = p.gyro_lpf.steady_state(y);
+                    s.gyro_rate[i][ax] = y;
+                }
             }
         }
         plant.sample_outputs();
@@ -888,6 +1056,9 @@ impl Plant {
             self.partial = plan.rem;
             // The truth at the end of the step (the sensors hold their last tick's samples).
             self.true_specific_forces(len);
+            if self.rates.params.gyro {
+                self.true_angular_rates(len);
+            }
         }
     }
 
@@ -990,10 +1161,16 @@ impl Plant {
         w.accel_true.copy_from_slice(&s.accel_true);
         w.rotations.copy_from_slice(&r.rotations);
         w.rotation_angles.copy_from_slice(&r.rotation_angles);
+        w.gyro_state.copy_from_slice(&s.gyro_state);
+        w.gyro_rate.copy_from_slice(&s.gyro_rate);
+        w.gyro_true.copy_from_slice(&s.gyro_true);
+        w.gyro_walk.copy_from_slice(&s.gyro_walk);
         w.words = [
             s.rng_encoder.get_word_pos(),
             s.rng_torque.get_word_pos(),
             s.rng_accel.get_word_pos(),
+            s.rng_gyro.get_word_pos(),
+            s.rng_gyro_walk.get_word_pos(),
         ];
     }
 
@@ -1009,9 +1186,15 @@ impl Plant {
         s.accel_true.copy_from_slice(&w.accel_true);
         r.rotations.copy_from_slice(&w.rotations);
         r.rotation_angles.copy_from_slice(&w.rotation_angles);
+        s.gyro_state.copy_from_slice(&w.gyro_state);
+        s.gyro_rate.copy_from_slice(&w.gyro_rate);
+        s.gyro_true.copy_from_slice(&w.gyro_true);
+        s.gyro_walk.copy_from_slice(&w.gyro_walk);
         s.rng_encoder.set_word_pos(w.words[0]);
         s.rng_torque.set_word_pos(w.words[1]);
         s.rng_accel.set_word_pos(w.words[2]);
+        s.rng_gyro.set_word_pos(w.words[3]);
+        s.rng_gyro_walk.set_word_pos(w.words[4]);
     }
 
     /// Total energy and its parts at the current state (for tests and diagnostics; allocates).
@@ -1197,6 +1380,12 @@ impl Plant {
     #[inline(always)]
     fn update_sensor_filters(&mut self, len: impl Length, temp: f64) {
         self.true_specific_forces(len);
+        // The time of this internal step, for the faults' windows.
+        let t = if self.rates.params.faults_any {
+            self.time()
+        } else {
+            0.0
+        };
         let filter_enc = self.config.encoder.filter;
         let filter_acc = self.config.accelerometer.filter;
         let p = &self.rates.params;
@@ -1239,15 +1428,107 @@ impl Plant {
         first!(mut n; voltage, state);
         for i in 0..n {
             let f = accel_true[i];
+            // A noise burst scales the noise (a factor 1 changes no bit); a stuck sensor keeps
+            // its held sample while its filter runs on.
+            let (burst, hold) = if p.faults_any {
+                let fault = &p.faults[i];
+                (fault.noise_factor(false, t), fault.holds(false, t))
+            } else {
+                (1.0, false)
+            };
             for ax in 0..3 {
-                let v =
-                    gain * f[ax] + (offset[i][ax] + drift[i][ax] * dt) + p.acc_noise[ax] * z[i][ax];
-                voltage[i][ax] = if filter_acc {
+                let v = gain * f[ax]
+                    + (offset[i][ax] + drift[i][ax] * dt)
+                    + p.acc_noise[ax] * z[i][ax] * burst;
+                let out = if filter_acc {
                     p.accel_lpf.step(&mut state[i][ax], v)
                 } else {
                     v
                 };
+                if !hold {
+                    voltage[i][ax] = out;
+                }
             }
+        }
+        if p.gyro {
+            self.update_gyros(len, temp, t);
+        }
+    }
+
+    /// One internal step of every gyro at temperature `temp`, the step ending at `t` (used by
+    /// the faults only): the true angular velocity from the new state, then per axis
+    /// `y = ω_S + b + w + δ ΔT + σ n`, the low-pass, and the bias walk's move. The 3n noise
+    /// samples (stream 5) are drawn first, sensor by sensor, axes x, y, z (an axis without
+    /// noise draws nothing); the walk's 3n (stream 6) after each sensor's use.
+    #[inline(always)]
+    fn update_gyros(&mut self, len: impl Length, temp: f64, t: f64) {
+        self.true_angular_rates(len);
+        let filter = self.config.gyro.filter;
+        let p = &self.rates.params;
+        let s = &mut self.sensors;
+        let z = &mut self.work.gyro_noise;
+        if p.gyro_noise_any {
+            for zi in z.iter_mut() {
+                for ax in 0..3 {
+                    if p.gyro_sigma[ax] > 0.0 {
+                        zi[ax] = s.rng_gyro.sample::<f64, _>(StandardNormal);
+                    }
+                }
+            }
+        }
+        let dt = temp - REFERENCE_TEMPERATURE;
+        let n = len.get();
+        for i in 0..n {
+            let fault = &p.faults[i];
+            let (burst, hold) = (fault.noise_factor(true, t), fault.holds(true, t));
+            for ax in 0..3 {
+                let y = s.gyro_true[i][ax]
+                    + p.gyro_bias[i][ax]
+                    + s.gyro_walk[i][ax]
+                    + p.gyro_drift[i][ax] * dt
+                    + p.gyro_sigma[ax] * z[i][ax] * burst;
+                let out = if filter {
+                    p.gyro_lpf.step(&mut s.gyro_state[i][ax], y)
+                } else {
+                    y
+                };
+                if !hold {
+                    s.gyro_rate[i][ax] = out;
+                }
+            }
+            if p.gyro_walk_sigma > 0.0 {
+                for ax in 0..3 {
+                    s.gyro_walk[i][ax] +=
+                        p.gyro_walk_sigma * s.rng_gyro_walk.sample::<f64, _>(StandardNormal);
+                }
+            }
+        }
+    }
+
+    /// The true angular velocity of every link in its sensor's axes, `^SR_i ω_i`, at the
+    /// current state, into `self.sensors.gyro_true`: `ω_i = Rz(θ_i)ᵀ F_iᵀ ω_{i−1} + q̇_i z_i`
+    /// (paper eq. 3b; fixed base, `ω_0 = 0`) with the joint rotations of the last rate
+    /// evaluation (at the current positions) and the current, final `q̇` (the workspace's own
+    /// `ω_i` is at velocity Verlet's predicted velocity).
+    #[inline(always)]
+    fn true_angular_rates(&mut self, len: impl Length) {
+        let p = &self.rates.params;
+        let ws = self.rates.dynamics.workspace();
+        let (qd, fixed, sensor_r, out) = (
+            self.state.qd.as_slice(),
+            p.joint_fixed.as_slice(),
+            p.sensor_r.as_slice(),
+            self.sensors.gyro_true.as_mut_slice(),
+        );
+        let n = len.get();
+        first!(n; qd, fixed, sensor_r);
+        first!(mut n; out);
+        let mut w = Vector3::zeros();
+        for i in 0..n {
+            let v = fixed[i].inverse_transform_vector(&w);
+            let [sn, c] = ws.joint_rotation(i);
+            w = Vector3::new(c * v.x + sn * v.y, c * v.y - sn * v.x, v.z + qd[i]);
+            out[i] = sensor_r[i].inverse_transform_vector(&w);
         }
     }
 
@@ -1317,17 +1598,45 @@ impl Plant {
             a.zero_g_voltage - a.range_g * a.sensitivity,
             a.zero_g_voltage + a.range_g * a.sensitivity,
         );
-        for (acc, voltage) in o.acc.iter_mut().zip(&sensors.accel_voltage) {
+        for (i, (acc, voltage)) in o.acc.iter_mut().zip(&sensors.accel_voltage).enumerate() {
+            let (step, drop) = if p.faults_any {
+                let f = &p.faults[i];
+                (f.step_at(false, time), f.drops(false, time))
+            } else {
+                (0.0, false)
+            };
             for ax in 0..3 {
                 let mut v = voltage[ax];
+                if p.faults_any {
+                    v += step;
+                }
                 if a.saturation {
                     v = v.clamp(v_lo, v_hi);
                 }
                 // Read back with the nominal sensitivity and 0 g level.
-                acc[ax] = (v - a.zero_g_voltage) / a.sensitivity * STANDARD_GRAVITY;
+                acc[ax] = if drop {
+                    f64::NAN
+                } else {
+                    (v - a.zero_g_voltage) / a.sensitivity * STANDARD_GRAVITY
+                };
             }
         }
         o.acc_true.copy_from_slice(&sensors.accel_true);
+        if p.gyro {
+            let g = &self.config.gyro;
+            for (i, (out, rate)) in o.gyro.iter_mut().zip(&sensors.gyro_rate).enumerate() {
+                let f = &p.faults[i];
+                let (step, drop) = (f.step_at(true, time), f.drops(true, time));
+                for ax in 0..3 {
+                    let mut y = rate[ax] + step;
+                    if g.saturation {
+                        y = y.clamp(-g.range, g.range);
+                    }
+                    out[ax] = if drop { f64::NAN } else { y };
+                }
+            }
+            o.gyro_true.copy_from_slice(&sensors.gyro_true);
+        }
         let s = &self.state;
         copy(&mut o.q, &s.q);
         copy(&mut o.qd, &s.qd);
@@ -1555,6 +1864,28 @@ fn sensor_specific_force(
     r.inverse_transform_vector(&a)
 }
 
+/// Per-sensor, per-axis values for n sensors: explicit, or drawn from `rng` sensor by sensor,
+/// axes x, y, z.
+fn resolve_axis_values(v: &AxisValues, n: usize, rng: &mut ChaCha8Rng) -> Vec<[f64; 3]> {
+    match v {
+        AxisValues::Explicit { values } => values.clone(),
+        AxisValues::SeededSigns { magnitude } => (0..n)
+            .map(|_| {
+                std::array::from_fn(|_| {
+                    if rng.random::<bool>() {
+                        *magnitude
+                    } else {
+                        -*magnitude
+                    }
+                })
+            })
+            .collect(),
+        AxisValues::SeededUniform { max_abs } => (0..n)
+            .map(|_| std::array::from_fn(|_| max_abs * (2.0 * rng.random::<f64>() - 1.0)))
+            .collect(),
+    }
+}
+
 /// `τ_f(θ̇) = F_v θ̇ + F_c tanh(θ̇ / v_s)` into `out`; zero without friction (`F_v = F_c = 0`,
 /// skipped). The `tanh` run side by side, eight joints at a time ([`tanh_lanes`]; idle lanes
 /// beyond n).
@@ -1669,8 +2000,13 @@ struct Snapshot {
     accel_true: Vec<Vector3<f64>>,
     rotations: Vec<[f64; 2]>,
     rotation_angles: Vec<f64>,
-    /// Word positions of the encoder, torque and accelerometer streams.
-    words: [u128; 3],
+    gyro_state: Vec<[[f64; 2]; 3]>,
+    gyro_rate: Vec<[f64; 3]>,
+    gyro_true: Vec<Vector3<f64>>,
+    gyro_walk: Vec<[f64; 3]>,
+    /// Word positions of the encoder, torque, accelerometer, gyro noise and gyro walk
+    /// streams.
+    words: [u128; 5],
 }
 
 impl Snapshot {
@@ -1686,7 +2022,11 @@ impl Snapshot {
             accel_true: vec![Vector3::zeros(); n],
             rotations: vec![[0.0, 1.0]; n],
             rotation_angles: vec![0.0; n],
-            words: [0; 3],
+            gyro_state: vec![[[0.0; 2]; 3]; n],
+            gyro_rate: vec![[0.0; 3]; n],
+            gyro_true: vec![Vector3::zeros(); n],
+            gyro_walk: vec![[0.0; 3]; n],
+            words: [0; 5],
         }
     }
 }

@@ -33,6 +33,8 @@ impl Plant {
             self.sensors.rng_encoder.clone(),
             self.sensors.rng_torque.clone(),
             self.sensors.rng_accel.clone(),
+            self.sensors.rng_gyro.clone(),
+            self.sensors.rng_gyro_walk.clone(),
         );
         if self.dirty {
             self.refresh_derivative_reference();
@@ -59,6 +61,8 @@ impl Plant {
                 self.sensors.rng_encoder,
                 self.sensors.rng_torque,
                 self.sensors.rng_accel,
+                self.sensors.rng_gyro,
+                self.sensors.rng_gyro_walk,
             ) = streams;
             return Err(PlantError::Diverged {
                 time,
@@ -260,18 +264,22 @@ impl Plant {
         } else {
             self.sensors.encoder.copy_from(&self.state.theta);
         }
+        let t = self.time();
         for i in 0..self.sensors.accel_true.len() {
             let f = self.specific_force_reference(i);
             self.sensors.accel_true[i] = f;
+            let fault = self.rates.params.faults[i];
             for ax in 0..3 {
                 let sigma = self.rates.params.accel_sigma[ax];
                 let n = if sigma > 0.0 {
-                    sigma * self.sensors.rng_accel.sample::<f64, _>(StandardNormal)
+                    sigma
+                        * self.sensors.rng_accel.sample::<f64, _>(StandardNormal)
+                        * fault.noise_factor(false, t)
                 } else {
                     0.0
                 };
                 let v = self.voltage_reference(i, ax, f[ax], temp, n);
-                self.sensors.accel_voltage[i][ax] = if filter_acc {
+                let out = if filter_acc {
                     self.rates
                         .params
                         .accel_lpf
@@ -279,7 +287,14 @@ impl Plant {
                 } else {
                     v
                 };
+                if !fault.holds(false, t) {
+                    self.sensors.accel_voltage[i][ax] = out;
+                }
             }
+        }
+        // The gyros are new since the code this step reproduces: the optimised step's.
+        if self.rates.params.gyro {
+            self.update_gyros(super::Dynamic(self.n()), temp, t);
         }
     }
 }
