@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{bf8cbaee-b0fd-633c-32cb-ce4dbf4cc796}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{66701ffe-3ca4-95a7-8778-203a5db29514}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -43,6 +43,7 @@
         <Item name="ca_kf" value="5" description="constant-acceleration Kalman filter on the encoder alone"/>
         <Item name="savitzky_golay" value="6" description="causal Savitzky-Golay differentiator"/>
         <Item name="levant" value="7" description="Levant's robust exact differentiator, order 2"/>
+        <Item name="ekf_full" value="8" description="one EKF over all joints, every encoder and accelerometer axis, exact chain Jacobian"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="EstimatorMode" description="What the estimator does">
@@ -76,7 +77,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="estimator" valueReference="0" description="Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant" causality="parameter" variability="fixed">
+    <ScalarVariable name="estimator" valueReference="0" description="Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant | ekf_full (one EKF over all joints, every sensor)" causality="parameter" variability="fixed">
       <Enumeration declaredType="EstimatorKind" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="mode" valueReference="1" description="estimate: run the estimator | calibrate: also calibrate each accelerometer's mounting and bias while its joint is excited (inputs q_ref[i], qd_ref[i], qdd_ref[i], calibration_joint; outputs cal[i].*)" causality="parameter" variability="fixed">

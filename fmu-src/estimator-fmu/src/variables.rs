@@ -152,7 +152,7 @@ const DOC: &str = include_str!("../documentation.html");
 pub const CUSTOM_ROBOT: &str = "custom";
 
 /// `estimator` (Enumeration `EstimatorKind`): 1 ekf, 2 kf, 3 fd, 4 fd_butterworth, 5 ca_kf,
-/// 6 savitzky_golay, 7 levant (the order of [`EstimatorKind::ALL`]; the names are
+/// 6 savitzky_golay, 7 levant, 8 ekf_full (the order of [`EstimatorKind::ALL`]; the names are
 /// [`EstimatorKind::as_str`]).
 pub fn estimator_type() -> &'static EnumType {
     static T: OnceLock<EnumType> = OnceLock::new();
@@ -176,6 +176,9 @@ pub fn estimator_type() -> &'static EnumType {
                         }
                         EstimatorKind::SavitzkyGolay => "causal Savitzky-Golay differentiator",
                         EstimatorKind::Levant => "Levant's robust exact differentiator, order 2",
+                        EstimatorKind::EkfFull => {
+                            "one EKF over all joints, every encoder and accelerometer axis, exact chain Jacobian"
+                        }
                     },
                 )
             })
@@ -321,7 +324,7 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
     b.documentation(DOC);
     b.default_experiment(0.0, 20.0, 1e-3);
     let estimator = b.integer(Var::enumeration_parameter("estimator", estimator_type(), c.kind.as_str()).description(
-        "Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant",
+        "Estimator: ekf (encoder + accelerometers, the paper's method) | kf (constant-jerk KF, encoder only) | fd (backward differences) | fd_butterworth | ca_kf | savitzky_golay | levant | ekf_full (one EKF over all joints, every sensor)",
     ));
     let mode = b.integer(Var::enumeration_parameter("mode", mode_type(), "estimate").description(
         "estimate: run the estimator | calibrate: also calibrate each accelerometer's mounting and bias while its joint is excited (inputs q_ref[i], qd_ref[i], qdd_ref[i], calibration_joint; outputs cal[i].*)",

@@ -27,11 +27,15 @@ pub enum EstimatorKind {
     SavitzkyGolay,
     /// Levant's robust exact differentiator, order 2.
     Levant,
+    /// One EKF over every joint's constant-jerk states and every bias state, corrected by every
+    /// encoder and every accelerometer axis with the exact Jacobian of the whole chain
+    /// ([`crate::ekf_full`], issue 13).
+    EkfFull,
 }
 
 impl EstimatorKind {
     /// Every kind, in the order of the documentation.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Ekf,
         Self::Kf,
         Self::Fd,
@@ -39,10 +43,11 @@ impl EstimatorKind {
         Self::CaKf,
         Self::SavitzkyGolay,
         Self::Levant,
+        Self::EkfFull,
     ];
 
     /// The parameter string: `"ekf"`, `"kf"`, `"fd"`, `"fd_butterworth"`, `"ca_kf"`,
-    /// `"savitzky_golay"`, `"levant"`.
+    /// `"savitzky_golay"`, `"levant"`, `"ekf_full"`.
     #[must_use]
     pub const fn as_str(self) -> &'static str {
         match self {
@@ -53,6 +58,7 @@ impl EstimatorKind {
             Self::CaKf => "ca_kf",
             Self::SavitzkyGolay => "savitzky_golay",
             Self::Levant => "levant",
+            Self::EkfFull => "ekf_full",
         }
     }
 }
@@ -84,7 +90,7 @@ impl FromStr for EstimatorKind {
             .ok_or_else(|| ParseNameError {
                 what: "estimator kind",
                 name: s.to_owned(),
-                expected: "ekf, kf, fd, fd_butterworth, ca_kf, savitzky_golay, levant",
+                expected: "ekf, kf, fd, fd_butterworth, ca_kf, savitzky_golay, levant, ekf_full",
             })
     }
 }
@@ -210,6 +216,13 @@ pub struct EstimatorConfig {
     /// accuracy study's 1–6 Hz multi-sine (5e5, 1e6, 2e6: median q̈ RMSE 0.335, 0.331, 0.332);
     /// gentler motions want less (3e3 was best on a 0.1–2 Hz multi-sine).
     pub snap_density: f64,
+    /// White-snap density `S` of `ekf_full` \[(rad/s⁴)²·s\] (its own: the full filter sees
+    /// every accelerometer through the exact chain model and wants another trade-off than the
+    /// chain). Default 1e6 (see `METHOD.md`, "ekf_full", for the grid).
+    pub ekf_full_snap_density: f64,
+    /// Random-walk density of `ekf_full`'s bias states \[(m/s²)²/s\]. Default 3e-3, as the
+    /// chain's `bias_random_walk_density` (`METHOD.md`, "ekf_full").
+    pub ekf_full_bias_density: f64,
     /// White-snap density `S` of the constant-jerk KF baseline. Default 6e5: its best median
     /// q̈ RMSE on the accuracy study, grid-searched like the EKF's (1e5, 2e5, 3e5, 4e5, 5e5,
     /// 6e5, 7e5, 8e5, 1e6, 2e6: 2.27, 2.03, 1.94, 1.90, 1.881, 1.879, 1.885, 1.90, 1.93, 2.14
@@ -283,6 +296,8 @@ impl Default for EstimatorConfig {
             virtual_sensor_variance_scale: 0.3,
             snap_density: 1e6,
             kf_snap_density: 6e5,
+            ekf_full_snap_density: 1e6,
+            ekf_full_bias_density: 3e-3,
             ca_jerk_density: 3e2,
             bias_random_walk_density: 3e-3,
             bias_states: true,
@@ -537,6 +552,8 @@ impl EstimatorConfig {
         )?;
         positive("snap_density", self.snap_density)?;
         positive("kf_snap_density", self.kf_snap_density)?;
+        positive("ekf_full_snap_density", self.ekf_full_snap_density)?;
+        positive("ekf_full_bias_density", self.ekf_full_bias_density)?;
         positive("ca_jerk_density", self.ca_jerk_density)?;
         positive("bias_random_walk_density", self.bias_random_walk_density)?;
         positive("initial_std.q", self.initial_std.q)?;

@@ -16,6 +16,7 @@ use crate::config::{ConfigError, EstimatorConfig, EstimatorKind};
 use crate::ekf::{
     EkfChain, EkfChainParams, JointReport, LinkGeometry, LinkKinematics, SensorValidity,
 };
+use crate::ekf_full::{EkfFull, EkfFullParams, FullLink};
 use crate::kalman::{ConstantAccelerationKf, ConstantJerkKf, IntegratorKf};
 
 /// One step's sensor readings, joints 1..n (both vectors of length n: a caller keeps one
@@ -232,6 +233,7 @@ impl Default for GainCache {
 enum Filters {
     Ekf(Box<EkfChain<7>>),
     EkfNoBias(Box<EkfChain<4>>),
+    EkfFull(Box<EkfFull>),
     Kf(Vec<ConstantJerkKf>),
     CaKf(Vec<ConstantAccelerationKf>),
     Fd(Vec<BackwardDifference>),
@@ -304,6 +306,26 @@ impl JointStateEstimator {
                 } else {
                     Filters::EkfNoBias(Box::new(EkfChain::new(&params, &Self::p0_ekf::<4>(c))?))
                 }
+            }
+            EstimatorKind::EkfFull => {
+                let joints = c.chain.joints();
+                let links = (0..n)
+                    .map(|i| FullLink::from_joint(&joints[i], joints.get(i + 1), &c.sensor_poses[i]))
+                    .collect();
+                let s = &c.initial_std;
+                Filters::EkfFull(Box::new(EkfFull::new(&EkfFullParams {
+                    links,
+                    gravity: c.gravity,
+                    sigma_q: c.sigma_q,
+                    sigma_a: c.sigma_a,
+                    encoder_lag: c.encoder_lag,
+                    snap_density: c.ekf_full_snap_density,
+                    bias_density: c.ekf_full_bias_density,
+                    bias_states: c.bias_states,
+                    nominal_bias: c.sensor_biases.clone(),
+                    accel_delay: c.accelerometer_delay,
+                    initial_std: [s.q, s.qd, s.qdd, s.qddd, s.bias],
+                })?))
             }
             EstimatorKind::Kf => Filters::Kf(vec![
                 IntegratorKf::new(
@@ -415,6 +437,7 @@ impl JointStateEstimator {
         match &mut self.filters {
             Filters::Ekf(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<7>(c)),
             Filters::EkfNoBias(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<4>(c)),
+            Filters::EkfFull(f) => f.reset_joint(i, q),
             Filters::Kf(f) => f[i].reset(SVector::from([q, 0.0, 0.0, 0.0]), Self::p0_kf::<4>(c)),
             Filters::CaKf(f) => f[i].reset(SVector::from([q, 0.0, 0.0]), Self::p0_kf::<3>(c)),
             Filters::Fd(f) => f[i].reset(q),
@@ -441,7 +464,10 @@ impl JointStateEstimator {
             m.q_meas.len(),
             m.acc.len()
         );
-        let ekf = matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_));
+        let ekf = matches!(
+            self.filters,
+            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfFull(_)
+        );
         let est = &mut self.estimate;
         est.flags.fill(JointFlags::default());
         est.step_flags = StepFlags::default();
@@ -534,12 +560,16 @@ impl JointStateEstimator {
         let valid = &self.valid;
         let enc = |i: usize| valid.encoder[i].then_some(m.q_meas[i]);
         // The EKF chain writes every joint's report; the others only those they update.
-        if !matches!(self.filters, Filters::Ekf(_) | Filters::EkfNoBias(_)) {
+        if !matches!(
+            self.filters,
+            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfFull(_)
+        ) {
             reports.fill(JointReport::default());
         }
         match &mut self.filters {
             Filters::Ekf(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
             Filters::EkfNoBias(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
+            Filters::EkfFull(f) => f.step(h, &m.q_meas, &m.acc, valid, reports),
             Filters::Kf(f) => kf_step(f, h, &enc, fresh, reports),
             Filters::CaKf(f) => kf_step(f, h, &enc, fresh, reports),
             Filters::Fd(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
@@ -611,6 +641,7 @@ impl JointStateEstimator {
             let done = match &self.filters {
                 Filters::Ekf(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 Filters::EkfNoBias(c) => Some(fill_from_chain(&mut self.estimate, c)),
+                Filters::EkfFull(f) => Some(fill_from_full(&mut self.estimate, f)),
                 _ => None,
             };
             if done == Some(true) {
@@ -645,6 +676,11 @@ impl JointStateEstimator {
             }
             if !bad.iter().any(|&b| b) {
                 return;
+            }
+            // One filter over all joints: a non-finite value anywhere re-initialises all of
+            // them (the cross covariances carry it everywhere).
+            if let Filters::EkfFull(_) = &self.filters {
+                bad[..n].fill(true);
             }
             for (i, &b) in bad[..n].iter().enumerate() {
                 if b {
@@ -782,6 +818,25 @@ fn fill_from_chain<const NX: usize>(est: &mut Estimate, chain: &EkfChain<NX>) ->
     (sums[0] + sums[1]).is_finite()
 }
 
+/// [`fill_from_chain`] for `ekf_full` (its update keeps `P` finite: a row whose gain is not
+/// finite is rejected).
+fn fill_from_full(est: &mut Estimate, f: &EkfFull) -> bool {
+    let n = f.joint_count();
+    let mut sums = [0.0, 0.0];
+    for i in 0..n {
+        let ([q, qd, qdd], std, bias) = (f.joint_state(i), f.joint_std(i), f.bias(i));
+        est.q[i] = q;
+        est.qd[i] = qd;
+        est.qdd[i] = qdd;
+        est.q_std[i] = std[0];
+        est.qd_std[i] = std[1];
+        est.qdd_std[i] = std[2];
+        est.bias[i] = bias;
+        sums[i & 1] += ((q + qd) + (qdd + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
+    }
+    (sums[0] + sums[1]).is_finite()
+}
+
 /// `(estimate, std, bias)` of joint `i`.
 fn joint_output(
     filters: &Filters,
@@ -819,6 +874,18 @@ fn joint_output(
             std_from_p(&c.joints[i].p),
             c.bias(i),
         ),
+        Filters::EkfFull(f) => {
+            let ([q, qd, qdd], [sq, sqd, sqdd]) = (f.joint_state(i), f.joint_std(i));
+            (
+                JointDerivatives { q, qd, qdd },
+                JointDerivatives {
+                    q: sq,
+                    qd: sqd,
+                    qdd: sqdd,
+                },
+                f.bias(i),
+            )
+        }
         Filters::Kf(f) => (
             from_x(f[i].x.as_slice()),
             std_from_p(&f[i].p),

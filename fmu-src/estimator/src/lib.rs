@@ -44,6 +44,7 @@ pub mod calibration;
 pub mod config;
 pub mod discrete;
 pub mod ekf;
+pub mod ekf_full;
 mod front;
 pub mod kalman;
 

@@ -1,0 +1,944 @@
+//! `ekf_full`: one EKF over every joint's constant-jerk states and every accelerometer's bias
+//! states, corrected by every encoder and every accelerometer axis through the exact
+//! measurement Jacobian of the whole chain (issue 13; `METHOD.md` §"ekf_full").
+//!
+//! # Model (n joints, 1-based in the paper, 0-based in the arrays)
+//! State (`N = 4n + 3n` with bias states, `4n` without), kinematic states first:
+//!
+//! ```text
+//! x = [q_1, q̇_1, q̈_1, q⃛_1, …, q_n, q̇_n, q̈_n, q⃛_n,  b_1ᵀ, …, b_nᵀ]ᵀ
+//! ```
+//!
+//! Dynamics: each joint's block is the chain's constant-jerk model (eq. 1), `F(h) = exp(A h)`,
+//! `Q(h, S)` ([`crate::discrete`]); each bias a random walk of density `S_b`: `F` is
+//! block-diagonal, `Q` too.
+//!
+//! Measurement, all joints at once (eq. 8), `y = h(x) + v`:
+//!
+//! ```text
+//! y_q,i   = [1, −τ, τ², −τ³] x_i                                      (encoder, with its lag)
+//! y_a,i   = ^S a_i(q_1..i, q̇_1..i, q̈_1..i at t − δ) + b_i                   (accelerometer)
+//! ```
+//!
+//! where `^S a_i` is the *model* reading of the chain's recursion from the fixed base
+//! (`ω_0 = ω̇_0 = 0`, `^0a_v = −g`), eqs. 3, 3b, 3c and the model-based virtual sensor of eq. 4:
+//!
+//! ```text
+//! R = R₀ Rz(q_i + θ₀),  w = Rᵀ ω_{i−1},  ẇ = Rᵀ ω̇_{i−1},  ^i a_l = Rᵀ ^{i−1}a_v
+//! ω_i = w + q̇_i z,  ω̇_i = ẇ + (w × z) q̇_i + q̈_i z                              (3b, 3c)
+//! ^S a_i = ^S R_i (^i a_l + ω̇_i × ^iX_S + ω_i × (ω_i × ^iX_S))                        (3, 8)
+//! ^i a_v = ^i a_l + ω̇_i × ^iX_v + ω_i × (ω_i × ^iX_v)                   (handed to link i+1)
+//! ```
+//!
+//! Unlike the decentralised chain ([`crate::ekf`]), no measured upstream accelerometer enters
+//! link i's model: every sensor's information reaches every joint through the cross
+//! covariances, and the noise of each axis is `σ_a²` alone (no virtual-sensor variance).
+//!
+//! # Exact Jacobian (forward mode through the recursion)
+//! Next to the values, the recursion carries the tangents `∂(ω, ω̇, a_v)/∂v` of the message
+//! for every upstream variable `v ∈ {q_j, q̇_j, q̈_j}`, `j < i`; they go through link i linearly
+//! (`R₀ᵀ`, `Rzᵀ`, `∂ω̇_i = ∂ẇ + (∂w × z) q̇_i`, the cross products with `^iX_S`, `^iX_v`). Link
+//! i's own variables seed three more: `∂/∂q_i` rotates every upstream vector,
+//! `∂(Rzᵀ u)/∂θ = (Rzᵀ u) × z`; `∂ω_i/∂q̇_i = z`, `∂ω̇_i/∂q̇_i = w × z`; `∂ω̇_i/∂q̈_i = z`.
+//! The reading's tangent is
+//! `∂a_S = ∂a_l + ∂ω̇_i × X_S + ∂ω_i × (ω_i × X_S) + ω_i × (∂ω_i × X_S)`. The delay is the chain
+//! rule through `x_δ = F(−δ) x` (as in the chain). A unit test checks the Jacobian against
+//! central finite differences.
+//!
+//! # Cost: what is exploited
+//! - `P` is stored once, upper triangle only (column-major, `p[c·N + r]`, `r ≤ c`): every
+//!   update writes the upper triangle alone, so `P` is symmetric by construction.
+//! - Predict: `F` is block-diagonal with unit-diagonal, upper-triangular 4×4 blocks; `F P Fᵀ`
+//!   is applied block by block to the upper triangle (`O(N²)`, not `O(N³)`).
+//! - Update: the rows of joint i (its encoder, its three accelerometer axes) form one block,
+//!   blocks joint 1 → n. The accelerometer rows of link i are dense only on the kinematic
+//!   states of joints ≤ i (a prefix of `x`, by the state order above) plus one bias state, the
+//!   encoder row on four states: `u = P h` costs `N × (4i + 4)`. Within a block the rows are
+//!   sequential scalar updates, computed from the block's projections by an LDLᵀ recursion
+//!   (the batch update, exactly), and `P` is downdated once per block by a rank-≤4 update
+//!   `P ← P − Σ_t g_t g_tᵀ`, `g_t = ũ_t / √d_t`.
+//! - Storage: every buffer is sized in [`EkfFull::new`]; [`EkfFull::step`] allocates nothing.
+
+// Numerical code indexes several parallel per-joint / per-state arrays with one index.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::MAX_JOINTS;
+use crate::config::ConfigError;
+use crate::discrete::DiscreteModel;
+use crate::ekf::{AngleCache, JointReport, SensorValidity};
+use kinematics::{JointFrame, SensorPose};
+
+/// Constant geometry of link i for [`EkfFull`] (from the joint frame, the next joint's origin
+/// and the sensor pose, as [`crate::LinkGeometry::from_joint`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FullLink {
+    /// `R₀` of `^{i−1}R_i = R₀ Rz(q_i + θ₀)` when it is not an `Rx(α)`.
+    general: Option<Matrix3<f64>>,
+    /// `(sin α, cos α)` of `R₀ = Rx(α)`.
+    alpha_sin_cos: (f64, f64),
+    /// `θ₀`.
+    theta_offset: f64,
+    /// `^iX_S`.
+    x_s: Vector3<f64>,
+    /// `^S R_i`.
+    r_s_i: Matrix3<f64>,
+    /// `^iX_v = ^ip_{i+1}` (zero for the last link).
+    x_v: Vector3<f64>,
+}
+
+impl FullLink {
+    /// Link i from its joint frame, the next joint's frame (`None` for the last link) and the
+    /// accelerometer pose on the link.
+    #[must_use]
+    pub fn from_joint(joint: &JointFrame, next: Option<&JointFrame>, pose: &SensorPose) -> Self {
+        let (general, alpha_sin_cos) = match joint {
+            JointFrame::Dh(j) => (None, j.alpha.sin_cos()),
+            JointFrame::Placement { rotation, .. } => (Some(*rotation.matrix()), (0.0, 1.0)),
+        };
+        Self {
+            general,
+            alpha_sin_cos,
+            theta_offset: joint.theta_offset(),
+            x_s: pose.position(),
+            r_s_i: pose.rotation().matrix().transpose(),
+            x_v: next.map_or_else(Vector3::zeros, JointFrame::origin),
+        }
+    }
+
+    /// `R₀ᵀ u`.
+    #[inline(always)]
+    fn r0_t(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        match &self.general {
+            None => {
+                let (s, c) = self.alpha_sin_cos;
+                Vector3::new(u.x, c * u.y + s * u.z, -s * u.y + c * u.z)
+            }
+            Some(r) => r.tr_mul(u),
+        }
+    }
+}
+
+/// `Rz(θ)ᵀ u` given `(sin θ, cos θ)`.
+#[inline(always)]
+fn rz_t((s, c): (f64, f64), u: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * u.x + s * u.y, -s * u.x + c * u.y, u.z)
+}
+
+/// `v × z = [v_y, −v_x, 0]`.
+#[inline(always)]
+fn cross_z(v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(v.y, -v.x, 0.0)
+}
+
+/// Tangent of a link message (or of link i's own motion): `∂ω`, `∂ω̇`, `∂a` by one variable.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Tangent {
+    w: Vector3<f64>,
+    wd: Vector3<f64>,
+    a: Vector3<f64>,
+}
+
+/// `(q, q̇, q̈)` at `t − δ` of one joint's kinematic block `xk` (`fb[c][r] = F(−δ)(r, c)`).
+#[inline(always)]
+fn delayed(fb: &[[f64; 4]; 4], xk: &[f64]) -> [f64; 3] {
+    std::array::from_fn(|r| {
+        let mut acc = xk[r];
+        for c in (r + 1)..4 {
+            acc += fb[c][r] * xk[c];
+        }
+        acc
+    })
+}
+
+/// The model readings `pred[i] = ^S a_i` (without bias) of every link at the kinematic state
+/// `xk` (`4n` entries, taken back by the delay `F(−δ)`), and the Jacobian rows: accelerometer
+/// axis a of link i has its coefficients of joint j's `(q, q̇, q̈, q⃛)` (j ≤ i) at
+/// `hacc[(3i + a)·4n + 4j ..][..4]` (the entries of joints > i are not written).
+#[allow(clippy::too_many_arguments)]
+fn chain_model(
+    links: &[FullLink],
+    gravity: &Vector3<f64>,
+    fb: &[[f64; 4]; 4],
+    xk: &[f64],
+    angles: &mut [AngleCache],
+    tan: &mut [Tangent],
+    pred: &mut [Vector3<f64>],
+    hacc: &mut [f64],
+) {
+    let n = links.len();
+    let kn = 4 * n;
+    let (mut w_msg, mut wd_msg, mut a_msg) = (Vector3::zeros(), Vector3::zeros(), -gravity);
+    for i in 0..n {
+        let l = &links[i];
+        let xd = delayed(fb, &xk[4 * i..4 * i + 4]);
+        let sc = angles[i].sin_cos(xd[0] + l.theta_offset);
+        let (qd, qdd) = (xd[1], xd[2]);
+        let rot = |v: &Vector3<f64>| rz_t(sc, &l.r0_t(v));
+        let (w, wd, al) = (rot(&w_msg), rot(&wd_msg), rot(&a_msg));
+        // (3b), (3c).
+        let omega = Vector3::new(w.x, w.y, w.z + qd);
+        let omega_dot = Vector3::new(wd.x + w.y * qd, wd.y - w.x * qd, wd.z + qdd);
+        let ox_s = omega.cross(&l.x_s);
+        let ox_v = omega.cross(&l.x_v);
+        let a_s = al + omega_dot.cross(&l.x_s) + omega.cross(&ox_s); // (3)
+        pred[i] = l.r_s_i * a_s;
+        let last = i + 1 == n;
+        // A tangent (∂ω_i, ∂ω̇_i, ∂a_l) → the reading's tangent; the message tangent in place.
+        let reading = |t: &mut Tangent| -> Vector3<f64> {
+            let da_s = t.a
+                + t.wd.cross(&l.x_s)
+                + t.w.cross(&ox_s)
+                + omega.cross(&t.w.cross(&l.x_s));
+            if !last {
+                t.a = t.a + t.wd.cross(&l.x_v) + t.w.cross(&ox_v) + omega.cross(&t.w.cross(&l.x_v));
+            }
+            l.r_s_i * da_s
+        };
+        let row = |a: usize| (3 * i + a) * kn;
+        let mut write = |j: usize, c: [Vector3<f64>; 3]| {
+            // Chain rule through x_δ = F(−δ) x: the coefficients of (q, q̇, q̈, q⃛).
+            let k1 = c[1] + c[0] * fb[1][0];
+            let k2 = c[2] + c[0] * fb[2][0] + c[1] * fb[2][1];
+            let k3 = c[0] * fb[3][0] + c[1] * fb[3][1] + c[2] * fb[3][2];
+            for a in 0..3 {
+                let o = row(a) + 4 * j;
+                hacc[o] = c[0][a];
+                hacc[o + 1] = k1[a];
+                hacc[o + 2] = k2[a];
+                hacc[o + 3] = k3[a];
+            }
+        };
+        // Upstream variables: through R₀ᵀ, Rzᵀ, then ∂ω̇ += (∂w × z) q̇.
+        for j in 0..i {
+            let mut c = [Vector3::zeros(); 3];
+            for k in 0..3 {
+                let t = &mut tan[3 * j + k];
+                let dw = rot(&t.w);
+                let dwd = rot(&t.wd);
+                t.a = rot(&t.a);
+                t.w = dw;
+                t.wd = Vector3::new(dwd.x + dw.y * qd, dwd.y - dw.x * qd, dwd.z);
+                c[k] = reading(t);
+            }
+            write(j, c);
+        }
+        // Own variables.
+        let dw_q = cross_z(&w);
+        let dwd_q = cross_z(&wd) + cross_z(&dw_q) * qd;
+        let seeds = [
+            Tangent {
+                w: dw_q,
+                wd: dwd_q,
+                a: cross_z(&al),
+            },
+            Tangent {
+                w: Vector3::z(),
+                wd: cross_z(&w),
+                a: Vector3::zeros(),
+            },
+            Tangent {
+                w: Vector3::zeros(),
+                wd: Vector3::z(),
+                a: Vector3::zeros(),
+            },
+        ];
+        let mut c = [Vector3::zeros(); 3];
+        for k in 0..3 {
+            let mut t = seeds[k];
+            c[k] = reading(&mut t);
+            tan[3 * i + k] = t;
+        }
+        write(i, c);
+        // Model-based virtual sensor at the next joint (eq. 4 with the model reading).
+        w_msg = omega;
+        wd_msg = omega_dot;
+        a_msg = al + omega_dot.cross(&l.x_v) + omega.cross(&ox_v);
+    }
+}
+
+/// `Σ a_k b_k` in two interleaved partial sums (independent chains for the pipeline).
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0; 4];
+    let chunks = n / 4;
+    for k in 0..chunks {
+        for l in 0..4 {
+            s[l] += a[4 * k + l] * b[4 * k + l];
+        }
+    }
+    let mut tail = 0.0;
+    for k in 4 * chunks..n {
+        tail += a[k] * b[k];
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
+
+/// One measurement row: coefficients `coef` on the states `s0 .. s0 + coef.len()` plus a
+/// coefficient 1 on state `extra` (a bias state, beyond the segment), if any.
+#[derive(Debug, Clone, Copy)]
+struct Row<'a> {
+    s0: usize,
+    coef: &'a [f64],
+    extra: Option<usize>,
+}
+
+impl Row<'_> {
+    /// `h·v`.
+    #[inline(always)]
+    fn dot(&self, v: &[f64]) -> f64 {
+        let d = dot(self.coef, &v[self.s0..self.s0 + self.coef.len()]);
+        match self.extra {
+            Some(b) => d + v[b],
+            None => d,
+        }
+    }
+}
+
+/// `u_t = P h_t` for up to four rows that share one segment `[s0, s1)` (each with its own
+/// coefficients and extra column), `P` symmetric stored as its upper triangle
+/// (`p[c·ns + r]`, `r ≤ c`). `u[t]` has `ns` entries.
+fn project(p: &[f64], ns: usize, rows: &[Row<'_>], u: &mut [&mut [f64]]) {
+    let m = rows.len();
+    let s0 = rows[0].s0;
+    let s1 = s0 + rows[0].coef.len();
+    for t in 0..m {
+        u[t][..ns].fill(0.0);
+    }
+    // P(r, k) for k in the segment, r < k: the upper part of column k.
+    for k in s0..s1 {
+        let col = &p[k * ns..k * ns + k];
+        for t in 0..m {
+            let hk = rows[t].coef[k - s0];
+            let ut = &mut u[t][..k];
+            for (ur, pr) in ut.iter_mut().zip(col) {
+                *ur += hk * pr;
+            }
+        }
+    }
+    // P(r, k) for k in the segment, k ≤ r: column r, rows s0 ..= min(r, s1 − 1).
+    for r in s0..ns {
+        let hi = (r + 1).min(s1);
+        let col = &p[r * ns + s0..r * ns + hi];
+        for t in 0..m {
+            u[t][r] += dot(&rows[t].coef[..hi - s0], col);
+        }
+    }
+    for t in 0..m {
+        if let Some(b) = rows[t].extra {
+            let ut = &mut u[t][..ns];
+            for (ur, pr) in ut[..=b].iter_mut().zip(&p[b * ns..=b * ns + b]) {
+                *ur += pr;
+            }
+            for r in (b + 1)..ns {
+                ut[r] += p[r * ns + b];
+            }
+        }
+    }
+}
+
+/// `P ← P − Σ_t g_t g_tᵀ` on the upper triangle.
+fn downdate<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
+    for c in 0..ns {
+        let gc: [f64; M] = std::array::from_fn(|t| g[t][c]);
+        let col = &mut p[c * ns..=c * ns + c];
+        let gs: [&[f64]; M] = std::array::from_fn(|t| &g[t][..=c]);
+        for r in 0..=c {
+            let mut v = col[r];
+            for t in 0..M {
+                v -= gs[t][r] * gc[t];
+            }
+            col[r] = v;
+        }
+    }
+}
+
+/// Parameters of [`EkfFull::new`]; `n = links.len()`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EkfFullParams {
+    /// Link geometry 1..n.
+    pub links: Vec<FullLink>,
+    /// Gravity in the base frame.
+    pub gravity: Vector3<f64>,
+    /// Encoder noise standard deviation \[rad\].
+    pub sigma_q: f64,
+    /// Accelerometer noise standard deviation per axis \[m/s²\].
+    pub sigma_a: f64,
+    /// Encoder low-pass time constant \[s\].
+    pub encoder_lag: f64,
+    /// Snap density `S` of every joint.
+    pub snap_density: f64,
+    /// Bias random-walk density `S_b`.
+    pub bias_density: f64,
+    /// Estimate the biases (3 random-walk states per accelerometer); else the nominal biases
+    /// are constants.
+    pub bias_states: bool,
+    /// Nominal biases, sensor 1..n.
+    pub nominal_bias: Vec<Vector3<f64>>,
+    /// Delay `δ` of the accelerometer readings \[s\].
+    pub accel_delay: f64,
+    /// Initial standard deviations of `(q, q̇, q̈, q⃛, b)` (the diagonal of `P` at a reset).
+    pub initial_std: [f64; 5],
+}
+
+/// The full-chain EKF (module doc), `1 ≤ n ≤` [`MAX_JOINTS`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EkfFull {
+    links: Vec<FullLink>,
+    gravity: Vector3<f64>,
+    /// Number of states `N`.
+    ns: usize,
+    bias_states: bool,
+    /// State, see the module doc.
+    x: Vec<f64>,
+    /// Covariance, upper triangle, column-major `p[c·N + r]` (`r ≤ c`; the rest unused).
+    p: Vec<f64>,
+    model: DiscreteModel<4>,
+    bias_density: f64,
+    encoder_row: [f64; 4],
+    sigma_q2: f64,
+    sigma_a2: f64,
+    nominal_bias: Vec<Vector3<f64>>,
+    /// `F(−δ)`, `fb[c][r] = F(−δ)(r, c)`.
+    delay_back: [[f64; 4]; 4],
+    /// Initial variances of `(q, q̇, q̈, q⃛, b)`.
+    p0: [f64; 5],
+    angles: Vec<AngleCache>,
+    // Work space, sized in `new`.
+    tan: Vec<Tangent>,
+    pred: Vec<Vector3<f64>>,
+    hacc: Vec<f64>,
+    u: Vec<f64>,
+    dx: Vec<f64>,
+}
+
+impl EkfFull {
+    /// A filter of `n = params.links.len()` joints at `x = 0` (nominal biases), `P = P₀`.
+    ///
+    /// # Errors
+    /// [`ConfigError::JointCount`] unless `1 ≤ n ≤` [`MAX_JOINTS`]; [`ConfigError::Length`]
+    /// unless `nominal_bias` has n entries.
+    pub fn new(params: &EkfFullParams) -> Result<Self, ConfigError> {
+        let n = params.links.len();
+        if !(1..=MAX_JOINTS).contains(&n) {
+            return Err(ConfigError::JointCount {
+                field: "geometry",
+                n,
+            });
+        }
+        if params.nominal_bias.len() != n {
+            return Err(ConfigError::Length {
+                field: "nominal_bias",
+                len: params.nominal_bias.len(),
+                joints: n,
+            });
+        }
+        let ns = if params.bias_states { 7 * n } else { 4 * n };
+        let tau = params.encoder_lag;
+        let mut f = Self {
+            links: params.links.clone(),
+            gravity: params.gravity,
+            ns,
+            bias_states: params.bias_states,
+            x: vec![0.0; ns],
+            p: vec![0.0; ns * ns],
+            model: DiscreteModel::new(params.snap_density),
+            bias_density: params.bias_density,
+            encoder_row: [1.0, -tau, tau * tau, -tau * tau * tau],
+            sigma_q2: params.sigma_q * params.sigma_q,
+            sigma_a2: params.sigma_a * params.sigma_a,
+            nominal_bias: params.nominal_bias.clone(),
+            delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
+            p0: params.initial_std.map(|s| s * s),
+            angles: vec![AngleCache::default(); n],
+            tan: vec![Tangent::default(); 3 * n],
+            pred: vec![Vector3::zeros(); n],
+            hacc: vec![0.0; 3 * n * 4 * n],
+            u: vec![0.0; 4 * ns],
+            dx: vec![0.0; ns],
+        };
+        for i in 0..n {
+            f.reset_joint(i, 0.0);
+        }
+        Ok(f)
+    }
+
+    /// The number of joints n.
+    #[must_use]
+    pub fn joint_count(&self) -> usize {
+        self.links.len()
+    }
+
+    /// The number of states `N` (`7n` with bias states, `4n` without).
+    #[must_use]
+    pub fn state_count(&self) -> usize {
+        self.ns
+    }
+
+    /// The state vector (module doc).
+    #[must_use]
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// `P(r, c)`.
+    #[must_use]
+    #[inline]
+    pub fn covariance(&self, r: usize, c: usize) -> f64 {
+        let (r, c) = (r.min(c), r.max(c));
+        self.p[c * self.ns + r]
+    }
+
+    /// The full covariance matrix `P` (allocating).
+    #[must_use]
+    pub fn covariance_matrix(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(self.ns, self.ns, |r, c| self.covariance(r, c))
+    }
+
+    /// `(q_i, q̇_i, q̈_i)`.
+    #[must_use]
+    #[inline]
+    pub fn joint_state(&self, i: usize) -> [f64; 3] {
+        [self.x[4 * i], self.x[4 * i + 1], self.x[4 * i + 2]]
+    }
+
+    /// Standard deviations of `(q_i, q̇_i, q̈_i)` from `P`.
+    #[must_use]
+    #[inline]
+    pub fn joint_std(&self, i: usize) -> [f64; 3] {
+        std::array::from_fn(|k| {
+            let s = 4 * i + k;
+            self.p[s * self.ns + s].max(0.0).sqrt()
+        })
+    }
+
+    /// Bias of sensor `i` (estimated, or the nominal constant without bias states).
+    #[must_use]
+    #[inline]
+    pub fn bias(&self, i: usize) -> Vector3<f64> {
+        if self.bias_states {
+            let b = 4 * self.links.len() + 3 * i;
+            Vector3::new(self.x[b], self.x[b + 1], self.x[b + 2])
+        } else {
+            self.nominal_bias[i]
+        }
+    }
+
+    /// Re-initialise joint `i`: `x_i = [q, 0, 0, 0]`, its bias nominal, its rows and columns of
+    /// `P` zero but for the initial variances on the diagonal (no correlation with the other
+    /// joints: `P` stays positive definite).
+    pub fn reset_joint(&mut self, i: usize, q: f64) {
+        let ns = self.ns;
+        self.x[4 * i..4 * i + 4].copy_from_slice(&[q, 0.0, 0.0, 0.0]);
+        if self.bias_states {
+            let b = 4 * self.links.len() + 3 * i;
+            for k in 0..3 {
+                self.x[b + k] = self.nominal_bias[i][k];
+            }
+        }
+        let kn = 4 * self.links.len();
+        let (nb, p0) = (if self.bias_states { 3 } else { 0 }, self.p0);
+        let states = (0..4 + nb).map(|k| {
+            if k < 4 {
+                (4 * i + k, p0[k])
+            } else {
+                (kn + 3 * i + k - 4, p0[4])
+            }
+        });
+        for (s, var) in states {
+            for r in 0..s {
+                self.p[s * ns + r] = 0.0;
+            }
+            for c in (s + 1)..ns {
+                self.p[c * ns + s] = 0.0;
+            }
+            self.p[s * ns + s] = var;
+        }
+    }
+
+    /// Whether every state and every entry of `P` (upper triangle) is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        let ns = self.ns;
+        let mut s = 0.0;
+        for c in 0..ns {
+            s += self.p[c * ns..=c * ns + c].iter().sum::<f64>();
+        }
+        s += self.x.iter().sum::<f64>();
+        s.is_finite() && self.x.iter().all(|v| v.is_finite())
+    }
+
+    /// Time update over `h`: `x ← F x`, `P ← F P Fᵀ + Q` on the upper triangle, block by block.
+    fn predict(&mut self, f: &[[f64; 4]; 4], q: &[[f64; 4]; 4], h: f64) {
+        let (ns, n) = (self.ns, self.links.len());
+        let kn = 4 * n;
+        let apply = |v: &mut [f64]| {
+            for r in 0..3 {
+                let mut acc = v[r];
+                for c in (r + 1)..4 {
+                    acc += f[c][r] * v[c];
+                }
+                v[r] = acc;
+            }
+        };
+        for j in 0..n {
+            apply(&mut self.x[4 * j..4 * j + 4]);
+        }
+        let p = &mut self.p;
+        // The lower triangles of the diagonal kinematic blocks (read by F P below).
+        for j in 0..n {
+            for c in 4 * j..4 * j + 4 {
+                for r in (c + 1)..4 * j + 4 {
+                    p[c * ns + r] = p[r * ns + c];
+                }
+            }
+        }
+        // F P: column c, the kinematic blocks at or above it.
+        for c in 0..ns {
+            let blocks = if c < kn { c / 4 + 1 } else { n };
+            let col = &mut p[c * ns..c * ns + ns];
+            for j in 0..blocks {
+                apply(&mut col[4 * j..4 * j + 4]);
+            }
+        }
+        // (F P) Fᵀ: within each kinematic block, column r += Σ_{k>r} F(r, k) column k (rows up
+        // to the diagonal; columns k > r are read before they change).
+        for j in 0..n {
+            for r in 0..3 {
+                let c = 4 * j + r;
+                for k in (r + 1)..4 {
+                    let fk = f[k][r];
+                    let src = (4 * j + k) * ns;
+                    for row in 0..=c {
+                        p[c * ns + row] += fk * p[src + row];
+                    }
+                }
+            }
+            for c in 0..4 {
+                for r in 0..=c {
+                    p[(4 * j + c) * ns + 4 * j + r] += q[c][r];
+                }
+            }
+        }
+        let qb = self.bias_density * h;
+        for s in kn..ns {
+            p[s * ns + s] += qb;
+        }
+    }
+
+    /// One step: predict over `h`, then update with every valid sensor, joint 1 → n (module
+    /// doc). `q_meas`/`acc` are the raw readings, `valid` says which to use; `reports[i]`
+    /// receives joint i's part: the NIS of its rows (their whitened innovations, in the order
+    /// of the sequential update: the sum over the joints is the batch NIS), their count, and
+    /// whether a row was rejected (innovation variance not positive or a non-finite gain).
+    /// Allocates nothing.
+    ///
+    /// # Panics
+    /// If `q_meas`, `acc`, `valid`'s vectors or `reports` have fewer than n entries.
+    pub fn step(
+        &mut self,
+        h: f64,
+        q_meas: &[f64],
+        acc: &[Vector3<f64>],
+        valid: &SensorValidity,
+        reports: &mut [JointReport],
+    ) {
+        let n = self.links.len();
+        let (ns, kn) = (self.ns, 4 * n);
+        let (f, q) = {
+            let (f, q) = self.model.matrices(h);
+            (f.data.0, q.data.0)
+        };
+        self.predict(&f, &q, h);
+        chain_model(
+            &self.links,
+            &self.gravity,
+            &self.delay_back,
+            &self.x[..kn],
+            &mut self.angles,
+            &mut self.tan,
+            &mut self.pred,
+            &mut self.hacc,
+        );
+        // Innovations at the predicted state (the linearisation point); later rows are
+        // re-linearised by h·Δx, Δx the change of the state by the rows before them.
+        self.dx.fill(0.0);
+        let e = self.encoder_row;
+        for i in 0..n {
+            let mut report = JointReport::default();
+            let mut rows_buf = [Row {
+                s0: 0,
+                coef: &[],
+                extra: None,
+            }; 4];
+            let mut nu = [0.0; 4];
+            let mut r = [0.0; 4];
+            let mut m = 0;
+            let x = &self.x;
+            if valid.encoder[i] {
+                rows_buf[m] = Row {
+                    s0: 4 * i,
+                    coef: &e,
+                    extra: None,
+                };
+                nu[m] = q_meas[i] - dot(&e, &x[4 * i..4 * i + 4]);
+                r[m] = self.sigma_q2;
+                m += 1;
+            }
+            let enc_rows = m;
+            if valid.accel[i] {
+                let bias = self.bias(i);
+                for a in 0..3 {
+                    let o = (3 * i + a) * kn;
+                    rows_buf[m] = Row {
+                        s0: 0,
+                        coef: &self.hacc[o..o + 4 * (i + 1)],
+                        extra: self.bias_states.then_some(kn + 3 * i + a),
+                    };
+                    nu[m] = acc[i][a] - (self.pred[i][a] + bias[a]);
+                    r[m] = self.sigma_a2;
+                    m += 1;
+                }
+            }
+            if m == 0 {
+                reports[i] = report;
+                continue;
+            }
+            let rows = &rows_buf[..m];
+            // Projections u_t = P h_t of the block (the encoder row has its own segment).
+            {
+                let (u0, rest) = self.u.split_at_mut(ns);
+                let (u1, rest) = rest.split_at_mut(ns);
+                let (u2, u3) = rest.split_at_mut(ns);
+                let mut us: [&mut [f64]; 4] = [u0, u1, u2, u3];
+                if enc_rows == 1 {
+                    project(&self.p, ns, &rows[..1], &mut us[..1]);
+                }
+                if m > enc_rows {
+                    project(&self.p, ns, &rows[enc_rows..], &mut us[enc_rows..m]);
+                }
+            }
+            // Sequential rows by the LDLᵀ recursion: ũ_t = u_t − Σ_{l<t} g_l (h_t·g_l),
+            // d_t = h_t·u_t + r_t − Σ_{l<t} (h_t·g_l)², g_t = ũ_t/√d_t.
+            let mut applied = [false; 4];
+            let mut nis = 0.0;
+            let mut dof = 0u8;
+            let x = &mut self.x;
+            let dx = &mut self.dx;
+            for t in 0..m {
+                let (done, rest) = self.u.split_at_mut(t * ns);
+                let ut = &mut rest[..ns];
+                let mut d = rows[t].dot(ut) + r[t];
+                for l in 0..t {
+                    if !applied[l] {
+                        continue;
+                    }
+                    let gl = &done[l * ns..(l + 1) * ns];
+                    let c = rows[t].dot(gl);
+                    d -= c * c;
+                    for (a, b) in ut.iter_mut().zip(gl) {
+                        *a -= c * b;
+                    }
+                }
+                let nut = nu[t] - rows[t].dot(dx);
+                if !(d > 0.0 && d.is_finite()) {
+                    report.rejected = true;
+                    continue;
+                }
+                let s = 1.0 / d.sqrt();
+                let et = nut * s;
+                let mut sum = 0.0;
+                for v in ut.iter_mut() {
+                    *v *= s;
+                    sum += *v;
+                }
+                if !(sum.is_finite() && et.is_finite()) {
+                    report.rejected = true;
+                    continue;
+                }
+                for k in 0..ns {
+                    let step = ut[k] * et;
+                    x[k] += step;
+                    dx[k] += step;
+                }
+                nis += et * et;
+                dof += 1;
+                applied[t] = true;
+            }
+            // P ← P − Σ_t g_t g_tᵀ over the applied rows.
+            let mut g: [&[f64]; 4] = [&[]; 4];
+            let mut k = 0;
+            for t in 0..m {
+                if applied[t] {
+                    g[k] = &self.u[t * ns..(t + 1) * ns];
+                    k += 1;
+                }
+            }
+            match k {
+                1 => downdate::<1>(&mut self.p, ns, [g[0]]),
+                2 => downdate::<2>(&mut self.p, ns, [g[0], g[1]]),
+                3 => downdate::<3>(&mut self.p, ns, [g[0], g[1], g[2]]),
+                4 => downdate::<4>(&mut self.p, ns, [g[0], g[1], g[2], g[3]]),
+                _ => {}
+            }
+            report.nis = nis;
+            report.dof = dof;
+            reports[i] = report;
+        }
+    }
+
+    /// The model readings (without bias) and the accelerometer Jacobian `∂(^S a_1..n)/∂x`
+    /// (`3n × N`, the bias columns included) at the state `x` (the test oracle of the exact
+    /// Jacobian; allocating).
+    ///
+    /// # Panics
+    /// If `x` has not `N` entries.
+    #[must_use]
+    pub fn accel_model(&self, x: &[f64]) -> (Vec<Vector3<f64>>, DMatrix<f64>) {
+        assert_eq!(x.len(), self.ns, "state of {} entries", self.ns);
+        let n = self.links.len();
+        let kn = 4 * n;
+        let mut angles = vec![AngleCache::default(); n];
+        let mut tan = vec![Tangent::default(); 3 * n];
+        let mut pred = vec![Vector3::zeros(); n];
+        let mut hacc = vec![0.0; 3 * n * kn];
+        chain_model(
+            &self.links,
+            &self.gravity,
+            &self.delay_back,
+            &x[..kn],
+            &mut angles,
+            &mut tan,
+            &mut pred,
+            &mut hacc,
+        );
+        let jac = DMatrix::from_fn(3 * n, self.ns, |row, c| {
+            let i = row / 3;
+            if c < kn {
+                if c < 4 * (i + 1) {
+                    hacc[row * kn + c]
+                } else {
+                    0.0
+                }
+            } else if self.bias_states && c == kn + row {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        (pred, jac)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinematics::DhJoint;
+
+    fn filter(joints: &[JointFrame], bias_states: bool) -> EkfFull {
+        let n = joints.len();
+        let links = (0..n)
+            .map(|i| {
+                let pose = SensorPose {
+                    d: 0.05 + 0.01 * i as f64,
+                    theta: 0.3 * i as f64,
+                    r: 0.2,
+                    alpha: 0.4 - 0.1 * i as f64,
+                };
+                FullLink::from_joint(&joints[i], joints.get(i + 1), &pose)
+            })
+            .collect();
+        EkfFull::new(&EkfFullParams {
+            links,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            sigma_q: 1e-4,
+            sigma_a: 0.07,
+            encoder_lag: 5e-4,
+            snap_density: 1e6,
+            bias_density: 3e-3,
+            bias_states,
+            nominal_bias: vec![Vector3::new(0.01, -0.02, 0.03); n],
+            accel_delay: 7.5e-4,
+            initial_std: [1e-3, 1.0, 10.0, 300.0, 0.3],
+        })
+        .expect("valid")
+    }
+
+    /// The forward-mode Jacobian of every accelerometer reading equals central finite
+    /// differences, on the Table I arm, the Panda and the Panda written as placements.
+    #[test]
+    fn exact_jacobian_matches_central_differences() {
+        let panda = kinematics::presets::panda().joints;
+        let placements: Vec<JointFrame> = panda
+            .iter()
+            .map(|j| JointFrame::Placement {
+                rotation: j.rotation(0.0),
+                translation: j.origin(),
+            })
+            .collect();
+        let dh3: Vec<JointFrame> = (0..3)
+            .map(|i| JointFrame::Dh(DhJoint::new(0.1 * i as f64, 0.7 * i as f64, 0.2)))
+            .collect();
+        for (name, joints) in [
+            ("table_one", kinematics::presets::table_one().joints),
+            ("panda", panda.clone()),
+            ("panda placements", placements),
+            ("three joints", dh3),
+        ] {
+            for bias_states in [true, false] {
+                let f = filter(&joints, bias_states);
+                let ns = f.state_count();
+                let x: Vec<f64> = (0..ns)
+                    .map(|k| 0.7 * ((k as f64) * 1.3 + 0.2).sin() * if k % 4 == 3 { 20.0 } else { 1.0 })
+                    .collect();
+                let (_, jac) = f.accel_model(&x);
+                let mut worst: f64 = 0.0;
+                for c in 0..ns {
+                    let step = if c % 4 == 3 && c < 4 * joints.len() { 1e-3 } else { 1e-6 };
+                    let (mut xp, mut xm) = (x.clone(), x.clone());
+                    xp[c] += step;
+                    xm[c] -= step;
+                    let (yp, _) = f.accel_model(&xp);
+                    let (ym, _) = f.accel_model(&xm);
+                    for row in 0..3 * joints.len() {
+                        let (i, a) = (row / 3, row % 3);
+                        // The bias enters the reading y = ^Sa + b, not the model: add it.
+                        let bias = if bias_states && c == 4 * joints.len() + row { 1.0 } else { 0.0 };
+                        let fd = (yp[i][a] - ym[i][a]) / (2.0 * step) + bias;
+                        let err = (fd - jac[(row, c)]).abs() / (1.0 + fd.abs());
+                        worst = worst.max(err);
+                    }
+                }
+                assert!(worst < 1e-6, "{name} (bias states {bias_states}): {worst:e}");
+            }
+        }
+    }
+
+    /// `P` stays symmetric positive definite over a noisy run with variable steps.
+    #[test]
+    fn covariance_stays_positive_definite() {
+        let f0 = filter(&kinematics::presets::table_one().joints, true);
+        let mut f = f0.clone();
+        let n = f.joint_count();
+        let valid = SensorValidity::all_valid(n);
+        let mut reports = vec![JointReport::default(); n];
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            let q: Vec<f64> = (0..n).map(|i| 0.3 * (t * (1.0 + i as f64)).sin()).collect();
+            let acc: Vec<Vector3<f64>> = (0..n)
+                .map(|i| Vector3::new(0.1 * (t + i as f64).cos(), 9.81 * (0.2 * t).cos(), 0.3))
+                .collect();
+            let h = if k % 3 == 0 { 5e-4 } else { 1e-3 };
+            f.step(h, &q, &acc, &valid, &mut reports);
+        }
+        let p = f.covariance_matrix();
+        assert!(p.iter().all(|v| v.is_finite()));
+        let eig = p.symmetric_eigenvalues();
+        assert!(eig.min() > 0.0, "smallest eigenvalue {}", eig.min());
+        assert!(f.is_finite());
+    }
+}
