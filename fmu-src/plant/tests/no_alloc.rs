@@ -1,11 +1,11 @@
 //! `Plant::set_inputs` and `Plant::step` allocate nothing, for 1, 3, 7 and 12 joints and every
-//! integrator: a counting global allocator (`allocation-counter`) counts the allocations
-//! made by the test thread while the plant steps.
+//! integrator, and with the gyros on and sensor faults active: a counting global allocator
+//! (`allocation-counter`) counts the allocations made by the test thread while the plant steps.
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
 mod common;
 
-use plant::{Integrator, Plant, PlantConfig, PlantInputs};
+use plant::{FaultKind, FaultSensor, Integrator, Plant, PlantConfig, PlantInputs};
 
 /// Allocations made by this thread while `f` runs: the `allocation-counter` crate's counting
 /// global allocator (per thread, so the test harness's own threads do not count).
@@ -39,6 +39,26 @@ fn configs(n: usize) -> Vec<PlantConfig> {
             out.push(c);
         }
     }
+    // The gyros on with every effect, and a fault active on each of up to four links.
+    let mut c = base.clone();
+    c.gyro.enabled = true;
+    c.faults = vec![plant::FaultConfig::default(); n];
+    let kinds = [
+        (FaultSensor::Gyro, FaultKind::NoiseBurst),
+        (FaultSensor::Acc, FaultKind::Stuck),
+        (FaultSensor::Gyro, FaultKind::BiasStep),
+        (FaultSensor::Acc, FaultKind::Dropout),
+    ];
+    for (slot, (sensor, kind)) in c.faults.iter_mut().zip(kinds) {
+        *slot = plant::FaultConfig {
+            sensor,
+            kind,
+            time: 0.05,
+            size: 3.0,
+            duration: 0.2,
+        };
+    }
+    out.push(c);
     out
 }
 
@@ -49,8 +69,8 @@ fn set_inputs_and_step_allocate_nothing() {
     for n in [1, 3, 7, 12] {
         for cfg in configs(n) {
             let label = format!(
-                "n = {n}, {:?}, {:?}",
-                cfg.integrator, cfg.controller.feedforward
+                "n = {n}, {:?}, {:?}, gyro {}",
+                cfg.integrator, cfg.controller.feedforward, cfg.gyro.enabled
             );
             let q0 = cfg.initial_q.clone();
             let mut p = Plant::new(cfg).unwrap();
