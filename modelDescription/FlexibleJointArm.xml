@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{9221af4f-965e-203c-ec59-6db2a2dbae68}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="FlexibleJointArm" guid="{2df09d25-b41f-0b8c-fc07-705200aefb0e}" description="7-DoF flexible-joint arm (Spong's model) with motor-side joint control, motor encoders, joint torque sensors and one ADXL326 accelerometer per link" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="FlexibleJointArm" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -65,6 +65,21 @@
         <Item name="none" value="1" description="no feed-forward: the desired joint torque is 0"/>
         <Item name="gravity" value="2" description="gravity compensation g(q_d)"/>
         <Item name="inverse_dynamics" value="3" description="rigid inverse dynamics M(q_d) qdd_d + C qd_d + g(q_d), plus B qdd_d on the motor"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FaultSensor" description="The sensor of a link a fault hits">
+      <Enumeration>
+        <Item name="acc" value="1" description="the accelerometer (all three axes)"/>
+        <Item name="gyro" value="2" description="the gyroscope (all three axes; needs gyro.enabled = true)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FaultKind" description="What a sensor fault does">
+      <Enumeration>
+        <Item name="none" value="1" description="no fault"/>
+        <Item name="stuck" value="2" description="the reading holds its value of the fault's time from then on"/>
+        <Item name="bias_step" value="3" description="size (m/s2 on the accelerometer, rad/s on the gyro) is added from the fault's time on"/>
+        <Item name="dropout" value="4" description="the reading is NaN from the fault's time on"/>
+        <Item name="noise_burst" value="5" description="the white noise is multiplied by size from the fault's time for its duration"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -823,6 +838,219 @@
     <ScalarVariable name="temperature" valueReference="247" description="Sensor temperature (not measured by the estimator; for scoring)" causality="output" variability="continuous">
       <Real unit="degC"/>
     </ScalarVariable>
+    <ScalarVariable name="gyro.enabled" valueReference="248" description="Gyroscopes on (one per link, Bosch BMI088-class, in the accelerometer's sensor frame); off: the gyro outputs are 0 and nothing else changes" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.noise_density.x" valueReference="249" description="Gyro rate noise density of the x axis in (rad/s)/√Hz (0.014 °/s/√Hz = 2.44e-4)" causality="parameter" variability="fixed">
+      <Real start="0.0002443460952792061"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.noise_density.y" valueReference="250" description="Gyro rate noise density of the y axis in (rad/s)/√Hz (0.014 °/s/√Hz = 2.44e-4)" causality="parameter" variability="fixed">
+      <Real start="0.0002443460952792061"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.noise_density.z" valueReference="251" description="Gyro rate noise density of the z axis in (rad/s)/√Hz (0.014 °/s/√Hz = 2.44e-4)" causality="parameter" variability="fixed">
+      <Real start="0.0002443460952792061"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.bias_max" valueReference="252" description="Bound of the gyro's constant 25 °C zero-rate offset, values per axis drawn uniformly from the seed (1 °/s = 0.01745 rad/s)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.017453292519943295"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.bias_random_walk" valueReference="253" description="Rate random walk of the gyro bias in (rad/s)/√s (the bias instability; 1.68e-6 from 2 °/h)" causality="parameter" variability="fixed">
+      <Real start="1.6794438557724239e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.offset_drift" valueReference="254" description="Gyro zero-rate offset drift magnitude in rad/s per °C (0.015 °/s/K = 2.62e-4), signs per axis drawn from the seed" causality="parameter" variability="fixed">
+      <Real start="0.0002617993877991494"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.cutoff" valueReference="255" description="Second-order low-pass cut-off of the gyro" causality="parameter" variability="fixed">
+      <Real unit="Hz" start="230.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.range" valueReference="256" description="Gyro measurement range ± (2000 °/s = 34.9 rad/s)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="34.90658503988659"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.noise" valueReference="257" description="Gyro white noise on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.filter" valueReference="258" description="Gyro low-pass on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.bias" valueReference="259" description="Gyro constant zero-rate offset on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.random_walk" valueReference="260" description="Gyro bias random walk (bias instability) on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.temperature_effects" valueReference="261" description="Gyro zero-rate offset temperature drift on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.saturation" valueReference="262" description="Gyro saturation to the range on" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[1].sensor" valueReference="263" description="The sensor of link 1 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[2].sensor" valueReference="264" description="The sensor of link 2 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[3].sensor" valueReference="265" description="The sensor of link 3 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[4].sensor" valueReference="266" description="The sensor of link 4 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[5].sensor" valueReference="267" description="The sensor of link 5 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[6].sensor" valueReference="268" description="The sensor of link 6 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[7].sensor" valueReference="269" description="The sensor of link 7 its fault slot hits: acc | gyro" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultSensor" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[1].kind" valueReference="270" description="Fault of link 1's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[2].kind" valueReference="271" description="Fault of link 2's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[3].kind" valueReference="272" description="Fault of link 3's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[4].kind" valueReference="273" description="Fault of link 4's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[5].kind" valueReference="274" description="Fault of link 5's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[6].kind" valueReference="275" description="Fault of link 6's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[7].kind" valueReference="276" description="Fault of link 7's sensor: none | stuck | bias_step | dropout | noise_burst" causality="parameter" variability="fixed">
+      <Enumeration declaredType="FaultKind" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[1].time" valueReference="277" description="Onset of link 1's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[2].time" valueReference="278" description="Onset of link 2's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[3].time" valueReference="279" description="Onset of link 3's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[4].time" valueReference="280" description="Onset of link 4's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[5].time" valueReference="281" description="Onset of link 5's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[6].time" valueReference="282" description="Onset of link 6's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[7].time" valueReference="283" description="Onset of link 7's fault, simulation time (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[1].size" valueReference="284" description="Size of link 1's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[2].size" valueReference="285" description="Size of link 2's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[3].size" valueReference="286" description="Size of link 3's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[4].size" valueReference="287" description="Size of link 4's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[5].size" valueReference="288" description="Size of link 5's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[6].size" valueReference="289" description="Size of link 6's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[7].size" valueReference="290" description="Size of link 7's fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[1].duration" valueReference="291" description="Length of link 1's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[2].duration" valueReference="292" description="Length of link 2's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[3].duration" valueReference="293" description="Length of link 3's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[4].duration" valueReference="294" description="Length of link 4's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[5].duration" valueReference="295" description="Length of link 5's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[6].duration" valueReference="296" description="Length of link 6's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault[7].duration" valueReference="297" description="Length of link 7's noise burst (&gt;= 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].x" valueReference="298" description="Gyroscope on link 1, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].x" valueReference="299" description="Gyroscope on link 2, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].x" valueReference="300" description="Gyroscope on link 3, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].x" valueReference="301" description="Gyroscope on link 4, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].x" valueReference="302" description="Gyroscope on link 5, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].x" valueReference="303" description="Gyroscope on link 6, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].x" valueReference="304" description="Gyroscope on link 7, x axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].y" valueReference="305" description="Gyroscope on link 1, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].y" valueReference="306" description="Gyroscope on link 2, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].y" valueReference="307" description="Gyroscope on link 3, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].y" valueReference="308" description="Gyroscope on link 4, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].y" valueReference="309" description="Gyroscope on link 5, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].y" valueReference="310" description="Gyroscope on link 6, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].y" valueReference="311" description="Gyroscope on link 7, y axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].z" valueReference="312" description="Gyroscope on link 1, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].z" valueReference="313" description="Gyroscope on link 2, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].z" valueReference="314" description="Gyroscope on link 3, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].z" valueReference="315" description="Gyroscope on link 4, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].z" valueReference="316" description="Gyroscope on link 5, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].z" valueReference="317" description="Gyroscope on link 6, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].z" valueReference="318" description="Gyroscope on link 7, z axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -890,6 +1118,27 @@
       <Unknown index="246" dependencies="" dependenciesKind=""/>
       <Unknown index="247" dependencies="" dependenciesKind=""/>
       <Unknown index="248" dependencies="" dependenciesKind=""/>
+      <Unknown index="299" dependencies="" dependenciesKind=""/>
+      <Unknown index="300" dependencies="" dependenciesKind=""/>
+      <Unknown index="301" dependencies="" dependenciesKind=""/>
+      <Unknown index="302" dependencies="" dependenciesKind=""/>
+      <Unknown index="303" dependencies="" dependenciesKind=""/>
+      <Unknown index="304" dependencies="" dependenciesKind=""/>
+      <Unknown index="305" dependencies="" dependenciesKind=""/>
+      <Unknown index="306" dependencies="" dependenciesKind=""/>
+      <Unknown index="307" dependencies="" dependenciesKind=""/>
+      <Unknown index="308" dependencies="" dependenciesKind=""/>
+      <Unknown index="309" dependencies="" dependenciesKind=""/>
+      <Unknown index="310" dependencies="" dependenciesKind=""/>
+      <Unknown index="311" dependencies="" dependenciesKind=""/>
+      <Unknown index="312" dependencies="" dependenciesKind=""/>
+      <Unknown index="313" dependencies="" dependenciesKind=""/>
+      <Unknown index="314" dependencies="" dependenciesKind=""/>
+      <Unknown index="315" dependencies="" dependenciesKind=""/>
+      <Unknown index="316" dependencies="" dependenciesKind=""/>
+      <Unknown index="317" dependencies="" dependenciesKind=""/>
+      <Unknown index="318" dependencies="" dependenciesKind=""/>
+      <Unknown index="319" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="136"/>
@@ -977,6 +1226,27 @@
       <Unknown index="246"/>
       <Unknown index="247"/>
       <Unknown index="248"/>
+      <Unknown index="299"/>
+      <Unknown index="300"/>
+      <Unknown index="301"/>
+      <Unknown index="302"/>
+      <Unknown index="303"/>
+      <Unknown index="304"/>
+      <Unknown index="305"/>
+      <Unknown index="306"/>
+      <Unknown index="307"/>
+      <Unknown index="308"/>
+      <Unknown index="309"/>
+      <Unknown index="310"/>
+      <Unknown index="311"/>
+      <Unknown index="312"/>
+      <Unknown index="313"/>
+      <Unknown index="314"/>
+      <Unknown index="315"/>
+      <Unknown index="316"/>
+      <Unknown index="317"/>
+      <Unknown index="318"/>
+      <Unknown index="319"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,7 +14,10 @@ pub mod variables;
 
 use fmi2::{Context, Interface, Log, Model, ModelError, RealBlock, StepOutcome, Values};
 use kinematics::{Chain, RobotPreset, SensorPose, UnknownRobotPreset};
-use plant::{AxisValues, Damping, Feedforward, Integrator, Plant, PlantConfig, PlantInputs, Robot};
+use plant::{
+    AxisValues, Damping, FaultConfig, Feedforward, Integrator, Plant, PlantConfig, PlantInputs,
+    Robot,
+};
 use serde::{Deserialize, Serialize};
 use variables::{PoseBlock, Vars, table, vars_for};
 
@@ -218,6 +221,55 @@ pub fn config_from(
     c.temperature.mean = values.get(h.temperature_mean);
     c.temperature.amplitude = values.get(h.temperature_amplitude);
     c.temperature.angular_frequency = values.get(h.temperature_frequency);
+    let g = &mut c.gyro;
+    g.enabled = values.get_boolean(h.gyro_enabled);
+    g.noise_density = values.get_block(h.gyro_noise_density);
+    g.bias = AxisValues::SeededUniform {
+        max_abs: values.get(h.gyro_bias_max),
+    };
+    g.bias_random_walk = values.get(h.gyro_bias_random_walk);
+    g.offset_drift = AxisValues::SeededSigns {
+        magnitude: values.get(h.gyro_offset_drift),
+    };
+    g.cutoff_hz = values.get(h.gyro_cutoff);
+    g.range = values.get(h.gyro_range);
+    g.noise = values.get_boolean(h.gyro_noise);
+    g.filter = values.get_boolean(h.gyro_filter);
+    g.bias_enabled = values.get_boolean(h.gyro_bias);
+    g.random_walk = values.get_boolean(h.gyro_random_walk);
+    g.temperature_effects = values.get_boolean(h.gyro_temperature_effects);
+    g.saturation = values.get_boolean(h.gyro_saturation);
+    let mut faults = Vec::with_capacity(h.n);
+    for i in 0..h.n {
+        let sensor = variables::fault_sensor_type().parameter_item(
+            &format!("fault[{}].sensor", i + 1),
+            values.get_integer(h.fault_sensor[i]),
+        )?;
+        let kind = variables::fault_kind_type().parameter_item(
+            &format!("fault[{}].kind", i + 1),
+            values.get_integer(h.fault_kind[i]),
+        )?;
+        let item = |name: &str, items: &[&str]| items.iter().position(|n| *n == name);
+        let sensor_names = variables::FAULT_SENSORS.map(variables::fault_sensor_name);
+        let kind_names = variables::FAULT_KINDS.map(variables::fault_kind_name);
+        let (Some(s), Some(k)) = (item(sensor, &sensor_names), item(kind, &kind_names)) else {
+            return Err(ModelError::error(format!(
+                "parameter `fault[{}]`: unknown item {sensor:?} or {kind:?}",
+                i + 1
+            )));
+        };
+        faults.push(FaultConfig {
+            sensor: variables::FAULT_SENSORS[s],
+            kind: variables::FAULT_KINDS[k],
+            time: values.get(h.fault_time.at(i)),
+            size: values.get(h.fault_size.at(i)),
+            duration: values.get(h.fault_duration.at(i)),
+        });
+    }
+    // Untouched slots are no fault list at all (the default configuration's).
+    if faults.iter().any(|f| *f != FaultConfig::default()) {
+        c.faults = faults;
+    }
     Ok(c)
 }
 
@@ -246,6 +298,11 @@ const NAMES: &[(&str, &str)] = &[
     ("accelerometer.range_g", "acc.range"),
     ("initial_q", "initial_q[{i}]"),
     ("robot.rotor_inertia", "robot (rotor inertia of joint {i})"),
+    ("gyro.noise_density", "gyro.noise_density.{axis}"),
+    ("gyro.bias.max_abs", "gyro.bias_max"),
+    ("gyro.offset_drift.magnitude", "gyro.offset_drift"),
+    ("gyro.cutoff_hz", "gyro.cutoff"),
+    ("faults", "fault[{i}]"),
 ];
 
 /// A configuration error in the parameters' names (unless the configuration came as JSON,
@@ -274,6 +331,11 @@ impl FlexibleJointArm {
         values.set_block(h.qd, o.qd.as_slice());
         values.set_block(h.qdd, o.qdd.as_slice());
         values.set(h.temperature, o.temperature);
+        for (axis, block) in h.gyro.iter().enumerate() {
+            for i in 0..h.n {
+                values.set(block.at(i), o.gyro[i][axis]);
+            }
+        }
     }
 
     /// The inputs in `values` into `inputs` (no allocation).
@@ -420,6 +482,193 @@ mod tests {
         let q: [f64; 7] = values.get_block(h.q_meas);
         assert_eq!(q.as_slice(), direct.outputs().q_meas.as_slice());
         assert_eq!(values.get(h.acc[2].at(3)), direct.outputs().acc[3][2]);
+    }
+
+    /// The gyro and fault variables: Boolean and Real parameters with the plant's defaults,
+    /// the per-link fault slots as Enumerations starting at acc / none, the gyro outputs in
+    /// rad/s; every one declared after the variables that were there before (whose value
+    /// references they keep).
+    #[test]
+    fn gyro_and_fault_variables_are_declared() {
+        let (i, h) = table();
+        // The gyro's and the faults' value references come after every earlier variable's.
+        let temperature = i.by_name("temperature").unwrap().value_reference;
+        assert!(
+            i.variables
+                .iter()
+                .filter(|v| v.name.starts_with("gyro") || v.name.starts_with("fault"))
+                .all(|v| v.value_reference > temperature)
+        );
+        assert_eq!(h.fault_kind.len(), 7);
+        let var = |name: &str| {
+            i.by_name(name)
+                .unwrap_or_else(|| panic!("no variable `{name}`"))
+        };
+        let g = plant::GyroConfig::default();
+        let enabled = var("gyro.enabled");
+        assert_eq!(enabled.causality, fmi2::Causality::Parameter);
+        assert_eq!(format!("{:?}", enabled.start), "Boolean(Some(false))");
+        for (name, start, unit) in [
+            ("gyro.noise_density.y", g.noise_density[1], None),
+            ("gyro.bias_max", std::f64::consts::PI / 180.0, Some("rad/s")),
+            ("gyro.bias_random_walk", g.bias_random_walk, None),
+            ("gyro.cutoff", 230.0, Some("Hz")),
+            (
+                "gyro.range",
+                2000.0 * (std::f64::consts::PI / 180.0),
+                Some("rad/s"),
+            ),
+            ("fault[7].time", 0.0, Some("s")),
+            ("fault[1].size", 0.0, None),
+            ("fault[4].duration", 0.0, Some("s")),
+        ] {
+            let v = var(name);
+            assert_eq!(v.causality, fmi2::Causality::Parameter, "{name}");
+            assert_eq!(
+                format!("{:?}", v.start),
+                format!("Real(Some({start:?}))"),
+                "{name}"
+            );
+            assert_eq!(v.unit.as_deref(), unit, "{name}");
+        }
+        for k in 1..=7 {
+            for (field, ty, start) in [
+                ("sensor", "FaultSensor", "acc"),
+                ("kind", "FaultKind", "none"),
+            ] {
+                let v = var(&format!("fault[{k}].{field}"));
+                let e = v.enumeration.as_ref().unwrap();
+                assert_eq!(e.name, ty);
+                assert_eq!(
+                    format!("{:?}", v.start),
+                    format!("Integer(Some({}))", e.value_of(start).unwrap())
+                );
+            }
+            for ax in ["x", "y", "z"] {
+                let v = var(&format!("gyro[{k}].{ax}"));
+                assert_eq!(v.causality, fmi2::Causality::Output);
+                assert_eq!(v.unit.as_deref(), Some("rad/s"));
+            }
+        }
+        assert!(i.by_name("fault[8].kind").is_none(), "no eighth slot");
+    }
+
+    /// With `gyro.enabled` and a gyro dropout on link 2 the model's outputs are the pure
+    /// plant's: the gyro readings, NaN on link 2 from the fault's time, every step completed
+    /// and every other output finite.
+    #[test]
+    fn gyro_outputs_and_a_dropout_equal_the_pure_plant() {
+        let (i, h) = table();
+        let mut values = i.start_values().clone();
+        values.set_boolean(h.gyro_enabled, true);
+        let kind = variables::fault_kind_type();
+        let sensor = variables::fault_sensor_type();
+        values.set_integer(h.fault_kind[1], kind.value_of("dropout").unwrap());
+        values.set_integer(h.fault_sensor[1], sensor.value_of("gyro").unwrap());
+        values.set(h.fault_time.at(1), 0.0105);
+        let mut m = FlexibleJointArm::default();
+        m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
+        let mut config = PlantConfig::default();
+        config.gyro.enabled = true;
+        config.faults = vec![plant::FaultConfig::default(); 7];
+        config.faults[1] = plant::FaultConfig {
+            sensor: plant::FaultSensor::Gyro,
+            kind: plant::FaultKind::Dropout,
+            time: 0.0105,
+            ..plant::FaultConfig::default()
+        };
+        assert_eq!(config_from(&values, h, None).unwrap(), config);
+        let mut direct = Plant::new(config).unwrap();
+        for k in 0..30 {
+            let mut u = PlantInputs::at_rest(plant::DEFAULT_INITIAL_Q);
+            u.tau_ext[0] = 20.0;
+            values.set_block(h.tau_ext, u.tau_ext.as_slice());
+            let outcome = m
+                .do_step(&mut values, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                .unwrap();
+            assert!(matches!(outcome, StepOutcome::Completed));
+            direct.set_inputs(&u).unwrap();
+            direct.step(1e-3).unwrap();
+            let o = direct.outputs();
+            for link in 0..7 {
+                for ax in 0..3 {
+                    let fmu = values.get(h.gyro[ax].at(link));
+                    assert_eq!(fmu.to_bits(), o.gyro[link][ax].to_bits());
+                    assert_eq!(
+                        fmu.is_nan(),
+                        link == 1 && o.time >= 0.0105,
+                        "t = {}",
+                        o.time
+                    );
+                    assert!(values.get(h.acc[ax].at(link)).is_finite());
+                }
+                assert!(values.get(h.q_meas.at(link)).is_finite());
+            }
+        }
+        assert!(values.get(h.gyro[2].at(0)).abs() > 1e-3, "link 1 turns");
+    }
+
+    /// Bad gyro and fault parameters are refused at initialization with the parameter's FMI
+    /// name.
+    #[test]
+    fn bad_gyro_and_fault_parameters_are_refused_by_name() {
+        let (i, h) = table();
+        let refused = |set: &dyn Fn(&mut Values)| {
+            let mut values = i.start_values().clone();
+            set(&mut values);
+            FlexibleJointArm::default()
+                .initialize(&mut values, 0.0, &mut fmi2::NoLog)
+                .unwrap_err()
+                .message
+        };
+        let kind = variables::fault_kind_type();
+        let e = refused(&|v| {
+            v.set_integer(h.fault_kind[2], kind.value_of("bias_step").unwrap());
+            v.set(h.fault_time.at(2), -1.0);
+        });
+        assert_eq!(
+            e,
+            "invalid plant parameter `fault[3].time` = -1: must be finite and >= 0"
+        );
+        let e = refused(&|v| v.set(h.fault_duration.at(6), -0.1));
+        assert!(e.contains("`fault[7].duration` = -0.1"), "{e}");
+        let e = refused(&|v| v.set(h.fault_size.at(0), f64::INFINITY));
+        assert!(e.contains("`fault[1].size` = inf: must be finite"), "{e}");
+        let e = refused(&|v| v.set_integer(h.fault_kind[1], 9));
+        assert_eq!(
+            e,
+            "parameter `fault[2].kind` = 9 is not an item of FaultKind (1 none, 2 stuck, 3 \
+             bias_step, 4 dropout, 5 noise_burst)"
+        );
+        let e = refused(&|v| v.set_integer(h.fault_sensor[4], 0));
+        assert!(
+            e.starts_with("parameter `fault[5].sensor` = 0 is not an item"),
+            "{e}"
+        );
+        let e = refused(&|v| {
+            v.set_integer(h.fault_kind[0], kind.value_of("stuck").unwrap());
+            v.set_integer(
+                h.fault_sensor[0],
+                variables::fault_sensor_type().value_of("gyro").unwrap(),
+            );
+        });
+        assert!(
+            e.contains("`fault[1].sensor`") && e.contains("gyro.enabled"),
+            "{e}"
+        );
+        let e = refused(&|v| {
+            v.set_integer(h.fault_kind[3], kind.value_of("noise_burst").unwrap());
+            v.set(h.fault_size.at(3), -2.0);
+        });
+        assert!(e.contains("`fault[4].size` = -2"), "{e}");
+        let e = refused(&|v| v.set(h.gyro_cutoff, 6000.0));
+        assert!(e.contains("`gyro.cutoff` = 6000"), "{e}");
+        let e = refused(&|v| v.set(h.gyro_noise_density.at(1), -1.0));
+        assert!(e.contains("`gyro.noise_density.y` = -1"), "{e}");
+        let e = refused(&|v| v.set(h.gyro_range, 0.0));
+        assert!(e.contains("`gyro.range` = 0"), "{e}");
+        let e = refused(&|v| v.set(h.gyro_bias_max, -1.0));
+        assert!(e.contains("`gyro.bias_max` = -1"), "{e}");
     }
 
     /// A custom chain of n joints from the presets' joints and links (Table I, then the

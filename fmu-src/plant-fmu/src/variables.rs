@@ -9,8 +9,9 @@ use fmi2::{
 };
 use kinematics::{MAX_JOINTS, RobotPreset};
 use plant::{
-    AccelerometerConfig, ControllerConfig, EncoderConfig, FrictionConfig, JointConfig, PlantConfig,
-    PlantError, Robot, TemperatureConfig, TorqueSensorConfig,
+    AccelerometerConfig, ControllerConfig, EncoderConfig, FaultConfig, FaultKind, FaultSensor,
+    FrictionConfig, GyroConfig, JointConfig, PlantConfig, PlantError, Robot, TemperatureConfig,
+    TorqueSensorConfig,
 };
 use std::sync::OnceLock;
 
@@ -97,6 +98,28 @@ pub struct Vars {
     pub qd: RealBlock,
     pub qdd: RealBlock,
     pub temperature: RealVar,
+    // gyroscopes (declared after the variables above, whose value references they keep)
+    pub gyro_enabled: BooleanVar,
+    pub gyro_noise_density: RealBlock,
+    pub gyro_bias_max: RealVar,
+    pub gyro_bias_random_walk: RealVar,
+    pub gyro_offset_drift: RealVar,
+    pub gyro_cutoff: RealVar,
+    pub gyro_range: RealVar,
+    pub gyro_noise: BooleanVar,
+    pub gyro_filter: BooleanVar,
+    pub gyro_bias: BooleanVar,
+    pub gyro_random_walk: BooleanVar,
+    pub gyro_temperature_effects: BooleanVar,
+    pub gyro_saturation: BooleanVar,
+    // faults, one slot per link
+    pub fault_sensor: Vec<IntegerVar>,
+    pub fault_kind: Vec<IntegerVar>,
+    pub fault_time: RealBlock,
+    pub fault_size: RealBlock,
+    pub fault_duration: RealBlock,
+    // gyro outputs
+    pub gyro: [RealBlock; 3],
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -343,6 +366,84 @@ pub fn feedforward_type() -> &'static EnumType {
             ],
         )
     })
+}
+
+/// `fault[i].sensor` (Enumeration `FaultSensor`): 1 acc, 2 gyro, in the order of
+/// [`FAULT_SENSORS`].
+pub fn fault_sensor_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "FaultSensor",
+            "The sensor of a link a fault hits",
+            &[
+                ("acc", "the accelerometer (all three axes)"),
+                (
+                    "gyro",
+                    "the gyroscope (all three axes; needs gyro.enabled = true)",
+                ),
+            ],
+        )
+    })
+}
+
+/// The items of [`fault_sensor_type`], in order.
+pub const FAULT_SENSORS: [FaultSensor; 2] = [FaultSensor::Acc, FaultSensor::Gyro];
+
+/// `fault[i].kind` (Enumeration `FaultKind`): 1 none, 2 stuck, 3 bias_step, 4 dropout,
+/// 5 noise_burst, in the order of [`FAULT_KINDS`].
+pub fn fault_kind_type() -> &'static EnumType {
+    static T: OnceLock<EnumType> = OnceLock::new();
+    T.get_or_init(|| {
+        EnumType::new(
+            "FaultKind",
+            "What a sensor fault does",
+            &[
+                ("none", "no fault"),
+                (
+                    "stuck",
+                    "the reading holds its value of the fault's time from then on",
+                ),
+                (
+                    "bias_step",
+                    "size (m/s2 on the accelerometer, rad/s on the gyro) is added from the fault's time on",
+                ),
+                ("dropout", "the reading is NaN from the fault's time on"),
+                (
+                    "noise_burst",
+                    "the white noise is multiplied by size from the fault's time for its duration",
+                ),
+            ],
+        )
+    })
+}
+
+/// The items of [`fault_kind_type`], in order.
+pub const FAULT_KINDS: [FaultKind; 5] = [
+    FaultKind::None,
+    FaultKind::Stuck,
+    FaultKind::BiasStep,
+    FaultKind::Dropout,
+    FaultKind::NoiseBurst,
+];
+
+/// The item name of a fault sensor.
+pub fn fault_sensor_name(s: FaultSensor) -> &'static str {
+    match s {
+        FaultSensor::Acc => "acc",
+        FaultSensor::Gyro => "gyro",
+    }
+}
+
+/// The item name of a fault kind.
+pub fn fault_kind_name(k: FaultKind) -> &'static str {
+    match k {
+        FaultKind::None => "none",
+        FaultKind::Stuck => "stuck",
+        FaultKind::BiasStep => "bias_step",
+        FaultKind::Dropout => "dropout",
+        FaultKind::NoiseBurst => "noise_burst",
+    }
 }
 
 /// The table of `c` (valid: every per-joint vector has n entries).
@@ -720,6 +821,78 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
             .depends_on(vec![])
             .description("Sensor temperature (not measured by the estimator; for scoring)"),
     );
+    let (gyro_enabled, gyro_params, gyro_switches) = gyro_parameters(&mut b, &c.gyro);
+    let faults = if c.faults.is_empty() {
+        vec![FaultConfig::default(); n]
+    } else {
+        c.faults.clone()
+    };
+    let fault_sensor: Vec<IntegerVar> = (1..=n)
+        .map(|i| {
+            b.integer(
+                Var::enumeration_parameter(
+                    format!("fault[{i}].sensor"),
+                    fault_sensor_type(),
+                    fault_sensor_name(faults[i - 1].sensor),
+                )
+                .description(format!(
+                    "The sensor of link {i} its fault slot hits: acc | gyro"
+                )),
+            )
+        })
+        .collect();
+    let fault_kind: Vec<IntegerVar> = (1..=n)
+        .map(|i| {
+            b.integer(
+                Var::enumeration_parameter(
+                    format!("fault[{i}].kind"),
+                    fault_kind_type(),
+                    fault_kind_name(faults[i - 1].kind),
+                )
+                .description(format!(
+                    "Fault of link {i}'s sensor: none | stuck | bias_step | dropout | noise_burst"
+                )),
+            )
+        })
+        .collect();
+    let fault_time = b.reals(n, |i| {
+        Var::real_parameter(format!("fault[{i}].time"), faults[i - 1].time)
+            .unit("s")
+            .description(format!("Onset of link {i}'s fault, simulation time (>= 0)"))
+    });
+    let fault_size = b.reals(n, |i| {
+        Var::real_parameter(format!("fault[{i}].size"), faults[i - 1].size).description(format!(
+            "Size of link {i}'s fault: the bias step in m/s2 (acc) or rad/s (gyro), or the noise factor of a burst (>= 0)"
+        ))
+    });
+    let fault_duration = b.reals(n, |i| {
+        Var::real_parameter(format!("fault[{i}].duration"), faults[i - 1].duration)
+            .unit("s")
+            .description(format!("Length of link {i}'s noise burst (>= 0)"))
+    });
+    let gyro_out = AXES.map(|ax| {
+        b.reals(n, |i| {
+            Var::real_output(format!("gyro[{i}].{ax}"))
+                .unit("rad/s")
+                .depends_on(vec![])
+                .description(format!("Gyroscope on link {i}, {ax} axis of the sensor frame (the accelerometer's): angular velocity of the link with the gyro's errors (0 when gyro.enabled is false)"))
+        })
+    });
+    let [
+        gyro_bias_max,
+        gyro_bias_random_walk,
+        gyro_offset_drift,
+        gyro_cutoff,
+        gyro_range,
+    ] = gyro_params.1;
+    let [
+        gyro_noise,
+        gyro_filter,
+        gyro_bias,
+        gyro_random_walk,
+        gyro_temperature_effects,
+        gyro_saturation,
+    ] = gyro_switches;
     let vars = Vars {
         n,
         robot,
@@ -778,6 +951,125 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
         qd,
         qdd,
         temperature,
+        gyro_enabled,
+        gyro_noise_density: gyro_params.0,
+        gyro_bias_max,
+        gyro_bias_random_walk,
+        gyro_offset_drift,
+        gyro_cutoff,
+        gyro_range,
+        gyro_noise,
+        gyro_filter,
+        gyro_bias,
+        gyro_random_walk,
+        gyro_temperature_effects,
+        gyro_saturation,
+        fault_sensor,
+        fault_kind,
+        fault_time,
+        fault_size,
+        fault_duration,
+        gyro: gyro_out,
     };
     (b.build(), vars)
+}
+
+/// The gyro's parameters with the start values of `g`: `gyro.enabled`; the noise densities
+/// and `[bias_max, bias_random_walk, offset_drift, cutoff, range]`; the six switches.
+#[allow(clippy::type_complexity)]
+fn gyro_parameters(
+    b: &mut InterfaceBuilder,
+    g: &GyroConfig,
+) -> (BooleanVar, (RealBlock, [RealVar; 5]), [BooleanVar; 6]) {
+    let defaults = GyroConfig::default();
+    let bias_max = match (&g.bias, &defaults.bias) {
+        (plant::AxisValues::SeededUniform { max_abs }, _)
+        | (_, plant::AxisValues::SeededUniform { max_abs }) => *max_abs,
+        _ => 0.0,
+    };
+    let drift = match (&g.offset_drift, &defaults.offset_drift) {
+        (plant::AxisValues::SeededSigns { magnitude }, _)
+        | (_, plant::AxisValues::SeededSigns { magnitude }) => *magnitude,
+        _ => 0.0,
+    };
+    let enabled = bool_p(
+        b,
+        "gyro.enabled",
+        g.enabled,
+        "Gyroscopes on (one per link, Bosch BMI088-class, in the accelerometer's sensor frame); off: the gyro outputs are 0 and nothing else changes",
+    );
+    let density = b.reals(3, |i| {
+        Var::real_parameter(
+            format!("gyro.noise_density.{}", AXES[i - 1]),
+            g.noise_density[i - 1],
+        )
+        .description(format!(
+            "Gyro rate noise density of the {} axis in (rad/s)/√Hz (0.014 °/s/√Hz = 2.44e-4)",
+            AXES[i - 1]
+        ))
+    });
+    let reals = [
+        real_p(
+            b,
+            "gyro.bias_max",
+            bias_max,
+            "rad/s",
+            "Bound of the gyro's constant 25 °C zero-rate offset, values per axis drawn uniformly from the seed (1 °/s = 0.01745 rad/s)",
+        ),
+        real_q(
+            b,
+            "gyro.bias_random_walk",
+            g.bias_random_walk,
+            "Rate random walk of the gyro bias in (rad/s)/√s (the bias instability; 1.68e-6 from 2 °/h)",
+        ),
+        real_q(
+            b,
+            "gyro.offset_drift",
+            drift,
+            "Gyro zero-rate offset drift magnitude in rad/s per °C (0.015 °/s/K = 2.62e-4), signs per axis drawn from the seed",
+        ),
+        real_p(
+            b,
+            "gyro.cutoff",
+            g.cutoff_hz,
+            "Hz",
+            "Second-order low-pass cut-off of the gyro",
+        ),
+        real_p(
+            b,
+            "gyro.range",
+            g.range,
+            "rad/s",
+            "Gyro measurement range ± (2000 °/s = 34.9 rad/s)",
+        ),
+    ];
+    let switches = [
+        bool_p(b, "gyro.noise", g.noise, "Gyro white noise on"),
+        bool_p(b, "gyro.filter", g.filter, "Gyro low-pass on"),
+        bool_p(
+            b,
+            "gyro.bias",
+            g.bias_enabled,
+            "Gyro constant zero-rate offset on",
+        ),
+        bool_p(
+            b,
+            "gyro.random_walk",
+            g.random_walk,
+            "Gyro bias random walk (bias instability) on",
+        ),
+        bool_p(
+            b,
+            "gyro.temperature_effects",
+            g.temperature_effects,
+            "Gyro zero-rate offset temperature drift on",
+        ),
+        bool_p(
+            b,
+            "gyro.saturation",
+            g.saturation,
+            "Gyro saturation to the range on",
+        ),
+    ];
+    (enabled, (density, reals), switches)
 }

@@ -1,11 +1,11 @@
 //! `FlexibleJointArm::do_step` allocates nothing (the FMI layer's contract), for the default
-//! robot and for models of 3 and 12 joints: a counting global allocator
+//! robot and for models of 3 and 12 joints, also with the gyros on and sensor faults active: a counting global allocator
 //! (`allocation-counter`) counts the allocations made by the test thread while the model steps.
 #![allow(clippy::unwrap_used)] // tests may unwrap
 
 use fmi2::Model;
 use plant_fmu::FlexibleJointArm;
-use plant_fmu::variables::{Vars, table, table_for};
+use plant_fmu::variables::{Vars, fault_kind_type, fault_sensor_type, table, table_for};
 
 /// Allocations made by this thread while `f` runs: the `allocation-counter` crate's counting
 /// global allocator (per thread, so the test harness's own threads do not count).
@@ -42,15 +42,30 @@ fn do_step_allocates_nothing() {
         } else {
             table_for(n)
         };
-        let mut values = interface.start_values().clone();
-        // The placeholder table of another n starts at robot = "custom": a chain of n joints.
-        let mut m = if n == 7 {
-            FlexibleJointArm::default()
-        } else {
-            FlexibleJointArm::with_vars(vars.clone(), Some(chain(n)))
-        };
-        m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
-        run(&mut m, &mut values, &vars, n);
+        for faulty in [false, true] {
+            let mut values = interface.start_values().clone();
+            if faulty {
+                // The gyros on, a gyro noise burst on link 1 and a stuck accelerometer on link n.
+                values.set_boolean(vars.gyro_enabled, true);
+                let (kind, sensor) = (fault_kind_type(), fault_sensor_type());
+                values.set_integer(vars.fault_kind[0], kind.value_of("noise_burst").unwrap());
+                values.set_integer(vars.fault_sensor[0], sensor.value_of("gyro").unwrap());
+                values.set(vars.fault_size.at(0), 4.0);
+                values.set(vars.fault_duration.at(0), 0.1);
+                values.set(vars.fault_time.at(0), 0.02);
+                values.set_integer(vars.fault_kind[n - 1], kind.value_of("stuck").unwrap());
+                values.set(vars.fault_time.at(n - 1), 0.05);
+            }
+            // The placeholder table of another n starts at robot = "custom": a chain of n joints.
+            let mut m = if n == 7 {
+                FlexibleJointArm::default()
+            } else {
+                FlexibleJointArm::with_vars(vars.clone(), Some(chain(n)))
+            };
+            m.initialize(&mut values, 0.0, &mut fmi2::NoLog).unwrap();
+            run(&mut m, &mut values, &vars, n);
+            assert_eq!(values.get(vars.gyro[2].at(0)) != 0.0, faulty, "n = {n}");
+        }
     }
 }
 
