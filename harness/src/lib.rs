@@ -3,11 +3,12 @@
 //! built in one place ([`systems`]: default, calibration, study), packing ([`pack`]) with the
 //! FMUs' Windows binaries ([`win64`]), the accelerometer calibration and its scoring
 //! ([`calibrate`]), the default study ([`demo`]) with its error figures ([`metrics`]) and plots
-//! ([`plot`]), its speed ([`bench`]), and one scored run, the unit of the studies ([`score`]).
+//! ([`plot`]), its speed ([`bench`]), and one scored run, the unit of the studies ([`score`]); estimation from a recorded log
+//! ([`estimate`]).
 //!
 //! Dependencies point one way: `fmus` ← `workspace` ← `systems` ← `pack` ← `calibrate` ←
 //! `demo` ← `bench`; `win64` (← `fmus`, `workspace`) ← `pack`; `score` ← `systems`,
-//! `metrics`; `metrics` and `plot` stand alone. The harness never links the FMU crates (they
+//! `metrics`; `estimate` ← `systems`; `metrics` and `plot` stand alone. The harness never links the FMU crates (they
 //! all export `fmi2DoStep`): it loads their built shared libraries through [`cosim`].
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
@@ -15,6 +16,7 @@
 pub mod bench;
 pub mod calibrate;
 pub mod demo;
+pub mod estimate;
 pub mod fmus;
 pub mod metrics;
 pub mod pack;

@@ -188,6 +188,39 @@ enum Cmd {
     /// One scored run: run a system (default target/fmu/default.ssp) and write per estimator
     /// and joint the q̇/q̈ RMSE, maximum error, lag and consistency as JSON.
     Score(harness::score::ScoreArgs),
+    /// Estimate from a recorded log: run the robot's packed JointStateEstimator on a CSV of
+    /// `time`, `q_meas[i]`, `acc[i].x/y/z` (a `harness run` results file is one) and write its
+    /// estimates (q_hat, qd_hat, qdd_hat, their std, …) per row as CSV.
+    Estimate {
+        /// The log (CSV with a header; other columns are ignored).
+        #[arg(long)]
+        input: PathBuf,
+        /// The estimates (CSV); written only when the whole log was estimated.
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The estimator (an item of the FMU's `estimator`: ekf, kf, fd_butterworth, fd, …;
+        /// default: the FMU's, ekf).
+        #[arg(long)]
+        estimator: Option<String>,
+        /// A calibration file (qddot-calibration/1, from `harness calibrate`) for the sensors.
+        #[arg(long)]
+        calibration: Option<PathBuf>,
+        /// Set an estimator parameter: `NAME=VALUE` (repeatable; e.g. `S_snap=1e6`).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        param: Vec<String>,
+        /// Take the measurement columns of this instance only (e.g. `plant` for a results
+        /// file that also recorded the estimators' inputs).
+        #[arg(long)]
+        source: Option<String>,
+        /// Use the packed FMUs as they are (fail if missing).
+        #[arg(long)]
+        no_pack: bool,
+        /// No progress messages.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 /// Where the outputs of `req`'s robot go: `out` for the default robot, `out/<robot>` otherwise.
@@ -276,6 +309,7 @@ fn main() -> ExitCode {
         | Cmd::Demo { quiet, .. }
         | Cmd::Calibrate { quiet, .. } => *quiet,
         Cmd::Score(a) => a.quiet,
+        Cmd::Estimate { quiet, .. } => *quiet,
         Cmd::BenchDemo { .. } => true,
     };
     cosim::logging::init(quiet, &["QDDOT_LOG", "RUST_LOG"]);
@@ -509,6 +543,46 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             if !harness::score::run_cli(&ws, &args)? {
                 return Ok(ExitCode::from(2));
             }
+        }
+        Cmd::Estimate {
+            input,
+            out,
+            robot,
+            estimator,
+            calibration,
+            param,
+            source,
+            no_pack,
+            quiet: _,
+        } => {
+            let req = RobotRequest::from(robot);
+            let fmu_dir = match robot_fmus(&ws, &req, false, no_pack)? {
+                Some(dir) => dir,
+                None => {
+                    if !no_pack && harness::workspace::needs_pack(&ws) {
+                        log::info!("target/fmu is missing or stale: packing first");
+                        harness::pack::pack(&ws, true)?;
+                    }
+                    ws.fmu_dir()
+                }
+            };
+            let report = harness::estimate::estimate(&harness::estimate::EstimateOptions {
+                input: input.clone(),
+                out: out.clone(),
+                fmu_dir,
+                estimator,
+                calibration,
+                parameters: param,
+                source,
+            })
+            .with_context(|| format!("estimate {}", input.display()))?;
+            log::info!(
+                "{}: {} rows, {} joints, {} estimate columns",
+                out.display(),
+                report.rows,
+                report.joints,
+                report.columns
+            );
         }
     }
     Ok(ExitCode::SUCCESS)

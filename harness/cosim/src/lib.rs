@@ -15,12 +15,13 @@
 //!   a two-thread pipelined run with the same results, recording by name pattern.
 //! - [`results`] holds recorded rows, streams them to CSV ([`results::CsvStream`]) and reads
 //!   CSV back.
+//! - [`replay`] plays recorded signals back as a component ([`replay::Replay`]).
 //! - [`system`] loads an SSP into a [`Master`] and runs it to a CSV (flushed also on error).
 //! - [`jobs`] runs independent jobs on every core; [`logging`] is a small stderr `log` backend;
 //!   [`timing`] measures a master (timed slaves, a pass-through chain, thread CPU time).
 //!
 //! Dependencies point one way: `fmi` → `model_description`, `slave`; `master` → `slave`,
-//! `results`, `model_description`; `system` → `fmi`, `ssp`, `master`, `results`; nothing points
+//! `results`, `model_description`; `replay` → `master`, `slave`; `system` → `fmi`, `ssp`, `master`, `results`; nothing points
 //! back.
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
@@ -31,6 +32,7 @@ pub mod jobs;
 pub mod logging;
 pub mod master;
 pub mod model_description;
+pub mod replay;
 pub mod results;
 pub mod slave;
 pub mod ssp;
