@@ -1,4 +1,5 @@
-//! Time per step of the 7-joint EKF (target ≤ 1 µs) and of the other estimators, and — if
+//! Time per step of the 7-joint EKF (target ≤ 1 µs), of `ekf_full` (issue 13: target ≤ 10 µs,
+//! printed next to the EKF's) and of the other estimators, and — if
 //! `QDDOT_PYTHON` names a Python with filterpy — filterpy's EKF on the same 4-state problem,
 //! printed in the same run.
 //!
@@ -56,6 +57,7 @@ fn bench(c: &mut Criterion, data: &[Measurement]) {
     for (name, kind, bias) in [
         ("ekf", EstimatorKind::Ekf, true),
         ("ekf_no_bias_states", EstimatorKind::Ekf, false),
+        ("ekf_full", EstimatorKind::EkfFull, true),
         ("kf", EstimatorKind::Kf, true),
         ("ca_kf", EstimatorKind::CaKf, true),
         ("fd", EstimatorKind::Fd, true),
@@ -78,8 +80,8 @@ fn bench(c: &mut Criterion, data: &[Measurement]) {
 /// Wall-clock time per step over many short batches: `(minimum, median)` of the batch means.
 /// On a shared machine the minimum is the undisturbed figure (a 200-step batch usually runs
 /// within one scheduler slice); the median shows the load.
-fn step_us(data: &[Measurement]) -> (f64, f64) {
-    let mut est = warmed(EstimatorKind::Ekf, true, data);
+fn step_us(kind: EstimatorKind, data: &[Measurement]) -> (f64, f64) {
+    let mut est = warmed(kind, true, data);
     let (batches, per) = (2000, 200);
     let mut t: Vec<f64> = Vec::with_capacity(batches);
     let mut k = 0;
@@ -101,9 +103,13 @@ fn main() {
         // For `perf stat`: only the plain loop, n × 100k steps.
         let reps: usize = n.parse().unwrap_or(1);
         for _ in 0..reps {
-            let (min, med) = step_us(&data);
+            let (min, med) = step_us(EstimatorKind::Ekf, &data);
             println!(
                 "qddot EKF (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
+            );
+            let (min, med) = step_us(EstimatorKind::EkfFull, &data);
+            println!(
+                "qddot ekf_full (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
             );
         }
         return;
@@ -112,10 +118,15 @@ fn main() {
     bench(&mut c, &data);
     c.final_summary();
 
-    let (min, med) = step_us(&data);
+    let (min, med) = step_us(EstimatorKind::Ekf, &data);
     println!(
         "qddot EKF (7 joints, 7 states each incl. bias): {min:.3} µs per step \
          (minimum over 2000 batches of 200 steps; median batch {med:.3} µs)"
+    );
+    let (min, med) = step_us(EstimatorKind::EkfFull, &data);
+    println!(
+        "qddot ekf_full (7 joints, one filter of 49 states, 28 measurement rows): {min:.3} µs \
+         per step (minimum over 2000 batches of 200 steps; median batch {med:.3} µs; target ≤ 10)"
     );
     // QDDOT_PYTHON, else the project's venv (made by .ci/setup, with filterpy pinned in
     // tests/python/requirements.txt).

@@ -53,7 +53,7 @@
 //! - Update: the rows of joint i (its encoder, its three accelerometer axes) form one block,
 //!   blocks joint 1 → n. The accelerometer rows of link i are dense only on the kinematic
 //!   states of joints ≤ i (a prefix of `x`, by the state order above) plus one bias state, the
-//!   encoder row on four states: `u = P h` costs `N × (4i + 4)`. Within a block the rows are
+//!   encoder row on four states: `u = P h` costs `N × (4i + 5)`. Within a block the rows are
 //!   sequential scalar updates, computed from the block's projections by an LDLᵀ recursion
 //!   (the batch update, exactly), and `P` is downdated once per block by a rank-≤4 update
 //!   `P ← P − Σ_t g_t g_tᵀ`, `g_t = ũ_t / √d_t`.
@@ -188,10 +188,8 @@ fn chain_model(
         let last = i + 1 == n;
         // A tangent (∂ω_i, ∂ω̇_i, ∂a_l) → the reading's tangent; the message tangent in place.
         let reading = |t: &mut Tangent| -> Vector3<f64> {
-            let da_s = t.a
-                + t.wd.cross(&l.x_s)
-                + t.w.cross(&ox_s)
-                + omega.cross(&t.w.cross(&l.x_s));
+            let da_s =
+                t.a + t.wd.cross(&l.x_s) + t.w.cross(&ox_s) + omega.cross(&t.w.cross(&l.x_s));
             if !last {
                 t.a = t.a + t.wd.cross(&l.x_v) + t.w.cross(&ox_v) + omega.cross(&t.w.cross(&l.x_v));
             }
@@ -299,60 +297,58 @@ impl Row<'_> {
     }
 }
 
-/// `u_t = P h_t` for up to four rows that share one segment `[s0, s1)` (each with its own
-/// coefficients and extra column), `P` symmetric stored as its upper triangle
-/// (`p[c·ns + r]`, `r ≤ c`). `u[t]` has `ns` entries.
+/// `u_t = P h_t` for up to four rows, `P` stored in full (`p[c·ns + r]`): column axpys over
+/// the rows' nonzero coefficients. `u[t]` has `ns` entries.
 fn project(p: &[f64], ns: usize, rows: &[Row<'_>], u: &mut [&mut [f64]]) {
-    let m = rows.len();
-    let s0 = rows[0].s0;
-    let s1 = s0 + rows[0].coef.len();
-    for t in 0..m {
-        u[t][..ns].fill(0.0);
-    }
-    // P(r, k) for k in the segment, r < k: the upper part of column k.
-    for k in s0..s1 {
-        let col = &p[k * ns..k * ns + k];
-        for t in 0..m {
-            let hk = rows[t].coef[k - s0];
-            let ut = &mut u[t][..k];
-            for (ur, pr) in ut.iter_mut().zip(col) {
-                *ur += hk * pr;
+    for (row, ut) in rows.iter().zip(u.iter_mut()) {
+        let ut = &mut ut[..ns];
+        ut.fill(0.0);
+        let cols = row.coef.len();
+        // Four columns at a time: one pass over u per four.
+        let mut k = 0;
+        while k + 4 <= cols {
+            let c = row.s0 + k;
+            let (p0, p1, p2, p3) = (
+                &p[c * ns..(c + 1) * ns],
+                &p[(c + 1) * ns..(c + 2) * ns],
+                &p[(c + 2) * ns..(c + 3) * ns],
+                &p[(c + 3) * ns..(c + 4) * ns],
+            );
+            let h = &row.coef[k..k + 4];
+            let (h0, h1, h2, h3) = (h[0], h[1], h[2], h[3]);
+            for ((((v, a), b), c), d) in ut.iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
+                *v += (h0 * a + h1 * b) + (h2 * c + h3 * d);
+            }
+            k += 4;
+        }
+        for k in k..cols {
+            let c = row.s0 + k;
+            let hk = row.coef[k];
+            for (v, a) in ut.iter_mut().zip(&p[c * ns..(c + 1) * ns]) {
+                *v += hk * a;
             }
         }
-    }
-    // P(r, k) for k in the segment, k ≤ r: column r, rows s0 ..= min(r, s1 − 1).
-    for r in s0..ns {
-        let hi = (r + 1).min(s1);
-        let col = &p[r * ns + s0..r * ns + hi];
-        for t in 0..m {
-            u[t][r] += dot(&rows[t].coef[..hi - s0], col);
-        }
-    }
-    for t in 0..m {
-        if let Some(b) = rows[t].extra {
-            let ut = &mut u[t][..ns];
-            for (ur, pr) in ut[..=b].iter_mut().zip(&p[b * ns..=b * ns + b]) {
-                *ur += pr;
-            }
-            for r in (b + 1)..ns {
-                ut[r] += p[r * ns + b];
+        if let Some(b) = row.extra {
+            for (v, a) in ut.iter_mut().zip(&p[b * ns..(b + 1) * ns]) {
+                *v += a;
             }
         }
     }
 }
 
-/// `P ← P − Σ_t g_t g_tᵀ` on the upper triangle.
+/// `P ← P − Σ_t g_t g_tᵀ` on the full matrix: entry `(r, c)` loses `Σ_t g_t[r] g_t[c]`, the
+/// same products summed in the same order as entry `(c, r)`, so `P` stays exactly symmetric.
 fn downdate<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
+    let g: [&[f64]; M] = std::array::from_fn(|t| &g[t][..ns]);
     for c in 0..ns {
         let gc: [f64; M] = std::array::from_fn(|t| g[t][c]);
-        let col = &mut p[c * ns..=c * ns + c];
-        let gs: [&[f64]; M] = std::array::from_fn(|t| &g[t][..=c]);
-        for r in 0..=c {
-            let mut v = col[r];
-            for t in 0..M {
-                v -= gs[t][r] * gc[t];
+        let col = &mut p[c * ns..(c + 1) * ns];
+        for r in 0..ns {
+            let mut s = g[0][r] * gc[0];
+            for t in 1..M {
+                s += g[t][r] * gc[t];
             }
-            col[r] = v;
+            col[r] -= s;
         }
     }
 }
@@ -395,7 +391,7 @@ pub struct EkfFull {
     bias_states: bool,
     /// State, see the module doc.
     x: Vec<f64>,
-    /// Covariance, upper triangle, column-major `p[c·N + r]` (`r ≤ c`; the rest unused).
+    /// Covariance, column-major `p[c·N + r]`, exactly symmetric.
     p: Vec<f64>,
     model: DiscreteModel<4>,
     bias_density: f64,
@@ -550,11 +546,9 @@ impl EkfFull {
             }
         });
         for (s, var) in states {
-            for r in 0..s {
-                self.p[s * ns + r] = 0.0;
-            }
-            for c in (s + 1)..ns {
-                self.p[c * ns + s] = 0.0;
+            for k in 0..ns {
+                self.p[s * ns + k] = 0.0;
+                self.p[k * ns + s] = 0.0;
             }
             self.p[s * ns + s] = var;
         }
@@ -627,6 +621,12 @@ impl EkfFull {
         let qb = self.bias_density * h;
         for s in kn..ns {
             p[s * ns + s] += qb;
+        }
+        // The lower triangle from the upper one.
+        for c in 0..ns {
+            for r in (c + 1)..ns {
+                p[c * ns + r] = p[r * ns + c];
+            }
         }
     }
 
@@ -893,12 +893,18 @@ mod tests {
                 let f = filter(&joints, bias_states);
                 let ns = f.state_count();
                 let x: Vec<f64> = (0..ns)
-                    .map(|k| 0.7 * ((k as f64) * 1.3 + 0.2).sin() * if k % 4 == 3 { 20.0 } else { 1.0 })
+                    .map(|k| {
+                        0.7 * ((k as f64) * 1.3 + 0.2).sin() * if k % 4 == 3 { 20.0 } else { 1.0 }
+                    })
                     .collect();
                 let (_, jac) = f.accel_model(&x);
                 let mut worst: f64 = 0.0;
                 for c in 0..ns {
-                    let step = if c % 4 == 3 && c < 4 * joints.len() { 1e-3 } else { 1e-6 };
+                    let step = if c % 4 == 3 && c < 4 * joints.len() {
+                        1e-3
+                    } else {
+                        1e-6
+                    };
                     let (mut xp, mut xm) = (x.clone(), x.clone());
                     xp[c] += step;
                     xm[c] -= step;
@@ -907,13 +913,20 @@ mod tests {
                     for row in 0..3 * joints.len() {
                         let (i, a) = (row / 3, row % 3);
                         // The bias enters the reading y = ^Sa + b, not the model: add it.
-                        let bias = if bias_states && c == 4 * joints.len() + row { 1.0 } else { 0.0 };
+                        let bias = if bias_states && c == 4 * joints.len() + row {
+                            1.0
+                        } else {
+                            0.0
+                        };
                         let fd = (yp[i][a] - ym[i][a]) / (2.0 * step) + bias;
                         let err = (fd - jac[(row, c)]).abs() / (1.0 + fd.abs());
                         worst = worst.max(err);
                     }
                 }
-                assert!(worst < 1e-6, "{name} (bias states {bias_states}): {worst:e}");
+                assert!(
+                    worst < 1e-6,
+                    "{name} (bias states {bias_states}): {worst:e}"
+                );
             }
         }
     }

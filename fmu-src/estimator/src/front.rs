@@ -310,7 +310,9 @@ impl JointStateEstimator {
             EstimatorKind::EkfFull => {
                 let joints = c.chain.joints();
                 let links = (0..n)
-                    .map(|i| FullLink::from_joint(&joints[i], joints.get(i + 1), &c.sensor_poses[i]))
+                    .map(|i| {
+                        FullLink::from_joint(&joints[i], joints.get(i + 1), &c.sensor_poses[i])
+                    })
                     .collect();
                 let s = &c.initial_std;
                 Filters::EkfFull(Box::new(EkfFull::new(&EkfFullParams {
@@ -832,7 +834,8 @@ fn fill_from_full(est: &mut Estimate, f: &EkfFull) -> bool {
         est.qd_std[i] = std[1];
         est.qdd_std[i] = std[2];
         est.bias[i] = bias;
-        sums[i & 1] += ((q + qd) + (qdd + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
+        sums[i & 1] +=
+            ((q + qd) + (qdd + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
     (sums[0] + sums[1]).is_finite()
 }

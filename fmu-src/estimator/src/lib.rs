@@ -22,6 +22,11 @@
 //! - EKF chain ([`ekf`]): joints processed 1 → n, each a 4-state EKF (+ 3 random-walk bias
 //!   states by default) with measurement `[q_i; ^Sa_i(q_i, q̇_i, q̈_i) + b_i]` (eqs. 2, 3, 3b, 3c,
 //!   8); neighbours exchange only a [`ekf::LinkMessage`] `(ω, ω̇, a_v)` (eq. 4).
+//! - Full-chain EKF ([`ekf_full`], `ekf_full`, issue 13): one filter over
+//!   `x = [x_1ᵀ, …, x_nᵀ, b_1ᵀ, …, b_nᵀ]ᵀ` (`7n` states), every encoder and every accelerometer
+//!   axis each step, `h(x) = [q_i; ^Sa_i(q_{1..i}, q̇_{1..i}, q̈_{1..i}) + b_i]` by the model-based
+//!   recursion of eqs. 3, 3b, 3c, 4, 8 from the base, with its exact Jacobian (forward mode);
+//!   `METHOD.md` §12.
 //!
 //! # Invariants
 //! - No `unsafe`; no FMI, no I/O, no logging: events are returned in [`Estimate::flags`] and

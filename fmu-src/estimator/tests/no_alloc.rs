@@ -98,6 +98,37 @@ fn ekf_step_allocates_nothing_for_2_3_7_and_12_joints() {
 }
 
 #[test]
+fn ekf_full_step_allocates_nothing_for_1_2_3_7_and_12_joints() {
+    for n in [1, 2, 3, 7, 12] {
+        for bias_states in [true, false] {
+            let config = EstimatorConfig {
+                bias_states,
+                ..config(EstimatorKind::EkfFull, n)
+            };
+            let mut est = JointStateEstimator::new(config).expect("valid");
+            let data: Vec<Measurement> = (0..3000).map(|k| measurement(k, n)).collect();
+            est.step(1e-3, &data[0]);
+            let count = allocations_during(|| {
+                for k in 1..3000 {
+                    let h = if k < 1500 { 1e-3 } else { 5e-4 };
+                    std::hint::black_box(est.step(h, &data[k]));
+                }
+            });
+            assert_eq!(
+                count, 0,
+                "ekf_full, {n} joints (bias states {bias_states}): {count} allocations"
+            );
+            let e = est.estimate();
+            assert!(e.qd.iter().chain(&e.qdd).all(|v| v.is_finite()));
+            assert!(
+                e.qd.iter().any(|v| v.abs() > 1e-3),
+                "{n} joints: the estimates move"
+            );
+        }
+    }
+}
+
+#[test]
 fn every_kind_steps_without_allocating() {
     for n in [2, 3, 7, 12] {
         let data: Vec<Measurement> = (0..1000).map(|k| measurement(k, n)).collect();
