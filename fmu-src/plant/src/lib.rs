@@ -89,6 +89,11 @@
 //!   57 mV/g and 1.5 V. Temperature `T(t) = 25 + 25 sin(t/2)` °C (paper eq. 11), not measured.
 //!   The true mounting differs from the nominal one by a few mm and degrees; both are exposed in
 //!   [`SensorTruth`].
+//! - Optionally ([`GyroConfig`], off by default) a Bosch BMI088-class rate gyro per link in the
+//!   accelerometer's frame: `^SR_i ω_i` + seeded zero-rate offset, bias random walk,
+//!   temperature drift, white noise → second-order low-pass → saturation (`MODEL.md` §4.6).
+//! - Per-link sensor faults ([`FaultConfig`]: stuck, bias step, dropout, noise burst on the
+//!   accelerometer or the gyro; `MODEL.md` §4.7).
 //!
 //! Every effect is switchable in [`PlantConfig`]; every random source is a ChaCha8 stream of
 //! the one seed. [`Plant::step`] and [`Plant::set_inputs`] allocate nothing: every buffer is

@@ -427,12 +427,12 @@ fn a_stuck_sensor_holds_its_last_value() {
             if (a.time - 0.2).abs() < 1e-9 {
                 held = Some(reading(a, sensor, 2));
             }
-            if a.time < 0.2 - 1e-9 || held.is_none() {
-                assert_eq!(reading(a, sensor, 2), reading(b, sensor, 2));
-            } else {
-                let h = held.unwrap();
-                assert_eq!(reading(b, sensor, 2), h, "t = {}", a.time);
-                changed = changed.max((reading(a, sensor, 2) - h).amax());
+            match held {
+                Some(h) if a.time >= 0.2 - 1e-9 => {
+                    assert_eq!(reading(b, sensor, 2), h, "t = {}", a.time);
+                    changed = changed.max((reading(a, sensor, 2) - h).amax());
+                }
+                _ => assert_eq!(reading(a, sensor, 2), reading(b, sensor, 2)),
             }
         });
         assert!(held.is_some());
