@@ -38,7 +38,7 @@ use crate::calibrate::{
     CalibrateError, CalibrateOptions, CalibrationReport, read_calibration_file,
 };
 use crate::fmus::{
-    EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
+    EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
 };
 use crate::metrics::{
     EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
@@ -482,8 +482,9 @@ enum JobOutput {
     Figure(usize, Result<Option<PathBuf>, DemoError>),
 }
 
-/// Per-joint RMSE table of q̇ and q̈ for every estimator, with the ratios EKF/KF and
-/// EKF/best baseline (the best of kf, fd_butterworth and fd for that joint).
+/// Per-joint RMSE table of q̇ and q̈ for every estimator, with the ratios EKF/KF,
+/// EKF/best baseline (the best of kf, fd_butterworth and fd for that joint) and the
+/// full-chain EKF's over the KF (`full/KF`).
 pub fn format_table(m: &StudyMetrics) -> String {
     let mut s = String::new();
     let names: Vec<&String> = m.estimators.keys().collect();
@@ -498,7 +499,7 @@ pub fn format_table(m: &StudyMetrics) -> String {
         for e in &order {
             let _ = write!(s, " {e:>14}");
         }
-        let _ = writeln!(s, " {:>8} {:>14}", "EKF/KF", "EKF/best base");
+        let _ = writeln!(s, " {:>8} {:>14} {:>8}", "EKF/KF", "EKF/best base", "full/KF");
         for j in 0..m.joints {
             let val = |e: &str| {
                 m.estimators.get(e).map_or(f64::NAN, |x| {
@@ -519,7 +520,13 @@ pub fn format_table(m: &StudyMetrics) -> String {
                 .map(|e| val(e))
                 .filter(|v| v.is_finite())
                 .fold(f64::INFINITY, f64::min);
-            let _ = writeln!(s, " {:>8.3} {:>14.3}", ekf / val("kf"), ekf / best);
+            let _ = writeln!(
+                s,
+                " {:>8.3} {:>14.3} {:>8.3}",
+                ekf / val("kf"),
+                ekf / best,
+                val(EKF_FULL) / val("kf")
+            );
         }
         s.push('\n');
     }

@@ -62,11 +62,15 @@ pub const EKF_CALIBRATED: &str = "ekf";
 pub const EKF_TRUE: &str = "ekf_true";
 /// The EKF of the study system with the nominal sensors.
 pub const EKF_NOMINAL: &str = "ekf_nominal";
+/// The full-chain EKF of the study system (`estimator = ekf_full`), with the plant's true
+/// sensors.
+pub const EKF_FULL: &str = "ekf_full";
 /// The estimator instances of the study system, in table order.
-pub const STUDY_ESTIMATORS: [&str; 6] = [
+pub const STUDY_ESTIMATORS: [&str; 7] = [
     EKF_CALIBRATED,
     EKF_TRUE,
     EKF_NOMINAL,
+    EKF_FULL,
     "kf",
     "fd_butterworth",
     "fd",

@@ -54,15 +54,15 @@ use crate::workspace::{Workspace, needs_pack};
 pub const FORMAT: &str = "qddot-score/1";
 
 /// The estimator types of JointStateEstimator's `estimator` parameter.
-pub const ESTIMATOR_TYPES: [&str; 7] = [
-    "ekf",
-    "kf",
-    "fd",
-    "fd_butterworth",
-    "ca_kf",
-    "savitzky_golay",
-    "levant",
-];
+pub const ESTIMATOR_TYPES: [&str; estimator::EstimatorKind::ALL.len()] = {
+    let mut names = [""; estimator::EstimatorKind::ALL.len()];
+    let mut k = 0;
+    while k < names.len() {
+        names[k] = estimator::EstimatorKind::ALL[k].as_str();
+        k += 1;
+    }
+    names
+};
 
 /// The name of an added `ekf` without sensor bindings.
 pub const EKF_NOMINAL: &str = crate::fmus::EKF_NOMINAL;

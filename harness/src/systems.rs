@@ -17,8 +17,9 @@
 //!   It binds no String: the calibration is the calibrator's `cal[i].*` outputs; a runner
 //!   that wants the file sets `calibration.output_file` (`harness calibrate` does, `--out`).
 //! - **study** ([`study_ssd`], built from default.ssp by `demo`): default.ssp with `ekf` given
-//!   a calibration file instead of the true sensors, which go to a copy `ekf_true`, and
-//!   `ekf_nominal`, an `ekf` with the estimator's default (nominal) sensors.
+//!   a calibration file instead of the true sensors, which go to a copy `ekf_true`,
+//!   `ekf_nominal`, an `ekf` with the estimator's default (nominal) sensors, and `ekf_full`,
+//!   the full-chain EKF (`estimator = ekf_full`) with the true sensors.
 //!
 //! Every connected or bound variable must exist in the modelDescription with the right
 //! causality and a type that can take the value, else the system is refused naming it
@@ -41,7 +42,7 @@ use cosim::{Connection, ParameterValue, Slave as _, SlaveError};
 use serde::Serialize;
 
 use crate::fmus::{
-    AXES, CALIBRATOR_INSTANCE, EKF_CALIBRATED, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, ESTIMATORS,
+    AXES, CALIBRATOR_INSTANCE, EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, ESTIMATORS,
     FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY,
     TRAJECTORY_INSTANCE,
 };
@@ -692,8 +693,8 @@ pub fn calibration_ssd(
 
 /// The study system from default.ssp's SSD (see the module docs): `ekf` gets
 /// `calibration_file` instead of the true-sensor bindings, which go to a copy named
-/// `ekf_true`; `ekf_nominal` is an `ekf` without sensor bindings; both copies receive the
-/// same plant outputs as `ekf`.
+/// `ekf_true`; `ekf_nominal` is an `ekf` without sensor bindings; `ekf_full` is `ekf_true`
+/// with `estimator = ekf_full`; the copies receive the same plant outputs as `ekf`.
 pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, SystemsError> {
     let refuse = |message: String| SystemsError::Invalid {
         model: default.name.clone(),
@@ -713,6 +714,11 @@ pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, SystemsE
     let is_sensor = |n: &str| n.starts_with("acc_pose[") || n.starts_with("acc_bias[");
     let mut truth = ekf.clone();
     truth.name = EKF_TRUE.into();
+    let mut full = ekf.clone();
+    full.name = EKF_FULL.into();
+    full.parameters.retain(|(n, _)| n != "estimator");
+    full.parameters
+        .push(("estimator".into(), ParameterValue::String(EKF_FULL.into())));
     let mut nominal = ekf.clone();
     nominal.name = EKF_NOMINAL.into();
     nominal.parameters.retain(|(n, _)| !is_sensor(n));
@@ -731,12 +737,13 @@ pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, SystemsE
     });
     ssd.components.insert(k + 1, truth);
     ssd.components.insert(k + 2, nominal);
+    ssd.components.insert(k + 3, full);
     let extra: Vec<_> = ssd
         .connections
         .iter()
         .filter(|c| c.to_instance == EKF_CALIBRATED)
         .flat_map(|c| {
-            [EKF_TRUE, EKF_NOMINAL].map(|to| Connection {
+            [EKF_TRUE, EKF_NOMINAL, EKF_FULL].map(|to| Connection {
                 to_instance: to.into(),
                 ..c.clone()
             })

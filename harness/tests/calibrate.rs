@@ -548,6 +548,7 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
             "ekf",
             "ekf_true",
             "ekf_nominal",
+            "ekf_full",
             "kf",
             "fd_butterworth",
             "fd"
@@ -605,7 +606,18 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
     assert_eq!(inputs("ekf").len(), 28);
     assert_eq!(inputs("ekf_true"), inputs("ekf"));
     assert_eq!(inputs("ekf_nominal"), inputs("ekf"));
-    assert_eq!(study.connections.len(), default.connections.len() + 2 * 28);
+    assert_eq!(inputs("ekf_full"), inputs("ekf"));
+    assert_eq!(study.connections.len(), default.connections.len() + 3 * 28);
+    // ekf_full: ekf_true's sensors, the full-chain estimator.
+    let mut full = params("ekf_full");
+    let mut truth = params("ekf_true");
+    let kind = |p: &mut Vec<(String, ParameterValue)>| {
+        let k = p.iter().position(|(n, _)| n == "estimator").unwrap();
+        p.remove(k).1
+    };
+    assert_eq!(kind(&mut full), ParameterValue::String("ekf_full".into()));
+    assert_eq!(kind(&mut truth), ParameterValue::Integer(1));
+    assert_eq!(full, truth);
 }
 
 /// The cache rule of the demo: a missing, unreadable or older-than-the-FMUs file is stale.

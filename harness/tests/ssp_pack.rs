@@ -333,7 +333,7 @@ fn the_systems_of_a_three_joint_robot_cover_joints_one_to_three() {
 
     // The study system copies the ekf's n-joint inputs.
     let study = study_ssd(&ssd, Path::new("/x/calibration.json")).unwrap();
-    for e in ["ekf_true", "ekf_nominal"] {
+    for e in ["ekf_true", "ekf_nominal", "ekf_full"] {
         assert_eq!(
             study
                 .connections
