@@ -499,7 +499,11 @@ pub fn format_table(m: &StudyMetrics) -> String {
         for e in &order {
             let _ = write!(s, " {e:>14}");
         }
-        let _ = writeln!(s, " {:>8} {:>14} {:>8}", "EKF/KF", "EKF/best base", "full/KF");
+        let _ = writeln!(
+            s,
+            " {:>8} {:>14} {:>8}",
+            "EKF/KF", "EKF/best base", "full/KF"
+        );
         for j in 0..m.joints {
             let val = |e: &str| {
                 m.estimators.get(e).map_or(f64::NAN, |x| {
