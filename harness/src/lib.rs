@@ -20,6 +20,7 @@ pub mod estimate;
 pub mod fmus;
 pub mod metrics;
 pub mod pack;
+pub mod placement;
 pub mod plot;
 pub mod robots;
 pub mod score;

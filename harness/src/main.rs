@@ -9,6 +9,7 @@
 //! harness bench-demo [--stop-time 20] [--step 0.001] [--out out/bench-demo] [--json FILE] [--repack | --no-pack] [--no-pipeline]
 //! harness calibrate [--out out/calibration.json] [--temperature-cycle] [--method tracked|single_joint] [--json FILE] [--quiet]
 //!                   [--robot table_one|panda|FILE.urdf [--tip LINK] [--joints FILE] [--sensors FILE]]
+//! harness placement [--robot R [--tip LINK]] [--estimator ekf|ekf_full] [--reach M] [--out DIR] [--verify [--seeds a,b] [--stop-time T]]
 //! harness score [SYSTEM.ssp] [--param INST.VAR=VALUE]... [--robot NAME] [--estimators a,b] [--stop-time T] [--json FILE] [--check]
 //! ```
 
@@ -185,6 +186,40 @@ enum Cmd {
         #[command(flatten)]
         robot: RobotArgs,
     },
+    /// Where to mount the accelerometers (issue 14): the admissible sensor layout minimising
+    /// the predicted q̈ error of the estimator; writes DIR/layout.json (for `pack --sensors`),
+    /// DIR/placement.md and DIR/placement.png; --verify packs and co-simulates it.
+    Placement {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The estimator whose error is minimised: ekf | ekf_full.
+        #[arg(long, default_value = "ekf")]
+        estimator: String,
+        /// Sensors on these links only (1-based, comma-separated): not supported yet.
+        #[arg(long, value_delimiter = ',')]
+        links: Option<Vec<usize>>,
+        /// Largest distance of a sensor from its link frame's origin (m).
+        #[arg(long, default_value_t = placement::Mounting::default().reach)]
+        reach: f64,
+        /// Smallest distance of a sensor from its joint's and the next joint's axis (m).
+        #[arg(long, default_value_t = placement::Mounting::default().axis_margin)]
+        axis_margin: f64,
+        /// Output folder (default out/placement, with --robot out/<robot>/placement).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Pack the default and the optimised layout and co-simulate the default study on both.
+        #[arg(long)]
+        verify: bool,
+        /// --verify: the seeds (trajectory and plant).
+        #[arg(long, value_delimiter = ',', default_value = "777,123,4242,1")]
+        seeds: Vec<u64>,
+        /// --verify: simulated time per run (s).
+        #[arg(long, default_value_t = 15.0)]
+        stop_time: f64,
+        /// --verify: do not rebuild the FMU crates before packing.
+        #[arg(long)]
+        no_build: bool,
+    },
     /// One scored run: run a system (default target/fmu/default.ssp) and write per estimator
     /// and joint the q̇/q̈ RMSE, maximum error, lag and consistency as JSON.
     Score(harness::score::ScoreArgs),
@@ -311,6 +346,7 @@ fn main() -> ExitCode {
         Cmd::Score(a) => a.quiet,
         Cmd::Estimate { quiet, .. } => *quiet,
         Cmd::BenchDemo { .. } => true,
+        Cmd::Placement { .. } => false,
     };
     cosim::logging::init(quiet, &["QDDOT_LOG", "RUST_LOG"]);
     match real_main(cli) {
@@ -537,6 +573,44 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             if let Some(path) = json {
                 std::fs::write(&path, serde_json::to_string_pretty(&report)?)
                     .with_context(|| format!("writing {}", path.display()))?;
+            }
+        }
+        Cmd::Placement {
+            robot,
+            estimator,
+            links,
+            reach,
+            axis_margin,
+            out,
+            verify,
+            seeds,
+            stop_time,
+            no_build,
+        } => {
+            if links.is_some() {
+                anyhow::bail!(
+                    "--links: sensors on a subset of the links need the estimators to run without a sensor on some links, which they do not yet (issue 14 item 3)"
+                );
+            }
+            let req = RobotRequest::from(robot);
+            let out = out.unwrap_or_else(|| out_root(&req).join("placement"));
+            let report = harness::placement::run(
+                &ws,
+                &harness::placement::PlacementOptions {
+                    robot: req,
+                    estimator: estimator.parse()?,
+                    mounting: placement::Mounting { reach, axis_margin },
+                    out,
+                    verify,
+                    verify_seeds: seeds,
+                    stop_time,
+                    build: !no_build,
+                    ..harness::placement::PlacementOptions::default()
+                },
+            )?;
+            print!("{}", harness::placement::format_report(&report));
+            for f in &report.files {
+                println!("wrote {}", f.display());
             }
         }
         Cmd::Score(args) => {
