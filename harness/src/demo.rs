@@ -37,15 +37,17 @@ use cosim::{Component, Master, Order, StepSchedule};
 use crate::calibrate::{
     CalibrateError, CalibrateOptions, CalibrationReport, read_calibration_file,
 };
+use crate::fault::{FaultError, FaultSpec, bind_faults, check_faults};
 use crate::fmus::{
-    EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, OUR_FMUS, PLANT_INSTANCE, STUDY_ESTIMATORS,
+    EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, OUR_FMUS, PLANT_INSTANCE,
+    STUDY_ESTIMATORS,
 };
 use crate::metrics::{
     EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
 };
 use crate::pack::{PackError, pack};
-use crate::plot::{Panel, PlotError, Series, YAxis, plot_panels};
-use crate::systems::{SystemsError, fmu_dir_joint_count, study_ssd};
+use crate::plot::{Marker, Panel, PlotError, Series, YAxis, plot_panels_marked};
+use crate::systems::{SystemsError, fmu_dir_joint_count, read_model_description, study_ssd};
 use crate::workspace::{Workspace, needs_pack};
 
 /// Settings of the default study.
@@ -80,6 +82,8 @@ pub struct DemoOptions {
     /// workspace's target/fmu, the default robot's, packed first when stale; another folder,
     /// e.g. `target/fmu/<robot>` of `harness pack --robot`, is used as it is).
     pub fmu_dir: Option<PathBuf>,
+    /// Sensor faults injected by the plant (`--fault`, [`crate::fault`]); none by default.
+    pub faults: Vec<FaultSpec>,
 }
 
 impl Default for DemoOptions {
@@ -97,6 +101,7 @@ impl Default for DemoOptions {
             recalibrate: false,
             pipeline: true,
             fmu_dir: None,
+            faults: Vec::new(),
         }
     }
 }
@@ -151,6 +156,9 @@ pub enum DemoError {
         /// The missing default.ssp.
         ssp: PathBuf,
     },
+    /// A fault the study cannot inject.
+    #[error(transparent)]
+    Fault(#[from] FaultError),
     /// Writing an output failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -301,6 +309,21 @@ pub fn load_study_with(
     load_study_in(&ws.fmu_dir(), calibration_file, opts, wrap)
 }
 
+/// [`load_study_in`] with `faults` bound to the plant's fault slots ([`bind_faults`]).
+pub fn load_faulted_study_in(
+    fmu_dir: &Path,
+    calibration_file: &Path,
+    faults: &[FaultSpec],
+    opts: RunOptions,
+    wrap: impl FnMut(Component) -> Component,
+) -> Result<(SspPackage, Master), DemoError> {
+    let mut pkg = SspPackage::open(&fmu_dir.join("default.ssp")).map_err(SystemError::from)?;
+    pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
+    let n = fmu_dir_joint_count(fmu_dir)?;
+    bind_faults(&mut pkg.ssd, faults, n)?;
+    Ok(load_package_with(pkg, opts, wrap)?)
+}
+
 /// Opens `<fmu_dir>/default.ssp`, turns it into the study system ([`study_ssd`]) and builds
 /// its master, passing every component through `wrap`.
 pub fn load_study_in(
@@ -331,20 +354,33 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     }
     timings.pack = started.elapsed().as_secs_f64();
     let joints = fmu_dir_joint_count(&fmu_dir)?;
+    check_faults(&opts.faults, joints)?;
     let started = Instant::now();
     let (calibration_file, calibration) = ensure_calibration(ws, opts)?;
     timings.calibrate = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let csv = opts.out_dir.join("results.csv");
-    let (_pkg, mut master) = load_study_in(
+    let (_pkg, mut master) = load_faulted_study_in(
         &fmu_dir,
         &calibration_file,
+        &opts.faults,
         RunOptions {
             start_time: Some(0.0),
             stop_time: Some(opts.stop_time),
             schedule: StepSchedule::Fixed(opts.step),
             order: opts.order,
-            record: recorded_patterns(),
+            record: {
+                let mut r = recorded_patterns();
+                // The estimators' fault isolation, where the FMU has it (marked on the plots).
+                if !opts.faults.is_empty()
+                    && read_model_description(&fmu_dir.join(ESTIMATOR.file_name()))?
+                        .variable("sensor_ok[1]")
+                        .is_some()
+                {
+                    r.push("*.sensor_ok[*]".into());
+                }
+                r
+            },
             record_nothing: false,
             progress: !opts.quiet,
             fmu_logging: false,
@@ -401,7 +437,8 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         opts.stop_time,
         opts.metrics.skip_initial,
         joints,
-    );
+    )
+    .with_faults(&opts.faults);
     let metric_jobs: Vec<Job<'_, JobOutput>> = STUDY_ESTIMATORS
         .iter()
         .map(|&e| {
@@ -696,6 +733,7 @@ pub struct PlotSetup<'a> {
     dt: f64,
     window: usize,
     estimators: Vec<&'static str>,
+    markers: Vec<Marker>,
 }
 
 impl<'a> PlotSetup<'a> {
@@ -745,7 +783,45 @@ impl<'a> PlotSetup<'a> {
                 .copied()
                 .filter(|e| columns.get(&format!("{e}.qd_hat[1]")).is_some())
                 .collect(),
+            markers: Vec::new(),
         }
+    }
+
+    /// Marks on every figure when each of `faults` started and, for every estimator instance
+    /// whose `sensor_ok[link]` was recorded, when it first reported that sensor faulty at or
+    /// after the start.
+    #[must_use]
+    pub fn with_faults(mut self, faults: &[FaultSpec]) -> Self {
+        let time = self.columns.time();
+        for f in faults {
+            self.markers.push(Marker {
+                time: f.time,
+                label: format!("fault: {f}"),
+                rgb: (200, 0, 0),
+            });
+            for name in self.columns.names() {
+                let Some(inst) = name.strip_suffix(&format!(".sensor_ok[{}]", f.link)) else {
+                    continue;
+                };
+                let Some(ok) = self.columns.get(name) else {
+                    continue;
+                };
+                let from = time.partition_point(|&t| t < f.time - 1e-12);
+                if let Some(k) = (from..ok.len()).find(|&k| ok[k] == 0.0) {
+                    self.markers.push(Marker {
+                        time: time[k],
+                        label: format!(
+                            "{inst}: sensor {} isolated at {:.3} s (+{:.0} ms)",
+                            f.link,
+                            time[k],
+                            1e3 * (time[k] - f.time)
+                        ),
+                        rgb: (120, 0, 160),
+                    });
+                }
+            }
+        }
+        self
     }
 
     /// Every figure, in the order of [`write_plots`]' file list.
@@ -850,7 +926,14 @@ impl<'a> PlotSetup<'a> {
             },
         ];
         let path = self.dir.join(format!("{q}_joint{i}.png"));
-        plot_panels(&path, self.columns.time(), &panels, 1200, 420)?;
+        plot_panels_marked(
+            &path,
+            self.columns.time(),
+            &panels,
+            &self.markers,
+            1200,
+            420,
+        )?;
         Ok(Some(path))
     }
 
@@ -892,7 +975,14 @@ impl<'a> PlotSetup<'a> {
             return Ok(None);
         }
         let path = self.dir.join(format!("error_{q}.png"));
-        plot_panels(&path, self.columns.time(), &panels, 1200, 300)?;
+        plot_panels_marked(
+            &path,
+            self.columns.time(),
+            &panels,
+            &self.markers,
+            1200,
+            300,
+        )?;
         Ok(Some(path))
     }
 }

@@ -17,6 +17,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod demo;
 pub mod estimate;
+pub mod fault;
 pub mod fmus;
 pub mod metrics;
 pub mod pack;

@@ -69,6 +69,18 @@ pub struct Panel {
     pub scale_from: Option<f64>,
 }
 
+/// A vertical line at `time` on every panel of a figure, with a legend entry (e.g. when a
+/// sensor fault started, when it was detected).
+#[derive(Debug, Clone)]
+pub struct Marker {
+    /// Where \[s\].
+    pub time: f64,
+    /// Legend text.
+    pub label: String,
+    /// Its colour, `(r, g, b)`.
+    pub rgb: (u8, u8, u8),
+}
+
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
 #[error("plot {path}: {message}")]
@@ -123,6 +135,28 @@ pub fn plot_panels(
     write_png(path, &pixels, width, height).map_err(|e| err(e.to_string()))
 }
 
+/// [`plot_panels`] with `markers` drawn on every panel.
+pub fn plot_panels_marked(
+    path: &Path,
+    time: &[f64],
+    panels: &[Panel],
+    markers: &[Marker],
+    width: u32,
+    panel_height: u32,
+) -> Result<(), PlotError> {
+    register_font();
+    let err = |e: String| PlotError {
+        path: path.display().to_string(),
+        message: e,
+    };
+    if time.is_empty() || panels.is_empty() {
+        return Err(err("nothing to plot".into()));
+    }
+    let height = panel_height * panels.len() as u32;
+    let pixels = render(time, panels, markers, width, panel_height, true).map_err(err)?;
+    write_png(path, &pixels, width, height).map_err(|e| err(e.to_string()))
+}
+
 /// Draws `panels` as [`plot_panels`] does, into an RGB buffer (3 bytes per pixel, row-major,
 /// `width` × (`panel_height` · n) pixels) instead of a file.
 pub fn render_panels(
@@ -143,6 +177,17 @@ pub fn render_panels_with(
     panel_height: u32,
     decimate: bool,
 ) -> Result<Vec<u8>, String> {
+    render(time, panels, &[], width, panel_height, decimate)
+}
+
+fn render(
+    time: &[f64],
+    panels: &[Panel],
+    markers: &[Marker],
+    width: u32,
+    panel_height: u32,
+    decimate: bool,
+) -> Result<Vec<u8>, String> {
     register_font();
     if time.is_empty() || panels.is_empty() {
         return Err("nothing to plot".into());
@@ -154,7 +199,7 @@ pub fn render_panels_with(
         let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
         let areas = root.split_evenly((panels.len(), 1));
         for (area, panel) in areas.iter().zip(panels) {
-            draw_panel(area, time, panel, decimate)?;
+            draw_panel(area, time, panel, markers, decimate)?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -280,6 +325,7 @@ fn draw_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     time: &[f64],
     panel: &Panel,
+    markers: &[Marker],
     decimate: bool,
 ) -> Result<(), String> {
     let (t0, t1) = panel.window.unwrap_or((time[0], time[time.len() - 1]));
@@ -314,7 +360,8 @@ fn draw_panel(
             .map_err(|e| e.to_string())?;
         let keep = |v: f64| v.is_finite() && v > 0.0;
         draw_curves(&mut chart, time, lo..hi, panel, ymin, decimate, keep)?;
-        finish_legend(&mut chart, panel)
+        draw_markers(&mut chart, markers, (t0, t1), (ymin, ymax))?;
+        finish_legend(&mut chart, panel, markers)
     } else {
         let mut chart = builder
             .build_cartesian_2d(t0..x1, ymin..ymax)
@@ -337,7 +384,8 @@ fn draw_panel(
             decimate,
             f64::is_finite,
         )?;
-        finish_legend(&mut chart, panel)
+        draw_markers(&mut chart, markers, (t0, t1), (ymin, ymax))?;
+        finish_legend(&mut chart, panel, markers)
     }
 }
 
@@ -401,15 +449,39 @@ where
     Ok(())
 }
 
-fn finish_legend<'a, X, Y>(
+/// The markers inside the window as vertical lines over the panel's y range, each with its
+/// legend entry.
+fn draw_markers<'a, X, Y>(
     chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
-    panel: &Panel,
+    markers: &[Marker],
+    (t0, t1): (f64, f64),
+    (ymin, ymax): (f64, f64),
 ) -> Result<(), String>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    if panel.series.is_empty() && panel.notes.is_empty() {
+    for m in markers.iter().filter(|m| m.time >= t0 && m.time <= t1) {
+        let style = ShapeStyle::from(&RGBColor(m.rgb.0, m.rgb.1, m.rgb.2)).stroke_width(2);
+        chart
+            .draw_series(LineSeries::new([(m.time, ymin), (m.time, ymax)], style))
+            .map_err(|e| e.to_string())?
+            .label(m.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    }
+    Ok(())
+}
+
+fn finish_legend<'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    panel: &Panel,
+    markers: &[Marker],
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if panel.series.is_empty() && panel.notes.is_empty() && markers.is_empty() {
         return Ok(());
     }
     chart
