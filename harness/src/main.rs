@@ -131,6 +131,11 @@ enum Cmd {
         /// Calibrate even if the calibration file is fresh.
         #[arg(long)]
         recalibrate: bool,
+        /// A sensor fault the plant injects: `LINK:SENSOR:KIND:TIME[:SIZE[:DURATION]]`, e.g.
+        /// `4:acc:stuck:8`, `2:acc:bias_step:5:0.5`, `3:acc:noise_burst:6:10:0.5`, `5:acc:dropout:9`
+        /// (repeatable, one per link).
+        #[arg(long = "fault", value_name = "LINK:SENSOR:KIND:TIME[:SIZE[:DURATION]]")]
+        fault: Vec<harness::fault::FaultSpec>,
         /// Step every component on one thread (default: the trajectory and the plant on a
         /// second thread, pipelined with the estimators; the same results).
         #[arg(long)]
@@ -453,6 +458,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             recalibrate,
             no_pipeline,
             robot,
+            fault,
         } => {
             let req = RobotRequest::from(robot);
             let fmu_dir = robot_fmus(&ws, &req, repack, no_pack)?;
@@ -473,6 +479,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     recalibrate,
                     pipeline: !no_pipeline,
                     fmu_dir,
+                    faults: fault,
                     ..DemoOptions::default()
                 },
             )?;
