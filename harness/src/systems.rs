@@ -568,6 +568,17 @@ impl CalibrationSequence {
         if n == JOINTS && robot == "table_one" {
             return Ok(default);
         }
+        Self::from_start_values(trajectory)
+    }
+
+    /// The sequence a JointTrajectory modelDescription carries: its own quarter-move and
+    /// still durations and `calibration.amplitude[i]` start values (sized for those durations
+    /// and for its robot's limits around its home), with the default cycles. A trajectory
+    /// packed with `robot.json` (`pack --robot`, the presets too) takes this one, since its
+    /// home and limits may differ from the default robot's.
+    pub fn from_start_values(trajectory: &ModelDescription) -> Result<Self, SystemsError> {
+        let n = trajectory_joint_count(trajectory)?;
+        let default = Self::default();
         let amplitude = (1..=n)
             .map(|i| start_value(trajectory, &format!("calibration.amplitude[{i}]")))
             .collect::<Result<Vec<f64>, _>>()?;
@@ -1002,16 +1013,27 @@ pub fn write_default_ssp(fmu_dir: &Path) -> Result<PathBuf, SystemsError> {
 }
 
 /// Writes `<fmu_dir>/calibration.ssp` ([`calibration_ssd`] with the sequence of the packed
-/// trajectory's robot, [`CalibrationSequence::for_trajectory`]) from the three FMUs in
+/// trajectory's robot: [`CalibrationSequence::from_start_values`] when it carries
+/// `robot.json`, else [`CalibrationSequence::for_trajectory`]) from the three FMUs in
 /// `fmu_dir`; its DefaultExperiment ends at the trajectory's calculated `duration` +
 /// [`EXTRA_STEPS`]·[`STEP`].
 pub fn write_calibration_ssp(fmu_dir: &Path) -> Result<PathBuf, SystemsError> {
     let [trajectory, plant, estimator] = load_ours(fmu_dir)?;
+    let carries_robot = trajectory
+        .unpacked_dir()
+        .join("resources")
+        .join(robot::resources::ROBOT_FILE)
+        .is_file();
+    let sequence = if carries_robot {
+        CalibrationSequence::from_start_values(trajectory.model_description())?
+    } else {
+        CalibrationSequence::for_trajectory(trajectory.model_description())?
+    };
     let mut ssd = calibration_ssd(
         trajectory.model_description(),
         plant.model_description(),
         estimator.model_description(),
-        &CalibrationSequence::for_trajectory(trajectory.model_description())?,
+        &sequence,
     )?;
     let duration = sequence_duration(&ssd, &trajectory, &fmu_dir.join(TRAJECTORY.file_name()))?;
     ssd.stop_time = Some(duration + EXTRA_STEPS as f64 * STEP);

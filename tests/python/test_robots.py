@@ -17,6 +17,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 import qddot_fmpy as q
@@ -196,3 +197,22 @@ def test_a_refused_urdf_writes_nothing(tmp_path):
     assert "prismatic" in message and "slide" in message and "line 24" in message, message
     assert str(bad) in message, message
     assert not out.exists()
+
+
+def test_a_preset_with_its_own_layout_packs_with_its_own_calibration_sequence(tmp_path):
+    """`pack --robot table_one --sensors FILE` carries robot.json: its trajectory centres on
+    the preset's home, so calibration.ssp takes the packed trajectory's own amplitudes (the
+    default robot's would leave joint 4's limits)."""
+    layout = tmp_path / "layout.json"
+    layout.write_text(json.dumps({
+        "format": "qddot-layout/1",
+        "sensors": {"link4": {"position": [0.05, 0.2, 0.03], "theta": 0.0}},
+    }))
+    out = tmp_path / "out"
+    p = pack(Path("table_one"), out, "--sensors", str(layout))
+    assert p.returncode == 0, p.stderr
+    traj = q.ssd_components(out / "calibration.ssp")["trajectory"][1]
+    amplitudes = [traj[f"calibration.amplitude[{i}]"] for i in range(1, 8)]
+    md = read_model_description(str(out / f"{q.TRAJECTORY}.fmu"))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.name.startswith("calibration.amplitude[")}
+    assert amplitudes == [start[f"calibration.amplitude[{i}]"] for i in range(1, 8)]
