@@ -57,8 +57,12 @@
 //! (a Fibonacci sphere of directions, radii up to the reach, randomly turned per link and
 //! shell by the seed), only admissible ones; each sweep goes over the links 1 → n, trying every
 //! candidate of one link with the others fixed and keeping the best; sweeps repeat until none
-//! improves; then a pattern search (±step along x, y, z, the step halved down to 2 mm) polishes
-//! every link. The objective is the mean of the predicted q̈ variances over the joints.
+//! improves; then (`ekf`) a pattern search (±step along x, y, z, the step halved down to 2 mm)
+//! polishes every link. For `ekf_full`, whose full-chain Riccati costs ~100× the chain
+//! model's, the descent runs first on [`EKF_FULL_COARSE_MOTIONS`] motions over every candidate,
+//! then on the search motions over each link's [`EKF_FULL_FINE_CANDIDATES`] best candidates of
+//! the last coarse sweep (Table I: 19 s instead of 85 s, the objective 0.3 % higher). The
+//! objective is the mean of the predicted q̈ variances over the joints.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 // Numerical code indexes several parallel per-joint arrays with one index.
@@ -710,6 +714,11 @@ pub fn objective(sigma: &[f64]) -> f64 {
     sigma.iter().map(|s| s * s).sum::<f64>() / sigma.len().max(1) as f64
 }
 
+/// Motions of `ekf_full`'s coarse search stage (see [`optimise`]).
+pub const EKF_FULL_COARSE_MOTIONS: usize = 3;
+/// Candidates per link of `ekf_full`'s fine search stage (see [`optimise`]).
+pub const EKF_FULL_FINE_CANDIDATES: usize = 24;
+
 /// Settings of [`optimise`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SearchOptions {
@@ -935,6 +944,49 @@ pub fn optimise(
             }
         }
         Estimator::EkfFull => {
+            // Coarse: coordinate descent on EKF_FULL_COARSE_MOTIONS motions over every
+            // candidate, scoring each link's candidates in the last sweep; fine: descent on
+            // the search motions over each link's EKF_FULL_FINE_CANDIDATES best (and the
+            // current point). The full-chain Riccati is ~100× the chain model's cost.
+            let coarse = predictor.subset(EKF_FULL_COARSE_MOTIONS.min(opts.search_motions));
+            let mut best = objective(&coarse.predict(&x)?);
+            evaluations += 1;
+            let mut scores: Vec<Vec<f64>> =
+                cands.iter().map(|c| vec![f64::INFINITY; c.len()]).collect();
+            for _ in 0..opts.sweeps.max(1) {
+                sweeps += 1;
+                let mut improved = false;
+                for i in 0..n {
+                    let keep = x[i];
+                    let mut choice = None;
+                    for (c, cand) in cands[i].iter().enumerate() {
+                        x[i] = *cand;
+                        let j = objective(&coarse.predict(&x)?);
+                        scores[i][c] = j;
+                        evaluations += 1;
+                        if j < best * (1.0 - 1e-9) {
+                            best = j;
+                            choice = Some(*cand);
+                        }
+                    }
+                    x[i] = choice.unwrap_or(keep);
+                    improved |= choice.is_some();
+                }
+                if !improved {
+                    break;
+                }
+            }
+            let fine: Vec<Vec<Vector3<f64>>> = (0..n)
+                .map(|i| {
+                    let mut order: Vec<usize> = (0..cands[i].len()).collect();
+                    order.sort_by(|&a, &b| scores[i][a].total_cmp(&scores[i][b]));
+                    order
+                        .iter()
+                        .take(EKF_FULL_FINE_CANDIDATES)
+                        .map(|&c| cands[i][c])
+                        .collect()
+                })
+                .collect();
             let mut best = objective(&search.predict(&x)?);
             evaluations += 1;
             for _ in 0..opts.sweeps.max(1) {
@@ -943,7 +995,7 @@ pub fn optimise(
                 for i in 0..n {
                     let keep = x[i];
                     let mut choice = None;
-                    for cand in &cands[i] {
+                    for cand in &fine[i] {
                         x[i] = *cand;
                         let j = objective(&search.predict(&x)?);
                         evaluations += 1;
