@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{66701ffe-3ca4-95a7-8778-203a5db29514}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{c594db9c-c1d2-b8c7-c491-4f6460123244}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -971,6 +971,129 @@
     <ScalarVariable name="cal[7].converged" valueReference="297" description="Calibrate mode: sensor 7 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="use_gyro" valueReference="298" description="ekf: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer): each joint's update gains the gyro row along its axis, with a gyro-bias state" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_g" valueReference="299" description="Gyro noise standard deviation per axis (R of the gyro rows)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0055"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault_detection" valueReference="300" description="ekf: watch each accelerometer (and gyro) through its normalised innovations (windowed chi-square and stuck tests, with hysteresis); a sensor found faulty is not used (its joint falls back on its encoder-driven model) until it behaves again for fault_detection.recovery_time" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault_detection.false_alarm_rate" valueReference="301" description="Nominal false-alarm probability of one window test of the fault detection (sets the chi-square threshold)" causality="parameter" variability="fixed">
+      <Real start="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="fault_detection.recovery_time" valueReference="302" description="Time a faulty sensor must pass every test before it is used again" causality="parameter" variability="fixed">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].x" valueReference="303" description="Gyro on link 1, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].x" valueReference="304" description="Gyro on link 2, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].x" valueReference="305" description="Gyro on link 3, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].x" valueReference="306" description="Gyro on link 4, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].x" valueReference="307" description="Gyro on link 5, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].x" valueReference="308" description="Gyro on link 6, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].x" valueReference="309" description="Gyro on link 7, x axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].y" valueReference="310" description="Gyro on link 1, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].y" valueReference="311" description="Gyro on link 2, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].y" valueReference="312" description="Gyro on link 3, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].y" valueReference="313" description="Gyro on link 4, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].y" valueReference="314" description="Gyro on link 5, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].y" valueReference="315" description="Gyro on link 6, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].y" valueReference="316" description="Gyro on link 7, y axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[1].z" valueReference="317" description="Gyro on link 1, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[2].z" valueReference="318" description="Gyro on link 2, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[3].z" valueReference="319" description="Gyro on link 3, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[4].z" valueReference="320" description="Gyro on link 4, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[5].z" valueReference="321" description="Gyro on link 5, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[6].z" valueReference="322" description="Gyro on link 6, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro[7].z" valueReference="323" description="Gyro on link 7, z axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[1]" valueReference="324" description="The accelerometer of link 1 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[2]" valueReference="325" description="The accelerometer of link 2 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[3]" valueReference="326" description="The accelerometer of link 3 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[4]" valueReference="327" description="The accelerometer of link 4 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[5]" valueReference="328" description="The accelerometer of link 5 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[6]" valueReference="329" description="The accelerometer of link 6 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_ok[7]" valueReference="330" description="The accelerometer of link 7 is in use (false: isolated by the fault detection)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[1]" valueReference="331" description="The gyro of link 1 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[2]" valueReference="332" description="The gyro of link 2 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[3]" valueReference="333" description="The gyro of link 3 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[4]" valueReference="334" description="The gyro of link 4 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[5]" valueReference="335" description="The gyro of link 5 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[6]" valueReference="336" description="The gyro of link 6 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro_ok[7]" valueReference="337" description="The gyro of link 7 is in use (false: isolated by the fault detection; true without gyros)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="isolated_sensors" valueReference="338" description="Sensors (accelerometers and gyros) isolated by the fault detection now" causality="output" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -1151,6 +1274,21 @@
       <Unknown index="296" dependencies="" dependenciesKind=""/>
       <Unknown index="297" dependencies="" dependenciesKind=""/>
       <Unknown index="298" dependencies="" dependenciesKind=""/>
+      <Unknown index="325" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="326" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="327" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="328" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="329" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="330" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="331" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="332" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="333" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="334" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="335" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="336" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="337" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="338" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="339" dependencies="72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 99 304 305 306 307 308 309 310 311 312 313 314 315 316 317 318 319 320 321 322 323 324" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="122"/>
@@ -1330,6 +1468,21 @@
       <Unknown index="296"/>
       <Unknown index="297"/>
       <Unknown index="298"/>
+      <Unknown index="325"/>
+      <Unknown index="326"/>
+      <Unknown index="327"/>
+      <Unknown index="328"/>
+      <Unknown index="329"/>
+      <Unknown index="330"/>
+      <Unknown index="331"/>
+      <Unknown index="332"/>
+      <Unknown index="333"/>
+      <Unknown index="334"/>
+      <Unknown index="335"/>
+      <Unknown index="336"/>
+      <Unknown index="337"/>
+      <Unknown index="338"/>
+      <Unknown index="339"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

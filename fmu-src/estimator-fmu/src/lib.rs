@@ -34,6 +34,9 @@ pub struct Estimator {
     est: Option<JointStateEstimator>,
     /// This step's readings (sized n at initialization, overwritten each step).
     measurement: Measurement,
+    /// This step's gyro readings (as `measurement`).
+    #[serde(default)]
+    gyro: Vec<Vector3<f64>>,
     resource_dir: Option<PathBuf>,
     calibration: Option<calibration_mode::CalibrationRun>,
     /// The chain `robot = "custom"` selects: the packed robot's (none: the presets only).
@@ -53,6 +56,7 @@ impl Estimator {
     pub fn with_vars(vars: Vars) -> Self {
         Self {
             measurement: Measurement::zeros(vars.n),
+            gyro: vec![Vector3::zeros(); vars.n],
             vars,
             est: None,
             resource_dir: None,
@@ -130,6 +134,10 @@ const NAMES: &[(&str, &str)] = &[
     ("chain.dh.alpha", "robot (DH α of joint {i})"),
     ("chain.dh.d", "robot (DH d of joint {i})"),
     ("chain.dh.theta_offset", "robot (DH θ offset of joint {i})"),
+    (
+        "fault_detection.false_alarm_rate",
+        "fault_detection.false_alarm_rate",
+    ),
 ];
 
 /// The estimator configuration the parameters describe (for the n joints of `h`), for an FMU
@@ -213,9 +221,15 @@ pub fn config_for(
         qdd: values.get(h.initial_std_qdd),
         qddd: values.get(h.initial_std_qddd),
         bias: values.get(h.initial_std_bias),
+        ..InitialStd::default()
     };
     c.butterworth_velocity_cutoff = values.get(h.butterworth_velocity_cutoff);
     c.butterworth_acceleration_cutoff = values.get(h.butterworth_acceleration_cutoff);
+    c.use_gyro = values.get_boolean(h.use_gyro);
+    c.sigma_g = values.get(h.sigma_g);
+    c.fault_detection.enabled = values.get_boolean(h.fault_detection);
+    c.fault_detection.false_alarm_rate = values.get(h.false_alarm_rate);
+    c.fault_detection.recovery_time = values.get(h.recovery_time);
     Ok(c)
 }
 
@@ -253,6 +267,14 @@ impl Estimator {
         }
     }
 
+    /// This step's gyro inputs into `g` (n joints), in place.
+    fn read_gyro(values: &Values, h: &Vars, g: &mut [Vector3<f64>]) {
+        let [x, y, z] = h.gyro.map(|b| block(values, b));
+        for (i, w) in g.iter_mut().enumerate() {
+            *w = Vector3::new(x[i], y[i], z[i]);
+        }
+    }
+
     fn write(e: &estimator::Estimate, values: &mut Values, h: &Vars) {
         values.set_block(h.q_hat, &e.q);
         values.set_block(h.qd_hat, &e.qd);
@@ -270,6 +292,14 @@ impl Estimator {
         let resets: u32 = c.divergence_resets.iter().chain(&c.numeric_resets).sum();
         values.set_integer(h.skipped_updates, skipped.min(i32::MAX as u64) as i32);
         values.set_integer(h.resets, resets.min(i32::MAX as u32) as i32);
+        for i in 0..h.n {
+            values.set_boolean(h.sensor_ok[i], e.sensor_ok[i]);
+            values.set_boolean(h.gyro_ok[i], e.gyro_ok[i]);
+        }
+        values.set_integer(
+            h.isolated_sensors,
+            e.isolated_sensors.min(i32::MAX as u32) as i32,
+        );
     }
 }
 
@@ -284,6 +314,64 @@ fn nominal_sensors(config: &EstimatorConfig) -> Vec<estimator::calibration::Sens
             bias: *bias,
         })
         .collect()
+}
+
+/// One log line per fault-detection change (issue 15): a sensor isolated (a warning, with the
+/// test that failed), a sensor used again (info).
+fn log_fault_changes(est: &JointStateEstimator, t: f64, log: &mut dyn Log) -> bool {
+    let e = est.estimate();
+    let (acc_threshold, gyro_threshold) = est.fault_thresholds();
+    let mut warned = false;
+    for (i, f) in e.flags.iter().enumerate() {
+        let j = i + 1;
+        let (acc, gyro) = est.fault_monitors(i);
+        for (fault, recovered, name, monitor, threshold) in [
+            (
+                JointFlags::ACCEL_FAULT,
+                JointFlags::ACCEL_RECOVERED,
+                "acc",
+                acc,
+                acc_threshold,
+            ),
+            (
+                JointFlags::GYRO_FAULT,
+                JointFlags::GYRO_RECOVERED,
+                "gyro",
+                gyro,
+                gyro_threshold,
+            ),
+        ] {
+            if f.contains(fault) {
+                warned = true;
+                let why = match monitor.map(estimator::fault::SensorMonitor::cause) {
+                    Some(estimator::fault::Cause::Chi2) => format!(
+                        "innovation test: windowed NIS {:.1} > {:.1}",
+                        monitor.map_or(f64::NAN, estimator::fault::SensorMonitor::statistic),
+                        threshold.unwrap_or(f64::NAN)
+                    ),
+                    Some(c) => c.as_str().to_owned(),
+                    None => "?".to_owned(),
+                };
+                log.log(
+                    Level::Warning,
+                    &format!(
+                        "t = {t}: {name}[{j}] found faulty ({why}); isolated, joint {j} falls back on its encoder-driven model ({} sensors isolated)",
+                        e.isolated_sensors
+                    ),
+                );
+            }
+            if f.contains(recovered) {
+                log.log(
+                    Level::Info,
+                    &format!(
+                        "t = {t}: {name}[{j}] behaved for the recovery time; used again ({} sensors isolated)",
+                        e.isolated_sensors
+                    ),
+                );
+            }
+        }
+    }
+    warned
 }
 
 fn log_flags(e: &estimator::Estimate, t: f64, log: &mut dyn Log) -> bool {
@@ -411,6 +499,7 @@ impl Model for Estimator {
         e.q = block(values, h.q_meas).to_vec();
         Self::write(&e, values, h);
         self.measurement = Measurement::zeros(h.n);
+        self.gyro = vec![Vector3::zeros(); h.n];
         self.est = Some(est);
         Ok(())
     }
@@ -428,8 +517,22 @@ impl Model for Estimator {
         };
         let m = &mut self.measurement;
         Self::read_measurement(values, h, m);
-        let e = est.step(dt, m);
-        let warned = log_flags(e, t + dt, log);
+        if est.uses_gyro() {
+            Self::read_gyro(values, h, &mut self.gyro);
+            est.step_with_gyro(dt, m, &self.gyro);
+        } else {
+            est.step(dt, m);
+        }
+        let e = est.estimate();
+        let mut warned = log_flags(e, t + dt, log);
+        const CHANGES: u16 = JointFlags::ACCEL_FAULT.0
+            | JointFlags::ACCEL_RECOVERED.0
+            | JointFlags::GYRO_FAULT.0
+            | JointFlags::GYRO_RECOVERED.0;
+        if e.flags.iter().any(|f| f.0 & CHANGES != 0) {
+            warned |= log_fault_changes(est, t + dt, log);
+        }
+        let e = est.estimate();
         Self::write(e, values, h);
         if let Some(run) = self.calibration.as_mut() {
             run.step(values, h, t + dt, dt, &m.acc, log)?;

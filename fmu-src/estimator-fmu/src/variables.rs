@@ -144,6 +144,16 @@ pub struct Vars {
     pub skipped_updates: IntegerVar,
     pub resets: IntegerVar,
     pub cal: CalBlock,
+    // issue 15 (appended: the earlier value references stay)
+    pub use_gyro: BooleanVar,
+    pub sigma_g: RealVar,
+    pub fault_detection: BooleanVar,
+    pub false_alarm_rate: RealVar,
+    pub recovery_time: RealVar,
+    pub gyro: [RealBlock; 3],
+    pub sensor_ok: Vec<BooleanVar>,
+    pub gyro_ok: Vec<BooleanVar>,
+    pub isolated_sensors: IntegerVar,
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -632,6 +642,81 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
             )))
         }).collect(),
     };
+    // Issue 15, appended after every earlier variable (their value references stay).
+    let use_gyro = b.boolean(
+        Var::boolean_parameter("use_gyro", c.use_gyro).description(
+            "ekf: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer): each joint's update gains the gyro row along its axis, with a gyro-bias state",
+        ),
+    );
+    let sigma_g = real_p(
+        &mut b,
+        "sigma_g",
+        c.sigma_g,
+        Some("rad/s"),
+        "Gyro noise standard deviation per axis (R of the gyro rows)",
+    );
+    let fd = &c.fault_detection;
+    let fault_detection = b.boolean(
+        Var::boolean_parameter("fault_detection", fd.enabled).description(
+            "ekf: watch each accelerometer (and gyro) through its normalised innovations (windowed chi-square and stuck tests, with hysteresis); a sensor found faulty is not used (its joint falls back on its encoder-driven model) until it behaves again for fault_detection.recovery_time",
+        ),
+    );
+    let false_alarm_rate = real_p(
+        &mut b,
+        "fault_detection.false_alarm_rate",
+        fd.false_alarm_rate,
+        None,
+        "Nominal false-alarm probability of one window test of the fault detection (sets the chi-square threshold)",
+    );
+    let recovery_time = real_p(
+        &mut b,
+        "fault_detection.recovery_time",
+        fd.recovery_time,
+        Some("s"),
+        "Time a faulty sensor must pass every test before it is used again",
+    );
+    let gyro = std::array::from_fn(|axis| {
+        b.reals(n, |i| {
+            Var::real_input(format!("gyro[{i}].{}", AXES[axis]), 0.0)
+                .unit("rad/s")
+                .description(format!(
+                    "Gyro on link {i}, {} axis of the accelerometer's sensor frame (use_gyro; NaN/Inf: not used this step)",
+                    AXES[axis]
+                ))
+        })
+    });
+    let gyro_blocks: &[RealBlock; 3] = &gyro;
+    let mut all_inputs = inputs.clone();
+    for g in gyro_blocks {
+        all_inputs.extend(g.first_vr..g.first_vr + n as u32);
+    }
+    let sensor_ok = (1..=n)
+        .map(|i| {
+            b.boolean(
+                Var::boolean_output(format!("sensor_ok[{i}]"))
+                    .depends_on(all_inputs.clone())
+                    .description(format!(
+                        "The accelerometer of link {i} is in use (false: isolated by the fault detection)"
+                    )),
+            )
+        })
+        .collect();
+    let gyro_ok = (1..=n)
+        .map(|i| {
+            b.boolean(
+                Var::boolean_output(format!("gyro_ok[{i}]"))
+                    .depends_on(all_inputs.clone())
+                    .description(format!(
+                        "The gyro of link {i} is in use (false: isolated by the fault detection; true without gyros)"
+                    )),
+            )
+        })
+        .collect();
+    let isolated_sensors = b.integer(
+        Var::integer_output("isolated_sensors")
+            .depends_on(all_inputs.clone())
+            .description("Sensors (accelerometers and gyros) isolated by the fault detection now"),
+    );
     let vars = Vars {
         n,
         estimator,
@@ -674,6 +759,15 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
         skipped_updates,
         resets,
         cal,
+        use_gyro,
+        sigma_g,
+        fault_detection,
+        false_alarm_rate,
+        recovery_time,
+        gyro,
+        sensor_ok,
+        gyro_ok,
+        isolated_sensors,
     };
     (b.build(), vars)
 }

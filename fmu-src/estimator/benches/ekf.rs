@@ -1,5 +1,6 @@
-//! Time per step of the 7-joint EKF (target ≤ 1 µs), of `ekf_full` (issue 13: target ≤ 10 µs,
-//! printed next to the EKF's) and of the other estimators, and — if
+//! Time per step of the 7-joint EKF (target ≤ 1 µs), of `ekf` with fault detection (issue 15:
+//! target ≤ 1.2 µs, printed next to the EKF's, in the same run) and with gyros, of `ekf_full`
+//! (issue 13: target ≤ 10 µs, printed next to the EKF's) and of the other estimators, and — if
 //! `QDDOT_PYTHON` names a Python with filterpy — filterpy's EKF on the same 4-state problem,
 //! printed in the same run.
 //!
@@ -13,12 +14,18 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{BenchmarkId, Criterion};
-use estimator::{EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
+use estimator::{
+    EstimatorConfig, EstimatorKind, FaultDetectionConfig, JointStateEstimator, Measurement,
+};
 use kinematics::{Workspace, forward_kinematics, specific_force};
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 
-/// 2000 noise-free measurements of a multi-joint sine motion on the Table I arm.
-fn measurements() -> Vec<Measurement> {
+/// One step's readings: the encoders and accelerometers, and the gyros (sensor axes).
+type Sample = (Measurement, Vec<Vector3<f64>>);
+
+/// 2000 noise-free measurements (with gyro readings) of a multi-joint sine motion on the
+/// Table I arm.
+fn measurements() -> Vec<Sample> {
     let arm = kinematics::presets::table_one();
     let poses = EstimatorConfig::default().sensor_poses;
     let mut ws = Workspace::new(7);
@@ -30,47 +37,92 @@ fn measurements() -> Vec<Measurement> {
             let qd = SVector::<f64, 7>::from_fn(|i, _| 0.4 * w[i] * (w[i] * t).cos());
             let qdd = SVector::<f64, 7>::from_fn(|i, _| -0.4 * w[i] * w[i] * (w[i] * t).sin());
             forward_kinematics(&arm, &mut ws, &q, &qd, &qdd);
-            Measurement {
+            let m = Measurement {
                 q_meas: q.as_slice().to_vec(),
                 acc: (0..7)
                     .map(|i| specific_force(&arm, &ws, i, &poses[i]))
                     .collect(),
-            }
+            };
+            let gyro = (0..7)
+                .map(|i| poses[i].rotation().inverse() * ws.link(i).omega)
+                .collect();
+            (m, gyro)
         })
         .collect()
 }
 
-fn warmed(kind: EstimatorKind, bias_states: bool, data: &[Measurement]) -> JointStateEstimator {
-    let mut est = JointStateEstimator::new(EstimatorConfig {
+/// The configurations timed besides the kinds' defaults: fault detection on, gyros on.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Extra {
+    None,
+    FaultDetection,
+    Gyro,
+}
+
+fn config(kind: EstimatorKind, bias_states: bool, extra: Extra) -> EstimatorConfig {
+    EstimatorConfig {
         bias_states,
+        use_gyro: extra == Extra::Gyro,
+        fault_detection: FaultDetectionConfig {
+            enabled: extra == Extra::FaultDetection,
+            ..FaultDetectionConfig::default()
+        },
         ..EstimatorConfig::with_kind(kind)
-    })
-    .expect("valid config");
-    for m in data.iter().take(100) {
-        est.step(1e-3, m);
+    }
+}
+
+fn step(est: &mut JointStateEstimator, (m, gyro): &Sample) -> f64 {
+    if est.uses_gyro() {
+        est.step_with_gyro(1e-3, m, gyro).qdd[6]
+    } else {
+        est.step(1e-3, m).qdd[6]
+    }
+}
+
+fn warmed(config: EstimatorConfig, data: &[Sample]) -> JointStateEstimator {
+    let mut est = JointStateEstimator::new(config).expect("valid config");
+    for s in data.iter().take(100) {
+        step(&mut est, s);
     }
     est
 }
 
-fn bench(c: &mut Criterion, data: &[Measurement]) {
+fn bench(c: &mut Criterion, data: &[Sample]) {
     let mut g = c.benchmark_group("step_7_joints");
-    for (name, kind, bias) in [
-        ("ekf", EstimatorKind::Ekf, true),
-        ("ekf_no_bias_states", EstimatorKind::Ekf, false),
-        ("ekf_full", EstimatorKind::EkfFull, true),
-        ("kf", EstimatorKind::Kf, true),
-        ("ca_kf", EstimatorKind::CaKf, true),
-        ("fd", EstimatorKind::Fd, true),
-        ("fd_butterworth", EstimatorKind::FdButterworth, true),
-        ("savitzky_golay", EstimatorKind::SavitzkyGolay, true),
-        ("levant", EstimatorKind::Levant, true),
+    for (name, kind, bias, extra) in [
+        ("ekf", EstimatorKind::Ekf, true, Extra::None),
+        (
+            "ekf_fault_detection",
+            EstimatorKind::Ekf,
+            true,
+            Extra::FaultDetection,
+        ),
+        ("ekf_gyro", EstimatorKind::Ekf, true, Extra::Gyro),
+        ("ekf_no_bias_states", EstimatorKind::Ekf, false, Extra::None),
+        ("ekf_full", EstimatorKind::EkfFull, true, Extra::None),
+        ("kf", EstimatorKind::Kf, true, Extra::None),
+        ("ca_kf", EstimatorKind::CaKf, true, Extra::None),
+        ("fd", EstimatorKind::Fd, true, Extra::None),
+        (
+            "fd_butterworth",
+            EstimatorKind::FdButterworth,
+            true,
+            Extra::None,
+        ),
+        (
+            "savitzky_golay",
+            EstimatorKind::SavitzkyGolay,
+            true,
+            Extra::None,
+        ),
+        ("levant", EstimatorKind::Levant, true, Extra::None),
     ] {
-        let mut est = warmed(kind, bias, data);
+        let mut est = warmed(config(kind, bias, extra), data);
         let mut k = 0usize;
         g.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter(|| {
                 k = (k + 1) % data.len();
-                black_box(est.step(1e-3, black_box(&data[k])).qdd[6])
+                black_box(step(&mut est, black_box(&data[k])))
             });
         });
     }
@@ -80,8 +132,8 @@ fn bench(c: &mut Criterion, data: &[Measurement]) {
 /// Wall-clock time per step over many short batches: `(minimum, median)` of the batch means.
 /// On a shared machine the minimum is the undisturbed figure (a 200-step batch usually runs
 /// within one scheduler slice); the median shows the load.
-fn step_us(kind: EstimatorKind, data: &[Measurement]) -> (f64, f64) {
-    let mut est = warmed(kind, true, data);
+fn step_us(kind: EstimatorKind, extra: Extra, data: &[Sample]) -> (f64, f64) {
+    let mut est = warmed(config(kind, true, extra), data);
     let (batches, per) = (2000, 200);
     let mut t: Vec<f64> = Vec::with_capacity(batches);
     let mut k = 0;
@@ -89,7 +141,7 @@ fn step_us(kind: EstimatorKind, data: &[Measurement]) -> (f64, f64) {
         let t0 = Instant::now();
         for _ in 0..per {
             k = (k + 1) % data.len();
-            black_box(est.step(1e-3, black_box(&data[k])));
+            black_box(step(&mut est, black_box(&data[k])));
         }
         t.push(t0.elapsed().as_secs_f64() * 1e6 / per as f64);
     }
@@ -103,11 +155,15 @@ fn main() {
         // For `perf stat`: only the plain loop, n × 100k steps.
         let reps: usize = n.parse().unwrap_or(1);
         for _ in 0..reps {
-            let (min, med) = step_us(EstimatorKind::Ekf, &data);
+            let (min, med) = step_us(EstimatorKind::Ekf, Extra::None, &data);
             println!(
                 "qddot EKF (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
             );
-            let (min, med) = step_us(EstimatorKind::EkfFull, &data);
+            let (min, med) = step_us(EstimatorKind::Ekf, Extra::FaultDetection, &data);
+            println!(
+                "qddot EKF with fault detection (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
+            );
+            let (min, med) = step_us(EstimatorKind::EkfFull, Extra::None, &data);
             println!(
                 "qddot ekf_full (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
             );
@@ -118,12 +174,22 @@ fn main() {
     bench(&mut c, &data);
     c.final_summary();
 
-    let (min, med) = step_us(EstimatorKind::Ekf, &data);
+    let (min, med) = step_us(EstimatorKind::Ekf, Extra::None, &data);
     println!(
         "qddot EKF (7 joints, 7 states each incl. bias): {min:.3} µs per step \
          (minimum over 2000 batches of 200 steps; median batch {med:.3} µs)"
     );
-    let (min, med) = step_us(EstimatorKind::EkfFull, &data);
+    let (min, med) = step_us(EstimatorKind::Ekf, Extra::FaultDetection, &data);
+    println!(
+        "qddot EKF with fault detection (accelerometers; issue 15, target ≤ 1.2): {min:.3} µs \
+         per step (minimum over 2000 batches of 200 steps; median batch {med:.3} µs)"
+    );
+    let (min, med) = step_us(EstimatorKind::Ekf, Extra::Gyro, &data);
+    println!(
+        "qddot EKF with gyros (8 states each): {min:.3} µs per step (minimum over 2000 \
+         batches of 200 steps; median batch {med:.3} µs)"
+    );
+    let (min, med) = step_us(EstimatorKind::EkfFull, Extra::None, &data);
     println!(
         "qddot ekf_full (7 joints, one filter of 49 states, 28 measurement rows): {min:.3} µs \
          per step (minimum over 2000 batches of 200 steps; median batch {med:.3} µs; target ≤ 10)"

@@ -4,6 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::MAX_JOINTS;
+use crate::fault::{FaultDetectionConfig, MAX_WINDOW};
 use kinematics::{DhJoint, GRAVITY, JointFrame, RobotPreset, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -146,6 +147,9 @@ pub struct InitialStd {
     pub qddd: f64,
     /// Accelerometer bias, per axis \[m/s²\].
     pub bias: f64,
+    /// Gyro bias, per axis \[rad/s\] (`use_gyro`). Default 0.02: the BMI088's ±1 °/s
+    /// zero-rate offset (`fmu-src/plant/MODEL.md` §4.6).
+    pub gyro_bias: f64,
 }
 
 impl Default for InitialStd {
@@ -156,6 +160,7 @@ impl Default for InitialStd {
             qdd: 10.0,
             qddd: 300.0,
             bias: 0.3,
+            gyro_bias: 0.02,
         }
     }
 }
@@ -261,6 +266,29 @@ pub struct EstimatorConfig {
     /// filter has 1). Default 100; in the accuracy study the largest 200-step window reaches
     /// 1.3 (KF), 1.0 (EKF) and 27 (EKF without bias states, under the temperature drift).
     pub divergence_nis_ratio: f64,
+    /// Fuse a rate gyro per link (`ekf`; inputs `gyro[i]`, in the accelerometer's sensor
+    /// frame, issue 15): three more rows in joint i's update, `^SR_i ω_i(q_i, q̇_i) + b_g`, and
+    /// the measured `ω_i` (bias removed) handed on in the chain's message. Off by default.
+    pub use_gyro: bool,
+    /// Gyro noise standard deviation per axis and 1 kHz sample \[rad/s\], white-noise
+    /// equivalent as `sigma_a`: `N √(f_s/2)` = 2.44e-4 · √500 = 5.5e-3 (BMI088 density,
+    /// `fmu-src/plant/MODEL.md` §4.6).
+    pub sigma_g: f64,
+    /// Delay of the gyro readings \[s\] (the model is evaluated at `t − δ_g`); default the
+    /// low-frequency group delay `√2 / (2π · 230 Hz)` = 9.786e-4 s of the BMI088's second-order
+    /// 230 Hz filter (to four digits, a number JSON round-trips).
+    pub gyro_delay: f64,
+    /// Random-walk density of the gyro-bias estimates \[(rad/s)²/s\]. Default 1e-6
+    /// (grid on the accuracy study with gyros, 4 seeds, median q̇ RMSE ratio to `ekf` without
+    /// gyros: 1e-7 0.66, 1e-6 0.50, 1e-5 0.51 on seed 1; the temperature drift's
+    /// ±6.5e-3 rad/s over a quarter cycle would suggest `(6.5e-3)²/π` = 1.3e-5, but the
+    /// encoder observes the bias only slowly).
+    pub gyro_bias_density: f64,
+    /// Nominal gyro bias of each sensor 1..n, sensor axes \[rad/s\] (initial estimate); empty
+    /// (the default): zero for every sensor.
+    pub gyro_biases: Vec<Vector3<f64>>,
+    /// Sensor fault detection and isolation (issue 15; off by default): [`crate::fault`].
+    pub fault_detection: FaultDetectionConfig,
 }
 
 /// Nominal sensor poses of the default robot (the Table I arm), link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
@@ -310,6 +338,12 @@ impl Default for EstimatorConfig {
             levant_substeps: 10,
             divergence_window: 200,
             divergence_nis_ratio: 100.0,
+            use_gyro: false,
+            sigma_g: 5.5e-3,
+            gyro_delay: 9.786e-4,
+            gyro_bias_density: 1e-6,
+            gyro_biases: Vec::new(),
+            fault_detection: FaultDetectionConfig::default(),
         }
     }
 }
@@ -592,6 +626,62 @@ impl EstimatorConfig {
             });
         }
         positive("divergence_nis_ratio", self.divergence_nis_ratio)?;
+        if !self.gyro_biases.is_empty() && self.gyro_biases.len() != n {
+            return Err(ConfigError::Length {
+                field: "gyro_biases",
+                len: self.gyro_biases.len(),
+                joints: n,
+            });
+        }
+        for (i, b) in self.gyro_biases.iter().enumerate() {
+            for v in b.iter() {
+                finite("gyro_biases", Some(i), *v)?;
+            }
+        }
+        positive("sigma_g", self.sigma_g)?;
+        non_negative("gyro_delay", self.gyro_delay)?;
+        positive("gyro_bias_density", self.gyro_bias_density)?;
+        positive("initial_std.gyro_bias", self.initial_std.gyro_bias)?;
+        let f = &self.fault_detection;
+        positive("fault_detection.false_alarm_rate", f.false_alarm_rate)?;
+        if f.false_alarm_rate >= 0.5 {
+            return Err(ConfigError::OutOfRange {
+                field: "fault_detection.false_alarm_rate",
+                value: 1,
+                expected: "0 < rate < 0.5",
+            });
+        }
+        if !(1..=MAX_WINDOW).contains(&f.window) {
+            return Err(ConfigError::OutOfRange {
+                field: "fault_detection.window",
+                value: u64::from(f.window),
+                expected: "1 ..= 1000",
+            });
+        }
+        if f.confirm_steps == 0 {
+            return Err(ConfigError::OutOfRange {
+                field: "fault_detection.confirm_steps",
+                value: 0,
+                expected: ">= 1",
+            });
+        }
+        if f.stuck_steps == 0 {
+            return Err(ConfigError::OutOfRange {
+                field: "fault_detection.stuck_steps",
+                value: 0,
+                expected: ">= 1",
+            });
+        }
+        non_negative("fault_detection.recovery_time", f.recovery_time)?;
+        non_negative("fault_detection.stuck_tolerance", f.stuck_tolerance)?;
+        non_negative(
+            "fault_detection.stuck_min_change_accel",
+            f.stuck_min_change_accel,
+        )?;
+        non_negative(
+            "fault_detection.stuck_min_change_gyro",
+            f.stuck_min_change_gyro,
+        )?;
         Ok(())
     }
 }

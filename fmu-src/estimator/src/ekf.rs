@@ -69,6 +69,7 @@ const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 /// definite and finite, in which case the sequential rows decide.
 ///
 /// `us[j] = P h_j`, `a[j][m] = h_j·u_m` (`m ≤ j`), `nu`, `r` as in `update_pattern`.
+/// Returns the NIS and its accelerometer part `ν'ᵀS'⁻¹ν'` (conditioned on the encoder row).
 #[inline(always)]
 fn block_update<const NX: usize, const E: usize, const M: usize>(
     p: &mut [[f64; NX]; NX],
@@ -77,7 +78,7 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
     a: &[[f64; M]; M],
     nu: &[f64; M],
     r: &[f64; M],
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     let g = |k: usize| E + k; // row of accelerometer axis k
     let (d0, nu0) = if E == 1 {
         (a[0][0] + r[0], nu[0])
@@ -183,7 +184,7 @@ fn block_update<const NX: usize, const E: usize, const M: usize>(
         ([0.0; 8], [0.0; 8])
     };
     downdate::<NX, 4>(p, &[l0, ut[0], ut[1], ut[2]], &[r0, w[0], w[1], w[2]]);
-    Some(nis)
+    Some((nis, nis_a))
 }
 
 /// `h·v` for the sparse row `h = [kin, 0…] + e_bias`.
@@ -795,6 +796,9 @@ pub struct JointEkf<const NX: usize> {
     model: DiscreteModel<4>,
     /// Bias random-walk density `S_b` \[(m/s²)²/s\].
     bias_density: f64,
+    /// Random-walk density of the gyro-bias state (state 7, `NX = 8`) \[(rad/s)²/s\].
+    #[serde(default)]
+    gyro_bias_density: f64,
 }
 
 impl<const NX: usize> JointEkf<NX> {
@@ -812,7 +816,13 @@ impl<const NX: usize> JointEkf<NX> {
             p: p0,
             model: DiscreteModel::new(snap_density),
             bias_density,
+            gyro_bias_density: 0.0,
         }
+    }
+
+    /// The random-walk density of the gyro-bias state (`NX = 8`: state 7).
+    pub fn set_gyro_bias_density(&mut self, density: f64) {
+        self.gyro_bias_density = density;
     }
 
     /// Time update over `h`: constant jerk on the first four states (exact `F`, `Q`), random
@@ -865,8 +875,11 @@ impl<const NX: usize> JointEkf<NX> {
             }
         }
         let qb = self.bias_density * h;
-        for k in 4..NX {
+        for k in 4..NX.min(7) {
             p[k][k] += qb;
+        }
+        if NX == 8 {
+            p[7][7] += self.gyro_bias_density * h;
         }
     }
 
@@ -950,24 +963,89 @@ impl<const NX: usize> JointEkf<NX> {
         nu: &[f64; M],
         r: &[f64; M],
     ) -> Result<UpdateOutcome, UpdateError> {
+        self.update_pattern_parts::<E, M>(kin, nu, r)
+            .map(|(o, _)| o)
+    }
+
+    /// [`Self::update_pattern`], also returning the NIS part of the rows after the first `E`
+    /// (the accelerometer's, conditioned on the encoder row: what fault detection watches).
+    #[inline(never)]
+    pub fn update_pattern_parts<const E: usize, const M: usize>(
+        &mut self,
+        kin: &[[f64; 4]; M],
+        nu: &[f64; M],
+        r: &[f64; M],
+    ) -> Result<(UpdateOutcome, f64), UpdateError> {
+        self.update_pattern_at::<E, M, 4>(kin, nu, r)
+    }
+
+    /// [`Self::update_pattern_parts`] with the rows after the first `E` on the bias states
+    /// `B, B + 1, …` (if the state has them): `B = 4` the accelerometer's, `B = 7` the gyro's
+    /// (`NX = 8`).
+    #[inline(always)]
+    pub fn update_pattern_at<const E: usize, const M: usize, const B: usize>(
+        &mut self,
+        kin: &[[f64; 4]; M],
+        nu: &[f64; M],
+        r: &[f64; M],
+    ) -> Result<(UpdateOutcome, f64), UpdateError> {
         const { assert!(M <= MAX_ROWS && E <= M) };
-        let bias_col = |j: usize| (j >= E && NX >= 7).then(|| (4 + j - E).min(NX - 1));
+        let bias_col = |j: usize| (j >= E && NX > B).then(|| (B + j - E).min(NX - 1));
         let (us, a) = self.project(kin, bias_col);
         if M == E + 3 {
             let (p, x) = (&mut self.p.data.0, &mut self.x.data.0[0]);
-            if let Some(nis) = block_update::<NX, E, M>(p, x, &us, &a, nu, r) {
+            if let Some((nis, nis_a)) = block_update::<NX, E, M>(p, x, &us, &a, nu, r) {
                 return if nis.is_finite() {
-                    Ok(UpdateOutcome { nis, dof: M })
+                    Ok((UpdateOutcome { nis, dof: M }, nis_a))
                 } else {
                     Err(UpdateError::NonFinite)
                 };
             }
         }
-        let nis = self.sequential_rows(kin, nu, r, bias_col, us, a, None)?;
+        let (nis, nis_tail) = self.sequential_rows(kin, nu, r, bias_col, us, a, None, E)?;
         if !nis.is_finite() {
             return Err(UpdateError::NonFinite);
         }
-        Ok(UpdateOutcome { nis, dof: M })
+        Ok((UpdateOutcome { nis, dof: M }, nis_tail))
+    }
+
+    /// The NIS `νᵀS⁻¹ν` of rows laid out as in [`Self::update_pattern`] (`E` rows without a
+    /// bias column, then rows on the bias axes) at the current state and covariance, without
+    /// updating anything; `None` unless `S` is positive definite and the NIS finite (fault
+    /// detection of a sensor that is not used).
+    #[must_use]
+    pub fn innovation_nis<const E: usize, const M: usize, const B: usize>(
+        &self,
+        kin: &[[f64; 4]; M],
+        nu: &[f64; M],
+        r: &[f64; M],
+    ) -> Option<f64> {
+        const { assert!(M <= MAX_ROWS && E <= M) };
+        let bias_col = |j: usize| (j >= E && NX > B).then(|| (B + j - E).min(NX - 1));
+        let (_, mut a) = self.project(kin, bias_col);
+        let mut nu = *nu;
+        let mut inv_d = [0.0; M];
+        let mut nis = 0.0;
+        for j in 0..M {
+            for l in 0..j {
+                let mut v = a[j][l];
+                for k in 0..l {
+                    v -= a[j][k] * a[l][k] * inv_d[k];
+                }
+                a[j][l] = v;
+            }
+            let mut dj = a[j][j] + r[j];
+            for l in 0..j {
+                dj -= a[j][l] * a[j][l] * inv_d[l];
+                nu[j] -= a[j][l] * inv_d[l] * nu[l];
+            }
+            if !(dj > 0.0 && dj.is_finite()) {
+                return None;
+            }
+            inv_d[j] = 1.0 / dj;
+            nis += nu[j] * nu[j] * inv_d[j];
+        }
+        nis.is_finite().then_some(nis)
     }
 
     /// The rows' projections `us[j] = P h_j` (rows padded to 8 entries: every pair of a row
@@ -1038,7 +1116,8 @@ impl<const NX: usize> JointEkf<NX> {
         mut us: [[f64; 8]; M],
         mut a: [[f64; M]; M],
         x0: Option<&[f64; NX]>,
-    ) -> Result<f64, UpdateError> {
+        tail_from: usize,
+    ) -> Result<(f64, f64), UpdateError> {
         let p = &mut self.p.data.0; // p[c][r] = P(r, c), symmetric
         let x = &mut self.x.data.0[0];
         let mut nu = *nu;
@@ -1088,6 +1167,11 @@ impl<const NX: usize> JointEkf<NX> {
         } else {
             nis_terms.iter().take(applied).sum()
         };
+        let tail: f64 = nis_terms
+            .iter()
+            .take(applied)
+            .skip(tail_from.min(applied))
+            .sum();
         // ũ_j = u_j − Σ_{l<j} ũ_l (h_j·ũ_l)/d_l; x ← x + Σ_j ũ_j (ν̃_j/d_j). Rows not applied
         // get ũ_j = 0 and 1/d_j = 0 (they change nothing below).
         unroll_rows!(M, j, {
@@ -1119,7 +1203,7 @@ impl<const NX: usize> JointEkf<NX> {
         if applied < M {
             return Err(UpdateError::SingularInnovation);
         }
-        Ok(nis)
+        Ok((nis, tail))
     }
 
     /// Up to [`MAX_ROWS`] rows of [`Self::update_rows`] with their bias columns (`bias[j]`:
@@ -1139,7 +1223,8 @@ impl<const NX: usize> JointEkf<NX> {
         let r = rows.map(|row| row.r);
         let bias_col = |j: usize| bias[j];
         let (us, a) = self.project(&kin, bias_col);
-        self.sequential_rows(&kin, &nu, &r, bias_col, us, a, moved.then_some(x0))
+        self.sequential_rows(&kin, &nu, &r, bias_col, us, a, moved.then_some(x0), 0)
+            .map(|(nis, _)| nis)
     }
 
     /// Measurement update with `M` rows (`H`, innovation, diagonal `R`), dense batch Joseph
@@ -1271,6 +1356,16 @@ pub struct JointReport {
     pub rejected: bool,
     /// The virtual sensor handed on was model-based (this link's accelerometer was invalid).
     pub virtual_from_model: bool,
+    /// The accelerometer's NIS this step (3 degrees of freedom; conditioned on the encoder row
+    /// when both were used): from the update when it was used, from the state without it when
+    /// it was only watched ([`SensorValidity::monitor_accel`]); `None` otherwise.
+    pub acc_nis: Option<f64>,
+    /// The accelerometer's model reading at the prediction, bias included (sensor axes).
+    pub acc_model: Vector3<f64>,
+    /// The gyro's NIS this step (as `acc_nis`; with gyros).
+    pub gyro_nis: Option<f64>,
+    /// The gyro's model reading at the prediction, bias included (with gyros).
+    pub gyro_model: Vector3<f64>,
 }
 
 /// Validity of each sensor in one step (non-finite readings are skipped), joints 1..n.
@@ -1278,19 +1373,64 @@ pub struct JointReport {
 pub struct SensorValidity {
     /// Encoder `i` finite.
     pub encoder: Vec<bool>,
-    /// All three axes of accelerometer `i` finite.
+    /// All three axes of accelerometer `i` finite (and the accelerometer in use).
     pub accel: Vec<bool>,
+    /// Accelerometer `i` not used (`accel[i]` false) but finite and watched: its NIS is computed
+    /// from the state without it (fault detection, waiting for it to recover).
+    pub monitor_accel: Vec<bool>,
+    /// Gyro `i` finite and in use (only with gyros).
+    pub gyro: Vec<bool>,
+    /// Gyro `i` not used but finite and watched (as `monitor_accel`).
+    pub monitor_gyro: Vec<bool>,
 }
 
 impl SensorValidity {
-    /// Every sensor of `n` joints valid.
+    /// Every sensor of `n` joints valid (and none only watched).
     #[must_use]
     pub fn all_valid(n: usize) -> Self {
         Self {
             encoder: vec![true; n],
             accel: vec![true; n],
+            monitor_accel: vec![false; n],
+            gyro: vec![true; n],
+            monitor_gyro: vec![false; n],
         }
     }
+}
+
+/// The gyro part of an [`EkfChain`] (issue 15; [`EkfChain::enable_gyro`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GyroParams {
+    /// Gyro noise standard deviation per axis \[rad/s\].
+    pub sigma_g: f64,
+    /// Delay `δ_g` of the gyro readings \[s\].
+    pub delay: f64,
+    /// Random-walk density of the gyro-bias estimates \[(rad/s)²/s\].
+    pub bias_density: f64,
+    /// Initial gyro biases, sensor 1..n (sensor axes \[rad/s\]).
+    pub nominal_bias: Vec<Vector3<f64>>,
+    /// Initial standard deviation of each bias axis \[rad/s\].
+    pub bias_std: f64,
+}
+
+/// The chain's gyro state (sized at [`EkfChain::enable_gyro`]). The gyro bias is kept in
+/// frame i: its z component (along joint i's axis, the one confounded with `q̇_i`) is the
+/// joint filter's state 7 (`NX = 8`; the nominal constant otherwise), its x and y components
+/// (which only the handed-on `ω_i` uses) are estimated apart, each a scalar random walk
+/// corrected by the posterior residual.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct GyroState {
+    sigma_g2: f64,
+    /// `F(−δ_g)`.
+    delay_back: [[f64; 4]; 4],
+    bias_density: f64,
+    /// Nominal biases in frame i.
+    nominal: Vec<Vector3<f64>>,
+    bias_var0: f64,
+    /// x, y bias estimates in frame i.
+    bias_xy: Vec<[f64; 2]>,
+    /// Their variances.
+    var_xy: Vec<[f64; 2]>,
 }
 
 /// The EKF chain of n joints (see the module doc), `1 ≤ n ≤` [`MAX_JOINTS`]. `NX = 7` with
@@ -1327,6 +1467,12 @@ pub struct EkfChain<const NX: usize> {
     /// Every link's `R₀` is an `Rx(α)` (a DH chain): [`Self::step`] takes the structured path
     /// without a test per link.
     all_rx: bool,
+    /// Gyros, if enabled.
+    gyro: Option<GyroState>,
+    /// The scale of the upstream variance terms downstream of a model-based virtual sensor
+    /// (an accelerometer not used), if not `virtual_scale` ([`Self::set_fallback_variance_scale`]).
+    #[serde(default)]
+    fallback_scale: Option<f64>,
 }
 
 /// Parameters of [`EkfChain::new`]; `n = geometry.len()`.
@@ -1408,6 +1554,8 @@ impl<const NX: usize> EkfChain<NX> {
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
             virtual_scale: params.virtual_variance_scale,
             all_rx: params.geometry.iter().all(LinkGeometry::is_rx),
+            gyro: None,
+            fallback_scale: None,
         };
         for i in 0..n {
             chain.reset_joint(i, 0.0, p0);
@@ -1421,6 +1569,65 @@ impl<const NX: usize> EkfChain<NX> {
         self.joints.len()
     }
 
+    /// Downstream of a link whose accelerometer is not used (its virtual sensor model-based),
+    /// scale the upstream variance terms of the accelerometer noise by `scale` instead of
+    /// `virtual_variance_scale` (whose default, 0.3, was tuned with every accelerometer
+    /// measured: the model-based virtual sensor's error, from an encoder-driven `q̈`, is then
+    /// understated, and the downstream filters overconfident). `None`: as upstream.
+    pub fn set_fallback_variance_scale(&mut self, scale: Option<f64>) {
+        self.fallback_scale = scale;
+    }
+
+    /// Fuse a rate gyro per link from now on ([`Self::step_imu`] with readings).
+    ///
+    /// # Errors
+    /// [`ConfigError::Length`] unless `nominal_bias` has n entries.
+    pub fn enable_gyro(&mut self, p: &GyroParams) -> Result<(), ConfigError> {
+        let n = self.joints.len();
+        if p.nominal_bias.len() != n {
+            return Err(ConfigError::Length {
+                field: "gyro_biases",
+                len: p.nominal_bias.len(),
+                joints: n,
+            });
+        }
+        let var0 = p.bias_std * p.bias_std;
+        let nominal: Vec<Vector3<f64>> = (0..n)
+            .map(|i| self.geometry[i].r_i_s * p.nominal_bias[i])
+            .collect();
+        self.gyro = Some(GyroState {
+            sigma_g2: p.sigma_g * p.sigma_g,
+            delay_back: crate::discrete::transition::<4>(-p.delay).data.0,
+            bias_density: p.bias_density,
+            bias_xy: nominal.iter().map(|b| [b.x, b.y]).collect(),
+            var_xy: vec![[var0; 2]; n],
+            nominal,
+            bias_var0: var0,
+        });
+        for j in &mut self.joints {
+            j.set_gyro_bias_density(p.bias_density);
+        }
+        if NX == 8 {
+            for i in 0..n {
+                self.joints[i].x[NX - 1] = self.gyro.as_ref().map_or(0.0, |g| g.nominal[i].z);
+            }
+        }
+        Ok(())
+    }
+
+    /// The gyro-bias estimate of sensor `i`, sensor axes (zero without gyros).
+    #[must_use]
+    pub fn gyro_bias(&self, i: usize) -> Vector3<f64> {
+        self.gyro.as_ref().map_or_else(Vector3::zeros, |g| {
+            let z = if NX == 8 {
+                self.joints[i].x[NX - 1]
+            } else {
+                g.nominal[i].z
+            };
+            self.geometry[i].r_s_i * Vector3::new(g.bias_xy[i][0], g.bias_xy[i][1], z)
+        })
+    }
+
     /// Re-initialise joint `i`: `x = [q, 0, 0, 0, b_nominal]`, `P = p0`.
     pub fn reset_joint(&mut self, i: usize, q: f64, p0: &SMatrix<f64, NX, NX>) {
         let mut x = SVector::<f64, NX>::zeros();
@@ -1432,6 +1639,13 @@ impl<const NX: usize> EkfChain<NX> {
         }
         self.joints[i].x = x;
         self.joints[i].p = *p0;
+        if let Some(g) = &mut self.gyro {
+            g.bias_xy[i] = [g.nominal[i].x, g.nominal[i].y];
+            g.var_xy[i] = [g.bias_var0; 2];
+            if NX == 8 {
+                self.joints[i].x[NX - 1] = g.nominal[i].z;
+            }
+        }
     }
 
     /// Current bias of sensor `i` (estimated, or the nominal constant without bias states).
@@ -1499,20 +1713,40 @@ impl<const NX: usize> EkfChain<NX> {
         valid: &SensorValidity,
         reports: &mut [JointReport],
     ) {
-        if self.all_rx {
-            self.step_with::<true>(h, q_meas, acc, valid, reports);
-        } else {
-            self.step_with::<false>(h, q_meas, acc, valid, reports);
-        }
+        self.step_imu(h, q_meas, acc, None, valid, reports);
     }
 
-    /// [`Self::step`]; `ALL_RX`: every link's `R₀` is an `Rx(α)`.
-    #[inline(always)]
-    fn step_with<const ALL_RX: bool>(
+    /// [`Self::step`] with gyro readings (used if the gyros are enabled,
+    /// [`Self::enable_gyro`], where `valid.gyro` says so; ignored otherwise).
+    ///
+    /// # Panics
+    /// As [`Self::step`]; also if `gyro` has fewer than n entries.
+    pub fn step_imu(
         &mut self,
         h: f64,
         q_meas: &[f64],
         acc: &[Vector3<f64>],
+        gyro: Option<&[Vector3<f64>]>,
+        valid: &SensorValidity,
+        reports: &mut [JointReport],
+    ) {
+        match (self.all_rx, gyro.filter(|_| self.gyro.is_some())) {
+            (true, None) => self.step_with::<true, false>(h, q_meas, acc, &[], valid, reports),
+            (false, None) => self.step_with::<false, false>(h, q_meas, acc, &[], valid, reports),
+            (true, Some(g)) => self.step_with::<true, true>(h, q_meas, acc, g, valid, reports),
+            (false, Some(g)) => self.step_with::<false, true>(h, q_meas, acc, g, valid, reports),
+        }
+    }
+
+    /// [`Self::step_imu`]; `ALL_RX`: every link's `R₀` is an `Rx(α)`; `GYRO`: gyros enabled
+    /// and `gyro` their readings.
+    #[inline(always)]
+    fn step_with<const ALL_RX: bool, const GYRO: bool>(
+        &mut self,
+        h: f64,
+        q_meas: &[f64],
+        acc: &[Vector3<f64>],
+        gyro: &[Vector3<f64>],
         valid: &SensorValidity,
         reports: &mut [JointReport],
     ) {
@@ -1526,6 +1760,19 @@ impl<const NX: usize> EkfChain<NX> {
         let angles = &mut self.angles[..n];
         let post_angle = &mut self.post_angle[..n];
         let messages = &mut self.messages[..n];
+        let (monitor_accel, gyro_ok, monitor_gyro) = (
+            &valid.monitor_accel[..n],
+            &valid.gyro[..n],
+            &valid.monitor_gyro[..n],
+        );
+        let mut gyro_state = self.gyro.as_mut();
+        let fallback_scale = self.fallback_scale;
+        // The scale of the upstream variance terms: `virtual_scale`, or downstream of a
+        // model-based virtual sensor the fallback's.
+        let mut scale = self.virtual_scale;
+        // The same for the upstream ω variance in the gyro rows (1, or downstream of a gyro
+        // not used the fallback's).
+        let mut gyro_scale = 1.0;
         let mut msg = LinkMessage::base(&self.gravity);
         let e = self.encoder_row;
         // Every joint has the same snap density: F(h), Q(h, S) once for all of them.
@@ -1550,7 +1797,7 @@ impl<const NX: usize> EkfChain<NX> {
             // Accelerometer noise: own sensor + what the virtual sensor carries (module doc).
             let xs2 = geom.x_s.norm_squared();
             let r_acc = self.sigma_a2
-                + self.virtual_scale
+                + scale
                     * (msg.a_v_variance
                         + xs2
                             * (msg.omega_dot_variance
@@ -1578,34 +1825,136 @@ impl<const NX: usize> EkfChain<NX> {
             });
             let joint = &mut joints[i];
             let [a0, a1, a2] = acc_rows;
+            // The prior, for what is re-linearised after the update (a watched accelerometer
+            // that is not used, the gyro rows).
+            let x_before = (GYRO || !accel_ok[i]).then_some(joint.x);
             let outcome = match (encoder_ok[i], accel_ok[i]) {
-                (true, true) => Some(joint.update_pattern::<1, 4>(
+                (true, true) => Some(joint.update_pattern_parts::<1, 4>(
                     &[enc_row.kin, a0.kin, a1.kin, a2.kin],
                     &[enc_row.nu, a0.nu, a1.nu, a2.nu],
                     &[enc_row.r, r_acc, r_acc, r_acc],
                 )),
-                (false, true) => Some(joint.update_pattern::<0, 3>(
+                (false, true) => Some(joint.update_pattern_parts::<0, 3>(
                     &[a0.kin, a1.kin, a2.kin],
                     &[a0.nu, a1.nu, a2.nu],
                     &[r_acc; 3],
                 )),
-                (true, false) => {
-                    Some(joint.update_pattern::<1, 1>(&[enc_row.kin], &[enc_row.nu], &[enc_row.r]))
-                }
+                (true, false) => Some(joint.update_pattern_parts::<1, 1>(
+                    &[enc_row.kin],
+                    &[enc_row.nu],
+                    &[enc_row.r],
+                )),
                 (false, false) => None,
             };
+            let acc_model = kin.accel + bias;
             reports[i] = match outcome {
-                Some(Ok(o)) => JointReport {
+                Some(Ok((o, nis_a))) => JointReport {
                     nis: o.nis,
                     dof: o.dof as u8,
+                    acc_nis: accel_ok[i].then_some(nis_a),
+                    acc_model,
                     ..JointReport::default()
                 },
                 Some(Err(_)) => JointReport {
                     rejected: true,
+                    acc_model,
                     ..JointReport::default()
                 },
-                None => JointReport::default(),
+                None => JointReport {
+                    acc_model,
+                    ..JointReport::default()
+                },
             };
+            if !accel_ok[i] && monitor_accel[i] {
+                // Watched, not used: its NIS against the state the other rows gave.
+                let x0 = x_before.unwrap_or(joint.x);
+                let dx: [f64; 8] =
+                    std::array::from_fn(|k| if k < NX { joint.x[k] - x0[k] } else { 0.0 });
+                let rows = [a0, a1, a2];
+                let nu =
+                    rows.map(|row| row.nu - dot_row(&row.kin, row.bias_axis.map(|a| 4 + a), &dx));
+                reports[i].acc_nis =
+                    joint.innovation_nis::<0, 3, 4>(&rows.map(|row| row.kin), &nu, &[r_acc; 3]);
+            }
+            // The gyro (issue 15), in frame i: `R_iS y_g = w(q_i) + q̇_i z + b + noise` at t − δ_g,
+            // `w = Rz(θ_i)ᵀ R₀ᵀ ω_{i−1}`. Its z row (`w_z` does not depend on `q_i`) is one more
+            // row of the joint's update, on the bias state 7 (`NX = 8`), after the encoder and
+            // accelerometer rows (its innovation re-linearised at the updated state); x and y
+            // carry no information on `q̇_i`: they correct their own bias estimates and, with
+            // the z row, give the measured `ω_i` handed on.
+            let mut omega_measured = None;
+            if GYRO && let Some(gs) = gyro_state.as_deref_mut() {
+                let x0 = x_before.unwrap_or(joint.x);
+                let xg = delayed(&gs.delay_back, &x0);
+                let scg = angles[i].sin_cos(xg[0] + geom.theta_offset);
+                let w = rz_t(scg, &up.omega);
+                let bz0 = if NX == 8 { x0[NX - 1] } else { gs.nominal[i].z };
+                for a in 0..2 {
+                    gs.var_xy[i][a] += gs.bias_density * h;
+                }
+                let (bx, by) = (gs.bias_xy[i][0], gs.bias_xy[i][1]);
+                let model = Vector3::new(w.x + bx, w.y + by, w.z + xg[1] + bz0);
+                reports[i].gyro_model = geom.r_s_i * model;
+                let meas = geom.r_i_s * gyro[i];
+                let nu = meas - model;
+                let fb = &gs.delay_back;
+                let kin_z = [0.0, 1.0, fb[2][1], fb[3][1]];
+                let xn = &joint.x;
+                let mut dz =
+                    (xn[1] - x0[1]) + fb[2][1] * (xn[2] - x0[2]) + fb[3][1] * (xn[3] - x0[3]);
+                if NX == 8 {
+                    dz += xn[NX - 1] - x0[NX - 1];
+                }
+                let nu_z = nu.z - dz;
+                let r_up = gs.sigma_g2 + gyro_scale * msg.omega_variance;
+                let r_xy = [r_up + gs.var_xy[i][0], r_up + gs.var_xy[i][1]];
+                let nis_xy = nu.x * nu.x / r_xy[0] + nu.y * nu.y / r_xy[1];
+                if gyro_ok[i] {
+                    let out = if NX == 8 {
+                        joint.update_pattern_at::<0, 1, 7>(&[kin_z], &[nu_z], &[r_up])
+                    } else {
+                        joint.update_pattern_at::<1, 1, 4>(&[kin_z], &[nu_z], &[r_up])
+                    };
+                    match out {
+                        Ok((o, _)) => {
+                            reports[i].gyro_nis = Some(o.nis + nis_xy);
+                            reports[i].nis += o.nis;
+                            reports[i].dof += 1;
+                        }
+                        Err(_) => reports[i].rejected = true,
+                    }
+                    let nus = [nu.x, nu.y];
+                    for a in 0..2 {
+                        let k = gs.var_xy[i][a] / r_xy[a];
+                        if k.is_finite() && nus[a].is_finite() {
+                            gs.bias_xy[i][a] += k * nus[a];
+                            gs.var_xy[i][a] -= k * gs.var_xy[i][a];
+                        }
+                    }
+                    let (bz, var_z) = if NX == 8 {
+                        (joint.x[NX - 1], joint.p[(NX - 1, NX - 1)])
+                    } else {
+                        (gs.nominal[i].z, 0.0)
+                    };
+                    let b = Vector3::new(gs.bias_xy[i][0], gs.bias_xy[i][1], bz);
+                    let var = gs.sigma_g2 + (gs.var_xy[i][0] + gs.var_xy[i][1] + var_z) / 3.0;
+                    omega_measured = Some((meas - b, var));
+                } else {
+                    if let Some(s) = fallback_scale {
+                        gyro_scale = s;
+                    }
+                    if !monitor_gyro[i] {
+                        // (Not watched: no NIS.)
+                    } else {
+                        let nis_z = if NX == 8 {
+                            joint.innovation_nis::<0, 1, 7>(&[kin_z], &[nu_z], &[r_up])
+                        } else {
+                            joint.innovation_nis::<1, 1, 4>(&[kin_z], &[nu_z], &[r_up])
+                        };
+                        reports[i].gyro_nis = nis_z.map(|v| v + nis_xy);
+                    }
+                }
+            }
             // Hand on (eq. 4), from the posterior.
             let xp = &joints[i].x;
             let xpd = delayed(&self.delay_back, xp);
@@ -1638,6 +1987,33 @@ impl<const NX: usize> EkfChain<NX> {
                 link_kinematics_at(geom, &up, sc_post, xpd[1], xpd[2]).accel
             };
             reports[i].virtual_from_model = !accel_ok[i];
+            if !accel_ok[i]
+                && let Some(s) = fallback_scale
+            {
+                scale = s;
+            }
+            let (omega, var) = match omega_measured {
+                // With the gyro: z measured (its information on q̇_i is already in the
+                // posterior's z), x and y the variance-weighted mean of the measured and the
+                // upstream-propagated components (isotropic variances of each).
+                Some((w, v)) if GYRO => {
+                    let k = msg.omega_variance / (msg.omega_variance + v);
+                    let fused = Vector3::new(
+                        omega.x + (w.x - omega.x) * k,
+                        omega.y + (w.y - omega.y) * k,
+                        w.z,
+                    );
+                    let fused_var = v * (2.0 * k + 1.0) / 3.0;
+                    (
+                        fused,
+                        VirtualSensorVariance {
+                            omega: fused_var,
+                            ..var
+                        },
+                    )
+                }
+                _ => (omega, var),
+            };
             let out = virtual_sensor_from(geom, &omega, &omega_dot, &a_s, accel_ok[i], var);
             post_angle[i] = sc_post;
             messages[i] = out;

@@ -14,9 +14,10 @@ use crate::baselines::{
 };
 use crate::config::{ConfigError, EstimatorConfig, EstimatorKind};
 use crate::ekf::{
-    EkfChain, EkfChainParams, JointReport, LinkGeometry, LinkKinematics, SensorValidity,
+    EkfChain, EkfChainParams, GyroParams, JointReport, LinkGeometry, LinkKinematics, SensorValidity,
 };
 use crate::ekf_full::{EkfFull, EkfFullParams, FullLink};
+use crate::fault::{Change, FaultMonitor, Observation, SensorMonitor};
 use crate::kalman::{ConstantAccelerationKf, ConstantJerkKf, IntegratorKf};
 
 /// One step's sensor readings, joints 1..n (both vectors of length n: a caller keeps one
@@ -67,6 +68,15 @@ impl JointFlags {
     pub const VIRTUAL_SENSOR_FROM_MODEL: Self = Self(1 << 9);
     /// No valid encoder sample has been seen yet for this joint: outputs are placeholders.
     pub const NOT_INITIALISED: Self = Self(1 << 10);
+    /// Fault detection declared this link's accelerometer faulty in this step: it is not used
+    /// from the next step on (`Estimate::sensor_ok`).
+    pub const ACCEL_FAULT: Self = Self(1 << 11);
+    /// This link's accelerometer behaved for the recovery time: used again from the next step.
+    pub const ACCEL_RECOVERED: Self = Self(1 << 12);
+    /// As `ACCEL_FAULT`, for the link's gyro (`Estimate::gyro_ok`).
+    pub const GYRO_FAULT: Self = Self(1 << 13);
+    /// As `ACCEL_RECOVERED`, for the link's gyro.
+    pub const GYRO_RECOVERED: Self = Self(1 << 14);
 
     /// Whether every bit of `other` is set.
     #[must_use]
@@ -163,6 +173,13 @@ pub struct Estimate {
     pub step_flags: StepFlags,
     /// Cumulative counters.
     pub counters: EventCounters,
+    /// Per link: its accelerometer is in use (false: fault detection isolated it; always true
+    /// without fault detection).
+    pub sensor_ok: Vec<bool>,
+    /// Per link: its gyro is in use (as `sensor_ok`; true without gyros).
+    pub gyro_ok: Vec<bool>,
+    /// Sensors isolated now (accelerometers and gyros).
+    pub isolated_sensors: u32,
 }
 
 impl Estimate {
@@ -181,6 +198,9 @@ impl Estimate {
             flags: vec![JointFlags::default(); n],
             step_flags: StepFlags::default(),
             counters: EventCounters::zeros(n),
+            sensor_ok: vec![true; n],
+            gyro_ok: vec![true; n],
+            isolated_sensors: 0,
         }
     }
 }
@@ -233,6 +253,8 @@ impl Default for GainCache {
 enum Filters {
     Ekf(Box<EkfChain<7>>),
     EkfNoBias(Box<EkfChain<4>>),
+    /// `ekf` with gyros and bias states: the gyro-bias state along each joint axis is state 7.
+    EkfGyro(Box<EkfChain<8>>),
     EkfFull(Box<EkfFull>),
     Kf(Vec<ConstantJerkKf>),
     CaKf(Vec<ConstantAccelerationKf>),
@@ -269,6 +291,14 @@ pub struct JointStateEstimator {
     all_valid: bool,
     /// This step's per-joint filter reports (as `valid`).
     reports: Vec<JointReport>,
+    /// Fault detection of the accelerometers and the gyros (`ekf`, when enabled).
+    acc_monitor: Option<FaultMonitor>,
+    gyro_monitor: Option<FaultMonitor>,
+    /// Gyros fused (`ekf` with `use_gyro`).
+    gyro: bool,
+    /// What the filters use this step (with fault detection or gyros): `valid` less the
+    /// isolated sensors, and the gyros.
+    used: SensorValidity,
 }
 
 fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
@@ -281,7 +311,7 @@ impl JointStateEstimator {
         config.validate()?;
         let c = &config;
         let n = c.joint_count();
-        let filters = match c.kind {
+        let mut filters = match c.kind {
             EstimatorKind::Ekf => {
                 let joints = c.chain.joints();
                 let geometry = (0..n)
@@ -301,10 +331,31 @@ impl JointStateEstimator {
                     accel_delay: c.accelerometer_delay,
                     virtual_variance_scale: c.virtual_sensor_variance_scale,
                 };
-                if c.bias_states {
+                let gyro = c.use_gyro.then(|| GyroParams {
+                    sigma_g: c.sigma_g,
+                    delay: c.gyro_delay,
+                    bias_density: c.gyro_bias_density,
+                    nominal_bias: if c.gyro_biases.is_empty() {
+                        vec![Vector3::zeros(); n]
+                    } else {
+                        c.gyro_biases.clone()
+                    },
+                    bias_std: c.initial_std.gyro_bias,
+                });
+                if c.bias_states
+                    && let Some(g) = &gyro
+                {
+                    let mut chain = EkfChain::new(&params, &Self::p0_ekf::<8>(c))?;
+                    chain.enable_gyro(g)?;
+                    Filters::EkfGyro(Box::new(chain))
+                } else if c.bias_states {
                     Filters::Ekf(Box::new(EkfChain::new(&params, &Self::p0_ekf::<7>(c))?))
                 } else {
-                    Filters::EkfNoBias(Box::new(EkfChain::new(&params, &Self::p0_ekf::<4>(c))?))
+                    let mut chain = EkfChain::new(&params, &Self::p0_ekf::<4>(c))?;
+                    if let Some(g) = &gyro {
+                        chain.enable_gyro(g)?;
+                    }
+                    Filters::EkfNoBias(Box::new(chain))
                 }
             }
             EstimatorKind::EkfFull => {
@@ -371,7 +422,41 @@ impl JointStateEstimator {
                 Filters::Levant(vec![Levant::new(c.levant_lipschitz, c.levant_substeps); n])
             }
         };
+        let chain = c.kind == EstimatorKind::Ekf;
+        let gyro = chain && c.use_gyro;
+        let fd = &c.fault_detection;
+        let (acc_monitor, gyro_monitor) = if chain && fd.enabled {
+            (
+                Some(FaultMonitor::new(
+                    fd,
+                    n,
+                    3,
+                    fd.stuck_min_change_accel,
+                    c.sigma_a,
+                )),
+                gyro.then(|| FaultMonitor::new(fd, n, 3, fd.stuck_min_change_gyro, c.sigma_g)),
+            )
+        } else {
+            (None, None)
+        };
+        if acc_monitor.is_some() {
+            let s = Some(c.fault_detection.fallback_variance_scale);
+            match &mut filters {
+                Filters::Ekf(c) => c.set_fallback_variance_scale(s),
+                Filters::EkfNoBias(c) => c.set_fallback_variance_scale(s),
+                Filters::EkfGyro(c) => c.set_fallback_variance_scale(s),
+                _ => {}
+            }
+        }
+        let mut used = SensorValidity::all_valid(n);
+        if !gyro {
+            used.gyro.fill(false);
+        }
         Ok(Self {
+            acc_monitor,
+            gyro_monitor,
+            gyro,
+            used,
             config,
             filters,
             started: false,
@@ -395,7 +480,16 @@ impl JointStateEstimator {
 
     fn p0_ekf<const NX: usize>(c: &EstimatorConfig) -> SMatrix<f64, NX, NX> {
         let s = &c.initial_std;
-        let std = [s.q, s.qd, s.qdd, s.qddd, s.bias, s.bias, s.bias];
+        let std = [
+            s.q,
+            s.qd,
+            s.qdd,
+            s.qddd,
+            s.bias,
+            s.bias,
+            s.bias,
+            s.gyro_bias,
+        ];
         kf_p0::<NX>(&std)
     }
 
@@ -429,6 +523,7 @@ impl JointStateEstimator {
         match &self.filters {
             Filters::Ekf(c) => Some(c.kinematics()),
             Filters::EkfNoBias(c) => Some(c.kinematics()),
+            Filters::EkfGyro(c) => Some(c.kinematics()),
             _ => None,
         }
     }
@@ -439,6 +534,7 @@ impl JointStateEstimator {
         match &mut self.filters {
             Filters::Ekf(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<7>(c)),
             Filters::EkfNoBias(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<4>(c)),
+            Filters::EkfGyro(chain) => chain.reset_joint(i, q, &Self::p0_ekf::<8>(c)),
             Filters::EkfFull(f) => f.reset_joint(i, q),
             Filters::Kf(f) => f[i].reset(SVector::from([q, 0.0, 0.0, 0.0]), Self::p0_kf::<4>(c)),
             Filters::CaKf(f) => f[i].reset(SVector::from([q, 0.0, 0.0]), Self::p0_kf::<3>(c)),
@@ -459,6 +555,60 @@ impl JointStateEstimator {
     /// # Panics
     /// If `m` has not n joints ([`Measurement::zeros`] with [`Self::joint_count`] sizes it).
     pub fn step(&mut self, h: f64, m: &Measurement) -> &Estimate {
+        self.step_imu(h, m, None)
+    }
+
+    /// [`Self::step`] with the links' gyro readings (sensor axes \[rad/s\], n of them; any
+    /// non-finite axis: not used this step), fused by `ekf` with `use_gyro` (ignored otherwise).
+    ///
+    /// # Panics
+    /// As [`Self::step`]; also if `gyro` has not n entries.
+    pub fn step_with_gyro(&mut self, h: f64, m: &Measurement, gyro: &[Vector3<f64>]) -> &Estimate {
+        assert!(
+            gyro.len() == self.last_q.len(),
+            "{} gyros for {} joints",
+            gyro.len(),
+            self.last_q.len()
+        );
+        self.step_imu(h, m, Some(gyro))
+    }
+
+    /// Whether this estimator fuses gyros (`ekf` with `use_gyro`).
+    #[must_use]
+    pub fn uses_gyro(&self) -> bool {
+        self.gyro
+    }
+
+    /// The fault-detection state of link `i`'s accelerometer and gyro (`None`: not watched).
+    #[must_use]
+    pub fn fault_monitors(&self, i: usize) -> (Option<&SensorMonitor>, Option<&SensorMonitor>) {
+        (
+            self.acc_monitor.as_ref().map(|m| m.sensor(i)),
+            self.gyro_monitor.as_ref().map(|m| m.sensor(i)),
+        )
+    }
+
+    /// The χ² thresholds (`Σ NIS` over a window) of the accelerometers and gyros.
+    #[must_use]
+    pub fn fault_thresholds(&self) -> (Option<f64>, Option<f64>) {
+        (
+            self.acc_monitor.as_ref().map(FaultMonitor::threshold),
+            self.gyro_monitor.as_ref().map(FaultMonitor::threshold),
+        )
+    }
+
+    /// The gyro-bias estimate of link `i` (sensor axes; zero without gyros).
+    #[must_use]
+    pub fn gyro_bias(&self, i: usize) -> Vector3<f64> {
+        match &self.filters {
+            Filters::Ekf(c) => c.gyro_bias(i),
+            Filters::EkfNoBias(c) => c.gyro_bias(i),
+            Filters::EkfGyro(c) => c.gyro_bias(i),
+            _ => Vector3::zeros(),
+        }
+    }
+
+    fn step_imu(&mut self, h: f64, m: &Measurement, gyro: Option<&[Vector3<f64>]>) -> &Estimate {
         let n = self.last_q.len();
         assert!(
             m.q_meas.len() == n && m.acc.len() == n,
@@ -468,7 +618,7 @@ impl JointStateEstimator {
         );
         let ekf = matches!(
             self.filters,
-            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfFull(_)
+            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfGyro(_) | Filters::EkfFull(_)
         );
         let est = &mut self.estimate;
         est.flags.fill(JointFlags::default());
@@ -549,7 +699,14 @@ impl JointStateEstimator {
         if first {
             self.estimate.step_flags = StepFlags::INITIALISED;
         } else {
-            self.run_filters(h, m, &fresh[..n]);
+            let watched = self.acc_monitor.is_some() || self.gyro;
+            if watched {
+                self.select_sensors(gyro);
+            }
+            self.run_filters(h, m, gyro.filter(|_| self.gyro), &fresh[..n], watched);
+            if watched {
+                self.watch_sensors(h, m, gyro);
+            }
         }
         self.write_estimate(h);
         &self.estimate
@@ -557,20 +714,32 @@ impl JointStateEstimator {
 
     /// Advance the filters (not on the first step) with this step's `self.valid`; `fresh[i]`:
     /// joint i was initialised in this step.
-    fn run_filters(&mut self, h: f64, m: &Measurement, fresh: &[bool]) {
+    fn run_filters(
+        &mut self,
+        h: f64,
+        m: &Measurement,
+        gyro: Option<&[Vector3<f64>]>,
+        fresh: &[bool],
+        watched: bool,
+    ) {
         let reports = &mut self.reports;
-        let valid = &self.valid;
+        let valid = if watched { &self.used } else { &self.valid };
         let enc = |i: usize| valid.encoder[i].then_some(m.q_meas[i]);
         // The EKF chain writes every joint's report; the others only those they update.
         if !matches!(
             self.filters,
-            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfFull(_)
+            Filters::Ekf(_) | Filters::EkfNoBias(_) | Filters::EkfGyro(_) | Filters::EkfFull(_)
         ) {
             reports.fill(JointReport::default());
         }
         match &mut self.filters {
-            Filters::Ekf(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
-            Filters::EkfNoBias(chain) => chain.step(h, &m.q_meas, &m.acc, valid, reports),
+            Filters::Ekf(chain) => chain.step_imu(h, &m.q_meas, &m.acc, gyro, valid, reports),
+            Filters::EkfNoBias(chain) => {
+                chain.step_imu(h, &m.q_meas, &m.acc, gyro, valid, reports);
+            }
+            Filters::EkfGyro(chain) => {
+                chain.step_imu(h, &m.q_meas, &m.acc, gyro, valid, reports);
+            }
             Filters::EkfFull(f) => f.step(h, &m.q_meas, &m.acc, valid, reports),
             Filters::Kf(f) => kf_step(f, h, &enc, fresh, reports),
             Filters::CaKf(f) => kf_step(f, h, &enc, fresh, reports),
@@ -634,6 +803,151 @@ impl JointStateEstimator {
         }
     }
 
+    /// `self.used` for this step: the valid sensors less the isolated ones (these only watched
+    /// while finite), and the finite gyros.
+    fn select_sensors(&mut self, gyro: Option<&[Vector3<f64>]>) {
+        let n = self.last_q.len();
+        let used = &mut self.used;
+        used.encoder.copy_from_slice(&self.valid.encoder);
+        for i in 0..n {
+            let finite = self.valid.accel[i];
+            let faulty = self.acc_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+            used.accel[i] = finite && !faulty;
+            used.monitor_accel[i] = finite && faulty;
+        }
+        if self.gyro {
+            for i in 0..n {
+                let finite = gyro.is_some_and(|g| g[i].iter().all(|v| v.is_finite()));
+                let faulty = self.gyro_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+                used.gyro[i] = finite && !faulty;
+                used.monitor_gyro[i] = finite && faulty;
+            }
+        }
+    }
+
+    /// Fault detection after the filters' step: each watched sensor's tests, then, link by link
+    /// from the base, the isolation and the hysteresis ([`crate::fault`]), the flags of a change
+    /// and the outputs.
+    fn watch_sensors(&mut self, h: f64, m: &Measurement, gyro: Option<&[Vector3<f64>]>) {
+        let n = self.last_q.len();
+        let est = &mut self.estimate;
+        let (mut acc_fail, mut gyro_fail) = ([false; MAX_JOINTS], [false; MAX_JOINTS]);
+        if let Some(mon) = &mut self.acc_monitor {
+            for i in 0..n {
+                let r = &self.reports[i];
+                let obs = Observation {
+                    reading: m.acc[i],
+                    model: r.acc_model,
+                    nis: r.acc_nis,
+                };
+                acc_fail[i] = mon.test(i, &obs);
+            }
+        }
+        if let (Some(mon), Some(g)) = (&mut self.gyro_monitor, gyro) {
+            for i in 0..n {
+                let r = &self.reports[i];
+                let obs = Observation {
+                    reading: g[i],
+                    model: r.gyro_model,
+                    nis: r.gyro_nis,
+                };
+                gyro_fail[i] = mon.test(i, &obs);
+            }
+        }
+        if !acc_fail[..n].iter().chain(&gyro_fail[..n]).any(|&f| f) && est.isolated_sensors == 0 {
+            // Nothing failing, nothing isolated: every streak ends, nothing changes.
+            for i in 0..n {
+                if let Some(mon) = &mut self.acc_monitor {
+                    mon.decide(i, h, false, false);
+                }
+                if let Some(mon) = &mut self.gyro_monitor {
+                    mon.decide(i, h, false, false);
+                }
+            }
+            return;
+        }
+        let mut changed = false;
+        // Some sensor in use upstream of link i fails in this step.
+        let mut upstream = false;
+        for i in 0..n {
+            let acc_used = self.acc_monitor.as_ref().is_some_and(|mon| !mon.faulty(i));
+            let gyro_used = self.gyro_monitor.as_ref().is_some_and(|mon| !mon.faulty(i));
+            let (a, g) = (acc_fail[i] && acc_used, gyro_fail[i] && gyro_used);
+            // Both sensors of the link failing: the more severe one counts.
+            let (acc_held, gyro_held) = match (&self.acc_monitor, &self.gyro_monitor) {
+                (Some(am), Some(gm)) if a && g => {
+                    let (ra, rg) = (am.severity(i), gm.severity(i));
+                    if ra.0 > rg.0 || (ra.0 == rg.0 && ra.1 >= rg.1) {
+                        (false, true)
+                    } else {
+                        (true, false)
+                    }
+                }
+                _ => (false, false),
+            };
+            let mut fault_here = false;
+            if let Some(mon) = &mut self.acc_monitor {
+                match mon.decide(i, h, acc_fail[i], upstream || acc_held) {
+                    Change::None => {}
+                    Change::Fault => {
+                        est.flags[i].insert(JointFlags::ACCEL_FAULT);
+                        fault_here = true;
+                        changed = true;
+                    }
+                    Change::Recovered => {
+                        est.flags[i].insert(JointFlags::ACCEL_RECOVERED);
+                        changed = true;
+                    }
+                }
+            }
+            if let Some(mon) = &mut self.gyro_monitor {
+                match mon.decide(i, h, gyro_fail[i], upstream || gyro_held) {
+                    Change::None => {}
+                    Change::Fault => {
+                        est.flags[i].insert(JointFlags::GYRO_FAULT);
+                        fault_here = true;
+                        changed = true;
+                    }
+                    Change::Recovered => {
+                        est.flags[i].insert(JointFlags::GYRO_RECOVERED);
+                        changed = true;
+                    }
+                }
+            }
+            if fault_here {
+                // The faulty samples' NIS must not reset the joint for divergence, and the
+                // sensors it drove start their windows afresh.
+                self.monitors[i] = NisMonitor::default();
+                let acc_now = self.acc_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+                let gyro_now = self.gyro_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+                for j in i..n {
+                    if let Some(mon) = &mut self.acc_monitor
+                        && (j > i || !acc_now)
+                    {
+                        mon.clear_window(j);
+                    }
+                    if let Some(mon) = &mut self.gyro_monitor
+                        && (j > i || !gyro_now)
+                    {
+                        mon.clear_window(j);
+                    }
+                }
+            }
+            upstream |= a || g;
+        }
+        if changed {
+            let mut isolated = 0;
+            for i in 0..n {
+                let acc = self.acc_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+                let gyr = self.gyro_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
+                est.sensor_ok[i] = !acc;
+                est.gyro_ok[i] = !gyr;
+                isolated += u32::from(acc) + u32::from(gyr);
+            }
+            est.isolated_sensors = isolated;
+        }
+    }
+
     /// Fill `self.estimate` from the filters; re-initialise any joint with a non-finite value.
     fn write_estimate(&mut self, h: f64) {
         let sigma_q = self.config.sigma_q;
@@ -643,6 +957,7 @@ impl JointStateEstimator {
             let done = match &self.filters {
                 Filters::Ekf(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 Filters::EkfNoBias(c) => Some(fill_from_chain(&mut self.estimate, c)),
+                Filters::EkfGyro(c) => Some(fill_from_chain(&mut self.estimate, c)),
                 Filters::EkfFull(f) => Some(fill_from_full(&mut self.estimate, f)),
                 _ => None,
             };
@@ -868,6 +1183,11 @@ fn joint_output(
     };
     match filters {
         Filters::Ekf(c) => (
+            from_x(c.joints[i].x.as_slice()),
+            std_from_p(&c.joints[i].p),
+            c.bias(i),
+        ),
+        Filters::EkfGyro(c) => (
             from_x(c.joints[i].x.as_slice()),
             std_from_p(&c.joints[i].p),
             c.bias(i),

@@ -50,6 +50,7 @@ pub mod config;
 pub mod discrete;
 pub mod ekf;
 pub mod ekf_full;
+pub mod fault;
 mod front;
 pub mod kalman;
 
@@ -62,5 +63,6 @@ pub use config::{
     ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
 };
 pub use ekf::{FixedRotation, LinkGeometry, LinkKinematics, LinkMessage};
+pub use fault::FaultDetectionConfig;
 pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};
 pub use kinematics::RobotPreset;
