@@ -122,17 +122,7 @@ pub fn plot_panels(
     width: u32,
     panel_height: u32,
 ) -> Result<(), PlotError> {
-    register_font();
-    let err = |e: String| PlotError {
-        path: path.display().to_string(),
-        message: e,
-    };
-    if time.is_empty() || panels.is_empty() {
-        return Err(err("nothing to plot".into()));
-    }
-    let height = panel_height * panels.len() as u32;
-    let pixels = render_panels(time, panels, width, panel_height).map_err(err)?;
-    write_png(path, &pixels, width, height).map_err(|e| err(e.to_string()))
+    plot_panels_marked(path, time, panels, &[], width, panel_height)
 }
 
 /// [`plot_panels`] with `markers` drawn on every panel.

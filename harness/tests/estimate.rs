@@ -4,35 +4,17 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule)
 
+mod packed;
+
 use std::path::Path;
-use std::process::{Command, Output};
-use std::sync::Once;
+use std::process::Output;
 
 use cosim::Results;
 use cosim::master::ParameterValue;
 use cosim::ssp::SspPackage;
 use harness::fmus::ESTIMATORS;
-use harness::pack::pack;
 use harness::systems::component_parameters;
-use harness::workspace::{Workspace, needs_pack};
-
-fn packed() -> Workspace {
-    static PACK: Once = Once::new();
-    let ws = Workspace::locate();
-    PACK.call_once(|| {
-        if needs_pack(&ws) {
-            pack(&ws, true).unwrap();
-        }
-    });
-    ws
-}
-
-fn harness(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_harness"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use packed::{harness, packed};
 
 fn ok(out: &Output) {
     assert!(

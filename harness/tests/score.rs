@@ -5,36 +5,17 @@
 
 #![allow(clippy::unwrap_used)] // tests may unwrap (house rule)
 
+mod packed;
+
 use std::path::Path;
-use std::process::{Command, Output};
-use std::sync::Once;
 
 use cosim::Results;
 use cosim::model_description::ModelDescription;
-use harness::pack::pack;
-use harness::workspace::{Workspace, needs_pack};
+use packed::{harness, packed};
 use serde_json::Value;
 
 const STOP: &str = "2";
 const SKIP: f64 = 0.5;
-
-fn packed() -> Workspace {
-    static PACK: Once = Once::new();
-    let ws = Workspace::locate();
-    PACK.call_once(|| {
-        if needs_pack(&ws) {
-            pack(&ws, true).unwrap();
-        }
-    });
-    ws
-}
-
-fn harness(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_harness"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn score(ssp: &Path, dir: &Path, name: &str, extra: &[&str]) -> Value {
     let json = dir.join(format!("{name}.json"));
