@@ -307,6 +307,50 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
         d.table
             .contains("calibrated within 10 % of true on 7 of 7 joints")
     );
+
+    // The fault scenario (`demo --fault 4:acc:stuck:3`), 6 s against the same 6 s without:
+    // the chain EKF's joints 1–3 do not see link 4's accelerometer (bit-identical errors),
+    // joint 4 does (a stuck reading: several times the error); the KF uses no accelerometer.
+    let short = |faults: Vec<harness::fault::FaultSpec>, name: &str| {
+        demo(
+            &ws,
+            &DemoOptions {
+                out_dir: dir.path().join(name),
+                quiet: true,
+                no_pack: true,
+                calibration_file: file.clone(),
+                stop_time: 6.0,
+                faults,
+                ..DemoOptions::default()
+            },
+        )
+        .unwrap()
+        .metrics
+    };
+    let clean = short(Vec::new(), "clean");
+    let faulted = short(vec!["4:acc:stuck:3".parse().unwrap()], "faulted");
+    for e in [EKF_CALIBRATED, EKF_TRUE] {
+        for j in 0..3 {
+            assert_eq!(
+                faulted.estimators[e].qdd[j].rmse,
+                clean.estimators[e].qdd[j].rmse,
+                "{e} joint {}",
+                j + 1
+            );
+        }
+        let (f, c) = (
+            faulted.estimators[e].qdd[3].rmse,
+            clean.estimators[e].qdd[3].rmse,
+        );
+        assert!(f > 3.0 * c, "{e} joint 4: {f} vs {c}");
+    }
+    for j in 0..7 {
+        assert_eq!(
+            faulted.estimators["kf"].qdd[j].rmse,
+            clean.estimators["kf"].qdd[j].rmse
+        );
+    }
+    assert!(dir.path().join("faulted").join("qdd_joint4.png").is_file());
 }
 
 /// With the plant's temperature cycle (25 ± 25 °C, period 4π s ≈ 12.6 s) the bias drifts
