@@ -49,7 +49,6 @@ fn writes_a_layout_file_the_robot_accepts_a_report_and_a_figure() {
     assert!(md.contains("| 7 |"), "a row per joint:\n{md}");
     let png = std::fs::read(dir.path().join("placement.png")).expect("placement.png");
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    // Printed run time, and the 7-joint target (60 s on one core) with room.
 }
 
 #[test]
