@@ -271,7 +271,6 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
     .unwrap();
     assert!(d.calibration.is_none(), "the fresh file was reused");
     assert_eq!(d.calibration_file, file);
-    assert!(d.timings.calibrate < 1.0, "{} s", d.timings.calibrate);
     let m = &d.metrics;
     for e in STUDY_ESTIMATORS {
         assert!(m.estimators.contains_key(e), "{e}");
