@@ -163,6 +163,10 @@ fn main() {
             println!(
                 "qddot EKF with fault detection (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
             );
+            let (min, med) = step_us(EstimatorKind::Ekf, Extra::Gyro, &data);
+            println!(
+                "qddot EKF with gyros (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
+            );
             let (min, med) = step_us(EstimatorKind::EkfFull, Extra::None, &data);
             println!(
                 "qddot ekf_full (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"

@@ -690,8 +690,9 @@ impl EkfFull {
                 m += 1;
             }
             let enc_rows = m;
+            let bias = self.bias(i);
+            report.acc_model = self.pred[i] + bias;
             if valid.accel[i] {
-                let bias = self.bias(i);
                 for a in 0..3 {
                     let o = (3 * i + a) * kn;
                     rows_buf[m] = Row {
@@ -705,6 +706,9 @@ impl EkfFull {
                 }
             }
             if m == 0 {
+                if valid.monitor_accel[i] {
+                    report.acc_nis = self.watched_nis(i, acc, kn, ns);
+                }
                 reports[i] = report;
                 continue;
             }
@@ -726,6 +730,7 @@ impl EkfFull {
             // d_t = h_t·u_t + r_t − Σ_{l<t} (h_t·g_l)², g_t = ũ_t/√d_t.
             let mut applied = [false; 4];
             let mut nis = 0.0;
+            let mut nis_acc = 0.0;
             let mut dof = 0u8;
             let x = &mut self.x;
             let dx = &mut self.dx;
@@ -766,6 +771,9 @@ impl EkfFull {
                     dx[k] += step;
                 }
                 nis += et * et;
+                if t >= enc_rows {
+                    nis_acc += et * et;
+                }
                 dof += 1;
                 applied[t] = true;
             }
@@ -787,8 +795,66 @@ impl EkfFull {
             }
             report.nis = nis;
             report.dof = dof;
+            if valid.accel[i] {
+                report.acc_nis = (!report.rejected).then_some(nis_acc);
+            } else if valid.monitor_accel[i] {
+                // Watched, not used (fault detection): its NIS after the encoder row.
+                report.acc_nis = self.watched_nis(i, acc, kn, ns);
+            }
             reports[i] = report;
         }
+    }
+
+    /// The NIS of accelerometer `i`'s three rows at the current state and covariance
+    /// (re-linearised by `dx`), nothing updated: fault detection of a sensor not used.
+    fn watched_nis(&mut self, i: usize, acc: &[Vector3<f64>], kn: usize, ns: usize) -> Option<f64> {
+        let bias = self.bias(i);
+        let rows: [Row<'_>; 3] = std::array::from_fn(|a| {
+            let o = (3 * i + a) * kn;
+            Row {
+                s0: 0,
+                coef: &self.hacc[o..o + 4 * (i + 1)],
+                extra: self.bias_states.then_some(kn + 3 * i + a),
+            }
+        });
+        let (u0, rest) = self.u.split_at_mut(ns);
+        let (u1, rest) = rest.split_at_mut(ns);
+        let (u2, _) = rest.split_at_mut(ns);
+        let mut us: [&mut [f64]; 3] = [u0, u1, u2];
+        project(&self.p, ns, &rows, &mut us);
+        // S = H P Hᵀ + R by its LDLᵀ, the whitened innovations one after the other.
+        let mut s = [[0.0; 3]; 3];
+        for t in 0..3 {
+            for l in 0..=t {
+                s[t][l] = rows[t].dot(us[l]);
+            }
+            s[t][t] += self.sigma_a2;
+        }
+        let mut nu: [f64; 3] = std::array::from_fn(|a| {
+            acc[i][a] - (self.pred[i][a] + bias[a]) - rows[a].dot(&self.dx)
+        });
+        let mut inv_d = [0.0; 3];
+        let mut nis = 0.0;
+        for t in 0..3 {
+            for l in 0..t {
+                let mut v = s[t][l];
+                for k in 0..l {
+                    v -= s[t][k] * s[l][k] * inv_d[k];
+                }
+                s[t][l] = v;
+            }
+            let mut d = s[t][t];
+            for l in 0..t {
+                d -= s[t][l] * s[t][l] * inv_d[l];
+                nu[t] -= s[t][l] * inv_d[l] * nu[l];
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                return None;
+            }
+            inv_d[t] = 1.0 / d;
+            nis += nu[t] * nu[t] * inv_d[t];
+        }
+        nis.is_finite().then_some(nis)
     }
 
     /// The model readings (without bias) and the accelerometer Jacobian `∂(^S a_1..n)/∂x`

@@ -425,7 +425,8 @@ impl JointStateEstimator {
         let chain = c.kind == EstimatorKind::Ekf;
         let gyro = chain && c.use_gyro;
         let fd = &c.fault_detection;
-        let (acc_monitor, gyro_monitor) = if chain && fd.enabled {
+        let watched = chain || c.kind == EstimatorKind::EkfFull;
+        let (acc_monitor, gyro_monitor) = if watched && fd.enabled {
             (
                 Some(FaultMonitor::new(
                     fd,
@@ -699,12 +700,13 @@ impl JointStateEstimator {
         if first {
             self.estimate.step_flags = StepFlags::INITIALISED;
         } else {
-            let watched = self.acc_monitor.is_some() || self.gyro;
-            if watched {
+            // With nothing isolated and no gyros the filters use `valid` as it is.
+            let select = self.gyro || self.estimate.isolated_sensors > 0;
+            if select {
                 self.select_sensors(gyro);
             }
-            self.run_filters(h, m, gyro.filter(|_| self.gyro), &fresh[..n], watched);
-            if watched {
+            self.run_filters(h, m, gyro.filter(|_| self.gyro), &fresh[..n], select);
+            if self.acc_monitor.is_some() {
                 self.watch_sensors(h, m, gyro);
             }
         }
@@ -867,7 +869,21 @@ impl JointStateEstimator {
             return;
         }
         let mut changed = false;
-        // Some sensor in use upstream of link i fails in this step.
+        // `ekf_full`: one filter, every sensor drives every innovation: of the sensors in use
+        // failing in this step only the most severe one counts (`(link, gyro)`).
+        let full = matches!(self.filters, Filters::EkfFull(_));
+        let mut worst: Option<(usize, bool, (u8, f64))> = None;
+        if full && let Some(am) = &self.acc_monitor {
+            for i in 0..n {
+                if acc_fail[i] && !am.faulty(i) {
+                    let sev = am.severity(i);
+                    if worst.is_none_or(|(_, _, w)| sev.0 > w.0 || (sev.0 == w.0 && sev.1 > w.1)) {
+                        worst = Some((i, false, sev));
+                    }
+                }
+            }
+        }
+        // Some sensor in use upstream of link i fails in this step (`ekf`).
         let mut upstream = false;
         for i in 0..n {
             let acc_used = self.acc_monitor.as_ref().is_some_and(|mon| !mon.faulty(i));
@@ -886,6 +902,7 @@ impl JointStateEstimator {
                 _ => (false, false),
             };
             let mut fault_here = false;
+            let acc_held = acc_held || (full && worst.is_some_and(|(w, _, _)| w != i));
             if let Some(mon) = &mut self.acc_monitor {
                 match mon.decide(i, h, acc_fail[i], upstream || acc_held) {
                     Change::None => {}
@@ -916,8 +933,16 @@ impl JointStateEstimator {
             }
             if fault_here {
                 // The faulty samples' NIS must not reset the joint for divergence, and the
-                // sensors it drove start their windows afresh.
+                // sensors it drove start their windows afresh (`ekf_full`: every sensor).
                 self.monitors[i] = NisMonitor::default();
+                if full {
+                    self.monitors.fill(NisMonitor::default());
+                    for j in 0..i {
+                        if let Some(mon) = &mut self.acc_monitor {
+                            mon.clear_window(j);
+                        }
+                    }
+                }
                 let acc_now = self.acc_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
                 let gyro_now = self.gyro_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
                 for j in i..n {
@@ -933,7 +958,7 @@ impl JointStateEstimator {
                     }
                 }
             }
-            upstream |= a || g;
+            upstream |= !full && (a || g);
         }
         if changed {
             let mut isolated = 0;

@@ -10,7 +10,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use estimator::{
-    EstimatorConfig, FaultDetectionConfig, JointFlags, JointStateEstimator, Measurement,
+    EstimatorConfig, EstimatorKind, FaultDetectionConfig, JointFlags, JointStateEstimator,
+    Measurement,
 };
 use nalgebra::Vector3;
 use plant::{FaultConfig, FaultKind, FaultSensor, JointVector, Plant, PlantConfig, PlantInputs};
@@ -85,9 +86,19 @@ fn configure(base: &EstimatorConfig, plant: &Plant, gyro_biases: bool) -> Estima
 }
 
 fn fdi(gyro: bool) -> EstimatorConfig {
+    fdi_kind(EstimatorKind::Ekf, gyro)
+}
+
+/// `kind` with fault detection (its defaults; `FD_*` environment variables override some, for
+/// the exploration aids).
+fn fdi_kind(kind: EstimatorKind, gyro: bool) -> EstimatorConfig {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
     let d = FaultDetectionConfig::default();
     EstimatorConfig {
+        kind: match std::env::var("FD_KIND").as_deref() {
+            Ok("ekf_full") => EstimatorKind::EkfFull,
+            _ => kind,
+        },
         use_gyro: gyro,
         fault_detection: FaultDetectionConfig {
             enabled: true,
@@ -225,34 +236,39 @@ fn simulate(run: &Run, configs: &[EstimatorConfig], keep_bits: bool) -> Vec<Outc
     outs
 }
 
-/// No false alarm over 8 seeds × the 20 s default study, with and without gyros; and, with
-/// nothing tripping, the fault handling changes no output bit (every step, every joint,
-/// against the same estimator with fault detection off).
+/// No false alarm over 8 seeds × the 20 s default study, `ekf` with and without gyros and
+/// `ekf_full`; and, with nothing tripping, the fault handling changes no output bit (every
+/// step, every joint, against the same estimator with fault detection off).
 #[test]
 fn no_false_alarm_and_bit_identical_over_8_seeds() {
-    for gyro in [false, true] {
+    for (kind, gyro) in [
+        (EstimatorKind::Ekf, false),
+        (EstimatorKind::Ekf, true),
+        (EstimatorKind::EkfFull, false),
+    ] {
         let mut worst = [0.0f64; 2];
         for seed in 1..=8 {
             let run = Run::new(seed, 20.0, gyro);
             let off = EstimatorConfig {
+                kind,
                 use_gyro: gyro,
                 ..EstimatorConfig::default()
             };
-            let outs = simulate(&run, &[fdi(gyro), off], true);
+            let outs = simulate(&run, &[fdi_kind(kind, gyro), off], true);
             assert!(
                 outs[0].changes.is_empty(),
-                "seed {seed}, gyro {gyro}: false alarms {:?}",
+                "{kind}, seed {seed}, gyro {gyro}: false alarms {:?}",
                 outs[0].changes
             );
             assert!(
                 outs[0].bits == outs[1].bits,
-                "seed {seed}, gyro {gyro}: fault detection changed an output"
+                "{kind}, seed {seed}, gyro {gyro}: fault detection changed an output"
             );
             worst[0] = worst[0].max(outs[0].worst_ratio[0]);
             worst[1] = worst[1].max(outs[0].worst_ratio[1]);
         }
         println!(
-            "gyro {gyro}: no false alarm over 8 seeds x 20 s; largest window statistic / threshold: accelerometers {:.3}, gyros {:.3}",
+            "{kind}, gyros {gyro}: no false alarm over 8 seeds x 20 s; largest window statistic / threshold: accelerometers {:.3}, gyros {:.3}",
             worst[0], worst[1]
         );
     }
@@ -289,9 +305,15 @@ fn fault(sensor: FaultSensor, kind: FaultKind, size: f64, time: f64) -> FaultCon
 }
 
 /// Stuck, dropout and a 0.5 m/s² bias step on an accelerometer are each detected within 50 ms
-/// of the onset, on links 1, 4 and 7, and nothing else trips before.
+/// of the onset, on links 1, 4 and 7, by `ekf` and `ekf_full`, and nothing else trips.
 #[test]
 fn accelerometer_faults_detected_within_50_ms() {
+    for estimator in [EstimatorKind::Ekf, EstimatorKind::EkfFull] {
+        accelerometer_faults(estimator);
+    }
+}
+
+fn accelerometer_faults(estimator: EstimatorKind) {
     let onset = 3.0;
     let mut worst: [f64; 3] = [0.0; 3];
     for (k, (kind, size)) in [
@@ -310,7 +332,7 @@ fn accelerometer_faults_detected_within_50_ms() {
                 fault(FaultSensor::Acc, kind, size, onset),
                 onset + 0.3,
             );
-            let o = &simulate(&run, &[fdi(false)], false)[0];
+            let o = &simulate(&run, &[fdi_kind(estimator, false)], false)[0];
             let delay = detection_delay(o, link, JointFlags::ACCEL_FAULT, onset);
             let early: Vec<_> = o.changes.iter().filter(|c| c.0 < onset).collect();
             assert!(early.is_empty(), "{kind:?} link {}: {early:?}", link + 1);
@@ -328,19 +350,19 @@ fn accelerometer_faults_detected_within_50_ms() {
         }
     }
     println!(
-        "accelerometer detection delay (worst of links 1, 4, 7, seed 2): stuck {:.0} ms, dropout {:.0} ms, bias step 0.5 m/s² {:.0} ms",
+        "{estimator}: accelerometer detection delay (worst of links 1, 4, 7, seed 2): stuck {:.0} ms, dropout {:.0} ms, bias step 0.5 m/s² {:.0} ms",
         worst[0] * 1e3,
         worst[1] * 1e3,
         worst[2] * 1e3
     );
 }
 
-/// A bias step of `size` on accelerometer `link` is detected within 0.5 s.
-fn bias_detected(size: f64, link: usize, seed: u64) -> Option<f64> {
+/// A bias step of `size` on accelerometer `link` is detected within 0.5 s by `kind`.
+fn bias_detected(kind: EstimatorKind, size: f64, link: usize, seed: u64) -> Option<f64> {
     let onset = 3.0;
     let f = fault(FaultSensor::Acc, FaultKind::BiasStep, size, onset);
     let run = fault_run(seed, false, link, f, onset + 0.5);
-    let o = &simulate(&run, &[fdi(false)], false)[0];
+    let o = &simulate(&run, &[fdi_kind(kind, false)], false)[0];
     detection_delay(o, link, JointFlags::ACCEL_FAULT, onset)
 }
 
@@ -348,20 +370,22 @@ fn bias_detected(size: f64, link: usize, seed: u64) -> Option<f64> {
 /// asserted: the figure printed holds).
 #[test]
 fn smallest_bias_step_detected_within_half_a_second() {
-    let (mut lo, mut hi) = (0.0, 0.5);
-    assert!(bias_detected(hi, 3, 2).is_some());
-    for _ in 0..6 {
-        let mid = 0.5 * (lo + hi);
-        if bias_detected(mid, 3, 2).is_some() {
-            hi = mid;
-        } else {
-            lo = mid;
+    for kind in [EstimatorKind::Ekf, EstimatorKind::EkfFull] {
+        let (mut lo, mut hi) = (0.0, 0.5);
+        assert!(bias_detected(kind, hi, 3, 2).is_some());
+        for _ in 0..6 {
+            let mid = 0.5 * (lo + hi);
+            if bias_detected(kind, mid, 3, 2).is_some() {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
         }
+        println!(
+            "{kind}: smallest bias step detected within 0.5 s (link 4, seed 2): {hi:.3} m/s² (not: {lo:.3})"
+        );
+        assert!(hi < 0.5);
     }
-    println!(
-        "smallest bias step detected within 0.5 s (link 4, seed 2): {hi:.3} m/s² (not: {lo:.3})"
-    );
-    assert!(hi < 0.5);
 }
 
 /// Recovery: a noise burst (×30 for 0.2 s) on accelerometer 4 is isolated and the sensor is

@@ -144,3 +144,75 @@ fn every_kind_steps_without_allocating() {
         }
     }
 }
+
+/// With fault detection and gyros (issue 15) the EKF's step (and `ekf_full`'s with fault
+/// detection) allocates nothing either, also
+/// while sensors are isolated and watched (a stuck and a biased accelerometer, a gyro gone
+/// non-finite).
+#[test]
+fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
+    for n in [2, 7, 12] {
+        for (kind, bias_states, use_gyro) in [
+            (EstimatorKind::Ekf, true, false),
+            (EstimatorKind::Ekf, true, true),
+            (EstimatorKind::Ekf, false, true),
+            (EstimatorKind::EkfFull, true, false),
+        ] {
+            let config = EstimatorConfig {
+                bias_states,
+                use_gyro,
+                fault_detection: estimator::FaultDetectionConfig {
+                    enabled: true,
+                    recovery_time: 0.2,
+                    ..estimator::FaultDetectionConfig::default()
+                },
+                ..config(kind, n)
+            };
+            let mut est = JointStateEstimator::new(config).expect("valid");
+            let mut data: Vec<Measurement> = (0..3000).map(|k| measurement(k, n)).collect();
+            let gyro: Vec<Vec<Vector3<f64>>> = (0..3000)
+                .map(|k| {
+                    (0..n)
+                        .map(|i| {
+                            let t = k as f64 * 1e-3;
+                            let w = Vector3::new(
+                                0.0,
+                                0.0,
+                                0.3 * (1.0 + i as f64) * (t * (1.0 + i as f64)).cos(),
+                            );
+                            if i == n - 1 && (1000..1100).contains(&k) {
+                                Vector3::new(f64::NAN, 0.0, 0.0)
+                            } else {
+                                w
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            for (k, m) in data.iter_mut().enumerate() {
+                if (500..900).contains(&k) {
+                    m.acc[0] = Vector3::new(1.0, 2.0, 3.0);
+                }
+                if k >= 1500 {
+                    m.acc[1 % n].x += 5.0;
+                }
+            }
+            est.step_with_gyro(1e-3, &data[0], &gyro[0]);
+            let mut isolated = 0;
+            let count = allocations_during(|| {
+                for k in 1..3000 {
+                    let e = est.step_with_gyro(1e-3, &data[k], &gyro[k]);
+                    isolated = isolated.max(e.isolated_sensors);
+                    std::hint::black_box(e);
+                }
+            });
+            assert_eq!(
+                count, 0,
+                "{kind}, {n} joints (bias states {bias_states}, gyros {use_gyro}): {count} allocations"
+            );
+            assert!(isolated > 0, "{n} joints: some sensor isolated");
+            let e = est.estimate();
+            assert!(e.qd.iter().chain(&e.qdd).all(|v| v.is_finite()));
+        }
+    }
+}
