@@ -1350,7 +1350,7 @@ pub fn encoder_row_nx<const NX: usize>(row: &RowVector4<f64>) -> SMatrix<f64, 1,
 pub struct JointReport {
     /// NIS of this step's update (0 without an update).
     pub nis: f64,
-    /// Degrees of freedom of this step's update (0, 1, 3 or 4).
+    /// Degrees of freedom of this step's update (0, 1, 3 or 4; one more with the gyro row).
     pub dof: u8,
     /// The update was rejected (singular `S` or non-finite result); the prediction was kept.
     pub rejected: bool,

@@ -162,13 +162,6 @@ fn simulate(run: &Run, configs: &[EstimatorConfig], keep_bits: bool) -> Vec<Outc
         m.q_meas.copy_from_slice(out.q_meas.as_slice());
         m.acc.copy_from_slice(&out.acc);
         let gyro: &[Vector3<f64>] = &out.gyro;
-        if std::env::var("SATCHECK").is_ok() {
-            for i in 0..7 {
-                if out.acc[i].amax() > 150.0 {
-                    println!("t {:.3} link {} acc {:?}", out.time, i, out.acc[i]);
-                }
-            }
-        }
         for (est, o) in ests.iter_mut().zip(&mut outs) {
             if run.gyro {
                 est.step_with_gyro(H, &m, gyro);
@@ -542,8 +535,12 @@ fn explore_statistics() {
             estimator::fault::chi2_quantile(k, 1.0 - a)
         );
     }
+    let first: u64 = std::env::var("FD_FIRST_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
     for gyro in [false, true] {
-        for seed in 1..=8 {
+        for seed in first..first + 8 {
             let o = &simulate(&Run::new(seed, 20.0, gyro), &[fdi(gyro)], false)[0];
             println!(
                 "gyro {gyro} seed {seed}: worst ratio acc {:.3} gyro {:.3}; longest failing streak acc {} gyro {}; changes {}",
