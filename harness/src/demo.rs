@@ -39,7 +39,7 @@ use crate::calibrate::{
 };
 use crate::fault::{FaultError, FaultSpec, bind_faults, check_faults};
 use crate::fmus::{
-    EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, OUR_FMUS, PLANT_INSTANCE,
+    EKF_CALIBRATED, EKF_FDI, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, OUR_FMUS, PLANT_INSTANCE,
     STUDY_ESTIMATORS,
 };
 use crate::metrics::{
@@ -309,7 +309,64 @@ pub fn load_study_with(
     load_study_in(&ws.fmu_dir(), calibration_file, opts, wrap)
 }
 
-/// [`load_study_in`] with `faults` bound to the plant's fault slots ([`bind_faults`]).
+/// Adds [`EKF_FDI`] to the study system: a copy of [`EKF_TRUE`] (its sensors and inputs)
+/// with `fault_detection = true`.
+fn add_fault_isolating_ekf(ssd: &mut cosim::ssp::Ssd) -> Result<(), DemoError> {
+    let Some(k) = ssd.components.iter().position(|c| c.name == EKF_TRUE) else {
+        return Err(DemoError::Internal("the study system has no ekf_true"));
+    };
+    let mut fdi = ssd.components[k].clone();
+    fdi.name = EKF_FDI.into();
+    fdi.parameters.push((
+        "fault_detection".into(),
+        cosim::ParameterValue::Boolean(true),
+    ));
+    fdi.connectors.push(cosim::ssp::Connector {
+        name: "fault_detection".into(),
+        kind: cosim::ssp::ConnectorKind::Parameter,
+        connector_type: Some(cosim::model_description::BaseType::Boolean),
+    });
+    let inputs: Vec<_> = ssd
+        .connections
+        .iter()
+        .filter(|c| c.to_instance == EKF_TRUE)
+        .map(|c| cosim::Connection {
+            to_instance: EKF_FDI.into(),
+            ..c.clone()
+        })
+        .collect();
+    ssd.components.insert(k + 1, fdi);
+    ssd.connections.extend(inputs);
+    Ok(())
+}
+
+/// When each of `faults` was first reported by an estimator's `sensor_ok[link]` (recorded in
+/// `columns`) at or after its start: `(fault, instance, time)`, in fault then column order.
+pub fn isolations<'c>(
+    columns: &'c cosim::results::Columns,
+    faults: &[FaultSpec],
+) -> Vec<(FaultSpec, &'c str, f64)> {
+    let time = columns.time();
+    let mut out = Vec::new();
+    for f in faults {
+        for name in columns.names() {
+            let Some(inst) = name.strip_suffix(&format!(".sensor_ok[{}]", f.link)) else {
+                continue;
+            };
+            let Some(ok) = columns.get(name) else {
+                continue;
+            };
+            let from = time.partition_point(|&t| t < f.time - 1e-12);
+            if let Some(k) = (from..ok.len()).find(|&k| ok[k] == 0.0) {
+                out.push((*f, inst, time[k]));
+            }
+        }
+    }
+    out
+}
+
+/// [`load_study_in`] with `faults` bound to the plant's fault slots ([`bind_faults`]) and,
+/// with any, the fault-isolating EKF [`EKF_FDI`] added.
 pub fn load_faulted_study_in(
     fmu_dir: &Path,
     calibration_file: &Path,
@@ -321,6 +378,9 @@ pub fn load_faulted_study_in(
     pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
     let n = fmu_dir_joint_count(fmu_dir)?;
     bind_faults(&mut pkg.ssd, faults, n)?;
+    if !faults.is_empty() {
+        add_fault_isolating_ekf(&mut pkg.ssd)?;
+    }
     Ok(load_package_with(pkg, opts, wrap)?)
 }
 
@@ -441,6 +501,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     .with_faults(&opts.faults);
     let metric_jobs: Vec<Job<'_, JobOutput>> = STUDY_ESTIMATORS
         .iter()
+        .filter(|e| columns.get(&format!("{e}.qd_hat[1]")).is_some())
         .map(|&e| {
             let (columns, cfg) = (&columns, &opts.metrics);
             Box::new(move || {
@@ -501,7 +562,30 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
     timings.post = post.elapsed().as_secs_f64();
     timings.total = started.elapsed().as_secs_f64();
     Ok(DemoReport {
-        table: format_table(&metrics),
+        table: {
+            let mut t = format_table(&metrics);
+            for f in &opts.faults {
+                let found: Vec<String> = isolations(&columns, std::slice::from_ref(f))
+                    .into_iter()
+                    .map(|(_, inst, at)| {
+                        format!(
+                            "{inst} isolated it at {at:.3} s (+{:.0} ms)",
+                            1e3 * (at - f.time)
+                        )
+                    })
+                    .collect();
+                let _ = writeln!(
+                    t,
+                    "fault {f}: {}",
+                    if found.is_empty() {
+                        "no estimator isolated it".to_owned()
+                    } else {
+                        found.join(", ")
+                    }
+                );
+            }
+            t
+        },
         metrics,
         files,
         wall_seconds: stats.wall_seconds,
@@ -792,34 +876,23 @@ impl<'a> PlotSetup<'a> {
     /// after the start.
     #[must_use]
     pub fn with_faults(mut self, faults: &[FaultSpec]) -> Self {
-        let time = self.columns.time();
         for f in faults {
             self.markers.push(Marker {
                 time: f.time,
                 label: format!("fault: {f}"),
                 rgb: (200, 0, 0),
             });
-            for name in self.columns.names() {
-                let Some(inst) = name.strip_suffix(&format!(".sensor_ok[{}]", f.link)) else {
-                    continue;
-                };
-                let Some(ok) = self.columns.get(name) else {
-                    continue;
-                };
-                let from = time.partition_point(|&t| t < f.time - 1e-12);
-                if let Some(k) = (from..ok.len()).find(|&k| ok[k] == 0.0) {
-                    self.markers.push(Marker {
-                        time: time[k],
-                        label: format!(
-                            "{inst}: sensor {} isolated at {:.3} s (+{:.0} ms)",
-                            f.link,
-                            time[k],
-                            1e3 * (time[k] - f.time)
-                        ),
-                        rgb: (120, 0, 160),
-                    });
-                }
-            }
+        }
+        for (f, inst, t) in isolations(self.columns, faults) {
+            self.markers.push(Marker {
+                time: t,
+                label: format!(
+                    "{inst}: sensor {} isolated at {t:.3} s (+{:.0} ms)",
+                    f.link,
+                    1e3 * (t - f.time)
+                ),
+                rgb: (120, 0, 160),
+            });
         }
         self
     }

@@ -65,12 +65,16 @@ pub const EKF_NOMINAL: &str = "ekf_nominal";
 /// The full-chain EKF of the study system (`estimator = ekf_full`), with the plant's true
 /// sensors.
 pub const EKF_FULL: &str = "ekf_full";
-/// The estimator instances of the study system, in table order.
-pub const STUDY_ESTIMATORS: [&str; 7] = [
+/// The study's chain EKF with fault detection and isolation (`fault_detection = true`, the
+/// true sensors), added when the demo injects faults (`demo --fault`).
+pub const EKF_FDI: &str = "ekf_fdi";
+/// The estimator instances of the study system, in table order (`ekf_fdi` only with faults).
+pub const STUDY_ESTIMATORS: [&str; 8] = [
     EKF_CALIBRATED,
     EKF_TRUE,
     EKF_NOMINAL,
     EKF_FULL,
+    EKF_FDI,
     "kf",
     "fd_butterworth",
     "fd",

@@ -273,7 +273,8 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
     assert_eq!(d.calibration_file, file);
     let m = &d.metrics;
     for e in STUDY_ESTIMATORS {
-        assert!(m.estimators.contains_key(e), "{e}");
+        // ekf_fdi joins the study only with faults.
+        assert_eq!(m.estimators.contains_key(e), e != "ekf_fdi", "{e}");
     }
     let (cal, truth, nominal) = (
         &m.estimators[EKF_CALIBRATED],
@@ -324,10 +325,24 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
             },
         )
         .unwrap()
-        .metrics
     };
-    let clean = short(Vec::new(), "clean");
-    let faulted = short(vec!["4:acc:stuck:3".parse().unwrap()], "faulted");
+    let clean = short(Vec::new(), "clean").metrics;
+    let report = short(vec!["4:acc:stuck:3".parse().unwrap()], "faulted");
+    // `fault 4:acc:stuck:3: ekf_fdi isolated it at 3.037 s (+37 ms)`: within 50 ms.
+    let line = report
+        .table
+        .lines()
+        .find(|l| l.starts_with("fault 4:acc:stuck:3: ekf_fdi isolated it at "))
+        .unwrap_or_else(|| panic!("no isolation line in\n{}", report.table));
+    let at: f64 = line
+        .split("isolated it at ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((3.0..=3.05).contains(&at), "{line}");
+    let faulted = report.metrics;
     for e in [EKF_CALIBRATED, EKF_TRUE] {
         for j in 0..3 {
             assert_eq!(
@@ -350,6 +365,27 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
         );
     }
     assert!(dir.path().join("faulted").join("qdd_joint4.png").is_file());
+    // With faults the study adds ekf_fdi (ekf_true with fault detection): it isolates link 4's
+    // accelerometer: joint 4 falls back to its encoder-only model and joints 5-7 take its
+    // kinematics from it: measured on 6 s 0.73-2.25x the KF (joint 6 the worst, 4.3 rad/s²;
+    // 0.85-0.91x on the 20 s study), where ekf_true is at 1.5-11x.
+    assert!(!clean.estimators.contains_key("ekf_fdi"));
+    for j in 3..7 {
+        let (fdi, kf, plain) = (
+            faulted.estimators["ekf_fdi"].qdd[j].rmse,
+            faulted.estimators["kf"].qdd[j].rmse,
+            faulted.estimators[EKF_TRUE].qdd[j].rmse,
+        );
+        println!(
+            "joint {}: ekf_fdi {fdi:.3}, kf {kf:.3}, ekf_true {plain:.3}",
+            j + 1
+        );
+        assert!(
+            fdi < 0.5 * plain,
+            "joint {}: fdi {fdi}, ekf_true {plain}",
+            j + 1
+        );
+    }
 }
 
 /// With the plant's temperature cycle (25 ± 25 °C, period 4π s ≈ 12.6 s) the bias drifts
