@@ -1899,7 +1899,7 @@ fn estimator_accepts_non_finite_measurements_warns_once_per_streak_and_stays_fin
                     Some((c.plant.fmu.md.by_name(name)?.value_reference, vr))
                 })
                 .unzip();
-            assert_eq!(meas.len(), 28);
+            assert_eq!(meas.len(), 49, "q_meas, acc and gyro x/y/z of 7 links");
             let (_, mut values) = c.plant.get_real(&pvrs);
             for (vr, bad) in &injected {
                 let pos = meas.iter().position(|m| m == vr).expect("an input");

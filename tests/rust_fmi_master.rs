@@ -408,7 +408,11 @@ impl FmiSystem {
         let plant_to_est =
             fmi_connections(imps.plant.model_description(), imps.est.model_description());
         assert_eq!(traj_to_plant.src.len(), 21, "q_d, qd_d, qdd_d of 7 joints");
-        assert_eq!(plant_to_est.src.len(), 28, "q_meas, acc x/y/z of 7 links");
+        assert_eq!(
+            plant_to_est.src.len(),
+            49,
+            "q_meas, acc x/y/z, gyro x/y/z of 7 links"
+        );
 
         let r = Common::exit_initialization_mode(&mut traj.inst);
         traj.check("exit_initialization_mode", r);

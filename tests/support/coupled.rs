@@ -81,8 +81,8 @@ impl Coupled {
         assert_eq!(traj_to_plant.0.len(), 21, "q_d, qd_d, qdd_d of 7 joints");
         assert_eq!(
             plant_to_est.0.len(),
-            28,
-            "q_meas and 3 accelerometer axes of 7 links"
+            49,
+            "q_meas, 3 accelerometer and 3 gyroscope axes of 7 links"
         );
         let s = traj.exit();
         traj.expect_ok("fmi2ExitInitializationMode", s);
