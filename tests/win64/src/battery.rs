@@ -561,8 +561,8 @@ pub fn coupled(fmus: [&Fmu; 3], imported: Option<&[Vec<u8>]>, report: &mut Repor
     let traj_to_plant = connections(tf, pf);
     let plant_to_est = connections(pf, ef);
     ensure!(
-        traj_to_plant.0.len() == 21 && plant_to_est.0.len() == 28,
-        "connections: {} trajectory → plant (q_d, qd_d, qdd_d of 7 joints), {} plant → estimator (q_meas, acc[i].x|y|z of 7 links)",
+        traj_to_plant.0.len() == 21 && plant_to_est.0.len() == 49,
+        "connections: {} trajectory → plant (q_d, qd_d, qdd_d of 7 joints), {} plant → estimator (q_meas, acc[i].x|y|z, gyro[i].x|y|z of 7 links)",
         traj_to_plant.0.len(),
         plant_to_est.0.len()
     );
