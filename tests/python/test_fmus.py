@@ -213,9 +213,10 @@ def truth(folder):
 
 @pytest.mark.parametrize("where", ["reference", "recording"])
 def test_estimator_input_csv_names_the_inputs(models, recording, where):
-    """The CSV holds every input the estimate mode reads (q_meas, acc); the estimator's other
-    inputs are those of its calibrate mode (described "Calibrate mode: ..."): the references
-    q_ref, qd_ref, qdd_ref and calibration_joint, unused when estimating."""
+    """The CSV holds every input the estimate mode reads by default (q_meas, acc); the
+    estimator's other inputs are those of its calibrate mode (described "Calibrate mode: ..."):
+    the references q_ref, qd_ref, qdd_ref and calibration_joint, unused when estimating, and
+    the gyroscopes gyro[i].x/y/z, read only with use_gyro = true (described "(use_gyro; ...")."""
     folder = REFERENCE if where == "reference" else recording
     header = open(folder / "JointStateEstimator_in.csv").readline().strip().split(",")
     names = [h.strip('"') for h in header]
@@ -226,7 +227,9 @@ def test_estimator_input_csv_names_the_inputs(models, recording, where):
     assert sorted(calibrate_only) == sorted(
         [f"{b}[{i}]" for b in ("q_ref", "qd_ref", "qdd_ref") for i in q.JOINTS] + ["calibration_joint"]
     )
-    assert sorted(names[1:]) == sorted(n for n in inputs if n not in calibrate_only)
+    gyro_only = [n for n in inputs if "(use_gyro;" in (model.variables[n].description or "")]
+    assert sorted(gyro_only) == sorted(f"gyro[{i}].{a}" for i in q.JOINTS for a in "xyz")
+    assert sorted(names[1:]) == sorted(n for n in inputs if n not in calibrate_only + gyro_only)
 
 
 def make_reference_plant_parameters() -> dict:
