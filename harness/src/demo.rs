@@ -356,7 +356,7 @@ pub fn isolations<'c>(
             let Some(ok) = columns.get(name) else {
                 continue;
             };
-            let from = time.partition_point(|&t| t < f.time - 1e-12);
+            let from = time.partition_point(|&t| t < f.fault.time - 1e-12);
             if let Some(k) = (from..ok.len()).find(|&k| ok[k] == 0.0) {
                 out.push((*f, inst, time[k]));
             }
@@ -376,9 +376,8 @@ pub fn load_faulted_study_in(
 ) -> Result<(SspPackage, Master), DemoError> {
     let mut pkg = SspPackage::open(&fmu_dir.join("default.ssp")).map_err(SystemError::from)?;
     pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
-    let n = fmu_dir_joint_count(fmu_dir)?;
-    bind_faults(&mut pkg.ssd, faults, n)?;
     if !faults.is_empty() {
+        bind_faults(&mut pkg.ssd, faults, fmu_dir_joint_count(fmu_dir)?)?;
         add_fault_isolating_ekf(&mut pkg.ssd)?;
     }
     Ok(load_package_with(pkg, opts, wrap)?)
@@ -392,9 +391,7 @@ pub fn load_study_in(
     opts: RunOptions,
     wrap: impl FnMut(Component) -> Component,
 ) -> Result<(SspPackage, Master), DemoError> {
-    let mut pkg = SspPackage::open(&fmu_dir.join("default.ssp")).map_err(SystemError::from)?;
-    pkg.ssd = study_ssd(&pkg.ssd, calibration_file)?;
-    Ok(load_package_with(pkg, opts, wrap)?)
+    load_faulted_study_in(fmu_dir, calibration_file, &[], opts, wrap)
 }
 
 /// Runs the default study on the FMUs of [`DemoOptions::fmu_dir`] (see the module docs).
@@ -491,6 +488,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         return Err(DemoError::Internal("the CSV writer kept no columns"));
     };
     // The metrics (one job per estimator) and the figures (one job per PNG), on every core.
+    let isolated = isolations(&columns, &opts.faults);
     let plots = PlotSetup::for_joints(
         &columns,
         &opts.out_dir,
@@ -498,7 +496,7 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         opts.metrics.skip_initial,
         joints,
     )
-    .with_faults(&opts.faults);
+    .with_faults(&opts.faults, &isolated);
     let metric_jobs: Vec<Job<'_, JobOutput>> = STUDY_ESTIMATORS
         .iter()
         .filter(|e| columns.get(&format!("{e}.qd_hat[1]")).is_some())
@@ -565,12 +563,13 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         table: {
             let mut t = format_table(&metrics);
             for f in &opts.faults {
-                let found: Vec<String> = isolations(&columns, std::slice::from_ref(f))
-                    .into_iter()
+                let found: Vec<String> = isolated
+                    .iter()
+                    .filter(|(g, _, _)| g == f)
                     .map(|(_, inst, at)| {
                         format!(
                             "{inst} isolated it at {at:.3} s (+{:.0} ms)",
-                            1e3 * (at - f.time)
+                            1e3 * (at - f.fault.time)
                         )
                     })
                     .collect();
@@ -871,25 +870,28 @@ impl<'a> PlotSetup<'a> {
         }
     }
 
-    /// Marks on every figure when each of `faults` started and, for every estimator instance
-    /// whose `sensor_ok[link]` was recorded, when it first reported that sensor faulty at or
-    /// after the start.
+    /// Marks on every figure when each of `faults` started and when an estimator isolated it
+    /// (`isolated`, from [`isolations`]).
     #[must_use]
-    pub fn with_faults(mut self, faults: &[FaultSpec]) -> Self {
+    pub fn with_faults(
+        mut self,
+        faults: &[FaultSpec],
+        isolated: &[(FaultSpec, &str, f64)],
+    ) -> Self {
         for f in faults {
             self.markers.push(Marker {
-                time: f.time,
+                time: f.fault.time,
                 label: format!("fault: {f}"),
                 rgb: (200, 0, 0),
             });
         }
-        for (f, inst, t) in isolations(self.columns, faults) {
+        for &(f, inst, t) in isolated {
             self.markers.push(Marker {
                 time: t,
                 label: format!(
                     "{inst}: sensor {} isolated at {t:.3} s (+{:.0} ms)",
                     f.link,
-                    1e3 * (t - f.time)
+                    1e3 * (t - f.fault.time)
                 ),
                 rgb: (120, 0, 160),
             });

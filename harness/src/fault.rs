@@ -12,89 +12,35 @@ use std::str::FromStr;
 
 use cosim::ParameterValue;
 use cosim::ssp::Ssd;
+use plant::{FaultConfig, FaultKind, FaultSensor};
 
 use crate::fmus::PLANT_INSTANCE;
 use crate::systems::set_binding;
 
-/// The sensor a fault hits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FaultSensor {
-    /// The link's accelerometer.
-    Acc,
-    /// The link's gyroscope.
-    Gyro,
-}
-
-/// What a fault does (the plant's `FaultKind` items, `none` aside).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FaultKind {
-    /// The reading holds its value from the fault's time on.
-    Stuck,
-    /// The reading is NaN from the fault's time on.
-    Dropout,
-    /// `size` is added from the fault's time on.
-    BiasStep {
-        /// m/s² (accelerometer) or rad/s (gyroscope).
-        size: f64,
-    },
-    /// The white noise is multiplied by `factor` for `duration` seconds.
-    NoiseBurst {
-        /// The noise's factor (≥ 0).
-        factor: f64,
-        /// How long (s, ≥ 0).
-        duration: f64,
-    },
-}
-
-/// One fault of a study.
+/// One fault of a study: the plant's fault slot of `link`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaultSpec {
     /// The link, 1-based.
     pub link: usize,
-    /// Its sensor.
-    pub sensor: FaultSensor,
-    /// What happens.
-    pub kind: FaultKind,
-    /// When it starts (s, ≥ 0).
-    pub time: f64,
-}
-
-impl FaultSensor {
-    /// The plant's item name.
-    pub fn item(self) -> &'static str {
-        match self {
-            Self::Acc => "acc",
-            Self::Gyro => "gyro",
-        }
-    }
-}
-
-impl FaultKind {
-    /// The plant's item name.
-    pub fn item(self) -> &'static str {
-        match self {
-            Self::Stuck => "stuck",
-            Self::Dropout => "dropout",
-            Self::BiasStep { .. } => "bias_step",
-            Self::NoiseBurst { .. } => "noise_burst",
-        }
-    }
+    /// The fault (never `FaultKind::None`; `size` and `duration` 0 where its kind takes none).
+    pub fault: FaultConfig,
 }
 
 impl fmt::Display for FaultSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let c = &self.fault;
         write!(
             f,
             "{}:{}:{}:{}",
             self.link,
-            self.sensor.item(),
-            self.kind.item(),
-            self.time
+            c.sensor.as_str(),
+            c.kind.as_str(),
+            c.time
         )?;
-        match self.kind {
-            FaultKind::Stuck | FaultKind::Dropout => Ok(()),
-            FaultKind::BiasStep { size } => write!(f, ":{size}"),
-            FaultKind::NoiseBurst { factor, duration } => write!(f, ":{factor}:{duration}"),
+        match c.kind {
+            FaultKind::None | FaultKind::Stuck | FaultKind::Dropout => Ok(()),
+            FaultKind::BiasStep => write!(f, ":{}", c.size),
+            FaultKind::NoiseBurst => write!(f, ":{}:{}", c.size, c.duration),
         }
     }
 }
@@ -128,11 +74,10 @@ impl FromStr for FaultSpec {
             .ok()
             .filter(|&l| l >= 1)
             .ok_or_else(|| bad(format!("link {:?} is not a number ≥ 1", fields[0])))?;
-        let sensor = match fields[1] {
-            "acc" => FaultSensor::Acc,
-            "gyro" => FaultSensor::Gyro,
-            other => return Err(bad(format!("sensor {other:?} is not acc or gyro"))),
-        };
+        let sensor = [FaultSensor::Acc, FaultSensor::Gyro]
+            .into_iter()
+            .find(|s| s.as_str() == fields[1])
+            .ok_or_else(|| bad(format!("sensor {:?} is not acc or gyro", fields[1])))?;
         let number = |k: usize, what: &str| -> Result<f64, FaultError> {
             let v: f64 = fields[k]
                 .parse()
@@ -159,20 +104,18 @@ impl FromStr for FaultSpec {
                 )))
             }
         };
-        let kind = match fields[2] {
+        let (kind, size, duration) = match fields[2] {
             "stuck" => {
                 want(4, "LINK:SENSOR:stuck:TIME")?;
-                FaultKind::Stuck
+                (FaultKind::Stuck, 0.0, 0.0)
             }
             "dropout" => {
                 want(4, "LINK:SENSOR:dropout:TIME")?;
-                FaultKind::Dropout
+                (FaultKind::Dropout, 0.0, 0.0)
             }
             "bias_step" => {
                 want(5, "LINK:SENSOR:bias_step:TIME:SIZE")?;
-                FaultKind::BiasStep {
-                    size: number(4, "size")?,
-                }
+                (FaultKind::BiasStep, number(4, "size")?, 0.0)
             }
             "noise_burst" => {
                 want(6, "LINK:SENSOR:noise_burst:TIME:FACTOR:DURATION")?;
@@ -181,7 +124,7 @@ impl FromStr for FaultSpec {
                 if factor < 0.0 || duration < 0.0 {
                     return Err(bad("factor and duration must be ≥ 0".into()));
                 }
-                FaultKind::NoiseBurst { factor, duration }
+                (FaultKind::NoiseBurst, factor, duration)
             }
             other => {
                 return Err(bad(format!(
@@ -191,9 +134,13 @@ impl FromStr for FaultSpec {
         };
         Ok(Self {
             link,
-            sensor,
-            kind,
-            time,
+            fault: FaultConfig {
+                sensor,
+                kind,
+                time,
+                size,
+                duration,
+            },
         })
     }
 }
@@ -217,7 +164,7 @@ pub fn check_faults(faults: &[FaultSpec], n: usize) -> Result<(), FaultError> {
                 f.link
             )));
         }
-        if f.sensor == FaultSensor::Gyro {
+        if f.fault.sensor == FaultSensor::Gyro {
             return Err(bad(
                 "the study's plant has no gyroscopes (gyro.enabled is false)".into(),
             ));
@@ -234,42 +181,38 @@ pub fn check_faults(faults: &[FaultSpec], n: usize) -> Result<(), FaultError> {
 pub fn bind_faults(ssd: &mut Ssd, faults: &[FaultSpec], n: usize) -> Result<(), FaultError> {
     check_faults(faults, n)?;
     for f in faults {
-        let (size, duration) = match f.kind {
-            FaultKind::Stuck | FaultKind::Dropout => (0.0, 0.0),
-            FaultKind::BiasStep { size } => (size, 0.0),
-            FaultKind::NoiseBurst { factor, duration } => (factor, duration),
-        };
+        let c = &f.fault;
         let i = f.link;
         let text = |v: &str| ParameterValue::String(v.to_owned());
         set_binding(
             ssd,
             PLANT_INSTANCE,
             &format!("fault[{i}].sensor"),
-            text(f.sensor.item()),
+            text(c.sensor.as_str()),
         );
         set_binding(
             ssd,
             PLANT_INSTANCE,
             &format!("fault[{i}].kind"),
-            text(f.kind.item()),
+            text(c.kind.as_str()),
         );
         set_binding(
             ssd,
             PLANT_INSTANCE,
             &format!("fault[{i}].time"),
-            ParameterValue::Real(f.time),
+            ParameterValue::Real(c.time),
         );
         set_binding(
             ssd,
             PLANT_INSTANCE,
             &format!("fault[{i}].size"),
-            ParameterValue::Real(size),
+            ParameterValue::Real(c.size),
         );
         set_binding(
             ssd,
             PLANT_INSTANCE,
             &format!("fault[{i}].duration"),
-            ParameterValue::Real(duration),
+            ParameterValue::Real(c.duration),
         );
     }
     Ok(())
@@ -293,8 +236,11 @@ mod tests {
             assert_eq!(f.to_string(), text);
         }
         let f: FaultSpec = "2:acc:bias_step:5:0.5".parse().unwrap();
-        assert_eq!(f.kind, FaultKind::BiasStep { size: 0.5 });
-        assert_eq!((f.link, f.sensor, f.time), (2, FaultSensor::Acc, 5.0));
+        assert_eq!((f.fault.kind, f.fault.size), (FaultKind::BiasStep, 0.5));
+        assert_eq!(
+            (f.link, f.fault.sensor, f.fault.time),
+            (2, FaultSensor::Acc, 5.0)
+        );
     }
 
     #[test]

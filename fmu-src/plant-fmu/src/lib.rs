@@ -250,8 +250,8 @@ pub fn config_from(
             values.get_integer(h.fault_kind[i]),
         )?;
         let item = |name: &str, items: &[&str]| items.iter().position(|n| *n == name);
-        let sensor_names = variables::FAULT_SENSORS.map(variables::fault_sensor_name);
-        let kind_names = variables::FAULT_KINDS.map(variables::fault_kind_name);
+        let sensor_names = variables::FAULT_SENSORS.map(plant::FaultSensor::as_str);
+        let kind_names = variables::FAULT_KINDS.map(plant::FaultKind::as_str);
         let (Some(s), Some(k)) = (item(sensor, &sensor_names), item(kind, &kind_names)) else {
             return Err(ModelError::error(format!(
                 "parameter `fault[{}]`: unknown item {sensor:?} or {kind:?}",

@@ -427,25 +427,6 @@ pub const FAULT_KINDS: [FaultKind; 5] = [
     FaultKind::NoiseBurst,
 ];
 
-/// The item name of a fault sensor.
-pub fn fault_sensor_name(s: FaultSensor) -> &'static str {
-    match s {
-        FaultSensor::Acc => "acc",
-        FaultSensor::Gyro => "gyro",
-    }
-}
-
-/// The item name of a fault kind.
-pub fn fault_kind_name(k: FaultKind) -> &'static str {
-    match k {
-        FaultKind::None => "none",
-        FaultKind::Stuck => "stuck",
-        FaultKind::BiasStep => "bias_step",
-        FaultKind::Dropout => "dropout",
-        FaultKind::NoiseBurst => "noise_burst",
-    }
-}
-
 /// The table of `c` (valid: every per-joint vector has n entries).
 fn build(c: &PlantConfig) -> (Interface, Vars) {
     let robot = match &c.robot {
@@ -833,7 +814,7 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
                 Var::enumeration_parameter(
                     format!("fault[{i}].sensor"),
                     fault_sensor_type(),
-                    fault_sensor_name(faults[i - 1].sensor),
+                    faults[i - 1].sensor.as_str(),
                 )
                 .description(format!(
                     "The sensor of link {i} its fault slot hits: acc | gyro"
@@ -847,7 +828,7 @@ fn build_n(c: &PlantConfig, n: usize, robot: &str) -> (Interface, Vars) {
                 Var::enumeration_parameter(
                     format!("fault[{i}].kind"),
                     fault_kind_type(),
-                    fault_kind_name(faults[i - 1].kind),
+                    faults[i - 1].kind.as_str(),
                 )
                 .description(format!(
                     "Fault of link {i}'s sensor: none | stuck | bias_step | dropout | noise_burst"

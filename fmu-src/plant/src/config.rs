@@ -637,6 +637,32 @@ pub enum FaultKind {
     NoiseBurst,
 }
 
+impl FaultSensor {
+    /// Its name (`acc`, `gyro`): the FMU's Enumeration item and the serde name.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Acc => "acc",
+            Self::Gyro => "gyro",
+        }
+    }
+}
+
+impl FaultKind {
+    /// Its name (`none`, `stuck`, `bias_step`, `dropout`, `noise_burst`): the FMU's
+    /// Enumeration item and the serde name.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Stuck => "stuck",
+            Self::BiasStep => "bias_step",
+            Self::Dropout => "dropout",
+            Self::NoiseBurst => "noise_burst",
+        }
+    }
+}
+
 /// One fault slot of a link.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
