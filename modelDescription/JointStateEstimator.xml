@@ -971,7 +971,7 @@
     <ScalarVariable name="cal[7].converged" valueReference="297" description="Calibrate mode: sensor 7 has been solved (its window closed and the solution converged)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="use_gyro" valueReference="298" description="ekf: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer): each joint's update gains the gyro row along its axis, with a gyro-bias state" causality="parameter" variability="fixed">
+    <ScalarVariable name="use_gyro" valueReference="298" description="ekf, ekf_full: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer); ekf: each joint's update gains the gyro row along its axis, with a gyro-bias state; ekf_full: every gyro axis through the whole chain, 3 gyro-bias states per link" causality="parameter" variability="fixed">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="sigma_g" valueReference="299" description="Gyro noise standard deviation per axis (R of the gyro rows)" causality="parameter" variability="fixed">

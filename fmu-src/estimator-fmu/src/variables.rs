@@ -645,7 +645,7 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
     // Issue 15, appended after every earlier variable (their value references stay).
     let use_gyro = b.boolean(
         Var::boolean_parameter("use_gyro", c.use_gyro).description(
-            "ekf: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer): each joint's update gains the gyro row along its axis, with a gyro-bias state",
+            "ekf, ekf_full: fuse the link gyros (inputs gyro[i].*, sensor frame of the accelerometer); ekf: each joint's update gains the gyro row along its axis, with a gyro-bias state; ekf_full: every gyro axis through the whole chain, 3 gyro-bias states per link",
         ),
     );
     let sigma_g = real_p(

@@ -266,9 +266,11 @@ pub struct EstimatorConfig {
     /// filter has 1). Default 100; in the accuracy study the largest 200-step window reaches
     /// 1.3 (KF), 1.0 (EKF) and 27 (EKF without bias states, under the temperature drift).
     pub divergence_nis_ratio: f64,
-    /// Fuse a rate gyro per link (`ekf`; inputs `gyro[i]`, in the accelerometer's sensor
-    /// frame, issue 15): three more rows in joint i's update, `^SR_i ω_i(q_i, q̇_i) + b_g`, and
-    /// the measured `ω_i` (bias removed) handed on in the chain's message. Off by default.
+    /// Fuse a rate gyro per link (`ekf` and `ekf_full`; inputs `gyro[i]`, in the
+    /// accelerometer's sensor frame, issue 15). `ekf`: the gyro row along joint i's axis in
+    /// joint i's update, `^SR_i ω_i(q_i, q̇_i) + b_g`, and the measured `ω_i` (bias removed)
+    /// handed on in the chain's message; `ekf_full`: all three axes of every gyro, through the
+    /// whole chain's Jacobian, with 3 gyro-bias states per link. Off by default.
     pub use_gyro: bool,
     /// Gyro noise standard deviation per axis and 1 kHz sample \[rad/s\], white-noise
     /// equivalent as `sigma_a`: `N √(f_s/2)` = 2.44e-4 · √500 = 5.5e-3 (BMI088 density,

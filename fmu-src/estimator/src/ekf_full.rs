@@ -3,7 +3,8 @@
 //! measurement Jacobian of the whole chain (issue 13; `METHOD.md` §"ekf_full").
 //!
 //! # Model (n joints, 1-based in the paper, 0-based in the arrays)
-//! State (`N = 4n + 3n` with bias states, `4n` without), kinematic states first:
+//! State (`N = 4n + 3n` with bias states, `4n` without; 3n more with gyros, below), kinematic
+//! states first:
 //!
 //! ```text
 //! x = [q_1, q̇_1, q̈_1, q⃛_1, …, q_n, q̇_n, q̈_n, q⃛_n,  b_1ᵀ, …, b_nᵀ]ᵀ
@@ -33,6 +34,13 @@
 //! Unlike the decentralised chain ([`crate::ekf`]), no measured upstream accelerometer enters
 //! link i's model: every sensor's information reaches every joint through the cross
 //! covariances, and the noise of each axis is `σ_a²` alone (no virtual-sensor variance).
+//!
+//! # Gyros (`use_gyro`)
+//! With [`EkfFullParams::gyro`], link i's rate gyro reads, in the accelerometer's frame,
+//! `y_g,i = ^S R_i (ω_i + (δ − δ_g) ω̇_i) + b_g,i` (the recursion's `ω_i` at `t − δ` taken to
+//! `t − δ_g` to first order), three more rows per link after its encoder and accelerometer
+//! rows, on the kinematic states of joints ≤ i and (with bias states) link i's 3 gyro-bias
+//! random-walk states, after the accelerometer biases: `N = 10n`. `METHOD.md` §13.1b.
 //!
 //! # Exact Jacobian (forward mode through the recursion)
 //! Next to the values, the recursion carries the tangents `∂(ω, ω̇, a_v)/∂v` of the message
@@ -68,7 +76,7 @@ use serde::{Deserialize, Serialize};
 use crate::MAX_JOINTS;
 use crate::config::ConfigError;
 use crate::discrete::DiscreteModel;
-use crate::ekf::{AngleCache, JointReport, SensorValidity};
+use crate::ekf::{AngleCache, GyroParams, JointReport, SensorValidity};
 use kinematics::{JointFrame, SensorPose};
 
 /// Constant geometry of link i for [`EkfFull`] (from the joint frame, the next joint's origin
@@ -153,10 +161,15 @@ fn delayed(fb: &[[f64; 4]; 4], xk: &[f64]) -> [f64; 3] {
     })
 }
 
+/// Where [`chain_model`] writes the gyros' part: `(δ − δ_g, pred_g, hgyro)`.
+type GyroOut<'a> = (f64, &'a mut [Vector3<f64>], &'a mut [f64]);
+
 /// The model readings `pred[i] = ^S a_i` (without bias) of every link at the kinematic state
 /// `xk` (`4n` entries, taken back by the delay `F(−δ)`), and the Jacobian rows: accelerometer
 /// axis a of link i has its coefficients of joint j's `(q, q̇, q̈, q⃛)` (j ≤ i) at
-/// `hacc[(3i + a)·4n + 4j ..][..4]` (the entries of joints > i are not written).
+/// `hacc[(3i + a)·4n + 4j ..][..4]` (the entries of joints > i are not written). With `gyro`
+/// (`(shift, pred_g, hgyro)`, `shift = δ − δ_g`), the same for the gyros' model readings
+/// `^S R_i (ω_i + shift·ω̇_i)` (module doc, "Gyros").
 #[allow(clippy::too_many_arguments)]
 fn chain_model(
     links: &[FullLink],
@@ -167,6 +180,7 @@ fn chain_model(
     tan: &mut [Tangent],
     pred: &mut [Vector3<f64>],
     hacc: &mut [f64],
+    mut gyro: Option<GyroOut<'_>>,
 ) {
     let n = links.len();
     let kn = 4 * n;
@@ -185,6 +199,9 @@ fn chain_model(
         let ox_v = omega.cross(&l.x_v);
         let a_s = al + omega_dot.cross(&l.x_s) + omega.cross(&ox_s); // (3)
         pred[i] = l.r_s_i * a_s;
+        if let Some((shift, pred_g, _)) = gyro.as_mut() {
+            pred_g[i] = l.r_s_i * (omega + *shift * omega_dot);
+        }
         let last = i + 1 == n;
         // A tangent (∂ω_i, ∂ω̇_i, ∂a_l) → the reading's tangent; the message tangent in place.
         let reading = |t: &mut Tangent| -> Vector3<f64> {
@@ -196,22 +213,25 @@ fn chain_model(
             l.r_s_i * da_s
         };
         let row = |a: usize| (3 * i + a) * kn;
-        let mut write = |j: usize, c: [Vector3<f64>; 3]| {
+        let write = |h: &mut [f64], j: usize, c: [Vector3<f64>; 3]| {
             // Chain rule through x_δ = F(−δ) x: the coefficients of (q, q̇, q̈, q⃛).
             let k1 = c[1] + c[0] * fb[1][0];
             let k2 = c[2] + c[0] * fb[2][0] + c[1] * fb[2][1];
             let k3 = c[0] * fb[3][0] + c[1] * fb[3][1] + c[2] * fb[3][2];
             for a in 0..3 {
                 let o = row(a) + 4 * j;
-                hacc[o] = c[0][a];
-                hacc[o + 1] = k1[a];
-                hacc[o + 2] = k2[a];
-                hacc[o + 3] = k3[a];
+                h[o] = c[0][a];
+                h[o + 1] = k1[a];
+                h[o + 2] = k2[a];
+                h[o + 3] = k3[a];
             }
         };
+        // The gyro reading's tangent from (∂ω_i, ∂ω̇_i).
+        let gyro_reading = |t: &Tangent, shift: f64| l.r_s_i * (t.w + shift * t.wd);
         // Upstream variables: through R₀ᵀ, Rzᵀ, then ∂ω̇ += (∂w × z) q̇.
         for j in 0..i {
             let mut c = [Vector3::zeros(); 3];
+            let mut cg = [Vector3::zeros(); 3];
             for k in 0..3 {
                 let t = &mut tan[3 * j + k];
                 let dw = rot(&t.w);
@@ -219,9 +239,15 @@ fn chain_model(
                 t.a = rot(&t.a);
                 t.w = dw;
                 t.wd = Vector3::new(dwd.x + dw.y * qd, dwd.y - dw.x * qd, dwd.z);
+                if let Some((shift, _, _)) = &gyro {
+                    cg[k] = gyro_reading(t, *shift);
+                }
                 c[k] = reading(t);
             }
-            write(j, c);
+            write(hacc, j, c);
+            if let Some((_, _, hgyro)) = gyro.as_mut() {
+                write(hgyro, j, cg);
+            }
         }
         // Own variables.
         let dw_q = cross_z(&w);
@@ -244,12 +270,19 @@ fn chain_model(
             },
         ];
         let mut c = [Vector3::zeros(); 3];
+        let mut cg = [Vector3::zeros(); 3];
         for k in 0..3 {
             let mut t = seeds[k];
+            if let Some((shift, _, _)) = &gyro {
+                cg[k] = gyro_reading(&t, *shift);
+            }
             c[k] = reading(&mut t);
             tan[3 * i + k] = t;
         }
-        write(i, c);
+        write(hacc, i, c);
+        if let Some((_, _, hgyro)) = gyro.as_mut() {
+            write(hgyro, i, cg);
+        }
         // Model-based virtual sensor at the next joint (eq. 4 with the model reading).
         w_msg = omega;
         wd_msg = omega_dot;
@@ -353,6 +386,157 @@ fn downdate<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
     }
 }
 
+/// What one block of rows did ([`update_block`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct BlockOutcome {
+    /// NIS of the applied rows.
+    nis: f64,
+    /// NIS of the applied rows from `counted_from` on.
+    nis_counted: f64,
+    /// Rows applied.
+    dof: u8,
+    /// A row was rejected (innovation variance not positive or a non-finite gain).
+    rejected: bool,
+}
+
+/// One block of up to four rows (innovations `nu` at the linearisation point, variances `r`)
+/// applied to `x`, `P`: the projections `u_t = P h_t`, the sequential scalar updates by the
+/// LDLᵀ recursion (`ũ_t = u_t − Σ_{l<t} g_l (h_t·g_l)`, `d_t = h_t·u_t + r_t − Σ_{l<t}
+/// (h_t·g_l)²`, `g_t = ũ_t/√d_t`), each innovation re-linearised by `h_t·Δx` (`dx` gathers the
+/// state's change), then `P ← P − Σ_t g_t g_tᵀ` once.
+#[allow(clippy::too_many_arguments)]
+fn update_block(
+    x: &mut [f64],
+    p: &mut [f64],
+    u: &mut [f64],
+    dx: &mut [f64],
+    ns: usize,
+    rows: &[Row<'_>],
+    nu: &[f64],
+    r: &[f64],
+    counted_from: usize,
+) -> BlockOutcome {
+    let m = rows.len();
+    {
+        let (u0, rest) = u.split_at_mut(ns);
+        let (u1, rest) = rest.split_at_mut(ns);
+        let (u2, u3) = rest.split_at_mut(ns);
+        let mut us: [&mut [f64]; 4] = [u0, u1, u2, u3];
+        project(p, ns, rows, &mut us[..m]);
+    }
+    let mut out = BlockOutcome::default();
+    let mut applied = [false; 4];
+    for t in 0..m {
+        let (done, rest) = u.split_at_mut(t * ns);
+        let ut = &mut rest[..ns];
+        let mut d = rows[t].dot(ut) + r[t];
+        for l in 0..t {
+            if !applied[l] {
+                continue;
+            }
+            let gl = &done[l * ns..(l + 1) * ns];
+            let c = rows[t].dot(gl);
+            d -= c * c;
+            for (a, b) in ut.iter_mut().zip(gl) {
+                *a -= c * b;
+            }
+        }
+        let nut = nu[t] - rows[t].dot(dx);
+        if !(d > 0.0 && d.is_finite()) {
+            out.rejected = true;
+            continue;
+        }
+        let s = 1.0 / d.sqrt();
+        let et = nut * s;
+        let mut sum = 0.0;
+        for v in ut.iter_mut() {
+            *v *= s;
+            sum += *v;
+        }
+        if !(sum.is_finite() && et.is_finite()) {
+            out.rejected = true;
+            continue;
+        }
+        for k in 0..ns {
+            let step = ut[k] * et;
+            x[k] += step;
+            dx[k] += step;
+        }
+        out.nis += et * et;
+        if t >= counted_from {
+            out.nis_counted += et * et;
+        }
+        out.dof += 1;
+        applied[t] = true;
+    }
+    let mut g: [&[f64]; 4] = [&[]; 4];
+    let mut k = 0;
+    for t in 0..m {
+        if applied[t] {
+            g[k] = &u[t * ns..(t + 1) * ns];
+            k += 1;
+        }
+    }
+    match k {
+        1 => downdate::<1>(p, ns, [g[0]]),
+        2 => downdate::<2>(p, ns, [g[0], g[1]]),
+        3 => downdate::<3>(p, ns, [g[0], g[1], g[2]]),
+        4 => downdate::<4>(p, ns, [g[0], g[1], g[2], g[3]]),
+        _ => {}
+    }
+    out
+}
+
+/// The NIS of a sensor's three rows (innovations `nu0` at the linearisation point,
+/// re-linearised by `dx`; variance `r` per axis) at the current `P`, nothing updated: fault
+/// detection of a sensor not used.
+fn watched_nis(
+    p: &[f64],
+    u: &mut [f64],
+    dx: &[f64],
+    ns: usize,
+    rows: &[Row<'_>; 3],
+    nu0: [f64; 3],
+    r: f64,
+) -> Option<f64> {
+    let (u0, rest) = u.split_at_mut(ns);
+    let (u1, rest) = rest.split_at_mut(ns);
+    let (u2, _) = rest.split_at_mut(ns);
+    let mut us: [&mut [f64]; 3] = [u0, u1, u2];
+    project(p, ns, rows, &mut us);
+    // S = H P Hᵀ + R by its LDLᵀ, the whitened innovations one after the other.
+    let mut s = [[0.0; 3]; 3];
+    for t in 0..3 {
+        for l in 0..=t {
+            s[t][l] = rows[t].dot(us[l]);
+        }
+        s[t][t] += r;
+    }
+    let mut nu: [f64; 3] = std::array::from_fn(|a| nu0[a] - rows[a].dot(dx));
+    let mut inv_d = [0.0; 3];
+    let mut nis = 0.0;
+    for t in 0..3 {
+        for l in 0..t {
+            let mut v = s[t][l];
+            for k in 0..l {
+                v -= s[t][k] * s[l][k] * inv_d[k];
+            }
+            s[t][l] = v;
+        }
+        let mut d = s[t][t];
+        for l in 0..t {
+            d -= s[t][l] * s[t][l] * inv_d[l];
+            nu[t] -= s[t][l] * inv_d[l] * nu[l];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        inv_d[t] = 1.0 / d;
+        nis += nu[t] * nu[t] * inv_d[t];
+    }
+    nis.is_finite().then_some(nis)
+}
+
 /// Parameters of [`EkfFull::new`]; `n = links.len()`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EkfFullParams {
@@ -379,6 +563,21 @@ pub struct EkfFullParams {
     pub accel_delay: f64,
     /// Initial standard deviations of `(q, q̇, q̈, q⃛, b)` (the diagonal of `P` at a reset).
     pub initial_std: [f64; 5],
+    /// Fuse a rate gyro per link (module doc, "Gyros"); its biases are 3 random-walk states
+    /// per gyro with `bias_states`, the nominal constants otherwise.
+    pub gyro: Option<GyroParams>,
+}
+
+/// The gyro part of [`EkfFull`] (from [`GyroParams`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct FullGyro {
+    sigma_g2: f64,
+    /// `δ − δ_g`: the gyro model is `ω_i + (δ − δ_g) ω̇_i` at `t − δ`.
+    shift: f64,
+    bias_density: f64,
+    /// Nominal biases, sensor 1..n (sensor axes).
+    nominal: Vec<Vector3<f64>>,
+    bias_var0: f64,
 }
 
 /// The full-chain EKF (module doc), `1 ≤ n ≤` [`MAX_JOINTS`].
@@ -404,10 +603,15 @@ pub struct EkfFull {
     /// Initial variances of `(q, q̇, q̈, q⃛, b)`.
     p0: [f64; 5],
     angles: Vec<AngleCache>,
+    /// Gyros, if fused.
+    gyro: Option<FullGyro>,
     // Work space, sized in `new`.
     tan: Vec<Tangent>,
     pred: Vec<Vector3<f64>>,
     hacc: Vec<f64>,
+    /// The gyros' model readings (without bias) and Jacobian rows, as `pred`, `hacc`.
+    pred_g: Vec<Vector3<f64>>,
+    hgyro: Vec<f64>,
     u: Vec<f64>,
     dx: Vec<f64>,
 }
@@ -417,7 +621,7 @@ impl EkfFull {
     ///
     /// # Errors
     /// [`ConfigError::JointCount`] unless `1 ≤ n ≤` [`MAX_JOINTS`]; [`ConfigError::Length`]
-    /// unless `nominal_bias` has n entries.
+    /// unless `nominal_bias` (and the gyros' `nominal_bias`) has n entries.
     pub fn new(params: &EkfFullParams) -> Result<Self, ConfigError> {
         let n = params.links.len();
         if !(1..=MAX_JOINTS).contains(&n) {
@@ -433,7 +637,19 @@ impl EkfFull {
                 joints: n,
             });
         }
-        let ns = if params.bias_states { 7 * n } else { 4 * n };
+        if let Some(g) = &params.gyro
+            && g.nominal_bias.len() != n
+        {
+            return Err(ConfigError::Length {
+                field: "gyro_biases",
+                len: g.nominal_bias.len(),
+                joints: n,
+            });
+        }
+        let gyro_states = params.bias_states && params.gyro.is_some();
+        let ns = 4 * n
+            + if params.bias_states { 3 * n } else { 0 }
+            + if gyro_states { 3 * n } else { 0 };
         let tau = params.encoder_lag;
         let mut f = Self {
             links: params.links.clone(),
@@ -451,9 +667,25 @@ impl EkfFull {
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
             p0: params.initial_std.map(|s| s * s),
             angles: vec![AngleCache::default(); n],
+            gyro: params.gyro.as_ref().map(|g| FullGyro {
+                sigma_g2: g.sigma_g * g.sigma_g,
+                shift: params.accel_delay - g.delay,
+                bias_density: g.bias_density,
+                nominal: g.nominal_bias.clone(),
+                bias_var0: g.bias_std * g.bias_std,
+            }),
             tan: vec![Tangent::default(); 3 * n],
             pred: vec![Vector3::zeros(); n],
             hacc: vec![0.0; 3 * n * 4 * n],
+            pred_g: vec![Vector3::zeros(); if params.gyro.is_some() { n } else { 0 }],
+            hgyro: vec![
+                0.0;
+                if params.gyro.is_some() {
+                    3 * n * 4 * n
+                } else {
+                    0
+                }
+            ],
             u: vec![0.0; 4 * ns],
             dx: vec![0.0; ns],
         };
@@ -469,7 +701,8 @@ impl EkfFull {
         self.links.len()
     }
 
-    /// The number of states `N` (`7n` with bias states, `4n` without).
+    /// The number of states `N` (`7n` with bias states, `10n` with gyro-bias states too, `4n`
+    /// without).
     #[must_use]
     pub fn state_count(&self) -> usize {
         self.ns
@@ -524,7 +757,33 @@ impl EkfFull {
         }
     }
 
-    /// Re-initialise joint `i`: `x_i = [q, 0, 0, 0]`, its bias nominal, its rows and columns of
+    /// Whether the gyros are fused.
+    #[must_use]
+    pub fn uses_gyro(&self) -> bool {
+        self.gyro.is_some()
+    }
+
+    /// First state of the gyro biases (with gyros and bias states).
+    fn gyro_base(&self) -> Option<usize> {
+        (self.bias_states && self.gyro.is_some()).then(|| 7 * self.links.len())
+    }
+
+    /// Gyro bias of link `i` (sensor axes; estimated, or the nominal constant without bias
+    /// states; zero without gyros).
+    #[must_use]
+    #[inline]
+    pub fn gyro_bias(&self, i: usize) -> Vector3<f64> {
+        match (self.gyro_base(), &self.gyro) {
+            (Some(b), _) => {
+                let b = b + 3 * i;
+                Vector3::new(self.x[b], self.x[b + 1], self.x[b + 2])
+            }
+            (None, Some(g)) => g.nominal[i],
+            (None, None) => Vector3::zeros(),
+        }
+    }
+
+    /// Re-initialise joint `i`: `x_i = [q, 0, 0, 0]`, its biases nominal, its rows and columns of
     /// `P` zero but for the initial variances on the diagonal (no correlation with the other
     /// joints: `P` stays positive definite).
     pub fn reset_joint(&mut self, i: usize, q: f64) {
@@ -536,13 +795,24 @@ impl EkfFull {
                 self.x[b + k] = self.nominal_bias[i][k];
             }
         }
+        let gyro_base = self.gyro_base();
+        let n = self.links.len();
+        if let (Some(b), Some(g)) = (gyro_base, &self.gyro) {
+            for k in 0..3 {
+                self.x[b + 3 * i + k] = g.nominal[i][k];
+            }
+        }
         let kn = 4 * self.links.len();
         let (nb, p0) = (if self.bias_states { 3 } else { 0 }, self.p0);
-        let states = (0..4 + nb).map(|k| {
+        let ng = if gyro_base.is_some() { 3 } else { 0 };
+        let var_g = self.gyro.as_ref().map_or(0.0, |g| g.bias_var0);
+        let states = (0..4 + nb + ng).map(|k| {
             if k < 4 {
                 (4 * i + k, p0[k])
-            } else {
+            } else if k < 4 + nb {
                 (kn + 3 * i + k - 4, p0[4])
+            } else {
+                (7 * n + 3 * i + k - 7, var_g)
             }
         });
         for (s, var) in states {
@@ -551,6 +821,21 @@ impl EkfFull {
                 self.p[k * ns + s] = 0.0;
             }
             self.p[s * ns + s] = var;
+        }
+    }
+
+    /// After an isolated sensor of link `i` (a gyro found faulty): the motion states
+    /// `(q̇, q̈, q⃛)` of joints 1..=i, which its faulty samples moved, get their initial variances
+    /// added to `P`'s diagonal (a positive semi-definite addition: `P` stays positive
+    /// definite), so that the healthy sensors take them back within a few steps instead of the
+    /// filter trusting the corrupted estimate (and their innovations blaming the next sensor).
+    pub fn inflate_motion(&mut self, i: usize) {
+        let ns = self.ns;
+        for j in 0..=i.min(self.links.len() - 1) {
+            for k in 1..4 {
+                let s = 4 * j + k;
+                self.p[s * ns + s] += self.p0[k];
+            }
         }
     }
 
@@ -619,8 +904,9 @@ impl EkfFull {
             }
         }
         let qb = self.bias_density * h;
+        let qg = self.gyro.as_ref().map_or(0.0, |g| g.bias_density * h);
         for s in kn..ns {
-            p[s * ns + s] += qb;
+            p[s * ns + s] += if s < 7 * n { qb } else { qg };
         }
         // The lower triangle from the upper one.
         for c in 0..ns {
@@ -631,19 +917,21 @@ impl EkfFull {
     }
 
     /// One step: predict over `h`, then update with every valid sensor, joint 1 → n (module
-    /// doc). `q_meas`/`acc` are the raw readings, `valid` says which to use; `reports[i]`
-    /// receives joint i's part: the NIS of its rows (their whitened innovations, in the order
-    /// of the sequential update: the sum over the joints is the batch NIS), their count, and
-    /// whether a row was rejected (innovation variance not positive or a non-finite gain).
-    /// Allocates nothing.
+    /// doc). `q_meas`/`acc`/`gyro` are the raw readings (`gyro` used only if the gyros are
+    /// fused), `valid` says which to use; `reports[i]` receives joint i's part: the NIS of its
+    /// rows (their whitened innovations, in the order of the sequential update: the sum over the
+    /// joints is the batch NIS), their count, the accelerometer's and the gyro's own NIS and
+    /// model readings, and whether a row was rejected (innovation variance not positive or a
+    /// non-finite gain). Allocates nothing.
     ///
     /// # Panics
-    /// If `q_meas`, `acc`, `valid`'s vectors or `reports` have fewer than n entries.
+    /// If `q_meas`, `acc`, `gyro`, `valid`'s vectors or `reports` have fewer than n entries.
     pub fn step(
         &mut self,
         h: f64,
         q_meas: &[f64],
         acc: &[Vector3<f64>],
+        gyro: Option<&[Vector3<f64>]>,
         valid: &SensorValidity,
         reports: &mut [JointReport],
     ) {
@@ -654,6 +942,7 @@ impl EkfFull {
             (f.data.0, q.data.0)
         };
         self.predict(&f, &q, h);
+        let gyro = gyro.filter(|_| self.gyro.is_some());
         chain_model(
             &self.links,
             &self.gravity,
@@ -663,11 +952,16 @@ impl EkfFull {
             &mut self.tan,
             &mut self.pred,
             &mut self.hacc,
+            match (&self.gyro, gyro) {
+                (Some(g), Some(_)) => Some((g.shift, &mut self.pred_g[..], &mut self.hgyro[..])),
+                _ => None,
+            },
         );
         // Innovations at the predicted state (the linearisation point); later rows are
         // re-linearised by h·Δx, Δx the change of the state by the rows before them.
         self.dx.fill(0.0);
         let e = self.encoder_row;
+        let gyro_base = self.gyro_base();
         for i in 0..n {
             let mut report = JointReport::default();
             let mut rows_buf = [Row {
@@ -692,169 +986,97 @@ impl EkfFull {
             let enc_rows = m;
             let bias = self.bias(i);
             report.acc_model = self.pred[i] + bias;
+            let acc_rows: [Row<'_>; 3] = std::array::from_fn(|a| {
+                let o = (3 * i + a) * kn;
+                Row {
+                    s0: 0,
+                    coef: &self.hacc[o..o + 4 * (i + 1)],
+                    extra: self.bias_states.then_some(kn + 3 * i + a),
+                }
+            });
+            let acc_nu: [f64; 3] = std::array::from_fn(|a| acc[i][a] - report.acc_model[a]);
             if valid.accel[i] {
                 for a in 0..3 {
-                    let o = (3 * i + a) * kn;
-                    rows_buf[m] = Row {
-                        s0: 0,
-                        coef: &self.hacc[o..o + 4 * (i + 1)],
-                        extra: self.bias_states.then_some(kn + 3 * i + a),
-                    };
-                    nu[m] = acc[i][a] - (self.pred[i][a] + bias[a]);
+                    rows_buf[m] = acc_rows[a];
+                    nu[m] = acc_nu[a];
                     r[m] = self.sigma_a2;
                     m += 1;
                 }
             }
-            if m == 0 {
-                if valid.monitor_accel[i] {
-                    report.acc_nis = self.watched_nis(i, acc, kn, ns);
-                }
-                reports[i] = report;
-                continue;
-            }
-            let rows = &rows_buf[..m];
-            // Projections u_t = P h_t of the block (the encoder row has its own segment).
-            {
-                let (u0, rest) = self.u.split_at_mut(ns);
-                let (u1, rest) = rest.split_at_mut(ns);
-                let (u2, u3) = rest.split_at_mut(ns);
-                let mut us: [&mut [f64]; 4] = [u0, u1, u2, u3];
-                if enc_rows == 1 {
-                    project(&self.p, ns, &rows[..1], &mut us[..1]);
-                }
-                if m > enc_rows {
-                    project(&self.p, ns, &rows[enc_rows..], &mut us[enc_rows..m]);
+            if m > 0 {
+                let o = update_block(
+                    &mut self.x,
+                    &mut self.p,
+                    &mut self.u,
+                    &mut self.dx,
+                    ns,
+                    &rows_buf[..m],
+                    &nu[..m],
+                    &r[..m],
+                    enc_rows,
+                );
+                report.nis = o.nis;
+                report.dof = o.dof;
+                report.rejected = o.rejected;
+                if valid.accel[i] {
+                    report.acc_nis = (!o.rejected).then_some(o.nis_counted);
                 }
             }
-            // Sequential rows by the LDLᵀ recursion: ũ_t = u_t − Σ_{l<t} g_l (h_t·g_l),
-            // d_t = h_t·u_t + r_t − Σ_{l<t} (h_t·g_l)², g_t = ũ_t/√d_t.
-            let mut applied = [false; 4];
-            let mut nis = 0.0;
-            let mut nis_acc = 0.0;
-            let mut dof = 0u8;
-            let x = &mut self.x;
-            let dx = &mut self.dx;
-            for t in 0..m {
-                let (done, rest) = self.u.split_at_mut(t * ns);
-                let ut = &mut rest[..ns];
-                let mut d = rows[t].dot(ut) + r[t];
-                for l in 0..t {
-                    if !applied[l] {
-                        continue;
-                    }
-                    let gl = &done[l * ns..(l + 1) * ns];
-                    let c = rows[t].dot(gl);
-                    d -= c * c;
-                    for (a, b) in ut.iter_mut().zip(gl) {
-                        *a -= c * b;
-                    }
-                }
-                let nut = nu[t] - rows[t].dot(dx);
-                if !(d > 0.0 && d.is_finite()) {
-                    report.rejected = true;
-                    continue;
-                }
-                let s = 1.0 / d.sqrt();
-                let et = nut * s;
-                let mut sum = 0.0;
-                for v in ut.iter_mut() {
-                    *v *= s;
-                    sum += *v;
-                }
-                if !(sum.is_finite() && et.is_finite()) {
-                    report.rejected = true;
-                    continue;
-                }
-                for k in 0..ns {
-                    let step = ut[k] * et;
-                    x[k] += step;
-                    dx[k] += step;
-                }
-                nis += et * et;
-                if t >= enc_rows {
-                    nis_acc += et * et;
-                }
-                dof += 1;
-                applied[t] = true;
-            }
-            // P ← P − Σ_t g_t g_tᵀ over the applied rows.
-            let mut g: [&[f64]; 4] = [&[]; 4];
-            let mut k = 0;
-            for t in 0..m {
-                if applied[t] {
-                    g[k] = &self.u[t * ns..(t + 1) * ns];
-                    k += 1;
-                }
-            }
-            match k {
-                1 => downdate::<1>(&mut self.p, ns, [g[0]]),
-                2 => downdate::<2>(&mut self.p, ns, [g[0], g[1]]),
-                3 => downdate::<3>(&mut self.p, ns, [g[0], g[1], g[2]]),
-                4 => downdate::<4>(&mut self.p, ns, [g[0], g[1], g[2], g[3]]),
-                _ => {}
-            }
-            report.nis = nis;
-            report.dof = dof;
-            if valid.accel[i] {
-                report.acc_nis = (!report.rejected).then_some(nis_acc);
-            } else if valid.monitor_accel[i] {
+            if !valid.accel[i] && valid.monitor_accel[i] {
                 // Watched, not used (fault detection): its NIS after the encoder row.
-                report.acc_nis = self.watched_nis(i, acc, kn, ns);
+                report.acc_nis = watched_nis(
+                    &self.p,
+                    &mut self.u,
+                    &self.dx,
+                    ns,
+                    &acc_rows,
+                    acc_nu,
+                    self.sigma_a2,
+                );
+            }
+            // The gyro's three rows (module doc, "Gyros"), a block of their own after the
+            // encoder's and the accelerometer's.
+            if let (Some(g), Some(readings)) = (&self.gyro, gyro) {
+                let bias_g = match gyro_base {
+                    Some(b) => {
+                        let b = b + 3 * i;
+                        Vector3::new(self.x[b], self.x[b + 1], self.x[b + 2])
+                    }
+                    None => g.nominal[i],
+                };
+                report.gyro_model = self.pred_g[i] + bias_g;
+                let rows: [Row<'_>; 3] = std::array::from_fn(|a| {
+                    let o = (3 * i + a) * kn;
+                    Row {
+                        s0: 0,
+                        coef: &self.hgyro[o..o + 4 * (i + 1)],
+                        extra: gyro_base.map(|b| b + 3 * i + a),
+                    }
+                });
+                let nu_g: [f64; 3] = std::array::from_fn(|a| readings[i][a] - report.gyro_model[a]);
+                if valid.gyro[i] {
+                    let o = update_block(
+                        &mut self.x,
+                        &mut self.p,
+                        &mut self.u,
+                        &mut self.dx,
+                        ns,
+                        &rows,
+                        &nu_g,
+                        &[g.sigma_g2; 3],
+                        0,
+                    );
+                    report.nis += o.nis;
+                    report.dof += o.dof;
+                    report.rejected |= o.rejected;
+                    report.gyro_nis = (!o.rejected).then_some(o.nis_counted);
+                } else if valid.monitor_gyro[i] {
+                    report.gyro_nis =
+                        watched_nis(&self.p, &mut self.u, &self.dx, ns, &rows, nu_g, g.sigma_g2);
+                }
             }
             reports[i] = report;
         }
-    }
-
-    /// The NIS of accelerometer `i`'s three rows at the current state and covariance
-    /// (re-linearised by `dx`), nothing updated: fault detection of a sensor not used.
-    fn watched_nis(&mut self, i: usize, acc: &[Vector3<f64>], kn: usize, ns: usize) -> Option<f64> {
-        let bias = self.bias(i);
-        let rows: [Row<'_>; 3] = std::array::from_fn(|a| {
-            let o = (3 * i + a) * kn;
-            Row {
-                s0: 0,
-                coef: &self.hacc[o..o + 4 * (i + 1)],
-                extra: self.bias_states.then_some(kn + 3 * i + a),
-            }
-        });
-        let (u0, rest) = self.u.split_at_mut(ns);
-        let (u1, rest) = rest.split_at_mut(ns);
-        let (u2, _) = rest.split_at_mut(ns);
-        let mut us: [&mut [f64]; 3] = [u0, u1, u2];
-        project(&self.p, ns, &rows, &mut us);
-        // S = H P Hᵀ + R by its LDLᵀ, the whitened innovations one after the other.
-        let mut s = [[0.0; 3]; 3];
-        for t in 0..3 {
-            for l in 0..=t {
-                s[t][l] = rows[t].dot(us[l]);
-            }
-            s[t][t] += self.sigma_a2;
-        }
-        let mut nu: [f64; 3] = std::array::from_fn(|a| {
-            acc[i][a] - (self.pred[i][a] + bias[a]) - rows[a].dot(&self.dx)
-        });
-        let mut inv_d = [0.0; 3];
-        let mut nis = 0.0;
-        for t in 0..3 {
-            for l in 0..t {
-                let mut v = s[t][l];
-                for k in 0..l {
-                    v -= s[t][k] * s[l][k] * inv_d[k];
-                }
-                s[t][l] = v;
-            }
-            let mut d = s[t][t];
-            for l in 0..t {
-                d -= s[t][l] * s[t][l] * inv_d[l];
-                nu[t] -= s[t][l] * inv_d[l] * nu[l];
-            }
-            if !(d > 0.0 && d.is_finite()) {
-                return None;
-            }
-            inv_d[t] = 1.0 / d;
-            nis += nu[t] * nu[t] * inv_d[t];
-        }
-        nis.is_finite().then_some(nis)
     }
 
     /// The model readings (without bias) and the accelerometer Jacobian `∂(^S a_1..n)/∂x`
@@ -865,6 +1087,29 @@ impl EkfFull {
     /// If `x` has not `N` entries.
     #[must_use]
     pub fn accel_model(&self, x: &[f64]) -> (Vec<Vector3<f64>>, DMatrix<f64>) {
+        let (acc, _) = self.models(x);
+        acc
+    }
+
+    /// As [`Self::accel_model`], for the gyros' readings `^S R_i (ω_i + (δ − δ_g) ω̇_i)` and
+    /// their Jacobian (the gyro-bias columns included); `None` without gyros.
+    ///
+    /// # Panics
+    /// If `x` has not `N` entries.
+    #[must_use]
+    pub fn gyro_model(&self, x: &[f64]) -> Option<(Vec<Vector3<f64>>, DMatrix<f64>)> {
+        self.models(x).1
+    }
+
+    /// [`Self::accel_model`] and [`Self::gyro_model`].
+    #[allow(clippy::type_complexity)]
+    fn models(
+        &self,
+        x: &[f64],
+    ) -> (
+        (Vec<Vector3<f64>>, DMatrix<f64>),
+        Option<(Vec<Vector3<f64>>, DMatrix<f64>)>,
+    ) {
         assert_eq!(x.len(), self.ns, "state of {} entries", self.ns);
         let n = self.links.len();
         let kn = 4 * n;
@@ -872,6 +1117,8 @@ impl EkfFull {
         let mut tan = vec![Tangent::default(); 3 * n];
         let mut pred = vec![Vector3::zeros(); n];
         let mut hacc = vec![0.0; 3 * n * kn];
+        let mut pred_g = vec![Vector3::zeros(); n];
+        let mut hgyro = vec![0.0; 3 * n * kn];
         chain_model(
             &self.links,
             &self.gravity,
@@ -881,22 +1128,32 @@ impl EkfFull {
             &mut tan,
             &mut pred,
             &mut hacc,
+            self.gyro
+                .as_ref()
+                .map(|g| (g.shift, &mut pred_g[..], &mut hgyro[..])),
         );
-        let jac = DMatrix::from_fn(3 * n, self.ns, |row, c| {
-            let i = row / 3;
-            if c < kn {
-                if c < 4 * (i + 1) {
-                    hacc[row * kn + c]
+        let jacobian = |h: &[f64], bias: Option<usize>| {
+            DMatrix::from_fn(3 * n, self.ns, |row, c| {
+                let i = row / 3;
+                if c < kn {
+                    if c < 4 * (i + 1) {
+                        h[row * kn + c]
+                    } else {
+                        0.0
+                    }
+                } else if bias.is_some_and(|b| c == b + row) {
+                    1.0
                 } else {
                     0.0
                 }
-            } else if self.bias_states && c == kn + row {
-                1.0
-            } else {
-                0.0
-            }
-        });
-        (pred, jac)
+            })
+        };
+        let acc = (pred, jacobian(&hacc, self.bias_states.then_some(kn)));
+        let gyro = self
+            .gyro
+            .is_some()
+            .then(|| (pred_g, jacobian(&hgyro, self.gyro_base())));
+        (acc, gyro)
     }
 }
 
@@ -906,6 +1163,10 @@ mod tests {
     use kinematics::DhJoint;
 
     fn filter(joints: &[JointFrame], bias_states: bool) -> EkfFull {
+        filter_with(joints, bias_states, false)
+    }
+
+    fn filter_with(joints: &[JointFrame], bias_states: bool, gyro: bool) -> EkfFull {
         let n = joints.len();
         let links = (0..n)
             .map(|i| {
@@ -930,11 +1191,18 @@ mod tests {
             nominal_bias: vec![Vector3::new(0.01, -0.02, 0.03); n],
             accel_delay: 7.5e-4,
             initial_std: [1e-3, 1.0, 10.0, 300.0, 0.3],
+            gyro: gyro.then(|| GyroParams {
+                sigma_g: 3e-3,
+                delay: 1e-3,
+                bias_density: 1e-6,
+                nominal_bias: vec![Vector3::new(-0.01, 0.02, 0.005); n],
+                bias_std: 0.02,
+            }),
         })
         .expect("valid")
     }
 
-    /// The forward-mode Jacobian of every accelerometer reading equals central finite
+    /// The forward-mode Jacobian of every accelerometer and gyro reading equals central finite
     /// differences, on the Table I arm, the Panda and the Panda written as placements.
     #[test]
     fn exact_jacobian_matches_central_differences() {
@@ -955,8 +1223,9 @@ mod tests {
             ("panda placements", placements),
             ("three joints", dh3),
         ] {
-            for bias_states in [true, false] {
-                let f = filter(&joints, bias_states);
+            for (bias_states, gyro) in [(true, false), (false, false), (true, true), (false, true)]
+            {
+                let f = filter_with(&joints, bias_states, gyro);
                 let ns = f.state_count();
                 let x: Vec<f64> = (0..ns)
                     .map(|k| {
@@ -964,6 +1233,9 @@ mod tests {
                     })
                     .collect();
                 let (_, jac) = f.accel_model(&x);
+                let gyro_jac = f.gyro_model(&x).map(|(_, j)| j);
+                assert_eq!(gyro_jac.is_some(), gyro);
+                let gyro_base = 4 * joints.len() + if bias_states { 3 * joints.len() } else { 0 };
                 let mut worst: f64 = 0.0;
                 for c in 0..ns {
                     let step = if c % 4 == 3 && c < 4 * joints.len() {
@@ -976,6 +1248,21 @@ mod tests {
                     xm[c] -= step;
                     let (yp, _) = f.accel_model(&xp);
                     let (ym, _) = f.accel_model(&xm);
+                    if let Some(gj) = &gyro_jac {
+                        let (gp, _) = f.gyro_model(&xp).expect("gyros");
+                        let (gm, _) = f.gyro_model(&xm).expect("gyros");
+                        for row in 0..3 * joints.len() {
+                            let (i, a) = (row / 3, row % 3);
+                            let bias = if bias_states && c == gyro_base + row {
+                                1.0
+                            } else {
+                                0.0
+                            };
+                            let fd = (gp[i][a] - gm[i][a]) / (2.0 * step) + bias;
+                            let err = (fd - gj[(row, c)]).abs() / (1.0 + fd.abs());
+                            worst = worst.max(err);
+                        }
+                    }
                     for row in 0..3 * joints.len() {
                         let (i, a) = (row / 3, row % 3);
                         // The bias enters the reading y = ^Sa + b, not the model: add it.
@@ -991,7 +1278,7 @@ mod tests {
                 }
                 assert!(
                     worst < 1e-6,
-                    "{name} (bias states {bias_states}): {worst:e}"
+                    "{name} (bias states {bias_states}, gyros {gyro}): {worst:e}"
                 );
             }
         }
@@ -1012,7 +1299,7 @@ mod tests {
                 .map(|i| Vector3::new(0.1 * (t + i as f64).cos(), 9.81 * (0.2 * t).cos(), 0.3))
                 .collect();
             let h = if k % 3 == 0 { 5e-4 } else { 1e-3 };
-            f.step(h, &q, &acc, &valid, &mut reports);
+            f.step(h, &q, &acc, None, &valid, &mut reports);
         }
         let p = f.covariance_matrix();
         assert!(p.iter().all(|v| v.is_finite()));

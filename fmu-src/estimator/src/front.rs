@@ -311,6 +311,17 @@ impl JointStateEstimator {
         config.validate()?;
         let c = &config;
         let n = c.joint_count();
+        let gyro = c.use_gyro.then(|| GyroParams {
+            sigma_g: c.sigma_g,
+            delay: c.gyro_delay,
+            bias_density: c.gyro_bias_density,
+            nominal_bias: if c.gyro_biases.is_empty() {
+                vec![Vector3::zeros(); n]
+            } else {
+                c.gyro_biases.clone()
+            },
+            bias_std: c.initial_std.gyro_bias,
+        });
         let mut filters = match c.kind {
             EstimatorKind::Ekf => {
                 let joints = c.chain.joints();
@@ -331,17 +342,6 @@ impl JointStateEstimator {
                     accel_delay: c.accelerometer_delay,
                     virtual_variance_scale: c.virtual_sensor_variance_scale,
                 };
-                let gyro = c.use_gyro.then(|| GyroParams {
-                    sigma_g: c.sigma_g,
-                    delay: c.gyro_delay,
-                    bias_density: c.gyro_bias_density,
-                    nominal_bias: if c.gyro_biases.is_empty() {
-                        vec![Vector3::zeros(); n]
-                    } else {
-                        c.gyro_biases.clone()
-                    },
-                    bias_std: c.initial_std.gyro_bias,
-                });
                 if c.bias_states
                     && let Some(g) = &gyro
                 {
@@ -378,6 +378,7 @@ impl JointStateEstimator {
                     nominal_bias: c.sensor_biases.clone(),
                     accel_delay: c.accelerometer_delay,
                     initial_std: [s.q, s.qd, s.qdd, s.qddd, s.bias],
+                    gyro,
                 })?))
             }
             EstimatorKind::Kf => Filters::Kf(vec![
@@ -422,10 +423,9 @@ impl JointStateEstimator {
                 Filters::Levant(vec![Levant::new(c.levant_lipschitz, c.levant_substeps); n])
             }
         };
-        let chain = c.kind == EstimatorKind::Ekf;
-        let gyro = chain && c.use_gyro;
+        let watched = matches!(c.kind, EstimatorKind::Ekf | EstimatorKind::EkfFull);
+        let gyro = watched && c.use_gyro;
         let fd = &c.fault_detection;
-        let watched = chain || c.kind == EstimatorKind::EkfFull;
         let (acc_monitor, gyro_monitor) = if watched && fd.enabled {
             (
                 Some(FaultMonitor::new(
@@ -560,7 +560,8 @@ impl JointStateEstimator {
     }
 
     /// [`Self::step`] with the links' gyro readings (sensor axes \[rad/s\], n of them; any
-    /// non-finite axis: not used this step), fused by `ekf` with `use_gyro` (ignored otherwise).
+    /// non-finite axis: not used this step), fused by `ekf` and `ekf_full` with `use_gyro`
+    /// (ignored otherwise).
     ///
     /// # Panics
     /// As [`Self::step`]; also if `gyro` has not n entries.
@@ -574,7 +575,7 @@ impl JointStateEstimator {
         self.step_imu(h, m, Some(gyro))
     }
 
-    /// Whether this estimator fuses gyros (`ekf` with `use_gyro`).
+    /// Whether this estimator fuses gyros (`ekf` or `ekf_full` with `use_gyro`).
     #[must_use]
     pub fn uses_gyro(&self) -> bool {
         self.gyro
@@ -605,6 +606,7 @@ impl JointStateEstimator {
             Filters::Ekf(c) => c.gyro_bias(i),
             Filters::EkfNoBias(c) => c.gyro_bias(i),
             Filters::EkfGyro(c) => c.gyro_bias(i),
+            Filters::EkfFull(f) => f.gyro_bias(i),
             _ => Vector3::zeros(),
         }
     }
@@ -742,7 +744,7 @@ impl JointStateEstimator {
             Filters::EkfGyro(chain) => {
                 chain.step_imu(h, &m.q_meas, &m.acc, gyro, valid, reports);
             }
-            Filters::EkfFull(f) => f.step(h, &m.q_meas, &m.acc, valid, reports),
+            Filters::EkfFull(f) => f.step(h, &m.q_meas, &m.acc, gyro, valid, reports),
             Filters::Kf(f) => kf_step(f, h, &enc, fresh, reports),
             Filters::CaKf(f) => kf_step(f, h, &enc, fresh, reports),
             Filters::Fd(f) => f.iter_mut().enumerate().for_each(|(i, f)| {
@@ -873,12 +875,21 @@ impl JointStateEstimator {
         // failing in this step only the most severe one counts (`(link, gyro)`).
         let full = matches!(self.filters, Filters::EkfFull(_));
         let mut worst: Option<(usize, bool, (u8, f64))> = None;
-        if full && let Some(am) = &self.acc_monitor {
-            for i in 0..n {
-                if acc_fail[i] && !am.faulty(i) {
-                    let sev = am.severity(i);
-                    if worst.is_none_or(|(_, _, w)| sev.0 > w.0 || (sev.0 == w.0 && sev.1 > w.1)) {
-                        worst = Some((i, false, sev));
+        if full {
+            let monitors = [
+                (&self.acc_monitor, &acc_fail, false),
+                (&self.gyro_monitor, &gyro_fail, true),
+            ];
+            for (mon, fail, is_gyro) in monitors {
+                let Some(mon) = mon else { continue };
+                for i in 0..n {
+                    if fail[i] && !mon.faulty(i) {
+                        let sev = mon.severity(i);
+                        if worst
+                            .is_none_or(|(_, _, w)| sev.0 > w.0 || (sev.0 == w.0 && sev.1 > w.1))
+                        {
+                            worst = Some((i, is_gyro, sev));
+                        }
                     }
                 }
             }
@@ -902,7 +913,8 @@ impl JointStateEstimator {
                 _ => (false, false),
             };
             let mut fault_here = false;
-            let acc_held = acc_held || (full && worst.is_some_and(|(w, _, _)| w != i));
+            let acc_held = acc_held || (full && worst.is_some_and(|(w, g, _)| w != i || g));
+            let gyro_held = gyro_held || (full && worst.is_some_and(|(w, g, _)| w != i || !g));
             if let Some(mon) = &mut self.acc_monitor {
                 match mon.decide(i, h, acc_fail[i], upstream || acc_held) {
                     Change::None => {}
@@ -923,6 +935,11 @@ impl JointStateEstimator {
                     Change::Fault => {
                         est.flags[i].insert(JointFlags::GYRO_FAULT);
                         fault_here = true;
+                        // `ekf_full`: the faulty gyro's samples moved every joint it informs;
+                        // their motion states forget them (`EkfFull::inflate_motion`).
+                        if let Filters::EkfFull(f) = &mut self.filters {
+                            f.inflate_motion(i);
+                        }
                         changed = true;
                     }
                     Change::Recovered => {
@@ -939,6 +956,9 @@ impl JointStateEstimator {
                     self.monitors.fill(NisMonitor::default());
                     for j in 0..i {
                         if let Some(mon) = &mut self.acc_monitor {
+                            mon.clear_window(j);
+                        }
+                        if let Some(mon) = &mut self.gyro_monitor {
                             mon.clear_window(j);
                         }
                     }

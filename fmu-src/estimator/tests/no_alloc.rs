@@ -157,6 +157,8 @@ fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
             (EstimatorKind::Ekf, true, true),
             (EstimatorKind::Ekf, false, true),
             (EstimatorKind::EkfFull, true, false),
+            (EstimatorKind::EkfFull, true, true),
+            (EstimatorKind::EkfFull, false, true),
         ] {
             let config = EstimatorConfig {
                 bias_states,

@@ -661,6 +661,7 @@ impl Predictor {
             nominal_bias: vec![Vector3::zeros(); n],
             accel_delay: nz.accel_delay,
             initial_std: [1e-3, 1.0, 10.0, 300.0, 0.3],
+            gyro: None,
         };
         let filter = EkfFull::new(&params).map_err(|e| PlacementError::Invalid(e.to_string()))?;
         let ns = 4 * n;
