@@ -230,6 +230,7 @@ pub fn config_for(
     c.fault_detection.enabled = values.get_boolean(h.fault_detection);
     c.fault_detection.false_alarm_rate = values.get(h.false_alarm_rate);
     c.fault_detection.recovery_time = values.get(h.recovery_time);
+    c.smoother_lag = values.get(h.smoother_lag);
     Ok(c)
 }
 
@@ -300,6 +301,13 @@ impl Estimator {
             h.isolated_sensors,
             e.isolated_sensors.min(i32::MAX as u32) as i32,
         );
+        let s = &e.smoothed;
+        values.set_block(h.q_smooth, &s.q);
+        values.set_block(h.qd_smooth, &s.qd);
+        values.set_block(h.qdd_smooth, &s.qdd);
+        values.set_block(h.q_smooth_std, &s.q_std);
+        values.set_block(h.qd_smooth_std, &s.qd_std);
+        values.set_block(h.qdd_smooth_std, &s.qdd_std);
     }
 }
 

@@ -154,6 +154,14 @@ pub struct Vars {
     pub sensor_ok: Vec<BooleanVar>,
     pub gyro_ok: Vec<BooleanVar>,
     pub isolated_sensors: IntegerVar,
+    /// Issue 13: `smoother_lag` and the smoothed outputs at `t − smoother_lag`.
+    pub smoother_lag: RealVar,
+    pub q_smooth: RealBlock,
+    pub qd_smooth: RealBlock,
+    pub qdd_smooth: RealBlock,
+    pub q_smooth_std: RealBlock,
+    pub qd_smooth_std: RealBlock,
+    pub qdd_smooth_std: RealBlock,
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -658,7 +666,7 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
     let fd = &c.fault_detection;
     let fault_detection = b.boolean(
         Var::boolean_parameter("fault_detection", fd.enabled).description(
-            "ekf: watch each accelerometer (and gyro) through its normalised innovations (windowed chi-square and stuck tests, with hysteresis); a sensor found faulty is not used (its joint falls back on its encoder-driven model) until it behaves again for fault_detection.recovery_time",
+            "ekf, ekf_full: watch each accelerometer (and gyro) through its normalised innovations (windowed chi-square and stuck tests, with hysteresis); a sensor found faulty is not used (its joint falls back on its encoder-driven model) until it behaves again for fault_detection.recovery_time",
         ),
     );
     let false_alarm_rate = real_p(
@@ -717,6 +725,43 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
             .depends_on(all_inputs.clone())
             .description("Sensors (accelerometers and gyros) isolated by the fault detection now"),
     );
+    // Issue 13, appended after every earlier variable.
+    let smoother_lag = real_p(
+        &mut b,
+        "smoother_lag",
+        c.smoother_lag,
+        Some("s"),
+        "Fixed-lag smoothing (kf, ekf, ekf_full; 0 = off, up to 0.1): the *_smooth outputs are the estimate of the state at t - smoother_lag, smoothed by RTS over the last smoother_lag (delayed by it); with 0 they equal the filtered outputs",
+    );
+    let smooth_out = |b: &mut InterfaceBuilder, name: &str, unit: &str, what: &str| {
+        b.reals(n, |i| {
+            Var::real_output(format!("{name}[{i}]"))
+                .unit(unit)
+                .depends_on(all_inputs.clone())
+                .description(format!("{what}, joint {i}, at t - smoother_lag (delayed)"))
+        })
+    };
+    let q_smooth = smooth_out(&mut b, "q_smooth", "rad", "Smoothed link position");
+    let qd_smooth = smooth_out(&mut b, "qd_smooth", "rad/s", "Smoothed link velocity");
+    let qdd_smooth = smooth_out(&mut b, "qdd_smooth", "rad/s2", "Smoothed link acceleration");
+    let q_smooth_std = smooth_out(
+        &mut b,
+        "q_smooth_std",
+        "rad",
+        "Standard deviation of the smoothed position",
+    );
+    let qd_smooth_std = smooth_out(
+        &mut b,
+        "qd_smooth_std",
+        "rad/s",
+        "Standard deviation of the smoothed velocity",
+    );
+    let qdd_smooth_std = smooth_out(
+        &mut b,
+        "qdd_smooth_std",
+        "rad/s2",
+        "Standard deviation of the smoothed acceleration",
+    );
     let vars = Vars {
         n,
         estimator,
@@ -768,6 +813,13 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
         sensor_ok,
         gyro_ok,
         isolated_sensors,
+        smoother_lag,
+        q_smooth,
+        qd_smooth,
+        qdd_smooth,
+        q_smooth_std,
+        qd_smooth_std,
+        qdd_smooth_std,
     };
     (b.build(), vars)
 }

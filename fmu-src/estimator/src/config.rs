@@ -291,7 +291,16 @@ pub struct EstimatorConfig {
     pub gyro_biases: Vec<Vector3<f64>>,
     /// Sensor fault detection and isolation (issue 15; off by default): [`crate::fault`].
     pub fault_detection: FaultDetectionConfig,
+    /// Fixed-lag smoothing (issue 13) \[s\]: `0` off (the default), up to
+    /// [`MAX_SMOOTHER_LAG`]. With a lag `L` the estimate also carries the smoothed state at
+    /// `t − L` (`Estimate::smoothed`): each joint's `(q, q̇, q̈, q⃛)` of the `kf`, `ekf` or
+    /// `ekf_full` posterior smoothed back over the last `L` by RTS ([`crate::smoother`];
+    /// `METHOD.md` §14). The other kinds ignore it.
+    pub smoother_lag: f64,
 }
+
+/// The longest [`EstimatorConfig::smoother_lag`] \[s\].
+pub const MAX_SMOOTHER_LAG: f64 = 0.1;
 
 /// Nominal sensor poses of the default robot (the Table I arm), link 1..7 `(d_S, θ_S, r_S, α_S)`: the same table as
 /// the plant's nominal mounting (`plant::default_nominal_poses`, which documents the design;
@@ -346,6 +355,7 @@ impl Default for EstimatorConfig {
             gyro_bias_density: 1e-6,
             gyro_biases: Vec::new(),
             fault_detection: FaultDetectionConfig::default(),
+            smoother_lag: 0.0,
         }
     }
 }
@@ -431,6 +441,16 @@ pub enum ConfigError {
         field: &'static str,
         /// The offending value.
         value: u64,
+        /// The accepted range, in words.
+        expected: &'static str,
+    },
+    /// A real number is out of its range.
+    #[error("{field} = {value} is out of range ({expected})")]
+    RealOutOfRange {
+        /// Field name.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
         /// The accepted range, in words.
         expected: &'static str,
     },
@@ -644,6 +664,13 @@ impl EstimatorConfig {
         non_negative("gyro_delay", self.gyro_delay)?;
         positive("gyro_bias_density", self.gyro_bias_density)?;
         positive("initial_std.gyro_bias", self.initial_std.gyro_bias)?;
+        if !(0.0..=MAX_SMOOTHER_LAG).contains(&self.smoother_lag) {
+            return Err(ConfigError::RealOutOfRange {
+                field: "smoother_lag",
+                value: self.smoother_lag,
+                expected: "0 (off) ..= 0.1 s",
+            });
+        }
         let f = &self.fault_detection;
         positive("fault_detection.false_alarm_rate", f.false_alarm_rate)?;
         if f.false_alarm_rate >= 0.5 {

@@ -13,12 +13,14 @@ use crate::baselines::{
     BackwardDifference, FdButterworth, JointDerivatives, Levant, SavitzkyGolay, impulse_noise_gains,
 };
 use crate::config::{ConfigError, EstimatorConfig, EstimatorKind};
+use crate::discrete::DiscreteModel;
 use crate::ekf::{
     EkfChain, EkfChainParams, GyroParams, JointReport, LinkGeometry, LinkKinematics, SensorValidity,
 };
 use crate::ekf_full::{EkfFull, EkfFullParams, FullLink};
 use crate::fault::{Change, FaultMonitor, Observation, SensorMonitor};
 use crate::kalman::{ConstantAccelerationKf, ConstantJerkKf, IntegratorKf};
+use crate::smoother::RtsSmoother;
 
 /// One step's sensor readings, joints 1..n (both vectors of length n: a caller keeps one
 /// [`Measurement::zeros`] and overwrites it each step).
@@ -180,6 +182,62 @@ pub struct Estimate {
     pub gyro_ok: Vec<bool>,
     /// Sensors isolated now (accelerometers and gyros).
     pub isolated_sensors: u32,
+    /// The smoothed state at `t − smoother_lag` ([`EstimatorConfig::smoother_lag`]); the
+    /// filtered estimate itself without smoothing.
+    pub smoothed: SmoothedEstimate,
+}
+
+/// The fixed-lag smoother's output: the state of each joint at `t − smoother_lag` given the
+/// measurements up to `t` (`METHOD.md` §14), and its standard deviations. Until the run is
+/// `smoother_lag` old, the smoothed state at the first step (a shorter lag).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SmoothedEstimate {
+    /// `q` \[rad\].
+    pub q: Vec<f64>,
+    /// `q̇` \[rad/s\].
+    pub qd: Vec<f64>,
+    /// `q̈` \[rad/s²\].
+    pub qdd: Vec<f64>,
+    /// Standard deviation of `q`.
+    pub q_std: Vec<f64>,
+    /// Standard deviation of `q̇`.
+    pub qd_std: Vec<f64>,
+    /// Standard deviation of `q̈`.
+    pub qdd_std: Vec<f64>,
+    /// How far back the smoothed state is, `t − t_s` \[s\] (`smoother_lag` once the run is
+    /// that old; 0 without smoothing).
+    pub lag: f64,
+}
+
+impl SmoothedEstimate {
+    fn zeros(n: usize) -> Self {
+        Self {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            q_std: vec![0.0; n],
+            qd_std: vec![0.0; n],
+            qdd_std: vec![0.0; n],
+            lag: 0.0,
+        }
+    }
+}
+
+/// Smallest step for which the fixed-lag buffer holds the whole `smoother_lag` \[s\] (it is
+/// sized for `smoother_lag / SMOOTHER_MIN_STEP` steps; shorter steps shorten the lag).
+pub const SMOOTHER_MIN_STEP: f64 = 1e-4;
+
+/// Fixed-lag smoothing of the joints' constant-jerk blocks (`smoother_lag > 0`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct LagSmoother {
+    rts: RtsSmoother<4>,
+    /// `F`, `Q` of each step, with the smoothed filter's snap density.
+    model: DiscreteModel<4>,
+    lag: f64,
+    /// Time since the first step \[s\].
+    t: f64,
+    /// Joints re-initialised in this step.
+    reset: Vec<bool>,
 }
 
 impl Estimate {
@@ -201,6 +259,7 @@ impl Estimate {
             sensor_ok: vec![true; n],
             gyro_ok: vec![true; n],
             isolated_sensors: 0,
+            smoothed: SmoothedEstimate::zeros(n),
         }
     }
 }
@@ -299,6 +358,8 @@ pub struct JointStateEstimator {
     /// What the filters use this step (with fault detection or gyros): `valid` less the
     /// isolated sensors, and the gyros.
     used: SensorValidity,
+    /// Fixed-lag smoothing (`smoother_lag > 0`; `kf`, `ekf`, `ekf_full`).
+    smoother: Option<LagSmoother>,
 }
 
 fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
@@ -453,7 +514,21 @@ impl JointStateEstimator {
         if !gyro {
             used.gyro.fill(false);
         }
+        let snap = match c.kind {
+            EstimatorKind::Ekf => Some(c.snap_density),
+            EstimatorKind::EkfFull => Some(c.ekf_full_snap_density),
+            EstimatorKind::Kf => Some(c.kf_snap_density),
+            _ => None,
+        };
+        let smoother = snap.filter(|_| c.smoother_lag > 0.0).map(|s| LagSmoother {
+            rts: RtsSmoother::new(n, (c.smoother_lag / SMOOTHER_MIN_STEP).ceil() as usize + 2),
+            model: DiscreteModel::new(s),
+            lag: c.smoother_lag,
+            t: 0.0,
+            reset: vec![false; n],
+        });
         Ok(Self {
+            smoother,
             acc_monitor,
             gyro_monitor,
             gyro,
@@ -545,6 +620,9 @@ impl JointStateEstimator {
             Filters::Levant(f) => f[i].reset(q),
         }
         self.monitors[i] = NisMonitor::default();
+        if let Some(s) = &mut self.smoother {
+            s.reset[i] = true;
+        }
     }
 
     /// One estimation step after a time step `h` \[s\] with measurement `m`.
@@ -713,7 +791,72 @@ impl JointStateEstimator {
             }
         }
         self.write_estimate(h);
+        self.smooth(h, first);
         &self.estimate
+    }
+
+    /// The smoothed outputs of this step: the joints' posterior blocks recorded, the fixed-lag
+    /// pass (`smoother_lag > 0`), else the filtered estimate copied.
+    fn smooth(&mut self, h: f64, first: bool) {
+        let est = &mut self.estimate;
+        let Some(s) = &mut self.smoother else {
+            let out = &mut est.smoothed;
+            out.q.copy_from_slice(&est.q);
+            out.qd.copy_from_slice(&est.qd);
+            out.qdd.copy_from_slice(&est.qdd);
+            out.q_std.copy_from_slice(&est.q_std);
+            out.qd_std.copy_from_slice(&est.qd_std);
+            out.qdd_std.copy_from_slice(&est.qdd_std);
+            return;
+        };
+        if !first {
+            s.t += h;
+        }
+        let (f, q) = {
+            let (f, q) = s.model.matrices(h);
+            (*f, *q)
+        };
+        let filters = &self.filters;
+        s.rts.push(s.t, &f, !first, |i| {
+            let (x, p) = joint_block(filters, i);
+            (x, p, q)
+        });
+        for (i, r) in s.reset.iter_mut().enumerate() {
+            if *r && !first {
+                s.rts.break_block(i);
+            }
+            *r = false;
+        }
+        let n = s.reset.len();
+        let mut xs = [SVector::<f64, 4>::zeros(); MAX_JOINTS];
+        let mut ps = [SMatrix::<f64, 4, 4>::zeros(); MAX_JOINTS];
+        let Some(t_s) = s.rts.fixed_lag(s.lag, |i, x, p| {
+            xs[i] = *x;
+            ps[i] = *p;
+        }) else {
+            return;
+        };
+        // From the recorded step to t − L exactly (within a step) by the constant-jerk model.
+        let d = (s.t - s.lag) - t_s;
+        let out = &mut est.smoothed;
+        out.lag = s.t - t_s;
+        if d != 0.0 && d.abs() < h {
+            let fd = crate::discrete::transition::<4>(d);
+            for i in 0..n {
+                xs[i] = fd * xs[i];
+                ps[i] = fd * ps[i] * fd.transpose();
+            }
+            out.lag = s.lag;
+        }
+        for i in 0..n {
+            let (x, p) = (&xs[i], &ps[i]);
+            out.q[i] = x[0];
+            out.qd[i] = x[1];
+            out.qdd[i] = x[2];
+            out.q_std[i] = p[(0, 0)].max(0.0).sqrt();
+            out.qd_std[i] = p[(1, 1)].max(0.0).sqrt();
+            out.qdd_std[i] = p[(2, 2)].max(0.0).sqrt();
+        }
     }
 
     /// Advance the filters (not on the first step) with this step's `self.valid`; `fresh[i]`:
@@ -1198,6 +1341,34 @@ fn fill_from_full(est: &mut Estimate, f: &EkfFull) -> bool {
             ((q + qd) + (qdd + std[0])) + ((std[1] + std[2]) + (bias.x + bias.y + bias.z));
     }
     (sums[0] + sums[1]).is_finite()
+}
+
+/// Joint `i`'s kinematic block `(x, P)` (`[q, q̇, q̈, q⃛]` and its 4×4 marginal covariance) of
+/// the filters the smoother runs on (`kf`, `ekf`, `ekf_full`; zeros for the others).
+fn joint_block(filters: &Filters, i: usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>) {
+    fn of<const N: usize>(
+        x: &SVector<f64, N>,
+        p: &SMatrix<f64, N, N>,
+    ) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>) {
+        (
+            x.fixed_rows::<4>(0).into_owned(),
+            p.fixed_view::<4, 4>(0, 0).into_owned(),
+        )
+    }
+    match filters {
+        Filters::Ekf(c) => of(&c.joints[i].x, &c.joints[i].p),
+        Filters::EkfNoBias(c) => of(&c.joints[i].x, &c.joints[i].p),
+        Filters::EkfGyro(c) => of(&c.joints[i].x, &c.joints[i].p),
+        Filters::EkfFull(f) => {
+            let s = f.state();
+            (
+                SVector::<f64, 4>::from_fn(|r, _| s[4 * i + r]),
+                SMatrix::<f64, 4, 4>::from_fn(|r, c| f.covariance(4 * i + r, 4 * i + c)),
+            )
+        }
+        Filters::Kf(f) => of(&f[i].x, &f[i].p),
+        _ => (SVector::zeros(), SMatrix::zeros()),
+    }
 }
 
 /// `(estimate, std, bias)` of joint `i`.

@@ -53,6 +53,7 @@ pub mod ekf_full;
 pub mod fault;
 mod front;
 pub mod kalman;
+pub mod smoother;
 
 pub use calibration::{
     CalibratedSensor, CalibrationError, CalibrationFile, CalibrationOptions, CalibrationSample,
@@ -60,9 +61,13 @@ pub use calibration::{
     SensorParameters,
 };
 pub use config::{
-    ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, ParseNameError,
+    ChainSpec, ConfigError, EstimatorConfig, EstimatorKind, InitialStd, MAX_SMOOTHER_LAG,
+    ParseNameError,
 };
 pub use ekf::{FixedRotation, LinkGeometry, LinkKinematics, LinkMessage};
 pub use fault::FaultDetectionConfig;
-pub use front::{Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, StepFlags};
+pub use front::{
+    Estimate, EventCounters, JointFlags, JointStateEstimator, Measurement, SMOOTHER_MIN_STEP,
+    SmoothedEstimate, StepFlags,
+};
 pub use kinematics::RobotPreset;

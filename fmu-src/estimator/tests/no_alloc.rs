@@ -148,21 +148,22 @@ fn every_kind_steps_without_allocating() {
 /// With fault detection and gyros (issue 15) the EKF's step (and `ekf_full`'s with fault
 /// detection) allocates nothing either, also
 /// while sensors are isolated and watched (a stuck and a biased accelerometer, a gyro gone
-/// non-finite).
+/// non-finite); and with fixed-lag smoothing (issue 13) on.
 #[test]
 fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
     for n in [2, 7, 12] {
-        for (kind, bias_states, use_gyro) in [
-            (EstimatorKind::Ekf, true, false),
-            (EstimatorKind::Ekf, true, true),
-            (EstimatorKind::Ekf, false, true),
-            (EstimatorKind::EkfFull, true, false),
-            (EstimatorKind::EkfFull, true, true),
-            (EstimatorKind::EkfFull, false, true),
+        for (kind, bias_states, use_gyro, smoother_lag) in [
+            (EstimatorKind::Ekf, true, false, 0.0),
+            (EstimatorKind::Ekf, true, true, 0.02),
+            (EstimatorKind::Ekf, false, true, 0.0),
+            (EstimatorKind::EkfFull, true, false, 0.0),
+            (EstimatorKind::EkfFull, true, true, 0.0),
+            (EstimatorKind::EkfFull, false, true, 0.02),
         ] {
             let config = EstimatorConfig {
                 bias_states,
                 use_gyro,
+                smoother_lag,
                 fault_detection: estimator::FaultDetectionConfig {
                     enabled: true,
                     recovery_time: 0.2,
@@ -210,7 +211,7 @@ fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
             });
             assert_eq!(
                 count, 0,
-                "{kind}, {n} joints (bias states {bias_states}, gyros {use_gyro}): {count} allocations"
+                "{kind}, {n} joints (bias states {bias_states}, gyros {use_gyro}, smoother lag {smoother_lag}): {count} allocations"
             );
             assert!(isolated > 0, "{n} joints: some sensor isolated");
             let e = est.estimate();
