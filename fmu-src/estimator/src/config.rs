@@ -187,6 +187,13 @@ pub struct EstimatorConfig {
     /// Nominal accelerometer bias of each sensor 1..n, sensor axes \[m/s²\]: the constant bias
     /// without bias states, the initial bias estimate with them.
     pub sensor_biases: Vec<Vector3<f64>>,
+    /// Which links carry a sensor (accelerometer, and gyro with `use_gyro`), 1..n; empty (the
+    /// default): every link (issue 14). A link without one is never read (its inputs are
+    /// ignored, no invalid-reading flags, no fault detection): in `ekf` its joint takes the
+    /// encoder-only update and hands on the model-based virtual sensor (as for a non-finite
+    /// reading, `METHOD.md` §7); `ekf_full` simply has no rows for it (the sensors further out
+    /// still inform its joint).
+    pub sensor_mounted: Vec<bool>,
     /// Gravity in the base frame \[m/s²\].
     pub gravity: Vector3<f64>,
     /// Encoder noise standard deviation \[rad\]; default 3 LSB of 16 bit.
@@ -327,6 +334,7 @@ impl Default for EstimatorConfig {
             chain: ChainSpec::Preset(RobotPreset::TableOne),
             sensor_poses: default_sensor_poses(),
             sensor_biases: vec![Vector3::zeros(); 7],
+            sensor_mounted: Vec::new(),
             gravity: GRAVITY,
             sigma_q: 3.0 * ENCODER_LSB,
             sigma_a: 0.066,
@@ -557,6 +565,13 @@ impl EstimatorConfig {
                     joints: n,
                 });
             }
+        }
+        if !self.sensor_mounted.is_empty() && self.sensor_mounted.len() != n {
+            return Err(ConfigError::Length {
+                field: "sensor_mounted",
+                len: self.sensor_mounted.len(),
+                joints: n,
+            });
         }
         if let ChainSpec::Dh(joints) = &self.chain {
             for (i, j) in joints.iter().enumerate() {

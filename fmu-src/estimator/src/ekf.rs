@@ -1473,6 +1473,9 @@ pub struct EkfChain<const NX: usize> {
     /// (an accelerometer not used), if not `virtual_scale` ([`Self::set_fallback_variance_scale`]).
     #[serde(default)]
     fallback_scale: Option<f64>,
+    /// Per joint, the factor on the chain's `Q(h, S)` (1, or [`Self::set_snap_scale`]'s).
+    #[serde(default)]
+    snap_scale: Vec<f64>,
 }
 
 /// Parameters of [`EkfChain::new`]; `n = geometry.len()`.
@@ -1556,6 +1559,7 @@ impl<const NX: usize> EkfChain<NX> {
             all_rx: params.geometry.iter().all(LinkGeometry::is_rx),
             gyro: None,
             fallback_scale: None,
+            snap_scale: vec![1.0; n],
         };
         for i in 0..n {
             chain.reset_joint(i, 0.0, p0);
@@ -1576,6 +1580,20 @@ impl<const NX: usize> EkfChain<NX> {
     /// understated, and the downstream filters overconfident). `None`: as upstream.
     pub fn set_fallback_variance_scale(&mut self, scale: Option<f64>) {
         self.fallback_scale = scale;
+    }
+
+    /// Joint `i` runs with the snap density `scale · S` (`Q` is linear in `S`): a joint whose
+    /// link carries no accelerometer is an encoder-only filter, best with the KF's density.
+    pub fn set_snap_scale(&mut self, i: usize, scale: f64) {
+        if let Some(s) = self.snap_scale.get_mut(i) {
+            *s = scale;
+        }
+    }
+
+    /// The factor on `Q(h, S)` of joint `i` ([`Self::set_snap_scale`]).
+    #[must_use]
+    pub fn snap_scale(&self, i: usize) -> f64 {
+        self.snap_scale.get(i).copied().unwrap_or(1.0)
     }
 
     /// Fuse a rate gyro per link from now on ([`Self::step_imu`] with readings).
@@ -1781,7 +1799,13 @@ impl<const NX: usize> EkfChain<NX> {
             (f.data.0, q.data.0)
         };
         for i in 0..n {
-            joints[i].predict_with(&f, &q, h);
+            match self.snap_scale.get(i) {
+                Some(&k) if k != 1.0 => {
+                    let qk = q.map(|col| col.map(|v| k * v));
+                    joints[i].predict_with(&f, &qk, h);
+                }
+                _ => joints[i].predict_with(&f, &q, h),
+            }
             let geom = &geometry[i];
             let x = &joints[i].x;
             let up = if ALL_RX {

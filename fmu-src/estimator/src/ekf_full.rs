@@ -605,6 +605,8 @@ pub struct EkfFull {
     angles: Vec<AngleCache>,
     /// Gyros, if fused.
     gyro: Option<FullGyro>,
+    /// Per joint, the factor on `Q(h, S)` (1, or [`Self::set_snap_scale`]'s).
+    snap_scale: Vec<f64>,
     // Work space, sized in `new`.
     tan: Vec<Tangent>,
     pred: Vec<Vector3<f64>>,
@@ -667,6 +669,7 @@ impl EkfFull {
             delay_back: crate::discrete::transition::<4>(-params.accel_delay).data.0,
             p0: params.initial_std.map(|s| s * s),
             angles: vec![AngleCache::default(); n],
+            snap_scale: vec![1.0; n],
             gyro: params.gyro.as_ref().map(|g| FullGyro {
                 sigma_g2: g.sigma_g * g.sigma_g,
                 shift: params.accel_delay - g.delay,
@@ -754,6 +757,14 @@ impl EkfFull {
             Vector3::new(self.x[b], self.x[b + 1], self.x[b + 2])
         } else {
             self.nominal_bias[i]
+        }
+    }
+
+    /// Joint `i` runs with the snap density `scale · S` (a joint that no sensor sees, at or
+    /// beyond its link, is an encoder-only filter, best with the KF's density).
+    pub fn set_snap_scale(&mut self, i: usize, scale: f64) {
+        if let Some(s) = self.snap_scale.get_mut(i) {
+            *s = scale;
         }
     }
 
@@ -897,9 +908,10 @@ impl EkfFull {
                     }
                 }
             }
+            let k = self.snap_scale[j];
             for c in 0..4 {
                 for r in 0..=c {
-                    p[(4 * j + c) * ns + 4 * j + r] += q[c][r];
+                    p[(4 * j + c) * ns + 4 * j + r] += if k == 1.0 { q[c][r] } else { k * q[c][r] };
                 }
             }
         }

@@ -360,6 +360,8 @@ pub struct JointStateEstimator {
     used: SensorValidity,
     /// Fixed-lag smoothing (`smoother_lag > 0`; `kf`, `ekf`, `ekf_full`).
     smoother: Option<LagSmoother>,
+    /// Per link: it carries a sensor (`sensor_mounted`, every link by default).
+    mounted: Vec<bool>,
 }
 
 fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
@@ -501,7 +503,35 @@ impl JointStateEstimator {
         } else {
             (None, None)
         };
-        if acc_monitor.is_some() {
+        let all_mounted = c.sensor_mounted.iter().all(|&m| m);
+        if !all_mounted {
+            // Links without a sensor: their joints are encoder-only filters (the KF's
+            // density), downstream of them the model-based virtual sensor's variance is
+            // scaled as after an isolated sensor.
+            let k = c.kf_snap_density / c.snap_density;
+            match &mut filters {
+                Filters::Ekf(ch) => (0..n)
+                    .filter(|&i| !c.sensor_mounted[i])
+                    .for_each(|i| ch.set_snap_scale(i, k)),
+                Filters::EkfNoBias(ch) => (0..n)
+                    .filter(|&i| !c.sensor_mounted[i])
+                    .for_each(|i| ch.set_snap_scale(i, k)),
+                Filters::EkfGyro(ch) => (0..n)
+                    .filter(|&i| !c.sensor_mounted[i])
+                    .for_each(|i| ch.set_snap_scale(i, k)),
+                Filters::EkfFull(f) => {
+                    // Only the joints beyond the last sensor: a sensor further out sees the
+                    // others.
+                    let k = c.kf_snap_density / c.ekf_full_snap_density;
+                    let last = c.sensor_mounted.iter().rposition(|&m| m);
+                    for i in last.map_or(0, |l| l + 1)..n {
+                        f.set_snap_scale(i, k);
+                    }
+                }
+                _ => {}
+            }
+        }
+        if acc_monitor.is_some() || !all_mounted {
             let s = Some(c.fault_detection.fallback_variance_scale);
             match &mut filters {
                 Filters::Ekf(c) => c.set_fallback_variance_scale(s),
@@ -527,8 +557,19 @@ impl JointStateEstimator {
             t: 0.0,
             reset: vec![false; n],
         });
+        let mounted = if c.sensor_mounted.is_empty() {
+            vec![true; n]
+        } else {
+            c.sensor_mounted.clone()
+        };
+        let mut valid = SensorValidity::all_valid(n);
+        valid.accel.copy_from_slice(&mounted);
+        for (g, &m) in used.gyro.iter_mut().zip(&mounted) {
+            *g &= m;
+        }
         Ok(Self {
             smoother,
+            mounted,
             acc_monitor,
             gyro_monitor,
             gyro,
@@ -542,8 +583,8 @@ impl JointStateEstimator {
             monitors: vec![NisMonitor::default(); n],
             gains: GainCache::default(),
             estimate: Estimate::zeros(n),
-            valid: SensorValidity::all_valid(n),
-            all_valid: true,
+            valid,
+            all_valid: all_mounted,
             reports: vec![JointReport::default(); n],
         })
     }
@@ -729,6 +770,8 @@ impl JointStateEstimator {
             for i in 0..n {
                 let enc = m.q_meas[i].is_finite();
                 let acc = m.acc[i].iter().all(|v| v.is_finite());
+                let mounted = self.mounted[i];
+                let acc = acc && mounted;
                 let (was_enc, was_acc) = (valid.encoder[i], valid.accel[i]);
                 valid.encoder[i] = enc;
                 valid.accel[i] = acc;
@@ -746,7 +789,7 @@ impl JointStateEstimator {
                         est.counters.encoder_streaks[i] += 1;
                     }
                 }
-                if ekf {
+                if ekf && mounted {
                     if acc {
                         if !was_acc {
                             f.insert(JointFlags::ACCEL_STREAK_END);
@@ -762,6 +805,7 @@ impl JointStateEstimator {
                 }
             }
             self.all_valid = valid.encoder.iter().chain(&valid.accel).all(|&ok| ok);
+            // (Without a sensor on every link `valid.accel` is never all true: this path.)
         }
         // Initialisation: the first step, and any joint whose first valid sample arrives later.
         let first = !self.started;
@@ -818,8 +862,8 @@ impl JointStateEstimator {
         };
         let filters = &self.filters;
         s.rts.push(s.t, &f, !first, |i| {
-            let (x, p) = joint_block(filters, i);
-            (x, p, q)
+            let (x, p, k) = joint_block(filters, i);
+            (x, p, if k == 1.0 { q } else { q * k })
         });
         for (i, r) in s.reset.iter_mut().enumerate() {
             if *r && !first {
@@ -964,7 +1008,8 @@ impl JointStateEstimator {
         }
         if self.gyro {
             for i in 0..n {
-                let finite = gyro.is_some_and(|g| g[i].iter().all(|v| v.is_finite()));
+                let finite =
+                    self.mounted[i] && gyro.is_some_and(|g| g[i].iter().all(|v| v.is_finite()));
                 let faulty = self.gyro_monitor.as_ref().is_some_and(|mon| mon.faulty(i));
                 used.gyro[i] = finite && !faulty;
                 used.monitor_gyro[i] = finite && faulty;
@@ -980,7 +1025,7 @@ impl JointStateEstimator {
         let est = &mut self.estimate;
         let (mut acc_fail, mut gyro_fail) = ([false; MAX_JOINTS], [false; MAX_JOINTS]);
         if let Some(mon) = &mut self.acc_monitor {
-            for i in 0..n {
+            for i in (0..n).filter(|&i| self.mounted[i]) {
                 let r = &self.reports[i];
                 let obs = Observation {
                     reading: m.acc[i],
@@ -991,7 +1036,7 @@ impl JointStateEstimator {
             }
         }
         if let (Some(mon), Some(g)) = (&mut self.gyro_monitor, gyro) {
-            for i in 0..n {
+            for i in (0..n).filter(|&i| self.mounted[i]) {
                 let r = &self.reports[i];
                 let obs = Observation {
                     reading: g[i],
@@ -1344,30 +1389,34 @@ fn fill_from_full(est: &mut Estimate, f: &EkfFull) -> bool {
 }
 
 /// Joint `i`'s kinematic block `(x, P)` (`[q, q̇, q̈, q⃛]` and its 4×4 marginal covariance) of
-/// the filters the smoother runs on (`kf`, `ekf`, `ekf_full`; zeros for the others).
-fn joint_block(filters: &Filters, i: usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>) {
+/// the filters the smoother runs on (`kf`, `ekf`, `ekf_full`; zeros for the others), and the
+/// factor on the smoother's `Q` (the chain's per-joint snap scale, else 1).
+fn joint_block(filters: &Filters, i: usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>, f64) {
     fn of<const N: usize>(
         x: &SVector<f64, N>,
         p: &SMatrix<f64, N, N>,
-    ) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>) {
+        k: f64,
+    ) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>, f64) {
         (
             x.fixed_rows::<4>(0).into_owned(),
             p.fixed_view::<4, 4>(0, 0).into_owned(),
+            k,
         )
     }
     match filters {
-        Filters::Ekf(c) => of(&c.joints[i].x, &c.joints[i].p),
-        Filters::EkfNoBias(c) => of(&c.joints[i].x, &c.joints[i].p),
-        Filters::EkfGyro(c) => of(&c.joints[i].x, &c.joints[i].p),
+        Filters::Ekf(c) => of(&c.joints[i].x, &c.joints[i].p, c.snap_scale(i)),
+        Filters::EkfNoBias(c) => of(&c.joints[i].x, &c.joints[i].p, c.snap_scale(i)),
+        Filters::EkfGyro(c) => of(&c.joints[i].x, &c.joints[i].p, c.snap_scale(i)),
         Filters::EkfFull(f) => {
             let s = f.state();
             (
                 SVector::<f64, 4>::from_fn(|r, _| s[4 * i + r]),
                 SMatrix::<f64, 4, 4>::from_fn(|r, c| f.covariance(4 * i + r, 4 * i + c)),
+                1.0,
             )
         }
-        Filters::Kf(f) => of(&f[i].x, &f[i].p),
-        _ => (SVector::zeros(), SMatrix::zeros()),
+        Filters::Kf(f) => of(&f[i].x, &f[i].p, 1.0),
+        _ => (SVector::zeros(), SMatrix::zeros(), 1.0),
     }
 }
 

@@ -9,11 +9,12 @@
 // Numerical code indexes several parallel per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
 
-use estimator::{EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
-use plant::{JointVector, Plant, PlantConfig, PlantInputs};
-use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
+mod support;
 
-const H: f64 = 1e-3;
+use estimator::{EstimatorConfig, EstimatorKind, JointStateEstimator, Measurement};
+use plant::PlantConfig;
+use support::H;
+
 const SCORE_FROM: f64 = 1.0;
 
 /// Squared errors and claimed variances summed per joint, filtered and smoothed.
@@ -50,23 +51,13 @@ fn simulate(
     configs: &[EstimatorConfig],
     lag_steps: usize,
 ) -> Vec<Scores> {
-    let mut plant = Plant::new(PlantConfig {
-        seed,
-        ..PlantConfig::default()
-    })
-    .expect("plant config");
-    let traj = Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig {
-        seed,
-        ..MultiSineConfig::default()
-    }))
-    .expect("trajectory");
-    let truth = plant.truth();
+    let (poses, biases) = support::true_sensors(seed);
     let mut ests: Vec<JointStateEstimator> = configs
         .iter()
         .map(|c| {
             let mut c = c.clone();
-            c.sensor_poses = truth.true_poses.clone();
-            c.sensor_biases = truth.bias.clone();
+            c.sensor_poses = poses.clone();
+            c.sensor_biases = biases.clone();
             JointStateEstimator::new(c).expect("estimator")
         })
         .collect();
@@ -74,19 +65,11 @@ fn simulate(
     let mut m = Measurement::zeros(7);
     // The truth's q̈ of every step so far (for t − L).
     let mut qdd_true: Vec<[f64; 7]> = Vec::new();
-    let steps = (duration / H).round() as usize;
-    for k in 0..steps {
-        let r = traj.reference(k as f64 * H).expect("sample");
-        plant
-            .set_inputs(&PlantInputs {
-                q_d: JointVector::from_column_slice(&r.q),
-                qd_d: JointVector::from_column_slice(&r.qd),
-                qdd_d: JointVector::from_column_slice(&r.qdd),
-                tau_ext: JointVector::zeros(7),
-            })
-            .expect("inputs");
-        plant.step(H).expect("plant step");
-        let out = plant.outputs();
+    let config = PlantConfig {
+        seed,
+        ..PlantConfig::default()
+    };
+    support::drive(config, duration, |k, out| {
         m.q_meas.copy_from_slice(out.q_meas.as_slice());
         m.acc.copy_from_slice(&out.acc);
         qdd_true.push(std::array::from_fn(|i| out.qdd[i]));
@@ -112,7 +95,7 @@ fn simulate(
                 }
             }
         }
-    }
+    });
     scores
 }
 
