@@ -238,6 +238,9 @@ struct LagSmoother {
     t: f64,
     /// Joints re-initialised in this step.
     reset: Vec<bool>,
+    /// Recording a whole run for [`JointStateEstimator::estimate_and_smooth`]: no fixed-lag
+    /// pass per step.
+    offline: bool,
 }
 
 impl Estimate {
@@ -556,6 +559,7 @@ impl JointStateEstimator {
             lag: c.smoother_lag,
             t: 0.0,
             reset: vec![false; n],
+            offline: false,
         });
         let mounted = if c.sensor_mounted.is_empty() {
             vec![true; n]
@@ -839,6 +843,91 @@ impl JointStateEstimator {
         &self.estimate
     }
 
+    /// Offline estimation with a full forward–backward (RTS) pass (issue 13, `harness estimate
+    /// --smooth rts`): `config`'s estimator stepped over the record `steps` (`(h, m)` per
+    /// step, as [`Self::step`]; the first step initialises), then every joint's
+    /// `(q, q̇, q̈, q⃛)` block smoothed by RTS over the whole record ([`RtsSmoother`]; a joint's
+    /// re-initialisation breaks its chain there). `out(k, &filtered, &smoothed)` for every step
+    /// k in order: the filter's estimate at step k and the smoothed state *at the same time*
+    /// (`lag` 0). `kf`, `ekf`, `ekf_full` are smoothed; the other kinds return their estimate
+    /// as the smoothed one. Allocates O(steps): the record.
+    ///
+    /// # Errors
+    /// An invalid `config`.
+    ///
+    /// # Panics
+    /// If a measurement has not the chain's n joints.
+    pub fn estimate_and_smooth(
+        config: EstimatorConfig,
+        steps: &[(f64, Measurement)],
+        mut out: impl FnMut(usize, &Estimate, &SmoothedEstimate),
+    ) -> Result<(), ConfigError> {
+        let config = EstimatorConfig {
+            smoother_lag: 0.0,
+            ..config
+        };
+        let mut est = Self::new(config)?;
+        let n = est.joint_count();
+        let c = &est.config;
+        let snap = match c.kind {
+            EstimatorKind::Ekf => Some(c.snap_density),
+            EstimatorKind::EkfFull => Some(c.ekf_full_snap_density),
+            EstimatorKind::Kf => Some(c.kf_snap_density),
+            _ => None,
+        };
+        est.smoother = snap.map(|s| LagSmoother {
+            rts: RtsSmoother::new(n, steps.len().max(2)),
+            model: DiscreteModel::new(s),
+            lag: 0.0,
+            t: 0.0,
+            reset: vec![false; n],
+            offline: true,
+        });
+        let mut filtered = Vec::with_capacity(steps.len());
+        for (h, m) in steps {
+            filtered.push(est.step(*h, m).clone());
+        }
+        let mut smoothed: Vec<SmoothedEstimate> = filtered
+            .iter()
+            .map(|e| {
+                let mut s = e.smoothed.clone();
+                s.q.copy_from_slice(&e.q);
+                s.qd.copy_from_slice(&e.qd);
+                s.qdd.copy_from_slice(&e.qdd);
+                s.q_std.copy_from_slice(&e.q_std);
+                s.qd_std.copy_from_slice(&e.qd_std);
+                s.qdd_std.copy_from_slice(&e.qdd_std);
+                s.lag = 0.0;
+                s
+            })
+            .collect();
+        if let Some(s) = &mut est.smoother {
+            // The recorded steps are the stepped ones but for ignored (invalid) steps: map
+            // recorded index → step index by the order of the valid steps.
+            let recorded: Vec<usize> = filtered
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| !e.step_flags.contains(StepFlags::INVALID_STEP))
+                .map(|(k, _)| k)
+                .collect();
+            s.rts.smooth_all(|k, _, i, x, p| {
+                if let Some(&step) = recorded.get(k) {
+                    let o = &mut smoothed[step];
+                    o.q[i] = x[0];
+                    o.qd[i] = x[1];
+                    o.qdd[i] = x[2];
+                    o.q_std[i] = p[(0, 0)].max(0.0).sqrt();
+                    o.qd_std[i] = p[(1, 1)].max(0.0).sqrt();
+                    o.qdd_std[i] = p[(2, 2)].max(0.0).sqrt();
+                }
+            });
+        }
+        for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
+            out(k, e, s);
+        }
+        Ok(())
+    }
+
     /// The smoothed outputs of this step: the joints' posterior blocks recorded, the fixed-lag
     /// pass (`smoother_lag > 0`), else the filtered estimate copied.
     fn smooth(&mut self, h: f64, first: bool) {
@@ -870,6 +959,9 @@ impl JointStateEstimator {
                 s.rts.break_block(i);
             }
             *r = false;
+        }
+        if s.offline {
+            return;
         }
         let n = s.reset.len();
         let mut xs = [SVector::<f64, 4>::zeros(); MAX_JOINTS];
