@@ -4,7 +4,8 @@
 //!   limits per joint (stiffness, rotor inertia, friction, controller gains, home, limits),
 //!   each overriding a default derived from the robot ([`crate::model::JointParams::derived`]);
 //! - the **layout file** ([`LayoutFile`], format [`LAYOUT_FORMAT`]): the accelerometers'
-//!   nominal mounting per link, and optionally their true mounting.
+//!   nominal mounting per link, optionally their true mounting, and optionally which links
+//!   carry a sensor at all (`mounted`).
 //!
 //! Both are JSON, or TOML when the file name ends in `.toml` ([`Syntax::of`]). Both are strict:
 //! an unknown key, a value of the wrong type, a non-finite or out-of-domain value, a joint or
@@ -395,6 +396,48 @@ impl Named for PoseEntry {
     const WHAT: &'static str = "link";
 }
 
+/// One entry of the layout's `mounted` list: a link name, or a 1-based link index written as
+/// a number or a string (kept as its text, resolved against the chain by [`link_index`]).
+struct LinkKey(String);
+
+impl<'de> Deserialize<'de> for LinkKey {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = LinkKey;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a link name or a 1-based link index")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<LinkKey, E> {
+                Ok(LinkKey(v.to_owned()))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<LinkKey, E> {
+                Ok(LinkKey(v.to_string()))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<LinkKey, E> {
+                Ok(LinkKey(v.to_string()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The `mounted` list: link keys in the file's order, refused when empty.
+struct Mounted(Vec<String>);
+
+impl<'de> Deserialize<'de> for Mounted {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let keys = Vec::<LinkKey>::deserialize(d)
+            .map_err(|e| de::Error::custom(format!("mounted: {e}")))?;
+        if keys.is_empty() {
+            return Err(de::Error::custom(
+                "mounted: the list is empty (it names the links that carry a sensor; leave the key out for a sensor on every link)",
+            ));
+        }
+        Ok(Self(keys.into_iter().map(|k| k.0).collect()))
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLayout {
@@ -403,6 +446,8 @@ struct RawLayout {
     sensors: Entries<PoseEntry>,
     #[serde(default, rename = "true")]
     true_sensors: Option<Entries<PoseEntry>>,
+    #[serde(default)]
+    mounted: Option<Mounted>,
 }
 
 /// A parsed layout file ([`LAYOUT_FORMAT`]): poses keyed by link name or 1-based link index,
@@ -413,6 +458,9 @@ pub struct LayoutFile {
     pub sensors: Vec<(String, SensorPose)>,
     /// The true mounting (`true`), if given.
     pub true_sensors: Option<Vec<(String, SensorPose)>>,
+    /// The links that carry a sensor (`mounted`: link names or 1-based indices, as the
+    /// `sensors` keys, in the file's order; never empty); `None`: every link.
+    pub mounted: Option<Vec<String>>,
 }
 
 impl LayoutFile {
@@ -436,7 +484,26 @@ impl LayoutFile {
         Ok(Self {
             sensors: poses(raw.sensors),
             true_sensors: raw.true_sensors.map(poses),
+            mounted: raw.mounted.map(|m| m.0),
         })
+    }
+
+    /// Which of the links `link_names` (link 1..n) carry a sensor: the `mounted` list's, every
+    /// link without it.
+    ///
+    /// # Errors
+    /// An entry that is neither a link's name nor an index 1..=n; two entries naming one link.
+    pub fn resolve_mounted(
+        &self,
+        link_names: &[String],
+        file: &str,
+    ) -> Result<Vec<bool>, RobotError> {
+        match &self.mounted {
+            None => Ok(vec![true; link_names.len()]),
+            Some(keys) => {
+                links_of(keys, link_names).map_err(|m| file_error(file, format!("mounted: {m}")))
+            }
+        }
     }
 
     /// The nominal and true layouts of the links `link_names` (link 1..n): the file's poses,
@@ -485,8 +552,37 @@ impl LayoutFile {
     }
 }
 
+/// The set of links `keys` names (link names or 1-based indices, [`link_index`]), as one flag
+/// per link of `link_names`: the layout's `mounted` list, `harness placement --links`.
+///
+/// # Errors
+/// No key; a key naming no link (the message lists the chain's links); two keys naming one
+/// link. Each message names the key.
+pub fn links_of(keys: &[String], link_names: &[String]) -> Result<Vec<bool>, String> {
+    if keys.is_empty() {
+        return Err("no link is named".into());
+    }
+    let mut by: Vec<Option<&str>> = vec![None; link_names.len()];
+    for key in keys {
+        let i = link_index(key, link_names).map_err(|m| format!("link {key:?}: {m}"))?;
+        if let Some(prev) = by[i] {
+            return Err(if prev == key {
+                format!("link {key:?} is given twice")
+            } else {
+                format!(
+                    "links {prev:?} and {key:?} both name link {} ({})",
+                    i + 1,
+                    link_names[i]
+                )
+            });
+        }
+        by[i] = Some(key);
+    }
+    Ok(by.iter().map(Option::is_some).collect())
+}
+
 /// The 0-based index of the link `key` names: a link's name first, else a 1-based index.
-fn link_index(key: &str, link_names: &[String]) -> Result<usize, String> {
+pub fn link_index(key: &str, link_names: &[String]) -> Result<usize, String> {
     if let Some(i) = link_names.iter().position(|l| l == key) {
         return Ok(i);
     }

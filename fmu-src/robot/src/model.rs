@@ -141,12 +141,31 @@ pub struct RobotModel {
     pub sensors: Vec<SensorPose>,
     /// The accelerometers' true mounting, link 1..n (the plant's).
     pub true_sensors: Vec<SensorPose>,
+    /// Which links carry a sensor, link 1..n (the layout file's `mounted`; every link by
+    /// default). The estimators never read the sensors of the others
+    /// (`estimator::EstimatorConfig::sensor_mounted`); the plant simulates a sensor on every
+    /// link all the same, at its pose in `sensors` / `true_sensors`. In `robot.json` the key is
+    /// written only when some link has none, and a document without it (every `robot.json`
+    /// before issue 14) has a sensor on every link: no format change.
+    #[serde(default, skip_serializing_if = "all_mounted")]
+    pub mounted: Vec<bool>,
+}
+
+/// Whether every link carries a sensor (an empty list: the default of a `robot.json` without
+/// `mounted`).
+fn all_mounted(mounted: &[bool]) -> bool {
+    mounted.iter().all(|&m| m)
 }
 
 impl RobotModel {
     /// The number of joints.
     pub fn n(&self) -> usize {
         self.chain.n()
+    }
+
+    /// Whether every link carries a sensor ([`Self::mounted`]).
+    pub fn every_link_mounted(&self) -> bool {
+        all_mounted(&self.mounted)
     }
 
     /// The robot of a URDF: the serial chain from its root to `tip` ([`crate::urdf`]; `None`
@@ -162,7 +181,8 @@ impl RobotModel {
     ///    stiffness and gains from it);
     /// 4. the chain's `rotor_inertia` = the joints' `B`;
     /// 5. the sensors: the layout file's poses over [`default_layout`], the true mounting
-    ///    the file's `true` section over [`true_layout`] of the nominal one.
+    ///    the file's `true` section over [`true_layout`] of the nominal one, the links that
+    ///    carry one the file's `mounted` list (every link without it).
     ///
     /// `source` reads `urdf <file>, tip <tip>` (and `, joints <file>`, `, layout <file>`).
     ///
@@ -226,6 +246,10 @@ impl RobotModel {
                 (defaults, t)
             }
         };
+        let mounted = match &layout_file {
+            Some((l, file)) => l.resolve_mounted(&link_names, file)?,
+            None => vec![true; n],
+        };
         let mut source = format!("urdf {urdf_file}, tip {}", urdf.tip);
         if let Some((_, f)) = joints {
             source.push_str(&format!(", joints {f}"));
@@ -243,6 +267,7 @@ impl RobotModel {
             joints: params,
             sensors,
             true_sensors,
+            mounted,
         };
         model.validate()?;
         Ok(model)
@@ -278,13 +303,15 @@ impl RobotModel {
         chain.rotor_inertia = joints.iter().map(|p| p.rotor_inertia).collect();
         let link_names: Vec<String> = (1..=n).map(|i| format!("link{i}")).collect();
         let defaults = default_layout(&chain);
-        let (sensors, true_sensors) = match layout {
+        let (sensors, true_sensors, mounted) = match layout {
             Some((text, file)) => {
-                LayoutFile::parse(text, file)?.resolve(&link_names, &defaults, file)?
+                let l = LayoutFile::parse(text, file)?;
+                let (s, t) = l.resolve(&link_names, &defaults, file)?;
+                (s, t, l.resolve_mounted(&link_names, file)?)
             }
             None => {
                 let t = true_layout(&defaults);
-                (defaults, t)
+                (defaults, t, vec![true; n])
             }
         };
         let model = Self {
@@ -297,6 +324,7 @@ impl RobotModel {
             joints,
             sensors,
             true_sensors,
+            mounted,
         };
         model.validate()?;
         Ok(model)
@@ -333,6 +361,7 @@ impl RobotModel {
             ("joints", self.joints.len()),
             ("sensors", self.sensors.len()),
             ("true_sensors", self.true_sensors.len()),
+            ("mounted", self.mounted.len()),
         ] {
             if len != n {
                 return Err(bad(format!("{what} has {len} entries for {n} joints")));
@@ -415,12 +444,17 @@ impl RobotModel {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Parses and validates a robot description.
+    /// Parses and validates a robot description (without `mounted`: a sensor on every link).
     ///
     /// # Errors
     /// Malformed JSON or a failed [`Self::validate`].
     pub fn from_json(text: &str) -> Result<Self, RobotError> {
-        let m: Self = serde_json::from_str(text).map_err(|e| RobotError::Json(e.to_string()))?;
+        let mut m: Self =
+            serde_json::from_str(text).map_err(|e| RobotError::Json(e.to_string()))?;
+        if m.mounted.is_empty() {
+            // No `mounted` key: a sensor on every link.
+            m.mounted = vec![true; m.chain.n()];
+        }
         m.validate()?;
         Ok(m)
     }
