@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{f4c012a8-3bf3-7df2-f0b6-69a9ec54a5b7}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{3a0f76d7-13e2-34b0-8a49-fe136eb88c86}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -1222,6 +1222,27 @@
     </ScalarVariable>
     <ScalarVariable name="qdd_smooth_std[7]" valueReference="381" description="Standard deviation of the smoothed acceleration, joint 7, at t - smoother_lag (delayed)" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[1]" valueReference="382" description="Link 1 carries a sensor (ekf, ekf_full). false: inputs acc[1].* and gyro[1].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 1 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 1)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[2]" valueReference="383" description="Link 2 carries a sensor (ekf, ekf_full). false: inputs acc[2].* and gyro[2].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 2 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 2)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[3]" valueReference="384" description="Link 3 carries a sensor (ekf, ekf_full). false: inputs acc[3].* and gyro[3].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 3 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 3)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[4]" valueReference="385" description="Link 4 carries a sensor (ekf, ekf_full). false: inputs acc[4].* and gyro[4].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 4 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 4)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[5]" valueReference="386" description="Link 5 carries a sensor (ekf, ekf_full). false: inputs acc[5].* and gyro[5].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 5 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 5)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[6]" valueReference="387" description="Link 6 carries a sensor (ekf, ekf_full). false: inputs acc[6].* and gyro[6].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 6 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 6)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_mounted[7]" valueReference="388" description="Link 7 carries a sensor (ekf, ekf_full). false: inputs acc[7].* and gyro[7].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 7 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 7)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -231,6 +231,17 @@ pub fn config_for(
     c.fault_detection.false_alarm_rate = values.get(h.false_alarm_rate);
     c.fault_detection.recovery_time = values.get(h.recovery_time);
     c.smoother_lag = values.get(h.smoother_lag);
+    let mounted: Vec<bool> = h
+        .sensor_mounted
+        .iter()
+        .map(|&v| values.get_boolean(v))
+        .collect();
+    // Every link mounted: the empty list (the default configuration, unchanged).
+    c.sensor_mounted = if mounted.iter().all(|&m| m) {
+        Vec::new()
+    } else {
+        mounted
+    };
     Ok(c)
 }
 
@@ -735,6 +746,63 @@ mod tests {
             assert!(x.iter().all(|x| x.is_finite()), "{x:?}");
         }
         assert!(block(&v, h.q_std).iter().all(|&s| s > 0.0));
+    }
+
+    /// `sensor_mounted[i]` (issue 14): appended after every earlier variable, true by
+    /// default (the configuration's list then stays empty), read into `sensor_mounted`; an
+    /// unmounted link's accelerometer inputs change no output bit of the EKF, a mounted
+    /// link's do.
+    #[test]
+    fn sensor_mounted_parameters_select_the_links_read() {
+        let (i, h) = table();
+        // The last seven variables (value reference = index in the table).
+        let first = i.variables.len() - 7;
+        assert_eq!(h.sensor_mounted.len(), 7);
+        for (k, var) in h.sensor_mounted.iter().enumerate() {
+            let v = i.by_name(&format!("sensor_mounted[{}]", k + 1)).unwrap();
+            assert_eq!(v.value_reference, var.vr);
+            assert_eq!(var.vr as usize, first + k);
+            assert!(v.description.contains("ignored"), "{}", v.description);
+        }
+        let c = config_from(i.start_values(), h).unwrap();
+        assert!(c.sensor_mounted.is_empty());
+        let mut v = i.start_values().clone();
+        v.set_boolean(h.sensor_mounted[2], false);
+        let c = config_from(&v, h).unwrap();
+        assert_eq!(
+            c.sensor_mounted,
+            vec![true, true, false, true, true, true, true]
+        );
+        // Link 3 unmounted: garbage on its accelerometer changes nothing; on link 4 it does.
+        let run = |garbage_on: Option<usize>| -> Vec<f64> {
+            let mut m = Estimator::default();
+            let mut v = v.clone();
+            m.initialize(&mut v, 0.0, &mut fmi2::NoLog).unwrap();
+            for k in 0..200 {
+                for j in 0..7 {
+                    v.set(h.acc[2].at(j), 9.81);
+                }
+                if let Some(l) = garbage_on {
+                    for ax in 0..3 {
+                        v.set(h.acc[ax].at(l), 50.0 * ((k * (ax + 1)) as f64).sin());
+                    }
+                }
+                m.do_step(&mut v, k as f64 * 1e-3, 1e-3, &mut fmi2::NoLog)
+                    .unwrap();
+            }
+            block(&v, h.qdd_hat).to_vec()
+        };
+        let clean = run(None);
+        assert_eq!(
+            run(Some(2)),
+            clean,
+            "an unmounted link's readings were used"
+        );
+        assert_ne!(
+            run(Some(3)),
+            clean,
+            "a mounted link's readings were ignored"
+        );
     }
 
     #[test]

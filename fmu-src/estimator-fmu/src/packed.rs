@@ -22,13 +22,15 @@ pub struct Packed {
 }
 
 /// The start values of `model`'s table: the nominal sensor layout, no bias, the joints at
-/// home, `robot = "custom"` (its chain).
+/// home, `robot = "custom"` (its chain), `sensor_mounted[i]` = the links that carry a sensor
+/// (`RobotModel::mounted`).
 pub fn joint_defaults(model: &RobotModel) -> JointDefaults {
     JointDefaults {
         sensor_poses: model.sensors.clone(),
         sensor_biases: vec![Vector3::zeros(); model.n()],
         initial_q: model.joints.iter().map(|j| j.home).collect(),
         robot: "custom".to_owned(),
+        sensor_mounted: model.mounted.clone(),
     }
 }
 

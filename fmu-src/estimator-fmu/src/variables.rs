@@ -31,6 +31,8 @@ pub struct JointDefaults {
     pub initial_q: Vec<f64>,
     /// `robot`: a preset's name, or `custom` (the chain an FMU packed for a robot carries).
     pub robot: String,
+    /// `sensor_mounted[i]`: which links carry a sensor (issue 14).
+    pub sensor_mounted: Vec<bool>,
 }
 
 impl JointDefaults {
@@ -42,6 +44,7 @@ impl JointDefaults {
             sensor_biases: EstimatorConfig::default().sensor_biases,
             initial_q: plant::DEFAULT_INITIAL_Q.to_vec(),
             robot: "table_one".to_owned(),
+            sensor_mounted: vec![true; DEFAULT_JOINTS],
         }
     }
 
@@ -62,6 +65,7 @@ impl JointDefaults {
             sensor_biases: vec![Vector3::zeros(); n],
             initial_q: vec![0.0; n],
             robot: "custom".to_owned(),
+            sensor_mounted: vec![true; n],
         }
     }
 
@@ -162,6 +166,8 @@ pub struct Vars {
     pub q_smooth_std: RealBlock,
     pub qd_smooth_std: RealBlock,
     pub qdd_smooth_std: RealBlock,
+    /// Issue 14: `sensor_mounted[i]`, i = 1..n.
+    pub sensor_mounted: Vec<BooleanVar>,
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -301,6 +307,7 @@ pub fn table_with(defaults: &JointDefaults) -> Result<(Interface, Vars), ConfigE
     let lengths = [
         ("sensor_poses", defaults.sensor_poses.len()),
         ("sensor_biases", defaults.sensor_biases.len()),
+        ("sensor_mounted", defaults.sensor_mounted.len()),
     ];
     for (field, len) in lengths {
         if len != n {
@@ -762,6 +769,17 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
         "rad/s2",
         "Standard deviation of the smoothed acceleration",
     );
+    // Issue 14, appended after every earlier variable.
+    let sensor_mounted = (1..=n)
+        .map(|i| {
+            b.boolean(
+                Var::boolean_parameter(format!("sensor_mounted[{i}]"), defaults.sensor_mounted[i - 1])
+                    .description(format!(
+                        "Link {i} carries a sensor (ekf, ekf_full). false: inputs acc[{i}].* and gyro[{i}].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint {i} on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint {i})"
+                    )),
+            )
+        })
+        .collect();
     let vars = Vars {
         n,
         estimator,
@@ -820,6 +838,7 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
         q_smooth_std,
         qd_smooth_std,
         qdd_smooth_std,
+        sensor_mounted,
     };
     (b.build(), vars)
 }
