@@ -22,6 +22,20 @@
 //! `qdd_hat[i]`, their `*_std[i]`, `bias_hat[i].*`, the counters), one row per log row,
 //! written to a temporary file beside `--out` and renamed onto it when the run succeeded:
 //! a refused log or a failed run writes nothing.
+//!
+//! **Smoothing** (`--smooth`, issue 13). `lag=SECONDS` sets the FMU's `smoother_lag` and
+//! adds its `q_smooth[i]`, `qd_smooth[i]`, `qdd_smooth[i]` and their `*_std[i]`: on row k the
+//! estimate of the state at `t_k − lag` (delayed; until the log is `lag` long, the first
+//! row's). `rts` is the full forward–backward pass over the whole log, which an FMU (bounded
+//! memory) cannot do: the estimator crate runs in-process
+//! ([`estimator::JointStateEstimator::estimate_and_smooth`]) with the configuration of
+//! `--config FILE` (the JSON the FMU's `config_json` takes) or the defaults of `--robot` and
+//! `--estimator`, `--calibration` applied; its forward pass is the FMU's (the FMU is a shell
+//! over the same crate: equal to the bit for the same configuration, `tests/estimate.rs`).
+//! The output has the filtered columns above (`q_hat` … `qdd_std`) and the smoothed ones at
+//! the same time (`q_smooth[i]` is the state at `t_k`, not delayed); as in the FMU, row 0 is
+//! the measured positions at rest and row 1 initialises the filter. FMU parameters
+//! (`--param`) do not exist there: they are refused with `rts`.
 
 use std::path::{Path, PathBuf};
 
@@ -56,6 +70,50 @@ pub struct EstimateOptions {
     /// Take the measurement columns of this instance only (`plant`: `plant.q_meas[1]`, …),
     /// for logs that record the same name for several instances.
     pub source: Option<String>,
+    /// Smoothing, if any (module docs).
+    pub smooth: Option<Smooth>,
+    /// An estimator configuration (JSON, as the FMU's `config_json`): the FMU's
+    /// `config_json`, or the configuration `--smooth rts` runs with.
+    pub config: Option<PathBuf>,
+    /// The robot the FMUs were packed for (`None`: the default robot), for `--smooth rts`.
+    pub robot: Option<robot::RobotModel>,
+}
+
+/// `--smooth`: fixed-lag through the FMU, or the offline RTS pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Smooth {
+    /// `lag=SECONDS`: the FMU's `smoother_lag`.
+    Lag(f64),
+    /// `rts`: forward–backward over the whole log (the estimator crate).
+    Rts,
+}
+
+impl std::str::FromStr for Smooth {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let s = s.trim();
+        if s == "rts" {
+            return Ok(Self::Rts);
+        }
+        let bad = || {
+            format!(
+                "{s:?}: expected `rts` or `lag=SECONDS` (0 < SECONDS <= {})",
+                estimator::MAX_SMOOTHER_LAG
+            )
+        };
+        let lag: f64 = s
+            .strip_prefix("lag=")
+            .ok_or_else(bad)?
+            .trim()
+            .parse()
+            .map_err(|_| bad())?;
+        if lag > 0.0 && lag <= estimator::MAX_SMOOTHER_LAG {
+            Ok(Self::Lag(lag))
+        } else {
+            Err(bad())
+        }
+    }
 }
 
 /// What a run did.
@@ -97,6 +155,12 @@ pub enum EstimateError {
     /// The run.
     #[error(transparent)]
     Master(#[from] cosim::MasterError),
+    /// The options do not go together, or a configuration file is wrong.
+    #[error("{0}")]
+    Usage(String),
+    /// The in-process estimator refused its configuration (`--smooth rts`).
+    #[error("estimator configuration: {0}")]
+    Config(#[from] estimator::ConfigError),
     /// Writing the output.
     #[error("cannot write {path}: {source}")]
     Write {
@@ -251,16 +315,23 @@ pub fn read_log(path: &Path, n: usize, source: Option<&str>) -> Result<Log, Esti
 /// # Errors
 /// A refused log, FMU or parameter ([`EstimateError`]); a failed run (nothing is written).
 pub fn estimate(opts: &EstimateOptions) -> Result<EstimateReport, EstimateError> {
+    if opts.smooth == Some(Smooth::Rts) {
+        return estimate_rts(opts);
+    }
     let fmu_path = opts.fmu_dir.join(ESTIMATOR.file_name());
     let md = read_model_description(&fmu_path)?;
     let n = estimator_joint_count(&md)?;
-    // Every output but the calibration mode's `cal[i].*`.
+    let lag = matches!(opts.smooth, Some(Smooth::Lag(_)));
+    // Every output but the calibration mode's `cal[i].*` (and the smoothed ones without a lag:
+    // then they repeat the filtered ones).
     let record: Vec<String> = md
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Output && !v.name.starts_with("cal["))
+        .filter(|v| lag || !v.name.contains("_smooth"))
         .map(|v| format!("{ESTIMATOR_INSTANCE}.{}", v.name))
         .collect();
+    let config_json = opts.config.as_deref().map(read_config_text).transpose()?;
     let log = read_log(&opts.input, n, opts.source.as_deref())?;
     let replay = Replay::new(LOG_INSTANCE, &log.names, log.times.clone(), log.values).map_err(
         |e: ReplayError| EstimateError::Log {
@@ -293,6 +364,12 @@ pub fn estimate(opts: &EstimateOptions) -> Result<EstimateReport, EstimateError>
     }
     if let Some(c) = &opts.calibration {
         overrides.push(format!("calibration_file={}", c.display()));
+    }
+    if let Some(Smooth::Lag(l)) = opts.smooth {
+        overrides.push(format!("smoother_lag={l:?}"));
+    }
+    if let Some(text) = &config_json {
+        overrides.push(format!("config_json={text}"));
     }
     overrides.extend(opts.parameters.iter().cloned());
     for p in &overrides {
@@ -339,6 +416,140 @@ pub fn estimate(opts: &EstimateOptions) -> Result<EstimateReport, EstimateError>
         let row = results.row(r);
         out.push_row(row[0], row[1..].iter().copied());
     }
+    write_atomically(&opts.out, &out)?;
+    Ok(EstimateReport {
+        rows: out.len(),
+        joints: n,
+        columns: out.names().len(),
+    })
+}
+
+/// The text of the configuration file `path` (checked to be an estimator configuration).
+fn read_config_text(path: &Path) -> Result<String, EstimateError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| EstimateError::Usage(format!("--config {}: {e}", path.display())))?;
+    serde_json::from_str::<estimator::EstimatorConfig>(&text).map_err(|e| {
+        EstimateError::Usage(format!(
+            "--config {}: not an estimator configuration: {e}",
+            path.display()
+        ))
+    })?;
+    Ok(text.trim().to_owned())
+}
+
+/// The configuration `--smooth rts` runs with (module docs).
+fn rts_config(opts: &EstimateOptions) -> Result<estimator::EstimatorConfig, EstimateError> {
+    use estimator::{ChainSpec, EstimatorConfig};
+    if !opts.parameters.is_empty() {
+        return Err(EstimateError::Usage(format!(
+            "--smooth rts runs the estimator crate, not the FMU: FMU parameters ({}) do not exist there; give the configuration with --config FILE (the JSON the FMU's config_json takes)",
+            opts.parameters.join(", ")
+        )));
+    }
+    let mut c = match (&opts.config, &opts.robot) {
+        (Some(path), _) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| EstimateError::Usage(format!("--config {}: {e}", path.display())))?;
+            serde_json::from_str::<EstimatorConfig>(&text).map_err(|e| {
+                EstimateError::Usage(format!(
+                    "--config {}: not an estimator configuration: {e}",
+                    path.display()
+                ))
+            })?
+        }
+        (None, Some(m)) => EstimatorConfig {
+            gravity: m.chain.gravity,
+            ..EstimatorConfig::for_chain(
+                ChainSpec::Joints(m.chain.joints.clone()),
+                m.sensors.clone(),
+            )
+        },
+        (None, None) => EstimatorConfig::default(),
+    };
+    if let Some(e) = &opts.estimator {
+        c.kind = e.parse().map_err(|e: estimator::ParseNameError| {
+            EstimateError::Usage(format!("--estimator: {e}"))
+        })?;
+    }
+    if let Some(path) = &opts.calibration {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| EstimateError::Usage(format!("--calibration {}: {e}", path.display())))?;
+        let cal = estimator::CalibrationFile::from_json_for(&text, c.joint_count())
+            .map_err(|e| EstimateError::Usage(format!("--calibration {}: {e}", path.display())))?;
+        for s in &cal.sensors {
+            c.sensor_poses[s.link - 1] = s.pose;
+            c.sensor_biases[s.link - 1] = nalgebra::Vector3::from(s.bias);
+        }
+    }
+    c.validate()?;
+    Ok(c)
+}
+
+/// `--smooth rts`: the estimator crate over the log, forward then backward (module docs).
+fn estimate_rts(opts: &EstimateOptions) -> Result<EstimateReport, EstimateError> {
+    use estimator::{JointStateEstimator, Measurement};
+    let config = rts_config(opts)?;
+    let n = config.joint_count();
+    let log = read_log(&opts.input, n, opts.source.as_deref())?;
+    let width = log.names.len();
+    let steps: Vec<(f64, Measurement)> = log
+        .times
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let row = &log.values[k * width..(k + 1) * width];
+            let mut m = Measurement::zeros(n);
+            for i in 0..n {
+                m.q_meas[i] = row[4 * i];
+                m.acc[i] = nalgebra::Vector3::new(row[4 * i + 1], row[4 * i + 2], row[4 * i + 3]);
+            }
+            let h = if k == 0 { 0.0 } else { t - log.times[k - 1] };
+            (h, m)
+        })
+        .collect();
+    // As the FMU: row 0 gives the measured positions at rest (its initial outputs), the
+    // estimator's first step (its initialisation) is row 1's.
+    let (first, rest) = steps.split_first().ok_or_else(|| EstimateError::Log {
+        path: opts.input.clone(),
+        message: "no data rows".into(),
+    })?;
+    let groups = [
+        "q_hat",
+        "qd_hat",
+        "qdd_hat",
+        "q_std",
+        "qd_std",
+        "qdd_std",
+        "q_smooth",
+        "qd_smooth",
+        "qdd_smooth",
+        "q_smooth_std",
+        "qd_smooth_std",
+        "qdd_smooth_std",
+    ];
+    let names: Vec<String> = groups
+        .iter()
+        .flat_map(|g| (1..=n).map(move |i| format!("{g}[{i}]")))
+        .collect();
+    let kinds = vec![cosim::model_description::BaseType::Real; names.len()];
+    let mut out = Results::new(names, kinds);
+    out.reserve_rows(steps.len());
+    let zeros = vec![0.0; n];
+    out.push_row_with(log.times[0], |row| {
+        for g in 0..12 {
+            row.extend_from_slice(if g % 6 == 0 { &first.1.q_meas } else { &zeros });
+        }
+    });
+    JointStateEstimator::estimate_and_smooth(config, rest, |k, e, s| {
+        out.push_row_with(log.times[k + 1], |row| {
+            for v in [&e.q, &e.qd, &e.qdd, &e.q_std, &e.qd_std, &e.qdd_std] {
+                row.extend_from_slice(v);
+            }
+            for v in [&s.q, &s.qd, &s.qdd, &s.q_std, &s.qd_std, &s.qdd_std] {
+                row.extend_from_slice(v);
+            }
+        });
+    })?;
     write_atomically(&opts.out, &out)?;
     Ok(EstimateReport {
         rows: out.len(),

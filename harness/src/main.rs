@@ -254,6 +254,15 @@ enum Cmd {
         /// file that also recorded the estimators' inputs).
         #[arg(long)]
         source: Option<String>,
+        /// Smoothing: `lag=SECONDS` (the FMU's fixed-lag smoother, outputs `*_smooth[i]` at
+        /// t − SECONDS, up to 0.1) or `rts` (a full forward–backward pass over the log, by the
+        /// estimator crate in-process; smoothed outputs at the same time).
+        #[arg(long, value_name = "rts|lag=SECONDS")]
+        smooth: Option<harness::estimate::Smooth>,
+        /// An estimator configuration (JSON, what the FMU's `config_json` takes): the FMU's
+        /// `config_json`, or the configuration of `--smooth rts`.
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
         /// Use the packed FMUs as they are (fail if missing).
         #[arg(long)]
         no_pack: bool,
@@ -633,10 +642,37 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             calibration,
             param,
             source,
+            smooth,
+            config,
             no_pack,
             quiet: _,
         } => {
             let req = RobotRequest::from(robot);
+            if smooth == Some(harness::estimate::Smooth::Rts) {
+                // The estimator crate in-process: no FMU needed.
+                let model = harness::robots::robot_model(&req)?;
+                let report = harness::estimate::estimate(&harness::estimate::EstimateOptions {
+                    input: input.clone(),
+                    out: out.clone(),
+                    fmu_dir: ws.fmu_dir(),
+                    estimator,
+                    calibration,
+                    parameters: param,
+                    source,
+                    smooth,
+                    config,
+                    robot: model,
+                })
+                .with_context(|| format!("estimate {}", input.display()))?;
+                log::info!(
+                    "{}: {} rows, {} joints, {} columns (filtered and RTS-smoothed)",
+                    out.display(),
+                    report.rows,
+                    report.joints,
+                    report.columns
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
             let fmu_dir = match robot_fmus(&ws, &req, false, no_pack)? {
                 Some(dir) => dir,
                 None => {
@@ -655,6 +691,9 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 calibration,
                 parameters: param,
                 source,
+                smooth,
+                config,
+                robot: None,
             })
             .with_context(|| format!("estimate {}", input.display()))?;
             log::info!(

@@ -236,3 +236,130 @@ fn bad_logs_are_refused_naming_line_and_column_and_nothing_is_written() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("magic"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
 }
+
+/// The q̈ RMSE of the estimate column `qdd_hat[i]`-like `column` against the plant's true
+/// `plant.qdd[i]` shifted back by `lag_rows` rows, over the rows from 0.5 s on (median over the
+/// joints).
+fn median_qdd_rmse(est: &Results, run: &Results, column: &str, lag_rows: usize) -> f64 {
+    let time = est.time();
+    let mut rmse: Vec<f64> = (1..=7)
+        .map(|i| {
+            let e = est.column(&format!("{column}[{i}]")).unwrap();
+            let truth = run.column(&format!("plant.qdd[{i}]")).unwrap();
+            let (mut se, mut count) = (0.0, 0usize);
+            for k in lag_rows..e.len() {
+                if time[k] - lag_rows as f64 * 1e-3 >= 0.5 {
+                    se += (e[k] - truth[k - lag_rows]).powi(2);
+                    count += 1;
+                }
+            }
+            (se / count as f64).sqrt()
+        })
+        .collect();
+    rmse.sort_by(f64::total_cmp);
+    rmse[3]
+}
+
+/// `--smooth rts` (the estimator crate in-process): its forward pass equals the FMU's to the
+/// bit on the same log (the default configuration, `ekf` and `kf`), and its smoothed q̈ is
+/// closer to the truth than the filtered one; `--smooth lag=0.02` (the FMU's smoother) adds
+/// the delayed `*_smooth` columns, closer to the truth at t − 20 ms than the filter at t.
+#[test]
+fn smoothing_a_log_offline_and_with_a_fixed_lag() {
+    let ws = packed();
+    let dir = tempfile::tempdir().unwrap();
+    let run_dir = dir.path().join("run");
+    ok(&harness(&[
+        "run",
+        ws.default_ssp().to_str().unwrap(),
+        "--stop-time",
+        "3",
+        "--quiet",
+        "--record",
+        "plant.q_meas*",
+        "--record",
+        "plant.acc*",
+        "--record",
+        "plant.qdd*",
+        "--out",
+        run_dir.to_str().unwrap(),
+    ]));
+    let log = run_dir.join("results.csv");
+    let run = Results::read_csv(&log).unwrap();
+    let estimate = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "estimate",
+            "--input",
+            log.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--source",
+            "plant",
+            "--no-pack",
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        harness(&args)
+    };
+    for kind in ["ekf", "kf"] {
+        let (fmu_out, rts_out) = (
+            dir.path().join(format!("{kind}-fmu.csv")),
+            dir.path().join(format!("{kind}-rts.csv")),
+        );
+        ok(&estimate(&fmu_out, &["--estimator", kind]));
+        ok(&estimate(
+            &rts_out,
+            &["--estimator", kind, "--smooth", "rts"],
+        ));
+        let (fmu, rts) = (
+            Results::read_csv(&fmu_out).unwrap(),
+            Results::read_csv(&rts_out).unwrap(),
+        );
+        assert_eq!(fmu.time(), rts.time());
+        for g in ["q_hat", "qd_hat", "qdd_hat", "q_std", "qd_std", "qdd_std"] {
+            for i in 1..=7 {
+                let name = format!("{g}[{i}]");
+                assert_eq!(fmu.column(&name), rts.column(&name), "{kind}: {name}");
+            }
+        }
+        assert!(
+            fmu.column("q_smooth[1]").is_none(),
+            "no smoothed columns without --smooth"
+        );
+        let (filtered, smoothed) = (
+            median_qdd_rmse(&rts, &run, "qdd_hat", 0),
+            median_qdd_rmse(&rts, &run, "qdd_smooth", 0),
+        );
+        println!("{kind}: median q̈ RMSE filtered {filtered:.4}, RTS {smoothed:.4}");
+        assert!(
+            smoothed < 0.8 * filtered,
+            "{kind}: RTS {smoothed} vs {filtered}"
+        );
+    }
+    let lag_out = dir.path().join("lag.csv");
+    ok(&estimate(&lag_out, &["--smooth", "lag=0.02"]));
+    let lag = Results::read_csv(&lag_out).unwrap();
+    let (filtered, smoothed) = (
+        median_qdd_rmse(&lag, &run, "qdd_hat", 0),
+        median_qdd_rmse(&lag, &run, "qdd_smooth", 20),
+    );
+    println!("ekf, lag 20 ms: median q̈ RMSE filtered {filtered:.4}, smoothed {smoothed:.4}");
+    assert!(smoothed < 0.8 * filtered, "lag: {smoothed} vs {filtered}");
+    // Refused before anything is written.
+    let out = dir.path().join("refused.csv");
+    std::fs::write(&out, "keep me").unwrap();
+    for (extra, expect) in [
+        (&["--smooth", "lag=0.5"][..], "lag=SECONDS"),
+        (&["--smooth", "spline"][..], "rts"),
+        (
+            &["--smooth", "rts", "--param", "sigma_a=0.1"][..],
+            "--config",
+        ),
+    ] {
+        let o = estimate(&out, extra);
+        assert!(!o.status.success(), "{extra:?} accepted");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(expect), "{extra:?}: {expect:?} not in {err}");
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
+    }
+}
