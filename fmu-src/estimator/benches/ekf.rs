@@ -57,12 +57,15 @@ enum Extra {
     None,
     FaultDetection,
     Gyro,
+    /// Fixed-lag smoothing, 20 ms (issue 13).
+    Smooth,
 }
 
 fn config(kind: EstimatorKind, bias_states: bool, extra: Extra) -> EstimatorConfig {
     EstimatorConfig {
         bias_states,
         use_gyro: extra == Extra::Gyro,
+        smoother_lag: if extra == Extra::Smooth { 0.02 } else { 0.0 },
         fault_detection: FaultDetectionConfig {
             enabled: extra == Extra::FaultDetection,
             ..FaultDetectionConfig::default()
@@ -149,6 +152,27 @@ fn step_us(kind: EstimatorKind, extra: Extra, data: &[Sample]) -> (f64, f64) {
     (t[0], t[batches / 2])
 }
 
+/// `ekf_full` with gyros, and the 20 ms fixed-lag smoother's overhead on `kf`, `ekf`,
+/// `ekf_full` (each next to the same estimator without it, in this run).
+fn smoothing_and_gyro_lines(data: &[Sample]) {
+    let (min, med) = step_us(EstimatorKind::EkfFull, Extra::Gyro, data);
+    println!(
+        "qddot ekf_full with gyros (7 joints, 70 states, 49 rows): {min:.3} µs per step (min of batches; median {med:.3})"
+    );
+    for kind in [
+        EstimatorKind::Kf,
+        EstimatorKind::Ekf,
+        EstimatorKind::EkfFull,
+    ] {
+        let (off, _) = step_us(kind, Extra::None, data);
+        let (on, med) = step_us(kind, Extra::Smooth, data);
+        println!(
+            "qddot {kind} with a 20 ms fixed-lag smoother: {on:.3} µs per step (median {med:.3}), without {off:.3}: overhead {:.3} µs",
+            on - off
+        );
+    }
+}
+
 fn main() {
     let data = measurements();
     if let Ok(n) = std::env::var("QDDOT_BENCH_ONLY_WALLCLOCK") {
@@ -171,6 +195,7 @@ fn main() {
             println!(
                 "qddot ekf_full (7 joints): {min:.3} µs per step (min of batches; median {med:.3})"
             );
+            smoothing_and_gyro_lines(&data);
         }
         return;
     }
@@ -198,6 +223,7 @@ fn main() {
         "qddot ekf_full (7 joints, one filter of 49 states, 28 measurement rows): {min:.3} µs \
          per step (minimum over 2000 batches of 200 steps; median batch {med:.3} µs; target ≤ 10)"
     );
+    smoothing_and_gyro_lines(&data);
     // QDDOT_PYTHON, else the project's venv (made by .ci/setup, with filterpy pinned in
     // tests/python/requirements.txt).
     let py = std::env::var("QDDOT_PYTHON").ok().or_else(|| {
