@@ -14,6 +14,11 @@
 //! - `ekf_nominal`: the estimator's defaults, the plant's nominal mounting, bias 0;
 //! - `kf`, `fd_butterworth`, `fd` as in default.ssp.
 //!
+//! `ekf_true`, `ekf_full` and `kf` also run their fixed-lag smoother (`smoother_lag` =
+//! [`STUDY_SMOOTHER_LAG`], which changes none of their filtered outputs): the table adds
+//! their smoothed q̈ RMSE against the truth at t − lag, and the q̈ figures `ekf_true`'s smoothed
+//! estimate, drawn at the time it estimates.
+//!
 //! Writes to the output folder (default `out/demo`): `results.csv`, `metrics.json`,
 //! `qd_joint<i>.png` / `qdd_joint<i>.png` for i = 1..n (truth and every estimate, whole run
 //! plus a zoomed 0.5 s window in the middle) and `error_qd.png` / `error_qdd.png` (estimate −
@@ -40,10 +45,11 @@ use crate::calibrate::{
 use crate::fault::{FaultError, FaultSpec, bind_faults, check_faults};
 use crate::fmus::{
     EKF_CALIBRATED, EKF_FDI, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR, OUR_FMUS, PLANT_INSTANCE,
-    STUDY_ESTIMATORS,
+    STUDY_ESTIMATORS, STUDY_SMOOTHED, STUDY_SMOOTHER_LAG,
 };
 use crate::metrics::{
     EstimatorMetrics, MetricsConfig, MetricsError, StudyMetrics, estimator_metrics,
+    smoothed_metrics,
 };
 use crate::pack::{PackError, pack};
 use crate::plot::{Marker, Panel, PlotError, Series, YAxis, plot_panels_marked};
@@ -237,6 +243,7 @@ pub fn recorded_patterns() -> Vec<String> {
         "*.q_hat[*]",
         "*.qd_hat[*]",
         "*.qdd_hat[*]",
+        "*.qdd_smooth[*]",
     ]
     .into_iter()
     .map(String::from)
@@ -503,10 +510,21 @@ pub fn demo(ws: &Workspace, opts: &DemoOptions) -> Result<DemoReport, DemoError>
         .map(|&e| {
             let (columns, cfg) = (&columns, &opts.metrics);
             Box::new(move || {
-                JobOutput::Metrics(
-                    e,
-                    estimator_metrics(columns, PLANT_INSTANCE, e, joints, cfg),
-                )
+                let m = estimator_metrics(columns, PLANT_INSTANCE, e, joints, cfg).map(|mut m| {
+                    if STUDY_SMOOTHED.contains(&e) {
+                        m.qdd_smooth = smoothed_metrics(
+                            columns,
+                            PLANT_INSTANCE,
+                            e,
+                            joints,
+                            STUDY_SMOOTHER_LAG,
+                            cfg,
+                        )
+                        .unwrap_or_default();
+                    }
+                    m
+                });
+                JobOutput::Metrics(e, m)
             }) as Job<'_, JobOutput>
         })
         .collect();
@@ -654,7 +672,48 @@ pub fn format_table(m: &StudyMetrics) -> String {
         }
         s.push('\n');
     }
+    s.push_str(&format_smoothing(m));
     s.push_str(&format_ekf_comparison(m));
+    s
+}
+
+/// The fixed-lag smoothers of the study ([`STUDY_SMOOTHED`], lag [`STUDY_SMOOTHER_LAG`]): per
+/// joint the smoothed q̈ RMSE (against the truth at t − lag) and its ratio to the same
+/// instance's filtered q̈ RMSE (empty when none was smoothed).
+pub fn format_smoothing(m: &StudyMetrics) -> String {
+    let mut s = String::new();
+    let smoothed: Vec<(&str, &EstimatorMetrics)> = STUDY_SMOOTHED
+        .iter()
+        .filter_map(|&e| m.estimators.get(e).map(|x| (e, x)))
+        .filter(|(_, x)| x.qdd_smooth.len() == m.joints)
+        .collect();
+    if smoothed.is_empty() {
+        return s;
+    }
+    let _ = writeln!(
+        s,
+        "q̈ RMSE with a {:.0} ms fixed-lag smoother (the estimate of t − {:.0} ms) [rad/s²], and / the same filter's",
+        STUDY_SMOOTHER_LAG * 1e3,
+        STUDY_SMOOTHER_LAG * 1e3
+    );
+    let _ = write!(s, "{:>5}", "joint");
+    for (e, _) in &smoothed {
+        let _ = write!(s, " {:>14} {:>8}", format!("{e} smoothed"), "/ filter");
+    }
+    s.push('\n');
+    for j in 0..m.joints {
+        let _ = write!(s, "{:>5}", j + 1);
+        for (_, x) in &smoothed {
+            let _ = write!(
+                s,
+                " {:>14.6e} {:>8.3}",
+                x.qdd_smooth[j].rmse,
+                x.qdd_smooth[j].rmse / x.qdd[j].rmse
+            );
+        }
+        s.push('\n');
+    }
+    s.push('\n');
     s
 }
 
@@ -969,6 +1028,28 @@ impl<'a> PlotSetup<'a> {
                     values: v.to_vec(),
                 });
             }
+        }
+        // The true-sensor EKF's fixed-lag smoothed q̈, moved back by its lag onto the time of
+        // the state it estimates.
+        if q == "qdd"
+            && let Some(v) = self.columns.get(&format!("{EKF_TRUE}.qdd_smooth[{i}]"))
+        {
+            let time = self.columns.time();
+            let dt = if time.len() > 1 {
+                time[1] - time[0]
+            } else {
+                1.0
+            };
+            let rows = ((STUDY_SMOOTHER_LAG / dt).round() as usize).min(v.len());
+            let mut values = v[rows..].to_vec();
+            values.resize(v.len(), f64::NAN);
+            series.push(Series {
+                label: format!(
+                    "{EKF_TRUE} smoothed ({:.0} ms lag, shown at its time)",
+                    STUDY_SMOOTHER_LAG * 1e3
+                ),
+                values,
+            });
         }
         let y_label = format!("{sym} joint {i} [{unit}]");
         let zoom = self.zoom;

@@ -68,6 +68,11 @@ pub const EKF_FULL: &str = "ekf_full";
 /// The study's chain EKF with fault detection and isolation (`fault_detection = true`, the
 /// true sensors), added when the demo injects faults (`demo --fault`).
 pub const EKF_FDI: &str = "ekf_fdi";
+/// The fixed lag of the study's smoothed estimators \[s\] (their `smoother_lag`).
+pub const STUDY_SMOOTHER_LAG: f64 = 0.02;
+/// The study instances whose fixed-lag smoother runs ([`STUDY_SMOOTHER_LAG`]): the outputs
+/// they share with the others are unchanged by it.
+pub const STUDY_SMOOTHED: [&str; 3] = [EKF_TRUE, EKF_FULL, "kf"];
 /// The estimator instances of the study system, in table order (`ekf_fdi` only with faults).
 pub const STUDY_ESTIMATORS: [&str; 8] = [
     EKF_CALIBRATED,

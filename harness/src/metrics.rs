@@ -339,6 +339,10 @@ pub struct EstimatorMetrics {
     pub qd: Vec<SignalMetrics>,
     /// q̈ errors (rad/s²), lag (s).
     pub qdd: Vec<SignalMetrics>,
+    /// The fixed-lag smoother's q̈ errors (`qdd_smooth`, against the truth at `t − lag`; empty
+    /// when not smoothed), [`smoothed_metrics`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub qdd_smooth: Vec<SignalMetrics>,
 }
 
 /// The content of metrics.json.
@@ -399,6 +403,7 @@ pub fn estimator_metrics(
     let mut m = EstimatorMetrics {
         qd: Vec::with_capacity(joints),
         qdd: Vec::with_capacity(joints),
+        qdd_smooth: Vec::new(),
     };
     for i in 1..=joints {
         let qd = col(format!("{truth_instance}.qd[{i}]"))?;
@@ -409,6 +414,40 @@ pub fn estimator_metrics(
         m.qdd.push(signal_metrics(time, qdd_hat, qdd, cfg));
     }
     Ok(m)
+}
+
+/// The q̈ metrics of `estimator`'s fixed-lag smoothed output `qdd_smooth[i]` (the estimate of
+/// the state at `t − lag`, output at t) against the truth at `t − lag`: the smoothed series
+/// moved back by `lag` (the nearest whole number of rows), then as [`signal_metrics`]. `None`
+/// when the columns were not recorded.
+pub fn smoothed_metrics(
+    columns: &Columns,
+    truth_instance: &str,
+    estimator: &str,
+    joints: usize,
+    lag: f64,
+    cfg: &MetricsConfig,
+) -> Option<Vec<SignalMetrics>> {
+    let time = columns.time();
+    let dt = if time.len() > 1 {
+        time[1] - time[0]
+    } else {
+        return None;
+    };
+    let rows = (lag / dt).round() as usize;
+    let len = time.len().checked_sub(rows).filter(|&l| l > 1)?;
+    (1..=joints)
+        .map(|i| {
+            let truth = columns.get(&format!("{truth_instance}.qdd[{i}]"))?;
+            let smooth = columns.get(&format!("{estimator}.qdd_smooth[{i}]"))?;
+            Some(signal_metrics(
+                &time[..len],
+                &smooth[rows..],
+                &truth[..len],
+                cfg,
+            ))
+        })
+        .collect()
 }
 
 #[cfg(test)]

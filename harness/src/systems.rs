@@ -43,8 +43,8 @@ use serde::Serialize;
 
 use crate::fmus::{
     AXES, CALIBRATOR_INSTANCE, EKF_CALIBRATED, EKF_FULL, EKF_NOMINAL, EKF_TRUE, ESTIMATOR,
-    ESTIMATORS, FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, TRAJECTORY,
-    TRAJECTORY_INSTANCE,
+    ESTIMATORS, FmuCrate, JOINTS, OUR_FMUS, PLANT, PLANT_INSTANCE, POSE_FIELDS, STUDY_SMOOTHED,
+    STUDY_SMOOTHER_LAG, TRAJECTORY, TRAJECTORY_INSTANCE,
 };
 
 /// The largest joint count the FMUs support (`kinematics::MAX_JOINTS`).
@@ -761,6 +761,22 @@ pub fn study_ssd(default: &Ssd, calibration_file: &Path) -> Result<Ssd, SystemsE
         })
         .collect();
     ssd.connections.extend(extra);
+    for c in &mut ssd.components {
+        if STUDY_SMOOTHED.contains(&c.name.as_str()) {
+            c.parameters.retain(|(n, _)| n != "smoother_lag");
+            c.parameters.push((
+                "smoother_lag".into(),
+                ParameterValue::Real(STUDY_SMOOTHER_LAG),
+            ));
+            if !c.connectors.iter().any(|k| k.name == "smoother_lag") {
+                c.connectors.push(Connector {
+                    name: "smoother_lag".into(),
+                    kind: ConnectorKind::Parameter,
+                    connector_type: Some(BaseType::Real),
+                });
+            }
+        }
+    }
     ssd.name = "qddot_study".into();
     Ok(ssd)
 }

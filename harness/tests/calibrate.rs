@@ -307,6 +307,21 @@ fn calibration_at_25_degrees_reaches_the_measured_accuracy() {
         d.table
             .contains("calibrated within 10 % of true on 7 of 7 joints")
     );
+    // The study's fixed-lag smoothers (20 ms): every joint's smoothed q̈ closer to the truth
+    // at t − 20 ms than the same filter at t (measured: ekf_true 0.49–0.70, ekf_full 0.51–0.67,
+    // kf 0.24–0.31), the others not smoothed, and the table says so.
+    for e in STUDY_ESTIMATORS {
+        let x = &m.estimators.get(e);
+        let smoothed = harness::fmus::STUDY_SMOOTHED.contains(&e);
+        if let Some(x) = x {
+            assert_eq!(x.qdd_smooth.len(), if smoothed { 7 } else { 0 }, "{e}");
+            for j in 0..x.qdd_smooth.len() {
+                let r = x.qdd_smooth[j].rmse / x.qdd[j].rmse;
+                assert!(r < 0.8, "{e} joint {}: smoothed / filtered q̈ {r}", j + 1);
+            }
+        }
+    }
+    assert!(d.table.contains("fixed-lag smoother"));
 
     // The fault scenario (`demo --fault 4:acc:stuck:3`), 6 s against the same 6 s without:
     // the chain EKF's joints 1–3 do not see link 4's accelerometer (bit-identical errors),
@@ -649,7 +664,17 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
         .unwrap()
         .parameters
         .clone();
-    assert_eq!(params("ekf_true"), ekf_default);
+    // The smoothed instances gain `smoother_lag` (and nothing else).
+    let smoother = (
+        "smoother_lag".to_string(),
+        ParameterValue::Real(harness::fmus::STUDY_SMOOTHER_LAG),
+    );
+    let with_smoother = |p: &[(String, ParameterValue)]| {
+        let mut p = p.to_vec();
+        p.push(smoother.clone());
+        p
+    };
+    assert_eq!(params("ekf_true"), with_smoother(&ekf_default));
     assert_eq!(
         params("ekf"),
         [
@@ -665,7 +690,10 @@ fn the_study_system_adds_true_and_nominal_ekfs_to_the_default_one() {
         params("ekf_nominal"),
         [("estimator".to_string(), ParameterValue::Integer(1))]
     );
-    assert_eq!(params("kf"), default.components[3].parameters);
+    assert_eq!(
+        params("kf"),
+        with_smoother(&default.components[3].parameters)
+    );
     let inputs = |n: &str| {
         let mut v: Vec<(String, String, String)> = study
             .connections
