@@ -725,6 +725,32 @@ impl EkfFull {
         self.p[c * self.ns + r]
     }
 
+    /// `F(h)` and `Q(h)` of the whole state, as [`Self::step`]'s prediction applies them
+    /// (block-diagonal: each joint's constant-jerk block with its snap scale, the bias random
+    /// walks); allocating, for the offline smoother.
+    #[must_use]
+    pub fn process_model(&self, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (ns, n) = (self.ns, self.links.len());
+        let f4 = crate::discrete::transition::<4>(h);
+        let q4 = crate::discrete::process_noise::<4>(h, self.model.density());
+        let mut f = DMatrix::identity(ns, ns);
+        let mut q = DMatrix::zeros(ns, ns);
+        for j in 0..n {
+            let k = self.snap_scale[j];
+            for r in 0..4 {
+                for c in 0..4 {
+                    f[(4 * j + r, 4 * j + c)] = f4[(r, c)];
+                    q[(4 * j + r, 4 * j + c)] = if k == 1.0 { q4[(r, c)] } else { k * q4[(r, c)] };
+                }
+            }
+        }
+        let qg = self.gyro.as_ref().map_or(0.0, |g| g.bias_density * h);
+        for s in 4 * n..ns {
+            q[(s, s)] = if s < 7 * n { self.bias_density * h } else { qg };
+        }
+        (f, q)
+    }
+
     /// The full covariance matrix `P` (allocating).
     #[must_use]
     pub fn covariance_matrix(&self) -> DMatrix<f64> {

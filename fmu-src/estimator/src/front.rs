@@ -849,8 +849,9 @@ impl JointStateEstimator {
     /// `(q, q̇, q̈, q⃛)` block smoothed by RTS over the whole record ([`RtsSmoother`]; a joint's
     /// re-initialisation breaks its chain there). `out(k, &filtered, &smoothed)` for every step
     /// k in order: the filter's estimate at step k and the smoothed state *at the same time*
-    /// (`lag` 0). `kf`, `ekf`, `ekf_full` are smoothed; the other kinds return their estimate
-    /// as the smoothed one. Allocates O(steps): the record.
+    /// (`lag` 0). `kf` and `ekf` are smoothed joint block by joint block, `ekf_full` over its
+    /// whole state ([`Self::full_state_rts`]); the other kinds return their estimate as the
+    /// smoothed one. Allocates O(steps): the record.
     ///
     /// # Errors
     /// An invalid `config`.
@@ -867,11 +868,18 @@ impl JointStateEstimator {
             ..config
         };
         let mut est = Self::new(config)?;
+        if est.config.kind == EstimatorKind::EkfFull {
+            let segment = (steps.len() as f64).sqrt().ceil() as usize;
+            let (filtered, smoothed) = est.full_state_rts(steps, segment.max(1));
+            for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
+                out(k, e, s);
+            }
+            return Ok(());
+        }
         let n = est.joint_count();
         let c = &est.config;
         let snap = match c.kind {
             EstimatorKind::Ekf => Some(c.snap_density),
-            EstimatorKind::EkfFull => Some(c.ekf_full_snap_density),
             EstimatorKind::Kf => Some(c.kf_snap_density),
             _ => None,
         };
@@ -926,6 +934,127 @@ impl JointStateEstimator {
             out(k, e, s);
         }
         Ok(())
+    }
+
+    /// [`Self::estimate_and_smooth`] for `ekf_full` (a fresh estimator `self`): the RTS over
+    /// its whole state (every joint's block and every bias, with their cross-covariances;
+    /// `METHOD.md` §14), not the per-joint marginals. Memory `O(K / segment + segment)` full
+    /// covariances: the forward pass keeps a copy of the estimator every `segment` steps; the
+    /// backward pass re-runs each segment from its copy (the same posteriors, to the bit: the
+    /// estimator is deterministic), last segment first, recording `x`, `P` of its steps. A step
+    /// whose posterior does not follow from the previous one by the filter's prediction and
+    /// update (the first, a joint (re-)initialised, a gyro's isolation inflating `P`) breaks
+    /// the chain: smoothed = filtered before it. `pub(crate)` for its test.
+    pub(crate) fn full_state_rts(
+        mut self,
+        steps: &[(f64, Measurement)],
+        segment: usize,
+    ) -> (Vec<Estimate>, Vec<SmoothedEstimate>) {
+        use nalgebra::{DMatrix, DVector};
+        let segment = segment.max(1);
+        let mut checkpoints = Vec::new();
+        let mut filtered: Vec<Estimate> = Vec::with_capacity(steps.len());
+        for (k, (h, m)) in steps.iter().enumerate() {
+            if k % segment == 0 {
+                checkpoints.push(self.clone());
+            }
+            filtered.push(self.step(*h, m).clone());
+        }
+        const BREAKS: u16 = JointFlags::DIVERGENCE_RESET.0
+            | JointFlags::NUMERIC_RESET.0
+            | JointFlags::GYRO_FAULT.0
+            | JointFlags::NOT_INITIALISED.0;
+        let stepped = |e: &Estimate| !e.step_flags.contains(StepFlags::INVALID_STEP);
+        // Whether step k's posterior follows from the previous stepped one.
+        let mut linked = vec![false; steps.len()];
+        let mut previous_ok = false;
+        for (k, e) in filtered.iter().enumerate() {
+            if !stepped(e) {
+                continue;
+            }
+            let clean = !e.step_flags.contains(StepFlags::INITIALISED)
+                && e.flags.iter().all(|f| f.0 & BREAKS == 0);
+            linked[k] = previous_ok && clean;
+            previous_ok = e
+                .flags
+                .iter()
+                .all(|f| !f.contains(JointFlags::NOT_INITIALISED));
+        }
+        let mut smoothed: Vec<SmoothedEstimate> = filtered
+            .iter()
+            .map(|e| SmoothedEstimate {
+                q: e.q.clone(),
+                qd: e.qd.clone(),
+                qdd: e.qdd.clone(),
+                q_std: e.q_std.clone(),
+                qd_std: e.qd_std.clone(),
+                qdd_std: e.qdd_std.clone(),
+                lag: 0.0,
+            })
+            .collect();
+        // (x^s, P^s, h, linked) of the step after the one being smoothed.
+        let mut carry: Option<(DVector<f64>, DMatrix<f64>, f64, bool)> = None;
+        for (c, start_copy) in checkpoints.into_iter().enumerate().rev() {
+            let start = c * segment;
+            let end = (start + segment).min(steps.len());
+            let mut e = start_copy;
+            let mut record: Vec<Option<(DVector<f64>, DMatrix<f64>)>> =
+                Vec::with_capacity(end - start);
+            for (h, m) in &steps[start..end] {
+                let ok = stepped(e.step(*h, m));
+                record.push(match (&e.filters, ok) {
+                    (Filters::EkfFull(f), true) => {
+                        Some((DVector::from_column_slice(f.state()), f.covariance_matrix()))
+                    }
+                    _ => None,
+                });
+            }
+            let Filters::EkfFull(filter) = &e.filters else {
+                continue;
+            };
+            for k in (start..end).rev() {
+                let Some((x, p)) = record[k - start].take() else {
+                    continue;
+                };
+                let (xs, ps) = match carry.take() {
+                    Some((xs_next, ps_next, h_next, true)) => {
+                        let (f, q) = filter.process_model(h_next);
+                        let fp = &f * &p;
+                        let p_pred = &fp * f.transpose() + q;
+                        let p_pred = (&p_pred + p_pred.transpose()) * 0.5;
+                        let x_pred = &f * &x;
+                        match p_pred.clone().cholesky() {
+                            Some(chol) => {
+                                // Gᵀ = P_{k+1|k}⁻¹ F P_{k|k}.
+                                let g = chol.solve(&fp).transpose();
+                                let xs = &x + &g * (xs_next - x_pred);
+                                let ps = &p + &g * (ps_next - p_pred) * g.transpose();
+                                let ps = (&ps + ps.transpose()) * 0.5;
+                                if xs.iter().chain(ps.iter()).all(|v| v.is_finite()) {
+                                    (xs, ps)
+                                } else {
+                                    (x, p)
+                                }
+                            }
+                            None => (x, p),
+                        }
+                    }
+                    _ => (x, p),
+                };
+                let o = &mut smoothed[k];
+                for i in 0..o.q.len() {
+                    let s = 4 * i;
+                    o.q[i] = xs[s];
+                    o.qd[i] = xs[s + 1];
+                    o.qdd[i] = xs[s + 2];
+                    o.q_std[i] = ps[(s, s)].max(0.0).sqrt();
+                    o.qd_std[i] = ps[(s + 1, s + 1)].max(0.0).sqrt();
+                    o.qdd_std[i] = ps[(s + 2, s + 2)].max(0.0).sqrt();
+                }
+                carry = Some((xs, ps, steps[k].0, linked[k]));
+            }
+        }
+        (filtered, smoothed)
     }
 
     /// The smoothed outputs of this step: the joints' posterior blocks recorded, the fixed-lag
@@ -1584,5 +1713,59 @@ fn joint_output(
             JointDerivatives::default(),
             Vector3::zeros(),
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The offline full-state RTS of `ekf_full` does not depend on how the record is cut into
+    /// segments (checkpoints every step, every 17, one segment): the same bits; it smooths (the
+    /// first step's state differs from the filter's), the last step is the filter's.
+    #[test]
+    fn full_state_rts_is_the_same_for_any_segment_length() {
+        let steps: Vec<(f64, Measurement)> = (0..300)
+            .map(|k| {
+                let t = k as f64 * 1e-3;
+                let mut m = Measurement::zeros(7);
+                for i in 0..7 {
+                    m.q_meas[i] = 0.3 * (t * (1.0 + i as f64)).sin();
+                    m.acc[i] =
+                        Vector3::new(0.1 * (t + i as f64).cos(), 9.81 * (0.2 * t).cos(), 0.3);
+                }
+                (if k % 3 == 0 { 5e-4 } else { 1e-3 }, m)
+            })
+            .collect();
+        let config = EstimatorConfig::with_kind(EstimatorKind::EkfFull);
+        let run = |segment: usize| {
+            JointStateEstimator::new(config.clone())
+                .expect("valid")
+                .full_state_rts(&steps, segment)
+        };
+        let bits = |(f, s): &(Vec<Estimate>, Vec<SmoothedEstimate>)| -> Vec<u64> {
+            f.iter()
+                .flat_map(|e| e.qdd.clone())
+                .chain(
+                    s.iter()
+                        .flat_map(|e| [e.qdd.clone(), e.qdd_std.clone()].concat()),
+                )
+                .map(f64::to_bits)
+                .collect()
+        };
+        let one = run(300);
+        for segment in [1, 17] {
+            assert!(bits(&run(segment)) == bits(&one), "segment {segment}");
+        }
+        let (f, s) = &one;
+        assert_eq!(s[299].qdd, f[299].qdd);
+        assert_ne!(s[150].qdd, f[150].qdd);
+        assert!(
+            s[150]
+                .qdd_std
+                .iter()
+                .zip(&f[150].qdd_std)
+                .all(|(a, b)| a <= b)
+        );
     }
 }

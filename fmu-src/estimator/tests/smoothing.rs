@@ -230,8 +230,8 @@ fn offline_rts_over_the_record() {
         println!(
             "{kind}: RTS / filtered q̈ median over seeds 1-4: worst {worst:.3} (target {target})"
         );
-        // Missed: `ekf` 0.466-0.553 (target 0.5), `ekf_full` 0.529-0.617 (target 0.6): held
-        // to 0.6 and 0.65 here, regression bounds, not the targets.
+        // Missed: `ekf` 0.466-0.553 (target 0.5), `ekf_full` 0.529-0.606 (target 0.6, the
+        // full-state RTS): held to 0.6 and 0.65 here, regression bounds, not the targets.
         let bound = match kind {
             EstimatorKind::Ekf => 0.6,
             EstimatorKind::EkfFull => 0.65,
