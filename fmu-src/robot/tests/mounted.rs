@@ -53,6 +53,8 @@ fn mounted_names_links_by_name_or_index_and_defaults_to_every_link() {
     // The same as TOML, the index as a string.
     let toml = "format = \"qddot-layout/1\"\nmounted = [\"1\", \"l3\"]\n";
     assert_eq!(build(toml, "l.toml").unwrap().mounted, m.mounted);
+    let mixed = "format = \"qddot-layout/1\"\nmounted = [\"l3\", 1]\n";
+    assert_eq!(build(mixed, "l.toml").unwrap().mounted, m.mounted);
     // Without the key, or without a layout file: every link.
     let all = build(r#"{"format": "qddot-layout/1"}"#, "l.json").unwrap();
     assert_eq!(all.mounted, vec![true; 3]);
