@@ -14,36 +14,48 @@
 //! # Prediction model ([`Predictor`])
 //! The estimators' q̈ error is predicted at configurations and motions `(q, q̇, q̈)` sampled
 //! uniformly within the joint limits ([`sample_motions`]), then averaged (RMS over samples).
+//! A layout puts a sensor on some links ([`Predictor::predict_layout`]: `None` for a link
+//! without one, `estimator::EstimatorConfig::sensor_mounted`); no sensor at all is the
+//! encoder-only KF ([`Predictor::predict_kf`]).
 //!
 //! **`ekf_full`** ([`Estimator::EkfFull`]): the full-chain EKF's measurement model is
 //! linearised at the sample with its exact chain Jacobian
 //! (`estimator::ekf_full::EkfFull::accel_model`, the delay included); the DARE of the `4n`
-//! kinematic states with every encoder row (σ_q²) and every accelerometer axis (σ_a²) is solved
-//! to steady state ([`riccati`]); the predicted q̈ σ of joint i is the square root of its q̈
-//! diagonal entry of the posterior covariance. (The bias states are left out: their random walk
-//! is slow against the 1–6 Hz motion and they take almost nothing from q̈.)
+//! kinematic states with every encoder row (σ_q²) and every axis of every *mounted*
+//! accelerometer (σ_a²; a link without a sensor has no rows) is solved to steady state
+//! ([`riccati`]), the joints beyond the last sensor with the KF's snap density (as the
+//! estimator runs them); the predicted q̈ σ of joint i is the square root of its q̈ diagonal
+//! entry of the posterior covariance: the filter's own claim, its model taken as the truth.
+//! (The bias states are left out: their random walk is slow against the 1–6 Hz motion and they
+//! take almost nothing from q̈.)
 //!
-//! **`ekf`** ([`Estimator::Ekf`], the decentralised chain): joint i's filter sees its encoder and
-//! its own accelerometer through the reading's Jacobian by its own `(q_i, q̇_i, q̈_i)` (central
-//! differences of the link recursion, eqs. 3, 3b, 3c; with the delay), with white noise
-//! `σ_a²` on joint 1 and `2σ_a²` downstream (the virtual sensor of eq. 4 carries the upstream
-//! accelerometer's noise into the model). Its steady-state posterior gives the *white* part
-//! `W_i` (2×2, of `(q̇_i, q̈_i)`). The *upstream* part: link i's model takes `(ω_{i−1}, ω̇_{i−1})`
-//! from the upstream filters' estimates; their error `e_{i−1} = (δω_{i−1}, δω̇_{i−1})` (6,
-//! frame i−1, covariance `Σ_{i−1}`) shifts the model reading by `J_up e_{i−1}`
-//! (`J_up = ∂ ^iX_S-reading / ∂(ω_{i−1}, ω̇_{i−1})` with the virtual sensor built from the
-//! measured upstream reading: the lever is the vector from sensor i−1 to sensor i). These
-//! errors are slow (filtered), so the filter follows them: at low frequency its q̈ makes the
-//! model match the reading, `δq̈_i = m_iᵀ e_{i−1}`, `m_iᵀ = −h_q̈ᵀ J_up / |h_q̈|²` (`h_q̈ = z × X_S`,
-//! the q̈ column; q and q̇ are pinned by the encoder). Then
+//! **`ekf`** ([`Estimator::Ekf`], the decentralised chain; `filter.rs`): the error of the
+//! filter as it runs, not of an ideal one. Joint i's filter sees its encoder and its own
+//! accelerometer through the reading's Jacobian by its own `(q_i, q̇_i, q̈_i)` (central
+//! differences of the link recursion, eqs. 3, 3b, 3c; with the delay), and takes the incoming
+//! message `(ω_{i−1}, ω̇_{i−1}, a_{i−1})` as known. Its steady-state gain `K_i` is the one of
+//! the noise it *assumes*: `σ_a² + κ (var a + |X_S|² (var ω̇ + 4|ω_i|² var ω))` per axis with the
+//! message's variances as the chain hands them on (`METHOD.md` §4.6) and `κ` =
+//! `virtual_sensor_variance_scale`, or downstream of a link without a sensor the fallback scale
+//! (`fault_detection.fallback_variance_scale`, 10 against 0.3: the EKF then leans on its
+//! encoder). A joint without a sensor runs on its encoder alone with the KF's snap density and
+//! hands on the model-based message (`a` moved over `^iX_v` from the incoming one). The true
+//! errors: the reading's own white noise (`σ_a²`, `2σ_a²` when an upstream sensor's noise rides
+//! in on the virtual sensor of eq. 4), the encoder's, the motion's snap (the KF's density
+//! `kf_snap_density` for every joint: one truth, the KF's own tuning on the study), and the
+//! message's error `e_{i−1} = (δω, δω̇, δa)` (9, frame i−1), a linear map of the upstream
+//! joints' posterior `(δq̇, δq̈)` (taken back by `δ`):
 //!
 //! ```text
-//! var q̈_i = W_i[q̈, q̈] + m_iᵀ Σ_{i−1} m_i,
-//! e_i = A_i e_{i−1} + B_i (δq̇_i, δq̈_i)_white,   Σ_i = A_i Σ_{i−1} A_iᵀ + B_i W_i B_iᵀ,
 //! δω_i = Rᵀδω_{i−1} + z δq̇_i,   δω̇_i = Rᵀδω̇_{i−1} + (Rᵀδω_{i−1}) × z q̇_i + (Rᵀω_{i−1}) × z δq̇_i + z δq̈_i,
+//! δa_i = L(ω_i, ℓ) (δω_i, δω̇_i) [+ Rᵀδa_{i−1} without a sensor],   ℓ = X_v − X_S (without: X_v),
 //! ```
 //!
-//! with `δq̈_i` including the upstream part `m_iᵀ e_{i−1}` (in `A_i`).
+//! which enters joint i's update as `K_i J_up e_{i−1}` (`J_up` = ∂ reading / ∂ message). The
+//! stacked posterior errors `E` of all joints then follow `E_k = (I − C)⁻¹ (Ψ E_{k−1} + noise)`
+//! (`Ψ` = blocks `(I − K_i H_i) F`, `C` the strictly lower coupling), and their steady-state
+//! covariance solves the discrete Lyapunov equation `Σ = Φ Σ Φᵀ + N` (doubling); the predicted
+//! q̈ σ of joint i is the square root of its q̈ entry.
 //!
 //! # Admissible poses ([`Mounting`])
 //! A sensor point `x` on link i is admissible when `|x| ≤ reach` (from the link frame's
@@ -51,23 +63,29 @@
 //! for its own joint's q̈) and from the next joint's axis (through `^ip_{i+1}` along
 //! `R₀_{i+1} z`; none for the last link) is at least `axis_margin`. Orientation: the default
 //! convention, `SensorPose::from_position(x, 0)` (the noise is isotropic, so it barely matters).
+//! Only the links that carry a sensor need admissible points ([`optimise_links`]).
 //!
-//! # Search ([`optimise`])
-//! Seeded coordinate descent from the default layout: candidate points on spherical shells
-//! (a Fibonacci sphere of directions, radii up to the reach, randomly turned per link and
-//! shell by the seed), only admissible ones; each sweep goes over the links 1 → n, trying every
-//! candidate of one link with the others fixed and keeping the best; sweeps repeat until none
-//! improves; then (`ekf`) a pattern search (±step along x, y, z, the step halved down to 2 mm)
-//! polishes every link. For `ekf_full`, whose full-chain Riccati costs ~100× the chain
-//! model's, the descent runs first on [`EKF_FULL_COARSE_MOTIONS`] motions over every candidate,
-//! then on the search motions over each link's [`EKF_FULL_FINE_CANDIDATES`] best candidates of
-//! the last coarse sweep (Table I: 19 s instead of 85 s, the objective 0.3 % higher). The
-//! objective is the mean of the predicted q̈ variances over the joints.
+//! # Search ([`optimise`], [`optimise_links`])
+//! Seeded coordinate descent from the default layout over the links that carry a sensor:
+//! candidate points on spherical shells (a Fibonacci sphere of directions, radii up to the
+//! reach, randomly turned per link and shell by the seed), only admissible ones; each sweep
+//! goes over the links 1 → n, trying every candidate of one link with the others fixed and
+//! keeping the best; sweeps repeat until none improves. The descent runs first on
+//! [`COARSE_MOTIONS`] motions over every candidate, then on the search motions over each link's
+//! [`FINE_CANDIDATES`] best candidates of the last coarse sweep; then (`ekf`) a pattern search
+//! (±step along x, y, z, the step halved down to 2 mm) polishes every link. The objective is
+//! the mean of the predicted q̈ variances over the joints. Table I, 7 links: 12 s (`ekf`), 17 s
+//! (`ekf_full`) on one core.
+//!
+//! # Which sensors matter most ([`rank_links`])
+//! A greedy forward selection over the placed sensors at their optimised poses: from no sensor
+//! (the KF), each step adds the link whose sensor lowers the objective most.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 // Numerical code indexes several parallel per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
 
+mod filter;
 pub mod riccati;
 
 use std::fmt;
@@ -77,7 +95,7 @@ use estimator::EstimatorConfig;
 use estimator::discrete::{process_noise, transition};
 use estimator::ekf_full::{EkfFull, EkfFullParams, FullLink};
 use kinematics::{JointFrame, SensorPose};
-use nalgebra::{DMatrix, Matrix2, Matrix3, SMatrix, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -170,6 +188,14 @@ pub struct Noise {
     pub snap_ekf: f64,
     /// Snap density of `ekf_full`.
     pub snap_full: f64,
+    /// Snap density of the encoder-only KF (`kf`), which a joint without a sensor runs with.
+    pub snap_kf: f64,
+    /// `ekf`'s factor on the upstream variances in a reading's assumed noise
+    /// (`virtual_sensor_variance_scale`).
+    pub virtual_scale: f64,
+    /// The same factor downstream of a link whose reading is not used, a link without a
+    /// sensor among them (`fault_detection.fallback_variance_scale`).
+    pub fallback_scale: f64,
 }
 
 impl Noise {
@@ -184,6 +210,9 @@ impl Noise {
             accel_delay: c.accelerometer_delay,
             snap_ekf: c.snap_density,
             snap_full: c.ekf_full_snap_density,
+            snap_kf: c.kf_snap_density,
+            virtual_scale: c.virtual_sensor_variance_scale,
+            fallback_scale: c.fault_detection.fallback_variance_scale,
         }
     }
 }
@@ -413,9 +442,6 @@ pub struct Predictor {
     messages: Vec<Vec<Message>>,
 }
 
-/// The white part of joint i's filter at one motion: the posterior covariance of `(q̇, q̈)`.
-type White = Matrix2<f64>;
-
 impl Predictor {
     /// A predictor over `motions`.
     ///
@@ -480,22 +506,46 @@ impl Predictor {
     /// # Errors
     /// [`PlacementError::Invalid`] for a layout of another length; a Riccati failure.
     pub fn predict(&self, x_s: &[Vector3<f64>]) -> Result<Vec<f64>, PlacementError> {
-        if x_s.len() != self.robot.n() {
+        let layout: Vec<Option<Vector3<f64>>> = x_s.iter().copied().map(Some).collect();
+        self.predict_layout(&layout)
+    }
+
+    /// The predicted q̈ σ of every joint with a sensor at `x_s[i]` on each link whose entry is
+    /// `Some`, and none on the others (module doc, *Links without a sensor*) \[rad/s²\].
+    ///
+    /// # Errors
+    /// [`PlacementError::Invalid`] for a layout of another length; a Riccati failure.
+    pub fn predict_layout(&self, x_s: &[Option<Vector3<f64>>]) -> Result<Vec<f64>, PlacementError> {
+        let n = self.robot.n();
+        if x_s.len() != n {
             return Err(PlacementError::Invalid(format!(
-                "{} sensor points for {} links",
+                "{} sensor points for {n} links",
                 x_s.len(),
-                self.robot.n()
             )));
         }
+        let mounted: Vec<bool> = x_s.iter().map(Option::is_some).collect();
+        let points: Vec<Vector3<f64>> = x_s
+            .iter()
+            .map(|p| p.unwrap_or_else(Vector3::zeros))
+            .collect();
+        self.sigma_of(&points, &mounted)
+    }
+
+    /// The predicted q̈ σ for the points `x_s` on the links `mounted` (the others' points are
+    /// not used).
+    fn sigma_of(&self, x_s: &[Vector3<f64>], mounted: &[bool]) -> Result<Vec<f64>, PlacementError> {
         match self.estimator {
-            Estimator::Ekf => {
-                let whites = (0..self.robot.n())
-                    .map(|i| self.whites(i, &x_s[i]))
-                    .collect::<Result<Vec<_>, _>>()?;
-                Ok(self.chain_sigma(x_s, &whites))
-            }
-            Estimator::EkfFull => self.full_sigma(x_s),
+            Estimator::Ekf => self.filter_sigma(x_s, mounted),
+            Estimator::EkfFull => self.full_sigma(x_s, mounted),
         }
+    }
+
+    /// The predicted q̈ σ of every joint without any sensor: the encoder-only KF (`kf`).
+    ///
+    /// # Errors
+    /// A Riccati failure.
+    pub fn predict_kf(&self) -> Result<Vec<f64>, PlacementError> {
+        self.predict_layout(&vec![None; self.robot.n()])
     }
 
     /// The own-variable Jacobian `∂a(x)/∂(q_i, q̇_i, q̈_i)` of link i at motion k (frame i).
@@ -518,130 +568,22 @@ impl Predictor {
         jac
     }
 
-    /// The white part (module doc) of joint i with the sensor at `x`, at every motion.
-    fn whites(&self, i: usize, x: &Vector3<f64>) -> Result<Vec<White>, PlacementError> {
-        let nz = &self.noise;
-        let f = DMatrix::from_column_slice(4, 4, transition::<4>(nz.h).as_slice());
-        let q = DMatrix::from_column_slice(4, 4, process_noise::<4>(nz.h, nz.snap_ekf).as_slice());
-        let fb = transition::<4>(-nz.accel_delay);
-        let tau = nz.encoder_lag;
-        let ra = if i == 0 {
-            nz.sigma_a.powi(2)
-        } else {
-            2.0 * nz.sigma_a.powi(2)
-        };
-        let r = [nz.sigma_q.powi(2), ra, ra, ra];
-        let d = riccati::constant_jerk_scaling(1, nz.h);
-        (0..self.motions.len())
-            .map(|k| {
-                let jac = self.own_jacobian(k, i, x);
-                let mut h = DMatrix::zeros(4, 4);
-                for (c, v) in [1.0, -tau, tau * tau, -tau * tau * tau].iter().enumerate() {
-                    h[(0, c)] = *v;
-                }
-                // Chain rule through x_δ = F(−δ) x.
-                for a in 0..3 {
-                    for c in 0..4 {
-                        let mut s = 0.0;
-                        for v in 0..3 {
-                            s += jac[(a, v)] * fb[(v, c)];
-                        }
-                        h[(1 + a, c)] = s;
-                    }
-                }
-                let (fs, qs, hs) = riccati::scale(&d, &f, &q, &h);
-                let (_, post) = riccati::steady_state(&fs, &qs, &hs, &r)?;
-                let p = riccati::unscale(&d, &post);
-                Ok(Matrix2::new(p[(1, 1)], p[(1, 2)], p[(2, 1)], p[(2, 2)]))
-            })
-            .collect()
-    }
-
-    /// The chain's q̈ σ from the white parts (per link, per motion) and the upstream
-    /// propagation (module doc).
-    fn chain_sigma(&self, x_s: &[Vector3<f64>], whites: &[Vec<White>]) -> Vec<f64> {
-        let n = self.robot.n();
-        let mut acc = vec![0.0; n];
-        let z = Vector3::z();
-        for (k, m) in self.motions.iter().enumerate() {
-            let mut sigma = SMatrix::<f64, 6, 6>::zeros();
-            for i in 0..n {
-                let joint = &self.robot.joints[i];
-                let msg = &self.messages[k][i];
-                let w = &whites[i][k];
-                let mut var = w[(1, 1)];
-                let mut mrow = SMatrix::<f64, 1, 6>::zeros();
-                if i > 0 {
-                    // The reading of sensor i−1 (true) and the virtual sensor built from it.
-                    let prev = &self.messages[k][i - 1];
-                    let jp = &self.robot.joints[i - 1];
-                    let xs_prev = x_s[i - 1];
-                    let a_prev =
-                        link_at(jp, prev, m.q[i - 1], m.qd[i - 1], m.qdd[i - 1], &xs_prev).2;
-                    let lever = self.robot.next_origin(i - 1) - xs_prev;
-                    let reading = |w1: &Vector3<f64>, wd1: &Vector3<f64>| {
-                        let av = a_prev + wd1.cross(&lever) + w1.cross(&w1.cross(&lever));
-                        let msg = Message {
-                            w: *w1,
-                            wd: *wd1,
-                            a: av,
-                        };
-                        link_at(joint, &msg, m.q[i], m.qd[i], m.qdd[i], &x_s[i]).2
-                    };
-                    let mut jup = SMatrix::<f64, 3, 6>::zeros();
-                    let eps = 1e-4;
-                    for v in 0..6 {
-                        let mut dw = Vector3::zeros();
-                        let mut dwd = Vector3::zeros();
-                        if v < 3 {
-                            dw[v] = eps;
-                        } else {
-                            dwd[v - 3] = eps;
-                        }
-                        let ap = reading(&(msg.w + dw), &(msg.wd + dwd));
-                        let an = reading(&(msg.w - dw), &(msg.wd - dwd));
-                        jup.set_column(v, &((ap - an) / (2.0 * eps)));
-                    }
-                    let hq = z.cross(&x_s[i]);
-                    let h2 = hq.norm_squared().max(1e-12);
-                    mrow = -(hq.transpose() * jup) / h2;
-                    var += (mrow * sigma * mrow.transpose())[(0, 0)];
-                }
-                acc[i] += var;
-                // Propagate (δω, δω̇) to link i.
-                let r = joint.rotation(m.q[i]);
-                let rt = r.inverse().into_inner();
-                let w_in = rt * msg.w;
-                let mut a6 = SMatrix::<f64, 6, 6>::zeros();
-                a6.fixed_view_mut::<3, 3>(0, 0).copy_from(&rt);
-                a6.fixed_view_mut::<3, 3>(3, 3).copy_from(&rt);
-                // (Rᵀδω) × z q̇_i = −q̇_i [z]× Rᵀ δω.
-                let zx = z.cross_matrix();
-                a6.fixed_view_mut::<3, 3>(3, 0)
-                    .copy_from(&(-zx * rt * m.qd[i]));
-                // δq̈_i's upstream part along z.
-                let zm = SMatrix::<f64, 3, 1>::from_column_slice(z.as_slice()) * mrow;
-                let mut low = a6.fixed_view::<3, 6>(3, 0).into_owned();
-                low += zm;
-                a6.fixed_view_mut::<3, 6>(3, 0).copy_from(&low);
-                let mut b = SMatrix::<f64, 6, 2>::zeros();
-                b.fixed_view_mut::<3, 1>(0, 0).copy_from(&z);
-                b.fixed_view_mut::<3, 1>(3, 0).copy_from(&w_in.cross(&z));
-                b.fixed_view_mut::<3, 1>(3, 1).copy_from(&z);
-                sigma = a6 * sigma * a6.transpose() + b * w * b.transpose();
-            }
-        }
-        let count = self.motions.len() as f64;
-        acc.into_iter().map(|v| (v / count).sqrt()).collect()
-    }
-
-    /// `ekf_full`'s q̈ σ (module doc).
-    fn full_sigma(&self, x_s: &[Vector3<f64>]) -> Result<Vec<f64>, PlacementError> {
+    /// `ekf_full`'s q̈ σ (module doc) with the sensors at `x_s` on the links `mounted`.
+    fn full_sigma(
+        &self,
+        x_s: &[Vector3<f64>],
+        mounted: &[bool],
+    ) -> Result<Vec<f64>, PlacementError> {
         let n = self.robot.n();
         let nz = &self.noise;
         let links: Vec<FullLink> = (0..n)
             .map(|i| {
-                let p = x_s[i];
+                // A link without a sensor has no rows: any pose will do.
+                let p = if mounted[i] {
+                    x_s[i]
+                } else {
+                    Vector3::new(0.1, 0.1, 0.1)
+                };
                 FullLink::from_joint(
                     &self.robot.joints[i],
                     self.robot.joints.get(i + 1),
@@ -666,10 +608,15 @@ impl Predictor {
         let filter = EkfFull::new(&params).map_err(|e| PlacementError::Invalid(e.to_string()))?;
         let ns = 4 * n;
         let f1 = transition::<4>(nz.h);
-        let q1 = process_noise::<4>(nz.h, nz.snap_full);
+        // Joints beyond the last sensor (every joint without any) are seen by no sensor: they
+        // run with the KF's density, as the estimator does.
+        let seen = mounted.iter().rposition(|&m| m).map_or(0, |l| l + 1);
+        let q_full = process_noise::<4>(nz.h, nz.snap_full);
+        let q_kf = process_noise::<4>(nz.h, nz.snap_kf);
         let mut f = DMatrix::zeros(ns, ns);
         let mut q = DMatrix::zeros(ns, ns);
         for j in 0..n {
+            let q1 = if j < seen { &q_full } else { &q_kf };
             for r in 0..4 {
                 for c in 0..4 {
                     f[(4 * j + r, 4 * j + c)] = f1[(r, c)];
@@ -678,8 +625,9 @@ impl Predictor {
             }
         }
         let tau = nz.encoder_lag;
+        let rows: Vec<usize> = (0..n).filter(|&i| mounted[i]).collect();
         let mut rdiag = vec![nz.sigma_q.powi(2); n];
-        rdiag.extend(std::iter::repeat_n(nz.sigma_a.powi(2), 3 * n));
+        rdiag.extend(std::iter::repeat_n(nz.sigma_a.powi(2), 3 * rows.len()));
         let d = riccati::constant_jerk_scaling(n, nz.h);
         let mut acc = vec![0.0; n];
         for m in &self.motions {
@@ -690,13 +638,16 @@ impl Predictor {
                 x[4 * j + 2] = m.qdd[j];
             }
             let (_, jac) = filter.accel_model(&x);
-            let mut h = DMatrix::zeros(4 * n, ns);
+            let mut h = DMatrix::zeros(n + 3 * rows.len(), ns);
             for j in 0..n {
                 for (c, v) in [1.0, -tau, tau * tau, -tau * tau * tau].iter().enumerate() {
                     h[(j, 4 * j + c)] = *v;
                 }
             }
-            h.view_mut((n, 0), (3 * n, ns)).copy_from(&jac);
+            for (k, &i) in rows.iter().enumerate() {
+                h.view_mut((n + 3 * k, 0), (3, ns))
+                    .copy_from(&jac.view((3 * i, 0), (3, ns)));
+            }
             let (fs, qs, hs) = riccati::scale(&d, &f, &q, &h);
             let (_, post) = riccati::steady_state(&fs, &qs, &hs, &rdiag)?;
             let p = riccati::unscale(&d, &post);
@@ -715,10 +666,10 @@ pub fn objective(sigma: &[f64]) -> f64 {
     sigma.iter().map(|s| s * s).sum::<f64>() / sigma.len().max(1) as f64
 }
 
-/// Motions of `ekf_full`'s coarse search stage (see [`optimise`]).
-pub const EKF_FULL_COARSE_MOTIONS: usize = 3;
-/// Candidates per link of `ekf_full`'s fine search stage (see [`optimise`]).
-pub const EKF_FULL_FINE_CANDIDATES: usize = 24;
+/// Motions of the coarse search stage (see [`optimise`]).
+pub const COARSE_MOTIONS: usize = 3;
+/// Candidates per link of the fine search stage (see [`optimise`]).
+pub const FINE_CANDIDATES: usize = 24;
 
 /// Settings of [`optimise`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -747,18 +698,24 @@ impl Default for SearchOptions {
     }
 }
 
-/// The outcome of [`optimise`].
+/// The outcome of [`optimise`] / [`optimise_links`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Placement {
-    /// The optimised sensor points, link 1..n (frame i) \[m\].
-    pub points: Vec<[f64; 3]>,
-    /// The start points (the default layout, or its nearest admissible candidate).
-    pub start: Vec<[f64; 3]>,
+    /// Which links carry a sensor, link 1..n (every link for [`optimise`]).
+    pub mounted: Vec<bool>,
+    /// The optimised sensor points, link 1..n (frame i) \[m\]; `None` for a link without a
+    /// sensor.
+    pub points: Vec<Option<[f64; 3]>>,
+    /// The start points (the default layout, or its nearest admissible candidate) on the same
+    /// links.
+    pub start: Vec<Option<[f64; 3]>>,
     /// Predicted q̈ σ per joint at the start layout \[rad/s²\].
     pub predicted_start: Vec<f64>,
     /// Predicted q̈ σ per joint at the optimised layout \[rad/s²\].
     pub predicted: Vec<f64>,
-    /// Candidate points per link (admissible).
+    /// Predicted q̈ σ per joint without any sensor (the encoder-only KF) \[rad/s²\].
+    pub predicted_kf: Vec<f64>,
+    /// Candidate points per link (admissible; 0 for a link without a sensor).
     pub candidates: Vec<usize>,
     /// Layouts evaluated.
     pub evaluations: usize,
@@ -767,13 +724,20 @@ pub struct Placement {
 }
 
 impl Placement {
-    /// The optimised poses (the default orientation convention).
+    /// The optimised poses (the default orientation convention); `None` for a link without a
+    /// sensor.
     #[must_use]
-    pub fn poses(&self) -> Vec<SensorPose> {
+    pub fn poses(&self) -> Vec<Option<SensorPose>> {
         self.points
             .iter()
-            .map(|p| SensorPose::from_position(*p, 0.0))
+            .map(|p| p.map(|p| SensorPose::from_position(p, 0.0)))
             .collect()
+    }
+
+    /// The optimised points as a layout for [`Predictor::predict_layout`].
+    #[must_use]
+    pub fn layout(&self) -> Vec<Option<Vector3<f64>>> {
+        self.points.iter().map(|p| p.map(Vector3::from)).collect()
     }
 }
 
@@ -824,33 +788,69 @@ pub fn candidates(
 }
 
 /// The admissible sensor layout that minimises [`objective`] of the predicted q̈ σ, from
-/// `start` (module doc).
+/// `start`, with a sensor on every link (module doc): [`optimise_links`] on all links.
 ///
 /// # Errors
-/// A link without admissible points ([`PlacementError::NoAdmissiblePose`]); a start of
-/// another length; a Riccati failure.
+/// As [`optimise_links`].
 pub fn optimise(
     predictor: &Predictor,
     mounting: &Mounting,
     start: &[Vector3<f64>],
     opts: &SearchOptions,
 ) -> Result<Placement, PlacementError> {
+    optimise_links(
+        predictor,
+        mounting,
+        start,
+        &vec![true; predictor.robot().n()],
+        opts,
+    )
+}
+
+/// The admissible poses of the sensors on the links `mounted` (link 1..n) that minimise
+/// [`objective`] of the predicted q̈ σ, the other links without a sensor, from `start` (one
+/// point per link; those of links without a sensor are not used). Only the mounted links'
+/// poses are searched, and only they must have admissible points.
+///
+/// # Errors
+/// A mounted link without admissible points ([`PlacementError::NoAdmissiblePose`]); a start
+/// or `mounted` of another length, no link mounted ([`PlacementError::Invalid`]); a Riccati
+/// failure.
+pub fn optimise_links(
+    predictor: &Predictor,
+    mounting: &Mounting,
+    start: &[Vector3<f64>],
+    mounted: &[bool],
+    opts: &SearchOptions,
+) -> Result<Placement, PlacementError> {
     let robot = predictor.robot();
     let n = robot.n();
-    if start.len() != n {
+    if start.len() != n || mounted.len() != n {
         return Err(PlacementError::Invalid(format!(
-            "{} start points for {n} links",
-            start.len()
+            "{} start points and {} mounted flags for {n} links",
+            start.len(),
+            mounted.len()
         )));
     }
+    if !mounted.iter().any(|&m| m) {
+        return Err(PlacementError::Invalid("no link carries a sensor".into()));
+    }
+    let links: Vec<usize> = (0..n).filter(|&i| mounted[i]).collect();
     let cands = (0..n)
-        .map(|i| candidates(robot, mounting, i, opts))
+        .map(|i| {
+            if mounted[i] {
+                candidates(robot, mounting, i, opts)
+            } else {
+                Ok(Vec::new())
+            }
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let search = predictor.subset(opts.search_motions);
-    // Start: the given point if admissible, else the nearest admissible candidate.
+    // Start: the given point if admissible, else the nearest admissible candidate (links
+    // without a sensor keep theirs: it is not used).
     let mut x: Vec<Vector3<f64>> = (0..n)
         .map(|i| {
-            if mounting.check(robot, i, &start[i]).is_ok() {
+            if !mounted[i] || mounting.check(robot, i, &start[i]).is_ok() {
                 start[i]
             } else {
                 *cands[i]
@@ -861,167 +861,222 @@ pub fn optimise(
         })
         .collect();
     let start_points = x.clone();
+    let layout_of = |x: &[Vector3<f64>]| -> Vec<Option<Vector3<f64>>> {
+        (0..n).map(|i| mounted[i].then_some(x[i])).collect()
+    };
     let mut evaluations = 0;
     let mut sweeps = 0;
-    match predictor.estimator() {
-        Estimator::Ekf => {
-            // White parts cached per link and candidate (they depend on that link's point only).
-            let cand_whites = (0..n)
-                .map(|i| {
-                    cands[i]
-                        .iter()
-                        .map(|c| search.whites(i, c))
-                        .collect::<Result<Vec<_>, _>>()
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            let mut whites = (0..n)
-                .map(|i| search.whites(i, &x[i]))
-                .collect::<Result<Vec<_>, _>>()?;
-            let mut best = objective(&search.chain_sigma(&x, &whites));
-            evaluations += 1;
-            for _ in 0..opts.sweeps.max(1) {
-                sweeps += 1;
-                let mut improved = false;
-                for i in 0..n {
-                    let keep = (x[i], whites[i].clone());
-                    let mut choice = None;
-                    for (c, cand) in cands[i].iter().enumerate() {
-                        x[i] = *cand;
-                        whites[i].clone_from(&cand_whites[i][c]);
-                        let j = objective(&search.chain_sigma(&x, &whites));
-                        evaluations += 1;
-                        if j < best * (1.0 - 1e-9) {
-                            best = j;
-                            choice = Some(c);
-                        }
-                    }
-                    match choice {
-                        Some(c) => {
-                            x[i] = cands[i][c];
-                            whites[i].clone_from(&cand_whites[i][c]);
-                            improved = true;
-                        }
-                        None => {
-                            x[i] = keep.0;
-                            whites[i] = keep.1;
-                        }
-                    }
-                }
-                if !improved {
-                    break;
+    // Coarse: coordinate descent on COARSE_MOTIONS motions over every candidate, scoring each
+    // link's candidates in the last sweep; fine: descent on the search motions over each
+    // link's FINE_CANDIDATES best; then (`ekf`) a pattern search on the search motions.
+    let coarse = predictor.subset(COARSE_MOTIONS.min(opts.search_motions));
+    let mut eval = |p: &Predictor, x: &[Vector3<f64>]| -> Result<f64, PlacementError> {
+        evaluations += 1;
+        Ok(objective(&p.sigma_of(x, mounted)?))
+    };
+    let mut best = eval(&coarse, &x)?;
+    let mut scores: Vec<Vec<f64>> = cands.iter().map(|c| vec![f64::INFINITY; c.len()]).collect();
+    for _ in 0..opts.sweeps.max(1) {
+        sweeps += 1;
+        let mut improved = false;
+        for &i in &links {
+            let keep = x[i];
+            let mut choice = None;
+            for (c, cand) in cands[i].iter().enumerate() {
+                x[i] = *cand;
+                let j = eval(&coarse, &x)?;
+                scores[i][c] = j;
+                if j < best * (1.0 - 1e-9) {
+                    best = j;
+                    choice = Some(*cand);
                 }
             }
-            // Pattern search.
-            let mut step = mounting.reach / opts.shells.max(1) as f64 / 2.0;
-            while step >= 2e-3 {
-                let mut moved = true;
-                while moved {
-                    moved = false;
-                    for i in 0..n {
-                        for axis in 0..3 {
-                            for sign in [1.0, -1.0] {
-                                let mut y = x[i];
-                                y[axis] += sign * step;
-                                if mounting.check(robot, i, &y).is_err() {
-                                    continue;
-                                }
-                                let keep = (x[i], whites[i].clone());
-                                x[i] = y;
-                                whites[i] = search.whites(i, &y)?;
-                                let j = objective(&search.chain_sigma(&x, &whites));
-                                evaluations += 1;
-                                if j < best * (1.0 - 1e-9) {
-                                    best = j;
-                                    moved = true;
-                                } else {
-                                    x[i] = keep.0;
-                                    whites[i] = keep.1;
-                                }
+            x[i] = choice.unwrap_or(keep);
+            improved |= choice.is_some();
+        }
+        if !improved {
+            break;
+        }
+    }
+    let fine: Vec<Vec<Vector3<f64>>> = (0..n)
+        .map(|i| {
+            let mut order: Vec<usize> = (0..cands[i].len()).collect();
+            order.sort_by(|&a, &b| scores[i][a].total_cmp(&scores[i][b]));
+            order
+                .iter()
+                .take(FINE_CANDIDATES)
+                .map(|&c| cands[i][c])
+                .collect()
+        })
+        .collect();
+    let mut best = eval(&search, &x)?;
+    for _ in 0..opts.sweeps.max(1) {
+        sweeps += 1;
+        let mut improved = false;
+        for &i in &links {
+            let keep = x[i];
+            let mut choice = None;
+            for cand in &fine[i] {
+                x[i] = *cand;
+                let j = eval(&search, &x)?;
+                if j < best * (1.0 - 1e-9) {
+                    best = j;
+                    choice = Some(*cand);
+                }
+            }
+            x[i] = choice.unwrap_or(keep);
+            improved |= choice.is_some();
+        }
+        if !improved {
+            break;
+        }
+    }
+    if predictor.estimator() == Estimator::Ekf {
+        // Pattern search: ±step along x, y, z, the step halved down to 2 mm.
+        let mut step = mounting.reach / opts.shells.max(1) as f64 / 2.0;
+        while step >= 2e-3 {
+            let mut moved = true;
+            while moved {
+                moved = false;
+                for &i in &links {
+                    for axis in 0..3 {
+                        for sign in [1.0, -1.0] {
+                            let mut y = x[i];
+                            y[axis] += sign * step;
+                            if mounting.check(robot, i, &y).is_err() {
+                                continue;
+                            }
+                            let keep = x[i];
+                            x[i] = y;
+                            let j = eval(&search, &x)?;
+                            if j < best * (1.0 - 1e-9) {
+                                best = j;
+                                moved = true;
+                            } else {
+                                x[i] = keep;
                             }
                         }
                     }
                 }
-                step /= 2.0;
             }
-        }
-        Estimator::EkfFull => {
-            // Coarse: coordinate descent on EKF_FULL_COARSE_MOTIONS motions over every
-            // candidate, scoring each link's candidates in the last sweep; fine: descent on
-            // the search motions over each link's EKF_FULL_FINE_CANDIDATES best (and the
-            // current point). The full-chain Riccati is ~100× the chain model's cost.
-            let coarse = predictor.subset(EKF_FULL_COARSE_MOTIONS.min(opts.search_motions));
-            let mut best = objective(&coarse.predict(&x)?);
-            evaluations += 1;
-            let mut scores: Vec<Vec<f64>> =
-                cands.iter().map(|c| vec![f64::INFINITY; c.len()]).collect();
-            for _ in 0..opts.sweeps.max(1) {
-                sweeps += 1;
-                let mut improved = false;
-                for i in 0..n {
-                    let keep = x[i];
-                    let mut choice = None;
-                    for (c, cand) in cands[i].iter().enumerate() {
-                        x[i] = *cand;
-                        let j = objective(&coarse.predict(&x)?);
-                        scores[i][c] = j;
-                        evaluations += 1;
-                        if j < best * (1.0 - 1e-9) {
-                            best = j;
-                            choice = Some(*cand);
-                        }
-                    }
-                    x[i] = choice.unwrap_or(keep);
-                    improved |= choice.is_some();
-                }
-                if !improved {
-                    break;
-                }
-            }
-            let fine: Vec<Vec<Vector3<f64>>> = (0..n)
-                .map(|i| {
-                    let mut order: Vec<usize> = (0..cands[i].len()).collect();
-                    order.sort_by(|&a, &b| scores[i][a].total_cmp(&scores[i][b]));
-                    order
-                        .iter()
-                        .take(EKF_FULL_FINE_CANDIDATES)
-                        .map(|&c| cands[i][c])
-                        .collect()
-                })
-                .collect();
-            let mut best = objective(&search.predict(&x)?);
-            evaluations += 1;
-            for _ in 0..opts.sweeps.max(1) {
-                sweeps += 1;
-                let mut improved = false;
-                for i in 0..n {
-                    let keep = x[i];
-                    let mut choice = None;
-                    for cand in &fine[i] {
-                        x[i] = *cand;
-                        let j = objective(&search.predict(&x)?);
-                        evaluations += 1;
-                        if j < best * (1.0 - 1e-9) {
-                            best = j;
-                            choice = Some(*cand);
-                        }
-                    }
-                    x[i] = choice.unwrap_or(keep);
-                    improved |= choice.is_some();
-                }
-                if !improved {
-                    break;
-                }
-            }
+            step /= 2.0;
         }
     }
-    let to_arr = |v: &[Vector3<f64>]| v.iter().map(|p| [p.x, p.y, p.z]).collect::<Vec<_>>();
+    let to_arr = |v: &[Option<Vector3<f64>>]| {
+        v.iter()
+            .map(|p| p.map(|p| [p.x, p.y, p.z]))
+            .collect::<Vec<_>>()
+    };
+    let (start_layout, layout) = (layout_of(&start_points), layout_of(&x));
     Ok(Placement {
-        predicted_start: predictor.predict(&start_points)?,
-        predicted: predictor.predict(&x)?,
-        points: to_arr(&x),
-        start: to_arr(&start_points),
+        mounted: mounted.to_vec(),
+        predicted_start: predictor.predict_layout(&start_layout)?,
+        predicted: predictor.predict_layout(&layout)?,
+        predicted_kf: predictor.predict_kf()?,
+        points: to_arr(&layout),
+        start: to_arr(&start_layout),
         candidates: cands.iter().map(Vec::len).collect(),
         evaluations,
         sweeps,
     })
+}
+
+/// One step of [`rank_links`]: the first `k` links of the ranking carry their sensors.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RankStep {
+    /// The links carrying a sensor, 1-based, in the order the ranking added them (`k` of
+    /// them).
+    pub links: Vec<usize>,
+    /// Predicted q̈ σ per joint with those sensors \[rad/s²\].
+    pub predicted: Vec<f64>,
+    /// [`objective`] of `predicted`.
+    pub objective: f64,
+}
+
+impl RankStep {
+    /// The number of sensors `k`.
+    #[must_use]
+    pub fn k(&self) -> usize {
+        self.links.len()
+    }
+
+    /// The worst joint's predicted σ.
+    #[must_use]
+    pub fn worst(&self) -> f64 {
+        self.predicted.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// The median over the joints of the predicted σ.
+    #[must_use]
+    pub fn median(&self) -> f64 {
+        median(&self.predicted)
+    }
+}
+
+/// The median of `v` (NaN when empty).
+#[must_use]
+pub fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => s[n / 2],
+        _ => 0.5 * (s[n / 2 - 1] + s[n / 2]),
+    }
+}
+
+/// Which of the placement's sensors matter most: a greedy forward selection over the links
+/// that carry one in `placement`, each at its optimised pose. Step 0 has no sensor (the
+/// encoder-only KF); step k adds, to the k − 1 links already chosen, the link whose sensor
+/// lowers [`objective`] of the predicted q̈ σ most. The last step is the whole placement.
+/// (The poses are those optimised with every listed sensor present, not re-optimised per k.)
+///
+/// # Errors
+/// A placement of another robot's length; a Riccati failure.
+pub fn rank_links(
+    predictor: &Predictor,
+    placement: &Placement,
+) -> Result<Vec<RankStep>, PlacementError> {
+    let n = predictor.robot().n();
+    if placement.points.len() != n {
+        return Err(PlacementError::Invalid(format!(
+            "a placement of {} links for {n}",
+            placement.points.len()
+        )));
+    }
+    let full = placement.layout();
+    let mut layout: Vec<Option<Vector3<f64>>> = vec![None; n];
+    let kf = predictor.predict_layout(&layout)?;
+    let mut steps = vec![RankStep {
+        links: Vec::new(),
+        objective: objective(&kf),
+        predicted: kf,
+    }];
+    let mut left: Vec<usize> = (0..n).filter(|&i| full[i].is_some()).collect();
+    while !left.is_empty() {
+        let mut best: Option<(usize, Vec<f64>, f64)> = None;
+        for (k, &i) in left.iter().enumerate() {
+            layout[i] = full[i];
+            let sigma = predictor.predict_layout(&layout)?;
+            layout[i] = None;
+            let j = objective(&sigma);
+            if best.as_ref().is_none_or(|b| j < b.2) {
+                best = Some((k, sigma, j));
+            }
+        }
+        let Some((k, predicted, objective)) = best else {
+            break;
+        };
+        let i = left.remove(k);
+        layout[i] = full[i];
+        let mut links = steps.last().map(|s| s.links.clone()).unwrap_or_default();
+        links.push(i + 1);
+        steps.push(RankStep {
+            links,
+            predicted,
+            objective,
+        });
+    }
+    Ok(steps)
 }

@@ -67,7 +67,7 @@ fn every_returned_pose_is_within_reach_and_off_the_axes() {
             let pl = optimise(&pred, &mounting, &default_points(preset), &opts).expect("placement");
             assert_eq!(pl.points.len(), 7);
             for (i, p) in pl.points.iter().enumerate() {
-                let x = Vector3::from(*p);
+                let x = Vector3::from(p.expect("every link carries a sensor"));
                 assert!(
                     x.norm() <= mounting.reach + 1e-12,
                     "{preset:?} link {}: |x| = {} > reach {}",
