@@ -200,9 +200,10 @@ enum Cmd {
         /// The estimator whose error is minimised: ekf | ekf_full.
         #[arg(long, default_value = "ekf")]
         estimator: String,
-        /// Sensors on these links only (1-based, comma-separated): not supported yet.
+        /// Sensors on these links only (link names or 1-based indices, comma-separated; the
+        /// others unmounted); default: the layout's `mounted` links, else every link.
         #[arg(long, value_delimiter = ',')]
-        links: Option<Vec<usize>>,
+        links: Option<Vec<String>>,
         /// Largest distance of a sensor from its link frame's origin (m).
         #[arg(long, default_value_t = placement::Mounting::default().reach)]
         reach: f64,
@@ -603,11 +604,6 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             stop_time,
             no_build,
         } => {
-            if links.is_some() {
-                anyhow::bail!(
-                    "--links: sensors on a subset of the links need the estimators to run without a sensor on some links, which they do not yet (issue 14 item 3)"
-                );
-            }
             let req = RobotRequest::from(robot);
             let out = out.unwrap_or_else(|| out_root(&req).join("placement"));
             let report = harness::placement::run(
@@ -615,6 +611,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 &harness::placement::PlacementOptions {
                     robot: req,
                     estimator: estimator.parse()?,
+                    links,
                     mounting: placement::Mounting { reach, axis_margin },
                     out,
                     verify,

@@ -6,13 +6,26 @@
 //! --sensors` takes), DIR/`placement.md` (per link the pose, per joint the predicted q̈ σ of
 //! the default and the optimised layout) and DIR/`placement.png` (the same as bars).
 //!
-//! `--verify` packs the default and the optimised layout (DIR/fmu-default, DIR/fmu), runs the
-//! default study on both for each seed (`harness score`: ekf and kf, the estimators given the
-//! true sensors) and appends predicted vs measured q̈ RMSE per joint and the EKF/KF ratios.
+//! `--links 2,4,6` (link names or 1-based indices; default: the robot layout's `mounted`
+//! links, every link without it) puts sensors on those links only: only their poses are
+//! optimised, the prediction runs the other joints encoder-only (`ekf`) or without their rows
+//! (`ekf_full`), and layout.json lists them as `mounted` (the plant still simulates a sensor
+//! on every link, the unlisted ones at their default pose; the estimators do not read those).
+//! A bad list (an unknown link, one given twice, none) is refused before anything is written.
 //!
-//! Not done yet: `--links` (sensors on a subset of the links) needs the estimators to run
-//! without a sensor on some links, and the URDF's collision geometry is not read (the reach
-//! stands for "on the link or a bracket from it").
+//! Every run also ranks the sensors ([`placement::rank_links`]): a greedy forward selection,
+//! for k = 1.. the link whose sensor, at its optimised pose, lowers the mean predicted q̈
+//! variance most given the k − 1 chosen before, so that a user with k sensors knows where to
+//! put them (placement.md, placement.json, standard output).
+//!
+//! `--verify` packs the default and the optimised layout (DIR/fmu-default, DIR/fmu; for the
+//! default robot target/fmu/default.ssp with the layout and `ekf.sensor_mounted[i]` set as
+//! parameters), both with the same links mounted, runs the default study on both for each seed
+//! (`harness score`: ekf and kf, the estimators given the true sensors) and appends predicted
+//! vs measured q̈ RMSE per joint and the EKF/KF ratios.
+//!
+//! Not done: the URDF's collision geometry is not read (the reach stands for "on the link or a
+//! bracket from it").
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,8 +35,8 @@ use anyhow::Context as _;
 use kinematics::RobotPreset;
 use nalgebra::Vector3;
 use placement::{
-    Estimator, JointRange, Mounting, Noise, Placement, Predictor, Robot, SearchOptions, optimise,
-    sample_motions,
+    Estimator, JointRange, Mounting, Noise, Placement, Predictor, RankStep, Robot, SearchOptions,
+    optimise_links, rank_links, sample_motions,
 };
 use plotters::prelude::*;
 use robot::RobotModel;
@@ -41,6 +54,9 @@ pub struct PlacementOptions {
     pub robot: RobotRequest,
     /// The estimator whose error is minimised.
     pub estimator: Estimator,
+    /// `--links`: the links that carry a sensor (names or 1-based indices); `None`: the robot
+    /// layout's `mounted` links (every link without a layout file or without the key).
+    pub links: Option<Vec<String>>,
     /// Mounting constraints.
     pub mounting: Mounting,
     /// Sampled motions for the prediction.
@@ -64,6 +80,7 @@ impl Default for PlacementOptions {
         Self {
             robot: RobotRequest::default(),
             estimator: Estimator::Ekf,
+            links: None,
             mounting: Mounting::default(),
             motions: 32,
             seed: 14,
@@ -89,6 +106,11 @@ impl Measured {
     /// Per joint, the RMS over the seeds of the estimator's q̈ RMSE.
     pub fn ekf_rms(&self) -> Vec<f64> {
         rms_over(&self.ekf)
+    }
+
+    /// Per joint, the RMS over the seeds of the KF's q̈ RMSE.
+    pub fn kf_rms(&self) -> Vec<f64> {
+        rms_over(&self.kf)
     }
 
     /// Per seed `(median, worst)` of the joints' ratio estimator / KF.
@@ -146,7 +168,10 @@ pub struct PlacementReport {
     pub mounting: Mounting,
     /// The optimiser's outcome.
     pub placement: Placement,
-    /// Wall time of the optimisation (prediction and search) \[s\].
+    /// Which sensors matter most: step k of the greedy forward selection
+    /// ([`placement::rank_links`]); step 0 has none (the KF).
+    pub ranking: Vec<RankStep>,
+    /// Wall time of the optimisation and the ranking (prediction and search) \[s\].
     pub wall_seconds: f64,
     /// Verification: the default layout's runs.
     pub measured_default: Option<Measured>,
@@ -197,19 +222,31 @@ pub fn placement_robot(model: &RobotModel) -> Robot {
     }
 }
 
-/// The layout file (`qddot-layout/1`) of the points, keyed by link name.
-pub fn layout_json(links: &[String], points: &[[f64; 3]]) -> String {
+/// The layout file (`qddot-layout/1`) of the points, keyed by link name: a pose for each link
+/// that has one, and `mounted` (those links) unless every link has one.
+pub fn layout_json(links: &[String], points: &[Option<[f64; 3]>]) -> String {
     let mut sensors = serde_json::Map::new();
     for (name, p) in links.iter().zip(points) {
-        sensors.insert(
-            name.clone(),
-            serde_json::json!({ "position": p, "theta": 0.0 }),
-        );
+        if let Some(p) = p {
+            sensors.insert(
+                name.clone(),
+                serde_json::json!({ "position": p, "theta": 0.0 }),
+            );
+        }
     }
-    let doc = serde_json::json!({
+    let mut doc = serde_json::json!({
         "format": robot::files::LAYOUT_FORMAT,
         "sensors": sensors,
     });
+    if points.iter().any(Option::is_none) {
+        let mounted: Vec<&String> = links
+            .iter()
+            .zip(points)
+            .filter(|(_, p)| p.is_some())
+            .map(|(l, _)| l)
+            .collect();
+        doc["mounted"] = serde_json::json!(mounted);
+    }
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
     s
@@ -228,6 +265,24 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
     if default_study {
         model.sensors = estimator::config::default_sensor_poses();
     }
+    // The links that carry a sensor: checked before anything is written.
+    let mounted = match &opts.links {
+        Some(keys) => {
+            // `--links ""` is no link at all.
+            let keys: Vec<String> = if keys.iter().all(|k| k.trim().is_empty()) {
+                Vec::new()
+            } else {
+                keys.iter().map(|k| k.trim().to_owned()).collect()
+            };
+            robot::files::links_of(&keys, &model.link_names).map_err(|m| {
+                let given = keys.join(",");
+                let sep = if given.is_empty() { "" } else { " " };
+                anyhow::anyhow!("--links{sep}{given}: {m}")
+            })?
+        }
+        None => model.mounted.clone(),
+    };
+    model.mounted.clone_from(&mounted);
     let robot = placement_robot(&model);
     let start: Vec<Vector3<f64>> = model.sensors.iter().map(|s| s.position()).collect();
     let t0 = Instant::now();
@@ -237,7 +292,8 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
         seed: opts.seed,
         ..SearchOptions::default()
     };
-    let placement = optimise(&predictor, &opts.mounting, &start, &search)?;
+    let placement = optimise_links(&predictor, &opts.mounting, &start, &mounted, &search)?;
+    let ranking = rank_links(&predictor, &placement)?;
     let wall_seconds = t0.elapsed().as_secs_f64();
     std::fs::create_dir_all(&opts.out)
         .with_context(|| format!("creating {}", opts.out.display()))?;
@@ -250,6 +306,7 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
         estimator: opts.estimator,
         mounting: opts.mounting,
         placement,
+        ranking,
         wall_seconds,
         measured_default: None,
         measured: None,
@@ -266,10 +323,23 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
             if crate::workspace::needs_pack(ws) {
                 crate::pack::pack(ws, build).context("packing target/fmu")?;
             }
-            let nominal = report.placement.poses();
+            // The same links mounted in both systems; the optimised poses on those.
+            let unmounted: Vec<String> = (0..mounted.len())
+                .filter(|&i| !mounted[i])
+                .map(|i| format!("ekf.sensor_mounted[{}]=false", i + 1))
+                .collect();
+            let poses = report.placement.poses();
+            let nominal: Vec<kinematics::SensorPose> = poses
+                .iter()
+                .zip(&model.sensors)
+                .map(|(p, d)| p.unwrap_or(*d))
+                .collect();
             let truth = robot::model::true_layout(&nominal);
-            let mut sets = Vec::new();
+            let mut sets = unmounted.clone();
             for (i, (n, t)) in nominal.iter().zip(&truth).enumerate() {
+                if !mounted[i] {
+                    continue;
+                }
                 for (which, p) in [("acc_nominal", n), ("acc_true", t)] {
                     for (field, v) in [
                         ("d", p.d),
@@ -281,7 +351,7 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
                     }
                 }
             }
-            systems.push((ws.default_ssp(), Vec::new()));
+            systems.push((ws.default_ssp(), unmounted));
             systems.push((ws.default_ssp(), sets));
         } else {
             let mut opt_req = opts.robot.clone();
@@ -358,11 +428,65 @@ fn fmt_point(p: &[f64; 3]) -> String {
     format!("({:+.3}, {:+.3}, {:+.3})", p[0], p[1], p[2])
 }
 
+fn fmt_opt_point(p: &Option<[f64; 3]>) -> String {
+    p.as_ref().map_or_else(|| "no sensor".to_owned(), fmt_point)
+}
+
+/// The links of a ranking step, `(none: kf)` for step 0.
+fn fmt_links(step: &RankStep, names: &[String]) -> String {
+    if step.links.is_empty() {
+        return "(none: kf)".to_owned();
+    }
+    step.links
+        .iter()
+        .map(|&l| {
+            let name = &names[l - 1];
+            if *name == format!("link{l}") {
+                l.to_string()
+            } else {
+                format!("{l} ({name})")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Worst and median over the joints of the ratio of `sigma` to the KF's.
+fn kf_ratios(sigma: &[f64], kf: &[f64]) -> (f64, f64) {
+    let r: Vec<f64> = sigma.iter().zip(kf).map(|(a, b)| a / b).collect();
+    (r.iter().copied().fold(0.0, f64::max), placement::median(&r))
+}
+
+/// The ranking as markdown table rows (header included).
+fn ranking_rows(r: &PlacementReport) -> String {
+    let mut s = String::new();
+    let kf = &r.placement.predicted_kf;
+    let _ = writeln!(
+        s,
+        "| k sensors | links | predicted RMS q̈ σ over the joints | predicted worst q̈ σ | predicted median q̈ σ | worst / KF | median / KF |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    for step in &r.ranking {
+        let (rw, rm) = kf_ratios(&step.predicted, kf);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {rw:.3} | {rm:.3} |",
+            step.k(),
+            fmt_links(step, &r.links),
+            step.objective.sqrt(),
+            step.worst(),
+            step.median()
+        );
+    }
+    s
+}
+
 /// `placement.md`.
 pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
     let p = &r.placement;
     let mut s = String::new();
     let _ = writeln!(s, "# Sensor placement: {} ({})\n", r.robot, model.source);
+    let subset = p.mounted.iter().any(|&m| !m);
     let _ = writeln!(
         s,
         "Estimator `{}`; mountable: within {} m of the link frame's origin, at least {} m off \
@@ -375,18 +499,35 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
         p.evaluations,
         p.sweeps
     );
+    if subset {
+        let listed: Vec<String> = (0..p.mounted.len())
+            .filter(|&i| p.mounted[i])
+            .map(|i| format!("{} ({})", i + 1, r.links[i]))
+            .collect();
+        let _ = writeln!(
+            s,
+            "Sensors on links {} only (`mounted` in layout.json): `ekf` runs the other joints on \
+             their encoders (the KF's snap density), `ekf_full` has no rows for the other links \
+             (the sensors further out still see their joints; the joints beyond the last sensor \
+             are encoder-only). The plant still simulates a sensor on every link; the estimators \
+             do not read the unlisted ones. The default layout compared against has its sensors \
+             on the same links.\n",
+            listed.join(", ")
+        );
+    }
     let _ = writeln!(s, "## Poses (link frame i, m)\n");
     let _ = writeln!(s, "| link | default ^iX_S | optimised ^iX_S | |X_S| |");
     let _ = writeln!(s, "|---|---|---|---|");
     for (i, name) in r.links.iter().enumerate() {
-        let x = p.points[i];
-        let norm = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        let norm = p.points[i].map_or(String::new(), |x| {
+            format!("{:.3}", (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt())
+        });
         let _ = writeln!(
             s,
-            "| {} {name} | {} | {} | {norm:.3} |",
+            "| {} {name} | {} | {} | {norm} |",
             i + 1,
-            fmt_point(&p.start[i]),
-            fmt_point(&x)
+            fmt_opt_point(&p.start[i]),
+            fmt_opt_point(&p.points[i])
         );
     }
     let _ = writeln!(s, "\n## Predicted q̈ σ per joint (rad/s²)\n");
@@ -394,12 +535,12 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
     if verify.is_some() {
         let _ = writeln!(
             s,
-            "| joint | predicted default | predicted optimised | measured default | measured optimised | optimised: measured/predicted − 1 | EKF/KF default | EKF/KF optimised |"
+            "| joint | predicted KF | predicted default | predicted optimised | measured KF | measured default | measured optimised | optimised: measured/predicted − 1 | EKF/KF default | EKF/KF optimised |"
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     } else {
-        let _ = writeln!(s, "| joint | default | optimised |");
-        let _ = writeln!(s, "|---|---|---|");
+        let _ = writeln!(s, "| joint | KF (no sensor) | default | optimised |");
+        let _ = writeln!(s, "|---|---|---|---|");
     }
     for j in 0..r.links.len() {
         match verify {
@@ -407,10 +548,12 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
                 let (mo, mdf) = (m.ekf_rms()[j], md.ekf_rms()[j]);
                 let _ = writeln!(
                     s,
-                    "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:+.0} % | {:.3} | {:.3} |",
+                    "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:+.0} % | {:.3} | {:.3} |",
                     j + 1,
+                    p.predicted_kf[j],
                     p.predicted_start[j],
                     p.predicted[j],
+                    m.kf_rms()[j],
                     mdf,
                     mo,
                     100.0 * (mo / p.predicted[j] - 1.0),
@@ -421,14 +564,23 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
             None => {
                 let _ = writeln!(
                     s,
-                    "| {} | {:.3} | {:.3} |",
+                    "| {} | {:.3} | {:.3} | {:.3} |",
                     j + 1,
+                    p.predicted_kf[j],
                     p.predicted_start[j],
                     p.predicted[j]
                 );
             }
         }
     }
+    let _ = writeln!(
+        s,
+        "\n## Which sensors matter most\n\nGreedy forward selection over the optimised sensors: \
+         step k adds the link whose sensor, at its optimised pose, lowers the mean predicted q̈ \
+         variance most given the k − 1 before it (poses not re-optimised per k; ratios per joint \
+         to the predicted KF).\n"
+    );
+    s.push_str(&ranking_rows(r));
     if let Some((m, md)) = verify {
         let _ = writeln!(
             s,
@@ -462,7 +614,15 @@ fn bar_chart(path: &Path, r: &PlacementReport) -> anyhow::Result<()> {
         );
     });
     let p = &r.placement;
-    let mut series: Vec<(String, Vec<f64>, RGBColor)> = vec![
+    let mut series: Vec<(String, Vec<f64>, RGBColor)> = Vec::new();
+    if p.mounted.iter().any(|&m| !m) {
+        series.push((
+            "predicted, no sensor (KF)".into(),
+            p.predicted_kf.clone(),
+            RGBColor(120, 120, 120),
+        ));
+    }
+    series.extend([
         (
             "predicted, default".into(),
             p.predicted_start.clone(),
@@ -473,7 +633,7 @@ fn bar_chart(path: &Path, r: &PlacementReport) -> anyhow::Result<()> {
             p.predicted.clone(),
             RGBColor(213, 94, 0),
         ),
-    ];
+    ]);
     if let (Some(m), Some(md)) = (&r.measured, &r.measured_default) {
         series.push((
             "measured, default".into(),
@@ -491,7 +651,11 @@ fn bar_chart(path: &Path, r: &PlacementReport) -> anyhow::Result<()> {
         .iter()
         .flat_map(|(_, v, _)| v.iter().copied())
         .fold(0.0_f64, f64::max)
-        * 1.15;
+        * if series.len() > 4 || p.mounted.iter().any(|&m| !m) {
+            1.5 // room for the legend above the bars
+        } else {
+            1.15
+        };
     let root = BitMapBackend::new(path, (900, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
     let mut chart = ChartBuilder::on(&root)
@@ -546,27 +710,45 @@ pub fn format_report(r: &PlacementReport) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "placement ({}, {}): optimised in {:.2} s wall on one core ({} layouts, {} sweeps)",
+        "placement ({}, {}): optimised and ranked in {:.2} s wall on one core ({} layouts, {} sweeps)",
         r.robot, r.estimator, r.wall_seconds, p.evaluations, p.sweeps
     );
+    if p.mounted.iter().any(|&m| !m) {
+        let listed: Vec<String> = (0..p.mounted.len())
+            .filter(|&i| p.mounted[i])
+            .map(|i| (i + 1).to_string())
+            .collect();
+        let _ = writeln!(
+            s,
+            "sensors on links {} only ({})",
+            listed.join(","),
+            match r.estimator {
+                Estimator::Ekf => "the other joints encoder-only",
+                Estimator::EkfFull => "no rows for the other links",
+            }
+        );
+    }
     let _ = writeln!(
         s,
-        "joint  predicted default  predicted optimised  measured default  measured optimised  meas/pred-1"
+        "joint  predicted KF  predicted default  predicted optimised  measured KF  measured default  measured optimised  meas/pred-1  measured EKF/KF"
     );
     for j in 0..r.links.len() {
-        let (md, mo) = match (&r.measured_default, &r.measured) {
-            (Some(d), Some(m)) => (d.ekf_rms()[j], m.ekf_rms()[j]),
-            _ => (f64::NAN, f64::NAN),
+        let (mk, md, mo) = match (&r.measured_default, &r.measured) {
+            (Some(d), Some(m)) => (m.kf_rms()[j], d.ekf_rms()[j], m.ekf_rms()[j]),
+            _ => (f64::NAN, f64::NAN, f64::NAN),
         };
         let _ = writeln!(
             s,
-            "{:>5}  {:>17.3}  {:>19.3}  {:>16.3}  {:>18.3}  {:>+10.0} %",
+            "{:>5}  {:>12.3}  {:>17.3}  {:>19.3}  {:>11.3}  {:>16.3}  {:>18.3}  {:>+10.0} %  {:>15.3}",
             j + 1,
+            p.predicted_kf[j],
             p.predicted_start[j],
             p.predicted[j],
+            mk,
             md,
             mo,
-            100.0 * (mo / p.predicted[j] - 1.0)
+            100.0 * (mo / p.predicted[j] - 1.0),
+            mo / mk
         );
     }
     for (name, m) in [("default", &r.measured_default), ("optimised", &r.measured)] {
@@ -582,6 +764,35 @@ pub fn format_report(r: &PlacementReport) -> String {
                 cells.join("  ")
             );
         }
+    }
+    let _ = writeln!(
+        s,
+        "which sensors matter most (greedy: each step adds the link lowering the mean predicted q̈ variance most):"
+    );
+    let _ = writeln!(
+        s,
+        "{:>9}  {:<28}  {:>11}  {:>13}  {:>14}  {:>10}  {:>11}",
+        "k sensors",
+        "links",
+        "pred. RMS σ",
+        "pred. worst σ",
+        "pred. median σ",
+        "worst / KF",
+        "median / KF"
+    );
+    for step in &r.ranking {
+        let (rw, rm) = kf_ratios(&step.predicted, &p.predicted_kf);
+        let _ = writeln!(
+            s,
+            "{:>9}  {:<28}  {:>11.3}  {:>13.3}  {:>14.3}  {:>10.3}  {:>11.3}",
+            step.k(),
+            fmt_links(step, &r.links),
+            step.objective.sqrt(),
+            step.worst(),
+            step.median(),
+            rw,
+            rm
+        );
     }
     s
 }

@@ -37,8 +37,9 @@ fn writes_a_layout_file_the_robot_accepts_a_report_and_a_figure() {
     assert!(text.contains("qddot-layout/1"));
     for (pose, p) in model.sensors.iter().zip(&report.placement.points) {
         let x = pose.position();
+        let p = p.expect("a sensor on every link");
         assert!(
-            (x - nalgebra::Vector3::from(*p)).norm() < 1e-12,
+            (x - nalgebra::Vector3::from(p)).norm() < 1e-12,
             "{x} vs {p:?}"
         );
     }
@@ -132,9 +133,10 @@ fn predicted_improvements_are_measured() {
 /// The issue's agreement target: predicted vs co-simulated q̈ RMSE within 25 % per joint, on a
 /// short study of the default robot (one seed, 8 s).
 ///
-/// Ignored: the target is not met yet (measured on this run: joint 3 +25 %, joint 6 +32 %; on
-/// 4 seeds × 15 s the Table I joint 3 is +50 % and the Panda's joints 3–5 +41 to +168 %: the
-/// model leaves out an error floor the co-simulation has, see harness/README.md). Run with
+/// Ignored: the target is not met yet (measured on this run: joint 4 +67 %, joint 6 +37 %; on
+/// 4 seeds × 15 s the Table I joints 3, 4 are +49, +50 % and the Panda's joints 1, 3–6 +52 to
+/// +195 %: the model leaves out an error floor the co-simulation has, see harness/README.md;
+/// with sensors on links 2, 4, 6 every joint of both robots is within −21 … +14 %). Run with
 /// `--ignored` to see it.
 #[test]
 #[ignore = "issue 14 target not met yet: predicted vs measured q̈ within 25 % per joint"]
