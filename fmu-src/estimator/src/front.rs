@@ -244,6 +244,25 @@ struct LagSmoother {
 }
 
 impl Estimate {
+    /// `smoothed` := the filtered estimate (lag 0): the smoothed outputs without a smoother.
+    fn copy_filtered_to_smoothed(&mut self) {
+        let s = &mut self.smoothed;
+        s.q.copy_from_slice(&self.q);
+        s.qd.copy_from_slice(&self.qd);
+        s.qdd.copy_from_slice(&self.qdd);
+        s.q_std.copy_from_slice(&self.q_std);
+        s.qd_std.copy_from_slice(&self.qd_std);
+        s.qdd_std.copy_from_slice(&self.qdd_std);
+        s.lag = 0.0;
+    }
+
+    /// The filtered estimate as a smoothed one (allocating; the offline smoother's start).
+    fn filtered_as_smoothed(&self) -> SmoothedEstimate {
+        let mut e = self.clone();
+        e.copy_filtered_to_smoothed();
+        e.smoothed
+    }
+
     /// An all-zero estimate of `n` joints, no flags, counters at zero.
     #[must_use]
     pub fn zeros(n: usize) -> Self {
@@ -897,17 +916,7 @@ impl JointStateEstimator {
         }
         let mut smoothed: Vec<SmoothedEstimate> = filtered
             .iter()
-            .map(|e| {
-                let mut s = e.smoothed.clone();
-                s.q.copy_from_slice(&e.q);
-                s.qd.copy_from_slice(&e.qd);
-                s.qdd.copy_from_slice(&e.qdd);
-                s.q_std.copy_from_slice(&e.q_std);
-                s.qd_std.copy_from_slice(&e.qd_std);
-                s.qdd_std.copy_from_slice(&e.qdd_std);
-                s.lag = 0.0;
-                s
-            })
+            .map(Estimate::filtered_as_smoothed)
             .collect();
         if let Some(s) = &mut est.smoother {
             // The recorded steps are the stepped ones but for ignored (invalid) steps: map
@@ -982,15 +991,7 @@ impl JointStateEstimator {
         }
         let mut smoothed: Vec<SmoothedEstimate> = filtered
             .iter()
-            .map(|e| SmoothedEstimate {
-                q: e.q.clone(),
-                qd: e.qd.clone(),
-                qdd: e.qdd.clone(),
-                q_std: e.q_std.clone(),
-                qd_std: e.qd_std.clone(),
-                qdd_std: e.qdd_std.clone(),
-                lag: 0.0,
-            })
+            .map(Estimate::filtered_as_smoothed)
             .collect();
         // (x^s, P^s, h, linked) of the step after the one being smoothed.
         let mut carry: Option<(DVector<f64>, DMatrix<f64>, f64, bool)> = None;
@@ -1062,13 +1063,7 @@ impl JointStateEstimator {
     fn smooth(&mut self, h: f64, first: bool) {
         let est = &mut self.estimate;
         let Some(s) = &mut self.smoother else {
-            let out = &mut est.smoothed;
-            out.q.copy_from_slice(&est.q);
-            out.qd.copy_from_slice(&est.qd);
-            out.qdd.copy_from_slice(&est.qdd);
-            out.q_std.copy_from_slice(&est.q_std);
-            out.qd_std.copy_from_slice(&est.qd_std);
-            out.qdd_std.copy_from_slice(&est.qdd_std);
+            est.copy_filtered_to_smoothed();
             return;
         };
         if !first {

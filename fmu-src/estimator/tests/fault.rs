@@ -14,10 +14,10 @@ use estimator::{
     Measurement,
 };
 use nalgebra::Vector3;
-use plant::{FaultConfig, FaultKind, FaultSensor, JointVector, Plant, PlantConfig, PlantInputs};
-use trajectory::{MultiSineConfig, Trajectory, TrajectoryConfig};
+use plant::{FaultConfig, FaultKind, FaultSensor, Plant, PlantConfig};
+use support::H;
 
-const H: f64 = 1e-3;
+mod support;
 const SCORE_FROM: f64 = 1.0;
 
 /// One co-simulation's setup.
@@ -134,31 +134,14 @@ fn simulate(run: &Run, configs: &[EstimatorConfig], keep_bits: bool) -> Vec<Outc
             }
         }
     }
-    let mut plant = Plant::new(pc).expect("plant config");
-    let traj = Trajectory::new(TrajectoryConfig::MultiSine(MultiSineConfig {
-        seed: run.seed,
-        ..MultiSineConfig::default()
-    }))
-    .expect("trajectory");
+    let plant = Plant::new(pc.clone()).expect("plant config");
     let mut ests: Vec<JointStateEstimator> = configs
         .iter()
         .map(|c| JointStateEstimator::new(configure(c, &plant, true)).expect("estimator"))
         .collect();
     let mut outs = vec![Outcome::default(); ests.len()];
     let mut m = Measurement::zeros(7);
-    let steps = (run.duration / H).round() as usize;
-    for k in 0..steps {
-        let r = traj.reference(k as f64 * H).expect("sample");
-        plant
-            .set_inputs(&PlantInputs {
-                q_d: JointVector::from_column_slice(&r.q),
-                qd_d: JointVector::from_column_slice(&r.qd),
-                qdd_d: JointVector::from_column_slice(&r.qdd),
-                tau_ext: JointVector::zeros(7),
-            })
-            .expect("inputs");
-        plant.step(H).expect("plant step");
-        let out = plant.outputs();
+    support::drive(pc, run.duration, |_, out| {
         m.q_meas.copy_from_slice(out.q_meas.as_slice());
         m.acc.copy_from_slice(&out.acc);
         let gyro: &[Vector3<f64>] = &out.gyro;
@@ -225,7 +208,7 @@ fn simulate(run: &Run, configs: &[EstimatorConfig], keep_bits: bool) -> Vec<Outc
                 }
             }
         }
-    }
+    });
     outs
 }
 
