@@ -645,40 +645,23 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet: _,
         } => {
             let req = RobotRequest::from(robot);
-            if smooth == Some(harness::estimate::Smooth::Rts) {
-                // The estimator crate in-process: no FMU needed.
-                let model = harness::robots::robot_model(&req)?;
-                let report = harness::estimate::estimate(&harness::estimate::EstimateOptions {
-                    input: input.clone(),
-                    out: out.clone(),
-                    fmu_dir: ws.fmu_dir(),
-                    estimator,
-                    calibration,
-                    parameters: param,
-                    source,
-                    smooth,
-                    config,
-                    robot: model,
-                })
-                .with_context(|| format!("estimate {}", input.display()))?;
-                log::info!(
-                    "{}: {} rows, {} joints, {} columns (filtered and RTS-smoothed)",
-                    out.display(),
-                    report.rows,
-                    report.joints,
-                    report.columns
-                );
-                return Ok(ExitCode::SUCCESS);
-            }
-            let fmu_dir = match robot_fmus(&ws, &req, false, no_pack)? {
-                Some(dir) => dir,
-                None => {
-                    if !no_pack && harness::workspace::needs_pack(&ws) {
-                        log::info!("target/fmu is missing or stale: packing first");
-                        harness::pack::pack(&ws, true)?;
+            let rts = smooth == Some(harness::estimate::Smooth::Rts);
+            // `--smooth rts` runs the estimator crate in-process (the robot's model, no FMU);
+            // otherwise the robot's packed FMUs (packed here when stale).
+            let (fmu_dir, model) = if rts {
+                (ws.fmu_dir(), harness::robots::robot_model(&req)?)
+            } else {
+                let dir = match robot_fmus(&ws, &req, false, no_pack)? {
+                    Some(dir) => dir,
+                    None => {
+                        if !no_pack && harness::workspace::needs_pack(&ws) {
+                            log::info!("target/fmu is missing or stale: packing first");
+                            harness::pack::pack(&ws, true)?;
+                        }
+                        ws.fmu_dir()
                     }
-                    ws.fmu_dir()
-                }
+                };
+                (dir, None)
             };
             let report = harness::estimate::estimate(&harness::estimate::EstimateOptions {
                 input: input.clone(),
@@ -690,15 +673,20 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                 source,
                 smooth,
                 config,
-                robot: None,
+                robot: model,
             })
             .with_context(|| format!("estimate {}", input.display()))?;
             log::info!(
-                "{}: {} rows, {} joints, {} estimate columns",
+                "{}: {} rows, {} joints, {} columns{}",
                 out.display(),
                 report.rows,
                 report.joints,
-                report.columns
+                report.columns,
+                if rts {
+                    " (filtered and RTS-smoothed)"
+                } else {
+                    ""
+                }
             );
         }
     }
