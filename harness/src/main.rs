@@ -210,6 +210,10 @@ enum Cmd {
         /// Smallest distance of a sensor from its joint's and the next joint's axis (m).
         #[arg(long, default_value_t = placement::Mounting::default().axis_margin)]
         axis_margin: f64,
+        /// Where the URDF gives collision boxes, cylinders or spheres: the largest distance of a
+        /// sensor from their surface (a bracket; m, finite, >= 0).
+        #[arg(long, default_value_t = placement::Mounting::default().bracket)]
+        bracket: f64,
         /// Output folder (default out/placement, with --robot out/<robot>/placement).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -598,6 +602,7 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
             links,
             reach,
             axis_margin,
+            bracket,
             out,
             verify,
             seeds,
@@ -612,7 +617,11 @@ fn real_main(cli: Cli) -> anyhow::Result<ExitCode> {
                     robot: req,
                     estimator: estimator.parse()?,
                     links,
-                    mounting: placement::Mounting { reach, axis_margin },
+                    mounting: placement::Mounting {
+                        reach,
+                        axis_margin,
+                        bracket,
+                    },
                     out,
                     verify,
                     verify_seeds: seeds,

@@ -36,7 +36,7 @@ use kinematics::RobotPreset;
 use nalgebra::Vector3;
 use placement::{
     Estimator, JointRange, Mounting, Noise, Placement, Predictor, RankStep, Robot, SearchOptions,
-    optimise_links, rank_links, sample_motions,
+    SurfaceRule, optimise_links, rank_links, sample_motions,
 };
 use plotters::prelude::*;
 use robot::RobotModel;
@@ -166,6 +166,9 @@ pub struct PlacementReport {
     pub estimator: Estimator,
     /// The mounting constraints.
     pub mounting: Mounting,
+    /// Per link 1..n: whether the surface rule applied (collision primitives), or the link
+    /// had only meshes (not read) or no collision geometry.
+    pub surface: Vec<SurfaceRule>,
     /// The optimiser's outcome.
     pub placement: Placement,
     /// Which sensors matter most: step k of the greedy forward selection
@@ -219,6 +222,7 @@ pub fn placement_robot(model: &RobotModel) -> Robot {
             .collect(),
         gravity: model.chain.gravity,
         link_names: model.link_names.clone(),
+        collision: model.collision.clone(),
     }
 }
 
@@ -258,6 +262,10 @@ pub fn layout_json(links: &[String], points: &[Option<[f64; 3]>]) -> String {
 /// A refused robot, no admissible pose on some link (the error names it), a failing pack or
 /// run, a file that cannot be written.
 pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementReport> {
+    let bracket = opts.mounting.bracket;
+    if !bracket.is_finite() || bracket < 0.0 {
+        anyhow::bail!("--bracket {bracket}: must be a finite distance >= 0 (m)");
+    }
     let mut model = model_of(&opts.robot)?;
     // The default robot: its default study's mounting (target/fmu/default.ssp, the plant's
     // nominal poses) is the layout compared against.
@@ -284,6 +292,7 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
     };
     model.mounted.clone_from(&mounted);
     let robot = placement_robot(&model);
+    let surface: Vec<SurfaceRule> = (0..robot.n()).map(|i| robot.surface_rule(i)).collect();
     let start: Vec<Vector3<f64>> = model.sensors.iter().map(|s| s.position()).collect();
     let t0 = Instant::now();
     let motions = sample_motions(&robot.ranges, opts.motions, opts.seed);
@@ -305,6 +314,7 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
         links: model.link_names.clone(),
         estimator: opts.estimator,
         mounting: opts.mounting,
+        surface,
         placement,
         ranking,
         wall_seconds,
@@ -490,11 +500,23 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
     let _ = writeln!(
         s,
         "Estimator `{}`; mountable: within {} m of the link frame's origin, at least {} m off \
-         the link's own and the next joint's axis. Orientation θ_S = 0 (the default convention). \
+         the link's own and the next joint's axis{}. Orientation θ_S = 0 (the default convention). \
          Optimised in {:.2} s ({} layouts evaluated, {} sweeps).\n",
         r.estimator,
         r.mounting.reach,
         r.mounting.axis_margin,
+        if r.surface
+            .iter()
+            .any(|s| matches!(s, SurfaceRule::Primitives { .. }))
+        {
+            format!(
+                "; on a link with collision primitives outside them and within {} m of their \
+                 surface (the column \"collision\")",
+                r.mounting.bracket
+            )
+        } else {
+            String::new()
+        },
         r.wall_seconds,
         p.evaluations,
         p.sweeps
@@ -516,18 +538,22 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
         );
     }
     let _ = writeln!(s, "## Poses (link frame i, m)\n");
-    let _ = writeln!(s, "| link | default ^iX_S | optimised ^iX_S | |X_S| |");
-    let _ = writeln!(s, "|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| link | default ^iX_S | optimised ^iX_S | |X_S| | collision |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
     for (i, name) in r.links.iter().enumerate() {
         let norm = p.points[i].map_or(String::new(), |x| {
             format!("{:.3}", (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt())
         });
         let _ = writeln!(
             s,
-            "| {} {name} | {} | {} | {norm} |",
+            "| {} {name} | {} | {} | {norm} | {} |",
             i + 1,
             fmt_opt_point(&p.start[i]),
-            fmt_opt_point(&p.points[i])
+            fmt_opt_point(&p.points[i]),
+            r.surface.get(i).map_or(String::new(), ToString::to_string)
         );
     }
     let _ = writeln!(s, "\n## Predicted q̈ σ per joint (rad/s²)\n");
@@ -727,6 +753,12 @@ pub fn format_report(r: &PlacementReport) -> String {
                 Estimator::EkfFull => "no rows for the other links",
             }
         );
+    }
+    // Only robots with collision geometry: the presets' output is what it was.
+    if r.surface.iter().any(|x| *x != SurfaceRule::NoGeometry) {
+        for (i, rule) in r.surface.iter().enumerate() {
+            let _ = writeln!(s, "link {} ({}): {rule}", i + 1, r.links[i]);
+        }
     }
     let _ = writeln!(
         s,

@@ -66,6 +66,7 @@ fn too_short_links_are_refused_with_a_clear_error() {
             mounting: Mounting {
                 reach: 0.02,
                 axis_margin: 0.03,
+                ..Mounting::default()
             },
             out: dir.path().to_path_buf(),
             motions: 2,

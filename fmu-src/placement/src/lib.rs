@@ -65,10 +65,21 @@
 //! convention, `SensorPose::from_position(x, 0)` (the noise is isotropic, so it barely matters).
 //! Only the links that carry a sensor need admissible points ([`optimise_links`]).
 //!
+//! **Collision geometry** ([`Robot::collision`], the URDF's `<collision>` boxes, cylinders and
+//! spheres in frame i, `robot::collision`): on a link that has primitives, a point is also
+//! admissible only if it is inside none of them (signed distance ≥ −[`SURFACE_TOLERANCE`]) and
+//! within `bracket` of the nearest one's surface (signed distance ≤ `bracket` +
+//! [`SURFACE_TOLERANCE`]): on the link's surface or on a bracket at most that long. A link with
+//! only a mesh, or without collision geometry, keeps the reach and axis rule alone
+//! ([`Robot::surface_rule`] says which applied).
+//!
 //! # Search ([`optimise`], [`optimise_links`])
 //! Seeded coordinate descent from the default layout over the links that carry a sensor:
 //! candidate points on spherical shells (a Fibonacci sphere of directions, radii up to the
-//! reach, randomly turned per link and shell by the seed), only admissible ones; each sweep
+//! reach, randomly turned per link and shell by the seed; on a link with collision primitives
+//! instead points on each primitive's surface offset outward by 0 … `bracket`: the nearest
+//! surface point of each direction of a Fibonacci sphere around the primitive, moved along the
+//! outward normal), only admissible ones; each sweep
 //! goes over the links 1 → n, trying every candidate of one link with the others fixed and
 //! keeping the best; sweeps repeat until none improves. The descent runs first on
 //! [`COARSE_MOTIONS`] motions over every candidate, then on the search motions over each link's
@@ -98,6 +109,7 @@ use kinematics::{JointFrame, SensorPose};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+pub use robot::collision::{CollisionShape, Geometry};
 use serde::{Deserialize, Serialize};
 
 /// Why a placement could not be computed.
@@ -106,10 +118,15 @@ pub enum PlacementError {
     /// No point of link `link` satisfies the mounting constraints.
     #[error(
         "link {link} ({name}): no admissible sensor pose within {reach} m of the link frame's origin \
-         at least {margin} m off joint {joint}'s axis{next} (the link is too short for the reach; \
-         give a larger --reach)",
+         at least {margin} m off joint {joint}'s axis{next}{surface} (the link is too short for the reach; \
+         give a larger --reach{more})",
         link = .link + 1, joint = .link + 1,
-        next = if *.has_next { " and the next joint's axis" } else { "" }
+        next = if *.has_next { " and the next joint's axis" } else { "" },
+        surface = match .bracket {
+            Some(b) => format!(", outside its collision primitives and within {b} m of their surface"),
+            None => String::new(),
+        },
+        more = if .bracket.is_some() { " or --bracket" } else { "" }
     )]
     NoAdmissiblePose {
         /// Link, 0-based.
@@ -122,6 +139,8 @@ pub enum PlacementError {
         margin: f64,
         /// Whether a next joint exists.
         has_next: bool,
+        /// The bracket \[m\] when the link has collision primitives (the surface rule applied).
+        bracket: Option<f64>,
     },
     /// The inputs do not fit together.
     #[error("{0}")]
@@ -247,6 +266,54 @@ pub struct Robot {
     pub gravity: Vector3<f64>,
     /// Link names 1..n (for messages).
     pub link_names: Vec<String>,
+    /// Collision geometry per link 1..n in frame i (empty, or empty lists: none; module doc).
+    pub collision: Vec<Vec<CollisionShape>>,
+}
+
+/// Tolerance of the surface rule \[m\]: a point this far inside a primitive counts as on
+/// its surface (rounding), as does one this far beyond the bracket.
+pub const SURFACE_TOLERANCE: f64 = 1e-9;
+
+/// Which mounting rule applied on a link ([`Robot::surface_rule`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceRule {
+    /// The link has collision primitives: on their surface or within the bracket of it.
+    Primitives {
+        /// Boxes, cylinders and spheres.
+        primitives: usize,
+        /// Meshes beside them (not read).
+        meshes: usize,
+    },
+    /// The link's collision geometry is meshes only (not read): no surface constraint.
+    MeshOnly {
+        /// Meshes.
+        meshes: usize,
+    },
+    /// No collision geometry: no surface constraint.
+    NoGeometry,
+}
+
+impl fmt::Display for SurfaceRule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Primitives { primitives, meshes } => {
+                write!(
+                    f,
+                    "on or within the bracket of {primitives} collision primitive(s)"
+                )?;
+                if *meshes > 0 {
+                    write!(f, " ({meshes} mesh(es) not read)")?;
+                }
+                Ok(())
+            }
+            Self::MeshOnly { meshes } => write!(
+                f,
+                "collision geometry is {meshes} mesh(es) only (not read): no surface constraint"
+            ),
+            Self::NoGeometry => f.write_str("no collision geometry: no surface constraint"),
+        }
+    }
 }
 
 impl Robot {
@@ -272,12 +339,42 @@ impl Robot {
             .map(|j| (j.origin(), j.fixed_rotation() * Vector3::z()))
     }
 
+    /// The collision primitives (boxes, cylinders, spheres) of link i.
+    pub fn primitives(&self, i: usize) -> impl Iterator<Item = &CollisionShape> {
+        self.collision
+            .get(i)
+            .into_iter()
+            .flatten()
+            .filter(|c| c.is_primitive())
+    }
+
+    /// Which mounting rule applies on link i (module doc).
+    #[must_use]
+    pub fn surface_rule(&self, i: usize) -> SurfaceRule {
+        let all = self.collision.get(i).map_or(0, Vec::len);
+        let primitives = self.primitives(i).count();
+        let meshes = all - primitives;
+        if primitives > 0 {
+            SurfaceRule::Primitives { primitives, meshes }
+        } else if meshes > 0 {
+            SurfaceRule::MeshOnly { meshes }
+        } else {
+            SurfaceRule::NoGeometry
+        }
+    }
+
     fn check(&self) -> Result<(), PlacementError> {
         let n = self.n();
         if n == 0 || n > estimator::MAX_JOINTS {
             return Err(PlacementError::Invalid(format!(
                 "{n} joints (expected 1 ..= {})",
                 estimator::MAX_JOINTS
+            )));
+        }
+        if !self.collision.is_empty() && self.collision.len() != n {
+            return Err(PlacementError::Invalid(format!(
+                "collision geometry for {} links of {n}",
+                self.collision.len()
             )));
         }
         if self.ranges.len() != n || self.link_names.len() != n {
@@ -298,6 +395,9 @@ pub struct Mounting {
     pub reach: f64,
     /// Smallest distance from the link's own and the next joint's axis \[m\].
     pub axis_margin: f64,
+    /// On a link with collision primitives: the largest distance from the nearest
+    /// primitive's surface (a bracket) \[m\].
+    pub bracket: f64,
 }
 
 impl Default for Mounting {
@@ -305,6 +405,7 @@ impl Default for Mounting {
         Self {
             reach: 0.4,
             axis_margin: 0.03,
+            bracket: 0.05,
         }
     }
 }
@@ -318,6 +419,22 @@ pub enum Inadmissible {
     OnOwnAxis(f64),
     /// Closer than the margin to the next joint's axis (the distance).
     OnNextAxis(f64),
+    /// Inside a collision primitive of the link (its index in the link's collision list, the
+    /// depth \[m\]).
+    InsideCollision {
+        /// Index in the link's collision list.
+        shape: usize,
+        /// How deep inside \[m\].
+        depth: f64,
+    },
+    /// Farther than the bracket from the nearest collision primitive's surface (its index in
+    /// the link's collision list, the distance \[m\]).
+    BeyondBracket {
+        /// Index of the nearest primitive in the link's collision list.
+        shape: usize,
+        /// Distance from its surface \[m\].
+        distance: f64,
+    },
 }
 
 /// Distance of `x` from the line through `p` along the unit vector `u`.
@@ -345,6 +462,27 @@ impl Mounting {
             if d < self.axis_margin {
                 return Err(Inadmissible::OnNextAxis(d));
             }
+        }
+        // The surface rule, on a link with collision primitives.
+        let mut nearest: Option<(usize, f64)> = None;
+        for (k, c) in robot.collision.get(i).into_iter().flatten().enumerate() {
+            let Some(d) = c.signed_distance(x) else {
+                continue;
+            };
+            if d < -SURFACE_TOLERANCE {
+                return Err(Inadmissible::InsideCollision {
+                    shape: k,
+                    depth: -d,
+                });
+            }
+            if nearest.is_none_or(|(_, b)| d < b) {
+                nearest = Some((k, d));
+            }
+        }
+        if let Some((shape, distance)) = nearest
+            && distance > self.bracket + SURFACE_TOLERANCE
+        {
+            return Err(Inadmissible::BeyondBracket { shape, distance });
         }
         Ok(())
     }
@@ -757,7 +895,44 @@ pub fn candidates(
     let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
     let nd = opts.directions.max(4);
     let mut out = Vec::new();
-    for s in 0..opts.shells.max(1) {
+    let primitives: Vec<&CollisionShape> = robot.primitives(i).collect();
+    // On a link with collision primitives: points on each primitive's surface, offset outward
+    // by 0 … bracket (the shells' count of offsets, half of them).
+    let offsets = (opts.shells / 2).max(1);
+    for c in &primitives {
+        let big = c.bounding_radius() + 1.0;
+        for s in 0..offsets {
+            let t = if offsets == 1 {
+                0.0
+            } else {
+                mounting.bracket * s as f64 / (offsets - 1) as f64
+            };
+            let turn = rng.random::<f64>() * std::f64::consts::TAU;
+            for k in 0..nd {
+                let zc = 1.0 - 2.0 * (k as f64 + 0.5) / nd as f64;
+                let rho = (1.0 - zc * zc).sqrt();
+                let phi = golden * k as f64 + turn;
+                let dir = Vector3::new(rho * phi.cos(), rho * phi.sin(), zc);
+                // A point far outside, its nearest surface point, the outward normal there.
+                let far = c.to_frame(&(dir * big));
+                let Some(on) = c.closest_point(&far) else {
+                    continue;
+                };
+                let normal = (far - on).normalize();
+                let x = on + normal * t;
+                if mounting.check(robot, i, &x).is_ok() {
+                    out.push(x);
+                }
+            }
+        }
+    }
+    // Elsewhere: spherical shells up to the reach.
+    let shells = if primitives.is_empty() {
+        opts.shells.max(1)
+    } else {
+        0
+    };
+    for s in 0..shells {
         let radius = mounting.reach * (s + 1) as f64 / opts.shells.max(1) as f64;
         let turn = rng.random::<f64>() * std::f64::consts::TAU;
         let tilt = rng.random::<f64>() * 2.0 - 1.0;
@@ -782,6 +957,7 @@ pub fn candidates(
             reach: mounting.reach,
             margin: mounting.axis_margin,
             has_next: i + 1 < robot.n(),
+            bracket: (!primitives.is_empty()).then_some(mounting.bracket),
         });
     }
     Ok(out)

@@ -24,6 +24,7 @@ fn preset_robot(p: RobotPreset) -> Robot {
             .collect(),
         gravity: c.gravity,
         link_names: (1..=7).map(|i| format!("link{i}")).collect(),
+        collision: Vec::new(),
     }
 }
 
@@ -52,6 +53,7 @@ fn every_returned_pose_is_within_reach_and_off_the_axes() {
             Mounting {
                 reach: 0.15,
                 axis_margin: 0.05,
+                ..Mounting::default()
             },
         ] {
             let robot = preset_robot(preset);
@@ -106,6 +108,7 @@ fn links_too_short_for_any_admissible_pose_are_an_error() {
     let mounting = Mounting {
         reach: 0.02,
         axis_margin: 0.03,
+        ..Mounting::default()
     };
     let err = optimise(
         &pred,
@@ -170,6 +173,7 @@ fn a_longer_lever_predicts_less_acceleration_error() {
         }],
         gravity: kinematics::GRAVITY,
         link_names: vec!["l".into()],
+        collision: Vec::new(),
     };
     for est in [Estimator::Ekf, Estimator::EkfFull] {
         let pred = Predictor::new(

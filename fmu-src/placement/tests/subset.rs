@@ -28,6 +28,7 @@ fn preset_robot(p: RobotPreset) -> Robot {
             .collect(),
         gravity: c.gravity,
         link_names: (1..=7).map(|i| format!("link{i}")).collect(),
+        collision: Vec::new(),
     }
 }
 
@@ -217,6 +218,7 @@ fn only_the_listed_links_need_an_admissible_pose() {
     let tiny = Mounting {
         reach: 0.02,
         axis_margin: 0.03,
+        ..Mounting::default()
     };
     let mounted = [false, false, true, false, true, false, false];
     let err = optimise_links(

@@ -6,15 +6,19 @@
 //! - [`model`] is what the FMUs receive: the chain, the joints' drive parameters and limits,
 //!   the sensors' layout ([`RobotModel`], `resources/robot.json`), built from a URDF
 //!   ([`RobotModel::from_urdf`]) or a preset's chain ([`RobotModel::from_chain`]).
+//! - [`collision`]: a link's collision geometry from the URDF's `<collision>` (boxes,
+//!   cylinders, spheres; meshes recorded, not read) and the signed distance to it.
 //! - [`files`] reads the joints file and the layout file (JSON or TOML): what a URDF does
 //!   not say, over the defaults derived from the robot.
 #![forbid(unsafe_code)]
 
+pub mod collision;
 pub mod files;
 pub mod model;
 pub mod resources;
 pub mod urdf;
 
+pub use collision::{CollisionShape, Geometry};
 pub use files::{JointOverrides, JointsFile, LayoutFile};
 pub use model::{JointParams, Limits, RobotError, RobotModel};
 

@@ -11,6 +11,7 @@ use kinematics::{Chain, JointFrame, LinkInertia, SensorPose};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::collision::CollisionShape;
 use crate::files::{JointOverrides, JointsFile, LayoutFile};
 use crate::urdf::{UrdfChain, UrdfLimits};
 
@@ -149,6 +150,17 @@ pub struct RobotModel {
     /// before issue 14) has a sensor on every link: no format change.
     #[serde(default, skip_serializing_if = "all_mounted")]
     pub mounted: Vec<bool>,
+    /// Collision geometry per link 1..n, in frame i (the URDF's `<collision>`,
+    /// [`crate::collision`]). In `robot.json` the key is written only when some link has
+    /// geometry (the presets have none: their `robot.json` is what it was before); a document
+    /// without it has none.
+    #[serde(default, skip_serializing_if = "no_collision")]
+    pub collision: Vec<Vec<CollisionShape>>,
+}
+
+/// Whether no link has collision geometry.
+fn no_collision(c: &[Vec<CollisionShape>]) -> bool {
+    c.iter().all(Vec::is_empty)
 }
 
 /// Whether every link carries a sensor (an empty list: the default of a `robot.json` without
@@ -161,6 +173,11 @@ impl RobotModel {
     /// The number of joints.
     pub fn n(&self) -> usize {
         self.chain.n()
+    }
+
+    /// The collision geometry of link `i` (0-based; empty without any).
+    pub fn collision_of(&self, i: usize) -> &[CollisionShape] {
+        self.collision.get(i).map_or(&[], Vec::as_slice)
     }
 
     /// Whether every link carries a sensor ([`Self::mounted`]).
@@ -268,6 +285,11 @@ impl RobotModel {
             sensors,
             true_sensors,
             mounted,
+            collision: if no_collision(&urdf.collision) {
+                Vec::new()
+            } else {
+                urdf.collision.clone()
+            },
         };
         model.validate()?;
         Ok(model)
@@ -325,6 +347,7 @@ impl RobotModel {
             sensors,
             true_sensors,
             mounted,
+            collision: Vec::new(),
         };
         model.validate()?;
         Ok(model)
@@ -366,6 +389,12 @@ impl RobotModel {
             if len != n {
                 return Err(bad(format!("{what} has {len} entries for {n} joints")));
             }
+        }
+        if !self.collision.is_empty() && self.collision.len() != n {
+            return Err(bad(format!(
+                "collision has {} entries for {n} joints",
+                self.collision.len()
+            )));
         }
         for (i, j) in self.joints.iter().enumerate() {
             let finite = [

@@ -1,7 +1,7 @@
 //! URDF → a serial chain of revolute joints with lumped link inertias.
 //!
 //! Read with quick-xml + serde (the structs below; unknown elements such as `<visual>`,
-//! `<collision>`, `<transmission>`, `<gazebo>` are ignored), then:
+//! `<transmission>`, `<gazebo>` are ignored), then:
 //!
 //! 1. **The tree.** Every link but one (the root) is the child of exactly one joint; a link
 //!    with two parent joints or a cycle is refused (a closed loop), as is a joint naming an
@@ -19,6 +19,9 @@
 //!    taken at joint position 0) the chain link its subtree leaves the chain from. Each chain
 //!    link's inertia is the sum of its own and of everything hanging from it, in its frame
 //!    (masses add, centres of mass average, tensors move with the parallel-axis theorem).
+//!    Its collision geometry ([`crate::collision`]) likewise: every `<collision>` of it and of
+//!    what hangs from it, `<origin xyz rpy>` and `<geometry>` (`box size`, `cylinder radius
+//!    length`, `sphere radius`; a `mesh` recorded by its `filename`, not read), in our frame i.
 //! 5. **Joint frames.** Our frame i is the URDF child link frame of joint i rotated by the
 //!    shortest rotation `A_i` that takes z onto the joint's unit `<axis>` (`A_i = I` when the
 //!    axis is +z), so that every joint turns about its own z: `^{i−1}T_i = (A_{i−1}ᵀ R_o A_i,
@@ -29,13 +32,16 @@
 //! non-finite number, a zero axis, a moving link with no `<inertial>` anywhere in what is
 //! lumped into it, a non-positive mass or an inertia that is not positive definite beyond a
 //! relative 1e-9 of its largest principal moment (CAD exports round: a tensor within that is
-//! accepted), an unknown tip, an ambiguous tip, more than 12 or no joints, a closed loop.
+//! accepted), a `<collision>` whose `<geometry>` has no box, cylinder, sphere or mesh, or a
+//! negative or malformed dimension (the link named), an unknown tip, an ambiguous tip, more than 12 or no joints, a closed loop.
 
 use std::collections::HashMap;
 use std::fmt;
 
 use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 use serde::Deserialize;
+
+use crate::collision::{CollisionShape, Geometry};
 
 /// Most joints a chain may have.
 pub const MAX_JOINTS: usize = 12;
@@ -116,6 +122,49 @@ struct XmlLink {
     #[serde(rename = "@name")]
     name: String,
     inertial: Option<XmlInertial>,
+    #[serde(rename = "collision", default)]
+    collisions: Vec<XmlCollision>,
+}
+
+#[derive(Deserialize)]
+struct XmlCollision {
+    origin: Option<XmlOrigin>,
+    geometry: Option<XmlGeometry>,
+}
+
+#[derive(Deserialize)]
+struct XmlGeometry {
+    #[serde(rename = "box")]
+    cuboid: Option<XmlBox>,
+    cylinder: Option<XmlCylinder>,
+    sphere: Option<XmlSphere>,
+    mesh: Option<XmlMesh>,
+}
+
+#[derive(Deserialize)]
+struct XmlBox {
+    #[serde(rename = "@size")]
+    size: String,
+}
+
+#[derive(Deserialize)]
+struct XmlCylinder {
+    #[serde(rename = "@radius")]
+    radius: String,
+    #[serde(rename = "@length")]
+    length: String,
+}
+
+#[derive(Deserialize)]
+struct XmlSphere {
+    #[serde(rename = "@radius")]
+    radius: String,
+}
+
+#[derive(Deserialize)]
+struct XmlMesh {
+    #[serde(rename = "@filename", default)]
+    filename: String,
 }
 
 #[derive(Deserialize)]
@@ -251,6 +300,51 @@ pub struct UrdfChain {
     pub links: Vec<UrdfInertia>,
     /// Names of the links lumped into each chain link (its own name first).
     pub lumped: Vec<Vec<String>>,
+    /// Collision geometry of each chain link (its own and that of the links lumped into it),
+    /// in our frame i ([`crate::collision`]); empty lists where the URDF gives none.
+    pub collision: Vec<Vec<CollisionShape>>,
+}
+
+/// The geometry of one `<collision>` (`what` names it for messages).
+fn geometry_of(c: &XmlCollision, what: &str) -> Result<Geometry, String> {
+    let g = c
+        .geometry
+        .as_ref()
+        .ok_or_else(|| format!("{what} has no <geometry>"))?;
+    let dim = |t: &str, w: &str| -> Result<f64, String> {
+        let v = number(t, w).map_err(|m| format!("{what}: {m}"))?;
+        if v < 0.0 {
+            return Err(format!("{what}: {w}=\"{t}\" must not be negative"));
+        }
+        Ok(v)
+    };
+    if let Some(b) = &g.cuboid {
+        let size = numbers::<3>(&b.size, "<box> size").map_err(|m| format!("{what}: {m}"))?;
+        if size.iter().any(|&v| v < 0.0) {
+            return Err(format!(
+                "{what}: <box size=\"{}\"> must not be negative",
+                b.size
+            ));
+        }
+        Ok(Geometry::Box { size })
+    } else if let Some(c) = &g.cylinder {
+        Ok(Geometry::Cylinder {
+            radius: dim(&c.radius, "<cylinder> radius")?,
+            length: dim(&c.length, "<cylinder> length")?,
+        })
+    } else if let Some(s) = &g.sphere {
+        Ok(Geometry::Sphere {
+            radius: dim(&s.radius, "<sphere> radius")?,
+        })
+    } else if let Some(m) = &g.mesh {
+        Ok(Geometry::Mesh {
+            filename: m.filename.clone(),
+        })
+    } else {
+        Err(format!(
+            "{what}: <geometry> has no <box>, <cylinder>, <sphere> or <mesh>"
+        ))
+    }
 }
 
 // ---- parsing helpers -------------------------------------------------------------------------
@@ -741,12 +835,36 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
     // Lumped inertias, in our frames.
     let mut bodies: Vec<Vec<Body>> = vec![Vec::new(); n];
     let mut lumped: Vec<Vec<String>> = vec![Vec::new(); n];
+    let mut collision: Vec<Vec<CollisionShape>> = vec![Vec::new(); n];
     for (l, link) in robot.links.iter().enumerate() {
         let Some(i) = owner[l] else { continue };
         if parent_joint[l].is_some_and(|j| chain_index.contains_key(&j)) {
             lumped[i].insert(0, link.name.clone());
         } else {
             lumped[i].push(link.name.clone());
+        }
+        for (k, c) in link.collisions.iter().enumerate() {
+            let what = format!("<collision> {}", k + 1);
+            let bad = |m: String| ctx.link(&link.name, non_finite_or_malformed(&m), m);
+            let geometry = geometry_of(c, &what).map_err(bad)?;
+            let (rc, pc) =
+                origin(c.origin.as_ref()).map_err(|m| bad(format!("{what} <origin> {m}")))?;
+            // In the URDF frame of the owning chain link, then in our frame i (Aᵢᵀ).
+            let (pr, pp) = pose_in_owner[l];
+            let back = joints[i].to_urdf_frame.inverse();
+            let rot = back * pr * rc;
+            let pos = back * (pr * pc + pp);
+            let m = rot.matrix();
+            collision[i].push(CollisionShape {
+                urdf_link: link.name.clone(),
+                rotation: [
+                    [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+                    [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+                    [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+                ],
+                position: [pos.x, pos.y, pos.z],
+                geometry,
+            });
         }
         let Some(inertial) = &link.inertial else {
             continue;
@@ -849,6 +967,7 @@ pub fn parse_chain(text: &str, tip: Option<&str>) -> Result<UrdfChain, UrdfError
         joints,
         links,
         lumped,
+        collision,
     })
 }
 
