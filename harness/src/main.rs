@@ -334,6 +334,10 @@ struct RobotArgs {
     /// default: derived from each link's geometry.
     #[arg(long)]
     sensors: Option<PathBuf>,
+    /// Where `package://NAME/…` collision mesh filenames are looked for (repeatable; DIR/NAME/…,
+    /// or DIR/… when DIR ends in NAME), before the folders of ROS_PACKAGE_PATH (`placement`).
+    #[arg(long = "package-path")]
+    package_path: Vec<PathBuf>,
 }
 
 impl From<RobotArgs> for RobotRequest {
@@ -343,6 +347,7 @@ impl From<RobotArgs> for RobotRequest {
             tip: a.tip,
             joints: a.joints,
             sensors: a.sensors,
+            package_path: a.package_path,
         }
     }
 }

@@ -24,8 +24,9 @@
 //! (`harness score`: ekf and kf, the estimators given the true sensors) and appends predicted
 //! vs measured q̈ RMSE per joint and the EKF/KF ratios.
 //!
-//! Not done: the URDF's collision geometry is not read (the reach stands for "on the link or a
-//! bracket from it").
+//! Collision geometry: the URDF's primitives and its STL meshes, read here
+//! ([`crate::robots::load_meshes`], `--package-path`, `ROS_PACKAGE_PATH`); the report says per
+//! mesh whether it was read ("mesh not found: URI" keeps that link's previous rule).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -169,6 +170,8 @@ pub struct PlacementReport {
     /// Per link 1..n: whether the surface rule applied (collision primitives), or the link
     /// had only meshes (not read) or no collision geometry.
     pub surface: Vec<SurfaceRule>,
+    /// Per collision mesh: "link i (NAME): mesh read: …" / "mesh not found: URI" / unreadable.
+    pub meshes: Vec<String>,
     /// The optimiser's outcome.
     pub placement: Placement,
     /// Which sensors matter most: step k of the greedy forward selection
@@ -267,6 +270,16 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
         anyhow::bail!("--bracket {bracket}: must be a finite distance >= 0 (m)");
     }
     let mut model = model_of(&opts.robot)?;
+    let meshes: Vec<String> = crate::robots::load_meshes(&opts.robot, &mut model)
+        .iter()
+        .map(|m| {
+            format!(
+                "link {} ({}): {m}",
+                m.link + 1,
+                model.link_names.get(m.link).map_or("", String::as_str)
+            )
+        })
+        .collect();
     // The default robot: its default study's mounting (target/fmu/default.ssp, the plant's
     // nominal poses) is the layout compared against.
     let default_study = opts.robot.is_default();
@@ -315,6 +328,7 @@ pub fn run(ws: &Workspace, opts: &PlacementOptions) -> anyhow::Result<PlacementR
         estimator: opts.estimator,
         mounting: opts.mounting,
         surface,
+        meshes,
         placement,
         ranking,
         wall_seconds,
@@ -556,6 +570,12 @@ pub fn markdown(r: &PlacementReport, model: &RobotModel) -> String {
             r.surface.get(i).map_or(String::new(), ToString::to_string)
         );
     }
+    if !r.meshes.is_empty() {
+        let _ = writeln!(s, "\nCollision meshes:\n");
+        for m in &r.meshes {
+            let _ = writeln!(s, "- {m}");
+        }
+    }
     let _ = writeln!(s, "\n## Predicted q̈ σ per joint (rad/s²)\n");
     let verify = r.measured.as_ref().zip(r.measured_default.as_ref());
     if verify.is_some() {
@@ -758,6 +778,9 @@ pub fn format_report(r: &PlacementReport) -> String {
     if r.surface.iter().any(|x| *x != SurfaceRule::NoGeometry) {
         for (i, rule) in r.surface.iter().enumerate() {
             let _ = writeln!(s, "link {} ({}): {rule}", i + 1, r.links[i]);
+        }
+        for m in &r.meshes {
+            let _ = writeln!(s, "{m}");
         }
     }
     let _ = writeln!(

@@ -23,6 +23,9 @@ pub struct RobotRequest {
     pub joints: Option<PathBuf>,
     /// `--sensors FILE` (the layout).
     pub sensors: Option<PathBuf>,
+    /// `--package-path DIR` (repeatable): where `package://` mesh filenames are looked for,
+    /// before `ROS_PACKAGE_PATH` ([`load_meshes`]).
+    pub package_path: Vec<PathBuf>,
 }
 
 /// Why a robot could not be made from the request.
@@ -163,4 +166,23 @@ pub fn robot_model(req: &RobotRequest) -> Result<Option<RobotModel>, RobotReques
     };
     model.validate()?;
     Ok(Some(model))
+}
+
+/// Reads the STL collision meshes of `model` when the request's robot is a URDF file: their
+/// filenames relative to the URDF's folder, `file://`, or `package://` through
+/// `--package-path` and then `ROS_PACKAGE_PATH` ([`robot::mesh::resolve`]). A mesh not found
+/// or unreadable stays unread (said in its [`robot::mesh::MeshLoad`]). Nothing for a preset.
+pub fn load_meshes(req: &RobotRequest, model: &mut RobotModel) -> Vec<robot::mesh::MeshLoad> {
+    let Some(robot) = req.robot.as_deref() else {
+        return Vec::new();
+    };
+    if robot.parse::<RobotPreset>().is_ok() {
+        return Vec::new();
+    }
+    let path = Path::new(robot);
+    let dirs = robot::mesh::package_dirs(
+        &req.package_path,
+        std::env::var_os("ROS_PACKAGE_PATH").as_deref(),
+    );
+    robot::mesh::load_meshes(&mut model.collision, path.parent(), &dirs)
 }

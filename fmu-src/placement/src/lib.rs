@@ -66,11 +66,13 @@
 //! Only the links that carry a sensor need admissible points ([`optimise_links`]).
 //!
 //! **Collision geometry** ([`Robot::collision`], the URDF's `<collision>` boxes, cylinders and
-//! spheres in frame i, `robot::collision`): on a link that has primitives, a point is also
+//! spheres in frame i, and its STL meshes once read, `robot::collision`, `robot::mesh`): on a
+//! link that has primitives or read meshes (both "primitives" below), a point is also
 //! admissible only if it is inside none of them (signed distance ≥ −[`SURFACE_TOLERANCE`]) and
 //! within `bracket` of the nearest one's surface (signed distance ≤ `bracket` +
 //! [`SURFACE_TOLERANCE`]): on the link's surface or on a bracket at most that long. A link with
-//! only a mesh, or without collision geometry, keeps the reach and axis rule alone
+//! only meshes that were not read, or without collision geometry, keeps the reach and axis
+//! rule alone
 //! ([`Robot::surface_rule`] says which applied).
 //!
 //! # Search ([`optimise`], [`optimise_links`])
@@ -79,7 +81,8 @@
 //! reach, randomly turned per link and shell by the seed; on a link with collision primitives
 //! instead points on each primitive's surface offset outward by 0 … `bracket`: the nearest
 //! surface point of each direction of a Fibonacci sphere around the primitive, moved along the
-//! outward normal), only admissible ones; each sweep
+//! outward normal; on a read mesh, area-weighted random points of its triangles moved along
+//! the face normal), only admissible ones; each sweep
 //! goes over the links 1 → n, trying every candidate of one link with the others fixed and
 //! keeping the best; sweeps repeat until none improves. The descent runs first on
 //! [`COARSE_MOTIONS`] motions over every candidate, then on the search motions over each link's
@@ -278,14 +281,18 @@ pub const SURFACE_TOLERANCE: f64 = 1e-9;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SurfaceRule {
-    /// The link has collision primitives: on their surface or within the bracket of it.
+    /// The link has collision primitives or read meshes: on their surface or within the
+    /// bracket of it.
     Primitives {
         /// Boxes, cylinders and spheres.
         primitives: usize,
+        /// Meshes that were read (surfaces like the primitives).
+        #[serde(default)]
+        read: usize,
         /// Meshes beside them (not read).
         meshes: usize,
     },
-    /// The link's collision geometry is meshes only (not read): no surface constraint.
+    /// The link's collision geometry is meshes only, none read: no surface constraint.
     MeshOnly {
         /// Meshes.
         meshes: usize,
@@ -297,11 +304,24 @@ pub enum SurfaceRule {
 impl fmt::Display for SurfaceRule {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Primitives { primitives, meshes } => {
-                write!(
-                    f,
-                    "on or within the bracket of {primitives} collision primitive(s)"
-                )?;
+            Self::Primitives {
+                primitives,
+                read,
+                meshes,
+            } => {
+                if *read == 0 {
+                    write!(
+                        f,
+                        "on or within the bracket of {primitives} collision primitive(s)"
+                    )?;
+                } else if *primitives == 0 {
+                    write!(f, "on or within the bracket of {read} collision mesh(es)")?;
+                } else {
+                    write!(
+                        f,
+                        "on or within the bracket of {primitives} collision primitive(s) and {read} mesh(es)"
+                    )?;
+                }
                 if *meshes > 0 {
                     write!(f, " ({meshes} mesh(es) not read)")?;
                 }
@@ -339,23 +359,30 @@ impl Robot {
             .map(|j| (j.origin(), j.fixed_rotation() * Vector3::z()))
     }
 
-    /// The collision primitives (boxes, cylinders, spheres) of link i.
+    /// The collision shapes of link i with a known surface: primitives (boxes, cylinders,
+    /// spheres) and meshes that were read.
     pub fn primitives(&self, i: usize) -> impl Iterator<Item = &CollisionShape> {
         self.collision
             .get(i)
             .into_iter()
             .flatten()
-            .filter(|c| c.is_primitive())
+            .filter(|c| c.has_surface())
     }
 
     /// Which mounting rule applies on link i (module doc).
     #[must_use]
     pub fn surface_rule(&self, i: usize) -> SurfaceRule {
         let all = self.collision.get(i).map_or(0, Vec::len);
-        let primitives = self.primitives(i).count();
-        let meshes = all - primitives;
-        if primitives > 0 {
-            SurfaceRule::Primitives { primitives, meshes }
+        let surfaces = self.primitives(i).count();
+        let read = self.primitives(i).filter(|c| !c.is_primitive()).count();
+        let primitives = surfaces - read;
+        let meshes = all - surfaces;
+        if surfaces > 0 {
+            SurfaceRule::Primitives {
+                primitives,
+                read,
+                meshes,
+            }
         } else if meshes > 0 {
             SurfaceRule::MeshOnly { meshes }
         } else {
@@ -900,6 +927,30 @@ pub fn candidates(
     // by 0 … bracket (the shells' count of offsets, half of them).
     let offsets = (opts.shells / 2).max(1);
     for c in &primitives {
+        if let Some(mesh) = c.mesh() {
+            // Area-weighted points of the triangles, along the face normal by 0 … bracket.
+            for s in 0..offsets {
+                let t = if offsets == 1 {
+                    0.0
+                } else {
+                    mounting.bracket * s as f64 / (offsets - 1) as f64
+                };
+                for _ in 0..nd {
+                    let (p, n) = mesh.sample(rng.random(), rng.random(), rng.random());
+                    // The normal by the vertex order: the other side for an inward-wound face.
+                    let x = c.to_frame(&(p + n * t));
+                    if mounting.check(robot, i, &x).is_ok() {
+                        out.push(x);
+                    } else if t > 0.0 {
+                        let y = c.to_frame(&(p - n * t));
+                        if mounting.check(robot, i, &y).is_ok() {
+                            out.push(y);
+                        }
+                    }
+                }
+            }
+            continue;
+        }
         let big = c.bounding_radius() + 1.0;
         for s in 0..offsets {
             let t = if offsets == 1 {

@@ -4,11 +4,25 @@
 //!
 //! URDF conventions: a `box` is centred on its frame, `size` its full edge lengths; a
 //! `cylinder` is centred on its frame along its z axis, `length` its full height; a `sphere`
-//! is centred. A `mesh` is not read (no mesh files are opened): it is recorded so that a user
-//! of the geometry can say that the link has collision geometry it does not know.
+//! is centred. A `mesh` is recorded by its `filename` and `scale`; the parser opens no file.
+//! [`crate::mesh::load_meshes`] reads the STL files (as the placement does): a read mesh is a
+//! surface like a primitive ([`CollisionShape::has_surface`]); robot.json never carries its
+//! triangles.
+
+use std::sync::Arc;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
+
+use crate::mesh::TriMesh;
+
+fn unit_scale() -> [f64; 3] {
+    [1.0; 3]
+}
+
+fn is_unit_scale(s: &[f64; 3]) -> bool {
+    *s == [1.0; 3]
+}
 
 /// The shape of one collision element.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,10 +45,17 @@ pub enum Geometry {
         /// Radius \[m\].
         radius: f64,
     },
-    /// A mesh (the file is not read).
+    /// A mesh: its file, its scale and, once read ([`crate::mesh::load_meshes`]), its
+    /// triangles in the shape's frame (after the scale; never serialised).
     Mesh {
         /// The URDF's `filename`.
         filename: String,
+        /// The URDF's `scale` (written only when not 1 1 1).
+        #[serde(default = "unit_scale", skip_serializing_if = "is_unit_scale")]
+        scale: [f64; 3],
+        /// The triangles once read.
+        #[serde(skip)]
+        mesh: Option<Arc<TriMesh>>,
     },
 }
 
@@ -58,6 +79,21 @@ impl CollisionShape {
         !matches!(self.geometry, Geometry::Mesh { .. })
     }
 
+    /// Whether the shape has a known surface: a primitive or a mesh that was read.
+    #[must_use]
+    pub fn has_surface(&self) -> bool {
+        !matches!(self.geometry, Geometry::Mesh { mesh: None, .. })
+    }
+
+    /// The mesh's triangles when it is a mesh that was read.
+    #[must_use]
+    pub fn mesh(&self) -> Option<&TriMesh> {
+        match &self.geometry {
+            Geometry::Mesh { mesh, .. } => mesh.as_deref(),
+            _ => None,
+        }
+    }
+
     fn rotation_matrix(&self) -> Matrix3<f64> {
         let r = &self.rotation;
         Matrix3::new(
@@ -78,7 +114,8 @@ impl CollisionShape {
     }
 
     /// Signed distance of `x` (frame i) to the primitive's surface \[m\]: positive outside,
-    /// negative inside (minus the depth to the nearest surface point); `None` for a mesh.
+    /// negative inside (minus the depth to the nearest surface point; a mesh: inside only when
+    /// closed, [`crate::mesh`]); `None` for a mesh not read.
     #[must_use]
     pub fn signed_distance(&self, x: &Vector3<f64>) -> Option<f64> {
         let q = self.to_local(x);
@@ -96,12 +133,13 @@ impl CollisionShape {
                 let outside = (dr.max(0.0).powi(2) + dz.max(0.0).powi(2)).sqrt();
                 Some(outside + dr.max(dz).min(0.0))
             }
-            Geometry::Mesh { .. } => None,
+            Geometry::Mesh { mesh, .. } => mesh.as_ref().map(|m| m.signed_distance(&q)),
         }
     }
 
     /// The point of the primitive (frame i) nearest to `x` when `x` is outside or on it (the
-    /// point itself inside); `None` for a mesh.
+    /// point itself inside; a mesh: always its nearest surface point); `None` for a mesh not
+    /// read.
     #[must_use]
     pub fn closest_point(&self, x: &Vector3<f64>) -> Option<Vector3<f64>> {
         let q = self.to_local(x);
@@ -124,20 +162,20 @@ impl CollisionShape {
                 let h = length * 0.5;
                 Vector3::new(q.x * s, q.y * s, q.z.clamp(-h, h))
             }
-            Geometry::Mesh { .. } => return None,
+            Geometry::Mesh { mesh, .. } => mesh.as_ref()?.closest(&q).0,
         };
         Some(self.to_frame(&c))
     }
 
-    /// The radius of a sphere about the shape's origin that holds the primitive (0 for a
-    /// mesh).
+    /// The radius of a sphere about the shape's origin that holds the primitive or the read
+    /// mesh (0 for a mesh not read).
     #[must_use]
     pub fn bounding_radius(&self) -> f64 {
         match &self.geometry {
             Geometry::Sphere { radius } => *radius,
             Geometry::Box { size } => (Vector3::from(*size) * 0.5).norm(),
             Geometry::Cylinder { radius, length } => radius.hypot(length * 0.5),
-            Geometry::Mesh { .. } => 0.0,
+            Geometry::Mesh { mesh, .. } => mesh.as_ref().map_or(0.0, |m| m.bounding_radius()),
         }
     }
 }

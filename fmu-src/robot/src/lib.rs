@@ -7,13 +7,16 @@
 //!   the sensors' layout ([`RobotModel`], `resources/robot.json`), built from a URDF
 //!   ([`RobotModel::from_urdf`]) or a preset's chain ([`RobotModel::from_chain`]).
 //! - [`collision`]: a link's collision geometry from the URDF's `<collision>` (boxes,
-//!   cylinders, spheres; meshes recorded, not read) and the signed distance to it.
+//!   cylinders, spheres; meshes recorded) and the signed distance to it.
+//! - [`mesh`]: STL collision meshes (resolving `package://` and relative filenames, reading
+//!   binary and ASCII STL, signed distance to a triangle mesh).
 //! - [`files`] reads the joints file and the layout file (JSON or TOML): what a URDF does
 //!   not say, over the defaults derived from the robot.
 #![forbid(unsafe_code)]
 
 pub mod collision;
 pub mod files;
+pub mod mesh;
 pub mod model;
 pub mod resources;
 pub mod urdf;

@@ -21,7 +21,8 @@
 //!    (masses add, centres of mass average, tensors move with the parallel-axis theorem).
 //!    Its collision geometry ([`crate::collision`]) likewise: every `<collision>` of it and of
 //!    what hangs from it, `<origin xyz rpy>` and `<geometry>` (`box size`, `cylinder radius
-//!    length`, `sphere radius`; a `mesh` recorded by its `filename`, not read), in our frame i.
+//!    length`, `sphere radius`; a `mesh` recorded by its `filename` and `scale`, read later by
+//!    [`crate::mesh::load_meshes`]), in our frame i.
 //! 5. **Joint frames.** Our frame i is the URDF child link frame of joint i rotated by the
 //!    shortest rotation `A_i` that takes z onto the joint's unit `<axis>` (`A_i = I` when the
 //!    axis is +z), so that every joint turns about its own z: `^{i−1}T_i = (A_{i−1}ᵀ R_o A_i,
@@ -165,6 +166,8 @@ struct XmlSphere {
 struct XmlMesh {
     #[serde(rename = "@filename", default)]
     filename: String,
+    #[serde(rename = "@scale")]
+    scale: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -337,8 +340,14 @@ fn geometry_of(c: &XmlCollision, what: &str) -> Result<Geometry, String> {
             radius: dim(&s.radius, "<sphere> radius")?,
         })
     } else if let Some(m) = &g.mesh {
+        let scale = match &m.scale {
+            Some(t) => numbers::<3>(t, "<mesh> scale").map_err(|e| format!("{what}: {e}"))?,
+            None => [1.0; 3],
+        };
         Ok(Geometry::Mesh {
             filename: m.filename.clone(),
+            scale,
+            mesh: None,
         })
     } else {
         Err(format!(

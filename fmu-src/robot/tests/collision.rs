@@ -83,7 +83,9 @@ fn boxes_cylinders_spheres_in_our_frames_meshes_recorded() {
     assert_eq!(
         l2[2].geometry,
         Geometry::Mesh {
-            filename: "package://x/flange.stl".into()
+            filename: "package://x/flange.stl".into(),
+            scale: [1.0; 3],
+            mesh: None,
         }
     );
     assert!(!l2[2].is_primitive() && l2[2].signed_distance(&Vector3::zeros()).is_none());
