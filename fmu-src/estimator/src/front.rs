@@ -210,6 +210,17 @@ pub struct SmoothedEstimate {
 }
 
 impl SmoothedEstimate {
+    /// Joint `i`'s `(q, q̇, q̈)` and their standard deviations from the variances `var`.
+    fn set_joint(&mut self, i: usize, [q, qd, qdd]: [f64; 3], var: [f64; 3]) {
+        let [sq, sqd, sqdd] = var.map(|v| v.max(0.0).sqrt());
+        self.q[i] = q;
+        self.qd[i] = qd;
+        self.qdd[i] = qdd;
+        self.q_std[i] = sq;
+        self.qd_std[i] = sqd;
+        self.qdd_std[i] = sqdd;
+    }
+
     fn zeros(n: usize) -> Self {
         Self {
             q: vec![0.0; n],
@@ -929,13 +940,11 @@ impl JointStateEstimator {
                 .collect();
             s.rts.smooth_all(|k, _, i, x, p| {
                 if let Some(&step) = recorded.get(k) {
-                    let o = &mut smoothed[step];
-                    o.q[i] = x[0];
-                    o.qd[i] = x[1];
-                    o.qdd[i] = x[2];
-                    o.q_std[i] = p[(0, 0)].max(0.0).sqrt();
-                    o.qd_std[i] = p[(1, 1)].max(0.0).sqrt();
-                    o.qdd_std[i] = p[(2, 2)].max(0.0).sqrt();
+                    smoothed[step].set_joint(
+                        i,
+                        [x[0], x[1], x[2]],
+                        [p[(0, 0)], p[(1, 1)], p[(2, 2)]],
+                    );
                 }
             });
         }
@@ -1045,12 +1054,11 @@ impl JointStateEstimator {
                 let o = &mut smoothed[k];
                 for i in 0..o.q.len() {
                     let s = 4 * i;
-                    o.q[i] = xs[s];
-                    o.qd[i] = xs[s + 1];
-                    o.qdd[i] = xs[s + 2];
-                    o.q_std[i] = ps[(s, s)].max(0.0).sqrt();
-                    o.qd_std[i] = ps[(s + 1, s + 1)].max(0.0).sqrt();
-                    o.qdd_std[i] = ps[(s + 2, s + 2)].max(0.0).sqrt();
+                    o.set_joint(
+                        i,
+                        [xs[s], xs[s + 1], xs[s + 2]],
+                        [ps[(s, s)], ps[(s + 1, s + 1)], ps[(s + 2, s + 2)]],
+                    );
                 }
                 carry = Some((xs, ps, steps[k].0, linked[k]));
             }
@@ -1110,12 +1118,7 @@ impl JointStateEstimator {
         }
         for i in 0..n {
             let (x, p) = (&xs[i], &ps[i]);
-            out.q[i] = x[0];
-            out.qd[i] = x[1];
-            out.qdd[i] = x[2];
-            out.q_std[i] = p[(0, 0)].max(0.0).sqrt();
-            out.qd_std[i] = p[(1, 1)].max(0.0).sqrt();
-            out.qdd_std[i] = p[(2, 2)].max(0.0).sqrt();
+            out.set_joint(i, [x[0], x[1], x[2]], [p[(0, 0)], p[(1, 1)], p[(2, 2)]]);
         }
     }
 
