@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{3a0f76d7-13e2-34b0-8a49-fe136eb88c86}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="JointStateEstimator" guid="{859bf7a5-5ef4-93a4-0e05-90a65d8ce85e}" description="Joint position, velocity and acceleration estimation for a 7-joint arm: the decentralised EKF chain of Birjandi, Kühn, Haddadin (IROS 2019) fusing encoders with one accelerometer per link, its constant-jerk KF, and encoder-only baselines" version="0.1.0" generationTool="qddot fmi2 export layer" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="JointStateEstimator" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -1243,6 +1243,12 @@
     </ScalarVariable>
     <ScalarVariable name="sensor_mounted[7]" valueReference="388" description="Link 7 carries a sensor (ekf, ekf_full). false: inputs acc[7].* and gyro[7].* are ignored (never read, no invalid-reading count, no fault detection); ekf runs joint 7 on its encoder alone (the kf_snap_density model) and hands on a model-based virtual sensor; ekf_full has no rows for the link (sensors further out still see joint 7)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="adaptive_std" valueReference="389" description="Self-calibrating standard deviations (kf, ekf, ekf_full; needs smoother_lag &gt; 0, 0.05 s recommended): per joint, every *_std and *_smooth_std output of q, qd, qdd is scaled by sqrt(mean (x_f - x_s)^2 / mean (P_f - P_s)) of the smoother's corrections over the last adaptive_std_window; the estimates are unchanged; the scale is 1 until the run is one window old" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="adaptive_std_window" valueReference="390" description="Time constant of adaptive_std's exponentially weighted averages (&gt; 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="2.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

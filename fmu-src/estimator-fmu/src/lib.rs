@@ -231,6 +231,8 @@ pub fn config_for(
     c.fault_detection.false_alarm_rate = values.get(h.false_alarm_rate);
     c.fault_detection.recovery_time = values.get(h.recovery_time);
     c.smoother_lag = values.get(h.smoother_lag);
+    c.adaptive_std = values.get_boolean(h.adaptive_std);
+    c.adaptive_std_window = values.get(h.adaptive_std_window);
     let mounted: Vec<bool> = h
         .sensor_mounted
         .iter()
@@ -748,6 +750,35 @@ mod tests {
         assert!(block(&v, h.q_std).iter().all(|&s| s > 0.0));
     }
 
+    /// `adaptive_std`, `adaptive_std_window` (issue 13): the last two variables, off and 2 s by
+    /// default, read into the configuration; `adaptive_std` without `smoother_lag` is refused
+    /// with the reason.
+    #[test]
+    fn adaptive_std_parameters() {
+        let (i, h) = table();
+        let last = i.variables.len();
+        assert_eq!(h.adaptive_std.vr as usize, last - 2);
+        assert_eq!(h.adaptive_std_window.vr as usize, last - 1);
+        assert_eq!(
+            i.by_name("adaptive_std").unwrap().value_reference,
+            h.adaptive_std.vr
+        );
+        let c = config_from(i.start_values(), h).unwrap();
+        assert!(!c.adaptive_std);
+        assert_eq!(c.adaptive_std_window, 2.0);
+        let mut v = i.start_values().clone();
+        v.set_boolean(h.adaptive_std, true);
+        v.set(h.adaptive_std_window, 3.5);
+        let c = config_from(&v, h).unwrap();
+        assert!(c.adaptive_std);
+        assert_eq!(c.adaptive_std_window, 3.5);
+        let e = estimator::JointStateEstimator::new(c).expect_err("needs a lag");
+        assert!(e.to_string().contains("smoother_lag"), "{e}");
+        v.set(h.smoother_lag, 0.05);
+        let c = config_from(&v, h).unwrap();
+        assert!(estimator::JointStateEstimator::new(c).is_ok());
+    }
+
     /// `sensor_mounted[i]` (issue 14): appended after every earlier variable, true by
     /// default (the configuration's list then stays empty), read into `sensor_mounted`; an
     /// unmounted link's accelerometer inputs change no output bit of the EKF, a mounted
@@ -755,8 +786,9 @@ mod tests {
     #[test]
     fn sensor_mounted_parameters_select_the_links_read() {
         let (i, h) = table();
-        // The last seven variables (value reference = index in the table).
-        let first = i.variables.len() - 7;
+        // The seven variables before the two of `adaptive_std` (value reference = index in
+        // the table).
+        let first = i.variables.len() - 9;
         assert_eq!(h.sensor_mounted.len(), 7);
         for (k, var) in h.sensor_mounted.iter().enumerate() {
             let v = i.by_name(&format!("sensor_mounted[{}]", k + 1)).unwrap();

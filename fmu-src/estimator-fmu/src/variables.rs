@@ -168,6 +168,9 @@ pub struct Vars {
     pub qdd_smooth_std: RealBlock,
     /// Issue 14: `sensor_mounted[i]`, i = 1..n.
     pub sensor_mounted: Vec<BooleanVar>,
+    /// Issue 13: self-calibrating standard deviations.
+    pub adaptive_std: BooleanVar,
+    pub adaptive_std_window: RealVar,
 }
 
 const DOC: &str = include_str!("../documentation.html");
@@ -780,6 +783,19 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
             )
         })
         .collect();
+    // Issue 13 (honest standard deviations), appended after every earlier variable.
+    let adaptive_std = b.boolean(
+        Var::boolean_parameter("adaptive_std", c.adaptive_std).description(
+            "Self-calibrating standard deviations (kf, ekf, ekf_full; needs smoother_lag > 0, 0.05 s recommended): per joint, every *_std and *_smooth_std output of q, qd, qdd is scaled by sqrt(mean (x_f - x_s)^2 / mean (P_f - P_s)) of the smoother's corrections over the last adaptive_std_window; the estimates are unchanged; the scale is 1 until the run is one window old",
+        ),
+    );
+    let adaptive_std_window = real_p(
+        &mut b,
+        "adaptive_std_window",
+        c.adaptive_std_window,
+        Some("s"),
+        "Time constant of adaptive_std's exponentially weighted averages (> 0)",
+    );
     let vars = Vars {
         n,
         estimator,
@@ -839,6 +855,8 @@ fn build(defaults: &JointDefaults) -> (Interface, Vars) {
         qd_smooth_std,
         qdd_smooth_std,
         sensor_mounted,
+        adaptive_std,
+        adaptive_std_window,
     };
     (b.build(), vars)
 }

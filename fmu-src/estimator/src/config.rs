@@ -304,6 +304,19 @@ pub struct EstimatorConfig {
     /// `ekf_full` posterior smoothed back over the last `L` by RTS ([`crate::smoother`];
     /// `METHOD.md` §14). The other kinds ignore it.
     pub smoother_lag: f64,
+    /// Self-calibrating standard deviations (issue 13; off by default; needs
+    /// `smoother_lag > 0`, and like it applies to `kf`, `ekf`, `ekf_full`). Per joint and per
+    /// `q`, `q̇`, `q̈`, the fixed-lag smoother's correction `x_f − x_s` at `t − L` is compared
+    /// with the variance the model gives it, `P_f − P_s`; every reported standard deviation
+    /// of that quantity (filtered and smoothed) is multiplied by
+    /// `α = √(Σ w (x_f − x_s)² / Σ w (P_f − P_s))` over the last
+    /// [`Self::adaptive_std_window`]. The estimates are unchanged. Offline
+    /// ([`crate::JointStateEstimator::estimate_and_smooth`]) `α` comes from the whole record's
+    /// RTS corrections and no lag is needed. `METHOD.md` §14.1.
+    pub adaptive_std: bool,
+    /// Time constant of `adaptive_std`'s exponentially weighted sums \[s\] (> 0; default 2).
+    /// Until the run is one window old the scale is 1.
+    pub adaptive_std_window: f64,
 }
 
 /// The longest [`EstimatorConfig::smoother_lag`] \[s\].
@@ -364,6 +377,8 @@ impl Default for EstimatorConfig {
             gyro_biases: Vec::new(),
             fault_detection: FaultDetectionConfig::default(),
             smoother_lag: 0.0,
+            adaptive_std: false,
+            adaptive_std_window: 2.0,
         }
     }
 }
@@ -451,6 +466,14 @@ pub enum ConfigError {
         value: u64,
         /// The accepted range, in words.
         expected: &'static str,
+    },
+    /// An option that needs another one.
+    #[error("{field} needs {needs}")]
+    Requires {
+        /// Field name.
+        field: &'static str,
+        /// What it needs, in words.
+        needs: &'static str,
     },
     /// A real number is out of its range.
     #[error("{field} = {value} is out of range ({expected})")]
@@ -684,6 +707,13 @@ impl EstimatorConfig {
                 field: "smoother_lag",
                 value: self.smoother_lag,
                 expected: "0 (off) ..= 0.1 s",
+            });
+        }
+        positive("adaptive_std_window", self.adaptive_std_window)?;
+        if self.adaptive_std && self.smoother_lag <= 0.0 {
+            return Err(ConfigError::Requires {
+                field: "adaptive_std",
+                needs: "smoother_lag > 0 (its residuals calibrate the standard deviations)",
             });
         }
         let f = &self.fault_detection;

@@ -252,6 +252,92 @@ struct LagSmoother {
     /// Recording a whole run for [`JointStateEstimator::estimate_and_smooth`]: no fixed-lag
     /// pass per step.
     offline: bool,
+    /// `adaptive_std`: the scale of the reported standard deviations.
+    scale: Option<StdScale>,
+}
+
+/// `adaptive_std` (`METHOD.md` §14.1): per joint and per `q`, `q̇`, `q̈`, exponentially
+/// weighted sums of the smoother's correction at `t − L`, `(x_f − x_s)²`, and of the variance
+/// the model gives it, `P_f − P_s` (the filtered error is the correction plus the smoothed
+/// error, uncorrelated with it, so `E (x_f − x_s)² = P_f − P_s` when the model is right). Their
+/// ratio's root `α` scales every reported σ of that quantity.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct StdScale {
+    /// Time constant of the sums \[s\].
+    window: f64,
+    /// How long the sums have run \[s\].
+    age: f64,
+    /// `Σ w (x_f − x_s)²` per joint, `[q, q̇, q̈]`.
+    residual: Vec<[f64; 3]>,
+    /// `Σ w (P_f − P_s)` per joint.
+    model: Vec<[f64; 3]>,
+    /// The current `α` per joint (1 until the run is one window old).
+    alpha: Vec<[f64; 3]>,
+}
+
+/// `adaptive_std` ignores the first `STD_SCALE_SETTLE × adaptive_std_window` of a run.
+const STD_SCALE_SETTLE: f64 = 0.2;
+
+/// The range `α` is held to (a guard against a window with almost no motion).
+const STD_SCALE_RANGE: (f64, f64) = (0.1, 10.0);
+
+impl StdScale {
+    fn new(n: usize, window: f64) -> Self {
+        Self {
+            window,
+            age: 0.0,
+            residual: vec![[0.0; 3]; n],
+            model: vec![[0.0; 3]; n],
+            alpha: vec![[1.0; 3]; n],
+        }
+    }
+
+    /// Add one step (`h` \[s\]): joint i's smoothed `(xs, ps)` and filtered `(xf, pf)` at the
+    /// same time.
+    fn update(
+        &mut self,
+        h: f64,
+        smoothed: impl Fn(usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>),
+        filtered: impl Fn(usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>),
+    ) {
+        self.age += h;
+        // The start-up transient (P_f − P_s large while the initial covariance shrinks) is
+        // no sample of the steady model: the sums start a fifth of a window in.
+        if self.age < STD_SCALE_SETTLE * self.window {
+            return;
+        }
+        let decay = (-h / self.window).exp();
+        let ready = self.age >= self.window;
+        for i in 0..self.alpha.len() {
+            let ((xs, ps), (xf, pf)) = (smoothed(i), filtered(i));
+            for k in 0..3 {
+                let r = (xf[k] - xs[k]).powi(2);
+                let m = (pf[(k, k)] - ps[(k, k)]).max(0.0);
+                if !(r.is_finite() && m.is_finite()) {
+                    continue;
+                }
+                self.residual[i][k] = self.residual[i][k] * decay + r;
+                self.model[i][k] = self.model[i][k] * decay + m;
+                if ready && self.model[i][k] > 0.0 {
+                    self.alpha[i][k] = (self.residual[i][k] / self.model[i][k])
+                        .sqrt()
+                        .clamp(STD_SCALE_RANGE.0, STD_SCALE_RANGE.1);
+                }
+            }
+        }
+    }
+
+    /// Scale the filtered standard deviations of `est` and the smoothed ones of `s`.
+    fn apply(alpha: &[[f64; 3]], est: &mut Estimate, s: &mut SmoothedEstimate) {
+        for (i, a) in alpha.iter().enumerate() {
+            est.q_std[i] *= a[0];
+            est.qd_std[i] *= a[1];
+            est.qdd_std[i] *= a[2];
+            s.q_std[i] *= a[0];
+            s.qd_std[i] *= a[1];
+            s.qdd_std[i] *= a[2];
+        }
+    }
 }
 
 impl Estimate {
@@ -294,6 +380,59 @@ impl Estimate {
             isolated_sensors: 0,
             smoothed: SmoothedEstimate::zeros(n),
         }
+    }
+}
+
+/// `adaptive_std` offline (`METHOD.md` §14.1): per joint and per `q`, `q̇`, `q̈`,
+/// `α = √(Σ (x_f − x_s)² / Σ (σ_f² − σ_s²))` over the whole record, every step's filtered and
+/// smoothed σ multiplied by it (1 where the record gives no information).
+///
+/// The first `settle` seconds of the record (`steps`' h) are left out, as online.
+fn scale_std_over_record(
+    steps: &[(f64, Measurement)],
+    settle: f64,
+    filtered: &mut [Estimate],
+    smoothed: &mut [SmoothedEstimate],
+) {
+    let Some(n) = filtered.first().map(|e| e.q.len()) else {
+        return;
+    };
+    let mut sums = vec![[(0.0f64, 0.0f64); 3]; n];
+    let mut t = 0.0;
+    for ((e, s), (h, _)) in filtered.iter().zip(smoothed.iter()).zip(steps).skip(1) {
+        t += h;
+        if t < settle {
+            continue;
+        }
+        for i in 0..n {
+            let pairs = [
+                (e.q[i] - s.q[i], e.q_std[i], s.q_std[i]),
+                (e.qd[i] - s.qd[i], e.qd_std[i], s.qd_std[i]),
+                (e.qdd[i] - s.qdd[i], e.qdd_std[i], s.qdd_std[i]),
+            ];
+            for (k, (d, sf, ss)) in pairs.into_iter().enumerate() {
+                let m = (sf * sf - ss * ss).max(0.0);
+                if (d * d).is_finite() && m.is_finite() {
+                    sums[i][k].0 += d * d;
+                    sums[i][k].1 += m;
+                }
+            }
+        }
+    }
+    let alpha: Vec<[f64; 3]> = sums
+        .iter()
+        .map(|j| {
+            j.map(|(r, m)| {
+                if m > 0.0 {
+                    (r / m).sqrt().clamp(STD_SCALE_RANGE.0, STD_SCALE_RANGE.1)
+                } else {
+                    1.0
+                }
+            })
+        })
+        .collect();
+    for (e, s) in filtered.iter_mut().zip(smoothed.iter_mut()) {
+        StdScale::apply(&alpha, e, s);
     }
 }
 
@@ -590,6 +729,9 @@ impl JointStateEstimator {
             t: 0.0,
             reset: vec![false; n],
             offline: false,
+            scale: c
+                .adaptive_std
+                .then(|| StdScale::new(n, c.adaptive_std_window)),
         });
         let mounted = if c.sensor_mounted.is_empty() {
             vec![true; n]
@@ -893,14 +1035,22 @@ impl JointStateEstimator {
         steps: &[(f64, Measurement)],
         mut out: impl FnMut(usize, &Estimate, &SmoothedEstimate),
     ) -> Result<(), ConfigError> {
+        // Run without the fixed lag: the whole record is smoothed (and `adaptive_std` takes
+        // its scale from the whole record's corrections, no lag needed).
+        let adaptive = config.adaptive_std;
+        let settle = STD_SCALE_SETTLE * config.adaptive_std_window;
         let config = EstimatorConfig {
             smoother_lag: 0.0,
+            adaptive_std: false,
             ..config
         };
         let mut est = Self::new(config)?;
         if est.config.kind == EstimatorKind::EkfFull {
             let segment = (steps.len() as f64).sqrt().ceil() as usize;
-            let (filtered, smoothed) = est.full_state_rts(steps, segment.max(1));
+            let (mut filtered, mut smoothed) = est.full_state_rts(steps, segment.max(1));
+            if adaptive {
+                scale_std_over_record(steps, settle, &mut filtered, &mut smoothed);
+            }
             for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
                 out(k, e, s);
             }
@@ -920,6 +1070,7 @@ impl JointStateEstimator {
             t: 0.0,
             reset: vec![false; n],
             offline: true,
+            scale: None,
         });
         let mut filtered = Vec::with_capacity(steps.len());
         for (h, m) in steps {
@@ -947,6 +1098,9 @@ impl JointStateEstimator {
                     );
                 }
             });
+            if adaptive {
+                scale_std_over_record(steps, settle, &mut filtered, &mut smoothed);
+            }
         }
         for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
             out(k, e, s);
@@ -1098,12 +1252,21 @@ impl JointStateEstimator {
         let n = s.reset.len();
         let mut xs = [SVector::<f64, 4>::zeros(); MAX_JOINTS];
         let mut ps = [SMatrix::<f64, 4, 4>::zeros(); MAX_JOINTS];
-        let Some(t_s) = s.rts.fixed_lag(s.lag, |i, x, p| {
+        let mut xf = [SVector::<f64, 4>::zeros(); MAX_JOINTS];
+        let mut pf = [SMatrix::<f64, 4, 4>::zeros(); MAX_JOINTS];
+        let Some(t_s) = s.rts.fixed_lag_and_filtered(s.lag, |i, x, p, x_f, p_f| {
             xs[i] = *x;
             ps[i] = *p;
+            xf[i] = *x_f;
+            pf[i] = *p_f;
         }) else {
             return;
         };
+        if let Some(a) = &mut s.scale
+            && !first
+        {
+            a.update(h, |i| (xs[i], ps[i]), |i| (xf[i], pf[i]));
+        }
         // From the recorded step to t − L exactly (within a step) by the constant-jerk model.
         let d = (s.t - s.lag) - t_s;
         let out = &mut est.smoothed;
@@ -1119,6 +1282,11 @@ impl JointStateEstimator {
         for i in 0..n {
             let (x, p) = (&xs[i], &ps[i]);
             out.set_joint(i, [x[0], x[1], x[2]], [p[(0, 0)], p[(1, 1)], p[(2, 2)]]);
+        }
+        if let Some(a) = &s.scale {
+            let mut smoothed = std::mem::take(&mut est.smoothed);
+            StdScale::apply(&a.alpha, est, &mut smoothed);
+            est.smoothed = smoothed;
         }
     }
 

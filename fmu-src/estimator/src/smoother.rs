@@ -323,7 +323,23 @@ impl<const D: usize> RtsSmoother<D> {
     pub fn fixed_lag(
         &self,
         lag: f64,
-        out: impl FnMut(usize, &SVector<f64, D>, &SMatrix<f64, D, D>),
+        mut out: impl FnMut(usize, &SVector<f64, D>, &SMatrix<f64, D, D>),
+    ) -> Option<f64> {
+        self.fixed_lag_and_filtered(lag, |b, xs, ps, _, _| out(b, xs, ps))
+    }
+
+    /// [`RtsSmoother::fixed_lag`], also giving each block's *filtered* state and covariance at
+    /// the same step: `out(b, &x^s, &P^s, &x^f, &P^f)`. Allocates nothing.
+    pub fn fixed_lag_and_filtered(
+        &self,
+        lag: f64,
+        out: impl FnMut(
+            usize,
+            &SVector<f64, D>,
+            &SMatrix<f64, D, D>,
+            &SVector<f64, D>,
+            &SMatrix<f64, D, D>,
+        ),
     ) -> Option<f64> {
         let newest = self.len.checked_sub(1)?;
         let oldest = self.oldest_reachable();
@@ -352,11 +368,11 @@ impl<const D: usize> RtsSmoother<D> {
     pub fn fixed_lag_steps(
         &self,
         steps: usize,
-        out: impl FnMut(usize, &SVector<f64, D>, &SMatrix<f64, D, D>),
+        mut out: impl FnMut(usize, &SVector<f64, D>, &SMatrix<f64, D, D>),
     ) -> Option<f64> {
         let newest = self.len.checked_sub(1)?;
         let i = newest.saturating_sub(steps).max(self.oldest_reachable());
-        Some(self.backward_to(i, out))
+        Some(self.backward_to(i, |b, xs, ps, _, _| out(b, xs, ps)))
     }
 
     /// Index of the oldest step reachable from the newest without crossing a step pushed with
@@ -369,12 +385,18 @@ impl<const D: usize> RtsSmoother<D> {
         i
     }
 
-    /// The backward pass from the newest step to step index `target`; `out` per block; the
-    /// time of step `target`.
+    /// The backward pass from the newest step to step index `target`; `out(b, x^s, P^s, x^f,
+    /// P^f)` per block at step `target`; the time of step `target`.
     fn backward_to(
         &self,
         target: usize,
-        mut out: impl FnMut(usize, &SVector<f64, D>, &SMatrix<f64, D, D>),
+        mut out: impl FnMut(
+            usize,
+            &SVector<f64, D>,
+            &SMatrix<f64, D, D>,
+            &SVector<f64, D>,
+            &SMatrix<f64, D, D>,
+        ),
     ) -> f64 {
         let nb = self.blocks;
         let newest = self.len - 1;
@@ -385,7 +407,8 @@ impl<const D: usize> RtsSmoother<D> {
                 let e = &self.entries[self.slot(i) * nb + b];
                 (xs, ps) = Self::step_back(e, &xs, &ps);
             }
-            out(b, &xs, &ps);
+            let f = &self.entries[self.slot(target) * nb + b];
+            out(b, &xs, &ps, &f.x, &f.p);
         }
         self.times[self.slot(target)]
     }

@@ -148,7 +148,7 @@ fn every_kind_steps_without_allocating() {
 /// With fault detection and gyros (issue 15) the EKF's step (and `ekf_full`'s with fault
 /// detection) allocates nothing either, also
 /// while sensors are isolated and watched (a stuck and a biased accelerometer, a gyro gone
-/// non-finite); and with fixed-lag smoothing (issue 13) on.
+/// non-finite); and with fixed-lag smoothing and `adaptive_std` (issue 13) on.
 #[test]
 fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
     for n in [2, 7, 12] {
@@ -164,6 +164,9 @@ fn ekf_with_fault_detection_and_gyros_allocates_nothing() {
                 bias_states,
                 use_gyro,
                 smoother_lag,
+                // With the smoother, its self-calibrating σ too (active after 1 s of 3).
+                adaptive_std: smoother_lag > 0.0,
+                adaptive_std_window: 1.0,
                 fault_detection: estimator::FaultDetectionConfig {
                     enabled: true,
                     recovery_time: 0.2,
