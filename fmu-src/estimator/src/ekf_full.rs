@@ -954,6 +954,43 @@ impl EkfFull {
         }
     }
 
+    /// Test oracle (feature `reference`; issue 13's "other direction"): zero every covariance
+    /// between the states of links `i` and `j` with `|i − j| > neighbours` (a link's states: its
+    /// joint's block and its sensor's biases), as a chain that carries only the
+    /// cross-covariances of links up to `neighbours` apart would hold `P`. With `bound`, each
+    /// dropped `P_rc` adds `|P_rc| √(P_rr/P_cc)` to `P_rr` (and the mirror to `P_cc`): every
+    /// dropped pair minus its two additions is a positive semi-definite 2×2, so the result
+    /// bounds `P` from above and stays positive semi-definite. Without, the entries are only
+    /// zeroed (`P` may become indefinite).
+    #[cfg(feature = "reference")]
+    pub fn band_covariance(&mut self, neighbours: usize, bound: bool) {
+        let n = self.links.len();
+        let ns = self.ns;
+        let link = |s: usize| {
+            if s < 4 * n {
+                s / 4
+            } else {
+                ((s - 4 * n) / 3) % n
+            }
+        };
+        let diag: Vec<f64> = (0..ns).map(|r| self.p[r * ns + r]).collect();
+        let mut inflate = vec![0.0; ns];
+        for c in 0..ns {
+            for r in 0..ns {
+                if link(r).abs_diff(link(c)) > neighbours {
+                    let p = self.p[c * ns + r].abs();
+                    if bound && p > 0.0 {
+                        inflate[r] += p * (diag[r] / diag[c]).sqrt();
+                    }
+                    self.p[c * ns + r] = 0.0;
+                }
+            }
+        }
+        for (r, d) in inflate.iter().enumerate() {
+            self.p[r * ns + r] += d;
+        }
+    }
+
     /// One step: predict over `h`, then update with every valid sensor, joint 1 → n (module
     /// doc). `q_meas`/`acc`/`gyro` are the raw readings (`gyro` used only if the gyros are
     /// fused), `valid` says which to use; `reports[i]` receives joint i's part: the NIS of its

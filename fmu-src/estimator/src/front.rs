@@ -1290,6 +1290,15 @@ impl JointStateEstimator {
         }
     }
 
+    /// Test oracle (feature `reference`): the `ekf_full` filter, to experiment on its `P`.
+    #[cfg(feature = "reference")]
+    pub fn ekf_full_mut(&mut self) -> Option<&mut EkfFull> {
+        match &mut self.filters {
+            Filters::EkfFull(f) => Some(f),
+            _ => None,
+        }
+    }
+
     /// Advance the filters (not on the first step) with this step's `self.valid`; `fresh[i]`:
     /// joint i was initialised in this step.
     fn run_filters(
