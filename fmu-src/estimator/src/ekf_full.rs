@@ -331,8 +331,31 @@ impl Row<'_> {
 }
 
 /// `u_t = P h_t` for up to four rows, `P` stored in full (`p[c·ns + r]`): column axpys over
-/// the rows' nonzero coefficients. `u[t]` has `ns` entries.
+/// the rows' nonzero coefficients. `u[t]` has `ns` entries. Dispatched as [`update_block`]
+/// (the same bits at every width).
 fn project(p: &[f64], ns: usize, rows: &[Row<'_>], u: &mut [&mut [f64]]) {
+    pulp::Arch::new().dispatch(Project { p, ns, rows, u });
+}
+
+/// [`project`]'s arguments, for the dispatch: `with_simd` is compiled once per instruction
+/// set, and the kernel is inlined into it.
+struct Project<'a, 'r, 'u> {
+    p: &'a [f64],
+    ns: usize,
+    rows: &'a [Row<'r>],
+    u: &'a mut [&'u mut [f64]],
+}
+
+impl pulp::WithSimd for Project<'_, '_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        project_kernel(self.p, self.ns, self.rows, self.u);
+    }
+}
+
+#[inline(always)]
+fn project_kernel(p: &[f64], ns: usize, rows: &[Row<'_>], u: &mut [&mut [f64]]) {
     for (row, ut) in rows.iter().zip(u.iter_mut()) {
         let ut = &mut ut[..ns];
         ut.fill(0.0);
@@ -371,7 +394,11 @@ fn project(p: &[f64], ns: usize, rows: &[Row<'_>], u: &mut [&mut [f64]]) {
 
 /// `P ← P − Σ_t g_t g_tᵀ` on the full matrix: entry `(r, c)` loses `Σ_t g_t[r] g_t[c]`, the
 /// same products summed in the same order as entry `(c, r)`, so `P` stays exactly symmetric.
-fn downdate<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
+/// (Only the upper triangle and a mirror copy is the same arithmetic but slower: the strided
+/// copy costs more than the half it saves.)
+/// Inlined into [`update_block`]'s dispatched kernel.
+#[inline(always)]
+fn downdate_kernel<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
     let g: [&[f64]; M] = std::array::from_fn(|t| &g[t][..ns]);
     for c in 0..ns {
         let gc: [f64; M] = std::array::from_fn(|t| g[t][c]);
@@ -383,6 +410,22 @@ fn downdate<const M: usize>(p: &mut [f64], ns: usize, g: [&[f64]; M]) {
             }
             col[r] -= s;
         }
+    }
+}
+
+/// [`EkfFull::predict`]'s arguments, for the dispatch (as [`Project`]).
+struct Predict<'a> {
+    filter: &'a mut EkfFull,
+    f: &'a [[f64; 4]; 4],
+    q: &'a [[f64; 4]; 4],
+    h: f64,
+}
+
+impl pulp::WithSimd for Predict<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        self.filter.predict_kernel(self.f, self.q, self.h);
     }
 }
 
@@ -404,8 +447,70 @@ struct BlockOutcome {
 /// LDLᵀ recursion (`ũ_t = u_t − Σ_{l<t} g_l (h_t·g_l)`, `d_t = h_t·u_t + r_t − Σ_{l<t}
 /// (h_t·g_l)²`, `g_t = ũ_t/√d_t`), each innovation re-linearised by `h_t·Δx` (`dx` gathers the
 /// state's change), then `P ← P − Σ_t g_t g_tᵀ` once.
+///
+/// Run with the widest SIMD the CPU has (`pulp`'s runtime dispatch; AVX2 on x86-64 v3). The
+/// arithmetic is element-wise or in a fixed order, without fused multiply-adds, so every width
+/// gives the same bits.
 #[allow(clippy::too_many_arguments)]
 fn update_block(
+    x: &mut [f64],
+    p: &mut [f64],
+    u: &mut [f64],
+    dx: &mut [f64],
+    ns: usize,
+    rows: &[Row<'_>],
+    nu: &[f64],
+    r: &[f64],
+    counted_from: usize,
+) -> BlockOutcome {
+    pulp::Arch::new().dispatch(UpdateBlock {
+        x,
+        p,
+        u,
+        dx,
+        ns,
+        rows,
+        nu,
+        r,
+        counted_from,
+    })
+}
+
+/// [`update_block`]'s arguments, for the dispatch (as [`Project`]).
+struct UpdateBlock<'a, 'r> {
+    x: &'a mut [f64],
+    p: &'a mut [f64],
+    u: &'a mut [f64],
+    dx: &'a mut [f64],
+    ns: usize,
+    rows: &'a [Row<'r>],
+    nu: &'a [f64],
+    r: &'a [f64],
+    counted_from: usize,
+}
+
+impl pulp::WithSimd for UpdateBlock<'_, '_> {
+    type Output = BlockOutcome;
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> BlockOutcome {
+        let UpdateBlock {
+            x,
+            p,
+            u,
+            dx,
+            ns,
+            rows,
+            nu,
+            r,
+            counted_from,
+        } = self;
+        update_block_kernel(x, p, u, dx, ns, rows, nu, r, counted_from)
+    }
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn update_block_kernel(
     x: &mut [f64],
     p: &mut [f64],
     u: &mut [f64],
@@ -422,7 +527,7 @@ fn update_block(
         let (u1, rest) = rest.split_at_mut(ns);
         let (u2, u3) = rest.split_at_mut(ns);
         let mut us: [&mut [f64]; 4] = [u0, u1, u2, u3];
-        project(p, ns, rows, &mut us[..m]);
+        project_kernel(p, ns, rows, &mut us[..m]);
     }
     let mut out = BlockOutcome::default();
     let mut applied = [false; 4];
@@ -478,10 +583,10 @@ fn update_block(
         }
     }
     match k {
-        1 => downdate::<1>(p, ns, [g[0]]),
-        2 => downdate::<2>(p, ns, [g[0], g[1]]),
-        3 => downdate::<3>(p, ns, [g[0], g[1], g[2]]),
-        4 => downdate::<4>(p, ns, [g[0], g[1], g[2], g[3]]),
+        1 => downdate_kernel::<1>(p, ns, [g[0]]),
+        2 => downdate_kernel::<2>(p, ns, [g[0], g[1]]),
+        3 => downdate_kernel::<3>(p, ns, [g[0], g[1], g[2]]),
+        4 => downdate_kernel::<4>(p, ns, [g[0], g[1], g[2], g[3]]),
         _ => {}
     }
     out
@@ -888,8 +993,20 @@ impl EkfFull {
         s.is_finite() && self.x.iter().all(|v| v.is_finite())
     }
 
-    /// Time update over `h`: `x ← F x`, `P ← F P Fᵀ + Q` on the upper triangle, block by block.
+    /// Time update over `h`: `x ← F x`, `P ← F P Fᵀ + Q` on the upper triangle, block by block;
+    /// dispatched as [`update_block`] (the same bits at every width).
     fn predict(&mut self, f: &[[f64; 4]; 4], q: &[[f64; 4]; 4], h: f64) {
+        pulp::Arch::new().dispatch(Predict {
+            filter: self,
+            f,
+            q,
+            h,
+        });
+    }
+
+    /// [`Self::predict`], inlined into its dispatched kernel.
+    #[inline(always)]
+    fn predict_kernel(&mut self, f: &[[f64; 4]; 4], q: &[[f64; 4]; 4], h: f64) {
         let (ns, n) = (self.ns, self.links.len());
         let kn = 4 * n;
         let apply = |v: &mut [f64]| {
