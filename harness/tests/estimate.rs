@@ -345,6 +345,69 @@ fn smoothing_a_log_offline_and_with_a_fixed_lag() {
     );
     println!("ekf, lag 20 ms: median q̈ RMSE filtered {filtered:.4}, smoothed {smoothed:.4}");
     assert!(smoothed < 0.8 * filtered, "lag: {smoothed} vs {filtered}");
+    // `adaptive_std` (issue 13) through the FMU's parameters: the estimates are the ones
+    // without it, the σ the same for the first window (1 s here) and scaled after it; offline
+    // (`--smooth rts`) from `--config`: the same filtered estimates again, σ scaled.
+    let adaptive_out = dir.path().join("adaptive.csv");
+    ok(&estimate(
+        &adaptive_out,
+        &[
+            "--smooth",
+            "lag=0.02",
+            "--param",
+            "adaptive_std=true",
+            "--param",
+            "adaptive_std_window=1",
+        ],
+    ));
+    let config = dir.path().join("adaptive.json");
+    std::fs::write(
+        &config,
+        r#"{"adaptive_std": true, "adaptive_std_window": 1.0}"#,
+    )
+    .unwrap();
+    let adaptive_rts_out = dir.path().join("adaptive-rts.csv");
+    ok(&estimate(
+        &adaptive_rts_out,
+        &["--smooth", "rts", "--config", config.to_str().unwrap()],
+    ));
+    let (adaptive, adaptive_rts) = (
+        Results::read_csv(&adaptive_out).unwrap(),
+        Results::read_csv(&adaptive_rts_out).unwrap(),
+    );
+    let one_second = lag.time().iter().filter(|&&t| t < 1.0).count();
+    for i in 1..=7 {
+        for g in ["q_hat", "qd_hat", "qdd_hat", "qdd_smooth"] {
+            let name = format!("{g}[{i}]");
+            assert_eq!(
+                lag.column(&name),
+                adaptive.column(&name),
+                "adaptive_std: {name}"
+            );
+        }
+        let name = format!("qdd_hat[{i}]");
+        assert_eq!(lag.column(&name), adaptive_rts.column(&name), "rts: {name}");
+        let name = format!("qdd_std[{i}]");
+        let (plain, scaled, scaled_rts) = (
+            lag.column(&name).unwrap(),
+            adaptive.column(&name).unwrap(),
+            adaptive_rts.column(&name).unwrap(),
+        );
+        assert_eq!(
+            plain[..one_second],
+            scaled[..one_second],
+            "{name} before 1 s"
+        );
+        let last = plain.len() - 1;
+        assert_ne!(plain[last], scaled[last], "{name}: not scaled");
+        assert_ne!(plain[last], scaled_rts[last], "{name}: not scaled offline");
+        // One scale per joint offline: the ratio is the same on every row after the first.
+        let ratio = |k: usize| scaled_rts[k] / plain[k];
+        assert!(
+            (ratio(last) / ratio(one_second) - 1.0).abs() < 1e-9,
+            "{name}"
+        );
+    }
     // Refused before anything is written.
     let out = dir.path().join("refused.csv");
     std::fs::write(&out, "keep me").unwrap();

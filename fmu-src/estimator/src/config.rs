@@ -304,8 +304,9 @@ pub struct EstimatorConfig {
     /// `ekf_full` posterior smoothed back over the last `L` by RTS ([`crate::smoother`];
     /// `METHOD.md` §14). The other kinds ignore it.
     pub smoother_lag: f64,
-    /// Self-calibrating standard deviations (issue 13; off by default; needs
-    /// `smoother_lag > 0`, and like it applies to `kf`, `ekf`, `ekf_full`). Per joint and per
+    /// Self-calibrating standard deviations (issue 13; off by default; a stepped estimator
+    /// needs `smoother_lag > 0`, [`crate::JointStateEstimator::new`] refuses it without; like
+    /// the lag it applies to `kf`, `ekf`, `ekf_full`). Per joint and per
     /// `q`, `q̇`, `q̈`, the fixed-lag smoother's correction `x_f − x_s` at `t − L` is compared
     /// with the variance the model gives it, `P_f − P_s`; every reported standard deviation
     /// of that quantity (filtered and smoothed) is multiplied by
@@ -710,12 +711,6 @@ impl EstimatorConfig {
             });
         }
         positive("adaptive_std_window", self.adaptive_std_window)?;
-        if self.adaptive_std && self.smoother_lag <= 0.0 {
-            return Err(ConfigError::Requires {
-                field: "adaptive_std",
-                needs: "smoother_lag > 0 (its residuals calibrate the standard deviations)",
-            });
-        }
         let f = &self.fault_detection;
         positive("fault_detection.false_alarm_rate", f.false_alarm_rate)?;
         if f.false_alarm_rate >= 0.5 {

@@ -541,9 +541,18 @@ fn kf_p0<const N: usize>(std: &[f64]) -> SMatrix<f64, N, N> {
 }
 
 impl JointStateEstimator {
-    /// Build the estimator; fails with the first invalid configuration field.
+    /// Build the estimator; fails with the first invalid configuration field, or with
+    /// [`ConfigError::Requires`] for `adaptive_std` without `smoother_lag`.
     pub fn new(config: EstimatorConfig) -> Result<Self, ConfigError> {
         config.validate()?;
+        // Stepped, the scale comes from the fixed-lag smoother (offline, from the whole
+        // record: `estimate_and_smooth` needs no lag).
+        if config.adaptive_std && config.smoother_lag <= 0.0 {
+            return Err(ConfigError::Requires {
+                field: "adaptive_std",
+                needs: "smoother_lag > 0 (its corrections calibrate the standard deviations)",
+            });
+        }
         let c = &config;
         let n = c.joint_count();
         let gyro = c.use_gyro.then(|| GyroParams {
