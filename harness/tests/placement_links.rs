@@ -95,6 +95,8 @@ fn a_subset_of_the_links_packs_runs_and_no_unequipped_joint_is_worse_than_the_kf
     let m = report.measured.as_ref().expect("measured");
     let (ekf, kf) = (&m.ekf[0], &m.kf[0]);
     println!("ekf {ekf:.3?}\nkf  {kf:.3?}");
+    let off: Vec<f64> = (0..7).map(|j| ekf[j] / p.predicted[j] - 1.0).collect();
+    println!("measured / predicted − 1: {off:.3?}");
     for j in 0..7 {
         if !MOUNTED[j] {
             assert!(
