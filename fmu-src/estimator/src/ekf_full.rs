@@ -451,32 +451,12 @@ struct BlockOutcome {
 /// Run with the widest SIMD the CPU has (`pulp`'s runtime dispatch; AVX2 on x86-64 v3). The
 /// arithmetic is element-wise or in a fixed order, without fused multiply-adds, so every width
 /// gives the same bits.
-#[allow(clippy::too_many_arguments)]
-fn update_block(
-    x: &mut [f64],
-    p: &mut [f64],
-    u: &mut [f64],
-    dx: &mut [f64],
-    ns: usize,
-    rows: &[Row<'_>],
-    nu: &[f64],
-    r: &[f64],
-    counted_from: usize,
-) -> BlockOutcome {
-    pulp::Arch::new().dispatch(UpdateBlock {
-        x,
-        p,
-        u,
-        dx,
-        ns,
-        rows,
-        nu,
-        r,
-        counted_from,
-    })
+fn update_block(block: UpdateBlock<'_, '_>) -> BlockOutcome {
+    pulp::Arch::new().dispatch(block)
 }
 
-/// [`update_block`]'s arguments, for the dispatch (as [`Project`]).
+/// [`update_block`]'s arguments (`u`: scratch of 4 × `ns`; rows from `counted_from` on count
+/// in [`BlockOutcome::nis_counted`]).
 struct UpdateBlock<'a, 'r> {
     x: &'a mut [f64],
     p: &'a mut [f64],
@@ -491,36 +471,26 @@ struct UpdateBlock<'a, 'r> {
 
 impl pulp::WithSimd for UpdateBlock<'_, '_> {
     type Output = BlockOutcome;
+    /// Compiled once per instruction set; the kernel is inlined into it.
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> BlockOutcome {
-        let UpdateBlock {
-            x,
-            p,
-            u,
-            dx,
-            ns,
-            rows,
-            nu,
-            r,
-            counted_from,
-        } = self;
-        update_block_kernel(x, p, u, dx, ns, rows, nu, r, counted_from)
+        update_block_kernel(self)
     }
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn update_block_kernel(
-    x: &mut [f64],
-    p: &mut [f64],
-    u: &mut [f64],
-    dx: &mut [f64],
-    ns: usize,
-    rows: &[Row<'_>],
-    nu: &[f64],
-    r: &[f64],
-    counted_from: usize,
-) -> BlockOutcome {
+fn update_block_kernel(block: UpdateBlock<'_, '_>) -> BlockOutcome {
+    let UpdateBlock {
+        x,
+        p,
+        u,
+        dx,
+        ns,
+        rows,
+        nu,
+        r,
+        counted_from,
+    } = block;
     let m = rows.len();
     {
         let (u0, rest) = u.split_at_mut(ns);
@@ -1196,17 +1166,17 @@ impl EkfFull {
                 }
             }
             if m > 0 {
-                let o = update_block(
-                    &mut self.x,
-                    &mut self.p,
-                    &mut self.u,
-                    &mut self.dx,
+                let o = update_block(UpdateBlock {
+                    x: &mut self.x,
+                    p: &mut self.p,
+                    u: &mut self.u,
+                    dx: &mut self.dx,
                     ns,
-                    &rows_buf[..m],
-                    &nu[..m],
-                    &r[..m],
-                    enc_rows,
-                );
+                    rows: &rows_buf[..m],
+                    nu: &nu[..m],
+                    r: &r[..m],
+                    counted_from: enc_rows,
+                });
                 report.nis = o.nis;
                 report.dof = o.dof;
                 report.rejected = o.rejected;
@@ -1247,17 +1217,17 @@ impl EkfFull {
                 });
                 let nu_g: [f64; 3] = std::array::from_fn(|a| readings[i][a] - report.gyro_model[a]);
                 if valid.gyro[i] {
-                    let o = update_block(
-                        &mut self.x,
-                        &mut self.p,
-                        &mut self.u,
-                        &mut self.dx,
+                    let o = update_block(UpdateBlock {
+                        x: &mut self.x,
+                        p: &mut self.p,
+                        u: &mut self.u,
+                        dx: &mut self.dx,
                         ns,
-                        &rows,
-                        &nu_g,
-                        &[g.sigma_g2; 3],
-                        0,
-                    );
+                        rows: &rows,
+                        nu: &nu_g,
+                        r: &[g.sigma_g2; 3],
+                        counted_from: 0,
+                    });
                     report.nis += o.nis;
                     report.dof += o.dof;
                     report.rejected |= o.rejected;
