@@ -375,3 +375,67 @@ fn adaptive_std_offline_over_the_record() {
         }
     }
 }
+
+/// A filter whose model is right keeps its σ: seven joints driven by exactly the `kf`'s
+/// constant-jerk model (white snap of density `kf_snap_density`, the encoder row with its lag,
+/// noise `σ_q`; seeded), 30 s at 1 kHz, `kf` with a 50 ms smoother. The filter's own σ is
+/// honest there (RMSE / σ within [0.85, 1.15] for q̇ and q̈), and `adaptive_std`'s scale at the
+/// end stays within [0.85, 1.15] on every joint.
+#[test]
+fn adaptive_std_leaves_a_right_model_alone() {
+    use nalgebra::{Cholesky, SVector};
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let base = EstimatorConfig {
+        smoother_lag: 0.05,
+        ..EstimatorConfig::with_kind(EstimatorKind::Kf)
+    };
+    let f = estimator::discrete::transition::<4>(H);
+    let q = estimator::discrete::process_noise::<4>(H, base.kf_snap_density);
+    let l = Cholesky::new(q).expect("Q positive definite").l();
+    let tau = base.encoder_lag;
+    let enc = SVector::<f64, 4>::new(1.0, -tau, tau * tau, -tau * tau * tau);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let mut x = [SVector::<f64, 4>::zeros(); 7];
+    let mut plain = JointStateEstimator::new(base.clone()).expect("kf");
+    let mut adaptive = JointStateEstimator::new(EstimatorConfig {
+        adaptive_std: true,
+        ..base.clone()
+    })
+    .expect("kf adaptive");
+    let mut m = Measurement::zeros(7);
+    let (mut se, mut var) = ([[0.0; 7]; 2], [[0.0; 7]; 2]);
+    let mut last = (Vec::new(), Vec::new());
+    for k in 0..30_000 {
+        for i in 0..7 {
+            let w = SVector::<f64, 4>::from_fn(|_, _| StandardNormal.sample(&mut rng));
+            x[i] = f * x[i] + l * w;
+            let v: f64 = StandardNormal.sample(&mut rng);
+            m.q_meas[i] = enc.dot(&x[i]) + base.sigma_q * v;
+        }
+        let e = plain.step(H, &m).clone();
+        let a = adaptive.step(H, &m);
+        if k >= 2000 {
+            for i in 0..7 {
+                se[0][i] += (e.qd[i] - x[i][1]).powi(2);
+                se[1][i] += (e.qdd[i] - x[i][2]).powi(2);
+                var[0][i] += e.qd_std[i].powi(2);
+                var[1][i] += e.qdd_std[i].powi(2);
+            }
+        }
+        last = (
+            (0..7).map(|i| a.qd_std[i] / e.qd_std[i]).collect(),
+            (0..7).map(|i| a.qdd_std[i] / e.qdd_std[i]).collect(),
+        );
+    }
+    let honest: [[f64; 7]; 2] =
+        std::array::from_fn(|w| std::array::from_fn(|i| (se[w][i] / var[w][i]).sqrt()));
+    println!("kf RMSE / σ: q̇ {} | q̈ {}", fmt(&honest[0]), fmt(&honest[1]));
+    println!("adaptive_std scale: q̇ {:.3?} | q̈ {:.3?}", last.0, last.1);
+    for v in honest.iter().flatten() {
+        assert!((0.85..=1.15).contains(v), "the right model's σ: {honest:?}");
+    }
+    for v in last.0.iter().chain(&last.1) {
+        assert!((0.85..=1.15).contains(v), "scale {last:?}");
+    }
+}
