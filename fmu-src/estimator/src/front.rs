@@ -257,34 +257,43 @@ struct LagSmoother {
 }
 
 /// `adaptive_std` (`METHOD.md` §14.1): per joint and per `q`, `q̇`, `q̈`, exponentially
-/// weighted sums of the smoother's correction at `t − L`, `(x_f − x_s)²`, and of the variance
-/// the model gives it, `P_f − P_s` (the filtered error is the correction plus the smoothed
-/// error, uncorrelated with it, so `E (x_f − x_s)² = P_f − P_s` when the model is right). Their
-/// ratio's root `α` scales every reported σ of that quantity.
+/// weighted sums of the smoother's correction, `(x_f − x_s)²`, and of the variance the model
+/// gives it, `P_f − P_s` (the filtered error is the correction plus the smoothed error,
+/// uncorrelated with it, so `E (x_f − x_s)² = P_f − P_s` when the model is right). Their
+/// ratio's root `α` scales every reported σ of that quantity. Online the sums decay with the
+/// window and `α` follows them once the run is a window old; offline the window is infinite
+/// (plain sums over the record) and `α` is taken once at the end.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct StdScale {
-    /// Time constant of the sums \[s\].
+    /// Time constant of the sums \[s\] (`∞`: no decay).
     window: f64,
+    /// The sums start this far into the run \[s\].
+    settle: f64,
     /// How long the sums have run \[s\].
     age: f64,
     /// `Σ w (x_f − x_s)²` per joint, `[q, q̇, q̈]`.
     residual: Vec<[f64; 3]>,
     /// `Σ w (P_f − P_s)` per joint.
     model: Vec<[f64; 3]>,
-    /// The current `α` per joint (1 until the run is one window old).
+    /// The current `α` per joint (1 until it is first taken).
     alpha: Vec<[f64; 3]>,
 }
 
-/// `adaptive_std` ignores the first `STD_SCALE_SETTLE × adaptive_std_window` of a run.
+/// `adaptive_std` ignores the first `STD_SCALE_SETTLE × adaptive_std_window` of a run (the
+/// start-up transient: `P_f − P_s` large while the initial covariance shrinks, no sample of the
+/// steady model).
 const STD_SCALE_SETTLE: f64 = 0.2;
 
 /// The range `α` is held to (a guard against a window with almost no motion).
 const STD_SCALE_RANGE: (f64, f64) = (0.1, 10.0);
 
 impl StdScale {
-    fn new(n: usize, window: f64) -> Self {
+    /// Sums of `n` joints with the time constant `window` (`adaptive_std_window`; `∞` offline),
+    /// starting a fifth of `adaptive_std_window` into the run.
+    fn new(n: usize, window: f64, adaptive_std_window: f64) -> Self {
         Self {
             window,
+            settle: STD_SCALE_SETTLE * adaptive_std_window,
             age: 0.0,
             residual: vec![[0.0; 3]; n],
             model: vec![[0.0; 3]; n],
@@ -292,34 +301,31 @@ impl StdScale {
         }
     }
 
-    /// Add one step (`h` \[s\]): joint i's smoothed `(xs, ps)` and filtered `(xf, pf)` at the
-    /// same time.
-    fn update(
-        &mut self,
-        h: f64,
-        smoothed: impl Fn(usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>),
-        filtered: impl Fn(usize) -> (SVector<f64, 4>, SMatrix<f64, 4, 4>),
-    ) {
+    /// Add one step of `h` \[s\]: `corrections(i)` gives joint i's `(x_f − x_s, P_f − P_s)` of
+    /// `q`, `q̇`, `q̈` (non-finite pairs are left out).
+    fn add(&mut self, h: f64, corrections: impl Fn(usize) -> [(f64, f64); 3]) {
         self.age += h;
-        // The start-up transient (P_f − P_s large while the initial covariance shrinks) is
-        // no sample of the steady model: the sums start a fifth of a window in.
-        if self.age < STD_SCALE_SETTLE * self.window {
+        if self.age < self.settle {
             return;
         }
         let decay = (-h / self.window).exp();
-        let ready = self.age >= self.window;
         for i in 0..self.alpha.len() {
-            let ((xs, ps), (xf, pf)) = (smoothed(i), filtered(i));
-            for k in 0..3 {
-                let r = (xf[k] - xs[k]).powi(2);
-                let m = (pf[(k, k)] - ps[(k, k)]).max(0.0);
-                if !(r.is_finite() && m.is_finite()) {
-                    continue;
+            for (k, (d, m)) in corrections(i).into_iter().enumerate() {
+                let (r, m) = (d * d, m.max(0.0));
+                if r.is_finite() && m.is_finite() {
+                    self.residual[i][k] = self.residual[i][k] * decay + r;
+                    self.model[i][k] = self.model[i][k] * decay + m;
                 }
-                self.residual[i][k] = self.residual[i][k] * decay + r;
-                self.model[i][k] = self.model[i][k] * decay + m;
-                if ready && self.model[i][k] > 0.0 {
-                    self.alpha[i][k] = (self.residual[i][k] / self.model[i][k])
+            }
+        }
+    }
+
+    /// `α` from the sums, wherever the model gives the corrections a variance.
+    fn take_alpha(&mut self) {
+        for ((a, r), m) in self.alpha.iter_mut().zip(&self.residual).zip(&self.model) {
+            for k in 0..3 {
+                if m[k] > 0.0 {
+                    a[k] = (r[k] / m[k])
                         .sqrt()
                         .clamp(STD_SCALE_RANGE.0, STD_SCALE_RANGE.1);
                 }
@@ -327,15 +333,12 @@ impl StdScale {
         }
     }
 
-    /// Scale the filtered standard deviations of `est` and the smoothed ones of `s`.
-    fn apply(alpha: &[[f64; 3]], est: &mut Estimate, s: &mut SmoothedEstimate) {
-        for (i, a) in alpha.iter().enumerate() {
-            est.q_std[i] *= a[0];
-            est.qd_std[i] *= a[1];
-            est.qdd_std[i] *= a[2];
-            s.q_std[i] *= a[0];
-            s.qd_std[i] *= a[1];
-            s.qdd_std[i] *= a[2];
+    /// Multiply the standard deviations `[q_std, qd_std, qdd_std]` by `α`, joint by joint.
+    fn apply(&self, [q, qd, qdd]: [&mut [f64]; 3]) {
+        for (i, a) in self.alpha.iter().enumerate() {
+            q[i] *= a[0];
+            qd[i] *= a[1];
+            qdd[i] *= a[2];
         }
     }
 }
@@ -383,56 +386,33 @@ impl Estimate {
     }
 }
 
-/// `adaptive_std` offline (`METHOD.md` §14.1): per joint and per `q`, `q̇`, `q̈`,
-/// `α = √(Σ (x_f − x_s)² / Σ (σ_f² − σ_s²))` over the whole record, every step's filtered and
-/// smoothed σ multiplied by it (1 where the record gives no information).
-///
-/// The first `settle` seconds of the record (`steps`' h) are left out, as online.
+/// `adaptive_std` offline (`METHOD.md` §14.1): [`StdScale`] with an infinite window over the
+/// whole record (the first `adaptive_std_window / 5` left out, as online, by the steps' h),
+/// then every step's filtered and smoothed σ multiplied by the one `α` per joint and quantity.
 fn scale_std_over_record(
     steps: &[(f64, Measurement)],
-    settle: f64,
+    adaptive_std_window: f64,
     filtered: &mut [Estimate],
     smoothed: &mut [SmoothedEstimate],
 ) {
     let Some(n) = filtered.first().map(|e| e.q.len()) else {
         return;
     };
-    let mut sums = vec![[(0.0f64, 0.0f64); 3]; n];
-    let mut t = 0.0;
+    let mut scale = StdScale::new(n, f64::INFINITY, adaptive_std_window);
     for ((e, s), (h, _)) in filtered.iter().zip(smoothed.iter()).zip(steps).skip(1) {
-        t += h;
-        if t < settle {
-            continue;
-        }
-        for i in 0..n {
-            let pairs = [
-                (e.q[i] - s.q[i], e.q_std[i], s.q_std[i]),
-                (e.qd[i] - s.qd[i], e.qd_std[i], s.qd_std[i]),
-                (e.qdd[i] - s.qdd[i], e.qdd_std[i], s.qdd_std[i]),
-            ];
-            for (k, (d, sf, ss)) in pairs.into_iter().enumerate() {
-                let m = (sf * sf - ss * ss).max(0.0);
-                if (d * d).is_finite() && m.is_finite() {
-                    sums[i][k].0 += d * d;
-                    sums[i][k].1 += m;
-                }
-            }
-        }
+        let var = |sf: f64, ss: f64| sf * sf - ss * ss;
+        scale.add(*h, |i| {
+            [
+                (e.q[i] - s.q[i], var(e.q_std[i], s.q_std[i])),
+                (e.qd[i] - s.qd[i], var(e.qd_std[i], s.qd_std[i])),
+                (e.qdd[i] - s.qdd[i], var(e.qdd_std[i], s.qdd_std[i])),
+            ]
+        });
     }
-    let alpha: Vec<[f64; 3]> = sums
-        .iter()
-        .map(|j| {
-            j.map(|(r, m)| {
-                if m > 0.0 {
-                    (r / m).sqrt().clamp(STD_SCALE_RANGE.0, STD_SCALE_RANGE.1)
-                } else {
-                    1.0
-                }
-            })
-        })
-        .collect();
+    scale.take_alpha();
     for (e, s) in filtered.iter_mut().zip(smoothed.iter_mut()) {
-        StdScale::apply(&alpha, e, s);
+        scale.apply([&mut e.q_std, &mut e.qd_std, &mut e.qdd_std]);
+        scale.apply([&mut s.q_std, &mut s.qd_std, &mut s.qdd_std]);
     }
 }
 
@@ -740,7 +720,7 @@ impl JointStateEstimator {
             offline: false,
             scale: c
                 .adaptive_std
-                .then(|| StdScale::new(n, c.adaptive_std_window)),
+                .then(|| StdScale::new(n, c.adaptive_std_window, c.adaptive_std_window)),
         });
         let mounted = if c.sensor_mounted.is_empty() {
             vec![true; n]
@@ -1046,8 +1026,7 @@ impl JointStateEstimator {
     ) -> Result<(), ConfigError> {
         // Run without the fixed lag: the whole record is smoothed (and `adaptive_std` takes
         // its scale from the whole record's corrections, no lag needed).
-        let adaptive = config.adaptive_std;
-        let settle = STD_SCALE_SETTLE * config.adaptive_std_window;
+        let adaptive = config.adaptive_std.then_some(config.adaptive_std_window);
         let config = EstimatorConfig {
             smoother_lag: 0.0,
             adaptive_std: false,
@@ -1057,8 +1036,8 @@ impl JointStateEstimator {
         if est.config.kind == EstimatorKind::EkfFull {
             let segment = (steps.len() as f64).sqrt().ceil() as usize;
             let (mut filtered, mut smoothed) = est.full_state_rts(steps, segment.max(1));
-            if adaptive {
-                scale_std_over_record(steps, settle, &mut filtered, &mut smoothed);
+            if let Some(window) = adaptive {
+                scale_std_over_record(steps, window, &mut filtered, &mut smoothed);
             }
             for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
                 out(k, e, s);
@@ -1107,8 +1086,8 @@ impl JointStateEstimator {
                     );
                 }
             });
-            if adaptive {
-                scale_std_over_record(steps, settle, &mut filtered, &mut smoothed);
+            if let Some(window) = adaptive {
+                scale_std_over_record(steps, window, &mut filtered, &mut smoothed);
             }
         }
         for (k, (e, s)) in filtered.iter().zip(&smoothed).enumerate() {
@@ -1274,7 +1253,12 @@ impl JointStateEstimator {
         if let Some(a) = &mut s.scale
             && !first
         {
-            a.update(h, |i| (xs[i], ps[i]), |i| (xf[i], pf[i]));
+            a.add(h, |i| {
+                std::array::from_fn(|k| (xf[i][k] - xs[i][k], pf[i][(k, k)] - ps[i][(k, k)]))
+            });
+            if a.age >= a.window {
+                a.take_alpha();
+            }
         }
         // From the recorded step to t − L exactly (within a step) by the constant-jerk model.
         let d = (s.t - s.lag) - t_s;
@@ -1293,9 +1277,9 @@ impl JointStateEstimator {
             out.set_joint(i, [x[0], x[1], x[2]], [p[(0, 0)], p[(1, 1)], p[(2, 2)]]);
         }
         if let Some(a) = &s.scale {
-            let mut smoothed = std::mem::take(&mut est.smoothed);
-            StdScale::apply(&a.alpha, est, &mut smoothed);
-            est.smoothed = smoothed;
+            a.apply([&mut est.q_std, &mut est.qd_std, &mut est.qdd_std]);
+            let o = &mut est.smoothed;
+            a.apply([&mut o.q_std, &mut o.qd_std, &mut o.qdd_std]);
         }
     }
 
