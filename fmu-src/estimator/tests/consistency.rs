@@ -77,10 +77,19 @@ fn fmt(v: &[f64; 7]) -> String {
         .join(" ")
 }
 
+/// The number in the environment variable `name`, else `default` (the tests' knobs).
+fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 /// The ratio range of issue 13's target.
 const HONEST: std::ops::RangeInclusive<f64> = 0.75..=1.33;
 
-/// `adaptive_std` (smoother lag 50 ms, window 5 s) against the filters' own σ, on the eight
+/// `adaptive_std` (smoother lag 50 ms, window 2 s; `CONS_SLAG`, `CONS_WINDOW` \[s\] change
+/// them for METHOD.md §14.1's alternatives) against the filters' own σ, on the eight
 /// studies: prints RMSE / RMS σ per joint of q̇ and q̈ for `ekf` and `ekf_full`, each without
 /// and with it, and how many of the 28 ratios per study lie in [0.75, 1.33]. Asserted: with
 /// `adaptive_std` the estimates are bit-identical to those without, and across all studies
@@ -96,19 +105,13 @@ fn adaptive_std_makes_the_standard_deviations_honest() {
             let mut configs = Vec::new();
             for kind in [EstimatorKind::Ekf, EstimatorKind::EkfFull] {
                 let base = EstimatorConfig {
-                    smoother_lag: std::env::var("CONS_SLAG")
-                        .ok()
-                        .and_then(|s| s.parse().ok())
-                        .unwrap_or(0.05),
+                    smoother_lag: env_or("CONS_SLAG", 0.05),
                     ..study.estimator(kind)
                 };
                 configs.push(base.clone());
                 configs.push(EstimatorConfig {
                     adaptive_std: true,
-                    adaptive_std_window: std::env::var("CONS_WINDOW")
-                        .ok()
-                        .and_then(|s| s.parse().ok())
-                        .unwrap_or(2.0),
+                    adaptive_std_window: env_or("CONS_WINDOW", 2.0),
                     ..base
                 });
             }
@@ -214,10 +217,7 @@ fn diagnose_consistency() {
 #[test]
 #[ignore = "diagnostic, prints a table"]
 fn diagnose_smoother_residuals() {
-    let lag: usize = std::env::var("CONS_LAG")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(50);
+    let lag: usize = env_or("CONS_LAG", 50);
     for robot in [RobotPreset::TableOne, RobotPreset::Panda] {
         for seed in 1..=4 {
             let study = Study::new(robot, seed);
