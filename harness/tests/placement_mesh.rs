@@ -151,23 +151,25 @@ fn ros_package_path_is_searched_and_a_missing_mesh_is_reported() {
     let (share, file) = setup(dir.path());
     let out = dir.path().join("out");
     let env = std::env::join_paths([dir.path().join("nowhere"), share]).expect("paths");
+    // The command's stdout, once it succeeded.
     let run = |env: &std::ffi::OsStr| {
-        Command::new(env!("CARGO_BIN_EXE_harness"))
+        let o = Command::new(env!("CARGO_BIN_EXE_harness"))
             .args(["placement", "--robot"])
             .arg(&file)
             .arg("--out")
             .arg(&out)
             .env("ROS_PACKAGE_PATH", env)
             .output()
-            .expect("harness")
+            .expect("harness");
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(
+            o.status.success(),
+            "{stdout}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        stdout
     };
-    let o = run(&env);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let stdout = run(&env);
     assert_eq!(
         stdout
             .matches("mesh read: package://pkg/meshes/cube.stl")
@@ -175,13 +177,7 @@ fn ros_package_path_is_searched_and_a_missing_mesh_is_reported() {
         3,
         "{stdout}"
     );
-    let o = run(dir.path().join("nowhere").as_os_str());
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let stdout = run(dir.path().join("nowhere").as_os_str());
     assert_eq!(
         stdout
             .matches("mesh not found: package://pkg/meshes/cube.stl")
